@@ -1,0 +1,591 @@
+//! One FMU instance: the state machine of FMI 2.0 Co-Simulation around a [`Model`], in
+//! safe Rust. [`super::api`] converts the C arguments and calls these methods.
+
+use std::ffi::CString;
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use super::ffi::*;
+use crate::model::{Causality, Context, Kind, Model, Severity, Value, VarStore, Variability};
+
+/// The states of FMI 2.0 Co-Simulation (section 4.2.4). `fmi2DoStep` is synchronous here,
+/// so "step in progress" and "step canceled" never occur.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum MachineState {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+impl MachineState {
+    pub(crate) fn bit(self) -> u8 {
+        1 << (self as u8)
+    }
+}
+
+/// Masks of the states in which each function may be called.
+pub(crate) mod allowed {
+    use super::MachineState::*;
+    const fn m(states: &[super::MachineState]) -> u8 {
+        let mut b = 0;
+        let mut i = 0;
+        while i < states.len() {
+            b |= 1 << (states[i] as u8);
+            i += 1;
+        }
+        b
+    }
+    pub const ANY_BUT_FATAL: u8 = m(&[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        Terminated,
+        Error,
+    ]);
+    pub const SETUP: u8 = m(&[Instantiated]);
+    pub const EXIT_INIT: u8 = m(&[InitializationMode]);
+    pub const TERMINATE: u8 = m(&[StepComplete, StepFailed]);
+    pub const GET: u8 = m(&[
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        Terminated,
+        Error,
+    ]);
+    pub const SET: u8 = m(&[Instantiated, InitializationMode, StepComplete]);
+    pub const STATE: u8 = m(&[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        Terminated,
+        Error,
+    ]);
+    pub const DO_STEP: u8 = m(&[StepComplete]);
+    pub const OUTPUT_DER: u8 = m(&[StepComplete, StepFailed, Terminated, Error]);
+    pub const STATUS: u8 = m(&[StepComplete, StepFailed, Terminated]);
+}
+
+/// Log categories of this FMU, in the order of modelDescription.xml.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logEvents",
+        "Events and informational messages of the model",
+    ),
+    ("logStatusWarning", "Messages with status fmi2Warning"),
+    ("logStatusDiscard", "Messages with status fmi2Discard"),
+    ("logStatusError", "Messages with status fmi2Error"),
+    ("logStatusFatal", "Messages with status fmi2Fatal"),
+    ("logAll", "All messages"),
+];
+
+/// What an FMU state (`fmi2FMUstate`) holds: everything that determines the future.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct Snapshot<M> {
+    pub(crate) state: MachineState,
+    pub(crate) time: f64,
+    pub(crate) model: M,
+    pub(crate) input_der: Vec<f64>,
+    pub(crate) last_h: f64,
+    pub(crate) prev: Option<M>,
+}
+
+/// An instance created by `fmi2Instantiate`.
+pub struct Instance<M: Model> {
+    pub(crate) name: CString,
+    pub(crate) resource_dir: Option<PathBuf>,
+    logger: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    logging_on: bool,
+    categories: [bool; LOG_CATEGORIES.len()],
+    pub(crate) state: MachineState,
+    pub(crate) time: f64,
+    tolerance: Option<f64>,
+    stop_time: Option<f64>,
+    pub(crate) model: M,
+    /// The model at the start of the last step: the rollback point after a failure and the
+    /// left end of the backward difference for output derivatives.
+    prev: Option<M>,
+    last_h: f64,
+    /// First derivatives of real inputs, by value reference.
+    input_der: Vec<f64>,
+    outputs_dirty: bool,
+}
+
+/// Why a call failed; logged by the caller with the right status.
+pub(crate) type CallResult<T> = Result<T, String>;
+
+impl<M: Model> Instance<M> {
+    pub(crate) fn new(
+        name: CString,
+        resource_dir: Option<PathBuf>,
+        logger: fmi2CallbackLogger,
+        env: fmi2ComponentEnvironment,
+        logging_on: bool,
+    ) -> Self {
+        Instance {
+            name,
+            resource_dir,
+            logger,
+            env,
+            logging_on,
+            categories: [true; LOG_CATEGORIES.len()],
+            state: MachineState::Instantiated,
+            time: 0.0,
+            tolerance: None,
+            stop_time: None,
+            model: M::new(),
+            prev: None,
+            last_h: 0.0,
+            input_der: vec![0.0; M::Vars::VARS.len()],
+            outputs_dirty: true,
+        }
+    }
+
+    /// Send `msg` to the environment's logger. Errors are always logged; other messages
+    /// only when logging is on and their category is enabled.
+    pub(crate) fn log(&self, status: fmi2Status, msg: &str) {
+        let (cat_index, cat) = match status {
+            FMI2_OK => (0, "logEvents"),
+            FMI2_WARNING => (1, "logStatusWarning"),
+            FMI2_DISCARD => (2, "logStatusDiscard"),
+            FMI2_ERROR => (3, "logStatusError"),
+            _ => (4, "logStatusFatal"),
+        };
+        let enabled = status >= FMI2_ERROR
+            || (self.logging_on && (self.categories[cat_index] || self.categories[5]));
+        if !enabled {
+            return;
+        }
+        let Some(logger) = self.logger else { return };
+        let category = CString::new(cat).unwrap_or_default();
+        let text = CString::new(msg.replace('\0', " ")).unwrap_or_default();
+        // SAFETY: the logger is the environment's callback; "%s" consumes exactly one
+        // C string argument, which outlives the call.
+        unsafe {
+            logger(
+                self.env,
+                self.name.as_ptr(),
+                status,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                text.as_ptr(),
+            )
+        };
+    }
+
+    pub(crate) fn check_state(&self, mask: u8, function: &str) -> CallResult<()> {
+        if self.state.bit() & mask != 0 {
+            Ok(())
+        } else {
+            Err(format!(
+                "{function} must not be called in state {:?}",
+                self.state
+            ))
+        }
+    }
+
+    pub(crate) fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> CallResult<()> {
+        if categories.is_empty() {
+            self.logging_on = on;
+            self.categories = [on; LOG_CATEGORIES.len()];
+            return Ok(());
+        }
+        for c in categories {
+            let Some(i) = LOG_CATEGORIES.iter().position(|(n, _)| n == c) else {
+                return Err(format!("fmi2SetDebugLogging: unknown log category \"{c}\""));
+            };
+            self.categories[i] = on;
+        }
+        self.logging_on = self.categories.iter().any(|&c| c);
+        Ok(())
+    }
+
+    pub(crate) fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> CallResult<()> {
+        if !start.is_finite() {
+            return Err(format!(
+                "fmi2SetupExperiment: startTime = {start} is not finite"
+            ));
+        }
+        if let Some(tol) = tolerance
+            && !(tol.is_finite() && tol > 0.0)
+        {
+            return Err(format!(
+                "fmi2SetupExperiment: tolerance = {tol} must be positive"
+            ));
+        }
+        if let Some(stop) = stop
+            && !(stop.is_finite() && stop >= start)
+        {
+            return Err(format!(
+                "fmi2SetupExperiment: stopTime = {stop} must be finite and >= startTime = {start}"
+            ));
+        }
+        self.tolerance = tolerance;
+        self.time = start;
+        self.stop_time = stop;
+        Ok(())
+    }
+
+    /// The relative tolerance models use for internal solvers.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance.unwrap_or(M::INFO.default_experiment.3)
+    }
+
+    /// Run `f` with a [`Context`] whose log goes to this instance's logger.
+    fn with_context<T>(
+        &mut self,
+        h: f64,
+        f: impl FnOnce(&mut M, &mut Context) -> T,
+    ) -> (T, Vec<(Severity, String)>) {
+        let mut messages = Vec::new();
+        let tolerance = self.tolerance();
+        let mut sink = |s: Severity, m: &str| messages.push((s, m.to_string()));
+        let input_der = std::mem::take(&mut self.input_der);
+        let mut ctx = Context::new(self.time, h, tolerance, &input_der, &mut sink);
+        let out = f(&mut self.model, &mut ctx);
+        self.input_der = input_der;
+        (out, messages)
+    }
+
+    fn emit(&self, messages: Vec<(Severity, String)>) {
+        for (s, m) in messages {
+            let status = match s {
+                Severity::Info => FMI2_OK,
+                Severity::Warning => FMI2_WARNING,
+                Severity::Error => FMI2_ERROR,
+            };
+            self.log(status, &m);
+        }
+    }
+
+    pub(crate) fn initialize(&mut self) -> CallResult<()> {
+        let t = self.time;
+        let (result, messages) = self.with_context(0.0, |m, ctx| m.initialize(ctx));
+        self.emit(messages);
+        result.map_err(|e| format!("initialization failed at t = {t}: {e}"))?;
+        self.model.update_outputs(t);
+        self.outputs_dirty = false;
+        Ok(())
+    }
+
+    pub(crate) fn exit_initialization_mode(&mut self) -> CallResult<()> {
+        self.initialize()?;
+        self.state = MachineState::StepComplete;
+        Ok(())
+    }
+
+    pub(crate) fn reset(&mut self) {
+        self.state = MachineState::Instantiated;
+        self.time = 0.0;
+        self.tolerance = None;
+        self.stop_time = None;
+        self.model = M::new();
+        self.prev = None;
+        self.last_h = 0.0;
+        self.input_der.iter_mut().for_each(|d| *d = 0.0);
+        self.outputs_dirty = true;
+    }
+
+    /// Bring outputs up to date with the inputs (lazy: only after an input changed).
+    pub(crate) fn ensure_outputs(&mut self) -> CallResult<()> {
+        if !self.outputs_dirty {
+            return Ok(());
+        }
+        if self.state == MachineState::InitializationMode {
+            // Initial unknowns depend on the parameters set so far: derive them now.
+            // `Model::initialize` only derives from parameters, so repeating it is safe.
+            self.initialize()?;
+        } else {
+            self.model.update_outputs(self.time);
+            self.outputs_dirty = false;
+        }
+        Ok(())
+    }
+
+    pub(crate) fn var(&self, vr: u32, function: &str) -> CallResult<&'static crate::model::Var> {
+        M::Vars::VARS
+            .get(vr as usize)
+            .ok_or_else(|| format!("{function}: unknown value reference {vr}"))
+    }
+
+    pub(crate) fn get(&mut self, vr: u32, function: &str) -> CallResult<Value> {
+        self.var(vr, function)?;
+        self.ensure_outputs()?;
+        self.model
+            .vars()
+            .get(vr)
+            .ok_or_else(|| format!("{function}: unknown value reference {vr}"))
+    }
+
+    /// Check whether variable `vr` may be set now (FMI 2.0, section 4.2.4 and Table 3).
+    pub(crate) fn check_settable(&self, vr: u32, function: &str) -> CallResult<()> {
+        let var = self.var(vr, function)?;
+        let ok = match (var.causality, self.state) {
+            (
+                Causality::Parameter,
+                MachineState::Instantiated | MachineState::InitializationMode,
+            ) => true,
+            (Causality::Parameter, MachineState::StepComplete) => {
+                var.variability == Variability::Tunable
+            }
+            (Causality::Input, _) => true,
+            _ => false,
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(format!(
+                "{function}: variable {} (causality {:?}, variability {:?}) cannot be set in state {:?}",
+                var.name, var.causality, var.variability, self.state
+            ))
+        }
+    }
+
+    pub(crate) fn set(&mut self, vr: u32, value: Value, function: &str) -> CallResult<()> {
+        self.check_settable(vr, function)?;
+        let var = self.var(vr, function)?;
+        match (var.kind, value) {
+            (Kind::Real, Value::Real(x)) if !x.is_finite() => {
+                return Err(format!(
+                    "{function}: {} = {x} rejected: not a finite number",
+                    var.name
+                ));
+            }
+            (Kind::Enumeration(e), Value::Integer(i)) if i < 1 || i as usize > e.items.len() => {
+                return Err(format!(
+                    "{function}: {} = {i} rejected: {} has items 1..={}",
+                    var.name,
+                    e.name,
+                    e.items.len()
+                ));
+            }
+            (Kind::Boolean, Value::Boolean(_))
+            | (Kind::Real, Value::Real(_))
+            | (Kind::Integer, Value::Integer(_))
+            | (Kind::Enumeration(_), Value::Integer(_)) => {}
+            _ => {
+                return Err(format!("{function}: {} has type {:?}", var.name, var.kind));
+            }
+        }
+        if !self.model.vars_mut().set(vr, value) {
+            return Err(format!("{function}: could not store {}", var.name));
+        }
+        // A new input value starts a new extrapolation: its derivative must be given anew.
+        if var.causality == Causality::Input {
+            self.input_der[vr as usize] = 0.0;
+        }
+        self.outputs_dirty = true;
+        Ok(())
+    }
+
+    pub(crate) fn set_input_derivative(
+        &mut self,
+        vr: u32,
+        order: i32,
+        value: f64,
+    ) -> CallResult<()> {
+        let f = "fmi2SetRealInputDerivatives";
+        let var = self.var(vr, f)?;
+        if var.causality != Causality::Input || var.kind != Kind::Real {
+            return Err(format!("{f}: {} is not a Real input", var.name));
+        }
+        if order != 1 {
+            return Err(format!(
+                "{f}: order {order} for {} not supported (maxOutputDerivativeOrder... inputs are interpolated to first order)",
+                var.name
+            ));
+        }
+        if !value.is_finite() {
+            return Err(format!(
+                "{f}: derivative of {} = {value} rejected: not finite",
+                var.name
+            ));
+        }
+        self.input_der[vr as usize] = value;
+        Ok(())
+    }
+
+    pub(crate) fn output_derivative(&mut self, vr: u32, order: i32) -> CallResult<f64> {
+        let f = "fmi2GetRealOutputDerivatives";
+        let var = self.var(vr, f)?;
+        if var.kind != Kind::Real || var.causality != Causality::Output {
+            return Err(format!("{f}: {} is not a Real output", var.name));
+        }
+        if order < 1 {
+            return Err(format!("{f}: order {order} is not positive"));
+        }
+        self.ensure_outputs()?;
+        if let Some(d) = self
+            .model
+            .output_derivative(vr, order as u32, &self.input_der)
+        {
+            return if d.is_finite() {
+                Ok(d)
+            } else {
+                Err(format!("{f}: derivative of {} is not finite", var.name))
+            };
+        }
+        if order > 1 {
+            return Err(format!(
+                "{f}: order {order} of {} not available (maximum 1)",
+                var.name
+            ));
+        }
+        // Backward difference over the last step.
+        match (&self.prev, self.model.vars().get(vr)) {
+            (Some(prev), Some(Value::Real(now))) if self.last_h > 0.0 => {
+                match prev.vars().get(vr) {
+                    Some(Value::Real(before)) => Ok((now - before) / self.last_h),
+                    _ => Ok(0.0),
+                }
+            }
+            _ => Ok(0.0),
+        }
+    }
+
+    pub(crate) fn do_step(&mut self, t: f64, h: f64) -> CallResult<()> {
+        let f = "fmi2DoStep";
+        let eps = 1e-9 * self.time.abs().max(h.abs()).max(1.0);
+        if !t.is_finite() || (t - self.time).abs() > eps {
+            return Err(format!(
+                "{f}: currentCommunicationPoint = {t} differs from the FMU time {}",
+                self.time
+            ));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!("{f}: communicationStepSize = {h} must be positive"));
+        }
+        if let Some(stop) = self.stop_time
+            && t + h > stop + eps
+        {
+            return Err(format!("{f}: step to {} passes stopTime = {stop}", t + h));
+        }
+        self.ensure_outputs()?;
+        let before = self.model.clone();
+        let (result, messages) = self.with_context(h, |m, ctx| m.do_step(ctx));
+        self.emit(messages);
+        match result {
+            Ok(()) => {
+                self.time = t + h;
+                // Inputs followed their derivatives over the step: leave them at t + h.
+                for (var, du) in M::Vars::VARS.iter().zip(&self.input_der) {
+                    if *du != 0.0
+                        && let Some(Value::Real(u)) = self.model.vars().get(var.vr)
+                    {
+                        self.model.vars_mut().set(var.vr, Value::Real(u + h * du));
+                    }
+                }
+                self.model.update_outputs(self.time);
+                self.outputs_dirty = false;
+                self.prev = Some(before);
+                self.last_h = h;
+                Ok(())
+            }
+            Err(e) => {
+                self.model = before;
+                Err(format!("step from t = {t} to {} failed: {e}", t + h))
+            }
+        }
+    }
+
+    pub(crate) fn snapshot(&self) -> Snapshot<M> {
+        Snapshot {
+            state: self.state,
+            time: self.time,
+            model: self.model.clone(),
+            input_der: self.input_der.clone(),
+            last_h: self.last_h,
+            prev: self.prev.clone(),
+        }
+    }
+
+    pub(crate) fn restore(&mut self, s: &Snapshot<M>) -> CallResult<()> {
+        if s.input_der.len() != self.input_der.len() {
+            return Err("fmi2SetFMUstate: state belongs to another model".into());
+        }
+        if matches!(s.state, MachineState::Fatal) {
+            return Err("fmi2SetFMUstate: cannot restore a fatal state".into());
+        }
+        self.state = s.state;
+        self.time = s.time;
+        self.model = s.model.clone();
+        self.input_der.copy_from_slice(&s.input_der);
+        self.last_h = s.last_h;
+        self.prev = s.prev.clone();
+        self.outputs_dirty = true;
+        Ok(())
+    }
+
+    pub fn resource_dir(&self) -> Option<&std::path::Path> {
+        self.resource_dir.as_deref()
+    }
+}
+
+/// Header of serialized FMU states: magic, format version, GUID.
+pub(crate) const STATE_MAGIC: &[u8; 8] = b"SUSPFMU\0";
+pub(crate) const STATE_FORMAT_VERSION: u32 = 1;
+
+pub(crate) fn serialize_snapshot<M: Model>(s: &Snapshot<M>) -> CallResult<Vec<u8>> {
+    let guid = crate::model::guid::<M>();
+    let mut out = Vec::with_capacity(128);
+    out.extend_from_slice(STATE_MAGIC);
+    out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
+    out.extend_from_slice(guid.as_bytes());
+    let body = postcard::to_stdvec(s).map_err(|e| format!("fmi2SerializeFMUstate: {e}"))?;
+    out.extend_from_slice(&body);
+    Ok(out)
+}
+
+pub(crate) fn deserialize_snapshot<M: Model>(bytes: &[u8]) -> CallResult<Snapshot<M>> {
+    let f = "fmi2DeSerializeFMUstate";
+    let guid = crate::model::guid::<M>();
+    let header = STATE_MAGIC.len() + 8;
+    if bytes.len() < header || &bytes[..STATE_MAGIC.len()] != STATE_MAGIC {
+        return Err(format!(
+            "{f}: {} bytes are not a serialized state of this FMU",
+            bytes.len()
+        ));
+    }
+    let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap_or_default());
+    if version != STATE_FORMAT_VERSION {
+        return Err(format!(
+            "{f}: state format version {version}, this FMU reads version {STATE_FORMAT_VERSION}"
+        ));
+    }
+    let glen = u32::from_le_bytes(bytes[12..16].try_into().unwrap_or_default()) as usize;
+    let Some(g) = bytes.get(16..16usize.saturating_add(glen)) else {
+        return Err(format!("{f}: truncated state"));
+    };
+    if g != guid.as_bytes() {
+        return Err(format!(
+            "{f}: state was saved by an FMU with GUID {}, this FMU is {guid}",
+            String::from_utf8_lossy(g)
+        ));
+    }
+    let body = &bytes[16 + glen..];
+    let (snap, rest): (Snapshot<M>, &[u8]) =
+        postcard::take_from_bytes(body).map_err(|e| format!("{f}: corrupted state ({e})"))?;
+    if !rest.is_empty() {
+        return Err(format!(
+            "{f}: {} trailing bytes after the state",
+            rest.len()
+        ));
+    }
+    if snap.input_der.len() != M::Vars::VARS.len() || !snap.time.is_finite() {
+        return Err(format!("{f}: corrupted state (inconsistent contents)"));
+    }
+    Ok(snap)
+}

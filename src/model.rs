@@ -1,0 +1,430 @@
+//! The model trait: what a component must say about itself so that one generic FMI layer
+//! (see [`crate::fmi2`]) can turn it into a complete FMU.
+//!
+//! A component declares its variables once, with [`variables!`](crate::variables), which
+//! generates a plain struct of fields (one per variable, named after the thesis symbol),
+//! the value-reference constants and the static variable table. The same table drives the
+//! C API (type and state checks), the generated `modelDescription.xml` and the generated
+//! HTML documentation, so they cannot drift apart.
+//!
+//! Nothing here is specific to FMI 2.0: an FMI 3.0 layer can sit over the same trait.
+
+use serde::{Serialize, de::DeserializeOwned};
+
+/// FMI causality of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// Set by the user before initialization (`causality="parameter"`).
+    Parameter,
+    /// Computed by the FMU at initialization from parameters (`calculatedParameter`).
+    CalculatedParameter,
+    /// Set by the master at every communication point.
+    Input,
+    /// Computed by the FMU.
+    Output,
+    /// Internal value made visible for plotting.
+    Local,
+}
+
+/// FMI variability of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+/// FMI `initial` attribute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+/// An enumeration type (FMI `TypeDefinitions/SimpleType/Enumeration`). Items are numbered
+/// from 1 in the order given.
+#[derive(Debug, PartialEq, Eq)]
+pub struct EnumType {
+    pub name: &'static str,
+    pub description: &'static str,
+    /// `(name, description)` of items 1, 2, ...
+    pub items: &'static [(&'static str, &'static str)],
+}
+
+/// The FMI base type of a variable and how it is stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Real,
+    Integer,
+    Boolean,
+    Enumeration(&'static EnumType),
+}
+
+/// One row of a component's variable table.
+#[derive(Debug, Clone, Copy)]
+pub struct Var {
+    pub name: &'static str,
+    /// Value reference; equal to the index in the table.
+    pub vr: u32,
+    pub kind: Kind,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// The start value (Integer, Enumeration and Boolean are stored as their f64 image).
+    pub start: f64,
+    /// Unit symbol (`""` for none), as in the FMI unit definitions.
+    pub unit: &'static str,
+    /// What the variable means, citing the thesis equation.
+    pub description: &'static str,
+    /// For outputs: the inputs they depend on directly at a communication point
+    /// (ModelStructure `dependencies`). Empty: no direct feedthrough.
+    pub depends: &'static [&'static str],
+}
+
+impl Var {
+    /// The FMI `initial` attribute implied by causality (FMI 2.0, Table in section 2.2.7).
+    pub fn initial(&self) -> Option<Initial> {
+        match self.causality {
+            Causality::Parameter => Some(Initial::Exact),
+            Causality::CalculatedParameter => Some(Initial::Calculated),
+            Causality::Input => None,
+            Causality::Output | Causality::Local => Some(Initial::Calculated),
+        }
+    }
+
+    /// Whether the variable has a start value in modelDescription.xml.
+    pub fn has_start(&self) -> bool {
+        matches!(self.causality, Causality::Parameter | Causality::Input)
+    }
+}
+
+/// A value read from or written to a variable store.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+/// Conversion of a struct field to and from [`Value`]; implemented for the three storage
+/// types used by [`variables!`](crate::variables).
+pub trait FieldValue: Copy {
+    fn to_value(self) -> Value;
+    fn from_value(v: Value) -> Option<Self>;
+    fn from_start(start: f64) -> Self;
+}
+
+impl FieldValue for f64 {
+    fn to_value(self) -> Value {
+        Value::Real(self)
+    }
+    fn from_value(v: Value) -> Option<Self> {
+        match v {
+            Value::Real(x) => Some(x),
+            _ => None,
+        }
+    }
+    fn from_start(start: f64) -> Self {
+        start
+    }
+}
+
+impl FieldValue for i32 {
+    fn to_value(self) -> Value {
+        Value::Integer(self)
+    }
+    fn from_value(v: Value) -> Option<Self> {
+        match v {
+            Value::Integer(x) => Some(x),
+            _ => None,
+        }
+    }
+    fn from_start(start: f64) -> Self {
+        start as i32
+    }
+}
+
+impl FieldValue for bool {
+    fn to_value(self) -> Value {
+        Value::Boolean(self)
+    }
+    fn from_value(v: Value) -> Option<Self> {
+        match v {
+            Value::Boolean(x) => Some(x),
+            _ => None,
+        }
+    }
+    fn from_start(start: f64) -> Self {
+        start != 0.0
+    }
+}
+
+/// The generated variable struct of a component.
+pub trait VarStore: Clone + Default + Send + Serialize + DeserializeOwned + 'static {
+    /// The variable table, indexed by value reference.
+    const VARS: &'static [Var];
+    fn get(&self, vr: u32) -> Option<Value>;
+    /// Store `v`; `false` if `vr` is unknown or `v` has the wrong type.
+    fn set(&mut self, vr: u32, v: Value) -> bool;
+}
+
+/// Static facts about a component, for modelDescription.xml and the documentation.
+#[derive(Debug, Clone, Copy)]
+pub struct ModelInfo {
+    /// `modelIdentifier`, also the name of the shared library and of the `.fmu`.
+    pub identifier: &'static str,
+    pub description: &'static str,
+    pub version: &'static str,
+    /// The model's equations and notes, as an HTML fragment for `documentation/index.html`.
+    pub documentation_html: &'static str,
+    /// Default experiment: start, stop, step size, tolerance.
+    pub default_experiment: (f64, f64, f64, f64),
+}
+
+/// Severity of a log message, mapped to the FMI status and category by the FMI layer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Severity {
+    Info,
+    Warning,
+    Error,
+}
+
+/// What the FMI layer offers a model while it initializes or steps.
+pub struct Context<'a> {
+    /// Time at the start of the step (or the start time at initialization).
+    pub t: f64,
+    /// Communication step size (0 at initialization).
+    pub h: f64,
+    /// Relative tolerance for internal solvers (from `fmi2SetupExperiment`, else the
+    /// model's default experiment tolerance).
+    pub tolerance: f64,
+    /// First time-derivatives of the real inputs over this step, indexed by value
+    /// reference (zero where none was given): an input follows `u(t + s) = u + s * du`.
+    pub input_derivatives: &'a [f64],
+    pub(crate) log: &'a mut dyn FnMut(Severity, &str),
+}
+
+impl<'a> Context<'a> {
+    /// A context for tests and for in-process use (the master's monolithic reference):
+    /// messages go to `log`.
+    pub fn new(
+        t: f64,
+        h: f64,
+        tolerance: f64,
+        input_derivatives: &'a [f64],
+        log: &'a mut dyn FnMut(Severity, &str),
+    ) -> Self {
+        Context {
+            t,
+            h,
+            tolerance,
+            input_derivatives,
+            log,
+        }
+    }
+
+    /// The derivative of input `vr` over this step.
+    pub fn du(&self, vr: u32) -> f64 {
+        self.input_derivatives
+            .get(vr as usize)
+            .copied()
+            .unwrap_or(0.0)
+    }
+
+    pub fn warn(&mut self, msg: &str) {
+        (self.log)(Severity::Warning, msg)
+    }
+
+    pub fn info(&mut self, msg: &str) {
+        (self.log)(Severity::Info, msg)
+    }
+}
+
+/// An error that stops initialization or a step; its message is logged by the FMI layer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelError(pub String);
+
+impl From<crate::physics::error::PhysicsError> for ModelError {
+    fn from(e: crate::physics::error::PhysicsError) -> Self {
+        ModelError(e.0)
+    }
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// A co-simulation component.
+///
+/// The FMI layer owns one value of the implementing type per instance. It writes parameters
+/// and inputs into [`Model::vars_mut`], calls [`Model::initialize`] once at the end of
+/// initialization, [`Model::update_outputs`] whenever outputs are read after inputs changed,
+/// and [`Model::do_step`] for each communication step. A failed step must leave the model
+/// unchanged; the layer also restores its own copy, so a master can roll back.
+pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
+    type Vars: VarStore;
+    const INFO: ModelInfo;
+
+    /// A model with every variable at its start value.
+    fn new() -> Self;
+    fn vars(&self) -> &Self::Vars;
+    fn vars_mut(&mut self) -> &mut Self::Vars;
+
+    /// Check the parameters (returning an error that names the variable and the reason),
+    /// compute calculated parameters and the initial state. Called at
+    /// `fmi2ExitInitializationMode`.
+    fn initialize(&mut self, ctx: &mut Context) -> Result<(), ModelError>;
+
+    /// Compute every output from the state, the current inputs and time `t`.
+    fn update_outputs(&mut self, t: f64);
+
+    /// Advance the state from `ctx.t` to `ctx.t + ctx.h`, inputs following
+    /// `ctx.input_derivatives`. Outputs are recomputed afterwards by the layer.
+    fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError>;
+
+    /// The `order`-th time derivative of output `vr` at the current time, if the model
+    /// knows it exactly; `input_derivatives` are the current input slopes by value
+    /// reference. `None` lets the layer answer with a backward difference over the last
+    /// step (order 1 only).
+    fn output_derivative(&self, _vr: u32, _order: u32, _input_derivatives: &[f64]) -> Option<f64> {
+        None
+    }
+}
+
+/// Deterministic GUID of a model: a 128-bit FNV-1a hash of its identifier, version and
+/// variable table, formatted as `{8-4-4-4-12}`. The FMU computes it at instantiation and
+/// the packager writes it into modelDescription.xml, so a stale binary is detected.
+pub fn guid<M: Model>() -> String {
+    let mut text = format!("{}|{}|", M::INFO.identifier, M::INFO.version);
+    for v in M::Vars::VARS {
+        text.push_str(&format!(
+            "{}:{}:{:?}:{:?}:{:?}:{:e}:{}:{:?};",
+            v.vr, v.name, v.kind, v.causality, v.variability, v.start, v.unit, v.depends
+        ));
+    }
+    let h1 = fnv1a64(text.as_bytes(), 0xcbf2_9ce4_8422_2325);
+    let h2 = fnv1a64(text.as_bytes(), 0x8422_2325_cbf2_9ce4);
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        h1 >> 32,
+        (h1 >> 16) & 0xffff,
+        h1 & 0xffff,
+        h2 >> 48,
+        h2 & 0xffff_ffff_ffff
+    )
+}
+
+fn fnv1a64(bytes: &[u8], basis: u64) -> u64 {
+    bytes
+        .iter()
+        .fold(basis, |h, b| (h ^ *b as u64).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// Declare a component's variables.
+///
+/// ```ignore
+/// variables! {
+///     /// Variables of the tire/road contact.
+///     pub struct TireRoadVars;
+///     /// Value references.
+///     pub mod vr;
+///     x_u: Real, input, 0.0, "m", "Wheel contact-point displacement (5.2)";
+///     road: Enumeration(&ROAD_KIND), parameter, 1, "", "Road input kind";
+///     f: Real, output(x_u, xdot_u), 0.0, "N", "Tire dynamic force, tension positive (5.2)";
+/// }
+/// ```
+/// Causalities: `parameter`, `tunable`, `calculated`, `input`, `output(deps...)`,
+/// `local`. Field types: `Real` -> f64, `Integer`/`Enumeration` -> i32, `Boolean` -> bool.
+#[macro_export]
+macro_rules! variables {
+    (
+        $(#[$smeta:meta])* pub struct $Struct:ident;
+        $(#[$mmeta:meta])* pub mod $vrmod:ident;
+        $( $name:ident : $kind:ident $(($etype:expr))? , $caus:ident $(( $($dep:ident),* ))? ,
+           $start:expr , $unit:literal , $desc:literal ; )*
+    ) => {
+        $(#[$mmeta])*
+        #[allow(non_upper_case_globals, dead_code)]
+        pub mod $vrmod {
+            #[allow(non_camel_case_types, clippy::upper_case_acronyms)]
+            #[repr(u32)]
+            enum Index { $($name),* }
+            $( pub const $name: u32 = Index::$name as u32; )*
+        }
+
+        $(#[$smeta])*
+        #[allow(non_snake_case)]
+        #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+        pub struct $Struct {
+            $( #[doc = $desc] pub $name: $crate::variables!(@ty $kind), )*
+        }
+
+        impl Default for $Struct {
+            fn default() -> Self {
+                $Struct { $( $name: <$crate::variables!(@ty $kind) as $crate::model::FieldValue>::from_start(($start) as f64), )* }
+            }
+        }
+
+        impl $crate::model::VarStore for $Struct {
+            const VARS: &'static [$crate::model::Var] = &[
+                $( $crate::model::Var {
+                    name: stringify!($name),
+                    vr: $vrmod::$name,
+                    kind: $crate::variables!(@kind $kind $(($etype))?),
+                    causality: $crate::variables!(@caus $caus),
+                    variability: $crate::variables!(@var $caus $kind),
+                    start: ($start) as f64,
+                    unit: $unit,
+                    description: $desc,
+                    depends: &[$($(stringify!($dep)),*)?],
+                }, )*
+            ];
+
+            #[inline]
+            fn get(&self, vr: u32) -> Option<$crate::model::Value> {
+                match vr {
+                    $( $vrmod::$name => Some($crate::model::FieldValue::to_value(self.$name)), )*
+                    _ => None,
+                }
+            }
+
+            #[inline]
+            fn set(&mut self, vr: u32, v: $crate::model::Value) -> bool {
+                match vr {
+                    $( $vrmod::$name => match $crate::model::FieldValue::from_value(v) {
+                        Some(x) => { self.$name = x; true }
+                        None => false,
+                    }, )*
+                    _ => false,
+                }
+            }
+        }
+    };
+    (@ty Real) => { f64 };
+    (@ty Integer) => { i32 };
+    (@ty Enumeration) => { i32 };
+    (@ty Boolean) => { bool };
+    (@kind Real) => { $crate::model::Kind::Real };
+    (@kind Integer) => { $crate::model::Kind::Integer };
+    (@kind Boolean) => { $crate::model::Kind::Boolean };
+    (@kind Enumeration ($e:expr)) => { $crate::model::Kind::Enumeration($e) };
+    (@caus parameter) => { $crate::model::Causality::Parameter };
+    (@caus tunable) => { $crate::model::Causality::Parameter };
+    (@caus calculated) => { $crate::model::Causality::CalculatedParameter };
+    (@caus input) => { $crate::model::Causality::Input };
+    (@caus output) => { $crate::model::Causality::Output };
+    (@caus local) => { $crate::model::Causality::Local };
+    (@var parameter $k:ident) => { $crate::model::Variability::Fixed };
+    (@var tunable $k:ident) => { $crate::model::Variability::Tunable };
+    (@var calculated $k:ident) => { $crate::model::Variability::Fixed };
+    (@var input Real) => { $crate::model::Variability::Continuous };
+    (@var input $k:ident) => { $crate::model::Variability::Discrete };
+    (@var output Real) => { $crate::model::Variability::Continuous };
+    (@var output $k:ident) => { $crate::model::Variability::Discrete };
+    (@var local Real) => { $crate::model::Variability::Continuous };
+    (@var local $k:ident) => { $crate::model::Variability::Discrete };
+}

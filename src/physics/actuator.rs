@@ -1,0 +1,1368 @@
+//! Electro-magnetic active force generator of the hybrid SDOF isolator (thesis ch. 2).
+//!
+//! The generator is a stator (field current `i_f`, lumped with the base) and an armature
+//! (lumped with the mass) whose R-L circuit is driven by a control voltage `v`:
+//!
+//! * force            `f_ca = K_a i_a`, `K_a = A_1 A_2 i_f`                (2.4)-(2.6)
+//! * armature circuit `L di_a/dt + R i_a + e = v`                           (2.7)
+//! * control law      `v = k_1 x + k_2 xdot + k_3 xddot + k_4 z + k_5 zdot + k_6 zddot` (2.15)
+//! * normalized design `G_i = K_a k_i / R`, `tau = L / R`, `tau' = tau w_n`, ... (2.17), (2.18), (2.21)
+//! * closed-loop transmissibility (2.16)/(2.20), static ratio (2.29), Routh-Hurwitz limits (2.22).
+//!
+//! # Sign conventions
+//! Motions are measured from static equilibrium, up positive; `z = x - x_1` (2.3) is the
+//! extension of the isolator (mass `x` above base `x_1`). The thesis writes the equation of
+//! motion (2.1) as `m xddot + f_cp + f_ca = 0` with the passive force `f_cp = k z + c zdot`
+//! (2.2): `f_cp` is the spring/damper TENSION (an extension decelerates the mass), and `f_ca`
+//! enters in exactly the same way (also row 2 of (2.13): `-K_a/m`). So the thesis's
+//! `f_ca = K_a i_a` is already the product's dynamic force, positive in tension: it pulls the
+//! mass down and the base up, `m xddot = -k z - c zdot - f_ca`. No sign flip is needed.
+//!
+//! # Counter-emf (deviation, read this)
+//! The thesis neglects the counter-emf (`e = 0`, text after (2.10)) and leaves its sign open.
+//! Here `e = -K_e zdot` with `K_e >= 0`. With the tension-positive force the mechanical
+//! power the generator delivers to the structure is `-f_ca zdot = -K_a i_a zdot`, which must
+//! equal the electrical power `e i_a` absorbed by the emf; so an ideal machine has
+//! `e = -K_a zdot`, i.e. `K_e = K_a` (SI units). With this sign a shorted coil (`v = 0`)
+//! is a damper, `f_ca = (K_a K_e / R) zdot`. The literal form `e = +K_e zdot` with `K_e > 0`
+//! would inject energy (negative damping); it is not offered. Default `K_e = 0` (thesis).
+//! In the linear analysis the emf is indistinguishable from relative-velocity feedback:
+//! `v - e = ... + (k_5 + K_e) zdot`, which is how [`NormalizedDesign::from_params`] folds it in.
+//!
+//! # Stepping
+//! The armature ODE is linear, so [`ActuatorState::advance_with_voltage`] integrates it exactly
+//! over a step in which the demanded voltage and `zdot` vary linearly (first-order hold;
+//! zero-order hold is the special case start = end). Amplifier limits (0 = none, the
+//! thesis's assumption): the voltage limit `v_max` clamps `v`, and the step is split at the
+//! instants where the linear `v(t)` crosses `+-v_max`, so the result stays exact. The current
+//! limit `i_max` is modelled as a current-limited amplifier: while the current sits at the limit
+//! and the drive `v - e` would push it further (`|v - e| >= R i_max` with the same sign), the
+//! amplifier holds `i_a = +-i_max`; the step is split at the instant the drive falls back
+//! below `R i_max` (exact). Entering the limit is handled by clamping the current at the end
+//! of the (sub)step (documented approximation: inside that step the current is not clamped,
+//! so the timing error is at most one step).
+//!
+//! `L = 0` is the thesis's "ideal" generator (`tau = 0`): the current follows the drive
+//! algebraically, `i_a = (v - e) / R`. With acceleration feedback (`k_3`, `k_6`) this is an
+//! algebraic loop in co-simulation (v depends on xddot, which depends on `f_ca`); the FMU
+//! layer must break it (e.g. delayed acceleration), this module does not.
+//!
+//! Units SI: N, A, V, Ohm, H, m, s.
+#![allow(non_snake_case)]
+
+use nalgebra::Complex;
+use serde::{Deserialize, Serialize};
+
+use super::error::{PResult, PhysicsError, require_finite, require_non_negative, require_positive};
+
+/// Where the control voltage comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ControlMode {
+    /// `v = v_ext`, an input of the component.
+    External,
+    /// The generalized control law (2.15) from the motion signals.
+    GeneralLaw,
+}
+
+/// Parameters of the electro-magnetic force generator and its control law.
+///
+/// Chapter 2 of the thesis gives no dimensional values (no table): only `tau' = 0.3`
+/// (section 2.5) and normalized gains per figure. The defaults are therefore the section
+/// 2.6.5 design (absolute position, velocity and relative position control (2.32),
+/// `nu_x = 0.5`, `zeta_x = 1.0`, `nu_z = -0.5`, Figs. 2.16/2.17) with `tau' = 0.3`, realised
+/// on the Table 3.1 mass and spring (`m = 65 kg`, `k = 4000 N/m`) with a chosen
+/// `K_a = 100 N/A` and `R = 1 Ohm` (our choice, not the thesis's). See [`IsolatorPlant`] and
+/// [`NormalizedDesign`] for the conversion.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ActuatorParams {
+    /// Source of the control voltage.
+    pub control_mode: ControlMode,
+    /// Force constant `K_a = A_1 A_2 i_f` (N/A), (2.6). Must be positive.
+    pub K_a: f64,
+    /// Armature resistance `R` (Ohm), (2.7). Must be positive.
+    pub R: f64,
+    /// Armature inductance `L` (H), (2.7). `L = 0` is the ideal generator (`tau = 0`).
+    pub L: f64,
+    /// Counter-emf constant (V s/m): `e = -K_e zdot` (see module doc for the sign). `>= 0`;
+    /// `K_e = K_a` for an ideal machine, `0` in the thesis.
+    pub K_e: f64,
+    /// Absolute position gain `k_1` (V/m), (2.15).
+    pub k_1: f64,
+    /// Absolute velocity gain `k_2` (V s/m), (2.15).
+    pub k_2: f64,
+    /// Absolute acceleration gain `k_3` (V s^2/m), (2.15).
+    pub k_3: f64,
+    /// Relative position gain `k_4` (V/m), (2.15).
+    pub k_4: f64,
+    /// Relative velocity gain `k_5` (V s/m), (2.15).
+    pub k_5: f64,
+    /// Relative acceleration gain `k_6` (V s^2/m), (2.15).
+    pub k_6: f64,
+    /// Amplifier voltage limit `|v| <= v_max` (V); `0` = unlimited (thesis).
+    pub v_max: f64,
+    /// Amplifier current limit `|i_a| <= i_max` (A); `0` = unlimited (thesis).
+    pub i_max: f64,
+}
+
+/// `K_a` of the default actuator (N/A): our choice, the thesis gives no value.
+pub const DEFAULT_FORCE_CONSTANT: f64 = 100.0;
+/// `R` of the default actuator (Ohm): our choice, the thesis gives no value.
+pub const DEFAULT_RESISTANCE: f64 = 1.0;
+
+impl Default for ActuatorParams {
+    fn default() -> Self {
+        NormalizedDesign::default().params_unchecked(
+            &IsolatorPlant::default(),
+            DEFAULT_FORCE_CONSTANT,
+            DEFAULT_RESISTANCE,
+        )
+    }
+}
+
+/// The six instantaneous signals of the control law (2.15) and the external voltage.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct ControlSignals {
+    /// External control voltage (V), used in [`ControlMode::External`].
+    pub v_ext: f64,
+    /// Absolute displacement of the mass `x` (m).
+    pub x: f64,
+    /// Absolute velocity `xdot` (m/s).
+    pub xdot: f64,
+    /// Absolute acceleration `xddot` (m/s^2).
+    pub xddot: f64,
+    /// Relative displacement `z = x - x_1` (m), (2.3).
+    pub z: f64,
+    /// Relative velocity `zdot` (m/s); also drives the counter-emf.
+    pub zdot: f64,
+    /// Relative acceleration `zddot` (m/s^2).
+    pub zddot: f64,
+}
+
+/// Which amplifier limits are active at the end of a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct LimitStatus {
+    /// The demanded voltage exceeds `v_max` (it is clamped).
+    pub voltage_limited: bool,
+    /// The armature current sits at `+-i_max`.
+    pub current_limited: bool,
+}
+
+/// The full state of the generator: the armature current `i_a` (A), state `x_3` of (2.10).
+/// Zero at static equilibrium (dynamic force zero).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct ActuatorState {
+    pub i_a: f64,
+}
+
+impl ActuatorParams {
+    /// Checks every parameter; the error names the thesis symbol, its value and the reason.
+    pub fn validate(&self) -> PResult<()> {
+        require_positive("K_a", self.K_a)?;
+        require_positive("R", self.R)?;
+        require_non_negative("L", self.L)?;
+        require_non_negative("K_e", self.K_e)?;
+        for (name, gain) in [
+            ("k_1", self.k_1),
+            ("k_2", self.k_2),
+            ("k_3", self.k_3),
+            ("k_4", self.k_4),
+            ("k_5", self.k_5),
+            ("k_6", self.k_6),
+        ] {
+            require_finite(name, gain)?;
+        }
+        require_non_negative("v_max", self.v_max)?;
+        require_non_negative("i_max", self.i_max)
+    }
+
+    /// Fast sufficient test for `validate().is_ok()` (a sum of finite numbers that
+    /// overflows only makes it fall back to the full `validate`).
+    fn looks_valid(&self) -> bool {
+        let sum = self.K_a
+            + self.R
+            + self.L
+            + self.K_e
+            + self.k_1
+            + self.k_2
+            + self.k_3
+            + self.k_4
+            + self.k_5
+            + self.k_6
+            + self.v_max
+            + self.i_max;
+        sum.is_finite()
+            && self.K_a > 0.0
+            && self.R > 0.0
+            && self.L >= 0.0
+            && self.K_e >= 0.0
+            && self.v_max >= 0.0
+            && self.i_max >= 0.0
+    }
+
+    /// Electrical time constant `tau = L / R` (s), (2.18).
+    pub fn tau(&self) -> f64 {
+        self.L / self.R
+    }
+
+    /// Active force `f_ca = K_a i_a` (N, positive in tension), (2.6).
+    pub fn force(&self, i_a: f64) -> f64 {
+        self.K_a * i_a
+    }
+
+    /// Counter-emf `e = -K_e zdot` (V), the `epsilon` of (2.7); sign: see module doc.
+    pub fn counter_emf(&self, zdot: f64) -> f64 {
+        -self.K_e * zdot
+    }
+
+    /// Demanded (unlimited) control voltage (V): `v_ext`, or the general law (2.15).
+    pub fn demanded_voltage(&self, s: &ControlSignals) -> f64 {
+        match self.control_mode {
+            ControlMode::External => s.v_ext,
+            ControlMode::GeneralLaw => {
+                self.k_1 * s.x
+                    + self.k_2 * s.xdot
+                    + self.k_3 * s.xddot
+                    + self.k_4 * s.z
+                    + self.k_5 * s.zdot
+                    + self.k_6 * s.zddot
+            }
+        }
+    }
+
+    /// Voltage after the amplifier limit, and whether the limit is active (`v_max = 0`: none).
+    pub fn limited_voltage(&self, v: f64) -> (f64, bool) {
+        if self.v_max > 0.0 && v.abs() >= self.v_max {
+            (self.v_max.copysign(v), true)
+        } else {
+            (v, false)
+        }
+    }
+
+    /// Current after the amplifier limit, and whether the limit is active (`i_max = 0`: none).
+    pub fn limited_current(&self, i_a: f64) -> (f64, bool) {
+        if self.i_max > 0.0 && i_a.abs() >= self.i_max {
+            (self.i_max.copysign(i_a), true)
+        } else {
+            (i_a, false)
+        }
+    }
+
+    /// Drive of the armature circuit `v_limited - e` (V), the right side of (2.7) less `e`.
+    fn drive(&self, v_demanded: f64, zdot: f64) -> f64 {
+        self.limited_voltage(v_demanded).0 - self.counter_emf(zdot)
+    }
+
+    /// Quasi-static current `i_a = (v - e) / R` with both limits applied: the exact current of
+    /// the ideal generator (`L = 0`, `tau = 0`, (2.19)), and the steady state for constant
+    /// inputs when `L > 0`. Use it to initialise [`ActuatorState`] at equilibrium.
+    pub fn quasi_static_current(&self, v_demanded: f64, zdot: f64) -> PResult<(f64, LimitStatus)> {
+        self.validate()?;
+        require_finite("v", v_demanded)?;
+        require_finite("zdot", zdot)?;
+        let (i_a, current_limited) = self.limited_current(self.drive(v_demanded, zdot) / self.R);
+        let voltage_limited = self.limited_voltage(v_demanded).1;
+        Ok((
+            i_a,
+            LimitStatus {
+                voltage_limited,
+                current_limited,
+            },
+        ))
+    }
+
+    /// `di_a/dt = (v - e - R i_a) / L` (A/s) from (2.7), for monolithic ODE integration
+    /// (voltage limit applied; the current limit is a state constraint the caller must enforce).
+    /// Requires `L > 0`.
+    pub fn current_rate(&self, i_a: f64, v_demanded: f64, zdot: f64) -> PResult<f64> {
+        self.validate()?;
+        require_positive("L", self.L)?;
+        require_finite("i_a", i_a)?;
+        require_finite("v", v_demanded)?;
+        require_finite("zdot", zdot)?;
+        Ok((self.drive(v_demanded, zdot) - self.R * i_a) / self.L)
+    }
+}
+
+/// `1 - (1 - e^-x) / x` for `x > 0`, given `expm1_neg_x = e^-x - 1`: the weight of the
+/// voltage ramp in the exact step. Taylor series for small `x`, where the direct form cancels.
+fn ramp_weight(x: f64, expm1_neg_x: f64) -> f64 {
+    if x < 1e-3 {
+        x * (0.5 - x * (1.0 / 6.0 - x * (1.0 / 24.0 - x / 120.0)))
+    } else {
+        1.0 + expm1_neg_x / x
+    }
+}
+
+/// Exact solution of `L di/dt + R i = u(t)` (2.7) after `dt`, for `u` linear from `u_a` to
+/// `u_b`, `L > 0`, `dt >= 0`:
+/// `i = i_0 E + (u_a/R)(1 - E) + ((u_b - u_a)/R)(1 - (1 - E)/x)`, `E = e^-x`, `x = dt R/L`.
+/// Written with one `expm1` so it stays accurate for `x -> 0` and tends to `u_b / R` (the
+/// algebraic `L = 0` case) for `x -> infinity`; an overflowing `x = inf` gives exactly that.
+/// (`E = 1 + expm1(-x)` has an absolute error of ~1e-16, harmless as it multiplies `i_0`.)
+fn free_response(L: f64, R: f64, i_0: f64, dt: f64, u_a: f64, u_b: f64) -> f64 {
+    let x = dt * R / L;
+    if x == 0.0 {
+        return i_0;
+    }
+    let expm1_neg_x = (-x).exp_m1();
+    let decay = 1.0 + expm1_neg_x;
+    let rise = -expm1_neg_x;
+    i_0 * decay + (u_a / R) * rise + ((u_b - u_a) / R) * ramp_weight(x, expm1_neg_x)
+}
+
+impl ActuatorState {
+    /// Advances the armature current over `h` seconds with the control law evaluated from
+    /// the signals at the start and at the end of the step (linear in between); see
+    /// [`ActuatorState::advance_with_voltage`]. Implements (2.7) with (2.15).
+    pub fn advance(
+        &mut self,
+        p: &ActuatorParams,
+        h: f64,
+        start: &ControlSignals,
+        end: &ControlSignals,
+    ) -> PResult<LimitStatus> {
+        self.advance_with_voltage(
+            p,
+            h,
+            p.demanded_voltage(start),
+            p.demanded_voltage(end),
+            start.zdot,
+            end.zdot,
+        )
+    }
+
+    /// Integrates (2.7) exactly over `h` seconds when the demanded voltage goes linearly from
+    /// `v_start` to `v_end` and the relative velocity from `zdot_start` to `zdot_end`. The step
+    /// is split where `v` crosses `+-v_max` and where a held current leaves `+-i_max` (see
+    /// the module doc); limits are reported at the end of the step. For `L = 0` the current
+    /// is algebraic, `(v - e)/R` at the step end. On error the state is unchanged.
+    pub fn advance_with_voltage(
+        &mut self,
+        p: &ActuatorParams,
+        h: f64,
+        v_start: f64,
+        v_end: f64,
+        zdot_start: f64,
+        zdot_end: f64,
+    ) -> PResult<LimitStatus> {
+        // Cheap combined test first (the FMU budget is ~100 ns per step); the detailed
+        // checks only run to name the offending variable.
+        let inputs_finite = (h + self.i_a + v_start + v_end + zdot_start + zdot_end).is_finite();
+        if !(inputs_finite && h >= 0.0 && p.looks_valid()) {
+            p.validate()?;
+            require_non_negative("h", h)?;
+            require_finite("i_a", self.i_a)?;
+            require_finite("v (start of step)", v_start)?;
+            require_finite("v (end of step)", v_end)?;
+            require_finite("zdot (start of step)", zdot_start)?;
+            require_finite("zdot (end of step)", zdot_end)?;
+        }
+
+        // Fractions of the step where the linear v(t) crosses -v_max or +v_max: inside each
+        // piece the limited drive is linear, so the exact solution applies piecewise.
+        let mut cuts = [0.0, 1.0, 1.0, 1.0];
+        let mut n_cuts = 1;
+        if p.v_max > 0.0 && v_end != v_start {
+            for level in [-p.v_max, p.v_max] {
+                let fraction = (level - v_start) / (v_end - v_start);
+                if fraction > 0.0 && fraction < 1.0 {
+                    cuts[n_cuts] = fraction;
+                    n_cuts += 1;
+                }
+            }
+            if n_cuts == 3 && cuts[1] > cuts[2] {
+                cuts.swap(1, 2);
+            }
+        }
+        cuts[n_cuts] = 1.0;
+
+        let drive_at = |fraction: f64| {
+            if fraction == 1.0 {
+                p.drive(v_end, zdot_end)
+            } else {
+                p.drive(
+                    v_start + (v_end - v_start) * fraction,
+                    zdot_start + (zdot_end - zdot_start) * fraction,
+                )
+            }
+        };
+
+        let mut i_a = self.i_a;
+        let mut current_limited = false;
+        for piece in 0..n_cuts {
+            let (a, b) = (cuts[piece], cuts[piece + 1]);
+            (i_a, current_limited) = advance_piece(p, i_a, (b - a) * h, drive_at(a), drive_at(b));
+        }
+        if !i_a.is_finite() {
+            return Err(PhysicsError(format!(
+                "i_a = {i_a}: armature current overflowed (v from {v_start} to {v_end} V)"
+            )));
+        }
+        self.i_a = i_a;
+        Ok(LimitStatus {
+            voltage_limited: p.limited_voltage(v_end).1,
+            current_limited,
+        })
+    }
+}
+
+/// One piece with a linear drive `u_a -> u_b` over `dt`, with the current-limited amplifier.
+fn advance_piece(p: &ActuatorParams, i_0: f64, dt: f64, u_a: f64, u_b: f64) -> (f64, bool) {
+    if p.L == 0.0 {
+        return p.limited_current(u_b / p.R);
+    }
+    if p.i_max > 0.0 && i_0.abs() >= p.i_max && dt > 0.0 {
+        let sign = 1.0_f64.copysign(i_0);
+        let holding_drive = sign * p.R * p.i_max;
+        let push_a = sign * (u_a - holding_drive);
+        let push_b = sign * (u_b - holding_drive);
+        if push_a >= 0.0 {
+            if push_b >= 0.0 {
+                return (sign * p.i_max, true);
+            }
+            // Held until the drive falls back to R i_max, then free from the limit.
+            let held = dt * push_a / (push_a - push_b);
+            let i = free_response(p.L, p.R, sign * p.i_max, dt - held, holding_drive, u_b);
+            return p.limited_current(i);
+        }
+    }
+    p.limited_current(free_response(p.L, p.R, i_0, dt, u_a, u_b))
+}
+
+/// The passive SDOF host of (2.1)-(2.2): mass, spring and viscous damper.
+/// Default: `m = 65 kg`, `k = 4000 N/m` (Table 3.1) and `c` giving `zeta = 0.1`
+/// (section 2.6), `c = 2 zeta sqrt(m k)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IsolatorPlant {
+    /// Mass `m` (kg).
+    pub m: f64,
+    /// Spring stiffness `k` (N/m).
+    pub k: f64,
+    /// Viscous damping `c` (N s/m).
+    pub c: f64,
+}
+
+impl Default for IsolatorPlant {
+    fn default() -> Self {
+        let (m, k) = (65.0, 4000.0);
+        IsolatorPlant {
+            m,
+            k,
+            c: 2.0 * 0.1 * (m * k).sqrt(),
+        }
+    }
+}
+
+impl IsolatorPlant {
+    /// Builds the plant from a damping ratio: `c = 2 zeta sqrt(m k)` (2.21).
+    pub fn from_zeta(m: f64, k: f64, zeta: f64) -> PResult<Self> {
+        let plant = IsolatorPlant {
+            m,
+            k,
+            c: 2.0 * zeta * (m * k).sqrt(),
+        };
+        require_non_negative("zeta", zeta)?;
+        plant.validate()?;
+        Ok(plant)
+    }
+
+    pub fn validate(&self) -> PResult<()> {
+        require_positive("m", self.m)?;
+        require_positive("k", self.k)?;
+        require_non_negative("c", self.c)
+    }
+
+    /// Undamped natural frequency `w_n = sqrt(k/m)` (rad/s), (2.21).
+    pub fn omega_n(&self) -> f64 {
+        (self.k / self.m).sqrt()
+    }
+
+    /// Passive damping ratio `zeta = c / (2 sqrt(m k))`, (2.21).
+    pub fn zeta(&self) -> f64 {
+        self.c / (2.0 * (self.m * self.k).sqrt())
+    }
+}
+
+/// The normalized actuator design of (2.21): `tau' = tau w_n`, `nu_x = G_1/k`,
+/// `zeta_x = G_2/(2 sqrt(m k))`, `mu_x = G_3/m`, `nu_z = G_4/k`, `zeta_z = G_5/(2 sqrt(m k))`,
+/// `mu_z = G_6/m`, with `G_i = K_a k_i / R` (2.17). Together with the passive `zeta` it fixes
+/// the closed-loop transmissibility (2.20).
+/// Default: section 2.6.5 design, `tau' = 0.3`, `nu_x = 0.5`, `zeta_x = 1`, `nu_z = -0.5`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NormalizedDesign {
+    pub tau_prime: f64,
+    pub nu_x: f64,
+    pub zeta_x: f64,
+    pub mu_x: f64,
+    pub nu_z: f64,
+    pub zeta_z: f64,
+    pub mu_z: f64,
+}
+
+impl Default for NormalizedDesign {
+    fn default() -> Self {
+        NormalizedDesign {
+            tau_prime: 0.3,
+            nu_x: 0.5,
+            zeta_x: 1.0,
+            mu_x: 0.0,
+            nu_z: -0.5,
+            zeta_z: 0.0,
+            mu_z: 0.0,
+        }
+    }
+}
+
+impl NormalizedDesign {
+    pub fn validate(&self) -> PResult<()> {
+        require_non_negative("tau'", self.tau_prime)?;
+        for (name, value) in [
+            ("nu_x", self.nu_x),
+            ("zeta_x", self.zeta_x),
+            ("mu_x", self.mu_x),
+            ("nu_z", self.nu_z),
+            ("zeta_z", self.zeta_z),
+            ("mu_z", self.mu_z),
+        ] {
+            require_finite(name, value)?;
+        }
+        Ok(())
+    }
+
+    /// Realises the design with a chosen `K_a` and `R`: `L = R tau'/w_n` (2.18, 2.21) and
+    /// `k_i = R G_i / K_a` (2.17). Result: general-law mode, `K_e = 0`, no limits.
+    pub fn to_params(&self, plant: &IsolatorPlant, K_a: f64, R: f64) -> PResult<ActuatorParams> {
+        self.validate()?;
+        plant.validate()?;
+        require_positive("K_a", K_a)?;
+        require_positive("R", R)?;
+        let params = self.params_unchecked(plant, K_a, R);
+        params.validate()?; // catches overflow of extreme gains
+        Ok(params)
+    }
+
+    fn params_unchecked(&self, plant: &IsolatorPlant, K_a: f64, R: f64) -> ActuatorParams {
+        let two_sqrt_mk = 2.0 * (plant.m * plant.k).sqrt();
+        let volts_per_newton = R / K_a;
+        ActuatorParams {
+            control_mode: ControlMode::GeneralLaw,
+            K_a,
+            R,
+            L: R * self.tau_prime / plant.omega_n(),
+            K_e: 0.0,
+            k_1: self.nu_x * plant.k * volts_per_newton,
+            k_2: self.zeta_x * two_sqrt_mk * volts_per_newton,
+            k_3: self.mu_x * plant.m * volts_per_newton,
+            k_4: self.nu_z * plant.k * volts_per_newton,
+            k_5: self.zeta_z * two_sqrt_mk * volts_per_newton,
+            k_6: self.mu_z * plant.m * volts_per_newton,
+            v_max: 0.0,
+            i_max: 0.0,
+        }
+    }
+
+    /// Inverse of [`NormalizedDesign::to_params`], (2.17), (2.18), (2.21). The counter-emf
+    /// is folded into the relative-velocity gain (`G_5 = K_a (k_5 + K_e)/R`, see module doc);
+    /// in [`ControlMode::External`] the law gains are taken as zero (only the emf remains).
+    /// Limits are ignored (linear analysis).
+    pub fn from_params(p: &ActuatorParams, plant: &IsolatorPlant) -> PResult<Self> {
+        p.validate()?;
+        plant.validate()?;
+        let newtons_per_volt = p.K_a / p.R;
+        let gain = |k_i: f64| match p.control_mode {
+            ControlMode::GeneralLaw => newtons_per_volt * k_i,
+            ControlMode::External => 0.0,
+        };
+        let two_sqrt_mk = 2.0 * (plant.m * plant.k).sqrt();
+        let design = NormalizedDesign {
+            tau_prime: p.tau() * plant.omega_n(),
+            nu_x: gain(p.k_1) / plant.k,
+            zeta_x: gain(p.k_2) / two_sqrt_mk,
+            mu_x: gain(p.k_3) / plant.m,
+            nu_z: gain(p.k_4) / plant.k,
+            zeta_z: (gain(p.k_5) + newtons_per_volt * p.K_e) / two_sqrt_mk,
+            mu_z: gain(p.k_6) / plant.m,
+        };
+        design.validate()?;
+        Ok(design)
+    }
+
+    /// Numerator `[n_0, n_1, n_2]` and denominator `[a_0, a_1, a_2, a_3]` of (2.16) divided
+    /// by `k`, in powers of the normalized Laplace variable `s / w_n`.
+    fn polynomials(&self, zeta: f64) -> ([f64; 3], [f64; 4]) {
+        let t = self.tau_prime;
+        let numerator = [
+            1.0 + self.nu_z,
+            2.0 * zeta + t + 2.0 * self.zeta_z,
+            self.mu_z + 2.0 * zeta * t,
+        ];
+        let denominator = [
+            1.0 + self.nu_x + self.nu_z,
+            t + 2.0 * zeta + 2.0 * self.zeta_x + 2.0 * self.zeta_z,
+            1.0 + self.mu_x + self.mu_z + 2.0 * zeta * t,
+            t,
+        ];
+        (numerator, denominator)
+    }
+
+    fn check_zeta(&self, zeta: f64) -> PResult<()> {
+        self.validate()?;
+        require_non_negative("zeta", zeta)
+    }
+
+    /// Routh-Hurwitz stability of the closed loop (2.22) for passive damping ratio `zeta`:
+    /// `nu_x + nu_z > -1`, `2 zeta_x + 2 zeta_z > -(tau' + 2 zeta)`,
+    /// `mu_x + mu_z > -(1 + 2 zeta tau')` and
+    /// `(1 + mu_x + mu_z + 2 zeta tau')(tau' + 2 zeta + 2 zeta_x + 2 zeta_z) > tau'(1 + nu_x + nu_z)`.
+    /// (The thesis writes `2 zeta (1 + zeta_x/zeta + zeta_z/zeta)`; the expanded form is used so
+    /// that `zeta = 0` is allowed.) At `tau' = 0` these reduce to positive coefficients of the
+    /// second-order (2.19); the all-negative second-order case, formally stable, is rejected
+    /// because any inductance makes it unstable. Err lists every failing condition.
+    pub fn routh_hurwitz(&self, zeta: f64) -> PResult<()> {
+        self.check_zeta(zeta)?;
+        let ([..], [a_0, a_1, a_2, a_3]) = self.polynomials(zeta);
+        let mut failures = Vec::new();
+        if a_0 <= 0.0 {
+            failures.push(format!(
+                "nu_x + nu_z = {} must be > -1",
+                self.nu_x + self.nu_z
+            ));
+        }
+        if a_1 <= 0.0 {
+            failures.push(format!(
+                "2 zeta_x + 2 zeta_z = {} must be > -(tau' + 2 zeta) = {}",
+                2.0 * (self.zeta_x + self.zeta_z),
+                -(self.tau_prime + 2.0 * zeta)
+            ));
+        }
+        if a_2 <= 0.0 {
+            failures.push(format!(
+                "mu_x + mu_z = {} must be > -(1 + 2 zeta tau') = {}",
+                self.mu_x + self.mu_z,
+                -(1.0 + 2.0 * zeta * self.tau_prime)
+            ));
+        }
+        if a_2 * a_1 <= a_3 * a_0 {
+            failures.push(format!(
+                "(1 + mu_x + mu_z + 2 zeta tau')(tau' + 2 zeta + 2 zeta_x + 2 zeta_z) = {} must exceed tau'(1 + nu_x + nu_z) = {}",
+                a_2 * a_1,
+                a_3 * a_0
+            ));
+        }
+        if failures.is_empty() {
+            Ok(())
+        } else {
+            Err(PhysicsError(format!(
+                "closed loop unstable by the Routh-Hurwitz conditions (2.22) (zeta = {zeta}, tau' = {}): {}",
+                self.tau_prime,
+                failures.join("; ")
+            )))
+        }
+    }
+
+    /// Complex frequency response `X/X_1` of (2.16) at `r = w / w_n`, normalized as (2.20).
+    /// Err at an undamped pole on the imaginary axis (division by zero).
+    pub fn frequency_response(&self, zeta: f64, r: f64) -> PResult<Complex<f64>> {
+        self.check_zeta(zeta)?;
+        require_non_negative("w/w_n", r)?;
+        let ([n_0, n_1, n_2], [a_0, a_1, a_2, a_3]) = self.polynomials(zeta);
+        let p = Complex::new(0.0, r);
+        let numerator = (p * n_2 + n_1) * p + n_0;
+        let denominator = ((p * a_3 + a_2) * p + a_1) * p + a_0;
+        if denominator.norm_sqr() == 0.0 {
+            return Err(PhysicsError(format!(
+                "w/w_n = {r}: closed-loop pole on the imaginary axis, transmissibility (2.20) is infinite"
+            )));
+        }
+        Ok(numerator / denominator)
+    }
+
+    /// Transmissibility `T_r = |X/X_1|` (2.20) at `r = w / w_n`; (2.24), (2.26), (2.28), (2.31),
+    /// (2.33) are special cases (gains set to zero).
+    pub fn transmissibility(&self, zeta: f64, r: f64) -> PResult<f64> {
+        Ok(self.frequency_response(zeta, r)?.norm())
+    }
+
+    /// Static ratio `lim_{w->0} T_r`: `|1 + nu_z| / |1 + nu_x + nu_z|`, or, when both vanish
+    /// (`nu_z = -1`, `nu_x = 0`), the ratio of the next coefficients, which is (2.29) for
+    /// `zeta_z = 0`. Err when the limit is infinite.
+    pub fn static_ratio(&self, zeta: f64) -> PResult<f64> {
+        self.check_zeta(zeta)?;
+        let (numerator, denominator) = self.polynomials(zeta);
+        for order in 0..3 {
+            let (n, a) = (numerator[order], denominator[order]);
+            if a != 0.0 {
+                return Ok((n / a).abs());
+            }
+            if n != 0.0 {
+                break;
+            }
+        }
+        Err(PhysicsError(format!(
+            "nu_x + nu_z = {}: static transmissibility is infinite (closed loop has a pole at s = 0)",
+            self.nu_x + self.nu_z
+        )))
+    }
+}
+
+/// Static ratio at the stability threshold `nu_z = -1` (with `nu_x = 0`, velocity and
+/// acceleration feedback), (2.29): `T_r(0) = (2 zeta + tau') / (2 (zeta + zeta_x) + tau')`.
+pub fn static_ratio_at_stability_threshold(zeta: f64, zeta_x: f64, tau_prime: f64) -> PResult<f64> {
+    require_non_negative("zeta", zeta)?;
+    require_finite("zeta_x", zeta_x)?;
+    require_non_negative("tau'", tau_prime)?;
+    let denominator = 2.0 * (zeta + zeta_x) + tau_prime;
+    if denominator == 0.0 {
+        return Err(PhysicsError(format!(
+            "zeta_x = {zeta_x}: 2 (zeta + zeta_x) + tau' = 0, static ratio (2.29) undefined"
+        )));
+    }
+    Ok((2.0 * zeta + tau_prime) / denominator)
+}
+
+/// Routh-Hurwitz check (2.22) of the actuator closing the loop around `plant`
+/// (counter-emf included as relative-velocity feedback); for an initialization warning.
+pub fn closed_loop_stability(p: &ActuatorParams, plant: &IsolatorPlant) -> PResult<()> {
+    NormalizedDesign::from_params(p, plant)?.routh_hurwitz(plant.zeta())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix3;
+
+    fn rel_diff(a: f64, b: f64) -> f64 {
+        (a - b).abs() / a.abs().max(b.abs()).max(1e-300)
+    }
+
+    fn coil(R: f64, L: f64) -> ActuatorParams {
+        ActuatorParams {
+            control_mode: ControlMode::External,
+            K_a: 40.0,
+            R,
+            L,
+            K_e: 0.0,
+            k_1: 0.0,
+            k_2: 0.0,
+            k_3: 0.0,
+            k_4: 0.0,
+            k_5: 0.0,
+            k_6: 0.0,
+            v_max: 0.0,
+            i_max: 0.0,
+        }
+    }
+
+    /// Steps `[0, h]` in `n` equal substeps with linearly interpolated inputs.
+    fn advance_in_substeps(
+        p: &ActuatorParams,
+        i_0: f64,
+        h: f64,
+        n: usize,
+        v: (f64, f64),
+        zdot: (f64, f64),
+    ) -> f64 {
+        let mut state = ActuatorState { i_a: i_0 };
+        let at = |pair: (f64, f64), j: usize| pair.0 + (pair.1 - pair.0) * (j as f64 / n as f64);
+        for j in 0..n {
+            state
+                .advance_with_voltage(
+                    p,
+                    h / n as f64,
+                    at(v, j),
+                    at(v, j + 1),
+                    at(zdot, j),
+                    at(zdot, j + 1),
+                )
+                .unwrap();
+        }
+        state.i_a
+    }
+
+    /// Classical RK4 on L di/dt = drive(t) - R i.
+    fn rk4(p: &ActuatorParams, i_0: f64, h: f64, n: usize, drive: impl Fn(f64) -> f64) -> f64 {
+        let rate = |t: f64, i: f64| (drive(t) - p.R * i) / p.L;
+        let dt = h / n as f64;
+        let mut i = i_0;
+        for j in 0..n {
+            let t = j as f64 * dt;
+            let k1 = rate(t, i);
+            let k2 = rate(t + dt / 2.0, i + dt / 2.0 * k1);
+            let k3 = rate(t + dt / 2.0, i + dt / 2.0 * k2);
+            let k4 = rate(t + dt, i + dt * k3);
+            i += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+        }
+        i
+    }
+
+    #[test]
+    fn voltage_step_gives_exponential_rise_and_force() {
+        let p = coil(2.0, 0.05); // tau = 25 ms
+        let V = 12.0;
+        for t in [1e-4, 0.01, 0.05, 0.2] {
+            let expected = (V / p.R) * (1.0 - (-t * p.R / p.L).exp());
+            let mut s = ActuatorState::default();
+            s.advance_with_voltage(&p, t, V, V, 0.0, 0.0).unwrap();
+            assert!(
+                rel_diff(s.i_a, expected) < 1e-13,
+                "t={t}: {} vs {expected}",
+                s.i_a
+            );
+            assert!(
+                rel_diff(
+                    advance_in_substeps(&p, 0.0, t, 13, (V, V), (0.0, 0.0)),
+                    expected
+                ) < 1e-12
+            );
+            assert_eq!(p.force(s.i_a), 40.0 * s.i_a);
+        }
+    }
+
+    #[test]
+    fn linear_voltage_step_is_exact_against_fine_rk4() {
+        let mut p = coil(2.0, 0.05);
+        p.K_e = 5.0;
+        let (h, v, zd) = (0.1, (3.0, -7.0), (0.2, -0.4));
+        let drive = |t: f64| {
+            let f = t / h;
+            (v.0 + (v.1 - v.0) * f) + p.K_e * (zd.0 + (zd.1 - zd.0) * f)
+        };
+        let reference = rk4(&p, 0.7, h, 4000, drive);
+        let exact = advance_in_substeps(&p, 0.7, h, 1, v, zd);
+        assert!(rel_diff(exact, reference) < 1e-11, "{exact} vs {reference}");
+    }
+
+    #[test]
+    fn result_is_independent_of_step_splitting() {
+        // Slow (x = hR/L tiny, series branch), moderate, and stiff circuits; with a voltage
+        // limit crossed twice inside the interval.
+        for (L, v_max) in [
+            (50.0, 0.0),
+            (0.05, 0.0),
+            (1e-6, 0.0),
+            (0.05, 4.0),
+            (2.0, 4.0),
+        ] {
+            let mut p = coil(2.0, L);
+            p.K_e = 3.0;
+            p.v_max = v_max;
+            let one = advance_in_substeps(&p, -0.3, 0.1, 1, (9.0, -6.0), (0.5, -0.1));
+            for n in [2, 7, 1000] {
+                let many = advance_in_substeps(&p, -0.3, 0.1, n, (9.0, -6.0), (0.5, -0.1));
+                assert!(
+                    rel_diff(one, many) < 1e-12,
+                    "L={L} v_max={v_max} n={n}: {one} vs {many}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn general_law_computes_voltage_from_its_inputs() {
+        let mut p = coil(1.0, 0.01);
+        p.control_mode = ControlMode::GeneralLaw;
+        (p.k_1, p.k_2, p.k_3, p.k_4, p.k_5, p.k_6) = (2.0, -3.0, 0.5, 7.0, 11.0, -0.25);
+        let s = ControlSignals {
+            v_ext: 99.0,
+            x: 0.01,
+            xdot: -0.2,
+            xddot: 3.0,
+            z: 0.004,
+            zdot: 0.1,
+            zddot: -8.0,
+        };
+        let expected =
+            2.0 * 0.01 + (-3.0) * (-0.2) + 0.5 * 3.0 + 7.0 * 0.004 + 11.0 * 0.1 + (-0.25) * (-8.0);
+        assert!(rel_diff(p.demanded_voltage(&s), expected) < 1e-15);
+        p.control_mode = ControlMode::External;
+        assert_eq!(p.demanded_voltage(&s), 99.0);
+        // advance() with constant signals reaches (v - e)/R.
+        p.control_mode = ControlMode::GeneralLaw;
+        let mut state = ActuatorState::default();
+        state.advance(&p, 10.0, &s, &s).unwrap();
+        assert!(rel_diff(state.i_a, expected / p.R) < 1e-12);
+    }
+
+    #[test]
+    fn voltage_limit_clips_v() {
+        let mut p = coil(2.0, 0.05);
+        p.v_max = 24.0;
+        let mut s = ActuatorState::default();
+        let status = s
+            .advance_with_voltage(&p, 5.0, 100.0, 100.0, 0.0, 0.0)
+            .unwrap();
+        assert!(status.voltage_limited && !status.current_limited);
+        assert!(rel_diff(s.i_a, 24.0 / 2.0) < 1e-12);
+        // A ramp crossing the limit inside one step equals RK4 on the clipped voltage.
+        let h = 0.1;
+        let clipped = |t: f64| (-30.0 + 600.0 * t).clamp(-24.0, 24.0);
+        let mut s = ActuatorState::default();
+        let status = s
+            .advance_with_voltage(&p, h, -30.0, 30.0, 0.0, 0.0)
+            .unwrap();
+        assert!(status.voltage_limited);
+        // RK4 on a kinked input is only second order at the kinks: a fine grid suffices.
+        assert!(rel_diff(s.i_a, rk4(&p, 0.0, h, 200_000, clipped)) < 1e-8);
+        assert_eq!(p.limited_voltage(-30.0), (-24.0, true));
+        assert_eq!(p.limited_voltage(10.0), (10.0, false));
+    }
+
+    #[test]
+    fn current_limit_clips_and_releases_at_the_right_time() {
+        let mut p = coil(2.0, 0.05);
+        p.i_max = 5.0;
+        let mut s = ActuatorState::default();
+        let status = s
+            .advance_with_voltage(&p, 1.0, 40.0, 40.0, 0.0, 0.0)
+            .unwrap();
+        assert_eq!((s.i_a, status.current_limited), (5.0, true));
+        // From the limit, v falls 40 -> 0 over 0.1 s: held until v = R i_max = 10 V at
+        // t = 0.075 s, then the free response with slope s = -400 V/s for 0.025 s.
+        let (tau, slope) = (p.L / p.R, -400.0);
+        let particular = |u: f64| (u - tau * slope) / p.R;
+        let expected = particular(0.0) + (5.0 - particular(10.0)) * (-0.025 / tau).exp();
+        let status = s
+            .advance_with_voltage(&p, 0.1, 40.0, 0.0, 0.0, 0.0)
+            .unwrap();
+        assert!(!status.current_limited);
+        assert!(rel_diff(s.i_a, expected) < 1e-12, "{} vs {expected}", s.i_a);
+        assert!(
+            rel_diff(
+                advance_in_substeps(&p, 5.0, 0.1, 1000, (40.0, 0.0), (0.0, 0.0)),
+                expected
+            ) < 1e-12
+        );
+        // Negative limit, ideal generator.
+        p.L = 0.0;
+        let (i, status) = p.quasi_static_current(-100.0, 0.0).unwrap();
+        assert_eq!((i, status.current_limited), (-5.0, true));
+    }
+
+    #[test]
+    fn counter_emf_reduces_current_and_dissipates() {
+        let mut p = coil(2.0, 0.05);
+        p.K_e = p.K_a; // ideal machine
+        // Tension current (v > 0) while the ends approach (zdot < 0): the emf opposes it.
+        let (v, zdot) = (10.0, -0.1);
+        let mut s = ActuatorState::default();
+        s.advance_with_voltage(&p, 10.0, v, v, zdot, zdot).unwrap();
+        assert!(rel_diff(s.i_a, (v + p.K_e * zdot) / p.R) < 1e-12);
+        assert!(rel_diff(s.i_a, 3.0) < 1e-12); // (10 - 4)/2 < 10/2
+        // Shorted coil: a damper, c_e = K_a K_e / R, mechanical power in = R i^2.
+        for zdot in [0.3, -0.2] {
+            let (i, _) = p.quasi_static_current(0.0, zdot).unwrap();
+            let force = p.force(i);
+            assert!(rel_diff(force, p.K_a * p.K_e / p.R * zdot) < 1e-14);
+            assert!(force * zdot > 0.0);
+            assert!(rel_diff(force * zdot, p.R * i * i) < 1e-14);
+        }
+    }
+
+    #[test]
+    fn small_inductance_tends_to_the_ideal_generator() {
+        let ideal = coil(2.0, 0.0);
+        let (h, v, zd) = (1e-3, (3.0, 5.0), (0.0, 0.0));
+        let algebraic = advance_in_substeps(&ideal, 0.4, h, 1, v, zd);
+        assert_eq!(algebraic, 2.5);
+        let mut previous_gap = f64::INFINITY;
+        for L in [1e-6, 1e-9, 1e-12, 1e-200, 5e-324] {
+            let i = advance_in_substeps(&coil(2.0, L), 0.4, h, 1, v, zd);
+            let gap = (i - algebraic).abs();
+            // Leading lag term: tau (dv/dt) / R = (L/R)(2000)/2.
+            assert!(
+                gap <= L / 2.0 * 2000.0 / 2.0 * 1.000001 + 1e-15,
+                "L={L}: gap {gap}"
+            );
+            assert!(gap <= previous_gap);
+            previous_gap = gap;
+        }
+        // h = 0 leaves the state unchanged; L = 0 with h = 0 is algebraic.
+        assert_eq!(
+            advance_in_substeps(&coil(2.0, 0.05), 0.4, 0.0, 1, v, zd),
+            0.4
+        );
+        assert_eq!(advance_in_substeps(&ideal, 0.4, 0.0, 1, v, zd), 2.5);
+    }
+
+    #[test]
+    fn bad_input_is_an_error_naming_the_variable() {
+        let message = |r: PResult<()>| r.unwrap_err().0;
+        let mut p = coil(0.0, 0.1);
+        assert!(message(p.validate()).starts_with("R = 0"));
+        p = coil(1.0, -1.0);
+        assert!(message(p.validate()).starts_with("L = -1"));
+        p = coil(1.0, 0.1);
+        p.k_3 = f64::NAN;
+        assert!(message(p.validate()).starts_with("k_3 = NaN"));
+        p.k_3 = 0.0;
+        p.K_e = -1.0;
+        assert!(message(p.validate()).starts_with("K_e = -1"));
+        p.K_e = 0.0;
+        let mut s = ActuatorState { i_a: 1.0 };
+        let err = s
+            .advance_with_voltage(&p, 0.01, f64::NAN, 1.0, 0.0, 0.0)
+            .unwrap_err();
+        assert!(err.0.starts_with("v (start of step) = NaN"));
+        assert!(
+            s.advance_with_voltage(&p, -0.01, 1.0, 1.0, 0.0, 0.0)
+                .unwrap_err()
+                .0
+                .starts_with("h = -0.01")
+        );
+        assert_eq!(s.i_a, 1.0);
+        // Finite but overflowing: V / R > f64::MAX.
+        let (huge, small_R) = (
+            f64::MAX,
+            ActuatorParams {
+                R: 1e-3,
+                ..p.clone()
+            },
+        );
+        assert!(
+            s.advance_with_voltage(&small_R, 0.01, huge, huge, 0.0, 0.0)
+                .is_err()
+        );
+        assert_eq!(s.i_a, 1.0);
+        assert!(ActuatorParams::default().validate().is_ok());
+        assert!(
+            NormalizedDesign {
+                tau_prime: -0.1,
+                ..Default::default()
+            }
+            .validate()
+            .is_err()
+        );
+    }
+
+    #[test]
+    fn state_and_params_round_trip_bit_exactly() {
+        let p = ActuatorParams {
+            v_max: 12.5,
+            i_max: 0.1 + 0.2,
+            ..ActuatorParams::default()
+        };
+        let s = ActuatorState {
+            i_a: std::f64::consts::PI * 1e-7,
+        };
+        let back: ActuatorParams = postcard::from_bytes(&postcard::to_stdvec(&p).unwrap()).unwrap();
+        let back_state: ActuatorState =
+            postcard::from_bytes(&postcard::to_stdvec(&s).unwrap()).unwrap();
+        assert_eq!(back, p);
+        assert_eq!(back_state.i_a.to_bits(), s.i_a.to_bits());
+    }
+
+    #[test]
+    fn normalized_design_round_trips() {
+        let plant = IsolatorPlant::from_zeta(65.0, 4000.0, 0.3).unwrap();
+        let design = NormalizedDesign {
+            tau_prime: 0.3,
+            nu_x: 0.5,
+            zeta_x: 0.7,
+            mu_x: 1.0,
+            nu_z: -0.5,
+            zeta_z: 0.2,
+            mu_z: -0.3,
+        };
+        let p = design.to_params(&plant, 80.0, 3.0).unwrap();
+        assert!(rel_diff(p.tau() * plant.omega_n(), 0.3) < 1e-14);
+        assert!(rel_diff(p.K_a * p.k_1 / p.R, 0.5 * 4000.0) < 1e-14); // G_1 = nu_x k
+        let back = NormalizedDesign::from_params(&p, &plant).unwrap();
+        for (a, b) in [
+            (back.tau_prime, design.tau_prime),
+            (back.nu_x, design.nu_x),
+            (back.zeta_x, design.zeta_x),
+            (back.mu_x, design.mu_x),
+            (back.nu_z, design.nu_z),
+            (back.zeta_z, design.zeta_z),
+            (back.mu_z, design.mu_z),
+        ] {
+            assert!(rel_diff(a, b) < 1e-14);
+        }
+        // Counter-emf enters as relative velocity feedback.
+        let with_emf = ActuatorParams {
+            K_e: 5.0,
+            ..p.clone()
+        };
+        let folded = NormalizedDesign::from_params(&with_emf, &plant).unwrap();
+        let equivalent = ActuatorParams {
+            k_5: p.k_5 + 5.0,
+            ..p.clone()
+        };
+        assert!(
+            rel_diff(
+                folded.zeta_z,
+                NormalizedDesign::from_params(&equivalent, &plant)
+                    .unwrap()
+                    .zeta_z
+            ) < 1e-14
+        );
+        assert!((IsolatorPlant::default().zeta() - 0.1).abs() < 1e-15);
+    }
+
+    /// Literal (2.20), with the thesis's `2 zeta (1 + zeta_z/zeta)` grouping.
+    fn thesis_eq_2_20(zeta: f64, d: &NormalizedDesign, r: f64) -> f64 {
+        let t = d.tau_prime;
+        let num = ((1.0 + d.nu_z) - (2.0 * zeta * t + d.mu_z) * r * r).powi(2)
+            + ((t + 2.0 * zeta * (1.0 + d.zeta_z / zeta)) * r).powi(2);
+        let den = ((1.0 + d.nu_z + d.nu_x) - (2.0 * zeta * t + (1.0 + d.mu_z + d.mu_x)) * r * r)
+            .powi(2)
+            + ((t + 2.0 * zeta * (1.0 + d.zeta_x / zeta + d.zeta_z / zeta)) * r - t * r.powi(3))
+                .powi(2);
+        (num / den).sqrt()
+    }
+
+    #[test]
+    fn transmissibility_matches_eq_2_20_and_dimensional_eq_2_16() {
+        let plant = IsolatorPlant::from_zeta(65.0, 4000.0, 0.1).unwrap();
+        let design = NormalizedDesign {
+            mu_x: 0.8,
+            zeta_z: 0.15,
+            mu_z: 0.2,
+            ..Default::default()
+        };
+        let p = design.to_params(&plant, 100.0, 1.0).unwrap();
+        // (2.16) in dimensional form, G_i = K_a k_i / R (2.17), tau = L/R (2.18).
+        let g = |k_i: f64| p.K_a * k_i / p.R;
+        let (tau, m, k, c) = (p.tau(), plant.m, plant.k, plant.c);
+        for r in [0.0, 0.1, 0.7, 1.0, 1.3, 3.0, 10.0] {
+            let s = Complex::new(0.0, r * plant.omega_n());
+            let num = s * s * (g(p.k_6) + tau * c) + s * (g(p.k_5) + c + tau * k) + (g(p.k_4) + k);
+            let den = s * s * s * (tau * m)
+                + s * s * (g(p.k_3) + g(p.k_6) + tau * c + m)
+                + s * (g(p.k_2) + g(p.k_5) + tau * k + c)
+                + (k + g(p.k_1) + g(p.k_4));
+            let tr = design.transmissibility(0.1, r).unwrap();
+            assert!(rel_diff(tr, (num / den).norm()) < 1e-12, "r={r}");
+            assert!(
+                rel_diff(tr, thesis_eq_2_20(0.1, &design, r)) < 1e-12,
+                "r={r}"
+            );
+        }
+    }
+
+    #[test]
+    fn static_ratio_matches_eq_2_29_and_thesis_numbers() {
+        // Section 2.6.3: zeta = 0.1, zeta_x = 0.7, mu_x = 1, nu_z = -1.
+        let threshold = |tau_prime| NormalizedDesign {
+            tau_prime,
+            nu_x: 0.0,
+            zeta_x: 0.7,
+            mu_x: 1.0,
+            nu_z: -1.0,
+            zeta_z: 0.0,
+            mu_z: 0.0,
+        };
+        let ideal = threshold(0.0).static_ratio(0.1).unwrap();
+        let electro = threshold(0.3).static_ratio(0.1).unwrap();
+        assert!((ideal - 0.125).abs() < 1e-15); // thesis: 0.125
+        assert!((electro - 0.5 / 1.9).abs() < 1e-15 && (electro - 0.26).abs() < 0.005); // thesis: 0.26
+        assert_eq!(
+            electro,
+            static_ratio_at_stability_threshold(0.1, 0.7, 0.3).unwrap()
+        );
+        // The w -> 0 limit of (2.20) is the static ratio.
+        for d in [threshold(0.3), NormalizedDesign::default()] {
+            let tr = d.transmissibility(0.1, 1e-7).unwrap();
+            assert!(rel_diff(tr, d.static_ratio(0.1).unwrap()) < 1e-9);
+        }
+        // Section 2.6.4: absolute position feedback nu_x = 1 makes the static amplitude 0.5.
+        let skyhook = NormalizedDesign {
+            nu_x: 1.0,
+            nu_z: 0.0,
+            zeta_x: 0.7,
+            ..Default::default()
+        };
+        assert!((skyhook.static_ratio(0.1).unwrap() - 0.5).abs() < 1e-15);
+        // (2.33): nu_z = -1 with nu_x > 0 gives zero static transmissibility.
+        assert_eq!(
+            NormalizedDesign {
+                nu_z: -1.0,
+                ..Default::default()
+            }
+            .static_ratio(0.1)
+            .unwrap(),
+            0.0
+        );
+        // nu_x + nu_z = -1 with nu_z != -1: pole at s = 0.
+        assert!(
+            NormalizedDesign {
+                nu_x: -0.5,
+                nu_z: -0.5,
+                ..Default::default()
+            }
+            .static_ratio(0.1)
+            .is_err()
+        );
+    }
+
+    /// Closed-loop state matrix of (2.11)-(2.15) with the base at rest (x = z), states
+    /// (z, xdot, i_a), built from the dimensional parameters, counter-emf included.
+    fn closed_loop_matrix(p: &ActuatorParams, plant: &IsolatorPlant) -> Matrix3<f64> {
+        let (m, k, c) = (plant.m, plant.k, plant.c);
+        // xddot = (-k z - c xdot - K_a i)/m; v = (k1+k4) z + (k2+k5) xdot + (k3+k6) xddot.
+        let xddot_row = [-k / m, -c / m, -p.K_a / m];
+        let acc_gain = p.k_3 + p.k_6;
+        let v_row = [
+            p.k_1 + p.k_4 + acc_gain * xddot_row[0],
+            p.k_2 + p.k_5 + acc_gain * xddot_row[1],
+            acc_gain * xddot_row[2],
+        ];
+        Matrix3::new(
+            0.0,
+            1.0,
+            0.0,
+            xddot_row[0],
+            xddot_row[1],
+            xddot_row[2],
+            v_row[0] / p.L,
+            (v_row[1] + p.K_e) / p.L,
+            (v_row[2] - p.R) / p.L,
+        )
+    }
+
+    #[test]
+    fn routh_hurwitz_agrees_with_eigenvalues() {
+        let plant = IsolatorPlant::default();
+        let mut seed: u64 = 0x2545_F491_4F6C_DD1D;
+        let mut uniform = |lo: f64, hi: f64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        let mut designs = vec![
+            NormalizedDesign::default(), // stable
+            NormalizedDesign {
+                nu_x: 0.0,
+                zeta_x: 0.7,
+                mu_x: 1.0,
+                nu_z: -1.2,
+                ..Default::default()
+            }, // nu < -1
+            NormalizedDesign {
+                nu_x: 8.0,
+                zeta_x: 0.7,
+                mu_x: 1.0,
+                nu_z: 0.0,
+                ..Default::default()
+            }, // Fig. 2.15, stable
+            NormalizedDesign {
+                nu_x: 20.0,
+                zeta_x: 0.1,
+                nu_z: 0.0,
+                ..Default::default()
+            }, // 4th condition
+        ];
+        for _ in 0..300 {
+            designs.push(NormalizedDesign {
+                tau_prime: uniform(0.01, 1.0),
+                nu_x: uniform(-2.0, 10.0),
+                zeta_x: uniform(-1.0, 2.0),
+                mu_x: uniform(-1.5, 2.0),
+                nu_z: uniform(-2.0, 2.0),
+                zeta_z: uniform(-0.5, 1.0),
+                mu_z: uniform(-0.5, 1.0),
+            });
+        }
+        let (mut stable, mut unstable) = (0, 0);
+        for (n, design) in designs.iter().enumerate() {
+            let mut p = design.to_params(&plant, 100.0, 1.0).unwrap();
+            // Move part of zeta_z into a counter-emf: same closed loop.
+            p.K_e = 0.3 * p.k_5.abs();
+            p.k_5 -= p.K_e;
+            let max_real = closed_loop_matrix(&p, &plant)
+                .complex_eigenvalues()
+                .iter()
+                .map(|l| l.re)
+                .fold(f64::NEG_INFINITY, f64::max);
+            if max_real.abs() < 1e-6 {
+                continue; // too close to the boundary to compare
+            }
+            let verdict = closed_loop_stability(&p, &plant);
+            assert_eq!(
+                verdict.is_ok(),
+                max_real < 0.0,
+                "design {n}: {design:?}, max Re = {max_real}, {verdict:?}"
+            );
+            if max_real < 0.0 {
+                stable += 1
+            } else {
+                unstable += 1
+            }
+        }
+        assert!(
+            designs[0..4]
+                .iter()
+                .map(|d| d.routh_hurwitz(0.1).is_ok())
+                .eq([true, false, true, false])
+        );
+        assert!(
+            stable > 30 && unstable > 30,
+            "stable {stable}, unstable {unstable}"
+        );
+        let err = designs[1].routh_hurwitz(0.1).unwrap_err().0;
+        assert!(err.contains("nu_x + nu_z = -1.2 must be > -1"), "{err}");
+    }
+
+    #[test]
+    fn time_domain_harmonic_response_matches_transmissibility() {
+        // Plant + actuator (default design, no acceleration feedback so no algebraic loop),
+        // base x_1 = X_1 sin(w t). Mechanics: RK4 with the current linear over the step
+        // (predicted from the last step's slope), then the exact current step.
+        let plant = IsolatorPlant::default();
+        let design = NormalizedDesign::default();
+        let p = design
+            .to_params(&plant, DEFAULT_FORCE_CONSTANT, DEFAULT_RESISTANCE)
+            .unwrap();
+        let (m, k, c) = (plant.m, plant.k, plant.c);
+        for r in [0.5, 1.0, 2.0] {
+            let w = r * plant.omega_n();
+            let h = 2e-4;
+            let base = |t: f64| ((t * w).sin(), w * (t * w).cos());
+            let accel = |t: f64, x: f64, xd: f64, i: f64| {
+                let (x1, x1d) = base(t);
+                (-k * (x - x1) - c * (xd - x1d) - p.force(i)) / m
+            };
+            let signals = |t: f64, x: f64, xd: f64, i: f64| {
+                let (x1, x1d) = base(t);
+                ControlSignals {
+                    x,
+                    xdot: xd,
+                    xddot: accel(t, x, xd, i),
+                    z: x - x1,
+                    zdot: xd - x1d,
+                    ..Default::default()
+                }
+            };
+            let (mut t, mut x, mut xd) = (0.0, 0.0, 0.0);
+            let mut state = ActuatorState::default();
+            let mut slope = 0.0;
+            let settle = 30.0 * 2.0 * std::f64::consts::PI / plant.omega_n().min(w);
+            let mut peak: f64 = 0.0;
+            while t < settle + 2.0 * 2.0 * std::f64::consts::PI / w {
+                let i0 = state.i_a;
+                let i_at = |tau: f64| i0 + slope * (tau - t);
+                let f = |tau: f64, x: f64, xd: f64| (xd, accel(tau, x, xd, i_at(tau)));
+                let (a1, b1) = f(t, x, xd);
+                let (a2, b2) = f(t + h / 2.0, x + h / 2.0 * a1, xd + h / 2.0 * b1);
+                let (a3, b3) = f(t + h / 2.0, x + h / 2.0 * a2, xd + h / 2.0 * b2);
+                let (a4, b4) = f(t + h, x + h * a3, xd + h * b3);
+                let start = signals(t, x, xd, i0);
+                x += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+                xd += h / 6.0 * (b1 + 2.0 * b2 + 2.0 * b3 + b4);
+                let end = signals(t + h, x, xd, i_at(t + h));
+                state.advance(&p, h, &start, &end).unwrap();
+                slope = (state.i_a - i0) / h;
+                t += h;
+                if t > settle {
+                    peak = peak.max(x.abs());
+                }
+            }
+            let expected = design.transmissibility(plant.zeta(), r).unwrap();
+            assert!(
+                rel_diff(peak, expected) < 1e-4,
+                "r={r}: simulated {peak} vs (2.20) {expected}"
+            );
+        }
+    }
+}

@@ -1,0 +1,259 @@
+//! Rigid-body models of H. Su (1990) with exact stepping:
+//!
+//! * [`SdofBody`]: the base-excited SDOF isolator of chapters 2-4 (2.1-2.3, 3.1-3.3, 4.1), Table 3.1;
+//! * [`QuarterCarBody`]: the quarter vehicle (5.1, 5.2), Table 5.1;
+//! * [`PitchPlaneBody`]: the in-plane bounce-pitch two-axle vehicle (5.3-5.8), Table 5.2;
+//! * [`RollPlaneBody`]: the roll-plane vehicle with beam axle (6.1-6.12) and the steady-turning
+//!   roll moment (6.133-6.136), Table 6.1.
+//!
+//! # Conventions (binding for the product)
+//! Motions are measured from static equilibrium, vertical up positive. Element forces (dampers,
+//! struts, tires, actuators) are *dynamic* forces, positive in TENSION: a force `f` between an upper
+//! body point and a lower point pulls the upper point down (`-f`) and the lower point up (`+f`).
+//! The built-in linear springs contribute `k z` like any element, `z = x_upper - x_lower`. The
+//! thesis writes its equations in exactly this convention (`m xddot + k z + f = 0`), so (2.1),
+//! (3.1), (5.1)-(5.6) and (6.1)-(6.4) are used literally; only the element forces are inputs here.
+//! Tires are elements too: a tire force `f_t = k_t (x_wheel - x_road) + ...` pulls the wheel down.
+//!
+//! # Exact stepping
+//! Every body is linear time-invariant, `xdot = A x + B u`. The FMI layer gives each input as a
+//! value at the start of a step plus a rate, `u(t + s) = u0 + u1 s`, so one step is exactly
+//! `x(h) = Phi x0 + Gamma_0 u0 + Gamma_1 u1` with `Phi = e^{A h}`, `Gamma_0 = int e^{A(h-s)} B ds`,
+//! `Gamma_1 = int e^{A(h-s)} B s ds`: the blocks of the exponential of the augmented matrix
+//! `[[A, B, 0], [0, 0, I], [0, 0, 0]] h` (Van Loan). They are computed once per step size and
+//! cached ([`ExactStepper`]); a step is then three small matrix-vector products.
+//! `A` and `B` are not written by hand: they are the columns of the (linear) equations of motion
+//! evaluated on unit vectors, so the physics of each body is written once, in its `accelerations`.
+#![allow(non_snake_case)]
+
+mod pitch_plane;
+mod quarter_car;
+mod roll_plane;
+mod sdof;
+
+pub use pitch_plane::*;
+pub use quarter_car::*;
+pub use roll_plane::*;
+pub use sdof::*;
+
+use nalgebra::{DMatrix, SMatrix, SVector};
+
+use super::error::{PResult, PhysicsError, require_finite, require_positive};
+
+/// Standard gravity (m/s^2) used by (6.136); the thesis does not state its value.
+pub const G_STANDARD: f64 = 9.80665;
+
+/// `x` at which the rounded step `1 - e^{-x} (1 + x)` of (3.38) reaches 99 % of its final value.
+/// The roll-plane maneuver uses `lambda = ROUNDED_STEP_99_PERCENT / t_rise`.
+pub const ROUNDED_STEP_99_PERCENT: f64 = 6.638352067993817;
+
+// ---------------------------------------------------------------------------------------------
+// Generic exact discretization
+// ---------------------------------------------------------------------------------------------
+
+/// `Phi`, `Gamma_0`, `Gamma_1` of one step size `h` (see the module doc).
+#[derive(Debug, Clone)]
+struct Discretization<const N: usize, const M: usize> {
+    h: f64,
+    Phi: SMatrix<f64, N, N>,
+    Gamma_0: SMatrix<f64, N, M>,
+    Gamma_1: SMatrix<f64, N, M>,
+}
+
+impl<const N: usize, const M: usize> Discretization<N, M> {
+    fn new(A: &SMatrix<f64, N, N>, B: &SMatrix<f64, N, M>, h: f64) -> PResult<Self> {
+        require_positive("h (step size, s)", h)?;
+        let n = N + 2 * M;
+        let mut augmented = DMatrix::<f64>::zeros(n, n);
+        augmented.view_mut((0, 0), (N, N)).copy_from(&(A * h));
+        augmented.view_mut((0, N), (N, M)).copy_from(&(B * h));
+        for j in 0..M {
+            augmented[(N + j, N + M + j)] = h; // d(u)/ds = u1
+        }
+        let e = augmented.exp();
+        if e.iter().any(|v| !v.is_finite()) {
+            return Err(PhysicsError::new(format!(
+                "h = {h} s: the transition matrix e^(A h) overflows (step size far too large)"
+            )));
+        }
+        Ok(Self {
+            h,
+            Phi: e.fixed_view::<N, N>(0, 0).into_owned(),
+            Gamma_0: e.fixed_view::<N, M>(0, N).into_owned(),
+            Gamma_1: e.fixed_view::<N, M>(0, N + M).into_owned(),
+        })
+    }
+
+    /// `Phi x + Gamma_0 u0 + Gamma_1 u1`, written as column sweeps over the column-major storage
+    /// (measured ~25 % faster than nalgebra's generic products for the 10-state roll plane).
+    #[inline]
+    fn apply(
+        &self,
+        x: &SVector<f64, N>,
+        u0: &SVector<f64, M>,
+        u1: &SVector<f64, M>,
+    ) -> SVector<f64, N> {
+        let mut y = [0.0; N];
+        let mut sweep = |matrix: &[f64], v: &[f64]| {
+            for (column, &vj) in matrix.chunks_exact(N).zip(v) {
+                for (yi, &aij) in y.iter_mut().zip(column) {
+                    *yi += aij * vj;
+                }
+            }
+        };
+        sweep(self.Phi.as_slice(), x.as_slice());
+        sweep(self.Gamma_0.as_slice(), u0.as_slice());
+        sweep(self.Gamma_1.as_slice(), u1.as_slice());
+        SVector::from(y)
+    }
+}
+
+/// Exact stepper of `xdot = A x + B u` for inputs linear in time over the step; caches the
+/// discretization of the last step size (FMUs mostly use one constant step size).
+#[derive(Debug, Clone)]
+pub struct ExactStepper<const N: usize, const M: usize> {
+    A: SMatrix<f64, N, N>,
+    B: SMatrix<f64, N, M>,
+    cache: Option<Discretization<N, M>>,
+}
+
+impl<const N: usize, const M: usize> ExactStepper<N, M> {
+    /// Builds `A`, `B` from a linear right-hand side `f(x, u) = A x + B u` by evaluating it on
+    /// unit vectors (exact for a linear `f` without offset).
+    fn from_linear_rhs(f: impl Fn(&SVector<f64, N>, &SVector<f64, M>) -> SVector<f64, N>) -> Self {
+        let (zero_x, zero_u) = (SVector::<f64, N>::zeros(), SVector::<f64, M>::zeros());
+        let mut A = SMatrix::<f64, N, N>::zeros();
+        let mut B = SMatrix::<f64, N, M>::zeros();
+        for i in 0..N {
+            let mut e = zero_x;
+            e[i] = 1.0;
+            A.set_column(i, &f(&e, &zero_u));
+        }
+        for j in 0..M {
+            let mut e = zero_u;
+            e[j] = 1.0;
+            B.set_column(j, &f(&zero_x, &e));
+        }
+        Self { A, B, cache: None }
+    }
+
+    /// State matrix `A`.
+    pub fn A(&self) -> &SMatrix<f64, N, N> {
+        &self.A
+    }
+
+    /// Input matrix `B`.
+    pub fn B(&self) -> &SMatrix<f64, N, M> {
+        &self.B
+    }
+
+    /// `x(t + h)` from `x(t)` for `u(t + s) = u0 + u1 s`; uses (and refreshes) the cache.
+    pub fn advance(
+        &mut self,
+        x: &SVector<f64, N>,
+        u0: &SVector<f64, M>,
+        u1: &SVector<f64, M>,
+        h: f64,
+    ) -> PResult<SVector<f64, N>> {
+        let cached = matches!(&self.cache, Some(d) if d.h == h);
+        if !cached {
+            self.cache = Some(Discretization::new(&self.A, &self.B, h)?);
+        }
+        match &self.cache {
+            Some(d) => Ok(d.apply(x, u0, u1)),
+            None => Err(PhysicsError::new("internal: missing discretization")),
+        }
+    }
+
+    /// As [`advance`](Self::advance) but without touching the cache (one-off sub-steps).
+    pub fn advance_uncached(
+        &self,
+        x: &SVector<f64, N>,
+        u0: &SVector<f64, M>,
+        u1: &SVector<f64, M>,
+        h: f64,
+    ) -> PResult<SVector<f64, N>> {
+        Ok(Discretization::new(&self.A, &self.B, h)?.apply(x, u0, u1))
+    }
+}
+
+/// Rejects the first non-finite input value (or input rate, `rate = true`), naming it.
+#[inline]
+fn require_inputs_finite(names: &[&str], values: &[f64], rate: bool) -> PResult<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) if rate => Err(PhysicsError::new(format!(
+            "d({})/dt = {}: the rate of an input must be finite",
+            names[i], values[i]
+        ))),
+        Some(i) => require_finite(names[i], values[i]),
+    }
+}
+
+/// Rejects a step result that is not finite (overflow) instead of storing it.
+fn require_finite_state<const N: usize>(x: &SVector<f64, N>, body: &str) -> PResult<()> {
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(PhysicsError::new(format!(
+            "{body}: state component {i} = {} after the step: must be finite (diverging inputs?)",
+            x[i]
+        ))),
+        None => Ok(()),
+    }
+}
+
+fn require_positive_sum(name_a: &str, a: f64, name_b: &str, b: f64, what: &str) -> PResult<()> {
+    require_finite(name_a, a)?;
+    require_finite(name_b, b)?;
+    if a + b > 0.0 {
+        Ok(())
+    } else {
+        Err(PhysicsError::new(format!(
+            "{name_a} + {name_b} = {a} + {b} = {} m: {what} must be positive",
+            a + b
+        )))
+    }
+}
+
+/// The 3.38 rounded step `1 - e^{-lambda tau} (1 + lambda tau)` for `tau >= 0`, 0 before.
+pub fn rounded_step(lambda: f64, tau: f64) -> f64 {
+    if tau <= 0.0 {
+        0.0
+    } else {
+        let x = lambda * tau;
+        1.0 - (-x).exp() * (1.0 + x)
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod test_support {
+    use nalgebra::SVector;
+
+    /// Classical RK4 over `[0, h]` of `xdot = f(x, s)` with `n` sub-steps (the reference).
+    pub fn rk4<const N: usize>(
+        mut x: SVector<f64, N>,
+        h: f64,
+        n: usize,
+        f: impl Fn(&SVector<f64, N>, f64) -> SVector<f64, N>,
+    ) -> SVector<f64, N> {
+        let dt = h / n as f64;
+        for k in 0..n {
+            let s = k as f64 * dt;
+            let k1 = f(&x, s);
+            let k2 = f(&(x + k1 * (dt / 2.0)), s + dt / 2.0);
+            let k3 = f(&(x + k2 * (dt / 2.0)), s + dt / 2.0);
+            let k4 = f(&(x + k3 * dt), s + dt);
+            x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
+        }
+        x
+    }
+
+    /// Composite Simpson rule of equally spaced samples (even number of intervals).
+    pub fn simpson(samples: &[f64], dt: f64) -> f64 {
+        assert!(samples.len() % 2 == 1);
+        let n = samples.len() - 1;
+        let inner: f64 = (1..n)
+            .map(|i| samples[i] * if i % 2 == 1 { 4.0 } else { 2.0 })
+            .sum();
+        (samples[0] + samples[n] + inner) * dt / 3.0
+    }
+}

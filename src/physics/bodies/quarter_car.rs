@@ -1,0 +1,372 @@
+//! Quarter vehicle (5.1), (5.2); Table 5.1.
+#![allow(non_snake_case)]
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+use super::super::error::{PResult, require_non_negative, require_positive};
+use super::{ExactStepper, require_finite_state, require_inputs_finite};
+
+/// Parameters of the quarter vehicle. Defaults: Table 5.1. The tire (`k_t` = 160000 N/m in
+/// Table 5.1) is a separate element whose force `f_t` is an input.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct QuarterCarParams {
+    /// Sprung mass `m_s` (kg); Table 5.1: 240 kg.
+    pub m_s: f64,
+    /// Unsprung mass `m_u` (kg); Table 5.1: 36 kg.
+    pub m_u: f64,
+    /// Suspension spring `k_s` (N/m); Table 5.1: 16000 N/m.
+    pub k_s: f64,
+    /// Optional linear suspension damper `c_s` (N s/m); not in the thesis (its damping is the
+    /// shock-absorber element force): default 0.
+    pub c_s: f64,
+}
+
+impl Default for QuarterCarParams {
+    fn default() -> Self {
+        Self {
+            m_s: 240.0,
+            m_u: 36.0,
+            k_s: 16000.0,
+            c_s: 0.0,
+        }
+    }
+}
+
+impl QuarterCarParams {
+    /// `m_s, m_u > 0`, `k_s, c_s >= 0`, all finite.
+    pub fn validate(&self) -> PResult<()> {
+        require_positive("m_s", self.m_s)?;
+        require_positive("m_u", self.m_u)?;
+        require_non_negative("k_s", self.k_s)?;
+        require_non_negative("c_s", self.c_s)
+    }
+}
+
+/// State of the quarter vehicle.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct QuarterCarState {
+    pub x_s: f64,
+    pub x_u: f64,
+    pub xdot_s: f64,
+    pub xdot_u: f64,
+}
+
+/// Inputs of the quarter vehicle (also used for their rates).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct QuarterCarInputs {
+    /// Suspension element force `f_s` (N, tension +), e.g. `f_a + f_d` of (5.1).
+    pub f_s: f64,
+    /// Tire force `f_t` (N, tension +: pulls the wheel down when stretched), `k_t (x_u - x_1)` in (5.2).
+    pub f_t: f64,
+}
+
+impl QuarterCarInputs {
+    const NAMES: [&'static str; 2] = ["f_s", "f_t"];
+    fn validate(&self, rate: bool) -> PResult<()> {
+        require_inputs_finite(&Self::NAMES, &[self.f_s, self.f_t], rate)
+    }
+    fn to_vector(self) -> SVector<f64, 2> {
+        SVector::from([self.f_s, self.f_t])
+    }
+}
+
+/// Accelerations of the quarter vehicle.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct QuarterCarAccelerations {
+    pub xddot_s: f64,
+    pub xddot_u: f64,
+}
+
+/// Outputs of the quarter vehicle.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct QuarterCarOutputs {
+    pub x_s: f64,
+    pub xdot_s: f64,
+    pub xddot_s: f64,
+    pub x_u: f64,
+    pub xdot_u: f64,
+    pub xddot_u: f64,
+    /// Suspension deflection `z = x_s - x_u` (extension +).
+    pub z: f64,
+    pub zdot: f64,
+}
+
+/// Quarter vehicle (5.1), (5.2) with built-in spring `k_s` and optional damper `c_s`.
+#[derive(Debug, Clone)]
+pub struct QuarterCarBody {
+    params: QuarterCarParams,
+    stepper: ExactStepper<4, 2>,
+}
+
+impl QuarterCarBody {
+    pub fn new(params: QuarterCarParams) -> PResult<Self> {
+        params.validate()?;
+        let p = params.clone();
+        let stepper = ExactStepper::from_linear_rhs(|x, u| {
+            let s = QuarterCarState {
+                x_s: x[0],
+                x_u: x[1],
+                xdot_s: x[2],
+                xdot_u: x[3],
+            };
+            let a = Self::accelerations_unchecked(
+                &p,
+                &s,
+                &QuarterCarInputs {
+                    f_s: u[0],
+                    f_t: u[1],
+                },
+            );
+            SVector::from([s.xdot_s, s.xdot_u, a.xddot_s, a.xddot_u])
+        });
+        Ok(Self { params, stepper })
+    }
+
+    pub fn params(&self) -> &QuarterCarParams {
+        &self.params
+    }
+
+    /// (5.1): `m_s xddot_s = -(k_s z + c_s zdot + f_s)`; (5.2): `m_u xddot_u = k_s z + c_s zdot + f_s - f_t`.
+    fn accelerations_unchecked(
+        p: &QuarterCarParams,
+        s: &QuarterCarState,
+        i: &QuarterCarInputs,
+    ) -> QuarterCarAccelerations {
+        let suspension_tension = p.k_s * (s.x_s - s.x_u) + p.c_s * (s.xdot_s - s.xdot_u) + i.f_s;
+        QuarterCarAccelerations {
+            xddot_s: -suspension_tension / p.m_s,
+            xddot_u: (suspension_tension - i.f_t) / p.m_u,
+        }
+    }
+
+    /// Accelerations at the current instant (direct feedthrough), (5.1), (5.2).
+    pub fn accelerations(
+        &self,
+        state: &QuarterCarState,
+        inputs: &QuarterCarInputs,
+    ) -> PResult<QuarterCarAccelerations> {
+        inputs.validate(false)?;
+        Ok(Self::accelerations_unchecked(&self.params, state, inputs))
+    }
+
+    pub fn outputs(
+        &self,
+        state: &QuarterCarState,
+        inputs: &QuarterCarInputs,
+    ) -> PResult<QuarterCarOutputs> {
+        let a = self.accelerations(state, inputs)?;
+        Ok(QuarterCarOutputs {
+            x_s: state.x_s,
+            xdot_s: state.xdot_s,
+            xddot_s: a.xddot_s,
+            x_u: state.x_u,
+            xdot_u: state.xdot_u,
+            xddot_u: a.xddot_u,
+            z: state.x_s - state.x_u,
+            zdot: state.xdot_s - state.xdot_u,
+        })
+    }
+
+    /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
+    pub fn step(
+        &mut self,
+        state: &mut QuarterCarState,
+        inputs: &QuarterCarInputs,
+        rates: &QuarterCarInputs,
+        h: f64,
+    ) -> PResult<()> {
+        inputs.validate(false)?;
+        rates.validate(true)?;
+        let x0 = SVector::from([state.x_s, state.x_u, state.xdot_s, state.xdot_u]);
+        let x = self
+            .stepper
+            .advance(&x0, &inputs.to_vector(), &rates.to_vector(), h)?;
+        require_finite_state(&x, "QuarterCarBody")?;
+        *state = QuarterCarState {
+            x_s: x[0],
+            x_u: x[1],
+            xdot_s: x[2],
+            xdot_u: x[3],
+        };
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::bodies::test_support::{rk4, simpson};
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn quarter_car_newton_at_t0_by_hand() {
+        let body = QuarterCarBody::new(QuarterCarParams {
+            c_s: 1000.0,
+            ..Default::default()
+        })
+        .unwrap();
+        let s = QuarterCarState {
+            x_s: 0.02,
+            x_u: -0.01,
+            xdot_s: 0.1,
+            xdot_u: 0.3,
+        };
+        let i = QuarterCarInputs {
+            f_s: 150.0,
+            f_t: -400.0,
+        };
+        // k_s z = 16000 * 0.03 = 480, c_s zdot = 1000 * (-0.2) = -200, + f_s = 150: tension 430 N.
+        let a = body.accelerations(&s, &i).unwrap();
+        assert_relative_eq!(a.xddot_s, -430.0 / 240.0, max_relative = 1e-14);
+        assert_relative_eq!(a.xddot_u, (430.0 + 400.0) / 36.0, max_relative = 1e-14);
+        let o = body.outputs(&s, &i).unwrap();
+        assert_relative_eq!(o.z, 0.03, max_relative = 1e-14);
+        assert_relative_eq!(o.zdot, -0.2, max_relative = 1e-14);
+    }
+
+    /// Zero-momentum free vibration: `z(t) = z_0 cos(omega t)`, `omega^2 = k_s (1/m_s + 1/m_u)`.
+    #[test]
+    fn quarter_car_free_vibration_closed_form() {
+        let p = QuarterCarParams::default();
+        let omega = (p.k_s * (1.0 / p.m_s + 1.0 / p.m_u)).sqrt();
+        let mut body = QuarterCarBody::new(p.clone()).unwrap();
+        let z0 = 0.04;
+        let mut s = QuarterCarState {
+            x_s: z0 * p.m_u / (p.m_s + p.m_u),
+            x_u: -z0 * p.m_s / (p.m_s + p.m_u),
+            xdot_s: 0.0,
+            xdot_u: 0.0,
+        };
+        let zero = QuarterCarInputs::default();
+        let h = 2e-3;
+        for k in 1..=5000 {
+            body.step(&mut s, &zero, &zero, h).unwrap();
+            let t = k as f64 * h;
+            assert!((s.x_s - s.x_u - z0 * (omega * t).cos()).abs() < 1e-12 * z0 * k as f64);
+            assert!((p.m_s * s.x_s + p.m_u * s.x_u).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn quarter_car_exact_step_matches_rk4_and_momentum_balance() {
+        let p = QuarterCarParams {
+            c_s: 800.0,
+            ..Default::default()
+        };
+        let mut body = QuarterCarBody::new(p.clone()).unwrap();
+        let mut s = QuarterCarState {
+            x_s: 0.01,
+            x_u: 0.0,
+            xdot_s: 0.0,
+            xdot_u: 0.2,
+        };
+        let h = 0.02;
+        let mut impulse = 0.0;
+        let momentum = |s: &QuarterCarState| p.m_s * s.xdot_s + p.m_u * s.xdot_u;
+        let p0 = momentum(&s);
+        for k in 0..25 {
+            let kf = k as f64;
+            let i = QuarterCarInputs {
+                f_s: 300.0 * (0.7 * kf).sin(),
+                f_t: 1000.0 * (0.3 * kf).cos(),
+            };
+            let r = QuarterCarInputs {
+                f_s: 5000.0 * (1.1 * kf).cos(),
+                f_t: -8000.0,
+            };
+            let reference = rk4(
+                SVector::from([s.x_s, s.x_u, s.xdot_s, s.xdot_u]),
+                h,
+                200,
+                |x, t| {
+                    let st = QuarterCarState {
+                        x_s: x[0],
+                        x_u: x[1],
+                        xdot_s: x[2],
+                        xdot_u: x[3],
+                    };
+                    let a = QuarterCarBody::accelerations_unchecked(
+                        &p,
+                        &st,
+                        &QuarterCarInputs {
+                            f_s: i.f_s + r.f_s * t,
+                            f_t: i.f_t + r.f_t * t,
+                        },
+                    );
+                    SVector::from([x[2], x[3], a.xddot_s, a.xddot_u])
+                },
+            );
+            body.step(&mut s, &i, &r, h).unwrap();
+            impulse -= i.f_t * h + 0.5 * r.f_t * h * h;
+            for (got, want) in [s.x_s, s.x_u, s.xdot_s, s.xdot_u]
+                .iter()
+                .zip(reference.iter())
+            {
+                assert_relative_eq!(*got, *want, epsilon = 1e-11, max_relative = 1e-9);
+            }
+        }
+        assert_relative_eq!(momentum(&s) - p0, impulse, max_relative = 1e-11);
+    }
+
+    /// c_s = 0: kinetic + spring energy change equals `-int (f_s zdot + f_t xdot_u) dt`.
+    #[test]
+    fn quarter_car_energy_balance() {
+        let p = QuarterCarParams::default();
+        let mut body = QuarterCarBody::new(p.clone()).unwrap();
+        let energy = |s: &QuarterCarState| {
+            0.5 * p.m_s * s.xdot_s.powi(2)
+                + 0.5 * p.m_u * s.xdot_u.powi(2)
+                + 0.5 * p.k_s * (s.x_s - s.x_u).powi(2)
+        };
+        let (f_s, f_t) = (|t: f64| 200.0 - 600.0 * t, |t: f64| -100.0 + 900.0 * t);
+        let mut s = QuarterCarState {
+            x_s: 0.0,
+            x_u: 0.01,
+            xdot_s: 0.05,
+            xdot_u: 0.0,
+        };
+        let e0 = energy(&s);
+        let (dt, n) = (2e-4, 5000);
+        let power =
+            |s: &QuarterCarState, t: f64| -f_s(t) * (s.xdot_s - s.xdot_u) - f_t(t) * s.xdot_u;
+        let mut samples = vec![power(&s, 0.0)];
+        for j in 0..n {
+            let t = j as f64 * dt;
+            body.step(
+                &mut s,
+                &QuarterCarInputs {
+                    f_s: f_s(t),
+                    f_t: f_t(t),
+                },
+                &QuarterCarInputs {
+                    f_s: -600.0,
+                    f_t: 900.0,
+                },
+                dt,
+            )
+            .unwrap();
+            samples.push(power(&s, t + dt));
+        }
+        assert_relative_eq!(energy(&s) - e0, simpson(&samples, dt), max_relative = 1e-8);
+    }
+
+    #[test]
+    fn quarter_car_validation() {
+        let e = QuarterCarParams {
+            m_u: -36.0,
+            ..Default::default()
+        }
+        .validate()
+        .unwrap_err();
+        assert!(e.0.starts_with("m_u = -36"), "{e}");
+        assert!(
+            QuarterCarBody::new(QuarterCarParams {
+                k_s: f64::NAN,
+                ..Default::default()
+            })
+            .is_err()
+        );
+        assert!(QuarterCarParams::default().validate().is_ok());
+    }
+}

@@ -1,0 +1,421 @@
+//! Base-excited SDOF isolator of chapters 2-4: (2.1)-(2.3), (3.1)-(3.3), (4.1); Table 3.1.
+#![allow(non_snake_case)]
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+use super::super::error::{PResult, require_non_negative, require_positive};
+use super::{ExactStepper, require_finite_state, require_inputs_finite};
+
+/// Parameters of the base-excited SDOF isolator. Defaults: Table 3.1.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SdofParams {
+    /// Isolated mass `m` (kg); Table 3.1: 65 kg (Table 4.1 uses 365 kg).
+    pub m: f64,
+    /// Linear spring `k` (N/m), (2.2)/(3.2); Table 3.1: 4000 N/m (Table 4.1: 18730 N/m).
+    pub k: f64,
+    /// Linear viscous damper `c` (N s/m), (2.2). Table 3.1 has none (the damping comes from the
+    /// hydraulic damper, an element force): default 0.
+    pub c: f64,
+}
+
+impl Default for SdofParams {
+    fn default() -> Self {
+        Self {
+            m: 65.0,
+            k: 4000.0,
+            c: 0.0,
+        }
+    }
+}
+
+impl SdofParams {
+    /// `m > 0`, `k >= 0`, `c >= 0`, all finite.
+    pub fn validate(&self) -> PResult<()> {
+        require_positive("m", self.m)?;
+        require_non_negative("k", self.k)?;
+        require_non_negative("c", self.c)
+    }
+}
+
+/// State of the SDOF isolator: absolute displacement and velocity of the mass (from equilibrium).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct SdofState {
+    /// `x` (m)
+    pub x: f64,
+    /// `xdot` (m/s)
+    pub xdot: f64,
+}
+
+/// Inputs of the SDOF isolator (also used for their rates `d/dt` over a step).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct SdofInputs {
+    /// Base displacement `x_1` (m), (2.3).
+    pub x_1: f64,
+    /// Base velocity `xdot_1` (m/s).
+    pub xdot_1: f64,
+    /// Base acceleration `xddot_1` (m/s^2): used only for the output `zddot`.
+    pub xddot_1: f64,
+    /// Element forces `f_1, f_2, f_3` (N, tension +) between mass and base, e.g. the damper force
+    /// `f_ds` of (3.1)/(4.1) or the active force `f_ca` of (2.1).
+    pub f_1: f64,
+    pub f_2: f64,
+    pub f_3: f64,
+}
+
+impl SdofInputs {
+    const NAMES: [&'static str; 6] = ["x_1", "xdot_1", "xddot_1", "f_1", "f_2", "f_3"];
+    fn values(&self) -> [f64; 6] {
+        [
+            self.x_1,
+            self.xdot_1,
+            self.xddot_1,
+            self.f_1,
+            self.f_2,
+            self.f_3,
+        ]
+    }
+    fn validate(&self, rate: bool) -> PResult<()> {
+        require_inputs_finite(&Self::NAMES, &self.values(), rate)
+    }
+    /// Input vector of the state-space model (`xddot_1` enters only the output `zddot`).
+    fn to_vector(self) -> SVector<f64, 5> {
+        SVector::from([self.x_1, self.xdot_1, self.f_1, self.f_2, self.f_3])
+    }
+}
+
+/// Outputs of the SDOF isolator.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct SdofOutputs {
+    pub x: f64,
+    pub xdot: f64,
+    pub xddot: f64,
+    /// `z = x - x_1` (2.3)
+    pub z: f64,
+    pub zdot: f64,
+    pub zddot: f64,
+}
+
+/// SDOF isolator `m xddot + k z + c zdot + f_1 + f_2 + f_3 = 0`, `z = x - x_1` (2.1-2.3, 3.1-3.3, 4.1).
+#[derive(Debug, Clone)]
+pub struct SdofBody {
+    params: SdofParams,
+    stepper: ExactStepper<2, 5>,
+}
+
+impl SdofBody {
+    /// Validates `params` and builds the state-space model.
+    pub fn new(params: SdofParams) -> PResult<Self> {
+        params.validate()?;
+        let p = params.clone();
+        let stepper = ExactStepper::from_linear_rhs(|x, u| {
+            let s = SdofState {
+                x: x[0],
+                xdot: x[1],
+            };
+            let i = SdofInputs {
+                x_1: u[0],
+                xdot_1: u[1],
+                xddot_1: 0.0,
+                f_1: u[2],
+                f_2: u[3],
+                f_3: u[4],
+            };
+            SVector::from([s.xdot, Self::acceleration_unchecked(&p, &s, &i)])
+        });
+        Ok(Self { params, stepper })
+    }
+
+    pub fn params(&self) -> &SdofParams {
+        &self.params
+    }
+
+    /// (2.1)/(3.1) with (2.2)/(3.2): `xddot = -(k z + c zdot + f_1 + f_2 + f_3) / m`.
+    fn acceleration_unchecked(p: &SdofParams, s: &SdofState, i: &SdofInputs) -> f64 {
+        let z = s.x - i.x_1;
+        let zdot = s.xdot - i.xdot_1;
+        -(p.k * z + p.c * zdot + i.f_1 + i.f_2 + i.f_3) / p.m
+    }
+
+    /// Acceleration `xddot` of the mass (direct feedthrough of the forces), (2.1)/(3.1).
+    pub fn acceleration(&self, state: &SdofState, inputs: &SdofInputs) -> PResult<f64> {
+        inputs.validate(false)?;
+        Ok(Self::acceleration_unchecked(&self.params, state, inputs))
+    }
+
+    /// All outputs at the current instant.
+    pub fn outputs(&self, state: &SdofState, inputs: &SdofInputs) -> PResult<SdofOutputs> {
+        let xddot = self.acceleration(state, inputs)?;
+        Ok(SdofOutputs {
+            x: state.x,
+            xdot: state.xdot,
+            xddot,
+            z: state.x - inputs.x_1,
+            zdot: state.xdot - inputs.xdot_1,
+            zddot: xddot - inputs.xddot_1,
+        })
+    }
+
+    /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
+    pub fn step(
+        &mut self,
+        state: &mut SdofState,
+        inputs: &SdofInputs,
+        rates: &SdofInputs,
+        h: f64,
+    ) -> PResult<()> {
+        inputs.validate(false)?;
+        rates.validate(true)?;
+        let x0 = SVector::from([state.x, state.xdot]);
+        let x = self
+            .stepper
+            .advance(&x0, &inputs.to_vector(), &rates.to_vector(), h)?;
+        require_finite_state(&x, "SdofBody")?;
+        *state = SdofState {
+            x: x[0],
+            xdot: x[1],
+        };
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::bodies::test_support::{rk4, simpson};
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn sdof_newton_at_t0_by_hand() {
+        let body = SdofBody::new(SdofParams {
+            m: 65.0,
+            k: 4000.0,
+            c: 150.0,
+        })
+        .unwrap();
+        let s = SdofState { x: 0.01, xdot: 0.2 };
+        let i = SdofInputs {
+            x_1: 0.003,
+            xdot_1: -0.1,
+            xddot_1: 2.0,
+            f_1: 10.0,
+            f_2: -5.0,
+            f_3: 2.5,
+        };
+        // k z = 4000 * 0.007 = 28, c zdot = 150 * 0.3 = 45, sum f = 7.5: xddot = -80.5 / 65.
+        let o = body.outputs(&s, &i).unwrap();
+        assert_relative_eq!(o.xddot, -80.5 / 65.0, max_relative = 1e-14);
+        assert_relative_eq!(o.zddot, -80.5 / 65.0 - 2.0, max_relative = 1e-14);
+        assert_relative_eq!(o.z, 0.007, max_relative = 1e-12);
+        assert_relative_eq!(o.zdot, 0.3, max_relative = 1e-12);
+    }
+
+    /// Zero-crossing period over 20 cycles vs `2 pi / omega_d`, `omega_d = omega_n sqrt(1 - zeta^2)`.
+    #[test]
+    fn sdof_free_vibration_period() {
+        for zeta in [0.0, 0.1] {
+            let p = SdofParams {
+                c: zeta * 2.0 * (65.0_f64 * 4000.0).sqrt(),
+                ..SdofParams::default()
+            };
+            let omega_n = (p.k / p.m).sqrt();
+            let omega_d = omega_n * (1.0 - zeta * zeta).sqrt();
+            let mut body = SdofBody::new(p).unwrap();
+            let mut s = SdofState { x: 0.05, xdot: 0.0 };
+            let (h, zero) = (1e-3, SdofInputs::default());
+            let mut crossings = Vec::new();
+            let mut t = 0.0;
+            while crossings.len() < 41 {
+                let before = s;
+                body.step(&mut s, &zero, &zero, h).unwrap();
+                if before.x.signum() != s.x.signum() && s.x != 0.0 {
+                    // Newton refinement of the crossing with the exact stepper (cubic Hermite start).
+                    let mut dt = -before.x / before.xdot;
+                    for _ in 0..3 {
+                        let mut probe = before;
+                        body.step(&mut probe, &zero, &zero, dt).unwrap();
+                        dt -= probe.x / probe.xdot;
+                    }
+                    crossings.push(t + dt);
+                }
+                t += h;
+            }
+            let period = (crossings[40] - crossings[0]) / 20.0;
+            assert_relative_eq!(
+                period,
+                2.0 * std::f64::consts::PI / omega_d,
+                max_relative = 1e-10
+            );
+        }
+    }
+
+    #[test]
+    fn sdof_exact_step_matches_rk4_for_piecewise_linear_inputs() {
+        let mut body = SdofBody::new(SdofParams {
+            c: 300.0,
+            ..SdofParams::default()
+        })
+        .unwrap();
+        let p = body.params().clone();
+        let mut s = SdofState {
+            x: 0.01,
+            xdot: -0.05,
+        };
+        let h = 0.05;
+        for k in 0..10 {
+            let kf = k as f64;
+            let i = SdofInputs {
+                x_1: 0.01 * kf.sin(),
+                xdot_1: 0.02 * kf.cos(),
+                xddot_1: 0.0,
+                f_1: 20.0 * kf,
+                f_2: -3.0,
+                f_3: 1.0,
+            };
+            let r = SdofInputs {
+                x_1: 0.1,
+                xdot_1: -0.3,
+                xddot_1: 0.0,
+                f_1: 200.0 * (-1.0f64).powi(k),
+                f_2: 50.0,
+                f_3: 0.0,
+            };
+            let reference = rk4(SVector::from([s.x, s.xdot]), h, 400, |x, t| {
+                let st = SdofState {
+                    x: x[0],
+                    xdot: x[1],
+                };
+                let it = SdofInputs {
+                    x_1: i.x_1 + r.x_1 * t,
+                    xdot_1: i.xdot_1 + r.xdot_1 * t,
+                    xddot_1: 0.0,
+                    f_1: i.f_1 + r.f_1 * t,
+                    f_2: i.f_2 + r.f_2 * t,
+                    f_3: i.f_3 + r.f_3 * t,
+                };
+                SVector::from([x[1], SdofBody::acceleration_unchecked(&p, &st, &it)])
+            });
+            body.step(&mut s, &i, &r, h).unwrap();
+            assert_relative_eq!(s.x, reference[0], epsilon = 1e-13, max_relative = 1e-10);
+            assert_relative_eq!(s.xdot, reference[1], epsilon = 1e-12, max_relative = 1e-10);
+        }
+    }
+
+    /// k = c = 0: momentum change equals the impulse `-int (f_1 + f_2 + f_3) dt` (trapezoid exact).
+    /// k > 0, c = 0, fixed base: energy change equals the work `-int f zdot dt`.
+    #[test]
+    fn sdof_momentum_and_energy_balance() {
+        let mut free = SdofBody::new(SdofParams {
+            k: 0.0,
+            ..SdofParams::default()
+        })
+        .unwrap();
+        let mut s = SdofState::default();
+        let (i, r) = (
+            SdofInputs {
+                f_1: 30.0,
+                f_2: -10.0,
+                ..Default::default()
+            },
+            SdofInputs {
+                f_1: -40.0,
+                f_3: 25.0,
+                ..Default::default()
+            },
+        );
+        free.step(&mut s, &i, &r, 0.7).unwrap();
+        let impulse = -(20.0 * 0.7 + 0.5 * (-15.0) * 0.49);
+        assert_relative_eq!(65.0 * s.xdot, impulse, max_relative = 1e-12);
+
+        let mut body = SdofBody::new(SdofParams::default()).unwrap();
+        let (m, k) = (65.0, 4000.0);
+        let energy = |s: &SdofState| 0.5 * m * s.xdot * s.xdot + 0.5 * k * s.x * s.x;
+        let mut s = SdofState { x: 0.02, xdot: 0.1 };
+        let e0 = energy(&s);
+        let (dt, n) = (1e-3, 2000);
+        // Continuous triangle wave with corners every 0.25 s = 250 steps (an even number, so each
+        // Simpson panel lies on one linear piece); the rate changes sign at each corner.
+        let force = |t: f64| {
+            let phase = (t / 0.25).floor();
+            let slope = if phase as i64 % 2 == 0 { 400.0 } else { -400.0 };
+            let start = if phase as i64 % 2 == 0 { -50.0 } else { 50.0 };
+            start + slope * (t - 0.25 * phase)
+        };
+        let mut power = vec![-force(0.0) * s.xdot];
+        for j in 0..n {
+            let t = j as f64 * dt;
+            let slope = if (j / 250) % 2 == 0 { 400.0 } else { -400.0 };
+            let (i, r) = (
+                SdofInputs {
+                    f_1: force(t),
+                    ..Default::default()
+                },
+                SdofInputs {
+                    f_1: slope,
+                    ..Default::default()
+                },
+            );
+            body.step(&mut s, &i, &r, dt).unwrap();
+            power.push(-force(t + dt) * s.xdot);
+        }
+        let work = simpson(&power, dt);
+        assert_relative_eq!(energy(&s) - e0, work, max_relative = 1e-8);
+    }
+
+    #[test]
+    fn sdof_validation_and_bad_input() {
+        for (p, name) in [
+            (
+                SdofParams {
+                    m: 0.0,
+                    ..Default::default()
+                },
+                "m =",
+            ),
+            (
+                SdofParams {
+                    k: -1.0,
+                    ..Default::default()
+                },
+                "k =",
+            ),
+            (
+                SdofParams {
+                    c: f64::NAN,
+                    ..Default::default()
+                },
+                "c =",
+            ),
+        ] {
+            let e = p.validate().unwrap_err();
+            assert!(e.0.starts_with(name), "{e}");
+            assert!(SdofBody::new(p).is_err());
+        }
+        let mut body = SdofBody::new(SdofParams::default()).unwrap();
+        let mut s = SdofState { x: 0.1, xdot: 0.0 };
+        let bad = SdofInputs {
+            f_2: f64::INFINITY,
+            ..Default::default()
+        };
+        assert!(
+            body.step(&mut s, &bad, &SdofInputs::default(), 0.01)
+                .unwrap_err()
+                .0
+                .starts_with("f_2")
+        );
+        assert!(
+            body.step(&mut s, &SdofInputs::default(), &bad, 0.01)
+                .unwrap_err()
+                .0
+                .starts_with("d(f_2)/dt")
+        );
+        assert!(
+            body.step(&mut s, &SdofInputs::default(), &SdofInputs::default(), 0.0)
+                .unwrap_err()
+                .0
+                .starts_with("h")
+        );
+        assert!(body.outputs(&s, &bad).is_err());
+        assert_eq!(s, SdofState { x: 0.1, xdot: 0.0 });
+    }
+}

@@ -1,0 +1,563 @@
+//! A thin, deterministic wrapper around diffsol's implicit Runge-Kutta solver for small dense
+//! stiff systems (5-20 states) that are advanced one FMI communication step at a time.
+//!
+//! # Method: TR-BDF2 (diffsol `Sdirk` with `Tableau::tr_bdf2`), not BDF
+//! * **Restart is free and exact.** TR-BDF2 is a one-step method: everything it needs to take
+//!   the next step is `(t, y, h)` (its first, explicit stage is `f(t, y)`, recomputed here).
+//!   diffsol's BDF state keeps its Nordsieck-type history in crate-private fields, so it can
+//!   neither be serialized nor rebuilt; restarting BDF at every communication point would drop
+//!   it to order 1 with a tiny first step, every millisecond.
+//! * **Communication steps are short.** With 1 ms communication steps and inputs that change
+//!   slope at each of them, every step ends on a communication point, so the long steps where
+//!   BDF's single Newton solve per step pays off never happen; TR-BDF2 needs two implicit
+//!   stages per step, with an L-stable, second-order embedded error estimate.
+//! * ESDIRK34 (also in diffsol) has three implicit stages per step; it only wins for tighter
+//!   tolerances than FMI's usual 1e-4..1e-6 with steps longer than the communication step.
+//!   It is available through [`StiffMethod::Esdirk34`] and measured in the damper benchmark.
+//!
+//! # Determinism and state (save/restore)
+//! The persistent state is [`IntegratorState`] `{t, y, h}` only, plain `f64`s that serialize
+//! bit-exactly. At every call of [`StiffIntegrator::advance`] a fresh diffsol solver is built
+//! from it (Jacobian and LU evaluated at the start of the interval, `dy = f(t, y)` with the
+//! interval's inputs) and stepped to the end of the interval exactly (diffsol's stop time),
+//! then dropped. A fresh run and a run restored from a saved `IntegratorState` therefore take
+//! the same path to the last bit. The price is one Jacobian + LU per communication step,
+//! measured in the benchmark of `relief_damper`.
+//!
+//! # Inputs
+//! Time-varying inputs (FMI inputs with their derivatives) are held in the system itself
+//! ([`StiffIntegrator::system_mut`]) and may change between calls; within one call the system
+//! must be a smooth function of `(t, y)`.
+//!
+//! # Failures
+//! Step-size underflow, too many steps, Newton non-convergence and any state that
+//! [`StiffSystem::check_state`] rejects are returned as [`PhysicsError`] naming the time and
+//! the state values.
+#![allow(non_snake_case)]
+
+use super::error::{PResult, PhysicsError, require_positive};
+use diffsol::{
+    ConstantOp, MatrixCommon, NalgebraContext, NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp,
+    NonLinearOpJacobian, OdeBuilder, OdeEquations, OdeEquationsRef, OdeSolverMethod,
+    OdeSolverProblem, OdeSolverState, OdeSolverStopReason, Op, ParameterisedOp, RkState, Tableau,
+    UnitCallable, Vector, VectorCommon, ode_solver::state::StateCommon,
+};
+use serde::{Deserialize, Serialize};
+
+type M = NalgebraMat<f64>;
+type V = NalgebraVec<f64>;
+
+/// A stiff ODE `dy/dt = f(t, y)` with an analytic Jacobian.
+pub trait StiffSystem: Clone {
+    /// Number of states.
+    fn n_states(&self) -> usize;
+    /// `dy = f(t, y)`. Must be finite for every state the solver may try; report physically
+    /// impossible states through [`Self::check_state`] rather than by returning NaN.
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]);
+    /// The Jacobian `df/dy`, written column-major into `jac` (`jac[i + n * j] = df_i/dy_j`),
+    /// which arrives zero-filled.
+    fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]);
+    /// Called after every accepted internal step: an error stops the integration and is
+    /// returned by [`StiffIntegrator::advance`] (e.g. a collapsed gas volume).
+    fn check_state(&self, _t: f64, _y: &[f64]) -> PResult<()> {
+        Ok(())
+    }
+}
+
+/// Which diffsol SDIRK tableau to use (see the module doc for the choice).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum StiffMethod {
+    /// TR-BDF2 (order 2, 2 implicit stages): the default.
+    TrBdf2,
+    /// ESDIRK3(4) (order 3, 3 implicit stages).
+    Esdirk34,
+}
+
+/// Tolerances and limits of the integrator.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StiffOptions {
+    /// Relative tolerance (the FMI `tolerance`).
+    pub rtol: f64,
+    /// Nominal magnitude of each state: the absolute tolerance is `rtol * nominal[i]`.
+    pub nominal: Vec<f64>,
+    /// First trial step size (s), used at the start and after a restore with `h = 0`.
+    pub h_initial: f64,
+    /// Smallest admissible step size (s); below it the integration fails.
+    pub h_min: f64,
+    /// Largest number of internal steps per call of `advance`.
+    pub max_steps_per_advance: usize,
+    /// Tableau.
+    pub method: StiffMethod,
+}
+
+impl StiffOptions {
+    /// `rtol` with per-state nominal scales, TR-BDF2, `h_initial = 1e-5 s`, `h_min = 1e-14 s`.
+    pub fn new(rtol: f64, nominal: Vec<f64>) -> Self {
+        StiffOptions {
+            rtol,
+            nominal,
+            h_initial: 1e-5,
+            h_min: 1e-14,
+            max_steps_per_advance: 100_000,
+            method: StiffMethod::TrBdf2,
+        }
+    }
+
+    /// Check the options for a system of `n` states.
+    pub fn validate(&self, n: usize) -> PResult<()> {
+        require_positive("rtol", self.rtol)?;
+        if self.rtol >= 1.0 {
+            return Err(PhysicsError(format!("rtol = {}: must be < 1", self.rtol)));
+        }
+        if self.nominal.len() != n {
+            return Err(PhysicsError(format!(
+                "nominal: {} scales given for {n} states",
+                self.nominal.len()
+            )));
+        }
+        for (i, &s) in self.nominal.iter().enumerate() {
+            require_positive(&format!("nominal[{i}]"), s)?;
+        }
+        require_positive("h_initial", self.h_initial)?;
+        require_positive("h_min", self.h_min)?;
+        if self.max_steps_per_advance == 0 {
+            return Err(PhysicsError("max_steps_per_advance = 0: must be >= 1".into()));
+        }
+        Ok(())
+    }
+}
+
+/// Everything needed to continue an integration bit-identically.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IntegratorState {
+    /// Time (s).
+    pub t: f64,
+    /// State vector.
+    pub y: Vec<f64>,
+    /// Step size to try first in the next call (s); 0 means `h_initial`.
+    pub h: f64,
+    /// Accepted internal steps so far (statistics only).
+    pub n_steps: u64,
+}
+
+/// diffsol equations wrapping a [`StiffSystem`].
+struct SystemEqn<S: StiffSystem> {
+    system: S,
+    n: usize,
+    ctx: NalgebraContext,
+    y0: Vec<f64>,
+}
+
+struct SystemRhs<'a, S: StiffSystem>(&'a SystemEqn<S>);
+struct SystemInit<'a, S: StiffSystem>(&'a SystemEqn<S>);
+
+macro_rules! impl_op {
+    ($name:ident) => {
+        impl<S: StiffSystem> Op for $name<'_, S> {
+            type M = M;
+            type V = V;
+            type T = f64;
+            type C = NalgebraContext;
+            fn nstates(&self) -> usize {
+                self.0.n
+            }
+            fn nout(&self) -> usize {
+                self.0.n
+            }
+            fn nparams(&self) -> usize {
+                0
+            }
+            fn context(&self) -> &Self::C {
+                &self.0.ctx
+            }
+        }
+    };
+}
+impl_op!(SystemRhs);
+impl_op!(SystemInit);
+
+impl<S: StiffSystem> Op for SystemEqn<S> {
+    type M = M;
+    type V = V;
+    type T = f64;
+    type C = NalgebraContext;
+    fn nstates(&self) -> usize {
+        self.n
+    }
+    fn nout(&self) -> usize {
+        self.n
+    }
+    fn nparams(&self) -> usize {
+        0
+    }
+    fn context(&self) -> &Self::C {
+        &self.ctx
+    }
+}
+
+impl<S: StiffSystem> NonLinearOp for SystemRhs<'_, S> {
+    fn call_inplace(&self, x: &V, t: f64, y: &mut V) {
+        let x = x.inner().as_slice();
+        self.0.system.rhs(t, x, y.inner_mut().as_mut_slice());
+    }
+}
+
+impl<S: StiffSystem> NonLinearOpJacobian for SystemRhs<'_, S> {
+    fn jac_mul_inplace(&self, x: &V, t: f64, v: &V, y: &mut V) {
+        // J v from the dense Jacobian; diffsol only calls this outside the Newton loop.
+        let n = self.0.n;
+        let mut jac = vec![0.0; n * n];
+        self.0.system.jacobian(t, x.inner().as_slice(), &mut jac);
+        let v = v.inner().as_slice();
+        let y = y.inner_mut().as_mut_slice();
+        for i in 0..n {
+            y[i] = (0..n).map(|j| jac[i + n * j] * v[j]).sum();
+        }
+    }
+    fn jacobian_inplace(&self, x: &V, t: f64, y: &mut M) {
+        let data = y.inner_mut().as_mut_slice();
+        data.fill(0.0);
+        self.0.system.jacobian(t, x.inner().as_slice(), data);
+    }
+}
+
+impl<S: StiffSystem> ConstantOp for SystemInit<'_, S> {
+    fn call_inplace(&self, _t: f64, y: &mut V) {
+        y.inner_mut().as_mut_slice().copy_from_slice(&self.0.y0);
+    }
+}
+
+impl<'a, S: StiffSystem> OdeEquationsRef<'a> for SystemEqn<S> {
+    type Rhs = SystemRhs<'a, S>;
+    type Init = SystemInit<'a, S>;
+    type Mass = ParameterisedOp<'a, UnitCallable<M>>;
+    type Root = ParameterisedOp<'a, UnitCallable<M>>;
+    type Out = ParameterisedOp<'a, UnitCallable<M>>;
+    type Reset = ParameterisedOp<'a, UnitCallable<M>>;
+}
+
+impl<S: StiffSystem> OdeEquations for SystemEqn<S> {
+    fn rhs(&self) -> SystemRhs<'_, S> {
+        SystemRhs(self)
+    }
+    fn mass(&self) -> Option<<Self as OdeEquationsRef<'_>>::Mass> {
+        None
+    }
+    fn init(&self) -> SystemInit<'_, S> {
+        SystemInit(self)
+    }
+    fn set_params(&mut self, _p: &V) {}
+    fn get_params(&self, _p: &mut V) {}
+}
+
+/// A stiff integrator that owns its system and advances it interval by interval.
+pub struct StiffIntegrator<S: StiffSystem> {
+    problem: OdeSolverProblem<SystemEqn<S>>,
+    tableau: Tableau<f64>,
+    options: StiffOptions,
+    state: IntegratorState,
+}
+
+impl<S: StiffSystem> Clone for StiffIntegrator<S> {
+    fn clone(&self) -> Self {
+        // The problem holds no solver state: rebuilding it from the same system and options
+        // gives an integrator that continues bit-identically.
+        let mut c = Self::new(self.problem.eqn.system.clone(), self.state.t, &self.state.y, self.options.clone())
+            .expect("options and state were valid when this integrator was built");
+        c.state = self.state.clone();
+        c
+    }
+}
+
+fn tableau_of(method: StiffMethod) -> Tableau<f64> {
+    match method {
+        StiffMethod::TrBdf2 => Tableau::<f64>::tr_bdf2(NalgebraContext::default()),
+        StiffMethod::Esdirk34 => Tableau::<f64>::esdirk34(NalgebraContext::default()),
+    }
+}
+
+fn format_state(y: &[f64]) -> String {
+    let items: Vec<String> = y.iter().map(|v| format!("{v:.6e}")).collect();
+    format!("[{}]", items.join(", "))
+}
+
+impl<S: StiffSystem> StiffIntegrator<S> {
+    /// An integrator at time `t0` and state `y0`.
+    pub fn new(system: S, t0: f64, y0: &[f64], options: StiffOptions) -> PResult<Self> {
+        let n = system.n_states();
+        options.validate(n)?;
+        if y0.len() != n {
+            return Err(PhysicsError(format!("y0: {} values given for {n} states", y0.len())));
+        }
+        if !t0.is_finite() || y0.iter().any(|v| !v.is_finite()) {
+            return Err(PhysicsError(format!("t0 = {t0}, y0 = {}: must be finite", format_state(y0))));
+        }
+        let atol: Vec<f64> = options.nominal.iter().map(|s| s * options.rtol).collect();
+        let eqn = SystemEqn { system, n, ctx: NalgebraContext::default(), y0: y0.to_vec() };
+        let mut builder = OdeBuilder::<M>::new().t0(t0).h0(options.h_initial).rtol(options.rtol).atol(atol);
+        let _ = &mut builder;
+        let mut problem = builder
+            .build_from_eqn(eqn)
+            .map_err(|e| PhysicsError(format!("stiff integrator setup failed: {e}")))?;
+        problem.ode_options.min_timestep = options.h_min;
+        problem.ode_options.max_number_timesteps = options.max_steps_per_advance;
+        Ok(StiffIntegrator {
+            problem,
+            tableau: tableau_of(options.method),
+            state: IntegratorState { t: t0, y: y0.to_vec(), h: 0.0, n_steps: 0 },
+            options,
+        })
+    }
+
+    /// The system (read access, e.g. to evaluate outputs at the current state).
+    pub fn system(&self) -> &S {
+        &self.problem.eqn.system
+    }
+
+    /// Mutable access to the system, e.g. to set the inputs of the next interval.
+    pub fn system_mut(&mut self) -> &mut S {
+        &mut self.problem.eqn.system
+    }
+
+    /// Current time (s).
+    pub fn t(&self) -> f64 {
+        self.state.t
+    }
+
+    /// Current state vector.
+    pub fn y(&self) -> &[f64] {
+        &self.state.y
+    }
+
+    /// The options the integrator was built with.
+    pub fn options(&self) -> &StiffOptions {
+        &self.options
+    }
+
+    /// Snapshot for save/restore (serializable, bit-exact).
+    pub fn state(&self) -> &IntegratorState {
+        &self.state
+    }
+
+    /// Restore a snapshot taken with [`Self::state`]; the integration continues exactly as
+    /// from the moment the snapshot was taken.
+    pub fn set_state(&mut self, state: IntegratorState) -> PResult<()> {
+        let n = self.problem.eqn.n;
+        if state.y.len() != n {
+            return Err(PhysicsError(format!("IntegratorState.y: {} values for {n} states", state.y.len())));
+        }
+        if !state.t.is_finite() || !state.h.is_finite() || state.h < 0.0 || state.y.iter().any(|v| !v.is_finite()) {
+            return Err(PhysicsError(format!(
+                "IntegratorState t = {}, h = {}, y = {}: must be finite (h >= 0)",
+                state.t,
+                state.h,
+                format_state(&state.y)
+            )));
+        }
+        self.state = state;
+        Ok(())
+    }
+
+    /// Overwrite the state vector at the current time (e.g. re-initialization); the next
+    /// step starts from `h_initial`.
+    pub fn reset_y(&mut self, y: &[f64]) -> PResult<()> {
+        let st = IntegratorState { t: self.state.t, y: y.to_vec(), h: 0.0, n_steps: self.state.n_steps };
+        self.set_state(st)
+    }
+
+    /// Advance from the current time to `t_end` (> current time), stopping exactly there.
+    pub fn advance(&mut self, t_end: f64) -> PResult<()> {
+        let t0 = self.state.t;
+        if !(t_end.is_finite() && t_end > t0) {
+            return Err(PhysicsError(format!("t_end = {t_end}: must be finite and > t = {t0}")));
+        }
+        let n = self.problem.eqn.n;
+        let ctx = NalgebraContext::default();
+        let y = V::from_slice(&self.state.y, ctx);
+        let mut dy = V::zeros(n, ctx);
+        self.problem.eqn.system.rhs(t0, &self.state.y, dy.inner_mut().as_mut_slice());
+        if dy.inner().iter().any(|v| !v.is_finite()) {
+            return Err(PhysicsError(format!(
+                "t = {t0} s: the right-hand side is not finite at y = {}",
+                format_state(&self.state.y)
+            )));
+        }
+        let empty = || V::zeros(0, ctx);
+        let h_try = if self.state.h > 0.0 { self.state.h } else { self.options.h_initial };
+        let h = h_try.min(t_end - t0);
+        let common = StateCommon {
+            y,
+            dy,
+            g: empty(),
+            dg: empty(),
+            s: empty(),
+            ds: empty(),
+            sg: empty(),
+            dsg: empty(),
+            t: t0,
+            h,
+        };
+        let rk_state: RkState<V> = RkState::new_from_common(common);
+        let fail = |what: String, t: f64, y: &[f64]| {
+            PhysicsError(format!("stiff integration failed at t = {t} s (interval {t0} -> {t_end}): {what}; y = {}", format_state(y)))
+        };
+        let mut solver = self
+            .problem
+            .sdirk_solver::<NalgebraLU<f64>, M>(rk_state, self.tableau.clone())
+            .map_err(|e| fail(e.to_string(), t0, &self.state.y))?;
+        solver.set_stop_time(t_end).map_err(|e| fail(e.to_string(), t0, &self.state.y))?;
+        let mut steps = 0u64;
+        loop {
+            let reason = solver.step();
+            let st = solver.state();
+            let (t_now, y_now) = (st.t, st.y.inner().as_slice());
+            match reason {
+                Err(e) => return Err(fail(e.to_string(), t_now, y_now)),
+                Ok(r) => {
+                    steps += 1;
+                    self.problem.eqn.system.check_state(t_now, y_now)?;
+                    if let OdeSolverStopReason::TstopReached = r {
+                        break;
+                    }
+                }
+            }
+        }
+        let st = solver.state();
+        let y_end = st.y.inner().as_slice().to_vec();
+        // After a step truncated to hit t_end, diffsol proposes a step scaled from the short
+        // one; keep the larger of that and the step tried at the start of the interval so the
+        // next interval does not start needlessly small (deterministic either way).
+        let h_next = if st.h > 0.0 { st.h.max(h_try.min(t_end - t0)) } else { h_try };
+        self.state = IntegratorState { t: t_end, y: y_end, h: h_next, n_steps: self.state.n_steps + steps };
+        Ok(())
+    }
+}
+
+/// Fill `jac` (column-major, `n x n`) by forward differences of `rhs`: for tests of analytic
+/// Jacobians. `rel_step` is the relative perturbation, `scale[j]` the minimum perturbation.
+pub fn finite_difference_jacobian<S: StiffSystem>(sys: &S, t: f64, y: &[f64], scale: &[f64], rel_step: f64) -> Vec<f64> {
+    let n = y.len();
+    let mut jac = vec![0.0; n * n];
+    let mut f_plus = vec![0.0; n];
+    let mut f_minus = vec![0.0; n];
+    let mut yp = y.to_vec();
+    for j in 0..n {
+        let dh = rel_step * y[j].abs().max(scale[j]);
+        yp[j] = y[j] + dh;
+        sys.rhs(t, &yp, &mut f_plus);
+        yp[j] = y[j] - dh;
+        sys.rhs(t, &yp, &mut f_minus);
+        yp[j] = y[j];
+        for i in 0..n {
+            jac[i + n * j] = (f_plus[i] - f_minus[i]) / (2.0 * dh);
+        }
+    }
+    jac
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Prothero-Robinson: y' = lambda (y - g(t)) + g'(t), exact solution y = g(t) for
+    /// y(0) = g(0), stiff for lambda << 0. Two uncoupled components with different lambdas.
+    #[derive(Clone)]
+    struct ProtheroRobinson {
+        lambda: [f64; 2],
+    }
+    impl StiffSystem for ProtheroRobinson {
+        fn n_states(&self) -> usize {
+            2
+        }
+        fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+            for i in 0..2 {
+                dy[i] = self.lambda[i] * (y[i] - t.sin()) + t.cos();
+            }
+        }
+        fn jacobian(&self, _t: f64, _y: &[f64], jac: &mut [f64]) {
+            jac[0] = self.lambda[0];
+            jac[3] = self.lambda[1];
+        }
+    }
+
+    fn run_pr(rtol: f64) -> (f64, IntegratorState) {
+        let sys = ProtheroRobinson { lambda: [-1e6, -10.0] };
+        let mut integ = StiffIntegrator::new(sys, 0.0, &[0.0, 0.0], StiffOptions::new(rtol, vec![1.0, 1.0])).unwrap();
+        let mut err: f64 = 0.0;
+        for k in 1..=200 {
+            let t = k as f64 * 0.01;
+            integ.advance(t).unwrap();
+            err = err.max((integ.y()[0] - t.sin()).abs()).max((integ.y()[1] - t.sin()).abs());
+        }
+        (err, integ.state().clone())
+    }
+
+    #[test]
+    fn stiff_linear_problem_is_accurate_and_error_falls_with_tolerance() {
+        let (e4, st) = run_pr(1e-4);
+        let (e7, _) = run_pr(1e-7);
+        assert!((st.t - 2.0).abs() < 1e-15, "stops exactly at the communication point: {}", st.t);
+        assert!(e4 < 1e-3, "error at rtol 1e-4: {e4}");
+        assert!(e7 < 1e-6, "error at rtol 1e-7: {e7}");
+        assert!(e7 < e4 / 10.0, "error falls with tolerance: {e4} -> {e7}");
+    }
+
+    #[test]
+    fn restored_run_is_bit_identical_to_fresh_run() {
+        let sys = ProtheroRobinson { lambda: [-1e5, -3.0] };
+        let opts = StiffOptions::new(1e-5, vec![1.0, 1.0]);
+        let mut a = StiffIntegrator::new(sys.clone(), 0.0, &[0.0, 0.0], opts.clone()).unwrap();
+        for k in 1..=50 {
+            a.advance(k as f64 * 1e-3).unwrap();
+        }
+        let saved = a.state().clone();
+        let mut b = StiffIntegrator::new(sys, 0.0, &[0.0, 0.0], opts).unwrap();
+        b.set_state(saved).unwrap();
+        let mut c = a.clone();
+        for k in 51..=100 {
+            let t = k as f64 * 1e-3;
+            a.advance(t).unwrap();
+            b.advance(t).unwrap();
+            c.advance(t).unwrap();
+        }
+        assert_eq!(a.state(), b.state());
+        assert_eq!(a.state(), c.state());
+    }
+
+    /// y' = y^2, y(0) = 1 blows up at t = 1: the integrator must return an error naming the
+    /// time, not panic or return NaN.
+    #[derive(Clone)]
+    struct BlowUp;
+    impl StiffSystem for BlowUp {
+        fn n_states(&self) -> usize {
+            1
+        }
+        fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+            dy[0] = y[0] * y[0];
+        }
+        fn jacobian(&self, _t: f64, y: &[f64], jac: &mut [f64]) {
+            jac[0] = 2.0 * y[0];
+        }
+        fn check_state(&self, t: f64, y: &[f64]) -> PResult<()> {
+            if y[0] > 1e8 { Err(PhysicsError(format!("y = {} at t = {t}: exceeds 1e8", y[0]))) } else { Ok(()) }
+        }
+    }
+
+    #[test]
+    fn failure_returns_error_naming_time_and_values() {
+        let mut integ = StiffIntegrator::new(BlowUp, 0.0, &[1.0], StiffOptions::new(1e-6, vec![1.0])).unwrap();
+        let err = integ.advance(2.0).unwrap_err();
+        assert!(err.0.contains("t = 0.99") || err.0.contains("t = 1"), "{err}");
+        assert!(err.0.contains("y ="), "{err}");
+    }
+
+    #[test]
+    fn bad_options_are_rejected_with_names() {
+        let e = StiffIntegrator::new(BlowUp, 0.0, &[1.0], StiffOptions::new(0.0, vec![1.0])).err().unwrap();
+        assert!(e.0.contains("rtol"), "{e}");
+        let e = StiffIntegrator::new(BlowUp, 0.0, &[1.0], StiffOptions::new(1e-4, vec![-1.0])).err().unwrap();
+        assert!(e.0.contains("nominal[0]"), "{e}");
+        let mut ok = StiffIntegrator::new(BlowUp, 0.0, &[1.0], StiffOptions::new(1e-4, vec![1.0])).unwrap();
+        assert!(ok.advance(0.0).unwrap_err().0.contains("t_end"));
+    }
+}
