@@ -860,18 +860,45 @@ impl HydroStruts {
         self.model.state_names()
     }
 
-    /// Suggested absolute tolerances per state for an error-controlled solver
-    /// (1 Pa, 1e-10 m^3, 1e-8 m, 1e-6 m/s).
-    pub fn absolute_tolerances(&self) -> Vec<f64> {
+    /// Nominal magnitude of each state (1e6 Pa, 1e-4 m^3, 1e-2 m, 1 m/s), for the
+    /// per-state absolute tolerance `rtol * nominal` of `stiff::StiffOptions`.
+    pub fn nominal_magnitudes(&self) -> Vec<f64> {
         self.state_names()
             .iter()
             .map(|n| match n.as_bytes()[0] {
-                b'p' => 1.0,
-                b'V' => 1e-10,
-                _ if n.starts_with("ydot") => 1e-6,
-                _ => 1e-8,
+                b'p' => 1e6,
+                b'V' => 1e-4,
+                _ if n.starts_with("ydot") => 1.0,
+                _ => 1e-2,
             })
             .collect()
+    }
+
+    /// `Ok` if `y` and `u` are a physically possible state (finite, gas volumes and chamber
+    /// volumes positive); the error names the variable. Pairs with [`Self::rhs_total_into`].
+    pub fn check_state(&self, y: &[f64], u: &StrutInputs) -> PResult<()> {
+        self.outputs(y, u).map(|_| ())
+    }
+
+    /// Never-failing right-hand side for a solver that must get finite values at trial
+    /// states (stiff.rs): equal to [`Self::rhs_into`] on physically possible states; beyond
+    /// them the gas volumes are clamped to `1e-3 V_0` and the chamber volumes to `1e-3` of
+    /// their static value (huge but finite restoring derivatives). Impossible states must be
+    /// reported through [`Self::check_state`]. Wrong slice lengths leave `dy` untouched.
+    pub fn rhs_total_into(&self, _t: f64, y: &[f64], u: &StrutInputs, dy: &mut [f64]) {
+        if y.len() == self.state_len() && dy.len() == y.len() {
+            self.rhs_impl(y, u, dy, false).ok();
+        }
+    }
+
+    /// Never-failing analytic Jacobian written column-major (`jac[i + n j] = d f_i / d y_j`,
+    /// `jac` zero-filled on entry), with the clamping of [`Self::rhs_total_into`].
+    pub fn jacobian_into(&self, _t: f64, y: &[f64], u: &StrutInputs, jac: &mut [f64]) {
+        let n = y.len();
+        if n == self.state_len() && jac.len() == n * n {
+            self.jacobian_impl(y, u, false, |i, j, v| jac[i + n * j] = v)
+                .ok();
+        }
     }
 
     /// State at static equilibrium (all inputs zero): `V_23 = 0`; in the compliant
@@ -973,14 +1000,20 @@ impl HydroStruts {
                 y.len()
             )));
         }
+        self.rhs_impl(y, u, dy, true)
+    }
+
+    fn rhs_impl(&self, y: &[f64], u: &StrutInputs, dy: &mut [f64], strict: bool) -> PResult<()> {
         if !self.model.is_compliant() {
-            // the kinematic flows need no pressure, but a collapsed gas volume is still an error
-            self.incompressible_pressures(y, u)?;
+            if strict {
+                // the kinematic flows need no pressure, but a collapsed gas volume is an error
+                self.incompressible_pressures(y, u)?;
+            }
             let (_, Q_23, _) = self.incompressible_flows(u);
             dy.copy_from_slice(&Q_23);
             return Ok(());
         }
-        let ev = self.evaluate_compliant(y, u)?;
+        let ev = self.evaluate_compliant(y, u, strict)?;
         let n = self.model.per_side();
         for s in 0..2 {
             let o = s * n;
@@ -1006,12 +1039,23 @@ impl HydroStruts {
     /// derivatives are the kinematic flows).
     pub fn jacobian(&self, _t: f64, y: &[f64], u: &StrutInputs) -> PResult<DMatrix<f64>> {
         self.check_inputs(y, u)?;
-        let n_y = y.len();
-        let mut J = DMatrix::zeros(n_y, n_y);
+        let mut J = DMatrix::zeros(y.len(), y.len());
+        self.jacobian_impl(y, u, true, |i, j, v| J[(i, j)] = v)?;
+        Ok(J)
+    }
+
+    /// Writes the non-zero entries `(i, j, d f_i / d y_j)` through `set`.
+    fn jacobian_impl(
+        &self,
+        y: &[f64],
+        u: &StrutInputs,
+        strict: bool,
+        mut set: impl FnMut(usize, usize, f64),
+    ) -> PResult<()> {
         if !self.model.is_compliant() {
-            return Ok(J);
+            return Ok(());
         }
-        let ev = self.evaluate_compliant(y, u)?;
+        let ev = self.evaluate_compliant(y, u, strict)?;
         let beta = self.params.beta_e;
         let G = pipe_conductance(self.params.D, self.params.mu, self.params.L);
         let n = self.model.per_side();
@@ -1022,30 +1066,34 @@ impl HydroStruts {
             let (i1, i2, iV, iy, iv) = (s * n, s * n + 1, s * n + 2, s * n + 3, s * n + 4);
             let (o1, o2) = ((1 - s) * n, (1 - s) * n + 1);
             // (6.115)/(6.116): dp_1 = beta/V_1 (G (p_2o - p_1) + (A_c - A_r) zdot)
-            J[(i1, i1)] = -beta * G / e.V_1;
-            J[(i1, o2)] = beta * G / e.V_1;
+            set(i1, i1, -beta * G / e.V_1);
+            set(i1, o2, beta * G / e.V_1);
             // (6.117)/(6.118): dp_2 = -beta/V_2 N, N = Q_23 + G (p_2 - p_1o) + A_c zdot
-            J[(i2, i2)] = -beta / e.V_2 * (e.dQ_dp23 + G);
-            J[(i2, o1)] = beta * G / e.V_2;
-            J[(i2, iV)] = beta / e.V_2 * e.dQ_dp23 * e.dp3_dV23;
+            set(i2, i2, -beta / e.V_2 * (e.dQ_dp23 + G));
+            set(i2, o1, beta * G / e.V_2);
+            set(i2, iV, beta / e.V_2 * e.dQ_dp23 * e.dp3_dV23);
             // (6.121)/(6.122): dV_23 = Q_or + Q_re
-            J[(iV, i2)] = e.dQ_dp23;
-            J[(iV, iV)] = -e.dQ_dp23 * e.dp3_dV23;
+            set(iV, i2, e.dQ_dp23);
+            set(iV, iV, -e.dQ_dp23 * e.dp3_dV23);
             if spools {
                 let N = e.Q_23 + e.Q_pipe_out + side.A_c * self.input_rate(u, s);
-                J[(i2, iy)] = -beta / e.V_2 * e.dQ_dy + beta * N / (e.V_2 * e.V_2) * 2.0 * side.a_r;
-                J[(i2, iv)] = -beta / e.V_2 * 2.0 * side.a_r;
-                J[(iV, iy)] = e.dQ_dy;
-                J[(iV, iv)] = 2.0 * side.a_r;
-                J[(iy, iv)] = 1.0;
+                set(
+                    i2,
+                    iy,
+                    -beta / e.V_2 * e.dQ_dy + beta * N / (e.V_2 * e.V_2) * 2.0 * side.a_r,
+                );
+                set(i2, iv, -beta / e.V_2 * 2.0 * side.a_r);
+                set(iV, iy, e.dQ_dy);
+                set(iV, iv, 2.0 * side.a_r);
+                set(iy, iv, 1.0);
                 // (6.129)-(6.132)
-                J[(iv, i2)] = side.a_r / side.m_r;
-                J[(iv, iV)] = -side.a_r * e.dp3_dV23 / side.m_r;
-                J[(iv, iy)] = -(side.k_r + e.dF_stop_dy) / side.m_r;
-                J[(iv, iv)] = -side.c_r / side.m_r;
+                set(iv, i2, side.a_r / side.m_r);
+                set(iv, iV, -side.a_r * e.dp3_dV23 / side.m_r);
+                set(iv, iy, -(side.k_r + e.dF_stop_dy) / side.m_r);
+                set(iv, iv, -side.c_r / side.m_r);
             }
         }
-        Ok(J)
+        Ok(())
     }
 
     /// Outputs (forces, pressures, spools, pipe flows, Reynolds check) for state `y`.
@@ -1054,7 +1102,7 @@ impl HydroStruts {
         let p_0 = [self.statics.p_0l, self.statics.p_0r];
         let (p_1, p_2, p_3, Q_23, Q_pipe, y_spool);
         if self.model.is_compliant() {
-            let ev = self.evaluate_compliant(y, u)?;
+            let ev = self.evaluate_compliant(y, u, true)?;
             p_1 = [ev[0].p_1, ev[1].p_1];
             p_2 = [ev[0].p_2, ev[1].p_2];
             p_3 = [ev[0].p_3, ev[1].p_3];
@@ -1205,7 +1253,14 @@ impl HydroStruts {
         })
     }
 
-    fn evaluate_compliant(&self, y: &[f64], u: &StrutInputs) -> PResult<[SideEval; 2]> {
+    /// `strict`: physically impossible volumes are errors; otherwise they are clamped
+    /// (see [`Self::rhs_total_into`]).
+    fn evaluate_compliant(
+        &self,
+        y: &[f64],
+        u: &StrutInputs,
+        strict: bool,
+    ) -> PResult<[SideEval; 2]> {
         let prm = &self.params;
         let n = self.model.per_side();
         let G = pipe_conductance(prm.D, prm.mu, prm.L);
@@ -1219,7 +1274,10 @@ impl HydroStruts {
             let e = &mut ev[s];
             e.p_1 = y[s * n];
             e.p_2 = y[s * n + 1];
-            let V_23 = y[s * n + 2];
+            let mut V_23 = y[s * n + 2];
+            if !strict {
+                V_23 = V_23.min((1.0 - 1e-3) * V_0[s]);
+            }
             if self.model.has_spools() {
                 e.y = y[s * n + 3];
                 e.ydot = y[s * n + 4];
@@ -1227,6 +1285,11 @@ impl HydroStruts {
             (e.p_3, e.dp3_dV23) = gas_pressure(p_0[s], V_0[s], V_23, prm.p_at, prm.gamma, c)?;
             let z = self.input_deflection(u, s);
             (e.V_1, e.V_2) = chamber_volumes(side, X_st[s], z, e.y);
+            if !strict {
+                let (V_1s, V_2s) = chamber_volumes(side, X_st[s], 0.0, 0.0);
+                e.V_1 = e.V_1.max(1e-3 * V_1s);
+                e.V_2 = e.V_2.max(1e-3 * V_2s);
+            }
             if e.V_1.is_nan() || e.V_1 <= 0.0 {
                 return Err(PhysicsError(format!(
                     "V_1{c} = {} m^3: chamber I emptied, strut at its extension stop (z_{c} = {z} m)",
@@ -1367,7 +1430,7 @@ mod tests {
         input: impl Fn(f64) -> StrutInputs,
     ) -> (Vec<f64>, StrutInputs) {
         let n = y.len();
-        let tol = st.absolute_tolerances();
+        let tol: Vec<f64> = st.nominal_magnitudes().iter().map(|m| 1e-6 * m).collect();
         let mut u = input(0.0);
         for k in 0..steps {
             let t = (k + 1) as f64 * dt;
@@ -1650,7 +1713,7 @@ mod tests {
                     }
                 }
                 let J = st.jacobian(0.0, &y, &u).unwrap();
-                let typical: Vec<f64> = st.absolute_tolerances().iter().map(|t| 1e5 * t).collect();
+                let typical: Vec<f64> = st.nominal_magnitudes().iter().map(|m| 0.1 * m).collect();
                 for j in 0..y.len() {
                     let h = 1e-6 * typical[j].max(y[j].abs());
                     let (mut yp, mut ym) = (y.clone(), y.clone());
@@ -1758,6 +1821,46 @@ mod tests {
             );
         }
         assert!(err[1] < err[0] / 5.0 && err[1] < 2e-3, "{err:?}");
+    }
+
+    #[test]
+    fn total_rhs_and_column_major_jacobian_agree_with_the_strict_ones_and_stay_finite() {
+        let mut rng = Lcg(23);
+        for model in ALL {
+            let st = struts(model);
+            let n = st.state_len();
+            for _ in 0..20 {
+                let (z_l, z_r) = (0.03 * rng.next(), 0.03 * rng.next());
+                let u = StrutInputs {
+                    z_l,
+                    z_r,
+                    zdot_l: 0.3 * rng.next(),
+                    zdot_r: 0.3 * rng.next(),
+                };
+                let y = st.quasi_static_state(z_l, z_r).unwrap();
+                let mut dy = vec![0.0; n];
+                st.rhs_total_into(0.0, &y, &u, &mut dy);
+                assert_eq!(dy, st.rhs(0.0, &y, &u).unwrap());
+                let mut jac = vec![0.0; n * n];
+                st.jacobian_into(0.0, &y, &u, &mut jac);
+                let J = st.jacobian(0.0, &y, &u).unwrap();
+                assert!((0..n).all(|i| (0..n).all(|j| jac[i + n * j] == J[(i, j)])));
+                assert!(st.check_state(&y, &u).is_ok());
+            }
+            // impossible trial states: finite values from the total versions, errors from check_state
+            let mut y = st.initial_state();
+            let iV = if model.is_compliant() { 2 } else { 0 };
+            y[iV] = 3.0 * st.statics.V_0l;
+            let u = StrutInputs {
+                z_l: if model.is_compliant() { 0.6 } else { 0.0 },
+                ..Default::default()
+            };
+            let (mut dy, mut jac) = (vec![0.0; n], vec![0.0; n * n]);
+            st.rhs_total_into(0.0, &y, &u, &mut dy);
+            st.jacobian_into(0.0, &y, &u, &mut jac);
+            assert!(dy.iter().chain(&jac).all(|v| v.is_finite()), "{model:?}");
+            assert!(st.check_state(&y, &u).is_err());
+        }
     }
 
     #[test]
@@ -2050,8 +2153,9 @@ mod tests {
     #[test]
     fn parameters_model_and_state_round_trip_bit_exactly() {
         let st = struts(SuspensionModel::TunableHigherOrder);
-        let json = serde_json::to_string(&st).unwrap();
-        let back: HydroStruts = serde_json::from_str(&json).unwrap();
+        // postcard is the crate's state-serialization format
+        let bytes = postcard::to_stdvec(&st).unwrap();
+        let back: HydroStruts = postcard::from_bytes(&bytes).unwrap();
         assert_eq!(back, st);
         let y: Vec<f64> = vec![
             1.0 / 3.0,
@@ -2065,7 +2169,7 @@ mod tests {
             8.0,
             9.0,
         ];
-        let y_back: Vec<f64> = serde_json::from_str(&serde_json::to_string(&y).unwrap()).unwrap();
+        let y_back: Vec<f64> = postcard::from_bytes(&postcard::to_stdvec(&y).unwrap()).unwrap();
         assert!(
             y.iter()
                 .zip(&y_back)

@@ -3,7 +3,9 @@
 //! bundled master and its monolithic reference all call these same functions.
 
 pub mod actuator;
+pub mod bodies;
 pub mod damper;
 pub mod error;
+pub mod hydropneumatic;
 pub mod road;
 pub mod tire;

@@ -37,7 +37,7 @@
 
 use super::error::{PResult, PhysicsError, require_positive};
 use diffsol::{
-    ConstantOp, MatrixCommon, NalgebraContext, NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp,
+    ConstantOp, Matrix, NalgebraContext, NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp,
     NonLinearOpJacobian, OdeBuilder, OdeEquations, OdeEquationsRef, OdeSolverMethod,
     OdeSolverProblem, OdeSolverState, OdeSolverStopReason, Op, ParameterisedOp, RkState, Tableau,
     UnitCallable, Vector, VectorCommon, ode_solver::state::StateCommon,
@@ -271,8 +271,8 @@ impl<S: StiffSystem> Clone for StiffIntegrator<S> {
 
 fn tableau_of(method: StiffMethod) -> Tableau<f64> {
     match method {
-        StiffMethod::TrBdf2 => Tableau::<f64>::tr_bdf2(NalgebraContext::default()),
-        StiffMethod::Esdirk34 => Tableau::<f64>::esdirk34(NalgebraContext::default()),
+        StiffMethod::TrBdf2 => Tableau::<f64>::tr_bdf2(),
+        StiffMethod::Esdirk34 => Tableau::<f64>::esdirk34(),
     }
 }
 

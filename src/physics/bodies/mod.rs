@@ -51,6 +51,10 @@ pub const ROUNDED_STEP_99_PERCENT: f64 = 6.638352067993817;
 // Generic exact discretization
 // ---------------------------------------------------------------------------------------------
 
+/// Largest 1-norm of the augmented matrix accepted by [`Discretization::new`]; far beyond any
+/// sensible co-simulation step (the stiffest default, the quarter car's `k_s / m_u`, gives ~450 h).
+const MAX_AUGMENTED_NORM: f64 = 1e12;
+
 /// `Phi`, `Gamma_0`, `Gamma_1` of one step size `h` (see the module doc).
 #[derive(Debug, Clone)]
 struct Discretization<const N: usize, const M: usize> {
@@ -69,6 +73,17 @@ impl<const N: usize, const M: usize> Discretization<N, M> {
         augmented.view_mut((0, N), (N, M)).copy_from(&(B * h));
         for j in 0..M {
             augmented[(N + j, N + M + j)] = h; // d(u)/ds = u1
+        }
+        // nalgebra's scaling-and-squaring loops ~log2(norm) times and never ends for an infinite
+        // norm: refuse absurd steps (or overflowed coefficients) before calling it.
+        let norm = augmented
+            .column_iter()
+            .map(|c| c.iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        if norm.is_nan() || norm > MAX_AUGMENTED_NORM {
+            return Err(PhysicsError::new(format!(
+                "h = {h} s: step size too large for this body (|A h| = {norm:e} > {MAX_AUGMENTED_NORM:e})"
+            )));
         }
         let e = augmented.exp();
         if e.iter().any(|v| !v.is_finite()) {

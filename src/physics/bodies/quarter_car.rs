@@ -43,7 +43,7 @@ impl QuarterCarParams {
     }
 }
 
-/// State of the quarter vehicle.
+/// State of the quarter vehicle; `x_s` is the thesis' `x` of (5.1), `x_u` that of (5.2).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct QuarterCarState {
     pub x_s: f64,

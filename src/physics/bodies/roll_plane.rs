@@ -24,7 +24,8 @@ pub struct RollPlaneParams {
     pub m_1: f64,
     /// Unsprung (beam axle) mass `m_2` (kg); 120 kg.
     pub m_2: f64,
-    /// Roll inertia of the sprung mass about the roll centre `I_1` (kg m^2); 2020 kg m^2.
+    /// Roll inertia of the sprung mass about the roll centre `I_1` (kg m^2); 2020 kg m^2. Used
+    /// in (6.2) as the thesis does, although (6.1)-(6.2) write bounce and roll about the cg.
     pub I_1: f64,
     /// Roll inertia of the axle `I_2` (kg m^2); 140 kg m^2.
     pub I_2: f64,
@@ -38,8 +39,8 @@ pub struct RollPlaneParams {
     pub h_2: f64,
     /// Acceleration of gravity `g` (m/s^2) in (6.136); standard gravity 9.80665 (not stated in the thesis).
     pub g: f64,
-    /// Steady lateral acceleration of the built-in turning maneuver `a_lat` (m/s^2). Default 0.5,
-    /// the case of Figs. 6.8, 6.9, 6.13, 6.14 (Figs. 6.10-6.12, 6.15 use 1.0). Set 0 for no turn.
+    /// Steady lateral acceleration of the built-in turning maneuver `a_lat` (m/s^2). Default 0: no
+    /// turn. Figs. 6.8, 6.9, 6.13, 6.14 use 0.5 and Figs. 6.10-6.12, 6.15 use 1.0.
     pub a_lat: f64,
     /// Onset time of the maneuver `t_turn` (s). Default 0 (Fig. 6.7 is lost).
     pub t_turn: f64,
@@ -62,7 +63,7 @@ impl Default for RollPlaneParams {
             l_wr: 1.25,
             h_2: 1.4,
             g: G_STANDARD,
-            a_lat: 0.5,
+            a_lat: 0.0,
             t_turn: 0.0,
             t_rise: 0.5,
         }
@@ -181,7 +182,8 @@ pub struct RollPlaneInputs {
     /// Left / right tire forces `f_tl = k_tl z_tl + c_tl zdot_tl`, `f_tr` (6.3, 6.4).
     pub f_tl: f64,
     pub f_tr: f64,
-    /// External lateral acceleration (m/s^2), added to the built-in maneuver.
+    /// External lateral acceleration (m/s^2), added to the built-in maneuver; positive toward
+    /// the right side (`+l_r`), i.e. the centripetal acceleration of a turn to the right.
     pub a_lat_in: f64,
 }
 
@@ -246,6 +248,9 @@ pub struct RollPlaneOutputs {
 /// exactly by the critically damped filter `a_man'' = lambda^2 (w - a_man) - 2 lambda a_man'`,
 /// `w = a_lat` for `t >= t_turn`, else 0, started at rest; it is part of the linear state, so a step
 /// is exact. The one step that contains `t_turn` is split there (two uncached sub-steps).
+/// Because the maneuver lives in the state, a run that starts after `t_turn` from a state at rest
+/// begins its turn at its start time; [`RollPlaneParams::maneuver_lateral_acceleration`] is the
+/// closed form for a run that starts before `t_turn`.
 #[derive(Debug, Clone)]
 pub struct RollPlaneBody {
     params: RollPlaneParams,
@@ -715,6 +720,7 @@ mod tests {
     #[test]
     fn roll_plane_state_restore_is_bit_exact() {
         let mut body = RollPlaneBody::new(RollPlaneParams {
+            a_lat: 0.5,
             t_turn: 0.0125,
             ..Default::default()
         })

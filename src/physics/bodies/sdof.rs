@@ -39,6 +39,11 @@ impl SdofParams {
 }
 
 /// State of the SDOF isolator: absolute displacement and velocity of the mass (from equilibrium).
+///
+/// The thesis' state (2.8)-(2.9) is `(z, xdot)` with the base velocity as input; the absolute
+/// `(x, xdot)` used here needs no base acceleration and lets a base velocity jump act through the
+/// spring and damper as it physically does. The base enters through `x_1` and `xdot_1`, which the
+/// FMI layer should keep consistent (rate of `x_1` = `xdot_1`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct SdofState {
     /// `x` (m)
@@ -409,12 +414,12 @@ mod tests {
                 .0
                 .starts_with("d(f_2)/dt")
         );
-        assert!(
-            body.step(&mut s, &SdofInputs::default(), &SdofInputs::default(), 0.0)
-                .unwrap_err()
-                .0
-                .starts_with("h")
-        );
+        let zero = SdofInputs::default();
+        for h in [0.0, -1.0, f64::NAN, 1e300] {
+            // 1e300 s must be refused before nalgebra's expm, which would loop forever on it.
+            let e = body.step(&mut s, &zero, &zero, h).unwrap_err();
+            assert!(e.0.starts_with("h"), "{e}");
+        }
         assert!(body.outputs(&s, &bad).is_err());
         assert_eq!(s, SdofState { x: 0.1, xdot: 0.0 });
     }

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The whole test suite: builds every FMU, runs the Rust tests of every crate, then the
+# cross-tool checks in Python (FMPy, libcosim, fmutool) against the built .fmu files.
+# Needs: a Rust toolchain, libclang (for the fmi crate's bindgen), python3 with venv.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+if [ ! -x .venv/bin/python ]; then
+  python3 -m venv .venv
+fi
+.venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
+
+cargo xtask fmus
+cargo build --release --quiet -p cosim
+cargo test --workspace --quiet
+.venv/bin/python -m pytest tests/python -q
