@@ -2,8 +2,10 @@
 //!
 //! [`FMUS`] lists every FMU of the product; the packager and the tests iterate over it.
 
+pub mod em_actuator;
 pub mod tire_road;
 
+pub use em_actuator::EmActuator;
 pub use tire_road::TireRoad;
 
 use crate::model::Model;
@@ -30,4 +32,7 @@ const fn entry<M: Model>(package: &'static str) -> FmuEntry {
 }
 
 /// Every FMU of the product.
-pub const FMUS: &[FmuEntry] = &[entry::<TireRoad>("fmu-tire-road")];
+pub const FMUS: &[FmuEntry] = &[
+    entry::<TireRoad>("fmu-tire-road"),
+    entry::<EmActuator>("fmu-em-actuator"),
+];

@@ -1,0 +1,2 @@
+//! The EmActuator FMU: see `suspension::components::EmActuator`.
+suspension::export_fmi2!(suspension::components::EmActuator);

@@ -1,0 +1,699 @@
+//! `EmActuator`: the electro-magnetic active force generator of the hybrid isolator (thesis
+//! ch. 2, eqs. 2.4-2.7, 2.15, 2.17, 2.18, 2.21, 2.22), driven by an external voltage or by the
+//! general control law built in. Physics: [`crate::physics::actuator`].
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::{Context, EnumType, Model, ModelError, ModelInfo};
+use crate::physics::actuator::{
+    ActuatorParams, ActuatorState, ControlMode, ControlSignals, IsolatorPlant, NormalizedDesign,
+    closed_loop_stability,
+};
+use crate::physics::error::require_non_negative;
+use crate::variables;
+
+pub static CONTROL_MODE: EnumType = EnumType {
+    name: "ControlMode",
+    description: "Source of the armature control voltage",
+    items: &[
+        ("external", "v = v_in"),
+        (
+            "general_law",
+            "v = k_1 x + k_2 xdot + k_3 xddot + k_4 z + k_5 zdot + k_6 zddot (2.15)",
+        ),
+    ],
+};
+
+variables! {
+    /// Variables of [`EmActuator`].
+    pub struct EmActuatorVars;
+    /// Value references of [`EmActuator`].
+    pub mod vr;
+    v_in: Real, input, 0.0, "V", "External control voltage, used when control_mode = external (2.7)";
+    x: Real, input, 0.0, "m", "Absolute displacement of the isolated mass from static equilibrium, up positive (2.15)";
+    xdot: Real, input, 0.0, "m/s", "Absolute velocity of the isolated mass (2.15)";
+    xddot: Real, input, 0.0, "m/s2", "Absolute acceleration of the isolated mass (2.15)";
+    z: Real, input, 0.0, "m", "Relative displacement z = x - x_1, extension positive (2.3, 2.15)";
+    zdot: Real, input, 0.0, "m/s", "Relative velocity (2.15); also drives the counter-emf e = -K_e zdot";
+    zddot: Real, input, 0.0, "m/s2", "Relative acceleration (2.15)";
+    f: Real, output(v_in, x, xdot, xddot, z, zdot, zddot), 0.0, "N", "Active force f_ca = K_a i_a, positive in tension: pulls the mass down and the base up (2.6, 2.1)";
+    i_a: Real, output(v_in, x, xdot, xddot, z, zdot, zddot), 0.0, "A", "Armature current, L di_a/dt + R i_a + e = v (2.7)";
+    v: Real, output(v_in, x, xdot, xddot, z, zdot, zddot), 0.0, "V", "Armature terminal voltage: the demanded voltage clamped to v_max, or R i_a + e while the current limit holds i_a";
+    P_el: Real, output(v_in, x, xdot, xddot, z, zdot, zddot), 0.0, "W", "Electrical power delivered by the amplifier, v i_a";
+    saturated: Boolean, output(v_in, x, xdot, xddot, z, zdot, zddot), 0, "", "True while the voltage limit v_max or the current limit i_max is active";
+    control_mode: Enumeration(&CONTROL_MODE), parameter, 1, "", "Control voltage: 1 external (v_in), 2 general control law (2.15)";
+    K_a: Real, parameter, 100.0, "N/A", "Force constant K_a = A_1 A_2 i_f (2.4-2.6); the thesis gives no value (our choice)";
+    R: Real, parameter, 1.0, "Ohm", "Armature resistance (2.7), > 0; the thesis gives no value (our choice)";
+    L: Real, parameter, 0.03824264635194588, "H", "Armature inductance (2.7), >= 0; 0 = ideal generator (tau = 0). Default: tau' = L w_n / R = 0.3 (section 2.5) on the Table 3.1 plant";
+    K_e: Real, parameter, 0.0, "V.s/m", "Counter-emf constant, e = -K_e zdot (K_e >= 0: a shorted coil damps; K_e = K_a for an ideal machine; 0 = neglected, as in the thesis)";
+    k_1: Real, parameter, 20.0, "V/m", "Absolute position gain (2.15); default nu_x = 0.5 (section 2.6.5)";
+    k_2: Real, parameter, 10.198039027185569, "V.s/m", "Absolute velocity gain (2.15); default zeta_x = 1 (section 2.6.5)";
+    k_3: Real, parameter, 0.0, "V.s2/m", "Absolute acceleration gain (2.15)";
+    k_4: Real, parameter, -20.0, "V/m", "Relative position gain (2.15); default nu_z = -0.5 (section 2.6.5)";
+    k_5: Real, parameter, 0.0, "V.s/m", "Relative velocity gain (2.15)";
+    k_6: Real, parameter, 0.0, "V.s2/m", "Relative acceleration gain (2.15)";
+    v_max: Real, parameter, 0.0, "V", "Amplifier voltage limit |v| <= v_max; 0 = none (thesis)";
+    i_max: Real, parameter, 0.0, "A", "Amplifier current limit |i_a| <= i_max; 0 = none (thesis)";
+    m_plant: Real, parameter, 0.0, "kg", "Isolated mass m the loop is closed around, for the Routh-Hurwitz check (2.22) at initialization; 0 = unknown, no check";
+    k_plant: Real, parameter, 0.0, "N/m", "Passive stiffness k of that isolator (2.2), for the check (2.22); 0 = unknown, no check";
+    c_plant: Real, parameter, 0.0, "N.s/m", "Passive damping c of that isolator (2.2), for the check (2.22)";
+}
+
+/// The force generator: one state, the armature current.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct EmActuator {
+    v: EmActuatorVars,
+    p: ActuatorParams,
+    state: ActuatorState,
+}
+
+const DOC: &str = r#"
+<h2>Model</h2>
+<p>The electro-magnetic force generator of the hybrid isolator: a stator lumped with the base
+and an armature lumped with the mass, whose R-L circuit is driven by a control voltage.</p>
+<ul>
+<li>force: <code>f = f_ca = K_a i_a</code>, <code>K_a = A_1 A_2 i_f</code> (2.4)-(2.6), positive in
+tension (it enters the equation of motion (2.1) as <code>m xddot = -k z - c zdot - f_ca</code>);</li>
+<li>armature: <code>L di_a/dt + R i_a + e = v</code> (2.7), <code>i_a(0) = 0</code> (static equilibrium);</li>
+<li>control voltage: <code>v = v_in</code> (control_mode = external) or the general law
+<code>v = k_1 x + k_2 xdot + k_3 xddot + k_4 z + k_5 zdot + k_6 zddot</code> (2.15);</li>
+<li>counter-emf: <code>e = -K_e zdot</code>, <code>K_e &gt;= 0</code>, default 0 as in the thesis.</li>
+</ul>
+<h2>Counter-emf sign (deviation from the thesis)</h2>
+<p>The thesis neglects the counter-emf and leaves its sign open. Here <code>e = -K_e zdot</code>: with the
+tension-positive force the mechanical power delivered to the structure, <code>-f zdot</code>, equals the
+power <code>e i_a</code> absorbed by the emf when <code>K_e = K_a</code> (an ideal machine). With this sign a
+shorted coil (<code>v = 0</code>) is a damper, <code>f = (K_a K_e / R) zdot</code>, and the emf reduces the
+current whenever the generator does work on the structure. In the linear analysis it acts as extra
+relative-velocity feedback, <code>k_5 + K_e</code>.</p>
+<h2>Stepping</h2>
+<p>(2.7) is linear: each step is integrated exactly for inputs varying linearly over the step (their
+slopes from <code>fmi2SetRealInputDerivatives</code>; zero-order hold without them), so results for piecewise
+linear inputs do not depend on the communication step. <code>L = 0</code> is the ideal generator
+(<code>tau = 0</code>, (2.19)): <code>i_a = (v - e)/R</code> follows the inputs set at the current
+communication point algebraically. With acceleration feedback (<code>k_3</code>, <code>k_6</code>) that is an
+algebraic loop through the mass; a master without loop solving uses the acceleration of the previous
+communication point.</p>
+<h2>Limits</h2>
+<p><code>v_max</code> clamps the demanded voltage; the step is split where the linear demand crosses the limit.
+<code>i_max</code> is a current-limited amplifier: while the drive would push the current past the limit it
+holds <code>i_a = +-i_max</code> and applies <code>v = R i_a + e</code>. Entering the current limit is resolved
+to within one step. <code>saturated</code> is true while either limit is active; 0 disables a limit.</p>
+<h2>Direct feedthrough</h2>
+<p>The ModelStructure is static, so every output is declared to depend on every input: exact for
+<code>L = 0</code> and for <code>v</code>, <code>P_el</code> and <code>saturated</code>; conservative for
+<code>f</code> and <code>i_a</code> when <code>L &gt; 0</code>, where they depend on the state only.</p>
+<h2>Design from the normalized parameters</h2>
+<p>A design of (2.21), with <code>G_i = K_a k_i / R</code> (2.17) and <code>tau = L/R</code> (2.18), is realised for a
+chosen <code>K_a</code> and <code>R</code> by <code>L = R tau'/w_n</code>, <code>k_1 = nu_x k R/K_a</code>,
+<code>k_2 = 2 zeta_x sqrt(m k) R/K_a</code>, <code>k_3 = mu_x m R/K_a</code>, <code>k_4 = nu_z k R/K_a</code>,
+<code>k_5 = 2 zeta_z sqrt(m k) R/K_a</code>, <code>k_6 = mu_z m R/K_a</code>, <code>w_n = sqrt(k/m)</code>
+(Rust: <code>suspension::components::em_actuator::design_parameters</code>). The defaults are the section 2.6.5
+design (<code>tau' = 0.3</code>, <code>nu_x = 0.5</code>, <code>zeta_x = 1</code>, <code>nu_z = -0.5</code>) on the
+Table 3.1 mass and spring (65 kg, 4000 N/m) with <code>K_a = 100 N/A</code>, <code>R = 1 Ohm</code> (our choice);
+control_mode defaults to external, so set it to 2 to use them. When <code>m_plant</code> and <code>k_plant</code> are
+given, initialization checks the Routh-Hurwitz conditions (2.22) of the loop closed around that isolator
+(counter-emf included) and logs a warning naming the failed conditions.</p>
+"#;
+
+/// The FMU parameter values (variable name, value) that realise the normalized design
+/// `design` (2.21) on `plant` with the chosen force constant `K_a` and resistance `R`:
+/// `L = R tau'/w_n` (2.18), `k_i = R G_i / K_a` (2.17), and `m_plant`, `k_plant`, `c_plant`
+/// so that initialization checks (2.22). Set `control_mode = 2` as well to use the law.
+#[allow(non_snake_case)]
+pub fn design_parameters(
+    design: &NormalizedDesign,
+    plant: &IsolatorPlant,
+    K_a: f64,
+    R: f64,
+) -> Result<[(&'static str, f64); 12], ModelError> {
+    let p = design.to_params(plant, K_a, R)?;
+    Ok([
+        ("K_a", p.K_a),
+        ("R", p.R),
+        ("L", p.L),
+        ("k_1", p.k_1),
+        ("k_2", p.k_2),
+        ("k_3", p.k_3),
+        ("k_4", p.k_4),
+        ("k_5", p.k_5),
+        ("k_6", p.k_6),
+        ("m_plant", plant.m),
+        ("k_plant", plant.k),
+        ("c_plant", plant.c),
+    ])
+}
+
+impl EmActuator {
+    fn params(v: &EmActuatorVars) -> ActuatorParams {
+        ActuatorParams {
+            control_mode: if v.control_mode == 2 {
+                ControlMode::GeneralLaw
+            } else {
+                ControlMode::External
+            },
+            K_a: v.K_a,
+            R: v.R,
+            L: v.L,
+            K_e: v.K_e,
+            k_1: v.k_1,
+            k_2: v.k_2,
+            k_3: v.k_3,
+            k_4: v.k_4,
+            k_5: v.k_5,
+            k_6: v.k_6,
+            v_max: v.v_max,
+            i_max: v.i_max,
+        }
+    }
+
+    /// The control-law signals at the start of the step (`h = 0`) or, following the input
+    /// derivatives, at its end.
+    fn signals(&self, ctx: Option<&Context>) -> ControlSignals {
+        let v = &self.v;
+        let at = |u: f64, r: u32| ctx.map_or(u, |c| u + c.h * c.du(r));
+        ControlSignals {
+            v_ext: at(v.v_in, vr::v_in),
+            x: at(v.x, vr::x),
+            xdot: at(v.xdot, vr::xdot),
+            xddot: at(v.xddot, vr::xddot),
+            z: at(v.z, vr::z),
+            zdot: at(v.zdot, vr::zdot),
+            zddot: at(v.zddot, vr::zddot),
+        }
+    }
+}
+
+impl Model for EmActuator {
+    type Vars = EmActuatorVars;
+    const INFO: ModelInfo = ModelInfo {
+        identifier: "EmActuator",
+        description: "Electro-magnetic active force generator of H. Su (1990), ch. 2: armature R-L circuit, external voltage or general control law (2.15), optional voltage and current limits",
+        version: env!("CARGO_PKG_VERSION"),
+        documentation_html: DOC,
+        default_experiment: (0.0, 1.0, 1e-3, 1e-6),
+    };
+
+    fn new() -> Self {
+        let v = EmActuatorVars::default();
+        EmActuator {
+            p: Self::params(&v),
+            v,
+            state: ActuatorState::default(),
+        }
+    }
+
+    fn vars(&self) -> &EmActuatorVars {
+        &self.v
+    }
+
+    fn vars_mut(&mut self) -> &mut EmActuatorVars {
+        &mut self.v
+    }
+
+    fn initialize(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
+        let p = Self::params(&self.v);
+        p.validate()?;
+        let v = &self.v;
+        for (name, value) in [
+            ("m_plant", v.m_plant),
+            ("k_plant", v.k_plant),
+            ("c_plant", v.c_plant),
+        ] {
+            require_non_negative(name, value)?;
+        }
+        if v.m_plant > 0.0 && v.k_plant > 0.0 {
+            let plant = IsolatorPlant {
+                m: v.m_plant,
+                k: v.k_plant,
+                c: v.c_plant,
+            };
+            if let Err(e) = closed_loop_stability(&p, &plant) {
+                ctx.warn(&format!(
+                    "with m_plant = {} kg, k_plant = {} N/m, c_plant = {} N.s/m: {e}",
+                    plant.m, plant.k, plant.c
+                ));
+            }
+        }
+        if p.L == 0.0 && p.control_mode == ControlMode::GeneralLaw && (p.k_3 != 0.0 || p.k_6 != 0.0)
+        {
+            ctx.info("L = 0 with acceleration feedback (k_3, k_6): f depends algebraically on xddot, zddot, an algebraic loop through the mass");
+        }
+        self.p = p;
+        self.state = ActuatorState::default();
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, _t: f64) {
+        let (p, s) = (&self.p, self.signals(None));
+        let (v_demand, voltage_limited) = p.limited_voltage(p.demanded_voltage(&s));
+        let e = p.counter_emf(s.zdot);
+        let free_current = if p.L == 0.0 {
+            (v_demand - e) / p.R
+        } else {
+            self.state.i_a
+        };
+        let (i_a, current_limited) = p.limited_current(free_current);
+        // The current-limited amplifier holds i_a while the drive pushes past the limit.
+        let held = current_limited && (v_demand - e - p.R * i_a) * i_a >= 0.0;
+        let v = if held { p.R * i_a + e } else { v_demand };
+        if !(v.is_finite() && i_a.is_finite()) {
+            return; // overflowing inputs: outputs keep their last values, do_step reports it
+        }
+        let out = &mut self.v;
+        out.i_a = i_a;
+        out.f = p.force(i_a);
+        out.v = v;
+        out.P_el = v * i_a;
+        out.saturated = voltage_limited || current_limited;
+    }
+
+    fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
+        let (start, end) = (self.signals(None), self.signals(Some(ctx)));
+        self.state.advance(&self.p, ctx.h, &start, &end)?;
+        Ok(())
+    }
+
+    /// `di_a/dt = (v - e - R i_a)/L` from (2.7) (zero while the current limit holds, since
+    /// then `v = R i_a + e`), and `df/dt = K_a di_a/dt`; for `L > 0` only.
+    fn output_derivative(&self, r: u32, order: u32, _du: &[f64]) -> Option<f64> {
+        let p = &self.p;
+        if order != 1 || p.L == 0.0 {
+            return None;
+        }
+        let rate = (self.v.v - p.counter_emf(self.v.zdot) - p.R * self.v.i_a) / p.L;
+        match r {
+            vr::i_a => Some(rate),
+            vr::f => Some(p.K_a * rate),
+            _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Severity, Value, VarStore};
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a - b).abs() / b.abs().max(1e-300)
+    }
+
+    /// A model with the given parameters set, initialized; returns it with the log.
+    fn init(params: &[(&str, f64)]) -> Result<(EmActuator, Vec<(Severity, String)>), ModelError> {
+        let mut m = EmActuator::new();
+        for (name, value) in params {
+            let var = EmActuatorVars::VARS
+                .iter()
+                .find(|v| v.name == *name)
+                .unwrap();
+            let value = match var.kind {
+                crate::model::Kind::Real => Value::Real(*value),
+                _ => Value::Integer(*value as i32),
+            };
+            assert!(m.vars_mut().set(var.vr, value), "{name}");
+        }
+        let mut log = Vec::new();
+        let mut sink = |s: Severity, msg: &str| log.push((s, msg.to_string()));
+        let mut ctx = Context::new(0.0, 0.0, 1e-6, &[], &mut sink);
+        m.initialize(&mut ctx)?;
+        m.update_outputs(0.0);
+        Ok((m, log))
+    }
+
+    /// What the FMI layer does for one step: do_step with input slopes `du` (by value
+    /// reference), inputs moved along them, outputs recomputed.
+    fn step(m: &mut EmActuator, t: f64, h: f64, du: &[(u32, f64)]) -> Result<(), ModelError> {
+        let mut slopes = vec![0.0; EmActuatorVars::VARS.len()];
+        for &(r, d) in du {
+            slopes[r as usize] = d;
+        }
+        let mut sink = |_: Severity, _: &str| {};
+        let mut ctx = Context::new(t, h, 1e-6, &slopes, &mut sink);
+        m.do_step(&mut ctx)?;
+        for (r, d) in slopes.iter().enumerate() {
+            if let Some(Value::Real(u)) = m.vars().get(r as u32)
+                && *d != 0.0
+            {
+                m.vars_mut().set(r as u32, Value::Real(u + h * d));
+            }
+        }
+        m.update_outputs(t + h);
+        Ok(())
+    }
+
+    /// Run to `t_end` in steps of `h`, calling `check(t, model)` after every step.
+    fn run(
+        m: &mut EmActuator,
+        h: f64,
+        t_end: f64,
+        du: &[(u32, f64)],
+        mut check: impl FnMut(f64, &EmActuator),
+    ) {
+        let n = (t_end / h).round() as usize;
+        for k in 0..n {
+            step(m, k as f64 * h, h, du).unwrap();
+            check((k + 1) as f64 * h, m);
+        }
+    }
+
+    #[test]
+    fn defaults_are_the_physics_default_design() {
+        let d = ActuatorParams::default();
+        let m = EmActuator::new();
+        let p = EmActuator::params(m.vars());
+        assert_eq!(p.control_mode, ControlMode::External);
+        let law = ActuatorParams {
+            control_mode: ControlMode::GeneralLaw,
+            ..p
+        };
+        for (a, b) in [
+            (law.L, d.L),
+            (law.k_1, d.k_1),
+            (law.k_2, d.k_2),
+            (law.k_4, d.k_4),
+        ] {
+            assert!(rel(a, b) < 1e-15, "{a} vs {b}");
+        }
+        assert_eq!(
+            (
+                law.K_a, law.R, law.K_e, law.k_3, law.k_5, law.k_6, law.v_max, law.i_max
+            ),
+            (d.K_a, d.R, d.K_e, d.k_3, d.k_5, d.k_6, d.v_max, d.i_max)
+        );
+    }
+
+    #[test]
+    fn voltage_step_follows_the_exponential_at_any_step_size() {
+        let (big_r, l, volts) = (2.0, 0.05, 12.0);
+        for h in [1e-4, 1e-3, 0.01, 0.1] {
+            let (mut m, _) = init(&[("R", big_r), ("L", l), ("K_a", 50.0)]).unwrap();
+            m.vars_mut().v_in = volts;
+            m.update_outputs(0.0);
+            assert_eq!((m.vars().i_a, m.vars().v), (0.0, volts));
+            run(&mut m, h, 0.2, &[], |t, m| {
+                let exact = volts / big_r * (1.0 - (-t * big_r / l).exp());
+                let o = m.vars();
+                assert!(
+                    rel(o.i_a, exact) < 1e-13,
+                    "h={h} t={t}: {} vs {exact}",
+                    o.i_a
+                );
+                assert_eq!(o.f, 50.0 * o.i_a);
+                assert_eq!(o.P_el, volts * o.i_a);
+                assert!(!o.saturated);
+            });
+        }
+    }
+
+    #[test]
+    fn built_in_law_computes_the_voltage_exactly() {
+        let gains = [1.5, -2.0, 0.25, 3.0, -0.5, 0.125];
+        let (mut m, _) = init(&[
+            ("control_mode", 2.0),
+            ("k_1", gains[0]),
+            ("k_2", gains[1]),
+            ("k_3", gains[2]),
+            ("k_4", gains[3]),
+            ("k_5", gains[4]),
+            ("k_6", gains[5]),
+        ])
+        .unwrap();
+        let signals = [0.01, -0.2, 3.0, 0.004, 0.05, -1.0];
+        let o = m.vars_mut();
+        (o.x, o.xdot, o.xddot, o.z, o.zdot, o.zddot) = (
+            signals[0], signals[1], signals[2], signals[3], signals[4], signals[5],
+        );
+        o.v_in = 99.0; // ignored by the law
+        m.update_outputs(0.0);
+        let expected: f64 = gains.iter().zip(signals).map(|(k, s)| k * s).sum();
+        assert!(
+            (m.vars().v - expected).abs() < 1e-15,
+            "{} vs {expected}",
+            m.vars().v
+        );
+        // The current then rises towards v/R as for a voltage step.
+        let (r, l) = (m.p.R, m.p.L);
+        run(&mut m, 0.01, 0.1, &[], |t, m| {
+            let exact = expected / r * (1.0 - (-t * r / l).exp());
+            assert!(rel(m.vars().i_a, exact) < 1e-12);
+        });
+    }
+
+    #[test]
+    fn voltage_limit_clips_v_and_the_current() {
+        let (mut m, _) = init(&[("R", 2.0), ("L", 0.01), ("v_max", 5.0)]).unwrap();
+        m.vars_mut().v_in = -12.0;
+        m.update_outputs(0.0);
+        assert_eq!((m.vars().v, m.vars().saturated), (-5.0, true));
+        run(&mut m, 0.01, 0.2, &[], |t, m| {
+            let exact = -2.5 * (1.0 - (-t * 200.0).exp());
+            assert!(rel(m.vars().i_a, exact) < 1e-12);
+            assert!(m.vars().saturated);
+        });
+        m.vars_mut().v_in = 4.0;
+        m.update_outputs(0.2);
+        assert_eq!((m.vars().v, m.vars().saturated), (4.0, false));
+    }
+
+    #[test]
+    fn current_limit_clips_the_current_and_the_voltage() {
+        let (r, i_max, k_e, zdot) = (2.0, 1.5, 10.0, 0.1);
+        for l in [0.0, 0.01] {
+            let (mut m, _) = init(&[("R", r), ("L", l), ("i_max", i_max), ("K_e", k_e)]).unwrap();
+            let o = m.vars_mut();
+            (o.v_in, o.zdot) = (12.0, zdot);
+            run(&mut m, 0.01, 0.5, &[], |_, _| {});
+            let o = m.vars();
+            assert_eq!((o.i_a, o.saturated), (i_max, true), "L={l}");
+            // The amplifier applies what holds the current: v = R i_a + e, e = -K_e zdot.
+            assert!((o.v - (r * i_max - k_e * zdot)).abs() < 1e-14);
+            assert!((o.P_el - o.v * i_max).abs() < 1e-14);
+            // Below the limit the current is free again.
+            m.vars_mut().v_in = 1.0;
+            run(&mut m, 0.01, 0.5, &[], |_, _| {});
+            let free = (1.0 + k_e * zdot) / r;
+            assert!((m.vars().i_a - free).abs() < 1e-9 && !m.vars().saturated);
+        }
+    }
+
+    #[test]
+    fn counter_emf_opposes_the_motion_the_force_drives() {
+        // Positive current = tension, which drives contraction (zdot < 0): then e = -K_e zdot
+        // > 0 and the current is reduced to (V - K_e |zdot|)/R.
+        let (r, l, k_e, volts, zdot) = (2.0, 0.05, 20.0, 12.0, -0.2);
+        let (mut with, _) = init(&[("R", r), ("L", l), ("K_e", k_e)]).unwrap();
+        let (mut without, _) = init(&[("R", r), ("L", l)]).unwrap();
+        for m in [&mut with, &mut without] {
+            let o = m.vars_mut();
+            (o.v_in, o.zdot) = (volts, zdot);
+        }
+        run(&mut without, 0.01, 0.3, &[], |_, _| {});
+        run(&mut with, 0.01, 0.3, &[], |t, m| {
+            let exact = (volts + k_e * zdot) / r * (1.0 - (-t * r / l).exp());
+            assert!(rel(m.vars().i_a, exact) < 1e-12);
+        });
+        assert!(with.vars().i_a < 0.7 * without.vars().i_a);
+        // A shorted coil is a damper: f = (K_a K_e / R) zdot, dissipating f zdot > 0.
+        let (mut short, _) = init(&[("R", r), ("L", 0.0), ("K_e", k_e), ("K_a", 80.0)]).unwrap();
+        short.vars_mut().zdot = 0.3;
+        short.update_outputs(0.0);
+        assert!((short.vars().f - 80.0 * k_e / r * 0.3).abs() < 1e-12);
+        assert!(short.vars().f * 0.3 > 0.0 && short.vars().P_el == 0.0);
+    }
+
+    /// i for `L di/dt + R i = a t`, `i(0) = 0`: `(a/R)(t - tau (1 - e^(-t/tau)))`.
+    fn ramp_response(a: f64, r: f64, l: f64, t: f64) -> f64 {
+        let tau = l / r;
+        a / r * (t + tau * (-t / tau).exp_m1())
+    }
+
+    #[test]
+    fn linear_inputs_with_derivatives_are_exact_at_any_step_size() {
+        let (r, l, a) = (2.0, 0.05, 30.0);
+        for h in [1e-3, 0.01, 0.05, 0.25] {
+            // External voltage ramp v_in = a t.
+            let (mut m, _) = init(&[("R", r), ("L", l)]).unwrap();
+            run(&mut m, h, 0.5, &[(vr::v_in, a)], |t, m| {
+                assert!(rel(m.vars().v, a * t) < 1e-12);
+                assert!(
+                    rel(m.vars().i_a, ramp_response(a, r, l, t)) < 1e-12,
+                    "h={h} t={t}"
+                );
+            });
+            // The law with a position ramp x = t and the emf from a velocity ramp zdot = -t:
+            // v - e = k_1 t - K_e t.
+            let (mut m, _) = init(&[
+                ("R", r),
+                ("L", l),
+                ("control_mode", 2.0),
+                ("k_1", a),
+                ("k_2", 0.0),
+                ("k_4", 0.0),
+                ("K_e", 5.0),
+            ])
+            .unwrap();
+            run(&mut m, h, 0.5, &[(vr::x, 1.0), (vr::zdot, -1.0)], |t, m| {
+                let exact = ramp_response(a - 5.0, r, l, t);
+                assert!(rel(m.vars().i_a, exact) < 1e-12, "h={h} t={t}");
+            });
+        }
+    }
+
+    #[test]
+    fn ideal_generator_follows_the_current_inputs_algebraically() {
+        let (mut m, _) = init(&[("R", 4.0), ("L", 0.0), ("K_a", 10.0), ("K_e", 2.0)]).unwrap();
+        let o = m.vars_mut();
+        (o.v_in, o.zdot) = (8.0, 0.5);
+        m.update_outputs(0.0);
+        assert_eq!((m.vars().i_a, m.vars().f), (2.25, 22.5)); // (8 + 2 * 0.5)/4
+        // After a step the outputs are those of the inputs at t + h (ramped v_in).
+        step(&mut m, 0.0, 0.1, &[(vr::v_in, 10.0)]).unwrap();
+        assert_eq!(m.vars().i_a, 2.5);
+        assert_eq!(m.output_derivative(vr::f, 1, &[]), None);
+    }
+
+    #[test]
+    fn output_derivative_is_the_armature_equation() {
+        let (mut m, _) = init(&[("R", 2.0), ("L", 0.05), ("K_a", 10.0)]).unwrap();
+        m.vars_mut().v_in = 6.0;
+        step(&mut m, 0.0, 0.01, &[]).unwrap();
+        let t = 0.01_f64;
+        let exact = 6.0 / 0.05 * (-t * 40.0).exp(); // d/dt of (V/R)(1 - e^(-t R/L))
+        assert!(rel(m.output_derivative(vr::i_a, 1, &[]).unwrap(), exact) < 1e-12);
+        assert!(rel(m.output_derivative(vr::f, 1, &[]).unwrap(), 10.0 * exact) < 1e-12);
+    }
+
+    #[test]
+    fn bad_parameters_are_errors_naming_the_variable() {
+        let message = |params: &[(&str, f64)]| init(params).unwrap_err().0;
+        assert!(message(&[("R", 0.0)]).starts_with("R = 0"));
+        assert!(message(&[("R", -1.0)]).starts_with("R = -1"));
+        assert!(message(&[("L", -0.1)]).starts_with("L = -0.1"));
+        assert!(message(&[("k_3", f64::NAN)]).starts_with("k_3 = NaN"));
+        assert!(message(&[("K_e", -1.0)]).starts_with("K_e = -1"));
+        assert!(message(&[("i_max", -1.0)]).starts_with("i_max = -1"));
+        assert!(message(&[("m_plant", -65.0)]).starts_with("m_plant = -65"));
+        // Overflowing inputs fail the step, naming the voltage, and leave the state alone.
+        let (mut m, _) = init(&[("control_mode", 2.0), ("k_1", 1e300), ("k_4", -1e300)]).unwrap();
+        let o = m.vars_mut();
+        (o.x, o.z) = (1e300, 1e300);
+        m.update_outputs(0.0);
+        assert!(m.vars().i_a.is_finite() && m.vars().v.is_finite());
+        let err = step(&mut m, 0.0, 0.01, &[]).unwrap_err().0;
+        assert!(err.starts_with("v (start of step)"), "{err}");
+        assert_eq!(m.state.i_a, 0.0);
+    }
+
+    #[test]
+    fn routh_hurwitz_warning_at_initialization() {
+        let plant = IsolatorPlant::default();
+        let warnings = |design: NormalizedDesign, mode: f64| {
+            let mut params = design_parameters(&design, &plant, 100.0, 1.0)
+                .unwrap()
+                .to_vec();
+            params.push(("control_mode", mode));
+            let (m, log) = init(&params).unwrap();
+            (
+                m,
+                log.into_iter()
+                    .filter(|(s, _)| *s == Severity::Warning)
+                    .collect::<Vec<_>>(),
+            )
+        };
+        // The helper realises the design: the physics maps the FMU's parameters back to it.
+        let design = NormalizedDesign {
+            mu_x: 0.2,
+            zeta_z: 0.1,
+            mu_z: -0.1,
+            ..Default::default()
+        };
+        let (m, log) = warnings(design.clone(), 2.0);
+        assert!(log.is_empty(), "{log:?}");
+        let back = NormalizedDesign::from_params(&m.p, &plant).unwrap();
+        for (a, b) in [
+            (back.tau_prime, design.tau_prime),
+            (back.nu_x, design.nu_x),
+            (back.zeta_x, design.zeta_x),
+            (back.mu_x, design.mu_x),
+            (back.nu_z, design.nu_z),
+            (back.zeta_z, design.zeta_z),
+            (back.mu_z, design.mu_z),
+        ] {
+            assert!((a - b).abs() < 1e-14, "{a} vs {b}");
+        }
+        // nu_x + nu_z < -1 violates the first condition of (2.22).
+        let unstable = NormalizedDesign {
+            nu_z: -1.7,
+            ..Default::default()
+        };
+        let (_, log) = warnings(unstable.clone(), 2.0);
+        assert_eq!(log.len(), 1);
+        assert!(
+            log[0].1.contains("Routh-Hurwitz") && log[0].1.contains("nu_x + nu_z = -1.2"),
+            "{}",
+            log[0].1
+        );
+        // External voltage: the law is not in the loop, nothing to warn about; unknown plant: no check.
+        assert!(warnings(unstable.clone(), 1.0).1.is_empty());
+        let mut params = design_parameters(&unstable, &plant, 100.0, 1.0)
+            .unwrap()
+            .to_vec();
+        params.extend([("control_mode", 2.0), ("m_plant", 0.0)]);
+        assert!(init(&params).unwrap().1.is_empty());
+    }
+
+    /// Rough cost of one `fmi2DoStep` through the C API (in-process, the functions the
+    /// exported symbols wrap). `cargo test --release --lib em_actuator -- --ignored --nocapture`
+    #[test]
+    #[ignore]
+    fn do_step_cost_through_the_c_api() {
+        use crate::fmi2::{api, ffi::*};
+        let guid = std::ffi::CString::new(crate::model::guid::<EmActuator>()).unwrap();
+        unsafe {
+            let c = api::instantiate::<EmActuator>(
+                c"bench".as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                std::ptr::null(),
+                std::ptr::null(),
+                0,
+                0,
+            );
+            assert!(!c.is_null());
+            let mode = [2];
+            assert_eq!(
+                api::set_integer::<EmActuator>(c, [vr::control_mode].as_ptr(), 1, mode.as_ptr()),
+                FMI2_OK
+            );
+            assert_eq!(
+                api::setup_experiment::<EmActuator>(c, 0, 0.0, 0.0, 0, 0.0),
+                FMI2_OK
+            );
+            assert_eq!(api::enter_initialization_mode::<EmActuator>(c), FMI2_OK);
+            assert_eq!(api::exit_initialization_mode::<EmActuator>(c), FMI2_OK);
+            let (n, h) = (2_000_000, 1e-4);
+            let inputs = [vr::x, vr::xdot, vr::z, vr::zdot];
+            let start = std::time::Instant::now();
+            let mut f = 0.0;
+            for k in 0..n {
+                let t = k as f64 * h;
+                let s = (t * 7.0).sin() * 1e-3;
+                let values = [s, s * 7.0, s * 0.5, s * 3.5];
+                api::set_real::<EmActuator>(c, inputs.as_ptr(), 4, values.as_ptr());
+                assert_eq!(api::do_step::<EmActuator>(c, t, h, 1), FMI2_OK);
+                api::get_real::<EmActuator>(c, [vr::f].as_ptr(), 1, &mut f);
+            }
+            let per = start.elapsed().as_nanos() as f64 / n as f64;
+            println!("EmActuator: {per:.1} ns per set_real(4) + fmi2DoStep + get_real(1), f = {f}");
+            // doStep alone.
+            let start = std::time::Instant::now();
+            for k in n..2 * n {
+                api::do_step::<EmActuator>(c, k as f64 * h, h, 1);
+            }
+            let per = start.elapsed().as_nanos() as f64 / n as f64;
+            println!("EmActuator: {per:.1} ns per fmi2DoStep alone");
+            api::free_instance::<EmActuator>(c);
+        }
+    }
+}
