@@ -643,8 +643,26 @@ mod tests {
         assert!(init(&params).unwrap().1.is_empty());
     }
 
+    /// CPU time of this thread (ns, 10 ms resolution) from /proc, so that other load on the
+    /// machine does not count; wall time where /proc is unreadable.
+    fn cpu_ns() -> f64 {
+        let stat = std::fs::read_to_string("/proc/thread-self/stat").unwrap_or_default();
+        let fields: Vec<f64> = stat
+            .rsplit(')')
+            .next()
+            .unwrap_or("")
+            .split_whitespace()
+            .filter_map(|f| f.parse().ok())
+            .collect();
+        match fields.get(10..12) {
+            Some([user, system]) => (user + system) * 1e7, // clock ticks of 10 ms
+            _ => std::time::UNIX_EPOCH.elapsed().unwrap().as_nanos() as f64,
+        }
+    }
+
     /// Rough cost of one `fmi2DoStep` through the C API (in-process, the functions the
-    /// exported symbols wrap). `cargo test --release --lib em_actuator -- --ignored --nocapture`
+    /// exported symbols wrap), in CPU time per step.
+    /// `cargo test --release --lib em_actuator -- --ignored --nocapture`
     #[test]
     #[ignore]
     fn do_step_cost_through_the_c_api() {
@@ -672,9 +690,9 @@ mod tests {
             );
             assert_eq!(api::enter_initialization_mode::<EmActuator>(c), FMI2_OK);
             assert_eq!(api::exit_initialization_mode::<EmActuator>(c), FMI2_OK);
-            let (n, h) = (2_000_000, 1e-4);
+            let (n, h) = (10_000_000, 1e-4);
             let inputs = [vr::x, vr::xdot, vr::z, vr::zdot];
-            let start = std::time::Instant::now();
+            let start = cpu_ns();
             let mut f = 0.0;
             for k in 0..n {
                 let t = k as f64 * h;
@@ -684,16 +702,34 @@ mod tests {
                 assert_eq!(api::do_step::<EmActuator>(c, t, h, 1), FMI2_OK);
                 api::get_real::<EmActuator>(c, [vr::f].as_ptr(), 1, &mut f);
             }
-            let per = start.elapsed().as_nanos() as f64 / n as f64;
+            let per = (cpu_ns() - start) / n as f64;
             println!("EmActuator: {per:.1} ns per set_real(4) + fmi2DoStep + get_real(1), f = {f}");
             // doStep alone.
-            let start = std::time::Instant::now();
+            let start = cpu_ns();
             for k in n..2 * n {
                 api::do_step::<EmActuator>(c, k as f64 * h, h, 1);
             }
-            let per = start.elapsed().as_nanos() as f64 / n as f64;
+            let per = (cpu_ns() - start) / n as f64;
             println!("EmActuator: {per:.1} ns per fmi2DoStep alone");
             api::free_instance::<EmActuator>(c);
         }
+        // The model alone (Model::do_step + update_outputs), without the FMI layer.
+        let (mut m, _) = init(&[("control_mode", 2.0)]).unwrap();
+        let (slopes, h) = (vec![0.0; EmActuatorVars::VARS.len()], 1e-4);
+        let mut sink = |_: Severity, _: &str| {};
+        let n = 10_000_000;
+        let start = cpu_ns();
+        for k in 0..n {
+            let t = k as f64 * h;
+            m.vars_mut().x = (t * 7.0).sin() * 1e-3;
+            let mut ctx = Context::new(t, h, 1e-6, &slopes, &mut sink);
+            m.do_step(&mut ctx).unwrap();
+            m.update_outputs(t + h);
+        }
+        let per = (cpu_ns() - start) / n as f64;
+        println!(
+            "EmActuator: {per:.1} ns per Model::do_step + update_outputs (incl. one sin), f = {}",
+            m.vars().f
+        );
     }
 }
