@@ -1,6 +1,8 @@
-//! Project tasks: `cargo xtask fmus` builds every FMU crate in release mode and packages
-//! `target/fmus/<ModelIdentifier>.fmu`; `cargo xtask descriptions` only regenerates the
-//! checked-in `modelDescription/*.xml`.
+//! Project tasks:
+//! - `cargo xtask fmus` builds every FMU crate in release mode and packages
+//!   `target/fmus/<ModelIdentifier>.fmu`;
+//! - `cargo xtask descriptions` only regenerates the checked-in `modelDescription/*.xml`;
+//! - `cargo xtask demo` builds everything and runs a study on the bundled master `cosim`.
 
 use std::fs;
 use std::io::Write;
@@ -103,6 +105,57 @@ fn package(root: &Path, target: &Path, fmu: &FmuEntry) -> Result<PathBuf> {
     Ok(out)
 }
 
+/// The half-round bump of section 5.3.2 (r = 0.1016 m, u_0 = -0.2524 m) under a tire of
+/// Table 5.1 at 10 and 5 m/s, run on `cosim`; prints the peak road velocity and tire force.
+fn demo(root: &Path, target: &Path) -> Result<()> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let status = Command::new(cargo)
+        .current_dir(root)
+        .args(["build", "--release", "--quiet", "-p", "cosim"])
+        .status()?;
+    if !status.success() {
+        bail!("building cosim failed");
+    }
+    let cosim = target.join("release").join("cosim");
+    let fmu = target.join("fmus").join("TireRoad.fmu");
+    let out_dir = root.join("results").join("demo");
+    fs::create_dir_all(&out_dir)?;
+    println!("half-round bump r = 0.1016 m (thesis 5.3.2), point-contact tire k_t = 160000 N/m");
+    for v in [10.0, 5.0] {
+        let csv = out_dir.join(format!("tire_road_bump_{v}ms.csv"));
+        let stop = (0.2524 + 0.1016 + 0.05) / v;
+        let status = Command::new(&cosim)
+            .args(["run", fmu.to_str().unwrap(), "--set", "road=4", "--set"])
+            .arg(format!("v={v}"))
+            .args(["--stop", &format!("{stop}"), "--step", "1e-4", "--record", "x_r,xdot_r,f"])
+            .args(["--out", csv.to_str().unwrap()])
+            .status()?;
+        if !status.success() {
+            bail!("cosim run failed");
+        }
+        let text = fs::read_to_string(&csv)?;
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+        let col = |name: &str| header.iter().position(|h| h.ends_with(name));
+        let (ix, iv, i_f) = (col(".x_r"), col(".xdot_r"), col(".f"));
+        let (mut x_max, mut v_max, mut f_min) = (0.0f64, 0.0f64, 0.0f64);
+        for l in lines {
+            let row: Vec<f64> = l.split(',').filter_map(|c| c.parse().ok()).collect();
+            let get = |i: Option<usize>| i.and_then(|i| row.get(i)).copied().unwrap_or(0.0);
+            x_max = x_max.max(get(ix));
+            v_max = v_max.max(get(iv).abs());
+            f_min = f_min.min(get(i_f));
+        }
+        println!(
+            "  v = {v:4} m/s: peak road elevation {x_max:.4} m, peak road velocity {v_max:.2} m/s, \
+             peak tire compression force {:.0} N  -> {}",
+            -f_min,
+            csv.display()
+        );
+    }
+    Ok(())
+}
+
 fn collect(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
     for e in fs::read_dir(dir)? {
         let p = e?.path();
@@ -129,6 +182,14 @@ fn main() -> Result<()> {
             }
             Ok(())
         }
-        _ => bail!("usage: cargo xtask fmus | descriptions"),
+        "demo" => {
+            write_descriptions(&root)?;
+            let target = build(&root)?;
+            for fmu in FMUS {
+                package(&root, &target, fmu)?;
+            }
+            demo(&root, &target)
+        }
+        _ => bail!("usage: cargo xtask fmus | descriptions | demo"),
     }
 }
