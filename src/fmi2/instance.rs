@@ -533,9 +533,18 @@ impl<M: Model> Instance<M> {
     }
 }
 
-/// Header of serialized FMU states: magic, format version, GUID.
+/// Header of serialized FMU states: magic, format version, GUID length and GUID, then a
+/// 64-bit FNV-1a checksum of the body, then the postcard body. The checksum makes a
+/// corrupted buffer (a flipped bit in a float, which postcard would decode silently) an
+/// error instead of a wrong state.
 pub(crate) const STATE_MAGIC: &[u8; 8] = b"SUSPFMU\0";
-pub(crate) const STATE_FORMAT_VERSION: u32 = 1;
+pub(crate) const STATE_FORMAT_VERSION: u32 = 2;
+
+fn checksum(body: &[u8]) -> u64 {
+    body.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ *b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
 
 pub(crate) fn serialize_snapshot<M: Model>(s: &Snapshot<M>) -> CallResult<Vec<u8>> {
     let guid = crate::model::guid::<M>();
@@ -545,6 +554,7 @@ pub(crate) fn serialize_snapshot<M: Model>(s: &Snapshot<M>) -> CallResult<Vec<u8
     out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
     out.extend_from_slice(guid.as_bytes());
     let body = postcard::to_stdvec(s).map_err(|e| format!("fmi2SerializeFMUstate: {e}"))?;
+    out.extend_from_slice(&checksum(&body).to_le_bytes());
     out.extend_from_slice(&body);
     Ok(out)
 }
@@ -575,7 +585,13 @@ pub(crate) fn deserialize_snapshot<M: Model>(bytes: &[u8]) -> CallResult<Snapsho
             String::from_utf8_lossy(g)
         ));
     }
-    let body = &bytes[16 + glen..];
+    let rest = &bytes[16 + glen..];
+    let Some((sum, body)) = rest.split_first_chunk::<8>() else {
+        return Err(format!("{f}: truncated state"));
+    };
+    if u64::from_le_bytes(*sum) != checksum(body) {
+        return Err(format!("{f}: corrupted state (checksum mismatch)"));
+    }
     let (snap, rest): (Snapshot<M>, &[u8]) =
         postcard::take_from_bytes(body).map_err(|e| format!("{f}: corrupted state ({e})"))?;
     if !rest.is_empty() {
