@@ -1,1 +1,118 @@
+//! `cosim`: the bundled co-simulation master.
+//!
+//! A tour of the crate:
+//! - [`Fmu`] opens a `.fmu` (with the `fmi` crate) and [`Fmu::instantiate`]s [`Slave`]s:
+//!   a thin, safe owner of one FMI 2.0 Co-Simulation instance that calls every FMI
+//!   function through the raw binding, including `fmi2SetRealInputDerivatives` and
+//!   `fmi2GetRealOutputDerivatives`, which `fmi` 0.8 lacks ([`slave`] says why).
+//! - [`ModelInfo`] is what the master knows about an FMU's variables and capabilities.
+//! - [`InputTable`] is a CSV of inputs over time, linearly interpolated.
+//! - [`Recorder`] collects chosen variables of any number of components at communication
+//!   points into memory and writes them as CSV (`time`, then `<instance>.<name>`).
+//! - [`Simulation`] steps a list of components with their input sources and a recorder;
+//!   [`run_single`] is the one-FMU run behind `cosim run`. Coupling several FMUs
+//!   (connections, Jacobi / Gauss-Seidel, extrapolation) builds on the same pieces.
+//! - [`logger`] captures each instance's FMU messages, so that a failure is reported with
+//!   the failing component's log.
 
+pub mod input;
+pub mod logger;
+pub mod model;
+pub mod recorder;
+pub mod run;
+pub mod slave;
+
+pub use input::InputTable;
+pub use model::{Kind, ModelInfo, Variable};
+pub use recorder::Recorder;
+pub use run::{Component, RunConfig, Simulation, run_single};
+pub use slave::{Fmu, FmuState, Slave};
+
+use fmi::fmi2::binding as b;
+
+/// An FMI status returned by a function.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    Ok,
+    Warning,
+    Discard,
+    Error,
+    Fatal,
+    Pending,
+}
+
+impl Status {
+    fn from_raw(s: b::fmi2Status) -> Status {
+        match s {
+            b::fmi2Status_fmi2OK => Status::Ok,
+            b::fmi2Status_fmi2Warning => Status::Warning,
+            b::fmi2Status_fmi2Discard => Status::Discard,
+            b::fmi2Status_fmi2Error => Status::Error,
+            b::fmi2Status_fmi2Pending => Status::Pending,
+            _ => Status::Fatal,
+        }
+    }
+}
+
+/// A failure, always naming the component (instance) it happened in.
+#[derive(Debug, Clone)]
+pub struct Error {
+    /// Instance name (or the FMU path, before instantiation).
+    pub component: String,
+    /// The FMI function or master operation that failed.
+    pub function: String,
+    /// The FMI status, when the FMU returned one.
+    pub status: Option<Status>,
+    /// Simulation time, when known.
+    pub time: Option<f64>,
+    pub message: String,
+    /// The component's captured FMU log.
+    pub log: Vec<String>,
+}
+
+impl Error {
+    pub fn new(
+        component: impl Into<String>,
+        function: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Error {
+        Error {
+            component: component.into(),
+            function: function.into(),
+            status: None,
+            time: None,
+            message: message.into(),
+            log: Vec::new(),
+        }
+    }
+
+    /// The same error, at simulation time `t` (kept if already set).
+    pub fn at(mut self, t: f64) -> Error {
+        self.time.get_or_insert(t);
+        self
+    }
+}
+
+impl std::fmt::Display for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "component \"{}\": {}", self.component, self.function)?;
+        if let Some(s) = self.status {
+            write!(f, " returned {s:?}")?;
+        }
+        if let Some(t) = self.time {
+            write!(f, " at t = {t}")?;
+        }
+        if !self.message.is_empty() {
+            write!(f, ": {}", self.message)?;
+        }
+        if !self.log.is_empty() {
+            write!(f, "\nFMU log of \"{}\":", self.component)?;
+            for line in &self.log {
+                write!(f, "\n  {line}")?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for Error {}

@@ -1,0 +1,186 @@
+//! Inputs over time from a CSV file: a `time` column, then one column per input.
+//!
+//! Values are interpolated linearly between rows and held constant before the first and
+//! after the last row. Rows with equal times give a jump: at that instant the later row
+//! applies. Reading is allocation-free and O(1) per step for increasing times (a cursor
+//! remembers the current row).
+
+use std::path::Path;
+
+#[derive(Debug, Clone)]
+pub struct InputTable {
+    /// Column names after `time`.
+    pub names: Vec<String>,
+    times: Vec<f64>,
+    /// `columns[j][i]`: column `j` at row `i`.
+    columns: Vec<Vec<f64>>,
+    cursor: usize,
+}
+
+impl InputTable {
+    pub fn read(path: impl AsRef<Path>) -> Result<InputTable, String> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        InputTable::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// Parse CSV text (comma-separated, header line first, `time` first).
+    pub fn parse(text: &str) -> Result<InputTable, String> {
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty());
+        let (_, header) = lines.next().ok_or("empty input file")?;
+        let mut names: Vec<String> = header
+            .split(',')
+            .map(|s| s.trim().trim_matches('"').to_owned())
+            .collect();
+        if names.first().map(String::as_str) != Some("time") {
+            return Err(format!(
+                "the first column must be \"time\", found {:?}",
+                names[0]
+            ));
+        }
+        names.remove(0);
+        if names.is_empty() {
+            return Err("no input columns after \"time\"".into());
+        }
+        let mut times = Vec::new();
+        let mut columns = vec![Vec::new(); names.len()];
+        for (i, line) in lines {
+            let fields: Vec<&str> = line.split(',').collect();
+            if fields.len() != names.len() + 1 {
+                return Err(format!(
+                    "line {}: {} fields, expected {}",
+                    i + 1,
+                    fields.len(),
+                    names.len() + 1
+                ));
+            }
+            for (j, f) in fields.iter().enumerate() {
+                let col = if j == 0 { "time" } else { &names[j - 1] };
+                let x: f64 = f
+                    .trim()
+                    .parse()
+                    .map_err(|_| format!("line {}, column {col}: {f:?} is not a number", i + 1))?;
+                if !x.is_finite() {
+                    return Err(format!("line {}, column {col}: {x} is not finite", i + 1));
+                }
+                if j == 0 {
+                    if times.last().is_some_and(|&t| x < t) {
+                        return Err(format!("line {}: time {x} decreases", i + 1));
+                    }
+                    times.push(x);
+                } else {
+                    columns[j - 1].push(x);
+                }
+            }
+        }
+        if times.is_empty() {
+            return Err("no data rows".into());
+        }
+        Ok(InputTable {
+            names,
+            times,
+            columns,
+            cursor: 0,
+        })
+    }
+
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+
+    /// Last row `i` with `times[i] <= t` (0 if `t` is before the first row).
+    #[inline]
+    fn locate(&self, t: f64, mut i: usize) -> usize {
+        if i >= self.times.len() || self.times[i] > t {
+            return self.times.partition_point(|&x| x <= t).saturating_sub(1);
+        }
+        while i + 1 < self.times.len() && self.times[i + 1] <= t {
+            i += 1;
+        }
+        i
+    }
+
+    #[inline]
+    fn interpolate(&self, j: usize, i: usize, t: f64) -> f64 {
+        let (ts, xs) = (&self.times, &self.columns[j]);
+        if t <= ts[0] || i + 1 >= ts.len() {
+            return xs[i];
+        }
+        let w = (t - ts[i]) / (ts[i + 1] - ts[i]);
+        xs[i] + w * (xs[i + 1] - xs[i])
+    }
+
+    /// Column `j` at time `t`.
+    pub fn value(&mut self, j: usize, t: f64) -> f64 {
+        self.cursor = self.locate(t, self.cursor);
+        self.interpolate(j, self.cursor, t)
+    }
+
+    /// Columns `cols` at time `t` into `values`, and, if `slopes` is given, their mean slope
+    /// over `[t, t + h]`: `(u(t + h) - u(t)) / h`. That slope is the first-order input
+    /// derivative handed to FMUs that interpolate inputs: it equals the table's slope when
+    /// the step lies within one segment, and makes the FMU's input reach the table value at
+    /// `t + h` exactly when it does not.
+    pub fn sample(
+        &mut self,
+        t: f64,
+        h: f64,
+        cols: &[usize],
+        values: &mut [f64],
+        slopes: Option<&mut [f64]>,
+    ) {
+        self.cursor = self.locate(t, self.cursor);
+        for (v, &j) in values.iter_mut().zip(cols) {
+            *v = self.interpolate(j, self.cursor, t);
+        }
+        if let Some(slopes) = slopes {
+            let i = self.locate(t + h, self.cursor);
+            for ((d, &j), v) in slopes.iter_mut().zip(cols).zip(values.iter()) {
+                *d = if h > 0.0 {
+                    (self.interpolate(j, i, t + h) - v) / h
+                } else {
+                    0.0
+                };
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolates_holds_and_jumps() {
+        let mut t = InputTable::parse("time,a\n0,0\n1,2\n1,5\n3,1\n").unwrap();
+        assert_eq!(t.value(0, -1.0), 0.0);
+        assert_eq!(t.value(0, 0.5), 1.0);
+        assert_eq!(t.value(0, 1.0), 5.0); // the later of two equal-time rows
+        assert_eq!(t.value(0, 2.0), 3.0);
+        assert_eq!(t.value(0, 9.0), 1.0);
+        assert_eq!(t.value(0, 0.25), 0.5); // going back in time
+        let (mut v, mut d) = ([0.0], [0.0]);
+        t.sample(1.5, 1.0, &[0], &mut v, Some(&mut d));
+        assert_eq!((v[0], d[0]), (4.0, -2.0));
+        t.sample(0.5, 1.0, &[0], &mut v, Some(&mut d)); // across the jump: secant
+        assert_eq!((v[0], d[0]), (1.0, 3.0));
+    }
+
+    #[test]
+    fn rejects_bad_files_naming_the_problem() {
+        for (text, needle) in [
+            ("x,a\n0,1\n", "time"),
+            ("time,a\n0,1\n1,x\n", "column a"),
+            ("time,a\n1,1\n0,1\n", "decreases"),
+            ("time,a\n0,1,2\n", "fields"),
+            ("time,a\n", "no data"),
+            ("time,a\n0,inf\n", "not finite"),
+        ] {
+            let e = InputTable::parse(text).unwrap_err();
+            assert!(e.contains(needle), "{text:?}: {e}");
+        }
+    }
+}

@@ -1,0 +1,130 @@
+//! Capture of FMU log messages, per instance.
+//!
+//! FMUs log through the `fmi2CallbackLogger` we pass at instantiation. That callback is C
+//! variadic, which stable Rust cannot implement, so we use the one of the `fmi` crate
+//! ([`fmi::fmi2::binding::logger::callback_logger_handler`]): it formats the message with
+//! `vsnprintf` and forwards it to the [`log`] crate with `target` = instance name and
+//! `module_path` = `"logger"`. The [`log::Log`] installed here keeps the last
+//! [`MAX_LINES`] FMU messages of every registered instance, so that an error can be
+//! reported together with the failing component's log, and echoes them to stderr when
+//! verbose.
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// Messages kept per instance (older ones are dropped).
+pub const MAX_LINES: usize = 200;
+
+/// The log of one instance: `"[level] message"` lines, oldest first.
+pub type LogBuffer = Arc<Mutex<Vec<String>>>;
+
+struct Capture {
+    instances: Mutex<HashMap<String, LogBuffer>>,
+    verbose: AtomicBool,
+}
+
+static CAPTURE: OnceLock<Capture> = OnceLock::new();
+/// Whether our logger is the process's logger (`false` if the application installed its own).
+static INSTALLED: AtomicBool = AtomicBool::new(false);
+
+impl log::Log for Capture {
+    fn enabled(&self, _: &log::Metadata) -> bool {
+        true
+    }
+
+    fn log(&self, record: &log::Record) {
+        let from_fmu = record.module_path() == Some("logger");
+        let verbose = self.verbose.load(Ordering::Relaxed);
+        if from_fmu {
+            let line = format!("[{}] {}", record.level(), record.args());
+            if verbose {
+                eprintln!("{}: {line}", record.target());
+            }
+            let buffer = self
+                .instances
+                .lock()
+                .ok()
+                .and_then(|m| m.get(record.target()).cloned());
+            if let Some(buffer) = buffer
+                && let Ok(mut lines) = buffer.lock()
+            {
+                if lines.len() >= MAX_LINES {
+                    lines.remove(0);
+                }
+                lines.push(line);
+            }
+        } else if record.level() <= log::Level::Warn
+            || (verbose && record.level() <= log::Level::Info)
+        {
+            eprintln!(
+                "[{}] {}: {}",
+                record.level(),
+                record.target(),
+                record.args()
+            );
+        }
+    }
+
+    fn flush(&self) {}
+}
+
+fn capture() -> &'static Capture {
+    CAPTURE.get_or_init(|| {
+        let capture = Capture {
+            instances: Mutex::new(HashMap::new()),
+            verbose: AtomicBool::new(false),
+        };
+        capture
+    })
+}
+
+struct Forward;
+
+impl log::Log for Forward {
+    fn enabled(&self, m: &log::Metadata) -> bool {
+        capture().enabled(m)
+    }
+    fn log(&self, r: &log::Record) {
+        capture().log(r)
+    }
+    fn flush(&self) {}
+}
+
+/// Install the capturing logger (idempotent). Returns `false` if another logger was already
+/// installed by the application, in which case FMU messages go there and errors carry no log.
+pub fn install() -> bool {
+    static ONCE: OnceLock<bool> = OnceLock::new();
+    *ONCE.get_or_init(|| {
+        let ok = log::set_logger(&Forward).is_ok();
+        if ok {
+            log::set_max_level(log::LevelFilter::Trace);
+            INSTALLED.store(true, Ordering::Relaxed);
+        }
+        ok
+    })
+}
+
+/// Echo FMU messages (and the master's informational messages) to stderr.
+pub fn set_verbose(on: bool) {
+    capture().verbose.store(on, Ordering::Relaxed);
+}
+
+/// Start capturing the messages of instance `name`; the returned buffer fills as it logs.
+pub fn register(name: &str) -> LogBuffer {
+    install();
+    let buffer = LogBuffer::default();
+    if let Ok(mut m) = capture().instances.lock() {
+        m.insert(name.to_owned(), buffer.clone());
+    }
+    buffer
+}
+
+/// Stop capturing for `name` (only if `buffer` is still the one registered for it).
+pub fn unregister(name: &str, buffer: &LogBuffer) {
+    if let Ok(mut m) = capture().instances.lock()
+        && m.get(name).is_some_and(|b| Arc::ptr_eq(b, buffer))
+    {
+        m.remove(name);
+    }
+}

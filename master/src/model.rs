@@ -1,0 +1,217 @@
+//! What the master needs to know about an FMU, from its `modelDescription.xml`.
+//!
+//! The structure (variables, causality, variability, capabilities) comes from `fmi-schema`
+//! (through the `fmi` crate). `fmi-schema` 0.8 drops a few attributes the master needs: the
+//! `unit` of a `Real`, the `start` of an `Enumeration` or `String`, the `declaredType`, and
+//! the items of an enumeration type; a short `quick-xml` pass over the same file recovers
+//! them.
+
+use std::collections::HashMap;
+
+use fmi::fmi2::schema::{self as s, Fmi2ModelDescription, ScalarVariableElement};
+use quick_xml::events::{BytesStart, Event};
+
+/// FMI 2.0 base type of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Real,
+    Integer,
+    Boolean,
+    Enumeration,
+    String,
+}
+
+impl Kind {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Kind::Real => "Real",
+            Kind::Integer => "Integer",
+            Kind::Boolean => "Boolean",
+            Kind::Enumeration => "Enumeration",
+            Kind::String => "String",
+        }
+    }
+}
+
+pub use s::{Causality, Variability};
+
+/// One `ScalarVariable`.
+#[derive(Debug, Clone)]
+pub struct Variable {
+    pub name: String,
+    pub vr: u32,
+    pub kind: Kind,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub unit: Option<String>,
+    /// The `start` attribute as written in the XML.
+    pub start: Option<String>,
+    pub declared_type: Option<String>,
+    pub description: Option<String>,
+}
+
+/// The facts about one FMU that the master uses.
+#[derive(Debug, Clone)]
+pub struct ModelInfo {
+    pub model_name: String,
+    pub model_identifier: String,
+    pub guid: String,
+    pub can_interpolate_inputs: bool,
+    pub max_output_derivative_order: u32,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+    pub can_handle_variable_step: bool,
+    /// `DefaultExperiment`: start, stop, tolerance, step size.
+    pub default_experiment: (Option<f64>, Option<f64>, Option<f64>, Option<f64>),
+    pub variables: Vec<Variable>,
+    /// Items `(name, value)` of each enumeration type, by type name.
+    pub enumerations: HashMap<String, Vec<(String, i32)>>,
+}
+
+#[derive(Default)]
+struct Extra {
+    unit: Option<String>,
+    start: Option<String>,
+    declared_type: Option<String>,
+}
+
+impl ModelInfo {
+    /// Build from the parsed description and the XML text it came from.
+    pub fn new(md: &Fmi2ModelDescription, xml: &str) -> Result<Self, String> {
+        let cs = md
+            .co_simulation
+            .as_ref()
+            .ok_or("the FMU does not support FMI 2.0 Co-Simulation")?;
+        let (extras, enumerations) = scan(xml)?;
+        let vars = &md.model_variables.variables;
+        if extras.len() != vars.len() {
+            return Err(format!(
+                "modelDescription.xml: {} ScalarVariables parsed, {} scanned",
+                vars.len(),
+                extras.len()
+            ));
+        }
+        let variables = vars
+            .iter()
+            .zip(extras)
+            .map(|(v, x)| Variable {
+                name: v.name.clone(),
+                vr: v.value_reference,
+                kind: match v.elem {
+                    ScalarVariableElement::Real(_) => Kind::Real,
+                    ScalarVariableElement::Integer(_) => Kind::Integer,
+                    ScalarVariableElement::Boolean(_) => Kind::Boolean,
+                    ScalarVariableElement::Enumeration => Kind::Enumeration,
+                    ScalarVariableElement::String => Kind::String,
+                },
+                causality: v.causality.clone(),
+                variability: v.variability.unwrap_or(Variability::Continuous),
+                unit: x.unit,
+                start: x.start,
+                declared_type: x.declared_type,
+                description: v.description.clone(),
+            })
+            .collect();
+        let de = md.default_experiment.as_ref();
+        Ok(ModelInfo {
+            model_name: md.model_name.clone(),
+            model_identifier: cs.model_identifier.clone(),
+            guid: md.guid.clone(),
+            can_interpolate_inputs: cs.can_interpolate_inputs.unwrap_or(false),
+            max_output_derivative_order: cs.max_output_derivative_order.unwrap_or(0),
+            can_get_and_set_fmu_state: cs.can_get_and_set_fmu_state.unwrap_or(false),
+            can_serialize_fmu_state: cs.can_serialize_fmu_state.unwrap_or(false),
+            can_handle_variable_step: cs
+                .can_handle_variable_communication_step_size
+                .unwrap_or(false),
+            default_experiment: (
+                de.and_then(|d| d.start_time),
+                de.and_then(|d| d.stop_time),
+                de.and_then(|d| d.tolerance),
+                de.and_then(|d| d.step_size),
+            ),
+            variables,
+            enumerations,
+        })
+    }
+
+    pub fn variable(&self, name: &str) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// Variables with `causality="output"`, in the order of the XML.
+    pub fn outputs(&self) -> impl Iterator<Item = &Variable> {
+        self.variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+    }
+}
+
+fn attr(e: &BytesStart, key: &str) -> Result<Option<String>, String> {
+    for a in e.attributes() {
+        let a = a.map_err(|e| format!("modelDescription.xml: {e}"))?;
+        if a.key.as_ref() == key {
+            let v = a
+                .normalized_value(quick_xml::XmlVersion::Explicit1_0)
+                .map_err(|e| format!("modelDescription.xml: {e}"))?;
+            return Ok(Some(v.into_owned()));
+        }
+    }
+    Ok(None)
+}
+
+/// The attributes of each ScalarVariable's type element, and the enumeration items.
+#[allow(clippy::type_complexity)]
+fn scan(xml: &str) -> Result<(Vec<Extra>, HashMap<String, Vec<(String, i32)>>), String> {
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let mut extras = Vec::new();
+    let mut enums: HashMap<String, Vec<(String, i32)>> = HashMap::new();
+    let mut in_var = false;
+    let mut simple_type: Option<String> = None;
+    loop {
+        let ev = reader
+            .read_event()
+            .map_err(|e| format!("modelDescription.xml: {e}"))?;
+        let (e, empty) = match &ev {
+            Event::Start(e) => (e, false),
+            Event::Empty(e) => (e, true),
+            Event::End(e) => {
+                match e.local_name().as_ref() {
+                    "ScalarVariable" => in_var = false,
+                    "SimpleType" => simple_type = None,
+                    _ => {}
+                }
+                continue;
+            }
+            Event::Eof => break,
+            _ => continue,
+        };
+        match e.local_name().as_ref() {
+            "ScalarVariable" => {
+                extras.push(Extra::default());
+                in_var = !empty;
+            }
+            "SimpleType" if !empty => simple_type = attr(e, "name")?,
+            "Item" => {
+                if let Some(t) = &simple_type {
+                    let name = attr(e, "name")?.unwrap_or_default();
+                    let value = attr(e, "value")?
+                        .and_then(|v| v.trim().parse().ok())
+                        .ok_or_else(|| {
+                            format!("enumeration {t}: item {name} has no integer value")
+                        })?;
+                    enums.entry(t.clone()).or_default().push((name, value));
+                }
+            }
+            "Real" | "Integer" | "Boolean" | "String" | "Enumeration" if in_var => {
+                if let Some(x) = extras.last_mut() {
+                    x.unit = attr(e, "unit")?;
+                    x.start = attr(e, "start")?;
+                    x.declared_type = attr(e, "declaredType")?;
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok((extras, enums))
+}
