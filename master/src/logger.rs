@@ -25,8 +25,6 @@ struct Capture {
 }
 
 static CAPTURE: OnceLock<Capture> = OnceLock::new();
-/// Whether our logger is the process's logger (`false` if the application installed its own).
-static INSTALLED: AtomicBool = AtomicBool::new(false);
 
 impl log::Log for Capture {
     fn enabled(&self, _: &log::Metadata) -> bool {
@@ -70,12 +68,9 @@ impl log::Log for Capture {
 }
 
 fn capture() -> &'static Capture {
-    CAPTURE.get_or_init(|| {
-        let capture = Capture {
-            instances: Mutex::new(HashMap::new()),
-            verbose: AtomicBool::new(false),
-        };
-        capture
+    CAPTURE.get_or_init(|| Capture {
+        instances: Mutex::new(HashMap::new()),
+        verbose: AtomicBool::new(false),
     })
 }
 
@@ -99,7 +94,6 @@ pub fn install() -> bool {
         let ok = log::set_logger(&Forward).is_ok();
         if ok {
             log::set_max_level(log::LevelFilter::Trace);
-            INSTALLED.store(true, Ordering::Relaxed);
         }
         ok
     })

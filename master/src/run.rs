@@ -270,7 +270,10 @@ pub fn run_single(cfg: &RunConfig, out: &mut impl Write) -> Result<usize, Error>
     let mut sim = Simulation::new(vec![slave], table, cfg.interpolate_inputs, vec![record])?;
     let result = (|| {
         for (var, value) in &cfg.set {
-            sim.components[0].slave.set_by_name(var, value)?;
+            sim.components[0]
+                .slave
+                .set_by_name(var, value)
+                .map_err(|e| e.at(t0))?;
         }
         sim.initialize(tolerance, t0, Some(stop))?;
         sim.run(t0, stop, h, every)?;
