@@ -264,7 +264,7 @@ impl std::fmt::Display for ModelError {
 /// and inputs into [`Model::vars_mut`], calls [`Model::initialize`] once at the end of
 /// initialization, [`Model::update_outputs`] whenever outputs are read after inputs changed,
 /// and [`Model::do_step`] for each communication step. A failed step must leave the model
-/// unchanged; the layer also restores its own copy, so a master can roll back.
+/// unchanged, so a master can roll back.
 pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     type Vars: VarStore;
     const INFO: ModelInfo;
@@ -279,11 +279,16 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// `fmi2ExitInitializationMode`.
     fn initialize(&mut self, ctx: &mut Context) -> Result<(), ModelError>;
 
-    /// Compute every output from the state, the current inputs and time `t`.
-    fn update_outputs(&mut self, t: f64);
+    /// Compute every output from the state, the current inputs and time `t`; an error
+    /// when the inputs are outside the model's domain (the layer answers `fmi2Error`).
+    fn update_outputs(&mut self, t: f64) -> Result<(), ModelError>;
 
     /// Advance the state from `ctx.t` to `ctx.t + ctx.h`, inputs following
     /// `ctx.input_derivatives`. Outputs are recomputed afterwards by the layer.
+    ///
+    /// Transactional: on `Err` the model must be exactly as before the call (the layer
+    /// does not copy it, to keep a step cheap), so that the FMU stays at its last good
+    /// point and a master can continue or roll back.
     fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError>;
 
     /// The `order`-th time derivative of output `vr` at the current time, if the model

@@ -244,7 +244,7 @@ impl Model for EmActuator {
         Ok(())
     }
 
-    fn update_outputs(&mut self, _t: f64) {
+    fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
         let (p, s) = (&self.p, self.signals(None));
         let (v_demand, voltage_limited) = p.limited_voltage(p.demanded_voltage(&s));
         let e = p.counter_emf(s.zdot);
@@ -258,7 +258,9 @@ impl Model for EmActuator {
         let held = current_limited && (v_demand - e - p.R * i_a) * i_a >= 0.0;
         let v = if held { p.R * i_a + e } else { v_demand };
         if !(v.is_finite() && i_a.is_finite()) {
-            return; // overflowing inputs: outputs keep their last values, do_step reports it
+            return Err(ModelError(format!(
+                "applied voltage v = {v} V, current i_a = {i_a} A: not finite (inputs overflow the control law)"
+            )));
         }
         let out = &mut self.v;
         out.i_a = i_a;
@@ -266,6 +268,7 @@ impl Model for EmActuator {
         out.v = v;
         out.P_el = v * i_a;
         out.saturated = voltage_limited || current_limited;
+        Ok(())
     }
 
     fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {

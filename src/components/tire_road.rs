@@ -90,7 +90,8 @@ static load <code>F_static</code> and <code>contact</code> is false while limite
 <li><b>harmonic</b>: <code>x_r = X_1 sin(phi(t))</code> with <code>phi = 2 pi f_exc t</code>, or a
 logarithmic sweep from <code>f_exc</code> to <code>f_end</code> over <code>t_sweep</code> (the phase is the
 integral of the instantaneous frequency, held at <code>f_end</code> afterwards).</li>
-<li><b>rounded step</b> (3.38): <code>x_r = X_max [1 - (1 + omega_n t / eta) exp(-omega_n t / eta)]</code>.</li>
+<li><b>rounded step</b> (3.38): <code>x_r = X_max [1 - (1 + eta omega_n t) exp(-eta omega_n t)]</code> for
+<code>t &gt;= 0</code>, zero before.</li>
 <li><b>half-round bump</b> (5.10, 5.11): <code>u = u_0 + v t</code>, <code>x_r = sqrt(r^2 - u^2)</code>
 for <code>|u| &lt; r</code>. The thesis profile has an infinite slope at <code>u = +-r</code>; each edge is
 rounded by a concave circle of radius <code>r_f</code> tangent to ground and bump, so that velocity
@@ -194,7 +195,7 @@ impl Model for TireRoad {
         Ok(())
     }
 
-    fn update_outputs(&mut self, t: f64) {
+    fn update_outputs(&mut self, t: f64) -> Result<(), ModelError> {
         let road = self.road_at(t);
         let force = tire_force(&self.tire, self.v.x_u, self.v.xdot_u, road.x_r, road.xdot_r);
         let v = &mut self.v;
@@ -209,6 +210,7 @@ impl Model for TireRoad {
         }
         v.f = force.f;
         v.contact = force.contact;
+        Ok(())
     }
 
     fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {

@@ -93,7 +93,10 @@ pub struct Snapshot<M> {
     pub(crate) model: M,
     pub(crate) input_der: Vec<f64>,
     pub(crate) last_h: f64,
-    pub(crate) prev: Option<M>,
+    pub(crate) prev_outputs: Vec<f64>,
+    pub(crate) cur_outputs: Vec<f64>,
+    pub(crate) input_der_active: bool,
+    pub(crate) outputs_dirty: bool,
 }
 
 /// An instance created by `fmi2Instantiate`.
@@ -109,10 +112,16 @@ pub struct Instance<M: Model> {
     tolerance: Option<f64>,
     stop_time: Option<f64>,
     pub(crate) model: M,
-    /// The model at the start of the last step: the rollback point after a failure and the
-    /// left end of the backward difference for output derivatives.
-    prev: Option<M>,
+    /// Real outputs at the end of the step before the last one, by position in
+    /// `real_outputs`: the left end of the backward difference for output derivatives.
+    prev_outputs: Vec<f64>,
+    /// Real outputs at the end of the last step.
+    cur_outputs: Vec<f64>,
+    /// Value references of the Real outputs.
+    real_outputs: Vec<u32>,
     last_h: f64,
+    /// Whether some input derivative may be non-zero (skips the input update otherwise).
+    input_der_active: bool,
     /// First derivatives of real inputs, by value reference.
     input_der: Vec<f64>,
     outputs_dirty: bool,
@@ -141,8 +150,15 @@ impl<M: Model> Instance<M> {
             tolerance: None,
             stop_time: None,
             model: M::new(),
-            prev: None,
+            prev_outputs: Vec::new(),
+            cur_outputs: Vec::new(),
+            real_outputs: M::Vars::VARS
+                .iter()
+                .filter(|v| v.causality == Causality::Output && v.kind == Kind::Real)
+                .map(|v| v.vr)
+                .collect(),
             last_h: 0.0,
+            input_der_active: false,
             input_der: vec![0.0; M::Vars::VARS.len()],
             outputs_dirty: true,
         }
@@ -275,9 +291,26 @@ impl<M: Model> Instance<M> {
         let (result, messages) = self.with_context(0.0, |m, ctx| m.initialize(ctx));
         self.emit(messages);
         result.map_err(|e| format!("initialization failed at t = {t}: {e}"))?;
-        self.model.update_outputs(t);
+        self.model
+            .update_outputs(t)
+            .map_err(|e| format!("initialization failed at t = {t}: {e}"))?;
         self.outputs_dirty = false;
+        self.record_outputs();
+        self.prev_outputs.clone_from(&self.cur_outputs);
         Ok(())
+    }
+
+    /// Shift the outputs of the last communication point into `prev_outputs` and read
+    /// the current Real outputs into `cur_outputs` (for backward differences).
+    fn record_outputs(&mut self) {
+        std::mem::swap(&mut self.prev_outputs, &mut self.cur_outputs);
+        let vars = self.model.vars();
+        self.cur_outputs.clear();
+        for &r in &self.real_outputs {
+            if let Some(Value::Real(x)) = vars.get(r) {
+                self.cur_outputs.push(x);
+            }
+        }
     }
 
     pub(crate) fn exit_initialization_mode(&mut self) -> CallResult<()> {
@@ -292,8 +325,10 @@ impl<M: Model> Instance<M> {
         self.tolerance = None;
         self.stop_time = None;
         self.model = M::new();
-        self.prev = None;
+        self.prev_outputs.clear();
+        self.cur_outputs.clear();
         self.last_h = 0.0;
+        self.input_der_active = false;
         self.input_der.iter_mut().for_each(|d| *d = 0.0);
         self.outputs_dirty = true;
     }
@@ -308,7 +343,9 @@ impl<M: Model> Instance<M> {
             // `Model::initialize` only derives from parameters, so repeating it is safe.
             self.initialize()?;
         } else {
-            self.model.update_outputs(self.time);
+            self.model
+                .update_outputs(self.time)
+                .map_err(|e| format!("outputs at t = {}: {e}", self.time))?;
             self.outputs_dirty = false;
         }
         Ok(())
@@ -414,6 +451,7 @@ impl<M: Model> Instance<M> {
             ));
         }
         self.input_der[vr as usize] = value;
+        self.input_der_active |= value != 0.0;
         Ok(())
     }
 
@@ -444,13 +482,13 @@ impl<M: Model> Instance<M> {
             ));
         }
         // Backward difference over the last step.
-        match (&self.prev, self.model.vars().get(vr)) {
-            (Some(prev), Some(Value::Real(now))) if self.last_h > 0.0 => {
-                match prev.vars().get(vr) {
-                    Some(Value::Real(before)) => Ok((now - before) / self.last_h),
-                    _ => Ok(0.0),
-                }
-            }
+        let now = match self.model.vars().get(vr) {
+            Some(Value::Real(x)) => x,
+            _ => return Ok(0.0),
+        };
+        let pos = self.real_outputs.iter().position(|&r| r == vr);
+        match pos.and_then(|p| self.prev_outputs.get(p)) {
+            Some(before) if self.last_h > 0.0 => Ok((now - before) / self.last_h),
             _ => Ok(0.0),
         }
     }
@@ -472,32 +510,36 @@ impl<M: Model> Instance<M> {
         {
             return Err(format!("{f}: step to {} passes stopTime = {stop}", t + h));
         }
-        self.ensure_outputs()?;
-        let before = self.model.clone();
+        // Models are transactional (see `Model::do_step`): on error they are unchanged,
+        // so no copy is taken here; that keeps a step of a small model near 50 ns.
         let (result, messages) = self.with_context(h, |m, ctx| m.do_step(ctx));
         self.emit(messages);
-        match result {
-            Ok(()) => {
-                self.time = t + h;
-                // Inputs followed their derivatives over the step: leave them at t + h.
-                for (var, du) in M::Vars::VARS.iter().zip(&self.input_der) {
-                    if *du != 0.0
-                        && let Some(Value::Real(u)) = self.model.vars().get(var.vr)
-                    {
-                        self.model.vars_mut().set(var.vr, Value::Real(u + h * du));
-                    }
+        result.map_err(|e| format!("step from t = {t} to {} failed: {e}", t + h))?;
+        if self.input_der_active {
+            // Inputs followed their derivatives over the step: leave them at t + h.
+            let mut any = false;
+            for (var, du) in M::Vars::VARS.iter().zip(&self.input_der) {
+                if *du != 0.0
+                    && let Some(Value::Real(u)) = self.model.vars().get(var.vr)
+                {
+                    any = true;
+                    self.model.vars_mut().set(var.vr, Value::Real(u + h * du));
                 }
-                self.model.update_outputs(self.time);
-                self.outputs_dirty = false;
-                self.prev = Some(before);
-                self.last_h = h;
-                Ok(())
             }
-            Err(e) => {
-                self.model = before;
-                Err(format!("step from t = {t} to {} failed: {e}", t + h))
-            }
+            self.input_der_active = any;
         }
+        let t_end = t + h;
+        if let Err(e) = self.model.update_outputs(t_end) {
+            // The state advanced but its outputs cannot be evaluated: report, and let the
+            // master roll back with fmi2SetFMUstate.
+            self.outputs_dirty = true;
+            return Err(format!("outputs at t = {t_end}: {e}"));
+        }
+        self.time = t_end;
+        self.outputs_dirty = false;
+        self.record_outputs();
+        self.last_h = h;
+        Ok(())
     }
 
     pub(crate) fn snapshot(&self) -> Snapshot<M> {
@@ -507,7 +549,10 @@ impl<M: Model> Instance<M> {
             model: self.model.clone(),
             input_der: self.input_der.clone(),
             last_h: self.last_h,
-            prev: self.prev.clone(),
+            prev_outputs: self.prev_outputs.clone(),
+            cur_outputs: self.cur_outputs.clone(),
+            input_der_active: self.input_der_active,
+            outputs_dirty: self.outputs_dirty,
         }
     }
 
@@ -523,8 +568,10 @@ impl<M: Model> Instance<M> {
         self.model = s.model.clone();
         self.input_der.copy_from_slice(&s.input_der);
         self.last_h = s.last_h;
-        self.prev = s.prev.clone();
-        self.outputs_dirty = true;
+        self.prev_outputs.clone_from(&s.prev_outputs);
+        self.cur_outputs.clone_from(&s.cur_outputs);
+        self.input_der_active = s.input_der_active;
+        self.outputs_dirty = s.outputs_dirty;
         Ok(())
     }
 
