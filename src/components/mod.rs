@@ -2,8 +2,10 @@
 //!
 //! [`FMUS`] lists every FMU of the product; the packager and the tests iterate over it.
 
+pub mod bodies;
 pub mod tire_road;
 
+pub use bodies::{PitchPlaneBody, QuarterCarBody, RollPlaneBody, SdofBody};
 pub use tire_road::TireRoad;
 
 use crate::model::Model;
@@ -30,4 +32,10 @@ const fn entry<M: Model>(package: &'static str) -> FmuEntry {
 }
 
 /// Every FMU of the product.
-pub const FMUS: &[FmuEntry] = &[entry::<TireRoad>("fmu-tire-road")];
+pub const FMUS: &[FmuEntry] = &[
+    entry::<TireRoad>("fmu-tire-road"),
+    entry::<SdofBody>("fmu-sdof-body"),
+    entry::<QuarterCarBody>("fmu-quarter-car-body"),
+    entry::<PitchPlaneBody>("fmu-pitch-plane-body"),
+    entry::<RollPlaneBody>("fmu-roll-plane-body"),
+];

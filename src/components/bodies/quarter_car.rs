@@ -1,0 +1,281 @@
+//! `QuarterCarBody`: the quarter vehicle (5.1), (5.2), Table 5.1.
+
+use serde::{Deserialize, Serialize};
+
+use super::{input_rates, inputs_at, output_value, rate_of, store_outputs};
+use crate::model::{Context, Model, ModelError, ModelInfo};
+use crate::physics::bodies::{
+    self as phys, QuarterCarInputs, QuarterCarOutputs, QuarterCarParams, QuarterCarState,
+};
+use crate::variables;
+
+variables! {
+    /// Variables of [`QuarterCarBody`].
+    pub struct QuarterCarBodyVars;
+    /// Value references of [`QuarterCarBody`].
+    pub mod vr;
+    f_s: Real, input, 0.0, "N", "Suspension element force between sprung and unsprung mass, positive in tension, e.g. f_a + f_d (5.1, 5.2)";
+    f_t: Real, input, 0.0, "N", "Tire force on the wheel, positive in tension (pulls the wheel down), k_t (x_u - x_r) in (5.2)";
+    x_s: Real, output, 0.0, "m", "Sprung-mass displacement from static equilibrium, up positive (x of 5.1)";
+    xdot_s: Real, output, 0.0, "m/s", "Sprung-mass velocity";
+    xddot_s: Real, output(f_s), 0.0, "m/s2", "Sprung-mass acceleration, -(k_s z + c_s zdot + f_s) / m_s (5.1)";
+    x_u: Real, output, 0.0, "m", "Unsprung-mass (wheel) displacement from static equilibrium, up positive (5.2)";
+    xdot_u: Real, output, 0.0, "m/s", "Unsprung-mass velocity";
+    xddot_u: Real, output(f_s, f_t), 0.0, "m/s2", "Unsprung-mass acceleration, (k_s z + c_s zdot + f_s - f_t) / m_u (5.2)";
+    z: Real, output, 0.0, "m", "Suspension deflection z = x_s - x_u, extension positive";
+    zdot: Real, output, 0.0, "m/s", "Suspension deflection rate zdot = xdot_s - xdot_u";
+    m_s: Real, parameter, 240.0, "kg", "Sprung mass (Table 5.1)";
+    m_u: Real, parameter, 36.0, "kg", "Unsprung mass (Table 5.1)";
+    k_s: Real, parameter, 16000.0, "N/m", "Suspension spring (Table 5.1)";
+    c_s: Real, parameter, 0.0, "N.s/m", "Optional linear suspension damper; not in the thesis, whose damping is the shock-absorber element force f_s";
+}
+
+const DOC: &str = r#"
+<h2>Model</h2>
+<p>Sprung mass <i>m_s</i> and unsprung mass <i>m_u</i> joined by the spring <i>k_s</i>, an optional
+linear damper <i>c_s</i> and the suspension element force <i>f_s</i>; the wheel carries the tire
+force <i>f_t</i> (a separate element, e.g. the TireRoad FMU):</p>
+<p><code>m_s xddot_s = -(k_s z + c_s zdot + f_s)</code> (5.1),
+<code>m_u xddot_u = k_s z + c_s zdot + f_s - f_t</code> (5.2), <code>z = x_s - x_u</code>.</p>
+<p>Motions from static equilibrium, up positive; element forces dynamic, positive in tension.
+Each communication step is exact for inputs linear in time over the step.</p>
+"#;
+
+/// The quarter vehicle (5.1), (5.2).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct QuarterCarBody {
+    v: QuarterCarBodyVars,
+    state: QuarterCarState,
+    /// Rebuilt from the parameters when missing (after initialization or a restored state).
+    #[serde(skip)]
+    body: Option<phys::QuarterCarBody>,
+}
+
+impl QuarterCarBody {
+    fn params(v: &QuarterCarBodyVars) -> QuarterCarParams {
+        QuarterCarParams {
+            m_s: v.m_s,
+            m_u: v.m_u,
+            k_s: v.k_s,
+            c_s: v.c_s,
+        }
+    }
+
+    fn body(&mut self) -> Result<&mut phys::QuarterCarBody, ModelError> {
+        if self.body.is_none() {
+            self.body = Some(phys::QuarterCarBody::new(Self::params(&self.v))?);
+        }
+        self.body
+            .as_mut()
+            .ok_or_else(|| ModelError("internal: QuarterCarBody not built".into()))
+    }
+
+    fn inputs(v: &QuarterCarBodyVars, du: impl Fn(u32) -> f64, s: f64) -> QuarterCarInputs {
+        inputs_at!(QuarterCarInputs, v, du, s; f_s, f_t)
+    }
+
+    fn rates(du: impl Fn(u32) -> f64) -> QuarterCarInputs {
+        input_rates!(QuarterCarInputs, du; f_s, f_t)
+    }
+
+    fn store(v: &mut QuarterCarBodyVars, o: &QuarterCarOutputs) {
+        store_outputs!(v, o; x_s, xdot_s, xddot_s, x_u, xdot_u, xddot_u, z, zdot);
+    }
+}
+
+impl Model for QuarterCarBody {
+    type Vars = QuarterCarBodyVars;
+    const INFO: ModelInfo = ModelInfo {
+        identifier: "QuarterCarBody",
+        description: "Quarter vehicle of H. Su (1990), ch. 5: sprung and unsprung mass with suspension spring; suspension and tire forces as inputs",
+        version: env!("CARGO_PKG_VERSION"),
+        documentation_html: DOC,
+        default_experiment: (0.0, 2.0, 1e-3, 1e-6),
+    };
+
+    fn new() -> Self {
+        QuarterCarBody {
+            v: QuarterCarBodyVars::default(),
+            state: QuarterCarState::default(),
+            body: None,
+        }
+    }
+
+    fn vars(&self) -> &QuarterCarBodyVars {
+        &self.v
+    }
+
+    fn vars_mut(&mut self) -> &mut QuarterCarBodyVars {
+        &mut self.v
+    }
+
+    fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
+        self.body = Some(phys::QuarterCarBody::new(Self::params(&self.v))?);
+        self.state = QuarterCarState::default();
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, _t: f64) {
+        let (inputs, state) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
+        // Inputs are finite (checked when set and at the end of each step): this cannot fail.
+        if let Some(o) = self
+            .body()
+            .ok()
+            .and_then(|b| b.outputs(&state, &inputs).ok())
+        {
+            Self::store(&mut self.v, &o);
+        }
+    }
+
+    fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
+        let du = |r| ctx.du(r);
+        let (inputs, rates) = (Self::inputs(&self.v, du, 0.0), Self::rates(du));
+        let end = Self::inputs(&self.v, du, ctx.h);
+        let mut state = self.state;
+        let body = self.body()?;
+        body.step(&mut state, &inputs, &rates, ctx.h)?;
+        body.outputs(&state, &end)?; // the inputs at the end of the step must be finite too
+        self.state = state;
+        Ok(())
+    }
+
+    fn output_derivative(&self, r: u32, order: u32, du: &[f64]) -> Option<f64> {
+        let body = self.body.as_ref().filter(|_| order == 1)?;
+        let s = self.state;
+        let a = body
+            .accelerations(&s, &Self::inputs(&self.v, |_| 0.0, 0.0))
+            .ok()?;
+        let state_rate = QuarterCarState {
+            x_s: s.xdot_s,
+            x_u: s.xdot_u,
+            xdot_s: a.xddot_s,
+            xdot_u: a.xddot_u,
+        };
+        let o = body.outputs(&state_rate, &Self::rates(rate_of(du))).ok()?;
+        let mut d = self.v.clone();
+        Self::store(&mut d, &o);
+        output_value(&d, r)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_support::*;
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn start_values_are_the_physics_defaults() {
+        let v = QuarterCarBodyVars::default();
+        assert_eq!(QuarterCarBody::params(&v), QuarterCarParams::default());
+    }
+
+    /// (5.1), (5.2) at t = 0 from equilibrium: only the element forces act.
+    #[test]
+    fn newton_at_t0() {
+        let mut m = QuarterCarBody::new();
+        set(&mut m, vr::f_s, 120.0);
+        set(&mut m, vr::f_t, -300.0);
+        init(&mut m).unwrap();
+        assert_relative_eq!(get(&m, vr::xddot_s), -120.0 / 240.0, max_relative = 1e-15);
+        assert_relative_eq!(get(&m, vr::xddot_u), 420.0 / 36.0, max_relative = 1e-15);
+    }
+
+    /// Zero-momentum free vibration from a suspension force pulse: after the pulse the
+    /// deflection oscillates at omega^2 = k_s (1/m_s + 1/m_u), with constant total momentum 0
+    /// and constant energy.
+    #[test]
+    fn free_vibration_after_an_internal_force_pulse() {
+        let mut m = QuarterCarBody::new();
+        init(&mut m).unwrap();
+        let p = QuarterCarParams::default();
+        let omega = (p.k_s * (1.0 / p.m_s + 1.0 / p.m_u)).sqrt();
+        let h = 1e-3;
+        set(&mut m, vr::f_s, 500.0);
+        step(&mut m, 0.0, h, &rates::<QuarterCarBody>(&[])).unwrap();
+        set(&mut m, vr::f_s, 0.0);
+        let energy = |m: &QuarterCarBody| {
+            let (vs, vu, z) = (get(m, vr::xdot_s), get(m, vr::xdot_u), get(m, vr::z));
+            0.5 * (p.m_s * vs * vs + p.m_u * vu * vu + p.k_s * z * z)
+        };
+        let e0 = energy(&m);
+        // With zero momentum, z obeys zddot = -omega^2 z: z(t) = z_0 cos + zdot_0 / omega sin.
+        let (z0, zdot0) = (get(&m, vr::z), get(&m, vr::zdot));
+        let amplitude = z0.hypot(zdot0 / omega);
+        for k in 1..2000 {
+            step(&mut m, k as f64 * h, h, &rates::<QuarterCarBody>(&[])).unwrap();
+            let tau = k as f64 * h;
+            let z = z0 * (omega * tau).cos() + zdot0 / omega * (omega * tau).sin();
+            assert!((get(&m, vr::z) - z).abs() < 1e-10 * amplitude, "{tau}");
+            let momentum = p.m_s * get(&m, vr::xdot_s) + p.m_u * get(&m, vr::xdot_u);
+            assert!(momentum.abs() < 1e-12);
+        }
+        assert_relative_eq!(energy(&m), e0, max_relative = 1e-10);
+    }
+
+    /// The total momentum changes only by the impulse of the (ramped) tire force.
+    #[test]
+    fn momentum_balance_with_ramped_tire_force() {
+        let mut m = QuarterCarBody::new();
+        set(&mut m, vr::c_s, 1500.0);
+        init(&mut m).unwrap();
+        set(&mut m, vr::f_t, 100.0);
+        set(&mut m, vr::f_s, -60.0);
+        let du = rates::<QuarterCarBody>(&[(vr::f_t, -400.0), (vr::f_s, 900.0)]);
+        let (h, n) = (2e-3, 500);
+        for k in 0..n {
+            step(&mut m, k as f64 * h, h, &du).unwrap();
+        }
+        let t = h * n as f64;
+        let momentum = 240.0 * get(&m, vr::xdot_s) + 36.0 * get(&m, vr::xdot_u);
+        assert_relative_eq!(momentum, -(100.0 * t - 200.0 * t * t), max_relative = 1e-10);
+    }
+
+    #[test]
+    fn zero_inputs_stay_at_rest_exactly() {
+        let mut m = QuarterCarBody::new();
+        set(&mut m, vr::c_s, 1000.0);
+        init(&mut m).unwrap();
+        for k in 0..1000 {
+            step(&mut m, k as f64 * 1e-2, 1e-2, &rates::<QuarterCarBody>(&[])).unwrap();
+        }
+        for r in [
+            vr::x_s,
+            vr::xdot_s,
+            vr::xddot_s,
+            vr::x_u,
+            vr::xdot_u,
+            vr::xddot_u,
+            vr::z,
+        ] {
+            assert_eq!(get(&m, r), 0.0);
+        }
+    }
+
+    #[test]
+    fn output_derivatives_match_central_differences() {
+        let mut m = QuarterCarBody::new();
+        set(&mut m, vr::c_s, 800.0);
+        init(&mut m).unwrap();
+        set(&mut m, vr::f_s, 50.0);
+        let du = rates::<QuarterCarBody>(&[(vr::f_s, -300.0), (vr::f_t, 2000.0)]);
+        for k in 0..100 {
+            step(&mut m, k as f64 * 1e-3, 1e-3, &du).unwrap();
+        }
+        check_output_derivatives(&m, 0.1 + 1e-5, 1e-5, &du, 1e-6);
+    }
+
+    #[test]
+    fn bad_parameters_are_named() {
+        for (r, x, name) in [
+            (vr::m_s, 0.0, "m_s ="),
+            (vr::m_u, -1.0, "m_u ="),
+            (vr::k_s, -1.0, "k_s ="),
+        ] {
+            let mut m = QuarterCarBody::new();
+            set(&mut m, r, x);
+            let e = init(&mut m).unwrap_err();
+            assert!(e.starts_with(name), "{e}");
+        }
+    }
+}

@@ -1,0 +1,300 @@
+//! `SdofBody`: the base-excited single-degree-of-freedom isolator of chapters 2-4,
+//! `m xddot + k z + c zdot + f_1 + f_2 + f_3 = 0`, `z = x - x_1` (2.1-2.3, 3.1-3.3, 4.1),
+//! Table 3.1.
+
+use serde::{Deserialize, Serialize};
+
+use super::{input_rates, inputs_at, output_value, rate_of, store_outputs};
+use crate::model::{Context, Model, ModelError, ModelInfo};
+use crate::physics::bodies::{self as phys, SdofInputs, SdofOutputs, SdofParams, SdofState};
+use crate::variables;
+
+variables! {
+    /// Variables of [`SdofBody`].
+    pub struct SdofBodyVars;
+    /// Value references of [`SdofBody`].
+    pub mod vr;
+    f_1: Real, input, 0.0, "N", "Element force between mass and base, positive in tension (pulls the mass down), e.g. the damper force f_ds (3.1, 4.1) or the actuator force f_ca (2.1)";
+    f_2: Real, input, 0.0, "N", "Second element force between mass and base, positive in tension (2.1, 3.1)";
+    f_3: Real, input, 0.0, "N", "Third element force between mass and base, positive in tension (2.1, 3.1)";
+    x_1: Real, input, 0.0, "m", "Base displacement from static equilibrium, up positive (2.3)";
+    xdot_1: Real, input, 0.0, "m/s", "Base velocity (keep it consistent with the rate of x_1)";
+    xddot_1: Real, input, 0.0, "m/s2", "Base acceleration, used only for the output zddot";
+    x: Real, output, 0.0, "m", "Displacement of the mass from static equilibrium, up positive (2.1)";
+    xdot: Real, output, 0.0, "m/s", "Velocity of the mass";
+    xddot: Real, output(f_1, f_2, f_3, x_1, xdot_1), 0.0, "m/s2", "Acceleration of the mass, -(k z + c zdot + f_1 + f_2 + f_3) / m (2.1, 3.1, 4.1)";
+    z: Real, output(x_1), 0.0, "m", "Relative displacement z = x - x_1, extension positive (2.3)";
+    zdot: Real, output(xdot_1), 0.0, "m/s", "Relative velocity zdot = xdot - xdot_1 (2.3)";
+    zddot: Real, output(f_1, f_2, f_3, x_1, xdot_1, xddot_1), 0.0, "m/s2", "Relative acceleration zddot = xddot - xddot_1";
+    m: Real, parameter, 65.0, "kg", "Isolated mass (Table 3.1; Table 4.1 uses 365 kg)";
+    k: Real, parameter, 4000.0, "N/m", "Linear spring (2.2, 3.2; Table 3.1; Table 4.1 uses 18730 N/m)";
+    c: Real, parameter, 0.0, "N.s/m", "Linear viscous damper (2.2); 0 for Table 3.1, whose damping is the damper element force";
+}
+
+const DOC: &str = r#"
+<h2>Model</h2>
+<p>A mass <i>m</i> on a base, joined by a linear spring <i>k</i>, an optional linear damper <i>c</i>
+and up to three element forces (damper, actuator, ...) given as inputs:
+<code>m xddot + k z + c zdot + f_1 + f_2 + f_3 = 0</code>, <code>z = x - x_1</code>
+(2.1-2.3, 3.1-3.3, 4.1). Motions are measured from static equilibrium, up positive; the element
+forces are dynamic forces, positive in tension (a positive force pulls the mass down).</p>
+<p>The state is the absolute <code>(x, xdot)</code> (the thesis uses <code>(z, xdot)</code>, 2.8-2.9):
+the base enters through <code>x_1</code> and <code>xdot_1</code>, which the master should keep consistent.
+<code>xddot_1</code> only feeds the output <code>zddot</code>.</p>
+<h2>Integration</h2>
+<p>The equations are linear, so each communication step is exact for inputs that are linear in
+time over the step (given by <code>fmi2SetRealInputDerivatives</code>, else constant): the
+transition matrices are blocks of one matrix exponential, cached for the step size.</p>
+"#;
+
+/// The base-excited SDOF isolator (2.1-2.3, 3.1-3.3, 4.1).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SdofBody {
+    v: SdofBodyVars,
+    state: SdofState,
+    /// Rebuilt from the parameters when missing (after initialization or a restored state).
+    #[serde(skip)]
+    body: Option<phys::SdofBody>,
+}
+
+impl SdofBody {
+    fn params(v: &SdofBodyVars) -> SdofParams {
+        SdofParams {
+            m: v.m,
+            k: v.k,
+            c: v.c,
+        }
+    }
+
+    fn body(&mut self) -> Result<&mut phys::SdofBody, ModelError> {
+        if self.body.is_none() {
+            self.body = Some(phys::SdofBody::new(Self::params(&self.v))?);
+        }
+        self.body
+            .as_mut()
+            .ok_or_else(|| ModelError("internal: SdofBody not built".into()))
+    }
+
+    /// The inputs at `t + s`, following the rates `du`.
+    fn inputs(v: &SdofBodyVars, du: impl Fn(u32) -> f64, s: f64) -> SdofInputs {
+        inputs_at!(SdofInputs, v, du, s; x_1, xdot_1, xddot_1, f_1, f_2, f_3)
+    }
+
+    fn rates(du: impl Fn(u32) -> f64) -> SdofInputs {
+        input_rates!(SdofInputs, du; x_1, xdot_1, xddot_1, f_1, f_2, f_3)
+    }
+
+    fn store(v: &mut SdofBodyVars, o: &SdofOutputs) {
+        store_outputs!(v, o; x, xdot, xddot, z, zdot, zddot);
+    }
+}
+
+impl Model for SdofBody {
+    type Vars = SdofBodyVars;
+    const INFO: ModelInfo = ModelInfo {
+        identifier: "SdofBody",
+        description: "Base-excited single-degree-of-freedom isolator of H. Su (1990), ch. 2-4: mass, spring, optional damper, element forces as inputs",
+        version: env!("CARGO_PKG_VERSION"),
+        documentation_html: DOC,
+        default_experiment: (0.0, 2.0, 1e-3, 1e-6),
+    };
+
+    fn new() -> Self {
+        SdofBody {
+            v: SdofBodyVars::default(),
+            state: SdofState::default(),
+            body: None,
+        }
+    }
+
+    fn vars(&self) -> &SdofBodyVars {
+        &self.v
+    }
+
+    fn vars_mut(&mut self) -> &mut SdofBodyVars {
+        &mut self.v
+    }
+
+    fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
+        self.body = Some(phys::SdofBody::new(Self::params(&self.v))?);
+        self.state = SdofState::default();
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, _t: f64) {
+        let (inputs, state) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
+        // Inputs are finite (checked when set and at the end of each step): this cannot fail.
+        if let Some(o) = self
+            .body()
+            .ok()
+            .and_then(|b| b.outputs(&state, &inputs).ok())
+        {
+            Self::store(&mut self.v, &o);
+        }
+    }
+
+    fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
+        let du = |r| ctx.du(r);
+        let (inputs, rates) = (Self::inputs(&self.v, du, 0.0), Self::rates(du));
+        let end = Self::inputs(&self.v, du, ctx.h);
+        let mut state = self.state;
+        let body = self.body()?;
+        body.step(&mut state, &inputs, &rates, ctx.h)?;
+        body.outputs(&state, &end)?; // the inputs at the end of the step must be finite too
+        self.state = state;
+        Ok(())
+    }
+
+    fn output_derivative(&self, r: u32, order: u32, du: &[f64]) -> Option<f64> {
+        let body = self.body.as_ref().filter(|_| order == 1)?;
+        let s = self.state;
+        let xddot = body
+            .acceleration(&s, &Self::inputs(&self.v, |_| 0.0, 0.0))
+            .ok()?;
+        let state_rate = SdofState {
+            x: s.xdot,
+            xdot: xddot,
+        };
+        let o = body.outputs(&state_rate, &Self::rates(rate_of(du))).ok()?;
+        let mut d = self.v.clone();
+        Self::store(&mut d, &o);
+        output_value(&d, r)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_support::*;
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn start_values_are_the_physics_defaults() {
+        assert_eq!(
+            SdofBody::params(&SdofBodyVars::default()),
+            SdofParams::default()
+        );
+    }
+
+    /// (2.1) by hand: k z = 4000 * 0.01 = 40 N, c zdot = 100 * 0.2 = 20 N, forces 12 N.
+    #[test]
+    fn newton_at_t0() {
+        let mut m = SdofBody::new();
+        set(&mut m, vr::c, 100.0);
+        init(&mut m).unwrap();
+        for (k, x) in [(vr::f_1, 10.0), (vr::f_2, -3.0), (vr::f_3, 5.0)] {
+            set(&mut m, k, x);
+        }
+        set(&mut m, vr::x_1, -0.01);
+        set(&mut m, vr::xdot_1, -0.2);
+        set(&mut m, vr::xddot_1, 1.5);
+        m.update_outputs(0.0);
+        assert_relative_eq!(get(&m, vr::xddot), -72.0 / 65.0, max_relative = 1e-14);
+        assert_relative_eq!(get(&m, vr::zddot), -72.0 / 65.0 - 1.5, max_relative = 1e-14);
+        assert_eq!((get(&m, vr::z), get(&m, vr::zdot)), (0.01, 0.2));
+        assert_eq!((get(&m, vr::x), get(&m, vr::xdot)), (0.0, 0.0));
+    }
+
+    /// A base step x_1 = X at t = 0, c = 0: x(t) = X (1 - cos(omega_n t)).
+    #[test]
+    fn base_step_response_is_the_analytic_free_vibration() {
+        let mut m = SdofBody::new();
+        init(&mut m).unwrap();
+        let (big_x, omega_n, h) = (0.02, (4000.0_f64 / 65.0).sqrt(), 1e-3);
+        set(&mut m, vr::x_1, big_x);
+        let zero = rates::<SdofBody>(&[]);
+        for k in 0..3000 {
+            step(&mut m, k as f64 * h, h, &zero).unwrap();
+            let t = (k + 1) as f64 * h;
+            let x = big_x * (1.0 - (omega_n * t).cos());
+            assert!((get(&m, vr::x) - x).abs() < 1e-13, "t = {t}");
+            let xdot = big_x * omega_n * (omega_n * t).sin();
+            assert!((get(&m, vr::xdot) - xdot).abs() < 1e-12, "t = {t}");
+        }
+    }
+
+    /// k = c = 0: the momentum change is the impulse of a linearly varying force.
+    #[test]
+    fn momentum_balance_with_ramped_forces() {
+        let mut m = SdofBody::new();
+        set(&mut m, vr::k, 0.0);
+        init(&mut m).unwrap();
+        set(&mut m, vr::f_1, 20.0);
+        set(&mut m, vr::f_3, -5.0);
+        let du = rates::<SdofBody>(&[(vr::f_1, -10.0), (vr::f_2, 4.0)]);
+        let (h, n) = (0.01, 150);
+        for k in 0..n {
+            step(&mut m, k as f64 * h, h, &du).unwrap();
+        }
+        let t: f64 = h * n as f64;
+        let impulse = -(15.0 * t + 0.5 * (-10.0 + 4.0) * t * t);
+        assert_relative_eq!(65.0 * get(&m, vr::xdot), impulse, max_relative = 1e-11);
+        assert_relative_eq!(get(&m, vr::f_1), 20.0 - 10.0 * t, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn zero_inputs_stay_at_rest_exactly() {
+        let mut m = SdofBody::new();
+        set(&mut m, vr::c, 50.0);
+        init(&mut m).unwrap();
+        for k in 0..1000 {
+            step(&mut m, k as f64 * 1e-2, 1e-2, &rates::<SdofBody>(&[])).unwrap();
+        }
+        for r in [vr::x, vr::xdot, vr::xddot, vr::z, vr::zdot, vr::zddot] {
+            assert_eq!(get(&m, r), 0.0);
+        }
+    }
+
+    #[test]
+    fn output_derivatives_match_central_differences() {
+        let mut m = SdofBody::new();
+        set(&mut m, vr::c, 80.0);
+        init(&mut m).unwrap();
+        set(&mut m, vr::f_1, 30.0);
+        set(&mut m, vr::x_1, 0.01);
+        let du = rates::<SdofBody>(&[
+            (vr::f_2, 200.0),
+            (vr::x_1, 0.1),
+            (vr::xdot_1, -0.5),
+            (vr::xddot_1, 3.0),
+        ]);
+        for k in 0..100 {
+            step(&mut m, k as f64 * 1e-3, 1e-3, &du).unwrap();
+        }
+        check_output_derivatives(&m, 0.1 + 1e-5, 1e-5, &du, 1e-6);
+        assert_eq!(m.output_derivative(vr::x, 2, &du), None);
+        assert_eq!(m.output_derivative(vr::m, 1, &du), None);
+    }
+
+    #[test]
+    fn bad_parameters_are_named() {
+        for (r, x, name) in [
+            (vr::m, 0.0, "m ="),
+            (vr::m, -65.0, "m ="),
+            (vr::k, -1.0, "k ="),
+        ] {
+            let mut m = SdofBody::new();
+            set(&mut m, r, x);
+            let e = init(&mut m).unwrap_err();
+            assert!(e.starts_with(name), "{e}");
+        }
+    }
+
+    /// A restored (deserialized) model, whose physics is rebuilt, continues identically.
+    #[test]
+    fn serialized_state_continues_identically() {
+        let mut m = SdofBody::new();
+        init(&mut m).unwrap();
+        set(&mut m, vr::f_1, 40.0);
+        let du = rates::<SdofBody>(&[(vr::f_1, -100.0)]);
+        step(&mut m, 0.0, 0.01, &du).unwrap();
+        let bytes = postcard::to_stdvec(&m).unwrap();
+        let mut copy: SdofBody = postcard::from_bytes(&bytes).unwrap();
+        copy.update_outputs(0.01);
+        for k in 1..20 {
+            step(&mut m, k as f64 * 0.01, 0.01, &du).unwrap();
+            step(&mut copy, k as f64 * 0.01, 0.01, &du).unwrap();
+        }
+        assert_eq!(m.vars(), copy.vars());
+    }
+}
