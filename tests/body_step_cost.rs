@@ -10,7 +10,7 @@ use std::time::Instant;
 use suspension::components::{PitchPlaneBody, QuarterCarBody, RollPlaneBody, SdofBody, TireRoad};
 use suspension::fmi2::api;
 use suspension::fmi2::ffi::*;
-use suspension::model::{Model, VarStore, guid};
+use suspension::model::{Context, Model, VarStore, guid};
 use suspension::physics::bodies as phys;
 
 const STEPS: usize = 200_000;
@@ -24,7 +24,7 @@ fn vr_of<M: Model>(name: &str) -> u32 {
         .vr
 }
 
-/// ns per doStep with the given inputs held at `value` with rate `rate`, after a warm-up.
+/// ns per doStep (least batch mean) with the given inputs held at `value` with rate `rate`, after a warm-up.
 fn ns_per_do_step<M: Model>(inputs: &[&str], value: f64, rate: f64) -> f64 {
     let name = CString::new("bench").unwrap();
     let g = CString::new(guid::<M>()).unwrap();
@@ -64,15 +64,35 @@ fn ns_per_do_step<M: Model>(inputs: &[&str], value: f64, rate: f64) -> f64 {
             assert_eq!(api::do_step::<M>(c, t, H, 1), FMI2_OK);
             t += H;
         }
-        let start = Instant::now();
-        for _ in 0..STEPS {
+        let ns = min_ns_per_call(|| {
             black_box(api::do_step::<M>(c, black_box(t), H, 1));
             t += H;
-        }
-        let ns = start.elapsed().as_nanos() as f64 / STEPS as f64;
+        });
         api::free_instance::<M>(c);
         ns
     }
+}
+
+/// ns per `Model::do_step` + `Model::update_outputs`, called directly (no FMI layer).
+fn ns_per_model_step<M: Model>(inputs: &[&str], value: f64, rate: f64) -> f64 {
+    let mut m = M::new();
+    let mut log = |_: suspension::model::Severity, _: &str| {};
+    let mut du = vec![0.0; M::Vars::VARS.len()];
+    for n in inputs {
+        m.vars_mut()
+            .set(vr_of::<M>(n), suspension::model::Value::Real(value));
+        du[vr_of::<M>(n) as usize] = rate;
+    }
+    m.initialize(&mut Context::new(0.0, 0.0, 1e-6, &[], &mut log))
+        .unwrap();
+    let mut t = 0.0;
+    let mut step = || {
+        let mut ctx = Context::new(t, H, 1e-6, &du, &mut log);
+        m.do_step(black_box(&mut ctx)).unwrap();
+        m.update_outputs(t + H);
+        t += H;
+    };
+    ns_per_physics_step(&mut step)
 }
 
 /// ns per bare physics step, `step(state)` in a loop.
@@ -80,11 +100,22 @@ fn ns_per_physics_step(mut step: impl FnMut()) -> f64 {
     for _ in 0..1000 {
         step();
     }
-    let start = Instant::now();
-    for _ in 0..STEPS {
-        step();
-    }
-    start.elapsed().as_nanos() as f64 / STEPS as f64
+    min_ns_per_call(step)
+}
+
+/// The least mean time per call over `BATCHES` batches of `STEPS / BATCHES` calls: the machine
+/// is shared, and the minimum is the estimate least disturbed by other processes.
+fn min_ns_per_call(mut f: impl FnMut()) -> f64 {
+    const BATCHES: usize = 40;
+    (0..BATCHES)
+        .map(|_| {
+            let start = Instant::now();
+            for _ in 0..STEPS / BATCHES {
+                f();
+            }
+            start.elapsed().as_nanos() as f64 / (STEPS / BATCHES) as f64
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 #[test]
@@ -126,36 +157,44 @@ fn body_do_step_cost() {
     );
     let rp_phys = ns_per_physics_step(|| b.step(black_box(&mut s), 1.0, &i, &i, H).unwrap());
 
+    let sdof = ["f_1", "f_2", "f_3", "x_1", "xdot_1"];
+    let qc = ["f_s", "f_t"];
+    let pp = ["f_s1", "f_s2", "f_t1", "f_t2"];
+    let rp = ["f_l", "f_r", "f_tl", "f_tr", "a_lat_in"];
     let rows = [
         (
             "SdofBody",
-            ns_per_do_step::<SdofBody>(&["f_1", "f_2", "f_3", "x_1", "xdot_1"], 1.0, 0.1),
+            ns_per_do_step::<SdofBody>(&sdof, 1.0, 0.1),
+            ns_per_model_step::<SdofBody>(&sdof, 1.0, 0.1),
             sdof_phys,
         ),
         (
             "QuarterCarBody",
-            ns_per_do_step::<QuarterCarBody>(&["f_s", "f_t"], 1.0, 0.1),
+            ns_per_do_step::<QuarterCarBody>(&qc, 1.0, 0.1),
+            ns_per_model_step::<QuarterCarBody>(&qc, 1.0, 0.1),
             qc_phys,
         ),
         (
             "PitchPlaneBody",
-            ns_per_do_step::<PitchPlaneBody>(&["f_s1", "f_s2", "f_t1", "f_t2"], 1.0, 0.1),
+            ns_per_do_step::<PitchPlaneBody>(&pp, 1.0, 0.1),
+            ns_per_model_step::<PitchPlaneBody>(&pp, 1.0, 0.1),
             pp_phys,
         ),
         (
             "RollPlaneBody",
-            ns_per_do_step::<RollPlaneBody>(&["f_l", "f_r", "f_tl", "f_tr", "a_lat_in"], 1.0, 0.1),
+            ns_per_do_step::<RollPlaneBody>(&rp, 1.0, 0.1),
+            ns_per_model_step::<RollPlaneBody>(&rp, 1.0, 0.1),
             rp_phys,
         ),
     ];
     println!("baseline TireRoad doStep: {tire:.0} ns");
     println!(
-        "{:<16} {:>12} {:>14} {:>10} {:>12}",
-        "FMU", "doStep ns", "physics ns", "ratio", "/ TireRoad"
+        "{:<16} {:>10} {:>10} {:>11} {:>12} {:>11}",
+        "FMU", "doStep ns", "Model ns", "physics ns", "doStep/phys", "/ TireRoad"
     );
-    for (name, fmi, phys) in rows {
+    for (name, fmi, model, phys) in rows {
         println!(
-            "{name:<16} {fmi:>12.0} {phys:>14.0} {:>10.2} {:>12.2}",
+            "{name:<16} {fmi:>10.0} {model:>10.0} {phys:>11.0} {:>12.2} {:>11.2}",
             fmi / phys,
             fmi / tire
         );
