@@ -2,9 +2,11 @@
 //!
 //! [`FMUS`] lists every FMU of the product; the packager and the tests iterate over it.
 
+pub mod bodies;
 pub mod em_actuator;
 pub mod tire_road;
 
+pub use bodies::{PitchPlaneBody, QuarterCarBody, RollPlaneBody, SdofBody};
 pub use em_actuator::EmActuator;
 pub use tire_road::TireRoad;
 
@@ -35,4 +37,8 @@ const fn entry<M: Model>(package: &'static str) -> FmuEntry {
 pub const FMUS: &[FmuEntry] = &[
     entry::<TireRoad>("fmu-tire-road"),
     entry::<EmActuator>("fmu-em-actuator"),
+    entry::<SdofBody>("fmu-sdof-body"),
+    entry::<QuarterCarBody>("fmu-quarter-car-body"),
+    entry::<PitchPlaneBody>("fmu-pitch-plane-body"),
+    entry::<RollPlaneBody>("fmu-roll-plane-body"),
 ];
