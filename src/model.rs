@@ -282,6 +282,12 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Compute every output from the state, the current inputs and time `t`.
     fn update_outputs(&mut self, t: f64);
 
+    /// Why the last [`Model::update_outputs`] could not evaluate the outputs (an input
+    /// outside the model's domain), if so; the layer then answers `fmi2Error` with it.
+    fn output_error(&self) -> Option<String> {
+        None
+    }
+
     /// Advance the state from `ctx.t` to `ctx.t + ctx.h`, inputs following
     /// `ctx.input_derivatives`. Outputs are recomputed afterwards by the layer.
     fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError>;

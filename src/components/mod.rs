@@ -3,8 +3,10 @@
 //! [`FMUS`] lists every FMU of the product; the packager and the tests iterate over it.
 
 pub mod tire_road;
+pub mod tunable_damper;
 
 pub use tire_road::TireRoad;
+pub use tunable_damper::TunableDamper;
 
 use crate::model::Model;
 
@@ -30,4 +32,7 @@ const fn entry<M: Model>(package: &'static str) -> FmuEntry {
 }
 
 /// Every FMU of the product.
-pub const FMUS: &[FmuEntry] = &[entry::<TireRoad>("fmu-tire-road")];
+pub const FMUS: &[FmuEntry] = &[
+    entry::<TireRoad>("fmu-tire-road"),
+    entry::<TunableDamper>("fmu-tunable-damper"),
+];

@@ -276,6 +276,9 @@ impl<M: Model> Instance<M> {
         self.emit(messages);
         result.map_err(|e| format!("initialization failed at t = {t}: {e}"))?;
         self.model.update_outputs(t);
+        if let Some(e) = self.model.output_error() {
+            return Err(format!("initialization failed at t = {t}: {e}"));
+        }
         self.outputs_dirty = false;
         Ok(())
     }
@@ -309,6 +312,9 @@ impl<M: Model> Instance<M> {
             self.initialize()?;
         } else {
             self.model.update_outputs(self.time);
+            if let Some(e) = self.model.output_error() {
+                return Err(format!("outputs at t = {}: {e}", self.time));
+            }
             self.outputs_dirty = false;
         }
         Ok(())

@@ -1,0 +1,324 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="TunableDamper" guid="{2b08a08b-7555-6c09-f1e1-652c9370c2f4}" description="Monotube hydraulic damper with gas spring of H. Su (1990): fixed orifice, ideal tunable pressure-limited, semi-active on-off I and II (ch. 3); higher-order relief-valve damper (ch. 4) to come" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="TunableDamper" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+    </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="DamperModel" description="Damper variant of chapters 3 and 4">
+      <Enumeration>
+        <Item name="fixed_orifice" value="1" description="Passive fixed-orifice damper with gas spring (3.22)-(3.24)"/>
+        <Item name="ideal_pressure_limited" value="2" description="Ideal tunable pressure-limited damper (3.29)-(3.31), (3.37)"/>
+        <Item name="on_off_I" value="3" description="Semi-active on-off scheme I, relative-displacement switching (3.25)"/>
+        <Item name="on_off_II" value="4" description="Semi-active on-off scheme II, skyhook-type switching (3.27)"/>
+        <Item name="higher_order_tunable" value="5" description="Higher-order tunable damper: relief-valve dynamics and compliance (4.1)-(4.44)"/>
+        <Item name="higher_order_fixed_orifice" value="6" description="Higher-order fixed-orifice damper: compliance, relief valves closed (4.1)-(4.44)"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Events and informational messages of the model"/>
+    <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages with status fmi2Discard"/>
+    <Category name="logStatusError" description="Messages with status fmi2Error"/>
+    <Category name="logStatusFatal" description="Messages with status fmi2Fatal"/>
+    <Category name="logAll" description="All messages"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="2" tolerance="1e-6" stepSize="0.001"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="z" valueReference="0" description="Relative displacement across the damper from static equilibrium, extension positive: z = x - x_1 (3.3)" causality="input" variability="continuous">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="zdot" valueReference="1" description="Relative velocity across the damper, extension positive (3.3)" causality="input" variability="continuous">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="xdot" valueReference="2" description="Absolute velocity of the upper (sprung) mass; used by on-off scheme II only (3.27)" causality="input" variability="continuous">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="f" valueReference="3" description="Total dynamic damper force from static equilibrium, tension positive: f = f_d + f_a (3.1), (3.4), (4.1), (5.1)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="f_d" valueReference="4" description="Damping force f_d = p_12 A_p + p_32 A_r (3.10), (3.23), (3.25), (3.27), (3.31), (4.5)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="f_a" valueReference="5" description="Gas-spring force f_a = (p_0 - p_3) A_r (3.21), (3.24), (4.4)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="p_1" valueReference="6" description="Absolute pressure in chamber I (rod side)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="p_2" valueReference="7" description="Absolute pressure in chamber II (full bore)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="p_3" valueReference="8" description="Absolute gas pressure in chamber III (3.19), (4.43)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="p_12" valueReference="9" description="Pressure differential across the piston p_1 - p_2 (3.17), limited by (3.31)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="y_c" valueReference="10" description="Compression relief-valve spool displacement (4.6); 0 for variants 1-4" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="y_e" valueReference="11" description="Extension relief-valve spool displacement (4.7); 0 for variants 1-4" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="a_e" valueReference="12" description="Relief-valve opening area (4.31)-(4.40); 0 for variants 1-4" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m2"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="X_st" valueReference="13" description="Static deflection, compression positive (3.5), (3.7)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="p_0" valueReference="14" description="Static absolute gas and fluid pressure (3.6)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="V_0" valueReference="15" description="Static gas volume (3.6), (3.7)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="m3"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="p_12_0" valueReference="16" description="Limiting pressure (p_12)_0 in use: p_12_0_set if &gt; 0, else the tuning rule nu k X_1 / alpha (3.36), (3.37)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="damper_model" valueReference="17" description="Variant: 1 fixed orifice, 2 ideal pressure-limited, 3 on-off I, 4 on-off II, 5 higher-order tunable, 6 higher-order fixed orifice (5, 6: not available in this build)" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="DamperModel" start="2"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="m" valueReference="18" description="Static load mass of the static balance (3.5) and the tuning rule (Table 3.1; Table 4.1: 365)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="65"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="k" valueReference="19" description="Parallel spring stiffness of the static balance (3.5) and the tuning rule (3.37) (Table 3.1; Table 4.1: 18730)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" start="4000"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="rho" valueReference="20" description="Fluid mass density (3.11), (Tables 3.1, 4.1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" start="797"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="A_p" valueReference="21" description="Area of the piston on the rod side (chamber I annulus) (Table 3.1; Table 4.1: 2.5e-3)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" start="0.00203"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="A_r" valueReference="22" description="Rod cross-section area (Table 3.1; Table 4.1: 3.14e-4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" start="0.000127"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="C_d1" valueReference="23" description="Discharge coefficient of the piston orifices (3.11) (Tables 3.1, 4.1)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.7"/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="C_d2" valueReference="24" description="Discharge coefficient of the cylinder orifice (3.12) (Tables 3.1, 4.1)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.7"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="a_1" valueReference="25" description="Area of one piston orifice (3.11) (Table 3.1; Table 4.1: 3.14e-6)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" start="1.35e-5"/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="a_2" valueReference="26" description="Area of the cylinder orifice (3.12) (Table 3.1; Table 4.1: 6.28e-6)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" start="1.35e-5"/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="n" valueReference="27" description="Number of piston orifices (3.11) (Tables 3.1, 4.1)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="4"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="gamma" valueReference="28" description="Polytropic exponent of the gas (3.6), (3.19) (Tables 3.1, 4.1)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.4"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="p_a" valueReference="29" description="Absolute gas charge pressure at V_a (3.6) (Tables 3.1, 4.1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="1500000"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="V_a" valueReference="30" description="Gas charge volume (3.6), (3.7) (Table 3.1; Table 4.1: 3.0e-4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" start="0.00028"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="p_at" valueReference="31" description="Atmospheric pressure on the rod end, static balance (3.5) only (Tables 3.1, 4.1); 0 gives the thesis&apos;s literal (3.5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="101300"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="g" valueReference="32" description="Gravitational acceleration of the static balance (3.5) (not stated in the thesis)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="9.81"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="nu" valueReference="33" description="Tuning factor of the limiting pressure (3.37); nu = 1 is the rule (3.36) of section 3.7" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="X_1" valueReference="34" description="Design amplitude of the tuning rule (3.36), (3.37) (Tables 3.1, 4.1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="p_12_0_set" valueReference="35" description="Limiting pressure (p_12)_0 set directly when &gt; 0; 0 uses the tuning rule (3.37) (not a thesis quantity)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="0"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="epsilon" valueReference="36" description="Force-reduction coefficient of the on-off &apos;off&apos; state (3.25), (3.27), in [0, 1]; not given in the thesis, calibrated on section 3.7" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.3"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="u_t" valueReference="37" description="Laminar-turbulent transition jet velocity of the regularized orifice law (not in the thesis); 0 gives the pure square-root law (3.11), (3.12)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="l" valueReference="38" description="Damper stroke (4.25) (Table 4.1); the admissible z is [X_st - l, X_st]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.4"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="beta_e1" valueReference="39" description="Effective bulk modulus of chamber I (4.18), (4.19) (Table 4.2); variants 5, 6" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="6.9e8"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="beta_e2" valueReference="40" description="Effective bulk modulus of chamber II (4.23), (4.24) (Table 4.2); variants 5, 6" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="6.9e8"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="V_ro" valueReference="41" description="Equivalent volume of the connecting pipes, in each of chambers I and II (4.20), (4.25) (Table 4.2); variants 5, 6" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" start="5e-6"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="m_r_c" valueReference="42" description="Spool mass of the compression relief valve (4.6) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="0.056"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="m_r_e" valueReference="43" description="Spool mass of the extension relief valve (4.7) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="0.056"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="k_r_c" valueReference="44" description="Spring stiffness of the compression relief valve (4.6), (4.15) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" start="2000"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="k_r_e" valueReference="45" description="Spring stiffness of the extension relief valve (4.7), (4.15) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" start="2000"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="c_r_c" valueReference="46" description="Viscous damping of the compression relief-valve spool (4.6) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" start="8.5"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="c_r_e" valueReference="47" description="Viscous damping of the extension relief-valve spool (4.7) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" start="8.5"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="a_r_c" valueReference="48" description="Spool end area of the compression relief valve (4.8), (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" start="0.0002"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="a_r_e" valueReference="49" description="Spool end area of the extension relief valve (4.9), (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" start="0.0002"/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="R_r_c" valueReference="50" description="Port arc radius of the compression relief valve (4.31)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0025"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="R_r_e" valueReference="51" description="Port arc radius of the extension relief valve (4.31)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0025"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="L_r_c" valueReference="52" description="Distance between the port arc centres, compression valve (4.35)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="L_r_e" valueReference="53" description="Distance between the port arc centres, extension valve (4.35)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="C_dr_c" valueReference="54" description="Discharge coefficient of the compression relief-valve opening (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.7"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="C_dr_e" valueReference="55" description="Discharge coefficient of the extension relief-valve opening (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.7"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="y_max_c" valueReference="56" description="Spool stop of the compression valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r, where the port is fully open (4.40); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.025"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="y_max_e" valueReference="57" description="Spool stop of the extension valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r, where the port is fully open (4.40); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.025"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="4" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="5" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="6" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="7" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="8" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="9" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="10" dependencies="1 2 3" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="4"/>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,929 @@
+//! `TunableDamper`: the monotube hydraulic damper with gas spring of H. Su (1990), in the
+//! variants of chapter 3 (fixed orifice, ideal pressure-limited, semi-active on-off I and II;
+//! eqs. 3.1-3.37) and, once its physics lands, the higher-order relief-valve damper of
+//! chapter 4 (4.1-4.44).
+//!
+//! Variants 1-4 are algebraic in the inputs: no state, every output is evaluated from
+//! `(z, zdot, xdot)` at the communication point, exactly (no integration error). The on-off
+//! switching (3.25), (3.27) and the pressure limit (3.31) are evaluated at each point too:
+//! for algebraic outputs the value at a point does not depend on when the switch happened
+//! in between, so no event location is needed.
+//!
+//! Variants 5 and 6 (chapter 4, seven states) plug in at [`Variant`]: until
+//! `physics::relief_damper` exists, selecting them fails at initialization with an honest
+//! message, while their parameters are already declared (Tables 4.1, 4.2) so the interface
+//! stays stable.
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::{Context, EnumType, Model, ModelError, ModelInfo};
+use crate::physics::damper::{
+    DamperModel, DamperOutputs, DamperParams, StaticEquilibrium, damper_outputs, force_rate,
+    static_equilibrium, stroke_limits,
+};
+use crate::variables;
+
+pub static DAMPER_MODEL: EnumType = EnumType {
+    name: "DamperModel",
+    description: "Damper variant of chapters 3 and 4",
+    items: &[
+        (
+            "fixed_orifice",
+            "Passive fixed-orifice damper with gas spring (3.22)-(3.24)",
+        ),
+        (
+            "ideal_pressure_limited",
+            "Ideal tunable pressure-limited damper (3.29)-(3.31), (3.37)",
+        ),
+        (
+            "on_off_I",
+            "Semi-active on-off scheme I, relative-displacement switching (3.25)",
+        ),
+        (
+            "on_off_II",
+            "Semi-active on-off scheme II, skyhook-type switching (3.27)",
+        ),
+        (
+            "higher_order_tunable",
+            "Higher-order tunable damper: relief-valve dynamics and compliance (4.1)-(4.44)",
+        ),
+        (
+            "higher_order_fixed_orifice",
+            "Higher-order fixed-orifice damper: compliance, relief valves closed (4.1)-(4.44)",
+        ),
+    ],
+};
+
+variables! {
+    /// Variables of [`TunableDamper`].
+    pub struct TunableDamperVars;
+    /// Value references of [`TunableDamper`].
+    pub mod vr;
+    z: Real, input, 0.0, "m", "Relative displacement across the damper from static equilibrium, extension positive: z = x - x_1 (3.3)";
+    zdot: Real, input, 0.0, "m/s", "Relative velocity across the damper, extension positive (3.3)";
+    xdot: Real, input, 0.0, "m/s", "Absolute velocity of the upper (sprung) mass; used by on-off scheme II only (3.27)";
+    f: Real, output(z, zdot, xdot), 0.0, "N", "Total dynamic damper force from static equilibrium, tension positive: f = f_d + f_a (3.1), (3.4), (4.1), (5.1)";
+    f_d: Real, output(z, zdot, xdot), 0.0, "N", "Damping force f_d = p_12 A_p + p_32 A_r (3.10), (3.23), (3.25), (3.27), (3.31), (4.5)";
+    f_a: Real, output(z), 0.0, "N", "Gas-spring force f_a = (p_0 - p_3) A_r (3.21), (3.24), (4.4)";
+    p_1: Real, output(z, zdot, xdot), 0.0, "Pa", "Absolute pressure in chamber I (rod side)";
+    p_2: Real, output(z, zdot, xdot), 0.0, "Pa", "Absolute pressure in chamber II (full bore)";
+    p_3: Real, output(z), 0.0, "Pa", "Absolute gas pressure in chamber III (3.19), (4.43)";
+    p_12: Real, output(z, zdot, xdot), 0.0, "Pa", "Pressure differential across the piston p_1 - p_2 (3.17), limited by (3.31)";
+    y_c: Real, output, 0.0, "m", "Compression relief-valve spool displacement (4.6); 0 for variants 1-4";
+    y_e: Real, output, 0.0, "m", "Extension relief-valve spool displacement (4.7); 0 for variants 1-4";
+    a_e: Real, output, 0.0, "m2", "Relief-valve opening area (4.31)-(4.40); 0 for variants 1-4";
+    X_st: Real, calculated, 0.0, "m", "Static deflection, compression positive (3.5), (3.7)";
+    p_0: Real, calculated, 0.0, "Pa", "Static absolute gas and fluid pressure (3.6)";
+    V_0: Real, calculated, 0.0, "m3", "Static gas volume (3.6), (3.7)";
+    p_12_0: Real, calculated, 0.0, "Pa", "Limiting pressure (p_12)_0 in use: p_12_0_set if > 0, else the tuning rule nu k X_1 / alpha (3.36), (3.37)";
+    damper_model: Enumeration(&DAMPER_MODEL), parameter, 2, "", "Variant: 1 fixed orifice, 2 ideal pressure-limited, 3 on-off I, 4 on-off II, 5 higher-order tunable, 6 higher-order fixed orifice (5, 6: not available in this build)";
+    m: Real, parameter, 65.0, "kg", "Static load mass of the static balance (3.5) and the tuning rule (Table 3.1; Table 4.1: 365)";
+    k: Real, parameter, 4000.0, "N/m", "Parallel spring stiffness of the static balance (3.5) and the tuning rule (3.37) (Table 3.1; Table 4.1: 18730)";
+    rho: Real, parameter, 797.0, "kg/m3", "Fluid mass density (3.11), (Tables 3.1, 4.1)";
+    A_p: Real, parameter, 2.03e-3, "m2", "Area of the piston on the rod side (chamber I annulus) (Table 3.1; Table 4.1: 2.5e-3)";
+    A_r: Real, parameter, 1.27e-4, "m2", "Rod cross-section area (Table 3.1; Table 4.1: 3.14e-4)";
+    C_d1: Real, parameter, 0.7, "", "Discharge coefficient of the piston orifices (3.11) (Tables 3.1, 4.1)";
+    C_d2: Real, parameter, 0.7, "", "Discharge coefficient of the cylinder orifice (3.12) (Tables 3.1, 4.1)";
+    a_1: Real, parameter, 1.35e-5, "m2", "Area of one piston orifice (3.11) (Table 3.1; Table 4.1: 3.14e-6)";
+    a_2: Real, parameter, 1.35e-5, "m2", "Area of the cylinder orifice (3.12) (Table 3.1; Table 4.1: 6.28e-6)";
+    n: Integer, parameter, 4, "", "Number of piston orifices (3.11) (Tables 3.1, 4.1)";
+    gamma: Real, parameter, 1.4, "", "Polytropic exponent of the gas (3.6), (3.19) (Tables 3.1, 4.1)";
+    p_a: Real, parameter, 15e5, "Pa", "Absolute gas charge pressure at V_a (3.6) (Tables 3.1, 4.1)";
+    V_a: Real, parameter, 2.8e-4, "m3", "Gas charge volume (3.6), (3.7) (Table 3.1; Table 4.1: 3.0e-4)";
+    p_at: Real, parameter, 101300.0, "Pa", "Atmospheric pressure on the rod end, static balance (3.5) only (Tables 3.1, 4.1); 0 gives the thesis's literal (3.5)";
+    g: Real, parameter, 9.81, "m/s2", "Gravitational acceleration of the static balance (3.5) (not stated in the thesis)";
+    nu: Real, parameter, 1.0, "", "Tuning factor of the limiting pressure (3.37); nu = 1 is the rule (3.36) of section 3.7";
+    X_1: Real, parameter, 0.05, "m", "Design amplitude of the tuning rule (3.36), (3.37) (Tables 3.1, 4.1)";
+    p_12_0_set: Real, parameter, 0.0, "Pa", "Limiting pressure (p_12)_0 set directly when > 0; 0 uses the tuning rule (3.37) (not a thesis quantity)";
+    epsilon: Real, parameter, 0.3, "", "Force-reduction coefficient of the on-off 'off' state (3.25), (3.27), in [0, 1]; not given in the thesis, calibrated on section 3.7";
+    u_t: Real, parameter, 0.0, "m/s", "Laminar-turbulent transition jet velocity of the regularized orifice law (not in the thesis); 0 gives the pure square-root law (3.11), (3.12)";
+    l: Real, parameter, 0.4, "m", "Damper stroke (4.25) (Table 4.1); the admissible z is [X_st - l, X_st]";
+    beta_e1: Real, parameter, 6.9e8, "Pa", "Effective bulk modulus of chamber I (4.18), (4.19) (Table 4.2); variants 5, 6";
+    beta_e2: Real, parameter, 6.9e8, "Pa", "Effective bulk modulus of chamber II (4.23), (4.24) (Table 4.2); variants 5, 6";
+    V_ro: Real, parameter, 5e-6, "m3", "Equivalent volume of the connecting pipes, in each of chambers I and II (4.20), (4.25) (Table 4.2); variants 5, 6";
+    m_r_c: Real, parameter, 0.056, "kg", "Spool mass of the compression relief valve (4.6) (Table 4.2); variant 5";
+    m_r_e: Real, parameter, 0.056, "kg", "Spool mass of the extension relief valve (4.7) (Table 4.2); variant 5";
+    k_r_c: Real, parameter, 2000.0, "N/m", "Spring stiffness of the compression relief valve (4.6), (4.15) (Table 4.2); variant 5";
+    k_r_e: Real, parameter, 2000.0, "N/m", "Spring stiffness of the extension relief valve (4.7), (4.15) (Table 4.2); variant 5";
+    c_r_c: Real, parameter, 8.5, "N.s/m", "Viscous damping of the compression relief-valve spool (4.6) (Table 4.2); variant 5";
+    c_r_e: Real, parameter, 8.5, "N.s/m", "Viscous damping of the extension relief-valve spool (4.7) (Table 4.2); variant 5";
+    a_r_c: Real, parameter, 2.0e-4, "m2", "Spool end area of the compression relief valve (4.8), (4.14) (Table 4.2); variant 5";
+    a_r_e: Real, parameter, 2.0e-4, "m2", "Spool end area of the extension relief valve (4.9), (4.14) (Table 4.2); variant 5";
+    R_r_c: Real, parameter, 0.0025, "m", "Port arc radius of the compression relief valve (4.31)-(4.40) (Table 4.2); variant 5";
+    R_r_e: Real, parameter, 0.0025, "m", "Port arc radius of the extension relief valve (4.31)-(4.40) (Table 4.2); variant 5";
+    L_r_c: Real, parameter, 0.02, "m", "Distance between the port arc centres, compression valve (4.35)-(4.40) (Table 4.2); variant 5";
+    L_r_e: Real, parameter, 0.02, "m", "Distance between the port arc centres, extension valve (4.35)-(4.40) (Table 4.2); variant 5";
+    C_dr_c: Real, parameter, 0.7, "", "Discharge coefficient of the compression relief-valve opening (4.14) (Table 4.2); variant 5";
+    C_dr_e: Real, parameter, 0.7, "", "Discharge coefficient of the extension relief-valve opening (4.14) (Table 4.2); variant 5";
+    y_max_c: Real, parameter, 0.025, "m", "Spool stop of the compression valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r, where the port is fully open (4.40); variant 5";
+    y_max_e: Real, parameter, 0.025, "m", "Spool stop of the extension valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r, where the port is fully open (4.40); variant 5";
+}
+
+/// The damper variant selected by `damper_model`. The chapter-4 variants get their own arm
+/// (with the relief-damper state) when `physics::relief_damper` lands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Variant {
+    /// Chapter 3: algebraic, no state.
+    Ideal(DamperModel),
+}
+
+impl Variant {
+    pub fn from_code(code: i32) -> Result<Self, ModelError> {
+        Ok(Variant::Ideal(match code {
+            1 => DamperModel::FixedOrifice,
+            2 => DamperModel::PressureLimited,
+            3 => DamperModel::OnOffI,
+            4 => DamperModel::OnOffII,
+            5 | 6 => {
+                return Err(ModelError(format!(
+                    "damper_model = {code} (higher-order) is not available in this build"
+                )));
+            }
+            _ => {
+                return Err(ModelError(format!(
+                    "damper_model = {code}: must be one of 1..=6"
+                )));
+            }
+        }))
+    }
+}
+
+/// The damper between two bodies: inputs `(z, zdot, xdot)`, outputs the force and pressures.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TunableDamper {
+    v: TunableDamperVars,
+    params: DamperParams,
+    eq: StaticEquilibrium,
+    variant: Variant,
+    /// Why the outputs could not be evaluated at the current inputs (reported by the layer).
+    output_error: Option<String>,
+    /// The last evaluation `((z, zdot, xdot), outputs)`: a step with unchanged inputs, and the
+    /// outputs after a step whose end inputs [`Model::do_step`] checked, cost nothing.
+    last: Option<([f64; 3], DamperOutputs)>,
+    /// The stroke warning is logged once per run.
+    stroke_warned: bool,
+}
+
+const DOC: &str = r#"
+<h2>Model</h2>
+<p>A monotube hydraulic damper (Figure 3.2): chamber I on the rod side of the piston (annulus
+area <i>A_p</i>), chamber II on the full-bore side (area <i>A_p + A_r</i>), chamber III the gas,
+connected to chamber II by the cylinder orifice <i>a_2</i>; the piston carries <i>n</i> orifices
+of area <i>a_1</i>. Inputs are the relative displacement <code>z = x - x_1</code> and velocity
+<code>zdot</code> from static equilibrium (extension positive, 3.3), and for on-off scheme II the
+absolute velocity <code>xdot</code> of the upper mass. The output <code>f</code> is the dynamic
+force <code>f_ds</code> of <code>m x'' + k z + f_ds = 0</code> (3.1): positive in tension, i.e. resisting
+extension.</p>
+<h2>Equations (variants 1-4, algebraic)</h2>
+<ul>
+<li>Static equilibrium (3.5)-(3.7): <code>m g = k X_st + (p_0 - p_at) A_r</code>,
+<code>p_0 = p_a (V_a/V_0)^gamma</code>, <code>X_st = (V_a - V_0)/A_r</code>, solved for <code>V_0</code>
+(unique root); reported as <code>X_st</code>, <code>p_0</code>, <code>V_0</code>.</li>
+<li>Gas spring (3.19)-(3.21), (3.24): <code>V_3 = V_0 + A_r z</code>, <code>p_3 = p_0 (V_0/V_3)^gamma</code>,
+<code>f_a = (p_0 - p_3) A_r</code>.</li>
+<li>Orifices (3.11)-(3.18): <code>p_12 = rho/(2 n^2 C_d1^2) (A_p/a_1)^2 |zdot| zdot</code>,
+<code>p_32 = rho/(2 C_d2^2) (A_r/a_2)^2 |zdot| zdot</code>, so <code>p_32/p_12 = (C_d1 n a_1 A_r/(C_d2 a_2 A_p))^2</code>
+is constant (3.28); <code>f_d = p_12 A_p + p_32 A_r = C |zdot| zdot</code> (3.23) with
+<code>C = rho/2 [A_p/(n^2 C_d1^2) (A_p/a_1)^2 + A_r/C_d2^2 (A_r/a_2)^2]</code> (3.26).</li>
+<li>1 fixed orifice: as above (3.22)-(3.24).</li>
+<li>2 ideal pressure-limited (3.29)-(3.31): <code>f_d = alpha p_12</code>, <code>alpha = A_p + A_r p_32/p_12</code>,
+with <code>|p_12|</code> limited to <code>(p_12)_0 = nu k X_1 / alpha</code> (3.36), (3.37), or to
+<code>p_12_0_set</code> when positive; above the limit <code>f_d = alpha (p_12)_0 sgn(zdot)</code>.</li>
+<li>3 on-off I (3.25): <code>f_d = C |zdot| zdot</code> when <code>z zdot &lt;= 0</code>, else
+<code>epsilon C |zdot| zdot</code>.</li>
+<li>4 on-off II (3.27): <code>f_d = C |zdot| zdot</code> when <code>xdot zdot &gt;= 0</code>, else
+<code>epsilon C |zdot| zdot</code>. On both switching boundaries the damper is 'on'.</li>
+</ul>
+<p>In the reduced states (on-off 'off', pressure limit active) both <code>p_12</code> and <code>p_32</code>
+are scaled alike, as the force laws (3.25), (3.27), (3.31) imply; <code>p_1 = p_2 + p_12</code>,
+<code>p_2 = p_3 - p_32</code>. The spool outputs <code>y_c</code>, <code>y_e</code> and the valve opening
+<code>a_e</code> are 0 in these variants. Output derivatives (order 1) of <code>f</code>, <code>f_d</code>,
+<code>f_a</code> are exact: <code>df/dt = (df_d/dzdot) zddot + gamma p_3 A_r^2/V_3 zdot</code>, with
+<code>zddot</code> the input derivative of <code>zdot</code> (jumps at on-off switches are not included).</p>
+<h2>Numerics</h2>
+<p>No state: every output is evaluated exactly at each communication point from the inputs there
+(extrapolated with their derivatives when the master sets them). The on-off switching and the pressure
+limit are evaluated at each point as well; since the outputs are algebraic in the inputs, the value at a
+point does not depend on when a switch happened within the step, so no event location is needed. With
+the default <code>u_t = 0</code> the orifice law is the thesis's square root; <code>u_t &gt; 0</code> adds a
+laminar loss in series, <code>dp = rho/2 u (|u| + u_t)</code>, a documented regularization for masters
+that need a finite slope at <code>zdot = 0</code>.</p>
+<h2>Pressure convention</h2>
+<p>All pressures <code>p_a</code>, <code>p_0</code>, <code>p_1</code>, <code>p_2</code>, <code>p_3</code> are
+<b>absolute</b>: the polytropic law (3.6), (3.19) needs absolute pressure, and <code>p_a</code> (Table 3.1:
+15e5 Pa) is read as an absolute charge pressure. The atmosphere <code>p_at</code> enters only the static
+balance (3.5), where the rod end outside the damper sees it: the rod force is
+<code>(p_0 - p_at) A_r</code>. The thesis writes <code>p_0 A_r</code>; set <code>p_at = 0</code> to reproduce it
+literally. Dynamic forces contain only pressure differences, so <code>p_at</code> does not enter them.</p>
+<h2>Parameters and their provenance</h2>
+<p>Defaults are Table 3.1 (the chapter-3 system, <code>m</code> = 65 kg); the chapter-4 simulations used
+Table 4.1 (<code>m</code> = 365 kg, <code>k</code> = 18730 N/m, <code>A_p</code> = 2.5e-3, <code>A_r</code> = 3.14e-4,
+<code>a_1</code> = 3.14e-6, <code>a_2</code> = 6.28e-6 m^2, <code>V_a</code> = 3.0e-4 m^3), which the
+descriptions quote. <code>epsilon</code> is not stated in the thesis: the default 0.3 is calibrated so
+that scheme II reproduces the acceleration ratio 0.79 the thesis reports at omega/omega_n = 3
+(section 3.7; our SDOF simulation gives 0.78). <code>g</code>, <code>u_t</code>, <code>p_12_0_set</code> and
+the spool stops <code>y_max_c</code>, <code>y_max_e</code> are not thesis quantities.</p>
+<h2>Energy (section 5.4.2) and a correction to the thesis</h2>
+<p>Under <code>z = Z sin(omega t)</code> the fixed-orifice damper dissipates <code>E_d = (8/3) C omega^2 Z^3</code>
+per cycle, i.e. <code>c_eq = 8 C omega Z / (3 pi)</code> (5.16)-(5.18); the ideal pressure-limited damper
+<code>E_d = 4 [C Z^3 omega^2 (2/3 - cos th_0 + cos^3 th_0 / 3) + F_0 Z cos th_0]</code> with
+<code>F_0 = alpha (p_12)_0</code>, <code>sin th_0 = sqrt(F_0/C)/(Z omega)</code> (5.20), (5.21). The
+equivalent damping is <code>c_eq = E_d/(pi omega Z^2)</code>: the second branch of (5.22) is printed
+with the prefactor <code>4/(pi omega Z)</code>, which has the wrong dimension and is discontinuous at the
+onset of limiting; the correct prefactor is <code>4/(pi omega Z^2)</code>. The gas spring processes
+<code>E_k = -2 p_0 V_0 [h(1 + r) + h(1 - r)]</code>, <code>r = A_r Z/V_0</code>,
+<code>h(x) = (x^(1-gamma) - 1)/(1 - gamma)</code> (<code>ln x</code> for <code>gamma = 1</code>) per cycle (5.26),
+(5.27), <code>k_eq = E_k/(2 Z^2)</code> (5.28).</p>
+<h2>Errors</h2>
+<p>Impossible parameters (non-positive areas, volumes, masses or <code>nu</code>, discharge coefficients
+outside (0, 1], <code>epsilon</code> outside [0, 1], ...) fail <code>fmi2ExitInitializationMode</code> with a
+message naming the parameter. An input that collapses the gas volume (<code>z &lt;= -V_0/A_r</code>, stroke
+exceeded) makes reading the outputs or <code>fmi2DoStep</code> fail with <code>fmi2Error</code>, naming the
+time and the values; the FMU stays at its last good state, to which <code>fmi2SetFMUstate</code> can
+return. Leaving the stroke <code>[X_st - l, X_st]</code> is logged once as a warning (the ideal models do
+not enforce it). Variants 5 and 6 (chapter 4) are not available in this build: selecting them fails at
+initialization.</p>
+"#;
+
+impl TunableDamper {
+    fn params_from(v: &TunableDamperVars) -> Result<DamperParams, ModelError> {
+        if v.n < 1 {
+            return Err(ModelError(format!(
+                "n = {}: the number of piston orifices must be >= 1",
+                v.n
+            )));
+        }
+        Ok(DamperParams {
+            m: v.m,
+            k: v.k,
+            rho: v.rho,
+            A_p: v.A_p,
+            A_r: v.A_r,
+            C_d1: v.C_d1,
+            C_d2: v.C_d2,
+            a_1: v.a_1,
+            a_2: v.a_2,
+            n: v.n as f64,
+            gamma: v.gamma,
+            p_a: v.p_a,
+            V_a: v.V_a,
+            p_at: v.p_at,
+            nu: v.nu,
+            X_1: v.X_1,
+            p_12_0_set: v.p_12_0_set,
+            epsilon: v.epsilon,
+            l: v.l,
+            g: v.g,
+            u_t: v.u_t,
+        })
+    }
+
+    /// The outputs at inputs `u = (z, zdot, xdot)`; the error names the values.
+    fn evaluate(&mut self, u: [f64; 3]) -> Result<DamperOutputs, String> {
+        if let Some((at, out)) = &self.last
+            && *at == u
+        {
+            return Ok(*out);
+        }
+        let Variant::Ideal(model) = self.variant;
+        let [z, zdot, xdot] = u;
+        let out = damper_outputs(model, z, zdot, xdot, &self.params, &self.eq)
+            .map_err(|e| format!("inputs z = {z} m, zdot = {zdot} m/s, xdot = {xdot} m/s: {e}"))?;
+        self.last = Some((u, out));
+        Ok(out)
+    }
+
+    fn check_stroke(&mut self, z: f64, ctx: &mut Context) {
+        let (z_min, z_max) = stroke_limits(&self.params, &self.eq);
+        if !self.stroke_warned && !(z_min..=z_max).contains(&z) {
+            self.stroke_warned = true;
+            ctx.warn(&format!(
+                "t = {}: z = {z} m leaves the stroke [X_st - l, X_st] = [{z_min}, {z_max}] m \
+                 (not enforced by the ideal models; warned once)",
+                ctx.t + ctx.h
+            ));
+        }
+    }
+}
+
+impl Model for TunableDamper {
+    type Vars = TunableDamperVars;
+    const INFO: ModelInfo = ModelInfo {
+        identifier: "TunableDamper",
+        description: "Monotube hydraulic damper with gas spring of H. Su (1990): fixed orifice, ideal tunable pressure-limited, semi-active on-off I and II (ch. 3); higher-order relief-valve damper (ch. 4) to come",
+        version: env!("CARGO_PKG_VERSION"),
+        documentation_html: DOC,
+        default_experiment: (0.0, 2.0, 1e-3, 1e-6),
+    };
+
+    fn new() -> Self {
+        let params = DamperParams::default();
+        TunableDamper {
+            v: TunableDamperVars::default(),
+            eq: StaticEquilibrium {
+                X_st: 0.0,
+                p_0: params.p_a,
+                V_0: params.V_a,
+            },
+            params,
+            variant: Variant::Ideal(DamperModel::PressureLimited),
+            output_error: None,
+            last: None,
+            stroke_warned: false,
+        }
+    }
+
+    fn vars(&self) -> &TunableDamperVars {
+        &self.v
+    }
+
+    fn vars_mut(&mut self) -> &mut TunableDamperVars {
+        &mut self.v
+    }
+
+    fn initialize(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
+        let variant = Variant::from_code(self.v.damper_model)?;
+        let params = Self::params_from(&self.v)?;
+        let eq = static_equilibrium(&params)?;
+        if eq.X_st < 0.0 || eq.X_st > params.l {
+            ctx.warn(&format!(
+                "static deflection X_st = {} m lies outside the stroke [0, l = {}] m \
+                 (p_0 = {} Pa, V_0 = {} m3): the gas {} the load",
+                eq.X_st,
+                params.l,
+                eq.p_0,
+                eq.V_0,
+                if eq.X_st < 0.0 {
+                    "alone over-supports"
+                } else {
+                    "and spring cannot carry"
+                }
+            ));
+        }
+        self.v.X_st = eq.X_st;
+        self.v.p_0 = eq.p_0;
+        self.v.V_0 = eq.V_0;
+        self.v.p_12_0 = params.p_12_0();
+        (self.params, self.eq, self.variant) = (params, eq, variant);
+        (self.stroke_warned, self.last) = (false, None);
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, _t: f64) {
+        match self.evaluate([self.v.z, self.v.zdot, self.v.xdot]) {
+            Ok(o) => {
+                let v = &mut self.v;
+                (v.f, v.f_d, v.f_a) = (o.f, o.f_d, o.f_a);
+                (v.p_1, v.p_2, v.p_3, v.p_12) = (o.p_1, o.p_2, o.p_3, o.p_12);
+                (v.y_c, v.y_e, v.a_e) = (0.0, 0.0, 0.0);
+                self.output_error = None;
+            }
+            // The outputs keep their last good values; the layer reports the error.
+            Err(e) => self.output_error = Some(e),
+        }
+    }
+
+    fn output_error(&self) -> Option<String> {
+        self.output_error.clone()
+    }
+
+    /// No state. The layer has checked the inputs at `ctx.t`; the inputs at `ctx.t + ctx.h`
+    /// (extrapolated with their derivatives) are checked here, so that the step fails
+    /// instead of the outputs after it.
+    fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
+        let (h, v) = (ctx.h, &self.v);
+        let end = [
+            v.z + h * ctx.du(vr::z),
+            v.zdot + h * ctx.du(vr::zdot),
+            v.xdot + h * ctx.du(vr::xdot),
+        ];
+        self.evaluate(end)
+            .map_err(|e| ModelError(format!("at the end of the step: {e}")))?;
+        self.check_stroke(end[0], ctx);
+        Ok(())
+    }
+
+    fn output_derivative(&self, r: u32, order: u32, du: &[f64]) -> Option<f64> {
+        if order != 1 || !matches!(r, vr::f | vr::f_d | vr::f_a) {
+            return None;
+        }
+        let Variant::Ideal(model) = self.variant;
+        let zddot = du.get(vr::zdot as usize).copied().unwrap_or(0.0);
+        let (v, p, eq) = (&self.v, &self.params, &self.eq);
+        let rate = |zddot| force_rate(model, v.z, v.zdot, zddot, v.xdot, p, eq).ok();
+        match r {
+            vr::f => rate(zddot),
+            // The gas force rate is the part without zddot.
+            vr::f_a => rate(0.0),
+            _ => Some(rate(zddot)? - rate(0.0)?),
+        }
+    }
+}
+
+#[cfg(test)]
+#[allow(non_snake_case)]
+mod tests {
+    use super::*;
+    use crate::fmi2::ffi::*;
+    use crate::fmi2::{Instance, MachineState, api};
+    use crate::model::{Value, VarStore};
+    use crate::physics::damper::{
+        fixed_orifice_energy_per_cycle, gas_spring_processed_energy,
+        pressure_limited_energy_per_cycle,
+    };
+    use std::f64::consts::PI;
+    use std::ffi::CString;
+
+    type D = TunableDamper;
+
+    /// An instance behind the C API: the generic functions every exported symbol calls.
+    struct Fmu(fmi2Component);
+
+    impl Fmu {
+        /// Instantiate, set `reals` and `ints` in initialization mode, exit it.
+        fn new(reals: &[(u32, f64)], ints: &[(u32, i32)]) -> (Fmu, fmi2Status) {
+            let guid = CString::new(crate::model::guid::<D>()).unwrap();
+            let c = unsafe {
+                api::instantiate::<D>(
+                    c"d".as_ptr(),
+                    FMI2_CO_SIMULATION,
+                    guid.as_ptr(),
+                    std::ptr::null(),
+                    std::ptr::null(),
+                    0,
+                    0,
+                )
+            };
+            assert!(!c.is_null());
+            let fmu = Fmu(c);
+            unsafe {
+                assert_eq!(api::setup_experiment::<D>(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
+                assert_eq!(api::enter_initialization_mode::<D>(c), FMI2_OK);
+            }
+            for &(r, x) in reals {
+                assert_eq!(fmu.set(&[r], &[x]), FMI2_OK);
+            }
+            for &(r, i) in ints {
+                assert_eq!(unsafe { api::set_integer::<D>(c, &r, 1, &i) }, FMI2_OK);
+            }
+            let status = unsafe { api::exit_initialization_mode::<D>(c) };
+            (fmu, status)
+        }
+
+        fn variant(code: i32) -> Fmu {
+            let (fmu, status) = Fmu::new(&[], &[(vr::damper_model, code)]);
+            assert_eq!(status, FMI2_OK);
+            fmu
+        }
+
+        fn set(&self, vrs: &[u32], x: &[f64]) -> fmi2Status {
+            unsafe { api::set_real::<D>(self.0, vrs.as_ptr(), vrs.len(), x.as_ptr()) }
+        }
+
+        fn try_get(&self, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
+            let mut out = vec![0.0; vrs.len()];
+            let s =
+                unsafe { api::get_real::<D>(self.0, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+            (s, out)
+        }
+
+        fn get(&self, vrs: &[u32]) -> Vec<f64> {
+            let (s, out) = self.try_get(vrs);
+            assert_eq!(s, FMI2_OK);
+            out
+        }
+
+        fn step(&self, t: f64, h: f64) -> fmi2Status {
+            unsafe { api::do_step::<D>(self.0, t, h, 1) }
+        }
+
+        fn set_der(&self, vrs: &[u32], d: &[f64]) -> fmi2Status {
+            let order = vec![1; vrs.len()];
+            unsafe {
+                api::set_real_input_derivatives::<D>(
+                    self.0,
+                    vrs.as_ptr(),
+                    vrs.len(),
+                    order.as_ptr(),
+                    d.as_ptr(),
+                )
+            }
+        }
+
+        fn out_der(&self, r: u32) -> f64 {
+            let (mut x, order) = (0.0, 1);
+            let s = unsafe { api::get_real_output_derivatives::<D>(self.0, &r, 1, &order, &mut x) };
+            assert_eq!(s, FMI2_OK);
+            x
+        }
+    }
+
+    impl Drop for Fmu {
+        fn drop(&mut self) {
+            unsafe { api::free_instance::<D>(self.0) }
+        }
+    }
+
+    /// A safe-Rust instance, to read the error messages the logger would get.
+    fn instance(reals: &[(u32, f64)], ints: &[(u32, i32)]) -> (Instance<D>, Result<(), String>) {
+        let mut inst = Instance::<D>::new(c"d".into(), None, None, std::ptr::null_mut(), false);
+        inst.state = MachineState::InitializationMode;
+        for &(r, x) in reals {
+            inst.set(r, Value::Real(x), "test").unwrap();
+        }
+        for &(r, i) in ints {
+            inst.set(r, Value::Integer(i), "test").unwrap();
+        }
+        let result = inst.exit_initialization_mode();
+        (inst, result)
+    }
+
+    fn rel(a: f64, b: f64) -> f64 {
+        (a - b).abs() / b.abs().max(1e-300)
+    }
+
+    /// Table 3.1 in numbers, independent of the code under test.
+    const TABLE_3_1: (f64, f64, f64, f64, f64, f64, f64, f64) =
+        (797.0, 2.03e-3, 1.27e-4, 0.7, 0.7, 1.35e-5, 1.35e-5, 4.0);
+
+    /// (3.26) and (3.28) from Table 3.1.
+    fn c_and_ratio() -> (f64, f64) {
+        let (rho, A_p, A_r, C_d1, C_d2, a_1, a_2, n) = TABLE_3_1;
+        let C = rho / 2.0
+            * (A_p / (n * n * C_d1 * C_d1) * (A_p / a_1).powi(2)
+                + A_r / (C_d2 * C_d2) * (A_r / a_2).powi(2));
+        (C, (C_d1 * n * a_1 * A_r / (C_d2 * a_2 * A_p)).powi(2))
+    }
+
+    #[test]
+    fn static_equilibrium_3_5_to_3_7_and_zero_force_at_rest_in_every_variant() {
+        for p_at in [101300.0, 0.0] {
+            for code in 1..=4 {
+                let (fmu, status) = Fmu::new(&[(vr::p_at, p_at)], &[(vr::damper_model, code)]);
+                assert_eq!(status, FMI2_OK);
+                let [X_st, p_0, V_0] = fmu.get(&[vr::X_st, vr::p_0, vr::V_0])[..] else {
+                    unreachable!()
+                };
+                let (m, k, g, A_r, p_a, V_a, gamma) =
+                    (65.0, 4000.0, 9.81, 1.27e-4, 15e5, 2.8e-4, 1.4);
+                assert!(rel(k * X_st + (p_0 - p_at) * A_r, m * g) < 1e-12, "(3.5)");
+                assert!(rel(p_0, p_a * (V_a / V_0).powf(gamma)) < 1e-13, "(3.6)");
+                assert!(rel(X_st, (V_a - V_0) / A_r) < 1e-13, "(3.7)");
+                let at_rest =
+                    fmu.get(&[vr::f, vr::f_d, vr::f_a, vr::p_12, vr::y_c, vr::y_e, vr::a_e]);
+                assert_eq!(at_rest, vec![0.0; 7], "variant {code}");
+                assert_eq!(fmu.get(&[vr::p_1, vr::p_2, vr::p_3]), vec![p_0; 3]);
+            }
+        }
+        // Table 3.1 reading: X_st = 0.1114 m.
+        let fmu = Fmu::variant(1);
+        assert!((fmu.get(&[vr::X_st])[0] - 0.1114).abs() < 1e-3);
+    }
+
+    /// One cycle of z = Z sin(omega t) through the C API (inputs set and outputs read at each
+    /// communication point, doStep between): forces (3.23), (3.24), (3.26), (3.31), the
+    /// constant ratio (3.28) and the energies of (5.16)-(5.21), (5.26)-(5.27).
+    #[test]
+    fn harmonic_motion_gives_the_thesis_forces_and_energies() {
+        let (C, ratio) = c_and_ratio();
+        let (_, A_p, A_r, ..) = TABLE_3_1;
+        let alpha = A_p + ratio * A_r; // (3.29), (3.30)
+        let Z = 0.05;
+        // Onset of limiting: C (Z omega)^2 = alpha (p_12)_0 = k X_1, i.e. omega = 5.86 rad/s.
+        for (code, omega) in [(1, 4.0), (1, 20.0), (2, 4.0), (2, 20.0)] {
+            let fmu = Fmu::variant(code);
+            let [p_0, V_0, p_12_0] = fmu.get(&[vr::p_0, vr::V_0, vr::p_12_0])[..] else {
+                unreachable!()
+            };
+            assert!(rel(p_12_0, 4000.0 * 0.05 / alpha) < 1e-12, "(3.36)");
+            let (n, period) = (20_000, 2.0 * PI / omega);
+            let h = period / n as f64;
+            let (mut e_d, mut e_k, mut limited) = (0.0, 0.0, false);
+            for i in 0..=n {
+                let t = i as f64 * h;
+                let (z, zdot) = (Z * (omega * t).sin(), Z * omega * (omega * t).cos());
+                assert_eq!(fmu.set(&[vr::z, vr::zdot], &[z, zdot]), FMI2_OK);
+                let o = fmu.get(&[vr::f, vr::f_d, vr::f_a, vr::p_2, vr::p_3, vr::p_12]);
+                let (f, f_d, f_a, p_2, p_3, p_12) = (o[0], o[1], o[2], o[3], o[4], o[5]);
+                let fixed = C * zdot.abs() * zdot;
+                let expected = if code == 2 && fixed.abs() > alpha * p_12_0 {
+                    limited = true;
+                    alpha * p_12_0 * zdot.signum()
+                } else {
+                    fixed
+                };
+                assert!(
+                    (f_d - expected).abs() <= 1e-12 * expected.abs() + 1e-12,
+                    "t = {t}: {f_d} vs {expected}"
+                );
+                let gas = (p_0 - p_0 * (V_0 / (V_0 + A_r * z)).powf(1.4)) * A_r;
+                assert!(
+                    (f_a - gas).abs() <= 1e-9 * gas.abs() + 1e-9,
+                    "(3.24) t = {t}"
+                );
+                assert!((f - f_d - f_a).abs() <= 1e-9 * f.abs() + 1e-9);
+                if p_12.abs() > 1.0 {
+                    assert!(rel((p_3 - p_2) / p_12, ratio) < 1e-7, "(3.28) t = {t}");
+                }
+                let w = if i == 0 || i == n { 0.5 * h } else { h };
+                e_d += w * f_d * zdot;
+                e_k += w * (f_a * zdot).abs();
+                if i < n {
+                    assert_eq!(fmu.step(t, h), FMI2_OK);
+                }
+            }
+            assert_eq!(limited, code == 2 && omega > 5.86);
+            let p = DamperParams::default();
+            let closed = if code == 1 {
+                let e = fixed_orifice_energy_per_cycle(&p, Z, omega).unwrap();
+                assert!(
+                    rel(e, 8.0 / 3.0 * C * omega * omega * Z.powi(3)) < 1e-12,
+                    "(5.16)"
+                );
+                e
+            } else {
+                pressure_limited_energy_per_cycle(&p, Z, omega).unwrap()
+            };
+            assert!(
+                rel(e_d, closed) < 1e-6,
+                "variant {code}, omega = {omega}: {e_d} vs {closed}"
+            );
+            let eq = StaticEquilibrium {
+                X_st: 0.0,
+                p_0,
+                V_0,
+            };
+            let e_gas = gas_spring_processed_energy(&eq, &p, Z).unwrap();
+            assert!(rel(e_k, e_gas) < 1e-6, "(5.27): {e_k} vs {e_gas}");
+        }
+    }
+
+    #[test]
+    fn on_off_schemes_switch_as_3_25_and_3_27() {
+        let (C, _) = c_and_ratio();
+        let eps = 0.3;
+        for (z, zdot, xdot) in [
+            (0.02f64, 0.4f64, 0.1f64),
+            (0.02, -0.4, 0.1),
+            (-0.02, -0.4, -0.3),
+            (-0.02, 0.4, -0.3),
+            (0.0, 0.4, 0.0),
+        ] {
+            let full = C * zdot.abs() * zdot;
+            for (code, off) in [(3, z * zdot > 0.0), (4, xdot * zdot < 0.0)] {
+                let fmu = Fmu::variant(code);
+                fmu.set(&[vr::z, vr::zdot, vr::xdot], &[z, zdot, xdot]);
+                let f_d = fmu.get(&[vr::f_d])[0];
+                let expected = if off { eps * full } else { full };
+                assert!(
+                    rel(f_d, expected) < 1e-12,
+                    "variant {code} at {z}, {zdot}, {xdot}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn output_derivatives_match_finite_differences_of_the_outputs() {
+        let (z, zdot, zddot) = (0.03, 0.5, -4.0);
+        for (code, zdot) in [(1, zdot), (2, 0.1), (2, zdot), (3, zdot), (4, zdot)] {
+            let fmu = Fmu::variant(code);
+            let at = |s: f64| {
+                fmu.set(
+                    &[vr::z, vr::zdot, vr::xdot],
+                    &[z + s * zdot, zdot + s * zddot, 0.2],
+                );
+                fmu.get(&[vr::f, vr::f_d, vr::f_a])
+            };
+            let d = 1e-6;
+            let (plus, minus) = (at(d), at(-d));
+            at(0.0);
+            assert_eq!(fmu.set_der(&[vr::z, vr::zdot], &[zdot, zddot]), FMI2_OK);
+            for (i, r) in [vr::f, vr::f_d, vr::f_a].into_iter().enumerate() {
+                let numeric = (plus[i] - minus[i]) / (2.0 * d);
+                let exact = fmu.out_der(r);
+                assert!(
+                    (exact - numeric).abs() < 1e-5 * numeric.abs().max(1.0),
+                    "variant {code} vr {r}: {exact} vs {numeric}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn higher_order_variants_are_refused_honestly() {
+        for code in [5, 6] {
+            let (_, status) = Fmu::new(&[], &[(vr::damper_model, code)]);
+            assert_eq!(status, FMI2_ERROR);
+            let (_, result) = instance(&[], &[(vr::damper_model, code)]);
+            let msg = result.unwrap_err();
+            assert!(
+                msg.ends_with(&format!(
+                    "damper_model = {code} (higher-order) is not available in this build"
+                )),
+                "{msg}"
+            );
+        }
+    }
+
+    #[test]
+    fn bad_parameters_fail_initialization_naming_the_cause() {
+        for (r, x, name) in [
+            (vr::nu, 0.0, "nu"),
+            (vr::nu, -1.0, "nu"),
+            (vr::A_p, 0.0, "A_p"),
+            (vr::A_r, -1e-4, "A_r"),
+            (vr::a_1, 0.0, "a_1"),
+            (vr::a_2, -1.0, "a_2"),
+            (vr::V_a, 0.0, "V_a"),
+            (vr::epsilon, 1.5, "epsilon"),
+            (vr::C_d1, 1.2, "C_d1"),
+        ] {
+            let (_, status) = Fmu::new(&[(r, x)], &[]);
+            assert_eq!(status, FMI2_ERROR, "{name}");
+            let msg = instance(&[(r, x)], &[]).1.unwrap_err();
+            assert!(msg.contains(&format!("{name} = {x}")), "{msg}");
+        }
+        let msg = instance(&[], &[(vr::n, 0)]).1.unwrap_err();
+        assert!(msg.contains("n = 0"), "{msg}");
+        // An initial input beyond the gas collapse fails at initialization too.
+        let msg = instance(&[(vr::z, -2.5)], &[]).1.unwrap_err();
+        assert!(
+            msg.contains("t = 0") && msg.contains("z = -2.5") && msg.contains("collapsed"),
+            "{msg}"
+        );
+    }
+
+    /// z <= -V_0/A_r (about -2.09 m) collapses the gas: an error naming time and values, and
+    /// the FMU stays at its last good state, to which fmi2SetFMUstate returns.
+    #[test]
+    fn gas_collapse_fails_with_time_and_values_and_the_state_rolls_back() {
+        let (mut inst, result) = instance(&[], &[(vr::damper_model, 1)]);
+        result.unwrap();
+        inst.do_step(0.0, 0.01).unwrap();
+        inst.set(vr::z, Value::Real(-2.2), "fmi2SetReal").unwrap();
+        let msg = inst.get(vr::f, "fmi2GetReal").unwrap_err();
+        assert!(
+            msg.contains("t = 0.01")
+                && msg.contains("z = -2.2 m")
+                && msg.contains("V_3")
+                && msg.contains("collapsed"),
+            "{msg}"
+        );
+        assert!(inst.do_step(0.01, 0.01).unwrap_err().contains("collapsed"));
+
+        let (z_1, zdot_1) = (0.03, 0.2);
+        for bad in ["input", "derivative"] {
+            let fmu = Fmu::variant(1);
+            fmu.set(&[vr::z, vr::zdot], &[z_1, zdot_1]);
+            assert_eq!(fmu.step(0.0, 0.01), FMI2_OK);
+            let good = fmu.get(&[vr::f, vr::f_d, vr::f_a, vr::p_3]);
+            let mut saved: fmi2FMUstate = std::ptr::null_mut();
+            assert_eq!(
+                unsafe { api::get_fmu_state::<D>(fmu.0, &mut saved) },
+                FMI2_OK
+            );
+            if bad == "input" {
+                fmu.set(&[vr::z], &[-2.2]);
+            } else {
+                // z reaches -2.97 m at the end of the step.
+                assert_eq!(fmu.set_der(&[vr::z], &[-300.0]), FMI2_OK);
+            }
+            assert_eq!(fmu.step(0.01, 0.01), FMI2_ERROR, "{bad}");
+            assert_eq!(
+                fmu.step(0.01, 0.01),
+                FMI2_ERROR,
+                "no step from the Error state"
+            );
+            assert_eq!(unsafe { api::set_fmu_state::<D>(fmu.0, saved) }, FMI2_OK);
+            assert_eq!(fmu.get(&[vr::f, vr::f_d, vr::f_a, vr::p_3]), good);
+            assert_eq!(fmu.get(&[vr::z, vr::zdot]), vec![z_1, zdot_1]);
+            let mut t = 0.0;
+            assert_eq!(
+                unsafe { api::get_real_status::<D>(fmu.0, FMI2_LAST_SUCCESSFUL_TIME, &mut t) },
+                FMI2_OK
+            );
+            assert_eq!(t, 0.01);
+            assert_eq!(fmu.step(0.01, 0.01), FMI2_OK);
+            fmu.set(&[vr::z], &[-0.1]);
+            assert_eq!(fmu.step(0.02, 0.01), FMI2_OK);
+            assert!(fmu.get(&[vr::f_a])[0] < 0.0, "compression: the gas pushes");
+            assert_eq!(
+                unsafe { api::free_fmu_state::<D>(fmu.0, &mut saved) },
+                FMI2_OK
+            );
+        }
+    }
+
+    #[test]
+    fn model_description_declares_the_interface() {
+        let xml = crate::description::model_description::<D>().unwrap();
+        let index = |name: &str| {
+            TunableDamperVars::VARS
+                .iter()
+                .position(|v| v.name == name)
+                .unwrap()
+                + 1
+        };
+        let (z, zdot, xdot) = (index("z"), index("zdot"), index("xdot"));
+        assert!(xml.contains(&format!(
+            "<Unknown index=\"{}\" dependencies=\"{z} {zdot} {xdot}\"",
+            index("f")
+        )));
+        assert!(xml.contains(&format!(
+            "<Unknown index=\"{}\" dependencies=\"{z}\"",
+            index("f_a")
+        )));
+        assert!(xml.contains(&format!(
+            "<Unknown index=\"{}\" dependencies=\"\"",
+            index("y_c")
+        )));
+        assert_eq!(DAMPER_MODEL.items.len(), 6);
+        for name in ["X_st", "p_0", "V_0", "p_12_0"] {
+            let v = &TunableDamperVars::VARS[index(name) - 1];
+            assert_eq!(v.causality, crate::model::Causality::CalculatedParameter);
+        }
+        // The checked-in copy (written by `cargo xtask descriptions`) is current.
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/modelDescription/TunableDamper.xml"
+        );
+        assert_eq!(
+            std::fs::read_to_string(path).unwrap(),
+            xml,
+            "run `cargo xtask descriptions`"
+        );
+    }
+
+    /// CPU time of this thread (ns), robust against other load on the machine.
+    fn thread_cpu_ns() -> f64 {
+        let s = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap();
+        s.split_whitespace().next().unwrap().parse().unwrap()
+    }
+
+    /// `(wall, cpu)` ns per `fmi2DoStep` of model `M` through the C API, with
+    /// `fmi2SetReal(inputs)` before each step when `inputs` is not empty.
+    fn step_cost<M: Model>(inputs: &[u32], ints: &[(u32, i32)]) -> (f64, f64) {
+        let guid = CString::new(crate::model::guid::<M>()).unwrap();
+        let (null, n, h) = (std::ptr::null(), 1_000_000usize, 1e-4);
+        unsafe {
+            let c = api::instantiate::<M>(
+                c"b".as_ptr(),
+                FMI2_CO_SIMULATION,
+                guid.as_ptr(),
+                null,
+                std::ptr::null(),
+                0,
+                0,
+            );
+            api::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0);
+            api::enter_initialization_mode::<M>(c);
+            for (r, i) in ints {
+                api::set_integer::<M>(c, r, 1, i);
+            }
+            assert_eq!(api::exit_initialization_mode::<M>(c), FMI2_OK);
+            let u: Vec<[f64; 2]> = (0..n)
+                .map(|i| (20.0 * i as f64 * h).sin_cos())
+                .map(|(s, c)| [0.05 * s, c])
+                .collect();
+            let (wall, cpu) = (std::time::Instant::now(), thread_cpu_ns());
+            for (i, u) in u.iter().enumerate() {
+                if !inputs.is_empty() {
+                    api::set_real::<M>(c, inputs.as_ptr(), inputs.len(), u.as_ptr());
+                }
+                assert_eq!(api::do_step::<M>(c, i as f64 * h, h, 1), FMI2_OK);
+            }
+            let cost = (
+                wall.elapsed().as_nanos() as f64 / n as f64,
+                (thread_cpu_ns() - cpu) / n as f64,
+            );
+            api::free_instance::<M>(c);
+            cost
+        }
+    }
+
+    /// Cost of one fmi2DoStep through the C API (target: at most 150 ns), against the baseline
+    /// of the same layer around `TireRoad` (flat road). Run with
+    /// `cargo test --release -p suspension --lib do_step_cost -- --ignored --nocapture`.
+    #[test]
+    #[ignore = "timing: run in release mode by hand"]
+    fn do_step_cost() {
+        use crate::components::tire_road::{TireRoad, vr as tvr};
+        for (label, d_in, t_in) in [
+            ("fmi2DoStep", &[][..], &[][..]),
+            (
+                "fmi2SetReal(2 inputs) + fmi2DoStep",
+                &[vr::z, vr::zdot][..],
+                &[tvr::x_u, tvr::xdot_u][..],
+            ),
+        ] {
+            let (dw, dc) = step_cost::<D>(d_in, &[(vr::damper_model, 2)]);
+            let (tw, tc) = step_cost::<TireRoad>(t_in, &[]);
+            println!(
+                "{label}: TunableDamper (ideal pressure-limited) {dc:.0} ns CPU ({dw:.0} ns wall); \
+                 baseline TireRoad (flat) {tc:.0} ns CPU ({tw:.0} ns wall); ratio {:.2}",
+                dc / tc
+            );
+        }
+    }
+}
