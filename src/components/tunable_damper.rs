@@ -18,8 +18,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::{Context, EnumType, Model, ModelError, ModelInfo};
 use crate::physics::damper::{
-    DamperModel, DamperOutputs, DamperParams, StaticEquilibrium, damper_outputs, force_rate,
-    static_equilibrium, stroke_limits,
+    DamperModel, DamperOutputs, DamperParams, StaticEquilibrium, damper_outputs_validated,
+    force_rate, static_equilibrium, stroke_limits,
 };
 use crate::variables;
 
@@ -287,7 +287,7 @@ impl TunableDamper {
         }
         let Variant::Ideal(model) = self.variant;
         let [z, zdot, xdot] = u;
-        let out = damper_outputs(model, z, zdot, xdot, &self.params, &self.eq)
+        let out = damper_outputs_validated(model, z, zdot, xdot, &self.params, &self.eq)
             .map_err(|e| format!("inputs z = {z} m, zdot = {zdot} m/s, xdot = {xdot} m/s: {e}"))?;
         self.last = Some((u, out));
         Ok(out)

@@ -516,6 +516,19 @@ pub fn damper_outputs(
     eq: &StaticEquilibrium,
 ) -> PResult<DamperOutputs> {
     p.validate()?;
+    damper_outputs_validated(model, z, zdot, xdot, p, eq)
+}
+
+/// [`damper_outputs`] for parameters already accepted by [`DamperParams::validate`] (the
+/// FMU checks them once at initialization; this is its per-step path). Inputs are checked.
+pub fn damper_outputs_validated(
+    model: DamperModel,
+    z: f64,
+    zdot: f64,
+    xdot: f64,
+    p: &DamperParams,
+    eq: &StaticEquilibrium,
+) -> PResult<DamperOutputs> {
     require_finite("z", z)?;
     require_finite("zdot", zdot)?;
     require_finite("xdot", xdot)?;
