@@ -5,10 +5,12 @@
 pub mod bodies;
 pub mod em_actuator;
 pub mod tire_road;
+pub mod tunable_damper;
 
 pub use bodies::{PitchPlaneBody, QuarterCarBody, RollPlaneBody, SdofBody};
 pub use em_actuator::EmActuator;
 pub use tire_road::TireRoad;
+pub use tunable_damper::TunableDamper;
 
 use crate::model::Model;
 
@@ -36,6 +38,7 @@ const fn entry<M: Model>(package: &'static str) -> FmuEntry {
 /// Every FMU of the product.
 pub const FMUS: &[FmuEntry] = &[
     entry::<TireRoad>("fmu-tire-road"),
+    entry::<TunableDamper>("fmu-tunable-damper"),
     entry::<EmActuator>("fmu-em-actuator"),
     entry::<SdofBody>("fmu-sdof-body"),
     entry::<QuarterCarBody>("fmu-quarter-car-body"),
