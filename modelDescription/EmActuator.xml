@@ -51,14 +51,6 @@
       <BaseUnit kg="1" s="-1"/>
     </Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <SimpleType name="ControlMode" description="Source of the armature control voltage">
-      <Enumeration>
-        <Item name="external" value="1" description="v = v_in"/>
-        <Item name="general_law" value="2" description="v = k_1 x + k_2 xdot + k_3 xddot + k_4 z + k_5 zdot + k_6 zddot (2.15)"/>
-      </Enumeration>
-    </SimpleType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events and informational messages of the model"/>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
@@ -118,8 +110,8 @@
       <Boolean/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="control_mode" valueReference="12" description="Control voltage: 1 external (v_in), 2 general control law (2.15)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="ControlMode" start="1"/>
+    <ScalarVariable name="control_mode" valueReference="12" description="Source of the control voltage: the input v_in, or the general law (2.15) [1 = external, 2 = general_law]" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="K_a" valueReference="13" description="Force constant K_a = A_1 A_2 i_f (2.4-2.6); the thesis gives no value (our choice)" causality="parameter" variability="fixed" initial="exact">

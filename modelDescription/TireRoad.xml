@@ -33,18 +33,6 @@
       <BaseUnit m="3"/>
     </Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <SimpleType name="RoadKind" description="Road input under the tire">
-      <Enumeration>
-        <Item name="flat" value="1" description="No excitation"/>
-        <Item name="harmonic" value="2" description="X_1 sin(2 pi f t), optional logarithmic sweep to f_end over t_sweep"/>
-        <Item name="rounded_step" value="3" description="Rounded step (3.38)"/>
-        <Item name="half_round_bump" value="4" description="Half-round bump (5.10, 5.11) with filleted edges"/>
-        <Item name="random" value="5" description="Random road from the PSD (5.33, 5.34), sum of sinusoids (5.29, 5.30)"/>
-        <Item name="external" value="6" description="Road taken from the inputs x_r_in, xdot_r_in"/>
-      </Enumeration>
-    </SimpleType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events and informational messages of the model"/>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
@@ -100,8 +88,8 @@
       <Real unit="N.s/m" start="0"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="road" valueReference="11" description="Road input: 1 flat, 2 harmonic, 3 rounded step, 4 half-round bump, 5 random, 6 external" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="RoadKind" start="1"/>
+    <ScalarVariable name="road" valueReference="11" description="Road input under the tire [1 = flat, 2 = harmonic, 3 = rounded_step, 4 = half_round_bump, 5 = random, 6 = external]" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="6" start="1"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="X_1" valueReference="12" description="Harmonic amplitude (section 5.3.1)" causality="parameter" variability="fixed" initial="exact">

@@ -36,18 +36,6 @@
       <BaseUnit kg="1" s="-1"/>
     </Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <SimpleType name="DamperModel" description="Damper variant of chapters 3 and 4">
-      <Enumeration>
-        <Item name="fixed_orifice" value="1" description="Passive fixed-orifice damper with gas spring (3.22)-(3.24)"/>
-        <Item name="ideal_pressure_limited" value="2" description="Ideal tunable pressure-limited damper (3.29)-(3.31), (3.37)"/>
-        <Item name="on_off_I" value="3" description="Semi-active on-off scheme I, relative-displacement switching (3.25)"/>
-        <Item name="on_off_II" value="4" description="Semi-active on-off scheme II, skyhook-type switching (3.27)"/>
-        <Item name="higher_order_tunable" value="5" description="Higher-order tunable damper: relief-valve dynamics and compliance (4.1)-(4.44)"/>
-        <Item name="higher_order_fixed_orifice" value="6" description="Higher-order fixed-orifice damper: compliance, relief valves closed (4.1)-(4.44)"/>
-      </Enumeration>
-    </SimpleType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events and informational messages of the model"/>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
@@ -127,8 +115,8 @@
       <Real unit="Pa"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="damper_model" valueReference="17" description="Variant: 1 fixed orifice, 2 ideal pressure-limited, 3 on-off I, 4 on-off II, 5 higher-order tunable, 6 higher-order fixed orifice (5, 6: not available in this build)" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="DamperModel" start="2"/>
+    <ScalarVariable name="damper_model" valueReference="17" description="Damper variant (ch. 3, 4) [1 = fixed_orifice, 2 = ideal_pressure_limited, 3 = on_off_I, 4 = on_off_II, 5 = higher_order_tunable, 6 = higher_order_fixed_orifice]" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="6" start="2"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="m" valueReference="18" description="Static load mass of the static balance (3.5) and the tuning rule (Table 3.1; Table 4.1: 365)" causality="parameter" variability="fixed" initial="exact">

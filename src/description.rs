@@ -2,7 +2,7 @@
 //! variable table, the single source of truth.
 //!
 //! Written with `quick-xml` rather than `fmi-schema`: fmi-schema 0.8's FMI 2.0 types have
-//! no `unit` attribute on `<Real>`, no `declaredType` on `<Enumeration>` and cannot tell an
+//! no `unit` or `min`/`max` attributes on `<Real>`/`<Integer>` and cannot tell an
 //! empty `dependencies` list (no direct feedthrough) from an absent one (depends on all),
 //! and all three matter here. The result is parsed back by `fmi-schema` in the tests.
 
@@ -93,6 +93,26 @@ fn start_text(v: &Var) -> String {
         Kind::Integer | Kind::Enumeration(_) => (v.start as i64).to_string(),
         Kind::Real => num(v.start),
     }
+}
+
+/// The description of a variable in modelDescription.xml and the HTML table: for an
+/// enumeration, followed by its items.
+fn var_description(v: &Var) -> String {
+    match v.kind {
+        Kind::Enumeration(e) => format!("{} [{}]", v.description, enum_items(e)),
+        _ => v.description.to_string(),
+    }
+}
+
+/// `1 = flat, 2 = harmonic, ...`
+fn enum_items(e: &crate::model::EnumType) -> String {
+    let items: Vec<String> = e
+        .items
+        .iter()
+        .enumerate()
+        .map(|(i, (n, _))| format!("{} = {n}", i + 1))
+        .collect();
+    items.join(", ")
 }
 
 fn deps_of<M: Model>(v: &Var) -> Result<Vec<u32>, String> {
@@ -196,40 +216,9 @@ pub fn model_description<M: Model>() -> Result<String, String> {
             .map_err(io)?;
     }
 
-    // Enumeration types.
-    let mut enums: Vec<&crate::model::EnumType> = Vec::new();
-    for v in vars {
-        if let Kind::Enumeration(e) = v.kind
-            && !enums.iter().any(|x| x.name == e.name)
-        {
-            enums.push(e);
-        }
-    }
-    if !enums.is_empty() {
-        w.write_event(Event::Start(BytesStart::new("TypeDefinitions")))
-            .map_err(io)?;
-        for e in &enums {
-            let mut st = BytesStart::new("SimpleType");
-            st.push_attribute(("name", e.name));
-            st.push_attribute(("description", e.description));
-            w.write_event(Event::Start(st)).map_err(io)?;
-            w.write_event(Event::Start(BytesStart::new("Enumeration")))
-                .map_err(io)?;
-            for (i, (name, desc)) in e.items.iter().enumerate() {
-                let mut item = BytesStart::new("Item");
-                item.push_attribute(("name", *name));
-                item.push_attribute(("value", (i + 1).to_string().as_str()));
-                item.push_attribute(("description", *desc));
-                w.write_event(Event::Empty(item)).map_err(io)?;
-            }
-            w.write_event(Event::End(BytesEnd::new("Enumeration")))
-                .map_err(io)?;
-            w.write_event(Event::End(BytesEnd::new("SimpleType")))
-                .map_err(io)?;
-        }
-        w.write_event(Event::End(BytesEnd::new("TypeDefinitions")))
-            .map_err(io)?;
-    }
+    // Enumerations are written as Integer variables with min/max and the items listed in
+    // the description: libcosim (one of the masters we support) ignores FMI 2.0
+    // Enumeration variables, so it could not select a road or damper variant otherwise.
 
     w.write_event(Event::Start(BytesStart::new("LogCategories")))
         .map_err(io)?;
@@ -261,7 +250,7 @@ pub fn model_description<M: Model>() -> Result<String, String> {
         let mut sv = BytesStart::new("ScalarVariable");
         sv.push_attribute(("name", v.name));
         sv.push_attribute(("valueReference", v.vr.to_string().as_str()));
-        sv.push_attribute(("description", v.description));
+        sv.push_attribute(("description", var_description(v).as_str()));
         sv.push_attribute(("causality", causality_str(v.causality)));
         sv.push_attribute(("variability", variability_str(v.variability)));
         if let Some(init) = v.initial()
@@ -275,15 +264,15 @@ pub fn model_description<M: Model>() -> Result<String, String> {
             sv.push_attribute(("initial", s));
         }
         w.write_event(Event::Start(sv)).map_err(io)?;
-        let (tag, declared) = match v.kind {
-            Kind::Real => ("Real", None),
-            Kind::Integer => ("Integer", None),
-            Kind::Boolean => ("Boolean", None),
-            Kind::Enumeration(e) => ("Enumeration", Some(e.name)),
+        let tag = match v.kind {
+            Kind::Real => "Real",
+            Kind::Integer | Kind::Enumeration(_) => "Integer",
+            Kind::Boolean => "Boolean",
         };
         let mut ty = BytesStart::new(tag);
-        if let Some(d) = declared {
-            ty.push_attribute(("declaredType", d));
+        if let Kind::Enumeration(e) = v.kind {
+            ty.push_attribute(("min", "1"));
+            ty.push_attribute(("max", e.items.len().to_string().as_str()));
         }
         if !v.unit.is_empty() {
             ty.push_attribute(("unit", v.unit));
@@ -392,7 +381,7 @@ pub fn documentation_html<M: Model>() -> String {
             escape(v.unit),
             escape(&start),
             escape(&deps),
-            escape(v.description)
+            escape(&var_description(v))
         ));
     }
     format!(

@@ -283,7 +283,6 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// when the inputs are outside the model's domain (the layer answers `fmi2Error`).
     fn update_outputs(&mut self, t: f64) -> Result<(), ModelError>;
 
-
     /// Advance the state from `ctx.t` to `ctx.t + ctx.h`, inputs following
     /// `ctx.input_derivatives`. Outputs are recomputed afterwards by the layer.
     ///

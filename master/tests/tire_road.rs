@@ -100,14 +100,14 @@ fn info_lists_every_variable_of_the_model_description() {
     }
     assert!(
         text.lines()
-            .any(|l| l.starts_with("road ") && l.contains("Enumeration(RoadKind)"))
+            .any(|l| l.starts_with("road ") && l.contains("Integer"))
     );
 }
 
 #[test]
 fn harmonic_road_is_x1_sin_2_pi_f_t() {
     let (h, rows) = run(cfg(&[
-        ("road", "harmonic"),
+        ("road", "2"),
         ("X_1", "0.02"),
         ("f_exc", "2.5"),
     ]));
@@ -167,7 +167,7 @@ fn external_run(interpolate: bool) -> (Vec<String>, Vec<Vec<f64>>) {
         std::process::id()
     ));
     std::fs::write(&path, TABLE).unwrap();
-    let mut c = cfg(&[("road", "external")]);
+    let mut c = cfg(&[("road", "6")]);
     c.stop = Some(0.5);
     c.step = Some(0.05);
     c.input = Some(path.clone());
@@ -256,7 +256,7 @@ fn bad_values_are_rejected_by_name_before_reaching_the_fmu() {
     let mut s = instantiate("tire");
     for (var, value, needle) in [
         ("nope", "1", "no variable named \"nope\""),
-        ("road", "bumpy", "flat, harmonic"),
+        ("road", "bumpy", "not an integer"),
         ("lift_off", "yes", "true, false"),
         ("n_freq", "1.5", "not an integer"),
         ("k_t", "abc", "not a number"),
@@ -265,7 +265,7 @@ fn bad_values_are_rejected_by_name_before_reaching_the_fmu() {
         assert!(e.contains(needle) && e.contains("\"tire\""), "{e}");
     }
     assert_eq!(s.set_by_name("lift_off", "1").unwrap(), Status::Ok);
-    s.set_by_name("road", "random").unwrap();
+    s.set_by_name("road", "5").unwrap();
     s.set_by_name("k_t", " 2e5 ").unwrap();
     s.setup_experiment(None, 0.0, None).unwrap();
     s.enter_initialization_mode().unwrap();
@@ -292,7 +292,7 @@ fn a_failure_mid_run_keeps_the_rows_recorded_before_it() {
 
 #[test]
 fn csv_is_byte_identical_across_runs_and_honours_record_and_interval() {
-    let mut c = cfg(&[("road", "random"), ("seed", "7")]);
+    let mut c = cfg(&[("road", "5"), ("seed", "7")]);
     c.record = Some(vec!["x_r".into(), "contact".into(), "road".into()]);
     c.interval = Some(0.05);
     let (mut a, mut b) = (Vec::new(), Vec::new());
@@ -316,7 +316,7 @@ fn csv_is_byte_identical_across_runs_and_honours_record_and_interval() {
 #[test]
 fn input_derivative_extension_drives_the_fmu_interpolation() {
     let mut s = instantiate("ext");
-    s.set_by_name("road", "external").unwrap();
+    s.set_by_name("road", "6").unwrap();
     s.setup_experiment(None, 0.0, None).unwrap();
     s.enter_initialization_mode().unwrap();
     s.exit_initialization_mode().unwrap();
@@ -364,7 +364,7 @@ fn input_derivative_extension_drives_the_fmu_interpolation() {
 #[test]
 fn states_restore_and_serialize() {
     let mut s = instantiate("st");
-    s.set_by_name("road", "harmonic").unwrap();
+    s.set_by_name("road", "2").unwrap();
     s.setup_experiment(None, 0.0, None).unwrap();
     s.enter_initialization_mode().unwrap();
     s.exit_initialization_mode().unwrap();

@@ -41,7 +41,7 @@ variables! {
     v: Real, output(v_in, x, xdot, xddot, z, zdot, zddot), 0.0, "V", "Armature terminal voltage: the demanded voltage clamped to v_max, or R i_a + e while the current limit holds i_a";
     P_el: Real, output(v_in, x, xdot, xddot, z, zdot, zddot), 0.0, "W", "Electrical power delivered by the amplifier, v i_a";
     saturated: Boolean, output(v_in, x, xdot, xddot, z, zdot, zddot), 0, "", "True while the voltage limit v_max or the current limit i_max is active";
-    control_mode: Enumeration(&CONTROL_MODE), parameter, 1, "", "Control voltage: 1 external (v_in), 2 general control law (2.15)";
+    control_mode: Enumeration(&CONTROL_MODE), parameter, 1, "", "Source of the control voltage: the input v_in, or the general law (2.15)";
     K_a: Real, parameter, 100.0, "N/A", "Force constant K_a = A_1 A_2 i_f (2.4-2.6); the thesis gives no value (our choice)";
     R: Real, parameter, 1.0, "Ohm", "Armature resistance (2.7), > 0; the thesis gives no value (our choice)";
     L: Real, parameter, 0.03824264635194588, "H", "Armature inductance (2.7), >= 0; 0 = ideal generator (tau = 0). Default: tau' = L w_n / R = 0.3 (section 2.5) on the Table 3.1 plant";

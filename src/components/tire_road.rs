@@ -46,7 +46,7 @@ variables! {
     contact: Boolean, output(x_u, xdot_u, x_r_in, xdot_r_in), 1, "", "False while the tire has lifted off (lift_off on)";
     k_t: Real, parameter, 160000.0, "N/m", "Tire stiffness (Table 5.1)";
     c_t: Real, parameter, 0.0, "N.s/m", "Tire damping (Table 5.1: negligible; Table 5.2: 800, Table 6.1: 200)";
-    road: Enumeration(&ROAD_KIND), parameter, 1, "", "Road input: 1 flat, 2 harmonic, 3 rounded step, 4 half-round bump, 5 random, 6 external";
+    road: Enumeration(&ROAD_KIND), parameter, 1, "", "Road input under the tire";
     X_1: Real, parameter, 0.0186, "m", "Harmonic amplitude (section 5.3.1)";
     f_exc: Real, parameter, 1.0, "Hz", "Harmonic frequency, or start frequency of the sweep";
     f_end: Real, parameter, 0.0, "Hz", "End frequency of a logarithmic sweep (0: no sweep)";

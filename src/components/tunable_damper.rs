@@ -76,7 +76,7 @@ variables! {
     p_0: Real, calculated, 0.0, "Pa", "Static absolute gas and fluid pressure (3.6)";
     V_0: Real, calculated, 0.0, "m3", "Static gas volume (3.6), (3.7)";
     p_12_0: Real, calculated, 0.0, "Pa", "Limiting pressure (p_12)_0 in use: p_12_0_set if > 0, else the tuning rule nu k X_1 / alpha (3.36), (3.37)";
-    damper_model: Enumeration(&DAMPER_MODEL), parameter, 2, "", "Variant: 1 fixed orifice, 2 ideal pressure-limited, 3 on-off I, 4 on-off II, 5 higher-order tunable, 6 higher-order fixed orifice (5, 6: not available in this build)";
+    damper_model: Enumeration(&DAMPER_MODEL), parameter, 2, "", "Damper variant (ch. 3, 4)";
     m: Real, parameter, 65.0, "kg", "Static load mass of the static balance (3.5) and the tuning rule (Table 3.1; Table 4.1: 365)";
     k: Real, parameter, 4000.0, "N/m", "Parallel spring stiffness of the static balance (3.5) and the tuning rule (3.37) (Table 3.1; Table 4.1: 18730)";
     rho: Real, parameter, 797.0, "kg/m3", "Fluid mass density (3.11), (Tables 3.1, 4.1)";
@@ -368,7 +368,9 @@ impl Model for TunableDamper {
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
         // On error the outputs keep their last good values; the layer reports it.
-        let o = self.evaluate([self.v.z, self.v.zdot, self.v.xdot]).map_err(ModelError)?;
+        let o = self
+            .evaluate([self.v.z, self.v.zdot, self.v.xdot])
+            .map_err(ModelError)?;
         let v = &mut self.v;
         (v.f, v.f_d, v.f_a) = (o.f, o.f_d, o.f_a);
         (v.p_1, v.p_2, v.p_3, v.p_12) = (o.p_1, o.p_2, o.p_3, o.p_12);

@@ -41,16 +41,13 @@ def test_quarter_car_newton_at_t0():
     ("PitchPlaneBody", {"I_s": -1.0}, "I_s = -1"),
     ("RollPlaneBody", {"l_l": -0.6}, "l_l + l_r"),
 ])
-def test_bad_parameter_is_an_error_naming_it(name, start, named):
-    messages = []
-
-    def logger(env, instance, status, category, message):
-        messages.append(message.decode() if isinstance(message, bytes) else message)
-
+def test_bad_parameter_is_an_error_naming_it(name, start, named, capsys):
+    # FMPy's default logger prints to stdout; a custom `logger=` is unsafe with FMPy 0.3.32,
+    # whose native logger proxy keeps a global callback that outlives it.
     with pytest.raises(Exception, match="fmi2ExitInitializationMode"):
-        simulate_fmu(fmu(name), start_values=start, stop_time=0.1, step_size=1e-3,
-                     logger=logger)
-    assert any(named in m for m in messages), messages
+        simulate_fmu(fmu(name), start_values=start, stop_time=0.1, step_size=1e-3)
+    out = capsys.readouterr().out
+    assert any(named in m for m in out.splitlines() if m.startswith("[ERROR]")), out
 
 
 def test_roll_plane_pure_moment_no_bounce():

@@ -18,14 +18,18 @@ def fmu():
     return str(FMU)
 
 
-def messages():
-    """A logger for simulate_fmu and the list it fills with (status, text)."""
+STATUS = {"[OK]": 0, "[WARNING]": 1, "[DISCARD]": 2, "[ERROR]": 3, "[FATAL]": 4}
+
+
+def messages(out):
+    """(status, text) of the lines FMPy's default logger printed. A custom `logger=` is unsafe
+    with FMPy 0.3.32: its native logger proxy keeps a global callback that outlives it."""
     log = []
-
-    def logger(component, instance, status, category, message):
-        log.append((status, message.decode()))
-
-    return logger, log
+    for line in out.splitlines():
+        tag, _, text = line.partition(" ")
+        if tag in STATUS:
+            log.append((STATUS[tag], text))
+    return log
 
 
 def test_voltage_step_matches_the_exponential(fmu):
@@ -78,21 +82,20 @@ def test_ramp_with_input_derivatives_is_exact(fmu, tmp_path):
         assert worst < 1e-11 * a / R, (h, worst)
 
 
-def test_bad_resistance_is_an_error_naming_it(fmu):
-    logger, log = messages()
+def test_bad_resistance_is_an_error_naming_it(fmu, capsys):
     with pytest.raises(Exception):
-        simulate_fmu(fmu, stop_time=0.1, start_values={"R": 0.0}, logger=logger)
+        simulate_fmu(fmu, stop_time=0.1, start_values={"R": 0.0})
+    log = messages(capsys.readouterr().out)
     assert any(status == 3 and "R = 0" in text for status, text in log), log
 
 
-def test_unstable_design_warns_at_initialization(fmu):
+def test_unstable_design_warns_at_initialization(fmu, capsys):
     # nu_x + nu_z = (k_1 + k_4) K_a / (R k) = -1.2 < -1 violates (2.22) on the 65 kg, 4000 N/m plant.
-    logger, log = messages()
     simulate_fmu(
         fmu,
         stop_time=0.01,
         start_values={"control_mode": 2, "k_4": -68.0, "m_plant": 65.0, "k_plant": 4000.0},
-        logger=logger,
         debug_logging=True,
     )
+    log = messages(capsys.readouterr().out)
     assert any(status == 1 and "Routh-Hurwitz" in text for status, text in log), log

@@ -78,10 +78,12 @@ def test_fmpy_validation_and_fmutool_check():
     assert validate_fmu(str(FMU)) == []
     md = read_model_description(str(FMU))
     assert md.coSimulation.modelIdentifier == "TunableDamper"
-    (enum,) = md.typeDefinitions
-    assert [i.name for i in enum.items] == ["fixed_orifice", "ideal_pressure_limited", "on_off_I",
-                                            "on_off_II", "higher_order_tunable",
-                                            "higher_order_fixed_orifice"]
+    # Enumerations are Integer variables with min/max (libcosim ignores Enumerations).
+    (var,) = [v for v in md.modelVariables if v.name == "damper_model"]
+    assert (var.type, var.min, var.max) == ("Integer", "1", "6")
+    for item in ["1 = fixed_orifice", "2 = ideal_pressure_limited", "3 = on_off_I", "4 = on_off_II",
+                 "5 = higher_order_tunable", "6 = higher_order_fixed_orifice"]:
+        assert item in var.description
     fmutool = pathlib.Path(sys.executable).parent / "fmutool"
     out = subprocess.run([str(fmutool), "-input", str(FMU), "-check"], capture_output=True, text=True)
     assert out.returncode == 0, out.stdout + out.stderr
@@ -168,7 +170,8 @@ def test_bad_input_and_parameters_fail_naming_the_cause(capsys):
         simulate(sig, 1)
     (line,) = [m for m in capsys.readouterr().out.splitlines() if "collapsed" in m]
     first_bad = sig["time"][np.argmax(sig["z"] <= -static_equilibrium()[2] / P["A_r"])]
-    t_msg = float(line.split("outputs at t = ")[1].split(":")[0])
+    # The inputs set at first_bad collapse the gas: the step starting there fails.
+    t_msg = float(line.split("step from t = ")[1].split(" to ")[0])
     assert t_msg == pytest.approx(first_bad, rel=1e-12), line
     assert "inputs z = -2.1 m" in line and "V_3" in line, line
     for name, value in [("nu", 0.0), ("A_p", 0.0), ("V_a", -1e-4), ("a_1", 0.0)]:
