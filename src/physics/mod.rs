@@ -7,5 +7,7 @@ pub mod bodies;
 pub mod damper;
 pub mod error;
 pub mod hydropneumatic;
+pub mod relief_damper;
 pub mod road;
+pub mod stiff;
 pub mod tire;

@@ -185,11 +185,19 @@ impl ValveParams {
         ] {
             require_positive(name, v).map_err(named)?;
         }
-        for (name, v) in [("c_r", self.c_r), ("L_r", self.L_r), ("k_stop", self.k_stop), ("c_stop", self.c_stop)] {
+        for (name, v) in [
+            ("c_r", self.c_r),
+            ("L_r", self.L_r),
+            ("k_stop", self.k_stop),
+            ("c_stop", self.c_stop),
+        ] {
             require_non_negative(name, v).map_err(named)?;
         }
         if !(self.C_dr.is_finite() && self.C_dr > 0.0 && self.C_dr <= 1.0) {
-            return Err(named(PhysicsError(format!("C_dr = {}: must lie in (0, 1]", self.C_dr))));
+            return Err(named(PhysicsError(format!(
+                "C_dr = {}: must lie in (0, 1]",
+                self.C_dr
+            ))));
         }
         if self.y_max <= self.Y_0() {
             return Err(named(PhysicsError(format!(
@@ -225,7 +233,11 @@ pub struct ComplianceParams {
 impl Default for ComplianceParams {
     /// Table 4.2.
     fn default() -> Self {
-        ComplianceParams { beta_e1: 6.9e8, beta_e2: 6.9e8, V_ro: 5e-6 }
+        ComplianceParams {
+            beta_e1: 6.9e8,
+            beta_e2: 6.9e8,
+            V_ro: 5e-6,
+        }
     }
 }
 
@@ -305,7 +317,10 @@ pub fn port_opening_area(s: f64, R_r: f64, L_r: f64) -> (f64, f64) {
         let x_3 = s - (L_r + R_r); // (4.37)
         let x_4 = (R_r * R_r - x_3 * x_3).max(0.0).sqrt(); // (4.38)
         let alpha_2 = x_4.atan2(x_3); // (4.39)
-        (PI * R_r * R_r - (alpha_2 * R_r * R_r - x_3 * x_4) + 2.0 * R_r * L_r, 2.0 * x_4) // (4.36)
+        (
+            PI * R_r * R_r - (alpha_2 * R_r * R_r - x_3 * x_4) + 2.0 * R_r * L_r,
+            2.0 * x_4,
+        ) // (4.36)
     } else {
         (PI * R_r * R_r + 2.0 * R_r * L_r, 0.0) // (4.40)
     }
@@ -323,7 +338,11 @@ pub fn stop_contact_force(delta: f64, delta_dot: f64, k_stop: f64, c_stop: f64) 
     let ramp = delta / (delta + CONTACT_DAMPING_RAMP);
     let dramp = CONTACT_DAMPING_RAMP / (delta + CONTACT_DAMPING_RAMP).powi(2);
     let f = k_stop * delta + c_stop * delta_dot * ramp;
-    if f <= 0.0 { (0.0, 0.0, 0.0) } else { (f, k_stop + c_stop * delta_dot * dramp, c_stop * ramp) }
+    if f <= 0.0 {
+        (0.0, 0.0, 0.0)
+    } else {
+        (f, k_stop + c_stop * delta_dot * dramp, c_stop * ramp)
+    }
 }
 
 /// Jet velocity `u` (m/s) of the regularized orifice law of [`damper::orifice_flow`]
@@ -397,7 +416,11 @@ impl ReliefDamperModel {
     pub fn new(params: ReliefDamperParams) -> PResult<Self> {
         params.validate()?;
         let eq = damper::static_equilibrium(&params.damper)?;
-        Ok(ReliefDamperModel { params, eq, inputs: DamperInputs::default() })
+        Ok(ReliefDamperModel {
+            params,
+            eq,
+            inputs: DamperInputs::default(),
+        })
     }
 
     /// Parameters.
@@ -417,7 +440,13 @@ impl ReliefDamperModel {
 
     /// Set the inputs of the next interval.
     pub fn set_inputs(&mut self, inputs: DamperInputs) -> PResult<()> {
-        for (name, v) in [("t_0", inputs.t_0), ("z", inputs.z), ("z_der", inputs.z_der), ("zdot", inputs.zdot), ("zdot_der", inputs.zdot_der)] {
+        for (name, v) in [
+            ("t_0", inputs.t_0),
+            ("z", inputs.z),
+            ("z_der", inputs.z_der),
+            ("zdot", inputs.zdot),
+            ("zdot_der", inputs.zdot_der),
+        ] {
             require_finite(name, v)?;
         }
         self.inputs = inputs;
@@ -433,11 +462,23 @@ impl ReliefDamperModel {
     /// Nominal magnitudes of the states (absolute tolerance = rtol x nominal): pressures
     /// `(p_12)_0`, gas volume `A_r X_1`, spool travel `R_r`, spool velocity `R_r omega_r`.
     pub fn nominal_scales(&self) -> Vec<f64> {
-        let (d, c, e) = (&self.params.damper, &self.params.compression, &self.params.extension);
+        let (d, c, e) = (
+            &self.params.damper,
+            &self.params.compression,
+            &self.params.extension,
+        );
         let p_nom = c.p_12_0.min(e.p_12_0);
         let v_c = c.R_r * (c.k_r / c.m_r).sqrt();
         let v_e = e.R_r * (e.k_r / e.m_r).sqrt();
-        vec![p_nom, p_nom, d.A_r * d.X_1.abs().max(1e-3), c.R_r, v_c, e.R_r, v_e]
+        vec![
+            p_nom,
+            p_nom,
+            d.A_r * d.X_1.abs().max(1e-3),
+            c.R_r,
+            v_c,
+            e.R_r,
+            v_e,
+        ]
     }
 
     /// Chamber volumes `(V_1, V_2, V_3)` (m^3), (4.20), (4.25), (4.29).
@@ -445,7 +486,8 @@ impl ReliefDamperModel {
         let (d, c) = (&self.params.damper, &self.params.compliance);
         let (a_rc, a_re) = self.displacing_areas();
         let V_1 = (self.eq.X_st - z) * d.A_p + c.V_ro + a_rc * y[Y_C] - a_re * y[Y_E];
-        let V_2 = ((d.l - self.eq.X_st) + z) * (d.A_p + d.A_r) + c.V_ro - a_rc * y[Y_C] + a_re * y[Y_E];
+        let V_2 =
+            ((d.l - self.eq.X_st) + z) * (d.A_p + d.A_r) + c.V_ro - a_rc * y[Y_C] + a_re * y[Y_E];
         (V_1, V_2, self.eq.V_0 + y[V_CY])
     }
 
@@ -463,7 +505,10 @@ impl ReliefDamperModel {
             return ((0.0, 0.0), (0.0, 0.0));
         }
         let (c, e) = (&self.params.compression, &self.params.extension);
-        (port_opening_area(y[Y_C] - c.Y_0(), c.R_r, c.L_r), port_opening_area(y[Y_E] - e.Y_0(), e.R_r, e.L_r))
+        (
+            port_opening_area(y[Y_C] - c.Y_0(), c.R_r, c.L_r),
+            port_opening_area(y[Y_E] - e.Y_0(), e.R_r, e.L_r),
+        )
     }
 
     /// Right-hand side `dy` at inputs `(z, zdot)` and, if `jac` is given (column-major 7x7,
@@ -472,7 +517,14 @@ impl ReliefDamperModel {
     /// regularizations of the module doc. Volumes are floored (1e-12 m^3, `V_3` at
     /// `GAS_COLLAPSE_FRACTION^2 V_0`) so the rhs stays finite on trial states of the solver;
     /// [`StiffSystem::check_state`] rejects such states.
-    pub fn evaluate(&self, y: &[f64], z: f64, zdot: f64, dy: &mut [f64], mut jac: Option<&mut [f64]>) {
+    pub fn evaluate(
+        &self,
+        y: &[f64],
+        z: f64,
+        zdot: f64,
+        dy: &mut [f64],
+        mut jac: Option<&mut [f64]>,
+    ) {
         let d = &self.params.damper;
         let comp = &self.params.compliance;
         let (vc, ve) = (&self.params.compression, &self.params.extension);
@@ -486,7 +538,11 @@ impl ReliefDamperModel {
         let V_3_raw = self.eq.V_0 + V_cy;
         let V_3 = V_3_raw.max(V_3_floor);
         let p_3 = self.eq.p_0 * (self.eq.V_0 / V_3).powf(d.gamma);
-        let dp3_dVcy = if V_3_raw > V_3_floor { -d.gamma * p_3 / V_3 } else { 0.0 };
+        let dp3_dVcy = if V_3_raw > V_3_floor {
+            -d.gamma * p_3 / V_3
+        } else {
+            0.0
+        };
         let p_32 = p_3 - p_2;
 
         // Orifice flows (4.12), (4.16) and relief-valve flows (4.14).
@@ -507,7 +563,10 @@ impl ReliefDamperModel {
         let (V_1_raw, V_2_raw, _) = self.volumes(y, z);
         const V_FLOOR: f64 = 1e-12;
         let (V_1, V_2) = (V_1_raw.max(V_FLOOR), V_2_raw.max(V_FLOOR));
-        let (dV1, dV2) = (if V_1_raw > V_FLOOR { 1.0 } else { 0.0 }, if V_2_raw > V_FLOOR { 1.0 } else { 0.0 });
+        let (dV1, dV2) = (
+            if V_1_raw > V_FLOOR { 1.0 } else { 0.0 },
+            if V_2_raw > V_FLOOR { 1.0 } else { 0.0 },
+        );
         let N_1 = d.A_p * zdot - Q_or - Q_v - a_rc * ydot_c + a_re * ydot_e;
         let N_2 = Q_or + Q_v + Q_cy - (d.A_p + d.A_r) * zdot + a_rc * ydot_c - a_re * ydot_e;
         let (b_1, b_2) = (comp.beta_e1 / V_1, comp.beta_e2 / V_2);
@@ -521,7 +580,11 @@ impl ReliefDamperModel {
             let (f_stop, dt_d, dt_v) = stop_contact_force(pos - v.y_max, vel, v.k_stop, v.c_stop);
             let force = sign * v.a_r * p_12 - v.c_r * vel - v.k_r * pos + f_seat - f_stop;
             // d(force)/d(pos), d(force)/d(vel)
-            (force / v.m_r, (-v.k_r - ds_d - dt_d) / v.m_r, (-v.c_r - ds_v - dt_v) / v.m_r)
+            (
+                force / v.m_r,
+                (-v.k_r - ds_d - dt_d) / v.m_r,
+                (-v.c_r - ds_v - dt_v) / v.m_r,
+            )
         };
         let (acc_c, dacc_c_dy, dacc_c_dv) = spool(vc, 1.0, y_c, ydot_c);
         let (acc_e, dacc_e_dy, dacc_e_dv) = spool(ve, -1.0, y_e, ydot_e);
@@ -589,7 +652,8 @@ impl ReliefDamperModel {
     /// open port area. They depend on the state only (no direct feedthrough of `z`, `zdot`).
     pub fn outputs(&self, y: &[f64]) -> ReliefDamperOutputs {
         let d = &self.params.damper;
-        let V_3 = (self.eq.V_0 + y[V_CY]).max(GAS_COLLAPSE_FRACTION * GAS_COLLAPSE_FRACTION * self.eq.V_0);
+        let V_3 = (self.eq.V_0 + y[V_CY])
+            .max(GAS_COLLAPSE_FRACTION * GAS_COLLAPSE_FRACTION * self.eq.V_0);
         let p_3 = self.eq.p_0 * (self.eq.V_0 / V_3).powf(d.gamma);
         let p_12 = y[P_1] - y[P_2];
         let p_32 = p_3 - y[P_2];
@@ -637,7 +701,10 @@ impl StiffSystem for ReliefDamperModel {
         let (z, _) = self.inputs.at(t);
         let (V_1, V_2, V_3) = self.volumes(y, z);
         if y.iter().any(|v| !v.is_finite()) {
-            return Err(PhysicsError(format!("t = {t} s: non-finite state ({})", describe(y))));
+            return Err(PhysicsError(format!(
+                "t = {t} s: non-finite state ({})",
+                describe(y)
+            )));
         }
         if V_3 < GAS_COLLAPSE_FRACTION * self.eq.V_0 {
             return Err(PhysicsError(format!(
@@ -680,22 +747,41 @@ impl HigherOrderDamper {
         let y_0 = model.equilibrium_state();
         let options = StiffOptions::new(rtol, model.nominal_scales());
         let mut integrator = StiffIntegrator::new(model, t_0, &y_0, options)?;
-        integrator.system_mut().set_inputs(DamperInputs { t_0, ..Default::default() })?;
+        integrator.system_mut().set_inputs(DamperInputs {
+            t_0,
+            ..Default::default()
+        })?;
         Ok(HigherOrderDamper { integrator })
     }
 
     /// Advance from `t` (must be the current time) by `h`, with `z(t') = z_0 + z_der (t'-t)`
     /// and `zdot(t') = zdot_0 + zdot_der (t'-t)` over the step.
-    pub fn advance(&mut self, t: f64, h: f64, z_0: f64, z_der: f64, zdot_0: f64, zdot_der: f64) -> PResult<()> {
+    pub fn advance(
+        &mut self,
+        t: f64,
+        h: f64,
+        z_0: f64,
+        z_der: f64,
+        zdot_0: f64,
+        zdot_der: f64,
+    ) -> PResult<()> {
         let now = self.integrator.t();
         if !((t - now).abs() <= 1e-12 * now.abs().max(1.0)) {
-            return Err(PhysicsError(format!("t = {t} s: the damper is at t = {now} s")));
+            return Err(PhysicsError(format!(
+                "t = {t} s: the damper is at t = {now} s"
+            )));
         }
         require_positive("h (communication step)", h)?;
+        self.integrator.system_mut().set_inputs(DamperInputs {
+            t_0: now,
+            z: z_0,
+            z_der,
+            zdot: zdot_0,
+            zdot_der,
+        })?;
         self.integrator
-            .system_mut()
-            .set_inputs(DamperInputs { t_0: now, z: z_0, z_der, zdot: zdot_0, zdot_der })?;
-        self.integrator.system().check_state(now, self.integrator.y())?;
+            .system()
+            .check_state(now, self.integrator.y())?;
         self.integrator.advance(now + h)
     }
 
@@ -726,7 +812,10 @@ impl HigherOrderDamper {
 
     /// Snapshot for FMI get/set FMU state.
     pub fn save(&self) -> HigherOrderDamperState {
-        HigherOrderDamperState { integrator: self.integrator.state().clone(), inputs: *self.integrator.system().inputs() }
+        HigherOrderDamperState {
+            integrator: self.integrator.state().clone(),
+            inputs: *self.integrator.system().inputs(),
+        }
     }
 
     /// Restore a snapshot from [`Self::save`] (same parameters).
@@ -770,8 +859,14 @@ mod tests {
             let eps = 1e-12;
             let (a_lo, s_lo) = port_opening_area(b - eps, R, L);
             let (a_hi, s_hi) = port_opening_area(b + eps, R, L);
-            assert!((a_hi - a_lo).abs() < 1e-13, "area jump at s = {b}: {a_lo} {a_hi}");
-            assert!((s_hi - s_lo).abs() < 1e-4 * 2.0 * R, "slope jump at s = {b}: {s_lo} {s_hi}");
+            assert!(
+                (a_hi - a_lo).abs() < 1e-13,
+                "area jump at s = {b}: {a_lo} {a_hi}"
+            );
+            assert!(
+                (s_hi - s_lo).abs() < 1e-4 * 2.0 * R,
+                "slope jump at s = {b}: {s_lo} {s_hi}"
+            );
         }
         // Closed forms: half circle at s = R (4.35), full area (4.40), mid-rectangle.
         assert!((port_opening_area(R, R, L).0 - 0.5 * PI * R * R).abs() < 1e-15);
@@ -780,8 +875,12 @@ mod tests {
         // Slope = d(area)/ds by central differences inside each regime.
         for &s in &[0.3 * R, 0.9 * R, R + 0.5 * L, L + 1.2 * R, L + 1.8 * R] {
             let h = 1e-8;
-            let fd = (port_opening_area(s + h, R, L).0 - port_opening_area(s - h, R, L).0) / (2.0 * h);
-            assert!((fd - port_opening_area(s, R, L).1).abs() < 1e-6 * 2.0 * R, "slope at {s}");
+            let fd =
+                (port_opening_area(s + h, R, L).0 - port_opening_area(s - h, R, L).0) / (2.0 * h);
+            assert!(
+                (fd - port_opening_area(s, R, L).1).abs() < 1e-6 * 2.0 * R,
+                "slope at {s}"
+            );
         }
     }
 
@@ -793,24 +892,37 @@ mod tests {
             let (u, du) = jet_velocity(d.rho, dp, d.u_t);
             assert!((q - d.C_d1 * d.n * d.a_1 * u).abs() <= 1e-14 * q.abs().max(1e-20));
             let h = 1e-6 * dp.abs().max(1.0);
-            let fd = (jet_velocity(d.rho, dp + h, d.u_t).0 - jet_velocity(d.rho, dp - h, d.u_t).0) / (2.0 * h);
+            let fd = (jet_velocity(d.rho, dp + h, d.u_t).0 - jet_velocity(d.rho, dp - h, d.u_t).0)
+                / (2.0 * h);
             assert!((fd - du).abs() < 1e-5 * du, "du/dp at {dp}: {fd} vs {du}");
         }
     }
 
     fn check_jacobian(m: &ReliefDamperModel, y: &[f64], label: &str, rel_step: f64) {
         let mut m = m.clone();
-        m.set_inputs(DamperInputs { t_0: 0.0, z: 0.02, z_der: 0.0, zdot: -0.4, zdot_der: 0.0 }).unwrap();
+        m.set_inputs(DamperInputs {
+            t_0: 0.0,
+            z: 0.02,
+            z_der: 0.0,
+            zdot: -0.4,
+            zdot_der: 0.0,
+        })
+        .unwrap();
         let mut jac = vec![0.0; N_STATES * N_STATES];
         m.jacobian(0.0, y, &mut jac);
         let scale = [1e3, 1e3, 1e-9, 1e-6, 1e-4, 1e-6, 1e-4];
         let fd = finite_difference_jacobian(&m, 0.0, y, &scale, rel_step);
         for i in 0..N_STATES {
-            let row_max = (0..N_STATES).map(|j| fd[i + N_STATES * j].abs() * scale[j].max(y[j].abs())).fold(0.0, f64::max);
+            let row_max = (0..N_STATES)
+                .map(|j| fd[i + N_STATES * j].abs() * scale[j].max(y[j].abs()))
+                .fold(0.0, f64::max);
             for j in 0..N_STATES {
                 let (a, b) = (jac[i + N_STATES * j], fd[i + N_STATES * j]);
                 let tol = 1e-5 * row_max / scale[j].max(y[j].abs()) + 1e-6 * b.abs();
-                assert!((a - b).abs() <= tol, "{label}: J[{i}][{j}] analytic {a:e} vs fd {b:e}");
+                assert!(
+                    (a - b).abs() <= tol,
+                    "{label}: J[{i}][{j}] analytic {a:e} vs fd {b:e}"
+                );
             }
         }
     }
@@ -820,29 +932,67 @@ mod tests {
         let m = model(ReliefDamperParams::default());
         let (p0, Y0) = (m.equilibrium().p_0, m.params().compression.Y_0());
         // Compression valve open in regime A, extension spool pressed on its seat.
-        check_jacobian(&m, &[p0 + 4.2e5, p0 - 1e4, 2e-6, Y0 + 0.001, 0.3, -1.7e-4, -0.01], "open A, seat", 1e-7);
+        check_jacobian(
+            &m,
+            &[p0 + 4.2e5, p0 - 1e4, 2e-6, Y0 + 0.001, 0.3, -1.7e-4, -0.01],
+            "open A, seat",
+            1e-7,
+        );
         // Compression valve in regime B, extension spool off its seat (lagging).
-        check_jacobian(&m, &[p0 + 3e5, p0 + 2e4, -3e-6, Y0 + 0.01, -0.5, 0.002, 0.1], "open B", 1e-7);
+        check_jacobian(
+            &m,
+            &[p0 + 3e5, p0 + 2e4, -3e-6, Y0 + 0.01, -0.5, 0.002, 0.1],
+            "open B",
+            1e-7,
+        );
         // Regime C and the travel stop.
-        check_jacobian(&m, &[p0 + 6e5, p0, 1e-6, Y0 + 0.021, 0.2, -1e-4, 0.0], "open C", 1e-7);
-        check_jacobian(&m, &[p0 + 7e5, p0, 1e-6, 0.07 + 3e-5, 0.05, -1e-4, 0.0], "stop", 1e-7);
+        check_jacobian(
+            &m,
+            &[p0 + 6e5, p0, 1e-6, Y0 + 0.021, 0.2, -1e-4, 0.0],
+            "open C",
+            1e-7,
+        );
+        check_jacobian(
+            &m,
+            &[p0 + 7e5, p0, 1e-6, 0.07 + 3e-5, 0.05, -1e-4, 0.0],
+            "stop",
+            1e-7,
+        );
         // Small pressure differences (laminar part of the orifice law).
-        check_jacobian(&m, &[p0 + 3.0, p0 - 2.0, 0.0, 1e-6, 1e-3, 2e-7, 0.0], "laminar", 1e-10);
+        check_jacobian(
+            &m,
+            &[p0 + 3.0, p0 - 2.0, 0.0, 1e-6, 1e-3, 2e-7, 0.0],
+            "laminar",
+            1e-10,
+        );
         let mut p = ReliefDamperParams::default();
         p.relief_valves_enabled = false;
-        check_jacobian(&model(p), &[p0 + 2e6, p0 - 1e5, 1e-5, 0.0, 0.0, 0.0, 0.0], "variant 6", 1e-7);
+        check_jacobian(
+            &model(p),
+            &[p0 + 2e6, p0 - 1e5, 1e-5, 0.0, 0.0, 0.0, 0.0],
+            "variant 6",
+            1e-7,
+        );
     }
 
     /// Run `z = Z sin(w t)` with communication step `dt` for `cycles`; return the force
     /// history of the last cycle as (z, zdot, outputs) samples.
-    fn run_harmonic(params: ReliefDamperParams, Z: f64, w: f64, cycles: usize, steps_per_cycle: usize, rtol: f64) -> Vec<(f64, f64, ReliefDamperOutputs)> {
+    fn run_harmonic(
+        params: ReliefDamperParams,
+        Z: f64,
+        w: f64,
+        cycles: usize,
+        steps_per_cycle: usize,
+        rtol: f64,
+    ) -> Vec<(f64, f64, ReliefDamperOutputs)> {
         let mut dmp = HigherOrderDamper::new(params, 0.0, rtol).unwrap();
         let dt = 2.0 * PI / w / steps_per_cycle as f64;
         let mut last = Vec::new();
         for k in 0..cycles * steps_per_cycle {
             let t = k as f64 * dt;
             let (s, c) = (w * t).sin_cos();
-            dmp.advance(t, dt, Z * s, Z * w * c, Z * w * c, -Z * w * w * s).unwrap();
+            dmp.advance(t, dt, Z * s, Z * w * c, Z * w * c, -Z * w * w * s)
+                .unwrap();
             if k >= (cycles - 1) * steps_per_cycle {
                 let t1 = t + dt;
                 last.push((Z * (w * t1).sin(), Z * w * (w * t1).cos(), dmp.outputs()));
@@ -857,12 +1007,17 @@ mod tests {
     }
 
     /// Energy dissipated in one cycle, E = closed integral of f dz (trapezoidal in time).
-    fn energy_per_cycle(samples: &[(f64, f64, ReliefDamperOutputs)], force: impl Fn(&ReliefDamperOutputs) -> f64) -> f64 {
+    fn energy_per_cycle(
+        samples: &[(f64, f64, ReliefDamperOutputs)],
+        force: impl Fn(&ReliefDamperOutputs) -> f64,
+    ) -> f64 {
         let n = samples.len();
-        (0..n).map(|i| {
-            let (a, b) = (&samples[i], &samples[(i + 1) % n]);
-            0.5 * (force(&a.2) + force(&b.2)) * (b.0 - a.0)
-        }).sum()
+        (0..n)
+            .map(|i| {
+                let (a, b) = (&samples[i], &samples[(i + 1) % n]);
+                0.5 * (force(&a.2) + force(&b.2)) * (b.0 - a.0)
+            })
+            .sum()
     }
 
     /// Quasi-static relief-valve damper: incompressible fluid, massless spool in equilibrium
@@ -877,7 +1032,11 @@ mod tests {
         let (mut lo, mut hi) = (0.0, 1e8);
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
-            if residual(mid) > 0.0 { lo = mid } else { hi = mid }
+            if residual(mid) > 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
         }
         0.5 * (lo + hi)
     }
@@ -893,7 +1052,11 @@ mod tests {
         let d = table_4_1_damper();
         let v = ValveParams::default();
         let p_qs = quasi_static_p_12(&d, &v, d.X_1 * w);
-        assert!(p_qs > v.p_12_0 && p_qs < 1.6 * v.p_12_0, "droop {p_qs} vs preset {}", v.p_12_0);
+        assert!(
+            p_qs > v.p_12_0 && p_qs < 1.6 * v.p_12_0,
+            "droop {p_qs} vs preset {}",
+            v.p_12_0
+        );
         let mut errs = Vec::new();
         for (beta_factor, mass_factor) in [(1.0, 1.0), (10.0, 0.1)] {
             let mut p = ReliefDamperParams::default();
@@ -911,7 +1074,10 @@ mod tests {
         // Measured: 2.5e-2 for Tables 4.1/4.2 (spool overshoot), 2.1e-5 for beta_e x 10 and
         // m_r / 10 (tolerance floor; 3.6e-5 for x 100, / 100).
         assert!(errs[1] < errs[0] / 20.0, "approach: {errs:?}");
-        assert!(errs[0] < 0.05 && errs[1] < 2e-3, "{errs:?} (quasi-static peak {p_qs} Pa)");
+        assert!(
+            errs[0] < 0.05 && errs[1] < 2e-3,
+            "{errs:?} (quasi-static peak {p_qs} Pa)"
+        );
     }
 
     #[test]
@@ -984,7 +1150,10 @@ mod tests {
             }
         }
         let e = err.expect("compressing the small gas charge must fail").0;
-        assert!(e.contains("t = ") && e.contains("V_3") && e.contains("p_1 ="), "{e}");
+        assert!(
+            e.contains("t = ") && e.contains("V_3") && e.contains("p_1 ="),
+            "{e}"
+        );
     }
 
     #[test]
@@ -994,14 +1163,24 @@ mod tests {
         let step = |d: &mut HigherOrderDamper, k: usize| {
             let t = k as f64 * dt;
             let (s, c) = (w * t).sin_cos();
-            d.advance(t, dt, 0.05 * s, 0.05 * w * c, 0.05 * w * c, -0.05 * w * w * s).unwrap();
+            d.advance(
+                t,
+                dt,
+                0.05 * s,
+                0.05 * w * c,
+                0.05 * w * c,
+                -0.05 * w * w * s,
+            )
+            .unwrap();
         };
-        let mut a = HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, DEFAULT_RTOL).unwrap();
+        let mut a =
+            HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, DEFAULT_RTOL).unwrap();
         for k in 0..300 {
             step(&mut a, k);
         }
         let saved = a.save();
-        let mut b = HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, DEFAULT_RTOL).unwrap();
+        let mut b =
+            HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, DEFAULT_RTOL).unwrap();
         b.restore(&saved).unwrap();
         for k in 300..600 {
             step(&mut a, k);
@@ -1023,7 +1202,12 @@ mod tests {
         let s = run_harmonic(p, 0.05, w, 1, 200, 1e-6);
         let y_max = s.iter().map(|x| x.2.y_c.abs()).fold(0.0, f64::max);
         for (_, _, o) in &s {
-            assert!((o.y_c + o.y_e).abs() < 1e-6 * y_max, "y_c = {}, y_e = {}", o.y_c, o.y_e);
+            assert!(
+                (o.y_c + o.y_e).abs() < 1e-6 * y_max,
+                "y_c = {}, y_e = {}",
+                o.y_c,
+                o.y_e
+            );
         }
         assert!(y_max > 0.03, "spools move: {y_max}");
     }
@@ -1032,7 +1216,12 @@ mod tests {
     fn bad_parameters_are_rejected_with_names() {
         let mut p = ReliefDamperParams::default();
         p.extension.m_r = -1.0;
-        assert!(ReliefDamperModel::new(p).unwrap_err().0.contains("extension valve: m_r = -1"));
+        assert!(
+            ReliefDamperModel::new(p)
+                .unwrap_err()
+                .0
+                .contains("extension valve: m_r = -1")
+        );
         let mut p = ReliefDamperParams::default();
         p.compression.y_max = 0.01;
         assert!(ReliefDamperModel::new(p).unwrap_err().0.contains("y_max"));
@@ -1042,9 +1231,20 @@ mod tests {
         let mut p = ReliefDamperParams::default();
         p.compliance.beta_e1 = f64::NAN;
         assert!(ReliefDamperModel::new(p).unwrap_err().0.contains("beta_e1"));
-        let mut d = HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, DEFAULT_RTOL).unwrap();
-        assert!(d.advance(0.0, 1e-3, f64::NAN, 0.0, 0.0, 0.0).unwrap_err().0.contains("z = NaN"));
-        assert!(d.advance(1.0, 1e-3, 0.0, 0.0, 0.0, 0.0).unwrap_err().0.contains("t = 1"));
+        let mut d =
+            HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, DEFAULT_RTOL).unwrap();
+        assert!(
+            d.advance(0.0, 1e-3, f64::NAN, 0.0, 0.0, 0.0)
+                .unwrap_err()
+                .0
+                .contains("z = NaN")
+        );
+        assert!(
+            d.advance(1.0, 1e-3, 0.0, 0.0, 0.0, 0.0)
+                .unwrap_err()
+                .0
+                .contains("t = 1")
+        );
     }
 
     /// Release-mode benchmark of the product issue: z = 0.05 sin(2 pi 5 t), 10 s, 1 ms steps.
@@ -1061,7 +1261,15 @@ mod tests {
             for k in 0..10_000 {
                 let t = k as f64 * dt;
                 let (s, c) = (w * t).sin_cos();
-                d.advance(t, dt, 0.05 * s, 0.05 * w * c, 0.05 * w * c, -0.05 * w * w * s).unwrap();
+                d.advance(
+                    t,
+                    dt,
+                    0.05 * s,
+                    0.05 * w * c,
+                    0.05 * w * c,
+                    -0.05 * w * w * s,
+                )
+                .unwrap();
                 peak = peak.max(d.outputs().f.abs());
             }
             let el = start.elapsed();

@@ -39,8 +39,8 @@ use super::error::{PResult, PhysicsError, require_positive};
 use diffsol::{
     ConstantOp, Matrix, NalgebraContext, NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp,
     NonLinearOpJacobian, OdeBuilder, OdeEquations, OdeEquationsRef, OdeSolverMethod,
-    OdeSolverProblem, OdeSolverState, Op, ParameterisedOp, RkState, Tableau,
-    UnitCallable, Vector, VectorCommon, ode_solver::state::StateCommon,
+    OdeSolverProblem, OdeSolverState, Op, ParameterisedOp, RkState, Tableau, UnitCallable, Vector,
+    VectorCommon, ode_solver::state::StateCommon,
 };
 use serde::{Deserialize, Serialize};
 
@@ -121,7 +121,9 @@ impl StiffOptions {
         require_positive("h_initial", self.h_initial)?;
         require_positive("h_min", self.h_min)?;
         if self.max_steps_per_advance == 0 {
-            return Err(PhysicsError("max_steps_per_advance = 0: must be >= 1".into()));
+            return Err(PhysicsError(
+                "max_steps_per_advance = 0: must be >= 1".into(),
+            ));
         }
         Ok(())
     }
@@ -268,8 +270,13 @@ impl<S: StiffSystem> Clone for StiffIntegrator<S> {
     fn clone(&self) -> Self {
         // The problem holds no solver state: rebuilding it from the same system and options
         // gives an integrator that continues bit-identically.
-        let mut c = Self::new(self.problem.eqn.system.clone(), self.state.t, &self.state.y, self.options.clone())
-            .expect("options and state were valid when this integrator was built");
+        let mut c = Self::new(
+            self.problem.eqn.system.clone(),
+            self.state.t,
+            &self.state.y,
+            self.options.clone(),
+        )
+        .expect("options and state were valid when this integrator was built");
         c.state = self.state.clone();
         c
     }
@@ -293,14 +300,29 @@ impl<S: StiffSystem> StiffIntegrator<S> {
         let n = system.n_states();
         options.validate(n)?;
         if y0.len() != n {
-            return Err(PhysicsError(format!("y0: {} values given for {n} states", y0.len())));
+            return Err(PhysicsError(format!(
+                "y0: {} values given for {n} states",
+                y0.len()
+            )));
         }
         if !t0.is_finite() || y0.iter().any(|v| !v.is_finite()) {
-            return Err(PhysicsError(format!("t0 = {t0}, y0 = {}: must be finite", format_state(y0))));
+            return Err(PhysicsError(format!(
+                "t0 = {t0}, y0 = {}: must be finite",
+                format_state(y0)
+            )));
         }
         let atol: Vec<f64> = options.nominal.iter().map(|s| s * options.rtol).collect();
-        let eqn = SystemEqn { system, n, ctx: NalgebraContext::default(), y0: y0.to_vec() };
-        let mut builder = OdeBuilder::<M>::new().t0(t0).h0(options.h_initial).rtol(options.rtol).atol(atol);
+        let eqn = SystemEqn {
+            system,
+            n,
+            ctx: NalgebraContext::default(),
+            y0: y0.to_vec(),
+        };
+        let mut builder = OdeBuilder::<M>::new()
+            .t0(t0)
+            .h0(options.h_initial)
+            .rtol(options.rtol)
+            .atol(atol);
         let _ = &mut builder;
         let mut problem = builder
             .build_from_eqn(eqn)
@@ -310,7 +332,14 @@ impl<S: StiffSystem> StiffIntegrator<S> {
         Ok(StiffIntegrator {
             problem,
             tableau: tableau_of(options.method),
-            state: IntegratorState { t: t0, y: y0.to_vec(), h: 0.0, dy: Vec::new(), f_end: Vec::new(), n_steps: 0 },
+            state: IntegratorState {
+                t: t0,
+                y: y0.to_vec(),
+                h: 0.0,
+                dy: Vec::new(),
+                f_end: Vec::new(),
+                n_steps: 0,
+            },
             options,
         })
     }
@@ -350,9 +379,13 @@ impl<S: StiffSystem> StiffIntegrator<S> {
     pub fn set_state(&mut self, state: IntegratorState) -> PResult<()> {
         let n = self.problem.eqn.n;
         if state.y.len() != n {
-            return Err(PhysicsError(format!("IntegratorState.y: {} values for {n} states", state.y.len())));
+            return Err(PhysicsError(format!(
+                "IntegratorState.y: {} values for {n} states",
+                state.y.len()
+            )));
         }
-        let derivs_ok = (state.dy.is_empty() && state.f_end.is_empty()) || (state.dy.len() == n && state.f_end.len() == n);
+        let derivs_ok = (state.dy.is_empty() && state.f_end.is_empty())
+            || (state.dy.len() == n && state.f_end.len() == n);
         if !derivs_ok {
             return Err(PhysicsError(format!(
                 "IntegratorState: dy ({}) and f_end ({}) must both be empty or both have {n} values",
@@ -363,7 +396,12 @@ impl<S: StiffSystem> StiffIntegrator<S> {
         if !state.t.is_finite()
             || !state.h.is_finite()
             || state.h < 0.0
-            || state.y.iter().chain(&state.dy).chain(&state.f_end).any(|v| !v.is_finite())
+            || state
+                .y
+                .iter()
+                .chain(&state.dy)
+                .chain(&state.f_end)
+                .any(|v| !v.is_finite())
         {
             return Err(PhysicsError(format!(
                 "IntegratorState t = {}, h = {}, y = {}: must be finite (h >= 0)",
@@ -379,7 +417,14 @@ impl<S: StiffSystem> StiffIntegrator<S> {
     /// Overwrite the state vector at the current time (e.g. re-initialization); the next
     /// step starts from `h_initial`.
     pub fn reset_y(&mut self, y: &[f64]) -> PResult<()> {
-        let st = IntegratorState { t: self.state.t, y: y.to_vec(), h: 0.0, dy: Vec::new(), f_end: Vec::new(), n_steps: self.state.n_steps };
+        let st = IntegratorState {
+            t: self.state.t,
+            y: y.to_vec(),
+            h: 0.0,
+            dy: Vec::new(),
+            f_end: Vec::new(),
+            n_steps: self.state.n_steps,
+        };
         self.set_state(st)
     }
 
@@ -395,13 +440,18 @@ impl<S: StiffSystem> StiffIntegrator<S> {
     pub fn advance(&mut self, t_end: f64) -> PResult<()> {
         let t0 = self.state.t;
         if !(t_end.is_finite() && t_end > t0) {
-            return Err(PhysicsError(format!("t_end = {t_end}: must be finite and > t = {t0}")));
+            return Err(PhysicsError(format!(
+                "t_end = {t_end}: must be finite and > t = {t0}"
+            )));
         }
         let n = self.problem.eqn.n;
         let ctx = NalgebraContext::default();
         let y = V::from_slice(&self.state.y, ctx);
         let mut dy = V::zeros(n, ctx);
-        self.problem.eqn.system.rhs(t0, &self.state.y, dy.inner_mut().as_mut_slice());
+        self.problem
+            .eqn
+            .system
+            .rhs(t0, &self.state.y, dy.inner_mut().as_mut_slice());
         if !self.state.dy.is_empty() {
             let d = dy.inner_mut().as_mut_slice();
             for i in 0..n {
@@ -415,7 +465,11 @@ impl<S: StiffSystem> StiffIntegrator<S> {
             )));
         }
         let empty = || V::zeros(0, ctx);
-        let h_try = if self.state.h > 0.0 { self.state.h } else { self.options.h_initial };
+        let h_try = if self.state.h > 0.0 {
+            self.state.h
+        } else {
+            self.options.h_initial
+        };
         let h = h_try;
         let common = StateCommon {
             y,
@@ -431,7 +485,10 @@ impl<S: StiffSystem> StiffIntegrator<S> {
         };
         let rk_state: RkState<V> = RkState::new_from_common(common);
         let fail = |what: String, t: f64, y: &[f64]| {
-            PhysicsError(format!("stiff integration failed at t = {t} s (interval {t0} -> {t_end}): {what}; y = {}", format_state(y)))
+            PhysicsError(format!(
+                "stiff integration failed at t = {t} s (interval {t0} -> {t_end}): {what}; y = {}",
+                format_state(y)
+            ))
         };
         let mut solver = self
             .problem
@@ -471,7 +528,11 @@ impl<S: StiffSystem> StiffIntegrator<S> {
             }
             steps += 1;
             if steps > self.options.max_steps_per_advance as u64 {
-                return Err(fail(format!("more than {} steps", self.options.max_steps_per_advance), t_now, y_now));
+                return Err(fail(
+                    format!("more than {} steps", self.options.max_steps_per_advance),
+                    t_now,
+                    y_now,
+                ));
             }
             self.problem.eqn.system.check_state(t_now, y_now)?;
         }
@@ -480,15 +541,32 @@ impl<S: StiffSystem> StiffIntegrator<S> {
         let dy_end = st.dy.inner().as_slice().to_vec();
         let mut f_end = vec![0.0; n];
         self.problem.eqn.system.rhs(t_end, &y_end, &mut f_end);
-        let h_next = if last_truncated { st.h.max(h_wanted) } else { st.h };
-        self.state = IntegratorState { t: t_end, y: y_end, h: h_next, dy: dy_end, f_end, n_steps: self.state.n_steps + steps };
+        let h_next = if last_truncated {
+            st.h.max(h_wanted)
+        } else {
+            st.h
+        };
+        self.state = IntegratorState {
+            t: t_end,
+            y: y_end,
+            h: h_next,
+            dy: dy_end,
+            f_end,
+            n_steps: self.state.n_steps + steps,
+        };
         Ok(())
     }
 }
 
 /// Fill `jac` (column-major, `n x n`) by forward differences of `rhs`: for tests of analytic
 /// Jacobians. `rel_step` is the relative perturbation, `scale[j]` the minimum perturbation.
-pub fn finite_difference_jacobian<S: StiffSystem>(sys: &S, t: f64, y: &[f64], scale: &[f64], rel_step: f64) -> Vec<f64> {
+pub fn finite_difference_jacobian<S: StiffSystem>(
+    sys: &S,
+    t: f64,
+    y: &[f64],
+    scale: &[f64],
+    rel_step: f64,
+) -> Vec<f64> {
     let n = y.len();
     let mut jac = vec![0.0; n * n];
     let mut f_plus = vec![0.0; n];
@@ -534,13 +612,23 @@ mod tests {
     }
 
     fn run_pr(rtol: f64) -> (f64, IntegratorState) {
-        let sys = ProtheroRobinson { lambda: [-1e6, -10.0] };
-        let mut integ = StiffIntegrator::new(sys, 0.0, &[0.0, 0.0], StiffOptions::new(rtol, vec![1.0, 1.0])).unwrap();
+        let sys = ProtheroRobinson {
+            lambda: [-1e6, -10.0],
+        };
+        let mut integ = StiffIntegrator::new(
+            sys,
+            0.0,
+            &[0.0, 0.0],
+            StiffOptions::new(rtol, vec![1.0, 1.0]),
+        )
+        .unwrap();
         let mut err: f64 = 0.0;
         for k in 1..=20 {
             let t = k as f64 * 0.1;
             integ.advance(t).unwrap();
-            err = err.max((integ.y()[0] - t.sin()).abs()).max((integ.y()[1] - t.sin()).abs());
+            err = err
+                .max((integ.y()[0] - t.sin()).abs())
+                .max((integ.y()[1] - t.sin()).abs());
         }
         (err, integ.state().clone())
     }
@@ -551,7 +639,11 @@ mod tests {
         // shows TR-BDF2's order reduction, as expected).
         let (e4, st) = run_pr(1e-4);
         let (e8, _) = run_pr(1e-8);
-        assert!((st.t - 2.0).abs() < 1e-15, "stops exactly at the communication point: {}", st.t);
+        assert!(
+            (st.t - 2.0).abs() < 1e-15,
+            "stops exactly at the communication point: {}",
+            st.t
+        );
         assert!(e4 < 1e-4, "error at rtol 1e-4: {e4}");
         assert!(e8 < 3e-6, "error at rtol 1e-8: {e8}");
         assert!(e8 < e4 / 10.0, "error falls with tolerance: {e4} -> {e8}");
@@ -559,7 +651,9 @@ mod tests {
 
     #[test]
     fn restored_run_is_bit_identical_to_fresh_run() {
-        let sys = ProtheroRobinson { lambda: [-1e5, -3.0] };
+        let sys = ProtheroRobinson {
+            lambda: [-1e5, -3.0],
+        };
         let opts = StiffOptions::new(1e-5, vec![1.0, 1.0]);
         let mut a = StiffIntegrator::new(sys.clone(), 0.0, &[0.0, 0.0], opts.clone()).unwrap();
         for k in 1..=50 {
@@ -594,25 +688,41 @@ mod tests {
             jac[0] = 2.0 * y[0];
         }
         fn check_state(&self, t: f64, y: &[f64]) -> PResult<()> {
-            if y[0] > 1e8 { Err(PhysicsError(format!("y = {} at t = {t}: exceeds 1e8", y[0]))) } else { Ok(()) }
+            if y[0] > 1e8 {
+                Err(PhysicsError(format!(
+                    "y = {} at t = {t}: exceeds 1e8",
+                    y[0]
+                )))
+            } else {
+                Ok(())
+            }
         }
     }
 
     #[test]
     fn failure_returns_error_naming_time_and_values() {
-        let mut integ = StiffIntegrator::new(BlowUp, 0.0, &[1.0], StiffOptions::new(1e-6, vec![1.0])).unwrap();
+        let mut integ =
+            StiffIntegrator::new(BlowUp, 0.0, &[1.0], StiffOptions::new(1e-6, vec![1.0])).unwrap();
         let err = integ.advance(2.0).unwrap_err();
-        assert!(err.0.contains("t = 0.99") || err.0.contains("t = 1"), "{err}");
+        assert!(
+            err.0.contains("t = 0.99") || err.0.contains("t = 1"),
+            "{err}"
+        );
         assert!(err.0.contains("y ="), "{err}");
     }
 
     #[test]
     fn bad_options_are_rejected_with_names() {
-        let e = StiffIntegrator::new(BlowUp, 0.0, &[1.0], StiffOptions::new(0.0, vec![1.0])).err().unwrap();
+        let e = StiffIntegrator::new(BlowUp, 0.0, &[1.0], StiffOptions::new(0.0, vec![1.0]))
+            .err()
+            .unwrap();
         assert!(e.0.contains("rtol"), "{e}");
-        let e = StiffIntegrator::new(BlowUp, 0.0, &[1.0], StiffOptions::new(1e-4, vec![-1.0])).err().unwrap();
+        let e = StiffIntegrator::new(BlowUp, 0.0, &[1.0], StiffOptions::new(1e-4, vec![-1.0]))
+            .err()
+            .unwrap();
         assert!(e.0.contains("nominal[0]"), "{e}");
-        let mut ok = StiffIntegrator::new(BlowUp, 0.0, &[1.0], StiffOptions::new(1e-4, vec![1.0])).unwrap();
+        let mut ok =
+            StiffIntegrator::new(BlowUp, 0.0, &[1.0], StiffOptions::new(1e-4, vec![1.0])).unwrap();
         assert!(ok.advance(0.0).unwrap_err().0.contains("t_end"));
     }
 }
