@@ -433,3 +433,26 @@ macro_rules! variables {
     (@var local Real) => { $crate::model::Variability::Continuous };
     (@var local $k:ident) => { $crate::model::Variability::Discrete };
 }
+
+/// The continuous-time view of a component, for the monolithic reference
+/// ([`crate::monolithic`]): the same physics as [`Model::do_step`], written as
+/// `dx/dt = f(t, x, u)` so that a whole system can be assembled into one ODE.
+///
+/// States are read and written as a flat vector after [`Model::initialize`]; inputs are the
+/// input variables in [`Model::vars`]; outputs come from [`Model::update_outputs`], which must
+/// read the state written by [`Continuous::set_states`]. The defaults describe a component
+/// without states (purely algebraic outputs).
+pub trait Continuous: Model {
+    /// Number of continuous states (after initialization).
+    fn n_states(&self) -> usize {
+        0
+    }
+    /// Copy the states into `x` (`x.len() == n_states()`).
+    fn get_states(&self, _x: &mut [f64]) {}
+    /// Overwrite the states from `x`.
+    fn set_states(&mut self, _x: &[f64]) {}
+    /// The state derivatives at time `t`, the current states and the current inputs.
+    fn derivatives(&mut self, _t: f64, _dx: &mut [f64]) -> Result<(), ModelError> {
+        Ok(())
+    }
+}

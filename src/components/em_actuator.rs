@@ -293,6 +293,36 @@ impl Model for EmActuator {
     }
 }
 
+/// Continuous-time view for the monolithic reference: the armature current `i_a` (2.7) for
+/// `L > 0` (no state for the ideal generator `L = 0`), with
+/// `di_a/dt = (v - e - R i_a)/L` ([`ActuatorParams::current_rate`], voltage limit applied) and
+/// the current limit as a state constraint: the rate is zero while `|i_a| >= i_max` and the
+/// drive pushes further out (the amplifier holds the current).
+impl crate::model::Continuous for EmActuator {
+    fn n_states(&self) -> usize {
+        usize::from(self.p.L > 0.0)
+    }
+    fn get_states(&self, x: &mut [f64]) {
+        if let Some(x) = x.first_mut() {
+            *x = self.state.i_a;
+        }
+    }
+    fn set_states(&mut self, x: &[f64]) {
+        if let Some(&i_a) = x.first() {
+            self.state.i_a = i_a;
+        }
+    }
+    fn derivatives(&mut self, _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
+        if let Some(d) = dx.first_mut() {
+            let (p, s, i_a) = (&self.p, self.signals(None), self.state.i_a);
+            let rate = p.current_rate(i_a, p.demanded_voltage(&s), s.zdot)?;
+            let held = p.i_max > 0.0 && i_a.abs() >= p.i_max && rate * i_a > 0.0;
+            *d = if held { 0.0 } else { rate };
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -252,3 +252,8 @@ impl Model for TireRoad {
         }
     }
 }
+
+/// Continuous-time view for the monolithic reference: no state, outputs algebraic in `t` and
+/// the inputs. (With `road = external`, `xddot_r` keeps its last value: the monolithic
+/// reference has no input slopes.)
+impl crate::model::Continuous for TireRoad {}

@@ -411,6 +411,11 @@ impl Model for TunableDamper {
     }
 }
 
+/// Continuous-time view for the monolithic reference: variants 1-4 have no state, their
+/// outputs are algebraic in the inputs (the on-off switching and the pressure limit are
+/// non-smooth in the inputs; a tight-tolerance integrator steps through them).
+impl crate::model::Continuous for TunableDamper {}
+
 #[cfg(test)]
 #[allow(non_snake_case)]
 mod tests {

@@ -183,6 +183,55 @@ impl Model for PitchPlaneBody {
     }
 }
 
+/// Continuous-time view for the monolithic reference: states
+/// `(x_s, theta_p, x_1, x_2, xdot_s, thetadot_p, xdot_1, xdot_2)`, derivatives from the
+/// accelerations (5.3)-(5.6) that the exact step integrates.
+impl crate::model::Continuous for PitchPlaneBody {
+    fn n_states(&self) -> usize {
+        8
+    }
+    fn get_states(&self, x: &mut [f64]) {
+        let s = &self.state;
+        x.copy_from_slice(&[
+            s.x_s,
+            s.theta_p,
+            s.x_1,
+            s.x_2,
+            s.xdot_s,
+            s.thetadot_p,
+            s.xdot_1,
+            s.xdot_2,
+        ]);
+    }
+    fn set_states(&mut self, x: &[f64]) {
+        self.state = PitchPlaneState {
+            x_s: x[0],
+            theta_p: x[1],
+            x_1: x[2],
+            x_2: x[3],
+            xdot_s: x[4],
+            thetadot_p: x[5],
+            xdot_1: x[6],
+            xdot_2: x[7],
+        };
+    }
+    fn derivatives(&mut self, _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
+        let (inputs, s) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
+        let a = self.body()?.accelerations(&s, &inputs)?;
+        dx.copy_from_slice(&[
+            s.xdot_s,
+            s.thetadot_p,
+            s.xdot_1,
+            s.xdot_2,
+            a.xddot_s,
+            a.thetaddot_p,
+            a.xddot_1,
+            a.xddot_2,
+        ]);
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;

@@ -153,6 +153,33 @@ impl Model for QuarterCarBody {
     }
 }
 
+/// Continuous-time view for the monolithic reference: states `(x_s, x_u, xdot_s, xdot_u)`,
+/// derivatives from the accelerations (5.1), (5.2) that the exact step integrates.
+impl crate::model::Continuous for QuarterCarBody {
+    fn n_states(&self) -> usize {
+        4
+    }
+    fn get_states(&self, x: &mut [f64]) {
+        let s = &self.state;
+        x.copy_from_slice(&[s.x_s, s.x_u, s.xdot_s, s.xdot_u]);
+    }
+    fn set_states(&mut self, x: &[f64]) {
+        let (x_s, x_u, xdot_s, xdot_u) = (x[0], x[1], x[2], x[3]);
+        self.state = QuarterCarState {
+            x_s,
+            x_u,
+            xdot_s,
+            xdot_u,
+        };
+    }
+    fn derivatives(&mut self, _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
+        let (inputs, s) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
+        let a = self.body()?.accelerations(&s, &inputs)?;
+        dx.copy_from_slice(&[s.xdot_s, s.xdot_u, a.xddot_s, a.xddot_u]);
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;

@@ -211,6 +211,59 @@ impl Model for RollPlaneBody {
     }
 }
 
+/// Continuous-time view for the monolithic reference: states
+/// `(x_s, x_u, phi_s, phi_u, xdot_s, xdot_u, phidot_s, phidot_u, a_man, adot_man)`: the
+/// accelerations (6.1)-(6.4) and the critically damped maneuver filter of
+/// [`phys::RollPlaneBody`], `a_man'' = lambda^2 (w - a_man) - 2 lambda a_man'` with
+/// `w = a_lat` from `t_turn` on (0 before), which generates the rounded step (3.38).
+impl crate::model::Continuous for RollPlaneBody {
+    fn n_states(&self) -> usize {
+        10
+    }
+    fn get_states(&self, x: &mut [f64]) {
+        let s = &self.state;
+        x.copy_from_slice(&[
+            s.x_s, s.x_u, s.phi_s, s.phi_u, s.xdot_s, s.xdot_u, s.phidot_s, s.phidot_u, s.a_man,
+            s.adot_man,
+        ]);
+    }
+    fn set_states(&mut self, x: &[f64]) {
+        self.state = RollPlaneState {
+            x_s: x[0],
+            x_u: x[1],
+            phi_s: x[2],
+            phi_u: x[3],
+            xdot_s: x[4],
+            xdot_u: x[5],
+            phidot_s: x[6],
+            phidot_u: x[7],
+            a_man: x[8],
+            adot_man: x[9],
+        };
+    }
+    fn derivatives(&mut self, t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
+        let (inputs, s) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
+        let body = self.body()?;
+        let a = body.accelerations(&s, &inputs)?;
+        let p = body.params();
+        let (lambda, w) = (p.maneuver_rate(), if t >= p.t_turn { p.a_lat } else { 0.0 });
+        let addot_man = lambda * lambda * (w - s.a_man) - 2.0 * lambda * s.adot_man;
+        dx.copy_from_slice(&[
+            s.xdot_s,
+            s.xdot_u,
+            s.phidot_s,
+            s.phidot_u,
+            a.xddot_s,
+            a.xddot_u,
+            a.phiddot_s,
+            a.phiddot_u,
+            s.adot_man,
+            addot_man,
+        ]);
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;

@@ -157,6 +157,28 @@ impl Model for SdofBody {
     }
 }
 
+/// Continuous-time view for the monolithic reference: states `(x, xdot)`, derivatives from
+/// the same acceleration (2.1)/(3.1) that the exact step integrates.
+impl crate::model::Continuous for SdofBody {
+    fn n_states(&self) -> usize {
+        2
+    }
+    fn get_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(&[self.state.x, self.state.xdot]);
+    }
+    fn set_states(&mut self, x: &[f64]) {
+        self.state = SdofState {
+            x: x[0],
+            xdot: x[1],
+        };
+    }
+    fn derivatives(&mut self, _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
+        let (inputs, s) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
+        dx.copy_from_slice(&[s.xdot, self.body()?.acceleration(&s, &inputs)?]);
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;
