@@ -4,11 +4,13 @@
 
 pub mod bodies;
 pub mod em_actuator;
+pub mod hydropneumatic;
 pub mod tire_road;
 pub mod tunable_damper;
 
 pub use bodies::{PitchPlaneBody, QuarterCarBody, RollPlaneBody, SdofBody};
 pub use em_actuator::EmActuator;
+pub use hydropneumatic::HydroPneumaticSuspension;
 pub use tire_road::TireRoad;
 pub use tunable_damper::TunableDamper;
 
@@ -44,4 +46,5 @@ pub const FMUS: &[FmuEntry] = &[
     entry::<QuarterCarBody>("fmu-quarter-car-body"),
     entry::<PitchPlaneBody>("fmu-pitch-plane-body"),
     entry::<RollPlaneBody>("fmu-roll-plane-body"),
+    entry::<HydroPneumaticSuspension>("fmu-hydropneumatic-suspension"),
 ];

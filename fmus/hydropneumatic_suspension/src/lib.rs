@@ -1,0 +1,2 @@
+//! The HydroPneumaticSuspension FMU: see `suspension::components::HydroPneumaticSuspension`.
+suspension::export_fmi2!(suspension::components::HydroPneumaticSuspension);

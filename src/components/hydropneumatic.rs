@@ -1,0 +1,842 @@
+//! `HydroPneumaticSuspension`: the left and right hydro-pneumatic struts of one beam axle of
+//! H. Su (1990), chapter 6, in the five variants of
+//! [`SuspensionModel`](crate::physics::hydropneumatic::SuspensionModel): independent (6.13)-(6.29),
+//! interconnected (6.30)-(6.85), tunable interconnected with ideal pressure limiting, tunable
+//! interconnected of higher order (6.86)-(6.132), interconnected with compliance.
+//!
+//! The physics (static equilibrium, element laws, right-hand sides, Jacobians, outputs) is in
+//! [`crate::physics::hydropneumatic`]; this file only maps it onto the FMI interface and
+//! integrates it over communication steps:
+//!
+//! * Variants 1-3 have the swept gas volumes `V_23l, V_23r` as states, with the kinematic
+//!   flows (6.19), (6.59), (6.60) as derivatives; these are linear in the input rates, which
+//!   are linear in time over a step, so the midpoint rule integrates them **exactly**.
+//! * Variants 4 and 5 are stiff (`beta_e / V` ~ 1e13 Pa/m^3) and are integrated by the
+//!   TR-BDF2 wrapper [`crate::physics::stiff`] at the relative tolerance of
+//!   `fmi2SetupExperiment` (default 1e-4), per-state absolute tolerance
+//!   `rtol * nominal` ([`HydroStruts::nominal_magnitudes`]).
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use crate::model::{Context, EnumType, Model, ModelError, ModelInfo};
+use crate::physics::error::{PResult, PhysicsError};
+use crate::physics::hydropneumatic::{
+    HydroOutputs, HydroParams, HydroStruts, StrutInputs, SuspensionModel,
+};
+use crate::physics::stiff::{IntegratorState, StiffIntegrator, StiffOptions, StiffSystem};
+use crate::variables;
+
+pub static SUSPENSION_MODEL: EnumType = EnumType {
+    name: "SuspensionModel",
+    description: "Hydro-pneumatic strut variant of chapter 6",
+    items: &[
+        (
+            "independent",
+            "Independent struts, chamber I vented (6.13)-(6.29)",
+        ),
+        (
+            "interconnected",
+            "Interconnected struts, incompressible fluid, laminar pipes (6.30)-(6.85)",
+        ),
+        (
+            "tunable_ideal",
+            "Tunable interconnected struts, ideal limiting of p_23 to p_23_0 (6.30)-(6.85) with (3.31)",
+        ),
+        (
+            "tunable_higher_order",
+            "Tunable interconnected struts of higher order: compliance, spools, valve flows (6.86)-(6.132)",
+        ),
+        (
+            "interconnected_compliant",
+            "Interconnected struts with fluid and mechanical compliance, no valves (6.86)-(6.124)",
+        ),
+    ],
+};
+
+variables! {
+    /// Variables of [`HydroPneumaticSuspension`].
+    pub struct HydroVars;
+    /// Value references of [`HydroPneumaticSuspension`].
+    pub mod vr;
+    z_l: Real, input, 0.0, "m", "Left strut deflection from static equilibrium, extension positive";
+    zdot_l: Real, input, 0.0, "m/s", "Left strut deflection rate, extension positive";
+    z_r: Real, input, 0.0, "m", "Right strut deflection from static equilibrium, extension positive";
+    zdot_r: Real, input, 0.0, "m/s", "Right strut deflection rate, extension positive";
+    f_l: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "N", "Left total dynamic strut force from static equilibrium, tension positive: -f_ds of (6.28), (6.78), (6.125)";
+    f_r: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "N", "Right total dynamic strut force from static equilibrium, tension positive: -f_ds of (6.29), (6.79), (6.126)";
+    p_1l: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "Pa", "Gauge pressure in chamber I (annulus) of the left strut; 0 (vented) for independent struts (6.61), (6.115)";
+    p_2l: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "Pa", "Gauge pressure in chamber II (full bore) of the left strut (6.72), (6.117)";
+    p_3l: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "Pa", "Gauge gas pressure in the left accumulator (6.21), (6.70), (6.119)";
+    p_1r: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "Pa", "Gauge pressure in chamber I of the right strut (6.62), (6.116)";
+    p_2r: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "Pa", "Gauge pressure in chamber II of the right strut (6.73), (6.118)";
+    p_3r: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "Pa", "Gauge gas pressure in the right accumulator (6.71), (6.120)";
+    y_l: Real, output, 0.0, "m", "Left valve spool displacement (6.129); 0 without spools (variants 1, 2, 3, 5)";
+    y_r: Real, output, 0.0, "m", "Right valve spool displacement (6.131); 0 without spools";
+    Q_pipe_l: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "m3/s", "Pipe flow from chamber II_l to chamber I_r (6.63), (6.92); 0 for independent struts";
+    Q_pipe_r: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "m3/s", "Pipe flow from chamber II_r to chamber I_l (6.64), (6.93); 0 for independent struts";
+    X_stl: Real, calculated, 0.0, "m", "Left static deflection from the charge state, compression positive (6.16), (6.38)";
+    X_str: Real, calculated, 0.0, "m", "Right static deflection from the charge state, compression positive (6.16), (6.39)";
+    p_0l: Real, calculated, 0.0, "Pa", "Static gauge pressure of the left strut (6.13) / of circuit II_l-III_l-I_r (6.30), (6.32)";
+    p_0r: Real, calculated, 0.0, "Pa", "Static gauge pressure of the right strut (6.13) / of circuit II_r-III_r-I_l (6.31), (6.33)";
+    V_0l: Real, calculated, 0.0, "m3", "Static gas volume of the left accumulator (6.15), (6.34)";
+    V_0r: Real, calculated, 0.0, "m3", "Static gas volume of the right accumulator (6.15), (6.35)";
+    p_23_0l: Real, calculated, 0.0, "Pa", "Limiting pressure of the left valves in use: p_23_0_set if > 0, else the tuning rule (variants 3, 4)";
+    p_23_0r: Real, calculated, 0.0, "Pa", "Limiting pressure of the right valves in use (variants 3, 4)";
+    suspension_model: Enumeration(&SUSPENSION_MODEL), parameter, 2, "", "Strut variant (ch. 6)";
+    W_l: Real, parameter, 7161.3, "N", "Static load on the left strut (6.14): m_1 g l_r/(l_l + l_r) with Table 6.1 (m_1 = 1460 kg, l_l = l_r = 0.6 m)";
+    W_r: Real, parameter, 7161.3, "N", "Static load on the right strut (6.14) with Table 6.1";
+    rho: Real, parameter, 797.0, "kg/m3", "Fluid density (Tables 6.2-6.4)";
+    mu: Real, parameter, 0.006, "Pa.s", "Absolute fluid viscosity of the laminar pipe law (6.42)-(6.44) (Table 6.3)";
+    D: Real, parameter, 0.02, "m", "Inside diameter of the connecting pipes (6.42) (Table 6.3)";
+    L: Real, parameter, 1.2, "m", "Length of each connecting pipe (6.42) (Table 6.3)";
+    C_d: Real, parameter, 0.7, "", "Discharge coefficient of orifices and valve ports (6.18), (6.40), (6.90) (Tables 6.2, 6.3)";
+    gamma: Real, parameter, 1.4, "", "Polytropic exponent of the gas, in [1, 5/3] (6.15), (6.34) (Table 6.2)";
+    p_at: Real, parameter, 101300.0, "Pa", "Atmospheric pressure: gas laws on absolute pressure p + p_at (Table 6.2); 0 gives the thesis's literal equations";
+    A_cl: Real, parameter, 9.5e-3, "m2", "Left piston area (Tables 6.2, 6.3)";
+    A_cr: Real, parameter, 9.5e-3, "m2", "Right piston area (Tables 6.2, 6.3)";
+    A_rl: Real, parameter, 5.0e-3, "m2", "Left rod area; chamber I is the annulus A_cl - A_rl (Table 6.3)";
+    A_rr: Real, parameter, 5.0e-3, "m2", "Right rod area (Table 6.3)";
+    a_1l: Real, parameter, 5.1e-5, "m2", "Left strut-to-accumulator orifice area of the independent strut (6.18) (Table 6.2); variant 1";
+    a_1r: Real, parameter, 5.1e-5, "m2", "Right orifice area of the independent strut (6.18) (Table 6.2); variant 1";
+    a_2l: Real, parameter, 5.1e-5, "m2", "Left strut-to-accumulator orifice area of the interconnected strut (6.40), (6.88) (Table 6.3); variants 2-5";
+    a_2r: Real, parameter, 5.1e-5, "m2", "Right orifice area of the interconnected strut (6.41), (6.89) (Table 6.3); variants 2-5";
+    p_al: Real, parameter, 12.0e5, "Pa", "Left accumulator charge pressure, gauge (Tables 6.2, 6.3)";
+    p_ar: Real, parameter, 12.0e5, "Pa", "Right accumulator charge pressure, gauge (Tables 6.2, 6.3)";
+    V_al: Real, parameter, 1.5e-3, "m3", "Left accumulator charge gas volume (Tables 6.2, 6.3)";
+    V_ar: Real, parameter, 1.5e-3, "m3", "Right accumulator charge gas volume (Tables 6.2, 6.3)";
+    beta_e: Real, parameter, 6.9e8, "Pa", "Effective bulk modulus (6.98) (Table 6.4); variants 4, 5";
+    a_rl: Real, parameter, 5.5e-4, "m2", "Left spool end area (6.90), (6.129) (Table 6.4); variant 4";
+    a_rr: Real, parameter, 5.5e-4, "m2", "Right spool end area (6.91), (6.131) (Table 6.4); variant 4";
+    m_rl: Real, parameter, 0.05, "kg", "Left spool mass (6.129) (Table 6.4); variant 4";
+    m_rr: Real, parameter, 0.05, "kg", "Right spool mass (6.131) (Table 6.4); variant 4";
+    k_rl: Real, parameter, 3000.0, "N/m", "Left valve spring rate (6.129), (4.15) (Table 6.4); variant 4";
+    k_rr: Real, parameter, 3000.0, "N/m", "Right valve spring rate (6.131), (4.15) (Table 6.4); variant 4";
+    c_rl: Real, parameter, 9.7, "N.s/m", "Left spool viscous damping (6.129) (Table 6.4); variant 4";
+    c_rr: Real, parameter, 9.7, "N.s/m", "Right spool viscous damping (6.131) (Table 6.4); variant 4";
+    V_r01l: Real, parameter, 5e-5, "m3", "Equivalent pipe volume added to chamber I_l (6.99) (Table 6.4); variants 4, 5";
+    V_r02l: Real, parameter, 5e-5, "m3", "Equivalent pipe volume added to chamber II_l (6.107) (Table 6.4); variants 4, 5";
+    V_r01r: Real, parameter, 5e-5, "m3", "Equivalent pipe volume added to chamber I_r (6.100) (Table 6.4); variants 4, 5";
+    V_r02r: Real, parameter, 5e-5, "m3", "Equivalent pipe volume added to chamber II_r (6.108) (Table 6.4); variants 4, 5";
+    l_1l: Real, parameter, 0.25, "m", "Length of chamber I_l at the charge state (6.99) (Table 6.4); variants 4, 5";
+    l_1r: Real, parameter, 0.25, "m", "Length of chamber I_r at the charge state (6.100) (Table 6.4); variants 4, 5";
+    l_2l: Real, parameter, 0.25, "m", "Length of chamber II_l at the charge state (6.107) (Table 6.4); variants 4, 5";
+    l_2r: Real, parameter, 0.25, "m", "Length of chamber II_r at the charge state (6.108) (Table 6.4); variants 4, 5";
+    R_r: Real, parameter, 0.0025, "m", "Valve port arc radius (4.31)-(4.40) (Table 4.2; Table 6.4 gives none); variant 4";
+    L_r: Real, parameter, 0.02, "m", "Distance between the port arc centres (4.35)-(4.40) (Table 4.2); variant 4";
+    nu: Real, parameter, 1.0, "", "Tuning factor of the limiting pressure (3.37): p_23_0 = nu gamma (p_0 + p_at) alpha X_1 / V_0 (alpha = A_r, A_c independent)";
+    X_1: Real, parameter, 0.0125, "m", "Design amplitude of the tuning rule: equivalent vertical excitation (6.138) of X_1r = 0.025 m (section 6.7)";
+    p_23_0_set: Real, parameter, 0.0, "Pa", "Limiting pressure p_23_0 of both sides set directly when > 0; 0 uses the tuning rule (not a thesis quantity)";
+}
+
+/// The stiff system handed to [`StiffIntegrator`]: the struts with inputs linear in time over
+/// the current interval, `u(t) = u_0 + (t - t_0) du`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StrutSystem {
+    struts: HydroStruts,
+    t_0: f64,
+    u_0: StrutInputs,
+    du: StrutInputs,
+}
+
+impl StrutSystem {
+    fn inputs(&self, t: f64) -> StrutInputs {
+        let s = t - self.t_0;
+        StrutInputs {
+            z_l: self.u_0.z_l + s * self.du.z_l,
+            z_r: self.u_0.z_r + s * self.du.z_r,
+            zdot_l: self.u_0.zdot_l + s * self.du.zdot_l,
+            zdot_r: self.u_0.zdot_r + s * self.du.zdot_r,
+        }
+    }
+}
+
+impl StiffSystem for StrutSystem {
+    fn n_states(&self) -> usize {
+        self.struts.state_len()
+    }
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.struts.rhs_total_into(t, y, &self.inputs(t), dy)
+    }
+    fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]) {
+        self.struts.jacobian_into(t, y, &self.inputs(t), jac)
+    }
+    fn check_state(&self, t: f64, y: &[f64]) -> PResult<()> {
+        let u = self.inputs(t);
+        self.struts
+            .check_state(y, &u)
+            .map_err(|e| PhysicsError(format!("t = {t} s, {}: {e}", describe(&u))))
+    }
+}
+
+fn describe(u: &StrutInputs) -> String {
+    format!(
+        "z_l = {} m, zdot_l = {} m/s, z_r = {} m, zdot_r = {} m/s",
+        u.z_l, u.zdot_l, u.z_r, u.zdot_r
+    )
+}
+
+/// The integrator of the stiff variants; serialized as (system, options, state) and rebuilt
+/// on deserialization, which continues bit-identically (see `physics::stiff`).
+#[derive(Clone)]
+struct Stiff(StiffIntegrator<StrutSystem>);
+
+#[derive(Serialize)]
+struct StiffRef<'a>(&'a StrutSystem, &'a StiffOptions, &'a IntegratorState);
+#[derive(Deserialize)]
+struct StiffOwned(StrutSystem, StiffOptions, IntegratorState);
+
+impl Serialize for Stiff {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let i = &self.0;
+        StiffRef(i.system(), i.options(), i.state()).serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for Stiff {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let StiffOwned(system, options, state) = StiffOwned::deserialize(d)?;
+        let mut i = StiffIntegrator::new(system, state.t, &state.y, options)
+            .map_err(serde::de::Error::custom)?;
+        i.set_state(state).map_err(serde::de::Error::custom)?;
+        Ok(Stiff(i))
+    }
+}
+
+/// Integration state of the selected variant.
+#[derive(Clone, Serialize, Deserialize)]
+enum Dynamics {
+    /// Before initialization.
+    None,
+    /// Variants 1-3: struts and swept volumes `V_23l, V_23r`.
+    Kinematic(Box<HydroStruts>, [f64; 2]),
+    /// Variants 4, 5.
+    Stiff(Box<Stiff>),
+}
+
+/// The two struts of one axle: inputs the strut deflections and rates, outputs the forces,
+/// pressures, spool displacements and pipe flows.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct HydroPneumaticSuspension {
+    v: HydroVars,
+    dyn_: Dynamics,
+    /// The Reynolds check (6.44) is logged once per run.
+    reynolds_warned: bool,
+}
+
+const DOC: &str = r#"
+<h2>Model</h2>
+<p>The left and right hydro-pneumatic struts of one beam axle (thesis chapter 6). Each strut has
+chamber I (rod-side annulus, area <i>A_c - A_r</i>), chamber II (full bore, <i>A_c</i>) and a gas
+accumulator III, connected to chamber II by an orifice. In the interconnected variants chamber
+II of each strut feeds chamber I of the other through a laminar pipe (6.42), (6.43). Inputs are
+the strut deflections <code>z_l, z_r</code> from static equilibrium and their rates (extension
+positive), e.g. from <code>RollPlaneBody</code>; outputs <code>f_l, f_r</code> are the dynamic
+strut forces (static load removed), positive in tension, i.e. <code>f = -f_ds</code> of (6.28),
+(6.78), (6.125).</p>
+<h2>Variants (<code>suspension_model</code>)</h2>
+<ol>
+<li>independent (6.13)-(6.29): chamber I vented, states the swept gas volumes.</li>
+<li>interconnected (6.30)-(6.85): incompressible fluid, states the swept gas volumes.</li>
+<li>tunable ideal: variant 2 with <code>|p_23| &lt;= p_23_0</code> (ideal limiting as (3.31)).</li>
+<li>tunable higher order (6.86)-(6.132): compliance (bulk modulus <i>beta_e</i>), spool dynamics and
+valve port flows; 10 states.</li>
+<li>interconnected with compliance: variant 4 without valves; 6 states.</li>
+</ol>
+<h2>Static equilibrium</h2>
+<p>Solved at initialization in closed form: (6.13)-(6.16) for independent struts, the triangular
+system (6.30)-(6.39) for interconnected ones; reported as <code>X_stl, X_str, p_0l, p_0r, V_0l,
+V_0r</code>. With Table 6.2 the independent strut's static pressure <code>W/A_c</code> = 7.54e5 Pa lies
+below its charge pressure 12e5 Pa, so <code>V_0 &gt; V_a</code> and <code>X_st &lt; 0</code>: the
+equations are followed and a warning is logged. The initial state is the settled state at the
+initial inputs (flows stopped), so zero inputs give zero forces.</p>
+<h2>Conventions</h2>
+<p>All pressures are gauge (relative to <code>p_at</code>); the polytropic gas laws use absolute
+pressure <code>p + p_at</code>, <code>p_at = 0</code> gives the thesis's literal equations. The
+orifice drop <code>p_23 = p_2 - p_3</code> has the sign of the flow into the accumulator (the
+thesis's (6.20) sign is corrected). Limiting pressure <code>p_23_0</code>: <code>p_23_0_set</code>
+if positive, else the tuning rule <code>nu gamma (p_0 + p_at) alpha X_1 / V_0</code>. See the
+module documentation of <code>physics::hydropneumatic</code> for every reading of the thesis.</p>
+<h2>Numerics</h2>
+<p>Inputs follow their derivatives over a step (<code>fmi2SetRealInputDerivatives</code>), else they
+are held. Variants 1-3: the derivatives of the swept volumes are the kinematic flows (6.19),
+(6.59), (6.60), linear in the input rates, integrated exactly by the midpoint rule. Variants 4
+and 5: TR-BDF2 (diffsol) with analytic Jacobian at the relative tolerance of
+<code>fmi2SetupExperiment</code> (default 1e-4); the orifice law is regularized below
+<code>p_lam</code> = 1000 Pa and the spools have penalty stops (not in the thesis). The pipe Reynolds
+number (6.44) is checked at every communication point; a violation (turbulent pipe flow, with
+Table 6.3 above a chamber-I rate of about 0.05 m/s) is logged once per run. A step that fails
+(collapsed gas volume, emptied chamber, solver failure) returns <code>fmi2Error</code> with a
+message naming time and values, and leaves the FMU at its last good state.</p>
+"#;
+
+impl HydroPneumaticSuspension {
+    fn params(v: &HydroVars) -> HydroParams {
+        HydroParams {
+            W_l: v.W_l,
+            W_r: v.W_r,
+            rho: v.rho,
+            mu: v.mu,
+            D: v.D,
+            L: v.L,
+            C_d: v.C_d,
+            gamma: v.gamma,
+            p_at: v.p_at,
+            A_cl: v.A_cl,
+            A_cr: v.A_cr,
+            A_rl: v.A_rl,
+            A_rr: v.A_rr,
+            a_1l: v.a_1l,
+            a_1r: v.a_1r,
+            a_2l: v.a_2l,
+            a_2r: v.a_2r,
+            p_al: v.p_al,
+            p_ar: v.p_ar,
+            V_al: v.V_al,
+            V_ar: v.V_ar,
+            beta_e: v.beta_e,
+            a_rl: v.a_rl,
+            a_rr: v.a_rr,
+            m_rl: v.m_rl,
+            m_rr: v.m_rr,
+            k_rl: v.k_rl,
+            k_rr: v.k_rr,
+            c_rl: v.c_rl,
+            c_rr: v.c_rr,
+            V_r01l: v.V_r01l,
+            V_r02l: v.V_r02l,
+            V_r01r: v.V_r01r,
+            V_r02r: v.V_r02r,
+            l_1l: v.l_1l,
+            l_1r: v.l_1r,
+            l_2l: v.l_2l,
+            l_2r: v.l_2r,
+            R_r: v.R_r,
+            L_r: v.L_r,
+            nu: v.nu,
+            X_1: v.X_1,
+            p_23_0_set: (v.p_23_0_set != 0.0).then_some(v.p_23_0_set),
+            ..HydroParams::default()
+        }
+    }
+
+    fn inputs(&self) -> StrutInputs {
+        let v = &self.v;
+        StrutInputs {
+            z_l: v.z_l,
+            z_r: v.z_r,
+            zdot_l: v.zdot_l,
+            zdot_r: v.zdot_r,
+        }
+    }
+
+    /// Outputs at the current state for inputs `u`.
+    fn evaluate(&self, u: &StrutInputs) -> PResult<Option<HydroOutputs>> {
+        match &self.dyn_ {
+            Dynamics::None => Ok(None),
+            Dynamics::Kinematic(st, y) => st.outputs(y, u).map(Some),
+            Dynamics::Stiff(i) => i.0.system().struts.outputs(i.0.y(), u).map(Some),
+        }
+    }
+
+    /// Number of accepted internal steps of the stiff integrator (0 for variants 1-3).
+    pub fn internal_steps(&self) -> u64 {
+        match &self.dyn_ {
+            Dynamics::Stiff(i) => i.0.state().n_steps,
+            _ => 0,
+        }
+    }
+}
+
+impl Model for HydroPneumaticSuspension {
+    type Vars = HydroVars;
+    const INFO: ModelInfo = ModelInfo {
+        identifier: "HydroPneumaticSuspension",
+        description: "Left and right hydro-pneumatic struts of H. Su (1990), ch. 6: independent, interconnected, tunable (ideal and higher order), compliant",
+        version: env!("CARGO_PKG_VERSION"),
+        documentation_html: DOC,
+        default_experiment: (0.0, 10.0, 1e-3, 1e-4),
+    };
+
+    fn new() -> Self {
+        HydroPneumaticSuspension {
+            v: HydroVars::default(),
+            dyn_: Dynamics::None,
+            reynolds_warned: false,
+        }
+    }
+
+    fn vars(&self) -> &HydroVars {
+        &self.v
+    }
+
+    fn vars_mut(&mut self) -> &mut HydroVars {
+        &mut self.v
+    }
+
+    fn initialize(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
+        let model = SuspensionModel::from_index(self.v.suspension_model as i64)
+            .map_err(|e| ModelError(format!("suspension_model: {e}")))?;
+        let struts = HydroStruts::new(Self::params(&self.v), model)?;
+        for w in struts.warnings() {
+            ctx.warn(&w);
+        }
+        let u = self.inputs();
+        let y = struts
+            .quasi_static_state(u.z_l, u.z_r)
+            .and_then(|y| struts.outputs(&y, &u).map(|_| y))
+            .map_err(|e| ModelError(format!("t = {} s, {}: {e}", ctx.t, describe(&u))))?;
+        let s = &struts.statics;
+        let v = &mut self.v;
+        (v.X_stl, v.X_str, v.p_0l, v.p_0r) = (s.X_stl, s.X_str, s.p_0l, s.p_0r);
+        (v.V_0l, v.V_0r) = (s.V_0l, s.V_0r);
+        [v.p_23_0l, v.p_23_0r] = struts.p_23_0;
+        self.dyn_ = if matches!(
+            model,
+            SuspensionModel::TunableHigherOrder | SuspensionModel::InterconnectedCompliant
+        ) {
+            let options = StiffOptions::new(ctx.tolerance, struts.nominal_magnitudes());
+            let system = StrutSystem {
+                struts,
+                t_0: ctx.t,
+                u_0: u,
+                du: StrutInputs::default(),
+            };
+            Dynamics::Stiff(Box::new(Stiff(StiffIntegrator::new(
+                system, ctx.t, &y, options,
+            )?)))
+        } else {
+            Dynamics::Kinematic(Box::new(struts), [y[0], y[1]])
+        };
+        self.reynolds_warned = false;
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, t: f64) -> Result<(), ModelError> {
+        let u = self.inputs();
+        let Some(o) = self
+            .evaluate(&u)
+            .map_err(|e| ModelError(format!("t = {t} s, {}: {e}", describe(&u))))?
+        else {
+            return Ok(());
+        };
+        let v = &mut self.v;
+        (v.f_l, v.f_r) = (o.f_l, o.f_r);
+        (v.p_1l, v.p_2l, v.p_3l) = (o.p_1l, o.p_2l, o.p_3l);
+        (v.p_1r, v.p_2r, v.p_3r) = (o.p_1r, o.p_2r, o.p_3r);
+        (v.y_l, v.y_r, v.Q_pipe_l, v.Q_pipe_r) = (o.y_l, o.y_r, o.Q_pipe_l, o.Q_pipe_r);
+        Ok(())
+    }
+
+    fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
+        let (t, h) = (ctx.t, ctx.h);
+        let u = self.inputs();
+        let du = StrutInputs {
+            z_l: ctx.du(vr::z_l),
+            z_r: ctx.du(vr::z_r),
+            zdot_l: ctx.du(vr::zdot_l),
+            zdot_r: ctx.du(vr::zdot_r),
+        };
+        let at = |s: f64| StrutInputs {
+            z_l: u.z_l + s * du.z_l,
+            z_r: u.z_r + s * du.z_r,
+            zdot_l: u.zdot_l + s * du.zdot_l,
+            zdot_r: u.zdot_r + s * du.zdot_r,
+        };
+        let u_end = at(h);
+        let fail = |e: PhysicsError, t: f64, u: &StrutInputs| {
+            ModelError(format!("t = {t} s, {}: {e}", describe(u)))
+        };
+        let out = match &mut self.dyn_ {
+            Dynamics::None => return Err(ModelError("do_step before initialization".into())),
+            Dynamics::Kinematic(st, y) => {
+                // Flows linear in the rates, rates linear in time: the midpoint rule is exact.
+                let mut q = [0.0; 2];
+                st.rhs_into(t, &y[..], &at(0.5 * h), &mut q)
+                    .map_err(|e| fail(e, t, &u))?;
+                let y_new = [y[0] + h * q[0], y[1] + h * q[1]];
+                let out = st
+                    .outputs(&y_new, &u_end)
+                    .map_err(|e| fail(e, t + h, &u_end))?;
+                *y = y_new;
+                out
+            }
+            Dynamics::Stiff(i) => {
+                let integ = &mut i.0;
+                let saved = integ.state().clone();
+                let sys = integ.system_mut();
+                let inputs_before = (sys.t_0, sys.u_0, sys.du);
+                (sys.t_0, sys.u_0, sys.du) = (t, u, du);
+                let result = integ
+                    .system()
+                    .check_state(t, integ.y())
+                    .and_then(|_| integ.advance(t + h))
+                    .map_err(|e| ModelError(e.0))
+                    .and_then(|_| {
+                        (integ.system().struts.outputs(integ.y(), &u_end))
+                            .map_err(|e| fail(e, t + h, &u_end))
+                    });
+                match result {
+                    Ok(out) => out,
+                    Err(e) => {
+                        let sys = integ.system_mut();
+                        (sys.t_0, sys.u_0, sys.du) = inputs_before;
+                        if let Err(e2) = integ.set_state(saved) {
+                            return Err(ModelError(format!(
+                                "{e}; restoring the state failed: {e2}"
+                            )));
+                        }
+                        return Err(e);
+                    }
+                }
+            }
+        };
+        if !self.reynolds_warned
+            && let Some(w) = out.reynolds_warning()
+        {
+            ctx.warn(&format!("t = {} s: {w} (reported once per run)", t + h));
+            self.reynolds_warned = true;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+#[allow(non_snake_case)]
+mod tests {
+    use super::*;
+    use crate::model::{Severity, VarStore};
+    use std::f64::consts::PI;
+
+    const ALL: [i32; 5] = [1, 2, 3, 4, 5];
+    const U: [u32; 4] = [vr::z_l, vr::zdot_l, vr::z_r, vr::zdot_r];
+
+    /// The model driven as the FMI layer drives it: do_step, inputs advanced along their
+    /// derivatives, update_outputs.
+    struct Sim {
+        m: HydroPneumaticSuspension,
+        t: f64,
+        log: Vec<String>,
+    }
+
+    impl Sim {
+        fn new(model: i32, params: &[(u32, f64)]) -> Result<Sim, String> {
+            let mut m = HydroPneumaticSuspension::new();
+            m.v.suspension_model = model;
+            for (r, x) in params {
+                assert!(m.v.set(*r, crate::model::Value::Real(*x)));
+            }
+            let mut log = Vec::new();
+            let mut sink = |_: Severity, s: &str| log.push(s.to_string());
+            let mut ctx = Context::new(0.0, 0.0, 1e-6, &[], &mut sink);
+            m.initialize(&mut ctx).map_err(|e| e.0)?;
+            m.update_outputs(0.0).map_err(|e| e.0)?;
+            Ok(Sim { m, t: 0.0, log })
+        }
+        fn set(&mut self, u: [f64; 4]) {
+            for (r, x) in U.iter().zip(u) {
+                self.m.v.set(*r, crate::model::Value::Real(x));
+            }
+        }
+        fn step(&mut self, h: f64, du: [f64; 4]) -> Result<(), String> {
+            let mut der = vec![0.0; HydroVars::VARS.len()];
+            for (r, d) in U.iter().zip(du) {
+                der[*r as usize] = d;
+            }
+            let mut log = Vec::new();
+            let mut sink = |_: Severity, s: &str| log.push(s.to_string());
+            let mut ctx = Context::new(self.t, h, 1e-6, &der, &mut sink);
+            let r = self.m.do_step(&mut ctx);
+            self.log.extend(log);
+            r.map_err(|e| e.0)?;
+            let u = self.u();
+            self.set(std::array::from_fn(|i| u[i] + h * du[i]));
+            self.t += h;
+            self.m.update_outputs(self.t).map_err(|e| e.0)
+        }
+        fn u(&self) -> [f64; 4] {
+            let v = &self.m.v;
+            [v.z_l, v.zdot_l, v.z_r, v.zdot_r]
+        }
+        fn f(&self) -> [f64; 2] {
+            [self.m.v.f_l, self.m.v.f_r]
+        }
+        /// Harmonic deflections z_l = a_l sin(w t), z_r = a_r sin(w t) over `n` steps of `h`,
+        /// inputs exact at every communication point with their derivatives.
+        fn harmonic(
+            &mut self,
+            a: [f64; 2],
+            w: f64,
+            h: f64,
+            n: usize,
+        ) -> Result<Vec<[f64; 2]>, String> {
+            let mut out = Vec::new();
+            for _ in 0..n {
+                let (s, c) = (w * self.t).sin_cos();
+                self.set([a[0] * s, a[0] * w * c, a[1] * s, a[1] * w * c]);
+                let du = [
+                    a[0] * w * c,
+                    -a[0] * w * w * s,
+                    a[1] * w * c,
+                    -a[1] * w * w * s,
+                ];
+                self.step(h, du)?;
+                out.push(self.f());
+            }
+            Ok(out)
+        }
+    }
+
+    /// Forces after ramping to constant deflections (z_l, z_r) over 0.2 s and holding them
+    /// for 0.5 s (flows settled).
+    fn held(model: i32, params: &[(u32, f64)], z: [f64; 2]) -> [f64; 2] {
+        let mut s = Sim::new(model, params).unwrap();
+        let (T, n) = (0.2, 200);
+        let rate = [z[0] / T, z[1] / T];
+        s.set([0.0, rate[0], 0.0, rate[1]]);
+        for _ in 0..n {
+            s.step(T / n as f64, [rate[0], 0.0, rate[1], 0.0]).unwrap();
+        }
+        s.set([z[0], 0.0, z[1], 0.0]);
+        for _ in 0..50 {
+            s.step(0.01, [0.0; 4]).unwrap();
+        }
+        s.f()
+    }
+
+    /// Independent formula: absolute static pressure and gas volume, (6.13)-(6.15).
+    fn independent_gas() -> (f64, f64) {
+        let (W, A_c, p_a, V_a, p_at, gamma) =
+            (1460.0 * 9.81 / 2.0, 9.5e-3, 12e5, 1.5e-3, 101300.0, 1.4);
+        let p = W / A_c + p_at;
+        (p, V_a * ((p_a + p_at) / p).powf(1.0 / gamma))
+    }
+
+    #[test]
+    fn zero_inputs_give_zero_dynamic_forces_in_every_variant() {
+        for model in ALL {
+            let mut s = Sim::new(model, &[]).unwrap();
+            for _ in 0..20 {
+                s.step(1e-3, [0.0; 4]).unwrap();
+                assert!(
+                    s.f().iter().all(|f| f.abs() < 1e-9),
+                    "variant {model}: {:?}",
+                    s.f()
+                );
+            }
+            let v = &s.m.v;
+            assert!(v.V_0l > 0.0 && v.p_0l > 0.0 && v.X_stl.is_finite());
+            // Table 6.2 puts the independent strut's p_0 below p_a: warned, not refused.
+            let warned = s
+                .log
+                .iter()
+                .any(|w| w.contains("below the accumulator charge pressure"));
+            assert_eq!(warned, model == 1, "variant {model}: {:?}", s.log);
+        }
+    }
+
+    #[test]
+    fn independent_struts_have_the_gas_spring_stiffness_in_bounce_and_roll() {
+        let (p, V_0) = independent_gas();
+        let k = 1.4 * p * 9.5e-3f64.powi(2) / V_0;
+        let d = 1e-4;
+        for dir in [[1.0, 1.0], [-1.0, 1.0]] {
+            let plus = held(1, &[], [d * dir[0], d * dir[1]]);
+            let minus = held(1, &[], [-d * dir[0], -d * dir[1]]);
+            for s in 0..2 {
+                let k_num = (plus[s] - minus[s]) / (2.0 * d * dir[s]);
+                assert!((k_num / k - 1.0).abs() < 1e-5, "{k_num} vs {k}");
+            }
+        }
+    }
+
+    /// Per strut: bounce gamma p A_r^2 / V_0, roll gamma p (2 A_c - A_r)^2 / V_0, ratio 7.84.
+    #[test]
+    fn interconnected_roll_stiffness_exceeds_the_bounce_value() {
+        let d = 1e-4;
+        let k = |model: i32, dir: [f64; 2]| {
+            let (plus, minus) = (
+                held(model, &[], [d * dir[0], d * dir[1]]),
+                held(model, &[], [-d * dir[0], -d * dir[1]]),
+            );
+            (plus[1] - minus[1]) / (2.0 * d)
+        };
+        for model in [2, 3] {
+            let (bounce, roll) = (k(model, [1.0, 1.0]), k(model, [-1.0, 1.0]));
+            assert!(bounce > 0.0 && roll > bounce, "{bounce} {roll}");
+            assert!(
+                (roll / bounce - (14.0f64 / 5.0).powi(2)).abs() < 1e-3,
+                "{}",
+                roll / bounce
+            );
+        }
+    }
+
+    #[test]
+    fn tunable_ideal_equals_interconnected_below_the_preset_and_limits_above() {
+        let w = 2.0 * PI * 1.5;
+        for (a, equal) in [(0.002, true), (0.05, false)] {
+            let mut runs = [2, 3].map(|m| Sim::new(m, &[]).unwrap());
+            let f = runs
+                .each_mut()
+                .map(|s| s.harmonic([-a, a], w, 1e-3, 700).unwrap());
+            let same = f[0] == f[1];
+            assert_eq!(same, equal, "amplitude {a}");
+            let p_23_0 = runs[1].m.v.p_23_0l;
+            let v = &runs[1].m.v;
+            assert!((v.p_2l - v.p_3l).abs() <= p_23_0 * (1.0 + 1e-12));
+        }
+    }
+
+    /// Max force difference relative to the peak force of the reference, same motion.
+    fn trace_error(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
+        let peak = b.iter().flatten().fold(0.0f64, |m, f| m.max(f.abs()));
+        a.iter()
+            .zip(b)
+            .flat_map(|(x, y)| [(x[0] - y[0]).abs(), (x[1] - y[1]).abs()])
+            .fold(0.0, f64::max)
+            / peak
+    }
+
+    /// Variant 5 approaches variant 2 as beta_e grows (compared after the first 0.1 s: at
+    /// t = 0 the incompressible force jumps with the rate, the compliant one builds up).
+    /// Variant 4 against variant 3: a stiffer fluid, a lighter spool and a wider port bring
+    /// them closer, but not together: the spool displacement flow 2 a_r ydot is a compliance
+    /// 2 a_r^2 / k_r (Table 6.4: 2e-10 m^3/Pa, a third of the gas spring's) that the ideal
+    /// limiter lacks, and a finite port needs a drop above p_23_0 to pass the flow.
+    #[test]
+    fn compliant_variants_approach_the_incompressible_ones() {
+        let w = 2.0 * PI * 2.0;
+        let run = |model: i32, p: &[(u32, f64)]| {
+            let f = Sim::new(model, p)
+                .unwrap()
+                .harmonic([-0.02, 0.02], w, 1e-3, 500)
+                .unwrap();
+            f[100..].to_vec()
+        };
+        let (r2, r3) = (run(2, &[]), run(3, &[]));
+        let e5 = [6.9e8, 6.9e10].map(|b| trace_error(&run(5, &[(vr::beta_e, b)]), &r2));
+        assert!(e5[1] < e5[0] / 5.0 && e5[1] < 2e-3, "{e5:?}");
+        let light = [(vr::beta_e, 6.9e10), (vr::m_rl, 5e-4), (vr::m_rr, 5e-4)];
+        let wide = [light.as_slice(), &[(vr::R_r, 0.02), (vr::L_r, 0.1)]].concat();
+        let e4 = [run(4, &[]), run(4, &wide)].map(|r| trace_error(&r, &r3));
+        assert!(e4[1] < 0.6 * e4[0], "{e4:?}");
+    }
+
+    /// Constant opposite deflections held until the flows stop: the valves (variants 3, 4,
+    /// any tuning) leave the steady forces of their valve-less counterparts (2, 5) unchanged.
+    /// Fluid compliance softens the steady roll stiffness of 4 and 5 by about 1 % against 2
+    /// (liquid volume V / beta_e in series with the gas, `physics::hydropneumatic` note 11).
+    #[test]
+    fn tuning_valves_do_not_change_the_steady_roll_forces() {
+        let z = [-0.01, 0.01];
+        let (f2, f5) = (held(2, &[], z), held(5, &[], z));
+        assert!(f2[1] > 1000.0 && f2[0] < -1000.0, "{f2:?}");
+        let cases: [(i32, &[(u32, f64)], [f64; 2], f64); 5] = [
+            (3, &[], f2, 1e-9),
+            (3, &[(vr::nu, 0.3)], f2, 1e-9),
+            (4, &[], f5, 1e-4),
+            (4, &[(vr::nu, 0.4)], f5, 1e-4),
+            (4, &[(vr::p_23_0_set, 2e4)], f5, 1e-4),
+        ];
+        for (model, p, reference, tol) in cases {
+            let f = held(model, p, z);
+            for s in 0..2 {
+                assert!(
+                    (f[s] / reference[s] - 1.0).abs() < tol,
+                    "variant {model} {p:?}: {f:?} vs {reference:?}"
+                );
+                assert!((f5[s] / f2[s] - 1.0).abs() < 2e-2 && f5[s].abs() < f2[s].abs());
+            }
+        }
+    }
+
+    #[test]
+    fn bad_parameters_fail_initialization_naming_the_variable() {
+        for (r, x, name) in [
+            (vr::A_cl, 0.0, "A_cl"),
+            (vr::A_rr, -1e-3, "A_rr"),
+            (vr::D, 0.0, "D"),
+            (vr::mu, -0.006, "mu"),
+            (vr::V_al, 0.0, "V_al"),
+            (vr::p_23_0_set, -1.0, "p_23_0_set"),
+        ] {
+            for model in [1, 4] {
+                let msg = Sim::new(model, &[(r, x)]).err().unwrap();
+                assert!(msg.contains(name), "{msg}");
+            }
+        }
+        let mut m = HydroPneumaticSuspension::new();
+        m.v.suspension_model = 6;
+        let mut sink = |_: Severity, _: &str| {};
+        let msg = m
+            .initialize(&mut Context::new(0.0, 0.0, 1e-4, &[], &mut sink))
+            .unwrap_err()
+            .0;
+        assert!(msg.contains("suspension_model"), "{msg}");
+    }
+
+    /// Compressing the left strut at 1 m/s collapses its gas volume: the failing step names
+    /// the cause, time and inputs, and leaves the model at its last good state.
+    #[test]
+    fn collapsed_gas_volume_fails_the_step_and_keeps_the_last_good_state() {
+        for model in ALL {
+            let mut s = Sim::new(model, &[]).unwrap();
+            s.set([0.0, -1.0, 0.0, 0.0]);
+            let mut failed = None;
+            for _ in 0..100 {
+                let before = postcard::to_stdvec(&s.m).unwrap();
+                if let Err(e) = s.step(5e-3, [-1.0, 0.0, 0.0, 0.0]) {
+                    assert_eq!(
+                        postcard::to_stdvec(&s.m).unwrap(),
+                        before,
+                        "variant {model}"
+                    );
+                    failed = Some(e);
+                    break;
+                }
+            }
+            let msg = failed.unwrap_or_else(|| panic!("variant {model} never failed"));
+            assert!(msg.contains("t = ") && msg.contains("z_l = -"), "{msg}");
+            assert!(
+                msg.contains("collapsed") || msg.contains("emptied"),
+                "{msg}"
+            );
+            // Back off: the model continues from the last good point.
+            s.set([s.u()[0], 1.0, 0.0, 0.0]);
+            s.step(1e-3, [1.0, 0.0, 0.0, 0.0]).unwrap();
+        }
+    }
+
+    #[test]
+    fn pipe_reynolds_violation_is_logged_once() {
+        let mut s = Sim::new(2, &[]).unwrap();
+        s.harmonic([-0.02, 0.02], 2.0 * PI * 2.0, 1e-3, 500)
+            .unwrap();
+        let n = s.log.iter().filter(|w| w.contains("Reynolds")).count();
+        assert_eq!(n, 1, "{:?}", s.log);
+        let mut slow = Sim::new(2, &[]).unwrap();
+        slow.harmonic([-0.001, 0.001], 2.0 * PI, 1e-3, 500).unwrap();
+        assert!(!slow.log.iter().any(|w| w.contains("Reynolds")));
+    }
+
+    #[test]
+    fn saved_state_continues_bit_identically() {
+        let w = 2.0 * PI * 2.0;
+        let mut a = Sim::new(4, &[]).unwrap();
+        a.harmonic([-0.02, 0.02], w, 1e-3, 100).unwrap();
+        let bytes = postcard::to_stdvec(&a.m).unwrap();
+        let mut b = Sim {
+            m: postcard::from_bytes(&bytes).unwrap(),
+            t: a.t,
+            log: vec![],
+        };
+        let mut c = Sim {
+            m: a.m.clone(),
+            t: a.t,
+            log: vec![],
+        };
+        let fa = a.harmonic([-0.02, 0.02], w, 1e-3, 100).unwrap();
+        assert_eq!(b.harmonic([-0.02, 0.02], w, 1e-3, 100).unwrap(), fa);
+        assert_eq!(c.harmonic([-0.02, 0.02], w, 1e-3, 100).unwrap(), fa);
+    }
+}
