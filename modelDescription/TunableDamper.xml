@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TunableDamper" guid="{2b08a08b-7555-6c09-f1e1-652c9370c2f4}" description="Monotube hydraulic damper with gas spring of H. Su (1990): fixed orifice, ideal tunable pressure-limited, semi-active on-off I and II (ch. 3); higher-order relief-valve damper (ch. 4) to come" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TunableDamper" guid="{47f4bdf7-73d5-ca2f-a154-74f9f0ae7722}" description="Monotube hydraulic damper with gas spring of H. Su (1990): fixed orifice, ideal tunable pressure-limited, semi-active on-off I and II (ch. 3); higher-order relief-valve damper with compliance, with valves active or closed (ch. 4)" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TunableDamper" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -44,7 +44,7 @@
     <Category name="logStatusFatal" description="Messages with status fmi2Fatal"/>
     <Category name="logAll" description="All messages"/>
   </LogCategories>
-  <DefaultExperiment startTime="0" stopTime="2" tolerance="1e-6" stepSize="0.001"/>
+  <DefaultExperiment startTime="0" stopTime="2" tolerance="0.0001" stepSize="0.001"/>
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="z" valueReference="0" description="Relative displacement across the damper from static equilibrium, extension positive: z = x - x_1 (3.3)" causality="input" variability="continuous">
@@ -119,24 +119,24 @@
       <Integer min="1" max="6" start="2"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="m" valueReference="18" description="Static load mass of the static balance (3.5) and the tuning rule (Table 3.1; Table 4.1: 365)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="65"/>
+    <ScalarVariable name="m" valueReference="18" description="Static load mass of the static balance (3.5) and the tuning rule (Table 4.1; Table 3.1: 65)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="365"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="k" valueReference="19" description="Parallel spring stiffness of the static balance (3.5) and the tuning rule (3.37) (Table 3.1; Table 4.1: 18730)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" start="4000"/>
+    <ScalarVariable name="k" valueReference="19" description="Parallel spring stiffness of the static balance (3.5) and the tuning rule (3.37) (Table 4.1; Table 3.1: 4000)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" start="18730"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="rho" valueReference="20" description="Fluid mass density (3.11), (Tables 3.1, 4.1)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" start="797"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="A_p" valueReference="21" description="Area of the piston on the rod side (chamber I annulus) (Table 3.1; Table 4.1: 2.5e-3)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" start="0.00203"/>
+    <ScalarVariable name="A_p" valueReference="21" description="Area of the piston on the rod side (chamber I annulus) (Table 4.1; Table 3.1: 2.03e-3)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" start="0.0025"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="A_r" valueReference="22" description="Rod cross-section area (Table 3.1; Table 4.1: 3.14e-4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" start="0.000127"/>
+    <ScalarVariable name="A_r" valueReference="22" description="Rod cross-section area (Table 4.1; Table 3.1: 1.27e-4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" start="0.000314"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="C_d1" valueReference="23" description="Discharge coefficient of the piston orifices (3.11) (Tables 3.1, 4.1)" causality="parameter" variability="fixed" initial="exact">
@@ -147,12 +147,12 @@
       <Real start="0.7"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="a_1" valueReference="25" description="Area of one piston orifice (3.11) (Table 3.1; Table 4.1: 3.14e-6)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" start="1.35e-5"/>
+    <ScalarVariable name="a_1" valueReference="25" description="Area of one piston orifice (3.11) (Table 4.1; Table 3.1: 1.35e-5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" start="3.14e-6"/>
     </ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="a_2" valueReference="26" description="Area of the cylinder orifice (3.12) (Table 3.1; Table 4.1: 6.28e-6)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" start="1.35e-5"/>
+    <ScalarVariable name="a_2" valueReference="26" description="Area of the cylinder orifice (3.12) (Table 4.1; Table 3.1: 1.35e-5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" start="6.28e-6"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="n" valueReference="27" description="Number of piston orifices (3.11) (Tables 3.1, 4.1)" causality="parameter" variability="fixed" initial="exact">
@@ -167,8 +167,8 @@
       <Real unit="Pa" start="1500000"/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="V_a" valueReference="30" description="Gas charge volume (3.6), (3.7) (Table 3.1; Table 4.1: 3.0e-4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3" start="0.00028"/>
+    <ScalarVariable name="V_a" valueReference="30" description="Gas charge volume (3.6), (3.7) (Table 4.1; Table 3.1: 2.8e-4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" start="0.0003"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="p_at" valueReference="31" description="Atmospheric pressure on the rod end, static balance (3.5) only (Tables 3.1, 4.1); 0 gives the thesis&apos;s literal (3.5)" causality="parameter" variability="fixed" initial="exact">
@@ -195,7 +195,7 @@
       <Real start="0.3"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="u_t" valueReference="37" description="Laminar-turbulent transition jet velocity of the regularized orifice law (not in the thesis); 0 gives the pure square-root law (3.11), (3.12)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="u_t" valueReference="37" description="Laminar-turbulent transition jet velocity of the regularized orifice law (not in the thesis); 0 gives the pure square-root law (3.11), (3.12) in variants 1-4 and the default 0.10 m/s (Re_t = 10) in variants 5, 6, which need a finite slope" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- index 39 -->
@@ -271,12 +271,20 @@
       <Real start="0.7"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="y_max_c" valueReference="56" description="Spool stop of the compression valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r, where the port is fully open (4.40); variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.025"/>
+    <ScalarVariable name="y_max_c" valueReference="56" description="Spool stop of the compression valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.033"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="y_max_e" valueReference="57" description="Spool stop of the extension valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r, where the port is fully open (4.40); variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.025"/>
+    <ScalarVariable name="y_max_e" valueReference="57" description="Spool stop of the extension valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.033"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="p_12_0_set_c" valueReference="58" description="Preset pressure (p_12)_0 of the compression valve, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when &gt; 0; 0 uses p_12_0; variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="0"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="p_12_0_set_e" valueReference="59" description="Preset pressure (p_12)_0 of the extension valve (4.15) when &gt; 0; 0 uses p_12_0; variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -9,17 +9,21 @@
 //! for algebraic outputs the value at a point does not depend on when the switch happened
 //! in between, so no event location is needed.
 //!
-//! Variants 5 and 6 (chapter 4, seven states) plug in at [`Variant`]: until
-//! `physics::relief_damper` exists, selecting them fails at initialization with an honest
-//! message, while their parameters are already declared (Tables 4.1, 4.2) so the interface
-//! stays stable.
+//! Variants 5 and 6 (chapter 4) have seven states, integrated inside `fmi2DoStep` by the
+//! error-controlled TR-BDF2 integrator of [`crate::physics::relief_damper::HigherOrderDamper`]
+//! at the experiment tolerance, with the inputs following their derivatives over the step.
+//! Their outputs depend on the state only. Defaults are Tables 4.1 and 4.2.
 
 use serde::{Deserialize, Serialize};
 
 use crate::model::{Context, EnumType, Model, ModelError, ModelInfo};
 use crate::physics::damper::{
     DamperModel, DamperOutputs, DamperParams, StaticEquilibrium, damper_outputs_validated,
-    force_rate, static_equilibrium, stroke_limits,
+    force_rate, laminar_transition_velocity, static_equilibrium, stroke_limits,
+};
+use crate::physics::relief_damper::{
+    ComplianceParams, DEFAULT_RTOL, HigherOrderDamper, HigherOrderDamperState, ReliefDamperParams,
+    ValveParams,
 };
 use crate::variables;
 
@@ -77,26 +81,26 @@ variables! {
     V_0: Real, calculated, 0.0, "m3", "Static gas volume (3.6), (3.7)";
     p_12_0: Real, calculated, 0.0, "Pa", "Limiting pressure (p_12)_0 in use: p_12_0_set if > 0, else the tuning rule nu k X_1 / alpha (3.36), (3.37)";
     damper_model: Enumeration(&DAMPER_MODEL), parameter, 2, "", "Damper variant (ch. 3, 4)";
-    m: Real, parameter, 65.0, "kg", "Static load mass of the static balance (3.5) and the tuning rule (Table 3.1; Table 4.1: 365)";
-    k: Real, parameter, 4000.0, "N/m", "Parallel spring stiffness of the static balance (3.5) and the tuning rule (3.37) (Table 3.1; Table 4.1: 18730)";
+    m: Real, parameter, 365.0, "kg", "Static load mass of the static balance (3.5) and the tuning rule (Table 4.1; Table 3.1: 65)";
+    k: Real, parameter, 18730.0, "N/m", "Parallel spring stiffness of the static balance (3.5) and the tuning rule (3.37) (Table 4.1; Table 3.1: 4000)";
     rho: Real, parameter, 797.0, "kg/m3", "Fluid mass density (3.11), (Tables 3.1, 4.1)";
-    A_p: Real, parameter, 2.03e-3, "m2", "Area of the piston on the rod side (chamber I annulus) (Table 3.1; Table 4.1: 2.5e-3)";
-    A_r: Real, parameter, 1.27e-4, "m2", "Rod cross-section area (Table 3.1; Table 4.1: 3.14e-4)";
+    A_p: Real, parameter, 2.5e-3, "m2", "Area of the piston on the rod side (chamber I annulus) (Table 4.1; Table 3.1: 2.03e-3)";
+    A_r: Real, parameter, 3.14e-4, "m2", "Rod cross-section area (Table 4.1; Table 3.1: 1.27e-4)";
     C_d1: Real, parameter, 0.7, "", "Discharge coefficient of the piston orifices (3.11) (Tables 3.1, 4.1)";
     C_d2: Real, parameter, 0.7, "", "Discharge coefficient of the cylinder orifice (3.12) (Tables 3.1, 4.1)";
-    a_1: Real, parameter, 1.35e-5, "m2", "Area of one piston orifice (3.11) (Table 3.1; Table 4.1: 3.14e-6)";
-    a_2: Real, parameter, 1.35e-5, "m2", "Area of the cylinder orifice (3.12) (Table 3.1; Table 4.1: 6.28e-6)";
+    a_1: Real, parameter, 3.14e-6, "m2", "Area of one piston orifice (3.11) (Table 4.1; Table 3.1: 1.35e-5)";
+    a_2: Real, parameter, 6.28e-6, "m2", "Area of the cylinder orifice (3.12) (Table 4.1; Table 3.1: 1.35e-5)";
     n: Integer, parameter, 4, "", "Number of piston orifices (3.11) (Tables 3.1, 4.1)";
     gamma: Real, parameter, 1.4, "", "Polytropic exponent of the gas (3.6), (3.19) (Tables 3.1, 4.1)";
     p_a: Real, parameter, 15e5, "Pa", "Absolute gas charge pressure at V_a (3.6) (Tables 3.1, 4.1)";
-    V_a: Real, parameter, 2.8e-4, "m3", "Gas charge volume (3.6), (3.7) (Table 3.1; Table 4.1: 3.0e-4)";
+    V_a: Real, parameter, 3.0e-4, "m3", "Gas charge volume (3.6), (3.7) (Table 4.1; Table 3.1: 2.8e-4)";
     p_at: Real, parameter, 101300.0, "Pa", "Atmospheric pressure on the rod end, static balance (3.5) only (Tables 3.1, 4.1); 0 gives the thesis's literal (3.5)";
     g: Real, parameter, 9.81, "m/s2", "Gravitational acceleration of the static balance (3.5) (not stated in the thesis)";
     nu: Real, parameter, 1.0, "", "Tuning factor of the limiting pressure (3.37); nu = 1 is the rule (3.36) of section 3.7";
     X_1: Real, parameter, 0.05, "m", "Design amplitude of the tuning rule (3.36), (3.37) (Tables 3.1, 4.1)";
     p_12_0_set: Real, parameter, 0.0, "Pa", "Limiting pressure (p_12)_0 set directly when > 0; 0 uses the tuning rule (3.37) (not a thesis quantity)";
     epsilon: Real, parameter, 0.3, "", "Force-reduction coefficient of the on-off 'off' state (3.25), (3.27), in [0, 1]; not given in the thesis, calibrated on section 3.7";
-    u_t: Real, parameter, 0.0, "m/s", "Laminar-turbulent transition jet velocity of the regularized orifice law (not in the thesis); 0 gives the pure square-root law (3.11), (3.12)";
+    u_t: Real, parameter, 0.0, "m/s", "Laminar-turbulent transition jet velocity of the regularized orifice law (not in the thesis); 0 gives the pure square-root law (3.11), (3.12) in variants 1-4 and the default 0.10 m/s (Re_t = 10) in variants 5, 6, which need a finite slope";
     l: Real, parameter, 0.4, "m", "Damper stroke (4.25) (Table 4.1); the admissible z is [X_st - l, X_st]";
     beta_e1: Real, parameter, 6.9e8, "Pa", "Effective bulk modulus of chamber I (4.18), (4.19) (Table 4.2); variants 5, 6";
     beta_e2: Real, parameter, 6.9e8, "Pa", "Effective bulk modulus of chamber II (4.23), (4.24) (Table 4.2); variants 5, 6";
@@ -115,16 +119,20 @@ variables! {
     L_r_e: Real, parameter, 0.02, "m", "Distance between the port arc centres, extension valve (4.35)-(4.40) (Table 4.2); variant 5";
     C_dr_c: Real, parameter, 0.7, "", "Discharge coefficient of the compression relief-valve opening (4.14) (Table 4.2); variant 5";
     C_dr_e: Real, parameter, 0.7, "", "Discharge coefficient of the extension relief-valve opening (4.14) (Table 4.2); variant 5";
-    y_max_c: Real, parameter, 0.025, "m", "Spool stop of the compression valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r, where the port is fully open (4.40); variant 5";
-    y_max_e: Real, parameter, 0.025, "m", "Spool stop of the extension valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r, where the port is fully open (4.40); variant 5";
+    y_max_c: Real, parameter, 0.033, "m", "Spool stop of the compression valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5";
+    y_max_e: Real, parameter, 0.033, "m", "Spool stop of the extension valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5";
+    p_12_0_set_c: Real, parameter, 0.0, "Pa", "Preset pressure (p_12)_0 of the compression valve, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when > 0; 0 uses p_12_0; variant 5";
+    p_12_0_set_e: Real, parameter, 0.0, "Pa", "Preset pressure (p_12)_0 of the extension valve (4.15) when > 0; 0 uses p_12_0; variant 5";
 }
 
-/// The damper variant selected by `damper_model`. The chapter-4 variants get their own arm
-/// (with the relief-damper state) when `physics::relief_damper` lands.
+/// The damper variant selected by `damper_model`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Variant {
-    /// Chapter 3: algebraic, no state.
+    /// Chapter 3 (1-4): algebraic, no state.
     Ideal(DamperModel),
+    /// Chapter 4 (5, 6): seven states; `relief_valves` false is variant 6, the fixed orifice
+    /// with compliance (Fig. 4.5).
+    HigherOrder { relief_valves: bool },
 }
 
 impl Variant {
@@ -135,9 +143,9 @@ impl Variant {
             3 => DamperModel::OnOffI,
             4 => DamperModel::OnOffII,
             5 | 6 => {
-                return Err(ModelError(format!(
-                    "damper_model = {code} (higher-order) is not available in this build"
-                )));
+                return Ok(Variant::HigherOrder {
+                    relief_valves: code == 5,
+                });
             }
             _ => {
                 return Err(ModelError(format!(
@@ -148,8 +156,31 @@ impl Variant {
     }
 }
 
+/// The chapter-4 damper with its integrator. Serialized as `(parameters, rtol, state)` and
+/// rebuilt on deserialization; [`HigherOrderDamper::restore`] continues bit-identically.
+#[derive(Clone)]
+struct Chapter4(HigherOrderDamper);
+
+impl Serialize for Chapter4 {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        (self.0.model().params(), self.0.rtol(), self.0.save()).serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for Chapter4 {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let (params, rtol, state): (ReliefDamperParams, f64, HigherOrderDamperState) =
+            Deserialize::deserialize(d)?;
+        let mut h = HigherOrderDamper::new(params, state.integrator.t, rtol)
+            .map_err(|e| D::Error::custom(e.0))?;
+        h.restore(&state).map_err(|e| D::Error::custom(e.0))?;
+        Ok(Chapter4(h))
+    }
+}
+
 /// The damper between two bodies: inputs `(z, zdot, xdot)`, outputs the force and pressures.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Clone, Serialize, Deserialize)]
 pub struct TunableDamper {
     v: TunableDamperVars,
     params: DamperParams,
@@ -160,6 +191,8 @@ pub struct TunableDamper {
     last: Option<([f64; 3], DamperOutputs)>,
     /// The stroke warning is logged once per run.
     stroke_warned: bool,
+    /// Variants 5 and 6: the seven-state damper (None for variants 1-4).
+    ho: Option<Chapter4>,
 }
 
 const DOC: &str = r#"
@@ -206,6 +239,26 @@ point does not depend on when a switch happened within the step, so no event loc
 the default <code>u_t = 0</code> the orifice law is the thesis's square root; <code>u_t &gt; 0</code> adds a
 laminar loss in series, <code>dp = rho/2 u (|u| + u_t)</code>, a documented regularization for masters
 that need a finite slope at <code>zdot = 0</code>.</p>
+<h2>Equations (variants 5, 6: the higher-order damper of chapter 4)</h2>
+<p>States <code>p_1, p_2, V_cy, y_c, ydot_c, y_e, ydot_e</code>: chamber pressures with effective bulk
+moduli <code>beta_e1</code>, <code>beta_e2</code> and pipe volumes <code>V_ro</code> (4.17)-(4.26), (4.41),
+(4.42), the gas volume change (4.27)-(4.30), (4.43), and both relief-valve spools (4.6)-(4.9) with the port
+area of the four opening regimes (4.31)-(4.40); forces (4.3)-(4.5), (4.44). Each valve has its own
+parameters (suffix <code>_c</code> compression, <code>_e</code> extension; defaults identical, Table 4.2) and
+its own preset pressure: <code>p_12_0_set_c</code>, <code>p_12_0_set_e</code> when positive, else the
+limiting pressure <code>p_12_0</code> of (3.37); the overlap is <code>Y_0 = (p_12)_0 a_r / k_r</code> (4.15).
+Each spool rests on its own seat and travels to a stop <code>y_max</code> beyond <code>Y_0</code> (not in
+the thesis, which reduces both spools to one coordinate (4.13)); seat and stop are stiff one-sided
+contacts (1e6 N/m, critically damped). Variant 6 locks both spools on their seats: the fixed-orifice
+damper with compliance (Fig. 4.5). The orifice law is regularized with the laminar transition velocity
+<code>u_t</code> (<code>u_t = 0</code> selects 0.10 m/s, <code>Re_t = 10</code>). The state starts at static
+equilibrium (all pressures <code>p_0</code>, spools seated), an exact rest point: zero inputs give zero
+dynamic force. See <code>src/physics/relief_damper.rs</code> for the deviations from the thesis.</p>
+<p>Numerics: TR-BDF2 (diffsol), relative tolerance from <code>fmi2SetupExperiment</code> (default
+1e-4), absolute tolerances scaled by nominal state magnitudes; each communication step ends exactly at
+the communication point. The outputs are state outputs (no direct feedthrough in these variants); output
+derivatives are backward differences. <code>fmi2GetFMUstate</code>/<code>fmi2SetFMUstate</code> and the
+serialized state restore the integrator state exactly: a restored run continues bit-identically.</p>
 <h2>Pressure convention</h2>
 <p>All pressures <code>p_a</code>, <code>p_0</code>, <code>p_1</code>, <code>p_2</code>, <code>p_3</code> are
 <b>absolute</b>: the polytropic law (3.6), (3.19) needs absolute pressure, and <code>p_a</code> (Table 3.1:
@@ -214,10 +267,10 @@ balance (3.5), where the rod end outside the damper sees it: the rod force is
 <code>(p_0 - p_at) A_r</code>. The thesis writes <code>p_0 A_r</code>; set <code>p_at = 0</code> to reproduce it
 literally. Dynamic forces contain only pressure differences, so <code>p_at</code> does not enter them.</p>
 <h2>Parameters and their provenance</h2>
-<p>Defaults are Table 3.1 (the chapter-3 system, <code>m</code> = 65 kg); the chapter-4 simulations used
-Table 4.1 (<code>m</code> = 365 kg, <code>k</code> = 18730 N/m, <code>A_p</code> = 2.5e-3, <code>A_r</code> = 3.14e-4,
-<code>a_1</code> = 3.14e-6, <code>a_2</code> = 6.28e-6 m^2, <code>V_a</code> = 3.0e-4 m^3), which the
-descriptions quote. <code>epsilon</code> is not stated in the thesis: the default 0.3 is calibrated so
+<p>Defaults are Tables 4.1 and 4.2 (the chapter-4 system, <code>m</code> = 365 kg); the chapter-3 system,
+Table 3.1 (<code>m</code> = 65 kg, <code>k</code> = 4000 N/m, <code>A_p</code> = 2.03e-3, <code>A_r</code> = 1.27e-4,
+<code>a_1</code> = <code>a_2</code> = 1.35e-5 m^2, <code>V_a</code> = 2.8e-4 m^3), is quoted in the descriptions
+and set by the example systems. <code>epsilon</code> is not stated in the thesis: the default 0.3 is calibrated so
 that scheme II reproduces the acceleration ratio 0.79 the thesis reports at omega/omega_n = 3
 (section 3.7; our SDOF simulation gives 0.78). <code>g</code>, <code>u_t</code>, <code>p_12_0_set</code> and
 the spool stops <code>y_max_c</code>, <code>y_max_e</code> are not thesis quantities.</p>
@@ -238,9 +291,10 @@ outside (0, 1], <code>epsilon</code> outside [0, 1], ...) fail <code>fmi2ExitIni
 message naming the parameter. An input that collapses the gas volume (<code>z &lt;= -V_0/A_r</code>, stroke
 exceeded) makes reading the outputs or <code>fmi2DoStep</code> fail with <code>fmi2Error</code>, naming the
 time and the values; the FMU stays at its last good state, to which <code>fmi2SetFMUstate</code> can
-return. Leaving the stroke <code>[X_st - l, X_st]</code> is logged once as a warning (the ideal models do
-not enforce it). Variants 5 and 6 (chapter 4) are not available in this build: selecting them fails at
-initialization.</p>
+return. Leaving the stroke <code>[X_st - l, X_st]</code> is logged once as a warning by the ideal models
+(which do not enforce it); in variants 5 and 6 it fails the step, as do a gas volume below 1 % of
+<code>V_0</code> and a solver failure, each message naming the cause, the time and the state values. A
+failed step leaves the FMU at its last good point.</p>
 "#;
 
 impl TunableDamper {
@@ -276,6 +330,99 @@ impl TunableDamper {
         })
     }
 
+    /// Chapter-4 parameters from the variables (Tables 4.1, 4.2 by default); `p_12_0` is the
+    /// limiting pressure in use (3.37) unless a valve has its own preset.
+    #[allow(non_snake_case)]
+    fn relief_params_from(
+        v: &TunableDamperVars,
+        damper: &DamperParams,
+        relief_valves_enabled: bool,
+    ) -> Result<ReliefDamperParams, ModelError> {
+        let mut damper = damper.clone();
+        if damper.u_t == 0.0 {
+            damper.u_t = laminar_transition_velocity(10.0, 2e-5, damper.a_1)?;
+        }
+        let p_12_0 = damper.p_12_0();
+        let valve = |m_r, k_r, c_r, a_r, R_r, L_r, C_dr, y_max, preset: f64, which: &str| {
+            let preset_name = format!("p_12_0_set_{which}");
+            if !(preset.is_finite() && preset >= 0.0) {
+                return Err(ModelError(format!(
+                    "{preset_name} = {preset}: must be >= 0 (0 uses p_12_0)"
+                )));
+            }
+            let p_12_0 = if preset > 0.0 { preset } else { p_12_0 };
+            let defaults = ValveParams::default();
+            let y_0 = p_12_0 * a_r / k_r;
+            if !(y_max > 0.0) {
+                return Err(ModelError(format!(
+                    "y_max_{which} = {y_max}: the spool travel beyond the overlap must be > 0"
+                )));
+            }
+            Ok(ValveParams {
+                m_r,
+                k_r,
+                c_r,
+                a_r,
+                R_r,
+                L_r,
+                C_dr,
+                p_12_0,
+                y_max: y_0 + y_max,
+                k_stop: defaults.k_stop,
+                c_stop: 2.0 * (defaults.k_stop * m_r.max(0.0)).sqrt(),
+            })
+        };
+        let compression = valve(
+            v.m_r_c,
+            v.k_r_c,
+            v.c_r_c,
+            v.a_r_c,
+            v.R_r_c,
+            v.L_r_c,
+            v.C_dr_c,
+            v.y_max_c,
+            v.p_12_0_set_c,
+            "c",
+        )?;
+        let extension = valve(
+            v.m_r_e,
+            v.k_r_e,
+            v.c_r_e,
+            v.a_r_e,
+            v.R_r_e,
+            v.L_r_e,
+            v.C_dr_e,
+            v.y_max_e,
+            v.p_12_0_set_e,
+            "e",
+        )?;
+        // Name the FMU variable: the physics names the field of one valve.
+        let suffix = |e: crate::physics::error::PhysicsError| {
+            let m = e.0;
+            for (which, sfx) in [("compression valve: ", "_c"), ("extension valve: ", "_e")] {
+                if let Some(rest) = m.strip_prefix(which)
+                    && let Some((name, tail)) = rest.split_once(" = ")
+                {
+                    return ModelError(format!("{name}{sfx} = {tail}"));
+                }
+            }
+            ModelError(m)
+        };
+        let params = ReliefDamperParams {
+            damper,
+            compression,
+            extension,
+            compliance: ComplianceParams {
+                beta_e1: v.beta_e1,
+                beta_e2: v.beta_e2,
+                V_ro: v.V_ro,
+            },
+            relief_valves_enabled,
+        };
+        params.validate().map_err(suffix)?;
+        Ok(params)
+    }
+
     /// The outputs at inputs `u = (z, zdot, xdot)`; the error names the values.
     fn evaluate(&mut self, u: [f64; 3]) -> Result<DamperOutputs, String> {
         if let Some((at, out)) = &self.last
@@ -283,7 +430,9 @@ impl TunableDamper {
         {
             return Ok(*out);
         }
-        let Variant::Ideal(model) = self.variant;
+        let Variant::Ideal(model) = self.variant else {
+            return Err("variants 5, 6 have no algebraic outputs".into());
+        };
         let [z, zdot, xdot] = u;
         let out = damper_outputs_validated(model, z, zdot, xdot, &self.params, &self.eq)
             .map_err(|e| format!("inputs z = {z} m, zdot = {zdot} m/s, xdot = {xdot} m/s: {e}"))?;
@@ -308,10 +457,10 @@ impl Model for TunableDamper {
     type Vars = TunableDamperVars;
     const INFO: ModelInfo = ModelInfo {
         identifier: "TunableDamper",
-        description: "Monotube hydraulic damper with gas spring of H. Su (1990): fixed orifice, ideal tunable pressure-limited, semi-active on-off I and II (ch. 3); higher-order relief-valve damper (ch. 4) to come",
+        description: "Monotube hydraulic damper with gas spring of H. Su (1990): fixed orifice, ideal tunable pressure-limited, semi-active on-off I and II (ch. 3); higher-order relief-valve damper with compliance, with valves active or closed (ch. 4)",
         version: env!("CARGO_PKG_VERSION"),
         documentation_html: DOC,
-        default_experiment: (0.0, 2.0, 1e-3, 1e-6),
+        default_experiment: (0.0, 2.0, 1e-3, DEFAULT_RTOL),
     };
 
     fn new() -> Self {
@@ -327,6 +476,7 @@ impl Model for TunableDamper {
             variant: Variant::Ideal(DamperModel::PressureLimited),
             last: None,
             stroke_warned: false,
+            ho: None,
         }
     }
 
@@ -361,12 +511,36 @@ impl Model for TunableDamper {
         self.v.p_0 = eq.p_0;
         self.v.V_0 = eq.V_0;
         self.v.p_12_0 = params.p_12_0();
+        self.ho = match variant {
+            Variant::Ideal(_) => None,
+            Variant::HigherOrder { relief_valves } => {
+                let rp = Self::relief_params_from(&self.v, &params, relief_valves)?;
+                if self.v.z != 0.0 {
+                    ctx.warn(&format!(
+                        "z = {} m at initialization: variants 5, 6 start from the static state \
+                         (all pressures p_0, gas volume V_0) whatever z is",
+                        self.v.z
+                    ));
+                }
+                let h = HigherOrderDamper::new(rp, ctx.t, ctx.tolerance)?;
+                Some(Chapter4(h))
+            }
+        };
         (self.params, self.eq, self.variant) = (params, eq, variant);
         (self.stroke_warned, self.last) = (false, None);
         Ok(())
     }
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
+        if let Some(Chapter4(h)) = &self.ho {
+            // State outputs, no direct feedthrough: valid whatever the inputs are.
+            let o = h.outputs();
+            let v = &mut self.v;
+            (v.f, v.f_d, v.f_a) = (o.f, o.f_d, o.f_a);
+            (v.p_1, v.p_2, v.p_3, v.p_12) = (o.p_1, o.p_2, o.p_3, o.p_12);
+            (v.y_c, v.y_e, v.a_e) = (o.y_c, o.y_e, o.a_e);
+            return Ok(());
+        }
         // On error the outputs keep their last good values; the layer reports it.
         let o = self
             .evaluate([self.v.z, self.v.zdot, self.v.xdot])
@@ -383,6 +557,17 @@ impl Model for TunableDamper {
     /// instead of the outputs after it.
     fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
         let (h, v) = (ctx.h, &self.v);
+        if let Some(Chapter4(ho)) = &mut self.ho {
+            // Transactional: `advance` leaves the damper unchanged on error.
+            let (dz, dzdot) = (ctx.du(vr::z), ctx.du(vr::zdot));
+            return ho.advance(ctx.t, h, v.z, dz, v.zdot, dzdot).map_err(|e| {
+                ModelError(format!(
+                    "damper_model = {} (inputs z = {} m, zdot = {} m/s, dz/dt = {dz} m/s, \
+                         dzdot/dt = {dzdot} m/s2 at the step start): {}",
+                    self.v.damper_model, v.z, v.zdot, e.0
+                ))
+            });
+        }
         let end = [
             v.z + h * ctx.du(vr::z),
             v.zdot + h * ctx.du(vr::zdot),
@@ -398,7 +583,9 @@ impl Model for TunableDamper {
         if order != 1 || !matches!(r, vr::f | vr::f_d | vr::f_a) {
             return None;
         }
-        let Variant::Ideal(model) = self.variant;
+        let Variant::Ideal(model) = self.variant else {
+            return None; // variants 5, 6: backward differences of the layer
+        };
         let zddot = du.get(vr::zdot as usize).copied().unwrap_or(0.0);
         let (v, p, eq) = (&self.v, &self.params, &self.eq);
         let rate = |zddot| force_rate(model, v.z, v.zdot, zddot, v.xdot, p, eq).ok();
@@ -433,6 +620,15 @@ mod tests {
     impl Fmu {
         /// Instantiate, set `reals` and `ints` in initialization mode, exit it.
         fn new(reals: &[(u32, f64)], ints: &[(u32, i32)]) -> (Fmu, fmi2Status) {
+            Fmu::with_tolerance(reals, ints, None)
+        }
+
+        /// As [`Fmu::new`], with `fmi2SetupExperiment(tolerance)` when given.
+        fn with_tolerance(
+            reals: &[(u32, f64)],
+            ints: &[(u32, i32)],
+            tol: Option<f64>,
+        ) -> (Fmu, fmi2Status) {
             let guid = CString::new(crate::model::guid::<D>()).unwrap();
             let c = unsafe {
                 api::instantiate::<D>(
@@ -448,7 +644,11 @@ mod tests {
             assert!(!c.is_null());
             let fmu = Fmu(c);
             unsafe {
-                assert_eq!(api::setup_experiment::<D>(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
+                let (defined, tol) = (tol.is_some() as i32, tol.unwrap_or(0.0));
+                assert_eq!(
+                    api::setup_experiment::<D>(c, defined, tol, 0.0, 0, 0.0),
+                    FMI2_OK
+                );
                 assert_eq!(api::enter_initialization_mode::<D>(c), FMI2_OK);
             }
             for &(r, x) in reals {
@@ -461,8 +661,9 @@ mod tests {
             (fmu, status)
         }
 
+        /// Variant `code` with the chapter-3 system of Table 3.1.
         fn variant(code: i32) -> Fmu {
-            let (fmu, status) = Fmu::new(&[], &[(vr::damper_model, code)]);
+            let (fmu, status) = Fmu::new(&t31(&[]), &[(vr::damper_model, code)]);
             assert_eq!(status, FMI2_OK);
             fmu
         }
@@ -537,6 +738,25 @@ mod tests {
     const TABLE_3_1: (f64, f64, f64, f64, f64, f64, f64, f64) =
         (797.0, 2.03e-3, 1.27e-4, 0.7, 0.7, 1.35e-5, 1.35e-5, 4.0);
 
+    /// Table 3.1 as FMU start values (the defaults are Tables 4.1, 4.2), then `extra`.
+    fn t31(extra: &[(u32, f64)]) -> Vec<(u32, f64)> {
+        let (rho, A_p, A_r, C_d1, C_d2, a_1, a_2, _) = TABLE_3_1;
+        let mut v = vec![
+            (vr::m, 65.0),
+            (vr::k, 4000.0),
+            (vr::rho, rho),
+            (vr::A_p, A_p),
+            (vr::A_r, A_r),
+            (vr::C_d1, C_d1),
+            (vr::C_d2, C_d2),
+            (vr::a_1, a_1),
+            (vr::a_2, a_2),
+            (vr::V_a, 2.8e-4),
+        ];
+        v.extend_from_slice(extra);
+        v
+    }
+
     /// (3.26) and (3.28) from Table 3.1.
     fn c_and_ratio() -> (f64, f64) {
         let (rho, A_p, A_r, C_d1, C_d2, a_1, a_2, n) = TABLE_3_1;
@@ -549,8 +769,9 @@ mod tests {
     #[test]
     fn static_equilibrium_3_5_to_3_7_and_zero_force_at_rest_in_every_variant() {
         for p_at in [101300.0, 0.0] {
-            for code in 1..=4 {
-                let (fmu, status) = Fmu::new(&[(vr::p_at, p_at)], &[(vr::damper_model, code)]);
+            for code in 1..=6 {
+                let (fmu, status) =
+                    Fmu::new(&t31(&[(vr::p_at, p_at)]), &[(vr::damper_model, code)]);
                 assert_eq!(status, FMI2_OK);
                 let [X_st, p_0, V_0] = fmu.get(&[vr::X_st, vr::p_0, vr::V_0])[..] else {
                     unreachable!()
@@ -569,6 +790,32 @@ mod tests {
         // Table 3.1 reading: X_st = 0.1114 m.
         let fmu = Fmu::variant(1);
         assert!((fmu.get(&[vr::X_st])[0] - 0.1114).abs() < 1e-3);
+        // The defaults are Tables 4.1 and 4.2 (issue 3), both valves alike.
+        let d = TunableDamperVars::default();
+        assert_eq!(
+            [
+                d.m, d.k, d.rho, d.A_p, d.A_r, d.C_d1, d.C_d2, d.a_1, d.a_2, d.gamma
+            ],
+            [
+                365.0, 18730.0, 797.0, 2.5e-3, 3.14e-4, 0.7, 0.7, 3.14e-6, 6.28e-6, 1.4
+            ]
+        );
+        assert_eq!(
+            [d.p_at, d.p_a, d.V_a, d.n as f64, d.l, d.X_1],
+            [101300.0, 15e5, 3.0e-4, 4.0, 0.4, 0.05]
+        );
+        let c = [
+            d.m_r_c, d.k_r_c, d.c_r_c, d.a_r_c, d.R_r_c, d.L_r_c, d.C_dr_c,
+        ];
+        let e = [
+            d.m_r_e, d.k_r_e, d.c_r_e, d.a_r_e, d.R_r_e, d.L_r_e, d.C_dr_e,
+        ];
+        assert_eq!(c, [0.056, 2000.0, 8.5, 2.0e-4, 0.0025, 0.02, 0.7]);
+        assert_eq!(
+            (c, d.y_max_c, d.p_12_0_set_c),
+            (e, d.y_max_e, d.p_12_0_set_e)
+        );
+        assert_eq!([d.beta_e1, d.beta_e2, d.V_ro], [6.9e8, 6.9e8, 5e-6]);
     }
 
     /// One cycle of z = Z sin(omega t) through the C API (inputs set and outputs read at each
@@ -701,20 +948,328 @@ mod tests {
         }
     }
 
-    #[test]
-    fn higher_order_variants_are_refused_honestly() {
-        for code in [5, 6] {
-            let (_, status) = Fmu::new(&[], &[(vr::damper_model, code)]);
-            assert_eq!(status, FMI2_ERROR);
-            let (_, result) = instance(&[], &[(vr::damper_model, code)]);
-            let msg = result.unwrap_err();
-            assert!(
-                msg.ends_with(&format!(
-                    "damper_model = {code} (higher-order) is not available in this build"
-                )),
-                "{msg}"
-            );
+    /// omega_n of the Table 4.1 system, sqrt(k/m).
+    fn omega_n() -> f64 {
+        (18730.0f64 / 365.0).sqrt()
+    }
+
+    /// Drive `fmus` in lockstep with `z = Z sin(w t)` (inputs and their derivatives set at
+    /// each communication point) for `cycles` periods of `n` steps; return the last cycle as
+    /// `(z, zdot, [f, f_d, f_a, p_12, y_c, y_e, a_e])` per FMU at the step ends.
+    fn drive(
+        fmus: &[&Fmu],
+        Z: f64,
+        w: f64,
+        cycles: usize,
+        n: usize,
+    ) -> Vec<Vec<(f64, f64, Vec<f64>)>> {
+        let h = 2.0 * PI / w / n as f64;
+        let mut out = vec![Vec::new(); fmus.len()];
+        for i in 0..cycles * n {
+            let t = i as f64 * h;
+            let (s, c) = (w * t).sin_cos();
+            for (fmu, rec) in fmus.iter().zip(&mut out) {
+                assert_eq!(fmu.set(&[vr::z, vr::zdot], &[Z * s, Z * w * c]), FMI2_OK);
+                assert_eq!(
+                    fmu.set_der(&[vr::z, vr::zdot], &[Z * w * c, -Z * w * w * s]),
+                    FMI2_OK
+                );
+                assert_eq!(fmu.step(t, h), FMI2_OK, "t = {t}");
+                if i >= (cycles - 1) * n {
+                    let t1 = t + h;
+                    let o = [vr::f, vr::f_d, vr::f_a, vr::p_12, vr::y_c, vr::y_e, vr::a_e];
+                    rec.push((Z * (w * t1).sin(), Z * w * (w * t1).cos(), fmu.get(&o)));
+                }
+            }
         }
+        out
+    }
+
+    /// Closed integral of `f dz` over the recorded cycle (trapezoidal).
+    fn loop_energy(s: &[(f64, f64, Vec<f64>)]) -> f64 {
+        (0..s.len())
+            .map(|i| {
+                let (a, b) = (&s[i], &s[(i + 1) % s.len()]);
+                0.5 * (a.2[0] + b.2[0]) * (b.0 - a.0)
+            })
+            .sum()
+    }
+
+    fn peak(s: &[(f64, f64, Vec<f64>)], k: usize) -> f64 {
+        s.iter().map(|x| x.2[k].abs()).fold(0.0, f64::max)
+    }
+
+    /// Quasi-static valve characteristic: incompressible fluid and a massless spool in
+    /// equilibrium, `a_r p_12 = k_r y` (4.6) with `ydot = 0`, opening `s = y - Y_0` (4.15),
+    /// and continuity of chamber I (4.21): `A_p zdot = (n C_d1 a_1 + C_dr a_e(s)) u(p_12)`,
+    /// with the jet velocity `u` of `p_12 = rho/2 u (|u| + u_t)`. Solved by bisection.
+    fn quasi_static_p_12(zdot: f64, p_12_0: f64) -> f64 {
+        use crate::physics::relief_damper::port_opening_area;
+        let (rho, A_p, n, C_d, a_1) = (797.0, 2.5e-3, 4.0, 0.7, 3.14e-6);
+        let (k_r, a_r, R_r, L_r, C_dr) = (2000.0, 2.0e-4, 0.0025, 0.02, 0.7);
+        let u_t = laminar_transition_velocity(10.0, 2e-5, a_1).unwrap();
+        let u = |p: f64| (-u_t + (u_t * u_t + 8.0 * p / rho).sqrt()) / 2.0;
+        let residual = |p: f64| {
+            let (a_e, _) = port_opening_area(a_r * (p - p_12_0) / k_r, R_r, L_r);
+            A_p * zdot - (n * C_d * a_1 + C_dr * a_e) * u(p)
+        };
+        let (mut lo, mut hi) = (0.0, 1e8);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if residual(mid) > 0.0 {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    /// Variant 5 as the fluid stiffens and the spools get lighter approaches the quasi-static
+    /// valve characteristic: the ideal limiter (3.31) plus the "droop" `k_r s / a_r` a spring-
+    /// loaded spool needs to open the port by `s`; variant 6 with stiff fluid approaches the
+    /// fixed orifice (variant 1).
+    #[test]
+    fn higher_order_variants_approach_their_quasi_static_limits() {
+        let w = 2.0 * omega_n();
+        let (Z, n) = (0.05, 400);
+        // (3.29), (3.30), (3.36) for Table 4.1: the ideal limit (p_12)_0.
+        let (A_p, A_r, a_1, a_2): (f64, f64, f64, f64) = (2.5e-3, 3.14e-4, 3.14e-6, 6.28e-6);
+        let ratio = (4.0 * a_1 * A_r / (a_2 * A_p)).powi(2); // C_d1 = C_d2
+        let p_12_0 = 18730.0 * 0.05 / (A_p + ratio * A_r);
+        let p_qs = quasi_static_p_12(Z * w, p_12_0);
+        let droop = p_qs / p_12_0 - 1.0;
+        assert!(droop > 0.05 && droop < 0.6, "droop {droop}");
+        let mut errs = Vec::new();
+        for (beta, mass) in [(1.0, 1.0), (10.0, 0.1)] {
+            let (fmu, st) = Fmu::with_tolerance(
+                &[
+                    (vr::beta_e1, 6.9e8 * beta),
+                    (vr::beta_e2, 6.9e8 * beta),
+                    (vr::m_r_c, 0.056 * mass),
+                    (vr::m_r_e, 0.056 * mass),
+                    (vr::c_r_c, 8.5 * mass.sqrt()),
+                    (vr::c_r_e, 8.5 * mass.sqrt()),
+                ],
+                &[(vr::damper_model, 5)],
+                Some(1e-5),
+            );
+            assert_eq!(st, FMI2_OK);
+            assert!(rel(fmu.get(&[vr::p_12_0])[0], p_12_0) < 1e-12);
+            let s = &drive(&[&fmu], Z, w, 2, n)[0];
+            errs.push(rel(peak(s, 3), p_qs));
+            assert!(peak(s, 6) > 0.0, "the valves open");
+        }
+        assert!(
+            errs[1] < errs[0] / 10.0 && errs[1] < 2e-3,
+            "approach: {errs:?}"
+        );
+
+        // Variant 6, beta_e x 100, against variant 1 at omega/omega_n = 0.5 (all of the
+        // difference that is left: compliance lag and the laminar term u_t of variant 6).
+        let w = 0.5 * omega_n();
+        let stiff = [(vr::beta_e1, 6.9e10), (vr::beta_e2, 6.9e10)];
+        let (v6, st) = Fmu::with_tolerance(&stiff, &[(vr::damper_model, 6)], Some(1e-5));
+        assert_eq!(st, FMI2_OK);
+        let (v1, _) = Fmu::new(&[], &[(vr::damper_model, 1)]);
+        let r = drive(&[&v6, &v1], Z, w, 2, 200);
+        let scale = peak(&r[1], 0);
+        let worst = r[0]
+            .iter()
+            .zip(&r[1])
+            .map(|(a, b)| (a.2[0] - b.2[0]).abs() / scale)
+            .fold(0.0, f64::max);
+        assert!(worst < 0.01, "max deviation {worst} of the {scale} N peak");
+        assert!(
+            r[0].iter().all(|x| x.2[4] == 0.0 && x.2[6] == 0.0),
+            "valves closed"
+        );
+    }
+
+    /// Figs. 4.6-4.8: loops at omega/omega_n = 0.5, 2, 5 for beta_e, beta_e/16, beta_e/256
+    /// under z = X_1 sin(omega t) (imposed here; the thesis loops are SDOF responses). At low
+    /// frequency compliance hardly matters; at high frequency the energy dissipated per cycle
+    /// falls as the bulk modulus is reduced.
+    #[test]
+    fn energy_per_cycle_falls_with_the_bulk_modulus_at_high_frequency() {
+        let mut table = Vec::new();
+        for r in [0.5, 2.0, 5.0] {
+            let fmus: Vec<Fmu> = [1.0, 16.0, 256.0]
+                .iter()
+                .map(|div| {
+                    let b = 6.9e8 / div;
+                    let (f, st) = Fmu::new(
+                        &[(vr::beta_e1, b), (vr::beta_e2, b)],
+                        &[(vr::damper_model, 5)],
+                    );
+                    assert_eq!(st, FMI2_OK);
+                    f
+                })
+                .collect();
+            let refs: Vec<&Fmu> = fmus.iter().collect();
+            let e: Vec<f64> = drive(&refs, 0.05, r * omega_n(), 2, 200)
+                .iter()
+                .map(|s| loop_energy(s))
+                .collect();
+            println!("omega/omega_n = {r}: E = {e:?} J");
+            assert!(e.iter().all(|&x| x > 0.0), "{e:?}");
+            table.push(e);
+        }
+        let e05 = &table[0];
+        assert!(rel(e05[1], e05[0]) < 0.1, "low frequency: {e05:?}");
+        for e in &table[1..] {
+            assert!(e[0] > e[1] && e[1] > e[2], "{e:?}");
+        }
+        assert!(
+            table[2][2] < 0.7 * table[2][0],
+            "considerably: {:?}",
+            table[2]
+        );
+    }
+
+    #[test]
+    fn halving_the_tolerance_moves_the_peak_force_by_less_than_0_1_percent() {
+        let w = 2.0 * omega_n();
+        let peaks: Vec<f64> = [DEFAULT_RTOL, DEFAULT_RTOL / 2.0]
+            .iter()
+            .map(|&tol| {
+                let (f, st) = Fmu::with_tolerance(&[], &[(vr::damper_model, 5)], Some(tol));
+                assert_eq!(st, FMI2_OK);
+                peak(&drive(&[&f], 0.05, w, 2, 400)[0], 0)
+            })
+            .collect();
+        assert!(rel(peaks[0], peaks[1]) < 1e-3, "{peaks:?}");
+    }
+
+    #[test]
+    fn zero_inputs_give_zero_dynamic_force_in_variants_5_and_6() {
+        for code in [5, 6] {
+            let fmu = Fmu::variant(code);
+            let fmu4 = Fmu::new(&[], &[(vr::damper_model, code)]).0;
+            for f in [&fmu, &fmu4] {
+                for i in 0..100 {
+                    assert_eq!(f.step(i as f64 * 1e-3, 1e-3), FMI2_OK);
+                }
+                let o = f.get(&[vr::f, vr::f_d, vr::f_a, vr::p_12, vr::y_c, vr::y_e, vr::a_e]);
+                assert_eq!(o, vec![0.0; 7], "variant {code}");
+            }
+        }
+    }
+
+    /// A compression stroke that collapses a small gas charge fails with fmi2Error naming the
+    /// cause, time and values; fmi2SetFMUstate rolls back and the run continues exactly as an
+    /// unbroken run. A serialized state continues bit-identically in a new instance.
+    #[test]
+    fn gas_collapse_fails_naming_the_cause_and_rollback_and_serialization_continue_exactly() {
+        let small_gas = [
+            (vr::V_a, 2e-5),
+            (vr::beta_e1, 6.9e12),
+            (vr::beta_e2, 6.9e12),
+        ];
+        let (fmu, st) = Fmu::new(&small_gas, &[(vr::damper_model, 5)]);
+        assert_eq!(st, FMI2_OK);
+        let outs = [vr::f, vr::p_1, vr::p_2, vr::p_3, vr::y_c];
+        let h = 1e-3;
+        let mut saved: fmi2FMUstate = std::ptr::null_mut();
+        let (mut t, mut good);
+        t = 0.0;
+        let failed_at = loop {
+            assert!(t < 2.0, "the gas never collapsed");
+            unsafe { api::get_fmu_state::<D>(fmu.0, &mut saved) };
+            good = fmu.get(&outs);
+            fmu.set(&[vr::z, vr::zdot], &[-0.5 * t, -0.5]);
+            fmu.set_der(&[vr::z], &[-0.5]);
+            if fmu.step(t, h) != FMI2_OK {
+                break t;
+            }
+            t += h;
+        };
+        // The message, through the safe instance.
+        let (mut inst, r) = instance(&small_gas, &[(vr::damper_model, 5)]);
+        r.unwrap();
+        let mut msg = String::new();
+        for k in 0..=(failed_at / h).round() as usize {
+            let t = k as f64 * h;
+            inst.set(vr::z, Value::Real(-0.5 * t), "t").unwrap();
+            inst.set(vr::zdot, Value::Real(-0.5), "t").unwrap();
+            inst.set_input_derivative(vr::z, 1, -0.5).unwrap();
+            if let Err(e) = inst.do_step(t, h) {
+                msg = e;
+                break;
+            }
+        }
+        assert!(
+            msg.contains("gas volume collapsed")
+                && msg.contains("V_3")
+                && msg.contains("t = ")
+                && msg.contains("p_1 =")
+                && msg.contains("damper_model = 5"),
+            "{msg}"
+        );
+        // Rollback to the last good point, then a gentler input continues.
+        assert_eq!(
+            fmu.step(failed_at, h),
+            FMI2_ERROR,
+            "no step from the Error state"
+        );
+        assert_eq!(unsafe { api::set_fmu_state::<D>(fmu.0, saved) }, FMI2_OK);
+        assert_eq!(fmu.get(&outs), good);
+        // Serialize, deserialize into a second instance, and run both on.
+        let (mut size, other) = (0usize, Fmu::new(&small_gas, &[(vr::damper_model, 5)]).0);
+        unsafe {
+            assert_eq!(
+                api::serialized_fmu_state_size::<D>(fmu.0, saved, &mut size),
+                FMI2_OK
+            );
+            let mut bytes = vec![0u8; size];
+            assert_eq!(
+                api::serialize_fmu_state::<D>(fmu.0, saved, bytes.as_mut_ptr() as *mut _, size),
+                FMI2_OK
+            );
+            let mut s2: fmi2FMUstate = std::ptr::null_mut();
+            assert_eq!(
+                api::deserialize_fmu_state::<D>(other.0, bytes.as_ptr() as *const _, size, &mut s2),
+                FMI2_OK
+            );
+            assert_eq!(api::set_fmu_state::<D>(other.0, s2), FMI2_OK);
+            api::free_fmu_state::<D>(other.0, &mut s2);
+        }
+        for f in [&fmu, &other] {
+            for k in 0..50 {
+                let t = failed_at + k as f64 * h;
+                f.set(&[vr::z, vr::zdot], &[-0.5 * failed_at, 0.0]);
+                f.set_der(&[vr::z], &[0.0]);
+                assert_eq!(f.step(t, h), FMI2_OK);
+            }
+        }
+        assert_eq!(
+            fmu.get(&outs),
+            other.get(&outs),
+            "bit-identical continuation"
+        );
+        unsafe { api::free_fmu_state::<D>(fmu.0, &mut saved) };
+    }
+
+    #[test]
+    fn bad_chapter_4_parameters_name_the_fmu_variable() {
+        for (r, x, name) in [
+            (vr::m_r_e, -1.0, "m_r_e = -1"),
+            (vr::C_dr_c, 1.5, "C_dr_c = 1.5"),
+            (vr::beta_e2, 0.0, "beta_e2 = 0"),
+            (vr::p_12_0_set_c, -5.0, "p_12_0_set_c = -5"),
+            (vr::y_max_e, 0.0, "y_max_e = 0"),
+        ] {
+            let msg = instance(&[(r, x)], &[(vr::damper_model, 5)]).1.unwrap_err();
+            assert!(msg.contains(name), "{msg}");
+        }
+        // A per-valve preset moves that valve's overlap only: a higher extension preset
+        // limits rebound (p_12 < 0) later than compression.
+        let (fmu, st) = Fmu::new(&[(vr::p_12_0_set_e, 6e5)], &[(vr::damper_model, 5)]);
+        assert_eq!(st, FMI2_OK);
+        let s = &drive(&[&fmu], 0.05, 2.0 * omega_n(), 2, 400)[0];
+        let p_max = s.iter().map(|x| x.2[3]).fold(f64::MIN, f64::max);
+        let p_min = s.iter().map(|x| x.2[3]).fold(f64::MAX, f64::min);
+        assert!(-p_min > 1.2 * p_max, "p_12 in [{p_min}, {p_max}]");
     }
 
     #[test]

@@ -755,7 +755,8 @@ impl HigherOrderDamper {
     }
 
     /// Advance from `t` (must be the current time) by `h`, with `z(t') = z_0 + z_der (t'-t)`
-    /// and `zdot(t') = zdot_0 + zdot_der (t'-t)` over the step.
+    /// and `zdot(t') = zdot_0 + zdot_der (t'-t)` over the step. Transactional: on error the
+    /// damper is unchanged (same state, same inputs), so the caller can continue or retry.
     pub fn advance(
         &mut self,
         t: f64,
@@ -772,6 +773,7 @@ impl HigherOrderDamper {
             )));
         }
         require_positive("h (communication step)", h)?;
+        let before = *self.integrator.system().inputs();
         self.integrator.system_mut().set_inputs(DamperInputs {
             t_0: now,
             z: z_0,
@@ -779,10 +781,21 @@ impl HigherOrderDamper {
             zdot: zdot_0,
             zdot_der,
         })?;
-        self.integrator
+        let result = self
+            .integrator
             .system()
-            .check_state(now, self.integrator.y())?;
-        self.integrator.advance(now + h)
+            .check_state(now, self.integrator.y())
+            .and_then(|()| self.integrator.advance(now + h));
+        if result.is_err() {
+            // Transactional: the integrator keeps its state on error; put the inputs back.
+            self.integrator.system_mut().inputs = before;
+        }
+        result
+    }
+
+    /// Relative tolerance of the integrator.
+    pub fn rtol(&self) -> f64 {
+        self.integrator.options().rtol
     }
 
     /// Outputs at the current time.

@@ -127,7 +127,14 @@ fn demo(root: &Path, target: &Path) -> Result<()> {
         let status = Command::new(&cosim)
             .args(["run", fmu.to_str().unwrap(), "--set", "road=4", "--set"])
             .arg(format!("v={v}"))
-            .args(["--stop", &format!("{stop}"), "--step", "1e-4", "--record", "x_r,xdot_r,f"])
+            .args([
+                "--stop",
+                &format!("{stop}"),
+                "--step",
+                "1e-4",
+                "--record",
+                "x_r,xdot_r,f",
+            ])
             .args(["--out", csv.to_str().unwrap()])
             .status()?;
         if !status.success() {
