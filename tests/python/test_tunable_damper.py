@@ -1,6 +1,7 @@
 """TunableDamper.fmu under FMPy: the chapter-3 damper forces, energies and static
 equilibrium of H. Su (1990) against formulas written out here, independently of the Rust
-code, plus error handling and rollback through FMPy's own FMI 2.0 bindings.
+code, plus error handling and rollback through FMPy's own FMI 2.0 bindings; the chapter-4
+variants 5, 6 (defaults: Tables 4.1, 4.2) under FMPy's FMU2Slave with input derivatives.
 
 Needs `cargo xtask fmus` first (target/fmus/TunableDamper.fmu).
 """
@@ -25,6 +26,8 @@ T31 = dict(m=65.0, k=4000.0, rho=797.0, A_p=2.03e-3, A_r=1.27e-4, C_d1=0.7, C_d2
            a_1=1.35e-5, a_2=1.35e-5, n=4, gamma=1.4, p_a=15e5, V_a=2.8e-4, p_at=101300.0,
            X_1=0.05, g=9.81, epsilon=0.3)
 P = T31
+# The FMU defaults are Tables 4.1/4.2; the chapter-3 checks set Table 3.1.
+START31 = {k: v for k, v in T31.items() if k not in ("X_1", "epsilon", "n", "gamma", "p_at", "g", "p_a")}
 C = 0.5 * P["rho"] * (P["A_p"] / (P["n"] * P["C_d1"]) ** 2 * (P["A_p"] / P["a_1"]) ** 2
                       + P["A_r"] / P["C_d2"] ** 2 * (P["A_r"] / P["a_2"]) ** 2)          # (3.26)
 RATIO = (P["C_d1"] * P["n"] * P["a_1"] * P["A_r"] / (P["C_d2"] * P["a_2"] * P["A_p"])) ** 2  # (3.28)
@@ -58,7 +61,7 @@ def simulate(sig, model, **kw):
     algebraic output at the inputs of t_i. The returned arrays are shifted back one sample; the
     last sample, at the end of a full period, is the first one again."""
     t = sig["time"]
-    r = simulate_fmu(str(FMU), start_values={"damper_model": model, **kw.pop("start", {})},
+    r = simulate_fmu(str(FMU), start_values={"damper_model": model, **START31, **kw.pop("start", {})},
                      input=sig, stop_time=t[-1], output_interval=t[1] - t[0],
                      output=["f", "f_d", "f_a", "p_1", "p_2", "p_3", "p_12", "y_c", "a_e"], **kw)
     assert np.allclose(r["time"], t, rtol=0, atol=1e-9)
@@ -129,7 +132,7 @@ def test_forces_and_energy_per_cycle_under_harmonic_motion(model, omega):
 def test_rest_gives_zero_force_and_static_equilibrium_3_5_to_3_7(model):
     for p_at in [101300.0, 0.0]:
         sig = harmonic(0.0, 1.0, n=10)
-        fmu_res = simulate_fmu(str(FMU), start_values={"damper_model": model, "p_at": p_at},
+        fmu_res = simulate_fmu(str(FMU), start_values={"damper_model": model, "p_at": p_at, **START31},
                                input=sig, stop_time=sig["time"][-1], output_interval=0.1,
                                output=["f", "f_d", "f_a", "X_st", "p_0", "V_0"])
         assert np.all(fmu_res["f"] == 0) and np.all(fmu_res["f_d"] == 0) and np.all(fmu_res["f_a"] == 0)
@@ -155,11 +158,96 @@ def test_on_off_schemes_3_25_and_3_27():
 
 # Messages are read from FMPy's default logger on stdout: a custom `logger=` is unsafe with
 # FMPy 0.3.32, whose native logger proxy keeps one global callback that outlives it.
-@pytest.mark.parametrize("model", [5, 6])
-def test_higher_order_variants_are_refused(model, capsys):
+def slave(model, start=None, tolerance=None):
+    """An initialized FMU2Slave of variant `model` and its value references."""
+    from fmpy import extract
+    md = read_model_description(str(FMU))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(FMU)),
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="d")
+    fmu.instantiate()
+    fmu.setupExperiment(tolerance=tolerance, startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setInteger([vr["damper_model"]], [model])
+    for k, v in (start or {}).items():
+        fmu.setReal([vr[k]], [v])
+    fmu.exitInitializationMode()
+    return fmu, vr
+
+
+def drive(fmu, vr, Z, w, cycles, n):
+    """z = Z sin(w t) with input derivatives; (z, zdot, f) at the step ends of the last cycle."""
+    h = 2 * np.pi / w / n
+    u = [vr["z"], vr["zdot"]]
+    zs, zds, fs = [], [], []
+    for i in range(cycles * n):
+        t = i * h
+        s, c = np.sin(w * t), np.cos(w * t)
+        fmu.setReal(u, [Z * s, Z * w * c])
+        fmu.setRealInputDerivatives(u, [1, 1], [Z * w * c, -Z * w * w * s])
+        fmu.doStep(t, h)
+        if i >= (cycles - 1) * n:
+            zs.append(Z * np.sin(w * (t + h)))
+            zds.append(Z * w * np.cos(w * (t + h)))
+            fs.append(fmu.getReal([vr["f"]])[0])
+    return np.array(zs), np.array(zds), np.array(fs)
+
+
+# Table 4.1 system.
+W_N = np.sqrt(18730.0 / 365.0)
+
+
+def test_higher_order_at_rest_and_closed_valves_approach_the_fixed_orifice():
+    # Variant 6 with a 100 x stiffer fluid against the fixed-orifice law (3.22)-(3.24) for
+    # Table 4.1, written out here: f = C |zdot| zdot + (p_0 - p_3) A_r.
+    rho, A_p, A_r, C_d, a_1, a_2, n = 797.0, 2.5e-3, 3.14e-4, 0.7, 3.14e-6, 6.28e-6, 4
+    C = 0.5 * rho * (A_p / (n * C_d) ** 2 * (A_p / a_1) ** 2 + A_r / C_d ** 2 * (A_r / a_2) ** 2)
+    fmu, vr = slave(6, {"beta_e1": 6.9e10, "beta_e2": 6.9e10}, tolerance=1e-5)
+    p_0, V_0 = fmu.getReal([vr["p_0"], vr["V_0"]])
+    assert fmu.getReal([vr["f"], vr["p_1"]]) == [0.0, p_0]
+    w, Z = 0.5 * W_N, 0.05
+    z, zdot, f = drive(fmu, vr, Z, w, 2, 200)
+    ideal = C * np.abs(zdot) * zdot + (p_0 - p_0 * (V_0 / (V_0 + A_r * z)) ** 1.4) * A_r
+    assert np.max(np.abs(f - ideal)) < 0.01 * np.max(np.abs(ideal))
+    fmu.terminate()
+    fmu.freeInstance()
+
+
+def test_energy_per_cycle_falls_with_bulk_modulus_at_high_frequency():
+    # Fig. 4.8 trend (omega/omega_n = 5): loop area of f over z for beta_e, beta_e/16.
+    energy = []
+    for div in [1.0, 16.0]:
+        fmu, vr = slave(5, {"beta_e1": 6.9e8 / div, "beta_e2": 6.9e8 / div})
+        z, _, f = drive(fmu, vr, 0.05, 5 * W_N, 2, 200)
+        energy.append(float(np.sum(0.5 * (f + np.roll(f, -1)) * (np.roll(z, -1) - z))))
+        fmu.terminate()
+        fmu.freeInstance()
+    assert 0 < energy[1] < energy[0], energy
+
+
+def test_higher_order_gas_collapse_fails_naming_the_cause_and_rolls_back(capsys):
+    fmu, vr = slave(5, {"V_a": 2e-5, "beta_e1": 6.9e12, "beta_e2": 6.9e12})
+    h, t = 1e-3, 0.0
+    state = fmu.getFMUState()
+    good = fmu.getReal([vr["f"]])
     with pytest.raises(Exception):
-        simulate(harmonic(0.01, 5.0, n=10), model)
-    assert f"damper_model = {model} (higher-order) is not available in this build" in capsys.readouterr().out
+        while t < 2.0:
+            fmu.freeFMUState(state)
+            state, good = fmu.getFMUState(), fmu.getReal([vr["f"]])
+            fmu.setReal([vr["z"], vr["zdot"]], [-0.5 * t, -0.5])
+            fmu.setRealInputDerivatives([vr["z"]], [1], [-0.5])
+            fmu.doStep(t, h)
+            t += h
+    out = capsys.readouterr().out
+    assert "gas volume collapsed" in out and "V_3" in out and f"step from t = {t:g}"[:16] in out, out[-500:]
+    fmu.setFMUState(state)
+    assert fmu.getReal([vr["f"]]) == good
+    fmu.setReal([vr["zdot"]], [0.0])
+    fmu.setRealInputDerivatives([vr["z"]], [1], [0.0])
+    fmu.doStep(t, h)
+    fmu.freeFMUState(state)
+    fmu.terminate()
+    fmu.freeInstance()
 
 
 def test_bad_input_and_parameters_fail_naming_the_cause(capsys):
@@ -192,6 +280,8 @@ def test_failed_step_rolls_back_with_set_fmu_state():
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
     fmu.setInteger([vr["damper_model"]], [1])
+    for k, v in START31.items():
+        fmu.setReal([vr[k]], [v])
     fmu.exitInitializationMode()
     fmu.setReal([vr["z"], vr["zdot"]], [0.03, 0.2])
     fmu.doStep(0.0, 0.01)
