@@ -12,21 +12,27 @@
 //! - [`Simulation`] steps a list of components with their input sources and a recorder;
 //!   [`run_single`] is the one-FMU run behind `cosim run`. Coupling several FMUs
 //!   (connections, Jacobi / Gauss-Seidel, extrapolation) builds on the same pieces.
+//! - [`System`] ([`system`]) is a coupled system read from JSON and validated;
+//!   [`System::run`] ([`coupled`]) co-simulates it with fresh instances each time.
 //! - [`logger`] captures each instance's FMU messages, so that a failure is reported with
 //!   the failing component's log.
 
+pub mod coupled;
 pub mod input;
 pub mod logger;
 pub mod model;
 pub mod recorder;
 pub mod run;
 pub mod slave;
+pub mod system;
 
+pub use coupled::{RunOptions, Stats};
 pub use input::InputTable;
 pub use model::{Kind, ModelInfo, Variable};
 pub use recorder::Recorder;
 pub use run::{Component, RunConfig, Simulation, run_single};
 pub use slave::{Fmu, FmuState, Slave};
+pub use system::{System, SystemFile};
 
 use fmi::fmi2::binding as b;
 

@@ -1,11 +1,11 @@
 //! `cosim`: run and inspect FMI 2.0 Co-Simulation FMUs. A thin shell over the library.
 
 use std::io::{BufWriter, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use cosim::{Fmu, RunConfig, run_single};
+use cosim::{Fmu, RunConfig, RunOptions, System, run_single};
 
 #[derive(Parser)]
 #[command(version, about = "Co-simulation master for FMI 2.0 Co-Simulation FMUs")]
@@ -22,13 +22,15 @@ struct Cli {
 enum Command {
     /// List the variables of an FMU.
     Info { fmu: PathBuf },
-    /// Simulate one FMU and write the chosen variables as CSV.
+    /// Simulate a system (SYSTEM.json, see docs/system-format.md) or one FMU (X.fmu) and
+    /// write the chosen variables as CSV.
     Run {
         fmu: PathBuf,
         /// Instance name (default: the model identifier); CSV columns are <instance>.<name>.
         #[arg(long)]
         instance: Option<String>,
-        /// Set a parameter (or input start value) before initialization: name=value.
+        /// Set a parameter (or input start value) before initialization: name=value
+        /// (inst.name=value for a system).
         #[arg(long = "set", value_name = "VAR=VALUE")]
         set: Vec<String>,
         #[arg(long)]
@@ -49,13 +51,141 @@ enum Command {
         /// Comma-separated variables to record (default: all outputs).
         #[arg(long, value_delimiter = ',')]
         record: Option<Vec<String>>,
-        /// Output CSV (default: stdout).
+        /// Output CSV (default: the system's recording.csv, else stdout).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Recording interval, a multiple of the step (default: every step).
         #[arg(long)]
         interval: Option<f64>,
     },
+    /// Run a system and the monolithic reference of the same components; print the
+    /// largest difference of every recorded variable.
+    Compare {
+        system: PathBuf,
+        #[arg(long)]
+        stop: Option<f64>,
+        #[arg(long)]
+        step: Option<f64>,
+    },
+}
+
+fn split_set(set: &[String]) -> Result<Vec<(String, String)>, String> {
+    set.iter()
+        .map(|s| {
+            s.split_once('=')
+                .map(|(k, v)| (k.trim().to_owned(), v.trim().to_owned()))
+                .ok_or_else(|| format!("--set {s}: expected VAR=VALUE"))
+        })
+        .collect()
+}
+
+fn open_out(out: Option<&PathBuf>) -> Result<Box<dyn Write>, String> {
+    Ok(match out {
+        Some(p) => Box::new(BufWriter::new(
+            std::fs::File::create(p).map_err(|e| format!("{}: {e}", p.display()))?,
+        )),
+        None => Box::new(BufWriter::new(std::io::stdout().lock())),
+    })
+}
+
+/// `cosim run SYSTEM.json`: the rows recorded up to a failure are written in any case.
+fn run_system(path: &Path, opts: &RunOptions, out: Option<PathBuf>) -> Result<(), String> {
+    let sys = System::load(path).map_err(|e| e.to_string())?;
+    let out = out.or_else(|| sys.file.recording.csv.as_ref().map(|c| sys.base.join(c)));
+    let (rec, result) = sys.run(opts);
+    if let Some(rec) = rec {
+        let mut w = open_out(out.as_ref())?;
+        rec.write_csv(&mut w)
+            .map_err(|e| format!("write CSV: {e}"))?;
+    }
+    result.map(|_| ()).map_err(|e| e.to_string())
+}
+
+#[cfg(feature = "monolithic")]
+fn compare(path: &Path, opts: &RunOptions) -> Result<(), String> {
+    use suspension::monolithic::{RefComponent, RefConnection, simulate};
+    let sys = System::load(path).map_err(|e| e.to_string())?;
+    let (rec, result) = sys.run(opts);
+    result.map_err(|e| e.to_string())?;
+    let rec = rec.expect("a successful run has a recorder");
+    let f = &sys.file;
+    let comps: Vec<RefComponent> = f
+        .components
+        .iter()
+        .zip(&sys.fmus)
+        .map(|(c, fmu)| RefComponent {
+            name: c.name.clone(),
+            model: fmu.info.model_identifier.clone(),
+            parameters: c
+                .parameters
+                .iter()
+                .filter_map(|(k, v)| {
+                    let var = fmu.info.variable(k)?;
+                    let text = v.text();
+                    let x = text.parse::<f64>().ok().or_else(|| {
+                        let items = fmu.info.enumerations.get(var.declared_type.as_ref()?)?;
+                        items
+                            .iter()
+                            .find(|(n, _)| *n == text)
+                            .map(|(_, v)| *v as f64)
+                    });
+                    x.or(match text.as_str() {
+                        "true" => Some(1.0),
+                        "false" => Some(0.0),
+                        _ => None,
+                    })
+                    .map(|x| (k.clone(), x))
+                })
+                .collect(),
+        })
+        .collect();
+    let pair = |s: &str| {
+        let (a, b) = cosim::system::split_name(s).expect("validated");
+        (a.to_owned(), b.to_owned())
+    };
+    let mut conns = Vec::new();
+    for c in &f.connections {
+        for (i, s) in c.sources().into_iter().enumerate() {
+            conns.push(RefConnection {
+                from: pair(s),
+                to: pair(&c.to),
+                factor: c.factor,
+                offset: if i == 0 { c.offset } else { 0.0 },
+            });
+        }
+    }
+    let record: Vec<(String, String)> = rec.headers()[1..].iter().map(|h| pair(h)).collect();
+    let e = &f.experiment;
+    let stop = opts.stop.unwrap_or(e.stop);
+    let dt = (rec.row(1)[0] - rec.row(0)[0]).max(1e-12);
+    let reference = simulate(
+        &comps,
+        &conns,
+        e.start,
+        stop,
+        dt,
+        e.tolerance.unwrap_or(1e-8),
+        &record,
+    )?;
+    println!("variable,max_abs_difference,max_abs_reference");
+    for (j, h) in rec.headers()[1..].iter().enumerate() {
+        let (mut err, mut scale) = (0.0f64, 0.0f64);
+        for (k, &t) in reference.time.iter().enumerate() {
+            let i = (0..rec.rows()).find(|&i| (rec.row(i)[0] - t).abs() <= 1e-9 * (1.0 + t.abs()));
+            if let Some(i) = i {
+                let r = reference.values[k][j];
+                err = err.max((rec.row(i)[j + 1] - r).abs());
+                scale = scale.max(r.abs());
+            }
+        }
+        println!("{h},{err:e},{scale:e}");
+    }
+    Ok(())
+}
+
+#[cfg(not(feature = "monolithic"))]
+fn compare(_: &Path, _: &RunOptions) -> Result<(), String> {
+    Err("cosim was built without the monolithic reference: cargo build -p cosim --features monolithic".into())
 }
 
 fn info(path: &PathBuf) -> Result<(), cosim::Error> {
@@ -116,15 +246,21 @@ fn main() -> ExitCode {
             out,
             interval,
         } => {
-            let mut pairs = Vec::new();
-            for s in &set {
-                match s.split_once('=') {
-                    Some((k, v)) => pairs.push((k.trim().to_owned(), v.trim().to_owned())),
-                    None => {
-                        eprintln!("error: --set {s}: expected VAR=VALUE");
-                        return ExitCode::from(2);
-                    }
+            let pairs = match split_set(&set) {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
                 }
+            };
+            if fmu.extension().is_some_and(|e| e == "json") {
+                let opts = RunOptions {
+                    set: pairs,
+                    stop,
+                    step,
+                    logging: cli.verbose,
+                };
+                return finish(run_system(&fmu, &opts, out));
             }
             let cfg = RunConfig {
                 fmu,
@@ -152,8 +288,27 @@ fn main() -> ExitCode {
             };
             run_single(&cfg, &mut w).map(|_| ())
         }
+        Command::Compare { system, stop, step } => {
+            let opts = RunOptions {
+                stop,
+                step,
+                logging: cli.verbose,
+                ..RunOptions::default()
+            };
+            return finish(compare(&system, &opts));
+        }
     };
     match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn finish(r: Result<(), String>) -> ExitCode {
+    match r {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");

@@ -48,6 +48,10 @@ pub struct Variable {
     pub start: Option<String>,
     pub declared_type: Option<String>,
     pub description: Option<String>,
+    /// For an output: the variables (indices into [`ModelInfo::variables`]) it depends on
+    /// directly, from `ModelStructure/Outputs`; `None` when the FMU does not say, which
+    /// FMI 2.0 defines as "depends on every input".
+    pub dependencies: Option<Vec<usize>>,
 }
 
 /// The facts about one FMU that the master uses.
@@ -82,7 +86,7 @@ impl ModelInfo {
             .co_simulation
             .as_ref()
             .ok_or("the FMU does not support FMI 2.0 Co-Simulation")?;
-        let (extras, enumerations) = scan(xml)?;
+        let (extras, enumerations, outputs) = scan(xml)?;
         let vars = &md.model_variables.variables;
         if extras.len() != vars.len() {
             return Err(format!(
@@ -91,7 +95,7 @@ impl ModelInfo {
                 extras.len()
             ));
         }
-        let variables = vars
+        let mut variables: Vec<Variable> = vars
             .iter()
             .zip(extras)
             .map(|(v, x)| Variable {
@@ -110,8 +114,25 @@ impl ModelInfo {
                 start: x.start,
                 declared_type: x.declared_type,
                 description: v.description.clone(),
+                dependencies: None,
             })
             .collect();
+        for (index, deps) in outputs {
+            let n = variables.len();
+            let bad = |i: usize| format!("modelDescription.xml: Outputs: no variable index {i}");
+            let deps = match deps {
+                Some(d) => Some(
+                    d.into_iter()
+                        .map(|i| (1..=n).contains(&i).then(|| i - 1).ok_or_else(|| bad(i)))
+                        .collect::<Result<Vec<_>, _>>()?,
+                ),
+                None => None,
+            };
+            variables
+                .get_mut(index.wrapping_sub(1))
+                .ok_or_else(|| bad(index))?
+                .dependencies = deps;
+        }
         let de = md.default_experiment.as_ref();
         Ok(ModelInfo {
             model_name: md.model_name.clone(),
@@ -161,8 +182,20 @@ fn attr(e: &BytesStart, key: &str) -> Result<Option<String>, String> {
 }
 
 /// The attributes of each ScalarVariable's type element, and the enumeration items.
+/// Also the `Unknown`s of `ModelStructure/Outputs`: (1-based index, dependencies if given).
 #[allow(clippy::type_complexity)]
-fn scan(xml: &str) -> Result<(Vec<Extra>, HashMap<String, Vec<(String, i32)>>), String> {
+fn scan(
+    xml: &str,
+) -> Result<
+    (
+        Vec<Extra>,
+        HashMap<String, Vec<(String, i32)>>,
+        Vec<(usize, Option<Vec<usize>>)>,
+    ),
+    String,
+> {
+    let mut outputs = Vec::new();
+    let mut in_outputs = false;
     let mut reader = quick_xml::Reader::from_str(xml);
     let mut extras = Vec::new();
     let mut enums: HashMap<String, Vec<(String, i32)>> = HashMap::new();
@@ -179,6 +212,7 @@ fn scan(xml: &str) -> Result<(Vec<Extra>, HashMap<String, Vec<(String, i32)>>), 
                 match e.local_name().as_ref() {
                     "ScalarVariable" => in_var = false,
                     "SimpleType" => simple_type = None,
+                    "Outputs" => in_outputs = false,
                     _ => {}
                 }
                 continue;
@@ -192,6 +226,19 @@ fn scan(xml: &str) -> Result<(Vec<Extra>, HashMap<String, Vec<(String, i32)>>), 
                 in_var = !empty;
             }
             "SimpleType" if !empty => simple_type = attr(e, "name")?,
+            "Outputs" => in_outputs = !empty,
+            "Unknown" if in_outputs => {
+                let bad = || "modelDescription.xml: Outputs: bad Unknown index".to_owned();
+                let index = attr(e, "index")?.and_then(|i| i.trim().parse().ok());
+                let deps = attr(e, "dependencies")?
+                    .map(|d| {
+                        d.split_whitespace()
+                            .map(|x| x.parse::<usize>().map_err(|_| bad()))
+                            .collect::<Result<Vec<_>, _>>()
+                    })
+                    .transpose()?;
+                outputs.push((index.ok_or_else(bad)?, deps));
+            }
             "Item" => {
                 if let Some(t) = &simple_type {
                     let name = attr(e, "name")?.unwrap_or_default();
@@ -213,5 +260,5 @@ fn scan(xml: &str) -> Result<(Vec<Extra>, HashMap<String, Vec<(String, i32)>>), 
             _ => {}
         }
     }
-    Ok((extras, enums))
+    Ok((extras, enums, outputs))
 }

@@ -106,11 +106,7 @@ fn info_lists_every_variable_of_the_model_description() {
 
 #[test]
 fn harmonic_road_is_x1_sin_2_pi_f_t() {
-    let (h, rows) = run(cfg(&[
-        ("road", "2"),
-        ("X_1", "0.02"),
-        ("f_exc", "2.5"),
-    ]));
+    let (h, rows) = run(cfg(&[("road", "2"), ("X_1", "0.02"), ("f_exc", "2.5")]));
     assert_eq!(h[0], "time");
     assert_eq!(rows.len(), 101);
     let (x, v) = (col(&h, "tire.x_r"), col(&h, "tire.xdot_r"));

@@ -1,0 +1,32 @@
+//! The quarter car over the bump (`examples/quarter_car_bump.json`: QuarterCarBody +
+//! TunableDamper + TireRoad, 2 s simulated, 0.1 ms step, 8 variables recorded every step,
+//! Gauss-Seidel with first-order extrapolation). Target: at most 50 ms per run, with
+//! instantiation and initialization included (the model descriptions are read once).
+//!
+//! `cargo bench -p cosim --bench quarter_car -- --warm-up-time 1 --measurement-time 5`
+//! (needs the FMUs of `cargo xtask fmus`).
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use cosim::{RunOptions, System};
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn bench(c: &mut Criterion) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../examples/quarter_car_bump.json");
+    let sys = System::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let opts = RunOptions::default();
+    let mut g = c.benchmark_group("system");
+    g.sample_size(20).measurement_time(Duration::from_secs(5));
+    g.bench_function("quarter_car_bump_2s_0.1ms", |b| {
+        b.iter(|| {
+            let (rec, res) = sys.run(&opts);
+            res.unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(rec.unwrap().rows(), 20001);
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

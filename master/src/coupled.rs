@@ -1,0 +1,640 @@
+//! Running a [`System`]: coupled co-simulation of several FMUs.
+//!
+//! Every run instantiates its own slaves, so one `System` serves many runs (studies).
+//! Per communication step `[t, t + h]` (base step `h`; a component with step multiple
+//! `m` steps `[t, t + m h]` at every `m`-th point):
+//! - **Jacobi**: all active components get their inputs from the outputs known at `t`,
+//!   then all step.
+//! - **Gauss-Seidel**: components step one after another in the system's order; a
+//!   component whose source has already stepped uses the source's new outputs.
+//! - **Extrapolation order 0** holds each source output constant over the step (the
+//!   newest value known). **Order 1** extends the line through the source's last two
+//!   communication points (so it interpolates a source that has already stepped): an FMU
+//!   with `canInterpolateInputs` gets the value at `t` and the slope through
+//!   `fmi2SetRealInputDerivatives`; any other gets the line's mean over the step, the
+//!   value at `t + H/2`, as a constant (second order for the integral of the input).
+//! - **Algebraic loops** (inputs on a cycle of direct feedthrough) are solved at each
+//!   communication point, after the steps, by relaxed fixed-point iteration or Newton's
+//!   method with a forward-difference Jacobian; failure to converge within the iteration
+//!   limit stops the run with an error naming the loop.
+//!
+//! Recording happens at communication points before the step from them; the inputs
+//! recorded are the values the component was last given.
+
+use crate::model::{Causality, Kind};
+use crate::system::{Algorithm, LoopMethod, split_name};
+use crate::{Error, Recorder, Slave, System};
+
+/// What may change from one run of a system to the next.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// `("inst.var", value text)`: start values set after the file's parameters.
+    pub set: Vec<(String, String)>,
+    pub stop: Option<f64>,
+    pub step: Option<f64>,
+    /// `loggingOn` at instantiation.
+    pub logging: bool,
+}
+
+/// How the run went besides the recorded rows.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Stats {
+    pub steps: usize,
+    /// Total algebraic-loop iterations and the largest number at one point.
+    pub loop_iterations: usize,
+    pub max_loop_iterations: usize,
+}
+
+struct RLink {
+    /// Index of the connection in the system file.
+    conn: usize,
+    dst: usize,
+    slot: usize,
+    terms: Vec<(usize, usize)>,
+    factor: f64,
+    offset: f64,
+}
+
+struct DLink {
+    dst: usize,
+    slot: usize,
+    boolean: bool,
+    src: (usize, usize),
+}
+
+#[derive(Default)]
+struct Buffers {
+    y_vrs: Vec<u32>,
+    y: Vec<f64>,
+    y_prev: Vec<f64>,
+    u_vrs: Vec<u32>,
+    u: Vec<f64>,
+    du: Vec<f64>,
+    orders: Vec<i32>,
+    yi_vrs: Vec<u32>,
+    yi: Vec<i32>,
+    yb_vrs: Vec<u32>,
+    yb: Vec<i32>,
+    ui_vrs: Vec<u32>,
+    ui: Vec<i32>,
+    ub_vrs: Vec<u32>,
+    ub: Vec<bool>,
+}
+
+struct Node {
+    slave: Slave,
+    mult: usize,
+    interpolate: bool,
+    /// Time of `b.y` and the step from `b.y_prev` to it (0: no slope yet).
+    t_y: f64,
+    h_y: f64,
+    b: Buffers,
+}
+
+fn push_slot(vrs: &mut Vec<u32>, vr: u32) -> usize {
+    vrs.iter().position(|&v| v == vr).unwrap_or_else(|| {
+        vrs.push(vr);
+        vrs.len() - 1
+    })
+}
+
+struct Engine<'a> {
+    sys: &'a System,
+    nodes: Vec<Node>,
+    rlinks: Vec<RLink>,
+    dlinks: Vec<DLink>,
+    /// Per node, its rlinks (indices).
+    inputs_of: Vec<Vec<usize>>,
+    order1: bool,
+    stats: Stats,
+}
+
+impl Engine<'_> {
+    #[inline]
+    fn source(&self, (s, j): (usize, usize), tau: f64) -> (f64, f64) {
+        let n = &self.nodes[s];
+        if self.order1 && n.h_y > 0.0 {
+            let slope = (n.b.y[j] - n.b.y_prev[j]) / n.h_y;
+            (n.b.y[j] + slope * (tau - n.t_y), slope)
+        } else {
+            (n.b.y[j], 0.0)
+        }
+    }
+
+    /// Set the inputs of node `d` for the step `[t, t + h]` (`h = 0`: values only).
+    #[inline]
+    fn set_inputs(&mut self, d: usize, t: f64, h: f64) -> Result<(), Error> {
+        let mut u = std::mem::take(&mut self.nodes[d].b.u);
+        let mut du = std::mem::take(&mut self.nodes[d].b.du);
+        for &k in &self.inputs_of[d] {
+            let l = &self.rlinks[k];
+            let (mut v, mut s) = (0.0, 0.0);
+            for &term in &l.terms {
+                let (a, b) = self.source(term, t);
+                v += a;
+                s += b;
+            }
+            u[l.slot] = l.factor * v + l.offset;
+            du[l.slot] = l.factor * s;
+        }
+        let n = &mut self.nodes[d];
+        let res = if u.is_empty() {
+            Ok(crate::Status::Ok)
+        } else if n.interpolate && h > 0.0 {
+            n.slave.set_real(&n.b.u_vrs, &u).and_then(|_| {
+                n.slave
+                    .set_real_input_derivatives(&n.b.u_vrs, &n.b.orders, &du)
+            })
+        } else if self.order1 && h > 0.0 {
+            for (x, d) in u.iter_mut().zip(&du) {
+                *x += 0.5 * h * d;
+            }
+            n.slave.set_real(&n.b.u_vrs, &u)
+        } else {
+            n.slave.set_real(&n.b.u_vrs, &u)
+        };
+        n.b.u = u;
+        n.b.du = du;
+        res?;
+        if !self.dlinks.is_empty() {
+            self.set_discrete(d)?;
+        }
+        Ok(())
+    }
+
+    fn set_discrete(&mut self, d: usize) -> Result<(), Error> {
+        for l in self.dlinks.iter().filter(|l| l.dst == d) {
+            let src = &self.nodes[l.src.0].b;
+            let (x, dst) = if l.boolean {
+                (src.yb[l.src.1], &mut self.nodes[d].b)
+            } else {
+                (src.yi[l.src.1], &mut self.nodes[d].b)
+            };
+            if l.boolean {
+                dst.ub[l.slot] = x != 0;
+            } else {
+                dst.ui[l.slot] = x;
+            }
+        }
+        let n = &mut self.nodes[d];
+        if !n.b.ui_vrs.is_empty() {
+            n.slave.set_integer(&n.b.ui_vrs, &n.b.ui)?;
+        }
+        if !n.b.ub_vrs.is_empty() {
+            n.slave.set_boolean(&n.b.ub_vrs, &n.b.ub)?;
+        }
+        Ok(())
+    }
+
+    /// Read the linked outputs of node `d`; with `shift`, as a new communication point
+    /// at `t` reached by a step `h`.
+    #[inline]
+    fn read_outputs(&mut self, d: usize, shift: Option<(f64, f64)>) -> Result<(), Error> {
+        let n = &mut self.nodes[d];
+        if let Some((t, h)) = shift {
+            std::mem::swap(&mut n.b.y, &mut n.b.y_prev);
+            n.t_y = t;
+            n.h_y = h;
+        }
+        if !n.b.y_vrs.is_empty() {
+            n.slave.get_real(&n.b.y_vrs, &mut n.b.y)?;
+        }
+        if !n.b.yi_vrs.is_empty() {
+            n.slave.get_integer(&n.b.yi_vrs, &mut n.b.yi)?;
+        }
+        if !n.b.yb_vrs.is_empty() {
+            n.slave.get_boolean(&n.b.yb_vrs, &mut n.b.yb)?;
+        }
+        Ok(())
+    }
+
+    /// The loop links' values from the current outputs (order 0): `g(x)`.
+    fn loop_targets(&mut self, links: &[usize], x: &[f64], g: &mut [f64]) -> Result<(), Error> {
+        for (&k, &v) in links.iter().zip(x) {
+            let l = &self.rlinks[k];
+            let n = &mut self.nodes[l.dst];
+            n.b.u[l.slot] = v;
+            n.slave.set_real(&n.b.u_vrs[l.slot..=l.slot], &[v])?;
+        }
+        for d in 0..self.nodes.len() {
+            if links
+                .iter()
+                .any(|&k| self.rlinks[k].terms.iter().any(|t| t.0 == d))
+            {
+                self.read_outputs(d, None)?;
+            }
+        }
+        for (gi, &k) in g.iter_mut().zip(links) {
+            let l = &self.rlinks[k];
+            let s: f64 = l.terms.iter().map(|&(s, j)| self.nodes[s].b.y[j]).sum();
+            *gi = l.factor * s + l.offset;
+        }
+        Ok(())
+    }
+
+    /// Solve the algebraic loops at time `t`.
+    fn solve_loops(&mut self, t: f64, links: &[usize]) -> Result<(), Error> {
+        let spec = &self.sys.file.experiment.algebraic_loops;
+        let n = links.len();
+        let mut x: Vec<f64> = links
+            .iter()
+            .map(|&k| self.nodes[self.rlinks[k].dst].b.u[self.rlinks[k].slot])
+            .collect();
+        let (mut g, mut gp) = (vec![0.0; n], vec![0.0; n]);
+        let mut jac = vec![0.0; n * n];
+        let mut worst = f64::INFINITY;
+        for it in 1..=spec.max_iterations as usize {
+            self.loop_targets(links, &x, &mut g)?;
+            let r: Vec<f64> = g.iter().zip(&x).map(|(g, x)| g - x).collect();
+            worst = r
+                .iter()
+                .zip(&x)
+                .map(|(r, x)| r.abs() / (1.0 + x.abs()))
+                .fold(0.0, f64::max);
+            if !worst.is_finite() {
+                break;
+            }
+            if worst <= spec.tolerance {
+                self.stats.loop_iterations += it;
+                self.stats.max_loop_iterations = self.stats.max_loop_iterations.max(it);
+                return Ok(());
+            }
+            match spec.method {
+                LoopMethod::Newton => {
+                    // J = I - dg/dx by forward differences; solve J dx = r.
+                    for j in 0..n {
+                        let dx = 1e-7 * (1.0 + x[j].abs());
+                        let mut xp = x.clone();
+                        xp[j] += dx;
+                        self.loop_targets(links, &xp, &mut gp)?;
+                        for i in 0..n {
+                            jac[i * n + j] = (i == j) as i32 as f64 - (gp[i] - g[i]) / dx;
+                        }
+                    }
+                    let step = solve_dense(&mut jac, r.clone(), n)
+                        .ok_or_else(|| self.loop_error(t, links, "singular Jacobian".into()))?;
+                    x.iter_mut().zip(step).for_each(|(x, s)| *x += s);
+                }
+                _ => {
+                    let w = spec.relaxation;
+                    x.iter_mut().zip(&r).for_each(|(x, r)| *x += w * r);
+                }
+            }
+        }
+        Err(self.loop_error(
+            t,
+            links,
+            format!(
+                "no convergence after {} iterations (largest relative residual {worst:e}, \
+                 tolerance {:e})",
+                spec.max_iterations, spec.tolerance
+            ),
+        ))
+    }
+
+    fn loop_error(&self, t: f64, links: &[usize], msg: String) -> Error {
+        let names: Vec<String> = links
+            .iter()
+            .map(|&k| self.sys.file.connections[self.rlinks[k].conn].to.clone())
+            .collect();
+        Error::new(
+            "system",
+            "algebraic loop",
+            format!("inputs {}: {msg}", names.join(", ")),
+        )
+        .at(t)
+    }
+}
+
+/// Gaussian elimination with partial pivoting; `None` if singular.
+fn solve_dense(a: &mut [f64], mut b: Vec<f64>, n: usize) -> Option<Vec<f64>> {
+    for c in 0..n {
+        let p = (c..n).max_by(|&i, &j| a[i * n + c].abs().total_cmp(&a[j * n + c].abs()))?;
+        if a[p * n + c].abs() < 1e-300 {
+            return None;
+        }
+        for k in 0..n {
+            a.swap(c * n + k, p * n + k);
+        }
+        b.swap(c, p);
+        for i in c + 1..n {
+            let f = a[i * n + c] / a[c * n + c];
+            for k in c..n {
+                a[i * n + k] -= f * a[c * n + k];
+            }
+            b[i] -= f * b[c];
+        }
+    }
+    for c in (0..n).rev() {
+        let s: f64 = (c + 1..n).map(|k| a[c * n + k] * b[k]).sum();
+        b[c] = (b[c] - s) / a[c * n + c];
+    }
+    Some(b)
+}
+
+impl System {
+    /// Run once with fresh instances. The recorder (if it could be made) holds every row
+    /// recorded, also when the run failed: write it whatever the result.
+    pub fn run(&self, opts: &RunOptions) -> (Option<Recorder>, Result<Stats, Error>) {
+        let mut engine = match self.engine(opts) {
+            Ok(e) => e,
+            Err(e) => return (None, Err(e)),
+        };
+        let record = |e: &Engine| -> Result<Recorder, Error> {
+            let names = match &self.file.recording.variables {
+                Some(v) => v.clone(),
+                None => self
+                    .file
+                    .components
+                    .iter()
+                    .zip(&self.fmus)
+                    .flat_map(|(c, f)| {
+                        f.info
+                            .outputs()
+                            .map(move |v| format!("{}.{}", c.name, v.name))
+                    })
+                    .collect(),
+            };
+            let mut per: Vec<Vec<String>> = vec![Vec::new(); e.nodes.len()];
+            for n in &names {
+                let (inst, var) = split_name(n).expect("validated");
+                per[self.file.index(inst).expect("validated")].push(var.to_owned());
+            }
+            let pairs: Vec<(&Slave, Vec<String>)> =
+                e.nodes.iter().map(|n| &n.slave).zip(per).collect();
+            Recorder::new(&pairs)
+        };
+        let mut recorder = match record(&engine) {
+            Ok(r) => r,
+            Err(e) => return (None, Err(e)),
+        };
+        let result = self.simulate(&mut engine, &mut recorder, opts);
+        (Some(recorder), result.map(|()| engine.stats))
+    }
+
+    fn engine(&self, opts: &RunOptions) -> Result<Engine<'_>, Error> {
+        let exp = &self.file.experiment;
+        let mut sets: Vec<Vec<(String, String)>> = self
+            .file
+            .components
+            .iter()
+            .map(|c| {
+                c.parameters
+                    .iter()
+                    .map(|(k, v)| (k.clone(), v.text()))
+                    .collect()
+            })
+            .collect();
+        for (name, value) in &opts.set {
+            let bad = |m: String| Error::new("system", "--set", format!("{name}: {m}"));
+            let (inst, var) = split_name(name).ok_or_else(|| bad("expected inst.var".into()))?;
+            let c = self
+                .file
+                .index(inst)
+                .ok_or_else(|| bad(format!("unknown component \"{inst}\"")))?;
+            if self.fmus[c].info.variable(var).is_none() {
+                return Err(bad(format!("{inst} has no variable named \"{var}\"")));
+            }
+            sets[c].push((var.to_owned(), value.clone()));
+        }
+        let order1 = exp.extrapolation == 1;
+        let mut nodes = Vec::new();
+        for ((c, fmu), set) in self.file.components.iter().zip(&self.fmus).zip(sets) {
+            let mut slave = fmu.instantiate(&c.name, opts.logging)?;
+            for (k, v) in &set {
+                slave.set_by_name(k, v).map_err(|e| e.at(exp.start))?;
+            }
+            nodes.push(Node {
+                slave,
+                mult: c.step_multiple as usize,
+                interpolate: order1 && fmu.info.can_interpolate_inputs,
+                t_y: exp.start,
+                h_y: 0.0,
+                b: Buffers::default(),
+            });
+        }
+        let (mut rlinks, mut dlinks) = (Vec::new(), Vec::new());
+        let mut inputs_of = vec![Vec::new(); nodes.len()];
+        for (conn, l) in self.links.iter().enumerate() {
+            let d = l.to.component;
+            let to_vr = self.fmus[d].info.variables[l.to.variable].vr;
+            let src_vr =
+                |p: crate::system::Port| self.fmus[p.component].info.variables[p.variable].vr;
+            match l.kind {
+                Kind::Real => {
+                    let b = &mut nodes[d].b;
+                    let slot = push_slot(&mut b.u_vrs, to_vr);
+                    let terms = l
+                        .from
+                        .iter()
+                        .map(|&p| {
+                            (
+                                p.component,
+                                push_slot(&mut nodes[p.component].b.y_vrs, src_vr(p)),
+                            )
+                        })
+                        .collect();
+                    inputs_of[d].push(rlinks.len());
+                    rlinks.push(RLink {
+                        conn,
+                        dst: d,
+                        slot,
+                        terms,
+                        factor: l.factor,
+                        offset: l.offset,
+                    });
+                }
+                Kind::Boolean => {
+                    let p = l.from[0];
+                    let j = push_slot(&mut nodes[p.component].b.yb_vrs, src_vr(p));
+                    let slot = push_slot(&mut nodes[d].b.ub_vrs, to_vr);
+                    dlinks.push(DLink {
+                        dst: d,
+                        slot,
+                        boolean: true,
+                        src: (p.component, j),
+                    });
+                }
+                _ => {
+                    let p = l.from[0];
+                    let j = push_slot(&mut nodes[p.component].b.yi_vrs, src_vr(p));
+                    let slot = push_slot(&mut nodes[d].b.ui_vrs, to_vr);
+                    dlinks.push(DLink {
+                        dst: d,
+                        slot,
+                        boolean: false,
+                        src: (p.component, j),
+                    });
+                }
+            }
+        }
+        for n in &mut nodes {
+            let b = &mut n.b;
+            b.y = vec![0.0; b.y_vrs.len()];
+            b.y_prev = b.y.clone();
+            b.u = vec![0.0; b.u_vrs.len()];
+            b.du = b.u.clone();
+            b.orders = vec![1; b.u_vrs.len()];
+            b.yi = vec![0; b.yi_vrs.len()];
+            b.yb = vec![0; b.yb_vrs.len()];
+            b.ui = vec![0; b.ui_vrs.len()];
+            b.ub = vec![false; b.ub_vrs.len()];
+        }
+        // Input start values of the FMU are the loop's first guess.
+        for (d, n) in nodes.iter_mut().enumerate() {
+            for &k in &inputs_of[d] {
+                let l: &RLink = &rlinks[k];
+                let info = &self.fmus[d].info;
+                let vr = n.b.u_vrs[l.slot];
+                if let Some(v) = info
+                    .variables
+                    .iter()
+                    .find(|v| v.vr == vr && v.causality == Causality::Input && v.kind == Kind::Real)
+                {
+                    n.b.u[l.slot] = v
+                        .start
+                        .as_deref()
+                        .and_then(|s| s.parse().ok())
+                        .unwrap_or(0.0);
+                }
+            }
+        }
+        Ok(Engine {
+            sys: self,
+            nodes,
+            rlinks,
+            dlinks,
+            inputs_of,
+            order1,
+            stats: Stats::default(),
+        })
+    }
+
+    fn simulate(&self, e: &mut Engine, rec: &mut Recorder, opts: &RunOptions) -> Result<(), Error> {
+        let exp = &self.file.experiment;
+        let t0 = exp.start;
+        let stop = opts.stop.unwrap_or(exp.stop);
+        let h = opts.step.unwrap_or(exp.step);
+        if !(stop.is_finite() && stop > t0) {
+            return Err(Error::new(
+                "system",
+                "--stop",
+                format!("{stop}: must exceed start {t0}"),
+            ));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Error::new(
+                "system",
+                "--step",
+                format!("{h}: must be positive"),
+            ));
+        }
+        let r = &self.file.recording;
+        let every = match (r.interval, r.decimation) {
+            (Some(dt), _) => {
+                let k = (dt / h).round();
+                if !(k >= 1.0 && (k * h - dt).abs() <= 1e-9 * dt) {
+                    return Err(Error::new(
+                        "system",
+                        "recording",
+                        format!("interval = {dt}: must be a positive multiple of the step {h}"),
+                    ));
+                }
+                k as usize
+            }
+            (None, Some(k)) => k as usize,
+            (None, None) => 1,
+        };
+        let loop_links: Vec<usize> = self
+            .loop_links
+            .iter()
+            .filter_map(|&k| e.rlinks.iter().position(|l| l.conn == k))
+            .collect();
+        let n = e.nodes.len();
+        // Initialization: propagate outputs to inputs once per component (enough for any
+        // acyclic chain of feedthrough), then solve the loops.
+        for node in &mut e.nodes {
+            node.slave
+                .setup_experiment(exp.tolerance, t0, Some(stop))
+                .map_err(|x| x.at(t0))?;
+            node.slave
+                .enter_initialization_mode()
+                .map_err(|x| x.at(t0))?;
+        }
+        for _ in 0..n {
+            for d in 0..n {
+                e.read_outputs(d, None).map_err(|x| x.at(t0))?;
+            }
+            for d in 0..n {
+                e.set_inputs(d, t0, 0.0).map_err(|x| x.at(t0))?;
+            }
+        }
+        if !loop_links.is_empty() {
+            e.solve_loops(t0, &loop_links)?;
+        }
+        for d in 0..n {
+            e.nodes[d]
+                .slave
+                .exit_initialization_mode()
+                .map_err(|x| x.at(t0))?;
+            e.read_outputs(d, None).map_err(|x| x.at(t0))?;
+            let b = &mut e.nodes[d].b;
+            b.y_prev.clone_from(&b.y);
+        }
+        if !loop_links.is_empty() {
+            e.solve_loops(t0, &loop_links)?;
+        }
+        let steps = ((stop - t0) / h - 1e-9).ceil().max(1.0) as usize;
+        rec.reserve(steps / every + 2);
+        let time = |i: usize| if i >= steps { stop } else { t0 + i as f64 * h };
+        let order: Vec<usize> = match exp.algorithm {
+            Algorithm::Jacobi => (0..n).collect(),
+            Algorithm::GaussSeidel => self.order.clone(),
+        };
+        for i in 0..steps {
+            let t = time(i);
+            if i % every == 0 {
+                rec.record(t, e.nodes.iter().map(|n| &n.slave))?;
+            }
+            let span = |m: usize| time(i + m) - t;
+            match exp.algorithm {
+                Algorithm::Jacobi => {
+                    for &d in &order {
+                        let m = e.nodes[d].mult;
+                        if i % m == 0 {
+                            e.set_inputs(d, t, span(m)).map_err(|x| x.at(t))?;
+                        }
+                    }
+                    for &d in &order {
+                        let m = e.nodes[d].mult;
+                        if i % m == 0 {
+                            e.nodes[d].slave.do_step(t, span(m)).map_err(|x| x.at(t))?;
+                            e.read_outputs(d, Some((time(i + m), span(m))))
+                                .map_err(|x| x.at(t))?;
+                        }
+                    }
+                }
+                Algorithm::GaussSeidel => {
+                    for &d in &order {
+                        let m = e.nodes[d].mult;
+                        if i % m == 0 {
+                            e.set_inputs(d, t, span(m)).map_err(|x| x.at(t))?;
+                            e.nodes[d].slave.do_step(t, span(m)).map_err(|x| x.at(t))?;
+                            e.read_outputs(d, Some((time(i + m), span(m))))
+                                .map_err(|x| x.at(t))?;
+                        }
+                    }
+                }
+            }
+            if !loop_links.is_empty() {
+                e.solve_loops(time(i + 1), &loop_links)?;
+            }
+            e.stats.steps += 1;
+        }
+        rec.record(stop, e.nodes.iter().map(|n| &n.slave))?;
+        for node in &mut e.nodes {
+            node.slave.terminate().map_err(|x| x.at(stop))?;
+        }
+        Ok(())
+    }
+}
