@@ -43,6 +43,8 @@ pub struct Stats {
     /// Total algebraic-loop iterations and the largest number at one point.
     pub loop_iterations: usize,
     pub max_loop_iterations: usize,
+    /// Total repeated steps of iterative coupling.
+    pub coupling_iterations: usize,
 }
 
 struct RLink {
@@ -67,6 +69,8 @@ struct Buffers {
     y_vrs: Vec<u32>,
     y: Vec<f64>,
     y_prev: Vec<f64>,
+    /// Outputs of the previous coupling iteration.
+    y_iter: Vec<f64>,
     u_vrs: Vec<u32>,
     u: Vec<f64>,
     du: Vec<f64>,
@@ -107,6 +111,58 @@ struct Engine<'a> {
     inputs_of: Vec<Vec<usize>>,
     order1: bool,
     stats: Stats,
+    states: Vec<Option<crate::FmuState>>,
+}
+
+impl Engine<'_> {
+    /// Repeat the Jacobi step `[t, t + h]` from the saved states, with the inputs
+    /// interpolated between the sources' outputs at `t` and `t + h`, until the linked
+    /// outputs agree with those of the previous iteration.
+    fn iterate_step(
+        &mut self,
+        t: f64,
+        h: f64,
+        spec: &crate::system::CouplingSpec,
+    ) -> Result<(), Error> {
+        let order1 = std::mem::replace(&mut self.order1, true);
+        let mut change = f64::INFINITY;
+        for _ in 0..spec.max_iterations {
+            for n in &mut self.nodes {
+                n.b.y_iter.clone_from(&n.b.y);
+            }
+            for d in 0..self.nodes.len() {
+                let s = self.states[d].expect("saved");
+                self.nodes[d].slave.set_state(s)?;
+                self.set_inputs(d, t, h)?;
+            }
+            for d in 0..self.nodes.len() {
+                self.nodes[d].slave.do_step(t, h)?;
+                self.read_outputs(d, None)?;
+            }
+            self.stats.coupling_iterations += 1;
+            change = self
+                .nodes
+                .iter()
+                .flat_map(|n| n.b.y.iter().zip(&n.b.y_iter))
+                .map(|(a, b)| (a - b).abs() / (1.0 + a.abs()))
+                .fold(0.0, f64::max);
+            if change <= spec.tolerance {
+                self.order1 = order1;
+                return Ok(());
+            }
+        }
+        self.order1 = order1;
+        Err(Error::new(
+            "system",
+            "iterative coupling",
+            format!(
+                "no convergence after {} iterations (largest relative change {change:e}, \
+                 tolerance {:e})",
+                spec.max_iterations, spec.tolerance
+            ),
+        )
+        .at(t))
+    }
 }
 
 impl Engine<'_> {
@@ -472,6 +528,7 @@ impl System {
             let b = &mut n.b;
             b.y = vec![0.0; b.y_vrs.len()];
             b.y_prev = b.y.clone();
+            b.y_iter = b.y.clone();
             b.u = vec![0.0; b.u_vrs.len()];
             b.du = b.u.clone();
             b.orders = vec![1; b.u_vrs.len()];
@@ -507,6 +564,7 @@ impl System {
             inputs_of,
             order1,
             stats: Stats::default(),
+            states: vec![None; self.fmus.len()],
         })
     }
 
@@ -599,6 +657,16 @@ impl System {
             let span = |m: usize| time(i + m) - t;
             match exp.algorithm {
                 Algorithm::Jacobi => {
+                    if exp.coupling.is_some() {
+                        for d in 0..n {
+                            let node = &mut e.nodes[d];
+                            match e.states[d] {
+                                Some(s) => node.slave.update_state(s).map(|_| ()),
+                                None => node.slave.get_state().map(|s| e.states[d] = Some(s)),
+                            }
+                            .map_err(|x| x.at(t))?;
+                        }
+                    }
                     for &d in &order {
                         let m = e.nodes[d].mult;
                         if i % m == 0 {
@@ -625,6 +693,9 @@ impl System {
                         }
                     }
                 }
+            }
+            if let Some(spec) = &exp.coupling {
+                e.iterate_step(t, span(1), spec).map_err(|x| x.at(t))?;
             }
             if !loop_links.is_empty() {
                 e.solve_loops(time(i + 1), &loop_links)?;

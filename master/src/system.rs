@@ -176,6 +176,29 @@ pub struct ExperimentSpec {
     pub tolerance: Option<f64>,
     #[serde(default)]
     pub algebraic_loops: LoopSpec,
+    /// Iterative (strong) coupling with rollback (Jacobi, single rate, FMUs that can get
+    /// and set their state).
+    #[serde(default)]
+    pub coupling: Option<CouplingSpec>,
+}
+
+/// Each step is repeated from the saved states with the inputs interpolated between the
+/// sources' outputs at both ends of the step, until no linked output changes by more than
+/// `tolerance * (1 + |value|)`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CouplingSpec {
+    #[serde(default = "coupling_tol")]
+    pub tolerance: f64,
+    #[serde(default = "coupling_iter")]
+    pub max_iterations: u32,
+}
+
+fn coupling_tol() -> f64 {
+    1e-8
+}
+fn coupling_iter() -> u32 {
+    20
 }
 
 #[derive(Debug, Clone, Default, Deserialize)]
@@ -367,6 +390,32 @@ impl SystemFile {
                 "must be at least 1",
             ));
         }
+        if let Some(c) = &e.coupling {
+            let q = "$.experiment.coupling";
+            if !(c.tolerance.is_finite() && c.tolerance > 0.0) {
+                return Err(invalid(&format!("{q}.tolerance"), "must be positive"));
+            }
+            if c.max_iterations == 0 {
+                return Err(invalid(
+                    &format!("{q}.max_iterations"),
+                    "must be at least 1",
+                ));
+            }
+            if e.algorithm != Algorithm::Jacobi {
+                return Err(invalid(q, "iterative coupling needs algorithm \"jacobi\""));
+            }
+            if let Some((i, _)) = self
+                .components
+                .iter()
+                .enumerate()
+                .find(|(_, c)| c.step_multiple != 1)
+            {
+                return Err(invalid(
+                    &format!("$.components[{i}].step_multiple"),
+                    "iterative coupling needs a single rate (step_multiple 1)",
+                ));
+            }
+        }
         let r = &self.recording;
         if let Some(vars) = &r.variables {
             for (i, v) in vars.iter().enumerate() {
@@ -489,6 +538,12 @@ impl System {
                         format!("{} ({}) has no variable named \"{k}\"", c.name, c.fmu),
                     ));
                 }
+            }
+            if file.experiment.coupling.is_some() && !fmu.info.can_get_and_set_fmu_state {
+                return Err(invalid(
+                    &format!("$.components[{i}].fmu"),
+                    format!("{}: iterative coupling needs canGetAndSetFMUstate", c.fmu),
+                ));
             }
             fmus.push(fmu);
         }

@@ -73,6 +73,10 @@ fn quarter_car_reference() -> f64 {
 }
 
 fn quarter_car(extrapolation: u8) -> System {
+    quarter_car_with(extrapolation, "")
+}
+
+fn quarter_car_with(extrapolation: u8, extra: &str) -> System {
     load_str(&format!(
         r#"{{ "components": [
           {{ "name": "body", "fmu": "QuarterCarBody", "parameters": {{ "c_s": 1000 }} }},
@@ -81,7 +85,7 @@ fn quarter_car(extrapolation: u8) -> System {
         "connections": [
           {{ "from": "body.x_u", "to": "tire.x_u" }}, {{ "from": "body.xdot_u", "to": "tire.xdot_u" }},
           {{ "from": "tire.f", "to": "body.f_t" }} ],
-        "experiment": {{ "stop": 1, "step": 1e-3, "extrapolation": {extrapolation} }},
+        "experiment": {{ "stop": 1, "step": 1e-3, "extrapolation": {extrapolation}{extra} }},
         "recording": {{ "variables": [ "body.x_s" ] }} }}"#
     ))
     .unwrap()
@@ -345,4 +349,34 @@ fn schema_lists_exactly_the_fields_the_parser_accepts() {
         SystemFile::parse(&std::fs::read_to_string(root().join("examples").join(f)).unwrap())
             .unwrap();
     }
+}
+
+#[test]
+fn iterative_coupling_with_rollback_removes_most_of_the_coupling_error() {
+    let reference = quarter_car_reference();
+    let err = |sys: &System| {
+        let (rec, res) = sys.run(&RunOptions {
+            step: Some(2e-3),
+            ..Default::default()
+        });
+        let stats = res.unwrap_or_else(|e| panic!("{e}"));
+        (
+            (col(&rec.unwrap(), "body.x_s").last().unwrap() - reference).abs(),
+            stats,
+        )
+    };
+    let (plain, _) = err(&quarter_car(1));
+    let strong = quarter_car_with(1, r#", "coupling": { "tolerance": 1e-10 }"#);
+    let (iterated, stats) = err(&strong);
+    assert!(stats.coupling_iterations >= 500, "{stats:?}");
+    assert!(iterated < plain / 5.0, "{iterated} vs {plain}");
+    let once = quarter_car_with(
+        1,
+        r#", "coupling": { "tolerance": 1e-14, "max_iterations": 1 }"#,
+    );
+    let e = once.run(&RunOptions::default()).1.unwrap_err().to_string();
+    assert!(
+        e.contains("iterative coupling") && e.contains("no convergence"),
+        "{e}"
+    );
 }
