@@ -328,6 +328,7 @@ fn schema_lists_exactly_the_fields_the_parser_accepts() {
         [
             "algebraic_loops",
             "algorithm",
+            "coupling",
             "extrapolation",
             "order",
             "start",
@@ -336,6 +337,7 @@ fn schema_lists_exactly_the_fields_the_parser_accepts() {
             "tolerance"
         ]
     );
+    assert_eq!(props(&defs["coupling"]), ["max_iterations", "tolerance"]);
     assert_eq!(
         props(&defs["loops"]),
         ["max_iterations", "method", "relaxation", "tolerance"]
