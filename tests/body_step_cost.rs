@@ -89,7 +89,7 @@ fn ns_per_model_step<M: Model>(inputs: &[&str], value: f64, rate: f64) -> f64 {
     let mut step = || {
         let mut ctx = Context::new(t, H, 1e-6, &du, &mut log);
         m.do_step(black_box(&mut ctx)).unwrap();
-        m.update_outputs(t + H);
+        m.update_outputs(t + H).unwrap();
         t += H;
     };
     ns_per_physics_step(&mut step)

@@ -34,6 +34,10 @@ pub struct RunOptions {
     pub step: Option<f64>,
     /// `loggingOn` at instantiation.
     pub logging: bool,
+    /// `instance.variable` names to record instead of the file's `recording.variables`.
+    pub record: Option<Vec<String>>,
+    /// Record every `k`-th communication point instead of the file's interval/decimation.
+    pub decimation: Option<usize>,
 }
 
 /// How the run went besides the recorded rows.
@@ -397,7 +401,11 @@ impl System {
             Err(e) => return (None, Err(e)),
         };
         let record = |e: &Engine| -> Result<Recorder, Error> {
-            let names = match &self.file.recording.variables {
+            let names = match opts
+                .record
+                .as_ref()
+                .or(self.file.recording.variables.as_ref())
+            {
                 Some(v) => v.clone(),
                 None => self
                     .file
@@ -413,8 +421,13 @@ impl System {
             };
             let mut per: Vec<Vec<String>> = vec![Vec::new(); e.nodes.len()];
             for n in &names {
-                let (inst, var) = split_name(n).expect("validated");
-                per[self.file.index(inst).expect("validated")].push(var.to_owned());
+                let bad = |m: &str| Error::new("system", "record", format!("{n}: {m}"));
+                let (inst, var) = split_name(n).ok_or_else(|| bad("expected inst.var"))?;
+                let c = self
+                    .file
+                    .index(inst)
+                    .ok_or_else(|| bad("unknown component"))?;
+                per[c].push(var.to_owned());
             }
             let pairs: Vec<(&Slave, Vec<String>)> =
                 e.nodes.iter().map(|n| &n.slave).zip(per).collect();
@@ -588,8 +601,9 @@ impl System {
             ));
         }
         let r = &self.file.recording;
-        let every = match (r.interval, r.decimation) {
-            (Some(dt), _) => {
+        let every = match (opts.decimation, r.interval, r.decimation) {
+            (Some(k), _, _) => k.max(1),
+            (None, Some(dt), _) => {
                 let k = (dt / h).round();
                 if !(k >= 1.0 && (k * h - dt).abs() <= 1e-9 * dt) {
                     return Err(Error::new(
@@ -600,8 +614,8 @@ impl System {
                 }
                 k as usize
             }
-            (None, Some(k)) => k as usize,
-            (None, None) => 1,
+            (None, None, Some(k)) => k as usize,
+            (None, None, None) => 1,
         };
         let loop_links: Vec<usize> = self
             .loop_links

@@ -14,6 +14,9 @@
 //!   (connections, Jacobi / Gauss-Seidel, extrapolation) builds on the same pieces.
 //! - [`System`] ([`system`]) is a coupled system read from JSON and validated;
 //!   [`System::run`] ([`coupled`]) co-simulates it with fresh instances each time.
+//! - [`Study`] ([`study`]) runs many simulations of a system in parallel (frequency
+//!   sweeps, shock sweeps, parameter grids) and reduces each to numbers; [`plot`] draws
+//!   them as PNG.
 //! - [`logger`] captures each instance's FMU messages, so that a failure is reported with
 //!   the failing component's log.
 
@@ -21,9 +24,11 @@ pub mod coupled;
 pub mod input;
 pub mod logger;
 pub mod model;
+pub mod plot;
 pub mod recorder;
 pub mod run;
 pub mod slave;
+pub mod study;
 pub mod system;
 
 pub use coupled::{RunOptions, Stats};
@@ -32,6 +37,7 @@ pub use model::{Kind, ModelInfo, Variable};
 pub use recorder::Recorder;
 pub use run::{Component, RunConfig, Simulation, run_single};
 pub use slave::{Fmu, FmuState, Slave};
+pub use study::{Study, StudyResult};
 pub use system::{System, SystemFile};
 
 use fmi::fmi2::binding as b;

@@ -58,10 +58,24 @@ enum Command {
         #[arg(long)]
         interval: Option<f64>,
     },
+    /// Run a study (STUDY.json, see docs/study-format.md): many runs of one system in
+    /// parallel, reduced to a results CSV and PNG plots; prints the results table.
+    Study {
+        study: PathBuf,
+        /// Worker threads (default: one per core).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// No progress bar.
+        #[arg(short, long)]
+        quiet: bool,
+    },
     /// Run a system and the monolithic reference of the same components; print the
     /// largest difference of every recorded variable.
     Compare {
         system: PathBuf,
+        /// Set a parameter of both: inst.var=value.
+        #[arg(long = "set", value_name = "INST.VAR=VALUE")]
+        set: Vec<String>,
         #[arg(long)]
         stop: Option<f64>,
         #[arg(long)]
@@ -101,6 +115,72 @@ fn run_system(path: &Path, opts: &RunOptions, out: Option<PathBuf>) -> Result<()
     result.map(|_| ()).map_err(|e| e.to_string())
 }
 
+/// `cosim study STUDY.json`: results of failed runs are written (with their error) too.
+fn run_study(path: &Path, threads: Option<usize>, quiet: bool) -> Result<(), String> {
+    let study = cosim::Study::load(path).map_err(|e| e.to_string())?;
+    let result = study.run(threads, quiet).map_err(|e| e.to_string())?;
+    let files = study.write(&result).map_err(|e| e.to_string());
+    // The results table, aligned, on stdout.
+    let mut head: Vec<String> = result.parameter_columns.clone();
+    head.extend(result.number_columns.iter().cloned());
+    let rows: Vec<Vec<String>> = result
+        .runs
+        .iter()
+        .map(|r| {
+            let mut c = r.values.clone();
+            c.extend(r.numbers.iter().map(|x| {
+                if x.is_finite() {
+                    format!("{x:.5}")
+                } else {
+                    "failed".into()
+                }
+            }));
+            c
+        })
+        .collect();
+    let width: Vec<usize> = (0..head.len())
+        .map(|j| {
+            rows.iter()
+                .map(|r| r[j].len())
+                .chain([head[j].len()])
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let line = |cells: &[String]| {
+        cells
+            .iter()
+            .zip(&width)
+            .map(|(c, w)| format!("{c:>w$}"))
+            .collect::<Vec<_>>()
+            .join("  ")
+    };
+    if let Some(t) = &study.file.title {
+        println!("{t}");
+    }
+    println!("{}", line(&head));
+    for r in &rows {
+        println!("{}", line(r));
+    }
+    for r in &result.runs {
+        if let Some(e) = &r.error {
+            eprintln!("run {} failed: {e}", result.label(r));
+        }
+    }
+    for f in files? {
+        println!("wrote {}", f.display());
+    }
+    match result.failures() {
+        0 => Ok(()),
+        n => Err(format!("{n} of {} runs failed", result.runs.len())),
+    }
+}
+
+/// Relative tolerance of the monolithic reference of `cosim compare`: its global error is
+/// 10-100 times this (docs/coupling.md), far below the coupling errors it measures.
+#[cfg(feature = "monolithic")]
+const REFERENCE_RTOL: f64 = 1e-10;
+
 #[cfg(feature = "monolithic")]
 fn compare(path: &Path, opts: &RunOptions) -> Result<(), String> {
     use suspension::monolithic::{RefComponent, RefConnection, simulate};
@@ -119,9 +199,13 @@ fn compare(path: &Path, opts: &RunOptions) -> Result<(), String> {
             parameters: c
                 .parameters
                 .iter()
-                .filter_map(|(k, v)| {
-                    let var = fmu.info.variable(k)?;
-                    let text = v.text();
+                .map(|(k, v)| (k.clone(), v.text()))
+                .chain(opts.set.iter().filter_map(|(name, v)| {
+                    let (inst, var) = cosim::system::split_name(name)?;
+                    (inst == c.name).then(|| (var.to_owned(), v.clone()))
+                }))
+                .filter_map(|(k, text)| {
+                    let var = fmu.info.variable(&k)?;
                     let x = text.parse::<f64>().ok().or_else(|| {
                         let items = fmu.info.enumerations.get(var.declared_type.as_ref()?)?;
                         items
@@ -134,7 +218,7 @@ fn compare(path: &Path, opts: &RunOptions) -> Result<(), String> {
                         "false" => Some(0.0),
                         _ => None,
                     })
-                    .map(|x| (k.clone(), x))
+                    .map(|x| (k, x))
                 })
                 .collect(),
         })
@@ -158,25 +242,28 @@ fn compare(path: &Path, opts: &RunOptions) -> Result<(), String> {
     let e = &f.experiment;
     let stop = opts.stop.unwrap_or(e.stop);
     let dt = (rec.row(1)[0] - rec.row(0)[0]).max(1e-12);
-    let reference = simulate(
-        &comps,
-        &conns,
-        e.start,
-        stop,
-        dt,
-        e.tolerance.unwrap_or(1e-8),
-        &record,
-    )?;
+    let reference = simulate(&comps, &conns, e.start, stop, dt, REFERENCE_RTOL, &record)?;
     println!("variable,max_abs_difference,max_abs_reference");
+    // Pair the rows by time (both are sorted).
+    let mut pairs = Vec::new();
+    let mut i = 0;
+    for (k, &t) in reference.time.iter().enumerate() {
+        while i < rec.rows() && rec.row(i)[0] < t - 1e-9 * (1.0 + t.abs()) {
+            i += 1;
+        }
+        if i < rec.rows() && (rec.row(i)[0] - t).abs() <= 1e-9 * (1.0 + t.abs()) {
+            pairs.push((i, k));
+        }
+    }
+    if pairs.is_empty() {
+        return Err("the reference and the co-simulation share no time points".into());
+    }
     for (j, h) in rec.headers()[1..].iter().enumerate() {
         let (mut err, mut scale) = (0.0f64, 0.0f64);
-        for (k, &t) in reference.time.iter().enumerate() {
-            let i = (0..rec.rows()).find(|&i| (rec.row(i)[0] - t).abs() <= 1e-9 * (1.0 + t.abs()));
-            if let Some(i) = i {
-                let r = reference.values[k][j];
-                err = err.max((rec.row(i)[j + 1] - r).abs());
-                scale = scale.max(r.abs());
-            }
+        for &(i, k) in &pairs {
+            let r = reference.values[j][k];
+            err = err.max((rec.row(i)[j + 1] - r).abs());
+            scale = scale.max(r.abs());
         }
         println!("{h},{err:e},{scale:e}");
     }
@@ -259,6 +346,7 @@ fn main() -> ExitCode {
                     stop,
                     step,
                     logging: cli.verbose,
+                    ..RunOptions::default()
                 };
                 return finish(run_system(&fmu, &opts, out));
             }
@@ -288,8 +376,26 @@ fn main() -> ExitCode {
             };
             run_single(&cfg, &mut w).map(|_| ())
         }
-        Command::Compare { system, stop, step } => {
+        Command::Study {
+            study,
+            threads,
+            quiet,
+        } => return finish(run_study(&study, threads, quiet)),
+        Command::Compare {
+            system,
+            set,
+            stop,
+            step,
+        } => {
+            let set = match split_set(&set) {
+                Ok(p) => p,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
             let opts = RunOptions {
+                set,
                 stop,
                 step,
                 logging: cli.verbose,

@@ -347,7 +347,11 @@ fn schema_lists_exactly_the_fields_the_parser_accepts() {
         ["csv", "decimation", "interval", "variables"]
     );
     // Every example parses.
-    for f in ["quarter_car_bump.json", "sdof_base_excited.json"] {
+    for f in [
+        "quarter_car_bump.json",
+        "sdof_base_excited.json",
+        "sdof_damper.json",
+    ] {
         SystemFile::parse(&std::fs::read_to_string(root().join("examples").join(f)).unwrap())
             .unwrap();
     }

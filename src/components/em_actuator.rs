@@ -350,7 +350,7 @@ mod tests {
         let mut sink = |s: Severity, msg: &str| log.push((s, msg.to_string()));
         let mut ctx = Context::new(0.0, 0.0, 1e-6, &[], &mut sink);
         m.initialize(&mut ctx)?;
-        m.update_outputs(0.0);
+        m.update_outputs(0.0).unwrap();
         Ok((m, log))
     }
 
@@ -371,7 +371,7 @@ mod tests {
                 m.vars_mut().set(r as u32, Value::Real(u + h * d));
             }
         }
-        m.update_outputs(t + h);
+        m.update_outputs(t + h).unwrap();
         Ok(())
     }
 
@@ -422,7 +422,7 @@ mod tests {
         for h in [1e-4, 1e-3, 0.01, 0.1] {
             let (mut m, _) = init(&[("R", big_r), ("L", l), ("K_a", 50.0)]).unwrap();
             m.vars_mut().v_in = volts;
-            m.update_outputs(0.0);
+            m.update_outputs(0.0).unwrap();
             assert_eq!((m.vars().i_a, m.vars().v), (0.0, volts));
             run(&mut m, h, 0.2, &[], |t, m| {
                 let exact = volts / big_r * (1.0 - (-t * big_r / l).exp());
@@ -458,7 +458,7 @@ mod tests {
             signals[0], signals[1], signals[2], signals[3], signals[4], signals[5],
         );
         o.v_in = 99.0; // ignored by the law
-        m.update_outputs(0.0);
+        m.update_outputs(0.0).unwrap();
         let expected: f64 = gains.iter().zip(signals).map(|(k, s)| k * s).sum();
         assert!(
             (m.vars().v - expected).abs() < 1e-15,
@@ -477,7 +477,7 @@ mod tests {
     fn voltage_limit_clips_v_and_the_current() {
         let (mut m, _) = init(&[("R", 2.0), ("L", 0.01), ("v_max", 5.0)]).unwrap();
         m.vars_mut().v_in = -12.0;
-        m.update_outputs(0.0);
+        m.update_outputs(0.0).unwrap();
         assert_eq!((m.vars().v, m.vars().saturated), (-5.0, true));
         run(&mut m, 0.01, 0.2, &[], |t, m| {
             let exact = -2.5 * (1.0 - (-t * 200.0).exp());
@@ -485,7 +485,7 @@ mod tests {
             assert!(m.vars().saturated);
         });
         m.vars_mut().v_in = 4.0;
-        m.update_outputs(0.2);
+        m.update_outputs(0.2).unwrap();
         assert_eq!((m.vars().v, m.vars().saturated), (4.0, false));
     }
 
@@ -530,7 +530,7 @@ mod tests {
         // A shorted coil is a damper: f = (K_a K_e / R) zdot, dissipating f zdot > 0.
         let (mut short, _) = init(&[("R", r), ("L", 0.0), ("K_e", k_e), ("K_a", 80.0)]).unwrap();
         short.vars_mut().zdot = 0.3;
-        short.update_outputs(0.0);
+        short.update_outputs(0.0).unwrap();
         assert!((short.vars().f - 80.0 * k_e / r * 0.3).abs() < 1e-12);
         assert!(short.vars().f * 0.3 > 0.0 && short.vars().P_el == 0.0);
     }
@@ -578,7 +578,7 @@ mod tests {
         let (mut m, _) = init(&[("R", 4.0), ("L", 0.0), ("K_a", 10.0), ("K_e", 2.0)]).unwrap();
         let o = m.vars_mut();
         (o.v_in, o.zdot) = (8.0, 0.5);
-        m.update_outputs(0.0);
+        m.update_outputs(0.0).unwrap();
         assert_eq!((m.vars().i_a, m.vars().f), (2.25, 22.5)); // (8 + 2 * 0.5)/4
         // After a step the outputs are those of the inputs at t + h (ramped v_in).
         step(&mut m, 0.0, 0.1, &[(vr::v_in, 10.0)]).unwrap();
@@ -611,7 +611,7 @@ mod tests {
         let (mut m, _) = init(&[("control_mode", 2.0), ("k_1", 1e300), ("k_4", -1e300)]).unwrap();
         let o = m.vars_mut();
         (o.x, o.z) = (1e300, 1e300);
-        m.update_outputs(0.0);
+        m.update_outputs(0.0).unwrap();
         assert!(m.vars().i_a.is_finite() && m.vars().v.is_finite());
         let err = step(&mut m, 0.0, 0.01, &[]).unwrap_err().0;
         assert!(err.starts_with("v (start of step)"), "{err}");
@@ -757,7 +757,7 @@ mod tests {
             m.vars_mut().x = (t * 7.0).sin() * 1e-3;
             let mut ctx = Context::new(t, h, 1e-6, &slopes, &mut sink);
             m.do_step(&mut ctx).unwrap();
-            m.update_outputs(t + h);
+            m.update_outputs(t + h).unwrap();
         }
         let per = (cpu_ns() - start) / n as f64;
         println!(

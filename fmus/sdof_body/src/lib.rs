@@ -1,3 +1,3 @@
 //! The SdofBody FMU: see `suspension::components::SdofBody`.
-#![allow(non_snake_case)] // the library is named after the FMI model identifier
+#![allow(non_snake_case)] // the crate (library) name is the FMI model identifier
 suspension::export_fmi2!(suspension::components::SdofBody);

@@ -1,2 +1,3 @@
 //! The TunableDamper FMU: see `suspension::components::TunableDamper`.
+#![allow(non_snake_case)] // the crate (library) name is the FMI model identifier
 suspension::export_fmi2!(suspension::components::TunableDamper);

@@ -84,7 +84,7 @@ pub(crate) mod test_support {
         let mut log = |_: crate::model::Severity, _: &str| {};
         let mut ctx = Context::new(0.0, 0.0, 1e-6, &[], &mut log);
         m.initialize(&mut ctx).map_err(|e| e.0)?;
-        m.update_outputs(0.0);
+        m.update_outputs(0.0).unwrap();
         Ok(())
     }
 
@@ -100,7 +100,7 @@ pub(crate) mod test_support {
                 set(m, k as u32, u + h * d);
             }
         }
-        m.update_outputs(t + h);
+        m.update_outputs(t + h).unwrap();
         Ok(())
     }
 

@@ -205,7 +205,7 @@ mod tests {
         set(&mut m, vr::x_1, -0.01);
         set(&mut m, vr::xdot_1, -0.2);
         set(&mut m, vr::xddot_1, 1.5);
-        m.update_outputs(0.0);
+        m.update_outputs(0.0).unwrap();
         assert_relative_eq!(get(&m, vr::xddot), -72.0 / 65.0, max_relative = 1e-14);
         assert_relative_eq!(get(&m, vr::zddot), -72.0 / 65.0 - 1.5, max_relative = 1e-14);
         assert_eq!((get(&m, vr::z), get(&m, vr::zdot)), (0.01, 0.2));
@@ -307,7 +307,7 @@ mod tests {
         step(&mut m, 0.0, 0.01, &du).unwrap();
         let bytes = postcard::to_stdvec(&m).unwrap();
         let mut copy: SdofBody = postcard::from_bytes(&bytes).unwrap();
-        copy.update_outputs(0.01);
+        copy.update_outputs(0.01).unwrap();
         for k in 1..20 {
             step(&mut m, k as f64 * 0.01, 0.01, &du).unwrap();
             step(&mut copy, k as f64 * 0.01, 0.01, &du).unwrap();

@@ -39,10 +39,16 @@ fn build(root: &Path) -> Result<PathBuf> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut cmd = Command::new(cargo);
     cmd.current_dir(root)
-        .args(["build", "--release", "--quiet"]);
-    for fmu in FMUS {
-        cmd.args(["-p", fmu.package]);
-    }
+        // The whole workspace (not only the FMU crates): one feature resolution for every
+        // crate, so that the master and the FMUs share their compiled dependencies.
+        .args([
+            "build",
+            "--release",
+            "--quiet",
+            "--workspace",
+            "--exclude",
+            "xtask",
+        ]);
     let status = cmd.status().context("running cargo build")?;
     if !status.success() {
         bail!("cargo build of the FMU crates failed");
@@ -105,60 +111,74 @@ fn package(root: &Path, target: &Path, fmu: &FmuEntry) -> Result<PathBuf> {
     Ok(out)
 }
 
-/// The half-round bump of section 5.3.2 (r = 0.1016 m, u_0 = -0.2524 m) under a tire of
-/// Table 5.1 at 10 and 5 m/s, run on `cosim`; prints the peak road velocity and tire force.
+/// The study of Figs. 5.7-5.9: the quarter car of Table 5.1 over the half-round bump at
+/// 10 m/s with the fixed-orifice and the tunable (ideal pressure-limited) damper, run on
+/// `cosim study`; prints the peak sprung-mass displacement and velocity of each next to the
+/// values the thesis states (section 5.3.2).
 fn demo(root: &Path, target: &Path) -> Result<()> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(cargo)
-        .current_dir(root)
-        .args(["build", "--release", "--quiet", "-p", "cosim"])
-        .status()?;
-    if !status.success() {
-        bail!("building cosim failed");
-    }
     let cosim = target.join("release").join("cosim");
-    let fmu = target.join("fmus").join("TireRoad.fmu");
-    let out_dir = root.join("results").join("demo");
-    fs::create_dir_all(&out_dir)?;
-    println!("half-round bump r = 0.1016 m (thesis 5.3.2), point-contact tire k_t = 160000 N/m");
-    for v in [10.0, 5.0] {
-        let csv = out_dir.join(format!("tire_road_bump_{v}ms.csv"));
-        let stop = (0.2524 + 0.1016 + 0.05) / v;
-        let status = Command::new(&cosim)
-            .args(["run", fmu.to_str().unwrap(), "--set", "road=4", "--set"])
-            .arg(format!("v={v}"))
-            .args([
-                "--stop",
-                &format!("{stop}"),
-                "--step",
-                "1e-4",
-                "--record",
-                "x_r,xdot_r,f",
-            ])
-            .args(["--out", csv.to_str().unwrap()])
-            .status()?;
-        if !status.success() {
-            bail!("cosim run failed");
-        }
-        let text = fs::read_to_string(&csv)?;
-        let mut lines = text.lines();
-        let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
-        let col = |name: &str| header.iter().position(|h| h.ends_with(name));
-        let (ix, iv, i_f) = (col(".x_r"), col(".xdot_r"), col(".f"));
-        let (mut x_max, mut v_max, mut f_min) = (0.0f64, 0.0f64, 0.0f64);
-        for l in lines {
-            let row: Vec<f64> = l.split(',').filter_map(|c| c.parse().ok()).collect();
-            let get = |i: Option<usize>| i.and_then(|i| row.get(i)).copied().unwrap_or(0.0);
-            x_max = x_max.max(get(ix));
-            v_max = v_max.max(get(iv).abs());
-            f_min = f_min.min(get(i_f));
-        }
+    let study = root.join("examples/studies/fig5_7_quarter_car_bump.json");
+    let status = Command::new(&cosim)
+        .arg("study")
+        .arg(&study)
+        .arg("--quiet")
+        .status()
+        .context("running cosim")?;
+    if !status.success() {
+        bail!("cosim study {} failed", study.display());
+    }
+    let csv = root.join("results/fig5_7_quarter_car_bump.csv");
+    let text = fs::read_to_string(&csv).with_context(|| csv.display().to_string())?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name);
+    let (Some(im), Some(ix), Some(iv)) = (
+        col("damper.damper_model"),
+        col("peak_x_s"),
+        col("peak_xdot_s"),
+    ) else {
+        bail!("{}: unexpected columns {header:?}", csv.display());
+    };
+    println!();
+    println!("Quarter car over the bump at 10 m/s (Table 5.1, nu = 1):");
+    println!("  damper                   peak x_s (m)  thesis   peak xdot_s (m/s)  thesis");
+    for l in lines {
+        let row: Vec<&str> = l.split(',').collect();
+        let (name, thesis) = match row[im] {
+            "1" => ("fixed orifice", (0.036, 0.88)),
+            "2" => ("tunable, ideal (3.31)", (0.020, 0.36)),
+            other => bail!("unexpected damper_model {other}"),
+        };
+        let x: f64 = row[ix].parse()?;
+        let v: f64 = row[iv].parse()?;
         println!(
-            "  v = {v:4} m/s: peak road elevation {x_max:.4} m, peak road velocity {v_max:.2} m/s, \
-             peak tire compression force {:.0} N  -> {}",
-            -f_min,
-            csv.display()
+            "  {name:<24} {x:>12.4}  {:>6.3}   {v:>17.3}  {:>6.2}",
+            thesis.0, thesis.1
         );
+    }
+    println!("Plots: results/fig5_7_x_s.png, results/fig5_8_xdot_s.png, results/fig5_9_x_u.png");
+    println!("Differences from the thesis are discussed in docs/validation.md.");
+    Ok(())
+}
+
+/// Every study in `examples/studies/`, in name order.
+fn studies(root: &Path, target: &Path) -> Result<()> {
+    let cosim = target.join("release").join("cosim");
+    let mut files: Vec<PathBuf> = fs::read_dir(root.join("examples/studies"))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    files.sort();
+    let mut failed = Vec::new();
+    for f in &files {
+        println!("== {}", f.display());
+        let status = Command::new(&cosim).arg("study").arg(f).status()?;
+        if !status.success() {
+            failed.push(f.display().to_string());
+        }
+    }
+    if !failed.is_empty() {
+        bail!("studies failed: {}", failed.join(", "));
     }
     Ok(())
 }
@@ -175,28 +195,31 @@ fn collect(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
     Ok(())
 }
 
+/// Write the model descriptions, build the workspace and package every FMU: returns the
+/// target directory and the `.fmu` paths.
+fn fmus(root: &Path) -> Result<(PathBuf, Vec<PathBuf>)> {
+    write_descriptions(root)?;
+    let target = build(root)?;
+    let out = FMUS
+        .iter()
+        .map(|fmu| package(root, &target, fmu))
+        .collect::<Result<Vec<_>>>()?;
+    Ok((target, out))
+}
+
 fn main() -> Result<()> {
     let root = root();
     let task = std::env::args().nth(1).unwrap_or_default();
     match task.as_str() {
         "descriptions" => write_descriptions(&root),
         "fmus" => {
-            write_descriptions(&root)?;
-            let target = build(&root)?;
-            for fmu in FMUS {
-                let out = package(&root, &target, fmu)?;
+            for out in fmus(&root)?.1 {
                 println!("{}", out.display());
             }
             Ok(())
         }
-        "demo" => {
-            write_descriptions(&root)?;
-            let target = build(&root)?;
-            for fmu in FMUS {
-                package(&root, &target, fmu)?;
-            }
-            demo(&root, &target)
-        }
-        _ => bail!("usage: cargo xtask fmus | descriptions | demo"),
+        "demo" => demo(&root, &fmus(&root)?.0),
+        "studies" => studies(&root, &fmus(&root)?.0),
+        _ => bail!("usage: cargo xtask fmus | descriptions | demo | studies"),
     }
 }

@@ -1,0 +1,269 @@
+//! PNG plots of study results with `plotters` (bitmap backend, text through `ab_glyph`).
+//!
+//! `ab_glyph` needs a TrueType font: the first found of `$COSIM_FONT`, DejaVu Sans and
+//! Liberation Sans (Debian's `fonts-dejavu-core`, `fonts-liberation`). Without one, a plot
+//! fails with a message that says so; the CSV is written regardless.
+
+use std::path::Path;
+use std::sync::OnceLock;
+
+use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
+use plotters::prelude::*;
+
+use crate::study::{Analysis, PlotSpec, Study, StudyResult};
+
+const FONT_PATHS: &[&str] = &[
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+    "/usr/share/fonts/truetype/freefont/FreeSans.ttf",
+];
+
+const COLORS: [RGBColor; 8] = [
+    RGBColor(0, 0, 0),
+    RGBColor(214, 39, 40),
+    RGBColor(31, 119, 180),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(140, 86, 75),
+    RGBColor(23, 190, 207),
+];
+
+fn font() -> Result<(), String> {
+    static FONT: OnceLock<Result<(), String>> = OnceLock::new();
+    FONT.get_or_init(|| {
+        let env = std::env::var("COSIM_FONT").ok();
+        let path = env
+            .iter()
+            .map(String::as_str)
+            .chain(FONT_PATHS.iter().copied())
+            .find(|p| Path::new(p).is_file())
+            .ok_or_else(|| {
+                "no TrueType font for the plot labels: install fonts-dejavu-core or set COSIM_FONT"
+                    .to_owned()
+            })?;
+        let bytes = std::fs::read(path).map_err(|e| format!("{path}: {e}"))?;
+        // plotters keeps registered fonts for the life of the process.
+        let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+        plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
+            .map_err(|_| format!("{path}: not a usable TrueType font"))
+    })
+    .clone()
+}
+
+/// One line of the plot.
+struct Series {
+    label: String,
+    points: Vec<(f64, f64)>,
+}
+
+fn series(study: &Study, result: &StudyResult, spec: &PlotSpec) -> Result<Vec<Series>, String> {
+    let mut out = Vec::new();
+    if spec.x == "time" {
+        let Analysis::Transient { histories, .. } = &study.file.analysis else {
+            return Err("x = \"time\" needs a transient study with histories".into());
+        };
+        for y in &spec.y {
+            let j = histories
+                .iter()
+                .position(|h| h == y)
+                .ok_or_else(|| format!("{y} is not among the histories"))?;
+            for r in &result.runs {
+                let Some((t, cols)) = &r.histories else {
+                    continue;
+                };
+                let mut label = study.run_label(r);
+                if spec.y.len() > 1 {
+                    label = format!("{y}, {label}");
+                }
+                out.push(Series {
+                    label,
+                    points: t
+                        .iter()
+                        .zip(&cols[j])
+                        .map(|(t, v)| (t * spec.x_scale, v * spec.y_scale))
+                        .collect(),
+                });
+            }
+        }
+        return Ok(out);
+    }
+    let xi = result
+        .parameter_columns
+        .iter()
+        .position(|c| *c == spec.x)
+        .ok_or_else(|| format!("x = \"{}\" is not a parameter column", spec.x))?;
+    for y in &spec.y {
+        let yj = result
+            .number_columns
+            .iter()
+            .position(|c| c == y)
+            .ok_or_else(|| format!("y = \"{y}\" is not a result column"))?;
+        // One series per combination of the other parameters, in input order.
+        let mut keys: Vec<Vec<String>> = Vec::new();
+        for r in &result.runs {
+            let mut k = r.values.clone();
+            k.remove(xi);
+            if !keys.contains(&k) {
+                keys.push(k);
+            }
+        }
+        for k in keys {
+            let mut label_run = None;
+            let mut points = Vec::new();
+            for r in &result.runs {
+                let mut rk = r.values.clone();
+                rk.remove(xi);
+                if rk != k {
+                    continue;
+                }
+                label_run.get_or_insert(r);
+                let x: f64 = r.values[xi]
+                    .parse()
+                    .map_err(|_| format!("{}: \"{}\" is not a number", spec.x, r.values[xi]))?;
+                let v = r.numbers[yj];
+                if v.is_finite() {
+                    points.push((x * spec.x_scale, v * spec.y_scale));
+                }
+            }
+            let mut label = label_run.map(|r| study.run_label(r)).unwrap_or_default();
+            // The x axis's own grid entry is not part of the series label.
+            if let Some(a) = study.file.grid.iter().find(|a| a.parameter == spec.x) {
+                let cut = format!("{}=", a.parameter);
+                label = label
+                    .split(", ")
+                    .filter(|p| !p.starts_with(&cut))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+            }
+            if spec.y.len() > 1 || label.is_empty() {
+                label = if label.is_empty() {
+                    y.clone()
+                } else {
+                    format!("{y}, {label}")
+                };
+            }
+            out.push(Series { label, points });
+        }
+    }
+    Ok(out)
+}
+
+/// Draw `spec` of `result` to the PNG `path`.
+pub fn plot(
+    study: &Study,
+    result: &StudyResult,
+    spec: &PlotSpec,
+    path: &Path,
+) -> Result<(), String> {
+    font()?;
+    let series = series(study, result, spec)?;
+    let pts = series.iter().flat_map(|s| s.points.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for &(x, y) in pts {
+        if (spec.log_x && x <= 0.0) || (spec.log_y && y <= 0.0) {
+            continue;
+        }
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if !(x0.is_finite() && y0.is_finite()) {
+        return Err("nothing to plot (every run failed?)".into());
+    }
+    if x1 <= x0 {
+        x1 = x0 + 1.0;
+    }
+    if y1 <= y0 {
+        y1 = y0 + 1.0;
+    }
+    if spec.log_y {
+        y0 /= 1.2;
+        y1 *= 1.2;
+    } else {
+        let pad = 0.05 * (y1 - y0);
+        y0 -= pad;
+        y1 += pad;
+    }
+    let root = BitMapBackend::new(path, (960, 640)).into_drawing_area();
+    match (spec.log_x, spec.log_y) {
+        (false, false) => draw(&root, spec, &series, x0..x1, y0..y1),
+        (true, false) => draw(&root, spec, &series, (x0..x1).log_scale(), y0..y1),
+        (false, true) => draw(&root, spec, &series, x0..x1, (y0..y1).log_scale()),
+        (true, true) => draw(
+            &root,
+            spec,
+            &series,
+            (x0..x1).log_scale(),
+            (y0..y1).log_scale(),
+        ),
+    }?;
+    root.present().map_err(|e| e.to_string())
+}
+
+fn draw<X, Y>(
+    root: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    spec: &PlotSpec,
+    series: &[Series],
+    x: X,
+    y: Y,
+) -> Result<(), String>
+where
+    X: AsRangedCoord<Value = f64>,
+    Y: AsRangedCoord<Value = f64>,
+    X::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let mut chart = ChartBuilder::on(root)
+        .caption(&spec.title, ("sans-serif", 22))
+        .margin(16)
+        .x_label_area_size(48)
+        .y_label_area_size(80)
+        .build_cartesian_2d(x, y)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc(spec.x_label.clone().unwrap_or_else(|| spec.x.clone()))
+        .y_desc(spec.y_label.clone().unwrap_or_else(|| spec.y.join(", ")))
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 17))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(e)?;
+    for (i, s) in series.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        let style = ShapeStyle::from(color).stroke_width(2);
+        let pts = s
+            .points
+            .iter()
+            .copied()
+            .filter(|&(x, y)| (!spec.log_x || x > 0.0) && (!spec.log_y || y > 0.0));
+        chart
+            .draw_series(LineSeries::new(pts.clone(), style))
+            .map_err(e)?
+            .label(s.label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+        if s.points.len() <= 60 {
+            chart
+                .draw_series(pts.map(|p| Circle::new(p, 3, color.filled())))
+                .map_err(e)?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()
+        .map_err(e)?;
+    Ok(())
+}

@@ -1,0 +1,273 @@
+//! Studies against independent truths: the analytic transmissibility of a linear SDOF,
+//! thread-count independence, failures kept per run, and `cosim compare` against the
+//! monolithic reference. Needs the FMUs of `cargo xtask fmus` in `target/fmus/`.
+
+use std::f64::consts::PI;
+use std::path::PathBuf;
+use std::process::Command;
+
+use cosim::Study;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// Write `json` as a study file in a fresh directory (system paths are absolute).
+fn study(name: &str, json: &str) -> Study {
+    let dir = std::env::temp_dir().join(format!("cosim-study-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("study.json");
+    std::fs::write(&p, json).unwrap();
+    Study::load(&p).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn system(file: &str) -> String {
+    root().join("examples").join(file).display().to_string()
+}
+
+/// |X/X_1| of m xddot + c zdot + k z = 0, z = x - x_1 (the base-excited SDOF).
+fn transmissibility(m: f64, k: f64, c: f64, f_hz: f64) -> f64 {
+    let w = 2.0 * PI * f_hz;
+    ((k * k + (c * w).powi(2)) / ((k - m * w * w).powi(2) + (c * w).powi(2))).sqrt()
+}
+
+#[test]
+fn frequency_sweep_of_a_linear_isolator_is_the_analytic_transmissibility() {
+    let s = study(
+        "linear",
+        &format!(
+            r#"{{
+  "system": "{}",
+  "analysis": {{
+    "type": "frequency", "parameter": "road.f_exc",
+    "frequencies": {{ "from": 0.4, "to": 5.0, "n": 6, "log": true }},
+    "ratios": [ {{ "name": "T", "of": "body.x", "over": "road.x_r" }} ],
+    "amplitude": "fundamental",
+    "settle": {{ "tolerance": 1e-6 }},
+    "steps_per_period": 400
+  }},
+  "csv": "out.csv",
+  "plots": [ {{ "file": "t.png", "title": "T", "x": "road.f_exc", "y": ["T"],
+               "log_x": true, "log_y": true }} ]
+}}"#,
+            system("sdof_base_excited.json")
+        ),
+    );
+    let r = s.run(Some(2), true).unwrap();
+    assert_eq!(r.failures(), 0);
+    let t = r.column("T").unwrap();
+    for (run, t) in r.runs.iter().zip(t) {
+        let f: f64 = run.values[0].parse().unwrap();
+        let exact = transmissibility(65.0, 4000.0, 200.0, f);
+        assert_eq!(run.settled, Some(true), "{f} Hz did not settle");
+        assert!((t / exact - 1.0).abs() < 1e-3, "{f} Hz: {t} vs {exact}");
+    }
+    let written = s.write(&r).unwrap();
+    let csv = std::fs::read_to_string(&written[0]).unwrap();
+    assert!(
+        csv.starts_with("road.f_exc,T,periods,settled,error\n"),
+        "{csv}"
+    );
+    assert_eq!(csv.lines().count(), 7);
+    let png = std::fs::read(&written[1]).unwrap();
+    assert!(
+        png.starts_with(b"\x89PNG") && png.len() > 10_000,
+        "{} bytes",
+        png.len()
+    );
+}
+
+fn shock_study(name: &str, extra_axis: &str) -> Study {
+    study(
+        name,
+        &format!(
+            r#"{{
+  "system": "{}",
+  "set": {{ "road.road": 3 }},
+  "stop": 1.5, "step": 5e-4,
+  "grid": [ {{ "parameter": "damper.damper_model", "values": [1, 2] }} {extra_axis} ],
+  "analysis": {{ "type": "shock", "parameter": "road.eta", "values": [2, 10, 30],
+    "x": "body.x", "xdot": "body.xdot", "xddot": "body.xddot", "z": "body.z",
+    "x_1": "road.x_r", "xdot_1": "road.xdot_r", "xddot_1": "road.xddot_r" }},
+  "csv": "shock.csv"
+}}"#,
+            system("sdof_damper.json")
+        ),
+    )
+}
+
+fn csv_of(s: &Study, threads: usize) -> Vec<u8> {
+    let r = s.run(Some(threads), true).unwrap();
+    let mut v = Vec::new();
+    r.write_csv(&mut v).unwrap();
+    v
+}
+
+#[test]
+fn study_results_do_not_depend_on_the_number_of_threads() {
+    let s = shock_study("threads", "");
+    let one = csv_of(&s, 1);
+    assert_eq!(one, csv_of(&s, 2));
+    assert_eq!(one, csv_of(&s, 2));
+    // Input order: damper model 1 first, eta ascending.
+    let text = String::from_utf8(one).unwrap();
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(rows.len(), 6);
+    assert!(
+        rows[0].starts_with("1,2,") && rows[5].starts_with("2,30,"),
+        "{text}"
+    );
+}
+
+#[test]
+fn shock_ratios_follow_their_definitions() {
+    let s = shock_study("ratios", "");
+    let r = s.run(None, true).unwrap();
+    let (sdr, rdr) = (r.column("SDR").unwrap(), r.column("RDR").unwrap());
+    for (run, (sdr, rdr)) in r.runs.iter().zip(sdr.iter().zip(&rdr)) {
+        assert!(run.error.is_none());
+        // z = x - x_1 with |x_1| <= X_max: | |z|max - |x|max | <= X_max.
+        assert!((sdr - rdr).abs() <= 1.0 + 1e-9, "{sdr} {rdr}");
+        assert!(*sdr > 0.5 && *sdr < 3.0);
+    }
+    // The thesis: the tunable damper lowers the acceleration ratio at high severity
+    // (Fig. 3.26: fixed orifice largest SAR).
+    let sar = r.column("SAR").unwrap();
+    assert!(
+        sar[5] < sar[2],
+        "SAR at eta = 30: tunable {} fixed {}",
+        sar[5],
+        sar[2]
+    );
+}
+
+#[test]
+fn a_failing_run_is_reported_and_the_others_are_kept() {
+    // body.m = -1 is rejected by the SdofBody FMU at initialization.
+    let s = shock_study("fail", r#", { "parameter": "body.m", "values": [65, -1] }"#);
+    let r = s.run(Some(2), true).unwrap();
+    assert_eq!(r.runs.len(), 12);
+    assert_eq!(r.failures(), 6);
+    for run in &r.runs {
+        let bad = run.values[1] == "-1";
+        assert_eq!(run.error.is_some(), bad, "{:?}", run.values);
+        if bad {
+            let e = run.error.as_ref().unwrap();
+            assert!(e.contains("body"), "{e}");
+            assert!(run.numbers.iter().all(|x| x.is_nan()));
+        } else {
+            assert!(run.numbers.iter().all(|x| x.is_finite()));
+        }
+    }
+    let mut v = Vec::new();
+    r.write_csv(&mut v).unwrap();
+    assert_eq!(String::from_utf8(v).unwrap().lines().count(), 13);
+}
+
+#[test]
+fn malformed_study_files_name_what_is_wrong() {
+    let dir = std::env::temp_dir().join(format!("cosim-study-{}-bad", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let sys = system("sdof_damper.json");
+    let cases = [
+        (
+            r#""grid": [{"parameter": "damper.no_such", "values": [1]}], "analysis": {"type": "transient"}"#,
+            "no variable \"no_such\"",
+        ),
+        (
+            r#""analysis": {"type": "frequency", "parameter": "road.f_exc", "frequencies": [0, 1], "ratios": []}"#,
+            "not positive",
+        ),
+        (r#""analysis": {"type": "sweep"}"#, "analysis"),
+        (
+            r#""analysis": {"type": "transient", "reductions": [{"name": "a", "of": "body.x", "reduce": "peak", "band": 2}]}"#,
+            "band",
+        ),
+    ];
+    for (i, (body, want)) in cases.iter().enumerate() {
+        let p = dir.join(format!("bad{i}.json"));
+        std::fs::write(
+            &p,
+            format!(r#"{{"system": "{sys}", "csv": "x.csv", {body}}}"#),
+        )
+        .unwrap();
+        let e = Study::load(&p)
+            .err()
+            .unwrap_or_else(|| panic!("case {i} accepted"));
+        assert!(e.to_string().contains(want), "case {i}: {e}");
+    }
+}
+
+/// `cosim compare`: the Gauss-Seidel, order-1 co-simulation of the quarter car over the
+/// bump against the monolithic reference; the error falls with the step (second order).
+#[test]
+fn cosim_compare_reports_the_coupling_error() {
+    let err = |h: &str| -> f64 {
+        let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
+            .arg("compare")
+            .arg(root().join("examples/quarter_car_bump.json"))
+            .args(["--stop", "0.5", "--step", h])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8(out.stdout).unwrap();
+        let line = text
+            .lines()
+            .find(|l| l.starts_with("body.x_s,"))
+            .unwrap_or_else(|| panic!("{text}"));
+        let cells: Vec<f64> = line
+            .split(',')
+            .skip(1)
+            .map(|c| c.parse().unwrap())
+            .collect();
+        assert!(cells[1] > 0.02 && cells[1] < 0.03, "peak x_s {}", cells[1]);
+        cells[0]
+    };
+    let (e1, e2) = (err("4e-4"), err("2e-4"));
+    assert!(e1 < 5e-4, "{e1}");
+    assert!(e1 / e2 > 2.8, "errors {e1} {e2}: not second order");
+}
+
+/// Fig. 2.5 (`examples/studies/fig2_5_...json`): SdofBody + EmActuator with absolute
+/// velocity feedback, tau' = 0 and 0.3, against the closed-form transmissibility of the
+/// linear loop, X/X_1 = (c s + k) / (m s^2 + c s + k + K_a k_2 s / (L s + R)) (2.1, 2.7,
+/// 2.15 with k_2 only; the thesis's normalized form is (2.20)).
+#[test]
+fn hybrid_isolator_study_matches_the_closed_form_transmissibility() {
+    use cosim::study::{Analysis, RangeSpec, Values};
+    let mut s = Study::load(root().join("examples/studies/fig2_5_hybrid_velocity_feedback.json"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    if let Analysis::Frequency { frequencies, .. } = &mut s.file.analysis {
+        *frequencies = Values::Range(RangeSpec {
+            from: 0.3,
+            to: 6.0,
+            n: 4,
+            log: true,
+        });
+    }
+    let r = s.run(None, true).unwrap();
+    assert_eq!(r.failures(), 0);
+    let (m, k, c, k_a, res) = (65.0, 4000.0, 305.94117081556707, 100.0, 1.0);
+    for (run, t) in r.runs.iter().zip(r.column("T").unwrap()) {
+        let v: Vec<f64> = run.values.iter().map(|v| v.parse().unwrap()).collect();
+        let (l, k2, f) = (v[0], v[1], v[2]);
+        let w = 2.0 * PI * f;
+        // Complex arithmetic by hand: s = i w.
+        let (fr, fi) = {
+            // K_a k_2 s / (L s + R) = K_a k_2 i w (R - i L w) / (R^2 + L^2 w^2)
+            let d = res * res + l * l * w * w;
+            (k_a * k2 * l * w * w / d, k_a * k2 * w * res / d)
+        };
+        let (nr, ni) = (k, c * w);
+        let (dr, di) = (k - m * w * w + fr, c * w + fi);
+        let exact = ((nr * nr + ni * ni) / (dr * dr + di * di)).sqrt();
+        assert!(
+            (t / exact - 1.0).abs() < 3e-3,
+            "L {l} k_2 {k2} f {f}: {t} vs {exact}"
+        );
+    }
+}

@@ -1,0 +1,216 @@
+"""Cross-tool validation of the example systems (issue 8).
+
+Each coupled example of `examples/` runs three times, with the same FMUs, step and
+algorithm (Jacobi, inputs held constant over the step):
+
+1. the bundled Rust master, `cosim run SYSTEM.json`;
+2. a small independent master written here on FMPy's `FMU2Slave`;
+3. DNV's libcosim (through libcosimpy), whose fixed-step algorithm is Jacobi as well.
+
+The three must agree within 1e-6 of each variable's range. The Python master follows the
+order of the Rust master: record at t, set every input from the outputs known at t, step
+every component, read the outputs. Initialization propagates outputs to inputs once per
+component (enough for any acyclic chain of direct feedthrough) in initialization mode.
+libcosim differs in one documented point: it records its first sample after the first
+step, so the comparison with libcosim starts at t = h.
+"""
+
+import json
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+ROOT = Path(__file__).resolve().parents[2]
+FMU_DIR = ROOT / "target" / "fmus"
+COSIM = ROOT / "target" / "release" / "cosim"
+
+# (example, overrides of component parameters, stop time)
+CASES = [
+    ("quarter_car_bump.json", {"damper.damper_model": 1}, 0.6),
+    ("quarter_car_bump.json", {"damper.damper_model": 2}, 0.6),
+    ("sdof_damper.json", {"damper.damper_model": 1}, 2.0),
+    ("sdof_damper.json", {"damper.damper_model": 2}, 2.0),
+    ("sdof_damper.json", {"damper.damper_model": 3}, 2.0),
+    ("sdof_damper.json", {"damper.damper_model": 4}, 2.0),
+    ("sdof_base_excited.json", {}, 3.0),
+]
+
+
+def jacobi_system(example, overrides, stop, tmp_path):
+    """The example with Jacobi, order-0 extrapolation, `stop`, every step recorded."""
+    sys_ = json.loads((ROOT / "examples" / example).read_text())
+    for name, value in overrides.items():
+        inst, var = name.split(".", 1)
+        comp = next(c for c in sys_["components"] if c["name"] == inst)
+        comp.setdefault("parameters", {})[var] = value
+    sys_["experiment"].update(algorithm="jacobi", extrapolation=0, stop=stop)
+    sys_["experiment"].pop("order", None)
+    rec = sys_["recording"]
+    rec.pop("interval", None)
+    rec.pop("decimation", None)
+    rec["csv"] = "out.csv"
+    path = tmp_path / "system.json"
+    path.write_text(json.dumps(sys_))
+    return sys_, path
+
+
+def run_cosim(path):
+    r = subprocess.run([str(COSIM), "run", str(path)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    data = np.genfromtxt(path.parent / "out.csv", delimiter=",", names=True, deletechars="")
+    return {name: data[name] for name in data.dtype.names}
+
+
+class Component:
+    def __init__(self, spec, tmp_path):
+        fmu = FMU_DIR / f"{spec['fmu']}.fmu"
+        self.md = read_model_description(fmu)
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        unzipped = extract(fmu, unzipdir=tmp_path / spec["name"])
+        self.slave = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=unzipped,
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=spec["name"],
+        )
+        self.slave.instantiate()
+        for name, value in spec.get("parameters", {}).items():
+            self.set(name, value)
+
+    def set(self, name, value):
+        v = self.vars[name]
+        if v.type == "Real":
+            self.slave.setReal([v.valueReference], [float(value)])
+        elif v.type in ("Integer", "Enumeration"):
+            self.slave.setInteger([v.valueReference], [int(value)])
+        elif v.type == "Boolean":
+            self.slave.setBoolean([v.valueReference], [bool(value)])
+
+    def get(self, name):
+        v = self.vars[name]
+        if v.type == "Real":
+            return self.slave.getReal([v.valueReference])[0]
+        if v.type in ("Integer", "Enumeration"):
+            return float(self.slave.getInteger([v.valueReference])[0])
+        return float(self.slave.getBoolean([v.valueReference])[0])
+
+
+def run_fmpy_jacobi(sys_, tmp_path):
+    comps = {c["name"]: Component(c, tmp_path / "fmpy") for c in sys_["components"]}
+    exp = sys_["experiment"]
+    t0, stop, h = exp.get("start", 0.0), exp["stop"], exp["step"]
+    links = [(c["from"].split(".", 1), c["to"].split(".", 1)) for c in sys_["connections"]]
+
+    def propagate():
+        values = [comps[a].get(va) for (a, va), _ in links]
+        for ((_, _), (b, vb)), x in zip(links, values):
+            comps[b].set(vb, x)
+
+    for c in comps.values():
+        c.slave.setupExperiment(startTime=t0, stopTime=stop)
+        c.slave.enterInitializationMode()
+    for _ in comps:
+        propagate()
+    for c in comps.values():
+        c.slave.exitInitializationMode()
+    names = sys_["recording"]["variables"]
+    steps = int(np.ceil((stop - t0) / h - 1e-9))
+    out = {n: [] for n in names}
+    times = []
+    for i in range(steps + 1):
+        t = t0 + i * h if i < steps else stop
+        times.append(t)
+        for n in names:
+            inst, var = n.split(".", 1)
+            out[n].append(comps[inst].get(var))
+        if i == steps:
+            break
+        propagate()
+        for c in comps.values():
+            c.slave.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+    for c in comps.values():
+        c.slave.terminate()
+        c.slave.freeInstance()
+    res = {n: np.array(v) for n, v in out.items()}
+    res["time"] = np.array(times)
+    return res
+
+
+def run_libcosim(sys_):
+    from libcosimpy import CosimConstants
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    log_output_level(CosimLogLevel.WARNING)
+    exp = sys_["experiment"]
+    h_ns = int(round(exp["step"] * 1e9))
+    steps = int(round(exp["stop"] / exp["step"]))
+    ex = CosimExecution.from_step_size(step_size=h_ns)
+    index, vrs = {}, {}
+    for c in sys_["components"]:
+        fmu = FMU_DIR / f"{c['fmu']}.fmu"
+        i = ex.add_local_slave(local_slave=CosimLocalSlave(fmu_path=str(fmu), instance_name=c["name"]))
+        assert i >= 0, f"libcosim could not load {fmu}"
+        index[c["name"]] = i
+        vrs[c["name"]] = {v.name: v for v in read_model_description(fmu).modelVariables}
+        for name, value in c.get("parameters", {}).items():
+            v = vrs[c["name"]][name]
+            if v.type == "Real":
+                assert ex.real_initial_value(i, v.valueReference, float(value))
+            elif v.type in ("Integer", "Enumeration"):
+                assert ex.integer_initial_value(i, v.valueReference, int(value))
+            else:
+                assert ex.boolean_initial_value(i, v.valueReference, bool(value))
+    for conn in sys_["connections"]:
+        (a, va), (b, vb) = conn["from"].split(".", 1), conn["to"].split(".", 1)
+        assert CosimConstants.success == ex.connect_real_variables(
+            index[a], vrs[a][va].valueReference, index[b], vrs[b][vb].valueReference
+        ), conn
+    observer = CosimObserver.create_time_series(buffer_size=steps + 10)
+    assert ex.add_observer(observer)
+    names = sys_["recording"]["variables"]
+    for n in names:
+        inst, var = n.split(".", 1)
+        assert observer.start_time_series(index[inst], vrs[inst][var].valueReference, CosimVariableType.REAL)
+    assert ex.simulate_until(target_time=steps * h_ns)
+    res = {}
+    for n in names:
+        inst, var = n.split(".", 1)
+        times, _, values = observer.time_series_real_samples(
+            index[inst], vrs[inst][var].valueReference, from_step=1, sample_count=steps
+        )
+        res[n] = np.array(values)
+        res["time"] = np.array(times) * 1e-9
+    return res
+
+
+def assert_agree(a, b, names, what, skip_first=0):
+    for n in names:
+        x, y = a[n][skip_first:], b[n]
+        m = min(len(x), len(y))
+        assert m > 10, f"{what}: {n} has {len(x)} and {len(y)} samples"
+        x, y = x[:m], y[:m]
+        scale = max(np.max(np.abs(x)), 1e-12)
+        err = np.max(np.abs(x - y))
+        assert err <= 1e-6 * scale, f"{what}: {n} differs by {err:.3e} (range {scale:.3e})"
+
+
+@pytest.mark.parametrize("example,overrides,stop", CASES, ids=[f"{c[0]}-{c[1]}" for c in CASES])
+def test_rust_master_fmpy_master_and_libcosim_agree(example, overrides, stop, tmp_path):
+    sys_, path = jacobi_system(example, overrides, stop, tmp_path)
+    names = sys_["recording"]["variables"]
+    rust = run_cosim(path)
+    py = run_fmpy_jacobi(sys_, tmp_path)
+    np.testing.assert_allclose(rust["time"], py["time"], rtol=0, atol=1e-12)
+    assert_agree(rust, py, names, "cosim vs FMPy master")
+    lc = run_libcosim(sys_)
+    # libcosim's first observed sample is at t = h (after the first step).
+    np.testing.assert_allclose(lc["time"][:5], rust["time"][1:6], rtol=0, atol=1e-9)
+    assert_agree(rust, lc, names, "cosim vs libcosim", skip_first=1)
