@@ -681,8 +681,12 @@ impl Study {
         let pool = pool
             .build()
             .map_err(|e| Error::new("study", "threads", e.to_string()))?;
+        // One run per work item (`with_max_len(1)`): run costs differ tenfold (a sweep's low
+        // frequencies need more steps), and rayon's default chunks would leave one thread
+        // with the expensive end of the list.
         let runs: Vec<RunResult> = pool.install(|| {
             plan.par_iter()
+                .with_max_len(1)
                 .map(|spec| {
                     let r = self.one(spec);
                     bar.inc(1);
