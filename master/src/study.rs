@@ -446,6 +446,24 @@ impl StudyResult {
     }
 }
 
+/// `a/b/../c` -> `a/c`, lexically (for the paths the study prints).
+fn tidy(p: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out = PathBuf::new();
+    for c in p.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir
+                if matches!(out.components().next_back(), Some(Component::Normal(_))) =>
+            {
+                out.pop();
+            }
+            c => out.push(c),
+        }
+    }
+    out
+}
+
 fn csv_text(s: &str) -> String {
     if s.contains([',', '"', '\n']) {
         format!("\"{}\"", s.replace('"', "\"\"").replace('\n', " "))
@@ -875,7 +893,7 @@ impl Study {
             Error::new("study", "write", format!("{}: {e}", p.display()))
         };
         let mut written = Vec::new();
-        let csv = self.base.join(&self.file.csv);
+        let csv = tidy(&self.base.join(&self.file.csv));
         if let Some(d) = csv.parent() {
             std::fs::create_dir_all(d).map_err(|e| io(d, e))?;
         }
@@ -897,7 +915,7 @@ impl Study {
             written.push(p);
         }
         for spec in &self.file.plots {
-            let p = self.base.join(&spec.file);
+            let p = tidy(&self.base.join(&spec.file));
             if let Some(d) = p.parent() {
                 std::fs::create_dir_all(d).map_err(|e| io(d, e))?;
             }
