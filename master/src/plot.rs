@@ -51,6 +51,24 @@ fn font() -> Result<(), String> {
     .clone()
 }
 
+/// A tick label with at most 3 significant digits and no trailing zeros.
+fn tick(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if !(-4..6).contains(&mag) {
+        return format!("{v:.2e}");
+    }
+    let decimals = (2 - mag).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        s
+    }
+}
+
 /// One line of the plot.
 struct Series {
     label: String,
@@ -231,6 +249,10 @@ where
         .map_err(e)?;
     chart
         .configure_mesh()
+        .x_labels(10)
+        .y_labels(10)
+        .x_label_formatter(&|v: &f64| tick(*v))
+        .y_label_formatter(&|v: &f64| tick(*v))
         .x_desc(spec.x_label.clone().unwrap_or_else(|| spec.x.clone()))
         .y_desc(spec.y_label.clone().unwrap_or_else(|| spec.y.join(", ")))
         .label_style(("sans-serif", 15))
@@ -266,4 +288,16 @@ where
         .draw()
         .map_err(e)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn tick_labels() {
+        assert_eq!(super::tick(0.6000000001), "0.6");
+        assert_eq!(super::tick(10.0), "10");
+        assert_eq!(super::tick(0.0125), "0.0125");
+        assert_eq!(super::tick(-2.5), "-2.5");
+        assert_eq!(super::tick(1.5e-6), "1.50e-6");
+    }
 }

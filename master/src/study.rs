@@ -147,6 +147,10 @@ pub struct Reduction {
     /// Settling band, a fraction of the largest deviation from the final value.
     #[serde(default = "default_band")]
     pub band: f64,
+    /// Factor applied to the result (not to settling times), e.g. 1/X_ie for the response
+    /// ratios of (6.137), (6.138).
+    #[serde(default = "one")]
+    pub scale: f64,
 }
 
 fn default_band() -> f64 {
@@ -167,13 +171,16 @@ pub enum Amplitude {
     Fundamental,
 }
 
-/// `name = amplitude(of) / amplitude(over)`.
+/// `name = scale * amplitude(of) / amplitude(over)`.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Ratio {
     pub name: String,
     pub of: String,
     pub over: String,
+    /// Factor for equivalent excitations, e.g. the roll plane's (6.137), (6.138).
+    #[serde(default = "one")]
+    pub scale: f64,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -762,6 +769,7 @@ impl Study {
                         from: None,
                         to: None,
                         band: default_band(),
+                        scale: 1.0,
                     })
                     .collect();
                 self.transient(&opts, &reductions, &[], &mut out)
@@ -809,10 +817,16 @@ impl Study {
         let time = column(&rec, "time")?;
         for (k, r) in reductions.iter().enumerate() {
             let a = reduce(&time, &column(&rec, &r.of)?, r);
-            out.numbers[k] = match &r.over {
-                Some(o) => a / reduce(&time, &column(&rec, o)?, r),
-                None => a,
+            let scale = if r.reduce == Reduce::SettlingTime {
+                1.0
+            } else {
+                r.scale
             };
+            out.numbers[k] = scale
+                * match &r.over {
+                    Some(o) => a / reduce(&time, &column(&rec, o)?, r),
+                    None => a,
+                };
         }
         if !histories.is_empty() {
             let cols = histories
@@ -863,7 +877,7 @@ impl Study {
             let mut change = 0.0f64;
             for (k, r) in ratios.iter().enumerate() {
                 let (a, b) = (amp(&r.of, 0)?, amp(&r.over, 0)?);
-                out.numbers[k] = a / b;
+                out.numbers[k] = r.scale * a / b;
                 if settle.periods.is_none() {
                     let (a1, b1) = (amp(&r.of, 1)?, amp(&r.over, 1)?);
                     let prev = a1 / b1;
@@ -1034,6 +1048,7 @@ mod tests {
             from: None,
             to: None,
             band: 0.05,
+            scale: 1.0,
         }
     }
 
