@@ -668,7 +668,16 @@ impl System {
             if i % every == 0 {
                 rec.record(t, e.nodes.iter().map(|n| &n.slave))?;
             }
-            let span = |m: usize| time(i + m) - t;
+            // m h exactly, not time(i + m) - t: the difference of two rounded times wobbles
+            // by an ulp from step to step, and FMUs that cache their discretization per step
+            // size (the bodies' matrix exponentials) would rebuild it at every wobble.
+            let span = |m: usize| {
+                if i + m < steps {
+                    m as f64 * h
+                } else {
+                    stop - t
+                }
+            };
             match exp.algorithm {
                 Algorithm::Jacobi => {
                     if exp.coupling.is_some() {
