@@ -119,6 +119,8 @@ pub struct Instance<M: Model> {
     cur_outputs: Vec<f64>,
     /// Value references of the Real outputs.
     real_outputs: Vec<u32>,
+    /// Value references of the Real inputs (the only variables with input derivatives).
+    real_inputs: Vec<u32>,
     last_h: f64,
     /// Whether some input derivative may be non-zero (skips the input update otherwise).
     input_der_active: bool,
@@ -155,6 +157,11 @@ impl<M: Model> Instance<M> {
             real_outputs: M::Vars::VARS
                 .iter()
                 .filter(|v| v.causality == Causality::Output && v.kind == Kind::Real)
+                .map(|v| v.vr)
+                .collect(),
+            real_inputs: M::Vars::VARS
+                .iter()
+                .filter(|v| v.causality == Causality::Input && v.kind == Kind::Real)
                 .map(|v| v.vr)
                 .collect(),
             last_h: 0.0,
@@ -518,12 +525,15 @@ impl<M: Model> Instance<M> {
         if self.input_der_active {
             // Inputs followed their derivatives over the step: leave them at t + h.
             let mut any = false;
-            for (var, du) in M::Vars::VARS.iter().zip(&self.input_der) {
-                if *du != 0.0
-                    && let Some(Value::Real(u)) = self.model.vars().get(var.vr)
+            // Only Real inputs carry derivatives (fmi2SetRealInputDerivatives checks): a
+            // loop over them, not over every variable, keeps this ~10 ns for a body.
+            for &r in &self.real_inputs {
+                let du = self.input_der[r as usize];
+                if du != 0.0
+                    && let Some(Value::Real(u)) = self.model.vars().get(r)
                 {
                     any = true;
-                    self.model.vars_mut().set(var.vr, Value::Real(u + h * du));
+                    self.model.vars_mut().set(r, Value::Real(u + h * du));
                 }
             }
             self.input_der_active = any;
