@@ -93,6 +93,14 @@ fn split_set(set: &[String]) -> Result<Vec<(String, String)>, String> {
         .collect()
 }
 
+/// `--set` pairs, or the exit code of a usage error (reported on stderr).
+fn set_pairs(set: &[String]) -> Result<Vec<(String, String)>, ExitCode> {
+    split_set(set).map_err(|e| {
+        eprintln!("error: {e}");
+        ExitCode::from(2)
+    })
+}
+
 fn open_out(out: Option<&PathBuf>) -> Result<Box<dyn Write>, String> {
     Ok(match out {
         Some(p) => Box::new(BufWriter::new(
@@ -333,12 +341,9 @@ fn main() -> ExitCode {
             out,
             interval,
         } => {
-            let pairs = match split_set(&set) {
+            let pairs = match set_pairs(&set) {
                 Ok(p) => p,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
+                Err(code) => return code,
             };
             if fmu.extension().is_some_and(|e| e == "json") {
                 let opts = RunOptions {
@@ -387,12 +392,9 @@ fn main() -> ExitCode {
             stop,
             step,
         } => {
-            let set = match split_set(&set) {
+            let set = match set_pairs(&set) {
                 Ok(p) => p,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(2);
-                }
+                Err(code) => return code,
             };
             let opts = RunOptions {
                 set,

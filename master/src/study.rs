@@ -684,6 +684,7 @@ impl Study {
     /// progress bar on a terminal unless `quiet`.
     pub fn run(&self, threads: Option<usize>, quiet: bool) -> Result<StudyResult, Error> {
         let plan = self.plan()?;
+        let (record, number_columns) = (self.recorded(), self.number_columns());
         let bar = if quiet {
             ProgressBar::hidden()
         } else {
@@ -713,7 +714,7 @@ impl Study {
             plan.par_iter()
                 .with_max_len(1)
                 .map(|spec| {
-                    let r = self.one(spec);
+                    let r = self.one(spec, &record, number_columns.len());
                     bar.inc(1);
                     r
                 })
@@ -722,23 +723,24 @@ impl Study {
         bar.finish_and_clear();
         Ok(StudyResult {
             parameter_columns: self.parameter_columns(),
-            number_columns: self.number_columns(),
+            number_columns,
             runs,
         })
     }
 
-    fn one(&self, spec: &RunSpec) -> RunResult {
+    /// One run; `record` (the variables every run records) and `n_numbers` (the number of
+    /// result columns) are the same for all runs and computed once by [`Study::run`].
+    fn one(&self, spec: &RunSpec, record: &[String], n_numbers: usize) -> RunResult {
         let mut out = RunResult {
             values: spec.values.clone(),
-            numbers: vec![f64::NAN; self.number_columns().len()],
+            numbers: vec![f64::NAN; n_numbers],
             ..RunResult::default()
         };
-        let record = self.recorded();
         let opts = RunOptions {
             set: spec.set.clone(),
             stop: self.file.stop,
             step: self.file.step,
-            record: Some(record.clone()),
+            record: Some(record.to_vec()),
             decimation: Some(1),
             ..RunOptions::default()
         };
@@ -862,8 +864,9 @@ impl Study {
             let (rec, res) = self.system.run(&opts);
             res?;
             let rec = rec.expect("a successful run has a recorder");
-            let amp = |name: &str, back: usize| -> Result<f64, Error> {
-                let v = column(&rec, name)?;
+            // Each recorded column is copied out of the recorder once, then measured over
+            // the last period (back = 0) and the one before (back = 1).
+            let amp = |v: &[f64], name: &str, back: usize| -> Result<f64, Error> {
                 if v.len() < (back + 1) * n_per + 1 {
                     return Err(Error::new(
                         "study",
@@ -876,10 +879,11 @@ impl Study {
             };
             let mut change = 0.0f64;
             for (k, r) in ratios.iter().enumerate() {
-                let (a, b) = (amp(&r.of, 0)?, amp(&r.over, 0)?);
+                let (of, over) = (column(&rec, &r.of)?, column(&rec, &r.over)?);
+                let (a, b) = (amp(&of, &r.of, 0)?, amp(&over, &r.over, 0)?);
                 out.numbers[k] = r.scale * a / b;
                 if settle.periods.is_none() {
-                    let (a1, b1) = (amp(&r.of, 1)?, amp(&r.over, 1)?);
+                    let (a1, b1) = (amp(&of, &r.of, 1)?, amp(&over, &r.over, 1)?);
                     let prev = a1 / b1;
                     change = change.max((a / b - prev).abs() / (a / b).abs().max(1e-300));
                 }

@@ -170,7 +170,10 @@ impl<const N: usize, const M: usize> ExactStepper<N, M> {
         u1: &SVector<f64, M>,
         h: f64,
     ) -> PResult<SVector<f64, N>> {
-        let cached = matches!(&self.cache, Some(d) if d.h == h);
+        // Reuse within a few ulps: a master that passes `t_next - t` as the step wobbles
+        // by an ulp from step to step, and the exponential would be rebuilt every time
+        // (the relative change of the discretization is ~1e-16, far below any tolerance).
+        let cached = matches!(&self.cache, Some(d) if (d.h - h).abs() <= 4.0 * f64::EPSILON * h);
         if !cached {
             self.cache = Some(Discretization::new(&self.A, &self.B, h)?);
         }
