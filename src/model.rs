@@ -114,6 +114,10 @@ pub trait FieldValue: Copy {
     fn to_value(self) -> Value;
     fn from_value(v: Value) -> Option<Self>;
     fn from_start(start: f64) -> Self;
+    /// The field itself if it is a Real.
+    fn as_real_mut(&mut self) -> Option<&mut f64> {
+        None
+    }
 }
 
 impl FieldValue for f64 {
@@ -128,6 +132,9 @@ impl FieldValue for f64 {
     }
     fn from_start(start: f64) -> Self {
         start
+    }
+    fn as_real_mut(&mut self) -> Option<&mut f64> {
+        Some(self)
     }
 }
 
@@ -168,6 +175,8 @@ pub trait VarStore: Clone + Default + Send + Serialize + DeserializeOwned + 'sta
     fn get(&self, vr: u32) -> Option<Value>;
     /// Store `v`; `false` if `vr` is unknown or `v` has the wrong type.
     fn set(&mut self, vr: u32, v: Value) -> bool;
+    /// The Real variable `vr` in place (`None` for an unknown or non-Real `vr`).
+    fn real_mut(&mut self, vr: u32) -> Option<&mut f64>;
 }
 
 /// Static facts about a component, for modelDescription.xml and the documentation.
@@ -268,6 +277,10 @@ impl std::fmt::Display for ModelError {
 pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     type Vars: VarStore;
     const INFO: ModelInfo;
+    /// True when [`Model::output_derivative`] answers the first derivative of every Real
+    /// output once initialized. The layer then keeps no copy of the outputs for backward
+    /// differences (a copy of every output per step: ~40 % of a small body's doStep).
+    const EXACT_OUTPUT_DERIVATIVES: bool = false;
 
     /// A model with every variable at its start value.
     fn new() -> Self;
@@ -405,6 +418,14 @@ macro_rules! variables {
                         None => false,
                     }, )*
                     _ => false,
+                }
+            }
+
+            #[inline]
+            fn real_mut(&mut self, vr: u32) -> Option<&mut f64> {
+                match vr {
+                    $( $vrmod::$name => $crate::model::FieldValue::as_real_mut(&mut self.$name), )*
+                    _ => None,
                 }
             }
         }

@@ -86,9 +86,17 @@ fn ns_per_model_step<M: Model>(inputs: &[&str], value: f64, rate: f64) -> f64 {
     m.initialize(&mut Context::new(0.0, 0.0, 1e-6, &[], &mut log))
         .unwrap();
     let mut t = 0.0;
+    let vrs: Vec<u32> = inputs.iter().map(|n| vr_of::<M>(n)).collect();
     let mut step = || {
         let mut ctx = Context::new(t, H, 1e-6, &du, &mut log);
         m.do_step(black_box(&mut ctx)).unwrap();
+        // As the FMI layer does: the inputs follow their rates to the end of the step.
+        for &r in &vrs {
+            if let Some(suspension::model::Value::Real(u)) = m.vars().get(r) {
+                m.vars_mut()
+                    .set(r, suspension::model::Value::Real(u + H * du[r as usize]));
+            }
+        }
         m.update_outputs(t + H).unwrap();
         t += H;
     };
@@ -199,4 +207,16 @@ fn body_do_step_cost() {
             fmi / tire
         );
     }
+}
+
+/// Only the RollPlaneBody doStep (the costliest), long enough to profile:
+/// `perf record target/release/deps/body_step_cost-* --ignored roll_plane_only`.
+#[test]
+#[ignore = "profiling aid: run in release mode with --ignored"]
+fn roll_plane_only() {
+    let rp = ["f_l", "f_r", "f_tl", "f_tr", "a_lat_in"];
+    let ns = (0..20)
+        .map(|_| ns_per_do_step::<RollPlaneBody>(&rp, 1.0, 0.1))
+        .fold(f64::INFINITY, f64::min);
+    println!("RollPlaneBody doStep: {ns:.0} ns");
 }

@@ -310,6 +310,9 @@ impl<M: Model> Instance<M> {
     /// Shift the outputs of the last communication point into `prev_outputs` and read
     /// the current Real outputs into `cur_outputs` (for backward differences).
     fn record_outputs(&mut self) {
+        if M::EXACT_OUTPUT_DERIVATIVES {
+            return; // never differenced
+        }
         std::mem::swap(&mut self.prev_outputs, &mut self.cur_outputs);
         let vars = self.model.vars();
         self.cur_outputs.clear();
@@ -488,6 +491,13 @@ impl<M: Model> Instance<M> {
                 var.name
             ));
         }
+        if M::EXACT_OUTPUT_DERIVATIVES {
+            // The model knows every first derivative; it has none now (non-finite inputs).
+            return Err(format!(
+                "{f}: derivative of {} cannot be evaluated at the current inputs",
+                var.name
+            ));
+        }
         // Backward difference over the last step.
         let now = match self.model.vars().get(vr) {
             Some(Value::Real(x)) => x,
@@ -530,10 +540,10 @@ impl<M: Model> Instance<M> {
             for &r in &self.real_inputs {
                 let du = self.input_der[r as usize];
                 if du != 0.0
-                    && let Some(Value::Real(u)) = self.model.vars().get(r)
+                    && let Some(u) = self.model.vars_mut().real_mut(r)
                 {
                     any = true;
-                    self.model.vars_mut().set(r, Value::Real(u + h * du));
+                    *u += h * du;
                 }
             }
             self.input_der_active = any;

@@ -68,6 +68,11 @@ pub struct PitchPlaneBody {
     /// Rebuilt from the parameters when missing (after initialization or a restored state).
     #[serde(skip)]
     body: Option<phys::PitchPlaneBody>,
+    /// The state and inputs of the outputs `do_step` stored at the end of its step: the
+    /// layer's `update_outputs` right after the step finds exactly these (it moved the inputs
+    /// along their rates) and has nothing to compute (no output is computed twice per step).
+    #[serde(skip)]
+    outputs_at: Option<(PitchPlaneState, PitchPlaneInputs)>,
 }
 
 impl PitchPlaneBody {
@@ -118,12 +123,15 @@ impl Model for PitchPlaneBody {
         documentation_html: DOC,
         default_experiment: (0.0, 2.0, 1e-3, 1e-6),
     };
+    /// Every output is linear in the state and inputs (module doc of `bodies`).
+    const EXACT_OUTPUT_DERIVATIVES: bool = true;
 
     fn new() -> Self {
         PitchPlaneBody {
             v: PitchPlaneBodyVars::default(),
             state: PitchPlaneState::default(),
             body: None,
+            outputs_at: None,
         }
     }
 
@@ -138,13 +146,17 @@ impl Model for PitchPlaneBody {
     fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
         self.body = Some(phys::PitchPlaneBody::new(Self::params(&self.v))?);
         self.state = PitchPlaneState::default();
+        self.outputs_at = None;
         Ok(())
     }
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
         let (inputs, state) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
-        let outputs = self.body()?.outputs(&state, &inputs)?;
-        Self::store(&mut self.v, &outputs);
+        if self.outputs_at != Some((state, inputs)) {
+            let outputs = self.body()?.outputs(&state, &inputs)?;
+            Self::store(&mut self.v, &outputs);
+            self.outputs_at = Some((state, inputs));
+        }
         Ok(())
     }
 
@@ -155,8 +167,11 @@ impl Model for PitchPlaneBody {
         let mut state = self.state;
         let body = self.body()?;
         body.step(&mut state, &inputs, &rates, ctx.h)?;
-        body.outputs(&state, &end)?; // the inputs at the end of the step must be finite too
+        // The outputs at the end must exist too (finite inputs there): computed once, kept.
+        let outputs = body.outputs(&state, &end)?;
         self.state = state;
+        Self::store(&mut self.v, &outputs);
+        self.outputs_at = Some((state, end));
         Ok(())
     }
 

@@ -55,6 +55,11 @@ pub struct SdofBody {
     /// Rebuilt from the parameters when missing (after initialization or a restored state).
     #[serde(skip)]
     body: Option<phys::SdofBody>,
+    /// The state and inputs of the outputs `do_step` stored at the end of its step: the
+    /// layer's `update_outputs` right after the step finds exactly these (it moved the inputs
+    /// along their rates) and has nothing to compute (no output is computed twice per step).
+    #[serde(skip)]
+    outputs_at: Option<(SdofState, SdofInputs)>,
 }
 
 impl SdofBody {
@@ -98,12 +103,15 @@ impl Model for SdofBody {
         documentation_html: DOC,
         default_experiment: (0.0, 2.0, 1e-3, 1e-6),
     };
+    /// Every output is linear in the state and inputs (module doc of `bodies`).
+    const EXACT_OUTPUT_DERIVATIVES: bool = true;
 
     fn new() -> Self {
         SdofBody {
             v: SdofBodyVars::default(),
             state: SdofState::default(),
             body: None,
+            outputs_at: None,
         }
     }
 
@@ -118,13 +126,17 @@ impl Model for SdofBody {
     fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
         self.body = Some(phys::SdofBody::new(Self::params(&self.v))?);
         self.state = SdofState::default();
+        self.outputs_at = None;
         Ok(())
     }
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
         let (inputs, state) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
-        let outputs = self.body()?.outputs(&state, &inputs)?;
-        Self::store(&mut self.v, &outputs);
+        if self.outputs_at != Some((state, inputs)) {
+            let outputs = self.body()?.outputs(&state, &inputs)?;
+            Self::store(&mut self.v, &outputs);
+            self.outputs_at = Some((state, inputs));
+        }
         Ok(())
     }
 
@@ -135,8 +147,11 @@ impl Model for SdofBody {
         let mut state = self.state;
         let body = self.body()?;
         body.step(&mut state, &inputs, &rates, ctx.h)?;
-        body.outputs(&state, &end)?; // the inputs at the end of the step must be finite too
+        // The outputs at the end must exist too (finite inputs there): computed once, kept.
+        let outputs = body.outputs(&state, &end)?;
         self.state = state;
+        Self::store(&mut self.v, &outputs);
+        self.outputs_at = Some((state, end));
         Ok(())
     }
 
@@ -210,6 +225,31 @@ mod tests {
         assert_relative_eq!(get(&m, vr::zddot), -72.0 / 65.0 - 1.5, max_relative = 1e-14);
         assert_eq!((get(&m, vr::z), get(&m, vr::zdot)), (0.01, 0.2));
         assert_eq!((get(&m, vr::x), get(&m, vr::xdot)), (0.0, 0.0));
+    }
+
+    /// `do_step` stores the outputs at the end of its step; inputs set after the step (as a
+    /// master does before reading the feedthrough acceleration) must be seen, and a restored
+    /// or deserialized model must not reuse outputs of another state.
+    #[test]
+    fn outputs_after_a_step_follow_new_inputs() {
+        let mut m = SdofBody::new();
+        init(&mut m).unwrap();
+        set(&mut m, vr::f_1, 6.5);
+        let du = rates::<SdofBody>(&[(vr::f_1, 1.0)]);
+        step(&mut m, 0.0, 0.01, &du).unwrap();
+        let before = get(&m, vr::xddot);
+        let kz = 4000.0 * get(&m, vr::z);
+        assert_relative_eq!(before, -(kz + 6.51) / 65.0, max_relative = 1e-12);
+        set(&mut m, vr::f_1, -13.0);
+        m.update_outputs(0.01).unwrap();
+        assert_relative_eq!(
+            get(&m, vr::xddot),
+            -(kz - 13.0) / 65.0,
+            max_relative = 1e-12
+        );
+        let mut copy: SdofBody = postcard::from_bytes(&postcard::to_stdvec(&m).unwrap()).unwrap();
+        copy.update_outputs(0.01).unwrap();
+        assert_eq!(get(&copy, vr::xddot), get(&m, vr::xddot));
     }
 
     /// A base step x_1 = X at t = 0, c = 0: x(t) = X (1 - cos(omega_n t)).

@@ -101,6 +101,9 @@ impl<const N: usize, const M: usize> Discretization<N, M> {
 
     /// `Phi x + Gamma_0 u0 + Gamma_1 u1`, written as column sweeps over the column-major storage
     /// (measured ~25 % faster than nalgebra's generic products for the 10-state roll plane).
+    /// On x86-64 CPUs with AVX2 the same sweep is compiled for 4-wide vectors (chosen at run
+    /// time, so the library still runs on any x86-64). Rust does not contract `a * b + c` into
+    /// fused multiply-adds, so both paths round identically: results do not depend on the CPU.
     #[inline]
     fn apply(
         &self,
@@ -108,6 +111,16 @@ impl<const N: usize, const M: usize> Discretization<N, M> {
         u0: &SVector<f64, M>,
         u1: &SVector<f64, M>,
     ) -> SVector<f64, N> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return SVector::from(unsafe { self.sweeps_avx2(x, u0, u1) });
+        }
+        SVector::from(self.sweeps(x, u0, u1))
+    }
+
+    #[inline(always)]
+    fn sweeps(&self, x: &SVector<f64, N>, u0: &SVector<f64, M>, u1: &SVector<f64, M>) -> [f64; N] {
         let mut y = [0.0; N];
         let mut sweep = |matrix: &[f64], v: &[f64]| {
             for (column, &vj) in matrix.chunks_exact(N).zip(v) {
@@ -119,7 +132,18 @@ impl<const N: usize, const M: usize> Discretization<N, M> {
         sweep(self.Phi.as_slice(), x.as_slice());
         sweep(self.Gamma_0.as_slice(), u0.as_slice());
         sweep(self.Gamma_1.as_slice(), u1.as_slice());
-        SVector::from(y)
+        y
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn sweeps_avx2(
+        &self,
+        x: &SVector<f64, N>,
+        u0: &SVector<f64, M>,
+        u1: &SVector<f64, M>,
+    ) -> [f64; N] {
+        self.sweeps(x, u0, u1)
     }
 }
 
