@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydroPneumaticSuspension" guid="{1e9e3f0c-b79c-72a9-ab73-e4a27aad56dc}" description="Left and right hydro-pneumatic struts of H. Su (1990), ch. 6: independent, interconnected, tunable (ideal and higher order), compliant" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydroPneumaticSuspension" guid="{31a05f37-daa0-8776-b44f-f5a381db2889}" description="Left and right hydro-pneumatic struts of H. Su (1990), ch. 6: independent, interconnected, tunable (ideal and higher order), compliant" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydroPneumaticSuspension" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -320,6 +320,10 @@
     <!-- index 68 -->
     <ScalarVariable name="p_23_0_set" valueReference="67" description="Limiting pressure p_23_0 of both sides set directly when &gt; 0; 0 uses the tuning rule (not a thesis quantity)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" start="0"/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="conserve_mass" valueReference="68" description="Variants 4, 5: liquid mass balance instead of the thesis&apos;s volume balance (6.115)-(6.122), which creates liquid at -(loop integral of V dp)/beta_e per dissipative cycle (slow ride-height drift); not a thesis option" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -126,6 +126,7 @@ variables! {
     nu: Real, parameter, 1.0, "", "Tuning factor of the limiting pressure (3.37): p_23_0 = nu gamma (p_0 + p_at) alpha X_1 / V_0 (alpha = A_r, A_c independent)";
     X_1: Real, parameter, 0.0125, "m", "Design amplitude of the tuning rule: equivalent vertical excitation (6.138) of X_1r = 0.025 m (section 6.7)";
     p_23_0_set: Real, parameter, 0.0, "Pa", "Limiting pressure p_23_0 of both sides set directly when > 0; 0 uses the tuning rule (not a thesis quantity)";
+    conserve_mass: Boolean, parameter, 0, "", "Variants 4, 5: liquid mass balance instead of the thesis's volume balance (6.115)-(6.122), which creates liquid at -(loop integral of V dp)/beta_e per dissipative cycle (slow ride-height drift); not a thesis option";
 }
 
 /// The stiff system handed to [`StiffIntegrator`]: the struts with inputs linear in time over
@@ -262,7 +263,14 @@ are held. Variants 1-3: the derivatives of the swept volumes are the kinematic f
 (6.59), (6.60), linear in the input rates, integrated exactly by the midpoint rule. Variants 4
 and 5: TR-BDF2 (diffsol) with analytic Jacobian at the relative tolerance of
 <code>fmi2SetupExperiment</code> (default 1e-4); the orifice law is regularized below
-<code>p_lam</code> = 1000 Pa and the spools have penalty stops (not in the thesis). The pipe Reynolds
+<code>p_lam</code> = 1000 Pa and the spools have penalty stops (not in the thesis). The thesis's
+compliance equations (6.115)-(6.122) balance liquid volume, not mass: over each dissipative
+cycle they create liquid equal to minus the loop integral of <code>V dp</code> over
+<code>beta_e</code> (with Table 6.4 and a 0.02 m, 2 Hz roll input -4.0e-6 m3 per circuit and cycle
+in variant 5, -4.9e-7 m3 in variant 4), so the ride height drifts slowly under sustained
+excitation. <code>conserve_mass</code> = true replaces them by the mass balance with
+<code>rho = rho_0 e^(p / beta_e)</code> (flows carry the density of the chamber they leave), which
+conserves the liquid of each circuit; it changes the flows by O(p / beta_e) ~ 1e-3. The pipe Reynolds
 number (6.44) is checked at every communication point; a violation (turbulent pipe flow, with
 Table 6.3 above a chamber-I rate of about 0.05 m/s) is logged once per run. A step that fails
 (collapsed gas volume, emptied chamber, solver failure) returns <code>fmi2Error</code> with a
@@ -315,6 +323,7 @@ impl HydroPneumaticSuspension {
             nu: v.nu,
             X_1: v.X_1,
             p_23_0_set: (v.p_23_0_set != 0.0).then_some(v.p_23_0_set),
+            conserve_mass: v.conserve_mass,
             ..HydroParams::default()
         }
     }
@@ -520,8 +529,16 @@ mod tests {
 
     impl Sim {
         fn new(model: i32, params: &[(u32, f64)]) -> Result<Sim, String> {
+            Self::configured(model, params, |_| {})
+        }
+        fn configured(
+            model: i32,
+            params: &[(u32, f64)],
+            configure: impl FnOnce(&mut HydroVars),
+        ) -> Result<Sim, String> {
             let mut m = HydroPneumaticSuspension::new();
             m.v.suspension_model = model;
+            configure(&mut m.v);
             for (r, x) in params {
                 assert!(m.v.set(*r, crate::model::Value::Real(*x)));
             }
@@ -609,6 +626,36 @@ mod tests {
             (1460.0 * 9.81 / 2.0, 9.5e-3, 12e5, 1.5e-3, 101300.0, 1.4);
         let p = W / A_c + p_at;
         (p, V_a * ((p_a + p_at) / p).powf(1.0 / gamma))
+    }
+
+    /// `conserve_mass` reaches the physics: under a sustained 2 Hz roll input the accumulator
+    /// gas pressure, sampled at the same phase of each cycle, drifts with the thesis's volume
+    /// balance (liquid created every cycle) and stays put with the mass balance.
+    #[test]
+    fn conserve_mass_stops_the_drift_of_the_compliant_variants() {
+        for model in [4, 5] {
+            let drift = |conserve_mass: bool| {
+                let mut sim =
+                    Sim::configured(model, &[], |v| v.conserve_mass = conserve_mass).unwrap();
+                let (w, h, per_cycle) = (2.0 * PI * 2.0, 1e-3, 500);
+                sim.harmonic([0.02, -0.02], w, h, 2 * per_cycle).unwrap();
+                let before = [sim.m.v.p_3l, sim.m.v.p_3r];
+                sim.harmonic([0.02, -0.02], w, h, 4 * per_cycle).unwrap();
+                [sim.m.v.p_3l - before[0], sim.m.v.p_3r - before[1]]
+            };
+            let (thesis, mass) = (drift(false), drift(true));
+            eprintln!(
+                "variant {model}: p_3 drift over 4 cycles {thesis:?} Pa (thesis), {mass:?} Pa (mass)"
+            );
+            for s in 0..2 {
+                assert!(
+                    thesis[s].abs() > 1e3 && mass[s].abs() < 1e-2 * thesis[s].abs(),
+                    "variant {model}, side {s}: p_3 drifts by {} Pa (volume balance), {} Pa (mass balance) over 4 cycles",
+                    thesis[s],
+                    mass[s]
+                );
+            }
+        }
     }
 
     #[test]
