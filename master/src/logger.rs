@@ -104,14 +104,23 @@ pub fn set_verbose(on: bool) {
     capture().verbose.store(on, Ordering::Relaxed);
 }
 
-/// Start capturing the messages of instance `name`; the returned buffer fills as it logs.
-pub fn register(name: &str) -> LogBuffer {
+/// Start capturing the messages of an instance called `name`. Returns the instance name to
+/// pass to `fmi2Instantiate`, unique among the live instances (`name`, or `name#2`, `name#3`,
+/// ... while an instance of that name lives, e.g. in the parallel runs of a study: FMU
+/// messages are routed by instance name), and the buffer that fills as it logs.
+pub fn register(name: &str) -> (String, LogBuffer) {
     install();
     let buffer = LogBuffer::default();
+    let mut unique = name.to_owned();
     if let Ok(mut m) = capture().instances.lock() {
-        m.insert(name.to_owned(), buffer.clone());
+        let mut k = 1;
+        while m.contains_key(&unique) {
+            k += 1;
+            unique = format!("{name}#{k}");
+        }
+        m.insert(unique.clone(), buffer.clone());
     }
-    buffer
+    (unique, buffer)
 }
 
 /// Stop capturing for `name` (only if `buffer` is still the one registered for it).

@@ -77,10 +77,22 @@ struct Series {
 
 fn series(study: &Study, result: &StudyResult, spec: &PlotSpec) -> Result<Vec<Series>, String> {
     let mut out = Vec::new();
-    if spec.x == "time" {
-        let Analysis::Transient { histories, .. } = &study.file.analysis else {
-            return Err("x = \"time\" needs a transient study with histories".into());
-        };
+    let histories = match &study.file.analysis {
+        Analysis::Transient { histories, .. } => histories.as_slice(),
+        _ => &[],
+    };
+    let phase = histories.iter().position(|h| *h == spec.x);
+    if spec.x == "time" || phase.is_some() {
+        if histories.is_empty() {
+            return Err(format!(
+                "x = \"{}\" needs a transient study with histories",
+                spec.x
+            ));
+        }
+        let (lo, hi) = (
+            spec.from.unwrap_or(f64::NEG_INFINITY),
+            spec.to.unwrap_or(f64::INFINITY),
+        );
         for y in &spec.y {
             let j = histories
                 .iter()
@@ -94,12 +106,18 @@ fn series(study: &Study, result: &StudyResult, spec: &PlotSpec) -> Result<Vec<Se
                 if spec.y.len() > 1 {
                     label = format!("{y}, {label}");
                 }
+                let x = match phase {
+                    Some(i) => &cols[i],
+                    None => t,
+                };
                 out.push(Series {
                     label,
                     points: t
                         .iter()
+                        .zip(x)
                         .zip(&cols[j])
-                        .map(|(t, v)| (t * spec.x_scale, v * spec.y_scale))
+                        .filter(|((t, _), _)| **t >= lo && **t <= hi)
+                        .map(|((_, x), v)| (x * spec.x_scale, v * spec.y_scale))
                         .collect(),
                 });
             }

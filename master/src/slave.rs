@@ -102,14 +102,21 @@ impl Fmu {
                 "types platform {platform:?}, version {version:?}: expected \"default\", \"2.0\""
             )));
         }
-        let c_name = CString::new(name).map_err(|_| fail("instance name contains NUL".into()))?;
+        // The FMU's instance name: `name`, made unique among live instances for the log.
+        let (instance, log) = logger::register(name);
+        let c_name = match CString::new(instance.as_str()) {
+            Ok(c) => c,
+            Err(_) => {
+                logger::unregister(&instance, &log);
+                return Err(fail("instance name contains NUL".into()));
+            }
+        };
         let guid =
             CString::new(self.info.guid.as_str()).map_err(|_| fail("GUID contains NUL".into()))?;
         let resources = CString::new(self.import.canonical_resource_path_string())
             .map_err(|_| fail("resource path contains NUL".into()))?;
         // The logger is `fmi`'s C-variadic `callback_logger_handler` (see [`crate::logger`]).
         let callbacks = Box::<CallbackFunctions>::default();
-        let log = logger::register(name);
         // SAFETY: all pointers are valid C strings / a live callback struct that outlives the
         // component (it is stored in the Slave, which frees the component first).
         let component = unsafe {
@@ -125,13 +132,14 @@ impl Fmu {
         };
         if component.is_null() {
             let lines = log.lock().map(|l| l.clone()).unwrap_or_default();
-            logger::unregister(name, &log);
+            logger::unregister(&instance, &log);
             let mut e = fail("the FMU returned NULL".into());
             e.log = lines;
             return Err(e);
         }
         Ok(Slave {
             name: name.to_owned(),
+            instance,
             component,
             states: Vec::new(),
             log,
@@ -153,6 +161,8 @@ pub struct FmuState(usize);
 /// and the import (temporary directory) the library.
 pub struct Slave {
     name: String,
+    /// The instance name given to the FMU (unique among live instances, see the logger).
+    instance: String,
     component: fmi2Component,
     states: Vec<fmi2FMUstate>,
     log: LogBuffer,
@@ -173,7 +183,7 @@ impl Drop for Slave {
             }
             self.binding.fmi2FreeInstance(self.component);
         }
-        logger::unregister(&self.name, &self.log);
+        logger::unregister(&self.instance, &self.log);
     }
 }
 

@@ -109,6 +109,10 @@ pub struct Axis {
     /// Names for the values in plot legends (same length as the values).
     #[serde(default)]
     pub labels: Option<Vec<String>>,
+    /// Further parameters set to the same value in every run of this axis (e.g. the bulk
+    /// moduli of both chambers of a damper).
+    #[serde(default)]
+    pub also: Vec<String>,
 }
 
 /// How a recorded variable is reduced to one number.
@@ -126,6 +130,11 @@ pub enum Reduce {
     PeakToPeak,
     /// The last time |v - final| exceeded `band` times its largest value.
     SettlingTime,
+    /// `integral of v d(against)` over the window (trapezoidal rule): over a whole cycle of
+    /// a force against its displacement, the area of the force-displacement loop, i.e. the
+    /// energy the element dissipates per cycle (positive for a tension force resisting
+    /// extension).
+    Work,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -139,6 +148,9 @@ pub struct Reduction {
     /// Divide by the same reduction of this variable.
     #[serde(default)]
     pub over: Option<String>,
+    /// The displacement variable of `reduce = work`.
+    #[serde(default)]
+    pub against: Option<String>,
     /// Window start and end time (default: the whole run).
     #[serde(default)]
     pub from: Option<f64>,
@@ -277,10 +289,16 @@ pub struct PlotSpec {
     /// PNG path, relative to the study file.
     pub file: String,
     pub title: String,
-    /// Column on the x axis (`time` for time histories).
+    /// Column on the x axis: a parameter column, `time` for time histories, or a history
+    /// variable (a phase plot of the y histories against it, e.g. force-displacement loops).
     pub x: String,
     /// Columns (or, for histories, variables) on the y axis.
     pub y: Vec<String>,
+    /// Time window of history plots (default: the whole run).
+    #[serde(default)]
+    pub from: Option<f64>,
+    #[serde(default)]
+    pub to: Option<f64>,
     /// The x values are multiplied by this (e.g. 1/f_n for omega/omega_n).
     #[serde(default = "one")]
     pub x_scale: f64,
@@ -538,7 +556,11 @@ impl Study {
                 histories,
             } => reductions
                 .iter()
-                .flat_map(|r| std::iter::once(r.of.clone()).chain(r.over.clone()))
+                .flat_map(|r| {
+                    std::iter::once(r.of.clone())
+                        .chain(r.over.clone())
+                        .chain(r.against.clone())
+                })
                 .chain(histories.iter().cloned())
                 .collect(),
             Analysis::Shock {
@@ -584,8 +606,13 @@ impl Study {
             self.check_variable(&v, "recorded variable")?;
         }
         let mut axes: Vec<(String, Vec<String>)> = Vec::new();
+        let mut tied: Vec<&[String]> = Vec::new();
         for (i, a) in f.grid.iter().enumerate() {
             self.check_variable(&a.parameter, "grid parameter")?;
+            for p in &a.also {
+                self.check_variable(p, "grid parameter (also)")?;
+            }
+            tied.push(&a.also);
             let v = a.values.texts(&format!("grid[{i}]")).map_err(invalid)?;
             if let Some(l) = &a.labels
                 && l.len() != v.len()
@@ -642,6 +669,12 @@ impl Study {
                     if !(r.band > 0.0 && r.band < 1.0) {
                         return Err(invalid(format!("reduction {}: band in (0, 1)", r.name)));
                     }
+                    if (r.reduce == Reduce::Work) != r.against.is_some() {
+                        return Err(invalid(format!(
+                            "reduction {}: \"against\" is needed by, and only by, reduce = \"work\"",
+                            r.name
+                        )));
+                    }
                 }
             }
         }
@@ -658,6 +691,7 @@ impl Study {
         }];
         for (ai, (p, vals)) in axes.iter().enumerate() {
             let last = ai + 1 == axes.len();
+            let also: &[String] = tied.get(ai).copied().unwrap_or_default();
             runs = runs
                 .into_iter()
                 .flat_map(|r| {
@@ -665,6 +699,9 @@ impl Study {
                         let mut r = r.clone();
                         r.values.push(v.clone());
                         r.set.push((p.clone(), v.clone()));
+                        for a in also {
+                            r.set.push((a.clone(), v.clone()));
+                        }
                         if freq && last {
                             let x: f64 = v.parse().expect("checked");
                             r.f_hz = Some(match unit {
@@ -768,6 +805,7 @@ impl Study {
                         of: (*of).clone(),
                         reduce: Reduce::Peak,
                         over: Some((*over).clone()),
+                        against: None,
                         from: None,
                         to: None,
                         band: default_band(),
@@ -800,6 +838,15 @@ impl Study {
             if !e.message.is_empty() {
                 m.push_str(&format!(": {}", e.message));
             }
+            // The FMU's own reason: its last error messages.
+            let reasons: Vec<&String> = e
+                .log
+                .iter()
+                .filter(|l| l.starts_with("[ERROR]") || l.starts_with("[WARN]"))
+                .collect();
+            for line in reasons.iter().rev().take(2).rev() {
+                m.push_str(&format!(" | {line}"));
+            }
             out.numbers.iter_mut().for_each(|x| *x = f64::NAN);
             out.error = Some(m);
         }
@@ -817,8 +864,20 @@ impl Study {
         res?;
         let rec = rec.expect("a successful run has a recorder");
         let time = column(&rec, "time")?;
+        let against = |r: &Reduction| match &r.against {
+            Some(x) => column(&rec, x).map(Some),
+            None => Ok(None),
+        };
         for (k, r) in reductions.iter().enumerate() {
-            let a = reduce(&time, &column(&rec, &r.of)?, r);
+            let x = against(r)?;
+            let of = |name: &str| -> Result<f64, Error> {
+                let v = column(&rec, name)?;
+                Ok(match &x {
+                    Some(x) => work(&time, &v, x, r),
+                    None => reduce(&time, &v, r),
+                })
+            };
+            let a = of(&r.of)?;
             let scale = if r.reduce == Reduce::SettlingTime {
                 1.0
             } else {
@@ -826,7 +885,7 @@ impl Study {
             };
             out.numbers[k] = scale
                 * match &r.over {
-                    Some(o) => a / reduce(&time, &column(&rec, o)?, r),
+                    Some(o) => a / of(o)?,
                     None => a,
                 };
         }
@@ -995,6 +1054,19 @@ pub fn measure(v: &[f64], how: Amplitude) -> f64 {
     }
 }
 
+/// `integral of v dx` by the trapezoidal rule over the samples in `r`'s time window.
+pub fn work(t: &[f64], v: &[f64], x: &[f64], r: &Reduction) -> f64 {
+    let lo = r.from.unwrap_or(f64::NEG_INFINITY);
+    let hi = r.to.unwrap_or(f64::INFINITY);
+    let idx: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= lo && t[i] <= hi).collect();
+    if idx.len() < 2 {
+        return f64::NAN;
+    }
+    idx.windows(2)
+        .map(|w| 0.5 * (v[w[0]] + v[w[1]]) * (x[w[1]] - x[w[0]]))
+        .sum()
+}
+
 /// Reduce the samples `v` at times `t` as `r` says, over its time window.
 pub fn reduce(t: &[f64], v: &[f64], r: &Reduction) -> f64 {
     let lo = r.from.unwrap_or(f64::NEG_INFINITY);
@@ -1026,6 +1098,8 @@ pub fn reduce(t: &[f64], v: &[f64], r: &Reduction) -> f64 {
         Reduce::PeakToPeak => {
             vals().fold(f64::NEG_INFINITY, f64::max) - vals().fold(f64::INFINITY, f64::min)
         }
+        // Needs the displacement samples: see `work`.
+        Reduce::Work => f64::NAN,
         Reduce::SettlingTime => {
             let fin = v[*idx.last().unwrap()];
             let dev = vals().fold(0.0, |m: f64, x| m.max((x - fin).abs()));
@@ -1049,6 +1123,7 @@ mod tests {
             of: "a.b".into(),
             reduce,
             over: None,
+            against: None,
             from: None,
             to: None,
             band: 0.05,
@@ -1066,6 +1141,24 @@ mod tests {
         assert!(measure(&v, Amplitude::Peak) <= 2.8 + 1e-12);
         assert!(measure(&v, Amplitude::HalfPeakToPeak) <= 2.5 + 1e-12);
         assert!(measure(&v, Amplitude::HalfPeakToPeak) > 2.5 * (1.0 - 0.01));
+    }
+
+    /// Over one period, a viscous force `c zdot` against `z = sin t` encloses `pi c` (the
+    /// energy dissipated per cycle, c omega pi Z^2); a spring force `k z` encloses nothing.
+    #[test]
+    fn work_is_the_loop_area() {
+        let n = 2000;
+        let t: Vec<f64> = (0..=n)
+            .map(|i| i as f64 * 2.0 * std::f64::consts::PI / n as f64)
+            .collect();
+        let z: Vec<f64> = t.iter().map(|t| t.sin()).collect();
+        let viscous: Vec<f64> = t.iter().map(|t| 3.0 * t.cos()).collect();
+        let spring: Vec<f64> = z.iter().map(|z| 5.0 * z).collect();
+        let r = red(Reduce::Work);
+        let w = work(&t, &viscous, &z, &r);
+        assert!((w / (3.0 * std::f64::consts::PI) - 1.0).abs() < 1e-5, "{w}");
+        assert!(work(&t, &spring, &z, &r).abs() < 1e-12);
+        assert!(reduce(&t, &viscous, &r).is_nan());
     }
 
     #[test]

@@ -154,6 +154,9 @@ fn a_failing_run_is_reported_and_the_others_are_kept() {
         if bad {
             let e = run.error.as_ref().unwrap();
             assert!(e.contains("body"), "{e}");
+            // The FMU's own reason reaches the CSV, from the log of this run's instance
+            // (instances of parallel runs share the name "body").
+            assert!(e.contains("[ERROR]") && e.contains("m = -1"), "{e}");
             assert!(run.numbers.iter().all(|x| x.is_nan()));
         } else {
             assert!(run.numbers.iter().all(|x| x.is_finite()));
@@ -270,4 +273,62 @@ fn hybrid_isolator_study_matches_the_closed_form_transmissibility() {
             "L {l} k_2 {k2} f {f}: {t} vs {exact}"
         );
     }
+}
+
+/// `reduce = work` is the loop area: a TireRoad (f = k_t (x_u - x_r) + c_t (xdot_u - xdot_r),
+/// x_u = 0) over a harmonic road x_r = X sin(w t) does `-c_t pi w X^2` of work against x_r per
+/// period, and its peak force is `X sqrt(k_t^2 + (c_t w)^2)`. A grid axis with `also` sets k_t
+/// to the same value as c_t; the phase plot (x = a history variable) is drawn.
+#[test]
+fn work_reduction_is_the_energy_per_cycle_and_tied_axes_set_both() {
+    let dir = std::env::temp_dir().join(format!("cosim-work-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let sys = dir.join("tire.json");
+    std::fs::write(
+        &sys,
+        r#"{ "components": [ { "name": "road", "fmu": "TireRoad",
+             "parameters": { "road": 2, "X_1": 0.02, "f_exc": 2.0 } } ],
+           "connections": [],
+           "experiment": { "stop": 2.0, "step": 1e-3 } }"#,
+    )
+    .unwrap();
+    let s = study(
+        "work",
+        &format!(
+            r#"{{
+  "system": "{}",
+  "grid": [ {{ "parameter": "road.c_t", "also": ["road.k_t"], "values": [50, 100] }} ],
+  "analysis": {{ "type": "transient",
+    "reductions": [
+      {{ "name": "W", "of": "road.f", "reduce": "work", "against": "road.x_r", "from": 1.5 }},
+      {{ "name": "F", "of": "road.f", "reduce": "peak", "from": 1.5 }} ],
+    "histories": ["road.x_r", "road.f"] }},
+  "csv": "out.csv",
+  "plots": [ {{ "file": "loop.png", "title": "loop", "x": "road.x_r", "y": ["road.f"],
+               "from": 1.5 }} ]
+}}"#,
+            sys.display()
+        ),
+    );
+    let r = s.run(Some(2), true).unwrap();
+    assert_eq!(r.failures(), 0);
+    let (w, f) = (r.column("W").unwrap(), r.column("F").unwrap());
+    let (x, omega) = (0.02, 2.0 * PI * 2.0);
+    for (k, c) in [50.0, 100.0].into_iter().enumerate() {
+        let exact_w = -c * PI * omega * x * x;
+        assert!(
+            (w[k] / exact_w - 1.0).abs() < 1e-3,
+            "W = {} vs {exact_w}",
+            w[k]
+        );
+        let exact_f = x * (c * c + (c * omega).powi(2)).sqrt();
+        assert!(
+            (f[k] / exact_f - 1.0).abs() < 1e-3,
+            "F = {} vs {exact_f}",
+            f[k]
+        );
+    }
+    let written = s.write(&r).unwrap();
+    let png = written.iter().find(|p| p.ends_with("loop.png")).unwrap();
+    assert!(std::fs::read(png).unwrap().starts_with(b"\x89PNG"));
 }

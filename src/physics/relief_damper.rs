@@ -767,11 +767,18 @@ impl HigherOrderDamper {
         zdot_der: f64,
     ) -> PResult<()> {
         let now = self.integrator.t();
-        if !((t - now).abs() <= 1e-12 * now.abs().max(1.0)) {
+        // A master computes communication points as t_0 + k h, the integrator sums its
+        // intervals: the two differ by rounding (~1e-11 s after 1e5 steps). Within 1e-9
+        // (the FMI layer's tolerance for currentCommunicationPoint) the integrator adopts
+        // the master's time; beyond, the call is an error.
+        if !((t - now).abs() <= 1e-9 * now.abs().max(h.abs()).max(1.0)) {
             return Err(PhysicsError(format!(
                 "t = {t} s: the damper is at t = {now} s"
             )));
         }
+        let clock = now;
+        self.integrator.sync_time(t);
+        let now = t;
         require_positive("h (communication step)", h)?;
         let before = *self.integrator.system().inputs();
         self.integrator.system_mut().set_inputs(DamperInputs {
@@ -787,8 +794,10 @@ impl HigherOrderDamper {
             .check_state(now, self.integrator.y())
             .and_then(|()| self.integrator.advance(now + h));
         if result.is_err() {
-            // Transactional: the integrator keeps its state on error; put the inputs back.
+            // Transactional: the integrator keeps its state on error; put the inputs and
+            // the clock back.
             self.integrator.system_mut().inputs = before;
+            self.integrator.sync_time(clock);
         }
         result
     }
@@ -1258,6 +1267,20 @@ mod tests {
                 .0
                 .contains("t = 1")
         );
+    }
+
+    /// A master's clock t_0 + k h and the integrator's sum of intervals differ by rounding
+    /// (a study run failed at t = 18.69 s on 1.9e-11 s): the damper adopts the master's time
+    /// within 1e-9 relative, and refuses a real mismatch.
+    #[test]
+    fn the_master_clock_wins_within_rounding() {
+        let mut d =
+            HigherOrderDamper::new(ReliefDamperParams::default(), 18.69, DEFAULT_RTOL).unwrap();
+        d.advance(18.69, 5e-4, 0.0, 0.01, 0.01, 0.0).unwrap();
+        let t = 18.69 + 5e-4 + 2e-11;
+        d.advance(t, 5e-4, 5e-6, 0.01, 0.01, 0.0).unwrap();
+        assert_eq!(d.t(), t + 5e-4);
+        assert!(d.advance(d.t() + 1e-6, 5e-4, 0.0, 0.0, 0.0, 0.0).is_err());
     }
 
     /// Release-mode benchmark of the product issue: z = 0.05 sin(2 pi 5 t), 10 s, 1 ms steps.

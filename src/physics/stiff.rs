@@ -414,6 +414,12 @@ impl<S: StiffSystem> StiffIntegrator<S> {
         Ok(())
     }
 
+    /// Move the current time to `t` without changing the state: for a caller whose clock
+    /// differs from the sum of the integrated intervals by rounding only.
+    pub fn sync_time(&mut self, t: f64) {
+        self.state.t = t;
+    }
+
     /// Overwrite the state vector at the current time (e.g. re-initialization); the next
     /// step starts from `h_initial`.
     pub fn reset_y(&mut self, y: &[f64]) -> PResult<()> {
