@@ -28,6 +28,7 @@ pub mod plot;
 pub mod recorder;
 pub mod run;
 pub mod slave;
+pub mod spectrum;
 pub mod study;
 pub mod system;
 

@@ -77,15 +77,16 @@ struct Series {
 
 fn series(study: &Study, result: &StudyResult, spec: &PlotSpec) -> Result<Vec<Series>, String> {
     let mut out = Vec::new();
-    let histories = match &study.file.analysis {
-        Analysis::Transient { histories, .. } => histories.as_slice(),
-        _ => &[],
+    let (histories, axis) = match &study.file.analysis {
+        Analysis::Transient { histories, .. } => (histories.as_slice(), "time"),
+        Analysis::Psd { variables, .. } => (variables.as_slice(), "frequency"),
+        _ => (&[][..], "time"),
     };
     let phase = histories.iter().position(|h| *h == spec.x);
-    if spec.x == "time" || phase.is_some() {
-        if histories.is_empty() {
+    if spec.x == "time" || spec.x == "frequency" || phase.is_some() {
+        if histories.is_empty() || (phase.is_none() && spec.x != axis) {
             return Err(format!(
-                "x = \"{}\" needs a transient study with histories",
+                "x = \"{}\" needs a transient study with histories (time, a history variable) or a psd study (frequency)",
                 spec.x
             ));
         }

@@ -266,6 +266,19 @@ pub enum Analysis {
         xdot_1: String,
         xddot_1: String,
     },
+    /// Power spectral densities (Welch) of stationary responses, e.g. to a random road.
+    Psd {
+        /// Variables whose PSDs are estimated (every run); written to `<csv stem>_psd.csv`.
+        variables: Vec<String>,
+        /// Start of the analysed record (s): the transient before it is discarded.
+        from: f64,
+        /// Welch segment length (s): the frequency resolution is 1 / segment.
+        segment: f64,
+        /// Frequency bands `[lo, hi]` (Hz) whose RMS values are the CSV columns
+        /// `<variable> rms <lo>-<hi> Hz`.
+        #[serde(default)]
+        bands: Vec<[f64; 2]>,
+    },
     Frequency {
         /// The excitation frequency parameter, e.g. `road.f_exc`.
         parameter: String,
@@ -422,11 +435,13 @@ impl StudyResult {
         Ok(())
     }
 
-    /// The time histories of every run side by side: `time`, then `<variable> @ <run>`.
-    /// Runs with a different time grid than the first are padded with empty cells.
+    /// The time histories (or spectra) of every run side by side: `axis` (`time` or
+    /// `frequency`), then `<variable> @ <run>`. Runs with a different grid than the first
+    /// are padded with empty cells.
     pub fn write_histories(
         &self,
         variables: &[String],
+        axis: &str,
         w: &mut impl std::io::Write,
     ) -> std::io::Result<()> {
         let Some(time) = self
@@ -436,7 +451,7 @@ impl StudyResult {
         else {
             return Ok(());
         };
-        let mut head = vec!["time".to_owned()];
+        let mut head = vec![axis.to_owned()];
         for r in &self.runs {
             for v in variables {
                 head.push(csv_text(&format!("{v} @ {}", self.label(r))));
@@ -545,6 +560,16 @@ impl Study {
             }
             Analysis::Shock { .. } => ["SDR", "SVR", "SAR", "RDR"].map(String::from).to_vec(),
             Analysis::Frequency { ratios, .. } => ratios.iter().map(|r| r.name.clone()).collect(),
+            Analysis::Psd {
+                variables, bands, ..
+            } => variables
+                .iter()
+                .flat_map(|v| {
+                    bands
+                        .iter()
+                        .map(move |b| format!("{v} rms {}-{} Hz", b[0], b[1]))
+                })
+                .collect(),
         }
     }
 
@@ -580,6 +605,7 @@ impl Study {
                 .iter()
                 .flat_map(|r| [r.of.clone(), r.over.clone()])
                 .collect(),
+            Analysis::Psd { variables, .. } => variables.clone(),
         };
         let mut seen = std::collections::HashSet::new();
         v.retain(|x| seen.insert(x.clone()));
@@ -591,7 +617,7 @@ impl Study {
         match &self.file.analysis {
             Analysis::Shock { parameter, .. } => c.push(parameter.clone()),
             Analysis::Frequency { parameter, .. } => c.push(parameter.clone()),
-            Analysis::Transient { .. } => {}
+            Analysis::Transient { .. } | Analysis::Psd { .. } => {}
         }
         c
     }
@@ -663,6 +689,21 @@ impl Study {
                 }
                 axes.push((parameter.clone(), v.iter().map(|x| x.to_string()).collect()));
                 freq = true;
+            }
+            Analysis::Psd {
+                from,
+                segment,
+                bands,
+                ..
+            } => {
+                if !(*from >= 0.0 && *segment > 0.0) {
+                    return Err(invalid("analysis: need from >= 0 and segment > 0"));
+                }
+                if let Some(b) = bands.iter().find(|b| !(b[0] >= 0.0 && b[1] > b[0])) {
+                    return Err(invalid(format!(
+                        "analysis.bands: {b:?} is not 0 <= lo < hi"
+                    )));
+                }
             }
             Analysis::Transient { reductions, .. } => {
                 for r in reductions {
@@ -786,6 +827,12 @@ impl Study {
                 reductions,
                 histories,
             } => self.transient(&opts, reductions, histories, &mut out),
+            Analysis::Psd {
+                variables,
+                from,
+                segment,
+                bands,
+            } => self.psd(&opts, variables, *from, *segment, bands, &mut out),
             Analysis::Shock {
                 x,
                 xdot,
@@ -853,6 +900,49 @@ impl Study {
         out
     }
 
+    /// One run of the system to its stop time: the recorder and its time column.
+    fn run_recorded(&self, opts: &RunOptions) -> Result<(Recorder, Vec<f64>), Error> {
+        let (rec, res) = self.system.run(opts);
+        res?;
+        let rec = rec.expect("a successful run has a recorder");
+        let time = column(&rec, "time")?;
+        Ok((rec, time))
+    }
+
+    fn psd(
+        &self,
+        opts: &RunOptions,
+        variables: &[String],
+        from: f64,
+        segment: f64,
+        bands: &[[f64; 2]],
+        out: &mut RunResult,
+    ) -> Result<(), Error> {
+        let (rec, time) = self.run_recorded(opts)?;
+        let first = time.iter().position(|&t| t >= from).unwrap_or(time.len());
+        let h = opts.step.unwrap_or(self.system.file.experiment.step);
+        let n = (segment / h).round() as usize;
+        let fail = |m: String| Error::new("study", "psd", m);
+        let mut freq = Vec::new();
+        let mut cols = Vec::new();
+        for (j, v) in variables.iter().enumerate() {
+            let x = column(&rec, v)?;
+            let (f, p) = crate::spectrum::welch(&x[first..], 1.0 / h, n).ok_or_else(|| {
+                fail(format!(
+                    "{v}: {} samples after t = {from} s, fewer than one segment of {n} (segment = {segment} s, step = {h} s)",
+                    x.len() - first
+                ))
+            })?;
+            for (k, b) in bands.iter().enumerate() {
+                out.numbers[j * bands.len() + k] = crate::spectrum::band_rms(&f, &p, b[0], b[1]);
+            }
+            freq = f;
+            cols.push(p);
+        }
+        out.histories = Some((freq, cols));
+        Ok(())
+    }
+
     fn transient(
         &self,
         opts: &RunOptions,
@@ -860,10 +950,7 @@ impl Study {
         histories: &[String],
         out: &mut RunResult,
     ) -> Result<(), Error> {
-        let (rec, res) = self.system.run(opts);
-        res?;
-        let rec = rec.expect("a successful run has a recorder");
-        let time = column(&rec, "time")?;
+        let (rec, time) = self.run_recorded(opts)?;
         let against = |r: &Reduction| match &r.against {
             Some(x) => column(&rec, x).map(Some),
             None => Ok(None),
@@ -978,16 +1065,21 @@ impl Study {
         result.write_csv(&mut w).map_err(|e| io(&csv, e))?;
         drop(w);
         written.push(csv.clone());
-        if let Analysis::Transient { histories, .. } = &self.file.analysis
-            && !histories.is_empty()
+        let series = match &self.file.analysis {
+            Analysis::Transient { histories, .. } => Some((histories, "histories", "time")),
+            Analysis::Psd { variables, .. } => Some((variables, "psd", "frequency")),
+            _ => None,
+        };
+        if let Some((variables, suffix, axis)) = series
+            && !variables.is_empty()
         {
             let p = csv.with_file_name(format!(
-                "{}_histories.csv",
+                "{}_{suffix}.csv",
                 csv.file_stem().and_then(|s| s.to_str()).unwrap_or("study")
             ));
             let mut w = std::io::BufWriter::new(std::fs::File::create(&p).map_err(|e| io(&p, e))?);
             result
-                .write_histories(histories, &mut w)
+                .write_histories(variables, axis, &mut w)
                 .map_err(|e| io(&p, e))?;
             written.push(p);
         }

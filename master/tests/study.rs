@@ -275,23 +275,31 @@ fn hybrid_isolator_study_matches_the_closed_form_transmissibility() {
     }
 }
 
+/// A system file of one TireRoad named `road` with `parameters` (a JSON object).
+fn road_system(name: &str, parameters: &str, stop: f64, step: f64) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cosim-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let sys = dir.join("road.json");
+    let json = format!(
+        r#"{{ "components": [ {{ "name": "road", "fmu": "TireRoad", "parameters": {parameters} }} ],
+             "connections": [], "experiment": {{ "stop": {stop}, "step": {step} }} }}"#
+    );
+    std::fs::write(&sys, json).unwrap();
+    sys
+}
+
 /// `reduce = work` is the loop area: a TireRoad (f = k_t (x_u - x_r) + c_t (xdot_u - xdot_r),
 /// x_u = 0) over a harmonic road x_r = X sin(w t) does `-c_t pi w X^2` of work against x_r per
 /// period, and its peak force is `X sqrt(k_t^2 + (c_t w)^2)`. A grid axis with `also` sets k_t
 /// to the same value as c_t; the phase plot (x = a history variable) is drawn.
 #[test]
 fn work_reduction_is_the_energy_per_cycle_and_tied_axes_set_both() {
-    let dir = std::env::temp_dir().join(format!("cosim-work-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let sys = dir.join("tire.json");
-    std::fs::write(
-        &sys,
-        r#"{ "components": [ { "name": "road", "fmu": "TireRoad",
-             "parameters": { "road": 2, "X_1": 0.02, "f_exc": 2.0 } } ],
-           "connections": [],
-           "experiment": { "stop": 2.0, "step": 1e-3 } }"#,
-    )
-    .unwrap();
+    let sys = road_system(
+        "work",
+        r#"{ "road": 2, "X_1": 0.02, "f_exc": 2.0 }"#,
+        2.0,
+        1e-3,
+    );
     let s = study(
         "work",
         &format!(
@@ -331,4 +339,65 @@ fn work_reduction_is_the_energy_per_cycle_and_tied_axes_set_both() {
     let written = s.write(&r).unwrap();
     let png = written.iter().find(|p| p.ends_with("loop.png")).unwrap();
     assert!(std::fs::read(png).unwrap().starts_with(b"\x89PNG"));
+}
+
+/// `type = psd` against the road model: the Welch PSD of the TireRoad random road, integrated
+/// over octave bands, gives the variance of the PSD (5.33), (5.34) in each band,
+/// `s(f) = s(mu_0) (mu / mu_0)^-w / v`, `mu = f / v`, `mu_0 = 1 / (2 pi)` (Table 5.3).
+#[test]
+fn psd_of_the_random_road_is_the_road_spectrum() {
+    let sys = road_system(
+        "psd",
+        r#"{ "road": 5, "v": 20, "n_freq": 400 }"#,
+        400.0,
+        0.01,
+    );
+    let bands = [[1.0, 2.0], [2.0, 4.0], [4.0, 8.0], [8.0, 16.0]];
+    let s = study(
+        "psd",
+        &format!(
+            r#"{{
+  "system": "{}",
+  "analysis": {{ "type": "psd", "variables": ["road.x_r"], "from": 0.0, "segment": 20.0,
+                 "bands": {bands:?} }},
+  "csv": "out.csv",
+  "plots": [ {{ "file": "psd.png", "title": "road PSD", "x": "frequency",
+               "y": ["road.x_r"], "log_x": true, "log_y": true }} ]
+}}"#,
+            sys.display()
+        ),
+    );
+    let r = s.run(Some(1), true).unwrap();
+    assert_eq!(r.failures(), 0, "{:?}", r.runs[0].error);
+    let (s_0, w_1, w_2, v) = (252.8e-6, 2.1, 1.4, 20.0);
+    let mu_0 = 1.0 / (2.0 * PI);
+    let model = |f: f64| {
+        let mu = f / v;
+        let w = if mu <= mu_0 { w_1 } else { w_2 };
+        s_0 * (mu / mu_0).powf(-w) / v
+    };
+    for b in &bands {
+        let n = 20_000;
+        let df = (b[1] - b[0]) / n as f64;
+        let var: f64 = (0..n)
+            .map(|i| model(b[0] + (i as f64 + 0.5) * df) * df)
+            .sum();
+        let rms = r
+            .column(&format!("road.x_r rms {}-{} Hz", b[0], b[1]))
+            .unwrap()[0];
+        assert!(
+            (rms / var.sqrt() - 1.0).abs() < 0.03,
+            "{b:?} Hz: Welch rms {rms:e} m against the model's {:e} m",
+            var.sqrt()
+        );
+    }
+    let written = s.write(&r).unwrap();
+    let psd_csv =
+        std::fs::read_to_string(written.iter().find(|p| p.ends_with("out_psd.csv")).unwrap())
+            .unwrap();
+    assert!(
+        psd_csv.starts_with("frequency,road.x_r @ "),
+        "{}",
+        &psd_csv[..60]
+    );
 }
