@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TunableDamper" guid="{47f4bdf7-73d5-ca2f-a154-74f9f0ae7722}" description="Monotube hydraulic damper with gas spring of H. Su (1990): fixed orifice, ideal tunable pressure-limited, semi-active on-off I and II (ch. 3); higher-order relief-valve damper with compliance, with valves active or closed (ch. 4)" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TunableDamper" guid="{f7e5d33d-3df2-55a8-31dd-cf1e0ca837cb}" description="Monotube hydraulic damper with gas spring of H. Su (1990): fixed orifice, ideal tunable pressure-limited, semi-active on-off I and II (ch. 3); higher-order relief-valve damper with compliance, with valves active or closed (ch. 4)" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TunableDamper" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -285,6 +285,10 @@
     <!-- index 60 -->
     <ScalarVariable name="p_12_0_set_e" valueReference="59" description="Preset pressure (p_12)_0 of the extension valve (4.15) when &gt; 0; 0 uses p_12_0; variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" start="0"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="conserve_mass" valueReference="60" description="Variants 5, 6: liquid mass balance instead of the thesis&apos;s volume balances (4.21), (4.26), which create liquid at -(loop integral of V dp)/beta_e per dissipative cycle (drifting mean deflection and gas force); not a thesis option" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

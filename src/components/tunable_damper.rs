@@ -123,6 +123,7 @@ variables! {
     y_max_e: Real, parameter, 0.033, "m", "Spool stop of the extension valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5";
     p_12_0_set_c: Real, parameter, 0.0, "Pa", "Preset pressure (p_12)_0 of the compression valve, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when > 0; 0 uses p_12_0; variant 5";
     p_12_0_set_e: Real, parameter, 0.0, "Pa", "Preset pressure (p_12)_0 of the extension valve (4.15) when > 0; 0 uses p_12_0; variant 5";
+    conserve_mass: Boolean, parameter, 0, "", "Variants 5, 6: liquid mass balance instead of the thesis's volume balances (4.21), (4.26), which create liquid at -(loop integral of V dp)/beta_e per dissipative cycle (drifting mean deflection and gas force); not a thesis option";
 }
 
 /// The damper variant selected by `damper_model`.
@@ -416,6 +417,7 @@ impl TunableDamper {
                 beta_e1: v.beta_e1,
                 beta_e2: v.beta_e2,
                 V_ro: v.V_ro,
+                conserve_mass: v.conserve_mass,
             },
             relief_valves_enabled,
         };
@@ -1239,12 +1241,15 @@ mod tests {
             assert_eq!(api::set_fmu_state::<D>(other.0, s2), FMI2_OK);
             api::free_fmu_state::<D>(other.0, &mut s2);
         }
-        for f in [&fmu, &other] {
+        // Continue by slowly extending away from the collapse (holding z there is not safe:
+        // the last good point is just above the collapse limit and the valves keep moving).
+        let (z_0, rate) = (-0.5 * failed_at, 0.5 * failed_at / (200.0 * h));
+        for (which, f) in [&fmu, &other].into_iter().enumerate() {
             for k in 0..50 {
                 let t = failed_at + k as f64 * h;
-                f.set(&[vr::z, vr::zdot], &[-0.5 * failed_at, 0.0]);
-                f.set_der(&[vr::z], &[0.0]);
-                assert_eq!(f.step(t, h), FMI2_OK);
+                f.set(&[vr::z, vr::zdot], &[z_0 + rate * k as f64 * h, rate]);
+                f.set_der(&[vr::z], &[rate]);
+                assert_eq!(f.step(t, h), FMI2_OK, "instance {which}, k = {k}, t = {t}");
             }
         }
         assert_eq!(

@@ -228,6 +228,11 @@ pub struct ComplianceParams {
     pub beta_e2: f64,
     /// Equivalent volume of the connecting pipes `V_ro` (m^3), (4.20), (4.25). Table 4.2: 5e-6.
     pub V_ro: f64,
+    /// `false` (default): the thesis's volume balances (4.21), (4.26), which create liquid at
+    /// `-(loop integral of V dp) / beta_e` per dissipative cycle, so the mean deflection and
+    /// gas force drift under sustained excitation. `true`: a mass balance that conserves the
+    /// liquid (see [`ReliefDamperModel::evaluate`]). Not a thesis option.
+    pub conserve_mass: bool,
 }
 
 impl Default for ComplianceParams {
@@ -237,6 +242,7 @@ impl Default for ComplianceParams {
             beta_e1: 6.9e8,
             beta_e2: 6.9e8,
             V_ro: 5e-6,
+            conserve_mass: false,
         }
     }
 }
@@ -567,8 +573,24 @@ impl ReliefDamperModel {
             if V_1_raw > V_FLOOR { 1.0 } else { 0.0 },
             if V_2_raw > V_FLOOR { 1.0 } else { 0.0 },
         );
+        // Mass balance (`conserve_mass`): with rho_i(p) = rho_0 e^{p / beta_ei}, a chamber's
+        // liquid mass changes by rho_i (dV_i/dt + V_i dp_i/dt / beta_ei). The flows I <-> II
+        // carry the density of chamber I and the flow III -> II that of the gas-side liquid,
+        // held incompressible at the static pressure p_0; chamber II receives them scaled by
+        // r_12 = rho_1 / rho_2 and r_32 = rho(p_0) / rho_2 (outflows leave at the chamber's own
+        // density, unchanged). The factors differ from 1 by O(p / beta_e); the liquid mass
+        // rho_1 V_1 + rho_2 V_2 - rho(p_0) V_cy is then conserved.
+        let (r_12, r_32) = if comp.conserve_mass {
+            (
+                (p_1 / comp.beta_e1 - p_2 / comp.beta_e2).exp(),
+                ((self.eq.p_0 - p_2) / comp.beta_e2).exp(),
+            )
+        } else {
+            (1.0, 1.0)
+        };
         let N_1 = d.A_p * zdot - Q_or - Q_v - a_rc * ydot_c + a_re * ydot_e;
-        let N_2 = Q_or + Q_v + Q_cy - (d.A_p + d.A_r) * zdot + a_rc * ydot_c - a_re * ydot_e;
+        let N_2 = r_12 * (Q_or + Q_v) + r_32 * Q_cy - (d.A_p + d.A_r) * zdot + a_rc * ydot_c
+            - a_re * ydot_e;
         let (b_1, b_2) = (comp.beta_e1 / V_1, comp.beta_e2 / V_2);
         dy[P_1] = b_1 * N_1;
         dy[P_2] = b_2 * N_2;
@@ -607,13 +629,30 @@ impl ReliefDamperModel {
             set(P_1, YDOT_C, -b_1 * a_rc);
             set(P_1, Y_E, -b_1 * dQv_dye + b_1 * N_1 / V_1 * a_re * dV1);
             set(P_1, YDOT_E, b_1 * a_re);
-            // Row p_2.
-            set(P_2, P_1, b_2 * G);
-            set(P_2, P_2, -b_2 * (G + G_cy));
-            set(P_2, V_CY, b_2 * G_cy * dp3_dVcy);
-            set(P_2, Y_C, b_2 * dQv_dyc + b_2 * N_2 / V_2 * a_rc * dV2);
+            // Row p_2, with the mass-balance factors (d r_12 / d p_1 = r_12 / beta_e1, ...).
+            let (e_12, e_32) = if comp.conserve_mass {
+                (r_12 * (Q_or + Q_v), r_32 * Q_cy)
+            } else {
+                (0.0, 0.0)
+            };
+            set(P_2, P_1, b_2 * (r_12 * G + e_12 / comp.beta_e1));
+            set(
+                P_2,
+                P_2,
+                -b_2 * (r_12 * G + r_32 * G_cy + (e_12 + e_32) / comp.beta_e2),
+            );
+            set(P_2, V_CY, b_2 * r_32 * G_cy * dp3_dVcy);
+            set(
+                P_2,
+                Y_C,
+                b_2 * r_12 * dQv_dyc + b_2 * N_2 / V_2 * a_rc * dV2,
+            );
             set(P_2, YDOT_C, b_2 * a_rc);
-            set(P_2, Y_E, b_2 * dQv_dye - b_2 * N_2 / V_2 * a_re * dV2);
+            set(
+                P_2,
+                Y_E,
+                b_2 * r_12 * dQv_dye - b_2 * N_2 / V_2 * a_re * dV2,
+            );
             set(P_2, YDOT_E, -b_2 * a_re);
             // Row V_cy.
             set(V_CY, P_2, -G_cy);
@@ -990,10 +1029,85 @@ mod tests {
         let mut p = ReliefDamperParams::default();
         p.relief_valves_enabled = false;
         check_jacobian(
-            &model(p),
+            &model(p.clone()),
             &[p0 + 2e6, p0 - 1e5, 1e-5, 0.0, 0.0, 0.0, 0.0],
             "variant 6",
             1e-7,
+        );
+        // The mass balance, with different bulk moduli in the two chambers.
+        p.compliance.conserve_mass = true;
+        p.compliance.beta_e2 = 2e8;
+        check_jacobian(
+            &model(p.clone()),
+            &[p0 + 2e6, p0 - 1e5, 1e-5, 0.0, 0.0, 0.0, 0.0],
+            "variant 6, mass balance",
+            1e-7,
+        );
+        p.relief_valves_enabled = true;
+        check_jacobian(
+            &model(p),
+            &[p0 + 3e5, p0 + 2e4, -3e-6, Y0 + 0.01, -0.5, 0.002, 0.1],
+            "open B, mass balance",
+            1e-7,
+        );
+    }
+
+    /// The thesis's volume balances (4.21), (4.26) create liquid every dissipative cycle:
+    /// under a sustained 5 omega_n input of 0.03 m (Table 4.1, variant 6) the mean gas force
+    /// drifts from 37 to 442 N over 40 cycles and the liquid mass falls by 36 % (it made the
+    /// ch. 4 sweeps above 1.5 omega_n unsettled). With `conserve_mass` the liquid mass `rho_1 V_1 + rho_2 V_2 - rho(p_0) V_cy`
+    /// stays constant and the mean gas force with it.
+    #[test]
+    fn mass_balance_stops_the_drift_of_the_compliant_damper() {
+        let mean_f_a = |conserve_mass: bool| -> (f64, f64, f64) {
+            let mut p = ReliefDamperParams::default();
+            p.relief_valves_enabled = false;
+            p.compliance.conserve_mass = conserve_mass;
+            let m = model(p.clone());
+            let (p_0, beta_1, beta_2) = (m.equilibrium().p_0, 6.9e8, 6.9e8);
+            let mass = |d: &HigherOrderDamper, z: f64| {
+                let y = d.y();
+                let (V_1, V_2, _) = d.model().volumes(y, z);
+                (y[P_1] / beta_1).exp() * V_1 + (y[P_2] / beta_2).exp() * V_2
+                    - (p_0 / beta_2).exp() * y[V_CY]
+            };
+            let mut d = HigherOrderDamper::new(p, 0.0, 1e-6).unwrap();
+            let (Z, w, n) = (0.03, 5.0 * (18730.0f64 / 365.0).sqrt(), 100);
+            let dt = 2.0 * PI / w / n as f64;
+            let mut cycle_means = Vec::new();
+            let m_start = mass(&d, 0.0);
+            for c in 0..40 {
+                let mut s = 0.0;
+                for k in 0..n {
+                    let t = (c * n + k) as f64 * dt;
+                    let (sn, cs) = (w * t).sin_cos();
+                    d.advance(t, dt, Z * sn, Z * w * cs, Z * w * cs, -Z * w * w * sn)
+                        .unwrap();
+                    s += d.outputs().f_a;
+                }
+                cycle_means.push(s / n as f64);
+            }
+            let m_end = mass(&d, 0.0);
+            (cycle_means[1], cycle_means[39], (m_end - m_start) / m_start)
+        };
+        let (thesis_2, thesis_40, dm_thesis) = mean_f_a(false);
+        let (mass_2, mass_40, dm) = mean_f_a(true);
+        eprintln!(
+            "mean f_a, cycle 2 -> 40: {thesis_2:.2} -> {thesis_40:.2} N (volume balance), {mass_2:.2} -> {mass_40:.2} N (mass balance); relative mass change {dm_thesis:.3e} / {dm:.3e}"
+        );
+        assert!(
+            (thesis_40 - thesis_2).abs() > 50.0,
+            "volume balance: mean f_a {thesis_2} -> {thesis_40} N (expected a drift)"
+        );
+        assert!(
+            (mass_40 - mass_2).abs() < 0.02 * (thesis_40 - thesis_2).abs(),
+            "mass balance: mean f_a {mass_2} -> {mass_40} N against {thesis_2} -> {thesis_40} N"
+        );
+        // The integrator conserves linear invariants only: the mass, nonlinear in p, moves
+        // at the level of its tolerance, 1e-4 of what the volume balance loses.
+        assert!(
+            dm.abs() < 1e-4 * dm_thesis.abs(),
+            "relative mass change {dm:e} against {dm_thesis:e}"
         );
     }
 
