@@ -1618,6 +1618,17 @@ mod tests {
         assert!(static_force(&st, 0.0, -0.01)[0] > 0.0);
     }
 
+    /// The antisymmetric roll input of the liquid-balance tests: z_l = -z_r = 0.02 sin(2 pi 2 t).
+    fn roll_input(t: f64) -> StrutInputs {
+        let (w, big_z) = (2.0 * std::f64::consts::PI * 2.0, 0.02);
+        StrutInputs {
+            z_l: big_z * (w * t).sin(),
+            z_r: -big_z * (w * t).sin(),
+            zdot_l: big_z * w * (w * t).cos(),
+            zdot_r: -big_z * w * (w * t).cos(),
+        }
+    }
+
     /// Liquid bookkeeping of the compliant variants (6.115)-(6.122). Each circuit `s` is
     /// chamber I of side `s`, the pipe, chamber II and the accumulator liquid of the other side
     /// `o`. Its geometric liquid volume `G_s = V_1s + V_2o + V_23o - 2 a_r y_o` (the spool terms
@@ -1640,13 +1651,7 @@ mod tests {
         ] {
             let st = struts(model);
             let n = st.model.per_side();
-            let (w, big_z) = (2.0 * std::f64::consts::PI * 2.0, 0.02);
-            let input = |t: f64| StrutInputs {
-                z_l: big_z * (w * t).sin(),
-                z_r: -big_z * (w * t).sin(),
-                zdot_l: big_z * w * (w * t).cos(),
-                zdot_r: -big_z * w * (w * t).cos(),
-            };
+            let input = roll_input;
             let X_st = [st.statics.X_stl, st.statics.X_str];
             let spool = |y: &[f64], s: usize| {
                 if st.model.has_spools() {
@@ -1752,13 +1757,7 @@ mod tests {
             let st = HydroStruts::new(params, model).unwrap();
             let n = st.model.per_side();
             let beta = st.params.beta_e;
-            let (w, big_z) = (2.0 * std::f64::consts::PI * 2.0, 0.02);
-            let input = |t: f64| StrutInputs {
-                z_l: big_z * (w * t).sin(),
-                z_r: -big_z * (w * t).sin(),
-                zdot_l: big_z * w * (w * t).cos(),
-                zdot_r: -big_z * w * (w * t).cos(),
-            };
+            let input = roll_input;
             let X_st = [st.statics.X_stl, st.statics.X_str];
             let p_0 = [st.statics.p_0l, st.statics.p_0r];
             let spool = |y: &[f64], s: usize| {
