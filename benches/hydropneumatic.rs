@@ -21,6 +21,11 @@ const N: usize = 10_000;
 
 /// Runs the 10 s scenario; returns the right strut force at every communication point.
 fn run(rtol: f64) -> Vec<f64> {
+    run_counted(rtol).0
+}
+
+/// As [`run`], with the internal steps of the stiff integrator per communication step.
+fn run_counted(rtol: f64) -> (Vec<f64>, f64) {
     let mut m = HydroPneumaticSuspension::new();
     m.vars_mut().suspension_model = 4;
     let mut sink = |_: Severity, _: &str| {};
@@ -60,7 +65,7 @@ fn run(rtol: f64) -> Vec<f64> {
         m.update_outputs(t + H).unwrap();
         f.push(m.vars().f_r);
     }
-    f
+    (f, m.internal_steps() as f64 / N as f64)
 }
 
 fn timed(rtol: f64) -> (f64, Vec<f64>) {
@@ -77,10 +82,12 @@ fn timed(rtol: f64) -> (f64, Vec<f64>) {
 
 fn bench(c: &mut Criterion) {
     let (secs, _) = timed(1e-4);
+    let steps = run_counted(1e-4).1;
     println!(
-        "HydroPneumaticSuspension variant 4, 10 s at 1 ms, rtol 1e-4: {:.2} ms, {:.0} x real time (target >= 500)",
+        "HydroPneumaticSuspension variant 4, 10 s at 1 ms, rtol 1e-4: {:.2} ms, {:.0} x real time (target >= 500), {steps:.2} integrator steps per communication step, {:.2} us per step",
         secs * 1e3,
-        10.0 / secs
+        10.0 / secs,
+        secs / (steps * N as f64) * 1e6
     );
     let mut g = c.benchmark_group("hydropneumatic");
     g.sample_size(10).measurement_time(Duration::from_secs(10));

@@ -114,10 +114,6 @@ pub trait FieldValue: Copy {
     fn to_value(self) -> Value;
     fn from_value(v: Value) -> Option<Self>;
     fn from_start(start: f64) -> Self;
-    /// The field itself if it is a Real.
-    fn as_real_mut(&mut self) -> Option<&mut f64> {
-        None
-    }
 }
 
 impl FieldValue for f64 {
@@ -132,9 +128,6 @@ impl FieldValue for f64 {
     }
     fn from_start(start: f64) -> Self {
         start
-    }
-    fn as_real_mut(&mut self) -> Option<&mut f64> {
-        Some(self)
     }
 }
 
@@ -175,8 +168,13 @@ pub trait VarStore: Clone + Default + Send + Serialize + DeserializeOwned + 'sta
     fn get(&self, vr: u32) -> Option<Value>;
     /// Store `v`; `false` if `vr` is unknown or `v` has the wrong type.
     fn set(&mut self, vr: u32, v: Value) -> bool;
-    /// The Real variable `vr` in place (`None` for an unknown or non-Real `vr`).
-    fn real_mut(&mut self, vr: u32) -> Option<&mut f64>;
+    /// Move every Real input along its derivative: `u += h * du[vr]` (`du` indexed by value
+    /// reference, one entry per variable). Straight-line code generated per model, so the
+    /// FMI layer's step does not look each input up by its value reference.
+    fn advance_inputs(&mut self, du: &[f64], h: f64);
+    /// Append the value of every Real output, in the order of [`Self::VARS`] (straight-line
+    /// code generated per model: the FMI layer records them after every step).
+    fn push_real_outputs(&self, out: &mut Vec<f64>);
 }
 
 /// Static facts about a component, for modelDescription.xml and the documentation.
@@ -422,14 +420,26 @@ macro_rules! variables {
             }
 
             #[inline]
-            fn real_mut(&mut self, vr: u32) -> Option<&mut f64> {
-                match vr {
-                    $( $vrmod::$name => $crate::model::FieldValue::as_real_mut(&mut self.$name), )*
-                    _ => None,
-                }
+            fn advance_inputs(&mut self, du: &[f64], h: f64) {
+                $( $crate::variables!(@advance $caus $kind, self.$name, du, $vrmod::$name, h); )*
+            }
+
+            #[inline]
+            fn push_real_outputs(&self, out: &mut Vec<f64>) {
+                $( $crate::variables!(@output $caus $kind, self.$name, out); )*
             }
         }
     };
+    (@output output Real, $field:expr, $out:expr) => {
+        $out.push($field);
+    };
+    (@output $caus:ident $kind:ident, $($rest:tt)*) => {};
+    (@advance input Real, $field:expr, $du:expr, $vr:expr, $h:expr) => {
+        if let Some(d) = $du.get($vr as usize) {
+            $field += $h * d;
+        }
+    };
+    (@advance $caus:ident $kind:ident, $($rest:tt)*) => {};
     (@ty Real) => { f64 };
     (@ty Integer) => { i32 };
     (@ty Enumeration) => { i32 };

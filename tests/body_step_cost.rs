@@ -26,6 +26,16 @@ fn vr_of<M: Model>(name: &str) -> u32 {
 
 /// ns per doStep (least batch mean) with the given inputs held at `value` with rate `rate`, after a warm-up.
 fn ns_per_do_step<M: Model>(inputs: &[&str], value: f64, rate: f64) -> f64 {
+    ns_per_do_step_with::<M>(&[], inputs, value, rate)
+}
+
+/// As [`ns_per_do_step`], with the Real parameters `params` set in initialization mode.
+fn ns_per_do_step_with<M: Model>(
+    params: &[(&str, f64)],
+    inputs: &[&str],
+    value: f64,
+    rate: f64,
+) -> f64 {
     let name = CString::new("bench").unwrap();
     let g = CString::new(guid::<M>()).unwrap();
     unsafe {
@@ -41,6 +51,9 @@ fn ns_per_do_step<M: Model>(inputs: &[&str], value: f64, rate: f64) -> f64 {
         assert!(!c.is_null());
         assert_eq!(api::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
         assert_eq!(api::enter_initialization_mode::<M>(c), FMI2_OK);
+        for &(name, x) in params {
+            assert_eq!(api::set_real::<M>(c, &vr_of::<M>(name), 1, &x), FMI2_OK);
+        }
         assert_eq!(api::exit_initialization_mode::<M>(c), FMI2_OK);
         let vrs: Vec<u32> = inputs.iter().map(|n| vr_of::<M>(n)).collect();
         let (values, rates) = (vec![value; vrs.len()], vec![rate; vrs.len()]);
@@ -164,6 +177,13 @@ fn body_do_step_cost() {
         },
     );
     let rp_phys = ns_per_physics_step(|| b.step(black_box(&mut s), 1.0, &i, &i, H).unwrap());
+    let mut b = phys::RollPlaneBody::new(phys::RollPlaneParams {
+        a_lat: 1.0,
+        ..Default::default()
+    })
+    .unwrap();
+    let mut s = phys::RollPlaneState::default();
+    let rp_turn_phys = ns_per_physics_step(|| b.step(black_box(&mut s), 1.0, &i, &i, H).unwrap());
 
     let sdof = ["f_1", "f_2", "f_3", "x_1", "xdot_1"];
     let qc = ["f_s", "f_t"];
@@ -193,6 +213,13 @@ fn body_do_step_cost() {
             ns_per_do_step::<RollPlaneBody>(&rp, 1.0, 0.1),
             ns_per_model_step::<RollPlaneBody>(&rp, 1.0, 0.1),
             rp_phys,
+        ),
+        (
+            // With the built-in turn (Fig. 6.7): the 10-state step, maneuver included.
+            "RollPlane (turn)",
+            ns_per_do_step_with::<RollPlaneBody>(&[("a_lat", 1.0)], &rp, 1.0, 0.1),
+            f64::NAN,
+            rp_turn_phys,
         ),
     ];
     println!("baseline TireRoad doStep: {tire:.0} ns");

@@ -486,6 +486,43 @@ fn bad_arguments_fail_with_a_reason() {
     }
 }
 
+/// A set call with several values is all or nothing: a value rejected after an accepted one
+/// (an Enumeration item out of range, a non-finite Real) leaves every variable as it was.
+#[test]
+fn a_rejected_multi_value_set_changes_nothing() {
+    let f = in_state(S::Init);
+    let mut road = 0;
+    unsafe { api::get_integer::<M>(f.c, &vr::road, 1, &mut road) };
+    let (vrs, bad) = ([vr::road, vr::road], [4, 9]);
+    assert_eq!(
+        unsafe { api::set_integer::<M>(f.c, vrs.as_ptr(), 2, bad.as_ptr()) },
+        FMI2_ERROR
+    );
+    assert!(
+        f.last_error().contains("road = 9 rejected"),
+        "{}",
+        f.last_error()
+    );
+    let mut after = 0;
+    unsafe { api::get_integer::<M>(f.c, &vr::road, 1, &mut after) };
+    assert_eq!(
+        after, road,
+        "the first, valid value must not have been stored"
+    );
+    let (k_t, c_t) = (f.real(vr::k_t), f.real(vr::c_t));
+    let (vrs, bad) = ([vr::k_t, vr::c_t], [1.0e5, f64::NAN]);
+    assert_eq!(
+        unsafe { api::set_real::<M>(f.c, vrs.as_ptr(), 2, bad.as_ptr()) },
+        FMI2_ERROR
+    );
+    assert!(
+        f.last_error().contains("c_t = NaN rejected"),
+        "{}",
+        f.last_error()
+    );
+    assert_eq!((f.real(vr::k_t), f.real(vr::c_t)), (k_t, c_t));
+}
+
 #[test]
 fn free_null_is_a_no_op_and_bad_instantiations_return_null_with_a_log_line() {
     unsafe { api::free_instance::<M>(std::ptr::null_mut()) };

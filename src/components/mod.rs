@@ -48,3 +48,56 @@ pub const FMUS: &[FmuEntry] = &[
     entry::<RollPlaneBody>("fmu-roll-plane-body"),
     entry::<HydroPneumaticSuspension>("fmu-hydropneumatic-suspension"),
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Causality, Kind, Value, VarStore};
+
+    /// The generated straight-line accessors the FMI layer steps with (`advance_inputs`,
+    /// `push_real_outputs`) against the generic by-value-reference `get`/`set`, for every FMU.
+    fn generated_accessors_agree<M: Model>() {
+        let vars = M::Vars::VARS;
+        let mut v = M::new().vars().clone();
+        // Distinct values in every Real variable, distinct rates for every variable.
+        for var in vars.iter().filter(|var| var.kind == Kind::Real) {
+            assert!(v.set(var.vr, Value::Real(1.0 + var.vr as f64)));
+        }
+        let du: Vec<f64> = (0..vars.len()).map(|k| 0.5 + k as f64).collect();
+        let h = 1e-3;
+        let mut advanced = v.clone();
+        advanced.advance_inputs(&du, h);
+        for var in vars {
+            let expected = match (var.causality, var.kind, v.get(var.vr)) {
+                (Causality::Input, Kind::Real, Some(Value::Real(x))) => {
+                    Value::Real(x + h * du[var.vr as usize])
+                }
+                (_, _, x) => x.unwrap(),
+            };
+            assert_eq!(advanced.get(var.vr), Some(expected), "{}", var.name);
+        }
+        let mut outputs = Vec::new();
+        v.push_real_outputs(&mut outputs);
+        let by_vr: Vec<f64> = vars
+            .iter()
+            .filter(|var| var.causality == Causality::Output && var.kind == Kind::Real)
+            .map(|var| match v.get(var.vr) {
+                Some(Value::Real(x)) => x,
+                other => panic!("{}: {other:?}", var.name),
+            })
+            .collect();
+        assert_eq!(outputs, by_vr, "{}", M::INFO.identifier);
+    }
+
+    #[test]
+    fn generated_accessors_agree_with_get_and_set() {
+        generated_accessors_agree::<TireRoad>();
+        generated_accessors_agree::<TunableDamper>();
+        generated_accessors_agree::<EmActuator>();
+        generated_accessors_agree::<SdofBody>();
+        generated_accessors_agree::<QuarterCarBody>();
+        generated_accessors_agree::<PitchPlaneBody>();
+        generated_accessors_agree::<RollPlaneBody>();
+        generated_accessors_agree::<HydroPneumaticSuspension>();
+    }
+}

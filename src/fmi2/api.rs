@@ -411,18 +411,11 @@ unsafe fn set_values<M: Model, T: Copy>(
             let vals = slice(values, n)?;
             // Check everything first, so a rejected call changes nothing.
             for (&r, &v) in vrs.iter().zip(vals) {
-                inst.check_settable(r, function)?;
-                if let Value::Real(x) = convert(v)
-                    && !x.is_finite()
-                {
-                    let name = inst.var(r, function)?.name;
-                    return Err(format!(
-                        "{function}: {name} = {x} rejected: not a finite number"
-                    ));
-                }
+                inst.check_set(r, convert(v), function)?;
             }
             for (&r, &v) in vrs.iter().zip(vals) {
-                inst.set(r, convert(v), function)?;
+                let var = inst.var(r, function)?;
+                inst.store(var, convert(v), function)?;
             }
             Ok(FMI2_OK)
         })

@@ -119,8 +119,6 @@ pub struct Instance<M: Model> {
     cur_outputs: Vec<f64>,
     /// Value references of the Real outputs.
     real_outputs: Vec<u32>,
-    /// Value references of the Real inputs (the only variables with input derivatives).
-    real_inputs: Vec<u32>,
     last_h: f64,
     /// Whether some input derivative may be non-zero (skips the input update otherwise).
     input_der_active: bool,
@@ -157,11 +155,6 @@ impl<M: Model> Instance<M> {
             real_outputs: M::Vars::VARS
                 .iter()
                 .filter(|v| v.causality == Causality::Output && v.kind == Kind::Real)
-                .map(|v| v.vr)
-                .collect(),
-            real_inputs: M::Vars::VARS
-                .iter()
-                .filter(|v| v.causality == Causality::Input && v.kind == Kind::Real)
                 .map(|v| v.vr)
                 .collect(),
             last_h: 0.0,
@@ -282,7 +275,17 @@ impl<M: Model> Instance<M> {
         (out, messages)
     }
 
+    #[inline]
     fn emit(&self, messages: Vec<(Severity, String)>) {
+        // Most steps log nothing: skip the loop and the drop of the (never allocated) vector.
+        if !messages.is_empty() {
+            self.emit_all(messages);
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn emit_all(&self, messages: Vec<(Severity, String)>) {
         for (s, m) in messages {
             let status = match s {
                 Severity::Info => FMI2_OK,
@@ -314,13 +317,9 @@ impl<M: Model> Instance<M> {
             return; // never differenced
         }
         std::mem::swap(&mut self.prev_outputs, &mut self.cur_outputs);
-        let vars = self.model.vars();
         self.cur_outputs.clear();
-        for &r in &self.real_outputs {
-            if let Some(Value::Real(x)) = vars.get(r) {
-                self.cur_outputs.push(x);
-            }
-        }
+        // In the order of `real_outputs` (both follow `VARS`).
+        self.model.vars().push_real_outputs(&mut self.cur_outputs);
     }
 
     pub(crate) fn exit_initialization_mode(&mut self) -> CallResult<()> {
@@ -377,9 +376,17 @@ impl<M: Model> Instance<M> {
     }
 
     /// Check whether variable `vr` may be set now (FMI 2.0, section 4.2.4 and Table 3).
-    pub(crate) fn check_settable(&self, vr: u32, function: &str) -> CallResult<()> {
+    /// Everything a set function must reject, checked without changing anything: the
+    /// variable exists, may be set in this state, and takes this value (type, finite Real,
+    /// Enumeration item). Returns the variable for [`Self::store`].
+    pub(crate) fn check_set(
+        &self,
+        vr: u32,
+        value: Value,
+        function: &str,
+    ) -> CallResult<&'static crate::model::Var> {
         let var = self.var(vr, function)?;
-        let ok = match (var.causality, self.state) {
+        let settable = match (var.causality, self.state) {
             (
                 Causality::Parameter,
                 MachineState::Instantiated | MachineState::InitializationMode,
@@ -390,48 +397,72 @@ impl<M: Model> Instance<M> {
             (Causality::Input, _) => true,
             _ => false,
         };
-        if ok {
-            Ok(())
+        let valid = match (var.kind, value) {
+            (Kind::Real, Value::Real(x)) => x.is_finite(),
+            (Kind::Enumeration(e), Value::Integer(i)) => i >= 1 && i as usize <= e.items.len(),
+            (Kind::Boolean, Value::Boolean(_)) | (Kind::Integer, Value::Integer(_)) => true,
+            _ => false,
+        };
+        if settable && valid {
+            Ok(var)
         } else {
-            Err(format!(
-                "{function}: variable {} (causality {:?}, variability {:?}) cannot be set in state {:?}",
-                var.name, var.causality, var.variability, self.state
-            ))
+            Err(self.set_error(var, value, settable, function))
         }
     }
 
-    pub(crate) fn set(&mut self, vr: u32, value: Value, function: &str) -> CallResult<()> {
-        self.check_settable(vr, function)?;
-        let var = self.var(vr, function)?;
+    /// The reason [`Self::check_set`] refused (out of line: the per-step path never builds it).
+    #[cold]
+    #[inline(never)]
+    fn set_error(
+        &self,
+        var: &crate::model::Var,
+        value: Value,
+        settable: bool,
+        function: &str,
+    ) -> String {
+        if !settable {
+            return format!(
+                "{function}: variable {} (causality {:?}, variability {:?}) cannot be set in state {:?}",
+                var.name, var.causality, var.variability, self.state
+            );
+        }
         match (var.kind, value) {
-            (Kind::Real, Value::Real(x)) if !x.is_finite() => {
-                return Err(format!(
+            (Kind::Real, Value::Real(x)) => {
+                format!(
                     "{function}: {} = {x} rejected: not a finite number",
                     var.name
-                ));
+                )
             }
-            (Kind::Enumeration(e), Value::Integer(i)) if i < 1 || i as usize > e.items.len() => {
-                return Err(format!(
-                    "{function}: {} = {i} rejected: {} has items 1..={}",
-                    var.name,
-                    e.name,
-                    e.items.len()
-                ));
-            }
-            (Kind::Boolean, Value::Boolean(_))
-            | (Kind::Real, Value::Real(_))
-            | (Kind::Integer, Value::Integer(_))
-            | (Kind::Enumeration(_), Value::Integer(_)) => {}
-            _ => {
-                return Err(format!("{function}: {} has type {:?}", var.name, var.kind));
-            }
+            (Kind::Enumeration(e), Value::Integer(i)) => format!(
+                "{function}: {} = {i} rejected: {} has items 1..={}",
+                var.name,
+                e.name,
+                e.items.len()
+            ),
+            _ => format!("{function}: {} has type {:?}", var.name, var.kind),
         }
-        if !self.model.vars_mut().set(vr, value) {
+    }
+
+    /// Check and store one value (the unit tests' shortcut for a one-value set call).
+    #[cfg(test)]
+    pub(crate) fn set(&mut self, vr: u32, value: Value, function: &str) -> CallResult<()> {
+        let var = self.check_set(vr, value, function)?;
+        self.store(var, value, function)
+    }
+
+    /// Store a value [`Self::check_set`] accepted for `var`.
+    pub(crate) fn store(
+        &mut self,
+        var: &crate::model::Var,
+        value: Value,
+        function: &str,
+    ) -> CallResult<()> {
+        if !self.model.vars_mut().set(var.vr, value) {
             return Err(format!("{function}: could not store {}", var.name));
         }
         // A new input value starts a new extrapolation: its derivative must be given anew.
         if var.causality == Causality::Input {
-            self.input_der[vr as usize] = 0.0;
+            self.input_der[var.vr as usize] = 0.0;
         }
         self.outputs_dirty = true;
         Ok(())
@@ -533,20 +564,9 @@ impl<M: Model> Instance<M> {
         self.emit(messages);
         result.map_err(|e| format!("step from t = {t} to {} failed: {e}", t + h))?;
         if self.input_der_active {
-            // Inputs followed their derivatives over the step: leave them at t + h.
-            let mut any = false;
-            // Only Real inputs carry derivatives (fmi2SetRealInputDerivatives checks): a
-            // loop over them, not over every variable, keeps this ~10 ns for a body.
-            for &r in &self.real_inputs {
-                let du = self.input_der[r as usize];
-                if du != 0.0
-                    && let Some(u) = self.model.vars_mut().real_mut(r)
-                {
-                    any = true;
-                    *u += h * du;
-                }
-            }
-            self.input_der_active = any;
+            // Inputs followed their derivatives over the step: leave them at t + h. Only
+            // Real inputs carry derivatives (fmi2SetRealInputDerivatives checks).
+            self.model.vars_mut().advance_inputs(&self.input_der, h);
         }
         let t_end = t + h;
         if let Err(e) = self.model.update_outputs(t_end) {

@@ -28,33 +28,42 @@ impl std::error::Error for PhysicsError {}
 /// Result alias of the physics layer.
 pub type PResult<T> = Result<T, PhysicsError>;
 
+// The checks below run on every step of every model: the test is inlined, the message is
+// built out of line (`#[cold]`), so the formatting machinery stays out of the hot paths.
+
+/// The error `"{name} = {value}: {what}"`, built out of line.
+#[cold]
+#[inline(never)]
+fn invalid(name: &str, value: f64, what: &str) -> PResult<()> {
+    Err(PhysicsError(format!("{name} = {value}: {what}")))
+}
+
 /// `Ok(())` if `value` is finite and > 0, else an error naming `name`.
+#[inline]
 pub fn require_positive(name: &str, value: f64) -> PResult<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(PhysicsError(format!(
-            "{name} = {value}: must be a finite positive number"
-        )))
+        invalid(name, value, "must be a finite positive number")
     }
 }
 
 /// `Ok(())` if `value` is finite and >= 0, else an error naming `name`.
+#[inline]
 pub fn require_non_negative(name: &str, value: f64) -> PResult<()> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(PhysicsError(format!(
-            "{name} = {value}: must be a finite non-negative number"
-        )))
+        invalid(name, value, "must be a finite non-negative number")
     }
 }
 
 /// `Ok(())` if `value` is finite, else an error naming `name`.
+#[inline]
 pub fn require_finite(name: &str, value: f64) -> PResult<()> {
     if value.is_finite() {
         Ok(())
     } else {
-        Err(PhysicsError(format!("{name} = {value}: must be finite")))
+        invalid(name, value, "must be finite")
     }
 }

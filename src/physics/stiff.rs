@@ -22,7 +22,9 @@
 //! interval's inputs) and stepped to the end of the interval exactly (diffsol's stop time),
 //! then dropped. A fresh run and a run restored from a saved `IntegratorState` therefore take
 //! the same path to the last bit. The price is one Jacobian + LU per communication step,
-//! measured in the benchmark of `relief_damper`.
+//! measured in the benchmark of `relief_damper`; `benches/stiff_floor.rs` sets this design
+//! against persistent diffsol TR-BDF2 and BDF solvers (1.5-3.7 x cheaper per single-step
+//! interval on a trivial system, 1.0-1.6 x on the damper, which needs ~4 steps per interval).
 //!
 //! # Inputs
 //! Time-varying inputs (FMI inputs with their derivatives) are held in the system itself

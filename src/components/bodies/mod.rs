@@ -32,6 +32,13 @@ macro_rules! inputs_at {
     };
 }
 
+/// `$T { f: v.f, .. }`: the inputs now.
+macro_rules! inputs_now {
+    ($T:ident, $v:expr; $($f:ident),*) => {
+        $T { $($f: $v.$f),* }
+    };
+}
+
 /// `$T { f: du(vr::f), .. }`: the input rates over the step.
 macro_rules! input_rates {
     ($T:ident, $du:expr; $($f:ident),*) => {
@@ -46,7 +53,7 @@ macro_rules! store_outputs {
     };
 }
 
-pub(crate) use {input_rates, inputs_at, store_outputs};
+pub(crate) use {input_rates, inputs_at, inputs_now, store_outputs};
 
 /// The value of output `vr` in the variables `derivative`, into which the outputs of the state
 /// derivative and input rates were stored; `None` for anything but a Real output.

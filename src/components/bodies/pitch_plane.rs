@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{input_rates, inputs_at, output_value, rate_of, store_outputs};
+use super::{input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
 use crate::model::{Context, Model, ModelError, ModelInfo};
 use crate::physics::bodies::{
     self as phys, PitchPlaneInputs, PitchPlaneOutputs, PitchPlaneParams, PitchPlaneState,
@@ -68,11 +68,13 @@ pub struct PitchPlaneBody {
     /// Rebuilt from the parameters when missing (after initialization or a restored state).
     #[serde(skip)]
     body: Option<phys::PitchPlaneBody>,
-    /// The state and inputs of the outputs `do_step` stored at the end of its step: the
-    /// layer's `update_outputs` right after the step finds exactly these (it moved the inputs
-    /// along their rates) and has nothing to compute (no output is computed twice per step).
+    /// The inputs of the outputs stored in the variables, which belong to the current state:
+    /// `do_step` stores the outputs at the end of its step with the inputs there, so the
+    /// layer's `update_outputs` right after the step (it moved the inputs along their rates
+    /// to exactly these) has nothing to compute: no output is computed twice per step. Every
+    /// other change of the state (initialization, `set_states`, a deserialized state) clears it.
     #[serde(skip)]
-    outputs_at: Option<(PitchPlaneState, PitchPlaneInputs)>,
+    outputs_at: Option<PitchPlaneInputs>,
 }
 
 impl PitchPlaneBody {
@@ -98,6 +100,11 @@ impl PitchPlaneBody {
         self.body
             .as_mut()
             .ok_or_else(|| ModelError("internal: PitchPlaneBody not built".into()))
+    }
+
+    /// The inputs now (their values in the variables).
+    fn current_inputs(v: &PitchPlaneBodyVars) -> PitchPlaneInputs {
+        inputs_now!(PitchPlaneInputs, v; f_s1, f_s2, f_t1, f_t2)
     }
 
     fn inputs(v: &PitchPlaneBodyVars, du: impl Fn(u32) -> f64, s: f64) -> PitchPlaneInputs {
@@ -151,18 +158,18 @@ impl Model for PitchPlaneBody {
     }
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
-        let (inputs, state) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
-        if self.outputs_at != Some((state, inputs)) {
+        let (inputs, state) = (Self::current_inputs(&self.v), self.state);
+        if self.outputs_at != Some(inputs) {
             let outputs = self.body()?.outputs(&state, &inputs)?;
             Self::store(&mut self.v, &outputs);
-            self.outputs_at = Some((state, inputs));
+            self.outputs_at = Some(inputs);
         }
         Ok(())
     }
 
     fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
         let du = |r| ctx.du(r);
-        let (inputs, rates) = (Self::inputs(&self.v, du, 0.0), Self::rates(du));
+        let (inputs, rates) = (Self::current_inputs(&self.v), Self::rates(du));
         let end = Self::inputs(&self.v, du, ctx.h);
         let mut state = self.state;
         let body = self.body()?;
@@ -171,7 +178,7 @@ impl Model for PitchPlaneBody {
         let outputs = body.outputs(&state, &end)?;
         self.state = state;
         Self::store(&mut self.v, &outputs);
-        self.outputs_at = Some((state, end));
+        self.outputs_at = Some(end);
         Ok(())
     }
 
@@ -179,7 +186,7 @@ impl Model for PitchPlaneBody {
         let body = self.body.as_ref().filter(|_| order == 1)?;
         let s = self.state;
         let a = body
-            .accelerations(&s, &Self::inputs(&self.v, |_| 0.0, 0.0))
+            .accelerations(&s, &Self::current_inputs(&self.v))
             .ok()?;
         let state_rate = PitchPlaneState {
             x_s: s.xdot_s,
@@ -219,6 +226,7 @@ impl crate::model::Continuous for PitchPlaneBody {
         ]);
     }
     fn set_states(&mut self, x: &[f64]) {
+        self.outputs_at = None;
         self.state = PitchPlaneState {
             x_s: x[0],
             theta_p: x[1],
@@ -231,7 +239,7 @@ impl crate::model::Continuous for PitchPlaneBody {
         };
     }
     fn derivatives(&mut self, _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
-        let (inputs, s) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
+        let (inputs, s) = (Self::current_inputs(&self.v), self.state);
         let a = self.body()?.accelerations(&s, &inputs)?;
         dx.copy_from_slice(&[
             s.xdot_s,

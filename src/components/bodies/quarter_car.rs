@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{input_rates, inputs_at, output_value, rate_of, store_outputs};
+use super::{input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
 use crate::model::{Context, Model, ModelError, ModelInfo};
 use crate::physics::bodies::{
     self as phys, QuarterCarInputs, QuarterCarOutputs, QuarterCarParams, QuarterCarState,
@@ -49,11 +49,13 @@ pub struct QuarterCarBody {
     /// Rebuilt from the parameters when missing (after initialization or a restored state).
     #[serde(skip)]
     body: Option<phys::QuarterCarBody>,
-    /// The state and inputs of the outputs `do_step` stored at the end of its step: the
-    /// layer's `update_outputs` right after the step finds exactly these (it moved the inputs
-    /// along their rates) and has nothing to compute (no output is computed twice per step).
+    /// The inputs of the outputs stored in the variables, which belong to the current state:
+    /// `do_step` stores the outputs at the end of its step with the inputs there, so the
+    /// layer's `update_outputs` right after the step (it moved the inputs along their rates
+    /// to exactly these) has nothing to compute: no output is computed twice per step. Every
+    /// other change of the state (initialization, `set_states`, a deserialized state) clears it.
     #[serde(skip)]
-    outputs_at: Option<(QuarterCarState, QuarterCarInputs)>,
+    outputs_at: Option<QuarterCarInputs>,
 }
 
 impl QuarterCarBody {
@@ -73,6 +75,11 @@ impl QuarterCarBody {
         self.body
             .as_mut()
             .ok_or_else(|| ModelError("internal: QuarterCarBody not built".into()))
+    }
+
+    /// The inputs now (their values in the variables).
+    fn current_inputs(v: &QuarterCarBodyVars) -> QuarterCarInputs {
+        inputs_now!(QuarterCarInputs, v; f_s, f_t)
     }
 
     fn inputs(v: &QuarterCarBodyVars, du: impl Fn(u32) -> f64, s: f64) -> QuarterCarInputs {
@@ -125,18 +132,18 @@ impl Model for QuarterCarBody {
     }
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
-        let (inputs, state) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
-        if self.outputs_at != Some((state, inputs)) {
+        let (inputs, state) = (Self::current_inputs(&self.v), self.state);
+        if self.outputs_at != Some(inputs) {
             let outputs = self.body()?.outputs(&state, &inputs)?;
             Self::store(&mut self.v, &outputs);
-            self.outputs_at = Some((state, inputs));
+            self.outputs_at = Some(inputs);
         }
         Ok(())
     }
 
     fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
         let du = |r| ctx.du(r);
-        let (inputs, rates) = (Self::inputs(&self.v, du, 0.0), Self::rates(du));
+        let (inputs, rates) = (Self::current_inputs(&self.v), Self::rates(du));
         let end = Self::inputs(&self.v, du, ctx.h);
         let mut state = self.state;
         let body = self.body()?;
@@ -145,7 +152,7 @@ impl Model for QuarterCarBody {
         let outputs = body.outputs(&state, &end)?;
         self.state = state;
         Self::store(&mut self.v, &outputs);
-        self.outputs_at = Some((state, end));
+        self.outputs_at = Some(end);
         Ok(())
     }
 
@@ -153,7 +160,7 @@ impl Model for QuarterCarBody {
         let body = self.body.as_ref().filter(|_| order == 1)?;
         let s = self.state;
         let a = body
-            .accelerations(&s, &Self::inputs(&self.v, |_| 0.0, 0.0))
+            .accelerations(&s, &Self::current_inputs(&self.v))
             .ok()?;
         let state_rate = QuarterCarState {
             x_s: s.xdot_s,
@@ -179,6 +186,7 @@ impl crate::model::Continuous for QuarterCarBody {
         x.copy_from_slice(&[s.x_s, s.x_u, s.xdot_s, s.xdot_u]);
     }
     fn set_states(&mut self, x: &[f64]) {
+        self.outputs_at = None;
         let (x_s, x_u, xdot_s, xdot_u) = (x[0], x[1], x[2], x[3]);
         self.state = QuarterCarState {
             x_s,
@@ -188,7 +196,7 @@ impl crate::model::Continuous for QuarterCarBody {
         };
     }
     fn derivatives(&mut self, _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
-        let (inputs, s) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
+        let (inputs, s) = (Self::current_inputs(&self.v), self.state);
         let a = self.body()?.accelerations(&s, &inputs)?;
         dx.copy_from_slice(&[s.xdot_s, s.xdot_u, a.xddot_s, a.xddot_u]);
         Ok(())

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{input_rates, inputs_at, output_value, rate_of, store_outputs};
+use super::{input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
 use crate::model::{Context, Model, ModelError, ModelInfo};
 use crate::physics::bodies::{
     self as phys, RollPlaneInputs, RollPlaneOutputs, RollPlaneParams, RollPlaneState,
@@ -89,11 +89,13 @@ pub struct RollPlaneBody {
     /// Rebuilt from the parameters when missing (after initialization or a restored state).
     #[serde(skip)]
     body: Option<phys::RollPlaneBody>,
-    /// The state and inputs of the outputs `do_step` stored at the end of its step: the
-    /// layer's `update_outputs` right after the step finds exactly these (it moved the inputs
-    /// along their rates) and has nothing to compute (no output is computed twice per step).
+    /// The inputs of the outputs stored in the variables, which belong to the current state:
+    /// `do_step` stores the outputs at the end of its step with the inputs there, so the
+    /// layer's `update_outputs` right after the step (it moved the inputs along their rates
+    /// to exactly these) has nothing to compute: no output is computed twice per step. Every
+    /// other change of the state (initialization, `set_states`, a deserialized state) clears it.
     #[serde(skip)]
-    outputs_at: Option<(RollPlaneState, RollPlaneInputs)>,
+    outputs_at: Option<RollPlaneInputs>,
 }
 
 impl RollPlaneBody {
@@ -122,6 +124,11 @@ impl RollPlaneBody {
         self.body
             .as_mut()
             .ok_or_else(|| ModelError("internal: RollPlaneBody not built".into()))
+    }
+
+    /// The inputs now (their values in the variables).
+    fn current_inputs(v: &RollPlaneBodyVars) -> RollPlaneInputs {
+        inputs_now!(RollPlaneInputs, v; f_l, f_r, f_tl, f_tr, a_lat_in)
     }
 
     fn inputs(v: &RollPlaneBodyVars, du: impl Fn(u32) -> f64, s: f64) -> RollPlaneInputs {
@@ -176,18 +183,18 @@ impl Model for RollPlaneBody {
     }
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
-        let (inputs, state) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
-        if self.outputs_at != Some((state, inputs)) {
+        let (inputs, state) = (Self::current_inputs(&self.v), self.state);
+        if self.outputs_at != Some(inputs) {
             let outputs = self.body()?.outputs(&state, &inputs)?;
             Self::store(&mut self.v, &outputs);
-            self.outputs_at = Some((state, inputs));
+            self.outputs_at = Some(inputs);
         }
         Ok(())
     }
 
     fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
         let du = |r| ctx.du(r);
-        let (inputs, rates) = (Self::inputs(&self.v, du, 0.0), Self::rates(du));
+        let (inputs, rates) = (Self::current_inputs(&self.v), Self::rates(du));
         let end = Self::inputs(&self.v, du, ctx.h);
         let mut state = self.state;
         let body = self.body()?;
@@ -196,7 +203,7 @@ impl Model for RollPlaneBody {
         let outputs = body.outputs(&state, &end)?;
         self.state = state;
         Self::store(&mut self.v, &outputs);
-        self.outputs_at = Some((state, end));
+        self.outputs_at = Some(end);
         Ok(())
     }
 
@@ -204,7 +211,7 @@ impl Model for RollPlaneBody {
         let body = self.body.as_ref().filter(|_| order == 1)?;
         let s = self.state;
         let a = body
-            .accelerations(&s, &Self::inputs(&self.v, |_| 0.0, 0.0))
+            .accelerations(&s, &Self::current_inputs(&self.v))
             .ok()?;
         // The outputs read the maneuver only through a_man (a_l, T_sphi): its rate is adot_man.
         let state_rate = RollPlaneState {
@@ -243,6 +250,7 @@ impl crate::model::Continuous for RollPlaneBody {
         ]);
     }
     fn set_states(&mut self, x: &[f64]) {
+        self.outputs_at = None;
         self.state = RollPlaneState {
             x_s: x[0],
             x_u: x[1],
@@ -257,24 +265,9 @@ impl crate::model::Continuous for RollPlaneBody {
         };
     }
     fn derivatives(&mut self, t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
-        let (inputs, s) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
-        let body = self.body()?;
-        let a = body.accelerations(&s, &inputs)?;
-        let p = body.params();
-        let (lambda, w) = (p.maneuver_rate(), if t >= p.t_turn { p.a_lat } else { 0.0 });
-        let addot_man = lambda * lambda * (w - s.a_man) - 2.0 * lambda * s.adot_man;
-        dx.copy_from_slice(&[
-            s.xdot_s,
-            s.xdot_u,
-            s.phidot_s,
-            s.phidot_u,
-            a.xddot_s,
-            a.xddot_u,
-            a.phiddot_s,
-            a.phiddot_u,
-            s.adot_man,
-            addot_man,
-        ]);
+        let (inputs, s) = (Self::current_inputs(&self.v), self.state);
+        let rate = self.body()?.derivatives(t, &s, &inputs)?;
+        dx.copy_from_slice(rate.as_slice());
         Ok(())
     }
 }

@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{input_rates, inputs_at, output_value, rate_of, store_outputs};
+use super::{input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
 use crate::model::{Context, Model, ModelError, ModelInfo};
 use crate::physics::bodies::{self as phys, SdofInputs, SdofOutputs, SdofParams, SdofState};
 use crate::variables;
@@ -55,11 +55,13 @@ pub struct SdofBody {
     /// Rebuilt from the parameters when missing (after initialization or a restored state).
     #[serde(skip)]
     body: Option<phys::SdofBody>,
-    /// The state and inputs of the outputs `do_step` stored at the end of its step: the
-    /// layer's `update_outputs` right after the step finds exactly these (it moved the inputs
-    /// along their rates) and has nothing to compute (no output is computed twice per step).
+    /// The inputs of the outputs stored in the variables, which belong to the current state:
+    /// `do_step` stores the outputs at the end of its step with the inputs there, so the
+    /// layer's `update_outputs` right after the step (it moved the inputs along their rates
+    /// to exactly these) has nothing to compute: no output is computed twice per step. Every
+    /// other change of the state (initialization, `set_states`, a deserialized state) clears it.
     #[serde(skip)]
-    outputs_at: Option<(SdofState, SdofInputs)>,
+    outputs_at: Option<SdofInputs>,
 }
 
 impl SdofBody {
@@ -81,6 +83,11 @@ impl SdofBody {
     }
 
     /// The inputs at `t + s`, following the rates `du`.
+    /// The inputs now (their values in the variables).
+    fn current_inputs(v: &SdofBodyVars) -> SdofInputs {
+        inputs_now!(SdofInputs, v; x_1, xdot_1, xddot_1, f_1, f_2, f_3)
+    }
+
     fn inputs(v: &SdofBodyVars, du: impl Fn(u32) -> f64, s: f64) -> SdofInputs {
         inputs_at!(SdofInputs, v, du, s; x_1, xdot_1, xddot_1, f_1, f_2, f_3)
     }
@@ -131,18 +138,18 @@ impl Model for SdofBody {
     }
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
-        let (inputs, state) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
-        if self.outputs_at != Some((state, inputs)) {
+        let (inputs, state) = (Self::current_inputs(&self.v), self.state);
+        if self.outputs_at != Some(inputs) {
             let outputs = self.body()?.outputs(&state, &inputs)?;
             Self::store(&mut self.v, &outputs);
-            self.outputs_at = Some((state, inputs));
+            self.outputs_at = Some(inputs);
         }
         Ok(())
     }
 
     fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
         let du = |r| ctx.du(r);
-        let (inputs, rates) = (Self::inputs(&self.v, du, 0.0), Self::rates(du));
+        let (inputs, rates) = (Self::current_inputs(&self.v), Self::rates(du));
         let end = Self::inputs(&self.v, du, ctx.h);
         let mut state = self.state;
         let body = self.body()?;
@@ -151,16 +158,14 @@ impl Model for SdofBody {
         let outputs = body.outputs(&state, &end)?;
         self.state = state;
         Self::store(&mut self.v, &outputs);
-        self.outputs_at = Some((state, end));
+        self.outputs_at = Some(end);
         Ok(())
     }
 
     fn output_derivative(&self, r: u32, order: u32, du: &[f64]) -> Option<f64> {
         let body = self.body.as_ref().filter(|_| order == 1)?;
         let s = self.state;
-        let xddot = body
-            .acceleration(&s, &Self::inputs(&self.v, |_| 0.0, 0.0))
-            .ok()?;
+        let xddot = body.acceleration(&s, &Self::current_inputs(&self.v)).ok()?;
         let state_rate = SdofState {
             x: s.xdot,
             xdot: xddot,
@@ -182,13 +187,14 @@ impl crate::model::Continuous for SdofBody {
         x.copy_from_slice(&[self.state.x, self.state.xdot]);
     }
     fn set_states(&mut self, x: &[f64]) {
+        self.outputs_at = None;
         self.state = SdofState {
             x: x[0],
             xdot: x[1],
         };
     }
     fn derivatives(&mut self, _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
-        let (inputs, s) = (Self::inputs(&self.v, |_| 0.0, 0.0), self.state);
+        let (inputs, s) = (Self::current_inputs(&self.v), self.state);
         dx.copy_from_slice(&[s.xdot, self.body()?.acceleration(&s, &inputs)?]);
         Ok(())
     }

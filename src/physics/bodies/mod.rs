@@ -65,6 +65,9 @@ struct Discretization<const N: usize, const M: usize> {
 }
 
 impl<const N: usize, const M: usize> Discretization<N, M> {
+    /// Out of line: it runs only when the step size changes.
+    #[cold]
+    #[inline(never)]
     fn new(A: &SMatrix<f64, N, N>, B: &SMatrix<f64, N, M>, h: f64) -> PResult<Self> {
         require_positive("h (step size, s)", h)?;
         let n = N + 2 * M;
@@ -222,6 +225,16 @@ impl<const N: usize, const M: usize> ExactStepper<N, M> {
 /// Rejects the first non-finite input value (or input rate, `rate = true`), naming it.
 #[inline]
 fn require_inputs_finite(names: &[&str], values: &[f64], rate: bool) -> PResult<()> {
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        non_finite_input(names, values, rate)
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn non_finite_input(names: &[&str], values: &[f64], rate: bool) -> PResult<()> {
     match values.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(i) if rate => Err(PhysicsError::new(format!(
@@ -232,8 +245,48 @@ fn require_inputs_finite(names: &[&str], values: &[f64], rate: bool) -> PResult<
     }
 }
 
+/// The check of a step whose every input multiplies a whole column of `Gamma_0` or `Gamma_1`
+/// (true of the bodies but the SDOF isolator, whose base acceleration only enters an output):
+/// a non-finite input or rate then always gives a non-finite result (`NaN * 0 = NaN`,
+/// `inf * 0 = NaN`), so `validate_inputs` runs only for a non-finite result, to name the
+/// culprit, and the common case pays for one check of the result.
+#[inline]
+fn require_finite_step<const N: usize>(
+    x: &SVector<f64, N>,
+    body: &str,
+    validate_inputs: impl FnOnce() -> PResult<()>,
+) -> PResult<()> {
+    if x.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        non_finite_step(x.as_slice(), body, validate_inputs)
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn non_finite_step(
+    x: &[f64],
+    body: &str,
+    validate_inputs: impl FnOnce() -> PResult<()>,
+) -> PResult<()> {
+    validate_inputs()?;
+    non_finite_state(x, body)
+}
+
 /// Rejects a step result that is not finite (overflow) instead of storing it.
+#[inline]
 fn require_finite_state<const N: usize>(x: &SVector<f64, N>, body: &str) -> PResult<()> {
+    if x.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        non_finite_state(x.as_slice(), body)
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn non_finite_state(x: &[f64], body: &str) -> PResult<()> {
     match x.iter().position(|v| !v.is_finite()) {
         Some(i) => Err(PhysicsError::new(format!(
             "{body}: state component {i} = {} after the step: must be finite (diverging inputs?)",

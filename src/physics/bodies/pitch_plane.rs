@@ -5,7 +5,7 @@ use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
-use super::{ExactStepper, require_finite_state, require_inputs_finite, require_positive_sum};
+use super::{ExactStepper, require_finite_step, require_inputs_finite, require_positive_sum};
 
 /// Parameters of the in-plane two-axle vehicle. Defaults: Table 5.2. The tires (`k_t1, k_t2` =
 /// 351000 N/m, `c_t1, c_t2` = 800 N s/m in Table 5.2) are separate elements (forces `f_t1, f_t2`).
@@ -276,15 +276,16 @@ impl PitchPlaneBody {
         rates: &PitchPlaneInputs,
         h: f64,
     ) -> PResult<()> {
-        inputs.validate(false)?;
-        rates.validate(true)?;
         let x = self.stepper.advance(
             &state.to_vector(),
             &inputs.to_vector(),
             &rates.to_vector(),
             h,
         )?;
-        require_finite_state(&x, "PitchPlaneBody")?;
+        require_finite_step(&x, "PitchPlaneBody", || {
+            inputs.validate(false)?;
+            rates.validate(true)
+        })?;
         *state = PitchPlaneState::from_vector(&x);
         Ok(())
     }

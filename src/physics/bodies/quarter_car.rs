@@ -5,7 +5,7 @@ use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
-use super::{ExactStepper, require_finite_state, require_inputs_finite};
+use super::{ExactStepper, require_finite_step, require_inputs_finite};
 
 /// Parameters of the quarter vehicle. Defaults: Table 5.1. The tire (`k_t` = 160000 N/m in
 /// Table 5.1) is a separate element whose force `f_t` is an input.
@@ -176,13 +176,14 @@ impl QuarterCarBody {
         rates: &QuarterCarInputs,
         h: f64,
     ) -> PResult<()> {
-        inputs.validate(false)?;
-        rates.validate(true)?;
         let x0 = SVector::from([state.x_s, state.x_u, state.xdot_s, state.xdot_u]);
         let x = self
             .stepper
             .advance(&x0, &inputs.to_vector(), &rates.to_vector(), h)?;
-        require_finite_state(&x, "QuarterCarBody")?;
+        require_finite_step(&x, "QuarterCarBody", || {
+            inputs.validate(false)?;
+            rates.validate(true)
+        })?;
         *state = QuarterCarState {
             x_s: x[0],
             x_u: x[1],

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_finite, require_non_negative, require_positive};
 use super::{
-    ExactStepper, G_STANDARD, ROUNDED_STEP_99_PERCENT, require_finite_state, require_inputs_finite,
+    ExactStepper, G_STANDARD, ROUNDED_STEP_99_PERCENT, require_finite_step, require_inputs_finite,
     require_positive_sum, rounded_step,
 };
 
@@ -138,6 +138,22 @@ pub struct RollPlaneState {
 
 impl RollPlaneState {
     fn to_vector(self) -> SVector<f64, 10> {
+        let m = self.mechanical();
+        SVector::from_fn(|k, _| match k {
+            8 => self.a_man,
+            9 => self.adot_man,
+            _ => m[k],
+        })
+    }
+    fn from_vector(v: &SVector<f64, 10>) -> Self {
+        Self {
+            a_man: v[8],
+            adot_man: v[9],
+            ..Self::from_mechanical(&v.fixed_rows::<8>(0).into_owned())
+        }
+    }
+    /// The 8 mechanical states (all but the maneuver's).
+    fn mechanical(&self) -> SVector<f64, 8> {
         SVector::from([
             self.x_s,
             self.x_u,
@@ -147,11 +163,10 @@ impl RollPlaneState {
             self.xdot_u,
             self.phidot_s,
             self.phidot_u,
-            self.a_man,
-            self.adot_man,
         ])
     }
-    fn from_vector(v: &SVector<f64, 10>) -> Self {
+    /// The state with these mechanical states and the maneuver at rest.
+    fn from_mechanical(v: &SVector<f64, 8>) -> Self {
         Self {
             x_s: v[0],
             x_u: v[1],
@@ -161,8 +176,8 @@ impl RollPlaneState {
             xdot_u: v[5],
             phidot_s: v[6],
             phidot_u: v[7],
-            a_man: v[8],
-            adot_man: v[9],
+            a_man: 0.0,
+            adot_man: 0.0,
         }
     }
     fn q(&self) -> SVector<f64, 4> {
@@ -199,6 +214,18 @@ impl RollPlaneInputs {
         let (f_l, f_r, f_tl, f_tr, a_lat_in) =
             (self.f_l, self.f_r, self.f_tl, self.f_tr, self.a_lat_in);
         SVector::from([f_l, f_r, f_tl, f_tr, a_lat_in, maneuver_target])
+    }
+    fn values(self) -> SVector<f64, 5> {
+        SVector::from([self.f_l, self.f_r, self.f_tl, self.f_tr, self.a_lat_in])
+    }
+    fn from_vector(u: &SVector<f64, 5>) -> Self {
+        Self {
+            f_l: u[0],
+            f_r: u[1],
+            f_tl: u[2],
+            f_tr: u[3],
+            a_lat_in: u[4],
+        }
     }
 }
 
@@ -255,44 +282,77 @@ pub struct RollPlaneOutputs {
 pub struct RollPlaneBody {
     params: RollPlaneParams,
     stepper: ExactStepper<10, 6>,
+    /// The 8 mechanical states with the 5 inputs, for steps without a built-in maneuver
+    /// (`a_lat = 0` and the maneuver state at rest, which it then stays at). Such a step of the
+    /// 10-state system adds only exact zeros (`Phi_ij 0`, `Gamma_ij 0`) to the mechanical
+    /// states, so this one is the same step (up to the rounding of its matrix exponential,
+    /// ~1e-16) with two thirds of the work.
+    mechanical: ExactStepper<8, 5>,
 }
 
 impl RollPlaneBody {
     pub fn new(params: RollPlaneParams) -> PResult<Self> {
         params.validate()?;
         let p = params.clone();
-        let lambda = p.maneuver_rate();
-        let stepper = ExactStepper::from_linear_rhs(|x, u| {
-            let s = RollPlaneState::from_vector(x);
-            let i = RollPlaneInputs {
-                f_l: u[0],
-                f_r: u[1],
-                f_tl: u[2],
-                f_tr: u[3],
-                a_lat_in: u[4],
-            };
-            let a = Self::accelerations_unchecked(&p, &s, &i);
-            let maneuver_target = u[5];
-            let addot_man =
-                lambda * lambda * (maneuver_target - s.a_man) - 2.0 * lambda * s.adot_man;
-            SVector::from([
-                s.xdot_s,
-                s.xdot_u,
-                s.phidot_s,
-                s.phidot_u,
-                a.xddot_s,
-                a.xddot_u,
-                a.phiddot_s,
-                a.phiddot_u,
-                s.adot_man,
-                addot_man,
-            ])
+        let stepper = ExactStepper::from_linear_rhs(|x, u: &SVector<f64, 6>| {
+            let i = RollPlaneInputs::from_vector(&u.fixed_rows::<5>(0).into_owned());
+            Self::rate(&p, &RollPlaneState::from_vector(x), &i, u[5])
         });
-        Ok(Self { params, stepper })
+        let mechanical = ExactStepper::from_linear_rhs(|x, u| {
+            let s = RollPlaneState::from_mechanical(x);
+            Self::rate(&p, &s, &RollPlaneInputs::from_vector(u), 0.0)
+                .fixed_rows::<8>(0)
+                .into_owned()
+        });
+        Ok(Self {
+            params,
+            stepper,
+            mechanical,
+        })
     }
 
     pub fn params(&self) -> &RollPlaneParams {
         &self.params
+    }
+
+    /// Time derivative of the state `(q, qdot, a_man, adot_man)`: the accelerations
+    /// (6.1)-(6.4) and the critically damped maneuver filter
+    /// `a_man'' = lambda^2 (w - a_man) - 2 lambda a_man'` toward the target `w`.
+    fn rate(
+        p: &RollPlaneParams,
+        s: &RollPlaneState,
+        i: &RollPlaneInputs,
+        maneuver_target: f64,
+    ) -> SVector<f64, 10> {
+        let a = Self::accelerations_unchecked(p, s, i);
+        let lambda = p.maneuver_rate();
+        let addot_man = lambda * lambda * (maneuver_target - s.a_man) - 2.0 * lambda * s.adot_man;
+        SVector::from([
+            s.xdot_s,
+            s.xdot_u,
+            s.phidot_s,
+            s.phidot_u,
+            a.xddot_s,
+            a.xddot_u,
+            a.phiddot_s,
+            a.phiddot_u,
+            s.adot_man,
+            addot_man,
+        ])
+    }
+
+    /// [`Self::rate`] at time `t` (the maneuver's target is `a_lat` from `t_turn` on, 0 before),
+    /// with the inputs checked: the continuous-time view for a monolithic reference.
+    pub fn derivatives(
+        &self,
+        t: f64,
+        state: &RollPlaneState,
+        inputs: &RollPlaneInputs,
+    ) -> PResult<SVector<f64, 10>> {
+        inputs.validate(false)?;
+        let p = &self.params;
+        let target = if t >= p.t_turn { p.a_lat } else { 0.0 };
+        Ok(Self::rate(p, state, inputs, target))
     }
 
     /// External roll moment (6.133)-(6.136): `T_sphi = m_1 a_l h_2 + m_1 g h_2 phi_s`. Sign: the
@@ -306,6 +366,7 @@ impl RollPlaneBody {
     /// (6.1)-(6.4) as `M qddot = -TzM^T f_strut - TzM1^T f_tire + [0, 0, T_sphi, 0]`,
     /// `M = diag(m_1, m_2, I_1, I_2)`: tension forces do virtual work `-f . dz`, so the transposes of
     /// the coordinate transforms (6.10), (6.11) map them to generalized forces (geometry written once).
+    #[inline]
     fn accelerations_unchecked(
         p: &RollPlaneParams,
         s: &RollPlaneState,
@@ -325,6 +386,7 @@ impl RollPlaneBody {
     }
 
     /// Accelerations at the current instant (direct feedthrough of the forces), (6.1)-(6.4).
+    #[inline]
     pub fn accelerations(
         &self,
         state: &RollPlaneState,
@@ -383,9 +445,21 @@ impl RollPlaneBody {
     ) -> PResult<()> {
         require_finite("t", t)?;
         require_positive("h (step size, s)", h)?;
-        inputs.validate(false)?;
-        rates.validate(true)?;
         let (a_lat, t_turn) = (self.params.a_lat, self.params.t_turn);
+        if a_lat == 0.0 && state.a_man == 0.0 && state.adot_man == 0.0 {
+            let x = self.mechanical.advance(
+                &state.mechanical(),
+                &inputs.values(),
+                &rates.values(),
+                h,
+            )?;
+            require_finite_step(&x, "RollPlaneBody", || {
+                inputs.validate(false)?;
+                rates.validate(true)
+            })?;
+            *state = RollPlaneState::from_mechanical(&x);
+            return Ok(());
+        }
         let x0 = state.to_vector();
         let x = if t >= t_turn || t + h <= t_turn {
             let target = if t >= t_turn { a_lat } else { 0.0 };
@@ -403,7 +477,10 @@ impl RollPlaneBody {
             self.stepper
                 .advance_uncached(&x_mid, &u_mid, &rates.to_vector(0.0), h - h_before)?
         };
-        require_finite_state(&x, "RollPlaneBody")?;
+        require_finite_step(&x, "RollPlaneBody", || {
+            inputs.validate(false)?;
+            rates.validate(true)
+        })?;
         *state = RollPlaneState::from_vector(&x);
         Ok(())
     }
@@ -420,6 +497,56 @@ mod tests {
             a_lat: 0.0,
             ..Default::default()
         }
+    }
+
+    /// Without a maneuver the step runs on the 8 mechanical states; it must give the numbers of
+    /// the 10-state system (whose maneuver rows and columns only add zeros) up to the rounding
+    /// of the two matrix exponentials.
+    #[test]
+    fn the_mechanical_step_is_the_full_step_without_a_maneuver() {
+        let params = RollPlaneParams {
+            l_r: 0.7, // asymmetric: bounce and roll coupled
+            l_wr: 1.1,
+            ..no_turn()
+        };
+        let mut body = RollPlaneBody::new(params).unwrap();
+        let (mut state, h) = (RollPlaneState::default(), 1e-3);
+        for k in 0..400 {
+            let t = k as f64 * h;
+            let inputs = RollPlaneInputs {
+                f_l: 300.0 * (7.0 * t).sin(),
+                f_r: -120.0 * (3.0 * t).cos(),
+                f_tl: 50.0 * (11.0 * t).sin(),
+                f_tr: 80.0,
+                a_lat_in: 0.4 * (2.0 * t).sin(),
+            };
+            let rates = RollPlaneInputs {
+                f_l: 2100.0 * (7.0 * t).cos(),
+                f_r: 360.0 * (3.0 * t).sin(),
+                f_tl: 550.0 * (11.0 * t).cos(),
+                f_tr: 0.0,
+                a_lat_in: 0.8 * (2.0 * t).cos(),
+            };
+            let full = body
+                .stepper
+                .advance(
+                    &state.to_vector(),
+                    &inputs.to_vector(0.0),
+                    &rates.to_vector(0.0),
+                    h,
+                )
+                .unwrap();
+            body.step(&mut state, t, &inputs, &rates, h).unwrap();
+            let scale = full.amax();
+            for (a, b) in state.to_vector().iter().zip(full.iter()) {
+                assert!((a - b).abs() <= 1e-13 * scale, "step {k}: {a} vs {b}");
+            }
+            state = RollPlaneState::from_vector(&full); // compare single steps
+        }
+        assert!(
+            state.phi_s.abs() > 1e-4 && state.x_s.abs() > 1e-5,
+            "{state:?}"
+        );
     }
 
     #[test]

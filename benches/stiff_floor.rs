@@ -1,0 +1,300 @@
+//! The floor of a stiff integrator step in this library, to put the targets of the two
+//! higher-order FMUs (issue 3: 1000 x real time for the 5-state damper, i.e. <= 1 µs per 1 ms
+//! communication step; issue 6: 500 x for the 10-state struts, <= 2 µs) next to what the
+//! solver crate can do at all.
+//!
+//! 1. Prothero-Robinson, `y_i' = lambda_i (y_i - g(t)) + g'(t)`, `g = sin(2 pi 5 t)`,
+//!    `lambda_i` from -10 to -1e6 /s (as stiff as the damper), exact solution `y_i = g`: so
+//!    smooth that every integrator takes one step per interval, and so cheap (a few ns for
+//!    the right-hand side and the diagonal Jacobian) that what is measured is the integrator.
+//! 2. The damper of issue 3 itself (variant 5, Tables 4.1, 4.2, `z = 0.05 sin(2 pi 5 t)`).
+//!
+//! 10 s in 1 ms intervals at rtol 1e-4, each three ways:
+//! * `StiffIntegrator` as the FMUs use it (TR-BDF2, a fresh diffsol solver per interval,
+//!   restart from `(t, y, h, dy)`; see `physics::stiff` for why);
+//! * one persistent diffsol TR-BDF2 solver, `set_stop_time` at every communication point;
+//! * one persistent diffsol BDF solver, the same (for the damper with the exact, smooth
+//!   input `z(t)` instead of the FMU's piecewise-linear one: the most favourable case).
+//!
+//! Prints µs per interval, steps per interval, the real-time factor and the largest error
+//! against the exact solution (the peak force for the damper, which the three must agree
+//! on). `cargo bench --bench stiff_floor`.
+
+use std::f64::consts::PI;
+use std::hint::black_box;
+use std::time::Instant;
+
+use diffsol::{
+    NalgebraLU, NalgebraMat, NalgebraVec, OdeBuilder, OdeEquations, OdeSolverMethod,
+    OdeSolverStopReason, VectorCommon,
+};
+use suspension::physics::relief_damper::{
+    HigherOrderDamper, N_STATES, ReliefDamperModel, ReliefDamperParams,
+};
+use suspension::physics::stiff::{StiffIntegrator, StiffOptions, StiffSystem};
+
+const W: f64 = 2.0 * PI * 5.0;
+const H: f64 = 1e-3;
+const INTERVALS: usize = 10_000;
+const RTOL: f64 = 1e-4;
+
+fn lambdas(n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| -10f64.powf(1.0 + 5.0 * i as f64 / (n - 1) as f64))
+        .collect()
+}
+
+#[derive(Clone)]
+struct Pr {
+    lambda: Vec<f64>,
+}
+
+impl StiffSystem for Pr {
+    fn n_states(&self) -> usize {
+        self.lambda.len()
+    }
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        let (g, dg) = ((W * t).sin(), W * (W * t).cos());
+        for ((d, &yi), &l) in dy.iter_mut().zip(y).zip(&self.lambda) {
+            *d = l * (yi - g) + dg;
+        }
+    }
+    fn jacobian(&self, _t: f64, _y: &[f64], jac: &mut [f64]) {
+        let n = self.lambda.len();
+        for (i, &l) in self.lambda.iter().enumerate() {
+            jac[i + n * i] = l;
+        }
+    }
+}
+
+struct Row {
+    seconds: f64,
+    steps: f64,
+    error: f64,
+}
+
+fn ours(n: usize) -> Row {
+    let sys = Pr { lambda: lambdas(n) };
+    let mut integ = StiffIntegrator::new(
+        sys,
+        0.0,
+        &vec![0.0; n],
+        StiffOptions::new(RTOL, vec![1.0; n]),
+    )
+    .unwrap();
+    let start = Instant::now();
+    let mut error: f64 = 0.0;
+    for k in 1..=INTERVALS {
+        let t = k as f64 * H;
+        integ.advance(t).unwrap();
+        error = error.max((black_box(integ.y()[0]) - (W * t).sin()).abs());
+    }
+    Row {
+        seconds: start.elapsed().as_secs_f64(),
+        steps: integ.state().n_steps as f64 / INTERVALS as f64,
+        error,
+    }
+}
+
+type M = NalgebraMat<f64>;
+
+fn persistent(n: usize, bdf: bool) -> Row {
+    let lambda = lambdas(n);
+    let l2 = lambda.clone();
+    let mut problem = OdeBuilder::<M>::new()
+        .rtol(RTOL)
+        .atol(vec![RTOL; n])
+        .h0(1e-5)
+        .rhs_implicit(
+            move |y: &[f64], _p: &[f64], t: f64, dy: &mut [f64]| {
+                let (g, dg) = ((W * t).sin(), W * (W * t).cos());
+                for i in 0..y.len() {
+                    dy[i] = lambda[i] * (y[i] - g) + dg;
+                }
+            },
+            move |_y: &[f64], _p: &[f64], _t: f64, v: &[f64], jv: &mut [f64]| {
+                for i in 0..v.len() {
+                    jv[i] = l2[i] * v[i];
+                }
+            },
+        )
+        .init(|_p: &[f64], _t: f64, y: &mut [f64]| y.fill(0.0), n)
+        .build()
+        .unwrap();
+    problem.ode_options.max_number_timesteps = usize::MAX;
+    let start = Instant::now();
+    let (steps, error) = if bdf {
+        drive(&mut problem.bdf::<NalgebraLU<f64>>().unwrap())
+    } else {
+        drive(&mut problem.tr_bdf2::<NalgebraLU<f64>>().unwrap())
+    };
+    Row {
+        seconds: start.elapsed().as_secs_f64(),
+        steps: steps as f64 / INTERVALS as f64,
+        error,
+    }
+}
+
+/// Steps a persistent solver through every communication point (diffsol's stop time);
+/// (steps, largest error of y_0).
+fn drive<'a, E, S>(s: &mut S) -> (usize, f64)
+where
+    E: OdeEquations<T = f64, V = NalgebraVec<f64>> + 'a,
+    S: OdeSolverMethod<'a, E>,
+{
+    let (mut steps, mut error) = (0usize, 0.0f64);
+    for k in 1..=INTERVALS {
+        let t = k as f64 * H;
+        s.set_stop_time(t).unwrap();
+        loop {
+            steps += 1;
+            if let OdeSolverStopReason::TstopReached = s.step().unwrap() {
+                break;
+            }
+        }
+        let y0 = s.state().y.inner()[0];
+        error = error.max((black_box(y0) - (W * t).sin()).abs());
+    }
+    (steps, error)
+}
+
+/// The damper of issue 3 (variant 5, Tables 4.1, 4.2) under `z = 0.05 sin(2 pi 5 t)`, as
+/// the FMU runs it: inputs linear over each interval (value and derivative at its start).
+fn damper_as_fmu() -> (Row, f64) {
+    let mut d = HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, RTOL).unwrap();
+    let (w, a) = (2.0 * PI * 5.0, 0.05);
+    let start = Instant::now();
+    let mut peak: f64 = 0.0;
+    for k in 0..INTERVALS {
+        let t = k as f64 * H;
+        let (s, c) = (w * t).sin_cos();
+        d.advance(t, H, a * s, a * w * c, a * w * c, -a * w * w * s)
+            .unwrap();
+        peak = peak.max(black_box(d.outputs().f).abs());
+    }
+    let row = Row {
+        seconds: start.elapsed().as_secs_f64(),
+        steps: d.n_steps() as f64 / INTERVALS as f64,
+        error: 0.0,
+    };
+    (row, peak)
+}
+
+/// The same damper in one persistent diffsol solver with the exact inputs `z(t)`, `zdot(t)`
+/// (smooth: no kinks at the communication points), stop time at every point: the most
+/// favourable use of the crate.
+fn damper_persistent(bdf: bool) -> (Row, f64) {
+    let model = ReliefDamperModel::new(ReliefDamperParams::default()).unwrap();
+    let (w, a) = (2.0 * PI * 5.0, 0.05);
+    let input = move |t: f64| (a * (w * t).sin(), a * w * (w * t).cos());
+    let (m_rhs, m_jac, m_init) = (model.clone(), model.clone(), model.clone());
+    let atol: Vec<f64> = model.nominal_scales().iter().map(|s| s * RTOL).collect();
+    let mut problem = OdeBuilder::<M>::new()
+        .rtol(RTOL)
+        .atol(atol)
+        .h0(1e-5)
+        .rhs_implicit(
+            move |y: &[f64], _p: &[f64], t: f64, dy: &mut [f64]| {
+                let (z, zdot) = input(t);
+                dy.copy_from_slice(&m_rhs.rhs_at(y, z, zdot));
+            },
+            move |y: &[f64], _p: &[f64], t: f64, v: &[f64], jv: &mut [f64]| {
+                let (z, zdot) = input(t);
+                let jac = m_jac.jacobian_at(y, z, zdot);
+                for i in 0..N_STATES {
+                    jv[i] = (0..N_STATES).map(|j| jac[i + N_STATES * j] * v[j]).sum();
+                }
+            },
+        )
+        .init(
+            move |_p: &[f64], _t: f64, y: &mut [f64]| {
+                y.copy_from_slice(&m_init.equilibrium_state())
+            },
+            N_STATES,
+        )
+        .build()
+        .unwrap();
+    problem.ode_options.max_number_timesteps = usize::MAX;
+    let start = Instant::now();
+    let mut peak: f64 = 0.0;
+    let mut observe = |y: &[f64]| peak = peak.max(black_box(model.outputs(y).f).abs());
+    let steps = if bdf {
+        drive_with(&mut problem.bdf::<NalgebraLU<f64>>().unwrap(), &mut observe)
+    } else {
+        drive_with(
+            &mut problem.tr_bdf2::<NalgebraLU<f64>>().unwrap(),
+            &mut observe,
+        )
+    };
+    let row = Row {
+        seconds: start.elapsed().as_secs_f64(),
+        steps: steps as f64 / INTERVALS as f64,
+        error: 0.0,
+    };
+    (row, peak)
+}
+
+/// As [`drive`], calling `observe(y)` at every communication point; returns the steps.
+fn drive_with<'a, E, S>(s: &mut S, observe: &mut dyn FnMut(&[f64])) -> usize
+where
+    E: OdeEquations<T = f64, V = NalgebraVec<f64>> + 'a,
+    S: OdeSolverMethod<'a, E>,
+{
+    let mut steps = 0usize;
+    for k in 1..=INTERVALS {
+        s.set_stop_time(k as f64 * H).unwrap();
+        loop {
+            steps += 1;
+            if let OdeSolverStopReason::TstopReached = s.step().unwrap() {
+                break;
+            }
+        }
+        observe(s.state().y.inner().as_slice());
+    }
+    steps
+}
+
+fn print_row(name: &str, n: usize, row: &Row, last: String) {
+    let per = row.seconds / INTERVALS as f64;
+    println!(
+        "{name:<40} {n:>3} {:>12.2} {:>10.2} {:>12.0} {last:>12}",
+        per * 1e6,
+        row.steps,
+        H / per,
+    );
+}
+
+fn main() {
+    println!("Prothero-Robinson, 10 s in 1 ms intervals, rtol {RTOL:e}");
+    println!(
+        "{:<40} {:>3} {:>12} {:>10} {:>12} {:>12}",
+        "integrator", "n", "µs/interval", "steps", "x real time", "max error"
+    );
+    for n in [5, 10] {
+        for (name, row) in [
+            ("StiffIntegrator (fresh solver/interval)", ours(n)),
+            ("diffsol TR-BDF2, persistent", persistent(n, false)),
+            ("diffsol BDF, persistent", persistent(n, true)),
+        ] {
+            print_row(name, n, &row, format!("{:.1e}", row.error));
+        }
+    }
+    println!("\nTunableDamper variant 5 (issue 3), z = 0.05 sin(2 pi 5 t), 10 s, rtol {RTOL:e}");
+    println!(
+        "{:<40} {:>3} {:>12} {:>10} {:>12} {:>12}",
+        "integrator", "n", "µs/interval", "steps", "x real time", "peak |f| N"
+    );
+    for (name, (row, peak)) in [
+        ("HigherOrderDamper (as the FMU)", damper_as_fmu()),
+        (
+            "diffsol TR-BDF2, persistent, exact z(t)",
+            damper_persistent(false),
+        ),
+        (
+            "diffsol BDF, persistent, exact z(t)",
+            damper_persistent(true),
+        ),
+    ] {
+        print_row(name, N_STATES, &row, format!("{peak:.2}"));
+    }
+}
