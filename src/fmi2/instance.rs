@@ -375,10 +375,10 @@ impl<M: Model> Instance<M> {
             .ok_or_else(|| format!("{function}: unknown value reference {vr}"))
     }
 
-    /// Check whether variable `vr` may be set now (FMI 2.0, section 4.2.4 and Table 3).
     /// Everything a set function must reject, checked without changing anything: the
-    /// variable exists, may be set in this state, and takes this value (type, finite Real,
-    /// Enumeration item). Returns the variable for [`Self::store`].
+    /// variable exists, may be set in this state (FMI 2.0, section 4.2.4 and Table 3), and
+    /// takes this value (type, finite Real, Enumeration item). Returns the variable for
+    /// [`Self::store`].
     pub(crate) fn check_set(
         &self,
         vr: u32,

@@ -82,12 +82,12 @@ impl SdofBody {
             .ok_or_else(|| ModelError("internal: SdofBody not built".into()))
     }
 
-    /// The inputs at `t + s`, following the rates `du`.
     /// The inputs now (their values in the variables).
     fn current_inputs(v: &SdofBodyVars) -> SdofInputs {
         inputs_now!(SdofInputs, v; x_1, xdot_1, xddot_1, f_1, f_2, f_3)
     }
 
+    /// The inputs at `t + s`, following the rates `du`.
     fn inputs(v: &SdofBodyVars, du: impl Fn(u32) -> f64, s: f64) -> SdofInputs {
         inputs_at!(SdofInputs, v, du, s; x_1, xdot_1, xddot_1, f_1, f_2, f_3)
     }
