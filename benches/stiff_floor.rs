@@ -67,10 +67,12 @@ impl StiffSystem for Pr {
     }
 }
 
+/// One run: wall time, solver steps per interval, and its check value (the largest error
+/// against the exact solution, or the damper's peak force).
 struct Row {
     seconds: f64,
     steps: f64,
-    error: f64,
+    check: f64,
 }
 
 fn ours(n: usize) -> Row {
@@ -92,7 +94,7 @@ fn ours(n: usize) -> Row {
     Row {
         seconds: start.elapsed().as_secs_f64(),
         steps: integ.state().n_steps as f64 / INTERVALS as f64,
-        error,
+        check: error,
     }
 }
 
@@ -123,44 +125,27 @@ fn persistent(n: usize, bdf: bool) -> Row {
         .unwrap();
     problem.ode_options.max_number_timesteps = usize::MAX;
     let start = Instant::now();
-    let (steps, error) = if bdf {
-        drive(&mut problem.bdf::<NalgebraLU<f64>>().unwrap())
+    let mut error: f64 = 0.0;
+    let mut observe =
+        |t: f64, y: &[f64]| error = error.max((black_box(y[0]) - (W * t).sin()).abs());
+    let steps = if bdf {
+        drive(&mut problem.bdf::<NalgebraLU<f64>>().unwrap(), &mut observe)
     } else {
-        drive(&mut problem.tr_bdf2::<NalgebraLU<f64>>().unwrap())
+        drive(
+            &mut problem.tr_bdf2::<NalgebraLU<f64>>().unwrap(),
+            &mut observe,
+        )
     };
     Row {
         seconds: start.elapsed().as_secs_f64(),
         steps: steps as f64 / INTERVALS as f64,
-        error,
+        check: error,
     }
-}
-
-/// Steps a persistent solver through every communication point (diffsol's stop time);
-/// (steps, largest error of y_0).
-fn drive<'a, E, S>(s: &mut S) -> (usize, f64)
-where
-    E: OdeEquations<T = f64, V = NalgebraVec<f64>> + 'a,
-    S: OdeSolverMethod<'a, E>,
-{
-    let (mut steps, mut error) = (0usize, 0.0f64);
-    for k in 1..=INTERVALS {
-        let t = k as f64 * H;
-        s.set_stop_time(t).unwrap();
-        loop {
-            steps += 1;
-            if let OdeSolverStopReason::TstopReached = s.step().unwrap() {
-                break;
-            }
-        }
-        let y0 = s.state().y.inner()[0];
-        error = error.max((black_box(y0) - (W * t).sin()).abs());
-    }
-    (steps, error)
 }
 
 /// The damper of issue 3 (variant 5, Tables 4.1, 4.2) under `z = 0.05 sin(2 pi 5 t)`, as
 /// the FMU runs it: inputs linear over each interval (value and derivative at its start).
-fn damper_as_fmu() -> (Row, f64) {
+fn damper_as_fmu() -> Row {
     let mut d = HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, RTOL).unwrap();
     let (w, a) = (2.0 * PI * 5.0, 0.05);
     let start = Instant::now();
@@ -172,18 +157,17 @@ fn damper_as_fmu() -> (Row, f64) {
             .unwrap();
         peak = peak.max(black_box(d.outputs().f).abs());
     }
-    let row = Row {
+    Row {
         seconds: start.elapsed().as_secs_f64(),
         steps: d.n_steps() as f64 / INTERVALS as f64,
-        error: 0.0,
-    };
-    (row, peak)
+        check: peak,
+    }
 }
 
 /// The same damper in one persistent diffsol solver with the exact inputs `z(t)`, `zdot(t)`
 /// (smooth: no kinks at the communication points), stop time at every point: the most
 /// favourable use of the crate.
-fn damper_persistent(bdf: bool) -> (Row, f64) {
+fn damper_persistent(bdf: bool) -> Row {
     let model = ReliefDamperModel::new(ReliefDamperParams::default()).unwrap();
     let (w, a) = (2.0 * PI * 5.0, 0.05);
     let input = move |t: f64| (a * (w * t).sin(), a * w * (w * t).cos());
@@ -217,47 +201,48 @@ fn damper_persistent(bdf: bool) -> (Row, f64) {
     problem.ode_options.max_number_timesteps = usize::MAX;
     let start = Instant::now();
     let mut peak: f64 = 0.0;
-    let mut observe = |y: &[f64]| peak = peak.max(black_box(model.outputs(y).f).abs());
+    let mut observe = |_t: f64, y: &[f64]| peak = peak.max(black_box(model.outputs(y).f).abs());
     let steps = if bdf {
-        drive_with(&mut problem.bdf::<NalgebraLU<f64>>().unwrap(), &mut observe)
+        drive(&mut problem.bdf::<NalgebraLU<f64>>().unwrap(), &mut observe)
     } else {
-        drive_with(
+        drive(
             &mut problem.tr_bdf2::<NalgebraLU<f64>>().unwrap(),
             &mut observe,
         )
     };
-    let row = Row {
+    Row {
         seconds: start.elapsed().as_secs_f64(),
         steps: steps as f64 / INTERVALS as f64,
-        error: 0.0,
-    };
-    (row, peak)
+        check: peak,
+    }
 }
 
-/// As [`drive`], calling `observe(y)` at every communication point; returns the steps.
-fn drive_with<'a, E, S>(s: &mut S, observe: &mut dyn FnMut(&[f64])) -> usize
+/// Steps a persistent solver through every communication point (diffsol's stop time),
+/// calling `observe(t, y)` at each; returns the number of steps.
+fn drive<'a, E, S>(s: &mut S, observe: &mut dyn FnMut(f64, &[f64])) -> usize
 where
     E: OdeEquations<T = f64, V = NalgebraVec<f64>> + 'a,
     S: OdeSolverMethod<'a, E>,
 {
     let mut steps = 0usize;
     for k in 1..=INTERVALS {
-        s.set_stop_time(k as f64 * H).unwrap();
+        let t = k as f64 * H;
+        s.set_stop_time(t).unwrap();
         loop {
             steps += 1;
             if let OdeSolverStopReason::TstopReached = s.step().unwrap() {
                 break;
             }
         }
-        observe(s.state().y.inner().as_slice());
+        observe(t, s.state().y.inner().as_slice());
     }
     steps
 }
 
-fn print_row(name: &str, n: usize, row: &Row, last: String) {
+fn print_row(name: &str, n: usize, row: &Row, check: String) {
     let per = row.seconds / INTERVALS as f64;
     println!(
-        "{name:<40} {n:>3} {:>12.2} {:>10.2} {:>12.0} {last:>12}",
+        "{name:<40} {n:>3} {:>12.2} {:>10.2} {:>12.0} {check:>12}",
         per * 1e6,
         row.steps,
         H / per,
@@ -276,7 +261,7 @@ fn main() {
             ("diffsol TR-BDF2, persistent", persistent(n, false)),
             ("diffsol BDF, persistent", persistent(n, true)),
         ] {
-            print_row(name, n, &row, format!("{:.1e}", row.error));
+            print_row(name, n, &row, format!("{:.1e}", row.check));
         }
     }
     println!("\nTunableDamper variant 5 (issue 3), z = 0.05 sin(2 pi 5 t), 10 s, rtol {RTOL:e}");
@@ -284,7 +269,7 @@ fn main() {
         "{:<40} {:>3} {:>12} {:>10} {:>12} {:>12}",
         "integrator", "n", "µs/interval", "steps", "x real time", "peak |f| N"
     );
-    for (name, (row, peak)) in [
+    for (name, row) in [
         ("HigherOrderDamper (as the FMU)", damper_as_fmu()),
         (
             "diffsol TR-BDF2, persistent, exact z(t)",
@@ -295,6 +280,6 @@ fn main() {
             damper_persistent(true),
         ),
     ] {
-        print_row(name, N_STATES, &row, format!("{peak:.2}"));
+        print_row(name, N_STATES, &row, format!("{:.2}", row.check));
     }
 }

@@ -245,21 +245,29 @@ fn non_finite_input(names: &[&str], values: &[f64], rate: bool) -> PResult<()> {
     }
 }
 
-/// The check of a step whose every input multiplies a whole column of `Gamma_0` or `Gamma_1`
-/// (true of the bodies but the SDOF isolator, whose base acceleration only enters an output):
-/// a non-finite input or rate then always gives a non-finite result (`NaN * 0 = NaN`,
-/// `inf * 0 = NaN`), so `validate_inputs` runs only for a non-finite result, to name the
-/// culprit, and the common case pays for one check of the result.
+/// The inputs of a body (also used for their rates): finite values, named in the error.
+trait BodyInputs {
+    /// The first non-finite value as an error naming it (`rate`: as the rate of an input).
+    fn validate(&self, rate: bool) -> PResult<()>;
+}
+
+/// Rejects a step result that is not finite (overflow, or a non-finite input) instead of
+/// storing it. Every input of a body's step (all but the SDOF isolator's base acceleration,
+/// which that body checks up front) multiplies a whole column of `Gamma_0` or `Gamma_1`, so
+/// a non-finite input or rate always gives a non-finite result (`NaN * 0 = NaN`,
+/// `inf * 0 = NaN`): the inputs are checked only then, to name the culprit, and a good step
+/// pays for one check of the result.
 #[inline]
-fn require_finite_step<const N: usize>(
+fn require_finite_step<I: BodyInputs, const N: usize>(
     x: &SVector<f64, N>,
     body: &str,
-    validate_inputs: impl FnOnce() -> PResult<()>,
+    inputs: &I,
+    rates: &I,
 ) -> PResult<()> {
     if x.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
-        non_finite_step(x.as_slice(), body, validate_inputs)
+        non_finite_step(x.as_slice(), body, inputs, rates)
     }
 }
 
@@ -268,25 +276,11 @@ fn require_finite_step<const N: usize>(
 fn non_finite_step(
     x: &[f64],
     body: &str,
-    validate_inputs: impl FnOnce() -> PResult<()>,
+    inputs: &dyn BodyInputs,
+    rates: &dyn BodyInputs,
 ) -> PResult<()> {
-    validate_inputs()?;
-    non_finite_state(x, body)
-}
-
-/// Rejects a step result that is not finite (overflow) instead of storing it.
-#[inline]
-fn require_finite_state<const N: usize>(x: &SVector<f64, N>, body: &str) -> PResult<()> {
-    if x.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        non_finite_state(x.as_slice(), body)
-    }
-}
-
-#[cold]
-#[inline(never)]
-fn non_finite_state(x: &[f64], body: &str) -> PResult<()> {
+    inputs.validate(false)?;
+    rates.validate(true)?;
     match x.iter().position(|v| !v.is_finite()) {
         Some(i) => Err(PhysicsError::new(format!(
             "{body}: state component {i} = {} after the step: must be finite (diverging inputs?)",

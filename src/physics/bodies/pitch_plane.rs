@@ -5,7 +5,9 @@ use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
-use super::{ExactStepper, require_finite_step, require_inputs_finite, require_positive_sum};
+use super::{
+    BodyInputs, ExactStepper, require_finite_step, require_inputs_finite, require_positive_sum,
+};
 
 /// Parameters of the in-plane two-axle vehicle. Defaults: Table 5.2. The tires (`k_t1, k_t2` =
 /// 351000 N/m, `c_t1, c_t2` = 800 N s/m in Table 5.2) are separate elements (forces `f_t1, f_t2`).
@@ -125,11 +127,14 @@ pub struct PitchPlaneInputs {
 
 impl PitchPlaneInputs {
     const NAMES: [&'static str; 4] = ["f_s1", "f_s2", "f_t1", "f_t2"];
-    fn validate(&self, rate: bool) -> PResult<()> {
-        require_inputs_finite(&Self::NAMES, self.to_vector().as_slice(), rate)
-    }
     fn to_vector(self) -> SVector<f64, 4> {
         SVector::from([self.f_s1, self.f_s2, self.f_t1, self.f_t2])
+    }
+}
+
+impl BodyInputs for PitchPlaneInputs {
+    fn validate(&self, rate: bool) -> PResult<()> {
+        require_inputs_finite(&Self::NAMES, self.to_vector().as_slice(), rate)
     }
 }
 
@@ -282,10 +287,7 @@ impl PitchPlaneBody {
             &rates.to_vector(),
             h,
         )?;
-        require_finite_step(&x, "PitchPlaneBody", || {
-            inputs.validate(false)?;
-            rates.validate(true)
-        })?;
+        require_finite_step(&x, "PitchPlaneBody", inputs, rates)?;
         *state = PitchPlaneState::from_vector(&x);
         Ok(())
     }

@@ -5,7 +5,7 @@ use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
-use super::{ExactStepper, require_finite_step, require_inputs_finite};
+use super::{BodyInputs, ExactStepper, require_finite_step, require_inputs_finite};
 
 /// Parameters of the quarter vehicle. Defaults: Table 5.1. The tire (`k_t` = 160000 N/m in
 /// Table 5.1) is a separate element whose force `f_t` is an input.
@@ -63,11 +63,14 @@ pub struct QuarterCarInputs {
 
 impl QuarterCarInputs {
     const NAMES: [&'static str; 2] = ["f_s", "f_t"];
-    fn validate(&self, rate: bool) -> PResult<()> {
-        require_inputs_finite(&Self::NAMES, &[self.f_s, self.f_t], rate)
-    }
     fn to_vector(self) -> SVector<f64, 2> {
         SVector::from([self.f_s, self.f_t])
+    }
+}
+
+impl BodyInputs for QuarterCarInputs {
+    fn validate(&self, rate: bool) -> PResult<()> {
+        require_inputs_finite(&Self::NAMES, &[self.f_s, self.f_t], rate)
     }
 }
 
@@ -180,10 +183,7 @@ impl QuarterCarBody {
         let x = self
             .stepper
             .advance(&x0, &inputs.to_vector(), &rates.to_vector(), h)?;
-        require_finite_step(&x, "QuarterCarBody", || {
-            inputs.validate(false)?;
-            rates.validate(true)
-        })?;
+        require_finite_step(&x, "QuarterCarBody", inputs, rates)?;
         *state = QuarterCarState {
             x_s: x[0],
             x_u: x[1],

@@ -7,8 +7,8 @@ use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_finite, require_non_negative, require_positive};
 use super::{
-    ExactStepper, G_STANDARD, ROUNDED_STEP_99_PERCENT, require_finite_step, require_inputs_finite,
-    require_positive_sum, rounded_step,
+    BodyInputs, ExactStepper, G_STANDARD, ROUNDED_STEP_99_PERCENT, require_finite_step,
+    require_inputs_finite, require_positive_sum, rounded_step,
 };
 
 /// Parameters of the roll-plane vehicle. Body defaults: Table 6.1; maneuver defaults: see fields.
@@ -204,10 +204,6 @@ pub struct RollPlaneInputs {
 
 impl RollPlaneInputs {
     const NAMES: [&'static str; 5] = ["f_l", "f_r", "f_tl", "f_tr", "a_lat_in"];
-    fn validate(&self, rate: bool) -> PResult<()> {
-        let values = [self.f_l, self.f_r, self.f_tl, self.f_tr, self.a_lat_in];
-        require_inputs_finite(&Self::NAMES, &values, rate)
-    }
     /// Input vector of the state-space model; the last entry is the maneuver's target `w`
     /// (`a_lat` after `t_turn`, 0 before).
     fn to_vector(self, maneuver_target: f64) -> SVector<f64, 6> {
@@ -226,6 +222,13 @@ impl RollPlaneInputs {
             f_tr: u[3],
             a_lat_in: u[4],
         }
+    }
+}
+
+impl BodyInputs for RollPlaneInputs {
+    fn validate(&self, rate: bool) -> PResult<()> {
+        let values = [self.f_l, self.f_r, self.f_tl, self.f_tr, self.a_lat_in];
+        require_inputs_finite(&Self::NAMES, &values, rate)
     }
 }
 
@@ -453,10 +456,7 @@ impl RollPlaneBody {
                 &rates.values(),
                 h,
             )?;
-            require_finite_step(&x, "RollPlaneBody", || {
-                inputs.validate(false)?;
-                rates.validate(true)
-            })?;
+            require_finite_step(&x, "RollPlaneBody", inputs, rates)?;
             *state = RollPlaneState::from_mechanical(&x);
             return Ok(());
         }
@@ -477,10 +477,7 @@ impl RollPlaneBody {
             self.stepper
                 .advance_uncached(&x_mid, &u_mid, &rates.to_vector(0.0), h - h_before)?
         };
-        require_finite_step(&x, "RollPlaneBody", || {
-            inputs.validate(false)?;
-            rates.validate(true)
-        })?;
+        require_finite_step(&x, "RollPlaneBody", inputs, rates)?;
         *state = RollPlaneState::from_vector(&x);
         Ok(())
     }

@@ -5,7 +5,7 @@ use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
-use super::{ExactStepper, require_finite_state, require_inputs_finite};
+use super::{BodyInputs, ExactStepper, require_finite_step, require_inputs_finite};
 
 /// Parameters of the base-excited SDOF isolator. Defaults: Table 3.1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -80,12 +80,15 @@ impl SdofInputs {
             self.f_3,
         ]
     }
-    fn validate(&self, rate: bool) -> PResult<()> {
-        require_inputs_finite(&Self::NAMES, &self.values(), rate)
-    }
     /// Input vector of the state-space model (`xddot_1` enters only the output `zddot`).
     fn to_vector(self) -> SVector<f64, 5> {
         SVector::from([self.x_1, self.xdot_1, self.f_1, self.f_2, self.f_3])
+    }
+}
+
+impl BodyInputs for SdofInputs {
+    fn validate(&self, rate: bool) -> PResult<()> {
+        require_inputs_finite(&Self::NAMES, &self.values(), rate)
     }
 }
 
@@ -169,13 +172,15 @@ impl SdofBody {
         rates: &SdofInputs,
         h: f64,
     ) -> PResult<()> {
+        // Checked up front, unlike the other bodies: `xddot_1` does not enter the step, so a
+        // non-finite value of it would not show in the result.
         inputs.validate(false)?;
         rates.validate(true)?;
         let x0 = SVector::from([state.x, state.xdot]);
         let x = self
             .stepper
             .advance(&x0, &inputs.to_vector(), &rates.to_vector(), h)?;
-        require_finite_state(&x, "SdofBody")?;
+        require_finite_step(&x, "SdofBody", inputs, rates)?;
         *state = SdofState {
             x: x[0],
             xdot: x[1],
