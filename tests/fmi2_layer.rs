@@ -1,221 +1,49 @@
 //! The generic FMI 2.0 Co-Simulation layer driven in-process through
-//! `suspension::fmi2::api::*::<TireRoad>`, with a logger callback that captures messages.
-//!
-//! The logger. `fmi2CallbackLogger` is C-variadic and stable Rust cannot define a variadic
-//! function. The layer always calls it as `logger(env, name, status, category, "%s", text)`
-//! (see `Instance::log`), i.e. with exactly one `char*` after the format. Under the x86-64
-//! System V and the Linux AArch64 (AAPCS64) calling conventions, variadic arguments of
-//! integer/pointer class are passed exactly like a further fixed argument (the 6th integer
-//! register; on x86-64 the caller also sets `%al`, which a non-variadic callee ignores), so a
-//! non-variadic 6-argument function transmuted to the variadic type reads the text correctly.
-//! This is test-only code and the FMUs are built for linux64 only; other targets get a
-//! compile error rather than undefined behaviour. (The alternative, a C logger compiled with
-//! `cc` in a build script, needs an extra crate and a C compiler for no gain on these
-//! targets.) The callback checks the format is `"%s"` and records a marker otherwise.
-#[cfg(not(all(
-    target_os = "linux",
-    any(target_arch = "x86_64", target_arch = "aarch64")
-)))]
-compile_error!(
-    "tests/fmi2_layer.rs reads the variadic logger argument as a fixed one: Linux x86-64/AArch64 only"
-);
+//! `suspension::fmi2::api::*::<TireRoad>` with the shared harness (`tests/support`), whose
+//! logger captures messages.
+
+mod support;
 
 use std::f64::consts::TAU;
-use std::ffi::{CStr, CString, c_char, c_void};
-use std::sync::Mutex;
+use std::ffi::{CStr, CString};
 
 use proptest::prelude::*;
+use support::*;
 use suspension::components::TireRoad;
 use suspension::components::tire_road::vr;
 use suspension::fmi2::api;
-use suspension::fmi2::ffi::*;
 
 type M = TireRoad;
 
-/// Messages `(status, text)` captured for one instance.
-#[derive(Default)]
-struct Log(Mutex<Vec<(fmi2Status, String)>>);
-
-unsafe extern "C" fn capture(
-    env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    status: fmi2Status,
-    _category: fmi2String,
-    format: fmi2String,
-    arg: *const c_char,
-) {
-    // SAFETY: env is the `Log` passed in the callbacks; the strings are NUL-terminated.
-    let log = unsafe { &*(env as *const Log) };
-    let text = unsafe {
-        if CStr::from_ptr(format).to_bytes() != b"%s" {
-            "<logger called with a format other than %s>".to_string()
-        } else {
-            CStr::from_ptr(arg).to_string_lossy().into_owned()
-        }
-    };
-    if let Ok(mut v) = log.0.lock() {
-        v.push((status, text));
-    }
-}
-
-type Fixed6 = unsafe extern "C" fn(
-    fmi2ComponentEnvironment,
-    fmi2String,
-    fmi2Status,
-    fmi2String,
-    fmi2String,
-    *const c_char,
-);
-
-fn callbacks(log: &Log) -> fmi2CallbackFunctions {
-    // SAFETY: see the module documentation (same ABI for the one variadic char* argument).
-    let logger = unsafe { std::mem::transmute::<Fixed6, _>(capture as Fixed6) };
-    fmi2CallbackFunctions {
-        logger: Some(logger),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: log as *const Log as *mut c_void,
-    }
-}
-
-/// One instance and its log; freed on drop.
-struct Fmu {
-    c: fmi2Component,
-    log: Box<Log>,
+fn fmu() -> Fmu {
+    Fmu::of::<M>()
 }
 
 fn guid() -> CString {
     CString::new(suspension::model::guid::<M>()).unwrap()
 }
 
-/// `fmi2Instantiate` with the given GUID and type: the component (maybe null) and the log.
-fn instantiate(guid: &CStr, ty: fmi2Type) -> (fmi2Component, Box<Log>) {
-    let log = Box::<Log>::default();
-    let cb = callbacks(&log);
-    let c = unsafe {
-        api::instantiate::<M>(
-            c"tire".as_ptr(),
-            ty,
-            guid.as_ptr(),
-            c"file:///tmp".as_ptr(),
-            &cb,
-            FMI2_FALSE,
-            FMI2_FALSE,
-        )
-    };
-    (c, log)
+/// `fmi2Instantiate` of TireRoad with the given GUID and type.
+fn instantiate_with(guid: &CStr, ty: fmi2Type) -> (fmi2Component, Box<Log>) {
+    instantiate(&Target::of::<M>(), guid, ty)
 }
 
 impl Fmu {
-    fn new() -> Fmu {
-        let (c, log) = instantiate(&guid(), FMI2_CO_SIMULATION);
-        assert!(
-            !c.is_null(),
-            "fmi2Instantiate failed: {:?}",
-            log.0.lock().unwrap()
-        );
-        Fmu { c, log }
-    }
-
     /// Instantiated, parameters set by `params`, initialized at t = 0 (StepComplete).
     fn initialized(params: &[(u32, Param)]) -> Fmu {
-        let f = Fmu::new();
+        let f = fmu();
         for &(r, p) in params {
             assert_eq!(f.set(r, p), FMI2_OK, "{:?}", f.messages());
         }
-        assert_eq!(f.setup(), FMI2_OK);
-        assert_eq!(f.enter_init(), FMI2_OK);
-        assert_eq!(f.exit_init(), FMI2_OK, "{:?}", f.messages());
+        f.initialize();
         f
     }
 
-    fn messages(&self) -> Vec<(fmi2Status, String)> {
-        self.log.0.lock().unwrap().clone()
-    }
-
-    /// The last error message; fails the test if there is none.
-    fn last_error(&self) -> String {
-        self.messages()
-            .into_iter()
-            .rev()
-            .find(|(s, _)| *s == FMI2_ERROR)
-            .map(|(_, m)| m)
-            .unwrap_or_else(|| panic!("no error logged: {:?}", self.messages()))
-    }
-
-    fn setup(&self) -> fmi2Status {
-        unsafe { api::setup_experiment::<M>(self.c, FMI2_FALSE, 0.0, 0.0, FMI2_FALSE, 0.0) }
-    }
-    fn enter_init(&self) -> fmi2Status {
-        unsafe { api::enter_initialization_mode::<M>(self.c) }
-    }
-    fn exit_init(&self) -> fmi2Status {
-        unsafe { api::exit_initialization_mode::<M>(self.c) }
-    }
-    fn terminate(&self) -> fmi2Status {
-        unsafe { api::terminate::<M>(self.c) }
-    }
-    fn step(&self, t: f64, h: f64) -> fmi2Status {
-        unsafe { api::do_step::<M>(self.c, t, h, FMI2_TRUE) }
-    }
-    fn set_real(&self, r: u32, x: f64) -> fmi2Status {
-        unsafe { api::set_real::<M>(self.c, &r, 1, &x) }
-    }
     fn set(&self, r: u32, p: Param) -> fmi2Status {
         match p {
             Param::R(x) => self.set_real(r, x),
-            Param::I(i) => unsafe { api::set_integer::<M>(self.c, &r, 1, &i) },
+            Param::I(i) => self.set_integers(&[r], &[i]),
         }
-    }
-    fn get_real(&self, r: u32) -> (fmi2Status, f64) {
-        let mut x = f64::NAN;
-        let s = unsafe { api::get_real::<M>(self.c, &r, 1, &mut x) };
-        (s, x)
-    }
-    fn real(&self, r: u32) -> f64 {
-        let (s, x) = self.get_real(r);
-        assert_eq!(s, FMI2_OK, "fmi2GetReal({r}): {:?}", self.messages());
-        x
-    }
-    fn output_derivative(&self, r: u32, order: i32) -> (fmi2Status, f64) {
-        let mut x = f64::NAN;
-        let s = unsafe { api::get_real_output_derivatives::<M>(self.c, &r, 1, &order, &mut x) };
-        (s, x)
-    }
-    fn set_input_derivative(&self, r: u32, order: i32, d: f64) -> fmi2Status {
-        unsafe { api::set_real_input_derivatives::<M>(self.c, &r, 1, &order, &d) }
-    }
-    fn get_state(&self) -> fmi2FMUstate {
-        let mut s: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(unsafe { api::get_fmu_state::<M>(self.c, &mut s) }, FMI2_OK);
-        s
-    }
-    fn set_state(&self, s: fmi2FMUstate) -> fmi2Status {
-        unsafe { api::set_fmu_state::<M>(self.c, s) }
-    }
-    fn free_state(&self, mut s: fmi2FMUstate) {
-        assert_eq!(unsafe { api::free_fmu_state::<M>(self.c, &mut s) }, FMI2_OK);
-        assert!(s.is_null());
-    }
-    fn serialize(&self, s: fmi2FMUstate) -> Vec<u8> {
-        let mut n = 0usize;
-        assert_eq!(
-            unsafe { api::serialized_fmu_state_size::<M>(self.c, s, &mut n) },
-            FMI2_OK
-        );
-        let mut buf = vec![0u8; n];
-        let st = unsafe { api::serialize_fmu_state::<M>(self.c, s, buf.as_mut_ptr().cast(), n) };
-        assert_eq!(st, FMI2_OK);
-        buf
-    }
-    /// `fmi2DeSerializeFMUstate` into a new state (null if it failed).
-    fn deserialize(&self, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
-        let mut s: fmi2FMUstate = std::ptr::null_mut();
-        let st = unsafe {
-            api::deserialize_fmu_state::<M>(self.c, bytes.as_ptr().cast(), bytes.len(), &mut s)
-        };
-        (st, s)
     }
 
     /// Steps `first..first + n` of size h (step i starts at t = i h, so a split run sees
@@ -230,12 +58,6 @@ impl Fmu {
                 [vr::f, vr::x_r, vr::xdot_r].map(|r| self.real(r).to_bits())
             })
             .collect()
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        unsafe { api::free_instance::<M>(self.c) }
     }
 }
 
@@ -270,7 +92,7 @@ enum S {
 
 /// A fresh instance brought to state `s`.
 fn in_state(s: S) -> Fmu {
-    let f = Fmu::new();
+    let f = fmu();
     if matches!(s, S::Instantiated) {
         return f;
     }
@@ -531,7 +353,7 @@ fn free_null_is_a_no_op_and_bad_instantiations_return_null_with_a_log_line() {
         FMI2_ERROR
     );
 
-    let (c, log) = instantiate(
+    let (c, log) = instantiate_with(
         c"{00000000-0000-0000-0000-000000000000}",
         FMI2_CO_SIMULATION,
     );
@@ -543,7 +365,7 @@ fn free_null_is_a_no_op_and_bad_instantiations_return_null_with_a_log_line() {
         "{msgs:?}"
     );
 
-    let (c, log) = instantiate(&guid(), FMI2_MODEL_EXCHANGE);
+    let (c, log) = instantiate_with(&guid(), FMI2_MODEL_EXCHANGE);
     assert!(c.is_null());
     let msgs = log.0.lock().unwrap().clone();
     assert!(
@@ -593,7 +415,7 @@ fn serialize_free_deserialize_continue_is_bit_identical() {
             a.free_state(s);
             bytes
         }; // instance a freed here
-        let b = Fmu::new(); // default parameters: everything must come from the bytes
+        let b = fmu(); // default parameters: everything must come from the bytes
         let (st, s) = b.deserialize(&bytes);
         assert_eq!(st, FMI2_OK, "{:?}", b.messages());
         assert_eq!(b.set_state(s), FMI2_OK);
@@ -614,7 +436,7 @@ fn valid_state_bytes() -> Vec<u8> {
 #[test]
 fn state_header_checks_reject_with_messages() {
     let good = valid_state_bytes();
-    let f = Fmu::new();
+    let f = fmu();
     let (st, s) = f.deserialize(&good);
     assert_eq!(st, FMI2_OK);
     f.free_state(s);
@@ -650,7 +472,7 @@ fn state_header_checks_reject_with_messages() {
 
 /// Deserialize `bytes`; if accepted, the state must be usable without crashing.
 fn deserialize_checked(bytes: &[u8]) -> fmi2Status {
-    let f = Fmu::new();
+    let f = fmu();
     let (st, s) = f.deserialize(bytes);
     if st == FMI2_OK {
         let _ = f.set_state(s);
@@ -733,7 +555,7 @@ fn bad_inputs_fail_and_name_the_variable() {
         ),
     ];
     for &(params, name, reason) in cases {
-        let f = Fmu::new();
+        let f = fmu();
         for &(r, p) in params {
             assert_eq!(f.set(r, p), FMI2_OK);
         }

@@ -322,6 +322,7 @@ fn info(path: &PathBuf) -> Result<(), cosim::Error> {
 }
 
 fn main() -> ExitCode {
+    restore_sigpipe();
     let cli = Cli::parse();
     cosim::logger::install();
     cosim::logger::set_verbose(cli.verbose);
@@ -412,6 +413,19 @@ fn main() -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// End quietly when stdout is a closed pipe (`cosim info X.fmu | head`), as Unix tools do:
+/// the Rust runtime ignores SIGPIPE, so every `println!` after the reader left would panic
+/// ("failed printing to stdout: Broken pipe"). With the default disposition the process
+/// ends by the signal, silently, like `cat` or `yes`.
+fn restore_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called first in `main`, before any other thread exists; SIG_DFL is a valid
+    // disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }
 

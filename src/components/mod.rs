@@ -25,6 +25,10 @@ pub struct FmuEntry {
     pub model_description: fn() -> Result<String, String>,
     pub documentation: fn() -> String,
     pub guid: fn() -> String,
+    /// The variable table (value reference = index).
+    pub vars: &'static [crate::model::Var],
+    /// Default experiment: start, stop, step size, tolerance.
+    pub default_experiment: (f64, f64, f64, f64),
 }
 
 const fn entry<M: Model>(package: &'static str) -> FmuEntry {
@@ -34,6 +38,8 @@ const fn entry<M: Model>(package: &'static str) -> FmuEntry {
         model_description: crate::description::model_description::<M>,
         documentation: crate::description::documentation_html::<M>,
         guid: crate::model::guid::<M>,
+        vars: <M::Vars as crate::model::VarStore>::VARS,
+        default_experiment: M::INFO.default_experiment,
     }
 }
 

@@ -2,12 +2,14 @@
 //! status mapping. Each function here is called by exactly one symbol of
 //! [`export_fmi2!`](crate::export_fmi2).
 
+use std::collections::BTreeSet;
 use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::{Mutex, MutexGuard};
 
 use super::ffi::*;
 use super::instance::{
-    CallResult, Instance, MachineState, Snapshot, allowed, deserialize_snapshot, serialize_snapshot,
+    CallResult, Instance, MachineState, allowed, deserialize_snapshot, serialize_snapshot,
 };
 use crate::model::{Kind, Model, Value};
 
@@ -27,6 +29,24 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
     } else {
         "unknown panic".into()
     }
+}
+
+/// Addresses of the live instances (from `fmi2Instantiate` to `fmi2FreeInstance`).
+///
+/// The one piece of process-wide state of the layer, consulted only by `fmi2Instantiate`,
+/// `fmi2FreeInstance` and `fmi2FreeFMUstate` (never on the per-step path). FMI 2.0 frees
+/// the FMU states still open in `fmi2FreeInstance`; a master that frees such a state
+/// afterwards (a destructor order seen in garbage-collected masters) passes a dangling
+/// component. `fmi2FreeFMUstate` then finds the component missing here and returns
+/// `fmi2Error` without touching it (there is no instance left to log to); a second
+/// `fmi2FreeInstance` of the same component is a no-op. If the address was reused by a new
+/// instance, the state handle, which is never reused (see `Instance::add_state`), is not
+/// among that instance's states: `fmi2Error` with a log line, nothing freed.
+static LIVE: Mutex<BTreeSet<usize>> = Mutex::new(BTreeSet::new());
+
+fn live() -> MutexGuard<'static, BTreeSet<usize>> {
+    // The set stays consistent even if a holder panicked: every update is one insert/remove.
+    LIVE.lock().unwrap_or_else(|e| e.into_inner())
 }
 
 /// Run `body` on the instance behind `c`: checks the pointer and the state mask, catches
@@ -178,7 +198,9 @@ pub unsafe fn instantiate<M: Model>(
                 &format!("fmi2Instantiate: resourceLocation {r:?} is not a file URI; ignored"),
             );
         }
-        Box::into_raw(Box::new(inst)) as fmi2Component
+        let c = Box::into_raw(Box::new(inst)) as fmi2Component;
+        live().insert(c as usize);
+        c
     });
     result.unwrap_or(std::ptr::null_mut())
 }
@@ -186,11 +208,12 @@ pub unsafe fn instantiate<M: Model>(
 /// # Safety
 /// FMI calling convention; `c` is null or from `instantiate::<M>`.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
-    if c.is_null() {
-        return;
+    if c.is_null() || !live().remove(&(c as usize)) {
+        return; // null, or already freed: nothing to do
     }
     let _ = catch_unwind(|| {
-        // SAFETY: created by Box::into_raw in instantiate.
+        // SAFETY: created by Box::into_raw in instantiate and live until now. Dropping the
+        // instance frees the FMU states still open (`Instance::states`).
         drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
     });
 }
@@ -491,10 +514,10 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) ->
                 .ok_or("fmi2GetFMUstate: FMUstate pointer is null")?;
             let snap = inst.snapshot();
             if slot.is_null() {
-                *slot = Box::into_raw(Box::new(snap)) as fmi2FMUstate;
+                *slot = inst.add_state(snap);
             } else {
                 // Update the state given by the environment in place.
-                *(*slot as *mut Snapshot<M>) = snap;
+                *inst.state_mut(*slot, "fmi2GetFMUstate")? = snap;
             }
             Ok(FMI2_OK)
         })
@@ -506,24 +529,30 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) ->
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
     unsafe {
         with_instance::<M>(c, "fmi2SetFMUstate", allowed::STATE, |inst| {
-            let snap = (s as *const Snapshot<M>)
-                .as_ref()
-                .ok_or("fmi2SetFMUstate: FMUstate is null")?;
-            inst.restore(snap)?;
+            if s.is_null() {
+                return Err("fmi2SetFMUstate: FMUstate is null".into());
+            }
+            inst.restore(s)?;
             Ok(FMI2_OK)
         })
     }
 }
 
 /// # Safety
-/// FMI calling convention.
+/// FMI calling convention. A component already freed is detected (see [`LIVE`]).
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
+    // Hold the registry while freeing, so the instance cannot be freed meanwhile.
+    let registry = live();
+    if !registry.contains(&(c as usize)) {
+        // Freed with its instance already (or never an instance): nothing to free.
+        return FMI2_ERROR;
+    }
     unsafe {
-        with_instance::<M>(c, "fmi2FreeFMUstate", allowed::STATE, |_| {
+        with_instance::<M>(c, "fmi2FreeFMUstate", allowed::STATE, |inst| {
             if let Some(slot) = s.as_mut()
                 && !slot.is_null()
             {
-                drop(Box::from_raw(*slot as *mut Snapshot<M>));
+                inst.free_state(*slot)?;
                 *slot = std::ptr::null_mut();
             }
             Ok(FMI2_OK)
@@ -538,15 +567,11 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     s: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
+    let f = "fmi2SerializedFMUstateSize";
     unsafe {
-        with_instance::<M>(c, "fmi2SerializedFMUstateSize", allowed::STATE, |_| {
-            let snap = (s as *const Snapshot<M>)
-                .as_ref()
-                .ok_or("fmi2SerializedFMUstateSize: FMUstate is null")?;
-            let out = size
-                .as_mut()
-                .ok_or("fmi2SerializedFMUstateSize: size is null")?;
-            *out = serialize_snapshot(snap)?.len();
+        with_instance::<M>(c, f, allowed::STATE, |inst| {
+            let out = size.as_mut().ok_or("fmi2SerializedFMUstateSize: size is null")?;
+            *out = serialize_snapshot(inst.state_of(s, f)?)?.len();
             Ok(FMI2_OK)
         })
     }
@@ -560,15 +585,13 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     bytes: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
+    let f = "fmi2SerializeFMUstate";
     unsafe {
-        with_instance::<M>(c, "fmi2SerializeFMUstate", allowed::STATE, |_| {
-            let snap = (s as *const Snapshot<M>)
-                .as_ref()
-                .ok_or("fmi2SerializeFMUstate: FMUstate is null")?;
-            let data = serialize_snapshot(snap)?;
+        with_instance::<M>(c, f, allowed::STATE, |inst| {
+            let data = serialize_snapshot(inst.state_of(s, f)?)?;
             if data.len() > size {
                 return Err(format!(
-                    "fmi2SerializeFMUstate: buffer of {size} bytes, {} needed",
+                    "{f}: buffer of {size} bytes, {} needed",
                     data.len()
                 ));
             }
@@ -587,17 +610,18 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     size: usize,
     s: *mut fmi2FMUstate,
 ) -> fmi2Status {
+    let f = "fmi2DeSerializeFMUstate";
     unsafe {
-        with_instance::<M>(c, "fmi2DeSerializeFMUstate", allowed::STATE, |_| {
+        with_instance::<M>(c, f, allowed::STATE, |inst| {
             let data = slice(bytes as *const u8, size)?;
             let slot = s
                 .as_mut()
                 .ok_or("fmi2DeSerializeFMUstate: FMUstate pointer is null")?;
             let snap = deserialize_snapshot::<M>(data)?;
             if slot.is_null() {
-                *slot = Box::into_raw(Box::new(snap)) as fmi2FMUstate;
+                *slot = inst.add_state(snap);
             } else {
-                *(*slot as *mut Snapshot<M>) = snap;
+                *inst.state_mut(*slot, f)? = snap;
             }
             Ok(FMI2_OK)
         })
@@ -634,8 +658,12 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
             let vrs = slice(vr, n)?;
             let orders = slice(order, n)?;
             let vals = slice(v, n)?;
+            // Check everything first, so a rejected call changes nothing (as `set_values`).
             for ((&r, &o), &x) in vrs.iter().zip(orders).zip(vals) {
-                inst.set_input_derivative(r, o, x)?;
+                inst.check_input_derivative(r, o, x)?;
+            }
+            for (&r, &x) in vrs.iter().zip(vals) {
+                inst.store_input_derivative(r, x);
             }
             Ok(FMI2_OK)
         })
@@ -702,6 +730,28 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
     }
 }
 
+/// The answer of the `fmi2Get*Status` functions to a status kind they do not define now.
+///
+/// FMI 2.0 (section 4.2.3) defines `fmi2DoStepStatus` and `fmi2PendingStatus` only after
+/// `fmi2DoStep` returned `fmi2Pending`, which it never does here (the step is synchronous),
+/// and asks a slave for a status it cannot give to return `fmi2Discard`. The value is left
+/// untouched, and a log line (category logStatusDiscard) says why. A kind outside the
+/// enumeration is an error.
+fn status_not_defined<M: Model>(inst: &Instance<M>, function: &str, kind: fmi2StatusKind) -> fmi2Status {
+    let (name, why) = match kind {
+        FMI2_DO_STEP_STATUS => ("fmi2DoStepStatus", "defined only after fmi2DoStep returned fmi2Pending; fmi2DoStep is synchronous here and never does"),
+        FMI2_PENDING_STATUS => ("fmi2PendingStatus", "defined only after fmi2DoStep returned fmi2Pending; fmi2DoStep is synchronous here and never does"),
+        FMI2_LAST_SUCCESSFUL_TIME => ("fmi2LastSuccessfulTime", "a Real status (fmi2GetRealStatus)"),
+        FMI2_TERMINATED => ("fmi2Terminated", "a Boolean status (fmi2GetBooleanStatus)"),
+        _ => {
+            inst.log(FMI2_ERROR, &format!("{function}: {kind} is not an fmi2StatusKind"));
+            return FMI2_ERROR;
+        }
+    };
+    inst.log(FMI2_DISCARD, &format!("{function}({name}): not available: {why}"));
+    FMI2_DISCARD
+}
+
 /// # Safety
 /// FMI calling convention.
 pub unsafe fn get_status<M: Model>(
@@ -710,14 +760,9 @@ pub unsafe fn get_status<M: Model>(
     v: *mut fmi2Status,
 ) -> fmi2Status {
     unsafe {
-        with_instance::<M>(c, "fmi2GetStatus", allowed::STATUS, |_| {
-            let out = v.as_mut().ok_or("fmi2GetStatus: value pointer is null")?;
-            if kind == FMI2_DO_STEP_STATUS {
-                *out = FMI2_OK;
-                Ok(FMI2_OK)
-            } else {
-                Err(format!("fmi2GetStatus: status kind {kind} not available"))
-            }
+        with_instance::<M>(c, "fmi2GetStatus", allowed::STATUS, |inst| {
+            v.as_mut().ok_or("fmi2GetStatus: value pointer is null")?;
+            Ok(status_not_defined(inst, "fmi2GetStatus", kind))
         })
     }
 }
@@ -738,9 +783,7 @@ pub unsafe fn get_real_status<M: Model>(
                 *out = inst.time;
                 Ok(FMI2_OK)
             } else {
-                Err(format!(
-                    "fmi2GetRealStatus: status kind {kind} not available"
-                ))
+                Ok(status_not_defined(inst, "fmi2GetRealStatus", kind))
             }
         })
     }
@@ -754,10 +797,8 @@ pub unsafe fn get_integer_status<M: Model>(
     _v: *mut fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        with_instance::<M>(c, "fmi2GetIntegerStatus", allowed::STATUS, |_| {
-            Err(format!(
-                "fmi2GetIntegerStatus: status kind {kind} not available"
-            ))
+        with_instance::<M>(c, "fmi2GetIntegerStatus", allowed::STATUS, |inst| {
+            Ok(status_not_defined(inst, "fmi2GetIntegerStatus", kind))
         })
     }
 }
@@ -770,7 +811,7 @@ pub unsafe fn get_boolean_status<M: Model>(
     v: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        with_instance::<M>(c, "fmi2GetBooleanStatus", allowed::STATUS, |_| {
+        with_instance::<M>(c, "fmi2GetBooleanStatus", allowed::STATUS, |inst| {
             let out = v
                 .as_mut()
                 .ok_or("fmi2GetBooleanStatus: value pointer is null")?;
@@ -778,9 +819,7 @@ pub unsafe fn get_boolean_status<M: Model>(
                 *out = FMI2_FALSE;
                 Ok(FMI2_OK)
             } else {
-                Err(format!(
-                    "fmi2GetBooleanStatus: status kind {kind} not available"
-                ))
+                Ok(status_not_defined(inst, "fmi2GetBooleanStatus", kind))
             }
         })
     }
@@ -794,10 +833,8 @@ pub unsafe fn get_string_status<M: Model>(
     _v: *mut fmi2String,
 ) -> fmi2Status {
     unsafe {
-        with_instance::<M>(c, "fmi2GetStringStatus", allowed::STATUS, |_| {
-            Err(format!(
-                "fmi2GetStringStatus: status kind {kind} not available"
-            ))
+        with_instance::<M>(c, "fmi2GetStringStatus", allowed::STATUS, |inst| {
+            Ok(status_not_defined(inst, "fmi2GetStringStatus", kind))
         })
     }
 }

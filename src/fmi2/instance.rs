@@ -1,8 +1,11 @@
 //! One FMU instance: the state machine of FMI 2.0 Co-Simulation around a [`Model`], in
 //! safe Rust. [`super::api`] converts the C arguments and calls these methods.
 
+use std::borrow::Cow;
+use std::collections::BTreeMap;
 use std::ffi::CString;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use serde::{Deserialize, Serialize};
 
@@ -99,6 +102,21 @@ pub struct Snapshot<M> {
     pub(crate) outputs_dirty: bool,
 }
 
+/// Relative tolerance of time comparisons (`currentCommunicationPoint` against the FMU's
+/// time, the end of a step against `stopTime`): relative to the time, since the master's and
+/// the FMU's sums of the same steps differ by the rounding of the time, not of the step.
+const TIME_RTOL: f64 = 1e-9;
+
+/// The time of an FMU must resolve this fraction of its nominal communication step (the
+/// step of the default experiment): beyond `|t| = TIME_RESOLUTION * h_nominal / f64::EPSILON`
+/// (4.5e6 s for a 1 ms step) a step of nominal size is no longer representable as a change
+/// of time to one part in a million, and a little further `t + h == t`: time stops.
+const TIME_RESOLUTION: f64 = 1e-6;
+
+/// Handles of FMU states: a process-wide counter, so a handle is never reused (the handle
+/// of a state freed with its instance cannot later name a state of another instance).
+static NEXT_STATE_HANDLE: AtomicUsize = AtomicUsize::new(1);
+
 /// An instance created by `fmi2Instantiate`.
 pub struct Instance<M: Model> {
     pub(crate) name: CString,
@@ -125,6 +143,17 @@ pub struct Instance<M: Model> {
     /// First derivatives of real inputs, by value reference.
     input_der: Vec<f64>,
     outputs_dirty: bool,
+    /// Value references of the Real inputs (checked for overflow before a step that moves
+    /// them along their derivatives).
+    real_inputs: Vec<u32>,
+    /// `startTime` of `fmi2SetupExperiment`: with the time, the scale of time comparisons.
+    start_time: f64,
+    /// The FMU states this instance allocated (`fmi2GetFMUstate`, `fmi2DeSerializeFMUstate`)
+    /// and not yet freed, by handle. The `fmi2FMUstate` given to the master is the handle, not
+    /// an address: every state function looks it up here, so a stale, foreign or freed handle
+    /// is an error with a reason instead of a dangling pointer, and `fmi2FreeInstance` frees
+    /// the states still open with the instance (FMI 2.0: it frees everything the FMU allocated).
+    states: BTreeMap<usize, Snapshot<M>>,
 }
 
 /// Why a call failed; logged by the caller with the right status.
@@ -161,6 +190,13 @@ impl<M: Model> Instance<M> {
             input_der_active: false,
             input_der: vec![0.0; M::Vars::VARS.len()],
             outputs_dirty: true,
+            real_inputs: M::Vars::VARS
+                .iter()
+                .filter(|v| v.causality == Causality::Input && v.kind == Kind::Real)
+                .map(|v| v.vr)
+                .collect(),
+            start_time: 0.0,
+            states: BTreeMap::new(),
         }
     }
 
@@ -181,7 +217,7 @@ impl<M: Model> Instance<M> {
         }
         let Some(logger) = self.logger else { return };
         let category = CString::new(cat).unwrap_or_default();
-        let text = CString::new(msg.replace('\0', " ")).unwrap_or_default();
+        let text = CString::new(compact_numbers(msg).replace('\0', " ")).unwrap_or_default();
         // SAFETY: the logger is the environment's callback; "%s" consumes exactly one
         // C string argument, which outlives the call.
         unsafe {
@@ -250,6 +286,7 @@ impl<M: Model> Instance<M> {
         }
         self.tolerance = tolerance;
         self.time = start;
+        self.start_time = start;
         self.stop_time = stop;
         Ok(())
     }
@@ -331,6 +368,7 @@ impl<M: Model> Instance<M> {
     pub(crate) fn reset(&mut self) {
         self.state = MachineState::Instantiated;
         self.time = 0.0;
+        self.start_time = 0.0;
         self.tolerance = None;
         self.stop_time = None;
         self.model = M::new();
@@ -468,12 +506,10 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    pub(crate) fn set_input_derivative(
-        &mut self,
-        vr: u32,
-        order: i32,
-        value: f64,
-    ) -> CallResult<()> {
+    /// Everything `fmi2SetRealInputDerivatives` must reject, checked without changing
+    /// anything (the call is all or nothing, like the set calls): a Real input, order 1,
+    /// a finite value.
+    pub(crate) fn check_input_derivative(&self, vr: u32, order: i32, value: f64) -> CallResult<()> {
         let f = "fmi2SetRealInputDerivatives";
         let var = self.var(vr, f)?;
         if var.causality != Causality::Input || var.kind != Kind::Real {
@@ -481,7 +517,7 @@ impl<M: Model> Instance<M> {
         }
         if order != 1 {
             return Err(format!(
-                "{f}: order {order} for {} not supported (maxOutputDerivativeOrder... inputs are interpolated to first order)",
+                "{f}: order {order} for {} not supported (inputs are extrapolated to first order)",
                 var.name
             ));
         }
@@ -491,9 +527,13 @@ impl<M: Model> Instance<M> {
                 var.name
             ));
         }
+        Ok(())
+    }
+
+    /// Store a derivative [`Self::check_input_derivative`] accepted.
+    pub(crate) fn store_input_derivative(&mut self, vr: u32, value: f64) {
         self.input_der[vr as usize] = value;
         self.input_der_active |= value != 0.0;
-        Ok(())
     }
 
     pub(crate) fn output_derivative(&mut self, vr: u32, order: i32) -> CallResult<f64> {
@@ -543,20 +583,37 @@ impl<M: Model> Instance<M> {
 
     pub(crate) fn do_step(&mut self, t: f64, h: f64) -> CallResult<()> {
         let f = "fmi2DoStep";
-        let eps = 1e-9 * self.time.abs().max(h.abs()).max(1.0);
-        if !t.is_finite() || (t - self.time).abs() > eps {
+        let scale = self.time.abs().max(self.start_time.abs());
+        if !t.is_finite() || (t - self.time).abs() > TIME_RTOL * scale {
             return Err(format!(
-                "{f}: currentCommunicationPoint = {t} differs from the FMU time {}",
+                "{f}: currentCommunicationPoint = {t} differs from the FMU time {} (tolerance {TIME_RTOL} relative to the time)",
                 self.time
             ));
         }
         if !(h.is_finite() && h > 0.0) {
             return Err(format!("{f}: communicationStepSize = {h} must be positive"));
         }
+        let t_end = t + h;
+        if !t_end.is_finite() || ((t_end - t) - h).abs() > TIME_RTOL * h {
+            return Err(format!(
+                "{f}: communicationStepSize = {h} is not representable as a change of time at t = {t} (t + h - t = {})",
+                t_end - t
+            ));
+        }
+        let nominal = M::INFO.default_experiment.2;
+        if t_end.abs() * f64::EPSILON > TIME_RESOLUTION * nominal {
+            return Err(format!(
+                "{f}: the step to t = {t_end} leaves the time range of this FMU: beyond |t| = {} a change of time of its nominal step {nominal} s is not representable to {TIME_RESOLUTION} relative",
+                TIME_RESOLUTION * nominal / f64::EPSILON
+            ));
+        }
         if let Some(stop) = self.stop_time
-            && t + h > stop + eps
+            && t_end > stop + TIME_RTOL * scale.max(stop.abs())
         {
-            return Err(format!("{f}: step to {} passes stopTime = {stop}", t + h));
+            return Err(format!("{f}: step to {t_end} passes stopTime = {stop}"));
+        }
+        if self.input_der_active {
+            self.check_inputs_at(h)?;
         }
         // Models are transactional (see `Model::do_step`): on error they are unchanged,
         // so no copy is taken here; that keeps a step of a small model near 50 ns.
@@ -568,7 +625,6 @@ impl<M: Model> Instance<M> {
             // Real inputs carry derivatives (fmi2SetRealInputDerivatives checks).
             self.model.vars_mut().advance_inputs(&self.input_der, h);
         }
-        let t_end = t + h;
         if let Err(e) = self.model.update_outputs(t_end) {
             // The state advanced but its outputs cannot be evaluated: report, and let the
             // master roll back with fmi2SetFMUstate.
@@ -579,6 +635,25 @@ impl<M: Model> Instance<M> {
         self.outputs_dirty = false;
         self.record_outputs();
         self.last_h = h;
+        Ok(())
+    }
+
+    /// Every Real input moved along its derivative over a step of `h` stays finite.
+    fn check_inputs_at(&self, h: f64) -> CallResult<()> {
+        for &r in &self.real_inputs {
+            let d = self.input_der[r as usize];
+            if d == 0.0 {
+                continue;
+            }
+            if let Some(Value::Real(u)) = self.model.vars().get(r)
+                && !(u + h * d).is_finite()
+            {
+                let name = self.var(r, "fmi2DoStep")?.name;
+                return Err(format!(
+                    "fmi2DoStep: input {name} = {u} with derivative {d} overflows over communicationStepSize = {h}"
+                ));
+            }
+        }
         Ok(())
     }
 
@@ -596,16 +671,62 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    pub(crate) fn restore(&mut self, s: &Snapshot<M>) -> CallResult<()> {
+    /// Keep `snap` as a new FMU state of this instance; its handle for the master.
+    pub(crate) fn add_state(&mut self, snap: Snapshot<M>) -> fmi2FMUstate {
+        let handle = NEXT_STATE_HANDLE.fetch_add(1, Ordering::Relaxed);
+        self.states.insert(handle, snap);
+        handle as fmi2FMUstate
+    }
+
+    /// The FMU state behind `handle`, if this instance allocated it and it is not freed.
+    pub(crate) fn state_of(&self, handle: fmi2FMUstate, function: &str) -> CallResult<&Snapshot<M>> {
+        self.states
+            .get(&(handle as usize))
+            .ok_or_else(|| Self::no_state(handle, function))
+    }
+
+    /// As [`Self::state_of`], to overwrite it.
+    pub(crate) fn state_mut(
+        &mut self,
+        handle: fmi2FMUstate,
+        function: &str,
+    ) -> CallResult<&mut Snapshot<M>> {
+        self.states
+            .get_mut(&(handle as usize))
+            .ok_or_else(|| Self::no_state(handle, function))
+    }
+
+    /// Free the FMU state behind `handle`.
+    pub(crate) fn free_state(&mut self, handle: fmi2FMUstate) -> CallResult<()> {
+        match self.states.remove(&(handle as usize)) {
+            Some(_) => Ok(()),
+            None => Err(Self::no_state(handle, "fmi2FreeFMUstate")),
+        }
+    }
+
+    #[cold]
+    fn no_state(handle: fmi2FMUstate, function: &str) -> String {
+        format!(
+            "{function}: FMUstate {handle:p} is not a state of this instance (freed, or from another instance)"
+        )
+    }
+
+    /// `fmi2SetFMUstate`: make the FMU state behind `handle` the current one.
+    pub(crate) fn restore(&mut self, handle: fmi2FMUstate) -> CallResult<()> {
+        let f = "fmi2SetFMUstate";
+        let s = self
+            .states
+            .get(&(handle as usize))
+            .ok_or_else(|| Self::no_state(handle, f))?;
         if s.input_der.len() != self.input_der.len() {
-            return Err("fmi2SetFMUstate: state belongs to another model".into());
+            return Err(format!("{f}: state belongs to another model"));
         }
         if matches!(s.state, MachineState::Fatal) {
-            return Err("fmi2SetFMUstate: cannot restore a fatal state".into());
+            return Err(format!("{f}: cannot restore a fatal state"));
         }
         self.state = s.state;
         self.time = s.time;
-        self.model = s.model.clone();
+        self.model.clone_from(&s.model);
         self.input_der.copy_from_slice(&s.input_der);
         self.last_h = s.last_h;
         self.prev_outputs.clone_from(&s.prev_outputs);
@@ -625,7 +746,9 @@ impl<M: Model> Instance<M> {
 /// corrupted buffer (a flipped bit in a float, which postcard would decode silently) an
 /// error instead of a wrong state.
 pub(crate) const STATE_MAGIC: &[u8; 8] = b"SUSPFMU\0";
-pub(crate) const STATE_FORMAT_VERSION: u32 = 2;
+/// Version 3: the body components serialize their exact stepper (matrices and the cached
+/// discretization of the last step size) and output cache, which version 2 skipped.
+pub(crate) const STATE_FORMAT_VERSION: u32 = 3;
 
 fn checksum(body: &[u8]) -> u64 {
     body.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
@@ -691,4 +814,87 @@ pub(crate) fn deserialize_snapshot<M: Model>(bytes: &[u8]) -> CallResult<Snapsho
         return Err(format!("{f}: corrupted state (inconsistent contents)"));
     }
     Ok(snap)
+}
+
+/// `msg` with every number that Rust's `{}` wrote in full positional notation rewritten in
+/// scientific notation: `{}` of an `f64` never uses an exponent, so 1e300 is a 301-digit
+/// integer and 1e-300 a 302-character fraction. Every log line passes through here, so a
+/// message anywhere in the models may format its values with plain `{}`. A maximal run of
+/// digits (with at most one decimal point) that is not part of a word (hex of a GUID, a
+/// name like `x_1`, `1e-3`) and whose value is at least 1e16 or below 1e-5 is replaced by the
+/// shortest round-trip `{:e}` form of the same `f64` (Rust's `{}` is shortest round-trip too,
+/// so the value is unchanged). Integers of 17 or more digits would be rewritten as well; the
+/// layer and the models log none (value references and seeds have at most 10).
+pub(crate) fn compact_numbers(msg: &str) -> Cow<'_, str> {
+    let b = msg.as_bytes();
+    let word = |c: u8| c.is_ascii_alphanumeric() || c == b'_';
+    // Continues the token as a word: a letter, `_`, or a `.` followed by a digit (`1.2.3`).
+    let continues = |i: usize| {
+        i < b.len() && (word(b[i]) || (b[i] == b'.' && b.get(i + 1).is_some_and(u8::is_ascii_digit)))
+    };
+    let mut out: Option<String> = None;
+    let (mut i, mut copied) = (0, 0);
+    while i < b.len() {
+        if !b[i].is_ascii_digit() || (i > 0 && (word(b[i - 1]) || b[i - 1] == b'.')) {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < b.len() && b[i].is_ascii_digit() {
+            i += 1;
+        }
+        if i + 1 < b.len() && b[i] == b'.' && b[i + 1].is_ascii_digit() {
+            i += 1;
+            while i < b.len() && b[i].is_ascii_digit() {
+                i += 1;
+            }
+        }
+        if continues(i) {
+            // Part of a word or a number in another notation: skip the rest of the word.
+            while continues(i) {
+                i += 1;
+            }
+            continue;
+        }
+        let token = &msg[start..i];
+        let Ok(x) = token.parse::<f64>() else { continue };
+        if x >= 1e16 || (x > 0.0 && x < 1e-5) {
+            let o = out.get_or_insert_with(|| String::with_capacity(msg.len()));
+            o.push_str(&msg[copied..start]);
+            o.push_str(&format!("{x:e}"));
+            copied = i;
+        }
+    }
+    match out {
+        None => Cow::Borrowed(msg),
+        Some(mut o) => {
+            o.push_str(&msg[copied..]);
+            Cow::Owned(o)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::compact_numbers;
+
+    #[test]
+    fn long_numbers_in_log_messages_become_scientific() {
+        let huge = format!("h = {} s, t = {}", 1e300, -2.5e16);
+        assert_eq!(compact_numbers(&huge), "h = 1e300 s, t = -2.5e16");
+        let tiny = format!("x = {} m", 1.25e-300);
+        assert_eq!(compact_numbers(&tiny), "x = 1.25e-300 m");
+        for kept in [
+            "x_1 = 0.001 m at t = 1234.5, vr 4294967295",
+            "GUID {8e3a0000-0000-1111-2222-333344445555}",
+            "already 1e300, and 12345678901234567890abc",
+            "v = 9999999999999998 and 0.00001",
+        ] {
+            assert_eq!(compact_numbers(kept), kept);
+        }
+        let value = 1.234_567_890_123_456_7e200;
+        let msg = format!("k = {value}.");
+        assert_eq!(compact_numbers(&msg), format!("k = {value:e}."));
+        assert_eq!(format!("{value:e}").parse::<f64>().unwrap(), value);
+    }
 }

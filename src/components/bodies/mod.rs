@@ -10,8 +10,9 @@
 //! All equations are linear without offset, so the time derivative of every output is the same
 //! output map applied to the state derivative and the input rates: that is how
 //! `output_derivative` is exact for every output (position -> velocity -> acceleration -> jerk).
-//! The physics structs are not serialized (they hold a cached matrix exponential); they are
-//! rebuilt from the parameters after an FMU state is restored.
+//! The physics structs are serialized with the FMU state, cached matrix exponential included
+//! (about 1-5 KB): a deserialized state is then the saved one bit for bit, including the
+//! discretization a step reuses for a step size within a few ulps of the cached one.
 
 mod pitch_plane;
 mod quarter_car;
@@ -22,6 +23,8 @@ pub use pitch_plane::{PitchPlaneBody, PitchPlaneBodyVars};
 pub use quarter_car::{QuarterCarBody, QuarterCarBodyVars};
 pub use roll_plane::{RollPlaneBody, RollPlaneBodyVars};
 pub use sdof::{SdofBody, SdofBodyVars};
+
+use serde::{Deserialize, Serialize};
 
 use crate::model::{Causality, Value, VarStore};
 
@@ -54,6 +57,36 @@ macro_rules! store_outputs {
 }
 
 pub(crate) use {input_rates, inputs_at, inputs_now, store_outputs};
+
+/// The inputs at which the outputs stored in a body's variables were computed: `holds(u)`
+/// means the stored outputs are those of the current state at inputs `u`.
+///
+/// A flag beside always-initialized inputs rather than an `Option`: the payload of `None` is
+/// uninitialized memory, and the optimized derived comparison of two `Option`s reads it
+/// before the discriminant (valgrind: "conditional jump depends on uninitialised value").
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
+pub(crate) struct OutputsAt<I> {
+    valid: bool,
+    inputs: I,
+}
+
+impl<I: Copy + Default + PartialEq> OutputsAt<I> {
+    #[inline]
+    pub(crate) fn holds(&self, inputs: &I) -> bool {
+        self.valid && self.inputs == *inputs
+    }
+    #[inline]
+    pub(crate) fn set(&mut self, inputs: I) {
+        *self = OutputsAt {
+            valid: true,
+            inputs,
+        };
+    }
+    #[inline]
+    pub(crate) fn clear(&mut self) {
+        *self = OutputsAt::default();
+    }
+}
 
 /// The value of output `vr` in the variables `derivative`, into which the outputs of the state
 /// derivative and input rates were stored; `None` for anything but a Real output.

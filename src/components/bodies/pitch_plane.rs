@@ -2,7 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
+use super::{
+    OutputsAt, input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs,
+};
 use crate::model::{Context, Model, ModelError, ModelInfo};
 use crate::physics::bodies::{
     self as phys, PitchPlaneInputs, PitchPlaneOutputs, PitchPlaneParams, PitchPlaneState,
@@ -65,16 +67,16 @@ positive in tension. Each communication step is exact for inputs linear in time 
 pub struct PitchPlaneBody {
     v: PitchPlaneBodyVars,
     state: PitchPlaneState,
-    /// Rebuilt from the parameters when missing (after initialization or a restored state).
-    #[serde(skip)]
+    /// Built from the parameters at initialization (or when missing before it); serialized
+    /// with the FMU state, cached discretization included, so a restored state steps as the
+    /// saved one did.
     body: Option<phys::PitchPlaneBody>,
     /// The inputs of the outputs stored in the variables, which belong to the current state:
     /// `do_step` stores the outputs at the end of its step with the inputs there, so the
     /// layer's `update_outputs` right after the step (it moved the inputs along their rates
     /// to exactly these) has nothing to compute: no output is computed twice per step. Every
-    /// other change of the state (initialization, `set_states`, a deserialized state) clears it.
-    #[serde(skip)]
-    outputs_at: Option<PitchPlaneInputs>,
+    /// other change of the state (initialization, `set_states`) clears it.
+    outputs_at: OutputsAt<PitchPlaneInputs>,
 }
 
 impl PitchPlaneBody {
@@ -138,7 +140,7 @@ impl Model for PitchPlaneBody {
             v: PitchPlaneBodyVars::default(),
             state: PitchPlaneState::default(),
             body: None,
-            outputs_at: None,
+            outputs_at: OutputsAt::default(),
         }
     }
 
@@ -153,16 +155,16 @@ impl Model for PitchPlaneBody {
     fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
         self.body = Some(phys::PitchPlaneBody::new(Self::params(&self.v))?);
         self.state = PitchPlaneState::default();
-        self.outputs_at = None;
+        self.outputs_at.clear();
         Ok(())
     }
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
         let (inputs, state) = (Self::current_inputs(&self.v), self.state);
-        if self.outputs_at != Some(inputs) {
+        if !self.outputs_at.holds(&inputs) {
             let outputs = self.body()?.outputs(&state, &inputs)?;
             Self::store(&mut self.v, &outputs);
-            self.outputs_at = Some(inputs);
+            self.outputs_at.set(inputs);
         }
         Ok(())
     }
@@ -178,7 +180,7 @@ impl Model for PitchPlaneBody {
         let outputs = body.outputs(&state, &end)?;
         self.state = state;
         Self::store(&mut self.v, &outputs);
-        self.outputs_at = Some(end);
+        self.outputs_at.set(end);
         Ok(())
     }
 
@@ -226,7 +228,7 @@ impl crate::model::Continuous for PitchPlaneBody {
         ]);
     }
     fn set_states(&mut self, x: &[f64]) {
-        self.outputs_at = None;
+        self.outputs_at.clear();
         self.state = PitchPlaneState {
             x_s: x[0],
             theta_p: x[1],

@@ -2,7 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
+use super::{
+    OutputsAt, input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs,
+};
 use crate::model::{Context, Model, ModelError, ModelInfo};
 use crate::physics::bodies::{
     self as phys, QuarterCarInputs, QuarterCarOutputs, QuarterCarParams, QuarterCarState,
@@ -46,16 +48,16 @@ Each communication step is exact for inputs linear in time over the step.</p>
 pub struct QuarterCarBody {
     v: QuarterCarBodyVars,
     state: QuarterCarState,
-    /// Rebuilt from the parameters when missing (after initialization or a restored state).
-    #[serde(skip)]
+    /// Built from the parameters at initialization (or when missing before it); serialized
+    /// with the FMU state, cached discretization included, so a restored state steps as the
+    /// saved one did.
     body: Option<phys::QuarterCarBody>,
     /// The inputs of the outputs stored in the variables, which belong to the current state:
     /// `do_step` stores the outputs at the end of its step with the inputs there, so the
     /// layer's `update_outputs` right after the step (it moved the inputs along their rates
     /// to exactly these) has nothing to compute: no output is computed twice per step. Every
-    /// other change of the state (initialization, `set_states`, a deserialized state) clears it.
-    #[serde(skip)]
-    outputs_at: Option<QuarterCarInputs>,
+    /// other change of the state (initialization, `set_states`) clears it.
+    outputs_at: OutputsAt<QuarterCarInputs>,
 }
 
 impl QuarterCarBody {
@@ -112,7 +114,7 @@ impl Model for QuarterCarBody {
             v: QuarterCarBodyVars::default(),
             state: QuarterCarState::default(),
             body: None,
-            outputs_at: None,
+            outputs_at: OutputsAt::default(),
         }
     }
 
@@ -127,16 +129,16 @@ impl Model for QuarterCarBody {
     fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
         self.body = Some(phys::QuarterCarBody::new(Self::params(&self.v))?);
         self.state = QuarterCarState::default();
-        self.outputs_at = None;
+        self.outputs_at.clear();
         Ok(())
     }
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
         let (inputs, state) = (Self::current_inputs(&self.v), self.state);
-        if self.outputs_at != Some(inputs) {
+        if !self.outputs_at.holds(&inputs) {
             let outputs = self.body()?.outputs(&state, &inputs)?;
             Self::store(&mut self.v, &outputs);
-            self.outputs_at = Some(inputs);
+            self.outputs_at.set(inputs);
         }
         Ok(())
     }
@@ -152,7 +154,7 @@ impl Model for QuarterCarBody {
         let outputs = body.outputs(&state, &end)?;
         self.state = state;
         Self::store(&mut self.v, &outputs);
-        self.outputs_at = Some(end);
+        self.outputs_at.set(end);
         Ok(())
     }
 
@@ -186,7 +188,7 @@ impl crate::model::Continuous for QuarterCarBody {
         x.copy_from_slice(&[s.x_s, s.x_u, s.xdot_s, s.xdot_u]);
     }
     fn set_states(&mut self, x: &[f64]) {
-        self.outputs_at = None;
+        self.outputs_at.clear();
         let (x_s, x_u, xdot_s, xdot_u) = (x[0], x[1], x[2], x[3]);
         self.state = QuarterCarState {
             x_s,

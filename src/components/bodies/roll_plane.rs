@@ -3,7 +3,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
+use super::{
+    OutputsAt, input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs,
+};
 use crate::model::{Context, Model, ModelError, ModelInfo};
 use crate::physics::bodies::{
     self as phys, RollPlaneInputs, RollPlaneOutputs, RollPlaneParams, RollPlaneState,
@@ -86,16 +88,16 @@ Each communication step is exact for inputs linear in time over the step (the st
 pub struct RollPlaneBody {
     v: RollPlaneBodyVars,
     state: RollPlaneState,
-    /// Rebuilt from the parameters when missing (after initialization or a restored state).
-    #[serde(skip)]
+    /// Built from the parameters at initialization (or when missing before it); serialized
+    /// with the FMU state, cached discretization included, so a restored state steps as the
+    /// saved one did.
     body: Option<phys::RollPlaneBody>,
     /// The inputs of the outputs stored in the variables, which belong to the current state:
     /// `do_step` stores the outputs at the end of its step with the inputs there, so the
     /// layer's `update_outputs` right after the step (it moved the inputs along their rates
     /// to exactly these) has nothing to compute: no output is computed twice per step. Every
-    /// other change of the state (initialization, `set_states`, a deserialized state) clears it.
-    #[serde(skip)]
-    outputs_at: Option<RollPlaneInputs>,
+    /// other change of the state (initialization, `set_states`) clears it.
+    outputs_at: OutputsAt<RollPlaneInputs>,
 }
 
 impl RollPlaneBody {
@@ -163,7 +165,7 @@ impl Model for RollPlaneBody {
             v: RollPlaneBodyVars::default(),
             state: RollPlaneState::default(),
             body: None,
-            outputs_at: None,
+            outputs_at: OutputsAt::default(),
         }
     }
 
@@ -178,16 +180,16 @@ impl Model for RollPlaneBody {
     fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
         self.body = Some(phys::RollPlaneBody::new(Self::params(&self.v))?);
         self.state = RollPlaneState::default();
-        self.outputs_at = None;
+        self.outputs_at.clear();
         Ok(())
     }
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
         let (inputs, state) = (Self::current_inputs(&self.v), self.state);
-        if self.outputs_at != Some(inputs) {
+        if !self.outputs_at.holds(&inputs) {
             let outputs = self.body()?.outputs(&state, &inputs)?;
             Self::store(&mut self.v, &outputs);
-            self.outputs_at = Some(inputs);
+            self.outputs_at.set(inputs);
         }
         Ok(())
     }
@@ -203,7 +205,7 @@ impl Model for RollPlaneBody {
         let outputs = body.outputs(&state, &end)?;
         self.state = state;
         Self::store(&mut self.v, &outputs);
-        self.outputs_at = Some(end);
+        self.outputs_at.set(end);
         Ok(())
     }
 
@@ -250,7 +252,7 @@ impl crate::model::Continuous for RollPlaneBody {
         ]);
     }
     fn set_states(&mut self, x: &[f64]) {
-        self.outputs_at = None;
+        self.outputs_at.clear();
         self.state = RollPlaneState {
             x_s: x[0],
             x_u: x[1],

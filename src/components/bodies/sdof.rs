@@ -4,7 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
+use super::{
+    OutputsAt, input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs,
+};
 use crate::model::{Context, Model, ModelError, ModelInfo};
 use crate::physics::bodies::{self as phys, SdofInputs, SdofOutputs, SdofParams, SdofState};
 use crate::variables;
@@ -52,16 +54,16 @@ transition matrices are blocks of one matrix exponential, cached for the step si
 pub struct SdofBody {
     v: SdofBodyVars,
     state: SdofState,
-    /// Rebuilt from the parameters when missing (after initialization or a restored state).
-    #[serde(skip)]
+    /// Built from the parameters at initialization (or when missing before it); serialized
+    /// with the FMU state, cached discretization included, so a restored state steps as the
+    /// saved one did.
     body: Option<phys::SdofBody>,
     /// The inputs of the outputs stored in the variables, which belong to the current state:
     /// `do_step` stores the outputs at the end of its step with the inputs there, so the
     /// layer's `update_outputs` right after the step (it moved the inputs along their rates
     /// to exactly these) has nothing to compute: no output is computed twice per step. Every
-    /// other change of the state (initialization, `set_states`, a deserialized state) clears it.
-    #[serde(skip)]
-    outputs_at: Option<SdofInputs>,
+    /// other change of the state (initialization, `set_states`) clears it.
+    outputs_at: OutputsAt<SdofInputs>,
 }
 
 impl SdofBody {
@@ -118,7 +120,7 @@ impl Model for SdofBody {
             v: SdofBodyVars::default(),
             state: SdofState::default(),
             body: None,
-            outputs_at: None,
+            outputs_at: OutputsAt::default(),
         }
     }
 
@@ -133,16 +135,16 @@ impl Model for SdofBody {
     fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
         self.body = Some(phys::SdofBody::new(Self::params(&self.v))?);
         self.state = SdofState::default();
-        self.outputs_at = None;
+        self.outputs_at.clear();
         Ok(())
     }
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
         let (inputs, state) = (Self::current_inputs(&self.v), self.state);
-        if self.outputs_at != Some(inputs) {
+        if !self.outputs_at.holds(&inputs) {
             let outputs = self.body()?.outputs(&state, &inputs)?;
             Self::store(&mut self.v, &outputs);
-            self.outputs_at = Some(inputs);
+            self.outputs_at.set(inputs);
         }
         Ok(())
     }
@@ -158,7 +160,7 @@ impl Model for SdofBody {
         let outputs = body.outputs(&state, &end)?;
         self.state = state;
         Self::store(&mut self.v, &outputs);
-        self.outputs_at = Some(end);
+        self.outputs_at.set(end);
         Ok(())
     }
 
@@ -187,7 +189,7 @@ impl crate::model::Continuous for SdofBody {
         x.copy_from_slice(&[self.state.x, self.state.xdot]);
     }
     fn set_states(&mut self, x: &[f64]) {
-        self.outputs_at = None;
+        self.outputs_at.clear();
         self.state = SdofState {
             x: x[0],
             xdot: x[1],

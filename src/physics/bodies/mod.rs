@@ -37,6 +37,7 @@ pub use roll_plane::*;
 pub use sdof::*;
 
 use nalgebra::{DMatrix, SMatrix, SVector};
+use serde::{Deserialize, Serialize};
 
 use super::error::{PResult, PhysicsError, require_finite, require_positive};
 
@@ -56,7 +57,7 @@ pub const ROUNDED_STEP_99_PERCENT: f64 = 6.638352067993817;
 const MAX_AUGMENTED_NORM: f64 = 1e12;
 
 /// `Phi`, `Gamma_0`, `Gamma_1` of one step size `h` (see the module doc).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 struct Discretization<const N: usize, const M: usize> {
     h: f64,
     Phi: SMatrix<f64, N, N>,
@@ -152,7 +153,9 @@ impl<const N: usize, const M: usize> Discretization<N, M> {
 
 /// Exact stepper of `xdot = A x + B u` for inputs linear in time over the step; caches the
 /// discretization of the last step size (FMUs mostly use one constant step size).
-#[derive(Debug, Clone)]
+/// Serializable, cache included: an FMU state restored from bytes reuses the same
+/// discretization as the saved one.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ExactStepper<const N: usize, const M: usize> {
     A: SMatrix<f64, N, N>,
     B: SMatrix<f64, N, M>,

@@ -170,7 +170,7 @@ pub struct PitchPlaneOutputs {
 }
 
 /// In-plane bounce-pitch vehicle (5.3)-(5.8) with built-in springs `k_s1`, `k_s2`.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct PitchPlaneBody {
     params: PitchPlaneParams,
     stepper: ExactStepper<8, 4>,

@@ -96,7 +96,7 @@ pub struct QuarterCarOutputs {
 }
 
 /// Quarter vehicle (5.1), (5.2) with built-in spring `k_s` and optional damper `c_s`.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct QuarterCarBody {
     params: QuarterCarParams,
     stepper: ExactStepper<4, 2>,

@@ -281,7 +281,7 @@ pub struct RollPlaneOutputs {
 /// Because the maneuver lives in the state, a run that starts after `t_turn` from a state at rest
 /// begins its turn at its start time; [`RollPlaneParams::maneuver_lateral_acceleration`] is the
 /// closed form for a run that starts before `t_turn`.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct RollPlaneBody {
     params: RollPlaneParams,
     stepper: ExactStepper<10, 6>,

@@ -105,7 +105,7 @@ pub struct SdofOutputs {
 }
 
 /// SDOF isolator `m xddot + k z + c zdot + f_1 + f_2 + f_3 = 0`, `z = x - x_1` (2.1-2.3, 3.1-3.3, 4.1).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SdofBody {
     params: SdofParams,
     stepper: ExactStepper<2, 5>,
