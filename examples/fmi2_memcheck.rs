@@ -56,10 +56,13 @@ fn lifecycle(target: Target) {
     let (mut open1, mut open2) = (s, s2);
     let c = f.c;
     drop(f); // fmi2FreeInstance with two states open
-    let late = Fmu { target, api: target.api, c, log: Box::default() };
-    assert_eq!(late.try_free_state(&mut open1), FMI2_ERROR, "{id}: free after fmi2FreeInstance");
-    assert_eq!(late.try_free_state(&mut open2), FMI2_ERROR);
-    std::mem::forget(late); // the instance is gone: no second fmi2FreeInstance
+    // The master frees them after the instance: detected, nothing touched.
+    for open in [&mut open1, &mut open2] {
+        let status = unsafe { (target.api.free_fmu_state)(c, open) };
+        assert_eq!(status, FMI2_ERROR, "{id}: free after fmi2FreeInstance");
+    }
+    // A second fmi2FreeInstance is a no-op.
+    unsafe { (target.api.free_instance)(c) };
 }
 
 fn main() -> ExitCode {

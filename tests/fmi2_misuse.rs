@@ -191,10 +191,10 @@ fn fmu_states_belong_to_their_instance() {
         assert!(g.last_error().contains("not a state of this instance"));
         let c = f.c;
         drop(f); // fmi2FreeInstance with s1, s2 open
-        let late = Fmu { target, api: target.api, c, log: Box::default() };
-        assert_eq!(late.try_free_state(&mut s1), FMI2_ERROR);
-        assert_eq!(late.try_free_state(&mut s2), FMI2_ERROR);
-        std::mem::forget(late); // its instance is gone: no second fmi2FreeInstance (it would be a no-op)
+        for s in [&mut s1, &mut s2] {
+            assert_eq!(unsafe { (target.api.free_fmu_state)(c, s) }, FMI2_ERROR);
+        }
+        unsafe { (target.api.free_instance)(c) }; // a second fmi2FreeInstance: a no-op
         assert_eq!(g.try_free_state(&mut s1), FMI2_ERROR);
         assert!(g.last_error().contains("fmi2FreeFMUstate"));
     }
@@ -494,7 +494,7 @@ impl Fmu {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
 
     /// No call in a state where the standard does not allow it answers anything but
     /// `fmi2Error`, and changes nothing; no call panics; a rejected set or set-derivatives
@@ -503,7 +503,7 @@ proptest! {
     #[test]
     fn random_call_sequences_follow_the_state_machine(
         which in 0..components::FMUS.len(),
-        ops in proptest::collection::vec(op(), 1..40),
+        ops in proptest::collection::vec(op(), 1..60),
     ) {
         let target = every_fmu()[which];
         let f = Fmu::new(target);

@@ -208,8 +208,16 @@ pub unsafe fn instantiate<M: Model>(
 /// # Safety
 /// FMI calling convention; `c` is null or from `instantiate::<M>`.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
-    if c.is_null() || !live().remove(&(c as usize)) {
-        return; // null, or already freed: nothing to do
+    {
+        let mut registry = live();
+        if c.is_null() || !registry.remove(&(c as usize)) {
+            return; // null, or already freed: nothing to do
+        }
+        if registry.is_empty() {
+            // An emptied BTreeSet keeps its root node: free it, or every dlopen/dlclose
+            // cycle of the library would lose it (valgrind: definitely lost).
+            *registry = BTreeSet::new();
+        }
     }
     let _ = catch_unwind(|| {
         // SAFETY: created by Box::into_raw in instantiate and live until now. Dropping the
