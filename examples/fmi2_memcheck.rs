@@ -22,7 +22,11 @@ fn lifecycle(target: Target) {
     let h = target.step;
     let f = Fmu::new(target);
     assert_eq!(f.logging(true), FMI2_OK);
-    assert_eq!(f.step(0.0, h), FMI2_ERROR, "{id}: doStep before initialization");
+    assert_eq!(
+        f.step(0.0, h),
+        FMI2_ERROR,
+        "{id}: doStep before initialization"
+    );
     f.initialize();
     for k in 0..20 {
         assert_eq!(f.drive(k, h), [FMI2_OK; 3], "{id}: {:?}", f.messages());
@@ -40,7 +44,10 @@ fn lifecycle(target: Target) {
     // bad derivatives, a corrupt state, status kinds without a pending step.
     let input = target.vrs(Causality::Input, true)[0];
     assert_eq!(f.set_reals(&[input, u32::MAX], &[0.0, 1.0]), FMI2_ERROR);
-    assert_eq!(f.set_input_derivatives(&[input, input], &[1, 2], &[1.0, 1.0]), FMI2_ERROR);
+    assert_eq!(
+        f.set_input_derivatives(&[input, input], &[1, 2], &[1.0, 1.0]),
+        FMI2_ERROR
+    );
     assert_eq!(f.get_reals(&[u32::MAX]).0, FMI2_ERROR);
     assert_eq!(f.deserialize(&bytes[..bytes.len() / 2]).0, FMI2_ERROR);
     assert_eq!(f.get_status(FMI2_DO_STEP_STATUS).0, FMI2_DISCARD);

@@ -22,7 +22,13 @@ fn driven(target: Target, n: usize) -> Fmu {
     let f = Fmu::new(target);
     f.initialize();
     for k in 0..n {
-        assert_eq!(f.drive(k, target.step), [FMI2_OK; 3], "{}: {:?}", target.identifier, f.messages());
+        assert_eq!(
+            f.drive(k, target.step),
+            [FMI2_OK; 3],
+            "{}: {:?}",
+            target.identifier,
+            f.messages()
+        );
     }
     f
 }
@@ -37,21 +43,41 @@ fn rejected_input_derivatives_change_nothing() {
         let output = target.vrs(Causality::Output, true)[0];
         let before = f.fingerprint();
         for (vrs, order, values, reason) in [
-            ([input, u32::MAX], [1, 1], [1000.0, 1.0], "unknown value reference 4294967295"),
-            ([input, output], [1, 1], [1000.0, 1.0], "is not a Real input"),
+            (
+                [input, u32::MAX],
+                [1, 1],
+                [1000.0, 1.0],
+                "unknown value reference 4294967295",
+            ),
+            (
+                [input, output],
+                [1, 1],
+                [1000.0, 1.0],
+                "is not a Real input",
+            ),
             ([input, input], [1, 1], [1000.0, f64::NAN], "not finite"),
             ([input, input], [1, 2], [1000.0, 1.0], "order 2"),
         ] {
             assert_eq!(f.set_input_derivatives(&vrs, &order, &values), FMI2_ERROR);
             let msg = f.last_error();
             assert!(msg.contains(reason), "{}: {msg}", target.identifier);
-            assert!(f.fingerprint() == before, "{}: {reason}: the call changed the FMU", target.identifier);
+            assert!(
+                f.fingerprint() == before,
+                "{}: {reason}: the call changed the FMU",
+                target.identifier
+            );
         }
         // The next step sees no derivative: it is the step of an untouched copy.
         let h = target.step;
         let (st, s) = f.try_get_state();
         assert_eq!(st, FMI2_OK);
-        assert_eq!(f.step(h, h), FMI2_OK, "{}: {:?}", target.identifier, f.messages());
+        assert_eq!(
+            f.step(h, h),
+            FMI2_OK,
+            "{}: {:?}",
+            target.identifier,
+            f.messages()
+        );
         let after = f.observe();
         let g = Fmu::new(target);
         let bytes = f.serialize(s);
@@ -67,7 +93,11 @@ fn future(f: &Fmu, from: usize) -> Vec<(String, fmi2Status, u64)> {
     let mut seen = f.observe();
     for k in from..from + 3 {
         let status = f.drive(k, f.target.step);
-        seen.push((format!("drive {k}"), status.iter().max().copied().unwrap_or(0), 0));
+        seen.push((
+            format!("drive {k}"),
+            status.iter().max().copied().unwrap_or(0),
+            0,
+        ));
         seen.extend(f.observe());
     }
     seen
@@ -86,12 +116,17 @@ fn a_deserialized_state_is_the_in_memory_state() {
         assert_eq!(f.drive(5, target.step), [FMI2_OK; 3]);
         let (st, restored) = f.deserialize(&bytes);
         assert_eq!(st, FMI2_OK, "{id}: {:?}", f.messages());
-        assert_eq!(f.serialize(restored), bytes, "{id}: serialization is not deterministic");
+        assert_eq!(
+            f.serialize(restored),
+            bytes,
+            "{id}: serialization is not deterministic"
+        );
 
         assert_eq!(f.set_state(s), FMI2_OK);
         let in_memory = future(&f, 5);
         for (what, status, _) in &in_memory {
-            let must = what.starts_with("d1(") || what.starts_with("drive") || !what.starts_with('d');
+            let must =
+                what.starts_with("d1(") || what.starts_with("drive") || !what.starts_with('d');
             assert!(
                 !must || *status == FMI2_OK,
                 "{id}: {what} answered {status} from the in-memory state: {:?}",
@@ -99,12 +134,20 @@ fn a_deserialized_state_is_the_in_memory_state() {
             );
         }
         assert_eq!(f.set_state(restored), FMI2_OK);
-        assert_eq!(future(&f, 5), in_memory, "{id}: deserialized state, same instance");
+        assert_eq!(
+            future(&f, 5),
+            in_memory,
+            "{id}: deserialized state, same instance"
+        );
 
         let g = Fmu::new(target);
         let (st, s_g) = g.deserialize(&bytes);
         assert_eq!((st, g.set_state(s_g)), (FMI2_OK, FMI2_OK), "{id}");
-        assert_eq!(future(&g, 5), in_memory, "{id}: deserialized state, fresh instance");
+        assert_eq!(
+            future(&g, 5),
+            in_memory,
+            "{id}: deserialized state, fresh instance"
+        );
         f.free_state(s);
         f.free_state(restored);
         g.free_state(s_g);
@@ -121,7 +164,10 @@ fn huge_steps_are_errors_with_a_reason() {
         let f = driven(target, 0);
         assert_eq!(f.step(0.0, 1e300), FMI2_ERROR, "{id}");
         let msg = f.last_error();
-        assert!(msg.contains("1e300") && msg.contains("time range"), "{id}: {msg}");
+        assert!(
+            msg.contains("1e300") && msg.contains("time range"),
+            "{id}: {msg}"
+        );
         let longest_digit_run = msg
             .split(|c: char| !c.is_ascii_digit())
             .map(str::len)
@@ -139,25 +185,50 @@ fn huge_steps_are_errors_with_a_reason() {
         assert_eq!(f.setup_at(1e3, None), FMI2_OK);
         assert_eq!((f.enter_init(), f.exit_init()), (FMI2_OK, FMI2_OK));
         assert_eq!(f.step(1e3, 1e-14), FMI2_ERROR, "{id}");
-        assert!(f.last_error().contains("not representable as a change of time"), "{id}");
+        assert!(
+            f.last_error()
+                .contains("not representable as a change of time"),
+            "{id}"
+        );
 
         // The master's sum of steps may differ from the FMU's by rounding of the time.
         let f = driven(target, 10);
         let t = 10.0 * target.step;
-        assert_eq!(f.step(t * (1.0 + 4.0 * f64::EPSILON), target.step), FMI2_OK, "{id}: {:?}", f.messages());
+        assert_eq!(
+            f.step(t * (1.0 + 4.0 * f64::EPSILON), target.step),
+            FMI2_OK,
+            "{id}: {:?}",
+            f.messages()
+        );
 
         // An input whose derivative carries it past the largest double.
         let f = driven(target, 1);
         let input = target.vrs(Causality::Input, true)[0];
         assert_eq!(f.set_input_derivative(input, 1, 1e308), FMI2_OK);
-        let reals: Vec<u32> = target.vars.iter().filter(|v| v.kind == suspension::model::Kind::Real).map(|v| v.vr).collect();
+        let reals: Vec<u32> = target
+            .vars
+            .iter()
+            .filter(|v| v.kind == suspension::model::Kind::Real)
+            .map(|v| v.vr)
+            .collect();
         let before = f.get_reals(&reals);
         assert_eq!(f.step(target.step, 10.0), FMI2_ERROR, "{id}");
-        assert!(f.last_error().contains("overflows"), "{id}: {}", f.last_error());
+        assert!(
+            f.last_error().contains("overflows"),
+            "{id}: {}",
+            f.last_error()
+        );
         // The model is at its last good point (the instance is in the Error state).
         let after = f.get_reals(&reals);
         assert_eq!(after.0, FMI2_OK);
-        assert!(after.1.iter().zip(&before.1).all(|(a, b)| a.to_bits() == b.to_bits()), "{id}");
+        assert!(
+            after
+                .1
+                .iter()
+                .zip(&before.1)
+                .all(|(a, b)| a.to_bits() == b.to_bits()),
+            "{id}"
+        );
     }
 }
 
@@ -168,9 +239,17 @@ fn do_step_status_is_not_defined_without_a_pending_step() {
     for target in every_fmu() {
         let f = driven(target, 1);
         assert_eq!(f.logging(true), FMI2_OK);
-        assert_eq!(f.get_status(FMI2_DO_STEP_STATUS), (FMI2_DISCARD, -1), "{}", target.identifier);
+        assert_eq!(
+            f.get_status(FMI2_DO_STEP_STATUS),
+            (FMI2_DISCARD, -1),
+            "{}",
+            target.identifier
+        );
         let msg = f.last(FMI2_DISCARD).expect("a log line");
-        assert!(msg.contains("fmi2DoStepStatus") && msg.contains("fmi2Pending"), "{msg}");
+        assert!(
+            msg.contains("fmi2DoStepStatus") && msg.contains("fmi2Pending"),
+            "{msg}"
+        );
         assert_eq!(f.get_status(99).0, FMI2_ERROR);
         assert_eq!(f.last_successful_time(), (FMI2_OK, target.step));
     }
@@ -364,9 +443,18 @@ fn run(f: &Fmu, e: &mut Expected, op: &Op) -> Result<(), TestCaseError> {
             let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
             f.set_booleans(&vrs, &v.iter().map(|p| p.1 as i32).collect::<Vec<_>>())
         }
-        Op::GetReal(v) => f.get_reals(&v.iter().map(|i| pick_vr(t, i)).collect::<Vec<_>>()).0,
-        Op::GetInteger(v) => f.get_integers(&v.iter().map(|i| pick_vr(t, i)).collect::<Vec<_>>()).0,
-        Op::GetBoolean(v) => f.get_booleans(&v.iter().map(|i| pick_vr(t, i)).collect::<Vec<_>>()).0,
+        Op::GetReal(v) => {
+            f.get_reals(&v.iter().map(|i| pick_vr(t, i)).collect::<Vec<_>>())
+                .0
+        }
+        Op::GetInteger(v) => {
+            f.get_integers(&v.iter().map(|i| pick_vr(t, i)).collect::<Vec<_>>())
+                .0
+        }
+        Op::GetBoolean(v) => {
+            f.get_booleans(&v.iter().map(|i| pick_vr(t, i)).collect::<Vec<_>>())
+                .0
+        }
         Op::SetInputDerivatives(v) => {
             let vrs: Vec<u32> = v.iter().map(|(i, _, _)| pick_vr(t, i)).collect();
             let order: Vec<i32> = v.iter().map(|p| p.1).collect();
@@ -374,7 +462,8 @@ fn run(f: &Fmu, e: &mut Expected, op: &Op) -> Result<(), TestCaseError> {
         }
         Op::GetOutputDerivatives(v) => {
             let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
-            f.output_derivatives(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>()).0
+            f.output_derivatives(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>())
+                .0
         }
         Op::GetState => {
             let (st, s) = f.try_get_state();
@@ -404,7 +493,8 @@ fn run(f: &Fmu, e: &mut Expected, op: &Op) -> Result<(), TestCaseError> {
             let (s, k) = pick_state(e, i);
             let st = f.set_state(s);
             if st == FMI2_OK {
-                let k = k.ok_or_else(|| TestCaseError::fail("a freed or null state was accepted"))?;
+                let k =
+                    k.ok_or_else(|| TestCaseError::fail("a freed or null state was accepted"))?;
                 (e.state, e.time) = (e.states[k].1, e.states[k].2);
             }
             st
@@ -428,7 +518,8 @@ fn run(f: &Fmu, e: &mut Expected, op: &Op) -> Result<(), TestCaseError> {
             if st != FMI2_OK {
                 st
             } else {
-                let k = k.ok_or_else(|| TestCaseError::fail("a freed or null state was serialized"))?;
+                let k =
+                    k.ok_or_else(|| TestCaseError::fail("a freed or null state was serialized"))?;
                 let (st, s2) = f.deserialize(&bytes);
                 prop_assert_eq!(st, FMI2_OK);
                 e.states.push((s2, e.states[k].1, e.states[k].2));
@@ -447,18 +538,31 @@ fn run(f: &Fmu, e: &mut Expected, op: &Op) -> Result<(), TestCaseError> {
     };
     prop_assert!(
         matches!(status, FMI2_OK | FMI2_WARNING | FMI2_DISCARD | FMI2_ERROR),
-        "status {}", status
+        "status {}",
+        status
     );
     if let Some((_, m)) = f.messages().iter().find(|(_, m)| m.contains("panic")) {
         return Err(TestCaseError::fail(format!("{op:?}: {m}")));
     }
     if !legal {
-        prop_assert_eq!(status, FMI2_ERROR, "{:?} in state {:?} answered {}", op, e.state, status);
+        prop_assert_eq!(
+            status,
+            FMI2_ERROR,
+            "{:?} in state {:?} answered {}",
+            op,
+            e.state,
+            status
+        );
     }
     if let Some(before) = before
         && status != FMI2_OK
     {
-        prop_assert!(f.fingerprint() == before, "{:?} in {:?} was rejected but changed the FMU", op, e.state);
+        prop_assert!(
+            f.fingerprint() == before,
+            "{:?} in {:?} was rejected but changed the FMU",
+            op,
+            e.state
+        );
     }
     if let Op::DoStep { offset, h } = op
         && status == FMI2_OK

@@ -578,7 +578,9 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     let f = "fmi2SerializedFMUstateSize";
     unsafe {
         with_instance::<M>(c, f, allowed::STATE, |inst| {
-            let out = size.as_mut().ok_or("fmi2SerializedFMUstateSize: size is null")?;
+            let out = size
+                .as_mut()
+                .ok_or("fmi2SerializedFMUstateSize: size is null")?;
             *out = serialize_snapshot(inst.state_of(s, f)?)?.len();
             Ok(FMI2_OK)
         })
@@ -745,18 +747,37 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
 /// and asks a slave for a status it cannot give to return `fmi2Discard`. The value is left
 /// untouched, and a log line (category logStatusDiscard) says why. A kind outside the
 /// enumeration is an error.
-fn status_not_defined<M: Model>(inst: &Instance<M>, function: &str, kind: fmi2StatusKind) -> fmi2Status {
+fn status_not_defined<M: Model>(
+    inst: &Instance<M>,
+    function: &str,
+    kind: fmi2StatusKind,
+) -> fmi2Status {
     let (name, why) = match kind {
-        FMI2_DO_STEP_STATUS => ("fmi2DoStepStatus", "defined only after fmi2DoStep returned fmi2Pending; fmi2DoStep is synchronous here and never does"),
-        FMI2_PENDING_STATUS => ("fmi2PendingStatus", "defined only after fmi2DoStep returned fmi2Pending; fmi2DoStep is synchronous here and never does"),
-        FMI2_LAST_SUCCESSFUL_TIME => ("fmi2LastSuccessfulTime", "a Real status (fmi2GetRealStatus)"),
+        FMI2_DO_STEP_STATUS => (
+            "fmi2DoStepStatus",
+            "defined only after fmi2DoStep returned fmi2Pending; fmi2DoStep is synchronous here and never does",
+        ),
+        FMI2_PENDING_STATUS => (
+            "fmi2PendingStatus",
+            "defined only after fmi2DoStep returned fmi2Pending; fmi2DoStep is synchronous here and never does",
+        ),
+        FMI2_LAST_SUCCESSFUL_TIME => (
+            "fmi2LastSuccessfulTime",
+            "a Real status (fmi2GetRealStatus)",
+        ),
         FMI2_TERMINATED => ("fmi2Terminated", "a Boolean status (fmi2GetBooleanStatus)"),
         _ => {
-            inst.log(FMI2_ERROR, &format!("{function}: {kind} is not an fmi2StatusKind"));
+            inst.log(
+                FMI2_ERROR,
+                &format!("{function}: {kind} is not an fmi2StatusKind"),
+            );
             return FMI2_ERROR;
         }
     };
-    inst.log(FMI2_DISCARD, &format!("{function}({name}): not available: {why}"));
+    inst.log(
+        FMI2_DISCARD,
+        &format!("{function}({name}): not available: {why}"),
+    );
     FMI2_DISCARD
 }
 

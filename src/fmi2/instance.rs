@@ -530,6 +530,19 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// Check and store one input derivative (the unit tests' shortcut for a one-value call).
+    #[cfg(test)]
+    pub(crate) fn set_input_derivative(
+        &mut self,
+        vr: u32,
+        order: i32,
+        value: f64,
+    ) -> CallResult<()> {
+        self.check_input_derivative(vr, order, value)?;
+        self.store_input_derivative(vr, value);
+        Ok(())
+    }
+
     /// Store a derivative [`Self::check_input_derivative`] accepted.
     pub(crate) fn store_input_derivative(&mut self, vr: u32, value: f64) {
         self.input_der[vr as usize] = value;
@@ -679,7 +692,11 @@ impl<M: Model> Instance<M> {
     }
 
     /// The FMU state behind `handle`, if this instance allocated it and it is not freed.
-    pub(crate) fn state_of(&self, handle: fmi2FMUstate, function: &str) -> CallResult<&Snapshot<M>> {
+    pub(crate) fn state_of(
+        &self,
+        handle: fmi2FMUstate,
+        function: &str,
+    ) -> CallResult<&Snapshot<M>> {
         self.states
             .get(&(handle as usize))
             .ok_or_else(|| Self::no_state(handle, function))
@@ -830,7 +847,8 @@ pub(crate) fn compact_numbers(msg: &str) -> Cow<'_, str> {
     let word = |c: u8| c.is_ascii_alphanumeric() || c == b'_';
     // Continues the token as a word: a letter, `_`, or a `.` followed by a digit (`1.2.3`).
     let continues = |i: usize| {
-        i < b.len() && (word(b[i]) || (b[i] == b'.' && b.get(i + 1).is_some_and(u8::is_ascii_digit)))
+        i < b.len()
+            && (word(b[i]) || (b[i] == b'.' && b.get(i + 1).is_some_and(u8::is_ascii_digit)))
     };
     let mut out: Option<String> = None;
     let (mut i, mut copied) = (0, 0);
@@ -857,7 +875,9 @@ pub(crate) fn compact_numbers(msg: &str) -> Cow<'_, str> {
             continue;
         }
         let token = &msg[start..i];
-        let Ok(x) = token.parse::<f64>() else { continue };
+        let Ok(x) = token.parse::<f64>() else {
+            continue;
+        };
         if x >= 1e16 || (x > 0.0 && x < 1e-5) {
             let o = out.get_or_insert_with(|| String::with_capacity(msg.len()));
             o.push_str(&msg[copied..start]);

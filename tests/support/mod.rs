@@ -32,9 +32,9 @@ compile_error!(
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::sync::Mutex;
 
-pub use suspension::fmi2::ffi::*;
 use suspension::components::{self, FmuEntry};
 use suspension::fmi2::api;
+pub use suspension::fmi2::ffi::*;
 use suspension::model::{Causality, Kind, Model, Var, VarStore};
 
 macro_rules! fmi2_api {
@@ -366,14 +366,12 @@ impl Fmu {
     }
     pub fn get_integers(&self, vrs: &[u32]) -> (fmi2Status, Vec<i32>) {
         let mut x = vec![i32::MIN; vrs.len()];
-        let s =
-            unsafe { (self.api.get_integer)(self.c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr()) };
+        let s = unsafe { (self.api.get_integer)(self.c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr()) };
         (s, x)
     }
     pub fn get_booleans(&self, vrs: &[u32]) -> (fmi2Status, Vec<i32>) {
         let mut x = vec![i32::MIN; vrs.len()];
-        let s =
-            unsafe { (self.api.get_boolean)(self.c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr()) };
+        let s = unsafe { (self.api.get_boolean)(self.c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr()) };
         (s, x)
     }
     pub fn set_input_derivatives(&self, vrs: &[u32], order: &[i32], d: &[f64]) -> fmi2Status {
@@ -450,7 +448,12 @@ impl Fmu {
     }
     /// `fmi2FreeFMUstate`; asserts success.
     pub fn free_state(&self, mut s: fmi2FMUstate) {
-        assert_eq!(self.try_free_state(&mut s), FMI2_OK, "{:?}", self.messages());
+        assert_eq!(
+            self.try_free_state(&mut s),
+            FMI2_OK,
+            "{:?}",
+            self.messages()
+        );
         assert!(s.is_null());
     }
     /// `fmi2SerializedFMUstateSize` and `fmi2SerializeFMUstate`.

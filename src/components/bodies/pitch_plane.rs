@@ -2,9 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{
-    OutputsAt, input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs,
-};
+use super::{OutputsAt, input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
 use crate::model::{Context, Model, ModelError, ModelInfo};
 use crate::physics::bodies::{
     self as phys, PitchPlaneInputs, PitchPlaneOutputs, PitchPlaneParams, PitchPlaneState,
