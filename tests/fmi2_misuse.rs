@@ -420,7 +420,7 @@ fn pick_state(e: &Expected, i: &prop::sample::Index) -> (fmi2FMUstate, Option<us
 
 fn run(f: &Fmu, e: &mut Expected, op: &Op) -> Result<(), TestCaseError> {
     let t = &f.target;
-    let legal = e.state.allows(op.call());
+    let legal = allows(e.state, op.call());
     let set_like = matches!(op.call(), Call::Set | Call::SetRealInputDerivatives);
     let before = (!legal || set_like).then(|| f.fingerprint());
     let status = match op {

@@ -181,23 +181,24 @@ impl<M: Model> Instance<M> {
             model: M::new(),
             prev_outputs: Vec::new(),
             cur_outputs: Vec::new(),
-            real_outputs: M::Vars::VARS
-                .iter()
-                .filter(|v| v.causality == Causality::Output && v.kind == Kind::Real)
-                .map(|v| v.vr)
-                .collect(),
+            real_outputs: Self::real_vrs(Causality::Output),
             last_h: 0.0,
             input_der_active: false,
             input_der: vec![0.0; M::Vars::VARS.len()],
             outputs_dirty: true,
-            real_inputs: M::Vars::VARS
-                .iter()
-                .filter(|v| v.causality == Causality::Input && v.kind == Kind::Real)
-                .map(|v| v.vr)
-                .collect(),
+            real_inputs: Self::real_vrs(Causality::Input),
             start_time: 0.0,
             states: BTreeMap::new(),
         }
+    }
+
+    /// Value references of the Real variables of `causality`, in table order.
+    fn real_vrs(causality: Causality) -> Vec<u32> {
+        M::Vars::VARS
+            .iter()
+            .filter(|v| v.causality == causality && v.kind == Kind::Real)
+            .map(|v| v.vr)
+            .collect()
     }
 
     /// Send `msg` to the environment's logger. Errors are always logged; other messages

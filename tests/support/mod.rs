@@ -548,21 +548,11 @@ impl Drop for Fmu {
     }
 }
 
-/// The standard's table of the functions callable in each state of FMI 2.0 Co-Simulation
-/// (section 4.2.4), written out independently of the layer's masks. `fmi2DoStep` never
-/// returns `fmi2Pending` here, so "step in progress" and "step canceled" are never entered;
-/// `fmi2CancelStep` (legal only in "step in progress") is legal nowhere.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CsState {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-}
+/// The states of FMI 2.0 Co-Simulation, named as in the layer. `fmi2DoStep` never returns
+/// `fmi2Pending` here, so "step in progress" and "step canceled" are never entered.
+pub use suspension::fmi2::MachineState as CsState;
 
-/// The FMI 2.0 functions of [`CsState::allows`].
+/// The FMI 2.0 functions of [`allows`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Call {
     SetDebugLogging,
@@ -585,26 +575,29 @@ pub enum Call {
     GetStatus,
 }
 
-impl CsState {
-    /// Whether the standard allows `call` in this state.
-    pub fn allows(self, call: Call) -> bool {
-        use CsState::*;
-        match call {
-            Call::SetDebugLogging | Call::Reset | Call::FmuState => true,
-            Call::SetupExperiment | Call::EnterInitializationMode => self == Instantiated,
-            Call::ExitInitializationMode => self == InitializationMode,
-            Call::Terminate => matches!(self, StepComplete | StepFailed),
-            Call::Get => self != Instantiated,
-            Call::Set | Call::SetRealInputDerivatives => {
-                matches!(self, Instantiated | InitializationMode | StepComplete)
-            }
-            Call::GetRealOutputDerivatives => {
-                matches!(self, StepComplete | StepFailed | Terminated | Error)
-            }
-            Call::DoStep => self == StepComplete,
-            Call::CancelStep => false,
-            Call::GetStatus => matches!(self, StepComplete | StepFailed | Terminated),
+/// Whether the standard allows `call` in `state`: the table of the functions callable in
+/// each state of FMI 2.0 Co-Simulation (section 4.2.4), written out independently of the
+/// layer's masks. `fmi2CancelStep` (legal only in "step in progress") is legal nowhere.
+pub fn allows(state: CsState, call: Call) -> bool {
+    use CsState::*;
+    if state == Fatal {
+        return false;
+    }
+    match call {
+        Call::SetDebugLogging | Call::Reset | Call::FmuState => true,
+        Call::SetupExperiment | Call::EnterInitializationMode => state == Instantiated,
+        Call::ExitInitializationMode => state == InitializationMode,
+        Call::Terminate => matches!(state, StepComplete | StepFailed),
+        Call::Get => state != Instantiated,
+        Call::Set | Call::SetRealInputDerivatives => {
+            matches!(state, Instantiated | InitializationMode | StepComplete)
         }
+        Call::GetRealOutputDerivatives => {
+            matches!(state, StepComplete | StepFailed | Terminated | Error)
+        }
+        Call::DoStep => state == StepComplete,
+        Call::CancelStep => false,
+        Call::GetStatus => matches!(state, StepComplete | StepFailed | Terminated),
     }
 }
 
