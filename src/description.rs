@@ -115,6 +115,23 @@ fn enum_items(e: &crate::model::EnumType) -> String {
     items.join(", ")
 }
 
+/// `<Unknown index=".." dependencies=".." dependenciesKind="..">` of `v` depending on the
+/// value references `deps` (sorted): an empty list is written (no dependency), never left
+/// out (which would mean "depends on every known"). Every kind is `dependent`: no known
+/// enters as a constant factor c*v with c fixed before initialization.
+fn unknown<'a>(v: &Var, deps: &[u32]) -> BytesStart<'a> {
+    let mut u = BytesStart::new("Unknown");
+    u.push_attribute(("index", (v.vr + 1).to_string().as_str()));
+    let list: Vec<String> = deps.iter().map(|d| (d + 1).to_string()).collect();
+    u.push_attribute(("dependencies", list.join(" ").as_str()));
+    if !deps.is_empty() {
+        let kinds = vec!["dependent"; deps.len()].join(" ");
+        u.push_attribute(("dependenciesKind", kinds.as_str()));
+    }
+    u
+}
+
+/// The value references of the direct-feedthrough inputs of output `v`, sorted.
 fn deps_of<M: Model>(v: &Var) -> Result<Vec<u32>, String> {
     let vars = M::Vars::VARS;
     let mut idx = Vec::new();
@@ -126,7 +143,7 @@ fn deps_of<M: Model>(v: &Var) -> Result<Vec<u32>, String> {
         if k.causality != Causality::Input {
             return Err(format!("{}: dependency {d} is not an input", v.name));
         }
-        idx.push(k.vr + 1);
+        idx.push(k.vr);
     }
     idx.sort_unstable();
     Ok(idx)
@@ -140,6 +157,18 @@ pub fn model_description<M: Model>() -> Result<String, String> {
             return Err(format!(
                 "{}: value reference {} is not its index {i}",
                 v.name, v.vr
+            ));
+        }
+    }
+    for v in vars {
+        let initial_unknown = matches!(
+            v.causality,
+            Causality::Output | Causality::CalculatedParameter
+        );
+        if !v.initial_depends.is_empty() && !initial_unknown {
+            return Err(format!(
+                "{}: init(...) is for outputs and calculated parameters only",
+                v.name
             ));
         }
     }
@@ -298,15 +327,7 @@ pub fn model_description<M: Model>() -> Result<String, String> {
             .map_err(io)?;
         for v in &outputs {
             let deps = deps_of::<M>(v)?;
-            let mut u = BytesStart::new("Unknown");
-            u.push_attribute(("index", (v.vr + 1).to_string().as_str()));
-            let list: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
-            u.push_attribute(("dependencies", list.join(" ").as_str()));
-            if !deps.is_empty() {
-                let kinds = vec!["dependent"; deps.len()].join(" ");
-                u.push_attribute(("dependenciesKind", kinds.as_str()));
-            }
-            w.write_event(Event::Empty(u)).map_err(io)?;
+            w.write_event(Event::Empty(unknown(v, &deps))).map_err(io)?;
         }
         w.write_event(Event::End(BytesEnd::new("Outputs")))
             .map_err(io)?;
@@ -324,11 +345,10 @@ pub fn model_description<M: Model>() -> Result<String, String> {
         w.write_event(Event::Start(BytesStart::new("InitialUnknowns")))
             .map_err(io)?;
         for v in &initial {
-            // No `dependencies` attribute: an initial unknown may depend on every
-            // parameter and input (which is the case: static equilibrium, road offset...).
-            let mut u = BytesStart::new("Unknown");
-            u.push_attribute(("index", (v.vr + 1).to_string().as_str()));
-            w.write_event(Event::Empty(u)).map_err(io)?;
+            // Knowns at initialization: inputs and parameters (initial="exact"); the start
+            // time is a known too but has no ScalarVariable here.
+            let deps = M::Vars::initial_dependencies(v)?;
+            w.write_event(Event::Empty(unknown(v, &deps))).map_err(io)?;
         }
         w.write_event(Event::End(BytesEnd::new("InitialUnknowns")))
             .map_err(io)?;
@@ -367,13 +387,23 @@ pub fn documentation_html<M: Model>() -> String {
         } else {
             String::new()
         };
-        let deps = if v.depends.is_empty() {
-            String::new()
-        } else {
-            v.depends.join(", ")
+        let deps = v.depends.join(", ");
+        let initial = match v.causality {
+            Causality::Output | Causality::CalculatedParameter => {
+                match M::Vars::initial_dependencies(v) {
+                    Ok(d) if d.is_empty() => "(none)".to_string(),
+                    Ok(d) => d
+                        .iter()
+                        .map(|&k| M::Vars::VARS[k as usize].name)
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    Err(e) => e,
+                }
+            }
+            _ => String::new(),
         };
         rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(v.name),
             causality_str(v.causality),
             variability_str(v.variability),
@@ -381,6 +411,7 @@ pub fn documentation_html<M: Model>() -> String {
             escape(v.unit),
             escape(&start),
             escape(&deps),
+            escape(&initial),
             escape(&var_description(v))
         ));
     }
@@ -398,7 +429,7 @@ given by <code>fmi2SetRealInputDerivatives</code> over a step (first order); set
 <code>fmi2SetReal</code> resets its derivative to zero. Parameters are checked at \
 <code>fmi2ExitInitializationMode</code>: an impossible value gives <code>fmi2Error</code> with a message naming it.</p>\n\
 <h2>Variables</h2>\n<table>\n<tr><th>name</th><th>causality</th><th>variability</th><th>type</th><th>unit</th>\
-<th>start</th><th>direct feedthrough from</th><th>description</th></tr>\n{rows}</table>\n</body>\n</html>\n",
+<th>start</th><th>direct feedthrough from</th><th>initial value from</th><th>description</th></tr>\n{rows}</table>\n</body>\n</html>\n",
         id = escape(info.identifier),
         desc = escape(info.description),
         ver = escape(info.version),

@@ -79,8 +79,13 @@ pub struct Var {
     /// What the variable means, citing the thesis equation.
     pub description: &'static str,
     /// For outputs: the inputs they depend on directly at a communication point
-    /// (ModelStructure `dependencies`). Empty: no direct feedthrough.
+    /// (ModelStructure `Outputs` `dependencies`). Empty: no direct feedthrough.
     pub depends: &'static [&'static str],
+    /// For initial unknowns (outputs and calculated parameters): what the value after
+    /// `fmi2ExitInitializationMode` is computed from besides [`Var::depends`], as names of
+    /// inputs and parameters or of groups in [`VarStore::GROUPS`] (ModelStructure
+    /// `InitialUnknowns` `dependencies`, resolved by [`VarStore::initial_dependencies`]).
+    pub initial_depends: &'static [&'static str],
 }
 
 impl Var {
@@ -165,6 +170,53 @@ impl FieldValue for bool {
 pub trait VarStore: Clone + Default + Send + Serialize + DeserializeOwned + 'static {
     /// The variable table, indexed by value reference.
     const VARS: &'static [Var];
+    /// Named groups of parameters for [`Var::initial_depends`] (`@groups { NAME = a, b; }`
+    /// in [`variables!`](crate::variables)): parameters that enter an initial value
+    /// together, e.g. every parameter of the road profile.
+    const GROUPS: &'static [(&'static str, &'static [&'static str])] = &[];
+
+    /// The value references an initial unknown depends on at initialization (FMI 2.0
+    /// `InitialUnknowns`): its direct-feedthrough inputs and [`Var::initial_depends`] with
+    /// the groups expanded, sorted, without duplicates. An error names an entry that is
+    /// neither a variable nor a group (or both), or a variable that is not a known at
+    /// initialization (an input or a parameter with `initial="exact"`).
+    fn initial_dependencies(v: &Var) -> Result<Vec<u32>, String> {
+        let find = |name: &str| Self::VARS.iter().find(|w| w.name == name);
+        let mut out = Vec::new();
+        let push = |name: &str, out: &mut Vec<u32>| -> Result<(), String> {
+            let w = find(name)
+                .ok_or_else(|| format!("{}: {name} is neither a variable nor a group", v.name))?;
+            let known = w.causality == Causality::Input
+                || matches!(w.initial(), Some(Initial::Exact | Initial::Approx));
+            if !known {
+                return Err(format!(
+                    "{}: {name} is not known at initialization (not an input or parameter)",
+                    v.name
+                ));
+            }
+            out.push(w.vr);
+            Ok(())
+        };
+        for d in v.depends {
+            push(d, &mut out)?;
+        }
+        for d in v.initial_depends {
+            match (Self::GROUPS.iter().find(|(g, _)| g == d), find(d)) {
+                (Some(_), Some(_)) => {
+                    return Err(format!("{}: {d} is both a group and a variable", v.name));
+                }
+                (Some((_, members)), None) => {
+                    for m in *members {
+                        push(m, &mut out)?;
+                    }
+                }
+                (None, _) => push(d, &mut out)?,
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        Ok(out)
+    }
     fn get(&self, vr: u32) -> Option<Value>;
     /// Store `v`; `false` if `vr` is unknown or `v` has the wrong type.
     fn set(&mut self, vr: u32, v: Value) -> bool;
@@ -318,8 +370,16 @@ pub fn guid<M: Model>() -> String {
     let mut text = format!("{}|{}|", M::INFO.identifier, M::INFO.version);
     for v in M::Vars::VARS {
         text.push_str(&format!(
-            "{}:{}:{:?}:{:?}:{:?}:{:e}:{}:{:?};",
-            v.vr, v.name, v.kind, v.causality, v.variability, v.start, v.unit, v.depends
+            "{}:{}:{:?}:{:?}:{:?}:{:e}:{}:{:?}:{:?};",
+            v.vr,
+            v.name,
+            v.kind,
+            v.causality,
+            v.variability,
+            v.start,
+            v.unit,
+            v.depends,
+            M::Vars::initial_dependencies(v)
         ));
     }
     let h1 = fnv1a64(text.as_bytes(), 0xcbf2_9ce4_8422_2325);
@@ -355,12 +415,21 @@ fn fnv1a64(bytes: &[u8], basis: u64) -> u64 {
 /// ```
 /// Causalities: `parameter`, `tunable`, `calculated`, `input`, `output(deps...)`,
 /// `local`. Field types: `Real` -> f64, `Integer`/`Enumeration` -> i32, `Boolean` -> bool.
+///
+/// An output or calculated parameter may add `init(names...)` after its causality: the
+/// parameters (or further inputs) its value after `fmi2ExitInitializationMode` is computed
+/// from, besides its direct-feedthrough inputs; a name may be a group declared after the
+/// module line, `@groups { ROAD = road, X_1, f_exc; }`. Without `init(...)` the initial value
+/// depends on the feedthrough inputs only (e.g. a state that starts at zero: on nothing).
+/// `tests/model_structure.rs` checks every declaration numerically through the C API.
 #[macro_export]
 macro_rules! variables {
     (
         $(#[$smeta:meta])* pub struct $Struct:ident;
         $(#[$mmeta:meta])* pub mod $vrmod:ident;
-        $( $name:ident : $kind:ident $(($etype:expr))? , $caus:ident $(( $($dep:ident),* ))? ,
+        $( @groups { $( $gname:ident = $($gvar:ident),* ; )* } )?
+        $( $name:ident : $kind:ident $(($etype:expr))? , $caus:ident $(( $($dep:ident),* ))?
+           $( init( $($idep:ident),* ) )? ,
            $start:expr , $unit:literal , $desc:literal ; )*
     ) => {
         $(#[$mmeta])*
@@ -397,7 +466,11 @@ macro_rules! variables {
                     unit: $unit,
                     description: $desc,
                     depends: &[$($(stringify!($dep)),*)?],
+                    initial_depends: &[$($(stringify!($idep)),*)?],
                 }, )*
+            ];
+            const GROUPS: &'static [(&'static str, &'static [&'static str])] = &[
+                $($( (stringify!($gname), &[$(stringify!($gvar)),*]), )*)?
             ];
 
             #[inline]

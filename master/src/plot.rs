@@ -12,12 +12,6 @@ use plotters::prelude::*;
 
 use crate::study::{Analysis, PlotSpec, Study, StudyResult};
 
-const FONT_PATHS: &[&str] = &[
-    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
-    "/usr/share/fonts/truetype/freefont/FreeSans.ttf",
-];
-
 const COLORS: [RGBColor; 8] = [
     RGBColor(0, 0, 0),
     RGBColor(214, 39, 40),
@@ -32,17 +26,11 @@ const COLORS: [RGBColor; 8] = [
 fn font() -> Result<(), String> {
     static FONT: OnceLock<Result<(), String>> = OnceLock::new();
     FONT.get_or_init(|| {
-        let env = std::env::var("COSIM_FONT").ok();
-        let path = env
-            .iter()
-            .map(String::as_str)
-            .chain(FONT_PATHS.iter().copied())
-            .find(|p| Path::new(p).is_file())
-            .ok_or_else(|| {
-                "no TrueType font for the plot labels: install fonts-dejavu-core or set COSIM_FONT"
-                    .to_owned()
-            })?;
-        let bytes = std::fs::read(path).map_err(|e| format!("{path}: {e}"))?;
+        let path = crate::font_path::find_font().ok_or_else(|| {
+            "no TrueType font for the plot labels: install fonts-dejavu-core or set COSIM_FONT"
+                .to_owned()
+        })?;
+        let bytes = std::fs::read(&path).map_err(|e| format!("{path}: {e}"))?;
         // plotters keeps registered fonts for the life of the process.
         let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
         plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)

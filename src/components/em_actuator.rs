@@ -29,6 +29,12 @@ variables! {
     pub struct EmActuatorVars;
     /// Value references of [`EmActuator`].
     pub mod vr;
+    @groups {
+        // The demanded voltage (2.15) or v_in, and its limit.
+        LAW = control_mode, k_1, k_2, k_3, k_4, k_5, k_6, v_max;
+        // The armature circuit (2.7) with its current limit: i_a = (v - e) / R when L = 0.
+        CIRCUIT = R, L, K_e, i_max;
+    }
     v_in: Real, input, 0.0, "V", "External control voltage, used when control_mode = external (2.7)";
     x: Real, input, 0.0, "m", "Absolute displacement of the isolated mass from static equilibrium, up positive (2.15)";
     xdot: Real, input, 0.0, "m/s", "Absolute velocity of the isolated mass (2.15)";
@@ -36,11 +42,11 @@ variables! {
     z: Real, input, 0.0, "m", "Relative displacement z = x - x_1, extension positive (2.3, 2.15)";
     zdot: Real, input, 0.0, "m/s", "Relative velocity (2.15); also drives the counter-emf e = -K_e zdot";
     zddot: Real, input, 0.0, "m/s2", "Relative acceleration (2.15)";
-    f: Real, output(v_in, x, xdot, xddot, z, zdot, zddot), 0.0, "N", "Active force f_ca = K_a i_a, positive in tension: pulls the mass down and the base up (2.6, 2.1)";
-    i_a: Real, output(v_in, x, xdot, xddot, z, zdot, zddot), 0.0, "A", "Armature current, L di_a/dt + R i_a + e = v (2.7)";
-    v: Real, output(v_in, x, xdot, xddot, z, zdot, zddot), 0.0, "V", "Armature terminal voltage: the demanded voltage clamped to v_max, or R i_a + e while the current limit holds i_a";
-    P_el: Real, output(v_in, x, xdot, xddot, z, zdot, zddot), 0.0, "W", "Electrical power delivered by the amplifier, v i_a";
-    saturated: Boolean, output(v_in, x, xdot, xddot, z, zdot, zddot), 0, "", "True while the voltage limit v_max or the current limit i_max is active";
+    f: Real, output(v_in, x, xdot, xddot, z, zdot, zddot) init(K_a, LAW, CIRCUIT), 0.0, "N", "Active force f_ca = K_a i_a, positive in tension: pulls the mass down and the base up (2.6, 2.1)";
+    i_a: Real, output(v_in, x, xdot, xddot, z, zdot, zddot) init(LAW, CIRCUIT), 0.0, "A", "Armature current, L di_a/dt + R i_a + e = v (2.7)";
+    v: Real, output(v_in, x, xdot, xddot, z, zdot, zddot) init(LAW, CIRCUIT), 0.0, "V", "Armature terminal voltage: the demanded voltage clamped to v_max, or R i_a + e while the current limit holds i_a";
+    P_el: Real, output(v_in, x, xdot, xddot, z, zdot, zddot) init(LAW, CIRCUIT), 0.0, "W", "Electrical power delivered by the amplifier, v i_a";
+    saturated: Boolean, output(v_in, x, xdot, xddot, z, zdot, zddot) init(LAW, CIRCUIT), 0, "", "True while the voltage limit v_max or the current limit i_max is active";
     control_mode: Enumeration(&CONTROL_MODE), parameter, 1, "", "Source of the control voltage: the input v_in, or the general law (2.15)";
     K_a: Real, parameter, 100.0, "N/A", "Force constant K_a = A_1 A_2 i_f (2.4-2.6); the thesis gives no value (our choice)";
     R: Real, parameter, 1.0, "Ohm", "Armature resistance (2.7), > 0; the thesis gives no value (our choice)";

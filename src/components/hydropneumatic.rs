@@ -58,30 +58,41 @@ variables! {
     pub struct HydroVars;
     /// Value references of [`HydroPneumaticSuspension`].
     pub mod vr;
+    @groups {
+        // The static loads of both struts on their areas: p_0l, p_0r.
+        LOADS = suspension_model, W_l, W_r, A_cl, A_cr, A_rl, A_rr;
+        // The static balance of each strut with its accumulator: X_st, V_0 (ch. 6).
+        STATIC_L = suspension_model, W_l, W_r, A_cl, A_cr, A_rl, A_rr, gamma, p_at, p_al, V_al;
+        STATIC_R = suspension_model, W_l, W_r, A_cl, A_cr, A_rl, A_rr, gamma, p_at, p_ar, V_ar;
+        // The interconnecting pipe (laminar, 6.63) and the orifice law.
+        PIPE = rho, mu, D, L, C_d;
+        // The limiting pressure p_23_0 of the tunable variants (3.37).
+        LIMIT = nu, X_1, p_23_0_set;
+    }
     z_l: Real, input, 0.0, "m", "Left strut deflection from static equilibrium, extension positive";
     zdot_l: Real, input, 0.0, "m/s", "Left strut deflection rate, extension positive";
     z_r: Real, input, 0.0, "m", "Right strut deflection from static equilibrium, extension positive";
     zdot_r: Real, input, 0.0, "m/s", "Right strut deflection rate, extension positive";
-    f_l: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "N", "Left total dynamic strut force from static equilibrium, tension positive: -f_ds of (6.28), (6.78), (6.125)";
-    f_r: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "N", "Right total dynamic strut force from static equilibrium, tension positive: -f_ds of (6.29), (6.79), (6.126)";
-    p_1l: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "Pa", "Gauge pressure in chamber I (annulus) of the left strut; 0 (vented) for independent struts (6.61), (6.115)";
-    p_2l: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "Pa", "Gauge pressure in chamber II (full bore) of the left strut (6.72), (6.117)";
-    p_3l: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "Pa", "Gauge gas pressure in the left accumulator (6.21), (6.70), (6.119)";
-    p_1r: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "Pa", "Gauge pressure in chamber I of the right strut (6.62), (6.116)";
-    p_2r: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "Pa", "Gauge pressure in chamber II of the right strut (6.73), (6.118)";
-    p_3r: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "Pa", "Gauge gas pressure in the right accumulator (6.71), (6.120)";
+    f_l: Real, output(zdot_l, zdot_r) init(z_l, z_r, PIPE, LIMIT, STATIC_L, STATIC_R, a_1l, a_2l, a_2r), 0.0, "N", "Left total dynamic strut force from static equilibrium, tension positive: -f_ds of (6.28), (6.78), (6.125)";
+    f_r: Real, output(zdot_l, zdot_r) init(z_l, z_r, PIPE, LIMIT, STATIC_L, STATIC_R, a_1r, a_2l, a_2r), 0.0, "N", "Right total dynamic strut force from static equilibrium, tension positive: -f_ds of (6.29), (6.79), (6.126)";
+    p_1l: Real, output(zdot_l, zdot_r) init(z_l, z_r, PIPE, LIMIT, STATIC_R, a_2r), 0.0, "Pa", "Gauge pressure in chamber I (annulus) of the left strut; 0 (vented) for independent struts (6.61), (6.115)";
+    p_2l: Real, output(zdot_l, zdot_r) init(z_l, z_r, rho, C_d, LIMIT, STATIC_L, a_1l, a_2l), 0.0, "Pa", "Gauge pressure in chamber II (full bore) of the left strut (6.72), (6.117)";
+    p_3l: Real, output init(z_l, z_r, STATIC_L), 0.0, "Pa", "Gauge gas pressure in the left accumulator (6.21), (6.70), (6.119)";
+    p_1r: Real, output(zdot_l, zdot_r) init(z_l, z_r, PIPE, LIMIT, STATIC_L, a_2l), 0.0, "Pa", "Gauge pressure in chamber I of the right strut (6.62), (6.116)";
+    p_2r: Real, output(zdot_l, zdot_r) init(z_l, z_r, rho, C_d, LIMIT, STATIC_R, a_1r, a_2r), 0.0, "Pa", "Gauge pressure in chamber II of the right strut (6.73), (6.118)";
+    p_3r: Real, output init(z_l, z_r, STATIC_R), 0.0, "Pa", "Gauge gas pressure in the right accumulator (6.71), (6.120)";
     y_l: Real, output, 0.0, "m", "Left valve spool displacement (6.129); 0 without spools (variants 1, 2, 3, 5)";
     y_r: Real, output, 0.0, "m", "Right valve spool displacement (6.131); 0 without spools";
-    Q_pipe_l: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "m3/s", "Pipe flow from chamber II_l to chamber I_r (6.63), (6.92); 0 for independent struts";
-    Q_pipe_r: Real, output(z_l, zdot_l, z_r, zdot_r), 0.0, "m3/s", "Pipe flow from chamber II_r to chamber I_l (6.64), (6.93); 0 for independent struts";
-    X_stl: Real, calculated, 0.0, "m", "Left static deflection from the charge state, compression positive (6.16), (6.38)";
-    X_str: Real, calculated, 0.0, "m", "Right static deflection from the charge state, compression positive (6.16), (6.39)";
-    p_0l: Real, calculated, 0.0, "Pa", "Static gauge pressure of the left strut (6.13) / of circuit II_l-III_l-I_r (6.30), (6.32)";
-    p_0r: Real, calculated, 0.0, "Pa", "Static gauge pressure of the right strut (6.13) / of circuit II_r-III_r-I_l (6.31), (6.33)";
-    V_0l: Real, calculated, 0.0, "m3", "Static gas volume of the left accumulator (6.15), (6.34)";
-    V_0r: Real, calculated, 0.0, "m3", "Static gas volume of the right accumulator (6.15), (6.35)";
-    p_23_0l: Real, calculated, 0.0, "Pa", "Limiting pressure of the left valves in use: p_23_0_set if > 0, else the tuning rule (variants 3, 4)";
-    p_23_0r: Real, calculated, 0.0, "Pa", "Limiting pressure of the right valves in use (variants 3, 4)";
+    Q_pipe_l: Real, output(zdot_r) init(suspension_model, A_cr, A_rr), 0.0, "m3/s", "Pipe flow from chamber II_l to chamber I_r (6.63), (6.92); 0 for independent struts";
+    Q_pipe_r: Real, output(zdot_l) init(suspension_model, A_cl, A_rl), 0.0, "m3/s", "Pipe flow from chamber II_r to chamber I_l (6.64), (6.93); 0 for independent struts";
+    X_stl: Real, calculated init(STATIC_L, STATIC_R), 0.0, "m", "Left static deflection from the charge state, compression positive (6.16), (6.38)";
+    X_str: Real, calculated init(STATIC_L, STATIC_R), 0.0, "m", "Right static deflection from the charge state, compression positive (6.16), (6.39)";
+    p_0l: Real, calculated init(LOADS), 0.0, "Pa", "Static gauge pressure of the left strut (6.13) / of circuit II_l-III_l-I_r (6.30), (6.32)";
+    p_0r: Real, calculated init(LOADS), 0.0, "Pa", "Static gauge pressure of the right strut (6.13) / of circuit II_r-III_r-I_l (6.31), (6.33)";
+    V_0l: Real, calculated init(STATIC_L), 0.0, "m3", "Static gas volume of the left accumulator (6.15), (6.34)";
+    V_0r: Real, calculated init(STATIC_R), 0.0, "m3", "Static gas volume of the right accumulator (6.15), (6.35)";
+    p_23_0l: Real, calculated init(STATIC_L, LIMIT), 0.0, "Pa", "Limiting pressure of the left valves in use: p_23_0_set if > 0, else the tuning rule (variants 3, 4)";
+    p_23_0r: Real, calculated init(STATIC_R, LIMIT), 0.0, "Pa", "Limiting pressure of the right valves in use (variants 3, 4)";
     suspension_model: Enumeration(&SUSPENSION_MODEL), parameter, 2, "", "Strut variant (ch. 6)";
     W_l: Real, parameter, 7161.3, "N", "Static load on the left strut (6.14): m_1 g l_r/(l_l + l_r) with Table 6.1 (m_1 = 1460 kg, l_l = l_r = 0.6 m)";
     W_r: Real, parameter, 7161.3, "N", "Static load on the right strut (6.14) with Table 6.1";

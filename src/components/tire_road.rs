@@ -35,15 +35,22 @@ variables! {
     pub struct TireRoadVars;
     /// Value references of [`TireRoad`].
     pub mod vr;
+    @groups {
+        // The tire law (5.2, 5.5, 6.3) with its lift-off limit.
+        TIRE = k_t, c_t, lift_off, F_static;
+        // The road profile at the start time (every kind's parameters).
+        ROAD = road, X_1, f_exc, f_end, t_sweep, X_max, eta, omega_n, r, u_0, v, r_f, S_0, w_1,
+            w_2, f_min, f_max, n_freq, seed, delay;
+    }
     x_u: Real, input, 0.0, "m", "Vertical displacement of the wheel contact point from static equilibrium (5.2)";
     xdot_u: Real, input, 0.0, "m/s", "Vertical velocity of the wheel contact point (5.2)";
     x_r_in: Real, input, 0.0, "m", "Road elevation, used when road = external";
     xdot_r_in: Real, input, 0.0, "m/s", "Road velocity, used when road = external";
-    f: Real, output(x_u, xdot_u, x_r_in, xdot_r_in), 0.0, "N", "Tire dynamic force, positive in tension: k_t (x_u - x_r) + c_t (xdot_u - xdot_r) (5.2, 5.5, 6.3)";
-    x_r: Real, output(x_r_in), 0.0, "m", "Road elevation under the tire";
-    xdot_r: Real, output(xdot_r_in), 0.0, "m/s", "Road elevation rate under the tire";
-    xddot_r: Real, output, 0.0, "m/s2", "Road elevation acceleration under the tire";
-    contact: Boolean, output(x_u, xdot_u, x_r_in, xdot_r_in), 1, "", "False while the tire has lifted off (lift_off on)";
+    f: Real, output(x_u, xdot_u, x_r_in, xdot_r_in) init(TIRE, ROAD), 0.0, "N", "Tire dynamic force, positive in tension: k_t (x_u - x_r) + c_t (xdot_u - xdot_r) (5.2, 5.5, 6.3)";
+    x_r: Real, output(x_r_in) init(ROAD), 0.0, "m", "Road elevation under the tire";
+    xdot_r: Real, output(xdot_r_in) init(ROAD), 0.0, "m/s", "Road elevation rate under the tire";
+    xddot_r: Real, output init(ROAD), 0.0, "m/s2", "Road elevation acceleration under the tire";
+    contact: Boolean, output(x_u, xdot_u, x_r_in, xdot_r_in) init(TIRE, ROAD), 1, "", "False while the tire has lifted off (lift_off on)";
     k_t: Real, parameter, 160000.0, "N/m", "Tire stiffness (Table 5.1)";
     c_t: Real, parameter, 0.0, "N.s/m", "Tire damping (Table 5.1: negligible; Table 5.2: 800, Table 6.1: 200)";
     road: Enumeration(&ROAD_KIND), parameter, 1, "", "Road input under the tire";

@@ -63,23 +63,31 @@ variables! {
     pub struct TunableDamperVars;
     /// Value references of [`TunableDamper`].
     pub mod vr;
+    @groups {
+        // The static balance (3.5)-(3.7): X_st, p_0, V_0.
+        STATIC = m, k, A_r, gamma, p_a, V_a, p_at, g;
+        // The orifice laws (3.11)-(3.18).
+        FLOW = rho, A_p, A_r, C_d1, C_d2, a_1, a_2, n, u_t;
+        // The limiting pressure (3.36), (3.37).
+        LIMIT = k, A_p, A_r, C_d1, C_d2, a_1, a_2, n, nu, X_1, p_12_0_set;
+    }
     z: Real, input, 0.0, "m", "Relative displacement across the damper from static equilibrium, extension positive: z = x - x_1 (3.3)";
     zdot: Real, input, 0.0, "m/s", "Relative velocity across the damper, extension positive (3.3)";
     xdot: Real, input, 0.0, "m/s", "Absolute velocity of the upper (sprung) mass; used by on-off scheme II only (3.27)";
-    f: Real, output(z, zdot, xdot), 0.0, "N", "Total dynamic damper force from static equilibrium, tension positive: f = f_d + f_a (3.1), (3.4), (4.1), (5.1)";
-    f_d: Real, output(z, zdot, xdot), 0.0, "N", "Damping force f_d = p_12 A_p + p_32 A_r (3.10), (3.23), (3.25), (3.27), (3.31), (4.5)";
-    f_a: Real, output(z), 0.0, "N", "Gas-spring force f_a = (p_0 - p_3) A_r (3.21), (3.24), (4.4)";
-    p_1: Real, output(z, zdot, xdot), 0.0, "Pa", "Absolute pressure in chamber I (rod side)";
-    p_2: Real, output(z, zdot, xdot), 0.0, "Pa", "Absolute pressure in chamber II (full bore)";
-    p_3: Real, output(z), 0.0, "Pa", "Absolute gas pressure in chamber III (3.19), (4.43)";
-    p_12: Real, output(z, zdot, xdot), 0.0, "Pa", "Pressure differential across the piston p_1 - p_2 (3.17), limited by (3.31)";
+    f: Real, output(z, zdot, xdot) init(damper_model, epsilon, STATIC, FLOW, LIMIT), 0.0, "N", "Total dynamic damper force from static equilibrium, tension positive: f = f_d + f_a (3.1), (3.4), (4.1), (5.1)";
+    f_d: Real, output(z, zdot, xdot) init(damper_model, epsilon, FLOW, LIMIT), 0.0, "N", "Damping force f_d = p_12 A_p + p_32 A_r (3.10), (3.23), (3.25), (3.27), (3.31), (4.5)";
+    f_a: Real, output(z) init(damper_model, STATIC), 0.0, "N", "Gas-spring force f_a = (p_0 - p_3) A_r (3.21), (3.24), (4.4)";
+    p_1: Real, output(z, zdot, xdot) init(damper_model, epsilon, STATIC, FLOW, LIMIT), 0.0, "Pa", "Absolute pressure in chamber I (rod side)";
+    p_2: Real, output(z, zdot, xdot) init(damper_model, epsilon, STATIC, FLOW, LIMIT), 0.0, "Pa", "Absolute pressure in chamber II (full bore)";
+    p_3: Real, output(z) init(damper_model, STATIC), 0.0, "Pa", "Absolute gas pressure in chamber III (3.19), (4.43)";
+    p_12: Real, output(z, zdot, xdot) init(damper_model, epsilon, FLOW, LIMIT), 0.0, "Pa", "Pressure differential across the piston p_1 - p_2 (3.17), limited by (3.31)";
     y_c: Real, output, 0.0, "m", "Compression relief-valve spool displacement (4.6); 0 for variants 1-4";
     y_e: Real, output, 0.0, "m", "Extension relief-valve spool displacement (4.7); 0 for variants 1-4";
     a_e: Real, output, 0.0, "m2", "Relief-valve opening area (4.31)-(4.40); 0 for variants 1-4";
-    X_st: Real, calculated, 0.0, "m", "Static deflection, compression positive (3.5), (3.7)";
-    p_0: Real, calculated, 0.0, "Pa", "Static absolute gas and fluid pressure (3.6)";
-    V_0: Real, calculated, 0.0, "m3", "Static gas volume (3.6), (3.7)";
-    p_12_0: Real, calculated, 0.0, "Pa", "Limiting pressure (p_12)_0 in use: p_12_0_set if > 0, else the tuning rule nu k X_1 / alpha (3.36), (3.37)";
+    X_st: Real, calculated init(STATIC), 0.0, "m", "Static deflection, compression positive (3.5), (3.7)";
+    p_0: Real, calculated init(STATIC), 0.0, "Pa", "Static absolute gas and fluid pressure (3.6)";
+    V_0: Real, calculated init(STATIC), 0.0, "m3", "Static gas volume (3.6), (3.7)";
+    p_12_0: Real, calculated init(LIMIT), 0.0, "Pa", "Limiting pressure (p_12)_0 in use: p_12_0_set if > 0, else the tuning rule nu k X_1 / alpha (3.36), (3.37)";
     damper_model: Enumeration(&DAMPER_MODEL), parameter, 2, "", "Damper variant (ch. 3, 4)";
     m: Real, parameter, 365.0, "kg", "Static load mass of the static balance (3.5) and the tuning rule (Table 4.1; Table 3.1: 65)";
     k: Real, parameter, 18730.0, "N/m", "Parallel spring stiffness of the static balance (3.5) and the tuning rule (3.37) (Table 4.1; Table 3.1: 4000)";

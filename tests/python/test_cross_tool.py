@@ -214,3 +214,82 @@ def test_rust_master_fmpy_master_and_libcosim_agree(example, overrides, stop, tm
     # libcosim's first observed sample is at t = h (after the first step).
     np.testing.assert_allclose(lc["time"][:5], rust["time"][1:6], rtol=0, atol=1e-9)
     assert_agree(rust, lc, names, "cosim vs libcosim", skip_first=1)
+
+
+def dependency_graph(sys_, structure, declared=True):
+    """The graph a master orders a system by: connections (output -> input) and, inside each
+    FMU, input -> output for every dependency that `structure` ("outputs" for a
+    communication point, "initialUnknowns" for initialization) declares. An absent
+    `dependencies` attribute means "depends on every input" (FMI 2.0); `declared=False`
+    reads every list as absent (the InitialUnknowns before issue 19)."""
+    edges = {}
+    for c in sys_["components"]:
+        md = read_model_description(str(FMU_DIR / f"{c['fmu']}.fmu"))
+        inputs = [v.name for v in md.modelVariables if v.causality == "input"]
+        for u in getattr(md, structure):
+            if u.variable.causality != "output":
+                continue
+            if u.dependencies is None or not declared:
+                deps = inputs
+            else:
+                deps = [d.name for d in u.dependencies if d.causality == "input"]
+            for d in deps:
+                edges.setdefault((c["name"], d), set()).add((c["name"], u.variable.name))
+    for conn in sys_["connections"]:
+        a, b = conn["from"].split(".", 1), conn["to"].split(".", 1)
+        edges.setdefault(tuple(a), set()).add(tuple(b))
+    return edges
+
+
+def nodes_on_cycles(edges):
+    """Every node on a cycle (Tarjan's strongly connected components of size > 1, or a
+    self-loop)."""
+    index, low, stack, on_stack, result = {}, {}, [], set(), set()
+    counter = [0]
+
+    def visit(v):
+        index[v] = low[v] = counter[0]
+        counter[0] += 1
+        stack.append(v)
+        on_stack.add(v)
+        for w in edges.get(v, ()):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            scc = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                scc.append(w)
+                if w == v:
+                    break
+            if len(scc) > 1 or v in edges.get(v, ()):
+                result.update(scc)
+
+    for v in list(edges):
+        if v not in index:
+            visit(v)
+    return result
+
+
+EXAMPLES = sorted(p.name for p in (ROOT / "examples").glob("*.json"))
+
+
+@pytest.mark.parametrize("example", EXAMPLES)
+def test_initialization_graph_has_no_loop_the_simulation_graph_lacks(example):
+    """OMSimulator reported `Alg. loop (size 7/22)` at initialization of the quarter car
+    while `<InitialUnknowns>` had no dependencies (docs/omsimulator.md): the loops of the
+    initialization graph must be those of the simulation graph, and the quarter car has
+    none. Read without the dependencies, the same graph shows the old loop through all
+    three FMUs, so this check can fail."""
+    sys_ = json.loads((ROOT / "examples" / example).read_text())
+    init = nodes_on_cycles(dependency_graph(sys_, "initialUnknowns"))
+    sim = nodes_on_cycles(dependency_graph(sys_, "outputs"))
+    assert init == sim, f"{example}: initialization loop through {sorted(init - sim)}"
+    if example == "quarter_car_bump.json":
+        assert not init
+        old = nodes_on_cycles(dependency_graph(sys_, "initialUnknowns", declared=False))
+        assert {comp for comp, _ in old} == {"body", "damper", "tire"}

@@ -26,10 +26,10 @@ variables! {
     thetadot_p: Real, output, 0.0, "rad/s", "Pitch rate";
     xdot_1: Real, output, 0.0, "m/s", "Front wheel velocity";
     xdot_2: Real, output, 0.0, "m/s", "Rear wheel velocity";
-    xddot_s: Real, output(f_s1, f_s2), 0.0, "m/s2", "Bounce acceleration (5.3)";
-    thetaddot_p: Real, output(f_s1, f_s2), 0.0, "rad/s2", "Pitch acceleration (5.4)";
-    xddot_1: Real, output(f_s1, f_t1), 0.0, "m/s2", "Front wheel acceleration (5.5)";
-    xddot_2: Real, output(f_s2, f_t2), 0.0, "m/s2", "Rear wheel acceleration (5.6)";
+    xddot_s: Real, output(f_s1, f_s2) init(m_s), 0.0, "m/s2", "Bounce acceleration (5.3)";
+    thetaddot_p: Real, output(f_s1, f_s2) init(I_s, l_f, l_r), 0.0, "rad/s2", "Pitch acceleration (5.4)";
+    xddot_1: Real, output(f_s1, f_t1) init(m_u1), 0.0, "m/s2", "Front wheel acceleration (5.5)";
+    xddot_2: Real, output(f_s2, f_t2) init(m_u2), 0.0, "m/s2", "Rear wheel acceleration (5.6)";
     z_1: Real, output, 0.0, "m", "Front suspension deflection z_1 = x_s - l_f theta_p - x_1, extension positive (5.7)";
     z_2: Real, output, 0.0, "m", "Rear suspension deflection z_2 = x_s + l_r theta_p - x_2, extension positive (5.8)";
     zdot_1: Real, output, 0.0, "m/s", "Front suspension deflection rate (5.7)";

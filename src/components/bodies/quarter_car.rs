@@ -18,10 +18,10 @@ variables! {
     f_t: Real, input, 0.0, "N", "Tire force on the wheel, positive in tension (pulls the wheel down), k_t (x_u - x_r) in (5.2)";
     x_s: Real, output, 0.0, "m", "Sprung-mass displacement from static equilibrium, up positive (x of 5.1)";
     xdot_s: Real, output, 0.0, "m/s", "Sprung-mass velocity";
-    xddot_s: Real, output(f_s), 0.0, "m/s2", "Sprung-mass acceleration, -(k_s z + c_s zdot + f_s) / m_s (5.1)";
+    xddot_s: Real, output(f_s) init(m_s), 0.0, "m/s2", "Sprung-mass acceleration, -(k_s z + c_s zdot + f_s) / m_s (5.1)";
     x_u: Real, output, 0.0, "m", "Unsprung-mass (wheel) displacement from static equilibrium, up positive (5.2)";
     xdot_u: Real, output, 0.0, "m/s", "Unsprung-mass velocity";
-    xddot_u: Real, output(f_s, f_t), 0.0, "m/s2", "Unsprung-mass acceleration, (k_s z + c_s zdot + f_s - f_t) / m_u (5.2)";
+    xddot_u: Real, output(f_s, f_t) init(m_u), 0.0, "m/s2", "Unsprung-mass acceleration, (k_s z + c_s zdot + f_s - f_t) / m_u (5.2)";
     z: Real, output, 0.0, "m", "Suspension deflection z = x_s - x_u, extension positive";
     zdot: Real, output, 0.0, "m/s", "Suspension deflection rate zdot = xdot_s - xdot_u";
     m_s: Real, parameter, 240.0, "kg", "Sprung mass (Table 5.1)";

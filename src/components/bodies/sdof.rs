@@ -22,10 +22,10 @@ variables! {
     xddot_1: Real, input, 0.0, "m/s2", "Base acceleration, used only for the output zddot";
     x: Real, output, 0.0, "m", "Displacement of the mass from static equilibrium, up positive (2.1)";
     xdot: Real, output, 0.0, "m/s", "Velocity of the mass";
-    xddot: Real, output(f_1, f_2, f_3, x_1, xdot_1), 0.0, "m/s2", "Acceleration of the mass, -(k z + c zdot + f_1 + f_2 + f_3) / m (2.1, 3.1, 4.1)";
+    xddot: Real, output(f_1, f_2, f_3, x_1, xdot_1) init(m, k, c), 0.0, "m/s2", "Acceleration of the mass, -(k z + c zdot + f_1 + f_2 + f_3) / m (2.1, 3.1, 4.1)";
     z: Real, output(x_1), 0.0, "m", "Relative displacement z = x - x_1, extension positive (2.3)";
     zdot: Real, output(xdot_1), 0.0, "m/s", "Relative velocity zdot = xdot - xdot_1 (2.3)";
-    zddot: Real, output(f_1, f_2, f_3, x_1, xdot_1, xddot_1), 0.0, "m/s2", "Relative acceleration zddot = xddot - xddot_1";
+    zddot: Real, output(f_1, f_2, f_3, x_1, xdot_1, xddot_1) init(m, k, c), 0.0, "m/s2", "Relative acceleration zddot = xddot - xddot_1";
     m: Real, parameter, 65.0, "kg", "Isolated mass (Table 3.1; Table 4.1 uses 365 kg)";
     k: Real, parameter, 4000.0, "N/m", "Linear spring (2.2, 3.2; Table 3.1; Table 4.1 uses 18730 N/m)";
     c: Real, parameter, 0.0, "N.s/m", "Linear viscous damper (2.2); 0 for Table 3.1, whose damping is the damper element force";

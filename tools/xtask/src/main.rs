@@ -1,17 +1,25 @@
 //! Project tasks:
 //! - `cargo xtask fmus` builds every FMU crate in release mode and packages
-//!   `target/fmus/<ModelIdentifier>.fmu`;
+//!   `target/fmus/<ModelIdentifier>.fmu` (and the master `cosim` when the machine can);
 //! - `cargo xtask descriptions` only regenerates the checked-in `modelDescription/*.xml`;
-//! - `cargo xtask demo` builds everything and runs a study on the bundled master `cosim`.
+//! - `cargo xtask demo` builds everything and runs a study on the bundled master `cosim`;
+//! - `cargo xtask studies` builds everything and runs every study of `examples/studies/`.
+//!
+//! This crate is the light half: it depends on nothing that takes long to compile, so that
+//! it can say what the machine lacks before anything is built. Building the master needs
+//! libclang (bindgen, in the `fmi` crate's build script) and a font for the plot labels;
+//! the FMUs need neither. The packaging half is `tools/fmu-packager`, built together with
+//! the FMUs (one cargo invocation: one feature resolution, shared dependencies compiled
+//! once) and run afterwards.
 
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use anyhow::{Context, Result, bail};
-use suspension::components::{FMUS, FmuEntry};
-use zip::write::SimpleFileOptions;
+
+#[path = "../../../master/src/font_path.rs"]
+mod font_path;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -21,94 +29,86 @@ fn root() -> PathBuf {
         .to_path_buf()
 }
 
-fn write_descriptions(root: &Path) -> Result<()> {
-    let dir = root.join("modelDescription");
-    fs::create_dir_all(&dir)?;
-    for fmu in FMUS {
-        let xml = (fmu.model_description)().map_err(anyhow::Error::msg)?;
-        let path = dir.join(format!("{}.xml", fmu.identifier));
-        if fs::read_to_string(&path).ok().as_deref() != Some(xml.as_str()) {
-            fs::write(&path, xml)?;
-            eprintln!("wrote {}", path.display());
-        }
+/// The Debian/Ubuntu packages of what building and running the master needs and this
+/// machine lacks, with what each is for. libclang is looked for by `clang-sys`, the search
+/// bindgen itself does (`LIBCLANG_PATH`, `llvm-config`, the usual library directories).
+fn missing_for_master(plots: bool) -> Vec<(&'static str, &'static str)> {
+    let mut missing = Vec::new();
+    if clang_sys::load().is_err() {
+        missing.push(("libclang-dev", "libclang, for bindgen in the master's fmi crate"));
     }
-    Ok(())
+    if plots && font_path::find_font().is_none() {
+        missing.push((
+            "fonts-dejavu-core",
+            "the DejaVu font, for the labels of the plots (or set COSIM_FONT)",
+        ));
+    }
+    missing
 }
 
-fn build(root: &Path) -> Result<PathBuf> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut cmd = Command::new(cargo);
+/// One line: what is missing and the command that installs it.
+fn missing_line(missing: &[(&str, &str)]) -> String {
+    let what: Vec<&str> = missing.iter().map(|m| m.1).collect();
+    let packages: Vec<&str> = missing.iter().map(|m| m.0).collect();
+    format!(
+        "missing {}; install with `apt-get install {}` (Debian, Ubuntu)",
+        what.join(" and "),
+        packages.join(" ")
+    )
+}
+
+fn cargo() -> Command {
+    Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+}
+
+fn target_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"))
+}
+
+/// Build the FMU crates and the packager, with the master when `master`: then the whole
+/// workspace, so that the FMUs and the master share one feature resolution and their
+/// common dependencies are compiled once (a later `cargo build --release` of the workspace
+/// or of `cosim` finds them fresh). Without the master only the FMU crates (a machine
+/// without libclang).
+fn build(root: &Path, master: bool) -> Result<PathBuf> {
+    let mut cmd = cargo();
     cmd.current_dir(root)
-        // The whole workspace (not only the FMU crates): one feature resolution for every
-        // crate, so that the master and the FMUs share their compiled dependencies.
-        .args([
-            "build",
-            "--release",
-            "--quiet",
-            "--workspace",
-            "--exclude",
-            "xtask",
-        ]);
+        .args(["build", "--release", "--quiet"]);
+    if master {
+        cmd.args(["--workspace", "--exclude", "xtask"]);
+    } else {
+        cmd.args(["-p", "fmu-*", "-p", "fmu-packager"]);
+    }
     let status = cmd.status().context("running cargo build")?;
     if !status.success() {
         bail!("cargo build of the FMU crates failed");
     }
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"));
-    Ok(target)
+    Ok(target_dir(root))
 }
 
-/// Entries in a fixed order with a fixed timestamp and mode: the same inputs give the
-/// same bytes.
-fn package(root: &Path, target: &Path, fmu: &FmuEntry) -> Result<PathBuf> {
-    let so = target
-        .join("release")
-        .join(format!("lib{}.so", fmu.identifier));
-    let binary = fs::read(&so).with_context(|| format!("reading {}", so.display()))?;
-    let mut files: Vec<(String, Vec<u8>)> = vec![
-        (
-            "modelDescription.xml".into(),
-            (fmu.model_description)()
-                .map_err(anyhow::Error::msg)?
-                .into_bytes(),
-        ),
-        (format!("binaries/linux64/{}.so", fmu.identifier), binary),
-        (
-            "documentation/index.html".into(),
-            (fmu.documentation)().into_bytes(),
-        ),
-    ];
-    let crate_dir = root
-        .join("fmus")
-        .join(fmu.package.trim_start_matches("fmu-").replace('-', "_"));
-    let resources = crate_dir.join("resources");
-    if resources.is_dir() {
-        let mut found = Vec::new();
-        collect(&resources, &mut found)?;
-        found.sort();
-        for p in found {
-            let rel = p
-                .strip_prefix(&crate_dir)?
-                .to_string_lossy()
-                .replace('\\', "/");
-            files.push((rel, fs::read(&p)?));
-        }
+/// Run the packager built by [`build`] on the target directory.
+fn packager(root: &Path, target: &Path, args: &[&str]) -> Result<()> {
+    let exe = target.join("release").join("fmu-packager");
+    let status = Command::new(&exe)
+        .current_dir(root)
+        .args(args)
+        .status()
+        .with_context(|| format!("running {}", exe.display()))?;
+    if !status.success() {
+        bail!("{} {} failed", exe.display(), args.join(" "));
     }
-    let out_dir = target.join("fmus");
-    fs::create_dir_all(&out_dir)?;
-    let out = out_dir.join(format!("{}.fmu", fmu.identifier));
-    let mut zip = zip::ZipWriter::new(fs::File::create(&out)?);
-    let options = SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .last_modified_time(zip::DateTime::default())
-        .unix_permissions(0o644);
-    for (name, data) in &files {
-        zip.start_file(name.as_str(), options)?;
-        zip.write_all(data)?;
-    }
-    zip.finish()?;
-    Ok(out)
+    Ok(())
+}
+
+/// Build (with the master when `master`) and package every FMU; returns the target
+/// directory.
+fn fmus(root: &Path, master: bool) -> Result<PathBuf> {
+    let target = build(root, master)?;
+    let dir = target.to_string_lossy().into_owned();
+    packager(root, &target, &["package", &dir])?;
+    Ok(target)
 }
 
 /// The study of Figs. 5.7-5.9: the quarter car of Table 5.1 over the half-round bump at
@@ -183,43 +183,43 @@ fn studies(root: &Path, target: &Path) -> Result<()> {
     Ok(())
 }
 
-fn collect(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
-    for e in fs::read_dir(dir)? {
-        let p = e?.path();
-        if p.is_dir() {
-            collect(&p, out)?
-        } else {
-            out.push(p)
-        }
+/// The master's prerequisites for `task`, checked before anything is compiled.
+fn require_master(task: &str) -> Result<()> {
+    let missing = missing_for_master(true);
+    if !missing.is_empty() {
+        bail!("cargo xtask {task}: {}", missing_line(&missing));
     }
     Ok(())
-}
-
-/// Write the model descriptions, build the workspace and package every FMU: returns the
-/// target directory and the `.fmu` paths.
-fn fmus(root: &Path) -> Result<(PathBuf, Vec<PathBuf>)> {
-    write_descriptions(root)?;
-    let target = build(root)?;
-    let out = FMUS
-        .iter()
-        .map(|fmu| package(root, &target, fmu))
-        .collect::<Result<Vec<_>>>()?;
-    Ok((target, out))
 }
 
 fn main() -> Result<()> {
     let root = root();
     let task = std::env::args().nth(1).unwrap_or_default();
     match task.as_str() {
-        "descriptions" => write_descriptions(&root),
-        "fmus" => {
-            for out in fmus(&root)?.1 {
-                println!("{}", out.display());
-            }
-            Ok(())
+        "descriptions" => {
+            // Built as `fmus` builds it (not `cargo run -p fmu-packager`, whose feature
+            // resolution differs and would compile the shared dependencies a second time).
+            let target = build(&root, missing_for_master(false).is_empty())?;
+            packager(&root, &target, &["descriptions"])
         }
-        "demo" => demo(&root, &fmus(&root)?.0),
-        "studies" => studies(&root, &fmus(&root)?.0),
+        "fmus" => {
+            let missing = missing_for_master(false);
+            if !missing.is_empty() {
+                eprintln!(
+                    "cargo xtask fmus: building the FMUs only, not the master cosim: {}",
+                    missing_line(&missing)
+                );
+            }
+            fmus(&root, missing.is_empty()).map(|_| ())
+        }
+        "demo" => {
+            require_master("demo")?;
+            demo(&root, &fmus(&root, true)?)
+        }
+        "studies" => {
+            require_master("studies")?;
+            studies(&root, &fmus(&root, true)?)
+        }
         _ => bail!("usage: cargo xtask fmus | descriptions | demo | studies"),
     }
 }
