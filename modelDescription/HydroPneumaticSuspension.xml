@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydroPneumaticSuspension" guid="{31a05f37-daa0-8776-b44f-f5a381db2889}" description="Left and right hydro-pneumatic struts of H. Su (1990), ch. 6: independent, interconnected, tunable (ideal and higher order), compliant" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydroPneumaticSuspension" guid="{57df5a37-d7f9-6e2d-c33a-4675415bc434}" description="Left and right hydro-pneumatic struts of H. Su (1990), ch. 6: independent, interconnected, tunable (ideal and higher order), compliant" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydroPneumaticSuspension" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -328,40 +328,40 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="5" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="6" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="7" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="8" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="9" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="10" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="11" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="12" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="5" dependencies="2 4" dependenciesKind="dependent dependent"/>
+      <Unknown index="6" dependencies="2 4" dependenciesKind="dependent dependent"/>
+      <Unknown index="7" dependencies="2 4" dependenciesKind="dependent dependent"/>
+      <Unknown index="8" dependencies="2 4" dependenciesKind="dependent dependent"/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies="2 4" dependenciesKind="dependent dependent"/>
+      <Unknown index="11" dependencies="2 4" dependenciesKind="dependent dependent"/>
+      <Unknown index="12" dependencies=""/>
       <Unknown index="13" dependencies=""/>
       <Unknown index="14" dependencies=""/>
-      <Unknown index="15" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="16" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="15" dependencies="4" dependenciesKind="dependent"/>
+      <Unknown index="16" dependencies="2" dependenciesKind="dependent"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
-      <Unknown index="15"/>
-      <Unknown index="16"/>
-      <Unknown index="17"/>
-      <Unknown index="18"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
+      <Unknown index="5" dependencies="1 2 3 4 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 41 42 43 44 45 46 66 67 68" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="6" dependencies="1 2 3 4 25 26 27 28 29 30 31 32 33 34 35 36 37 38 40 41 42 43 44 45 46 66 67 68" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="7" dependencies="1 2 3 4 25 26 27 28 29 30 31 32 33 34 35 36 37 38 42 44 46 66 67 68" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="8" dependencies="1 2 3 4 25 26 27 28 32 33 34 35 36 37 38 39 41 43 45 66 67 68" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="9" dependencies="1 3 25 26 27 33 34 35 36 37 38 43 45" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="10" dependencies="1 2 3 4 25 26 27 28 29 30 31 32 33 34 35 36 37 38 41 43 45 66 67 68" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="11" dependencies="1 2 3 4 25 26 27 28 32 33 34 35 36 37 38 40 42 44 46 66 67 68" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="12" dependencies="1 3 25 26 27 33 34 35 36 37 38 44 46" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies="4 25 36 38" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="16" dependencies="2 25 35 37" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="17" dependencies="25 26 27 33 34 35 36 37 38 43 44 45 46" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="18" dependencies="25 26 27 33 34 35 36 37 38 43 44 45 46" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="19" dependencies="25 26 27 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="20" dependencies="25 26 27 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="21" dependencies="25 26 27 33 34 35 36 37 38 43 45" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="22" dependencies="25 26 27 33 34 35 36 37 38 44 46" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="23" dependencies="25 26 27 33 34 35 36 37 38 43 45 66 67 68" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="24" dependencies="25 26 27 33 34 35 36 37 38 44 46 66 67 68" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuarterCarBody" guid="{944ab58a-5479-6464-6eaf-fee32fb3c01b}" description="Quarter vehicle of H. Su (1990), ch. 5: sprung and unsprung mass with suspension spring; suspension and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuarterCarBody" guid="{9113e2b1-8246-6f76-ee58-ae6ae05b81ab}" description="Quarter vehicle of H. Su (1990), ch. 5: sprung and unsprung mass with suspension spring; suspension and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuarterCarBody" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -103,14 +103,14 @@
       <Unknown index="10" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="3"/>
-      <Unknown index="4"/>
-      <Unknown index="5"/>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
+      <Unknown index="3" dependencies=""/>
+      <Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies="1 11" dependenciesKind="dependent dependent"/>
+      <Unknown index="6" dependencies=""/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies="1 2 12" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
