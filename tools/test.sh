@@ -10,7 +10,8 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
 
+# Builds the master cosim too (with the FMUs, one feature resolution: a separate
+# `cargo build -p cosim` would compile cosim a second time).
 cargo xtask fmus
-cargo build --release --quiet -p cosim
 cargo test --workspace --quiet
 .venv/bin/python -m pytest tests/python -q
