@@ -73,7 +73,11 @@ impl<M: Model> Inst<M> {
                 FMI2_FALSE,
             )
         };
-        assert!(!c.is_null(), "{}: fmi2Instantiate failed", M::INFO.identifier);
+        assert!(
+            !c.is_null(),
+            "{}: fmi2Instantiate failed",
+            M::INFO.identifier
+        );
         Inst {
             c,
             _m: std::marker::PhantomData,
@@ -239,7 +243,10 @@ fn extra_points<M: Model>() -> Vec<Point> {
         p.insert(r, Val::of(&M::Vars::VARS[r as usize], x));
     };
     let scale = |p: &mut Point, f: f64| {
-        for v in M::Vars::VARS.iter().filter(|v| v.causality == Causality::Input) {
+        for v in M::Vars::VARS
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+        {
             if let Val::Real(b) = p[&v.vr] {
                 p.insert(v.vr, Val::Real((f * f64::from_bits(b)).to_bits()));
             }
@@ -346,7 +353,8 @@ fn initial_unknowns_at<M: Model>(point: &Point, seen: &mut Seen) {
             }
         }
         if !tested {
-            seen.untestable.push(format!("{} at {:?}", var.name, variant_of::<M>(point)));
+            seen.untestable
+                .push(format!("{} at {:?}", var.name, variant_of::<M>(point)));
         }
     }
 }
@@ -395,7 +403,8 @@ fn outputs_at<M: Model>(point: &Point, seen: &mut Seen) {
             }
         }
         if !tested {
-            seen.untestable.push(format!("{} at {:?}", v.name, variant_of::<M>(point)));
+            seen.untestable
+                .push(format!("{} at {:?}", v.name, variant_of::<M>(point)));
         }
     }
 }
@@ -494,7 +503,10 @@ fn check<M: Model>() {
         for &(u, k) in &seen.changed {
             by_unknown.entry(u).or_default().push(name::<M>(k));
         }
-        eprintln!("{id} {what} seen over {} points ({initialized} initialize):", points.len());
+        eprintln!(
+            "{id} {what} seen over {} points ({initialized} initialize):",
+            points.len()
+        );
         for (u, ks) in by_unknown {
             eprintln!("  {}: {}", name::<M>(u), ks.join(", "));
         }
@@ -507,60 +519,28 @@ fn check<M: Model>() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-#[test]
-fn tire_road() {
-    check::<TireRoad>();
+/// One test per FMU, and a test that the list is every FMU of the product.
+macro_rules! checks {
+    ($($test:ident: $M:ty),* $(,)?) => {
+        $( #[test] fn $test() { check::<$M>(); } )*
+
+        #[test]
+        fn every_fmu_is_checked() {
+            let checked = [$(<$M as Model>::INFO.identifier),*];
+            for fmu in FMUS {
+                assert!(checked.contains(&fmu.identifier), "{} is not checked", fmu.identifier);
+            }
+        }
+    };
 }
 
-#[test]
-fn tunable_damper() {
-    check::<TunableDamper>();
-}
-
-#[test]
-fn em_actuator() {
-    check::<EmActuator>();
-}
-
-#[test]
-fn sdof_body() {
-    check::<SdofBody>();
-}
-
-#[test]
-fn quarter_car_body() {
-    check::<QuarterCarBody>();
-}
-
-#[test]
-fn pitch_plane_body() {
-    check::<PitchPlaneBody>();
-}
-
-#[test]
-fn roll_plane_body() {
-    check::<RollPlaneBody>();
-}
-
-#[test]
-fn hydropneumatic_suspension() {
-    check::<HydroPneumaticSuspension>();
-}
-
-/// Every FMU of the product has a test above.
-#[test]
-fn every_fmu_is_checked() {
-    let checked = [
-        TireRoad::INFO.identifier,
-        TunableDamper::INFO.identifier,
-        EmActuator::INFO.identifier,
-        SdofBody::INFO.identifier,
-        QuarterCarBody::INFO.identifier,
-        PitchPlaneBody::INFO.identifier,
-        RollPlaneBody::INFO.identifier,
-        HydroPneumaticSuspension::INFO.identifier,
-    ];
-    for fmu in FMUS {
-        assert!(checked.contains(&fmu.identifier), "{} is not checked", fmu.identifier);
-    }
+checks! {
+    tire_road: TireRoad,
+    tunable_damper: TunableDamper,
+    em_actuator: EmActuator,
+    sdof_body: SdofBody,
+    quarter_car_body: QuarterCarBody,
+    pitch_plane_body: PitchPlaneBody,
+    roll_plane_body: RollPlaneBody,
+    hydropneumatic_suspension: HydroPneumaticSuspension,
 }

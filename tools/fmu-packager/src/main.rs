@@ -1,7 +1,8 @@
 //! The packaging half of `cargo xtask` (see `tools/xtask`), in a crate of its own so that
 //! the task runner compiles nothing heavy before it has checked the machine:
-//! - `fmu-packager descriptions` regenerates the checked-in `modelDescription/*.xml`;
-//! - `fmu-packager package <target-dir>` does that and zips every FMU built in
+//! - `fmu-packager descriptions <root>` regenerates the checked-in
+//!   `<root>/modelDescription/*.xml`;
+//! - `fmu-packager package <root> <target-dir>` does that and zips every FMU built in
 //!   `<target-dir>/release` into `<target-dir>/fmus/<ModelIdentifier>.fmu`, printing the paths.
 
 use std::fs;
@@ -11,14 +12,6 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use suspension::components::{FMUS, FmuEntry};
 use zip::write::SimpleFileOptions;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .ancestors()
-        .nth(2)
-        .unwrap()
-        .to_path_buf()
-}
 
 fn write_descriptions(root: &Path) -> Result<()> {
     let dir = root.join("modelDescription");
@@ -99,17 +92,22 @@ fn collect(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
 }
 
 fn main() -> Result<()> {
-    let root = root();
     let args: Vec<String> = std::env::args().skip(1).collect();
-    match args.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
-        ["descriptions"] => write_descriptions(&root),
-        ["package", target] => {
-            write_descriptions(&root)?;
+    match args
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>()
+        .as_slice()
+    {
+        ["descriptions", root] => write_descriptions(Path::new(root)),
+        ["package", root, target] => {
+            let root = Path::new(root);
+            write_descriptions(root)?;
             for fmu in FMUS {
-                println!("{}", package(&root, Path::new(target), fmu)?.display());
+                println!("{}", package(root, Path::new(target), fmu)?.display());
             }
             Ok(())
         }
-        _ => bail!("usage: fmu-packager descriptions | package <target-dir>"),
+        _ => bail!("usage: fmu-packager descriptions <root> | package <root> <target-dir>"),
     }
 }

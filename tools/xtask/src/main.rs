@@ -35,7 +35,10 @@ fn root() -> PathBuf {
 fn missing_for_master(plots: bool) -> Vec<(&'static str, &'static str)> {
     let mut missing = Vec::new();
     if clang_sys::load().is_err() {
-        missing.push(("libclang-dev", "libclang, for bindgen in the master's fmi crate"));
+        missing.push((
+            "libclang-dev",
+            "libclang, for bindgen in the master's fmi crate",
+        ));
     }
     if plots && font_path::find_font().is_none() {
         missing.push((
@@ -68,10 +71,12 @@ fn target_dir(root: &Path) -> PathBuf {
 }
 
 /// Build the FMU crates and the packager, with the master when `master`: then the whole
-/// workspace, so that the FMUs and the master share one feature resolution and their
-/// common dependencies are compiled once (a later `cargo build --release` of the workspace
-/// or of `cosim` finds them fresh). Without the master only the FMU crates (a machine
-/// without libclang).
+/// workspace, so that the FMUs and the master share one resolution and their common
+/// dependencies are compiled once; a later `cargo build --release --workspace` finds
+/// everything fresh. (`cargo build --release -p cosim` alone does not: its units hash
+/// differently and cosim is compiled again, 625 s on the loaded CI machine, so the scripts
+/// do not run it.) Without the master only the FMU crates (a machine without libclang):
+/// their own resolution, compiled once there.
 fn build(root: &Path, master: bool) -> Result<PathBuf> {
     let mut cmd = cargo();
     cmd.current_dir(root)
@@ -106,8 +111,8 @@ fn packager(root: &Path, target: &Path, args: &[&str]) -> Result<()> {
 /// directory.
 fn fmus(root: &Path, master: bool) -> Result<PathBuf> {
     let target = build(root, master)?;
-    let dir = target.to_string_lossy().into_owned();
-    packager(root, &target, &["package", &dir])?;
+    let (r, t) = (root.to_string_lossy(), target.to_string_lossy());
+    packager(root, &target, &["package", &r, &t])?;
     Ok(target)
 }
 
@@ -200,7 +205,7 @@ fn main() -> Result<()> {
             // Built as `fmus` builds it (not `cargo run -p fmu-packager`, whose feature
             // resolution differs and would compile the shared dependencies a second time).
             let target = build(&root, missing_for_master(false).is_empty())?;
-            packager(&root, &target, &["descriptions"])
+            packager(&root, &target, &["descriptions", &root.to_string_lossy()])
         }
         "fmus" => {
             let missing = missing_for_master(false);
