@@ -188,13 +188,14 @@ fn studies(root: &Path, target: &Path) -> Result<()> {
     Ok(())
 }
 
-/// The master's prerequisites for `task`, checked before anything is compiled.
-fn require_master(task: &str) -> Result<()> {
+/// The master's prerequisites for `task`, checked before anything is compiled: when one is
+/// missing, that one line and exit status 1 (no error chain or backtrace to read through).
+fn require_master(task: &str) {
     let missing = missing_for_master(true);
     if !missing.is_empty() {
-        bail!("cargo xtask {task}: {}", missing_line(&missing));
+        eprintln!("cargo xtask {task}: {}", missing_line(&missing));
+        std::process::exit(1);
     }
-    Ok(())
 }
 
 fn main() -> Result<()> {
@@ -218,11 +219,11 @@ fn main() -> Result<()> {
             fmus(&root, missing.is_empty()).map(|_| ())
         }
         "demo" => {
-            require_master("demo")?;
+            require_master("demo");
             demo(&root, &fmus(&root, true)?)
         }
         "studies" => {
-            require_master("studies")?;
+            require_master("studies");
             studies(&root, &fmus(&root, true)?)
         }
         _ => bail!("usage: cargo xtask fmus | descriptions | demo | studies"),
