@@ -21,9 +21,41 @@
 //! Recording happens at communication points before the step from them; the inputs
 //! recorded are the values the component was last given.
 
+use std::sync::Mutex;
+
 use crate::model::{Causality, Kind};
 use crate::system::{Algorithm, LoopMethod, split_name};
 use crate::{Error, Recorder, Slave, System};
+
+/// Instances of a system's components kept between runs (one set per concurrent run), so
+/// that a study instantiates each FMU once per thread instead of once per run: after a run
+/// every instance is put back through `fmi2Reset` (which the FMI 2.0 standard defines as
+/// the state after `fmi2Instantiate`), its captured log cleared, and the next run sets its
+/// parameters again. A set whose reset fails (e.g. an instance in the fatal state) is
+/// dropped and the next run instantiates afresh. `tests/study.rs` checks that a study on
+/// reused instances is bit-identical to one with fresh instances.
+#[derive(Default)]
+pub struct InstancePool {
+    sets: Mutex<Vec<Vec<Slave>>>,
+}
+
+impl InstancePool {
+    fn take(&self) -> Option<Vec<Slave>> {
+        self.sets.lock().ok()?.pop()
+    }
+
+    fn put_back(&self, mut slaves: Vec<Slave>) {
+        for s in &mut slaves {
+            if s.reset().is_err() {
+                return;
+            }
+            s.clear_log();
+        }
+        if let Ok(mut sets) = self.sets.lock() {
+            sets.push(slaves);
+        }
+    }
+}
 
 /// What may change from one run of a system to the next.
 #[derive(Debug, Clone, Default)]
@@ -91,6 +123,9 @@ struct Buffers {
 
 struct Node {
     slave: Slave,
+    /// Slots in `b.y` of the recorded variables, when they are read with the linked
+    /// outputs (see [`Engine::bind_recorder`]).
+    rec_slots: Vec<usize>,
     mult: usize,
     interpolate: bool,
     /// Time of `b.y` and the step from `b.y_prev` to it (0: no slope yet).
@@ -170,6 +205,42 @@ impl Engine<'_> {
 }
 
 impl Engine<'_> {
+    /// Read the recorded variables with the linked outputs (one `fmi2GetReal` per component
+    /// after each of its steps, instead of a second call per recorded row), when every
+    /// recorded variable is Real. Valid while nothing changes a component's outputs between
+    /// the end of its step and the next row: no algebraic loop is solved after the steps
+    /// and no step is iterated (the caller checks). Returns whether it could.
+    fn bind_recorder(&mut self, rec: &Recorder) -> bool {
+        let vrs: Option<Vec<Vec<u32>>> = (0..self.nodes.len())
+            .map(|k| rec.real_only_vrs(k).map(<[u32]>::to_vec))
+            .collect();
+        let Some(vrs) = vrs else {
+            return false;
+        };
+        for (n, vrs) in self.nodes.iter_mut().zip(vrs) {
+            n.rec_slots = vrs.iter().map(|&vr| push_slot(&mut n.b.y_vrs, vr)).collect();
+            let m = n.b.y_vrs.len();
+            for y in [&mut n.b.y, &mut n.b.y_prev, &mut n.b.y_iter] {
+                y.resize(m, 0.0);
+            }
+        }
+        true
+    }
+
+    /// A row of `rec` at `t`: from the outputs read after the steps (`fast`), or read now.
+    #[inline]
+    fn record(&self, rec: &mut Recorder, t: f64, fast: bool) -> Result<(), Error> {
+        if fast {
+            rec.record_with(t, |k, i| {
+                let n = &self.nodes[k];
+                n.b.y[n.rec_slots[i]]
+            });
+            Ok(())
+        } else {
+            rec.record(t, self.nodes.iter().map(|n| &n.slave))
+        }
+    }
+
     #[inline]
     fn source(&self, (s, j): (usize, usize), tau: f64) -> (f64, f64) {
         let n = &self.nodes[s];
@@ -396,7 +467,18 @@ impl System {
     /// Run once with fresh instances. The recorder (if it could be made) holds every row
     /// recorded, also when the run failed: write it whatever the result.
     pub fn run(&self, opts: &RunOptions) -> (Option<Recorder>, Result<Stats, Error>) {
-        let mut engine = match self.engine(opts) {
+        self.run_pooled(opts, None)
+    }
+
+    /// [`System::run`], taking the instances from `pool` (and returning them to it, reset)
+    /// when given. The pool must only ever serve this system.
+    pub fn run_pooled(
+        &self,
+        opts: &RunOptions,
+        pool: Option<&InstancePool>,
+    ) -> (Option<Recorder>, Result<Stats, Error>) {
+        let reused = pool.and_then(InstancePool::take);
+        let mut engine = match self.engine(opts, reused) {
             Ok(e) => e,
             Err(e) => return (None, Err(e)),
         };
@@ -438,10 +520,16 @@ impl System {
             Err(e) => return (None, Err(e)),
         };
         let result = self.simulate(&mut engine, &mut recorder, opts);
-        (Some(recorder), result.map(|()| engine.stats))
+        let stats = engine.stats.clone();
+        if let Some(pool) = pool {
+            pool.put_back(engine.nodes.into_iter().map(|n| n.slave).collect());
+        }
+        (Some(recorder), result.map(|()| stats))
     }
 
-    fn engine(&self, opts: &RunOptions) -> Result<Engine<'_>, Error> {
+    /// The engine of one run, on `reused` instances (one per component, in order, in the
+    /// state after `fmi2Instantiate`) or fresh ones.
+    fn engine(&self, opts: &RunOptions, reused: Option<Vec<Slave>>) -> Result<Engine<'_>, Error> {
         let exp = &self.file.experiment;
         let mut sets: Vec<Vec<(String, String)>> = self
             .file
@@ -468,13 +556,20 @@ impl System {
         }
         let order1 = exp.extrapolation == 1;
         let mut nodes = Vec::new();
+        let mut reused = reused
+            .filter(|s| s.len() == self.fmus.len())
+            .map(Vec::into_iter);
         for ((c, fmu), set) in self.file.components.iter().zip(&self.fmus).zip(sets) {
-            let mut slave = fmu.instantiate(&c.name, opts.logging)?;
+            let mut slave = match reused.as_mut().and_then(Iterator::next) {
+                Some(s) => s,
+                None => fmu.instantiate(&c.name, opts.logging)?,
+            };
             for (k, v) in &set {
                 slave.set_by_name(k, v).map_err(|e| e.at(exp.start))?;
             }
             nodes.push(Node {
                 slave,
+                rec_slots: Vec::new(),
                 mult: c.step_multiple as usize,
                 interpolate: order1 && fmu.info.can_interpolate_inputs,
                 t_y: exp.start,
@@ -623,6 +718,7 @@ impl System {
             .filter_map(|&k| e.rlinks.iter().position(|l| l.conn == k))
             .collect();
         let n = e.nodes.len();
+        let fast = loop_links.is_empty() && exp.coupling.is_none() && e.bind_recorder(rec);
         // Initialization: propagate outputs to inputs once per component (enough for any
         // acyclic chain of feedthrough), then solve the loops.
         for node in &mut e.nodes {
@@ -666,7 +762,7 @@ impl System {
         for i in 0..steps {
             let t = time(i);
             if i % every == 0 {
-                rec.record(t, e.nodes.iter().map(|n| &n.slave))?;
+                e.record(rec, t, fast)?;
             }
             // m h exactly, not time(i + m) - t: the difference of two rounded times wobbles
             // by an ulp from step to step, and FMUs that cache their discretization per step
@@ -725,7 +821,7 @@ impl System {
             }
             e.stats.steps += 1;
         }
-        rec.record(stop, e.nodes.iter().map(|n| &n.slave))?;
+        e.record(rec, stop, fast)?;
         for node in &mut e.nodes {
             node.slave.terminate().map_err(|x| x.at(stop))?;
         }

@@ -32,7 +32,7 @@ pub mod spectrum;
 pub mod study;
 pub mod system;
 
-pub use coupled::{RunOptions, Stats};
+pub use coupled::{InstancePool, RunOptions, Stats};
 pub use input::InputTable;
 pub use model::{Kind, ModelInfo, Variable};
 pub use recorder::Recorder;

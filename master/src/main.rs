@@ -68,6 +68,21 @@ enum Command {
         /// No progress bar.
         #[arg(short, long)]
         quiet: bool,
+        /// Run only the K-th of N contiguous parts of the runs and write their raw results
+        /// as JSON lines (to --out, else stdout) for --merge; failed runs are rows too.
+        #[arg(long, value_name = "K/N", conflicts_with_all = ["merge", "manifest"])]
+        shard: Option<cosim::study::Shard>,
+        /// Shard output file (default: stdout).
+        #[arg(long, requires = "shard")]
+        out: Option<PathBuf>,
+        /// Merge the shard files of --shard into the study's CSV and plots (the same bytes
+        /// as running the study whole); prints the results table.
+        #[arg(long, num_args = 1.., value_name = "SHARD")]
+        merge: Vec<PathBuf>,
+        /// Print what a worker needs to run shards, as JSON: the run count and the absolute
+        /// paths of the study file, the system file and each component's FMU.
+        #[arg(long, conflicts_with = "merge")]
+        manifest: bool,
     },
     /// Run a system and the monolithic reference of the same components; print the
     /// largest difference of every recorded variable.
@@ -123,10 +138,38 @@ fn run_system(path: &Path, opts: &RunOptions, out: Option<PathBuf>) -> Result<()
     result.map(|_| ()).map_err(|e| e.to_string())
 }
 
+/// What `cosim study` does besides running the study whole.
+enum StudyMode {
+    Whole,
+    Shard(cosim::study::Shard, Option<PathBuf>),
+    Merge(Vec<PathBuf>),
+    Manifest,
+}
+
 /// `cosim study STUDY.json`: results of failed runs are written (with their error) too.
-fn run_study(path: &Path, threads: Option<usize>, quiet: bool) -> Result<(), String> {
+fn run_study(
+    path: &Path,
+    threads: Option<usize>,
+    quiet: bool,
+    mode: StudyMode,
+) -> Result<(), String> {
     let study = cosim::Study::load(path).map_err(|e| e.to_string())?;
-    let result = study.run(threads, quiet).map_err(|e| e.to_string())?;
+    let result = match mode {
+        StudyMode::Whole => study.run(threads, quiet),
+        StudyMode::Merge(files) => study.merge(&files),
+        StudyMode::Manifest => return manifest(path, &study),
+        StudyMode::Shard(shard, out) => {
+            let mut w = open_out(out.as_ref())?;
+            let failed = study
+                .run_shard(shard, threads, quiet, &mut w)
+                .map_err(|e| e.to_string())?;
+            if failed > 0 {
+                eprintln!("shard {shard}: {failed} runs failed (their rows carry the messages)");
+            }
+            return Ok(());
+        }
+    }
+    .map_err(|e| e.to_string())?;
     let files = study.write(&result).map_err(|e| e.to_string());
     // The results table, aligned, on stdout.
     let mut head: Vec<String> = result.parameter_columns.clone();
@@ -182,6 +225,29 @@ fn run_study(path: &Path, threads: Option<usize>, quiet: bool) -> Result<(), Str
         0 => Ok(()),
         n => Err(format!("{n} of {} runs failed", result.runs.len())),
     }
+}
+
+/// `cosim study --manifest`: what a worker needs, for `tools/dask_study.py`.
+fn manifest(path: &Path, study: &cosim::Study) -> Result<(), String> {
+    let abs = |p: &Path| {
+        std::fs::canonicalize(p)
+            .map(|p| p.display().to_string())
+            .map_err(|e| format!("{}: {e}", p.display()))
+    };
+    let fmus = study
+        .system
+        .fmu_paths()
+        .iter()
+        .map(|p| abs(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let m = serde_json::json!({
+        "runs": study.run_count().map_err(|e| e.to_string())?,
+        "study": abs(path)?,
+        "system": abs(&study.base.join(&study.file.system))?,
+        "fmus": fmus,
+    });
+    println!("{m}");
+    Ok(())
 }
 
 /// Relative tolerance of the monolithic reference of `cosim compare`: its global error is
@@ -385,7 +451,19 @@ fn main() -> ExitCode {
             study,
             threads,
             quiet,
-        } => return finish(run_study(&study, threads, quiet)),
+            shard,
+            out,
+            merge,
+            manifest,
+        } => {
+            let mode = match (shard, merge.is_empty(), manifest) {
+                (Some(s), _, _) => StudyMode::Shard(s, out),
+                (None, false, _) => StudyMode::Merge(merge),
+                (None, true, true) => StudyMode::Manifest,
+                (None, true, false) => StudyMode::Whole,
+            };
+            return finish(run_study(&study, threads, quiet, mode));
+        }
         Command::Compare {
             system,
             set,

@@ -10,7 +10,9 @@ use std::sync::OnceLock;
 use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
 use plotters::prelude::*;
 
-use crate::study::{Analysis, PlotSpec, Study, StudyResult};
+use crate::study::{Analysis, PlotKind, PlotSpec, Study, StudyResult};
+
+mod heatmap;
 
 const FONT_PATHS: &[&str] = &[
     "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
@@ -194,6 +196,9 @@ pub fn plot(
     path: &Path,
 ) -> Result<(), String> {
     font()?;
+    if spec.kind == PlotKind::Heatmap {
+        return heatmap::plot(result, spec, path);
+    }
     let series = series(study, result, spec)?;
     let pts = series.iter().flat_map(|s| s.points.iter());
     let (mut x0, mut x1, mut y0, mut y1) = (

@@ -109,6 +109,29 @@ impl Recorder {
         self.data.clear();
     }
 
+    /// Value references of the variables recorded of component `k` when they are all
+    /// Real (then [`Recorder::record_with`] can fill its columns), else `None`.
+    pub fn real_only_vrs(&self, k: usize) -> Option<&[u32]> {
+        let g = self.gathers.get(k)?;
+        (g.int_vrs.is_empty() && g.bool_vrs.is_empty()).then_some(g.real_vrs.as_slice())
+    }
+
+    /// Append the row at time `t` from values the caller has already read:
+    /// `value(k, i)` is the i-th variable of [`Recorder::real_only_vrs`]`(k)`. Saves the
+    /// `fmi2GetReal` calls of [`Recorder::record`] when the master reads those outputs anyway.
+    #[inline]
+    pub fn record_with(&mut self, t: f64, mut value: impl FnMut(usize, usize) -> f64) {
+        let start = self.data.len();
+        self.data.resize(start + self.headers.len(), 0.0);
+        let row = &mut self.data[start..];
+        row[0] = t;
+        for (k, g) in self.gathers.iter().enumerate() {
+            for (i, &c) in g.real_cols.iter().enumerate() {
+                row[c] = value(k, i);
+            }
+        }
+    }
+
     /// Append the row at time `t`, reading `slaves[k]` for component `k`. On error nothing is
     /// appended.
     #[inline]

@@ -172,6 +172,13 @@ pub struct Slave {
     _import: Arc<Fmi2Import>,
 }
 
+// SAFETY: a Slave owns its instance exclusively (`&mut self` for every call that changes
+// it, no shared handles), so moving it to another thread cannot create concurrent calls
+// into one instance; FMI 2.0 instances keep no thread-affine state (our FMUs are plain
+// heap objects, and the logger callback routes messages by instance name, not by thread).
+// Studies move instances between their worker threads through the instance pool.
+unsafe impl Send for Slave {}
+
 impl Drop for Slave {
     fn drop(&mut self) {
         // SAFETY: the component and states are ours and freed exactly once.
@@ -202,6 +209,13 @@ macro_rules! require {
 impl Slave {
     pub fn name(&self) -> &str {
         &self.name
+    }
+
+    /// Forget the captured messages (a reused instance starts its next run with an empty log).
+    pub fn clear_log(&self) {
+        if let Ok(mut l) = self.log.lock() {
+            l.clear();
+        }
     }
 
     /// The FMU messages captured for this instance so far (at most [`logger::MAX_LINES`]).

@@ -21,10 +21,18 @@
 //!   `max_periods` (a run that does not settle is flagged `settled = false`, not hidden),
 //!   or the number of settling periods is given.
 //!
-//! Runs are independent: each has its own FMU instances, they execute in parallel on a
-//! rayon pool, and the results come back in input order, so the CSV does not depend on
-//! the number of threads. A failed run is reported (component, time, message) in the
-//! CSV's `error` column and on stderr; the other runs go on and the study exits non-zero.
+//! Runs are independent: each starts from FMU instances in the state after
+//! `fmi2Instantiate` (instantiated once per thread and reused through `fmi2Reset`, see
+//! [`crate::InstancePool`]; the model descriptions are read once per study), they execute
+//! in parallel on a rayon pool, and the results come back in input order, so the CSV does
+//! not depend on the number of threads. A failed run is reported (component, time,
+//! message) in the CSV's `error` column and on stderr; the other runs go on and the study
+//! exits non-zero.
+//!
+//! A transient study may have a `baseline` ([`baseline`]): a reference design run for each
+//! combination of the axes it depends on, giving ratio columns. [`shard`] runs a part of a
+//! study's runs and merges parts into the whole study's outputs (for Dask, or any other
+//! way of spreading the parts over machines).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -34,7 +42,13 @@ use rayon::prelude::*;
 use serde::Deserialize;
 
 use crate::system::Value;
-use crate::{Error, Recorder, RunOptions, System};
+use crate::{Error, InstancePool, Recorder, RunOptions, System};
+
+pub mod baseline;
+pub mod shard;
+
+pub use baseline::Baseline;
+pub use shard::Shard;
 
 /// Values of a parameter: a list, or `{"from", "to", "n", "log"}`.
 #[derive(Debug, Clone, Deserialize)]
@@ -295,10 +309,32 @@ pub enum Analysis {
     },
 }
 
+/// What a plot draws.
+#[derive(Debug, Clone, Copy, Default, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum PlotKind {
+    /// Lines of `y` over `x`, one per combination of the other grid values.
+    #[default]
+    Lines,
+    /// A heat map of the result column `color` over two parameters (`x`, `y[0]`), one
+    /// panel per value of `panels`, the best `y` per `x` marked ([`crate::plot`]).
+    Heatmap,
+}
+
+/// Which colour value is best in a heat map.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum Best {
+    Min,
+    Max,
+}
+
 /// A PNG plot of the study's results.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlotSpec {
+    #[serde(default)]
+    pub kind: PlotKind,
     /// PNG path, relative to the study file.
     pub file: String,
     pub title: String,
@@ -325,6 +361,30 @@ pub struct PlotSpec {
     pub log_x: bool,
     #[serde(default)]
     pub log_y: bool,
+    /// Heat maps: the result column shown as colour.
+    #[serde(default)]
+    pub color: Option<String>,
+    #[serde(default)]
+    pub color_label: Option<String>,
+    /// Heat maps: the colour scale `[lo, hi]` (default: the range of the values).
+    #[serde(default)]
+    pub color_range: Option<[f64; 2]>,
+    /// Heat maps: the value the diverging colour scale is white at (default 1 for ratio
+    /// columns; other columns get a sequential scale).
+    #[serde(default)]
+    pub center: Option<f64>,
+    /// Heat maps: one panel per value of this parameter column (e.g. the road severity).
+    #[serde(default)]
+    pub panels: Option<String>,
+    /// Heat maps: the panel values shown (default: all, at most 9).
+    #[serde(default)]
+    pub panel_values: Option<Vec<f64>>,
+    /// Heat maps: panel captions are `<panel_label> = <value>` (default: the parameter).
+    #[serde(default)]
+    pub panel_label: Option<String>,
+    /// Heat maps: mark, for each x, the y whose colour value is smallest or largest.
+    #[serde(default)]
+    pub best: Option<Best>,
 }
 
 fn one() -> f64 {
@@ -348,6 +408,9 @@ pub struct StudyFile {
     #[serde(default)]
     pub step: Option<f64>,
     pub analysis: Analysis,
+    /// A reference design for ratio columns (transient studies).
+    #[serde(default)]
+    pub baseline: Option<Baseline>,
     /// Results CSV, relative to the study file.
     pub csv: String,
     #[serde(default)]
@@ -357,10 +420,13 @@ pub struct StudyFile {
 /// One run of a study: its settings and, for a frequency sweep, the frequency in Hz.
 #[derive(Debug, Clone)]
 struct RunSpec {
-    /// Grid values (text), one per axis, then the swept value.
+    /// Grid values (text), one per axis, then the swept value (a baseline run: the values
+    /// of the axes it keeps).
     values: Vec<String>,
     set: Vec<(String, String)>,
     f_hz: Option<f64>,
+    /// A run of the study's baseline (they follow the grid runs).
+    baseline: bool,
 }
 
 /// The outcome of one run.
@@ -383,14 +449,20 @@ pub struct Study {
     pub file: StudyFile,
     pub base: PathBuf,
     pub system: System,
+    /// Run on instances reused through `fmi2Reset` (default), or instantiate every run's
+    /// FMUs afresh (the reference of the bit-identity test).
+    pub reuse_instances: bool,
+    pool: InstancePool,
 }
 
 /// The results of a study, in input order.
 pub struct StudyResult {
-    /// Column names: parameters, then reductions.
+    /// Column names: parameters, then reductions (then their ratios to the baseline).
     pub parameter_columns: Vec<String>,
     pub number_columns: Vec<String>,
     pub runs: Vec<RunResult>,
+    /// The baseline runs (the kept grid axes, the reductions), if the study has one.
+    pub baseline: Option<Box<StudyResult>>,
 }
 
 impl StudyResult {
@@ -532,7 +604,13 @@ impl Study {
         })?;
         let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
         let system = System::load(base.join(&file.system))?;
-        let study = Study { file, base, system };
+        let study = Study {
+            file,
+            base,
+            system,
+            reuse_instances: true,
+            pool: InstancePool::default(),
+        };
         study.plan()?;
         Ok(study)
     }
@@ -552,7 +630,17 @@ impl Study {
         Ok(())
     }
 
-    /// Column names of the reductions.
+    /// Column names of the results: the reductions, then their ratios to the baseline.
+    fn result_columns(&self) -> Vec<String> {
+        let mut c = self.number_columns();
+        if self.file.baseline.is_some() {
+            let ratios: Vec<String> = c.iter().map(|n| baseline::ratio_column(n)).collect();
+            c.extend(ratios);
+        }
+        c
+    }
+
+    /// Column names of the reductions (what each run computes).
     fn number_columns(&self) -> Vec<String> {
         match &self.file.analysis {
             Analysis::Transient { reductions, .. } => {
@@ -725,35 +813,28 @@ impl Study {
         };
         let base: Vec<(String, String)> =
             f.set.iter().map(|(k, v)| (k.clone(), v.text())).collect();
-        let mut runs = vec![RunSpec {
-            values: Vec::new(),
-            set: base,
-            f_hz: None,
-        }];
-        for (ai, (p, vals)) in axes.iter().enumerate() {
-            let last = ai + 1 == axes.len();
-            let also: &[String] = tied.get(ai).copied().unwrap_or_default();
-            runs = runs
-                .into_iter()
-                .flat_map(|r| {
-                    vals.iter().map(move |v| {
-                        let mut r = r.clone();
-                        r.values.push(v.clone());
-                        r.set.push((p.clone(), v.clone()));
-                        for a in also {
-                            r.set.push((a.clone(), v.clone()));
-                        }
-                        if freq && last {
-                            let x: f64 = v.parse().expect("checked");
-                            r.f_hz = Some(match unit {
-                                FrequencyUnit::Hz => x,
-                                FrequencyUnit::RadPerSecond => x / std::f64::consts::TAU,
-                            });
-                        }
+        let mut runs = product(base.clone(), &axes, &tied, freq, unit);
+        if let Some(b) = &f.baseline {
+            if !matches!(f.analysis, Analysis::Transient { .. }) {
+                return Err(invalid("baseline: ratio columns need a transient analysis"));
+            }
+            for name in b.set.keys() {
+                self.check_variable(name, "baseline set")?;
+            }
+            let kept = b.kept_axes(&f.grid).map_err(invalid)?;
+            let axes: Vec<_> = kept.iter().map(|&i| axes[i].clone()).collect();
+            let tied: Vec<&[String]> = kept.iter().map(|&i| tied[i]).collect();
+            let extra: Vec<(String, String)> =
+                b.set.iter().map(|(k, v)| (k.clone(), v.text())).collect();
+            runs.extend(
+                product(base, &axes, &tied, false, unit)
+                    .into_iter()
+                    .map(|mut r| {
+                        r.set.extend(extra.iter().cloned());
+                        r.baseline = true;
                         r
-                    })
-                })
-                .collect();
+                    }),
+            );
         }
         Ok(runs)
     }
@@ -762,7 +843,46 @@ impl Study {
     /// progress bar on a terminal unless `quiet`.
     pub fn run(&self, threads: Option<usize>, quiet: bool) -> Result<StudyResult, Error> {
         let plan = self.plan()?;
+        let runs = self.execute(&plan, threads, quiet)?;
+        Ok(self.assemble(&plan, runs))
+    }
+
+    /// The results of `plan`'s runs (all of them, or a shard's): grid runs, then baseline
+    /// runs, each with the ratio columns of its baseline.
+    fn assemble(&self, plan: &[RunSpec], mut runs: Vec<RunResult>) -> StudyResult {
+        let n_grid = plan.iter().take_while(|r| !r.baseline).count();
+        let base_runs = runs.split_off(n_grid);
+        let baseline = self.file.baseline.as_ref().map(|b| {
+            let kept = b.kept_axes(&self.file.grid).expect("checked by plan");
+            baseline::append_ratios(&mut runs, &base_runs, &kept);
+            Box::new(StudyResult {
+                parameter_columns: kept
+                    .iter()
+                    .map(|&i| self.file.grid[i].parameter.clone())
+                    .collect(),
+                number_columns: self.number_columns(),
+                runs: base_runs,
+                baseline: None,
+            })
+        });
+        StudyResult {
+            parameter_columns: self.parameter_columns(),
+            number_columns: self.result_columns(),
+            runs,
+            baseline,
+        }
+    }
+
+    /// Run `specs` on `threads` threads (rayon's default when `None`), with a progress bar
+    /// on a terminal unless `quiet`; the raw results (reductions only), in input order.
+    fn execute(
+        &self,
+        specs: &[RunSpec],
+        threads: Option<usize>,
+        quiet: bool,
+    ) -> Result<Vec<RunResult>, Error> {
         let (record, number_columns) = (self.recorded(), self.number_columns());
+        let plan = specs;
         let bar = if quiet {
             ProgressBar::hidden()
         } else {
@@ -799,11 +919,7 @@ impl Study {
                 .collect()
         });
         bar.finish_and_clear();
-        Ok(StudyResult {
-            parameter_columns: self.parameter_columns(),
-            number_columns,
-            runs,
-        })
+        Ok(runs)
     }
 
     /// One run; `record` (the variables every run records) and `n_numbers` (the number of
@@ -902,7 +1018,8 @@ impl Study {
 
     /// One run of the system to its stop time: the recorder and its time column.
     fn run_recorded(&self, opts: &RunOptions) -> Result<(Recorder, Vec<f64>), Error> {
-        let (rec, res) = self.system.run(opts);
+        let pool = self.reuse_instances.then_some(&self.pool);
+        let (rec, res) = self.system.run_pooled(opts, pool);
         res?;
         let rec = rec.expect("a successful run has a recorder");
         let time = column(&rec, "time")?;
@@ -1007,7 +1124,8 @@ impl Study {
         loop {
             // `periods` settling periods, then the measured one.
             opts.stop = Some(t0 + (periods + 1) as f64 * period);
-            let (rec, res) = self.system.run(&opts);
+            let pool = self.reuse_instances.then_some(&self.pool);
+            let (rec, res) = self.system.run_pooled(&opts, pool);
             res?;
             let rec = rec.expect("a successful run has a recorder");
             // Each recorded column is copied out of the recorder once, then measured over
@@ -1065,6 +1183,16 @@ impl Study {
         result.write_csv(&mut w).map_err(|e| io(&csv, e))?;
         drop(w);
         written.push(csv.clone());
+        if let Some(b) = &result.baseline {
+            let p = csv.with_file_name(format!(
+                "{}_baseline.csv",
+                csv.file_stem().and_then(|s| s.to_str()).unwrap_or("study")
+            ));
+            let mut w = std::io::BufWriter::new(std::fs::File::create(&p).map_err(|e| io(&p, e))?);
+            b.write_csv(&mut w).map_err(|e| io(&p, e))?;
+            drop(w);
+            written.push(p);
+        }
         let series = match &self.file.analysis {
             Analysis::Transient { histories, .. } => Some((histories, "histories", "time")),
             Analysis::Psd { variables, .. } => Some((variables, "psd", "frequency")),
@@ -1113,6 +1241,49 @@ impl Study {
             .collect();
         parts.join(", ")
     }
+}
+
+/// The Cartesian product of `axes` (first slowest), each run starting from the settings
+/// `base`; with `freq`, the last axis is the excitation frequency in `unit`.
+fn product(
+    base: Vec<(String, String)>,
+    axes: &[(String, Vec<String>)],
+    tied: &[&[String]],
+    freq: bool,
+    unit: FrequencyUnit,
+) -> Vec<RunSpec> {
+    let mut runs = vec![RunSpec {
+        values: Vec::new(),
+        set: base,
+        f_hz: None,
+        baseline: false,
+    }];
+    for (ai, (p, vals)) in axes.iter().enumerate() {
+        let last = ai + 1 == axes.len();
+        let also: &[String] = tied.get(ai).copied().unwrap_or_default();
+        runs = runs
+            .into_iter()
+            .flat_map(|r| {
+                vals.iter().map(move |v| {
+                    let mut r = r.clone();
+                    r.values.push(v.clone());
+                    r.set.push((p.clone(), v.clone()));
+                    for a in also {
+                        r.set.push((a.clone(), v.clone()));
+                    }
+                    if freq && last {
+                        let x: f64 = v.parse().expect("checked");
+                        r.f_hz = Some(match unit {
+                            FrequencyUnit::Hz => x,
+                            FrequencyUnit::RadPerSecond => x / std::f64::consts::TAU,
+                        });
+                    }
+                    r
+                })
+            })
+            .collect();
+    }
+    runs
 }
 
 fn column(rec: &Recorder, name: &str) -> Result<Vec<f64>, Error> {

@@ -459,6 +459,8 @@ pub struct System {
     pub base: PathBuf,
     /// One per component (components with the same FMU share it).
     pub fmus: Vec<std::sync::Arc<Fmu>>,
+    /// The `.fmu` file of each component, as resolved.
+    fmu_paths: Vec<PathBuf>,
     pub links: Vec<Link>,
     /// Gauss-Seidel stepping order (component indices).
     pub order: Vec<usize>,
@@ -496,6 +498,7 @@ impl System {
         let dirs = fmu_dirs(&base);
         let mut opened: HashMap<PathBuf, std::sync::Arc<Fmu>> = HashMap::new();
         let mut fmus = Vec::new();
+        let mut fmu_paths = Vec::new();
         for (i, c) in file.components.iter().enumerate() {
             let p = if c.fmu.ends_with(".fmu") {
                 base.join(&c.fmu)
@@ -517,6 +520,7 @@ impl System {
                         )
                     })?
             };
+            fmu_paths.push(p.clone());
             let fmu = match opened.get(&p) {
                 Some(f) => f.clone(),
                 None => {
@@ -650,6 +654,7 @@ impl System {
             file,
             base,
             fmus,
+            fmu_paths,
             links,
             order,
             loop_links: Vec::new(),
@@ -668,6 +673,11 @@ impl System {
         }
         sys.loop_links = loop_links;
         Ok(sys)
+    }
+
+    /// The `.fmu` file of each component (a worker running this system needs them).
+    pub fn fmu_paths(&self) -> &[PathBuf] {
+        &self.fmu_paths
     }
 
     pub fn port_name(&self, p: Port) -> String {

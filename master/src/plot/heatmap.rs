@@ -1,0 +1,390 @@
+//! Heat maps (`"kind": "heatmap"`): a result column as colour over two parameters, e.g.
+//! a ratio to the baseline over speed (x) and tuning factor (y), one panel per value of a
+//! third (the road severity), on one shared colour scale with a colour bar, and for each x
+//! the y with the best value marked and joined (the best tuning per speed).
+//!
+//! Colours: ratio columns (and any plot with `center`) use a diverging blue-white-red scale,
+//! white at the centre (1: as good as the baseline), blue below (better, for quantities to
+//! minimize), red above; other columns a sequential (viridis-like) scale. Failed runs are
+//! grey cells. Cells are centred on the grid values and meet half-way between them.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use crate::study::{Best, PlotSpec, StudyResult};
+
+/// The cells of one panel: `z[iy][ix]` over the sorted distinct `xs` and `ys`.
+struct Panel {
+    value: f64,
+    z: Vec<Vec<f64>>,
+}
+
+fn numbers(result: &StudyResult, col: usize) -> Result<Vec<f64>, String> {
+    result
+        .runs
+        .iter()
+        .map(|r| {
+            r.values[col].parse::<f64>().map_err(|_| {
+                format!(
+                    "{}: \"{}\" is not a number",
+                    result.parameter_columns[col], r.values[col]
+                )
+            })
+        })
+        .collect()
+}
+
+fn distinct(v: &[f64]) -> Vec<f64> {
+    let mut d = v.to_vec();
+    d.sort_by(f64::total_cmp);
+    d.dedup();
+    d
+}
+
+/// Cell edges around sorted centres: half-way between neighbours, half a spacing outside.
+fn edges(c: &[f64]) -> Vec<f64> {
+    if c.len() == 1 {
+        return vec![c[0] - 0.5, c[0] + 0.5];
+    }
+    let mut e = vec![c[0] - 0.5 * (c[1] - c[0])];
+    e.extend(c.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+    e.push(c[c.len() - 1] + 0.5 * (c[c.len() - 1] - c[c.len() - 2]));
+    e
+}
+
+fn lerp(stops: &[(u8, u8, u8)], t: f64) -> RGBColor {
+    let t = t.clamp(0.0, 1.0) * (stops.len() - 1) as f64;
+    let i = (t.floor() as usize).min(stops.len() - 2);
+    let f = t - i as f64;
+    let (a, b) = (stops[i], stops[i + 1]);
+    let mix = |x: u8, y: u8| (x as f64 + f * (y as f64 - x as f64)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// ColorBrewer RdBu (reversed: blue low) and a viridis approximation, as stops.
+const DIVERGING: [(u8, u8, u8); 5] = [
+    (33, 102, 172),
+    (146, 197, 222),
+    (247, 247, 247),
+    (244, 165, 130),
+    (178, 24, 43),
+];
+const SEQUENTIAL: [(u8, u8, u8); 5] = [
+    (68, 1, 84),
+    (59, 82, 139),
+    (33, 145, 140),
+    (94, 201, 98),
+    (253, 231, 37),
+];
+const FAILED: RGBColor = RGBColor(190, 190, 190);
+
+/// The colour scale: value -> colour.
+struct Scale {
+    lo: f64,
+    hi: f64,
+    center: Option<f64>,
+}
+
+impl Scale {
+    fn color(&self, v: f64) -> RGBColor {
+        if !v.is_finite() {
+            return FAILED;
+        }
+        match self.center {
+            // Each side of the centre spans half the scale, so white is the centre.
+            Some(c) => {
+                let t = if v < c {
+                    0.5 * (v - self.lo) / (c - self.lo).max(f64::MIN_POSITIVE)
+                } else {
+                    0.5 + 0.5 * (v - c) / (self.hi - c).max(f64::MIN_POSITIVE)
+                };
+                lerp(&DIVERGING, t)
+            }
+            None => lerp(
+                &SEQUENTIAL,
+                (v - self.lo) / (self.hi - self.lo).max(f64::MIN_POSITIVE),
+            ),
+        }
+    }
+}
+
+/// Draw the heat map `spec` of `result` to the PNG `path`.
+pub fn plot(
+    result: &StudyResult,
+    spec: &PlotSpec,
+    path: &Path,
+) -> Result<(), String> {
+    let param = |name: &str, what: &str| {
+        result
+            .parameter_columns
+            .iter()
+            .position(|c| c == name)
+            .ok_or_else(|| format!("{what} = \"{name}\" is not a parameter column"))
+    };
+    let [y_name] = spec.y.as_slice() else {
+        return Err("a heat map needs exactly one y parameter".into());
+    };
+    let (xi, yi) = (param(&spec.x, "x")?, param(y_name, "y")?);
+    let color = spec
+        .color
+        .as_deref()
+        .ok_or("a heat map needs \"color\": the result column shown")?;
+    let cj = result
+        .number_columns
+        .iter()
+        .position(|c| c == color)
+        .ok_or_else(|| format!("color = \"{color}\" is not a result column"))?;
+    let pi = spec
+        .panels
+        .as_deref()
+        .map(|p| param(p, "panels"))
+        .transpose()?;
+    // Any other grid axis must have a single value: a cell is one run.
+    for (c, name) in result.parameter_columns.iter().enumerate() {
+        if c != xi && c != yi && Some(c) != pi {
+            let mut v: Vec<&String> = result.runs.iter().map(|r| &r.values[c]).collect();
+            v.sort();
+            v.dedup();
+            if v.len() > 1 {
+                return Err(format!(
+                    "{name} has {} values: a heat map shows x, y and panels only",
+                    v.len()
+                ));
+            }
+        }
+    }
+    let (x, y) = (numbers(result, xi)?, numbers(result, yi)?);
+    let (xs, ys) = (distinct(&x), distinct(&y));
+    let pv = match pi {
+        Some(p) => numbers(result, p)?,
+        None => vec![0.0; result.runs.len()],
+    };
+    let all_panels = distinct(&pv);
+    let shown: Vec<f64> = match (&spec.panel_values, pi) {
+        (Some(want), Some(_)) => want
+            .iter()
+            .map(|w| {
+                all_panels
+                    .iter()
+                    .copied()
+                    .find(|v| (v - w).abs() <= 1e-9 * (1.0 + w.abs()))
+                    .ok_or_else(|| {
+                        format!(
+                            "panel_values: {w} is not a value of {} ({})",
+                            spec.panels.as_deref().unwrap_or(""),
+                            all_panels
+                                .iter()
+                                .map(|v| v.to_string())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        )
+                    })
+            })
+            .collect::<Result<_, _>>()?,
+        (Some(_), None) => return Err("panel_values needs panels".into()),
+        (None, _) if all_panels.len() > 9 => {
+            return Err(format!(
+                "{} has {} values: choose at most 9 with panel_values",
+                spec.panels.as_deref().unwrap_or(""),
+                all_panels.len()
+            ));
+        }
+        (None, _) => all_panels.clone(),
+    };
+    let at = |v: f64, of: &[f64]| of.iter().position(|&u| u == v).expect("a grid value");
+    let mut panels: Vec<Panel> = shown
+        .iter()
+        .map(|&value| Panel {
+            value,
+            z: vec![vec![f64::NAN; xs.len()]; ys.len()],
+        })
+        .collect();
+    for (k, r) in result.runs.iter().enumerate() {
+        if let Some(p) = panels.iter_mut().find(|p| p.value == pv[k]) {
+            p.z[at(y[k], &ys)][at(x[k], &xs)] = r.numbers[cj];
+        }
+    }
+    let finite = panels
+        .iter()
+        .flat_map(|p| p.z.iter().flatten())
+        .copied()
+        .filter(|v| v.is_finite());
+    let (mut lo, mut hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+        (l.min(v), h.max(v))
+    });
+    if !lo.is_finite() {
+        return Err("nothing to plot (every run failed?)".into());
+    }
+    if let Some([a, b]) = spec.color_range {
+        (lo, hi) = (a, b);
+    }
+    let center = spec
+        .center
+        .or_else(|| color.ends_with("_ratio").then_some(1.0));
+    if let Some(c) = center {
+        lo = lo.min(c);
+        hi = hi.max(c);
+    }
+    if hi <= lo {
+        hi = lo + 1.0;
+    }
+    let scale = Scale { lo, hi, center };
+    draw(spec, &panels, &xs, &ys, &scale, color, y_name, path)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn draw(
+    spec: &PlotSpec,
+    panels: &[Panel],
+    xs: &[f64],
+    ys: &[f64],
+    scale: &Scale,
+    color: &str,
+    y_name: &str,
+    path: &Path,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+    let cols = (panels.len() as f64).sqrt().ceil() as usize;
+    let rows = panels.len().div_ceil(cols);
+    let (pw, ph) = (560u32, 400u32);
+    let (w, h) = (cols as u32 * pw + 150, rows as u32 * ph + 60);
+    let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
+    root.fill(&WHITE).map_err(e)?;
+    let best_note = match spec.best {
+        Some(Best::Min) => "   (o: lowest per speed)",
+        Some(Best::Max) => "   (o: highest per speed)",
+        None => "",
+    };
+    let root = root
+        .titled(&format!("{}{best_note}", spec.title), ("sans-serif", 24))
+        .map_err(e)?;
+    let (maps, bar) = root.split_horizontally(cols as u32 * pw);
+    let (xe, ye) = (edges(xs), edges(ys));
+    let x_range = xe[0] * spec.x_scale..xe[xe.len() - 1] * spec.x_scale;
+    let y_range = ye[0]..ye[ye.len() - 1];
+    let areas = maps.split_evenly((rows, cols));
+    for (p, area) in panels.iter().zip(&areas) {
+        let caption = format!(
+            "{} = {}",
+            spec.panel_label
+                .as_deref()
+                .or(spec.panels.as_deref())
+                .unwrap_or(""),
+            super::tick(p.value)
+        );
+        let mut b = ChartBuilder::on(area);
+        b.margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(56);
+        if spec.panels.is_some() {
+            b.caption(caption, ("sans-serif", 18));
+        }
+        let mut chart = b
+            .build_cartesian_2d(x_range.clone(), y_range.clone())
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_labels(8)
+            .y_labels(8)
+            .x_label_formatter(&|v: &f64| super::tick(*v))
+            .y_label_formatter(&|v: &f64| super::tick(*v))
+            .x_desc(spec.x_label.clone().unwrap_or_else(|| spec.x.clone()))
+            .y_desc(spec.y_label.clone().unwrap_or_else(|| y_name.to_owned()))
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 15))
+            .draw()
+            .map_err(e)?;
+        let (xe, ye) = (&xe, &ye);
+        let cells = (0..ys.len()).flat_map(|iy| {
+            (0..xs.len()).map(move |ix| {
+                Rectangle::new(
+                    [
+                        (xe[ix] * spec.x_scale, ye[iy]),
+                        (xe[ix + 1] * spec.x_scale, ye[iy + 1]),
+                    ],
+                    scale.color(p.z[iy][ix]).filled(),
+                )
+            })
+        });
+        chart.draw_series(cells).map_err(e)?;
+        if let Some(best) = spec.best {
+            let pts: Vec<(f64, f64)> = (0..xs.len())
+                .filter_map(|ix| {
+                    let col = (0..ys.len()).filter(|&iy| p.z[iy][ix].is_finite());
+                    let pick = match best {
+                        Best::Min => col.min_by(|&a, &b| p.z[a][ix].total_cmp(&p.z[b][ix])),
+                        Best::Max => col.max_by(|&a, &b| p.z[a][ix].total_cmp(&p.z[b][ix])),
+                    };
+                    pick.map(|iy| (xs[ix] * spec.x_scale, ys[iy]))
+                })
+                .collect();
+            chart
+                .draw_series(LineSeries::new(
+                    pts.iter().copied(),
+                    BLACK.stroke_width(2),
+                ))
+                .map_err(e)?;
+            chart
+                .draw_series(pts.iter().map(|&q| Circle::new(q, 5, WHITE.filled())))
+                .map_err(e)?;
+            chart
+                .draw_series(pts.iter().map(|&q| Circle::new(q, 5, BLACK.stroke_width(2))))
+                .map_err(e)?;
+        }
+    }
+    // The colour bar, shared by the panels.
+    let mut cb = ChartBuilder::on(&bar)
+        .margin_top(40)
+        .margin_bottom(60)
+        .margin_right(10)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..1.0, scale.lo..scale.hi)
+        .map_err(e)?;
+    cb.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_labels(10)
+        .y_label_formatter(&|v: &f64| super::tick(*v))
+        .y_desc(spec.color_label.clone().unwrap_or_else(|| color.to_owned()))
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 15))
+        .draw()
+        .map_err(e)?;
+    let n = 200;
+    let dz = (scale.hi - scale.lo) / n as f64;
+    cb.draw_series((0..n).map(|i| {
+        let z = scale.lo + (i as f64 + 0.5) * dz;
+        Rectangle::new(
+            [(0.0, scale.lo + i as f64 * dz), (1.0, scale.lo + (i + 1) as f64 * dz)],
+            scale.color(z).filled(),
+        )
+    }))
+    .map_err(e)?;
+    root.present().map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cell_edges_lie_half_way() {
+        assert_eq!(edges(&[1.0, 2.0, 4.0]), vec![0.5, 1.5, 3.0, 5.0]);
+        assert_eq!(edges(&[3.0]), vec![2.5, 3.5]);
+    }
+
+    #[test]
+    fn diverging_scale_is_white_at_the_centre() {
+        let s = Scale {
+            lo: 0.2,
+            hi: 1.5,
+            center: Some(1.0),
+        };
+        assert_eq!(s.color(1.0), RGBColor(247, 247, 247));
+        assert_eq!(s.color(0.2), RGBColor(33, 102, 172));
+        assert_eq!(s.color(1.5), RGBColor(178, 24, 43));
+        assert_eq!(s.color(f64::NAN), FAILED);
+    }
+}
