@@ -1317,59 +1317,65 @@ pub fn measure(v: &[f64], how: Amplitude) -> f64 {
     }
 }
 
-/// `integral of v dx` by the trapezoidal rule over the samples in `r`'s time window.
-pub fn work(t: &[f64], v: &[f64], x: &[f64], r: &Reduction) -> f64 {
+/// The samples in `r`'s time window `[from, to]`, as an index range (times ascending, as
+/// recorded): slices instead of an index list, so a reduction allocates nothing.
+fn window(t: &[f64], r: &Reduction) -> std::ops::Range<usize> {
     let lo = r.from.unwrap_or(f64::NEG_INFINITY);
     let hi = r.to.unwrap_or(f64::INFINITY);
-    let idx: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= lo && t[i] <= hi).collect();
-    if idx.len() < 2 {
+    let start = t.partition_point(|&x| x < lo);
+    start..t.partition_point(|&x| x <= hi).max(start)
+}
+
+/// `integral of v dx` by the trapezoidal rule over the samples in `r`'s time window.
+pub fn work(t: &[f64], v: &[f64], x: &[f64], r: &Reduction) -> f64 {
+    let w = window(t, r);
+    if w.len() < 2 {
         return f64::NAN;
     }
-    idx.windows(2)
-        .map(|w| 0.5 * (v[w[0]] + v[w[1]]) * (x[w[1]] - x[w[0]]))
+    let (v, x) = (&v[w.clone()], &x[w]);
+    (1..v.len())
+        .map(|i| 0.5 * (v[i - 1] + v[i]) * (x[i] - x[i - 1]))
         .sum()
 }
 
 /// Reduce the samples `v` at times `t` as `r` says, over its time window.
 pub fn reduce(t: &[f64], v: &[f64], r: &Reduction) -> f64 {
-    let lo = r.from.unwrap_or(f64::NEG_INFINITY);
-    let hi = r.to.unwrap_or(f64::INFINITY);
-    let idx: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= lo && t[i] <= hi).collect();
-    if idx.is_empty() {
+    let w = window(t, r);
+    if w.is_empty() {
         return f64::NAN;
     }
-    let vals = || idx.iter().map(|&i| v[i]);
+    let (t, v) = (&t[w.clone()], &v[w]);
+    let last = v[v.len() - 1];
     match r.reduce {
-        Reduce::Peak => vals().fold(0.0, |m: f64, x| m.max(x.abs())),
-        Reduce::Max => vals().fold(f64::NEG_INFINITY, f64::max),
-        Reduce::Min => vals().fold(f64::INFINITY, f64::min),
+        Reduce::Peak => v.iter().fold(0.0, |m: f64, x| m.max(x.abs())),
+        Reduce::Max => v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        Reduce::Min => v.iter().copied().fold(f64::INFINITY, f64::min),
         Reduce::Mean | Reduce::Rms => {
             // Trapezoidal time average (a single sample is its own average).
-            if idx.len() == 1 {
-                let x = v[idx[0]];
-                return if r.reduce == Reduce::Rms { x.abs() } else { x };
+            let rms = r.reduce == Reduce::Rms;
+            if v.len() == 1 {
+                return if rms { last.abs() } else { last };
             }
-            let g = |x: f64| if r.reduce == Reduce::Rms { x * x } else { x };
+            let g = |x: f64| if rms { x * x } else { x };
             let mut s = 0.0;
-            for w in idx.windows(2) {
-                s += 0.5 * (g(v[w[0]]) + g(v[w[1]])) * (t[w[1]] - t[w[0]]);
+            for i in 1..v.len() {
+                s += 0.5 * (g(v[i - 1]) + g(v[i])) * (t[i] - t[i - 1]);
             }
-            let m = s / (t[*idx.last().unwrap()] - t[idx[0]]);
-            if r.reduce == Reduce::Rms { m.sqrt() } else { m }
+            let m = s / (t[t.len() - 1] - t[0]);
+            if rms { m.sqrt() } else { m }
         }
-        Reduce::Final => v[*idx.last().unwrap()],
+        Reduce::Final => last,
         Reduce::PeakToPeak => {
-            vals().fold(f64::NEG_INFINITY, f64::max) - vals().fold(f64::INFINITY, f64::min)
+            v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - v.iter().copied().fold(f64::INFINITY, f64::min)
         }
         // Needs the displacement samples: see `work`.
         Reduce::Work => f64::NAN,
         Reduce::SettlingTime => {
-            let fin = v[*idx.last().unwrap()];
-            let dev = vals().fold(0.0, |m: f64, x| m.max((x - fin).abs()));
+            let dev = v.iter().fold(0.0, |m: f64, x| m.max((x - last).abs()));
             let band = r.band * dev;
-            let last_out = idx.iter().rev().find(|&&i| (v[i] - fin).abs() > band);
-            match last_out {
-                Some(&i) => t[i] - t[idx[0]],
+            match v.iter().rposition(|x| (x - last).abs() > band) {
+                Some(i) => t[i] - t[0],
                 None => 0.0,
             }
         }

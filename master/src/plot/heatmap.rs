@@ -92,14 +92,11 @@ impl Scale {
             return FAILED;
         }
         match self.center {
-            // Each side of the centre spans half the scale, so white is the centre.
+            // Symmetric about the centre: equal distances above and below it get equally
+            // strong colours, so a 2 % improvement is never drawn as dark as a 2x loss.
             Some(c) => {
-                let t = if v < c {
-                    0.5 * (v - self.lo) / (c - self.lo).max(f64::MIN_POSITIVE)
-                } else {
-                    0.5 + 0.5 * (v - c) / (self.hi - c).max(f64::MIN_POSITIVE)
-                };
-                lerp(&DIVERGING, t)
+                let span = (c - self.lo).max(self.hi - c).max(f64::MIN_POSITIVE);
+                lerp(&DIVERGING, 0.5 + 0.5 * (v - c) / span)
             }
             None => lerp(
                 &SEQUENTIAL,
@@ -313,6 +310,13 @@ fn draw(
             let pts: Vec<(f64, f64)> = (0..xs.len())
                 .filter_map(|ix| {
                     let col = (0..ys.len()).filter(|&iy| p.z[iy][ix].is_finite());
+                    // No mark where every y gives the same value (e.g. a limit never reached).
+                    let (lo, hi) = col.clone().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), iy| {
+                        (l.min(p.z[iy][ix]), h.max(p.z[iy][ix]))
+                    });
+                    if !(hi - lo > 1e-9 * lo.abs().max(hi.abs())) {
+                        return None;
+                    }
                     let pick = match best {
                         Best::Min => col.min_by(|&a, &b| p.z[a][ix].total_cmp(&p.z[b][ix])),
                         Best::Max => col.max_by(|&a, &b| p.z[a][ix].total_cmp(&p.z[b][ix])),
@@ -384,7 +388,10 @@ mod tests {
         };
         assert_eq!(s.color(1.0), RGBColor(247, 247, 247));
         assert_eq!(s.color(0.2), RGBColor(33, 102, 172));
-        assert_eq!(s.color(1.5), RGBColor(178, 24, 43));
+        // Symmetric: 1.5 is as far from the centre as 0.5, half-way to the darkest red.
+        assert_eq!(s.color(1.8), RGBColor(178, 24, 43));
+        assert_eq!(s.color(1.4), RGBColor(244, 165, 130));
+        assert_eq!(s.color(0.6), RGBColor(146, 197, 222));
         assert_eq!(s.color(f64::NAN), FAILED);
     }
 }
