@@ -218,7 +218,10 @@ impl Engine<'_> {
             return false;
         };
         for (n, vrs) in self.nodes.iter_mut().zip(vrs) {
-            n.rec_slots = vrs.iter().map(|&vr| push_slot(&mut n.b.y_vrs, vr)).collect();
+            n.rec_slots = vrs
+                .iter()
+                .map(|&vr| push_slot(&mut n.b.y_vrs, vr))
+                .collect();
             let m = n.b.y_vrs.len();
             for y in [&mut n.b.y, &mut n.b.y_prev, &mut n.b.y_iter] {
                 y.resize(m, 0.0);

@@ -94,15 +94,31 @@ fn ratios_divide_by_the_baseline_at_the_same_speed_and_road() {
     for run in &r.runs {
         let (nu, v, radius) = (&run.values[0], &run.values[1], &run.values[2]);
         if v == "-2" {
-            assert!(run.error.as_ref().unwrap().contains("tire"), "{:?}", run.error);
+            assert!(
+                run.error.as_ref().unwrap().contains("tire"),
+                "{:?}",
+                run.error
+            );
             assert!(run.numbers.iter().all(|x| x.is_nan()));
             continue;
         }
         let own = peak_accel(
             &s,
-            &[("damper.damper_model", "2"), ("damper.nu", nu), ("tire.v", v), ("tire.r", radius)],
+            &[
+                ("damper.damper_model", "2"),
+                ("damper.nu", nu),
+                ("tire.v", v),
+                ("tire.r", radius),
+            ],
         );
-        let fixed = peak_accel(&s, &[("damper.damper_model", "1"), ("tire.v", v), ("tire.r", radius)]);
+        let fixed = peak_accel(
+            &s,
+            &[
+                ("damper.damper_model", "1"),
+                ("tire.v", v),
+                ("tire.r", radius),
+            ],
+        );
         assert_eq!(run.numbers[peak], own, "{:?}", run.values);
         assert_eq!(run.numbers[ratio], own / fixed, "{:?}", run.values);
     }
@@ -131,9 +147,14 @@ fn reused_instances_give_bit_identical_results() {
     assert_eq!(reused, fresh);
     assert_eq!(again, fresh);
     // Failures keep the FMU's own reason, not a previous run's log lines.
-    let failed: Vec<&str> = fresh.lines().filter(|l| l.contains("tire")).collect();
+    let failed: Vec<&str> = fresh.lines().filter(|l| l.contains(",-2,")).collect();
     assert_eq!(failed.len(), 6);
-    assert!(failed.iter().all(|l| l.contains("[ERROR]")), "{failed:?}");
+    assert!(
+        failed
+            .iter()
+            .all(|l| l.contains("tire") && l.matches("[ERROR]").count() == 1),
+        "{failed:?}"
+    );
 }
 
 #[test]
@@ -159,7 +180,12 @@ fn shards_merge_to_the_bytes_of_the_whole_study() {
     let merged = s.merge(&files).unwrap();
     assert_eq!(csv(&merged), whole);
     let mut b1 = Vec::new();
-    merged.baseline.as_ref().unwrap().write_csv(&mut b1).unwrap();
+    merged
+        .baseline
+        .as_ref()
+        .unwrap()
+        .write_csv(&mut b1)
+        .unwrap();
     let mut b2 = Vec::new();
     s.run(Some(1), true)
         .unwrap()
@@ -172,7 +198,9 @@ fn shards_merge_to_the_bytes_of_the_whole_study() {
     let e = s.merge(&files[1..5]).err().unwrap().to_string();
     assert!(e.contains("are in no shard"), "{e}");
     let other = small("shards-other", "");
-    let text = std::fs::read_to_string(&files[0]).unwrap().replace("\"10\"", "\"11\"");
+    let text = std::fs::read_to_string(&files[0])
+        .unwrap()
+        .replace("\"10\"", "\"11\"");
     let bad = d.join("bad.jsonl");
     std::fs::write(&bad, text).unwrap();
     let mut all = files.clone();
@@ -190,11 +218,21 @@ fn heat_map_draws_panels_and_refuses_what_it_cannot_show() {
     let r = s.run(Some(2), true).unwrap();
     let written = s.write(&r).unwrap();
     let png = std::fs::read(written.last().unwrap()).unwrap();
-    assert!(png.starts_with(b"\x89PNG") && png.len() > 20_000, "{} bytes", png.len());
+    assert!(
+        png.starts_with(b"\x89PNG") && png.len() > 20_000,
+        "{} bytes",
+        png.len()
+    );
     for (spec, want) in [
-        (r#""color": "nope", "panels": "tire.r""#, "not a result column"),
+        (
+            r#""color": "nope", "panels": "tire.r""#,
+            "not a result column",
+        ),
         (r#""color": "peak_z""#, "tire.r has 2 values"),
-        (r#""color": "peak_z", "panels": "tire.r", "panel_values": [0.3]"#, "not a value of tire.r"),
+        (
+            r#""color": "peak_z", "panels": "tire.r", "panel_values": [0.3]"#,
+            "not a value of tire.r",
+        ),
     ] {
         let s = small(
             "heatmap-bad",

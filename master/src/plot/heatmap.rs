@@ -107,11 +107,7 @@ impl Scale {
 }
 
 /// Draw the heat map `spec` of `result` to the PNG `path`.
-pub fn plot(
-    result: &StudyResult,
-    spec: &PlotSpec,
-    path: &Path,
-) -> Result<(), String> {
+pub fn plot(result: &StudyResult, spec: &PlotSpec, path: &Path) -> Result<(), String> {
     let param = |name: &str, what: &str| {
         result
             .parameter_columns
@@ -271,9 +267,7 @@ fn draw(
             super::tick(p.value)
         );
         let mut b = ChartBuilder::on(area);
-        b.margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(56);
+        b.margin(10).x_label_area_size(40).y_label_area_size(56);
         if spec.panels.is_some() {
             b.caption(caption, ("sans-serif", 18));
         }
@@ -311,9 +305,11 @@ fn draw(
                 .filter_map(|ix| {
                     let col = (0..ys.len()).filter(|&iy| p.z[iy][ix].is_finite());
                     // No mark where every y gives the same value (e.g. a limit never reached).
-                    let (lo, hi) = col.clone().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), iy| {
-                        (l.min(p.z[iy][ix]), h.max(p.z[iy][ix]))
-                    });
+                    let (lo, hi) = col
+                        .clone()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), iy| {
+                            (l.min(p.z[iy][ix]), h.max(p.z[iy][ix]))
+                        });
                     if !(hi - lo > 1e-9 * lo.abs().max(hi.abs())) {
                         return None;
                     }
@@ -325,16 +321,16 @@ fn draw(
                 })
                 .collect();
             chart
-                .draw_series(LineSeries::new(
-                    pts.iter().copied(),
-                    BLACK.stroke_width(2),
-                ))
+                .draw_series(LineSeries::new(pts.iter().copied(), BLACK.stroke_width(2)))
                 .map_err(e)?;
             chart
                 .draw_series(pts.iter().map(|&q| Circle::new(q, 5, WHITE.filled())))
                 .map_err(e)?;
             chart
-                .draw_series(pts.iter().map(|&q| Circle::new(q, 5, BLACK.stroke_width(2))))
+                .draw_series(
+                    pts.iter()
+                        .map(|&q| Circle::new(q, 5, BLACK.stroke_width(2))),
+                )
                 .map_err(e)?;
         }
     }
@@ -361,7 +357,10 @@ fn draw(
     cb.draw_series((0..n).map(|i| {
         let z = scale.lo + (i as f64 + 0.5) * dz;
         Rectangle::new(
-            [(0.0, scale.lo + i as f64 * dz), (1.0, scale.lo + (i + 1) as f64 * dz)],
+            [
+                (0.0, scale.lo + i as f64 * dz),
+                (1.0, scale.lo + (i + 1) as f64 * dz),
+            ],
             scale.color(z).filled(),
         )
     }))

@@ -142,8 +142,8 @@ impl Study {
             let text = std::fs::read_to_string(f).map_err(|e| at(0, e.to_string()))?;
             let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l));
             let (_, head) = lines.next().ok_or_else(|| at(1, "empty file".into()))?;
-            let head: Header =
-                serde_json::from_str(head).map_err(|e| at(1, format!("not a shard header: {e}")))?;
+            let head: Header = serde_json::from_str(head)
+                .map_err(|e| at(1, format!("not a shard header: {e}")))?;
             if head.runs != plan.len() {
                 return Err(at(
                     1,
@@ -263,7 +263,10 @@ mod tests {
             2.0f64.sqrt(),
         ] {
             let back: f64 = format!("{x:e}").parse().unwrap();
-            assert!(back.to_bits() == x.to_bits() || (x.is_nan() && back.is_nan()), "{x}");
+            assert!(
+                back.to_bits() == x.to_bits() || (x.is_nan() && back.is_nan()),
+                "{x}"
+            );
         }
     }
 }
