@@ -1,97 +1,254 @@
 //! HydroPneumaticSuspension, variant 4 (tunable, higher order: 10 strut states, the body
 //! adds 8 in a coupled run), under prescribed `z_l = -z_r = 0.02 sin(2 pi 2 t)`: 10 s with
-//! 1 ms communication steps at the default tolerance (1e-4), through the `Model` trait in
-//! this process (one core). Target (issue 6): at least 500 times faster than real time.
+//! 1 ms communication steps at the default tolerance (1e-4), through the generic FMI 2.0 API
+//! (`suspension::fmi2::api`) in this process (one core), driven two ways: with input
+//! derivatives (`fmi2SetReal` + `fmi2SetRealInputDerivatives` + `fmi2DoStep`), and with the
+//! inputs held over each step (`fmi2SetReal` + `fmi2DoStep`, as FMPy's `simulate_fmu` and
+//! libcosim drive an FMU). Targets (issue 13): at least 500 x real time with derivatives and
+//! 4 x the previous diffsol path; 250 x with the inputs held.
 //!
-//! `cargo bench --bench hydropneumatic` prints the real-time factor and runs criterion.
+//! `cargo bench --bench hydropneumatic` prints a table (time per communication step,
+//! real-time factor, solver steps, right-hand sides, Jacobians and LUs per communication step,
+//! peak force and its deviation from a 1e-10 run, ratio to the previous integrator: diffsol
+//! TR-BDF2 rebuilt per interval, `benches/support/diffsol_tr_bdf2.rs`, on the same model and
+//! inputs without the FMI layer) and runs criterion; `-- --table` prints the table only.
 //! With `HYDRO_BENCH_OUT=file.json` it instead writes `{rtol: {"seconds", "f_r"}}` for
-//! rtol 1e-4, 1e-6 and 1e-8 (the force at every communication point) and exits: that is
-//! what `benches/hydro_scipy.py` compares against SciPy's Radau.
+//! rtol 1e-4, 1e-6 and 1e-8 (the force at every communication point, with derivatives) and
+//! exits: that is what `benches/hydro_scipy.py` compares against SciPy's Radau.
 
+use std::ffi::CString;
 use std::f64::consts::PI;
+use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group};
 use suspension::components::HydroPneumaticSuspension;
-use suspension::components::hydropneumatic::vr;
-use suspension::model::{Context, Model, Severity, Value, VarStore};
+use suspension::components::hydropneumatic::{StrutSystem, vr};
+use suspension::fmi2::api;
+use suspension::fmi2::ffi::*;
+use suspension::model::Model;
+use suspension::physics::hydropneumatic::{HydroParams, HydroStruts, StrutInputs, SuspensionModel};
+
+#[path = "support/diffsol_tr_bdf2.rs"]
+mod diffsol_tr_bdf2;
+
+type M = HydroPneumaticSuspension;
 
 const H: f64 = 1e-3;
 const N: usize = 10_000;
+const W: f64 = 2.0 * PI * 2.0;
+const A: f64 = 0.02;
+
+/// `[z_l, zdot_l, z_r, zdot_r]` and their derivatives at `t`.
+fn inputs(t: f64) -> ([f64; 4], [f64; 4]) {
+    let (s, c) = (W * t).sin_cos();
+    let (z, zd, zdd) = (A * s, A * W * c, -A * W * W * s);
+    ([-z, -zd, z, zd], [-zd, -zdd, zd, zdd])
+}
+
+fn instance(rtol: f64) -> fmi2Component {
+    let guid = CString::new(suspension::model::guid::<M>()).unwrap();
+    unsafe {
+        let c = api::instantiate::<M>(
+            c"bench".as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!(api::setup_experiment::<M>(c, 1, rtol, 0.0, 0, 0.0), FMI2_OK);
+        assert_eq!(api::enter_initialization_mode::<M>(c), FMI2_OK);
+        assert_eq!(
+            api::set_integer::<M>(c, &vr::suspension_model, 1, &4),
+            FMI2_OK
+        );
+        assert_eq!(api::exit_initialization_mode::<M>(c), FMI2_OK);
+        c
+    }
+}
 
 /// Runs the 10 s scenario; returns the right strut force at every communication point.
-fn run(rtol: f64) -> Vec<f64> {
-    run_counted(rtol).0
-}
-
-/// As [`run`], with the internal steps of the stiff integrator per communication step.
-fn run_counted(rtol: f64) -> (Vec<f64>, f64) {
-    let mut m = HydroPneumaticSuspension::new();
-    m.vars_mut().suspension_model = 4;
-    let mut sink = |_: Severity, _: &str| {};
-    m.initialize(&mut Context::new(0.0, 0.0, rtol, &[], &mut sink))
-        .unwrap();
-    let n_vars = <HydroPneumaticSuspension as Model>::Vars::VARS.len();
-    let mut der = vec![0.0; n_vars];
+fn run(rtol: f64, derivatives: bool) -> Vec<f64> {
+    let c = instance(rtol);
+    let vrs = [vr::z_l, vr::zdot_l, vr::z_r, vr::zdot_r];
+    let orders = [1; 4];
     let mut f = Vec::with_capacity(N);
-    let w = 2.0 * PI * 2.0;
     for k in 0..N {
         let t = k as f64 * H;
-        let (s, c) = (w * t).sin_cos();
-        let (z, zd, zdd) = (0.02 * s, 0.02 * w * c, -0.02 * w * w * s);
-        let v = m.vars_mut();
-        for (r, x) in [
-            (vr::z_l, -z),
-            (vr::zdot_l, -zd),
-            (vr::z_r, z),
-            (vr::zdot_r, zd),
-        ] {
-            v.set(r, Value::Real(x));
+        let (u, du) = inputs(t);
+        let mut f_r = 0.0;
+        unsafe {
+            api::set_real::<M>(c, vrs.as_ptr(), 4, u.as_ptr());
+            if derivatives {
+                api::set_real_input_derivatives::<M>(
+                    c,
+                    vrs.as_ptr(),
+                    4,
+                    orders.as_ptr(),
+                    du.as_ptr(),
+                );
+            }
+            assert_eq!(api::do_step::<M>(c, t, H, 1), FMI2_OK);
+            api::get_real::<M>(c, &vr::f_r, 1, &mut f_r);
         }
-        (der[vr::z_l as usize], der[vr::zdot_l as usize]) = (-zd, -zdd);
-        (der[vr::z_r as usize], der[vr::zdot_r as usize]) = (zd, zdd);
-        m.do_step(&mut Context::new(t, H, rtol, &der, &mut sink))
-            .unwrap();
-        let v = m.vars_mut();
-        let (zn, zdn) = (z + H * zd, zd + H * zdd);
-        for (r, x) in [
-            (vr::z_l, -zn),
-            (vr::zdot_l, -zdn),
-            (vr::z_r, zn),
-            (vr::zdot_r, zdn),
-        ] {
-            v.set(r, Value::Real(x));
-        }
-        m.update_outputs(t + H).unwrap();
-        f.push(m.vars().f_r);
+        f.push(f_r);
     }
-    (f, m.internal_steps() as f64 / N as f64)
+    unsafe { api::free_instance::<M>(c) };
+    f
 }
 
-fn timed(rtol: f64) -> (f64, Vec<f64>) {
-    let best = (0..3)
-        .map(|_| {
-            let start = Instant::now();
-            let f = run(rtol);
-            (start.elapsed().as_secs_f64(), f)
-        })
-        .min_by(|a, b| a.0.total_cmp(&b.0))
+fn struts() -> HydroStruts {
+    HydroStruts::new(HydroParams::default(), SuspensionModel::TunableHigherOrder).unwrap()
+}
+
+fn strut_inputs(u: [f64; 4]) -> StrutInputs {
+    StrutInputs {
+        z_l: u[0],
+        zdot_l: u[1],
+        z_r: u[2],
+        zdot_r: u[3],
+    }
+}
+
+/// The work counts per communication step of the same run, through the `Model` trait.
+fn counts(derivatives: bool) -> [f64; 5] {
+    use suspension::model::{Context, Severity, Value, VarStore};
+    let mut m = M::new();
+    m.vars_mut().suspension_model = 4;
+    let mut sink = |_: Severity, _: &str| {};
+    m.initialize(&mut Context::new(0.0, 0.0, 1e-4, &[], &mut sink))
         .unwrap();
-    best
+    let vrs = [vr::z_l, vr::zdot_l, vr::z_r, vr::zdot_r];
+    let mut der = vec![0.0; <M as Model>::Vars::VARS.len()];
+    for k in 0..N {
+        let t = k as f64 * H;
+        let (u, du) = inputs(t);
+        for i in 0..4 {
+            m.vars_mut().set(vrs[i], Value::Real(u[i]));
+            der[vrs[i] as usize] = if derivatives { du[i] } else { 0.0 };
+        }
+        m.do_step(&mut Context::new(t, H, 1e-4, &der, &mut sink))
+            .unwrap();
+    }
+    let s = m.integrator_stats();
+    [s.steps, s.rejected, s.rhs, s.jacobians, s.lus].map(|x| x as f64 / N as f64)
+}
+
+/// The previous path: diffsol TR-BDF2, a fresh solver per interval, same model and inputs.
+fn diffsol_run(derivatives: bool) -> (Vec<f64>, f64) {
+    let st = struts();
+    let y0 = st.quasi_static_state(0.0, 0.0).unwrap();
+    let opts = diffsol_tr_bdf2::StiffOptions::new(1e-4, st.nominal_magnitudes());
+    let sys = StrutSystem::new(st, 0.0, StrutInputs::default(), StrutInputs::default());
+    let mut integ = diffsol_tr_bdf2::StiffIntegrator::new(sys, 0.0, &y0, opts).unwrap();
+    let mut f = Vec::with_capacity(N);
+    for k in 0..N {
+        let t = k as f64 * H;
+        let (u, du) = inputs(t);
+        let du = if derivatives { du } else { [0.0; 4] };
+        integ
+            .system_mut()
+            .set_inputs(t, strut_inputs(u), strut_inputs(du));
+        integ.advance(t + H).unwrap();
+        let end = integ.system().inputs(t + H);
+        f.push(integ.system().struts().outputs(integ.y(), &end).unwrap().f_r);
+    }
+    (f, integ.state().n_steps as f64 / N as f64)
+}
+
+/// Best wall time of `n` runs of `run`, and its last result.
+fn best_of<T>(n: usize, mut run: impl FnMut() -> T) -> (f64, T) {
+    let mut best = f64::INFINITY;
+    let mut out = None;
+    for _ in 0..n {
+        let start = Instant::now();
+        let r = black_box(run());
+        best = best.min(start.elapsed().as_secs_f64());
+        out = Some(r);
+    }
+    (best, out.unwrap())
+}
+
+fn peak(f: &[f64]) -> f64 {
+    f.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// Largest deviation from `reference` relative to its peak.
+fn deviation(f: &[f64], reference: &[f64]) -> f64 {
+    f.iter()
+        .zip(reference)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
+        / peak(reference)
+}
+
+fn table() {
+    println!(
+        "HydroPneumaticSuspension variant 4, z_l = -z_r = {A} sin(2 pi 2 t), 10 s in 1 ms steps, rtol 1e-4 (machine shared, wall times noisy)"
+    );
+    println!(
+        "{:<34} {:>9} {:>8} {:>7} {:>6} {:>6} {:>6} {:>6} {:>10} {:>9} {:>9}",
+        "path",
+        "us/step",
+        "x real",
+        "steps",
+        "rej",
+        "RHS",
+        "Jac",
+        "LU",
+        "peak |f_r|",
+        "dev 1e-10",
+        "vs diffsol"
+    );
+    for derivatives in [true, false] {
+        let how = if derivatives { "derivatives" } else { "held" };
+        let reference = run(1e-10, derivatives);
+        let (secs, f) = best_of(3, || run(1e-4, derivatives));
+        let c = counts(derivatives);
+        let (old_secs, (old_f, old_steps)) = best_of(1, || diffsol_run(derivatives));
+        let per = |s: f64| s / N as f64 * 1e6;
+        println!(
+            "{:<34} {:>9.3} {:>8.0} {:>7.2} {:>6.2} {:>6.2} {:>6.2} {:>6.2} {:>10.2} {:>9.1e} {:>9.1}",
+            format!("ROS34PW2, FMI, {how}"),
+            per(secs),
+            10.0 / secs,
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+            c[4],
+            peak(&f),
+            deviation(&f, &reference),
+            old_secs / secs,
+        );
+        println!(
+            "{:<34} {:>9.3} {:>8.0} {:>7.2} {:>6} {:>6} {:>6} {:>6} {:>10.2} {:>9.1e}",
+            format!("diffsol TR-BDF2 (before), {how}"),
+            per(old_secs),
+            10.0 / old_secs,
+            old_steps,
+            "",
+            "",
+            "",
+            "",
+            peak(&old_f),
+            deviation(&old_f, &reference),
+        );
+    }
 }
 
 fn bench(c: &mut Criterion) {
-    let (secs, _) = timed(1e-4);
-    let steps = run_counted(1e-4).1;
-    println!(
-        "HydroPneumaticSuspension variant 4, 10 s at 1 ms, rtol 1e-4: {:.2} ms, {:.0} x real time (target >= 500), {steps:.2} integrator steps per communication step, {:.2} us per step",
-        secs * 1e3,
-        10.0 / secs,
-        secs / (steps * N as f64) * 1e6
-    );
     let mut g = c.benchmark_group("hydropneumatic");
     g.sample_size(10).measurement_time(Duration::from_secs(10));
-    g.bench_function("variant4_10s_1ms_rtol1e-4", |b| b.iter(|| run(1e-4)));
+    g.bench_function("variant4_10s_1ms_rtol1e-4_derivatives", |b| {
+        b.iter(|| run(1e-4, true))
+    });
+    g.bench_function("variant4_10s_1ms_rtol1e-4_held", |b| {
+        b.iter(|| run(1e-4, false))
+    });
     g.finish();
 }
 
@@ -102,7 +259,7 @@ fn main() {
         let items: Vec<String> = [1e-4, 1e-6, 1e-8]
             .iter()
             .map(|&rtol| {
-                let (secs, f) = timed(rtol);
+                let (secs, f) = best_of(3, || run(rtol, true));
                 let f: Vec<String> = f.iter().map(|x| format!("{x:e}")).collect();
                 format!(
                     "\"{rtol:e}\": {{\"seconds\": {secs:e}, \"f_r\": [{}]}}",
@@ -111,6 +268,10 @@ fn main() {
             })
             .collect();
         std::fs::write(path, format!("{{{}}}", items.join(","))).unwrap();
+        return;
+    }
+    table();
+    if std::env::args().any(|a| a == "--table") {
         return;
     }
     benches();

@@ -9,9 +9,11 @@
 //!    the right-hand side and the diagonal Jacobian) that what is measured is the integrator.
 //! 2. The damper of issue 3 itself (variant 5, Tables 4.1, 4.2, `z = 0.05 sin(2 pi 5 t)`).
 //!
-//! 10 s in 1 ms intervals at rtol 1e-4, each three ways:
-//! * `StiffIntegrator` as the FMUs use it (TR-BDF2, a fresh diffsol solver per interval,
-//!   restart from `(t, y, h, dy)`; see `physics::stiff` for why);
+//! 10 s in 1 ms intervals at rtol 1e-4, each four ways:
+//! * `FixedStiffIntegrator` as the FMUs use it since issue 13 (ROS34PW2 on fixed-size
+//!   nalgebra vectors, see `physics::stiff`);
+//! * the integrator before issue 13 (diffsol TR-BDF2, a fresh solver per interval, restart
+//!   from `(t, y, h, dy)`; `benches/support/diffsol_tr_bdf2.rs`);
 //! * one persistent diffsol TR-BDF2 solver, `set_stop_time` at every communication point;
 //! * one persistent diffsol BDF solver, the same (for the damper with the exact, smooth
 //!   input `z(t)` instead of the FMU's piecewise-linear one: the most favourable case).
@@ -31,7 +33,10 @@ use diffsol::{
 use suspension::physics::relief_damper::{
     HigherOrderDamper, N_STATES, ReliefDamperModel, ReliefDamperParams,
 };
-use suspension::physics::stiff::{StiffIntegrator, StiffOptions, StiffSystem};
+use suspension::physics::stiff::{FixedStiffIntegrator, StiffOptions, StiffSystem};
+
+#[path = "support/diffsol_tr_bdf2.rs"]
+mod diffsol_tr_bdf2;
 
 const W: f64 = 2.0 * PI * 5.0;
 const H: f64 = 1e-3;
@@ -75,13 +80,36 @@ struct Row {
     check: f64,
 }
 
-fn ours(n: usize) -> Row {
+fn ours<const N: usize>() -> Row {
+    let sys = Pr { lambda: lambdas(N) };
+    let mut integ = FixedStiffIntegrator::<Pr, N>::new(
+        sys,
+        0.0,
+        &[0.0; N],
+        StiffOptions::new(RTOL, vec![1.0; N]),
+    )
+    .unwrap();
+    let start = Instant::now();
+    let mut error: f64 = 0.0;
+    for k in 1..=INTERVALS {
+        let t = k as f64 * H;
+        integ.advance(t).unwrap();
+        error = error.max((black_box(integ.y()[0]) - (W * t).sin()).abs());
+    }
+    Row {
+        seconds: start.elapsed().as_secs_f64(),
+        steps: integ.stats().steps as f64 / INTERVALS as f64,
+        check: error,
+    }
+}
+
+fn before(n: usize) -> Row {
     let sys = Pr { lambda: lambdas(n) };
-    let mut integ = StiffIntegrator::new(
+    let mut integ = diffsol_tr_bdf2::StiffIntegrator::new(
         sys,
         0.0,
         &vec![0.0; n],
-        StiffOptions::new(RTOL, vec![1.0; n]),
+        diffsol_tr_bdf2::StiffOptions::new(RTOL, vec![1.0; n]),
     )
     .unwrap();
     let start = Instant::now();
@@ -256,8 +284,10 @@ fn main() {
         "integrator", "n", "µs/interval", "steps", "x real time", "max error"
     );
     for n in [5, 10] {
+        let ours = if n == 5 { ours::<5>() } else { ours::<10>() };
         for (name, row) in [
-            ("StiffIntegrator (fresh solver/interval)", ours(n)),
+            ("FixedStiffIntegrator (ROS34PW2)", ours),
+            ("diffsol TR-BDF2, fresh solver/interval", before(n)),
             ("diffsol TR-BDF2, persistent", persistent(n, false)),
             ("diffsol BDF, persistent", persistent(n, true)),
         ] {

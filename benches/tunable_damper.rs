@@ -1,32 +1,55 @@
 //! TunableDamper through the generic FMI 2.0 API (`suspension::fmi2::api`, the functions every
-//! exported symbol calls): one communication step = `fmi2SetReal(z, zdot)` +
-//! `fmi2SetRealInputDerivatives` (variant 5) + `fmi2DoStep` + `fmi2GetReal(f)`.
+//! exported symbol calls).
 //!
-//! * Variants 1-4: cost per communication step (algebraic, no state).
-//! * Variant 5 (issue 3): `z = 0.05 sin(2 pi 5 t)`, 10 s simulated with 1 ms communication
-//!   steps at the default tolerance (1e-4). Target: at least 1000 x faster than real time,
-//!   i.e. at most 10 ms per run. Criterion reports the time per 10 s run; the real-time
-//!   factor is 10 s divided by it.
+//! * Variants 1-4 (algebraic, no state): `fmi2SetReal(z, zdot)` + `fmi2DoStep`, the cost a
+//!   master pays per communication step (issue 13 target: at most 150 ns), beside the same
+//!   pair on `TireRoad` (flat road) as the baseline of the layer; and the full step with
+//!   `fmi2GetReal(f)`.
+//! * Variant 5: `z = 0.05 sin(2 pi 5 t)`, 10 s simulated with 1 ms communication steps at the
+//!   default tolerance (1e-4), driven two ways: with input derivatives (`fmi2SetReal` +
+//!   `fmi2SetRealInputDerivatives` + `fmi2DoStep` + `fmi2GetReal`), and with the inputs held
+//!   over each step (no derivatives, as FMPy's `simulate_fmu` and libcosim drive an FMU).
+//!   Targets (issue 13): at least 1000 x real time with derivatives (at most 1 us per
+//!   communication step) and 8 x the previous diffsol path; 500 x with the inputs held.
+//!
+//! Before criterion runs, a table is printed: time per communication step, real-time factor,
+//! solver steps, right-hand sides, Jacobians and LUs per communication step, the peak force
+//! and its deviation from a tight-tolerance (1e-10) run, for this integrator and for the
+//! previous one (diffsol TR-BDF2 rebuilt per interval, `benches/support/diffsol_tr_bdf2.rs`,
+//! on the same model and inputs, without the FMI layer), and the ratio of the two.
 //!
 //! `cargo bench --bench tunable_damper`. The SciPy comparison is `benches/damper_scipy.py`.
 
 use std::ffi::CString;
+use std::f64::consts::PI;
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_group};
 use suspension::Model;
 use suspension::components::TunableDamper;
+use suspension::components::tire_road::{TireRoad, vr as tvr};
 use suspension::components::tunable_damper::vr;
 use suspension::fmi2::api;
 use suspension::fmi2::ffi::*;
+use suspension::physics::relief_damper::{
+    DamperInputs, HigherOrderDamper, ReliefDamperModel, ReliefDamperParams,
+};
+
+#[path = "support/diffsol_tr_bdf2.rs"]
+mod diffsol_tr_bdf2;
 
 type D = TunableDamper;
 
-fn instance(code: i32) -> fmi2Component {
-    let guid = CString::new(suspension::model::guid::<D>()).unwrap();
+const W: f64 = 2.0 * PI * 5.0;
+const Z: f64 = 0.05;
+const H: f64 = 1e-3;
+const STEPS: usize = 10_000;
+
+fn instance<M: Model>(ints: &[(u32, i32)], tolerance: Option<f64>) -> fmi2Component {
+    let guid = CString::new(suspension::model::guid::<M>()).unwrap();
     unsafe {
-        let c = api::instantiate::<D>(
+        let c = api::instantiate::<M>(
             c"bench".as_ptr(),
             FMI2_CO_SIMULATION,
             guid.as_ptr(),
@@ -36,23 +59,30 @@ fn instance(code: i32) -> fmi2Component {
             0,
         );
         assert!(!c.is_null());
-        assert_eq!(api::setup_experiment::<D>(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
-        assert_eq!(api::enter_initialization_mode::<D>(c), FMI2_OK);
+        let (defined, tol) = tolerance.map_or((0, 0.0), |t| (1, t));
         assert_eq!(
-            api::set_integer::<D>(c, &vr::damper_model, 1, &code),
+            api::setup_experiment::<M>(c, defined, tol, 0.0, 0, 0.0),
             FMI2_OK
         );
-        assert_eq!(api::exit_initialization_mode::<D>(c), FMI2_OK);
+        assert_eq!(api::enter_initialization_mode::<M>(c), FMI2_OK);
+        for (r, i) in ints {
+            assert_eq!(api::set_integer::<M>(c, r, 1, i), FMI2_OK);
+        }
+        assert_eq!(api::exit_initialization_mode::<M>(c), FMI2_OK);
         c
     }
 }
 
-/// One communication step at time `t` of `z = 0.05 sin(w t)`; returns `f` after it.
+/// `(z, zdot)` and their derivatives at `t`.
+fn inputs(t: f64) -> ([f64; 2], [f64; 2]) {
+    let (s, co) = (W * t).sin_cos();
+    ([Z * s, Z * W * co], [Z * W * co, -Z * W * W * s])
+}
+
+/// One communication step at time `t`; returns `f` after it.
 #[inline]
-fn step(c: fmi2Component, t: f64, h: f64, w: f64, derivatives: bool) -> f64 {
-    let (s, co) = (w * t).sin_cos();
-    let u = [0.05 * s, 0.05 * w * co];
-    let du = [0.05 * w * co, -0.05 * w * w * s];
+fn step(c: fmi2Component, t: f64, derivatives: bool) -> f64 {
+    let (u, du) = inputs(t);
     let (vrs, orders) = ([vr::z, vr::zdot], [1, 1]);
     let mut f = 0.0;
     unsafe {
@@ -60,39 +90,177 @@ fn step(c: fmi2Component, t: f64, h: f64, w: f64, derivatives: bool) -> f64 {
         if derivatives {
             api::set_real_input_derivatives::<D>(c, vrs.as_ptr(), 2, orders.as_ptr(), du.as_ptr());
         }
-        assert_eq!(api::do_step::<D>(c, t, h, 1), FMI2_OK);
+        assert_eq!(api::do_step::<D>(c, t, H, 1), FMI2_OK);
         api::get_real::<D>(c, &vr::f, 1, &mut f);
     }
     f
 }
 
-/// The issue-3 run: 10 s of 5 Hz, 1 ms steps, variant 5, default tolerance; peak |f|.
-pub fn variant_5_run() -> f64 {
-    let c = instance(5);
-    let (w, h) = (2.0 * std::f64::consts::PI * 5.0, 1e-3);
-    let mut peak: f64 = 0.0;
-    for k in 0..10_000 {
-        peak = peak.max(step(c, k as f64 * h, h, w, true).abs());
-    }
+/// 10 s of variant `code` (5 or 6) through the C API; the force at every communication point.
+pub fn fmu_run(code: i32, derivatives: bool, tolerance: Option<f64>) -> Vec<f64> {
+    let c = instance::<D>(&[(vr::damper_model, code)], tolerance);
+    let f = (0..STEPS)
+        .map(|k| step(c, k as f64 * H, derivatives))
+        .collect();
     unsafe { api::free_instance::<D>(c) };
-    peak
+    f
+}
+
+/// The same run on the physics level (no FMI layer), for the work counts per step.
+fn counts(derivatives: bool) -> [f64; 5] {
+    let mut d = HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, 1e-4).unwrap();
+    for k in 0..STEPS {
+        let t = k as f64 * H;
+        let (u, du) = inputs(t);
+        let du = if derivatives { du } else { [0.0; 2] };
+        d.advance(t, H, u[0], du[0], u[1], du[1]).unwrap();
+    }
+    let s = d.stats();
+    [s.steps, s.rejected, s.rhs, s.jacobians, s.lus].map(|x| x as f64 / STEPS as f64)
+}
+
+/// The previous path: the same model in diffsol TR-BDF2, one fresh solver per interval.
+/// Returns the force at every communication point and the steps per communication step.
+fn diffsol_run(derivatives: bool) -> (Vec<f64>, f64) {
+    let model = ReliefDamperModel::new(ReliefDamperParams::default()).unwrap();
+    let y0 = model.equilibrium_state();
+    let opts = diffsol_tr_bdf2::StiffOptions::new(1e-4, model.nominal_scales());
+    let mut integ = diffsol_tr_bdf2::StiffIntegrator::new(model, 0.0, &y0, opts).unwrap();
+    let mut f = Vec::with_capacity(STEPS);
+    for k in 0..STEPS {
+        let t = k as f64 * H;
+        let (u, du) = inputs(t);
+        let du = if derivatives { du } else { [0.0; 2] };
+        let input = DamperInputs {
+            t_0: t,
+            z: u[0],
+            z_der: du[0],
+            zdot: u[1],
+            zdot_der: du[1],
+        };
+        integ.system_mut().set_inputs(input).unwrap();
+        integ.advance(t + H).unwrap();
+        f.push(integ.system().outputs(integ.y()).f);
+    }
+    let steps = integ.state().n_steps as f64 / STEPS as f64;
+    (f, steps)
+}
+
+/// Best wall time of `n` runs of `run`, and its last result.
+fn best_of<T>(n: usize, mut run: impl FnMut() -> T) -> (f64, T) {
+    let mut best = f64::INFINITY;
+    let mut out = None;
+    for _ in 0..n {
+        let start = Instant::now();
+        let r = black_box(run());
+        best = best.min(start.elapsed().as_secs_f64());
+        out = Some(r);
+    }
+    (best, out.unwrap())
+}
+
+fn peak(f: &[f64]) -> f64 {
+    f.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+fn table() {
+    println!(
+        "TunableDamper variant 5, z = {Z} sin(2 pi 5 t), 10 s in 1 ms steps, rtol 1e-4 (machine shared, wall times noisy)"
+    );
+    println!(
+        "{:<34} {:>9} {:>8} {:>7} {:>6} {:>6} {:>6} {:>6} {:>10} {:>9} {:>9}",
+        "path",
+        "us/step",
+        "x real",
+        "steps",
+        "rej",
+        "RHS",
+        "Jac",
+        "LU",
+        "peak |f|",
+        "dev 1e-10",
+        "vs diffsol"
+    );
+    for derivatives in [true, false] {
+        let how = if derivatives { "derivatives" } else { "held" };
+        let reference = peak(&fmu_run(5, derivatives, Some(1e-10)));
+        let (secs, f) = best_of(3, || fmu_run(5, derivatives, None));
+        let c = counts(derivatives);
+        let (old_secs, (old_f, old_steps)) = best_of(1, || diffsol_run(derivatives));
+        let per = |s: f64| s / STEPS as f64 * 1e6;
+        println!(
+            "{:<34} {:>9.3} {:>8.0} {:>7.2} {:>6.2} {:>6.2} {:>6.2} {:>6.2} {:>10.3} {:>9.1e} {:>9.1}",
+            format!("ROS34PW2, FMI, {how}"),
+            per(secs),
+            10.0 / secs,
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+            c[4],
+            peak(&f),
+            (peak(&f) - reference).abs() / reference,
+            old_secs / secs,
+        );
+        println!(
+            "{:<34} {:>9.3} {:>8.0} {:>7.2} {:>6} {:>6} {:>6} {:>6} {:>10.3} {:>9.1e}",
+            format!("diffsol TR-BDF2 (before), {how}"),
+            per(old_secs),
+            10.0 / old_secs,
+            old_steps,
+            "",
+            "",
+            "",
+            "",
+            peak(&old_f),
+            (peak(&old_f) - reference).abs() / reference,
+        );
+    }
+}
+
+/// `fmi2SetReal(inputs)` + `fmi2DoStep` of model `M` through the C API, `k` advancing.
+fn set_and_step<M: Model>(c: fmi2Component, inputs: &[u32], k: &mut u64) {
+    let h = 1e-4;
+    let (s, co) = (20.0 * *k as f64 * h).sin_cos();
+    let u = [0.05 * s, co];
+    unsafe {
+        api::set_real::<M>(c, inputs.as_ptr(), inputs.len(), u.as_ptr());
+        assert_eq!(api::do_step::<M>(c, *k as f64 * h, h, 1), FMI2_OK);
+    }
+    *k += 1;
 }
 
 fn bench(c: &mut Criterion) {
     assert_eq!(D::INFO.default_experiment.3, 1e-4, "default tolerance");
-    let mut g = c.benchmark_group("TunableDamper doStep (variants 1-4)");
+    let mut g = c.benchmark_group("fmi2SetReal(2 inputs) + fmi2DoStep");
     for (code, name) in [
-        (1, "1 fixed orifice"),
-        (2, "2 ideal pressure-limited"),
-        (3, "3 on-off I"),
-        (4, "4 on-off II"),
+        (1, "TunableDamper 1 fixed orifice"),
+        (2, "TunableDamper 2 ideal pressure-limited"),
+        (3, "TunableDamper 3 on-off I"),
+        (4, "TunableDamper 4 on-off II"),
     ] {
-        let inst = instance(code);
-        let (w, h) = (2.0 * std::f64::consts::PI * 5.0, 1e-3);
+        let inst = instance::<D>(&[(vr::damper_model, code)], None);
         let mut k = 0u64;
         g.bench_function(name, |b| {
+            b.iter(|| set_and_step::<D>(inst, &[vr::z, vr::zdot], &mut k))
+        });
+        unsafe { api::free_instance::<D>(inst) };
+    }
+    let inst = instance::<TireRoad>(&[], None);
+    let mut k = 0u64;
+    g.bench_function("TireRoad flat (layer baseline)", |b| {
+        b.iter(|| set_and_step::<TireRoad>(inst, &[tvr::x_u, tvr::xdot_u], &mut k))
+    });
+    unsafe { api::free_instance::<TireRoad>(inst) };
+    g.finish();
+
+    let mut g = c.benchmark_group("TunableDamper doStep with fmi2GetReal (variants 1-4)");
+    for code in 1..=4 {
+        let inst = instance::<D>(&[(vr::damper_model, code)], None);
+        let mut k = 0u64;
+        g.bench_function(format!("variant {code}"), |b| {
             b.iter(|| {
-                let f = step(inst, k as f64 * h, h, w, false);
+                let f = step(inst, k as f64 * H, false);
                 k += 1;
                 black_box(f)
             })
@@ -104,11 +272,24 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("TunableDamper variant 5");
     g.sample_size(10).measurement_time(Duration::from_secs(10));
     g.bench_function(
-        "10 s of z = 0.05 sin(2 pi 5 t), 1 ms steps, rtol 1e-4",
-        |b| b.iter(|| black_box(variant_5_run())),
+        "10 s of z = 0.05 sin(2 pi 5 t), 1 ms steps, rtol 1e-4, input derivatives",
+        |b| b.iter(|| black_box(fmu_run(5, true, None))),
+    );
+    g.bench_function(
+        "10 s of z = 0.05 sin(2 pi 5 t), 1 ms steps, rtol 1e-4, inputs held",
+        |b| b.iter(|| black_box(fmu_run(5, false, None))),
     );
     g.finish();
 }
 
 criterion_group!(benches, bench);
-criterion_main!(benches);
+
+fn main() {
+    // `--table` prints the table only (fast, for the README); otherwise table + criterion.
+    table();
+    if std::env::args().any(|a| a == "--table") {
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

@@ -15,9 +15,12 @@
 //! 3. asks every component for its state derivatives.
 //!
 //! An algebraic loop (a cycle through direct feedthrough) is an error naming the cycle.
-//! The stacked states are integrated by [`crate::physics::stiff`] (diffsol TR-BDF2) with a
-//! central finite-difference Jacobian, `atol = rtol` per state (SI units), stopping exactly at
-//! every output point. Non-smooth element laws (on-off switching, pressure limiting, the
+//! The stacked states are integrated by [`crate::physics::stiff`] with a central
+//! finite-difference Jacobian, `atol = rtol` per state (SI units), stopping exactly at every
+//! output point. The size of the system is known only at run time, so the integrator runs on
+//! nalgebra's dynamic vectors (`Dyn`; the work vectors are allocated once), with the
+//! fourth-order RODAS4 tableau: the reference runs at tolerances of 1e-8..1e-10, where a
+//! higher order takes far fewer steps than the FMUs' third-order ROS34PW2. Non-smooth element laws (on-off switching, pressure limiting, the
 //! bump's fillets) are stepped through without event location: the error control shortens
 //! the steps around them, which at a tight tolerance costs steps, not accuracy to speak of.
 
@@ -33,7 +36,7 @@ use crate::model::{
 };
 use crate::physics::error::{PResult, PhysicsError};
 use crate::physics::stiff::{
-    StiffIntegrator, StiffOptions, StiffSystem, finite_difference_jacobian,
+    StiffIntegrator, StiffMethod, StiffOptions, StiffSystem, finite_difference_jacobian,
 };
 
 /// One component instance of the system.
@@ -558,8 +561,11 @@ pub fn simulate(
                 n,
                 scale: vec![1.0; n],
             };
-            let options = StiffOptions::new(rtol, vec![1.0; n]);
-            Some(StiffIntegrator::new(system, start, &y0, options).map_err(|e| e.0)?)
+            let options = StiffOptions {
+                method: StiffMethod::Rodas4,
+                ..StiffOptions::new(rtol, vec![1.0; n])
+            };
+            Some(StiffIntegrator::<System>::new(system, start, &y0, options).map_err(|e| e.0)?)
         }
     };
     let mut result = RefResult {

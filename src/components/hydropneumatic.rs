@@ -12,10 +12,12 @@
 //!   flows (6.19), (6.59), (6.60) as derivatives; these are linear in the input rates, which
 //!   are linear in time over a step, so the midpoint rule integrates them **exactly**.
 //! * Variants 4 and 5 are stiff (`beta_e / V` ~ 1e13 Pa/m^3) and are integrated by the
-//!   TR-BDF2 wrapper [`crate::physics::stiff`] at the relative tolerance of
+//!   fixed-size Rosenbrock integrator (ROS34PW2) of [`crate::physics::stiff`], 10 and 6
+//!   states, at the relative tolerance of
 //!   `fmi2SetupExperiment` (default 1e-4), per-state absolute tolerance
 //!   `rtol * nominal` ([`HydroStruts::nominal_magnitudes`]).
 
+use nalgebra::{Const, DimMin};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::model::{Context, EnumType, Model, ModelError, ModelInfo};
@@ -23,7 +25,10 @@ use crate::physics::error::{PResult, PhysicsError};
 use crate::physics::hydropneumatic::{
     HydroOutputs, HydroParams, HydroStruts, StrutInputs, SuspensionModel,
 };
-use crate::physics::stiff::{IntegratorState, StiffIntegrator, StiffOptions, StiffSystem};
+use crate::physics::stiff::{
+    FixedStiffIntegrator, IntegratorState, StiffOptions, StiffStats, StiffSystem,
+    forward_difference_in_time,
+};
 use crate::variables;
 
 pub static SUSPENSION_MODEL: EnumType = EnumType {
@@ -129,7 +134,7 @@ variables! {
     conserve_mass: Boolean, parameter, 0, "", "Variants 4, 5: liquid mass balance instead of the thesis's volume balance (6.115)-(6.122), which creates liquid at -(loop integral of V dp)/beta_e per dissipative cycle (slow ride-height drift); not a thesis option";
 }
 
-/// The stiff system handed to [`StiffIntegrator`]: the struts with inputs linear in time over
+/// The stiff system handed to the integrator: the struts with inputs linear in time over
 /// the current interval, `u(t) = u_0 + (t - t_0) du`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StrutSystem {
@@ -140,7 +145,28 @@ pub struct StrutSystem {
 }
 
 impl StrutSystem {
-    fn inputs(&self, t: f64) -> StrutInputs {
+    /// The struts with inputs `u_0 + (t - t_0) du`.
+    pub fn new(struts: HydroStruts, t_0: f64, u_0: StrutInputs, du: StrutInputs) -> Self {
+        StrutSystem {
+            struts,
+            t_0,
+            u_0,
+            du,
+        }
+    }
+
+    /// The struts.
+    pub fn struts(&self) -> &HydroStruts {
+        &self.struts
+    }
+
+    /// Set the inputs of the next interval: `u_0 + (t - t_0) du`.
+    pub fn set_inputs(&mut self, t_0: f64, u_0: StrutInputs, du: StrutInputs) {
+        (self.t_0, self.u_0, self.du) = (t_0, u_0, du);
+    }
+
+    /// The inputs at time `t`.
+    pub fn inputs(&self, t: f64) -> StrutInputs {
         let s = t - self.t_0;
         StrutInputs {
             z_l: self.u_0.z_l + s * self.du.z_l,
@@ -161,6 +187,16 @@ impl StiffSystem for StrutSystem {
     fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]) {
         self.struts.jacobian_into(t, y, &self.inputs(t), jac)
     }
+    /// Zero with the inputs held; else a forward difference (one right-hand side).
+    fn time_derivative(&self, t: f64, y: &[f64], f: &[f64], dfdt: &mut [f64]) -> u64 {
+        if self.du == StrutInputs::default() {
+            dfdt.fill(0.0);
+            0
+        } else {
+            forward_difference_in_time(self, t, y, f, dfdt);
+            1
+        }
+    }
     fn check_state(&self, t: f64, y: &[f64]) -> PResult<()> {
         let u = self.inputs(t);
         self.struts
@@ -176,30 +212,67 @@ fn describe(u: &StrutInputs) -> String {
     )
 }
 
-/// The integrator of the stiff variants; serialized as (system, options, state) and rebuilt
-/// on deserialization, which continues bit-identically (see `physics::stiff`).
+/// The integrator of a stiff variant with `N` states; serialized as (system, options, state)
+/// and rebuilt on deserialization, which continues bit-identically (see `physics::stiff`).
 #[derive(Clone)]
-struct Stiff(StiffIntegrator<StrutSystem>);
+struct Stiff<const N: usize>(FixedStiffIntegrator<StrutSystem, N>);
 
 #[derive(Serialize)]
 struct StiffRef<'a>(&'a StrutSystem, &'a StiffOptions, &'a IntegratorState);
 #[derive(Deserialize)]
 struct StiffOwned(StrutSystem, StiffOptions, IntegratorState);
 
-impl Serialize for Stiff {
+impl<const N: usize> Serialize for Stiff<N> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let i = &self.0;
-        StiffRef(i.system(), i.options(), i.state()).serialize(s)
+        StiffRef(i.system(), i.options(), &i.state()).serialize(s)
     }
 }
 
-impl<'de> Deserialize<'de> for Stiff {
+impl<'de, const N: usize> Deserialize<'de> for Stiff<N> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let StiffOwned(system, options, state) = StiffOwned::deserialize(d)?;
-        let mut i = StiffIntegrator::new(system, state.t, &state.y, options)
+        let mut i = FixedStiffIntegrator::new(system, state.t, &state.y, options)
             .map_err(serde::de::Error::custom)?;
-        i.set_state(state).map_err(serde::de::Error::custom)?;
+        i.set_state(&state).map_err(serde::de::Error::custom)?;
         Ok(Stiff(i))
+    }
+}
+
+impl<const N: usize> Stiff<N>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
+    /// Advance over `[t, t + h]` with inputs `u + (t' - t) du`; outputs at the end (inputs
+    /// `u_end`). Transactional: on error the integrator and its inputs are unchanged.
+    fn step(
+        &mut self,
+        t: f64,
+        h: f64,
+        u: StrutInputs,
+        du: StrutInputs,
+        u_end: &StrutInputs,
+    ) -> Result<HydroOutputs, ModelError> {
+        let integ = &mut self.0;
+        let start = integ.checkpoint();
+        let sys = integ.system_mut();
+        let inputs_before = (sys.t_0, sys.u_0, sys.du);
+        sys.set_inputs(t, u, du);
+        let result = integ
+            .system()
+            .check_state(t, integ.y())
+            .and_then(|_| integ.advance(t + h))
+            .map_err(|e| ModelError(e.0))
+            .and_then(|_| {
+                (integ.system().struts.outputs(integ.y(), u_end))
+                    .map_err(|e| ModelError(format!("t = {} s, {}: {e}", t + h, describe(u_end))))
+            });
+        if result.is_err() {
+            integ.rollback(start);
+            let (t_0, u_0, du) = inputs_before;
+            integ.system_mut().set_inputs(t_0, u_0, du);
+        }
+        result
     }
 }
 
@@ -210,8 +283,10 @@ enum Dynamics {
     None,
     /// Variants 1-3: struts and swept volumes `V_23l, V_23r`.
     Kinematic(Box<HydroStruts>, [f64; 2]),
-    /// Variants 4, 5.
-    Stiff(Box<Stiff>),
+    /// Variant 4 (10 states).
+    HigherOrder(Box<Stiff<10>>),
+    /// Variant 5 (6 states).
+    Compliant(Box<Stiff<6>>),
 }
 
 /// The two struts of one axle: inputs the strut deflections and rates, outputs the forces,
@@ -261,8 +336,11 @@ module documentation of <code>physics::hydropneumatic</code> for every reading o
 <p>Inputs follow their derivatives over a step (<code>fmi2SetRealInputDerivatives</code>), else they
 are held. Variants 1-3: the derivatives of the swept volumes are the kinematic flows (6.19),
 (6.59), (6.60), linear in the input rates, integrated exactly by the midpoint rule. Variants 4
-and 5: TR-BDF2 (diffsol) with analytic Jacobian at the relative tolerance of
-<code>fmi2SetupExperiment</code> (default 1e-4); the orifice law is regularized below
+and 5: the L-stable, third-order Rosenbrock-Wanner method ROS34PW2 (Rang and Angermann 2005; embedded
+second-order error estimate, one Jacobian and one LU factorization per step, no Newton iteration) on
+fixed-size vectors with the analytic Jacobian, at the relative tolerance of
+<code>fmi2SetupExperiment</code> (default 1e-4); a jump of held inputs at a communication point costs at
+most a rejected step (the step size carries over); the orifice law is regularized below
 <code>p_lam</code> = 1000 Pa and the spools have penalty stops (not in the thesis). The thesis's
 compliance equations (6.115)-(6.122) balance liquid volume, not mass: over each dissipative
 cycle they create liquid equal to minus the loop integral of <code>V dp</code> over
@@ -343,15 +421,22 @@ impl HydroPneumaticSuspension {
         match &self.dyn_ {
             Dynamics::None => Ok(None),
             Dynamics::Kinematic(st, y) => st.outputs(y, u).map(Some),
-            Dynamics::Stiff(i) => i.0.system().struts.outputs(i.0.y(), u).map(Some),
+            Dynamics::HigherOrder(i) => i.0.system().struts.outputs(i.0.y(), u).map(Some),
+            Dynamics::Compliant(i) => i.0.system().struts.outputs(i.0.y(), u).map(Some),
         }
     }
 
     /// Number of accepted internal steps of the stiff integrator (0 for variants 1-3).
     pub fn internal_steps(&self) -> u64 {
+        self.integrator_stats().steps
+    }
+
+    /// Work counts of the stiff integrator (all zero for variants 1-3).
+    pub fn integrator_stats(&self) -> StiffStats {
         match &self.dyn_ {
-            Dynamics::Stiff(i) => i.0.state().n_steps,
-            _ => 0,
+            Dynamics::HigherOrder(i) => i.0.stats(),
+            Dynamics::Compliant(i) => i.0.stats(),
+            _ => StiffStats::default(),
         }
     }
 }
@@ -399,22 +484,16 @@ impl Model for HydroPneumaticSuspension {
         (v.X_stl, v.X_str, v.p_0l, v.p_0r) = (s.X_stl, s.X_str, s.p_0l, s.p_0r);
         (v.V_0l, v.V_0r) = (s.V_0l, s.V_0r);
         [v.p_23_0l, v.p_23_0r] = struts.p_23_0;
-        self.dyn_ = if matches!(
-            model,
-            SuspensionModel::TunableHigherOrder | SuspensionModel::InterconnectedCompliant
-        ) {
-            let options = StiffOptions::new(ctx.tolerance, struts.nominal_magnitudes());
-            let system = StrutSystem {
-                struts,
-                t_0: ctx.t,
-                u_0: u,
-                du: StrutInputs::default(),
-            };
-            Dynamics::Stiff(Box::new(Stiff(StiffIntegrator::new(
-                system, ctx.t, &y, options,
-            )?)))
-        } else {
-            Dynamics::Kinematic(Box::new(struts), [y[0], y[1]])
+        let options = StiffOptions::new(ctx.tolerance, struts.nominal_magnitudes());
+        let system = |struts| StrutSystem::new(struts, ctx.t, u, StrutInputs::default());
+        self.dyn_ = match model {
+            SuspensionModel::TunableHigherOrder => Dynamics::HigherOrder(Box::new(Stiff(
+                FixedStiffIntegrator::new(system(struts), ctx.t, &y, options)?,
+            ))),
+            SuspensionModel::InterconnectedCompliant => Dynamics::Compliant(Box::new(Stiff(
+                FixedStiffIntegrator::new(system(struts), ctx.t, &y, options)?,
+            ))),
+            _ => Dynamics::Kinematic(Box::new(struts), [y[0], y[1]]),
         };
         self.reynolds_warned = false;
         Ok(())
@@ -469,35 +548,8 @@ impl Model for HydroPneumaticSuspension {
                 *y = y_new;
                 out
             }
-            Dynamics::Stiff(i) => {
-                let integ = &mut i.0;
-                let saved = integ.state().clone();
-                let sys = integ.system_mut();
-                let inputs_before = (sys.t_0, sys.u_0, sys.du);
-                (sys.t_0, sys.u_0, sys.du) = (t, u, du);
-                let result = integ
-                    .system()
-                    .check_state(t, integ.y())
-                    .and_then(|_| integ.advance(t + h))
-                    .map_err(|e| ModelError(e.0))
-                    .and_then(|_| {
-                        (integ.system().struts.outputs(integ.y(), &u_end))
-                            .map_err(|e| fail(e, t + h, &u_end))
-                    });
-                match result {
-                    Ok(out) => out,
-                    Err(e) => {
-                        let sys = integ.system_mut();
-                        (sys.t_0, sys.u_0, sys.du) = inputs_before;
-                        if let Err(e2) = integ.set_state(saved) {
-                            return Err(ModelError(format!(
-                                "{e}; restoring the state failed: {e2}"
-                            )));
-                        }
-                        return Err(e);
-                    }
-                }
-            }
+            Dynamics::HigherOrder(i) => i.step(t, h, u, du, &u_end)?,
+            Dynamics::Compliant(i) => i.step(t, h, u, du, &u_end)?,
         };
         if !self.reynolds_warned
             && let Some(w) = out.reynolds_warning()
@@ -536,6 +588,14 @@ mod tests {
             params: &[(u32, f64)],
             configure: impl FnOnce(&mut HydroVars),
         ) -> Result<Sim, String> {
+            Self::with_rtol(model, params, configure, 1e-6)
+        }
+        fn with_rtol(
+            model: i32,
+            params: &[(u32, f64)],
+            configure: impl FnOnce(&mut HydroVars),
+            rtol: f64,
+        ) -> Result<Sim, String> {
             let mut m = HydroPneumaticSuspension::new();
             m.v.suspension_model = model;
             configure(&mut m.v);
@@ -544,7 +604,7 @@ mod tests {
             }
             let mut log = Vec::new();
             let mut sink = |_: Severity, s: &str| log.push(s.to_string());
-            let mut ctx = Context::new(0.0, 0.0, 1e-6, &[], &mut sink);
+            let mut ctx = Context::new(0.0, 0.0, rtol, &[], &mut sink);
             m.initialize(&mut ctx).map_err(|e| e.0)?;
             m.update_outputs(0.0).map_err(|e| e.0)?;
             Ok(Sim { m, t: 0.0, log })
@@ -561,6 +621,7 @@ mod tests {
             }
             let mut log = Vec::new();
             let mut sink = |_: Severity, s: &str| log.push(s.to_string());
+            // The integrator keeps the tolerance of initialization; this one is not read.
             let mut ctx = Context::new(self.t, h, 1e-6, &der, &mut sink);
             let r = self.m.do_step(&mut ctx);
             self.log.extend(log);
@@ -864,6 +925,99 @@ mod tests {
         let mut slow = Sim::new(2, &[]).unwrap();
         slow.harmonic([-0.001, 0.001], 2.0 * PI, 1e-3, 500).unwrap();
         assert!(!slow.log.iter().any(|w| w.contains("Reynolds")));
+    }
+
+    /// Variant 4 under the benchmark input `z_l = -z_r = 0.02 sin(2 pi 2 t)`, smooth in time.
+    #[derive(Clone)]
+    struct SmoothStrut(HydroStruts);
+    fn bench_inputs(t: f64) -> StrutInputs {
+        let w = 2.0 * PI * 2.0;
+        let (s, c) = (w * t).sin_cos();
+        StrutInputs {
+            z_l: -0.02 * s,
+            zdot_l: -0.02 * w * c,
+            z_r: 0.02 * s,
+            zdot_r: 0.02 * w * c,
+        }
+    }
+    impl StiffSystem for SmoothStrut {
+        fn n_states(&self) -> usize {
+            self.0.state_len()
+        }
+        fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+            self.0.rhs_total_into(t, y, &bench_inputs(t), dy)
+        }
+        fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]) {
+            self.0.jacobian_into(t, y, &bench_inputs(t), jac)
+        }
+    }
+
+    /// ROS34PW2 at rtol 1e-10 against diffsol's BDF at rtol 1e-10 over the first cycle of the
+    /// benchmark input (valves opening): every state within 1e-6 of its range at every ms.
+    #[test]
+    fn rosenbrock_matches_diffsol_bdf_at_tight_tolerance() {
+        let struts = HydroStruts::new(HydroParams::default(), SuspensionModel::TunableHigherOrder)
+            .unwrap();
+        let (y0, nominal) = (
+            struts.quasi_static_state(0.0, 0.0).unwrap(),
+            struts.nominal_magnitudes(),
+        );
+        let times: Vec<f64> = (1..=500).map(|k| k as f64 * 1e-3).collect();
+        let dev = crate::physics::stiff::reference::deviation_from_diffsol::<_, 10>(
+            SmoothStrut(struts),
+            &y0,
+            &nominal,
+            1e-10,
+            &times,
+        );
+        for (i, (worst, range)) in dev.into_iter().enumerate() {
+            eprintln!("state {i}: max deviation {:.2e} of range {range:.3e}", worst / range);
+            assert!(range > 1e-3 * nominal[i], "state {i} moves: range {range}");
+            assert!(worst <= 1e-6 * range, "state {i}: deviation {worst}, range {range}");
+        }
+    }
+
+    /// The accuracy rule of issue 13 on the benchmark run (variant 4, 1 ms communication
+    /// steps), with input derivatives and with the inputs held: at the default tolerance the
+    /// peak strut force over 1 s and the energy dissipated by both struts in the last cycle
+    /// (`sum of f dz`) lie within 1e-3 of a run at rtol 1e-10.
+    #[test]
+    fn default_tolerance_keeps_peak_force_and_energy_within_1e_3_of_a_tight_run() {
+        let h = 1e-3;
+        let run = |rtol: f64, derivatives: bool| {
+            let mut s = Sim::with_rtol(4, &[], |_| {}, rtol).unwrap();
+            let (mut peak, mut energy) = (0.0f64, 0.0);
+            let mut prev = (s.u(), s.f());
+            for k in 0..1000 {
+                let t = k as f64 * h;
+                let u = bench_inputs(t);
+                s.set([u.z_l, u.zdot_l, u.z_r, u.zdot_r]);
+                // d/dt of (z, zdot) = (zdot, -w^2 z) for the harmonic input.
+                let w2 = (2.0 * PI * 2.0f64).powi(2);
+                let du = [u.zdot_l, -w2 * u.z_l, u.zdot_r, -w2 * u.z_r];
+                s.step(h, if derivatives { du } else { [0.0; 4] }).unwrap();
+                let now = (s.u(), s.f());
+                peak = peak.max(now.1[0].abs()).max(now.1[1].abs());
+                if k >= 500 {
+                    // Trapezoidal sum of f_l dz_l + f_r dz_r between communication points.
+                    let end = bench_inputs((k + 1) as f64 * h);
+                    let z_prev = bench_inputs(k as f64 * h);
+                    energy += 0.5 * (prev.1[0] + now.1[0]) * (end.z_l - z_prev.z_l)
+                        + 0.5 * (prev.1[1] + now.1[1]) * (end.z_r - z_prev.z_r);
+                }
+                prev = now;
+            }
+            (peak, energy, s.m.integrator_stats())
+        };
+        for derivatives in [true, false] {
+            let (p4, e4, st) = run(1e-4, derivatives);
+            let (p10, e10, _) = run(1e-10, derivatives);
+            eprintln!(
+                "derivatives {derivatives}: peak {p4} vs {p10} N, energy {e4} vs {e10} J; {st:?}"
+            );
+            assert!((p4 - p10).abs() < 1e-3 * p10, "peak {p4} vs {p10} N");
+            assert!((e4 - e10).abs() < 1e-3 * e10.abs(), "energy {e4} vs {e10} J");
+        }
     }
 
     #[test]

@@ -10,8 +10,9 @@
 //! in between, so no event location is needed.
 //!
 //! Variants 5 and 6 (chapter 4) have seven states, integrated inside `fmi2DoStep` by the
-//! error-controlled TR-BDF2 integrator of [`crate::physics::relief_damper::HigherOrderDamper`]
-//! at the experiment tolerance, with the inputs following their derivatives over the step.
+//! error-controlled, fixed-size Rosenbrock integrator (ROS34PW2, [`crate::physics::stiff`]) of
+//! [`crate::physics::relief_damper::HigherOrderDamper`] at the experiment tolerance, with the
+//! inputs following their derivatives over the step (held when the master sets none).
 //! Their outputs depend on the state only. Defaults are Tables 4.1 and 4.2.
 
 use serde::{Deserialize, Serialize};
@@ -255,9 +256,13 @@ damper with compliance (Fig. 4.5). The orifice law is regularized with the lamin
 <code>u_t</code> (<code>u_t = 0</code> selects 0.10 m/s, <code>Re_t = 10</code>). The state starts at static
 equilibrium (all pressures <code>p_0</code>, spools seated), an exact rest point: zero inputs give zero
 dynamic force. See <code>src/physics/relief_damper.rs</code> for the deviations from the thesis.</p>
-<p>Numerics: TR-BDF2 (diffsol), relative tolerance from <code>fmi2SetupExperiment</code> (default
-1e-4), absolute tolerances scaled by nominal state magnitudes; each communication step ends exactly at
-the communication point. The outputs are state outputs (no direct feedthrough in these variants); output
+<p>Numerics: the L-stable, third-order Rosenbrock-Wanner method ROS34PW2 (Rang and Angermann 2005;
+embedded second-order error estimate, one Jacobian and one LU factorization per step, no Newton
+iteration) on fixed-size vectors, with the analytic Jacobian; relative tolerance from
+<code>fmi2SetupExperiment</code> (default 1e-4), absolute tolerances scaled by nominal state
+magnitudes; each communication step ends exactly at the communication point. Inputs follow their
+derivatives over a step (<code>fmi2SetRealInputDerivatives</code>), else they are held; a jump of the
+inputs at a communication point costs at most a rejected step (the step size carries over). The outputs are state outputs (no direct feedthrough in these variants); output
 derivatives are backward differences. <code>fmi2GetFMUstate</code>/<code>fmi2SetFMUstate</code> and the
 serialized state restore the integrator state exactly: a restored run continues bit-identically.</p>
 <h2>Pressure convention</h2>
@@ -1409,77 +1414,5 @@ mod tests {
             xml,
             "run `cargo xtask descriptions`"
         );
-    }
-
-    /// CPU time of this thread (ns), robust against other load on the machine.
-    fn thread_cpu_ns() -> f64 {
-        let s = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap();
-        s.split_whitespace().next().unwrap().parse().unwrap()
-    }
-
-    /// `(wall, cpu)` ns per `fmi2DoStep` of model `M` through the C API, with
-    /// `fmi2SetReal(inputs)` before each step when `inputs` is not empty.
-    fn step_cost<M: Model>(inputs: &[u32], ints: &[(u32, i32)]) -> (f64, f64) {
-        let guid = CString::new(crate::model::guid::<M>()).unwrap();
-        let (null, n, h) = (std::ptr::null(), 1_000_000usize, 1e-4);
-        unsafe {
-            let c = api::instantiate::<M>(
-                c"b".as_ptr(),
-                FMI2_CO_SIMULATION,
-                guid.as_ptr(),
-                null,
-                std::ptr::null(),
-                0,
-                0,
-            );
-            api::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0);
-            api::enter_initialization_mode::<M>(c);
-            for (r, i) in ints {
-                api::set_integer::<M>(c, r, 1, i);
-            }
-            assert_eq!(api::exit_initialization_mode::<M>(c), FMI2_OK);
-            let u: Vec<[f64; 2]> = (0..n)
-                .map(|i| (20.0 * i as f64 * h).sin_cos())
-                .map(|(s, c)| [0.05 * s, c])
-                .collect();
-            let (wall, cpu) = (std::time::Instant::now(), thread_cpu_ns());
-            for (i, u) in u.iter().enumerate() {
-                if !inputs.is_empty() {
-                    api::set_real::<M>(c, inputs.as_ptr(), inputs.len(), u.as_ptr());
-                }
-                assert_eq!(api::do_step::<M>(c, i as f64 * h, h, 1), FMI2_OK);
-            }
-            let cost = (
-                wall.elapsed().as_nanos() as f64 / n as f64,
-                (thread_cpu_ns() - cpu) / n as f64,
-            );
-            api::free_instance::<M>(c);
-            cost
-        }
-    }
-
-    /// Cost of one fmi2DoStep through the C API (target: at most 150 ns), against the baseline
-    /// of the same layer around `TireRoad` (flat road). Run with
-    /// `cargo test --release -p suspension --lib do_step_cost -- --ignored --nocapture`.
-    #[test]
-    #[ignore = "timing: run in release mode by hand"]
-    fn do_step_cost() {
-        use crate::components::tire_road::{TireRoad, vr as tvr};
-        for (label, d_in, t_in) in [
-            ("fmi2DoStep", &[][..], &[][..]),
-            (
-                "fmi2SetReal(2 inputs) + fmi2DoStep",
-                &[vr::z, vr::zdot][..],
-                &[tvr::x_u, tvr::xdot_u][..],
-            ),
-        ] {
-            let (dw, dc) = step_cost::<D>(d_in, &[(vr::damper_model, 2)]);
-            let (tw, tc) = step_cost::<TireRoad>(t_in, &[]);
-            println!(
-                "{label}: TunableDamper (ideal pressure-limited) {dc:.0} ns CPU ({dw:.0} ns wall); \
-                 baseline TireRoad (flat) {tc:.0} ns CPU ({tw:.0} ns wall); ratio {:.2}",
-                dc / tc
-            );
-        }
     }
 }

@@ -58,7 +58,7 @@
 
 use super::damper::{self, DamperParams, StaticEquilibrium};
 use super::error::{PResult, PhysicsError, require_finite, require_non_negative, require_positive};
-use super::stiff::{IntegratorState, StiffIntegrator, StiffOptions, StiffSystem};
+use super::stiff::{FixedStiffIntegrator, IntegratorState, StiffOptions, StiffStats, StiffSystem};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -497,6 +497,15 @@ impl ReliefDamperModel {
         (V_1, V_2, self.eq.V_0 + y[V_CY])
     }
 
+    /// `V_1`, `V_2` of [`Self::volumes`] floored at 1e-12 m^3 (trial states of the solver),
+    /// each with its slope factor (1 above the floor, 0 on it).
+    fn floored_volumes(&self, y: &[f64], z: f64) -> ((f64, f64), (f64, f64)) {
+        const V_FLOOR: f64 = 1e-12;
+        let (V_1, V_2, _) = self.volumes(y, z);
+        let floor = |V: f64| (V.max(V_FLOOR), if V > V_FLOOR { 1.0 } else { 0.0 });
+        (floor(V_1), floor(V_2))
+    }
+
     fn displacing_areas(&self) -> (f64, f64) {
         if self.params.relief_valves_enabled {
             (self.params.compression.a_r, self.params.extension.a_r)
@@ -566,13 +575,7 @@ impl ReliefDamperModel {
         // Chambers I and II (4.20), (4.25); continuity (4.21), (4.26); pressures (4.41), (4.42).
         // The spool terms of Q_re (4.14) are -dV/dt of the spools' displaced volumes.
         let (a_rc, a_re) = self.displacing_areas();
-        let (V_1_raw, V_2_raw, _) = self.volumes(y, z);
-        const V_FLOOR: f64 = 1e-12;
-        let (V_1, V_2) = (V_1_raw.max(V_FLOOR), V_2_raw.max(V_FLOOR));
-        let (dV1, dV2) = (
-            if V_1_raw > V_FLOOR { 1.0 } else { 0.0 },
-            if V_2_raw > V_FLOOR { 1.0 } else { 0.0 },
-        );
+        let ((V_1, dV1), (V_2, dV2)) = self.floored_volumes(y, z);
         // Mass balance (`conserve_mass`): with rho_i(p) = rho_0 e^{p / beta_ei}, a chamber's
         // liquid mass changes by rho_i (dV_i/dt + V_i dp_i/dt / beta_ei). The flows I <-> II
         // carry the density of chamber I and the flow III -> II that of the gas-side liquid,
@@ -734,6 +737,25 @@ impl StiffSystem for ReliefDamperModel {
         let mut dy = [0.0; N_STATES];
         self.evaluate(y, z, zdot, &mut dy, Some(jac));
     }
+    /// Analytic, from `f` (no right-hand side): the inputs enter (4.21), (4.26) through the
+    /// chamber volumes (4.20), (4.25) (`dV_1/dz = -A_p`, `dV_2/dz = A_p + A_r`) and the
+    /// swept flows `A_p zdot`, `(A_p + A_r) zdot`, so with `f_1 = b_1 N_1`, `b_1 = beta_e1 / V_1`:
+    /// `d f_1/dt = f_1 A_p / V_1 dz/dt + b_1 A_p dzdot/dt`, and for chamber II
+    /// `d f_2/dt = -f_2 (A_p + A_r) / V_2 dz/dt - b_2 (A_p + A_r) dzdot/dt`. Zero with the
+    /// inputs held.
+    fn time_derivative(&self, t: f64, y: &[f64], f: &[f64], dfdt: &mut [f64]) -> u64 {
+        dfdt.fill(0.0);
+        let u = &self.inputs;
+        if u.z_der == 0.0 && u.zdot_der == 0.0 {
+            return 0;
+        }
+        let (d, c) = (&self.params.damper, &self.params.compliance);
+        let ((V_1, dV1), (V_2, dV2)) = self.floored_volumes(y, u.at(t).0);
+        let A_2 = d.A_p + d.A_r;
+        dfdt[P_1] = f[P_1] * d.A_p / V_1 * dV1 * u.z_der + c.beta_e1 / V_1 * d.A_p * u.zdot_der;
+        dfdt[P_2] = -f[P_2] * A_2 / V_2 * dV2 * u.z_der - c.beta_e2 / V_2 * A_2 * u.zdot_der;
+        0
+    }
     /// Rejects a collapsed gas volume (`V_3 < GAS_COLLAPSE_FRACTION V_0`), an exceeded
     /// stroke (`z` outside `(X_st - l, X_st)`, (4.20), (4.25)) and non-finite states.
     fn check_state(&self, t: f64, y: &[f64]) -> PResult<()> {
@@ -776,7 +798,7 @@ pub struct HigherOrderDamperState {
 /// The higher-order damper with its stiff integrator, advanced by communication steps.
 #[derive(Clone)]
 pub struct HigherOrderDamper {
-    integrator: StiffIntegrator<ReliefDamperModel>,
+    integrator: FixedStiffIntegrator<ReliefDamperModel, N_STATES>,
 }
 
 impl HigherOrderDamper {
@@ -785,7 +807,7 @@ impl HigherOrderDamper {
         let model = ReliefDamperModel::new(params)?;
         let y_0 = model.equilibrium_state();
         let options = StiffOptions::new(rtol, model.nominal_scales());
-        let mut integrator = StiffIntegrator::new(model, t_0, &y_0, options)?;
+        let mut integrator = FixedStiffIntegrator::new(model, t_0, &y_0, options)?;
         integrator.system_mut().set_inputs(DamperInputs {
             t_0,
             ..Default::default()
@@ -868,13 +890,18 @@ impl HigherOrderDamper {
 
     /// Accepted internal steps so far.
     pub fn n_steps(&self) -> u64 {
-        self.integrator.state().n_steps
+        self.integrator.stats().steps
+    }
+
+    /// Work counts of the integrator so far (steps, right-hand sides, Jacobians, LUs).
+    pub fn stats(&self) -> StiffStats {
+        self.integrator.stats()
     }
 
     /// Snapshot for FMI get/set FMU state.
     pub fn save(&self) -> HigherOrderDamperState {
         HigherOrderDamperState {
-            integrator: self.integrator.state().clone(),
+            integrator: self.integrator.state(),
             inputs: *self.integrator.system().inputs(),
         }
     }
@@ -882,7 +909,7 @@ impl HigherOrderDamper {
     /// Restore a snapshot from [`Self::save`] (same parameters).
     pub fn restore(&mut self, state: &HigherOrderDamperState) -> PResult<()> {
         self.integrator.system_mut().set_inputs(state.inputs)?;
-        self.integrator.set_state(state.integrator.clone())
+        self.integrator.set_state(&state.integrator)
     }
 }
 
@@ -1397,39 +1424,113 @@ mod tests {
         assert!(d.advance(d.t() + 1e-6, 5e-4, 0.0, 0.0, 0.0, 0.0).is_err());
     }
 
-    /// Release-mode benchmark of the product issue: z = 0.05 sin(2 pi 5 t), 10 s, 1 ms steps.
-    /// `cargo test --release -- --ignored --nocapture benchmark`
+    /// The damper of the benchmark (Tables 4.1, 4.2) under `z = 0.05 sin(2 pi 5 t)` as a smooth
+    /// function of time: one ODE for two integrators.
+    #[derive(Clone)]
+    struct Smooth(ReliefDamperModel);
+    fn bench_input(t: f64) -> (f64, f64) {
+        let w = 2.0 * PI * 5.0;
+        (0.05 * (w * t).sin(), 0.05 * w * (w * t).cos())
+    }
+    impl StiffSystem for Smooth {
+        fn n_states(&self) -> usize {
+            N_STATES
+        }
+        fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+            let (z, zdot) = bench_input(t);
+            self.0.evaluate(y, z, zdot, dy, None);
+        }
+        fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]) {
+            let (z, zdot) = bench_input(t);
+            self.0.evaluate(y, z, zdot, &mut [0.0; N_STATES], Some(jac));
+        }
+    }
+
+    /// ROS34PW2 at rtol 1e-10 against diffsol's BDF at rtol 1e-10 over the first cycle of the
+    /// benchmark input (valves opening and closing, spools on seat and off): every state
+    /// within 1e-6 of its range at every millisecond.
     #[test]
-    #[ignore]
-    fn benchmark_5hz_10s_1ms() {
-        for rtol in [1e-4, 1e-6] {
+    fn rosenbrock_matches_diffsol_bdf_at_tight_tolerance() {
+        let model = model(ReliefDamperParams::default());
+        let (y0, nominal) = (model.equilibrium_state(), model.nominal_scales());
+        let times: Vec<f64> = (1..=200).map(|k| k as f64 * 1e-3).collect();
+        let dev = crate::physics::stiff::reference::deviation_from_diffsol::<_, N_STATES>(
+            Smooth(model),
+            &y0,
+            &nominal,
+            1e-10,
+            &times,
+        );
+        for (i, (worst, range)) in dev.into_iter().enumerate() {
+            eprintln!("state {i}: max deviation {:.2e} of range {range:.3e}", worst / range);
+            assert!(range > 1e-3 * nominal[i], "state {i} moves: range {range}");
+            assert!(worst <= 1e-6 * range, "state {i}: deviation {worst}, range {range}");
+        }
+    }
+
+    /// The accuracy rule of issue 13 on the benchmark run (z = 0.05 sin(2 pi 5 t), 1 ms
+    /// communication steps), with input derivatives and with the inputs held: at the default
+    /// tolerance the peak force over 1 s and the energy dissipated in the last cycle lie within
+    /// 1e-3 of a run at rtol 1e-10.
+    #[test]
+    fn default_tolerance_keeps_peak_force_and_energy_within_1e_3_of_a_tight_run() {
+        let w = 2.0 * PI * 5.0;
+        let run = |rtol: f64, derivatives: bool| {
             let mut d = HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, rtol).unwrap();
-            let w = 2.0 * PI * 5.0;
-            let dt = 1e-3;
-            let start = std::time::Instant::now();
+            let (dt, n) = (1e-3, 1000);
             let mut peak: f64 = 0.0;
-            for k in 0..10_000 {
+            let mut last = Vec::new();
+            for k in 0..n {
                 let t = k as f64 * dt;
                 let (s, c) = (w * t).sin_cos();
-                d.advance(
-                    t,
-                    dt,
-                    0.05 * s,
-                    0.05 * w * c,
-                    0.05 * w * c,
-                    -0.05 * w * w * s,
-                )
-                .unwrap();
+                let (dz, dzdot) = if derivatives {
+                    (0.05 * w * c, -0.05 * w * w * s)
+                } else {
+                    (0.0, 0.0)
+                };
+                d.advance(t, dt, 0.05 * s, dz, 0.05 * w * c, dzdot).unwrap();
                 peak = peak.max(d.outputs().f.abs());
+                if k >= n - 200 {
+                    let t1 = t + dt;
+                    last.push((0.05 * (w * t1).sin(), 0.0, d.outputs()));
+                }
             }
-            let el = start.elapsed();
-            println!(
-                "rtol {rtol:e}: 10 s simulated in {:.2} ms ({:.2} us per communication step, {} internal steps, real-time factor {:.0}), peak |f| = {peak:.1} N",
-                el.as_secs_f64() * 1e3,
-                el.as_secs_f64() * 1e6 / 10_000.0,
-                d.n_steps(),
-                10.0 / el.as_secs_f64()
+            (peak, energy_per_cycle(&last, |o| o.f), d.stats())
+        };
+        for derivatives in [true, false] {
+            let (p4, e4, s) = run(DEFAULT_RTOL, derivatives);
+            let (p10, e10, _) = run(1e-10, derivatives);
+            eprintln!(
+                "derivatives {derivatives}: peak {p4} vs {p10} N, energy {e4} vs {e10} J; {s:?}"
             );
+            assert!((p4 - p10).abs() < 1e-3 * p10, "peak {p4} vs {p10} N");
+            assert!((e4 - e10).abs() < 1e-3 * e10.abs(), "energy {e4} vs {e10} J");
         }
+    }
+
+    #[test]
+    fn analytic_time_derivative_matches_a_difference_quotient() {
+        let mut m = model(ReliefDamperParams::default());
+        let (p0, Y0) = (m.equilibrium().p_0, m.params().compression.Y_0());
+        m.set_inputs(DamperInputs {
+            t_0: 0.0,
+            z: 0.02,
+            z_der: 0.7,
+            zdot: -0.4,
+            zdot_der: 30.0,
+        })
+        .unwrap();
+        let y = [p0 + 3e5, p0 + 2e4, -3e-6, Y0 + 0.01, -0.5, 0.002, 0.1];
+        let t = 1e-4;
+        let f = m.rhs_at(&y, m.inputs().at(t).0, m.inputs().at(t).1);
+        let mut analytic = [0.0; N_STATES];
+        assert_eq!(m.time_derivative(t, &y, &f, &mut analytic), 0);
+        let dt = 1e-7;
+        let (fp, fm) = (m.rhs_at(&y, m.inputs().at(t + dt).0, m.inputs().at(t + dt).1), m.rhs_at(&y, m.inputs().at(t - dt).0, m.inputs().at(t - dt).1));
+        for i in 0..N_STATES {
+            let fd = (fp[i] - fm[i]) / (2.0 * dt);
+            assert!((analytic[i] - fd).abs() <= 1e-6 * fd.abs().max(1.0), "{i}: {} vs {fd}", analytic[i]);
+        }
+        assert!(analytic[P_1] != 0.0 && analytic[P_2] != 0.0);
     }
 }
