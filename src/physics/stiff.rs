@@ -54,7 +54,7 @@
 //! state) uses the initial-step heuristic of Hairer, Norsett & Wanner (II.4) from `||f||`.
 //!
 //! # Determinism and state (save/restore)
-//! The persistent state is [`IntegratorState`] `{t, y, h, after_reject}` and statistics, plain
+//! The persistent state is [`IntegratorState`] `{t, y, h, after_reject, h_first}` and statistics, plain
 //! `f64`s and integers that serialize bit-exactly; nothing else survives a call of
 //! [`StiffIntegrator::advance`] (the work vectors are overwritten before they are read), so a
 //! restored run repeats the original to the last bit.
@@ -403,6 +403,8 @@ pub struct IntegratorState {
     pub h: f64,
     /// The last step was rejected: the next may not grow.
     pub after_reject: bool,
+    /// The first accepted step of the last call of `advance` (s; 0: none yet).
+    pub h_first: f64,
     /// Work counts (statistics only).
     pub stats: StiffStats,
 }
@@ -417,6 +419,7 @@ where
     y: OVector<f64, D>,
     h: f64,
     after_reject: bool,
+    h_first: f64,
 }
 
 /// Work vectors of one step (overwritten before being read: not part of the state).
@@ -449,6 +452,7 @@ where
     y: OVector<f64, D>,
     h: f64,
     after_reject: bool,
+    h_first: f64,
     stats: StiffStats,
     work: Work<D>,
 }
@@ -465,6 +469,8 @@ fn format_state(y: &[f64]) -> String {
 const FAC_MIN: f64 = 0.2;
 const FAC_MAX: f64 = 6.0;
 const SAFETY: f64 = 0.9;
+/// The first step of an interval may exceed the first accepted step of the last one by this.
+const FIRST_STEP_GROWTH: f64 = 1.25;
 
 impl<S: StiffSystem, D: Dim> StiffIntegrator<S, D>
 where
@@ -509,6 +515,7 @@ where
             y: OVector::<f64, D>::from_column_slice_generic(d, U1, y0),
             h: 0.0,
             after_reject: false,
+            h_first: 0.0,
             stats: StiffStats::default(),
             work: Work {
                 f0: zeros(),
@@ -561,6 +568,7 @@ where
             y: self.y.as_slice().to_vec(),
             h: self.h,
             after_reject: self.after_reject,
+            h_first: self.h_first,
             stats: self.stats,
         }
     }
@@ -578,6 +586,7 @@ where
         if !state.t.is_finite()
             || !state.h.is_finite()
             || state.h < 0.0
+            || !(state.h_first.is_finite() && state.h_first >= 0.0)
             || state.y.iter().any(|v| !v.is_finite())
         {
             return Err(PhysicsError(format!(
@@ -591,6 +600,7 @@ where
         self.y.as_mut_slice().copy_from_slice(&state.y);
         self.h = state.h;
         self.after_reject = state.after_reject;
+        self.h_first = state.h_first;
         self.stats = state.stats;
         Ok(())
     }
@@ -609,6 +619,7 @@ where
             y: y.to_vec(),
             h: 0.0,
             after_reject: false,
+            h_first: 0.0,
             stats: self.stats,
         };
         self.set_state(&st)
@@ -634,12 +645,14 @@ where
             y: self.y.clone(),
             h: self.h,
             after_reject: self.after_reject,
+            h_first: self.h_first,
         }
     }
 
     /// Return to a [`Self::checkpoint`] of this integrator (the statistics keep counting).
     pub fn rollback(&mut self, c: Checkpoint<D>) {
-        (self.t, self.y, self.h, self.after_reject) = (c.t, c.y, c.h, c.after_reject);
+        (self.t, self.y, self.h) = (c.t, c.y, c.h);
+        (self.after_reject, self.h_first) = (c.after_reject, c.h_first);
     }
 }
 
@@ -683,8 +696,16 @@ where
         };
         let t_tol = 16.0 * f64::EPSILON * t_end.abs().max(t_end - t0);
         let mut attempts = 0usize;
-        // The step the controller wants, before truncation to the communication point.
-        let mut h_wanted = self.h;
+        // The step the controller wants, before truncation to the communication point. The
+        // first step of a call starts at most a little above the first accepted step of the
+        // last call: inputs that jump at communication points excite the same fast transient
+        // at the start of every interval, which the last step of an interval knows nothing of.
+        let mut h_wanted = if self.h_first > 0.0 {
+            self.h.min(FIRST_STEP_GROWTH * self.h_first)
+        } else {
+            self.h
+        };
+        let mut first = true;
         let mut need_f0 = true;
         loop {
             let remaining = t_end - self.t;
@@ -767,6 +788,10 @@ where
                 self.t = t_new;
                 self.stats.steps += 1;
                 self.after_reject = false;
+                if first {
+                    self.h_first = h;
+                    first = false;
+                }
                 self.system.check_state(t_new, self.y.as_slice())?;
                 // A truncated step says little about the step wanted next: keep the larger.
                 h_wanted = if truncated {
