@@ -16,8 +16,8 @@
 //! rtol 1e-4, 1e-6 and 1e-8 (the force at every communication point, with derivatives) and
 //! exits: that is what `benches/hydro_scipy.py` compares against SciPy's Radau.
 
-use std::ffi::CString;
 use std::f64::consts::PI;
+use std::ffi::CString;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -154,7 +154,14 @@ fn diffsol_run(derivatives: bool) -> (Vec<f64>, f64) {
             .set_inputs(t, strut_inputs(u), strut_inputs(du));
         integ.advance(t + H).unwrap();
         let end = integ.system().inputs(t + H);
-        f.push(integ.system().struts().outputs(integ.y(), &end).unwrap().f_r);
+        f.push(
+            integ
+                .system()
+                .struts()
+                .outputs(integ.y(), &end)
+                .unwrap()
+                .f_r,
+        );
     }
     (f, integ.state().n_steps as f64 / N as f64)
 }

@@ -20,8 +20,8 @@
 //!
 //! `cargo bench --bench tunable_damper`. The SciPy comparison is `benches/damper_scipy.py`.
 
-use std::ffi::CString;
 use std::f64::consts::PI;
+use std::ffi::CString;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 

@@ -10,8 +10,6 @@
 //! of very stiff components stalls the step-size control).
 #![allow(non_snake_case, dead_code)]
 
-use suspension::physics::error::{PResult, PhysicsError, require_positive};
-use suspension::physics::stiff::StiffSystem;
 use diffsol::{
     ConstantOp, Matrix, NalgebraContext, NalgebraLU, NalgebraMat, NalgebraVec, NonLinearOp,
     NonLinearOpJacobian, OdeBuilder, OdeEquations, OdeEquationsRef, OdeSolverMethod,
@@ -19,6 +17,8 @@ use diffsol::{
     VectorCommon, ode_solver::state::StateCommon,
 };
 use serde::{Deserialize, Serialize};
+use suspension::physics::error::{PResult, PhysicsError, require_positive};
+use suspension::physics::stiff::StiffSystem;
 
 type M = NalgebraMat<f64>;
 type V = NalgebraVec<f64>;

@@ -956,8 +956,8 @@ mod tests {
     /// benchmark input (valves opening): every state within 1e-6 of its range at every ms.
     #[test]
     fn rosenbrock_matches_diffsol_bdf_at_tight_tolerance() {
-        let struts = HydroStruts::new(HydroParams::default(), SuspensionModel::TunableHigherOrder)
-            .unwrap();
+        let struts =
+            HydroStruts::new(HydroParams::default(), SuspensionModel::TunableHigherOrder).unwrap();
         let (y0, nominal) = (
             struts.quasi_static_state(0.0, 0.0).unwrap(),
             struts.nominal_magnitudes(),
@@ -971,9 +971,15 @@ mod tests {
             &times,
         );
         for (i, (worst, range)) in dev.into_iter().enumerate() {
-            eprintln!("state {i}: max deviation {:.2e} of range {range:.3e}", worst / range);
+            eprintln!(
+                "state {i}: max deviation {:.2e} of range {range:.3e}",
+                worst / range
+            );
             assert!(range > 1e-3 * nominal[i], "state {i} moves: range {range}");
-            assert!(worst <= 1e-6 * range, "state {i}: deviation {worst}, range {range}");
+            assert!(
+                worst <= 1e-6 * range,
+                "state {i}: deviation {worst}, range {range}"
+            );
         }
     }
 
@@ -1016,7 +1022,10 @@ mod tests {
                 "derivatives {derivatives}: peak {p4} vs {p10} N, energy {e4} vs {e10} J; {st:?}"
             );
             assert!((p4 - p10).abs() < 1e-3 * p10, "peak {p4} vs {p10} N");
-            assert!((e4 - e10).abs() < 1e-3 * e10.abs(), "energy {e4} vs {e10} J");
+            assert!(
+                (e4 - e10).abs() < 1e-3 * e10.abs(),
+                "energy {e4} vs {e10} J"
+            );
         }
     }
 

@@ -1462,9 +1462,15 @@ mod tests {
             &times,
         );
         for (i, (worst, range)) in dev.into_iter().enumerate() {
-            eprintln!("state {i}: max deviation {:.2e} of range {range:.3e}", worst / range);
+            eprintln!(
+                "state {i}: max deviation {:.2e} of range {range:.3e}",
+                worst / range
+            );
             assert!(range > 1e-3 * nominal[i], "state {i} moves: range {range}");
-            assert!(worst <= 1e-6 * range, "state {i}: deviation {worst}, range {range}");
+            assert!(
+                worst <= 1e-6 * range,
+                "state {i}: deviation {worst}, range {range}"
+            );
         }
     }
 
@@ -1504,7 +1510,10 @@ mod tests {
                 "derivatives {derivatives}: peak {p4} vs {p10} N, energy {e4} vs {e10} J; {s:?}"
             );
             assert!((p4 - p10).abs() < 1e-3 * p10, "peak {p4} vs {p10} N");
-            assert!((e4 - e10).abs() < 1e-3 * e10.abs(), "energy {e4} vs {e10} J");
+            assert!(
+                (e4 - e10).abs() < 1e-3 * e10.abs(),
+                "energy {e4} vs {e10} J"
+            );
         }
     }
 
@@ -1526,10 +1535,17 @@ mod tests {
         let mut analytic = [0.0; N_STATES];
         assert_eq!(m.time_derivative(t, &y, &f, &mut analytic), 0);
         let dt = 1e-7;
-        let (fp, fm) = (m.rhs_at(&y, m.inputs().at(t + dt).0, m.inputs().at(t + dt).1), m.rhs_at(&y, m.inputs().at(t - dt).0, m.inputs().at(t - dt).1));
+        let (fp, fm) = (
+            m.rhs_at(&y, m.inputs().at(t + dt).0, m.inputs().at(t + dt).1),
+            m.rhs_at(&y, m.inputs().at(t - dt).0, m.inputs().at(t - dt).1),
+        );
         for i in 0..N_STATES {
             let fd = (fp[i] - fm[i]) / (2.0 * dt);
-            assert!((analytic[i] - fd).abs() <= 1e-6 * fd.abs().max(1.0), "{i}: {} vs {fd}", analytic[i]);
+            assert!(
+                (analytic[i] - fd).abs() <= 1e-6 * fd.abs().max(1.0),
+                "{i}: {} vs {fd}",
+                analytic[i]
+            );
         }
         assert!(analytic[P_1] != 0.0 && analytic[P_2] != 0.0);
     }

@@ -480,15 +480,18 @@ where
     /// `N` states.
     pub fn new(system: S, t0: f64, y0: &[f64], options: StiffOptions) -> PResult<Self> {
         let n = system.n_states();
-        let d = D::try_to_usize().map_or_else(|| Ok(D::from_usize(n)), |m| {
-            if m == n {
-                Ok(D::from_usize(n))
-            } else {
-                Err(PhysicsError(format!(
-                    "the system has {n} states, the integrator is built for {m}"
-                )))
-            }
-        })?;
+        let d = D::try_to_usize().map_or_else(
+            || Ok(D::from_usize(n)),
+            |m| {
+                if m == n {
+                    Ok(D::from_usize(n))
+                } else {
+                    Err(PhysicsError(format!(
+                        "the system has {n} states, the integrator is built for {m}"
+                    )))
+                }
+            },
+        )?;
         options.validate(n)?;
         if y0.len() != n {
             return Err(PhysicsError(format!(
@@ -981,9 +984,11 @@ pub(crate) mod reference {
         }
         (0..N)
             .map(|i| {
-                let (lo, hi) = truth.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), r| {
-                    (l.min(r[i]), h.max(r[i]))
-                });
+                let (lo, hi) = truth
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), r| {
+                        (l.min(r[i]), h.max(r[i]))
+                    });
                 (worst[i], hi - lo)
             })
             .collect()
@@ -1110,7 +1115,9 @@ mod tests {
         opts.method = method;
         let mut integ = StiffIntegrator::<S, Dyn>::new(sys, 0.0, y0, opts).unwrap();
         let h = t_end / steps as f64;
-        integ.set_state(&IntegratorState { h, ..integ.state() }).unwrap();
+        integ
+            .set_state(&IntegratorState { h, ..integ.state() })
+            .unwrap();
         for k in 1..=steps {
             integ.advance(k as f64 * h).unwrap();
         }
@@ -1203,7 +1210,12 @@ mod tests {
             let mut integ =
                 FixedStiffIntegrator::<FastSlow, 3>::new(FastSlow, 0.0, &[1.0, 0.0, 5.0], opts)
                     .unwrap();
-            integ.set_state(&IntegratorState { h: 1e-3, ..integ.state() }).unwrap();
+            integ
+                .set_state(&IntegratorState {
+                    h: 1e-3,
+                    ..integ.state()
+                })
+                .unwrap();
             for k in 1..=1000 {
                 integ.advance(k as f64 * 1e-3).unwrap();
                 let y = integ.y();
@@ -1212,7 +1224,10 @@ mod tests {
                 // by R(h lambda) = O(1 / (h lambda)) = O(1e-5) per step onto the manifold
                 // y1 = y0, y2 = -y0 (on which they lag by y0' / lambda ~ 1e-8).
                 let tol = if k == 1 { 1e-3 } else { 1e-7 };
-                assert!((y[0] - (-t).exp()).abs() < 1e-9, "{method:?} t = {t}: {y:?}");
+                assert!(
+                    (y[0] - (-t).exp()).abs() < 1e-9,
+                    "{method:?} t = {t}: {y:?}"
+                );
                 assert!((y[1] - y[0]).abs() < tol, "{method:?} t = {t}: {y:?}");
                 assert!((y[2] + y[0]).abs() < tol, "{method:?} t = {t}: {y:?}");
             }
