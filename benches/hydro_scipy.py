@@ -99,7 +99,7 @@ def main():
     print(f"reference: Radau rtol 1e-10, peak |f_r| = {peak:.1f} N")
     for key in ["1e-4", "1e-6", "1e-8"]:
         r = rust[key]
-        print(f"Rust TR-BDF2 rtol {key}: {r['seconds'] * 1e3:8.2f} ms, {10 / r['seconds']:7.0f} x real time, error {err(r['f_r']):.2e}")
+        print(f"Rust ROS34PW2 rtol {key}: {r['seconds'] * 1e3:8.2f} ms, {10 / r['seconds']:7.0f} x real time, error {err(r['f_r']):.2e}")
     e_rust = err(rust["1e-4"]["f_r"])
     for rtol in [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]:
         cpu, f, nfev = radau(rtol, t)

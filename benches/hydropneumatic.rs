@@ -18,8 +18,7 @@
 
 use std::f64::consts::PI;
 use std::ffi::CString;
-use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use criterion::{Criterion, criterion_group};
 use suspension::components::HydroPneumaticSuspension;
@@ -31,6 +30,9 @@ use suspension::physics::hydropneumatic::{HydroParams, HydroStruts, StrutInputs,
 
 #[path = "support/diffsol_tr_bdf2.rs"]
 mod diffsol_tr_bdf2;
+#[path = "support/table.rs"]
+mod table;
+use table::{best_of, peak};
 
 type M = HydroPneumaticSuspension;
 
@@ -166,23 +168,6 @@ fn diffsol_run(derivatives: bool) -> (Vec<f64>, f64) {
     (f, integ.state().n_steps as f64 / N as f64)
 }
 
-/// Best wall time of `n` runs of `run`, and its last result.
-fn best_of<T>(n: usize, mut run: impl FnMut() -> T) -> (f64, T) {
-    let mut best = f64::INFINITY;
-    let mut out = None;
-    for _ in 0..n {
-        let start = Instant::now();
-        let r = black_box(run());
-        best = best.min(start.elapsed().as_secs_f64());
-        out = Some(r);
-    }
-    (best, out.unwrap())
-}
-
-fn peak(f: &[f64]) -> f64 {
-    f.iter().fold(0.0f64, |m, x| m.max(x.abs()))
-}
-
 /// Largest deviation from `reference` relative to its peak.
 fn deviation(f: &[f64], reference: &[f64]) -> f64 {
     f.iter()
@@ -193,22 +178,11 @@ fn deviation(f: &[f64], reference: &[f64]) -> f64 {
 }
 
 fn table() {
-    println!(
-        "HydroPneumaticSuspension variant 4, z_l = -z_r = {A} sin(2 pi 2 t), 10 s in 1 ms steps, rtol 1e-4 (machine shared, wall times noisy)"
-    );
-    println!(
-        "{:<34} {:>9} {:>8} {:>7} {:>6} {:>6} {:>6} {:>6} {:>10} {:>9} {:>9}",
-        "path",
-        "us/step",
-        "x real",
-        "steps",
-        "rej",
-        "RHS",
-        "Jac",
-        "LU",
+    table::header(
+        &format!(
+            "HydroPneumaticSuspension variant 4, z_l = -z_r = {A} sin(2 pi 2 t), 10 s in 1 ms steps, rtol 1e-4"
+        ),
         "peak |f_r|",
-        "dev 1e-10",
-        "vs diffsol"
     );
     for derivatives in [true, false] {
         let how = if derivatives { "derivatives" } else { "held" };
@@ -216,34 +190,20 @@ fn table() {
         let (secs, f) = best_of(3, || run(1e-4, derivatives));
         let c = counts(derivatives);
         let (old_secs, (old_f, old_steps)) = best_of(1, || diffsol_run(derivatives));
-        let per = |s: f64| s / N as f64 * 1e6;
-        println!(
-            "{:<34} {:>9.3} {:>8.0} {:>7.2} {:>6.2} {:>6.2} {:>6.2} {:>6.2} {:>10.2} {:>9.1e} {:>9.1}",
-            format!("ROS34PW2, FMI, {how}"),
-            per(secs),
-            10.0 / secs,
-            c[0],
-            c[1],
-            c[2],
-            c[3],
-            c[4],
+        let path = format!("ROS34PW2, FMI, {how}");
+        let ratio = Some(old_secs / secs);
+        table::row(
+            &path,
+            secs,
+            N,
+            &c,
             peak(&f),
             deviation(&f, &reference),
-            old_secs / secs,
+            ratio,
         );
-        println!(
-            "{:<34} {:>9.3} {:>8.0} {:>7.2} {:>6} {:>6} {:>6} {:>6} {:>10.2} {:>9.1e}",
-            format!("diffsol TR-BDF2 (before), {how}"),
-            per(old_secs),
-            10.0 / old_secs,
-            old_steps,
-            "",
-            "",
-            "",
-            "",
-            peak(&old_f),
-            deviation(&old_f, &reference),
-        );
+        let path = format!("diffsol TR-BDF2 (before), {how}");
+        let dev = deviation(&old_f, &reference);
+        table::row(&path, old_secs, N, &[old_steps], peak(&old_f), dev, None);
     }
 }
 

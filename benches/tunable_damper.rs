@@ -23,7 +23,7 @@
 use std::f64::consts::PI;
 use std::ffi::CString;
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use criterion::{Criterion, criterion_group};
 use suspension::Model;
@@ -38,6 +38,9 @@ use suspension::physics::relief_damper::{
 
 #[path = "support/diffsol_tr_bdf2.rs"]
 mod diffsol_tr_bdf2;
+#[path = "support/table.rs"]
+mod table;
+use table::{best_of, peak};
 
 type D = TunableDamper;
 
@@ -146,40 +149,10 @@ fn diffsol_run(derivatives: bool) -> (Vec<f64>, f64) {
     (f, steps)
 }
 
-/// Best wall time of `n` runs of `run`, and its last result.
-fn best_of<T>(n: usize, mut run: impl FnMut() -> T) -> (f64, T) {
-    let mut best = f64::INFINITY;
-    let mut out = None;
-    for _ in 0..n {
-        let start = Instant::now();
-        let r = black_box(run());
-        best = best.min(start.elapsed().as_secs_f64());
-        out = Some(r);
-    }
-    (best, out.unwrap())
-}
-
-fn peak(f: &[f64]) -> f64 {
-    f.iter().fold(0.0f64, |m, x| m.max(x.abs()))
-}
-
 fn table() {
-    println!(
-        "TunableDamper variant 5, z = {Z} sin(2 pi 5 t), 10 s in 1 ms steps, rtol 1e-4 (machine shared, wall times noisy)"
-    );
-    println!(
-        "{:<34} {:>9} {:>8} {:>7} {:>6} {:>6} {:>6} {:>6} {:>10} {:>9} {:>9}",
-        "path",
-        "us/step",
-        "x real",
-        "steps",
-        "rej",
-        "RHS",
-        "Jac",
-        "LU",
+    table::header(
+        &format!("TunableDamper variant 5, z = {Z} sin(2 pi 5 t), 10 s in 1 ms steps, rtol 1e-4"),
         "peak |f|",
-        "dev 1e-10",
-        "vs diffsol"
     );
     for derivatives in [true, false] {
         let how = if derivatives { "derivatives" } else { "held" };
@@ -187,33 +160,27 @@ fn table() {
         let (secs, f) = best_of(3, || fmu_run(5, derivatives, None));
         let c = counts(derivatives);
         let (old_secs, (old_f, old_steps)) = best_of(1, || diffsol_run(derivatives));
-        let per = |s: f64| s / STEPS as f64 * 1e6;
-        println!(
-            "{:<34} {:>9.3} {:>8.0} {:>7.2} {:>6.2} {:>6.2} {:>6.2} {:>6.2} {:>10.3} {:>9.1e} {:>9.1}",
-            format!("ROS34PW2, FMI, {how}"),
-            per(secs),
-            10.0 / secs,
-            c[0],
-            c[1],
-            c[2],
-            c[3],
-            c[4],
+        let path = format!("ROS34PW2, FMI, {how}");
+        let ratio = Some(old_secs / secs);
+        table::row(
+            &path,
+            secs,
+            STEPS,
+            &c,
             peak(&f),
             (peak(&f) - reference).abs() / reference,
-            old_secs / secs,
+            ratio,
         );
-        println!(
-            "{:<34} {:>9.3} {:>8.0} {:>7.2} {:>6} {:>6} {:>6} {:>6} {:>10.3} {:>9.1e}",
-            format!("diffsol TR-BDF2 (before), {how}"),
-            per(old_secs),
-            10.0 / old_secs,
-            old_steps,
-            "",
-            "",
-            "",
-            "",
+        let path = format!("diffsol TR-BDF2 (before), {how}");
+        let dev = (peak(&old_f) - reference).abs() / reference;
+        table::row(
+            &path,
+            old_secs,
+            STEPS,
+            &[old_steps],
             peak(&old_f),
-            (peak(&old_f) - reference).abs() / reference,
+            dev,
+            None,
         );
     }
 }

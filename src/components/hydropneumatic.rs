@@ -963,24 +963,13 @@ mod tests {
             struts.nominal_magnitudes(),
         );
         let times: Vec<f64> = (1..=500).map(|k| k as f64 * 1e-3).collect();
-        let dev = crate::physics::stiff::reference::deviation_from_diffsol::<_, 10>(
+        crate::physics::stiff::reference::assert_matches_diffsol::<_, 10>(
             SmoothStrut(struts),
             &y0,
             &nominal,
             1e-10,
             &times,
         );
-        for (i, (worst, range)) in dev.into_iter().enumerate() {
-            eprintln!(
-                "state {i}: max deviation {:.2e} of range {range:.3e}",
-                worst / range
-            );
-            assert!(range > 1e-3 * nominal[i], "state {i} moves: range {range}");
-            assert!(
-                worst <= 1e-6 * range,
-                "state {i}: deviation {worst}, range {range}"
-            );
-        }
     }
 
     /// The accuracy rule of issue 13 on the benchmark run (variant 4, 1 ms communication

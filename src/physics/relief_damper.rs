@@ -1454,24 +1454,13 @@ mod tests {
         let model = model(ReliefDamperParams::default());
         let (y0, nominal) = (model.equilibrium_state(), model.nominal_scales());
         let times: Vec<f64> = (1..=200).map(|k| k as f64 * 1e-3).collect();
-        let dev = crate::physics::stiff::reference::deviation_from_diffsol::<_, N_STATES>(
+        crate::physics::stiff::reference::assert_matches_diffsol::<_, N_STATES>(
             Smooth(model),
             &y0,
             &nominal,
             1e-10,
             &times,
         );
-        for (i, (worst, range)) in dev.into_iter().enumerate() {
-            eprintln!(
-                "state {i}: max deviation {:.2e} of range {range:.3e}",
-                worst / range
-            );
-            assert!(range > 1e-3 * nominal[i], "state {i} moves: range {range}");
-            assert!(
-                worst <= 1e-6 * range,
-                "state {i}: deviation {worst}, range {range}"
-            );
-        }
     }
 
     /// The accuracy rule of issue 13 on the benchmark run (z = 0.05 sin(2 pi 5 t), 1 ms

@@ -971,16 +971,15 @@ pub(crate) mod reference {
     }
 
     /// ROS34PW2 (`N` states) and [`diffsol_bdf`], both at `rtol` (absolute `rtol * nominal`),
-    /// from `(0, y0)` to each of `times`: per state, the largest deviation between the two
-    /// and the range of the state over the reference trajectory.
-    pub fn deviation_from_diffsol<S: StiffSystem + 'static, const N: usize>(
+    /// from `(0, y0)` to each of `times`: asserts that every state moves (range above 1e-3
+    /// of its nominal) and that the two agree within 1e-6 of its range at every time.
+    pub fn assert_matches_diffsol<S: StiffSystem + 'static, const N: usize>(
         sys: S,
         y0: &[f64],
         nominal: &[f64],
         rtol: f64,
         times: &[f64],
-    ) -> Vec<(f64, f64)>
-    where
+    ) where
         nalgebra::Const<N>: nalgebra::DimMin<nalgebra::Const<N>, Output = nalgebra::Const<N>>,
     {
         let atol = nominal.iter().map(|s| s * rtol).collect();
@@ -994,16 +993,24 @@ pub(crate) mod reference {
                 worst[i] = worst[i].max((ours.y()[i] - r[i]).abs());
             }
         }
-        (0..N)
-            .map(|i| {
-                let (lo, hi) = truth
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), r| {
-                        (l.min(r[i]), h.max(r[i]))
-                    });
-                (worst[i], hi - lo)
-            })
-            .collect()
+        for i in 0..N {
+            let (lo, hi) = truth
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), r| {
+                    (l.min(r[i]), h.max(r[i]))
+                });
+            let range = hi - lo;
+            eprintln!(
+                "state {i}: max deviation {:.2e} of range {range:.3e}",
+                worst[i] / range
+            );
+            assert!(range > 1e-3 * nominal[i], "state {i} moves: range {range}");
+            assert!(
+                worst[i] <= 1e-6 * range,
+                "state {i}: deviation {}, range {range}",
+                worst[i]
+            );
+        }
     }
 }
 
