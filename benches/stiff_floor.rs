@@ -80,7 +80,10 @@ struct Row {
     check: f64,
 }
 
-fn ours<const N: usize>() -> Row {
+fn ours<const N: usize>() -> Row
+where
+    nalgebra::Const<N>: nalgebra::DimMin<nalgebra::Const<N>, Output = nalgebra::Const<N>>,
+{
     let sys = Pr { lambda: lambdas(N) };
     let mut integ = FixedStiffIntegrator::<Pr, N>::new(
         sys,
