@@ -339,7 +339,7 @@ pub fn gas_volume_change(p: &DamperParams, z: f64) -> f64 {
 
 /// Admissible range `(z_min, z_max) = (X_st - l, X_st)` of the relative displacement.
 ///
-/// Reading of (4.20), (4.25) (MAP.md): chamber I has length `X_st - z`, chamber II
+/// Reading of (4.20), (4.25) (`docs/thesis-readings.md#chamber-volumes`): chamber I has length `X_st - z`, chamber II
 /// `(l - X_st) + z`; both must be non-negative. The ideal chapter-3 models do not enforce
 /// this range (the thesis does not); an FMU can use it to log an exceeded stroke. The models
 /// fail only when the gas volume collapses (`z <= -V_0 / A_r`).

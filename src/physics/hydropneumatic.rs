@@ -44,7 +44,8 @@
 //!
 //! 1. (6.20) sign of `p_23`: corrected to the sign of the flow (see Conventions).
 //! 2. (6.28)/(6.78) are pushes; the outputs are tensions `f = -f_ds` (extension restored).
-//! 3. (6.79) last area read as `A_cr - A_rr`; (6.124) read like (6.123) (MAP.md).
+//! 3. (6.79) last area read as `A_cr - A_rr`; (6.124) read like (6.123)
+//!    (`docs/thesis-readings.md#interconnected-areas`).
 //! 4. Gas laws on absolute pressure, interface in gauge pressure (`p_at = 0` = thesis).
 //! 5. Static equilibrium (6.30)-(6.39) is triangular and solved exactly, not iterated.
 //! 6. Independent struts with Table 6.2 put `p_0 = W/A_c` (7.54e5 Pa) below `p_a` (12e5 Pa),
@@ -475,7 +476,8 @@ pub fn polytropic_volume(p_a: f64, V_a: f64, p: f64, p_at: f64, gamma: f64) -> P
 
 /// Gauge gas pressure and its derivative `d p_3 / d V_23` for the swept volume `V_23`,
 /// (6.70), (6.71), (6.119), (6.120) on absolute pressure; `V_3 = V_0 - V_23` (6.67).
-/// (6.124) is read with the same form and sign as (6.123) (MAP.md).
+/// (6.124) is read with the same form and sign as (6.123)
+/// (`docs/thesis-readings.md#interconnected-areas`).
 pub fn gas_pressure(
     p_0: f64,
     V_0: f64,
@@ -564,7 +566,7 @@ pub fn pipe_reynolds(Q: f64, rho: f64, mu: f64, D: f64) -> f64 {
 
 /// Dynamic strut force, positive in tension, from the pressures acting on the piston:
 /// `-[(p_2 - p_20) A_c - (p_1 - p_10)(A_c - A_r)]`, i.e. minus (6.25), (6.78), (6.79)
-/// (with (6.79)'s last area read as `A_cr - A_rr`, MAP.md) and (6.125), (6.126) with the
+/// (with (6.79)'s last area read as `A_cr - A_rr`, `docs/thesis-readings.md#interconnected-areas`) and (6.125), (6.126) with the
 /// static push removed. For the independent strut chamber I is vented: `p_1 = p_10 = 0`.
 pub fn strut_tension_force(p_2: f64, p_20: f64, p_1: f64, p_10: f64, A_c: f64, A_r: f64) -> f64 {
     -((p_2 - p_20) * A_c - (p_1 - p_10) * (A_c - A_r))

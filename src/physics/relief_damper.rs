@@ -45,8 +45,9 @@
 //!
 //! # Compliance and initial state
 //! The effective bulk moduli `beta_e1`, `beta_e2` (4.19), (4.24) are given directly (Table
-//! 4.2). The chamber volumes (4.20), (4.25) are the instantaneous geometric volumes (MAP.md
-//! reading of (4.25): `V_2 = [(l - X_st) + z](A_p + A_r) + V_ro - 2 a_r y`). The static
+//! 4.2). The chamber volumes (4.20), (4.25) are the instantaneous geometric volumes, with
+//! (4.25) read as `V_2 = [(l - X_st) + z](A_p + A_r) + V_ro - 2 a_r y`
+//! (`docs/thesis-readings.md#chamber-volumes`). The static
 //! state has all pressures at `p_0`, `V_cy = 0` and the spools on their seats: an exact
 //! equilibrium of the model for any bulk modulus. (The thesis reports a gas-spring force
 //! "shifted up" by compressibility (Figs. 4.9-4.11), which implies an initial fluid state it

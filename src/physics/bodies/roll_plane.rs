@@ -99,7 +99,8 @@ impl RollPlaneParams {
     }
 
     /// (6.10): `[z_l, z_r] = TzM q`, `q = [x_s, x_u, phi_s, phi_u]` (6.5). The matrix is the
-    /// authority (the text's `z_l` has a typo `l_r phi_u`, see MAP.md). Left strut at `-l_l`.
+    /// authority (the text's `z_l` has a typo `l_r phi_u`, see
+    /// `docs/thesis-readings.md#roll-plane-deflection`). Left strut at `-l_l`.
     pub fn TzM(&self) -> SMatrix<f64, 2, 4> {
         SMatrix::<f64, 2, 4>::new(
             1.0, -1.0, -self.l_l, self.l_l, //
