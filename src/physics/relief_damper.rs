@@ -738,6 +738,12 @@ impl StiffSystem for ReliefDamperModel {
         let mut dy = [0.0; N_STATES];
         self.evaluate(y, z, zdot, &mut dy, Some(jac));
     }
+    /// One [`Self::evaluate`] for both: the Jacobian shares every term of the right-hand side.
+    fn rhs_and_jacobian(&self, t: f64, y: &[f64], dy: &mut [f64], jac: &mut [f64]) {
+        let (z, zdot) = self.inputs.at(t);
+        jac.fill(0.0);
+        self.evaluate(y, z, zdot, dy, Some(jac));
+    }
     /// Analytic, from `f` (no right-hand side): the inputs enter (4.21), (4.26) through the
     /// chamber volumes (4.20), (4.25) (`dV_1/dz = -A_p`, `dV_2/dz = A_p + A_r`) and the
     /// swept flows `A_p zdot`, `(A_p + A_r) zdot`, so with `f_1 = b_1 N_1`, `b_1 = beta_e1 / V_1`:

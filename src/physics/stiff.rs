@@ -90,6 +90,16 @@ pub trait StiffSystem: Clone {
     /// The Jacobian `df/dy`, written column-major into `jac` (`jac[i + n * j] = df_i/dy_j`),
     /// which arrives zero-filled.
     fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]);
+    /// `dy = f(t, y)` and the Jacobian in one call, as the integrator needs them at the start
+    /// of every step; `jac` arrives in any state (the default zero-fills it before
+    /// [`Self::jacobian`]). A system whose Jacobian is computed alongside its right-hand side
+    /// overrides this to evaluate the shared terms once (measured on the higher-order damper:
+    /// one right-hand side and one `powf` fewer per Jacobian).
+    fn rhs_and_jacobian(&self, t: f64, y: &[f64], dy: &mut [f64], jac: &mut [f64]) {
+        self.rhs(t, y, dy);
+        jac.fill(0.0);
+        self.jacobian(t, y, jac);
+    }
     /// `df/dt` at `(t, y)`, given `f = f(t, y)`. Default: a forward difference (one
     /// right-hand side); a system that knows it is autonomous over the current interval
     /// (e.g. inputs held) should write zeros, one that knows the derivative analytically
@@ -731,8 +741,15 @@ where
             let w = &mut self.work;
             if need_f0 {
                 // f, df/dt and J at the start of the step (kept across a rejection).
-                self.system.rhs(t, self.y.as_slice(), w.f0.as_mut_slice());
-                if w.f0.iter().any(|v| !v.is_finite()) {
+                // Through slices: nalgebra's generic matrix iterators cost ~15 instructions
+                // per element here (callgrind), a plain slice loop one or two.
+                self.system.rhs_and_jacobian(
+                    t,
+                    self.y.as_slice(),
+                    w.f0.as_mut_slice(),
+                    w.jac.as_mut_slice(),
+                );
+                if !w.f0.as_slice().iter().all(|v| v.is_finite()) {
                     return Err(fail(
                         "the right-hand side is not finite".into(),
                         t,
@@ -749,9 +766,6 @@ where
                 } else {
                     0
                 };
-                w.jac.fill(0.0);
-                self.system
-                    .jacobian(t, self.y.as_slice(), w.jac.as_mut_slice());
                 self.stats.rhs += 1 + extra;
                 self.stats.jacobians += 1;
                 need_f0 = false;
@@ -832,7 +846,10 @@ where
         let w = &mut self.work;
         let n = self.y.len();
         let fac = 1.0 / (h * tab.gamma);
-        let mut m = -w.jac.clone();
+        let mut m = w.jac.clone();
+        for x in m.as_mut_slice() {
+            *x = -*x;
+        }
         for i in 0..n {
             m[(i, i)] += fac;
         }
@@ -868,7 +885,7 @@ where
                     format_state(self.y.as_slice())
                 )));
             }
-            if w.rhs.iter().any(|v| !v.is_finite()) {
+            if !w.rhs.as_slice().iter().all(|v| v.is_finite()) {
                 return Ok(f64::INFINITY);
             }
             w.u[i].copy_from(&w.rhs);
