@@ -429,7 +429,8 @@ pub struct IntegratorState {
     pub stats: StiffStats,
 }
 
-/// See [`StiffIntegrator::checkpoint`].
+/// What persists between the steps of a [`StiffIntegrator`]; [`StiffIntegrator::checkpoint`]
+/// copies it, [`StiffIntegrator::rollback`] puts it back.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Checkpoint<D: Dim>
 where
@@ -469,12 +470,8 @@ where
     system: S,
     options: StiffOptions,
     atol: OVector<f64, D>,
-    t: f64,
-    y: OVector<f64, D>,
-    h: f64,
-    after_reject: bool,
-    h_first: f64,
-    stats: StiffStats,
+    /// Everything that persists between steps (a checkpoint is a copy of it).
+    cur: Checkpoint<D>,
     work: Work<D>,
 }
 
@@ -535,12 +532,14 @@ where
         Ok(StiffIntegrator {
             system,
             atol,
-            t: t0,
-            y: OVector::<f64, D>::from_column_slice_generic(d, U1, y0),
-            h: 0.0,
-            after_reject: false,
-            h_first: 0.0,
-            stats: StiffStats::default(),
+            cur: Checkpoint {
+                t: t0,
+                y: OVector::<f64, D>::from_column_slice_generic(d, U1, y0),
+                h: 0.0,
+                after_reject: false,
+                h_first: 0.0,
+                stats: StiffStats::default(),
+            },
             work: Work {
                 f0: zeros(),
                 dfdt: zeros(),
@@ -567,12 +566,12 @@ where
 
     /// Current time (s).
     pub fn t(&self) -> f64 {
-        self.t
+        self.cur.t
     }
 
     /// Current state vector.
     pub fn y(&self) -> &[f64] {
-        self.y.as_slice()
+        self.cur.y.as_slice()
     }
 
     /// The options the integrator was built with.
@@ -582,25 +581,25 @@ where
 
     /// Work counts since the start.
     pub fn stats(&self) -> StiffStats {
-        self.stats
+        self.cur.stats
     }
 
     /// Snapshot for save/restore (serializable, bit-exact).
     pub fn state(&self) -> IntegratorState {
         IntegratorState {
-            t: self.t,
-            y: self.y.as_slice().to_vec(),
-            h: self.h,
-            after_reject: self.after_reject,
-            h_first: self.h_first,
-            stats: self.stats,
+            t: self.cur.t,
+            y: self.cur.y.as_slice().to_vec(),
+            h: self.cur.h,
+            after_reject: self.cur.after_reject,
+            h_first: self.cur.h_first,
+            stats: self.cur.stats,
         }
     }
 
     /// Restore a snapshot taken with [`Self::state`]; the integration continues exactly as
     /// from the moment the snapshot was taken.
     pub fn set_state(&mut self, state: &IntegratorState) -> PResult<()> {
-        let n = self.y.len();
+        let n = self.cur.y.len();
         if state.y.len() != n {
             return Err(PhysicsError(format!(
                 "IntegratorState.y: {} values for {n} states",
@@ -620,31 +619,31 @@ where
                 format_state(&state.y)
             )));
         }
-        self.t = state.t;
-        self.y.as_mut_slice().copy_from_slice(&state.y);
-        self.h = state.h;
-        self.after_reject = state.after_reject;
-        self.h_first = state.h_first;
-        self.stats = state.stats;
+        self.cur.t = state.t;
+        self.cur.y.as_mut_slice().copy_from_slice(&state.y);
+        self.cur.h = state.h;
+        self.cur.after_reject = state.after_reject;
+        self.cur.h_first = state.h_first;
+        self.cur.stats = state.stats;
         Ok(())
     }
 
     /// Move the current time to `t` without changing the state: for a caller whose clock
     /// differs from the sum of the integrated intervals by rounding only.
     pub fn sync_time(&mut self, t: f64) {
-        self.t = t;
+        self.cur.t = t;
     }
 
     /// Overwrite the state vector at the current time (e.g. re-initialization); the next
     /// step starts from the initial-step heuristic.
     pub fn reset_y(&mut self, y: &[f64]) -> PResult<()> {
         let st = IntegratorState {
-            t: self.t,
+            t: self.cur.t,
             y: y.to_vec(),
             h: 0.0,
             after_reject: false,
             h_first: 0.0,
-            stats: self.stats,
+            stats: self.cur.stats,
         };
         self.set_state(&st)
     }
@@ -664,20 +663,12 @@ where
     /// The state, on the stack for `D = Const<N>`: for a caller that
     /// must undo a successful [`Self::advance`] (see [`Self::rollback`]).
     pub fn checkpoint(&self) -> Checkpoint<D> {
-        Checkpoint {
-            t: self.t,
-            y: self.y.clone(),
-            h: self.h,
-            after_reject: self.after_reject,
-            h_first: self.h_first,
-            stats: self.stats,
-        }
+        self.cur.clone()
     }
 
     /// Return to a [`Self::checkpoint`] of this integrator.
     pub fn rollback(&mut self, c: Checkpoint<D>) {
-        (self.t, self.y, self.h) = (c.t, c.y, c.h);
-        (self.after_reject, self.h_first, self.stats) = (c.after_reject, c.h_first, c.stats);
+        self.cur = c;
     }
 }
 
@@ -697,7 +688,7 @@ where
     }
 
     fn advance_with<const NS: usize>(&mut self, tab: &Tableau<NS>, t_end: f64) -> PResult<()> {
-        let t0 = self.t;
+        let t0 = self.cur.t;
         if !(t_end.is_finite() && t_end > t0) {
             return Err(PhysicsError(format!(
                 "t_end = {t_end}: must be finite and > t = {t0}"
@@ -725,19 +716,19 @@ where
         // first step of a call starts at most a little above the first accepted step of the
         // last call: inputs that jump at communication points excite the same fast transient
         // at the start of every interval, which the last step of an interval knows nothing of.
-        let mut h_wanted = if self.h_first > 0.0 {
-            self.h.min(FIRST_STEP_GROWTH * self.h_first)
+        let mut h_wanted = if self.cur.h_first > 0.0 {
+            self.cur.h.min(FIRST_STEP_GROWTH * self.cur.h_first)
         } else {
-            self.h
+            self.cur.h
         };
         let mut first = true;
         let mut need_f0 = true;
         loop {
-            let remaining = t_end - self.t;
+            let remaining = t_end - self.cur.t;
             if remaining <= t_tol {
                 break;
             }
-            let t = self.t;
+            let t = self.cur.t;
             let w = &mut self.work;
             if need_f0 {
                 // f, df/dt and J at the start of the step (kept across a rejection).
@@ -745,7 +736,7 @@ where
                 // per element here (callgrind), a plain slice loop one or two.
                 self.system.rhs_and_jacobian(
                     t,
-                    self.y.as_slice(),
+                    self.cur.y.as_slice(),
                     w.f0.as_mut_slice(),
                     w.jac.as_mut_slice(),
                 );
@@ -753,26 +744,26 @@ where
                     return Err(fail(
                         "the right-hand side is not finite".into(),
                         t,
-                        self.y.as_slice(),
+                        self.cur.y.as_slice(),
                     ));
                 }
                 let extra = if tab.gamma_i.iter().any(|&g| g != 0.0) {
                     self.system.time_derivative(
                         t,
-                        self.y.as_slice(),
+                        self.cur.y.as_slice(),
                         w.f0.as_slice(),
                         w.dfdt.as_mut_slice(),
                     )
                 } else {
                     0
                 };
-                self.stats.rhs += 1 + extra;
-                self.stats.jacobians += 1;
+                self.cur.stats.rhs += 1 + extra;
+                self.cur.stats.jacobians += 1;
                 need_f0 = false;
                 if h_wanted <= 0.0 {
                     // Initial step (Hairer, Norsett & Wanner II.4): 1 % of |y| / |f|.
-                    let d0 = self.norm(&self.y, &self.y, &self.y);
-                    let d1 = self.norm(&self.work.f0, &self.y, &self.y);
+                    let d0 = self.norm(&self.cur.y, &self.cur.y, &self.cur.y);
+                    let d1 = self.norm(&self.work.f0, &self.cur.y, &self.cur.y);
                     h_wanted = if d0 < 1e-5 || d1 < 1e-5 {
                         1e-6
                     } else {
@@ -787,7 +778,7 @@ where
                 return Err(fail(
                     format!("step size {h:e} s below h_min = {:e} s", self.options.h_min),
                     t,
-                    self.y.as_slice(),
+                    self.cur.y.as_slice(),
                 ));
             }
             attempts += 1;
@@ -795,11 +786,11 @@ where
                 return Err(fail(
                     format!("more than {} steps", self.options.max_steps_per_advance),
                     t,
-                    self.y.as_slice(),
+                    self.cur.y.as_slice(),
                 ));
             }
             let err = self.attempt(tab, t, h)?;
-            self.stats.lus += 1;
+            self.cur.stats.lus += 1;
             let accepted = err <= 1.0;
             let mut fac = if err.is_finite() && err > 0.0 {
                 (SAFETY * err.powf(-tab.exponent)).clamp(FAC_MIN, FAC_MAX)
@@ -809,19 +800,19 @@ where
                 FAC_MIN
             };
             if accepted {
-                if self.after_reject {
+                if self.cur.after_reject {
                     fac = fac.min(1.0);
                 }
                 let t_new = if truncated { t_end } else { t + h };
-                std::mem::swap(&mut self.y, &mut self.work.y_new);
-                self.t = t_new;
-                self.stats.steps += 1;
-                self.after_reject = false;
+                std::mem::swap(&mut self.cur.y, &mut self.work.y_new);
+                self.cur.t = t_new;
+                self.cur.stats.steps += 1;
+                self.cur.after_reject = false;
                 if first {
-                    self.h_first = h;
+                    self.cur.h_first = h;
                     first = false;
                 }
-                self.system.check_state(t_new, self.y.as_slice())?;
+                self.system.check_state(t_new, self.cur.y.as_slice())?;
                 // A truncated step says little about the step wanted next: keep the larger.
                 h_wanted = if truncated {
                     (h * fac).max(h_wanted)
@@ -830,12 +821,12 @@ where
                 };
                 need_f0 = true;
             } else {
-                self.stats.rejected += 1;
-                self.after_reject = true;
+                self.cur.stats.rejected += 1;
+                self.cur.after_reject = true;
                 h_wanted = h * fac;
             }
         }
-        self.h = h_wanted;
+        self.cur.h = h_wanted;
         Ok(())
     }
 
@@ -844,7 +835,7 @@ where
     /// stage is not finite).
     fn attempt<const NS: usize>(&mut self, tab: &Tableau<NS>, t: f64, h: f64) -> PResult<f64> {
         let w = &mut self.work;
-        let n = self.y.len();
+        let n = self.cur.y.len();
         let fac = 1.0 / (h * tab.gamma);
         let mut m = w.jac.clone();
         for x in m.as_mut_slice() {
@@ -858,7 +849,7 @@ where
             if i == 0 {
                 w.rhs.copy_from(&w.f0);
             } else {
-                w.stage.copy_from(&self.y);
+                w.stage.copy_from(&self.cur.y);
                 for j in 0..i {
                     if tab.a[i][j] != 0.0 {
                         w.stage.axpy(tab.a[i][j], &w.u[j], 1.0);
@@ -869,7 +860,7 @@ where
                     w.stage.as_slice(),
                     w.rhs.as_mut_slice(),
                 );
-                self.stats.rhs += 1;
+                self.cur.stats.rhs += 1;
             }
             for j in 0..i {
                 if tab.c[i][j] != 0.0 {
@@ -882,7 +873,7 @@ where
             if !lu.solve_mut(&mut w.rhs) {
                 return Err(PhysicsError(format!(
                     "stiff integration failed at t = {t} s: the iteration matrix I/(h gamma) - J is singular (h = {h:e} s); y = {}",
-                    format_state(self.y.as_slice())
+                    format_state(self.cur.y.as_slice())
                 )));
             }
             if !w.rhs.as_slice().iter().all(|v| v.is_finite()) {
@@ -890,7 +881,7 @@ where
             }
             w.u[i].copy_from(&w.rhs);
         }
-        w.y_new.copy_from(&self.y);
+        w.y_new.copy_from(&self.cur.y);
         w.err.fill(0.0);
         for i in 0..NS {
             if tab.m[i] != 0.0 {
@@ -901,7 +892,7 @@ where
             }
         }
         let (err, y_new) = (&self.work.err, &self.work.y_new);
-        Ok(self.norm(err, &self.y, y_new))
+        Ok(self.norm(err, &self.cur.y, y_new))
     }
 }
 
