@@ -60,6 +60,7 @@
 use super::damper::{self, DamperParams, StaticEquilibrium};
 use super::error::{PResult, PhysicsError, require_finite, require_non_negative, require_positive};
 use super::stiff::{FixedStiffIntegrator, IntegratorState, StiffOptions, StiffStats, StiffSystem};
+use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -718,6 +719,15 @@ impl ReliefDamperModel {
     }
 }
 
+/// The states the structured solve of the iteration matrix keeps dense: the chamber
+/// pressures and the gas volume. The Jacobian couples each spool `{y, ydot}`
+/// ([`ARROWHEAD_SPOOLS`]) to them both ways ((4.6)-(4.9) through `p_12`, (4.21), (4.26)
+/// through the displaced volumes and the port flow) but never one spool to the other: `W`
+/// is a block arrowhead, two 2x2 blocks around a 3x3 core.
+const ARROWHEAD_CORE: [usize; 3] = [P_1, P_2, V_CY];
+/// The two spool blocks of the structured solve (see [`ARROWHEAD_CORE`]).
+const ARROWHEAD_SPOOLS: [[usize; 2]; 2] = [[Y_C, YDOT_C], [Y_E, YDOT_E]];
+
 fn describe(y: &[f64]) -> String {
     format!(
         "p_1 = {:.6e} Pa, p_2 = {:.6e} Pa, V_cy = {:.6e} m^3, y_c = {:.6e} m, ydot_c = {:.6e} m/s, y_e = {:.6e} m, ydot_e = {:.6e} m/s",
@@ -743,6 +753,89 @@ impl StiffSystem for ReliefDamperModel {
         let (z, zdot) = self.inputs.at(t);
         jac.fill(0.0);
         self.evaluate(y, z, zdot, dy, Some(jac));
+    }
+    /// Block elimination on the structure of `W = g I - J` (see [`ARROWHEAD_CORE`]): each
+    /// spool's 2x2 block is inverted and eliminated into the 3x3 core `{p_1, p_2, V_cy}`
+    /// (a Schur complement), whose inverse comes from nalgebra (cofactors). Measured: 0.2 k
+    /// instructions per factorization and 0.1 k per solve, against 1.5 k and 0.26 k for
+    /// nalgebra's dense 7x7 LU (callgrind, module doc of `physics::stiff`).
+    fn factor_structured(&self, g: f64, jac: &[f64], factor: &mut [f64]) -> Option<bool> {
+        // Fixed sizes: no bounds checks in the loops below.
+        let (Ok(jac), Ok(factor)) = (
+            <&[f64; N_STATES * N_STATES]>::try_from(jac),
+            <&mut [f64; N_STATES * N_STATES]>::try_from(factor),
+        ) else {
+            return None;
+        };
+        let J = |i: usize, j: usize| jac[i + N_STATES * j];
+        let mut core = Matrix3::from_fn(|r, c| {
+            (if r == c { g } else { 0.0 }) - J(ARROWHEAD_CORE[r], ARROWHEAD_CORE[c])
+        });
+        for (k, s) in ARROWHEAD_SPOOLS.iter().enumerate() {
+            let f = &mut factor[16 * k..16 * (k + 1)];
+            // S = g I - J[s, s] (2x2): det > 0 for the spool's damped oscillator.
+            let (a, b) = (g - J(s[0], s[0]), -J(s[0], s[1]));
+            let (c, d) = (-J(s[1], s[0]), g - J(s[1], s[1]));
+            let det = a * d - b * c;
+            if !(det.is_finite() && det != 0.0) {
+                return Some(false);
+            }
+            let r = 1.0 / det;
+            let inv = [d * r, -b * r, -c * r, a * r];
+            f[..4].copy_from_slice(&inv);
+            for (col, &q) in ARROWHEAD_CORE.iter().enumerate() {
+                // S^-1 W[s, core] (2x3, row-major at 4..10) and W[core, s] (3x2 at 10..16).
+                let (w0, w1) = (-J(s[0], q), -J(s[1], q));
+                f[4 + col] = inv[0] * w0 + inv[1] * w1;
+                f[7 + col] = inv[2] * w0 + inv[3] * w1;
+                f[10 + 2 * col] = -J(q, s[0]);
+                f[11 + 2 * col] = -J(q, s[1]);
+            }
+            for r in 0..3 {
+                for c in 0..3 {
+                    core[(r, c)] -= f[10 + 2 * r] * f[4 + c] + f[11 + 2 * r] * f[7 + c];
+                }
+            }
+        }
+        match core.try_inverse() {
+            Some(inv) if inv.iter().all(|v| v.is_finite()) => {
+                factor[32..41].copy_from_slice(inv.as_slice());
+                Some(true)
+            }
+            _ => Some(false),
+        }
+    }
+    /// The solve of [`Self::factor_structured`]: spools eliminated, core solved, spools
+    /// back-substituted.
+    fn solve_structured(&self, factor: &[f64], b: &mut [f64]) -> bool {
+        let (Ok(factor), Ok(b)) = (
+            <&[f64; N_STATES * N_STATES]>::try_from(factor),
+            <&mut [f64; N_STATES]>::try_from(b),
+        ) else {
+            return false;
+        };
+        let mut r = ARROWHEAD_CORE.map(|q| b[q]);
+        let mut t = [[0.0; 2]; 2];
+        for (k, s) in ARROWHEAD_SPOOLS.iter().enumerate() {
+            let f = &factor[16 * k..16 * (k + 1)];
+            let (b0, b1) = (b[s[0]], b[s[1]]);
+            t[k] = [f[0] * b0 + f[1] * b1, f[2] * b0 + f[3] * b1];
+            for (i, ri) in r.iter_mut().enumerate() {
+                *ri -= f[10 + 2 * i] * t[k][0] + f[11 + 2 * i] * t[k][1];
+            }
+        }
+        let ci = &factor[32..41]; // column-major
+        let x: [f64; 3] =
+            std::array::from_fn(|i| ci[i] * r[0] + ci[3 + i] * r[1] + ci[6 + i] * r[2]);
+        for (&q, &v) in ARROWHEAD_CORE.iter().zip(&x) {
+            b[q] = v;
+        }
+        for (k, s) in ARROWHEAD_SPOOLS.iter().enumerate() {
+            let f = &factor[16 * k..16 * (k + 1)];
+            b[s[0]] = t[k][0] - (f[4] * x[0] + f[5] * x[1] + f[6] * x[2]);
+            b[s[1]] = t[k][1] - (f[7] * x[0] + f[8] * x[1] + f[9] * x[2]);
+        }
+        true
     }
     /// Analytic, from `f` (no right-hand side): the inputs enter (4.21), (4.26) through the
     /// chamber volumes (4.20), (4.25) (`dV_1/dz = -A_p`, `dV_2/dz = A_p + A_r`) and the
@@ -1511,6 +1604,84 @@ mod tests {
                 "energy {e4} vs {e10} J"
             );
         }
+    }
+
+    /// The structured solve of `W = g I - J` against nalgebra's dense LU with partial pivoting,
+    /// on random states (valves closed and open in every regime, spools on seat and stop, both
+    /// volume balances, both variants) and step sizes 1e-8 to 1e-2 s: the Jacobian has the
+    /// block-arrowhead pattern the solve assumes, and the two solutions agree within 1e-12
+    /// relative (max norm scaled by the nominal magnitudes; measured 2.5e-15 against the LU
+    /// refined once, up to 7e-12 against the plain LU, whose residual is the larger).
+    #[test]
+    fn structured_solve_matches_dense_lu_on_random_states() {
+        use nalgebra::{SMatrix, SVector};
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+        let mut worst: f64 = 0.0;
+        for enabled in [true, false] {
+            for conserve_mass in [false, true] {
+                let mut p = ReliefDamperParams::default();
+                p.relief_valves_enabled = enabled;
+                p.compliance.conserve_mass = conserve_mass;
+                p.compliance.beta_e2 = 4e8;
+                let mut m = model(p);
+                let (p0, nominal) = (m.equilibrium().p_0, m.nominal_scales());
+                let scaled = |v: &SVector<f64, N_STATES>| {
+                    (0..N_STATES)
+                        .map(|i| v[i].abs() / nominal[i])
+                        .fold(0.0, f64::max)
+                };
+                for _ in 0..500 {
+                    m.set_inputs(DamperInputs {
+                        t_0: 0.0,
+                        z: rng.random_range(-0.1..0.04),
+                        z_der: 0.0,
+                        zdot: rng.random_range(-1.5..1.5),
+                        zdot_der: 0.0,
+                    })
+                    .unwrap();
+                    let mut y = [0.0; N_STATES];
+                    y[P_1] = p0 + rng.random_range(-3e5..1e6);
+                    y[P_2] = p0 + rng.random_range(-3e5..1e6);
+                    y[V_CY] = rng.random_range(-1e-5..1e-5);
+                    for [pos, vel] in ARROWHEAD_SPOOLS {
+                        y[pos] = rng.random_range(-1e-4..0.0701);
+                        y[vel] = rng.random_range(-2.0..2.0);
+                    }
+                    let (mut f, mut jac) = ([0.0; N_STATES], [0.0; N_STATES * N_STATES]);
+                    m.rhs_and_jacobian(0.0, &y, &mut f, &mut jac);
+                    for (k, a) in ARROWHEAD_SPOOLS.iter().enumerate() {
+                        for &i in a {
+                            for &j in &ARROWHEAD_SPOOLS[1 - k] {
+                                assert_eq!(jac[i + N_STATES * j], 0.0, "J[{i}][{j}] at {y:?}");
+                            }
+                        }
+                    }
+                    let h = 10f64.powf(rng.random_range(-8.0..-2.0));
+                    let g = 1.0 / (h * crate::physics::stiff::ROS34PW2.gamma);
+                    let w = SMatrix::<f64, N_STATES, N_STATES>::from_fn(|i, j| {
+                        (if i == j { g } else { 0.0 }) - jac[i + N_STATES * j]
+                    });
+                    let b = SVector::<f64, N_STATES>::from_fn(|i, _| {
+                        g * nominal[i] * rng.random_range(-1.0..1.0)
+                    });
+                    // Dense LU with one step of iterative refinement: W is badly scaled
+                    // (pressures against volumes, condition ~1e15 unscaled), so the plain LU
+                    // leaves scaled residuals up to 7e-12, the structured solve 3e-16.
+                    let lu = w.lu();
+                    let mut dense = lu.solve(&b).unwrap();
+                    dense += lu.solve(&(b - w * dense)).unwrap();
+                    let mut factor = [0.0; N_STATES * N_STATES];
+                    assert_eq!(m.factor_structured(g, &jac, &mut factor), Some(true));
+                    let mut x = b;
+                    assert!(m.solve_structured(&factor, x.as_mut_slice()));
+                    let e = scaled(&(x - dense)) / scaled(&dense);
+                    assert!(e < 1e-12, "{e:e} at h = {h:e}, y = {y:?}");
+                    worst = worst.max(e);
+                }
+            }
+        }
+        eprintln!("structured vs dense solve: worst scaled deviation {worst:.1e}");
     }
 
     #[test]

@@ -108,6 +108,21 @@ pub trait StiffSystem: Clone {
         forward_difference_in_time(self, t, y, f, dfdt);
         1
     }
+    /// Factor the iteration matrix `W = g I - J` (`g = 1/(h gamma)`, `jac` as written by
+    /// [`Self::rhs_and_jacobian`], column-major) using the sparsity of `J`, into `factor`
+    /// (`n * n` values, any content on entry), for [`Self::solve_structured`]. Returns `None`
+    /// (the default) for a system with no structure to exploit: the integrator then factors
+    /// `W` densely (nalgebra's LU with partial pivoting); `Some(false)` if `W` is singular.
+    /// A system that overrides this must override [`Self::solve_structured`] too.
+    fn factor_structured(&self, _g: f64, _jac: &[f64], _factor: &mut [f64]) -> Option<bool> {
+        None
+    }
+    /// Solve `W x = b` in place with the factorization written by
+    /// [`Self::factor_structured`]. Returns `false` if the system has none (the default: the
+    /// integrator then reports a failed step rather than use an unsolved vector).
+    fn solve_structured(&self, _factor: &[f64], _b: &mut [f64]) -> bool {
+        false
+    }
     /// Called after every accepted internal step: an error stops the integration and is
     /// returned by [`StiffIntegrator::advance`] (e.g. a collapsed gas volume).
     fn check_state(&self, _t: f64, _y: &[f64]) -> PResult<()> {
@@ -458,6 +473,8 @@ where
     err: OVector<f64, D>,
     u: [OVector<f64, D>; 6],
     jac: OMatrix<f64, D, D>,
+    /// Storage of [`StiffSystem::factor_structured`].
+    factor: OMatrix<f64, D, D>,
 }
 
 /// A stiff integrator of a system of dimension `D` ([`Const<N>`] or [`Dyn`]) that owns its
@@ -549,6 +566,7 @@ where
                 err: zeros(),
                 u: std::array::from_fn(|_| zeros()),
                 jac: OMatrix::<f64, D, D>::zeros_generic(d, d),
+                factor: OMatrix::<f64, D, D>::zeros_generic(d, d),
             },
             options,
         })
@@ -836,15 +854,32 @@ where
     fn attempt<const NS: usize>(&mut self, tab: &Tableau<NS>, t: f64, h: f64) -> PResult<f64> {
         let w = &mut self.work;
         let n = self.cur.y.len();
+        let singular = |y: &OVector<f64, D>| {
+            PhysicsError(format!(
+                "stiff integration failed at t = {t} s: the iteration matrix I/(h gamma) - J is singular (h = {h:e} s); y = {}",
+                format_state(y.as_slice())
+            ))
+        };
         let fac = 1.0 / (h * tab.gamma);
-        let mut m = w.jac.clone();
-        for x in m.as_mut_slice() {
-            *x = -*x;
-        }
-        for i in 0..n {
-            m[(i, i)] += fac;
-        }
-        let lu = m.lu();
+        // The system's structured factorization if it has one, else a dense LU.
+        let dense =
+            match self
+                .system
+                .factor_structured(fac, w.jac.as_slice(), w.factor.as_mut_slice())
+            {
+                Some(true) => None,
+                Some(false) => return Err(singular(&self.cur.y)),
+                None => {
+                    let mut m = w.jac.clone();
+                    for x in m.as_mut_slice() {
+                        *x = -*x;
+                    }
+                    for i in 0..n {
+                        m[(i, i)] += fac;
+                    }
+                    Some(m.lu())
+                }
+            };
         for i in 0..NS {
             if i == 0 {
                 w.rhs.copy_from(&w.f0);
@@ -870,11 +905,14 @@ where
             if tab.gamma_i[i] != 0.0 {
                 w.rhs.axpy(tab.gamma_i[i] * h, &w.dfdt, 1.0);
             }
-            if !lu.solve_mut(&mut w.rhs) {
-                return Err(PhysicsError(format!(
-                    "stiff integration failed at t = {t} s: the iteration matrix I/(h gamma) - J is singular (h = {h:e} s); y = {}",
-                    format_state(self.cur.y.as_slice())
-                )));
+            let solved = match &dense {
+                Some(lu) => lu.solve_mut(&mut w.rhs),
+                None => self
+                    .system
+                    .solve_structured(w.factor.as_slice(), w.rhs.as_mut_slice()),
+            };
+            if !solved {
+                return Err(singular(&self.cur.y));
             }
             if !w.rhs.as_slice().iter().all(|v| v.is_finite()) {
                 return Ok(f64::INFINITY);
