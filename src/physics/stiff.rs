@@ -468,7 +468,6 @@ where
     f0: OVector<f64, D>,
     dfdt: OVector<f64, D>,
     stage: OVector<f64, D>,
-    rhs: OVector<f64, D>,
     y_new: OVector<f64, D>,
     err: OVector<f64, D>,
     u: [OVector<f64, D>; 6],
@@ -561,7 +560,6 @@ where
                 f0: zeros(),
                 dfdt: zeros(),
                 stage: zeros(),
-                rhs: zeros(),
                 y_new: zeros(),
                 err: zeros(),
                 u: std::array::from_fn(|_| zeros()),
@@ -811,6 +809,7 @@ where
             self.cur.stats.lus += 1;
             let accepted = err <= 1.0;
             let mut fac = if err.is_finite() && err > 0.0 {
+                // `powf`: `1 / cbrt` measured 0.1 k instructions more per communication step.
                 (SAFETY * err.powf(-tab.exponent)).clamp(FAC_MIN, FAC_MAX)
             } else if err == 0.0 {
                 FAC_MAX
@@ -880,57 +879,70 @@ where
                     Some(m.lu())
                 }
             };
+        // Slice axpys, one per non-zero coefficient (a fused pass per element with the
+        // coefficient loop inside measured 8 % more instructions per communication step).
+        let y = self.cur.y.as_slice();
+        let inv_h = 1.0 / h;
         for i in 0..NS {
+            let (done, rest) = w.u.split_at_mut(i);
+            let ui = &mut rest[0];
             if i == 0 {
-                w.rhs.copy_from(&w.f0);
+                ui.copy_from(&w.f0);
             } else {
-                w.stage.copy_from(&self.cur.y);
-                for j in 0..i {
+                let stage = w.stage.as_mut_slice();
+                stage.copy_from_slice(y);
+                for (j, uj) in done.iter().enumerate() {
                     if tab.a[i][j] != 0.0 {
-                        w.stage.axpy(tab.a[i][j], &w.u[j], 1.0);
+                        axpy(tab.a[i][j], uj.as_slice(), stage);
                     }
                 }
-                self.system.rhs(
-                    t + tab.alpha[i] * h,
-                    w.stage.as_slice(),
-                    w.rhs.as_mut_slice(),
-                );
+                self.system
+                    .rhs(t + tab.alpha[i] * h, stage, ui.as_mut_slice());
                 self.cur.stats.rhs += 1;
             }
-            for j in 0..i {
+            let ui_s = ui.as_mut_slice();
+            for (j, uj) in done.iter().enumerate() {
                 if tab.c[i][j] != 0.0 {
-                    w.rhs.axpy(tab.c[i][j] / h, &w.u[j], 1.0);
+                    axpy(tab.c[i][j] * inv_h, uj.as_slice(), ui_s);
                 }
             }
             if tab.gamma_i[i] != 0.0 {
-                w.rhs.axpy(tab.gamma_i[i] * h, &w.dfdt, 1.0);
+                axpy(tab.gamma_i[i] * h, w.dfdt.as_slice(), ui_s);
             }
             let solved = match &dense {
-                Some(lu) => lu.solve_mut(&mut w.rhs),
+                Some(lu) => lu.solve_mut(ui),
                 None => self
                     .system
-                    .solve_structured(w.factor.as_slice(), w.rhs.as_mut_slice()),
+                    .solve_structured(w.factor.as_slice(), ui.as_mut_slice()),
             };
             if !solved {
                 return Err(singular(&self.cur.y));
             }
-            if !w.rhs.as_slice().iter().all(|v| v.is_finite()) {
+            if !ui.as_slice().iter().all(|v| v.is_finite()) {
                 return Ok(f64::INFINITY);
             }
-            w.u[i].copy_from(&w.rhs);
         }
-        w.y_new.copy_from(&self.cur.y);
-        w.err.fill(0.0);
-        for i in 0..NS {
+        let (y_new, err) = (w.y_new.as_mut_slice(), w.err.as_mut_slice());
+        y_new.copy_from_slice(y);
+        err.fill(0.0);
+        for (i, ui) in w.u[..NS].iter().enumerate() {
             if tab.m[i] != 0.0 {
-                w.y_new.axpy(tab.m[i], &w.u[i], 1.0);
+                axpy(tab.m[i], ui.as_slice(), y_new);
             }
             if tab.e[i] != 0.0 {
-                w.err.axpy(tab.e[i], &w.u[i], 1.0);
+                axpy(tab.e[i], ui.as_slice(), err);
             }
         }
         let (err, y_new) = (&self.work.err, &self.work.y_new);
         Ok(self.norm(err, &self.cur.y, y_new))
+    }
+}
+
+/// `y += a x` on slices.
+#[inline(always)]
+fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += a * xi;
     }
 }
 
