@@ -417,6 +417,25 @@ pub struct ReliefDamperModel {
     params: ReliefDamperParams,
     eq: StaticEquilibrium,
     inputs: DamperInputs,
+    k: Derived,
+}
+
+/// Constants of the right-hand side, computed once per parameter set (each is written where
+/// it is computed; the right-hand side and its Jacobian only read them).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Derived {
+    /// Piston-orifice flow coefficient `n C_d1 a_1` (m^2), (4.12).
+    K_or: f64,
+    /// Cylinder-orifice flow coefficient `C_d2 a_2` (m^2), (4.16).
+    K_cy: f64,
+    /// Floor of the gas volume on trial states, `GAS_COLLAPSE_FRACTION^2 V_0` (m^3).
+    V_3_floor: f64,
+    /// Overlaps `Y_0` (4.15) of the compression and extension valves (m).
+    Y_0: [f64; 2],
+    /// `1 / m_r` of the compression and extension spools (1/kg).
+    inv_m_r: [f64; 2],
+    /// Stroke limits of `z` (m), [`damper::stroke_limits`].
+    stroke: (f64, f64),
 }
 
 impl ReliefDamperModel {
@@ -424,10 +443,20 @@ impl ReliefDamperModel {
     pub fn new(params: ReliefDamperParams) -> PResult<Self> {
         params.validate()?;
         let eq = damper::static_equilibrium(&params.damper)?;
+        let (d, c, e) = (&params.damper, &params.compression, &params.extension);
+        let k = Derived {
+            K_or: d.n * d.C_d1 * d.a_1,
+            K_cy: d.C_d2 * d.a_2,
+            V_3_floor: GAS_COLLAPSE_FRACTION * GAS_COLLAPSE_FRACTION * eq.V_0,
+            Y_0: [c.Y_0(), e.Y_0()],
+            inv_m_r: [1.0 / c.m_r, 1.0 / e.m_r],
+            stroke: damper::stroke_limits(d, &eq),
+        };
         Ok(ReliefDamperModel {
             params,
             eq,
             inputs: DamperInputs::default(),
+            k,
         })
     }
 
@@ -523,8 +552,8 @@ impl ReliefDamperModel {
         }
         let (c, e) = (&self.params.compression, &self.params.extension);
         (
-            port_opening_area(y[Y_C] - c.Y_0(), c.R_r, c.L_r),
-            port_opening_area(y[Y_E] - e.Y_0(), e.R_r, e.L_r),
+            port_opening_area(y[Y_C] - self.k.Y_0[0], c.R_r, c.L_r),
+            port_opening_area(y[Y_E] - self.k.Y_0[1], e.R_r, e.L_r),
         )
     }
 
@@ -551,7 +580,7 @@ impl ReliefDamperModel {
         let p_12 = p_1 - p_2;
 
         // Gas chamber (4.29), (4.43).
-        let V_3_floor = GAS_COLLAPSE_FRACTION * GAS_COLLAPSE_FRACTION * self.eq.V_0;
+        let V_3_floor = self.k.V_3_floor;
         let V_3_raw = self.eq.V_0 + V_cy;
         let V_3 = V_3_raw.max(V_3_floor);
         let p_3 = self.eq.p_0 * (self.eq.V_0 / V_3).powf(d.gamma);
@@ -565,8 +594,7 @@ impl ReliefDamperModel {
         // Orifice flows (4.12), (4.16) and relief-valve flows (4.14).
         let (u_12, du_12) = jet_velocity(d.rho, p_12, d.u_t);
         let (u_32, du_32) = jet_velocity(d.rho, p_32, d.u_t);
-        let K_or = d.n * d.C_d1 * d.a_1;
-        let K_cy = d.C_d2 * d.a_2;
+        let (K_or, K_cy) = (self.k.K_or, self.k.K_cy);
         let ((a_c, da_c), (a_ee, da_ee)) = self.port_areas(y);
         let K_v = vc.C_dr * a_c + ve.C_dr * a_ee;
         let (Q_or, G_or) = (K_or * u_12, K_or * du_12);
@@ -602,19 +630,20 @@ impl ReliefDamperModel {
         dy[V_CY] = Q_cy; // (4.28), (4.30)
 
         // Spools (4.6)-(4.9) with seat and stop contacts.
-        let spool = |v: &ValveParams, sign: f64, pos: f64, vel: f64| {
+        let spool = |v: &ValveParams, inv_m_r: f64, sign: f64, pos: f64, vel: f64| {
             let (f_seat, ds_d, ds_v) = stop_contact_force(-pos, -vel, v.k_stop, v.c_stop);
             let (f_stop, dt_d, dt_v) = stop_contact_force(pos - v.y_max, vel, v.k_stop, v.c_stop);
             let force = sign * v.a_r * p_12 - v.c_r * vel - v.k_r * pos + f_seat - f_stop;
             // d(force)/d(pos), d(force)/d(vel)
             (
-                force / v.m_r,
-                (-v.k_r - ds_d - dt_d) / v.m_r,
-                (-v.c_r - ds_v - dt_v) / v.m_r,
+                force * inv_m_r,
+                (-v.k_r - ds_d - dt_d) * inv_m_r,
+                (-v.c_r - ds_v - dt_v) * inv_m_r,
             )
         };
-        let (acc_c, dacc_c_dy, dacc_c_dv) = spool(vc, 1.0, y_c, ydot_c);
-        let (acc_e, dacc_e_dy, dacc_e_dv) = spool(ve, -1.0, y_e, ydot_e);
+        let [inv_m_c, inv_m_e] = self.k.inv_m_r;
+        let (acc_c, dacc_c_dy, dacc_c_dv) = spool(vc, inv_m_c, 1.0, y_c, ydot_c);
+        let (acc_e, dacc_e_dy, dacc_e_dv) = spool(ve, inv_m_e, -1.0, y_e, ydot_e);
         if enabled {
             dy[Y_C] = ydot_c;
             dy[YDOT_C] = acc_c;
@@ -664,13 +693,13 @@ impl ReliefDamperModel {
             set(V_CY, V_CY, G_cy * dp3_dVcy);
             if enabled {
                 set(Y_C, YDOT_C, 1.0);
-                set(YDOT_C, P_1, vc.a_r / vc.m_r);
-                set(YDOT_C, P_2, -vc.a_r / vc.m_r);
+                set(YDOT_C, P_1, vc.a_r * inv_m_c);
+                set(YDOT_C, P_2, -vc.a_r * inv_m_c);
                 set(YDOT_C, Y_C, dacc_c_dy);
                 set(YDOT_C, YDOT_C, dacc_c_dv);
                 set(Y_E, YDOT_E, 1.0);
-                set(YDOT_E, P_1, -ve.a_r / ve.m_r);
-                set(YDOT_E, P_2, ve.a_r / ve.m_r);
+                set(YDOT_E, P_1, -ve.a_r * inv_m_e);
+                set(YDOT_E, P_2, ve.a_r * inv_m_e);
                 set(YDOT_E, Y_E, dacc_e_dy);
                 set(YDOT_E, YDOT_E, dacc_e_dv);
             }
@@ -696,8 +725,7 @@ impl ReliefDamperModel {
     /// open port area. They depend on the state only (no direct feedthrough of `z`, `zdot`).
     pub fn outputs(&self, y: &[f64]) -> ReliefDamperOutputs {
         let d = &self.params.damper;
-        let V_3 = (self.eq.V_0 + y[V_CY])
-            .max(GAS_COLLAPSE_FRACTION * GAS_COLLAPSE_FRACTION * self.eq.V_0);
+        let V_3 = (self.eq.V_0 + y[V_CY]).max(self.k.V_3_floor);
         let p_3 = self.eq.p_0 * (self.eq.V_0 / V_3).powf(d.gamma);
         let p_12 = y[P_1] - y[P_2];
         let p_32 = p_3 - y[P_2];
@@ -875,7 +903,7 @@ impl StiffSystem for ReliefDamperModel {
                 describe(y)
             )));
         }
-        let (z_min, z_max) = damper::stroke_limits(&self.params.damper, &self.eq);
+        let (z_min, z_max) = self.k.stroke;
         if !(z > z_min && z < z_max) || V_1 <= 0.0 || V_2 <= 0.0 {
             return Err(PhysicsError(format!(
                 "t = {t} s: stroke exceeded: z = {z} m outside ({z_min}, {z_max}) or a chamber volume V_1 = {V_1:.6e}, V_2 = {V_2:.6e} m^3 <= 0 ({})",
