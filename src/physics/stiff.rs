@@ -499,6 +499,9 @@ fn format_state(y: &[f64]) -> String {
     format!("[{}]", items.join(", "))
 }
 
+/// Filter the error estimate through `(I - h gamma J)^-1` (one solve more per step, see the
+/// module doc): on for the measured fewer steps with the inputs held.
+const FILTER_ERROR: bool = true;
 /// Step-size factor bounds of the controller.
 const FAC_MIN: f64 = 0.2;
 const FAC_MAX: f64 = 6.0;
@@ -931,6 +934,21 @@ where
             }
             if tab.e[i] != 0.0 {
                 axpy(tab.e[i], ui.as_slice(), err);
+            }
+        }
+        if FILTER_ERROR {
+            // RADAU5-style filter (Hairer & Wanner IV.8): (I - h gamma J)^-1 err = g W^-1 err.
+            for x in err.iter_mut() {
+                *x *= fac;
+            }
+            let solved = match &dense {
+                Some(lu) => lu.solve_mut(&mut w.err),
+                None => self
+                    .system
+                    .solve_structured(w.factor.as_slice(), w.err.as_mut_slice()),
+            };
+            if !solved {
+                return Err(singular(&self.cur.y));
             }
         }
         let (err, y_new) = (&self.work.err, &self.work.y_new);
