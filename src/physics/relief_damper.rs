@@ -784,8 +784,8 @@ impl StiffSystem for ReliefDamperModel {
     }
     /// Block elimination on the structure of `W = g I - J` (see [`ARROWHEAD_CORE`]): each
     /// spool's 2x2 block is inverted and eliminated into the 3x3 core `{p_1, p_2, V_cy}`
-    /// (a Schur complement), whose inverse comes from nalgebra (cofactors). Measured: 0.2 k
-    /// instructions per factorization and 0.1 k per solve, against 1.5 k and 0.26 k for
+    /// (a Schur complement), whose inverse comes from nalgebra (cofactors). Measured: 0.47 k
+    /// instructions per factorization and 0.11 k per solve, against 1.5 k and 0.26 k for
     /// nalgebra's dense 7x7 LU (callgrind, module doc of `physics::stiff`).
     fn factor_structured(&self, g: f64, jac: &[f64], factor: &mut [f64]) -> Option<bool> {
         // Fixed sizes: no bounds checks in the loops below.

@@ -38,12 +38,66 @@
 //! cut the rejected steps of the held damper from 3.4 to 1.2 per communication step
 //! (10 s run: 7.3 steps, 1.2 rejected, 32.7 RHS; with derivatives 3.2, 0.4, 14.2).
 //!
+//! (That table and those counts predate the filtered error estimate below; the 10 s runs
+//! with it are in the cost section.)
+//!
 //! An ESDIRK with a simplified Newton iteration (reusing `J` and its LU across steps) would
 //! need at least 2 iterations on each of its 3 implicit stages, i.e. 6 right-hand sides and 6
 //! solves per step against ROS34PW2's 4 and 4: reuse saves the Jacobian and the LU (measured
 //! below them in instructions, see the benchmark output) but costs more than it saves on
 //! systems of 5-10 states, and its iteration count varies with the step, which makes the cost
 //! per communication step less predictable. It was therefore not built.
+//!
+//! # Filtered error estimate
+//! The embedded solution of ROS34PW2 is not L-stable, so after an input jump its error
+//! estimate carries the fast pressure transient that the L-stable main solution damps, and
+//! the controller resolves the transient it need not. As RADAU5 does (Hairer & Wanner IV.8,
+//! (8.19)), the estimate is filtered, `err <- (I - h gamma J)^-1 err = g W^-1 err`: stiff
+//! components are divided by `1 + h gamma |lambda|`, non-stiff ones are left as they are.
+//! One solve more per step. Measured (10 s runs, callgrind): held damper v5 7.3 -> 6.5
+//! steps and 41.9 k -> 38.3 k instructions per communication step, held strut v4 2.4 -> 1.6
+//! steps and 60.4 k -> 36.0 k; with input derivatives unchanged (damper 19.2 k, strut
+//! 36.7 k -> 36.4 k). The accuracy rule still holds: peak force / energy per cycle at rtol
+//! 1e-4 against 1e-10, damper 3.7e-5 / 2.6e-5 with derivatives and 3.8e-5 / 3.3e-5 held
+//! (2.3e-5 before), strut 1.1e-7 / 2.0e-6 with derivatives and 3.7e-4 / 2.1e-5 held
+//! (tests `default_tolerance_keeps_peak_force_and_energy_within_1e_3_of_a_tight_run`).
+//!
+//! # Cost per communication step, and the floor
+//! Instructions per communication step (callgrind, deterministic; `examples/stiff_profile.rs`
+//! through the FMI API: `cargo build --release --example stiff_profile`, then
+//! `valgrind --tool=callgrind --toggle-collect='*run_steps*'
+//! target/release/examples/stiff_profile damper deriv` (`held`, `strut`), collected
+//! instructions / 9900), each change on top of the last:
+//!
+//! | change | damper v5 derivatives | damper v5 held | strut v4 derivatives | strut v4 held |
+//! |---|---|---|---|---|
+//! | before (commit 5fc7c22) | 26.4 k | 59.0 k | 37.0 k | 61.0 k |
+//! | structured solve of `W` ([`StiffSystem::factor_structured`]; damper only) | 20.1 k | 44.6 k | | |
+//! | stage sums as slice axpys, `1/h` hoisted, stages solved in place | 19.4 k | 42.2 k | 36.7 k | 60.4 k |
+//! | damper RHS constants once per parameter set | 19.2 k | 41.9 k | | |
+//! | filtered error estimate (above) | 19.2 k | 38.3 k | 36.4 k | 36.0 k |
+//!
+//! Tried and not kept: one fused pass per element over all stage coefficients (+1.6 k on
+//! the damper with derivatives: the coefficient loop inside defeats vectorization), `1/cbrt`
+//! instead of `powf` in the step-size controller (+0.1 k: glibc's `cbrt` costs more than its
+//! `pow`).
+//!
+//! Where the 19.2 k of the damper with derivatives go (3.3 steps, 0.43 rejected, 14.4 RHS,
+//! 3.7 factorizations, 18.6 solves per communication step): 620 instructions per right-hand
+//! side (its Jacobian shares the evaluation; 155 of them are the `powf` of the gas law
+//! (4.43), 45 the port areas) = 8.9 k; 470 per structured factorization = 1.7 k; 110 per
+//! structured solve = 2.1 k; the integrator's bookkeeping (stage sums, error norm, state
+//! checks, `df/dt`, the damper's own transaction) 1.45 k per step attempt = 5.3 k; the FMI
+//! layer and the driver 1 k. Against the dense path the structured solve saves 1.0 k per
+//! factorization (nalgebra's 7x7 LU: 1.5 k) and 0.15 k per solve (0.26 k). The strut keeps
+//! the dense LU: 3.3 k per 10x10 factorization, 0.5 k per solve, 25 % of its 36.4 k.
+//!
+//! The floor: this method needs 4 right-hand sides per step and, on this input, 3.3 steps per
+//! millisecond at rtol 1e-4 (the accuracy rule); at 620 instructions per right-hand side
+//! that is 8.9 k instructions before any linear algebra or bookkeeping, i.e. about 3 us per
+//! communication step at 3 instructions per ns. The 1 us target (1000 x real time) is out
+//! of reach for a 4-stage Rosenbrock method on this model; the held 500 x (2 us) likewise
+//! (6.5 steps, 30 RHS: 18 k in right-hand sides alone).
 //!
 //! # Fixed size
 //! The integrator is generic over the nalgebra dimension `D`: [`Const<N>`] for the FMUs (all
