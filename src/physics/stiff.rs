@@ -54,8 +54,8 @@
 //! the controller resolves the transient it need not. As RADAU5 does (Hairer & Wanner IV.8,
 //! (8.19)), the estimate is filtered, `err <- (I - h gamma J)^-1 err = g W^-1 err`: stiff
 //! components are divided by `1 + h gamma |lambda|`, non-stiff ones are left as they are.
-//! One solve more per step. Measured (10 s runs, callgrind): held damper v5 7.3 -> 6.5
-//! steps and 41.9 k -> 38.3 k instructions per communication step, held strut v4 2.4 -> 1.6
+//! One solve more per step. Measured (10 s runs, callgrind): held damper v5 7.3 -> 6.4
+//! steps and 41.9 k -> 38.3 k instructions per communication step, held strut v4 2.4 -> 1.5
 //! steps and 60.4 k -> 36.0 k; with input derivatives unchanged (damper 19.2 k, strut
 //! 36.7 k -> 36.4 k). The accuracy rule still holds: peak force / energy per cycle at rtol
 //! 1e-4 against 1e-10, damper 3.7e-5 / 2.6e-5 with derivatives and 3.8e-5 / 3.3e-5 held
@@ -82,22 +82,22 @@
 //! instead of `powf` in the step-size controller (+0.1 k: glibc's `cbrt` costs more than its
 //! `pow`).
 //!
-//! Where the 19.2 k of the damper with derivatives go (3.3 steps, 0.43 rejected, 14.4 RHS,
-//! 3.7 factorizations, 18.6 solves per communication step): 620 instructions per right-hand
+//! Where the 19.2 k of the damper with derivatives go (3.2 steps, 0.41 rejected, 14 RHS,
+//! 3.6 factorizations, 18 solves per communication step): 640 instructions per right-hand
 //! side (its Jacobian shares the evaluation; 155 of them are the `powf` of the gas law
-//! (4.43), 45 the port areas) = 8.9 k; 470 per structured factorization = 1.7 k; 110 per
+//! (4.43), 45 the port areas) = 9.0 k; 485 per structured factorization = 1.7 k; 115 per
 //! structured solve = 2.1 k; the integrator's bookkeeping (stage sums, error norm, state
-//! checks, `df/dt`, the damper's own transaction) 1.45 k per step attempt = 5.3 k; the FMI
+//! checks, `df/dt`, the damper's own transaction) 1.5 k per step attempt = 5.3 k; the FMI
 //! layer and the driver 1 k. Against the dense path the structured solve saves 1.0 k per
 //! factorization (nalgebra's 7x7 LU: 1.5 k) and 0.15 k per solve (0.26 k). The strut keeps
 //! the dense LU: 3.3 k per 10x10 factorization, 0.5 k per solve, 25 % of its 36.4 k.
 //!
-//! The floor: this method needs 4 right-hand sides per step and, on this input, 3.3 steps per
-//! millisecond at rtol 1e-4 (the accuracy rule); at 620 instructions per right-hand side
-//! that is 8.9 k instructions before any linear algebra or bookkeeping, i.e. about 3 us per
+//! The floor: this method needs 4 right-hand sides per step and, on this input, 3.2 steps per
+//! millisecond at rtol 1e-4 (the accuracy rule); at 640 instructions per right-hand side
+//! that is 9 k instructions before any linear algebra or bookkeeping, i.e. about 3 us per
 //! communication step at 3 instructions per ns. The 1 us target (1000 x real time) is out
 //! of reach for a 4-stage Rosenbrock method on this model; the held 500 x (2 us) likewise
-//! (6.5 steps, 30 RHS: 18 k in right-hand sides alone).
+//! (6.4 steps, 29 RHS: 18.6 k in right-hand sides alone).
 //!
 //! # Fixed size
 //! The integrator is generic over the nalgebra dimension `D`: [`Const<N>`] for the FMUs (all
