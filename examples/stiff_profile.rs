@@ -9,8 +9,9 @@
 //! valgrind --tool=callgrind --toggle-collect='*run_steps*' \
 //!     target/release/examples/stiff_profile damper deriv
 //! ```
-//! Instructions per communication step = collected instructions / 9900. The work counts
-//! (steps, RHS, LUs per communication step) are printed at the end.
+//! Instructions per communication step = collected instructions / 9900. The sum of the
+//! outputs is printed (equal sums: bit-identical runs); the work counts per communication
+//! step come from `cargo bench --bench tunable_damper -- --table` (`hydropneumatic`).
 
 use std::f64::consts::PI;
 use std::ffi::CString;
