@@ -5,7 +5,9 @@
 //! derivatives (`fmi2SetReal` + `fmi2SetRealInputDerivatives` + `fmi2DoStep`), and with the
 //! inputs held over each step (`fmi2SetReal` + `fmi2DoStep`, as FMPy's `simulate_fmu` and
 //! libcosim drive an FMU). Targets (issue 13): at least 500 x real time with derivatives and
-//! 4 x the previous diffsol path; 250 x with the inputs held.
+//! 4 x the previous diffsol path; 250 x with the inputs held. The same runs of variant 5
+//! (interconnected compliant struts without valves, 6 states) follow in the table and in
+//! criterion.
 //!
 //! `cargo bench --bench hydropneumatic` prints a table (time per communication step,
 //! real-time factor, solver steps, right-hand sides, Jacobians and LUs per communication step,
@@ -48,7 +50,7 @@ fn inputs(t: f64) -> ([f64; 4], [f64; 4]) {
     ([-z, -zd, z, zd], [-zd, -zdd, zd, zdd])
 }
 
-fn instance(rtol: f64) -> fmi2Component {
+fn instance(variant: i32, rtol: f64) -> fmi2Component {
     let guid = CString::new(suspension::model::guid::<M>()).unwrap();
     unsafe {
         let c = api::instantiate::<M>(
@@ -64,7 +66,7 @@ fn instance(rtol: f64) -> fmi2Component {
         assert_eq!(api::setup_experiment::<M>(c, 1, rtol, 0.0, 0, 0.0), FMI2_OK);
         assert_eq!(api::enter_initialization_mode::<M>(c), FMI2_OK);
         assert_eq!(
-            api::set_integer::<M>(c, &vr::suspension_model, 1, &4),
+            api::set_integer::<M>(c, &vr::suspension_model, 1, &variant),
             FMI2_OK
         );
         assert_eq!(api::exit_initialization_mode::<M>(c), FMI2_OK);
@@ -73,8 +75,8 @@ fn instance(rtol: f64) -> fmi2Component {
 }
 
 /// Runs the 10 s scenario; returns the right strut force at every communication point.
-fn run(rtol: f64, derivatives: bool) -> Vec<f64> {
-    let c = instance(rtol);
+fn run(variant: i32, rtol: f64, derivatives: bool) -> Vec<f64> {
+    let c = instance(variant, rtol);
     let vrs = [vr::z_l, vr::zdot_l, vr::z_r, vr::zdot_r];
     let orders = [1; 4];
     let mut f = Vec::with_capacity(N);
@@ -102,8 +104,9 @@ fn run(rtol: f64, derivatives: bool) -> Vec<f64> {
     f
 }
 
-fn struts() -> HydroStruts {
-    HydroStruts::new(HydroParams::default(), SuspensionModel::TunableHigherOrder).unwrap()
+fn struts(variant: i32) -> HydroStruts {
+    let model = SuspensionModel::from_index(variant as i64).unwrap();
+    HydroStruts::new(HydroParams::default(), model).unwrap()
 }
 
 fn strut_inputs(u: [f64; 4]) -> StrutInputs {
@@ -116,10 +119,10 @@ fn strut_inputs(u: [f64; 4]) -> StrutInputs {
 }
 
 /// The work counts per communication step of the same run, through the `Model` trait.
-fn counts(derivatives: bool) -> [f64; 5] {
+fn counts(variant: i32, derivatives: bool) -> [f64; 5] {
     use suspension::model::{Context, Severity, Value, VarStore};
     let mut m = M::new();
-    m.vars_mut().suspension_model = 4;
+    m.vars_mut().suspension_model = variant;
     let mut sink = |_: Severity, _: &str| {};
     m.initialize(&mut Context::new(0.0, 0.0, 1e-4, &[], &mut sink))
         .unwrap();
@@ -140,8 +143,8 @@ fn counts(derivatives: bool) -> [f64; 5] {
 }
 
 /// The previous path: diffsol TR-BDF2, a fresh solver per interval, same model and inputs.
-fn diffsol_run(derivatives: bool) -> (Vec<f64>, f64) {
-    let st = struts();
+fn diffsol_run(variant: i32, derivatives: bool) -> (Vec<f64>, f64) {
+    let st = struts(variant);
     let y0 = st.quasi_static_state(0.0, 0.0).unwrap();
     let opts = diffsol_tr_bdf2::StiffOptions::new(1e-4, st.nominal_magnitudes());
     let sys = StrutSystem::new(st, 0.0, StrutInputs::default(), StrutInputs::default());
@@ -177,19 +180,25 @@ fn deviation(f: &[f64], reference: &[f64]) -> f64 {
         / peak(reference)
 }
 
-fn table() {
+fn tables() {
+    for variant in [4, 5] {
+        variant_table(variant);
+    }
+}
+
+fn variant_table(variant: i32) {
     table::header(
         &format!(
-            "HydroPneumaticSuspension variant 4, z_l = -z_r = {A} sin(2 pi 2 t), 10 s in 1 ms steps, rtol 1e-4"
+            "HydroPneumaticSuspension variant {variant}, z_l = -z_r = {A} sin(2 pi 2 t), 10 s in 1 ms steps, rtol 1e-4"
         ),
         "peak |f_r|",
     );
     for derivatives in [true, false] {
         let how = if derivatives { "derivatives" } else { "held" };
-        let reference = run(1e-10, derivatives);
-        let (secs, f) = best_of(3, || run(1e-4, derivatives));
-        let c = counts(derivatives);
-        let (old_secs, (old_f, old_steps)) = best_of(1, || diffsol_run(derivatives));
+        let reference = run(variant, 1e-10, derivatives);
+        let (secs, f) = best_of(3, || run(variant, 1e-4, derivatives));
+        let c = counts(variant, derivatives);
+        let (old_secs, (old_f, old_steps)) = best_of(1, || diffsol_run(variant, derivatives));
         let path = format!("ROS34PW2, FMI, {how}");
         let ratio = Some(old_secs / secs);
         table::row(
@@ -210,12 +219,15 @@ fn table() {
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("hydropneumatic");
     g.sample_size(10).measurement_time(Duration::from_secs(10));
-    g.bench_function("variant4_10s_1ms_rtol1e-4_derivatives", |b| {
-        b.iter(|| run(1e-4, true))
-    });
-    g.bench_function("variant4_10s_1ms_rtol1e-4_held", |b| {
-        b.iter(|| run(1e-4, false))
-    });
+    for variant in [4, 5] {
+        g.bench_function(
+            format!("variant{variant}_10s_1ms_rtol1e-4_derivatives"),
+            |b| b.iter(|| run(variant, 1e-4, true)),
+        );
+        g.bench_function(format!("variant{variant}_10s_1ms_rtol1e-4_held"), |b| {
+            b.iter(|| run(variant, 1e-4, false))
+        });
+    }
     g.finish();
 }
 
@@ -226,7 +238,7 @@ fn main() {
         let items: Vec<String> = [1e-4, 1e-6, 1e-8]
             .iter()
             .map(|&rtol| {
-                let (secs, f) = best_of(3, || run(rtol, true));
+                let (secs, f) = best_of(3, || run(4, rtol, true));
                 let f: Vec<String> = f.iter().map(|x| format!("{x:e}")).collect();
                 format!(
                     "\"{rtol:e}\": {{\"seconds\": {secs:e}, \"f_r\": [{}]}}",
@@ -237,7 +249,7 @@ fn main() {
         std::fs::write(path, format!("{{{}}}", items.join(","))).unwrap();
         return;
     }
-    table();
+    tables();
     if std::env::args().any(|a| a == "--table") {
         return;
     }
