@@ -23,6 +23,8 @@ use suspension::physics::hydropneumatic::{HydroParams, HydroStruts, StrutInputs,
 use suspension::physics::relief_damper::{DamperInputs, ReliefDamperModel, ReliefDamperParams};
 use suspension::physics::stiff::{FixedStiffIntegrator, StiffOptions, StiffSystem};
 
+#[path = "support/diffsol_tr_bdf2.rs"]
+mod diffsol_tr_bdf2;
 #[path = "support/esdirk.rs"]
 mod esdirk;
 #[path = "support/table.rs"]
@@ -35,7 +37,7 @@ const STEPS: usize = 10_000;
 
 /// A benchmark run: the system, its inputs per interval, the force outputs.
 trait Case: Clone {
-    type Sys: StiffSystem;
+    type Sys: StiffSystem + 'static;
     fn system(&self) -> Self::Sys;
     fn y0(&self) -> Vec<f64>;
     fn nominal(&self) -> Vec<f64>;
@@ -206,6 +208,24 @@ where
     }
 }
 
+impl<S: StiffSystem + 'static> Integ<S> for diffsol_tr_bdf2::StiffIntegrator<S> {
+    fn sys_mut(&mut self) -> &mut S {
+        self.system_mut()
+    }
+    fn sys(&self) -> &S {
+        self.system()
+    }
+    fn step_to(&mut self, t: f64) {
+        self.advance(t).unwrap()
+    }
+    fn y(&self) -> &[f64] {
+        diffsol_tr_bdf2::StiffIntegrator::y(self)
+    }
+    fn counts(&self) -> [u64; 6] {
+        [self.state().n_steps, 0, 0, 0, 0, 0]
+    }
+}
+
 /// The result of one 10 s run.
 struct Run {
     forces: Vec<[(f64, f64); 2]>,
@@ -241,6 +261,8 @@ fn measured_run<C: Case, I: Integ<C::Sys>>(
 #[derive(Clone, Copy, Debug)]
 enum Method {
     Ros,
+    /// The integrator before issue 13 (diffsol TR-BDF2 rebuilt per interval): steps only.
+    Diffsol,
     Esdirk(EsdirkOptions),
 }
 
@@ -260,6 +282,11 @@ where
             let mut i =
                 FixedStiffIntegrator::<C::Sys, N>::new(sys, 0.0, &y0, StiffOptions::new(rtol, nom))
                     .unwrap();
+            measured_run(case, &mut i, derivatives, keep)
+        }
+        Method::Diffsol => {
+            let o = diffsol_tr_bdf2::StiffOptions::new(rtol, nom);
+            let mut i = diffsol_tr_bdf2::StiffIntegrator::new(sys, 0.0, &y0, o).unwrap();
             measured_run(case, &mut i, derivatives, keep)
         }
         Method::Esdirk(o) => {
@@ -380,6 +407,7 @@ fn variants() -> Vec<(String, Method)> {
                 ..d
             }),
         ),
+        ("diffsol TR-BDF2 (before)".into(), Method::Diffsol),
     ]
 }
 
@@ -464,6 +492,7 @@ fn main() {
         let derivatives = args[i + 2] == "deriv";
         let m = match args[i + 3].as_str() {
             "ros" => Method::Ros,
+            "diffsol" => Method::Diffsol,
             _ => Method::Esdirk(EsdirkOptions::new(1e-4)),
         };
         let r = black_box(run(w, m, 1e-4, derivatives, false));
