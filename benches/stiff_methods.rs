@@ -12,7 +12,7 @@
 //! rtol 1e-10 against that run, state by state, relative to each state's range).
 //!
 //! `cargo bench --bench stiff_methods -- --only <damper5|strut4|strut5> <deriv|held>
-//! <ros|esdirk>` runs that one 10 s run once (for `valgrind --tool=callgrind
+//! <ros|esdirk|esdirk-equal|diffsol>` runs that one 10 s run once (for `valgrind --tool=callgrind
 //! --toggle-collect='*measured_run*'`: instructions per communication step = Ir / 10 000).
 
 use std::f64::consts::PI;
@@ -493,6 +493,10 @@ fn main() {
         let m = match args[i + 3].as_str() {
             "ros" => Method::Ros,
             "diffsol" => Method::Diffsol,
+            "esdirk-equal" => Method::Esdirk(EsdirkOptions {
+                equal_steps: true,
+                ..EsdirkOptions::new(1e-4)
+            }),
             _ => Method::Esdirk(EsdirkOptions::new(1e-4)),
         };
         let r = black_box(run(w, m, 1e-4, derivatives, false));
