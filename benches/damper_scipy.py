@@ -11,6 +11,8 @@ Case: z = 0.05 sin(2 pi 5 t), 10 s simulated, Tables 4.1/4.2 (the FMU defaults).
   reference. Its time is the FMPy loop time with variant 5 minus the same loop with variant
   1, whose doStep is algebraic (< 0.2 us): what remains is the time spent inside the
   variant-5 doStep (the Python/ctypes overhead of the loop cancels).
+* Times are CPU seconds of this process (`time.process_time`, the FMU runs in it), so that a
+  loaded machine does not distort the ratio.
 * SciPy: one solve_ivp(Radau) call over the 10 s (the smooth input: no restarts, the most
   favourable setting for SciPy), finite-difference Jacobian, tolerance chosen from a ladder as
   the loosest whose peak-force error is not larger than the Rust error.
@@ -115,14 +117,14 @@ T_EVAL = np.arange(1, int(round(T_END / H)) + 1) * H
 
 def scipy_run(rtol):
     y0 = [p_0, p_0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     sol = solve_ivp(rhs, (0.0, T_END), y0, method="Radau", t_eval=T_EVAL, rtol=rtol, atol=rtol * NOMINAL)
-    elapsed = time.perf_counter() - t0
+    elapsed = time.process_time() - t0
     assert sol.success, sol.message
     return float(np.max(np.abs(force(sol.y)))), elapsed, sol.nfev
 
 
-def fmu_run(model):
+def fmu_run(model, tolerance=None):
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
     md = read_model_description(str(FMU))
@@ -130,7 +132,7 @@ def fmu_run(model):
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(FMU)),
                     modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
     fmu.instantiate()
-    fmu.setupExperiment(startTime=0.0)
+    fmu.setupExperiment(startTime=0.0, tolerance=tolerance)
     fmu.enterInitializationMode()
     fmu.setInteger([vr["damper_model"]], [model])
     fmu.exitInitializationMode()
@@ -139,13 +141,13 @@ def fmu_run(model):
     ts = np.arange(steps) * H
     s, c = np.sin(W * ts), np.cos(W * ts)
     peak = 0.0
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     for i in range(steps):
         fmu.setReal(u, [0.05 * s[i], 0.05 * W * c[i]])
         fmu.setRealInputDerivatives(u, [1, 1], [0.05 * W * c[i], -0.05 * W * W * s[i]])
         fmu.doStep(ts[i], H)
         peak = max(peak, abs(fmu.getReal(f)[0]))
-    elapsed = time.perf_counter() - t0
+    elapsed = time.process_time() - t0
     fmu.terminate()
     fmu.freeInstance()
     return peak, elapsed
@@ -155,6 +157,8 @@ def main():
     assert FMU.is_file(), f"{FMU} missing: run `cargo xtask fmus`"
     ref, t_ref, _ = scipy_run(1e-7)
     print(f"reference (Radau rtol 1e-7): peak |f| = {ref:.4f} N ({t_ref:.1f} s)")
+    tight, _ = fmu_run(5, 1e-10)
+    print(f"Rust FMU, variant 5, rtol 1e-10: peak |f| = {tight:.4f} N, {abs(tight - ref) / ref:.2e} from the SciPy reference")
     peak5, t5 = fmu_run(5)
     _, t1 = fmu_run(1)
     t_rust = max(min(t5 - t1, t5), 1e-9)

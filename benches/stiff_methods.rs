@@ -154,7 +154,7 @@ impl Case for Strut {
     }
 }
 
-/// Either integrator, seen the same way by the run loop.
+/// Each integrator, seen the same way by the run loop.
 trait Integ<S> {
     fn sys_mut(&mut self) -> &mut S;
     fn sys(&self) -> &S;
@@ -164,67 +164,54 @@ trait Integ<S> {
     fn counts(&self) -> [u64; 6];
 }
 
-impl<S: StiffSystem, const N: usize> Integ<S> for FixedStiffIntegrator<S, N>
-where
-    nalgebra::Const<N>: nalgebra::DimMin<nalgebra::Const<N>, Output = nalgebra::Const<N>>,
-{
-    fn sys_mut(&mut self) -> &mut S {
-        self.system_mut()
-    }
-    fn sys(&self) -> &S {
-        self.system()
-    }
-    fn step_to(&mut self, t: f64) {
-        self.advance(t).unwrap()
-    }
-    fn y(&self) -> &[f64] {
-        FixedStiffIntegrator::y(self)
-    }
-    fn counts(&self) -> [u64; 6] {
-        let s = self.stats();
+/// The common part of [`Integ`] for an integrator type with `system`, `system_mut`,
+/// `advance` and `y` methods of those names; `$counts` maps it to the six counts.
+macro_rules! integ {
+    ([$($g:tt)*] $t:ty, {$($w:tt)*}, $counts:expr) => {
+        impl<$($g)*> Integ<S> for $t
+        where
+            $($w)*
+        {
+            fn sys_mut(&mut self) -> &mut S {
+                self.system_mut()
+            }
+            fn sys(&self) -> &S {
+                self.system()
+            }
+            fn step_to(&mut self, t: f64) {
+                self.advance(t).unwrap()
+            }
+            fn y(&self) -> &[f64] {
+                <$t>::y(self)
+            }
+            fn counts(&self) -> [u64; 6] {
+                $counts(self)
+            }
+        }
+    };
+}
+
+integ!(
+    [S: StiffSystem, const N: usize] FixedStiffIntegrator<S, N>,
+    {nalgebra::Const<N>: nalgebra::DimMin<nalgebra::Const<N>, Output = nalgebra::Const<N>>},
+    |i: &FixedStiffIntegrator<S, N>| {
+        let s = i.stats();
         [s.steps, s.rejected, s.rhs, s.jacobians, s.lus, 0]
     }
-}
-
-impl<S: StiffSystem, const N: usize> Integ<S> for Esdirk<S, N>
-where
-    nalgebra::Const<N>: nalgebra::DimMin<nalgebra::Const<N>, Output = nalgebra::Const<N>>,
-{
-    fn sys_mut(&mut self) -> &mut S {
-        self.system_mut()
-    }
-    fn sys(&self) -> &S {
-        self.system()
-    }
-    fn step_to(&mut self, t: f64) {
-        self.advance(t).unwrap()
-    }
-    fn y(&self) -> &[f64] {
-        Esdirk::y(self)
-    }
-    fn counts(&self) -> [u64; 6] {
-        let s = self.stats();
+);
+integ!(
+    [S: StiffSystem, const N: usize] Esdirk<S, N>,
+    {nalgebra::Const<N>: nalgebra::DimMin<nalgebra::Const<N>, Output = nalgebra::Const<N>>},
+    |i: &Esdirk<S, N>| {
+        let s = i.stats();
         [s.steps, s.rejected, s.rhs, s.jacobians, s.lus, s.newton]
     }
-}
-
-impl<S: StiffSystem + 'static> Integ<S> for diffsol_tr_bdf2::StiffIntegrator<S> {
-    fn sys_mut(&mut self) -> &mut S {
-        self.system_mut()
-    }
-    fn sys(&self) -> &S {
-        self.system()
-    }
-    fn step_to(&mut self, t: f64) {
-        self.advance(t).unwrap()
-    }
-    fn y(&self) -> &[f64] {
-        diffsol_tr_bdf2::StiffIntegrator::y(self)
-    }
-    fn counts(&self) -> [u64; 6] {
-        [self.state().n_steps, 0, 0, 0, 0, 0]
-    }
-}
+);
+integ!(
+    [S: StiffSystem + 'static] diffsol_tr_bdf2::StiffIntegrator<S>,
+    {S: 'static},
+    |i: &diffsol_tr_bdf2::StiffIntegrator<S>| [i.state().n_steps, 0, 0, 0, 0, 0]
+);
 
 /// The result of one 10 s run.
 struct Run {
@@ -416,20 +403,11 @@ fn reps() -> usize {
 }
 
 fn table(which: &[Which]) {
-    println!(
-        "{:<30} {:>8} {:>7} {:>6} {:>5} {:>6} {:>5} {:>5} {:>6} {:>9} {:>9}",
-        "run / method",
-        "us/step",
-        "x real",
-        "steps",
-        "rej",
-        "RHS",
-        "Jac",
-        "LU",
-        "Newton",
-        "peak dev",
-        "E dev"
-    );
+    let cols = [
+        "us/step", "x real", "steps", "rej", "RHS", "Jac", "LU", "Newton", "peak dev", "E dev",
+    ];
+    let cols: Vec<String> = cols.iter().map(|c| format!("{c:>8}")).collect();
+    println!("{:<30} {}", "run / method", cols.join(" "));
     for &w in which {
         for derivatives in [true, false] {
             let how = if derivatives { "deriv" } else { "held" };
@@ -462,7 +440,7 @@ fn table(which: &[Which]) {
                 let (p, e) = peak_and_energy(&r, cycle(w));
                 let c = r.counts.map(|c| c as f64 / STEPS as f64);
                 println!(
-                    "{:<30} {:>8.3} {:>7.0} {:>6.2} {:>5.2} {:>6.2} {:>5.2} {:>5.2} {:>6.2} {:>9.1e} {:>9.1e}",
+                    "{:<30} {:>8.3} {:>8.0} {:>8.2} {:>8.2} {:>8.2} {:>8.2} {:>8.2} {:>8.2} {:>8.1e} {:>8.1e}",
                     format!("  {label}"),
                     secs / STEPS as f64 * 1e6,
                     10.0 / secs,

@@ -44,40 +44,42 @@ fn tableau_satisfies_the_order_conditions() {
     );
 }
 
-/// y' = A y, non-normal, eigenvalues -1, -50, -2000 (as in `physics::stiff`'s order test).
+/// y' = A y with a constant matrix (the Jacobian).
 #[derive(Clone)]
-struct Linear;
-const A: [[f64; 3]; 3] = [[-1.0, 10.0, 0.0], [0.0, -50.0, 40.0], [0.0, 0.0, -2000.0]];
-impl StiffSystem for Linear {
+struct LinearSystem<const N: usize>([[f64; N]; N]);
+impl<const N: usize> StiffSystem for LinearSystem<N> {
     fn n_states(&self) -> usize {
-        3
+        N
     }
     fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
-        for i in 0..3 {
-            dy[i] = (0..3).map(|j| A[i][j] * y[j]).sum();
+        for (d, row) in dy.iter_mut().zip(&self.0) {
+            *d = row.iter().zip(y).map(|(a, y)| a * y).sum();
         }
     }
     fn jacobian(&self, _t: f64, _y: &[f64], jac: &mut [f64]) {
-        for i in 0..3 {
-            for j in 0..3 {
-                jac[i + 3 * j] = A[i][j];
+        for (j, col) in jac.chunks_mut(N).enumerate() {
+            for (i, x) in col.iter_mut().enumerate() {
+                *x = self.0[i][j];
             }
         }
     }
 }
 
-/// y' = -(y - sin t) + cos t + (y - sin t)^2: nonlinear, non-autonomous, y = sin t.
+/// Non-normal, eigenvalues -1, -50, -2000.
+const A: [[f64; 3]; 3] = [[-1.0, 10.0, 0.0], [0.0, -50.0, 40.0], [0.0, 0.0, -2000.0]];
+
+/// y' = 2 t y^2, y(0) = -1: nonlinear and non-autonomous, y = -1 / (1 + t^2).
 #[derive(Clone)]
-struct Pr1;
-impl StiffSystem for Pr1 {
+struct Riccati;
+impl StiffSystem for Riccati {
     fn n_states(&self) -> usize {
         1
     }
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-        dy[0] = -(y[0] - t.sin()) + t.cos() + (y[0] - t.sin()).powi(2);
+        dy[0] = 2.0 * t * y[0] * y[0];
     }
     fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]) {
-        jac[0] = -1.0 + 2.0 * (y[0] - t.sin());
+        jac[0] = 4.0 * t * y[0];
     }
 }
 
@@ -91,9 +93,12 @@ fn fixed_step_error<S: StiffSystem, const N: usize>(
 where
     nalgebra::Const<N>: nalgebra::DimMin<nalgebra::Const<N>, Output = nalgebra::Const<N>>,
 {
-    // Newton converged far below the discretization error; every step accepted.
+    // Newton converged far below the discretization error (a Jacobian every step, enough
+    // iterations); every step accepted.
     let opt = EsdirkOptions {
         accept_all: true,
+        theta_jac: -1.0,
+        max_newton: 20,
         ..EsdirkOptions::new(1e-13)
     };
     let mut integ = Esdirk::<S, N>::new(sys, 0.0, y0, &vec![1.0; N], opt).unwrap();
@@ -104,12 +109,8 @@ where
     }
     assert_eq!(integ.stats().steps, steps as u64, "one step per interval");
     assert_eq!(integ.stats().newton_failures, 0);
-    integ
-        .y()
-        .iter()
-        .zip(exact)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max)
+    let y = integ.y();
+    (0..N).map(|i| (y[i] - exact[i]).abs()).fold(0.0, f64::max)
 }
 
 #[test]
@@ -126,44 +127,27 @@ fn order_of_convergence_is_three() {
     ];
     let e: Vec<f64> = [40, 80, 160]
         .iter()
-        .map(|&n| fixed_step_error::<_, 3>(Linear, &[1.0; 3], &exact, t_end, n))
+        .map(|&n| fixed_step_error::<_, 3>(LinearSystem(A), &[1.0; 3], &exact, t_end, n))
         .collect();
     let orders = [(e[0] / e[1]).log2(), (e[1] / e[2]).log2()];
     eprintln!("linear: errors {e:?}, observed orders {orders:?}");
     for o in orders {
         assert!((o - 3.0).abs() < 0.3, "order {o} ({e:?})");
     }
-    let e: Vec<f64> = [10, 20, 40]
+    let e: Vec<f64> = [40, 80, 160]
         .iter()
-        .map(|&n| fixed_step_error::<_, 1>(Pr1, &[0.0], &[2f64.sin()], 2.0, n))
+        .map(|&n| fixed_step_error::<_, 1>(Riccati, &[-1.0], &[-1.0 / 5.0], 2.0, n))
         .collect();
     let orders = [(e[0] / e[1]).log2(), (e[1] / e[2]).log2()];
-    eprintln!("Prothero-Robinson: errors {e:?}, observed orders {orders:?}");
+    eprintln!("y' = 2 t y^2: errors {e:?}, observed orders {orders:?}");
     for o in orders {
         assert!((o - 3.0).abs() < 0.3, "order {o} ({e:?})");
     }
 }
 
-/// Eigenvalues -1e8 and -2e8 coupled to a slow mode, 1 ms steps (h lambda = -1e5).
-#[derive(Clone)]
-struct FastSlow;
-impl StiffSystem for FastSlow {
-    fn n_states(&self) -> usize {
-        3
-    }
-    fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
-        dy[0] = -y[0];
-        dy[1] = -1e8 * (y[1] - y[0]);
-        dy[2] = -2e8 * (y[2] + y[0]);
-    }
-    fn jacobian(&self, _t: f64, _y: &[f64], jac: &mut [f64]) {
-        jac[0] = -1.0;
-        jac[1] = 1e8;
-        jac[2] = -2e8;
-        jac[4] = -1e8;
-        jac[8] = -2e8;
-    }
-}
+/// Eigenvalues -1e8 and -2e8 coupled to a slow mode of -1 /s:
+/// `y0' = -y0, y1' = -1e8 (y1 - y0), y2' = -2e8 (y2 + y0)`.
+const FAST_SLOW: [[f64; 3]; 3] = [[-1.0, 0.0, 0.0], [1e8, -1e8, 0.0], [-2e8, 0.0, -2e8]];
 
 #[test]
 fn stiff_decay_is_damped_in_one_step() {
@@ -171,8 +155,14 @@ fn stiff_decay_is_damped_in_one_step() {
         accept_all: true,
         ..EsdirkOptions::new(1e-10)
     };
-    let mut integ =
-        Esdirk::<FastSlow, 3>::new(FastSlow, 0.0, &[1.0, 0.0, 5.0], &[1.0; 3], opt).unwrap();
+    let mut integ = Esdirk::<_, 3>::new(
+        LinearSystem(FAST_SLOW),
+        0.0,
+        &[1.0, 0.0, 5.0],
+        &[1.0; 3],
+        opt,
+    )
+    .unwrap();
     integ.set_h(1e-3);
     for k in 1..=1000 {
         integ.advance(k as f64 * 1e-3).unwrap();
@@ -216,6 +206,21 @@ where
     (ys, fs)
 }
 
+/// [`damper_run`] with integrator `$i` (anything with `system_mut`, `advance`, `y`, `system`).
+macro_rules! damper_with {
+    ($i:ident, $secs:expr, $derivatives:expr) => {
+        damper_run(
+            |set, t| {
+                set($i.system_mut());
+                $i.advance(t).unwrap();
+                ($i.y().to_vec(), $i.system().outputs($i.y()).f)
+            },
+            $secs,
+            $derivatives,
+        )
+    };
+}
+
 fn esdirk_damper(
     rtol: f64,
     secs: f64,
@@ -224,15 +229,7 @@ fn esdirk_damper(
     let m = ReliefDamperModel::new(ReliefDamperParams::default()).unwrap();
     let (y0, nom) = (m.equilibrium_state(), m.nominal_scales());
     let mut i = Esdirk::<_, 7>::new(m, 0.0, &y0, &nom, EsdirkOptions::new(rtol)).unwrap();
-    let (ys, fs) = damper_run(
-        |set, t| {
-            set(i.system_mut());
-            i.advance(t).unwrap();
-            (i.y().to_vec(), i.system().outputs(i.y()).f)
-        },
-        secs,
-        derivatives,
-    );
+    let (ys, fs) = damper_with!(i, secs, derivatives);
     (ys, fs, i.stats())
 }
 
@@ -241,15 +238,7 @@ fn ros_damper(rtol: f64, secs: f64, derivatives: bool) -> (Vec<Vec<f64>>, Vec<f6
     let (y0, nom) = (m.equilibrium_state(), m.nominal_scales());
     let mut i =
         FixedStiffIntegrator::<_, 7>::new(m, 0.0, &y0, StiffOptions::new(rtol, nom)).unwrap();
-    damper_run(
-        |set, t| {
-            set(i.system_mut());
-            i.advance(t).unwrap();
-            (i.y().to_vec(), i.system().outputs(i.y()).f)
-        },
-        secs,
-        derivatives,
-    )
+    damper_with!(i, secs, derivatives)
 }
 
 #[test]
