@@ -41,13 +41,22 @@
 //! (That table and those counts predate the filtered error estimate below; the 10 s runs
 //! with it are in the cost section.)
 //!
-//! An ESDIRK with a simplified Newton iteration (reusing `J` and its LU across steps) would
-//! need at least 2 iterations on each of its 3 implicit stages, i.e. 6 right-hand sides and 6
-//! solves per step against ROS34PW2's 4 and 4: reuse saves the Jacobian and the LU (measured
-//! below them in instructions, see the benchmark output) but costs more than it saves on
-//! systems of 5-10 states, and its iteration count varies with the step, which makes the cost
-//! per communication step less predictable. It was therefore not built.
-//!
+//! The other candidate, an ESDIRK with a simplified Newton iteration that reuses `J` and its
+//! LU across steps while convergence holds (Kvaerno's ESDIRK3(2)4L, same `gamma`, RADAU5's
+//! rate test and refactorization band), was built and measured on the same runs
+//! (`benches/support/esdirk.rs`, verified in `tests/esdirk_candidate.rs`, compared by
+//! `cargo bench --bench stiff_methods`; the full table is in `docs/stiff-integrator-choice.md`).
+//! Instructions per communication step (callgrind, before the structured solve and the
+//! filtered estimate below, which only the Rosenbrock has), ROS34PW2 / ESDIRK: damper v5
+//! 25.5 k / 30.8 k with input derivatives and 58.1 k / 67.1 k held, strut v4 31.5 k / 27.6 k
+//! and 55.4 k / 63.1 k, strut v5 16.9 k / 14.2 k and 15.5 k / 17.4 k; both meet the accuracy
+//! rule. Reuse saves Jacobians and LUs (0.2-0.6 Jacobians per communication step against
+//! 1.4-3.2), but the ESDIRK pays for it with about 1.6 Newton iterations per implicit stage
+//! (4.7 right-hand sides and solves per step against 4 and 4), 15-30 % more steps, and about
+//! 2 iterations per stage after every held-input jump. It wins only on the struts with input
+//! derivatives, where ROS34PW2 pays a finite-difference `df/dt`; a looser Newton tolerance
+//! that would widen that lead broke the peak-force rule (1.3-2.4e-3). ROS34PW2 stays.
+
 //! # Filtered error estimate
 //! The embedded solution of ROS34PW2 is not L-stable, so after an input jump its error
 //! estimate carries the fast pressure transient that the L-stable main solution damps, and
