@@ -382,7 +382,7 @@ pub fn guid<M: Model>() -> String {
             M::Vars::initial_dependencies(v)
         ));
     }
-    let h1 = fnv1a64(text.as_bytes(), 0xcbf2_9ce4_8422_2325);
+    let h1 = fnv1a64(text.as_bytes(), FNV1A64_OFFSET_BASIS);
     let h2 = fnv1a64(text.as_bytes(), 0x8422_2325_cbf2_9ce4);
     format!(
         "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
@@ -394,7 +394,13 @@ pub fn guid<M: Model>() -> String {
     )
 }
 
-fn fnv1a64(bytes: &[u8], basis: u64) -> u64 {
+/// Offset basis of the 64-bit FNV-1a hash.
+pub(crate) const FNV1A64_OFFSET_BASIS: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// 64-bit FNV-1a hash of `bytes` from the offset `basis` (the GUID of [`guid`] and the
+/// checksum of serialized FMU states). Hand-written: six lines, where a crate would add a
+/// dependency for a non-cryptographic hash whose exact value is part of the state format.
+pub(crate) fn fnv1a64(bytes: &[u8], basis: u64) -> u64 {
     bytes
         .iter()
         .fold(basis, |h, b| (h ^ *b as u64).wrapping_mul(0x0100_0000_01b3))

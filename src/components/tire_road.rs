@@ -74,7 +74,7 @@ variables! {
     seed: Integer, parameter, 1, "", "Seed of the random phases";
     delay: Real, parameter, 0.0, "s", "The profile is evaluated at t - delay (rear wheel following the front, 5.36)";
     lift_off: Boolean, parameter, 0, "", "When true the tire cannot pull: the dynamic force is limited to F_static";
-    F_static: Real, parameter, 2706.6354, "N", "Static tire load (Table 5.1: (m_s + m_u) g), the lift-off limit";
+    F_static: Real, parameter, crate::physics::tire::TABLE_5_1_F_STATIC, "N", "Static tire load (Table 5.1: (m_s + m_u) g), the lift-off limit";
 }
 
 /// The tire/road contact: no internal state, outputs are algebraic in time and inputs.

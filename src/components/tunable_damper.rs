@@ -20,8 +20,9 @@ use serde::{Deserialize, Serialize};
 use crate::model::{Context, EnumType, Model, ModelError, ModelInfo};
 use crate::physics::damper::{
     DamperModel, DamperOutputs, DamperParams, StaticEquilibrium, damper_outputs_validated,
-    force_rate, laminar_transition_velocity, static_equilibrium, stroke_limits,
+    force_rate, static_equilibrium, stroke_limits,
 };
+use crate::physics::elements::laminar_transition_velocity;
 use crate::physics::relief_damper::{
     ComplianceParams, DEFAULT_RTOL, HigherOrderDamper, HigherOrderDamperState, ReliefDamperParams,
     ValveParams,
@@ -104,7 +105,7 @@ variables! {
     p_a: Real, parameter, 15e5, "Pa", "Absolute gas charge pressure at V_a (3.6) (Tables 3.1, 4.1)";
     V_a: Real, parameter, 3.0e-4, "m3", "Gas charge volume (3.6), (3.7) (Table 4.1; Table 3.1: 2.8e-4)";
     p_at: Real, parameter, 101300.0, "Pa", "Atmospheric pressure on the rod end, static balance (3.5) only (Tables 3.1, 4.1); 0 gives the thesis's literal (3.5)";
-    g: Real, parameter, 9.81, "m/s2", "Gravitational acceleration of the static balance (3.5) (not stated in the thesis)";
+    g: Real, parameter, crate::physics::elements::G, "m/s2", "Gravitational acceleration of the static balance (3.5) (not stated in the thesis)";
     nu: Real, parameter, 1.0, "", "Tuning factor of the limiting pressure (3.37); nu = 1 is the rule (3.36) of section 3.7";
     X_1: Real, parameter, 0.05, "m", "Design amplitude of the tuning rule (3.36), (3.37) (Tables 3.1, 4.1)";
     p_12_0_set: Real, parameter, 0.0, "Pa", "Limiting pressure (p_12)_0 set directly when > 0; 0 uses the tuning rule (3.37) (not a thesis quantity)";
@@ -1024,7 +1025,7 @@ mod tests {
     /// and continuity of chamber I (4.21): `A_p zdot = (n C_d1 a_1 + C_dr a_e(s)) u(p_12)`,
     /// with the jet velocity `u` of `p_12 = rho/2 u (|u| + u_t)`. Solved by bisection.
     fn quasi_static_p_12(zdot: f64, p_12_0: f64) -> f64 {
-        use crate::physics::relief_damper::port_opening_area;
+        use crate::physics::elements::port_opening_area;
         let (rho, A_p, n, C_d, a_1) = (797.0, 2.5e-3, 4.0, 0.7, 3.14e-6);
         let (k_r, a_r, R_r, L_r, C_dr) = (2000.0, 2.0e-4, 0.0025, 0.02, 0.7);
         let u_t = laminar_transition_velocity(10.0, 2e-5, a_1).unwrap();

@@ -769,9 +769,7 @@ pub(crate) const STATE_MAGIC: &[u8; 8] = b"SUSPFMU\0";
 pub(crate) const STATE_FORMAT_VERSION: u32 = 3;
 
 fn checksum(body: &[u8]) -> u64 {
-    body.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ *b as u64).wrapping_mul(0x0100_0000_01b3)
-    })
+    crate::model::fnv1a64(body, crate::model::FNV1A64_OFFSET_BASIS)
 }
 
 pub(crate) fn serialize_snapshot<M: Model>(s: &Snapshot<M>) -> CallResult<Vec<u8>> {

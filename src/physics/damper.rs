@@ -35,12 +35,13 @@
 //!   scaled, as the thesis's force laws (3.25), (3.27), (3.31) imply ([`damper_outputs`]).
 //! * Switching boundaries `z zdot = 0`, `xdot zdot = 0` count as 'on'.
 //! * Optional laminar regularization of the orifice law, off by default (`u_t = 0`):
-//!   [`orifice_pressure_drop`]. The models are algebraic (no states) and exact otherwise.
+//!   [`OrificeLaw`]. The models are algebraic (no states) and exact otherwise.
 //! * (5.22): the printed prefactor `4/(pi omega Z)` must be `4/(pi omega Z^2)`
 //!   ([`equivalent_damping`]).
 //! * `epsilon` is not given in the thesis; the default 0.3 is calibrated on section 3.7.
 #![allow(non_snake_case)]
 
+use super::elements::{self, OrificeLaw, polytropic_pressure};
 use super::error::{PResult, PhysicsError, require_finite, require_non_negative, require_positive};
 use serde::{Deserialize, Serialize};
 
@@ -99,10 +100,10 @@ pub struct DamperParams {
     /// [`stroke_limits`] (and by the chapter-4 model).
     pub l: f64,
     /// Gravitational acceleration `g` (m/s^2) of the static balance (3.5). Not stated in the
-    /// thesis; default 9.81.
+    /// thesis; default [`elements::G`].
     pub g: f64,
     /// Regularization (not in the thesis): orifice jet velocity `u_t` (m/s) of the
-    /// laminar-turbulent transition, see [`orifice_pressure_drop`]. 0 (default) gives the
+    /// laminar-turbulent transition, see [`OrificeLaw`]. 0 (default) gives the
     /// thesis's pure turbulent square-root law (3.11), (3.12).
     pub u_t: f64,
 }
@@ -130,7 +131,7 @@ impl Default for DamperParams {
             p_12_0_set: 0.0,
             epsilon: 0.3,
             l: 0.4,
-            g: 9.81,
+            g: elements::G,
             u_t: 0.0,
         }
     }
@@ -196,6 +197,25 @@ impl DamperParams {
         Ok(())
     }
 
+    /// The piston orifices (`n` of area `a_1`, `C_d1`) and the cylinder orifice (`a_2`,
+    /// `C_d2`) of (3.11), (3.12), with the regularization `u_t`.
+    pub fn orifices(&self) -> (OrificeLaw, OrificeLaw) {
+        (
+            OrificeLaw {
+                rho: self.rho,
+                C_d: self.C_d1,
+                a: self.n * self.a_1,
+                u_t: self.u_t,
+            },
+            OrificeLaw {
+                rho: self.rho,
+                C_d: self.C_d2,
+                a: self.a_2,
+                u_t: self.u_t,
+            },
+        )
+    }
+
     /// Orifice damping coefficient `C` (kg/m) of (3.23), (3.26); equal to `c_2` of (5.18).
     pub fn C(&self) -> f64 {
         0.5 * self.rho
@@ -248,7 +268,8 @@ pub struct StaticEquilibrium {
 pub fn static_equilibrium(p: &DamperParams) -> PResult<StaticEquilibrium> {
     p.validate()?;
     let residual = |V: f64| {
-        p.k * (p.V_a - V) / p.A_r + (p.p_a * (p.V_a / V).powf(p.gamma) - p.p_at) * p.A_r - p.m * p.g
+        p.k * (p.V_a - V) / p.A_r + (polytropic_pressure(p.p_a, p.V_a, V, p.gamma).0 - p.p_at) * p.A_r
+            - p.m * p.g
     };
     let slope = |V: f64| -p.k / p.A_r - p.gamma * p.p_a * (p.V_a / V).powf(p.gamma) / V * p.A_r;
     let (mut lo, mut hi) = (p.V_a, p.V_a);
@@ -296,7 +317,7 @@ pub fn static_equilibrium(p: &DamperParams) -> PResult<StaticEquilibrium> {
     }
     let eq = StaticEquilibrium {
         X_st: (p.V_a - V) / p.A_r,
-        p_0: p.p_a * (p.V_a / V).powf(p.gamma),
+        p_0: polytropic_pressure(p.p_a, p.V_a, V, p.gamma).0,
         V_0: V,
     };
     for (name, v) in [("X_st", eq.X_st), ("p_0", eq.p_0), ("V_0", eq.V_0)] {
@@ -326,7 +347,7 @@ pub fn gas_pressure(eq: &StaticEquilibrium, p: &DamperParams, delta_V: f64) -> P
             eq.V_0, delta_V
         )));
     }
-    let p_3 = eq.p_0 * (eq.V_0 / V_3).powf(p.gamma);
+    let p_3 = polytropic_pressure(eq.p_0, eq.V_0, V_3, p.gamma).0;
     require_finite("p_3", p_3)?;
     Ok(p_3)
 }
@@ -345,54 +366,6 @@ pub fn gas_volume_change(p: &DamperParams, z: f64) -> f64 {
 /// fail only when the gas volume collapses (`z <= -V_0 / A_r`).
 pub fn stroke_limits(p: &DamperParams, eq: &StaticEquilibrium) -> (f64, f64) {
     (eq.X_st - p.l, eq.X_st)
-}
-
-/// Laminar-turbulent transition velocity `u_t = Re_t nu_k / d` (m/s) of the jet through an
-/// orifice of area `a` (hydraulic diameter `d = sqrt(4 a / pi)`), for a transition Reynolds
-/// number `Re_t` and kinematic viscosity `nu_k` (m^2/s) of the oil. Neither is in the thesis.
-///
-/// Scale: damper oil `nu_k ~ 2e-5 m^2/s`, sharp-edged orifices laminar below `Re_t ~ 10`;
-/// for `a_1 = 1.35e-5 m^2` (d = 4.1 mm) this gives `u_t ~ 0.05 m/s`, a transition pressure
-/// drop `rho u_t^2 ~ 2 Pa` and, through the piston orifices of Table 3.1, a relative velocity
-/// `u_t n C_d1 a_1 / A_p ~ 1 mm/s`: far below the velocities of interest (0.1-1 m/s).
-pub fn laminar_transition_velocity(Re_t: f64, nu_k: f64, a: f64) -> PResult<f64> {
-    require_positive("Re_t", Re_t)?;
-    require_positive("nu_k", nu_k)?;
-    require_positive("a (orifice area)", a)?;
-    Ok(Re_t * nu_k / (4.0 * a / std::f64::consts::PI).sqrt())
-}
-
-/// Pressure drop (Pa) across an orifice of total flow area `a` carrying the flow `Q` (m^3/s):
-/// the inverse of (3.11), (3.12), `dp = (rho/2) u |u|` with the jet velocity `u = Q/(C_d a)`.
-/// For `n` identical orifices pass `a = n a_1`.
-///
-/// Regularization (deviation, off when `u_t = 0`): `dp = (rho/2) u (|u| + u_t)`, a laminar
-/// (viscous, linear) loss in series with the turbulent (quadratic) loss. Below the jet
-/// velocity `u_t` the law is linear with the finite resistance `rho u_t / 2`, so the flow is
-/// C^1 in `dp` with finite slope at `dp = 0` (the pure law has infinite slope there); above
-/// it the relative change of `dp` is `u_t/|u|`. Choose `u_t` with
-/// [`laminar_transition_velocity`].
-pub fn orifice_pressure_drop(rho: f64, C_d: f64, a: f64, Q: f64, u_t: f64) -> f64 {
-    let u = Q / (C_d * a);
-    0.5 * rho * u * (u.abs() + u_t)
-}
-
-/// Flow `Q` (m^3/s) through an orifice of total area `a` under the pressure drop `dp`:
-/// (3.11), (3.12), `Q = C_d a sqrt(2|dp|/rho) sgn(dp)`, or with `u_t > 0` the exact inverse of
-/// the regularized [`orifice_pressure_drop`], written in a cancellation-free form.
-pub fn orifice_flow(rho: f64, C_d: f64, a: f64, dp: f64, u_t: f64) -> f64 {
-    if dp == 0.0 {
-        return 0.0;
-    }
-    let q = dp.abs() / rho;
-    let u = 4.0 * q / (u_t + (u_t * u_t + 8.0 * q).sqrt());
-    dp.signum() * C_d * a * u
-}
-
-/// `d(dp)/dQ` of [`orifice_pressure_drop`]: `(rho/2)(2|u| + u_t)/(C_d a)`.
-fn orifice_pressure_drop_slope(rho: f64, C_d: f64, a: f64, Q: f64, u_t: f64) -> f64 {
-    let u = Q / (C_d * a);
-    0.5 * rho * (2.0 * u.abs() + u_t) / (C_d * a)
 }
 
 /// The four chapter-3 damper variants.
@@ -440,17 +413,19 @@ pub struct DamperOutputs {
 /// Fixed-orifice pressure drops `(p_12, p_32)` for the relative velocity `zdot`:
 /// (3.13)-(3.18) (flows `Q_12 = A_p zdot`, `Q_32 = A_r zdot`), regularized when `u_t > 0`.
 fn orifice_pressures(p: &DamperParams, zdot: f64) -> (f64, f64) {
+    let (piston, cylinder) = p.orifices();
     (
-        orifice_pressure_drop(p.rho, p.C_d1, p.n * p.a_1, p.A_p * zdot, p.u_t),
-        orifice_pressure_drop(p.rho, p.C_d2, p.a_2, p.A_r * zdot, p.u_t),
+        piston.pressure_drop(p.A_p * zdot),
+        cylinder.pressure_drop(p.A_r * zdot),
     )
 }
 
 /// `(dp_12/dzdot, dp_32/dzdot)` of [`orifice_pressures`].
 fn orifice_pressure_slopes(p: &DamperParams, zdot: f64) -> (f64, f64) {
+    let (piston, cylinder) = p.orifices();
     (
-        p.A_p * orifice_pressure_drop_slope(p.rho, p.C_d1, p.n * p.a_1, p.A_p * zdot, p.u_t),
-        p.A_r * orifice_pressure_drop_slope(p.rho, p.C_d2, p.a_2, p.A_r * zdot, p.u_t),
+        p.A_p * piston.pressure_drop_slope(p.A_p * zdot),
+        p.A_r * cylinder.pressure_drop_slope(p.A_r * zdot),
     )
 }
 
@@ -1097,36 +1072,11 @@ mod tests {
     }
 
     #[test]
-    fn regularized_orifice_law_is_invertible_and_tends_to_the_thesis_law() {
-        let (rho, C_d, a) = (797.0, 0.7, 4.0 * 1.35e-5);
-        for u_t in [0.0, 0.05] {
-            for Q in [-2e-3, -1e-7, 3e-9, 4e-4] {
-                let dp = orifice_pressure_drop(rho, C_d, a, Q, u_t);
-                assert!(
-                    rel(orifice_flow(rho, C_d, a, dp, u_t), Q) < 1e-12,
-                    "u_t = {u_t}, Q = {Q}"
-                );
-            }
-        }
-        // (3.11) for u_t = 0.
-        assert!(
-            rel(
-                orifice_flow(rho, C_d, a, 2e5, 0.0),
-                C_d * a * (2.0 * 2e5 / rho).sqrt()
-            ) < 1e-14
-        );
-        // Finite laminar conductance 2 C_d a / (rho u_t) at zero pressure drop.
-        let dp = 1e-9;
-        assert!(
-            rel(
-                orifice_flow(rho, C_d, a, dp, 0.05) / dp,
-                2.0 * C_d * a / (rho * 0.05)
-            ) < 1e-6
-        );
+    fn regularized_orifice_law_adds_the_laminar_term_to_the_damper_force() {
         // Regularized damper force (u_t from Re_t = 10, nu_k = 2e-5 m^2/s) vs the thesis law.
         let (p, eq) = setup();
         let reg = DamperParams {
-            u_t: laminar_transition_velocity(10.0, 2e-5, p.a_1).unwrap(),
+            u_t: elements::laminar_transition_velocity(10.0, 2e-5, p.a_1).unwrap(),
             ..Default::default()
         };
         assert!((reg.u_t - 0.0482).abs() < 1e-3);

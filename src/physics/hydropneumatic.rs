@@ -74,12 +74,14 @@
 // The side index `s` also gives state offsets `s * n` and the other side `1 - s`.
 #![allow(clippy::needless_range_loop)]
 
+use super::elements::{
+    self, OrificeLaw, liquid_pressure_rate, polytropic_pressure, polytropic_volume, port_opening_area,
+    regularized_orifice_flow, stop_contact_force,
+};
 use super::error::{PResult, PhysicsError, require_finite, require_non_negative, require_positive};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
-/// Acceleration of gravity used for the default static loads (6.14), m/s^2.
-pub const G_ACCEL: f64 = 9.81;
 /// Table 6.1: sprung mass m_1 (kg).
 pub const TABLE_6_1_M_1: f64 = 1460.0;
 /// Table 6.1: lateral distances of the struts from the sprung-mass cg, l_l = l_r (m).
@@ -247,7 +249,7 @@ pub struct HydroParams {
 
 impl Default for HydroParams {
     fn default() -> Self {
-        let W = TABLE_6_1_M_1 * G_ACCEL * TABLE_6_1_L_STRUT / (2.0 * TABLE_6_1_L_STRUT);
+        let W = TABLE_6_1_M_1 * elements::G * TABLE_6_1_L_STRUT / (2.0 * TABLE_6_1_L_STRUT);
         let (R_r, L_r) = (0.0025, 0.02);
         Self {
             W_l: W,
@@ -462,18 +464,6 @@ impl Side {
 // Element laws
 // ---------------------------------------------------------------------------------------
 
-/// Static gas volume from the charge state by the polytropic law (6.15), (6.34), (6.35) on
-/// absolute pressure: `(p + p_at) V^gamma = (p_a + p_at) V_a^gamma`.
-pub fn polytropic_volume(p_a: f64, V_a: f64, p: f64, p_at: f64, gamma: f64) -> PResult<f64> {
-    if (p + p_at).is_nan() || p + p_at <= 0.0 {
-        return Err(PhysicsError(format!(
-            "p = {p} Pa (gauge): absolute pressure p + p_at = {} Pa must be positive",
-            p + p_at
-        )));
-    }
-    Ok(V_a * ((p_a + p_at) / (p + p_at)).powf(1.0 / gamma))
-}
-
 /// Gauge gas pressure and its derivative `d p_3 / d V_23` for the swept volume `V_23`,
 /// (6.70), (6.71), (6.119), (6.120) on absolute pressure; `V_3 = V_0 - V_23` (6.67).
 /// (6.124) is read with the same form and sign as (6.123)
@@ -492,66 +482,14 @@ pub fn gas_pressure(
             "V_3{side} = {V_3} m^3: gas volume collapsed (V_0{side} = {V_0} m^3, V_23{side} = {V_23} m^3)"
         )));
     }
-    let p_abs = (p_0 + p_at) * (V_0 / V_3).powf(gamma);
-    Ok((p_abs - p_at, gamma * p_abs / V_3))
-}
-
-/// Turbulent orifice pressure drop for a flow `Q` (6.57), (6.58):
-/// `rho/2 (Q / (C_d a))^2 sgn(Q)`; same sign as `Q`, so `p * Q >= 0`.
-pub fn orifice_pressure_drop(Q: f64, C_d: f64, a: f64, rho: f64) -> f64 {
-    0.5 * rho * Q * Q.abs() / (C_d * a).powi(2)
+    let (p_abs, dp_dV_3) = polytropic_pressure(p_0 + p_at, V_0, V_3, gamma);
+    Ok((p_abs - p_at, -dp_dV_3))
 }
 
 /// Ideal pressure limiting of the orifice drop, the analogue of (3.31) for the valves
 /// between chambers II and III (§6.5): `p_23` is held at `p_23_0 sgn(p_23)` once exceeded.
 pub fn pressure_limited_drop(p_23: f64, p_23_0: f64) -> f64 {
     p_23.clamp(-p_23_0, p_23_0)
-}
-
-/// Regularized square-root orifice law per unit effective area `C_d a`: returns
-/// `(g, dg/dp)` with `Q = C_d a g(p)`, `g = sqrt(2/rho) p / (p^2 + p_lam^2)^(1/4)`.
-///
-/// Regularization (not in the thesis): (6.88)-(6.91) have an infinite slope at `p = 0`,
-/// which a Newton-based stiff solver cannot use. Below `|p| ~ p_lam` the law turns linear
-/// (laminar-like, conductance `sqrt(2/rho)/sqrt(p_lam)`), above it approaches the square
-/// root with relative flow error `< (p_lam/p)^2 / 4` (0.25 % at `p = 10 p_lam`). `g` is odd
-/// and increasing, so the orifice still always dissipates (`p Q >= 0`).
-pub fn regularized_orifice_flow(p: f64, rho: f64, p_lam: f64) -> (f64, f64) {
-    let k = (2.0 / rho).sqrt();
-    let s = p * p + p_lam * p_lam;
-    let g = k * p / s.powf(0.25);
-    let dg = k * (0.5 * p * p + p_lam * p_lam) / s.powf(1.25);
-    (g, dg)
-}
-
-/// Opening area of the relief-valve port and its slope, `(a_e, d a_e / d s)`, for the spool
-/// travel `s = |y| - Y_0` beyond the overlap, (4.31)-(4.40) (slot of two arcs of radius
-/// `R_r` joined by straight edges `L_r` apart). The slope is the port width at the edge.
-pub fn relief_port_area(s: f64, R_r: f64, L_r: f64) -> (f64, f64) {
-    let full = std::f64::consts::PI * R_r * R_r + 2.0 * R_r * L_r;
-    if s <= 0.0 {
-        (0.0, 0.0)
-    } else if s <= R_r {
-        // (4.31)-(4.34): circular segment uncovered by the spool edge
-        let x_1 = R_r - s;
-        let x_2 = (R_r * R_r - x_1 * x_1).max(0.0).sqrt();
-        let alpha_1 = x_2.atan2(x_1);
-        (alpha_1 * R_r * R_r - x_1 * x_2, 2.0 * x_2)
-    } else if s <= L_r + R_r {
-        // (4.35)
-        (
-            0.5 * std::f64::consts::PI * R_r * R_r + 2.0 * R_r * (s - R_r),
-            2.0 * R_r,
-        )
-    } else if s <= L_r + 2.0 * R_r {
-        // (4.36)-(4.39): full area minus the still-covered segment
-        let x_3 = s - (L_r + R_r);
-        let x_4 = (R_r * R_r - x_3 * x_3).max(0.0).sqrt();
-        let alpha_2 = x_4.atan2(x_3);
-        (full - (alpha_2 * R_r * R_r - x_3 * x_4), 2.0 * x_4)
-    } else {
-        (full, 0.0) // (4.40)
-    }
 }
 
 /// Laminar conductance of one connecting pipe, m^3/(s Pa): `pi D^4 / (128 mu L)` (6.42).
@@ -649,7 +587,7 @@ pub fn static_equilibrium_independent(params: &HydroParams) -> PResult<StaticEqu
     for s in 0..2 {
         let side = &sides[s];
         p_0[s] = side.W / side.A_c;
-        V_0[s] = polytropic_volume(side.p_a, side.V_a, p_0[s], params.p_at, params.gamma)?;
+        V_0[s] = polytropic_volume(side.p_a + params.p_at, side.V_a, p_0[s] + params.p_at, params.gamma)?;
         X_st[s] = (side.V_a - V_0[s]) / side.A_c;
     }
     let warnings = static_warnings(&sides, p_0, V_0, X_st);
@@ -677,8 +615,8 @@ pub fn static_equilibrium_interconnected(params: &HydroParams) -> PResult<Static
     // (6.30): p_0l A_cl - p_0r (A_cl - A_rl) = W_l ; (6.31): p_0r A_cr - p_0l (A_cr - A_rr) = W_r
     let p_0l = (l.W * r.A_c + r.W * l.A_annulus()) / det;
     let p_0r = (r.W * l.A_c + l.W * r.A_annulus()) / det;
-    let V_0l = polytropic_volume(l.p_a, l.V_a, p_0l, params.p_at, params.gamma)?;
-    let V_0r = polytropic_volume(r.p_a, r.V_a, p_0r, params.p_at, params.gamma)?;
+    let V_0l = polytropic_volume(l.p_a + params.p_at, l.V_a, p_0l + params.p_at, params.gamma)?;
+    let V_0r = polytropic_volume(r.p_a + params.p_at, r.V_a, p_0r + params.p_at, params.gamma)?;
     let X_stl = ((l.V_a - V_0l) * r.A_c + (r.V_a - V_0r) * r.A_annulus()) / det; // (6.38)
     let X_str = ((r.V_a - V_0r) * l.A_c + (l.V_a - V_0l) * l.A_annulus()) / det; // (6.39)
     let warnings = static_warnings(&sides, [p_0l, p_0r], [V_0l, V_0r], [X_stl, X_str]);
@@ -1267,7 +1205,14 @@ impl HydroStruts {
             } else {
                 side.a_2
             };
-            let mut p_23 = orifice_pressure_drop(Q_23[s], self.params.C_d, a, self.params.rho);
+            // (6.57), (6.58)
+            let orifice = OrificeLaw {
+                rho: self.params.rho,
+                C_d: self.params.C_d,
+                a,
+                u_t: 0.0,
+            };
+            let mut p_23 = orifice.pressure_drop(Q_23[s]);
             if self.model == SuspensionModel::TunableIdeal {
                 p_23 = pressure_limited_drop(p_23, self.p_23_0[s]);
             }
@@ -1341,7 +1286,7 @@ impl HydroStruts {
             let (g, dg) = regularized_orifice_flow(p_23, prm.rho, prm.p_lam);
             // (6.88)/(6.89) fixed orifice and (6.90)/(6.91) valve port, a_e(|y| - Y_0)
             let (a_e, dae_ds) = if self.model.has_spools() {
-                relief_port_area(e.y.abs() - self.Y_0[s], prm.R_r, prm.L_r)
+                port_opening_area(e.y.abs() - self.Y_0[s], prm.R_r, prm.L_r)
             } else {
                 (0.0, 0.0)
             };
@@ -1359,7 +1304,9 @@ impl HydroStruts {
             e.dV_23 = e.q_3 * (Q_or + Q_port) + 2.0 * side.a_r * e.ydot;
             if self.model.has_spools() {
                 // (6.129)-(6.132) plus the spool-stop penalty (not in the thesis)
-                let (F_stop, dF) = spool_stop_force(e.y, self.Y_0[s] + prm.s_stop, prm.k_stop);
+                let (F_stop, dF, _) =
+                    stop_contact_force(e.y.abs() - (self.Y_0[s] + prm.s_stop), 0.0, prm.k_stop, 0.0);
+                let F_stop = F_stop * e.y.signum();
                 e.dF_stop_dy = dF;
                 e.dv = (side.a_r * p_23 - side.c_r * e.ydot - side.k_r * e.y - F_stop) / side.m_r;
             }
@@ -1383,9 +1330,16 @@ impl HydroStruts {
             };
             let zdot = self.input_rate(u, s);
             // (6.115)/(6.116) and (6.117)/(6.118)
-            ev[s].dp_1 = prm.beta_e / ev[s].V_1 * (ev[s].r_1 * Q_in_1 + side.A_annulus() * zdot);
-            ev[s].dp_2 =
-                -prm.beta_e / ev[s].V_2 * (ev[s].Q_23 + ev[s].Q_pipe_out + side.A_c * zdot);
+            ev[s].dp_1 = liquid_pressure_rate(
+                prm.beta_e,
+                ev[s].V_1,
+                ev[s].r_1 * Q_in_1 + side.A_annulus() * zdot,
+            );
+            ev[s].dp_2 = -liquid_pressure_rate(
+                prm.beta_e,
+                ev[s].V_2,
+                ev[s].Q_23 + ev[s].Q_pipe_out + side.A_c * zdot,
+            );
         }
         Ok(ev)
     }
@@ -1407,17 +1361,6 @@ fn chamber_volumes(side: &Side, X_st: f64, z: f64, y: f64) -> (f64, f64) {
     let V_1 = (side.l_1 + X_st - z) * side.A_annulus() + side.V_r01;
     let V_2 = (side.l_2 - X_st + z) * side.A_c + side.V_r02 + 2.0 * side.a_r * y;
     (V_1, V_2)
-}
-
-/// One-sided penalty spring at `|y| = y_stop` (regularization of the spool stops, which the
-/// thesis does not model): `(F, dF/dy)` with `F = k_stop (|y| - y_stop) sgn(y)` beyond.
-fn spool_stop_force(y: f64, y_stop: f64, k_stop: f64) -> (f64, f64) {
-    let excess = y.abs() - y_stop;
-    if excess > 0.0 {
-        (k_stop * excess * y.signum(), k_stop)
-    } else {
-        (0.0, 0.0)
-    }
 }
 
 #[cfg(test)]
@@ -1851,7 +1794,13 @@ mod tests {
             let (g, dg) = regularized_orifice_flow(p, 797.0, p_lam);
             assert!(p * g >= 0.0 && dg > 0.0);
             let Q = 1e-3 * rng.next();
-            assert!(orifice_pressure_drop(Q, 0.7, 5.1e-5, 797.0) * Q >= 0.0);
+            let orifice = OrificeLaw {
+                rho: 797.0,
+                C_d: 0.7,
+                a: 5.1e-5,
+                u_t: 0.0,
+            };
+            assert!(orifice.pressure_drop(Q) * Q >= 0.0);
         }
         for model in ALL {
             let st = struts(model);
@@ -2287,7 +2236,7 @@ mod tests {
         let K_susp = 2.0 * k_roll * l_s * l_s;
         let K_tire = 2.0 * k_t * l_w * l_w;
         let K_series = 1.0 / (1.0 / K_susp + 1.0 / K_tire);
-        let phi = m_1 * 0.5 * h_2 / (K_series - m_1 * G_ACCEL * h_2);
+        let phi = m_1 * 0.5 * h_2 / (K_series - m_1 * elements::G * h_2);
         assert!((phi - 0.6e-2).abs() < 0.1 * 0.6e-2, "phi = {phi}");
     }
 
@@ -2323,48 +2272,6 @@ mod tests {
             .unwrap();
         assert!(!fast.pipe_flow_laminar && fast.reynolds_warning().unwrap().contains("Reynolds")); // R = 19000
         assert!((slow.Q_pipe_l + Q).abs() < 1e-18); // (6.63): Q_2l1r = -(A_cr - A_rr) zdot_r
-    }
-
-    #[test]
-    fn relief_port_area_is_continuous_with_the_slope_of_its_width() {
-        let (R, L) = (0.0025, 0.02);
-        let full = std::f64::consts::PI * R * R + 2.0 * R * L;
-        for edge in [0.0, R, L + R, L + 2.0 * R] {
-            let (below, above) = (
-                relief_port_area(edge - 1e-12, R, L).0,
-                relief_port_area(edge + 1e-12, R, L).0,
-            );
-            assert!((below - above).abs() < 1e-12, "edge {edge}");
-        }
-        assert!((relief_port_area(R, R, L).0 - 0.5 * std::f64::consts::PI * R * R).abs() < 1e-15);
-        assert_eq!(relief_port_area(1.0, R, L).0, full);
-        let mut rng = Lcg(17);
-        for _ in 0..200 {
-            let s = 0.03 * rng.next().abs();
-            let h = 1e-9;
-            let fd =
-                (relief_port_area(s + h, R, L).0 - relief_port_area(s - h, R, L).0) / (2.0 * h);
-            assert!((fd - relief_port_area(s, R, L).1).abs() < 1e-5, "s = {s}");
-        }
-    }
-
-    #[test]
-    fn regularized_orifice_approaches_the_square_root_law() {
-        for p in [1e4, 1e5, 1e6] {
-            let (g, _) = regularized_orifice_flow(p, 797.0, 1000.0);
-            let exact = (2.0 * p / 797.0).sqrt();
-            assert!(
-                rel(g, exact) <= 0.25 * (1000.0 / p).powi(2) * 1.01,
-                "p = {p}"
-            );
-            // and the incompressible inverse (6.57) maps it back
-            assert!(
-                rel(
-                    orifice_pressure_drop(0.7 * 5.1e-5 * exact, 0.7, 5.1e-5, 797.0),
-                    p
-                ) < 1e-12
-            );
-        }
     }
 
     #[test]

@@ -5,6 +5,7 @@
 pub mod actuator;
 pub mod bodies;
 pub mod damper;
+pub mod elements;
 pub mod error;
 pub mod hydropneumatic;
 pub mod relief_damper;

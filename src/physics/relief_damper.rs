@@ -29,8 +29,8 @@
 //! # Regularizations (each with a physical scale, each smooth enough that results converge
 //! as the tolerance tightens)
 //! * Square-root orifice law (4.12), (4.14), (4.16): the laminar/turbulent series law of
-//!   [`super::damper::orifice_flow`] with jet velocity `u_t` (`DamperParams::u_t`; default
-//!   from [`super::damper::laminar_transition_velocity`] with `Re_t = 10`,
+//!   [`super::elements::OrificeLaw`] with jet velocity `u_t` (`DamperParams::u_t`; default
+//!   from [`super::elements::laminar_transition_velocity`] with `Re_t = 10`,
 //!   `nu_k = 2e-5 m^2/s` and the piston orifice of Table 4.1: 0.10 m/s, a pressure drop of
 //!   `~rho u_t^2 = 8 Pa`). `u_t > 0` is required here: the pure law has an infinite slope at
 //!   zero pressure drop, where this model sits at rest.
@@ -58,10 +58,10 @@
 #![allow(non_snake_case)]
 
 use super::damper::{self, DamperParams, StaticEquilibrium};
+use super::elements::{self, jet_velocity, port_opening_area, stop_contact_force};
 use super::error::{PResult, PhysicsError, require_finite, require_non_negative, require_positive};
 use super::stiff::{FixedStiffIntegrator, IntegratorState, StiffOptions, StiffStats, StiffSystem};
 use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
 
 /// Number of states of the model.
 pub const N_STATES: usize = 7;
@@ -80,8 +80,6 @@ pub const Y_E: usize = 5;
 /// State index of the extension-spool velocity `ydot_e` (m/s).
 pub const YDOT_E: usize = 6;
 
-/// Penetration over which the contact damping of [`stop_contact_force`] ramps in (m).
-pub const CONTACT_DAMPING_RAMP: f64 = 1e-6;
 /// Gas volume, as a fraction of `V_0`, below which chamber III counts as collapsed
 /// (`p_3 > 630 p_0` for `gamma = 1.4`).
 pub const GAS_COLLAPSE_FRACTION: f64 = 1e-2;
@@ -113,8 +111,8 @@ pub fn table_4_1_damper() -> DamperParams {
         p_12_0_set: 0.0,
         epsilon: 0.1,
         l: 0.4,
-        g: 9.81,
-        u_t: damper::laminar_transition_velocity(10.0, 2e-5, a_1).unwrap_or(0.1),
+        g: elements::G,
+        u_t: elements::laminar_transition_velocity(10.0, 2e-5, a_1).unwrap_or(0.1),
     }
 }
 
@@ -211,14 +209,6 @@ impl ValveParams {
     }
 }
 
-/// Effective bulk modulus of a chamber from container and fluid moduli, (4.19), (4.24):
-/// `1/beta_e = 1/beta_c + 1/beta_fluid`.
-pub fn effective_bulk_modulus(beta_c: f64, beta_fluid: f64) -> PResult<f64> {
-    require_positive("beta_c", beta_c)?;
-    require_positive("beta_1 (fluid)", beta_fluid)?;
-    Ok(1.0 / (1.0 / beta_c + 1.0 / beta_fluid))
-}
-
 /// Fluid and mechanical compliance (Table 4.2). The stroke `l` of (4.25) is
 /// `DamperParams::l` (Table 4.1), not repeated here.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -301,64 +291,6 @@ impl ReliefDamperParams {
         self.extension.validate("extension")?;
         self.compliance.validate()
     }
-}
-
-/// Port opening area `a_e` (m^2) and its slope `da_e/ds` (m) for the spool travel `s` beyond
-/// the overlap (`s = |y| - Y_0`), (4.31)-(4.40): (A) circular segment `0 < s <= R_r`,
-/// (B) rectangle `R_r < s <= L_r + R_r`, (C) second arc `L_r + R_r < s <= L_r + 2 R_r`,
-/// (D) fully open. `a_e = 0` for `s <= 0`. `alpha_1 = atan(x_2/x_1)` (4.34) and
-/// `alpha_2 = atan(x_4/x_3)` (4.39) are evaluated with `atan2`, which equals them on their
-/// regimes and stays finite at `x_1 = 0`, `x_3 = 0`. The slope is the chord length (2 x_2,
-/// 2 R_r, 2 x_4, 0), so `a_e` is C^1 across the regime boundaries.
-pub fn port_opening_area(s: f64, R_r: f64, L_r: f64) -> (f64, f64) {
-    if s <= 0.0 {
-        (0.0, 0.0)
-    } else if s <= R_r {
-        let x_1 = R_r - s; // (4.32)
-        let x_2 = (R_r * R_r - x_1 * x_1).max(0.0).sqrt(); // (4.33)
-        let alpha_1 = x_2.atan2(x_1); // (4.34)
-        (alpha_1 * R_r * R_r - x_1 * x_2, 2.0 * x_2) // (4.31)
-    } else if s <= L_r + R_r {
-        (0.5 * PI * R_r * R_r + 2.0 * R_r * (s - R_r), 2.0 * R_r) // (4.35)
-    } else if s <= L_r + 2.0 * R_r {
-        let x_3 = s - (L_r + R_r); // (4.37)
-        let x_4 = (R_r * R_r - x_3 * x_3).max(0.0).sqrt(); // (4.38)
-        let alpha_2 = x_4.atan2(x_3); // (4.39)
-        (
-            PI * R_r * R_r - (alpha_2 * R_r * R_r - x_3 * x_4) + 2.0 * R_r * L_r,
-            2.0 * x_4,
-        ) // (4.36)
-    } else {
-        (PI * R_r * R_r + 2.0 * R_r * L_r, 0.0) // (4.40)
-    }
-}
-
-/// One-sided contact force (N, pushing out of the contact) for a penetration `delta` (m)
-/// and penetration rate `delta_dot` (m/s), with its partial derivatives:
-/// `f = max(0, k_stop delta + c_stop delta_dot delta/(delta + CONTACT_DAMPING_RAMP))` for
-/// `delta > 0`, else 0. Continuous in `(delta, delta_dot)`; never pulls (no sticking).
-/// Returns `(f, df/ddelta, df/ddelta_dot)`.
-pub fn stop_contact_force(delta: f64, delta_dot: f64, k_stop: f64, c_stop: f64) -> (f64, f64, f64) {
-    if delta <= 0.0 {
-        return (0.0, 0.0, 0.0);
-    }
-    let ramp = delta / (delta + CONTACT_DAMPING_RAMP);
-    let dramp = CONTACT_DAMPING_RAMP / (delta + CONTACT_DAMPING_RAMP).powi(2);
-    let f = k_stop * delta + c_stop * delta_dot * ramp;
-    if f <= 0.0 {
-        (0.0, 0.0, 0.0)
-    } else {
-        (f, k_stop + c_stop * delta_dot * dramp, c_stop * ramp)
-    }
-}
-
-/// Jet velocity `u` (m/s) of the regularized orifice law of [`damper::orifice_flow`]
-/// (`Q = C_d a u`, `dp = (rho/2) u (|u| + u_t)`) and `du/d(dp)`.
-fn jet_velocity(rho: f64, dp: f64, u_t: f64) -> (f64, f64) {
-    let q = dp.abs() / rho;
-    let u = dp.signum() * 4.0 * q / (u_t + (u_t * u_t + 8.0 * q).sqrt());
-    let u = if dp == 0.0 { 0.0 } else { u };
-    (u, 1.0 / (0.5 * rho * (2.0 * u.abs() + u_t)))
 }
 
 /// The inputs over one communication interval, linear in time from `t_0` (FMI input
@@ -923,6 +855,7 @@ impl HigherOrderDamper {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
     use crate::physics::stiff::finite_difference_jacobian;
 
     fn model(params: ReliefDamperParams) -> ReliefDamperModel {
@@ -944,53 +877,6 @@ mod tests {
         let v = &m.params().compression;
         assert!((v.p_12_0 - 3.716e5).abs() < 1e3, "{}", v.p_12_0);
         assert!((v.Y_0() - 0.03716).abs() < 1e-4);
-    }
-
-    #[test]
-    fn port_area_is_continuous_and_c1_across_regimes() {
-        let (R, L) = (0.0025, 0.02);
-        let full = PI * R * R + 2.0 * R * L;
-        for &b in &[0.0, R, L + R, L + 2.0 * R] {
-            let eps = 1e-12;
-            let (a_lo, s_lo) = port_opening_area(b - eps, R, L);
-            let (a_hi, s_hi) = port_opening_area(b + eps, R, L);
-            assert!(
-                (a_hi - a_lo).abs() < 1e-13,
-                "area jump at s = {b}: {a_lo} {a_hi}"
-            );
-            assert!(
-                (s_hi - s_lo).abs() < 1e-4 * 2.0 * R,
-                "slope jump at s = {b}: {s_lo} {s_hi}"
-            );
-        }
-        // Closed forms: half circle at s = R (4.35), full area (4.40), mid-rectangle.
-        assert!((port_opening_area(R, R, L).0 - 0.5 * PI * R * R).abs() < 1e-15);
-        assert!((port_opening_area(L + 2.0 * R, R, L).0 - full).abs() < 1e-15);
-        assert!((port_opening_area(1.0, R, L).0 - full).abs() < 1e-15);
-        // Slope = d(area)/ds by central differences inside each regime.
-        for &s in &[0.3 * R, 0.9 * R, R + 0.5 * L, L + 1.2 * R, L + 1.8 * R] {
-            let h = 1e-8;
-            let fd =
-                (port_opening_area(s + h, R, L).0 - port_opening_area(s - h, R, L).0) / (2.0 * h);
-            assert!(
-                (fd - port_opening_area(s, R, L).1).abs() < 1e-6 * 2.0 * R,
-                "slope at {s}"
-            );
-        }
-    }
-
-    #[test]
-    fn jet_velocity_matches_chapter_3_orifice_law() {
-        let d = table_4_1_damper();
-        for dp in [-3e6, -1e3, -1.0, 0.0, 2.0, 5e4, 4e6] {
-            let q = damper::orifice_flow(d.rho, d.C_d1, d.n * d.a_1, dp, d.u_t);
-            let (u, du) = jet_velocity(d.rho, dp, d.u_t);
-            assert!((q - d.C_d1 * d.n * d.a_1 * u).abs() <= 1e-14 * q.abs().max(1e-20));
-            let h = 1e-6 * dp.abs().max(1.0);
-            let fd = (jet_velocity(d.rho, dp + h, d.u_t).0 - jet_velocity(d.rho, dp - h, d.u_t).0)
-                / (2.0 * h);
-            assert!((fd - du).abs() < 1e-5 * du, "du/dp at {dp}: {fd} vs {du}");
-        }
     }
 
     fn check_jacobian(m: &ReliefDamperModel, y: &[f64], label: &str, rel_step: f64) {

@@ -11,16 +11,18 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::elements::G;
 use super::error::{PResult, PhysicsError, require_non_negative};
 
-/// Standard gravity (m/s^2) used for the default static tire load.
-const G: f64 = 9.80665;
+/// Static load of the quarter-car tire, `(m_s + m_u) g` with the Table 5.1 masses
+/// (240 kg + 36 kg) and [`G`]: 2707.56 N.
+pub const TABLE_5_1_F_STATIC: f64 = (240.0 + 36.0) * G;
 
 /// Tire parameters.
 ///
 /// Defaults: k_t = 160000 N/m (Table 5.1); c_t = 0, since the quarter car's tire has
 /// "negligible damping" (section 5.2.1; Table 5.1 lists no c_t); lift-off off (the thesis
-/// tire is linear); F_static = (m_s + m_u) g = 276 kg * 9.80665 m/s^2 = 2706.6 N (Table 5.1
+/// tire is linear); F_static = (m_s + m_u) g = 276 kg * 9.81 m/s^2 = 2707.56 N (Table 5.1
 /// masses), used only with lift-off on. Other thesis tires: [`TireParams::in_plane_table_5_2`],
 /// [`TireParams::roll_plane_table_6_1`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -41,7 +43,7 @@ impl Default for TireParams {
             k_t: 160_000.0,
             c_t: 0.0,
             lift_off: false,
-            F_static: (240.0 + 36.0) * G,
+            F_static: TABLE_5_1_F_STATIC,
         }
     }
 }
@@ -58,7 +60,7 @@ impl TireParams {
     }
 
     /// Left and right tire of the roll-plane vehicle, Table 6.1: k_t = 451000 N/m,
-    /// c_t = 200 N s/m; F_static = (m_1 + m_2) g / 2 = (1460 + 120) kg g / 2 = 7747.3 N.
+    /// c_t = 200 N s/m; F_static = (m_1 + m_2) g / 2 = (1460 + 120) kg g / 2 = 7749.9 N.
     pub fn roll_plane_table_6_1() -> Self {
         TireParams {
             k_t: 451_000.0,
@@ -287,6 +289,6 @@ mod tests {
             .is_ok()
         );
         assert!(TireParams::default().validate().is_ok());
-        assert!((TireParams::default().F_static - 2706.6354).abs() < 1e-4);
+        assert!((TireParams::default().F_static - 2707.56).abs() < 1e-9);
     }
 }

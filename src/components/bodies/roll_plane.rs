@@ -52,7 +52,7 @@ variables! {
     l_wr: Real, parameter, 1.25, "m", "Lateral distance of the right tire from the axle cg (Table 6.1)";
     h_1: Real, parameter, 1.2, "m", "Height of the sprung-mass cg above ground (Table 6.1); not used by any equation of the model, listed for the interface";
     h_2: Real, parameter, 1.4, "m", "Height of the sprung-mass cg above the roll centre (Table 6.1; 6.135, 6.136)";
-    g: Real, parameter, 9.80665, "m/s2", "Acceleration of gravity in (6.136) (standard gravity; not stated in the thesis)";
+    g: Real, parameter, crate::physics::elements::G, "m/s2", "Acceleration of gravity in (6.136) (not stated in the thesis)";
     a_lat: Real, parameter, 0.0, "m/s2", "Steady lateral acceleration of the built-in turn (0: no turn; Figs. 6.8, 6.9, 6.13, 6.14: 0.5; Figs. 6.10-6.12, 6.15: 1.0)";
     t_turn: Real, parameter, 0.0, "s", "Onset time of the built-in turn";
     t_rise: Real, parameter, 0.5, "s", "Time for the turn's rounded step (3.38) to reach 99 % of a_lat (assumed: Fig. 6.7 is lost)";
@@ -358,7 +358,7 @@ mod tests {
             let t = (k + 1) as f64 * h;
             let a_l = p.maneuver_lateral_acceleration(t);
             assert!((get(&m, vr::a_l) - a_l).abs() < 1e-12, "t = {t}");
-            let t_sphi = 1460.0 * 1.4 * (a_l + 9.80665 * get(&m, vr::phi_s));
+            let t_sphi = 1460.0 * 1.4 * (a_l + 9.81 * get(&m, vr::phi_s));
             assert_relative_eq!(
                 get(&m, vr::T_sphi),
                 t_sphi,

@@ -41,9 +41,6 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{PResult, PhysicsError, require_finite, require_positive};
 
-/// Standard gravity (m/s^2) used by (6.136); the thesis does not state its value.
-pub const G_STANDARD: f64 = 9.80665;
-
 /// `x` at which the rounded step `1 - e^{-x} (1 + x)` of (3.38) reaches 99 % of its final value.
 /// The roll-plane maneuver uses `lambda = ROUNDED_STEP_99_PERCENT / t_rise`.
 pub const ROUNDED_STEP_99_PERCENT: f64 = 6.638352067993817;

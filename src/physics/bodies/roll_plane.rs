@@ -5,9 +5,10 @@
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
+use super::super::elements::G;
 use super::super::error::{PResult, require_finite, require_non_negative, require_positive};
 use super::{
-    BodyInputs, ExactStepper, G_STANDARD, ROUNDED_STEP_99_PERCENT, require_finite_step,
+    BodyInputs, ExactStepper, ROUNDED_STEP_99_PERCENT, require_finite_step,
     require_inputs_finite, require_positive_sum, rounded_step,
 };
 
@@ -37,7 +38,7 @@ pub struct RollPlaneParams {
     pub l_wr: f64,
     /// Height of the sprung-mass cg above the roll centre `h_2` (m), (6.135, 6.136); 1.4 m.
     pub h_2: f64,
-    /// Acceleration of gravity `g` (m/s^2) in (6.136); standard gravity 9.80665 (not stated in the thesis).
+    /// Acceleration of gravity `g` (m/s^2) in (6.136); default [`G`] (not stated in the thesis).
     pub g: f64,
     /// Steady lateral acceleration of the built-in turning maneuver `a_lat` (m/s^2). Default 0: no
     /// turn. Figs. 6.8, 6.9, 6.13, 6.14 use 0.5 and Figs. 6.10-6.12, 6.15 use 1.0.
@@ -62,7 +63,7 @@ impl Default for RollPlaneParams {
             l_wl: 1.25,
             l_wr: 1.25,
             h_2: 1.4,
-            g: G_STANDARD,
+            g: G,
             a_lat: 0.0,
             t_turn: 0.0,
             t_rise: 0.5,
@@ -578,7 +579,7 @@ mod tests {
         assert_relative_eq!(a.xddot_u, -300.0 / 120.0, max_relative = 1e-14);
         assert_relative_eq!(a.phiddot_u, -300.0 * 1.25 / 140.0, max_relative = 1e-14);
         assert_eq!((a.xddot_s, a.phiddot_s), (0.0, 0.0));
-        // Lateral acceleration 1 m/s^2 and roll 0.01 rad: T = 1460 * 1.4 * (1 + 9.80665 * 0.01).
+        // Lateral acceleration 1 m/s^2 and roll 0.01 rad: T = 1460 * 1.4 * (1 + 9.81 * 0.01).
         let s = RollPlaneState {
             phi_s: 0.01,
             ..Default::default()
@@ -592,10 +593,10 @@ mod tests {
                 },
             )
             .unwrap();
-        assert_relative_eq!(o.T_sphi, 1460.0 * 1.4 * 1.0980665, max_relative = 1e-14);
+        assert_relative_eq!(o.T_sphi, 1460.0 * 1.4 * 1.0981, max_relative = 1e-14);
         assert_relative_eq!(
             o.phiddot_s,
-            1460.0 * 1.4 * 1.0980665 / 2020.0,
+            1460.0 * 1.4 * 1.0981 / 2020.0,
             max_relative = 1e-14
         );
         // Deflections (6.10) and contact points (6.11).
