@@ -268,7 +268,8 @@ pub struct StaticEquilibrium {
 pub fn static_equilibrium(p: &DamperParams) -> PResult<StaticEquilibrium> {
     p.validate()?;
     let residual = |V: f64| {
-        p.k * (p.V_a - V) / p.A_r + (polytropic_pressure(p.p_a, p.V_a, V, p.gamma).0 - p.p_at) * p.A_r
+        p.k * (p.V_a - V) / p.A_r
+            + (polytropic_pressure(p.p_a, p.V_a, V, p.gamma).0 - p.p_at) * p.A_r
             - p.m * p.g
     };
     let slope = |V: f64| -p.k / p.A_r - p.gamma * p.p_a * (p.V_a / V).powf(p.gamma) / V * p.A_r;

@@ -290,7 +290,12 @@ mod tests {
         assert!(rel(o.flow(dp) / dp, 2.0 * o.C_d * o.a / (o.rho * 0.05)) < 1e-6);
         // u_t from Re_t: Re_t nu_k / d with d = sqrt(4 a / pi).
         let d = (4.0 * 1.35e-5 / PI).sqrt();
-        assert!(rel(laminar_transition_velocity(10.0, 2e-5, 1.35e-5).unwrap(), 10.0 * 2e-5 / d) < 1e-15);
+        assert!(
+            rel(
+                laminar_transition_velocity(10.0, 2e-5, 1.35e-5).unwrap(),
+                10.0 * 2e-5 / d
+            ) < 1e-15
+        );
         assert!(laminar_transition_velocity(0.0, 2e-5, 1.35e-5).is_err());
     }
 
@@ -301,7 +306,8 @@ mod tests {
             let (u, du) = jet_velocity(rho, dp, u_t);
             assert!((0.5 * rho * u * (u.abs() + u_t) - dp).abs() <= 1e-12 * dp.abs().max(1e-9));
             let h = 1e-6 * dp.abs().max(1.0);
-            let fd = (jet_velocity(rho, dp + h, u_t).0 - jet_velocity(rho, dp - h, u_t).0) / (2.0 * h);
+            let fd =
+                (jet_velocity(rho, dp + h, u_t).0 - jet_velocity(rho, dp - h, u_t).0) / (2.0 * h);
             assert!((fd - du).abs() < 1e-5 * du, "du/dp at {dp}: {fd} vs {du}");
         }
     }
@@ -311,9 +317,18 @@ mod tests {
         for p in [1e4, 1e5, 1e6] {
             let (g, _) = regularized_orifice_flow(p, 797.0, 1000.0);
             let exact = (2.0 * p / 797.0).sqrt();
-            assert!(rel(g, exact) <= 0.25 * (1000.0 / p).powi(2) * 1.01, "p = {p}");
+            assert!(
+                rel(g, exact) <= 0.25 * (1000.0 / p).powi(2) * 1.01,
+                "p = {p}"
+            );
         }
-        for (p, p_lam) in [(-3e5, 10.0), (-1.0, 1e4), (0.0, 1e3), (2.0, 1e3), (7e5, 50.0)] {
+        for (p, p_lam) in [
+            (-3e5, 10.0),
+            (-1.0, 1e4),
+            (0.0, 1e3),
+            (2.0, 1e3),
+            (7e5, 50.0),
+        ] {
             let (g, dg) = regularized_orifice_flow(p, 797.0, p_lam);
             assert!(p * g >= 0.0 && dg > 0.0);
             let h = 1e-6 * p.abs().max(1.0);
@@ -332,8 +347,14 @@ mod tests {
             let eps = 1e-12;
             let (a_lo, s_lo) = port_opening_area(b - eps, R, L);
             let (a_hi, s_hi) = port_opening_area(b + eps, R, L);
-            assert!((a_hi - a_lo).abs() < 1e-13, "area jump at s = {b}: {a_lo} {a_hi}");
-            assert!((s_hi - s_lo).abs() < 1e-4 * 2.0 * R, "slope jump at s = {b}: {s_lo} {s_hi}");
+            assert!(
+                (a_hi - a_lo).abs() < 1e-13,
+                "area jump at s = {b}: {a_lo} {a_hi}"
+            );
+            assert!(
+                (s_hi - s_lo).abs() < 1e-4 * 2.0 * R,
+                "slope jump at s = {b}: {s_lo} {s_hi}"
+            );
         }
         // Closed forms: half circle at s = R (4.35), full area (4.40).
         assert!((port_opening_area(R, R, L).0 - 0.5 * PI * R * R).abs() < 1e-15);
@@ -347,8 +368,12 @@ mod tests {
         // Slope = d(area)/ds by central differences inside each regime.
         for &s in &[0.3 * R, 0.9 * R, R + 0.5 * L, L + 1.2 * R, L + 1.8 * R] {
             let h = 1e-8;
-            let fd = (port_opening_area(s + h, R, L).0 - port_opening_area(s - h, R, L).0) / (2.0 * h);
-            assert!((fd - port_opening_area(s, R, L).1).abs() < 1e-6 * 2.0 * R, "slope at {s}");
+            let fd =
+                (port_opening_area(s + h, R, L).0 - port_opening_area(s - h, R, L).0) / (2.0 * h);
+            assert!(
+                (fd - port_opening_area(s, R, L).1).abs() < 1e-6 * 2.0 * R,
+                "slope at {s}"
+            );
         }
     }
 
@@ -367,8 +392,11 @@ mod tests {
         let (d, v) = (3e-6, 0.2);
         let (_, dfd, dfv) = stop_contact_force(d, v, k, c);
         let h = 1e-10;
-        let fd_d = (stop_contact_force(d + h, v, k, c).0 - stop_contact_force(d - h, v, k, c).0) / (2.0 * h);
-        let fd_v = (stop_contact_force(d, v + 1e-6, k, c).0 - stop_contact_force(d, v - 1e-6, k, c).0) / 2e-6;
+        let fd_d = (stop_contact_force(d + h, v, k, c).0 - stop_contact_force(d - h, v, k, c).0)
+            / (2.0 * h);
+        let fd_v = (stop_contact_force(d, v + 1e-6, k, c).0
+            - stop_contact_force(d, v - 1e-6, k, c).0)
+            / 2e-6;
         assert!(rel(fd_d, dfd) < 1e-5 && rel(fd_v, dfv) < 1e-6);
     }
 

@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 use super::super::elements::G;
 use super::super::error::{PResult, require_finite, require_non_negative, require_positive};
 use super::{
-    BodyInputs, ExactStepper, ROUNDED_STEP_99_PERCENT, require_finite_step,
-    require_inputs_finite, require_positive_sum, rounded_step,
+    BodyInputs, ExactStepper, ROUNDED_STEP_99_PERCENT, require_finite_step, require_inputs_finite,
+    require_positive_sum, rounded_step,
 };
 
 /// Parameters of the roll-plane vehicle. Body defaults: Table 6.1; maneuver defaults: see fields.

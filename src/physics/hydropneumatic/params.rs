@@ -1,0 +1,450 @@
+//! Parameters of the chapter-6 struts (Tables 6.1-6.4) and their validation.
+#![allow(non_snake_case)]
+#![allow(clippy::needless_range_loop)]
+
+use super::*;
+
+/// Parameters of both struts. Defaults: Tables 6.2, 6.3 (identical common entries), 6.4;
+/// static loads from Table 6.1 via (6.14); port geometry `R_r, L_r` from Table 4.2 (Table
+/// 6.4 does not give one; §6.5.1 refers back to chapter 3/4 for the port). Entries not in
+/// the thesis (`nu`, `X_1`, `s_stop`, `k_stop`, `p_lam`) are documented one by one.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HydroParams {
+    /// Static load on the left strut, N (6.14): m_1 g l_r / (l_l + l_r).
+    pub W_l: f64,
+    /// Static load on the right strut, N (6.14): m_1 g l_l / (l_l + l_r).
+    pub W_r: f64,
+    /// Fluid density, kg/m^3 (Tables 6.2-6.4).
+    pub rho: f64,
+    /// Absolute viscosity, N s/m^2 (Table 6.3).
+    pub mu: f64,
+    /// Inside diameter of the connecting pipes, m (Table 6.3).
+    pub D: f64,
+    /// Length of each connecting pipe, m (Table 6.3).
+    pub L: f64,
+    /// Discharge coefficient of orifices and valve ports (Tables 6.2, 6.3; (6.90)).
+    pub C_d: f64,
+    /// Polytropic exponent, 1 (isothermal) .. 1.4 (adiabatic) (Table 6.2).
+    pub gamma: f64,
+    /// Atmospheric pressure, Pa (Table 6.2).
+    pub p_at: f64,
+    /// Piston areas, m^2 (Tables 6.2, 6.3).
+    pub A_cl: f64,
+    pub A_cr: f64,
+    /// Rod cross-section areas, m^2 (Table 6.3); chamber I is the annulus `A_c - A_r`.
+    pub A_rl: f64,
+    pub A_rr: f64,
+    /// Orifice areas of the independent struts, m^2 (Table 6.2, (6.18)).
+    pub a_1l: f64,
+    pub a_1r: f64,
+    /// Orifice areas strut-to-accumulator of the interconnected struts, m^2 (Table 6.3).
+    pub a_2l: f64,
+    pub a_2r: f64,
+    /// Accumulator charge pressures (gauge), Pa (Tables 6.2, 6.3).
+    pub p_al: f64,
+    pub p_ar: f64,
+    /// Accumulator charge gas volumes, m^3 (Tables 6.2, 6.3).
+    pub V_al: f64,
+    pub V_ar: f64,
+    /// Effective bulk modulus (6.98), Pa (Table 6.4).
+    pub beta_e: f64,
+    /// Spool end areas, m^2 (Table 6.4).
+    pub a_rl: f64,
+    pub a_rr: f64,
+    /// Spool masses, kg (Table 6.4).
+    pub m_rl: f64,
+    pub m_rr: f64,
+    /// Valve spring rates, N/m (Table 6.4).
+    pub k_rl: f64,
+    pub k_rr: f64,
+    /// Spool viscous damping, N s/m (Table 6.4).
+    pub c_rl: f64,
+    pub c_rr: f64,
+    /// Equivalent pipe volumes added to chambers I and II, m^3 (Table 6.4; (6.99), (6.107)).
+    pub V_r01l: f64,
+    pub V_r02l: f64,
+    pub V_r01r: f64,
+    pub V_r02r: f64,
+    /// Strokes (lengths at the charge state) of chambers I and II, m (Table 6.4).
+    pub l_1l: f64,
+    pub l_1r: f64,
+    pub l_2l: f64,
+    pub l_2r: f64,
+    /// Port arc radius of the relief valves, m (Table 4.2; (4.31)-(4.40)).
+    pub R_r: f64,
+    /// Distance between the port arc centres, m (Table 4.2).
+    pub L_r: f64,
+    /// Tuning factor of the pressure limiting valves (3.37); thesis uses 0.3..1.3, default 1.
+    pub nu: f64,
+    /// Design excitation amplitude of the tuning rule, m. Default: the equivalent vertical
+    /// excitation (6.138) of the right-tire input X_1r = 0.025 m of §6.7 with
+    /// l_wl = l_wr = 1.25 m (Table 6.1): 0.0125 m. See [`tuned_limiting_pressure`].
+    pub X_1: f64,
+    /// Override of the limiting pressure p_23_0 (Pa) for both sides; `None` = tuning rule.
+    pub p_23_0_set: Option<f64>,
+    /// Spool travel beyond the opening edge `Y_0` at which the spool meets its stop, m.
+    /// Not in the thesis; default `L_r + 2 R_r` = port fully open (4.40).
+    pub s_stop: f64,
+    /// Stiffness of the spool stop (one-sided penalty spring), N/m. Not in the thesis;
+    /// default 100 k_r.
+    pub k_stop: f64,
+    /// Laminar-transition pressure of the regularized orifice law, Pa (see
+    /// [`regularized_orifice_flow`]); used only by the compliant variants 4 and 5.
+    pub p_lam: f64,
+    /// Liquid balance of the compliant variants 4 and 5. `false` (default): the thesis's
+    /// volume balances (6.115)-(6.122), which create liquid at `-(loop integral of V dp) /
+    /// beta_e` per dissipative cycle (a slow ride-height drift under sustained excitation).
+    /// `true`: a mass balance that conserves the liquid of each circuit exactly (see
+    /// `HydroStruts::evaluate_compliant`). Not a thesis option.
+    pub conserve_mass: bool,
+}
+
+impl Default for HydroParams {
+    fn default() -> Self {
+        let W = TABLE_6_1_M_1 * elements::G * TABLE_6_1_L_STRUT / (2.0 * TABLE_6_1_L_STRUT);
+        let (R_r, L_r) = (0.0025, 0.02);
+        Self {
+            W_l: W,
+            W_r: W,
+            rho: 797.0,
+            mu: 0.006,
+            D: 0.02,
+            L: 1.2,
+            C_d: 0.7,
+            gamma: 1.4,
+            p_at: 101_300.0,
+            A_cl: 9.5e-3,
+            A_cr: 9.5e-3,
+            A_rl: 5.0e-3,
+            A_rr: 5.0e-3,
+            a_1l: 5.1e-5,
+            a_1r: 5.1e-5,
+            a_2l: 5.1e-5,
+            a_2r: 5.1e-5,
+            p_al: 12.0e5,
+            p_ar: 12.0e5,
+            V_al: 1.5e-3,
+            V_ar: 1.5e-3,
+            beta_e: 6.9e8,
+            a_rl: 5.5e-4,
+            a_rr: 5.5e-4,
+            m_rl: 0.05,
+            m_rr: 0.05,
+            k_rl: 3000.0,
+            k_rr: 3000.0,
+            c_rl: 9.7,
+            c_rr: 9.7,
+            V_r01l: 5e-5,
+            V_r02l: 5e-5,
+            V_r01r: 5e-5,
+            V_r02r: 5e-5,
+            l_1l: 0.25,
+            l_1r: 0.25,
+            l_2l: 0.25,
+            l_2r: 0.25,
+            R_r,
+            L_r,
+            nu: 1.0,
+            X_1: 0.0125,
+            p_23_0_set: None,
+            s_stop: L_r + 2.0 * R_r,
+            k_stop: 100.0 * 3000.0,
+            p_lam: 1000.0,
+            conserve_mass: false,
+        }
+    }
+}
+
+impl HydroParams {
+    /// Every parameter physically possible; the message names the thesis symbol.
+    pub fn validate(&self) -> PResult<()> {
+        let positive = [
+            ("W_l", self.W_l),
+            ("W_r", self.W_r),
+            ("rho", self.rho),
+            ("mu", self.mu),
+            ("D", self.D),
+            ("L", self.L),
+            ("C_d", self.C_d),
+            ("A_cl", self.A_cl),
+            ("A_cr", self.A_cr),
+            ("A_rl", self.A_rl),
+            ("A_rr", self.A_rr),
+            ("a_1l", self.a_1l),
+            ("a_1r", self.a_1r),
+            ("a_2l", self.a_2l),
+            ("a_2r", self.a_2r),
+            ("p_al", self.p_al),
+            ("p_ar", self.p_ar),
+            ("beta_e", self.beta_e),
+            ("a_rl", self.a_rl),
+            ("a_rr", self.a_rr),
+            ("m_rl", self.m_rl),
+            ("m_rr", self.m_rr),
+            ("k_rl", self.k_rl),
+            ("k_rr", self.k_rr),
+            ("l_1l", self.l_1l),
+            ("l_1r", self.l_1r),
+            ("l_2l", self.l_2l),
+            ("l_2r", self.l_2r),
+            ("R_r", self.R_r),
+            ("nu", self.nu),
+            ("X_1", self.X_1),
+            ("s_stop", self.s_stop),
+            ("k_stop", self.k_stop),
+            ("p_lam", self.p_lam),
+        ];
+        for (name, value) in positive {
+            require_positive(name, value)?;
+        }
+        let non_negative = [
+            ("p_at", self.p_at),
+            ("c_rl", self.c_rl),
+            ("c_rr", self.c_rr),
+            ("L_r", self.L_r),
+            ("V_r01l", self.V_r01l),
+            ("V_r02l", self.V_r02l),
+            ("V_r01r", self.V_r01r),
+            ("V_r02r", self.V_r02r),
+        ];
+        for (name, value) in non_negative {
+            require_non_negative(name, value)?;
+        }
+        for (name, V) in [("V_al", self.V_al), ("V_ar", self.V_ar)] {
+            if !(V.is_finite() && V > 0.0) {
+                return Err(PhysicsError(format!(
+                    "{name} = {V} m^3: collapsed gas volume, the accumulator charge volume must be positive"
+                )));
+            }
+        }
+        if self.C_d > 1.0 {
+            return Err(PhysicsError(format!(
+                "C_d = {}: a discharge coefficient cannot exceed 1",
+                self.C_d
+            )));
+        }
+        if !(1.0..=5.0 / 3.0).contains(&self.gamma) {
+            return Err(PhysicsError(format!(
+                "gamma = {}: polytropic exponent must lie in [1, 5/3] (1 isothermal, 1.4 adiabatic)",
+                self.gamma
+            )));
+        }
+        for (side, A_c, A_r) in [("l", self.A_cl, self.A_rl), ("r", self.A_cr, self.A_rr)] {
+            if A_r >= A_c {
+                return Err(PhysicsError(format!(
+                    "A_r{side} = {A_r} m^2: rod area must be smaller than the piston area A_c{side} = {A_c} m^2 (chamber I is the annulus A_c - A_r)"
+                )));
+            }
+        }
+        if let Some(p) = self.p_23_0_set {
+            require_positive("p_23_0_set", p)?;
+        }
+        Ok(())
+    }
+
+    pub(super) fn sides(&self) -> [Side; 2] {
+        [
+            Side {
+                name: 'l',
+                W: self.W_l,
+                A_c: self.A_cl,
+                A_r: self.A_rl,
+                a_1: self.a_1l,
+                a_2: self.a_2l,
+                p_a: self.p_al,
+                V_a: self.V_al,
+                a_r: self.a_rl,
+                m_r: self.m_rl,
+                k_r: self.k_rl,
+                c_r: self.c_rl,
+                V_r01: self.V_r01l,
+                V_r02: self.V_r02l,
+                l_1: self.l_1l,
+                l_2: self.l_2l,
+            },
+            Side {
+                name: 'r',
+                W: self.W_r,
+                A_c: self.A_cr,
+                A_r: self.A_rr,
+                a_1: self.a_1r,
+                a_2: self.a_2r,
+                p_a: self.p_ar,
+                V_a: self.V_ar,
+                a_r: self.a_rr,
+                m_r: self.m_rr,
+                k_r: self.k_rr,
+                c_r: self.c_rr,
+                V_r01: self.V_r01r,
+                V_r02: self.V_r02r,
+                l_1: self.l_1r,
+                l_2: self.l_2r,
+            },
+        ]
+    }
+}
+
+/// One strut's parameters, so that left/right code is written once (index 0 = l, 1 = r).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub(super) struct Side {
+    pub(super) name: char,
+    pub(super) W: f64,
+    pub(super) A_c: f64,
+    pub(super) A_r: f64,
+    pub(super) a_1: f64,
+    pub(super) a_2: f64,
+    pub(super) p_a: f64,
+    pub(super) V_a: f64,
+    pub(super) a_r: f64,
+    pub(super) m_r: f64,
+    pub(super) k_r: f64,
+    pub(super) c_r: f64,
+    pub(super) V_r01: f64,
+    pub(super) V_r02: f64,
+    pub(super) l_1: f64,
+    pub(super) l_2: f64,
+}
+
+impl Side {
+    /// Annulus area of chamber I.
+    pub(super) fn A_annulus(&self) -> f64 {
+        self.A_c - self.A_r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_support::*;
+    use super::*;
+
+    #[test]
+    fn validate_rejects_impossible_parameters_naming_the_symbol() {
+        let base = HydroParams::default();
+        let cases: Vec<(HydroParams, &str)> = vec![
+            (
+                HydroParams {
+                    V_al: 0.0,
+                    ..base.clone()
+                },
+                "V_al",
+            ),
+            (
+                HydroParams {
+                    V_ar: -1e-3,
+                    ..base.clone()
+                },
+                "V_ar",
+            ),
+            (
+                HydroParams {
+                    A_cl: 0.0,
+                    ..base.clone()
+                },
+                "A_cl",
+            ),
+            (
+                HydroParams {
+                    A_rr: -1e-3,
+                    ..base.clone()
+                },
+                "A_rr",
+            ),
+            (
+                HydroParams {
+                    A_rl: 9.5e-3,
+                    ..base.clone()
+                },
+                "A_rl",
+            ),
+            (
+                HydroParams {
+                    a_2r: 0.0,
+                    ..base.clone()
+                },
+                "a_2r",
+            ),
+            (
+                HydroParams {
+                    D: 0.0,
+                    ..base.clone()
+                },
+                "D",
+            ),
+            (
+                HydroParams {
+                    mu: -0.006,
+                    ..base.clone()
+                },
+                "mu",
+            ),
+            (
+                HydroParams {
+                    mu: f64::NAN,
+                    ..base.clone()
+                },
+                "mu",
+            ),
+            (
+                HydroParams {
+                    gamma: 0.9,
+                    ..base.clone()
+                },
+                "gamma",
+            ),
+            (
+                HydroParams {
+                    C_d: 1.2,
+                    ..base.clone()
+                },
+                "C_d",
+            ),
+            (
+                HydroParams {
+                    p_23_0_set: Some(0.0),
+                    ..base.clone()
+                },
+                "p_23_0_set",
+            ),
+        ];
+        for (p, name) in cases {
+            let msg = p.validate().unwrap_err().0;
+            assert!(msg.starts_with(name), "{msg}");
+            assert!(HydroStruts::new(p, SuspensionModel::Interconnected).is_err());
+        }
+        assert!(base.validate().is_ok());
+        let collapsed = HydroParams { V_al: 0.0, ..base };
+        assert!(collapsed.validate().unwrap_err().0.contains("collapsed"));
+    }
+
+    #[test]
+    fn parameters_model_and_state_round_trip_bit_exactly() {
+        let st = struts(SuspensionModel::TunableHigherOrder);
+        // postcard is the crate's state-serialization format
+        let bytes = postcard::to_stdvec(&st).unwrap();
+        let back: HydroStruts = postcard::from_bytes(&bytes).unwrap();
+        assert_eq!(back, st);
+        let y: Vec<f64> = vec![
+            1.0 / 3.0,
+            1e6 + 0.1,
+            -1.234567890123e-5,
+            0.01,
+            -0.2,
+            5.0,
+            6.0,
+            7.0,
+            8.0,
+            9.0,
+        ];
+        let y_back: Vec<f64> = postcard::from_bytes(&postcard::to_stdvec(&y).unwrap()).unwrap();
+        assert!(
+            y.iter()
+                .zip(&y_back)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        );
+        assert_eq!(
+            SuspensionModel::from_index(4).unwrap(),
+            SuspensionModel::TunableHigherOrder
+        );
+        assert!(SuspensionModel::from_index(6).is_err());
+    }
+}
