@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RollPlaneBody" guid="{00ad580d-b77d-dd2c-4e47-ea8e4040b11b}" description="Roll-plane vehicle with beam axle of H. Su (1990), ch. 6, with the steady-turning roll moment; strut and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RollPlaneBody" guid="{85fcd529-c181-377e-eccf-ace287e860b3}" description="Roll-plane vehicle with beam axle of H. Su (1990), ch. 6, with the steady-turning roll moment; strut and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RollPlaneBody" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -195,8 +195,8 @@
       <Real unit="m" start="1.4"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="g" valueReference="37" description="Acceleration of gravity in (6.136) (standard gravity; not stated in the thesis)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="9.80665"/>
+    <ScalarVariable name="g" valueReference="37" description="Acceleration of gravity in (6.136) (not stated in the thesis)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="9.81"/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="a_lat" valueReference="38" description="Steady lateral acceleration of the built-in turn (0: no turn; Figs. 6.8, 6.9, 6.13, 6.14: 0.5; Figs. 6.10-6.12, 6.15: 1.0)" causality="parameter" variability="fixed" initial="exact">

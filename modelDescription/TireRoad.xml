@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TireRoad" guid="{ad385e4c-4795-bcc3-3f3c-d1348dd2da32}" description="Point-contact tire with the road inputs of H. Su (1990): harmonic, rounded step, half-round bump, random road, external" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TireRoad" guid="{ff26dbe3-f3ca-ea01-e6ec-823a28304c2c}" description="Point-contact tire with the road inputs of H. Su (1990): harmonic, rounded step, half-round bump, random road, external" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TireRoad" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -173,7 +173,7 @@
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="F_static" valueReference="32" description="Static tire load (Table 5.1: (m_s + m_u) g), the lift-off limit" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" start="2706.6354"/>
+      <Real unit="N" start="2707.56"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
