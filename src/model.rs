@@ -227,6 +227,21 @@ pub trait VarStore: Clone + Default + Send + Serialize + DeserializeOwned + 'sta
     /// Append the value of every Real output, in the order of [`Self::VARS`] (straight-line
     /// code generated per model: the FMI layer records them after every step).
     fn push_real_outputs(&self, out: &mut Vec<f64>);
+    /// Overwrite `out` with the values [`Self::push_real_outputs`] appends, when it has
+    /// exactly their number (`false`, nothing written, otherwise): the per-step recording
+    /// without a length check per value.
+    fn write_real_outputs(&self, out: &mut [f64]) -> bool;
+    /// The value of Real variable `vr` (`None`: unknown or not Real). One generated `match`,
+    /// without the [`Value`] round trip of [`Self::get`]: `fmi2GetReal`'s per-value path.
+    fn real(&self, vr: u32) -> Option<f64>;
+    /// The Real input `vr`, to overwrite (`None`: unknown, or not a Real input): the
+    /// per-value path of `fmi2SetReal` for inputs, which every state that allows setting
+    /// accepts (FMI 2.0, Table 3).
+    fn real_input_mut(&mut self, vr: u32) -> Option<&mut f64>;
+    /// Whether every Real input moved along its derivative over a step of `h`,
+    /// `u + h * du[vr]`, stays finite (inputs with `du = 0` are not moved and pass): the
+    /// check before a step with input derivatives, in straight-line code.
+    fn inputs_finite_after(&self, du: &[f64], h: f64) -> bool;
 }
 
 /// Static facts about a component, for modelDescription.xml and the documentation.
@@ -501,8 +516,62 @@ macro_rules! variables {
             fn push_real_outputs(&self, out: &mut Vec<f64>) {
                 $( $crate::variables!(@output $caus $kind, self.$name, out); )*
             }
+
+            #[inline]
+            fn write_real_outputs(&self, out: &mut [f64]) -> bool {
+                // The counts fold to a constant, so the stores carry no bounds checks.
+                let mut n = 0usize;
+                $( $crate::variables!(@count $caus $kind, n); )*
+                if n != out.len() {
+                    return false;
+                }
+                let mut i = 0usize;
+                $( $crate::variables!(@write $caus $kind, self.$name, out, i); )*
+                let _ = i;
+                true
+            }
+
+            #[inline]
+            fn real(&self, vr: u32) -> Option<f64> {
+                match vr {
+                    $( $vrmod::$name => $crate::variables!(@real $kind, self.$name), )*
+                    _ => None,
+                }
+            }
+
+            #[inline]
+            fn real_input_mut(&mut self, vr: u32) -> Option<&mut f64> {
+                match vr {
+                    $( $vrmod::$name => $crate::variables!(@input_mut $caus $kind, self.$name), )*
+                    _ => None,
+                }
+            }
+
+            #[inline]
+            fn inputs_finite_after(&self, du: &[f64], h: f64) -> bool {
+                let mut ok = true;
+                $( $crate::variables!(@finite $caus $kind, self.$name, du, $vrmod::$name, h, ok); )*
+                ok
+            }
         }
     };
+    (@count output Real, $n:ident) => { $n += 1; };
+    (@count $caus:ident $kind:ident, $n:ident) => {};
+    (@write output Real, $field:expr, $out:ident, $i:ident) => {
+        $out[$i] = $field;
+        $i += 1;
+    };
+    (@write $caus:ident $kind:ident, $($rest:tt)*) => {};
+    (@real Real, $field:expr) => { Some($field) };
+    (@real $kind:ident, $field:expr) => { None };
+    (@input_mut input Real, $field:expr) => { Some(&mut $field) };
+    (@input_mut $caus:ident $kind:ident, $field:expr) => { None };
+    (@finite input Real, $field:expr, $du:expr, $vr:expr, $h:expr, $ok:ident) => {
+        if let Some(&d) = $du.get($vr as usize) {
+            $ok &= d == 0.0 || ($field + $h * d).is_finite();
+        }
+    };
+    (@finite $caus:ident $kind:ident, $($rest:tt)*) => {};
     (@output output Real, $field:expr, $out:expr) => {
         $out.push($field);
     };

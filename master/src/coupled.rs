@@ -258,8 +258,8 @@ impl Engine<'_> {
     /// Set the inputs of node `d` for the step `[t, t + h]` (`h = 0`: values only).
     #[inline]
     fn set_inputs(&mut self, d: usize, t: f64, h: f64) -> Result<(), Error> {
-        let mut u = std::mem::take(&mut self.nodes[d].b.u);
-        let mut du = std::mem::take(&mut self.nodes[d].b.du);
+        // Written into the node's buffers link by link (the sources are other nodes, read
+        // between the writes), without moving the buffers out and back.
         for &k in &self.inputs_of[d] {
             let l = &self.rlinks[k];
             let (mut v, mut s) = (0.0, 0.0);
@@ -268,28 +268,25 @@ impl Engine<'_> {
                 v += a;
                 s += b;
             }
-            u[l.slot] = l.factor * v + l.offset;
-            du[l.slot] = l.factor * s;
+            let b = &mut self.nodes[d].b;
+            b.u[l.slot] = l.factor * v + l.offset;
+            b.du[l.slot] = l.factor * s;
         }
         let n = &mut self.nodes[d];
-        let res = if u.is_empty() {
-            Ok(crate::Status::Ok)
+        let b = &mut n.b;
+        if b.u.is_empty() {
         } else if n.interpolate && h > 0.0 {
-            n.slave.set_real(&n.b.u_vrs, &u).and_then(|_| {
-                n.slave
-                    .set_real_input_derivatives(&n.b.u_vrs, &n.b.orders, &du)
-            })
+            n.slave.set_real(&b.u_vrs, &b.u)?;
+            n.slave
+                .set_real_input_derivatives(&b.u_vrs, &b.orders, &b.du)?;
         } else if self.order1 && h > 0.0 {
-            for (x, d) in u.iter_mut().zip(&du) {
+            for (x, d) in b.u.iter_mut().zip(&b.du) {
                 *x += 0.5 * h * d;
             }
-            n.slave.set_real(&n.b.u_vrs, &u)
+            n.slave.set_real(&b.u_vrs, &b.u)?;
         } else {
-            n.slave.set_real(&n.b.u_vrs, &u)
-        };
-        n.b.u = u;
-        n.b.du = du;
-        res?;
+            n.slave.set_real(&b.u_vrs, &b.u)?;
+        }
         if !self.dlinks.is_empty() {
             self.set_discrete(d)?;
         }

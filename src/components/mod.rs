@@ -93,6 +93,41 @@ mod tests {
             })
             .collect();
         assert_eq!(outputs, by_vr, "{}", M::INFO.identifier);
+        let mut written = vec![f64::NAN; by_vr.len()];
+        assert!(v.write_real_outputs(&mut written));
+        assert_eq!(written, by_vr, "{}", M::INFO.identifier);
+        let mut wrong = vec![7.0; by_vr.len() + 1];
+        assert!(!v.write_real_outputs(&mut wrong));
+        assert!(wrong.iter().all(|&x| x == 7.0), "nothing written on a length mismatch");
+        // The by-reference accessors of the FMI layer's short paths, against `get`.
+        let mut w = v.clone();
+        for var in vars {
+            let real = match v.get(var.vr) {
+                Some(Value::Real(x)) => Some(x),
+                _ => None,
+            };
+            assert_eq!(v.real(var.vr), real, "{}", var.name);
+            let input = var.causality == Causality::Input && var.kind == Kind::Real;
+            match w.real_input_mut(var.vr) {
+                Some(u) => {
+                    assert!(input, "{} is not a Real input", var.name);
+                    *u = -3.0;
+                    assert_eq!(w.get(var.vr), Some(Value::Real(-3.0)), "{}", var.name);
+                }
+                None => assert!(!input, "{} is a Real input", var.name),
+            }
+        }
+        let n = vars.len() as u32;
+        assert_eq!(v.real(n), None);
+        assert!(w.real_input_mut(n).is_none());
+        // The finiteness check before a step agrees with moving the inputs.
+        assert!(v.inputs_finite_after(&du, h));
+        let huge: Vec<f64> = vars.iter().map(|_| f64::MAX).collect();
+        let any_input = vars
+            .iter()
+            .any(|var| var.causality == Causality::Input && var.kind == Kind::Real);
+        assert_eq!(v.inputs_finite_after(&huge, 1e300), !any_input);
+        assert!(v.inputs_finite_after(&vec![0.0; vars.len()], f64::MAX));
     }
 
     #[test]

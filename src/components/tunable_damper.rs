@@ -439,20 +439,23 @@ impl TunableDamper {
     }
 
     /// The outputs at inputs `u = (z, zdot, xdot)`; the error names the values.
-    fn evaluate(&mut self, u: [f64; 3]) -> Result<DamperOutputs, String> {
-        if let Some((at, out)) = &self.last
-            && *at == u
-        {
-            return Ok(*out);
+    /// Returned by reference into the cache: the outputs are not copied per call.
+    fn evaluate(&mut self, u: [f64; 3]) -> Result<&DamperOutputs, String> {
+        if !matches!(&self.last, Some((at, _)) if *at == u) {
+            let Variant::Ideal(model) = self.variant else {
+                return Err("variants 5, 6 have no algebraic outputs".into());
+            };
+            let [z, zdot, xdot] = u;
+            let out = damper_outputs_validated(model, z, zdot, xdot, &self.params, &self.eq)
+                .map_err(|e| {
+                    format!("inputs z = {z} m, zdot = {zdot} m/s, xdot = {xdot} m/s: {e}")
+                })?;
+            self.last = Some((u, out));
         }
-        let Variant::Ideal(model) = self.variant else {
-            return Err("variants 5, 6 have no algebraic outputs".into());
-        };
-        let [z, zdot, xdot] = u;
-        let out = damper_outputs_validated(model, z, zdot, xdot, &self.params, &self.eq)
-            .map_err(|e| format!("inputs z = {z} m, zdot = {zdot} m/s, xdot = {xdot} m/s: {e}"))?;
-        self.last = Some((u, out));
-        Ok(out)
+        match &self.last {
+            Some((_, out)) => Ok(out),
+            None => Err("no damper evaluation".into()),
+        }
     }
 
     fn check_stroke(&mut self, z: f64, ctx: &mut Context) {
@@ -557,7 +560,7 @@ impl Model for TunableDamper {
             return Ok(());
         }
         // On error the outputs keep their last good values; the layer reports it.
-        let o = self
+        let o = *self
             .evaluate([self.v.z, self.v.zdot, self.v.xdot])
             .map_err(ModelError)?;
         let v = &mut self.v;

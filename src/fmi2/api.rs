@@ -11,7 +11,7 @@ use super::ffi::*;
 use super::instance::{
     CallResult, Instance, MachineState, allowed, deserialize_snapshot, serialize_snapshot,
 };
-use crate::model::{Kind, Model, Value};
+use crate::model::{Kind, Model, Value, VarStore};
 
 pub fn types_platform() -> *const c_char {
     c"default".as_ptr()
@@ -350,7 +350,20 @@ pub unsafe fn get_real<M: Model>(
         with_instance::<M>(c, "fmi2GetReal", allowed::GET, |inst| {
             let vrs = slice(vr, n)?;
             let out = slice_mut(out, n)?;
+            // The outputs are brought up to date once, where the per-value path below would
+            // first do it (after checking the first value reference; later calls are no-ops).
+            if let Some(&first) = vrs.first() {
+                inst.var(first, "fmi2GetReal")?;
+                inst.ensure_outputs()?;
+            }
             for (&r, o) in vrs.iter().zip(out.iter_mut()) {
+                if let Some(x) = inst.model.vars().real(r)
+                    && x.is_finite()
+                {
+                    *o = x;
+                    continue;
+                }
+                // Not a finite Real: the reason, by the general path.
                 match inst.get(r, "fmi2GetReal")? {
                     Value::Real(x) if x.is_finite() => *o = x,
                     Value::Real(x) => {
@@ -461,7 +474,33 @@ pub unsafe fn set_real<M: Model>(
     n: usize,
     v: *const f64,
 ) -> fmi2Status {
-    unsafe { set_values::<M, f64>(c, "fmi2SetReal", vr, n, v, Value::Real) }
+    let f = "fmi2SetReal";
+    unsafe {
+        with_instance::<M>(c, f, allowed::SET, |inst| {
+            let vrs = slice(vr, n)?;
+            let vals = slice(v, n)?;
+            // As `set_values`, all checked first, with a short path for the per-step case: a
+            // finite value of a Real input, which `check_set` accepts in every state the mask
+            // lets through (FMI 2.0, Table 3).
+            for (&r, &x) in vrs.iter().zip(vals) {
+                if !(x.is_finite() && inst.model.vars_mut().real_input_mut(r).is_some()) {
+                    inst.check_set(r, Value::Real(x), f)?;
+                }
+            }
+            for (&r, &x) in vrs.iter().zip(vals) {
+                if let Some(u) = inst.model.vars_mut().real_input_mut(r) {
+                    // `store` of an input, in place.
+                    *u = x;
+                    inst.input_der[r as usize] = 0.0;
+                    inst.outputs_dirty = true;
+                } else {
+                    let var = inst.var(r, f)?;
+                    inst.store(var, Value::Real(x), f)?;
+                }
+            }
+            Ok(FMI2_OK)
+        })
+    }
 }
 
 /// # Safety
@@ -670,7 +709,11 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
             let vals = slice(v, n)?;
             // Check everything first, so a rejected call changes nothing (as `set_values`).
             for ((&r, &o), &x) in vrs.iter().zip(orders).zip(vals) {
-                inst.check_input_derivative(r, o, x)?;
+                // Short path: order 1, finite, of a Real input (what the check accepts).
+                if !(o == 1 && x.is_finite() && inst.model.vars_mut().real_input_mut(r).is_some())
+                {
+                    inst.check_input_derivative(r, o, x)?;
+                }
             }
             for (&r, &x) in vrs.iter().zip(vals) {
                 inst.store_input_derivative(r, x);

@@ -141,8 +141,8 @@ pub struct Instance<M: Model> {
     /// Whether some input derivative may be non-zero (skips the input update otherwise).
     input_der_active: bool,
     /// First derivatives of real inputs, by value reference.
-    input_der: Vec<f64>,
-    outputs_dirty: bool,
+    pub(crate) input_der: Vec<f64>,
+    pub(crate) outputs_dirty: bool,
     /// Value references of the Real inputs (checked for overflow before a step that moves
     /// them along their derivatives).
     real_inputs: Vec<u32>,
@@ -306,10 +306,8 @@ impl<M: Model> Instance<M> {
         let mut messages = Vec::new();
         let tolerance = self.tolerance();
         let mut sink = |s: Severity, m: &str| messages.push((s, m.to_string()));
-        let input_der = std::mem::take(&mut self.input_der);
-        let mut ctx = Context::new(self.time, h, tolerance, &input_der, &mut sink);
+        let mut ctx = Context::new(self.time, h, tolerance, &self.input_der, &mut sink);
         let out = f(&mut self.model, &mut ctx);
-        self.input_der = input_der;
         (out, messages)
     }
 
@@ -355,6 +353,9 @@ impl<M: Model> Instance<M> {
             return; // never differenced
         }
         std::mem::swap(&mut self.prev_outputs, &mut self.cur_outputs);
+        if self.model.vars().write_real_outputs(&mut self.cur_outputs) {
+            return;
+        }
         self.cur_outputs.clear();
         // In the order of `real_outputs` (both follow `VARS`).
         self.model.vars().push_real_outputs(&mut self.cur_outputs);
@@ -626,7 +627,7 @@ impl<M: Model> Instance<M> {
         {
             return Err(format!("{f}: step to {t_end} passes stopTime = {stop}"));
         }
-        if self.input_der_active {
+        if self.input_der_active && !self.model.vars().inputs_finite_after(&self.input_der, h) {
             self.check_inputs_at(h)?;
         }
         // Models are transactional (see `Model::do_step`): on error they are unchanged,
