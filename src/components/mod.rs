@@ -98,7 +98,10 @@ mod tests {
         assert_eq!(written, by_vr, "{}", M::INFO.identifier);
         let mut wrong = vec![7.0; by_vr.len() + 1];
         assert!(!v.write_real_outputs(&mut wrong));
-        assert!(wrong.iter().all(|&x| x == 7.0), "nothing written on a length mismatch");
+        assert!(
+            wrong.iter().all(|&x| x == 7.0),
+            "nothing written on a length mismatch"
+        );
         // The by-reference accessors of the FMI layer's short paths, against `get`.
         let mut w = v.clone();
         for var in vars {

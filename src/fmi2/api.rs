@@ -710,8 +710,7 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
             // Check everything first, so a rejected call changes nothing (as `set_values`).
             for ((&r, &o), &x) in vrs.iter().zip(orders).zip(vals) {
                 // Short path: order 1, finite, of a Real input (what the check accepts).
-                if !(o == 1 && x.is_finite() && inst.model.vars_mut().real_input_mut(r).is_some())
-                {
+                if !(o == 1 && x.is_finite() && inst.model.vars_mut().real_input_mut(r).is_some()) {
                     inst.check_input_derivative(r, o, x)?;
                 }
             }
