@@ -1,5 +1,5 @@
 //! The `ModelStructure` of every FMU checked numerically through the C API (in-process, the
-//! `suspension::fmi2::api` functions the exported symbols call), so that the declarations
+//! shared harness `tests/support`: the functions the exported symbols call), so that the declarations
 //! in the variable tables cannot drift from the code:
 //!
 //! - `InitialUnknowns`: on a fresh instance per perturbation, every known (input and
@@ -16,12 +16,12 @@
 //! defaults do not (named in [`extra_points`]). Values are compared bit for bit: a known that
 //! does not enter a computation cannot change its result at all.
 
-use std::collections::{BTreeMap, BTreeSet};
-use std::ffi::CString;
+mod support;
 
+use std::collections::{BTreeMap, BTreeSet};
+
+use support::{FMI2_OK, Fmu, fmi2Boolean};
 use suspension::components::*;
-use suspension::fmi2::api;
-use suspension::fmi2::ffi::*;
 use suspension::model::{Causality, Kind, Model, Var, VarStore};
 
 /// Start time of every test point (off zero, see the module documentation).
@@ -47,74 +47,44 @@ impl Val {
     }
 }
 
-/// One instance of `M`, freed on drop.
+/// One instance of `M` through the shared C-API harness.
 struct Inst<M: Model> {
-    c: fmi2Component,
+    fmu: Fmu,
     _m: std::marker::PhantomData<M>,
-}
-
-impl<M: Model> Drop for Inst<M> {
-    fn drop(&mut self) {
-        unsafe { api::free_instance::<M>(self.c) }
-    }
 }
 
 impl<M: Model> Inst<M> {
     fn new() -> Inst<M> {
-        let guid = CString::new(suspension::model::guid::<M>()).unwrap();
-        let c = unsafe {
-            api::instantiate::<M>(
-                c"check".as_ptr(),
-                FMI2_CO_SIMULATION,
-                guid.as_ptr(),
-                c"file:///tmp".as_ptr(),
-                std::ptr::null(),
-                FMI2_FALSE,
-                FMI2_FALSE,
-            )
-        };
-        assert!(
-            !c.is_null(),
-            "{}: fmi2Instantiate failed",
-            M::INFO.identifier
-        );
         Inst {
-            c,
+            fmu: Fmu::of::<M>(),
             _m: std::marker::PhantomData,
         }
     }
 
     fn set(&self, var: &Var, v: Val) -> bool {
         let r = [var.vr];
-        let status = unsafe {
-            match v {
-                Val::Real(b) => api::set_real::<M>(self.c, r.as_ptr(), 1, &f64::from_bits(b)),
-                Val::Int(i) => api::set_integer::<M>(self.c, r.as_ptr(), 1, &i),
-                Val::Bool(b) => api::set_boolean::<M>(self.c, r.as_ptr(), 1, &(b as fmi2Boolean)),
-            }
+        let status = match v {
+            Val::Real(b) => self.fmu.set_reals(&r, &[f64::from_bits(b)]),
+            Val::Int(i) => self.fmu.set_integers(&r, &[i]),
+            Val::Bool(b) => self.fmu.set_booleans(&r, &[b as fmi2Boolean]),
         };
         status == FMI2_OK
     }
 
     fn get(&self, var: &Var) -> Option<Val> {
         let r = [var.vr];
-        unsafe {
-            match var.kind {
-                Kind::Real => {
-                    let mut x = 0.0;
-                    (api::get_real::<M>(self.c, r.as_ptr(), 1, &mut x) == FMI2_OK)
-                        .then_some(Val::Real(x.to_bits()))
-                }
-                Kind::Integer | Kind::Enumeration(_) => {
-                    let mut i = 0;
-                    (api::get_integer::<M>(self.c, r.as_ptr(), 1, &mut i) == FMI2_OK)
-                        .then_some(Val::Int(i))
-                }
-                Kind::Boolean => {
-                    let mut b = 0;
-                    (api::get_boolean::<M>(self.c, r.as_ptr(), 1, &mut b) == FMI2_OK)
-                        .then_some(Val::Bool(b != 0))
-                }
+        match var.kind {
+            Kind::Real => {
+                let (s, x) = self.fmu.get_reals(&r);
+                (s == FMI2_OK).then_some(Val::Real(x[0].to_bits()))
+            }
+            Kind::Integer | Kind::Enumeration(_) => {
+                let (s, x) = self.fmu.get_integers(&r);
+                (s == FMI2_OK).then_some(Val::Int(x[0]))
+            }
+            Kind::Boolean => {
+                let (s, x) = self.fmu.get_booleans(&r);
+                (s == FMI2_OK).then_some(Val::Bool(x[0] != 0))
             }
         }
     }
@@ -128,11 +98,9 @@ impl<M: Model> Inst<M> {
                 return None;
             }
         }
-        let ok = unsafe {
-            api::setup_experiment::<M>(inst.c, FMI2_FALSE, 0.0, T0, FMI2_FALSE, 0.0) == FMI2_OK
-                && api::enter_initialization_mode::<M>(inst.c) == FMI2_OK
-                && api::exit_initialization_mode::<M>(inst.c) == FMI2_OK
-        };
+        let ok = inst.fmu.setup_at(T0, None) == FMI2_OK
+            && inst.fmu.enter_init() == FMI2_OK
+            && inst.fmu.exit_init() == FMI2_OK;
         ok.then_some(inst)
     }
 
@@ -372,7 +340,7 @@ fn outputs_at<M: Model>(point: &Point, seen: &mut Seen) {
     // The instance after one step, with every input set (again) at the point.
     let after_step = |k: Option<(u32, Val)>| -> Option<Vec<Val>> {
         let inst = Inst::<M>::initialized(point)?;
-        if unsafe { api::do_step::<M>(inst.c, T0, H, FMI2_TRUE) } != FMI2_OK {
+        if inst.fmu.step(T0, H) != FMI2_OK {
             return None;
         }
         for v in &inputs {

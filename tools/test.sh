@@ -5,13 +5,17 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# The Python packages install while cargo compiles (pip is network and one core).
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
-.venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
+.venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt &
+pip=$!
 
-# Builds the master cosim too (with the FMUs, one feature resolution: a separate
-# `cargo build -p cosim` would compile cosim a second time).
-cargo xtask fmus
-cargo test --workspace --quiet
+# The FMUs, the master and every test target in one cargo invocation (one feature
+# resolution: nothing is compiled twice), then the tests on that release build, the one the
+# FMUs ship with (the stiff tests run optimized).
+cargo xtask fmus --tests
+cargo test --release --workspace --quiet
+wait "$pip"
 .venv/bin/python -m pytest tests/python -q

@@ -10,9 +10,8 @@
 //! FMPy's Python loop about 3-5 us per doStep + getReal, libcosim 20-60 us per FMU step.
 //!
 //! `cargo bench -p cosim --bench overhead -- --warm-up-time 1 --measurement-time 3`
-//! (needs `target/fmus/TireRoad.fmu` from `cargo xtask fmus`).
+//! (needs `TireRoad.fmu` from `cargo xtask fmus`).
 
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use cosim::{Fmu, InputTable, Simulation, Slave};
@@ -30,7 +29,7 @@ fn initialized(mut s: Slave) -> Slave {
 }
 
 fn bench(c: &mut Criterion) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/fmus/TireRoad.fmu");
+    let path = cosim::system::workspace_fmu_dir().join("TireRoad.fmu");
     assert!(
         path.exists(),
         "{} is missing: run `cargo xtask fmus` first",

@@ -21,6 +21,7 @@
 //!   the failing component's log.
 
 pub mod coupled;
+pub mod fmu_dir;
 pub mod font_path;
 pub mod input;
 pub mod logger;

@@ -48,7 +48,7 @@ pub struct ComponentSpec {
     /// Instance name (letters, digits, `_`; no `.`).
     pub name: String,
     /// A path ending in `.fmu`, relative to the JSON file, or a model identifier found as
-    /// `target/fmus/<Id>.fmu` of the workspace.
+    /// `<Id>.fmu` in the workspace's FMU directory (see `fmu_dirs`).
     pub fmu: String,
     /// Start values by variable name, set before initialization.
     #[serde(default)]
@@ -468,14 +468,25 @@ pub struct System {
     pub loop_links: Vec<usize>,
 }
 
-/// Where `target/fmus` is: beside the JSON file's ancestors, else the workspace's.
+/// The FMU directory of the workspace the master was built in ([`crate::fmu_dir`]: it
+/// honours `$CARGO_TARGET_DIR`, as `cargo xtask fmus` does).
+pub fn workspace_fmu_dir() -> PathBuf {
+    crate::fmu_dir::fmu_dir(&Path::new(env!("CARGO_MANIFEST_DIR")).join(".."))
+}
+
+/// Where `<Id>.fmu` is looked for: the workspace's FMU directory first when
+/// `$CARGO_TARGET_DIR` names it, then `target/fmus` beside the JSON file's ancestors, then
+/// the workspace's.
 fn fmu_dirs(base: &Path) -> Vec<PathBuf> {
-    let mut dirs: Vec<PathBuf> = base
-        .ancestors()
-        .map(|a| a.join("target/fmus"))
-        .filter(|d| d.is_dir())
-        .collect();
-    dirs.push(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/fmus"));
+    let workspace = workspace_fmu_dir();
+    let explicit = std::env::var_os("CARGO_TARGET_DIR").map(|_| workspace.clone());
+    let mut dirs: Vec<PathBuf> = explicit.into_iter().collect();
+    dirs.extend(
+        base.ancestors()
+            .map(|a| a.join("target/fmus"))
+            .filter(|d| d.is_dir()),
+    );
+    dirs.push(workspace);
     dirs
 }
 

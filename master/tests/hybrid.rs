@@ -4,7 +4,7 @@
 //! electro-magnetic generator (tau' = 0.3) and the ideal one (tau' = 0: the acceleration
 //! feedbacks then close an algebraic loop through the body, solved by the master's Newton
 //! iteration). Also the static ratio (2.29) and an unstable gain set (2.22).
-//! Needs the FMUs of `cargo xtask fmus` in `target/fmus/`.
+//! Needs the FMUs of `cargo xtask fmus` (`cosim::system::workspace_fmu_dir`).
 
 use std::f64::consts::PI;
 use std::path::PathBuf;

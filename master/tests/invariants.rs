@@ -5,7 +5,7 @@
 //! - interconnection reduces the steady roll angle against independent struts, and the
 //!   tuning valves leave it unchanged (section 6.7.1, Figs. 6.8-6.12).
 //!
-//! Needs the FMUs of `cargo xtask fmus` in `target/fmus/`.
+//! Needs the FMUs of `cargo xtask fmus` (`cosim::system::workspace_fmu_dir`).
 
 use std::path::PathBuf;
 

@@ -1,6 +1,6 @@
 //! Studies against independent truths: the analytic transmissibility of a linear SDOF,
 //! thread-count independence, failures kept per run, and `cosim compare` against the
-//! monolithic reference. Needs the FMUs of `cargo xtask fmus` in `target/fmus/`.
+//! monolithic reference. Needs the FMUs of `cargo xtask fmus` (`cosim::system::workspace_fmu_dir`).
 
 use std::f64::consts::PI;
 use std::path::PathBuf;

@@ -1,7 +1,7 @@
 //! Coupled systems against independent truths: the analytic steady state of a
 //! base-excited SDOF, an RK4 solution of the linear quarter car (convergence order of
 //! the coupling), the algebraic-loop equation itself, and the errors of bad files.
-//! Needs the FMUs of `cargo xtask fmus` in `target/fmus/`.
+//! Needs the FMUs of `cargo xtask fmus` (`cosim::system::workspace_fmu_dir`).
 
 use std::f64::consts::PI;
 use std::path::PathBuf;

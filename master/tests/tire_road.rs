@@ -1,4 +1,4 @@
-//! The master against the real TireRoad FMU (`target/fmus/TireRoad.fmu`, built by
+//! The master against the real TireRoad FMU (`<target>/fmus/TireRoad.fmu`, built by
 //! `cargo xtask fmus`). Expected values come from the thesis formulas computed here, or
 //! from the FMU's documented behaviour; none from the master itself.
 
@@ -13,7 +13,7 @@ fn root() -> PathBuf {
 }
 
 fn fmu_path() -> PathBuf {
-    let p = root().join("target/fmus/TireRoad.fmu");
+    let p = cosim::system::workspace_fmu_dir().join("TireRoad.fmu");
     assert!(
         p.exists(),
         "{} is missing: run `cargo xtask fmus` first",

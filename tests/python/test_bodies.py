@@ -1,12 +1,11 @@
 """The four body FMUs through FMPy's simulate_fmu, against analytic solutions (SdofBody base
 step, QuarterCarBody Newton's law at t = 0) and bad parameters. Needs `cargo xtask fmus`."""
-from pathlib import Path
 
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-FMUS = Path(__file__).resolve().parents[2] / "target" / "fmus"
+from target_paths import FMU_DIR as FMUS
 
 
 def fmu(name):

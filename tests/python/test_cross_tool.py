@@ -17,16 +17,13 @@ step, so the comparison with libcosim starts at t = h.
 
 import json
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-ROOT = Path(__file__).resolve().parents[2]
-FMU_DIR = ROOT / "target" / "fmus"
-COSIM = ROOT / "target" / "release" / "cosim"
+from target_paths import COSIM, FMU_DIR, ROOT
 
 # (example, overrides of component parameters, stop time)
 CASES = [

@@ -23,8 +23,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-COSIM = ROOT / "target" / "release" / "cosim"
+from target_paths import COSIM, ROOT
 DRIVER = ROOT / "tools" / "dask_study.py"
 BIN = Path(sys.executable).parent
 
@@ -85,7 +84,7 @@ def local(study: Path) -> dict:
 
 
 def driver(*args, **kw):
-    return subprocess.run([sys.executable, str(DRIVER), *map(str, args)],
+    return subprocess.run([sys.executable, str(DRIVER), "--cosim", str(COSIM), *map(str, args)],
                           capture_output=True, text=True, timeout=300, **kw)
 
 
@@ -129,7 +128,7 @@ def test_a_killed_worker_costs_only_its_shards(tmp_path):
                    for i in range(2)]
         procs += workers
         trace = tmp_path / "trace.txt"
-        run = subprocess.Popen([sys.executable, str(DRIVER), str(study), "--scheduler", addr,
+        run = subprocess.Popen([sys.executable, str(DRIVER), "--cosim", str(COSIM), str(study), "--scheduler", addr,
                                 "--shard-size", "4", "--trace", str(trace)],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         victim, survivor = workers

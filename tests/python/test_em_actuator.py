@@ -1,14 +1,14 @@
 """EmActuator FMU through FMPy: the armature equation (2.7) of the thesis against its closed
 form, and bad parameters. Needs `cargo xtask fmus` first (target/fmus/EmActuator.fmu)."""
 
-from pathlib import Path
 
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
+from target_paths import FMU_DIR
 
-FMU = Path(__file__).resolve().parents[2] / "target" / "fmus" / "EmActuator.fmu"
+FMU = FMU_DIR / "EmActuator.fmu"
 R, L = 2.0, 0.05
 
 

@@ -27,12 +27,11 @@ from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
-ROOT = Path(__file__).resolve().parents[2]
-FMU_DIR = ROOT / "target" / "fmus"
+from target_paths import COSIM, FMU_DIR, RELEASE, ROOT
+
 FMUS = sorted(FMU_DIR.glob("*.fmu"))
 TIRE_ROAD = FMU_DIR / "TireRoad.fmu"
-TIRE_ROAD_SO = ROOT / "target" / "release" / "libTireRoad.so"
-COSIM = ROOT / "target" / "release" / "cosim"
+TIRE_ROAD_SO = RELEASE / "libTireRoad.so"
 BUILD_HINT = "run `cargo xtask fmus` in the repository root first"
 
 # Every function of the FMI 2.0 C API (fmi2Functions.h): 44 for an FMU that declares both

@@ -5,7 +5,6 @@ gas law on absolute pressure), validation, error handling.
 Needs `cargo xtask fmus` first (target/fmus/HydroPneumaticSuspension.fmu). The model starts
 in the settled state of its initial inputs, so start values of z_l, z_r are held deflections.
 """
-import os
 import pathlib
 import subprocess
 import sys
@@ -15,8 +14,9 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-FMU = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmus" / "HydroPneumaticSuspension.fmu"
+from target_paths import FMU_DIR, ROOT
+
+FMU = FMU_DIR / "HydroPneumaticSuspension.fmu"
 W, A_c, A_r, p_a, V_a, p_at, gam = 1460 * 9.81 / 2, 9.5e-3, 5.0e-3, 12e5, 1.5e-3, 101300.0, 1.4
 OUT = ["f_l", "f_r", "p_2l", "p_3l", "X_stl", "p_0l", "V_0l"]
 

@@ -6,7 +6,6 @@ variants 5, 6 (defaults: Tables 4.1, 4.2) under FMPy's FMU2Slave with input deri
 Needs `cargo xtask fmus` first (target/fmus/TunableDamper.fmu).
 """
 
-import os
 import pathlib
 import subprocess
 import sys
@@ -18,8 +17,9 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 from scipy.optimize import brentq
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-FMU = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmus" / "TunableDamper.fmu"
+from target_paths import FMU_DIR, ROOT
+
+FMU = FMU_DIR / "TunableDamper.fmu"
 
 # Table 3.1 (thesis line 1336), SI.
 T31 = dict(m=65.0, k=4000.0, rho=797.0, A_p=2.03e-3, A_r=1.27e-4, C_d1=0.7, C_d2=0.7,

@@ -1,7 +1,7 @@
 //! The C-API test harness of the project: one way to drive an FMU through the FMI 2.0
-//! functions, shared by the integration tests (`mod support;`), and by the memcheck driver
+//! functions, shared by the integration tests (`mod support;`), by the memcheck driver
 //! `examples/fmi2_memcheck.rs` (`#[path]`), which runs the same calls on the built shared
-//! libraries.
+//! libraries, and by the benchmark `benches/fmu_step.rs` (`#[path]`).
 //!
 //! [`Api`] holds the FMI 2.0 functions as C function pointers, either the generic layer
 //! instantiated in this process for a model ([`Api::of`], through `extern "C"` shims over
@@ -306,8 +306,13 @@ impl Fmu {
         self.setup_at(0.0, None)
     }
     pub fn setup_at(&self, start: f64, stop: Option<f64>) -> fmi2Status {
+        self.setup_experiment(None, start, stop)
+    }
+    /// `fmi2SetupExperiment` with the tolerance, start and stop time given.
+    pub fn setup_experiment(&self, tol: Option<f64>, start: f64, stop: Option<f64>) -> fmi2Status {
+        let (tol_defined, tol) = (tol.is_some() as i32, tol.unwrap_or(0.0));
         let (defined, stop) = (stop.is_some() as i32, stop.unwrap_or(0.0));
-        unsafe { (self.api.setup_experiment)(self.c, FMI2_FALSE, 0.0, start, defined, stop) }
+        unsafe { (self.api.setup_experiment)(self.c, tol_defined, tol, start, defined, stop) }
     }
     pub fn enter_init(&self) -> fmi2Status {
         unsafe { (self.api.enter_initialization_mode)(self.c) }
@@ -358,6 +363,12 @@ impl Fmu {
         let (s, x) = self.get_reals(&[r]);
         (s, x[0])
     }
+    /// Real variables `vrs`; asserts the call succeeds.
+    pub fn reals(&self, vrs: &[u32]) -> Vec<f64> {
+        let (s, x) = self.get_reals(vrs);
+        assert_eq!(s, FMI2_OK, "fmi2GetReal({vrs:?}): {:?}", self.messages());
+        x
+    }
     /// Real variable `r`; asserts the call succeeds.
     pub fn real(&self, r: u32) -> f64 {
         let (s, x) = self.get_real(r);
@@ -385,6 +396,10 @@ impl Fmu {
                 d.as_ptr(),
             )
         }
+    }
+    /// First derivatives `d` of the Real inputs `vrs`.
+    pub fn set_rates(&self, vrs: &[u32], d: &[f64]) -> fmi2Status {
+        self.set_input_derivatives(vrs, &vec![1; vrs.len()], d)
     }
     pub fn set_input_derivative(&self, r: u32, order: i32, d: f64) -> fmi2Status {
         self.set_input_derivatives(&[r], &[order], &[d])

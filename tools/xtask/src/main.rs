@@ -1,6 +1,8 @@
 //! Project tasks:
 //! - `cargo xtask fmus` builds every FMU crate in release mode and packages
 //!   `target/fmus/<ModelIdentifier>.fmu` (and the master `cosim` when the machine can);
+//!   `cargo xtask fmus --tests` builds every test target and example in the same cargo
+//!   invocation (`tools/test.sh`: the `cargo test --release` after it compiles nothing);
 //! - `cargo xtask descriptions` only regenerates the checked-in `modelDescription/*.xml`;
 //! - `cargo xtask demo` builds everything and runs a study on the bundled master `cosim`;
 //! - `cargo xtask studies` builds everything and runs every study of `examples/studies/`.
@@ -18,6 +20,10 @@ use std::process::Command;
 
 use anyhow::{Context, Result, bail};
 
+// The packager writes into `fmu_dir::fmu_dir`; here only `target_dir` is needed.
+#[allow(dead_code)]
+#[path = "../../../master/src/fmu_dir.rs"]
+mod fmu_dir;
 #[path = "../../../master/src/font_path.rs"]
 mod font_path;
 
@@ -64,12 +70,6 @@ fn cargo() -> Command {
     Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
 }
 
-fn target_dir(root: &Path) -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"))
-}
-
 /// Build the FMU crates and the packager, with the master when `master`: then the whole
 /// workspace, so that the FMUs and the master share one resolution and their common
 /// dependencies are compiled once; a later `cargo build --release --workspace` finds
@@ -77,7 +77,13 @@ fn target_dir(root: &Path) -> PathBuf {
 /// differently and cosim is compiled again, 625 s on the loaded CI machine, so the scripts
 /// do not run it.) Without the master only the FMU crates (a machine without libclang):
 /// their own resolution, compiled once there.
-fn build(root: &Path, master: bool) -> Result<PathBuf> {
+///
+/// With `tests`, the test targets and examples too. They need the dev-dependencies, whose
+/// features unify with the normal dependencies' (`nalgebra`, `rand`, ... and so `suspension`
+/// and every FMU hash differently with them): built in a separate invocation, the whole
+/// workspace would be compiled twice. In one, everything is compiled once and a following
+/// `cargo test --release --workspace` finds it fresh.
+fn build(root: &Path, master: bool, tests: bool) -> Result<PathBuf> {
     let mut cmd = cargo();
     cmd.current_dir(root)
         .args(["build", "--release", "--quiet"]);
@@ -86,11 +92,14 @@ fn build(root: &Path, master: bool) -> Result<PathBuf> {
     } else {
         cmd.args(["-p", "fmu-*", "-p", "fmu-packager"]);
     }
+    if tests {
+        cmd.args(["--lib", "--bins", "--tests", "--examples"]);
+    }
     let status = cmd.status().context("running cargo build")?;
     if !status.success() {
         bail!("cargo build of the FMU crates failed");
     }
-    Ok(target_dir(root))
+    Ok(fmu_dir::target_dir(root))
 }
 
 /// Run the packager built by [`build`] on the target directory.
@@ -109,8 +118,8 @@ fn packager(root: &Path, target: &Path, args: &[&str]) -> Result<()> {
 
 /// Build (with the master when `master`) and package every FMU; returns the target
 /// directory.
-fn fmus(root: &Path, master: bool) -> Result<PathBuf> {
-    let target = build(root, master)?;
+fn fmus(root: &Path, master: bool, tests: bool) -> Result<PathBuf> {
+    let target = build(root, master, tests)?;
     let (r, t) = (root.to_string_lossy(), target.to_string_lossy());
     packager(root, &target, &["package", &r, &t])?;
     Ok(target)
@@ -205,7 +214,7 @@ fn main() -> Result<()> {
         "descriptions" => {
             // Built as `fmus` builds it (not `cargo run -p fmu-packager`, whose feature
             // resolution differs and would compile the shared dependencies a second time).
-            let target = build(&root, missing_for_master(false).is_empty())?;
+            let target = build(&root, missing_for_master(false).is_empty(), false)?;
             packager(&root, &target, &["descriptions", &root.to_string_lossy()])
         }
         "fmus" => {
@@ -216,16 +225,17 @@ fn main() -> Result<()> {
                     missing_line(&missing)
                 );
             }
-            fmus(&root, missing.is_empty()).map(|_| ())
+            let tests = std::env::args().nth(2).as_deref() == Some("--tests");
+            fmus(&root, missing.is_empty(), tests).map(|_| ())
         }
         "demo" => {
             require_master("demo");
-            demo(&root, &fmus(&root, true)?)
+            demo(&root, &fmus(&root, true, false)?)
         }
         "studies" => {
             require_master("studies");
-            studies(&root, &fmus(&root, true)?)
+            studies(&root, &fmus(&root, true, false)?)
         }
-        _ => bail!("usage: cargo xtask fmus | descriptions | demo | studies"),
+        _ => bail!("usage: cargo xtask fmus [--tests] | descriptions | demo | studies"),
     }
 }
