@@ -482,13 +482,6 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Check and store one value (the unit tests' shortcut for a one-value set call).
-    #[cfg(test)]
-    pub(crate) fn set(&mut self, vr: u32, value: Value, function: &str) -> CallResult<()> {
-        let var = self.check_set(vr, value, function)?;
-        self.store(var, value, function)
-    }
-
     /// Store a value [`Self::check_set`] accepted for `var`.
     pub(crate) fn store(
         &mut self,
@@ -528,19 +521,6 @@ impl<M: Model> Instance<M> {
                 var.name
             ));
         }
-        Ok(())
-    }
-
-    /// Check and store one input derivative (the unit tests' shortcut for a one-value call).
-    #[cfg(test)]
-    pub(crate) fn set_input_derivative(
-        &mut self,
-        vr: u32,
-        order: i32,
-        value: f64,
-    ) -> CallResult<()> {
-        self.check_input_derivative(vr, order, value)?;
-        self.store_input_derivative(vr, value);
         Ok(())
     }
 
