@@ -29,6 +29,10 @@ use support::{FMI2_OK, Fmu, Target};
 
 /// Communication step.
 const H: f64 = 1e-3;
+/// Steps of one run from rest (200 s): every benchmark starts over after this many, so that
+/// the held forces and ramping inputs never drive a state to overflow however many
+/// iterations criterion takes.
+const RUN: u32 = 200_000;
 
 /// The Real inputs of each body, set to 1 with rate 0.1 (SdofBody: every force and the base).
 const SDOF: &[&str] = &["f_1", "f_2", "f_3", "x_1", "xdot_1"];
@@ -56,14 +60,17 @@ fn instance<M: Model>(params: &[(&str, f64)], inputs: &[&str], value: f64, rate:
     fmu
 }
 
-/// `fmi2DoStep` alone, stepping on from t = 0.
-fn bench_do_step(c: &mut Criterion, name: &str, fmu: &Fmu) {
-    let mut t = 0.0;
+/// `fmi2DoStep` alone, stepping on from t = 0 (a fresh instance of `make` every [`RUN`]
+/// steps); asserts every step succeeds.
+fn bench_do_step(c: &mut Criterion, name: &str, make: impl Fn() -> Fmu) {
+    let (mut fmu, mut k) = (make(), 0);
     c.bench_function(&format!("fmi2DoStep/{name}"), |b| {
         b.iter(|| {
-            let s = fmu.step(black_box(t), H);
-            t += H;
-            s
+            if k == RUN {
+                (fmu, k) = (make(), 0);
+            }
+            assert_eq!(fmu.step(black_box(k as f64 * H), H), FMI2_OK);
+            k += 1;
         })
     });
 }
@@ -77,14 +84,24 @@ fn bench_model<M: Model>(c: &mut Criterion, name: &str, inputs: &[&str]) {
     let mut du = vec![0.0; M::Vars::VARS.len()];
     let vrs: Vec<u32> = inputs.iter().map(|n| target.vr(n)).collect();
     for &r in &vrs {
-        m.vars_mut().set(r, Value::Real(1.0));
         du[r as usize] = 0.1;
     }
-    m.initialize(&mut Context::new(0.0, 0.0, 1e-6, &[], &mut log))
-        .unwrap();
-    let mut t = 0.0;
+    let init = |m: &mut M| {
+        for &r in &vrs {
+            m.vars_mut().set(r, Value::Real(1.0));
+        }
+        m.initialize(&mut Context::new(0.0, 0.0, 1e-6, &[], &mut |_, _| {}))
+            .unwrap();
+    };
+    init(&mut m);
+    let (mut t, mut k) = (0.0, 0);
     c.bench_function(&format!("Model::do_step/{name}"), |b| {
         b.iter(|| {
+            if k == RUN {
+                (m, t, k) = (M::new(), 0.0, 0);
+                init(&mut m);
+            }
+            k += 1;
             let mut ctx = Context::new(t, H, 1e-6, &du, &mut log);
             m.do_step(black_box(&mut ctx)).unwrap();
             for &r in &vrs {
@@ -99,33 +116,23 @@ fn bench_model<M: Model>(c: &mut Criterion, name: &str, inputs: &[&str]) {
 }
 
 fn bodies(c: &mut Criterion) {
-    bench_do_step(
-        c,
-        "TireRoad",
-        &instance::<TireRoad>(&[], &["x_u", "xdot_u"], 0.0, 0.0),
-    );
-    for (name, fmu) in [
-        ("SdofBody", instance::<SdofBody>(&[], SDOF, 1.0, 0.1)),
-        (
-            "QuarterCarBody",
-            instance::<QuarterCarBody>(&[], QUARTER_CAR, 1.0, 0.1),
-        ),
-        (
-            "PitchPlaneBody",
-            instance::<PitchPlaneBody>(&[], PITCH_PLANE, 1.0, 0.1),
-        ),
-        (
-            "RollPlaneBody",
-            instance::<RollPlaneBody>(&[], ROLL_PLANE, 1.0, 0.1),
-        ),
-        // With the built-in turn (Fig. 6.7): the 10-state step, maneuver included.
-        (
-            "RollPlaneBody_turn",
-            instance::<RollPlaneBody>(&[("a_lat", 1.0)], ROLL_PLANE, 1.0, 0.1),
-        ),
-    ] {
-        bench_do_step(c, name, &fmu);
-    }
+    bench_do_step(c, "TireRoad", || {
+        instance::<TireRoad>(&[], &["x_u", "xdot_u"], 0.0, 0.0)
+    });
+    bench_do_step(c, "SdofBody", || instance::<SdofBody>(&[], SDOF, 1.0, 0.1));
+    bench_do_step(c, "QuarterCarBody", || {
+        instance::<QuarterCarBody>(&[], QUARTER_CAR, 1.0, 0.1)
+    });
+    bench_do_step(c, "PitchPlaneBody", || {
+        instance::<PitchPlaneBody>(&[], PITCH_PLANE, 1.0, 0.1)
+    });
+    bench_do_step(c, "RollPlaneBody", || {
+        instance::<RollPlaneBody>(&[], ROLL_PLANE, 1.0, 0.1)
+    });
+    // With the built-in turn (Fig. 6.7): the 10-state step, maneuver included.
+    bench_do_step(c, "RollPlaneBody_turn", || {
+        instance::<RollPlaneBody>(&[("a_lat", 1.0)], ROLL_PLANE, 1.0, 0.1)
+    });
     bench_model::<SdofBody>(c, "SdofBody", SDOF);
     bench_model::<QuarterCarBody>(c, "QuarterCarBody", QUARTER_CAR);
     bench_model::<PitchPlaneBody>(c, "PitchPlaneBody", PITCH_PLANE);
@@ -144,7 +151,14 @@ fn physics(c: &mut Criterion) {
         },
     );
     g.bench_function("SdofBody", |bn| {
-        bn.iter(|| b.step(black_box(&mut s), &i, &i, H).unwrap())
+        let mut k = 0;
+        bn.iter(|| {
+            if k == RUN {
+                (s, k) = (Default::default(), 0);
+            }
+            k += 1;
+            b.step(black_box(&mut s), &i, &i, H).unwrap()
+        })
     });
     let mut b = phys::QuarterCarBody::new(Default::default()).unwrap();
     let (mut s, i) = (
@@ -152,7 +166,14 @@ fn physics(c: &mut Criterion) {
         phys::QuarterCarInputs { f_s: 1.0, f_t: 1.0 },
     );
     g.bench_function("QuarterCarBody", |bn| {
-        bn.iter(|| b.step(black_box(&mut s), &i, &i, H).unwrap())
+        let mut k = 0;
+        bn.iter(|| {
+            if k == RUN {
+                (s, k) = (Default::default(), 0);
+            }
+            k += 1;
+            b.step(black_box(&mut s), &i, &i, H).unwrap()
+        })
     });
     let mut b = phys::PitchPlaneBody::new(Default::default()).unwrap();
     let (mut s, i) = (
@@ -163,7 +184,14 @@ fn physics(c: &mut Criterion) {
         },
     );
     g.bench_function("PitchPlaneBody", |bn| {
-        bn.iter(|| b.step(black_box(&mut s), &i, &i, H).unwrap())
+        let mut k = 0;
+        bn.iter(|| {
+            if k == RUN {
+                (s, k) = (Default::default(), 0);
+            }
+            k += 1;
+            b.step(black_box(&mut s), &i, &i, H).unwrap()
+        })
     });
     let i = phys::RollPlaneInputs {
         f_l: 1.0,
@@ -177,7 +205,14 @@ fn physics(c: &mut Criterion) {
         .unwrap();
         let mut s = phys::RollPlaneState::default();
         g.bench_function(name, |bn| {
-            bn.iter(|| b.step(black_box(&mut s), 1.0, &i, &i, H).unwrap())
+            let mut k = 0;
+            bn.iter(|| {
+                if k == RUN {
+                    (s, k) = (Default::default(), 0);
+                }
+                k += 1;
+                b.step(black_box(&mut s), 1.0, &i, &i, H).unwrap()
+            })
         });
     }
     g.finish();
