@@ -150,8 +150,8 @@ fn physics(c: &mut Criterion) {
             ..Default::default()
         },
     );
+    let mut k = 0;
     g.bench_function("SdofBody", |bn| {
-        let mut k = 0;
         bn.iter(|| {
             if k == RUN {
                 (s, k) = (Default::default(), 0);
@@ -165,8 +165,8 @@ fn physics(c: &mut Criterion) {
         phys::QuarterCarState::default(),
         phys::QuarterCarInputs { f_s: 1.0, f_t: 1.0 },
     );
+    let mut k = 0;
     g.bench_function("QuarterCarBody", |bn| {
-        let mut k = 0;
         bn.iter(|| {
             if k == RUN {
                 (s, k) = (Default::default(), 0);
@@ -183,8 +183,8 @@ fn physics(c: &mut Criterion) {
             ..Default::default()
         },
     );
+    let mut k = 0;
     g.bench_function("PitchPlaneBody", |bn| {
-        let mut k = 0;
         bn.iter(|| {
             if k == RUN {
                 (s, k) = (Default::default(), 0);
@@ -204,8 +204,8 @@ fn physics(c: &mut Criterion) {
         })
         .unwrap();
         let mut s = phys::RollPlaneState::default();
+        let mut k = 0;
         g.bench_function(name, |bn| {
-            let mut k = 0;
             bn.iter(|| {
                 if k == RUN {
                     (s, k) = (Default::default(), 0);
