@@ -18,6 +18,10 @@ use std::process::Command;
 
 use anyhow::{Context, Result, bail};
 
+// The packager writes into `fmu_dir::fmu_dir`; here only `target_dir` is needed.
+#[allow(dead_code)]
+#[path = "../../../master/src/fmu_dir.rs"]
+mod fmu_dir;
 #[path = "../../../master/src/font_path.rs"]
 mod font_path;
 
@@ -64,12 +68,6 @@ fn cargo() -> Command {
     Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
 }
 
-fn target_dir(root: &Path) -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"))
-}
-
 /// Build the FMU crates and the packager, with the master when `master`: then the whole
 /// workspace, so that the FMUs and the master share one resolution and their common
 /// dependencies are compiled once; a later `cargo build --release --workspace` finds
@@ -90,7 +88,7 @@ fn build(root: &Path, master: bool) -> Result<PathBuf> {
     if !status.success() {
         bail!("cargo build of the FMU crates failed");
     }
-    Ok(target_dir(root))
+    Ok(fmu_dir::target_dir(root))
 }
 
 /// Run the packager built by [`build`] on the target directory.
