@@ -405,7 +405,7 @@ impl Engine<'_> {
                             jac[i * n + j] = (i == j) as i32 as f64 - (gp[i] - g[i]) / dx;
                         }
                     }
-                    let step = solve_dense(&mut jac, r.clone(), n)
+                    let step = solve_dense(&jac, r.clone(), n)
                         .ok_or_else(|| self.loop_error(t, links, "singular Jacobian".into()))?;
                     x.iter_mut().zip(step).for_each(|(x, s)| *x += s);
                 }
@@ -440,30 +440,13 @@ impl Engine<'_> {
     }
 }
 
-/// Gaussian elimination with partial pivoting; `None` if singular.
-fn solve_dense(a: &mut [f64], mut b: Vec<f64>, n: usize) -> Option<Vec<f64>> {
-    for c in 0..n {
-        let p = (c..n).max_by(|&i, &j| a[i * n + c].abs().total_cmp(&a[j * n + c].abs()))?;
-        if a[p * n + c].abs() < 1e-300 {
-            return None;
-        }
-        for k in 0..n {
-            a.swap(c * n + k, p * n + k);
-        }
-        b.swap(c, p);
-        for i in c + 1..n {
-            let f = a[i * n + c] / a[c * n + c];
-            for k in c..n {
-                a[i * n + k] -= f * a[c * n + k];
-            }
-            b[i] -= f * b[c];
-        }
-    }
-    for c in (0..n).rev() {
-        let s: f64 = (c + 1..n).map(|k| a[c * n + k] * b[k]).sum();
-        b[c] = (b[c] - s) / a[c * n + c];
-    }
-    Some(b)
+/// `a x = b` for the row-major `n x n` matrix `a` by nalgebra's LU with partial pivoting;
+/// `None` if singular.
+fn solve_dense(a: &[f64], b: Vec<f64>, n: usize) -> Option<Vec<f64>> {
+    let lu = nalgebra::DMatrix::from_row_slice(n, n, a).lu();
+    lu.solve(&nalgebra::DVector::from_vec(b))
+        .filter(|x| x.iter().all(|v| v.is_finite()))
+        .map(|x| x.data.into())
 }
 
 impl System {

@@ -24,18 +24,23 @@ impl InputTable {
         InputTable::parse(&text).map_err(|e| format!("{}: {e}", path.display()))
     }
 
-    /// Parse CSV text (comma-separated, header line first, `time` first).
+    /// Parse CSV text (comma-separated, header line first, `time` first; quoting and blank
+    /// lines as the `csv` crate reads them).
     pub fn parse(text: &str) -> Result<InputTable, String> {
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty());
-        let (_, header) = lines.next().ok_or("empty input file")?;
-        let mut names: Vec<String> = header
-            .split(',')
-            .map(|s| s.trim().trim_matches('"').to_owned())
+        let mut reader = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .flexible(true) // a short or long row gets our message naming the line
+            .from_reader(text.as_bytes());
+        let mut names: Vec<String> = reader
+            .headers()
+            .map_err(|e| e.to_string())?
+            .iter()
+            .map(str::to_owned)
             .collect();
-        if names.first().map(String::as_str) != Some("time") {
+        if names.is_empty() {
+            return Err("empty input file".into());
+        }
+        if names[0] != "time" {
             return Err(format!(
                 "the first column must be \"time\", found {:?}",
                 names[0]
@@ -47,28 +52,37 @@ impl InputTable {
         }
         let mut times = Vec::new();
         let mut columns = vec![Vec::new(); names.len()];
-        for (i, line) in lines {
-            let fields: Vec<&str> = line.split(',').collect();
-            if fields.len() != names.len() + 1 {
+        for record in reader.records() {
+            let record = record.map_err(|e| e.to_string())?;
+            // The file's line (1-based, blank lines counted): the crate's line counter and
+            // byte offset both start a record at the blank lines it skips before it.
+            let bytes = text.as_bytes();
+            let mut start = record
+                .position()
+                .map_or(0, |p| p.byte() as usize)
+                .min(bytes.len());
+            while start < bytes.len() && matches!(bytes[start], b'\n' | b'\r') {
+                start += 1;
+            }
+            let line = 1 + bytes[..start].iter().filter(|&&c| c == b'\n').count();
+            if record.len() != names.len() + 1 {
                 return Err(format!(
-                    "line {}: {} fields, expected {}",
-                    i + 1,
-                    fields.len(),
+                    "line {line}: {} fields, expected {}",
+                    record.len(),
                     names.len() + 1
                 ));
             }
-            for (j, f) in fields.iter().enumerate() {
+            for (j, f) in record.iter().enumerate() {
                 let col = if j == 0 { "time" } else { &names[j - 1] };
                 let x: f64 = f
-                    .trim()
                     .parse()
-                    .map_err(|_| format!("line {}, column {col}: {f:?} is not a number", i + 1))?;
+                    .map_err(|_| format!("line {line}, column {col}: {f:?} is not a number"))?;
                 if !x.is_finite() {
-                    return Err(format!("line {}, column {col}: {x} is not finite", i + 1));
+                    return Err(format!("line {line}, column {col}: {x} is not finite"));
                 }
                 if j == 0 {
                     if times.last().is_some_and(|&t| x < t) {
-                        return Err(format!("line {}: time {x} decreases", i + 1));
+                        return Err(format!("line {line}: time {x} decreases"));
                     }
                     times.push(x);
                 } else {
@@ -170,6 +184,15 @@ mod tests {
     }
 
     #[test]
+    fn reads_quoted_headers_blank_lines_and_spaces() {
+        let mut t = InputTable::parse("\"time\",\"z r\"\n\n0, 1\n\n2 ,3\n").unwrap();
+        assert_eq!(t.names, ["z r"]);
+        assert_eq!(t.value(0, 1.0), 2.0);
+        let e = InputTable::parse("time,a\n0,1\n\n1,x\n").unwrap_err();
+        assert!(e.starts_with("line 4,"), "{e}");
+    }
+
+    #[test]
     fn rejects_bad_files_naming_the_problem() {
         for (text, needle) in [
             ("x,a\n0,1\n", "time"),
@@ -177,6 +200,8 @@ mod tests {
             ("time,a\n1,1\n0,1\n", "decreases"),
             ("time,a\n0,1,2\n", "fields"),
             ("time,a\n", "no data"),
+            ("", "empty"),
+            ("time\n0\n", "no input columns"),
             ("time,a\n0,inf\n", "not finite"),
         ] {
             let e = InputTable::parse(text).unwrap_err();

@@ -783,66 +783,29 @@ impl System {
     }
 }
 
-/// Strongly connected components (Tarjan): `comp[v]` for each vertex.
+/// The strongly connected component of each vertex: `comp[v]`, by petgraph's Tarjan.
 fn tarjan(adj: &[Vec<usize>]) -> Vec<usize> {
-    struct S<'a> {
-        adj: &'a [Vec<usize>],
-        index: Vec<usize>,
-        low: Vec<usize>,
-        on: Vec<bool>,
-        stack: Vec<usize>,
-        comp: Vec<usize>,
-        next: usize,
-        ncomp: usize,
-    }
-    fn visit(s: &mut S, v: usize) {
-        s.index[v] = s.next;
-        s.low[v] = s.next;
-        s.next += 1;
-        s.stack.push(v);
-        s.on[v] = true;
-        for i in 0..s.adj[v].len() {
-            let w = s.adj[v][i];
-            if s.index[w] == usize::MAX {
-                visit(s, w);
-                s.low[v] = s.low[v].min(s.low[w]);
-            } else if s.on[w] {
-                s.low[v] = s.low[v].min(s.index[w]);
-            }
-        }
-        if s.low[v] == s.index[v] {
-            while let Some(w) = s.stack.pop() {
-                s.on[w] = false;
-                s.comp[w] = s.ncomp;
-                if w == v {
-                    break;
-                }
-            }
-            s.ncomp += 1;
+    let mut g = petgraph::Graph::<(), ()>::with_capacity(adj.len(), 0);
+    let nodes: Vec<_> = (0..adj.len()).map(|_| g.add_node(())).collect();
+    for (v, out) in adj.iter().enumerate() {
+        for &w in out {
+            g.add_edge(nodes[v], nodes[w], ());
         }
     }
-    let n = adj.len();
-    let mut s = S {
-        adj,
-        index: vec![usize::MAX; n],
-        low: vec![0; n],
-        on: vec![false; n],
-        stack: Vec::new(),
-        comp: vec![0; n],
-        next: 0,
-        ncomp: 0,
-    };
-    for v in 0..n {
-        if s.index[v] == usize::MAX {
-            visit(&mut s, v);
+    let mut comp = vec![0; adj.len()];
+    for (c, members) in petgraph::algo::tarjan_scc(&g).iter().enumerate() {
+        for m in members {
+            comp[m.index()] = c;
         }
     }
-    s.comp
+    comp
 }
 
 /// A Gauss-Seidel order from the connections: repeatedly take the first (in declaration
 /// order) component all of whose sources are already placed; when every remaining one
-/// waits on another (a cycle), take the one with the fewest unplaced sources.
+/// waits on another (a cycle), take the one with the fewest unplaced sources. Written here
+/// rather than petgraph's `toposort`: that one fails on a cycle, where this order must still
+/// exist (the loop is iterated), and its order does not follow the file's declaration order.
 fn derive_order(n: usize, links: &[Link]) -> Vec<usize> {
     let mut placed = vec![false; n];
     let mut order = Vec::new();

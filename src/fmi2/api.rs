@@ -115,33 +115,14 @@ unsafe fn c_str(p: fmi2String) -> Option<String> {
     }
 }
 
-/// `file:///a/b`, `file:/a/b` and `file://localhost/a/b` to a path, percent-decoded.
+/// `file:///a/b`, `file:/a/b` and `file://localhost/a/b` to a path, percent-decoded (the
+/// `url` crate's reading of RFC 8089); `None` for another scheme or host.
 pub fn resource_path(uri: &str) -> Option<std::path::PathBuf> {
-    let rest = uri
-        .strip_prefix("file://localhost/")
-        .map(|r| format!("/{r}"))
-        .or_else(|| uri.strip_prefix("file:///").map(|r| format!("/{r}")))
-        .or_else(|| uri.strip_prefix("file:/").map(|r| format!("/{r}")))?;
-    let bytes = rest.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%'
-            && i + 2 < bytes.len()
-            && let Some(b) = std::str::from_utf8(&bytes[i + 1..i + 3])
-                .ok()
-                .and_then(|hex| u8::from_str_radix(hex, 16).ok())
-        {
-            out.push(b);
-            i += 3;
-            continue;
-        }
-        out.push(bytes[i]);
-        i += 1;
+    let url = url::Url::parse(uri).ok()?;
+    if url.scheme() != "file" {
+        return None;
     }
-    Some(std::path::PathBuf::from(
-        String::from_utf8_lossy(&out).into_owned(),
-    ))
+    url.to_file_path().ok()
 }
 
 /// # Safety
@@ -886,6 +867,11 @@ mod tests {
             resource_path("file://localhost/tmp/x").unwrap().to_str(),
             Some("/tmp/x")
         );
+        assert_eq!(
+            resource_path("file:///tmp/x%20").unwrap().to_str(),
+            Some("/tmp/x ") // an escape at the very end (the hand-written decoder missed it)
+        );
         assert!(resource_path("http://example.org/x").is_none());
+        assert!(resource_path("file://elsewhere/tmp/x").is_none());
     }
 }
