@@ -972,8 +972,8 @@ impl HigherOrderDamper {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f64::consts::PI;
     use crate::physics::stiff::finite_difference_jacobian;
+    use std::f64::consts::PI;
 
     fn model(params: ReliefDamperParams) -> ReliefDamperModel {
         ReliefDamperModel::new(params).unwrap()
