@@ -19,8 +19,9 @@ use suspension::physics::damper::{
     DamperParams, StaticEquilibrium, fixed_orifice_energy_per_cycle, gas_spring_processed_energy,
     pressure_limited_energy_per_cycle,
 };
-use suspension::physics::elements::{laminar_transition_velocity, port_opening_area};
-use suspension::physics::relief_damper::DEFAULT_RTOL;
+use suspension::physics::relief_damper::{
+    DEFAULT_RTOL, ValveParams, quasi_static_p_12, table_4_1_damper,
+};
 
 type D = TunableDamper;
 
@@ -328,31 +329,6 @@ fn peak(s: &[(f64, f64, Vec<f64>)], k: usize) -> f64 {
     s.iter().map(|x| x.2[k].abs()).fold(0.0, f64::max)
 }
 
-/// Quasi-static valve characteristic: incompressible fluid and a massless spool in
-/// equilibrium, `a_r p_12 = k_r y` (4.6) with `ydot = 0`, opening `s = y - Y_0` (4.15),
-/// and continuity of chamber I (4.21): `A_p zdot = (n C_d1 a_1 + C_dr a_e(s)) u(p_12)`,
-/// with the jet velocity `u` of `p_12 = rho/2 u (|u| + u_t)`. Solved by bisection.
-fn quasi_static_p_12(zdot: f64, p_12_0: f64) -> f64 {
-    let (rho, A_p, n, C_d, a_1) = (797.0, 2.5e-3, 4.0, 0.7, 3.14e-6);
-    let (k_r, a_r, R_r, L_r, C_dr) = (2000.0, 2.0e-4, 0.0025, 0.02, 0.7);
-    let u_t = laminar_transition_velocity(10.0, 2e-5, a_1).unwrap();
-    let u = |p: f64| (-u_t + (u_t * u_t + 8.0 * p / rho).sqrt()) / 2.0;
-    let residual = |p: f64| {
-        let (a_e, _) = port_opening_area(a_r * (p - p_12_0) / k_r, R_r, L_r);
-        A_p * zdot - (n * C_d * a_1 + C_dr * a_e) * u(p)
-    };
-    let (mut lo, mut hi) = (0.0, 1e8);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if residual(mid) > 0.0 {
-            lo = mid
-        } else {
-            hi = mid
-        }
-    }
-    0.5 * (lo + hi)
-}
-
 /// Variant 5 as the fluid stiffens and the spools get lighter approaches the quasi-static
 /// valve characteristic: the ideal limiter (3.31) plus the "droop" `k_r s / a_r` a spring-
 /// loaded spool needs to open the port by `s`; variant 6 with stiff fluid approaches the
@@ -365,7 +341,9 @@ fn higher_order_variants_approach_their_quasi_static_limits() {
     let (A_p, A_r, a_1, a_2): (f64, f64, f64, f64) = (2.5e-3, 3.14e-4, 3.14e-6, 6.28e-6);
     let ratio = (4.0 * a_1 * A_r / (a_2 * A_p)).powi(2); // C_d1 = C_d2
     let p_12_0 = 18730.0 * 0.05 / (A_p + ratio * A_r);
-    let p_qs = quasi_static_p_12(Z * w, p_12_0);
+    let valves = ValveParams::default();
+    assert!(rel(valves.p_12_0, p_12_0) < 1e-12);
+    let p_qs = quasi_static_p_12(&table_4_1_damper(), &valves, Z * w);
     let droop = p_qs / p_12_0 - 1.0;
     assert!(droop > 0.05 && droop < 0.6, "droop {droop}");
     let mut errs = Vec::new();
