@@ -73,54 +73,8 @@ pub struct EmActuator {
     state: ActuatorState,
 }
 
-const DOC: &str = r#"
-<h2>Model</h2>
-<p>The electro-magnetic force generator of the hybrid isolator: a stator lumped with the base
-and an armature lumped with the mass, whose R-L circuit is driven by a control voltage.</p>
-<ul>
-<li>force: <code>f = f_ca = K_a i_a</code>, <code>K_a = A_1 A_2 i_f</code> (2.4)-(2.6), positive in
-tension (it enters the equation of motion (2.1) as <code>m xddot = -k z - c zdot - f_ca</code>);</li>
-<li>armature: <code>L di_a/dt + R i_a + e = v</code> (2.7), <code>i_a(0) = 0</code> (static equilibrium);</li>
-<li>control voltage: <code>v = v_in</code> (control_mode = external) or the general law
-<code>v = k_1 x + k_2 xdot + k_3 xddot + k_4 z + k_5 zdot + k_6 zddot</code> (2.15);</li>
-<li>counter-emf: <code>e = -K_e zdot</code>, <code>K_e &gt;= 0</code>, default 0 as in the thesis.</li>
-</ul>
-<h2>Counter-emf sign (deviation from the thesis)</h2>
-<p>The thesis neglects the counter-emf and leaves its sign open. Here <code>e = -K_e zdot</code>: with the
-tension-positive force the mechanical power delivered to the structure, <code>-f zdot</code>, equals the
-power <code>e i_a</code> absorbed by the emf when <code>K_e = K_a</code> (an ideal machine). With this sign a
-shorted coil (<code>v = 0</code>) is a damper, <code>f = (K_a K_e / R) zdot</code>, and the emf reduces the
-current whenever the generator does work on the structure. In the linear analysis it acts as extra
-relative-velocity feedback, <code>k_5 + K_e</code>.</p>
-<h2>Stepping</h2>
-<p>(2.7) is linear: each step is integrated exactly for inputs varying linearly over the step (their
-slopes from <code>fmi2SetRealInputDerivatives</code>; zero-order hold without them), so results for piecewise
-linear inputs do not depend on the communication step. <code>L = 0</code> is the ideal generator
-(<code>tau = 0</code>, (2.19)): <code>i_a = (v - e)/R</code> follows the inputs set at the current
-communication point algebraically. With acceleration feedback (<code>k_3</code>, <code>k_6</code>) that is an
-algebraic loop through the mass; a master without loop solving uses the acceleration of the previous
-communication point.</p>
-<h2>Limits</h2>
-<p><code>v_max</code> clamps the demanded voltage; the step is split where the linear demand crosses the limit.
-<code>i_max</code> is a current-limited amplifier: while the drive would push the current past the limit it
-holds <code>i_a = +-i_max</code> and applies <code>v = R i_a + e</code>. Entering the current limit is resolved
-to within one step. <code>saturated</code> is true while either limit is active; 0 disables a limit.</p>
-<h2>Direct feedthrough</h2>
-<p>The ModelStructure is static, so every output is declared to depend on every input: exact for
-<code>L = 0</code> and for <code>v</code>, <code>P_el</code> and <code>saturated</code>; conservative for
-<code>f</code> and <code>i_a</code> when <code>L &gt; 0</code>, where they depend on the state only.</p>
-<h2>Design from the normalized parameters</h2>
-<p>A design of (2.21), with <code>G_i = K_a k_i / R</code> (2.17) and <code>tau = L/R</code> (2.18), is realised for a
-chosen <code>K_a</code> and <code>R</code> by <code>L = R tau'/w_n</code>, <code>k_1 = nu_x k R/K_a</code>,
-<code>k_2 = 2 zeta_x sqrt(m k) R/K_a</code>, <code>k_3 = mu_x m R/K_a</code>, <code>k_4 = nu_z k R/K_a</code>,
-<code>k_5 = 2 zeta_z sqrt(m k) R/K_a</code>, <code>k_6 = mu_z m R/K_a</code>, <code>w_n = sqrt(k/m)</code>
-(Rust: <code>suspension::components::em_actuator::design_parameters</code>). The defaults are the section 2.6.5
-design (<code>tau' = 0.3</code>, <code>nu_x = 0.5</code>, <code>zeta_x = 1</code>, <code>nu_z = -0.5</code>) on the
-Table 3.1 mass and spring (65 kg, 4000 N/m) with <code>K_a = 100 N/A</code>, <code>R = 1 Ohm</code> (our choice);
-control_mode defaults to external, so set it to 2 to use them. When <code>m_plant</code> and <code>k_plant</code> are
-given, initialization checks the Routh-Hurwitz conditions (2.22) of the loop closed around that isolator
-(counter-emf included) and logs a warning naming the failed conditions.</p>
-"#;
+/// The model's equations and notes (`documentation/index.html` of the FMU).
+const DOC: &str = include_str!("doc/em_actuator.html");
 
 /// The FMU parameter values (variable name, value) that realise the normalized design
 /// `design` (2.21) on `plant` with the chosen force constant `K_a` and resistance `R`:

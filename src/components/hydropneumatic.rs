@@ -310,61 +310,8 @@ pub struct HydroPneumaticSuspension {
     reynolds_warned: bool,
 }
 
-const DOC: &str = r#"
-<h2>Model</h2>
-<p>The left and right hydro-pneumatic struts of one beam axle (thesis chapter 6). Each strut has
-chamber I (rod-side annulus, area <i>A_c - A_r</i>), chamber II (full bore, <i>A_c</i>) and a gas
-accumulator III, connected to chamber II by an orifice. In the interconnected variants chamber
-II of each strut feeds chamber I of the other through a laminar pipe (6.42), (6.43). Inputs are
-the strut deflections <code>z_l, z_r</code> from static equilibrium and their rates (extension
-positive), e.g. from <code>RollPlaneBody</code>; outputs <code>f_l, f_r</code> are the dynamic
-strut forces (static load removed), positive in tension, i.e. <code>f = -f_ds</code> of (6.28),
-(6.78), (6.125).</p>
-<h2>Variants (<code>suspension_model</code>)</h2>
-<ol>
-<li>independent (6.13)-(6.29): chamber I vented, states the swept gas volumes.</li>
-<li>interconnected (6.30)-(6.85): incompressible fluid, states the swept gas volumes.</li>
-<li>tunable ideal: variant 2 with <code>|p_23| &lt;= p_23_0</code> (ideal limiting as (3.31)).</li>
-<li>tunable higher order (6.86)-(6.132): compliance (bulk modulus <i>beta_e</i>), spool dynamics and
-valve port flows; 10 states.</li>
-<li>interconnected with compliance: variant 4 without valves; 6 states.</li>
-</ol>
-<h2>Static equilibrium</h2>
-<p>Solved at initialization in closed form: (6.13)-(6.16) for independent struts, the triangular
-system (6.30)-(6.39) for interconnected ones; reported as <code>X_stl, X_str, p_0l, p_0r, V_0l,
-V_0r</code>. With Table 6.2 the independent strut's static pressure <code>W/A_c</code> = 7.54e5 Pa lies
-below its charge pressure 12e5 Pa, so <code>V_0 &gt; V_a</code> and <code>X_st &lt; 0</code>: the
-equations are followed and a warning is logged. The initial state is the settled state at the
-initial inputs (flows stopped), so zero inputs give zero forces.</p>
-<h2>Conventions</h2>
-<p>All pressures are gauge (relative to <code>p_at</code>); the polytropic gas laws use absolute
-pressure <code>p + p_at</code>, <code>p_at = 0</code> gives the thesis's literal equations. The
-orifice drop <code>p_23 = p_2 - p_3</code> has the sign of the flow into the accumulator (the
-thesis's (6.20) sign is corrected). Limiting pressure <code>p_23_0</code>: <code>p_23_0_set</code>
-if positive, else the tuning rule <code>nu gamma (p_0 + p_at) alpha X_1 / V_0</code>. See the
-module documentation of <code>physics::hydropneumatic</code> for every reading of the thesis.</p>
-<h2>Numerics</h2>
-<p>Inputs follow their derivatives over a step (<code>fmi2SetRealInputDerivatives</code>), else they
-are held. Variants 1-3: the derivatives of the swept volumes are the kinematic flows (6.19),
-(6.59), (6.60), linear in the input rates, integrated exactly by the midpoint rule. Variants 4
-and 5: the L-stable, third-order Rosenbrock-Wanner method ROS34PW2 (Rang and Angermann 2005; embedded
-second-order error estimate, one Jacobian and one LU factorization per step, no Newton iteration) on
-fixed-size vectors with the analytic Jacobian, at the relative tolerance of
-<code>fmi2SetupExperiment</code> (default 1e-4); a jump of held inputs at a communication point costs at
-most a rejected step (the step size carries over); the orifice law is regularized below
-<code>p_lam</code> = 1000 Pa and the spools have penalty stops (not in the thesis). The thesis's
-compliance equations (6.115)-(6.122) balance liquid volume, not mass: over each dissipative
-cycle they create liquid equal to minus the loop integral of <code>V dp</code> over
-<code>beta_e</code> (with Table 6.4 and a 0.02 m, 2 Hz roll input -4.0e-6 m3 per circuit and cycle
-in variant 5, -4.9e-7 m3 in variant 4), so the ride height drifts slowly under sustained
-excitation. <code>conserve_mass</code> = true replaces them by the mass balance with
-<code>rho = rho_0 e^(p / beta_e)</code> (flows carry the density of the chamber they leave), which
-conserves the liquid of each circuit; it changes the flows by O(p / beta_e) ~ 1e-3. The pipe Reynolds
-number (6.44) is checked at every communication point; a violation (turbulent pipe flow, with
-Table 6.3 above a chamber-I rate of about 0.05 m/s) is logged once per run. A step that fails
-(collapsed gas volume, emptied chamber, solver failure) returns <code>fmi2Error</code> with a
-message naming time and values, and leaves the FMU at its last good state.</p>
-"#;
+/// The model's equations and notes (`documentation/index.html` of the FMU).
+const DOC: &str = include_str!("doc/hydropneumatic.html");
 
 impl HydroPneumaticSuspension {
     fn params(v: &HydroVars) -> HydroParams {

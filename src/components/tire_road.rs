@@ -85,36 +85,8 @@ pub struct TireRoad {
     profile: Option<RoadProfile>,
 }
 
-const DOC: &str = r#"
-<h2>Model</h2>
-<p>A point-contact tire of stiffness <i>k_t</i> and damping <i>c_t</i> between the wheel contact
-point <i>x_u</i> and the road <i>x_r</i>. The dynamic force, positive in tension, is
-<code>f = k_t (x_u - x_r) + c_t (xdot_u - xdot_r)</code> (5.2, 5.5, 6.3). With
-<code>lift_off</code> on, the tire cannot pull on the road: <code>f</code> is limited to the
-static load <code>F_static</code> and <code>contact</code> is false while limited.</p>
-<h2>Road inputs</h2>
-<ul>
-<li><b>harmonic</b>: <code>x_r = X_1 sin(phi(t))</code> with <code>phi = 2 pi f_exc t</code>, or a
-logarithmic sweep from <code>f_exc</code> to <code>f_end</code> over <code>t_sweep</code> (the phase is the
-integral of the instantaneous frequency, held at <code>f_end</code> afterwards).</li>
-<li><b>rounded step</b> (3.38): <code>x_r = X_max [1 - (1 + eta omega_n t) exp(-eta omega_n t)]</code> for
-<code>t &gt;= 0</code>, zero before.</li>
-<li><b>half-round bump</b> (5.10, 5.11): <code>u = u_0 + v t</code>, <code>x_r = sqrt(r^2 - u^2)</code>
-for <code>|u| &lt; r</code>. The thesis profile has an infinite slope at <code>u = +-r</code>; each edge is
-rounded by a concave circle of radius <code>r_f</code> tangent to ground and bump, so that velocity
-stays finite and continuous (maximum slope <code>sqrt(r^2 + 2 r r_f)/r_f</code>, 10.9 for the defaults);
-outside the fillets the profile is (5.11) exactly.</li>
-<li><b>random</b>: the one-sided spatial PSD (5.33), <code>s(mu) = S_0 (mu/mu_0)^-w</code>, <code>w = w_1</code>
-below <code>mu_0 = 1/(2 pi)</code> cycle/m and <code>w_2</code> above, seen at speed <code>v</code> as the
-temporal PSD <code>s(f/v)/v</code> (5.34). <code>[f_min, f_max]</code> is cut into <code>n_freq</code>
-logarithmically equal bands; each contributes a sinusoid of amplitude <code>sqrt(2 x band variance)</code>
-(5.29) with a random phase drawn from <code>seed</code> (5.30; the thesis's alternating signs are replaced
-by independent phases so that the road is stationary).</li>
-<li><b>external</b>: <code>x_r = x_r_in</code>, <code>xdot_r = xdot_r_in</code>.</li>
-</ul>
-<p>Every profile is evaluated at <code>t - delay</code>: a rear wheel follows the front one with
-<code>delay = l / v</code> (5.36).</p>
-"#;
+/// The model's equations and notes (`documentation/index.html` of the FMU).
+const DOC: &str = include_str!("doc/tire_road.html");
 
 impl TireRoad {
     fn road_params(v: &TireRoadVars) -> Result<RoadParams, ModelError> {

@@ -46,19 +46,8 @@ variables! {
     l_r: Real, parameter, 1.803, "m", "Distance of the rear axle from the sprung-mass cg (Table 5.2)";
 }
 
-const DOC: &str = r#"
-<h2>Model</h2>
-<p>The two-axle vehicle in the pitch plane (5.3)-(5.8): sprung mass <i>m_s</i> with pitch inertia
-<i>I_s</i> (bounce <code>x_s</code>, pitch <code>theta_p</code>), front and rear wheels <i>m_u1</i>,
-<i>m_u2</i> at <code>-l_f</code> and <code>+l_r</code> from the cg, suspension springs
-<i>k_s1</i>, <i>k_s2</i> (optional dampers <i>c_s1</i>, <i>c_s2</i>), suspension element forces
-<i>f_s1</i>, <i>f_s2</i> and tire forces <i>f_t1</i>, <i>f_t2</i> as inputs.</p>
-<p>Deflections <code>z_1 = x_s - l_f theta_p - x_1</code> (5.7), <code>z_2 = x_s + l_r theta_p - x_2</code>
-(5.8); with <code>q = [x_s, theta_p, x_1, x_2]</code>, <code>z = T q</code> and
-<code>diag(m_s, I_s, m_u1, m_u2) qddot = -T^T (k_s z + c_s zdot + f_s) - [0, 0, f_t1, f_t2]</code>,
-which is (5.3)-(5.6). Motions from static equilibrium, up positive; element forces dynamic,
-positive in tension. Each communication step is exact for inputs linear in time over the step.</p>
-"#;
+/// The model's equations and notes (`documentation/index.html` of the FMU).
+const DOC: &str = include_str!("../doc/pitch_plane.html");
 
 /// The in-plane bounce-pitch vehicle (5.3)-(5.8).
 #[derive(Debug, Clone, Serialize, Deserialize)]

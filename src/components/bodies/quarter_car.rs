@@ -30,16 +30,8 @@ variables! {
     c_s: Real, parameter, 0.0, "N.s/m", "Optional linear suspension damper; not in the thesis, whose damping is the shock-absorber element force f_s";
 }
 
-const DOC: &str = r#"
-<h2>Model</h2>
-<p>Sprung mass <i>m_s</i> and unsprung mass <i>m_u</i> joined by the spring <i>k_s</i>, an optional
-linear damper <i>c_s</i> and the suspension element force <i>f_s</i>; the wheel carries the tire
-force <i>f_t</i> (a separate element, e.g. the TireRoad FMU):</p>
-<p><code>m_s xddot_s = -(k_s z + c_s zdot + f_s)</code> (5.1),
-<code>m_u xddot_u = k_s z + c_s zdot + f_s - f_t</code> (5.2), <code>z = x_s - x_u</code>.</p>
-<p>Motions from static equilibrium, up positive; element forces dynamic, positive in tension.
-Each communication step is exact for inputs linear in time over the step.</p>
-"#;
+/// The model's equations and notes (`documentation/index.html` of the FMU).
+const DOC: &str = include_str!("../doc/quarter_car.html");
 
 /// The quarter vehicle (5.1), (5.2).
 #[derive(Debug, Clone, Serialize, Deserialize)]

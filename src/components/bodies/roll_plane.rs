@@ -58,28 +58,8 @@ variables! {
     t_rise: Real, parameter, 0.5, "s", "Time for the turn's rounded step (3.38) to reach 99 % of a_lat (assumed: Fig. 6.7 is lost)";
 }
 
-const DOC: &str = r#"
-<h2>Model</h2>
-<p>The roll-plane vehicle of chapter 6 with a beam axle (6.1)-(6.12): sprung mass <i>m_1</i>,
-roll inertia <i>I_1</i> (bounce <code>x_s</code>, roll <code>phi_s</code>), axle <i>m_2</i>, <i>I_2</i>
-(<code>x_u</code>, <code>phi_u</code>); struts at <code>-l_l</code>, <code>+l_r</code> from the cg, tires at
-<code>-l_wl</code>, <code>+l_wr</code> from the axle cg. The body has no built-in springs: the strut
-forces <i>f_l</i>, <i>f_r</i> (gas spring plus damping, e.g. the hydro-pneumatic struts) and the tire
-forces <i>f_tl</i>, <i>f_tr</i> are inputs. With <code>q = [x_s, x_u, phi_s, phi_u]</code>, strut
-deflections <code>z = TzM q</code> (6.10) and tire upper points <code>x_t = TzM1 q</code> (6.11),
-<code>diag(m_1, m_2, I_1, I_2) qddot = -TzM^T f_strut - TzM1^T f_tire + [0, 0, T_sphi, 0]</code>.</p>
-<h2>Turning</h2>
-<p>The roll moment of a steady turn (6.133)-(6.136) is <code>T_sphi = m_1 h_2 (a_l + g phi_s)</code>.
-The lateral acceleration <code>a_l</code> is the input <code>a_lat_in</code> plus a built-in maneuver:
-a rounded step (3.38) to <code>a_lat</code> starting at <code>t_turn</code> and reaching 99 % after
-<code>t_rise</code> (the thesis's Fig. 6.7 is lost; the rise time is an assumption). A run that starts
-after <code>t_turn</code> begins its turn at its start time.</p>
-<p><code>h_1</code> (cg height above ground, Table 6.1) is used by no equation of this model; it is a
-parameter only so that the interface lists the whole table.</p>
-<p>Motions from static equilibrium, up positive; element forces dynamic, positive in tension.
-Each communication step is exact for inputs linear in time over the step (the step containing
-<code>t_turn</code> is split there).</p>
-"#;
+/// The model's equations and notes (`documentation/index.html` of the FMU).
+const DOC: &str = include_str!("../doc/roll_plane.html");
 
 /// The roll-plane vehicle (6.1)-(6.12), (6.133)-(6.136).
 #[derive(Debug, Clone, Serialize, Deserialize)]

@@ -31,21 +31,8 @@ variables! {
     c: Real, parameter, 0.0, "N.s/m", "Linear viscous damper (2.2); 0 for Table 3.1, whose damping is the damper element force";
 }
 
-const DOC: &str = r#"
-<h2>Model</h2>
-<p>A mass <i>m</i> on a base, joined by a linear spring <i>k</i>, an optional linear damper <i>c</i>
-and up to three element forces (damper, actuator, ...) given as inputs:
-<code>m xddot + k z + c zdot + f_1 + f_2 + f_3 = 0</code>, <code>z = x - x_1</code>
-(2.1-2.3, 3.1-3.3, 4.1). Motions are measured from static equilibrium, up positive; the element
-forces are dynamic forces, positive in tension (a positive force pulls the mass down).</p>
-<p>The state is the absolute <code>(x, xdot)</code> (the thesis uses <code>(z, xdot)</code>, 2.8-2.9):
-the base enters through <code>x_1</code> and <code>xdot_1</code>, which the master should keep consistent.
-<code>xddot_1</code> only feeds the output <code>zddot</code>.</p>
-<h2>Integration</h2>
-<p>The equations are linear, so each communication step is exact for inputs that are linear in
-time over the step (given by <code>fmi2SetRealInputDerivatives</code>, else constant): the
-transition matrices are blocks of one matrix exponential, cached for the step size.</p>
-"#;
+/// The model's equations and notes (`documentation/index.html` of the FMU).
+const DOC: &str = include_str!("../doc/sdof.html");
 
 /// The base-excited SDOF isolator (2.1-2.3, 3.1-3.3, 4.1).
 #[derive(Debug, Clone, Serialize, Deserialize)]
