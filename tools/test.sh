@@ -12,10 +12,9 @@ fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt &
 pip=$!
 
-# The FMUs, the master cosim and every test target and example in one cargo invocation
-# (one feature resolution: nothing is compiled twice), then the tests on that release build,
-# the one the FMUs ship with (the stiff tests run optimized).
-cargo xtask fmus --tests
-cargo test --release --workspace --quiet
+# Builds the master cosim too (with the FMUs, one feature resolution: a separate
+# `cargo build -p cosim` would compile cosim a second time).
+cargo xtask fmus
+cargo test --workspace --quiet
 wait "$pip"
 .venv/bin/python -m pytest tests/python -q

@@ -1,8 +1,6 @@
 //! Project tasks:
 //! - `cargo xtask fmus` builds every FMU crate in release mode and packages
 //!   `target/fmus/<ModelIdentifier>.fmu` (and the master `cosim` when the machine can);
-//!   `cargo xtask fmus --tests` builds every test target and example in the same cargo
-//!   invocation (`tools/test.sh`: the `cargo test --release` after it compiles nothing new);
 //! - `cargo xtask descriptions` only regenerates the checked-in `modelDescription/*.xml`;
 //! - `cargo xtask demo` builds everything and runs a study on the bundled master `cosim`;
 //! - `cargo xtask studies` builds everything and runs every study of `examples/studies/`.
@@ -77,13 +75,7 @@ fn cargo() -> Command {
 /// differently and cosim is compiled again, 625 s on the loaded CI machine, so the scripts
 /// do not run it.) Without the master only the FMU crates (a machine without libclang):
 /// their own resolution, compiled once there.
-///
-/// With `tests`, the test targets and examples too. They need the dev-dependencies, whose
-/// features unify with the normal dependencies' (`nalgebra`, `rand_chacha`, ..., and so
-/// `suspension` and every FMU hash differently with them): built in a separate invocation,
-/// the workspace would be compiled twice. In one, everything is compiled once and
-/// `cargo test --release --workspace` after it finds it fresh.
-fn build(root: &Path, master: bool, tests: bool) -> Result<PathBuf> {
+fn build(root: &Path, master: bool) -> Result<PathBuf> {
     let mut cmd = cargo();
     cmd.current_dir(root)
         .args(["build", "--release", "--quiet"]);
@@ -91,9 +83,6 @@ fn build(root: &Path, master: bool, tests: bool) -> Result<PathBuf> {
         cmd.args(["--workspace", "--exclude", "xtask"]);
     } else {
         cmd.args(["-p", "fmu-*", "-p", "fmu-packager"]);
-    }
-    if tests {
-        cmd.args(["--lib", "--bins", "--tests", "--examples"]);
     }
     let status = cmd.status().context("running cargo build")?;
     if !status.success() {
@@ -118,8 +107,8 @@ fn packager(root: &Path, target: &Path, args: &[&str]) -> Result<()> {
 
 /// Build (with the master when `master`) and package every FMU; returns the target
 /// directory.
-fn fmus(root: &Path, master: bool, tests: bool) -> Result<PathBuf> {
-    let target = build(root, master, tests)?;
+fn fmus(root: &Path, master: bool) -> Result<PathBuf> {
+    let target = build(root, master)?;
     let (r, t) = (root.to_string_lossy(), target.to_string_lossy());
     packager(root, &target, &["package", &r, &t])?;
     Ok(target)
@@ -214,7 +203,7 @@ fn main() -> Result<()> {
         "descriptions" => {
             // Built as `fmus` builds it (not `cargo run -p fmu-packager`, whose feature
             // resolution differs and would compile the shared dependencies a second time).
-            let target = build(&root, missing_for_master(false).is_empty(), false)?;
+            let target = build(&root, missing_for_master(false).is_empty())?;
             packager(&root, &target, &["descriptions", &root.to_string_lossy()])
         }
         "fmus" => {
@@ -225,17 +214,16 @@ fn main() -> Result<()> {
                     missing_line(&missing)
                 );
             }
-            let tests = std::env::args().nth(2).as_deref() == Some("--tests");
-            fmus(&root, missing.is_empty(), tests).map(|_| ())
+            fmus(&root, missing.is_empty()).map(|_| ())
         }
         "demo" => {
             require_master("demo");
-            demo(&root, &fmus(&root, true, false)?)
+            demo(&root, &fmus(&root, true)?)
         }
         "studies" => {
             require_master("studies");
-            studies(&root, &fmus(&root, true, false)?)
+            studies(&root, &fmus(&root, true)?)
         }
-        _ => bail!("usage: cargo xtask fmus [--tests] | descriptions | demo | studies"),
+        _ => bail!("usage: cargo xtask fmus | descriptions | demo | studies"),
     }
 }
