@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use cosim::Study;
-use cosim::study::{Analysis, RangeSpec, Settle, Values};
+use cosim::study::{Frequency, RangeSpec, Settle, Values};
 
 fn main() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -20,12 +20,12 @@ fn main() {
         "damper.damper_model".into(),
         cosim::system::Value::Number(2.0),
     );
-    if let Analysis::Frequency {
-        frequencies,
-        settle,
-        ..
-    } = &mut study.file.analysis
     {
+        let sweep = study
+            .file
+            .analysis_mut::<Frequency>()
+            .expect("a frequency study");
+        let (frequencies, settle) = (&mut sweep.frequencies, &mut sweep.settle);
         *frequencies = Values::Range(RangeSpec {
             from: 0.5,
             to: 20.0,

@@ -1,4 +1,6 @@
-//! PNG plots of study results with `plotters` (bitmap backend, text through `ab_glyph`).
+//! PNG plots with `plotters` (bitmap backend, text through `ab_glyph`): [`lines`] of
+//! labelled series and [`heatmap`]s of cells. Plain data in, a file out: what to draw from a
+//! study's results is decided in `study::plots`.
 //!
 //! `ab_glyph` needs a TrueType font: the first found of `$COSIM_FONT`, DejaVu Sans and
 //! Liberation Sans (Debian's `fonts-dejavu-core`, `fonts-liberation`). Without one, a plot
@@ -10,9 +12,9 @@ use std::sync::OnceLock;
 use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
 use plotters::prelude::*;
 
-use crate::study::{Analysis, PlotKind, PlotSpec, Study, StudyResult};
-
 mod heatmap;
+
+pub use heatmap::{Best, Heatmap, Panels};
 
 const COLORS: [RGBColor; 8] = [
     RGBColor(0, 0, 0),
@@ -59,135 +61,32 @@ fn tick(v: f64) -> String {
     }
 }
 
-/// One line of the plot.
-struct Series {
-    label: String,
-    points: Vec<(f64, f64)>,
+/// One line of a plot.
+pub struct Series {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
 }
 
-fn series(study: &Study, result: &StudyResult, spec: &PlotSpec) -> Result<Vec<Series>, String> {
-    let mut out = Vec::new();
-    let (histories, axis) = match &study.file.analysis {
-        Analysis::Transient { histories, .. } => (histories.as_slice(), "time"),
-        Analysis::Psd { variables, .. } => (variables.as_slice(), "frequency"),
-        _ => (&[][..], "time"),
-    };
-    let phase = histories.iter().position(|h| *h == spec.x);
-    if spec.x == "time" || spec.x == "frequency" || phase.is_some() {
-        if histories.is_empty() || (phase.is_none() && spec.x != axis) {
-            return Err(format!(
-                "x = \"{}\" needs a transient study with histories (time, a history variable) or a psd study (frequency)",
-                spec.x
-            ));
-        }
-        let (lo, hi) = (
-            spec.from.unwrap_or(f64::NEG_INFINITY),
-            spec.to.unwrap_or(f64::INFINITY),
-        );
-        for y in &spec.y {
-            let j = histories
-                .iter()
-                .position(|h| h == y)
-                .ok_or_else(|| format!("{y} is not among the histories"))?;
-            for r in &result.runs {
-                let Some((t, cols)) = &r.histories else {
-                    continue;
-                };
-                let mut label = study.run_label(r);
-                if spec.y.len() > 1 {
-                    label = format!("{y}, {label}");
-                }
-                let x = match phase {
-                    Some(i) => &cols[i],
-                    None => t,
-                };
-                out.push(Series {
-                    label,
-                    points: t
-                        .iter()
-                        .zip(x)
-                        .zip(&cols[j])
-                        .filter(|((t, _), _)| **t >= lo && **t <= hi)
-                        .map(|((_, x), v)| (x * spec.x_scale, v * spec.y_scale))
-                        .collect(),
-                });
-            }
-        }
-        return Ok(out);
-    }
-    let xi = result
-        .parameter_columns
-        .iter()
-        .position(|c| *c == spec.x)
-        .ok_or_else(|| format!("x = \"{}\" is not a parameter column", spec.x))?;
-    for y in &spec.y {
-        let yj = result
-            .number_columns
-            .iter()
-            .position(|c| c == y)
-            .ok_or_else(|| format!("y = \"{y}\" is not a result column"))?;
-        // One series per combination of the other parameters, in input order.
-        let mut keys: Vec<Vec<String>> = Vec::new();
-        for r in &result.runs {
-            let mut k = r.values.clone();
-            k.remove(xi);
-            if !keys.contains(&k) {
-                keys.push(k);
-            }
-        }
-        for k in keys {
-            let mut label_run = None;
-            let mut points = Vec::new();
-            for r in &result.runs {
-                let mut rk = r.values.clone();
-                rk.remove(xi);
-                if rk != k {
-                    continue;
-                }
-                label_run.get_or_insert(r);
-                let x: f64 = r.values[xi]
-                    .parse()
-                    .map_err(|_| format!("{}: \"{}\" is not a number", spec.x, r.values[xi]))?;
-                let v = r.numbers[yj];
-                if v.is_finite() {
-                    points.push((x * spec.x_scale, v * spec.y_scale));
-                }
-            }
-            let mut label = label_run.map(|r| study.run_label(r)).unwrap_or_default();
-            // The x axis's own grid entry is not part of the series label.
-            if let Some(a) = study.file.grid.iter().find(|a| a.parameter == spec.x) {
-                let cut = format!("{}=", a.parameter);
-                label = label
-                    .split(", ")
-                    .filter(|p| !p.starts_with(&cut))
-                    .collect::<Vec<_>>()
-                    .join(", ");
-            }
-            if spec.y.len() > 1 || label.is_empty() {
-                label = if label.is_empty() {
-                    y.clone()
-                } else {
-                    format!("{y}, {label}")
-                };
-            }
-            out.push(Series { label, points });
-        }
-    }
-    Ok(out)
+/// A line plot: axes and series (drawn with markers when they have at most 60 points).
+pub struct Lines<'a> {
+    pub title: &'a str,
+    pub x_label: String,
+    pub y_label: String,
+    pub log_x: bool,
+    pub log_y: bool,
+    pub series: Vec<Series>,
 }
 
-/// Draw `spec` of `result` to the PNG `path`.
-pub fn plot(
-    study: &Study,
-    result: &StudyResult,
-    spec: &PlotSpec,
-    path: &Path,
-) -> Result<(), String> {
+/// Draw the heat map `map` to the PNG `path`.
+pub fn heatmap(map: &Heatmap, path: &Path) -> Result<(), String> {
     font()?;
-    if spec.kind == PlotKind::Heatmap {
-        return heatmap::plot(result, spec, path);
-    }
-    let series = series(study, result, spec)?;
+    heatmap::plot(map, path)
+}
+
+/// Draw `plot` to the PNG `path`.
+pub fn lines(plot: &Lines, path: &Path) -> Result<(), String> {
+    font()?;
+    let (spec, series) = (plot, &plot.series);
     let pts = series.iter().flat_map(|s| s.points.iter());
     let (mut x0, mut x1, mut y0, mut y1) = (
         f64::INFINITY,
@@ -239,7 +138,7 @@ pub fn plot(
 
 fn draw<X, Y>(
     root: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
-    spec: &PlotSpec,
+    spec: &Lines,
     series: &[Series],
     x: X,
     y: Y,
@@ -253,7 +152,7 @@ where
     let e = |e: DrawingAreaErrorKind<_>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
     let mut chart = ChartBuilder::on(root)
-        .caption(&spec.title, ("sans-serif", 22))
+        .caption(spec.title, ("sans-serif", 22))
         .margin(16)
         .x_label_area_size(48)
         .y_label_area_size(80)
@@ -265,8 +164,8 @@ where
         .y_labels(10)
         .x_label_formatter(&|v: &f64| tick(*v))
         .y_label_formatter(&|v: &f64| tick(*v))
-        .x_desc(spec.x_label.clone().unwrap_or_else(|| spec.x.clone()))
-        .y_desc(spec.y_label.clone().unwrap_or_else(|| spec.y.join(", ")))
+        .x_desc(&spec.x_label)
+        .y_desc(&spec.y_label)
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 17))
         .light_line_style(RGBColor(235, 235, 235))

@@ -241,17 +241,19 @@ fn cosim_compare_reports_the_coupling_error() {
 /// 2.15 with k_2 only; the thesis's normalized form is (2.20)).
 #[test]
 fn hybrid_isolator_study_matches_the_closed_form_transmissibility() {
-    use cosim::study::{Analysis, RangeSpec, Values};
+    use cosim::study::{Frequency, RangeSpec, Values};
     let mut s = Study::load(root().join("examples/studies/fig2_5_hybrid_velocity_feedback.json"))
         .unwrap_or_else(|e| panic!("{e}"));
-    if let Analysis::Frequency { frequencies, .. } = &mut s.file.analysis {
-        *frequencies = Values::Range(RangeSpec {
-            from: 0.3,
-            to: 6.0,
-            n: 4,
-            log: true,
-        });
-    }
+    let sweep = s
+        .file
+        .analysis_mut::<Frequency>()
+        .expect("a frequency study");
+    sweep.frequencies = Values::Range(RangeSpec {
+        from: 0.3,
+        to: 6.0,
+        n: 4,
+        log: true,
+    });
     let r = s.run(None, true).unwrap();
     assert_eq!(r.failures(), 0);
     let (m, k, c, k_a, res) = (65.0, 4000.0, 305.94117081556707, 100.0, 1.0);

@@ -11,28 +11,52 @@
 use std::path::Path;
 
 use plotters::prelude::*;
+use serde::Deserialize;
 
-use crate::study::{Best, PlotSpec, StudyResult};
+/// Which colour value is best in a heat map.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum Best {
+    Min,
+    Max,
+}
+
+/// The panels of a heat map: one per distinct value of a parameter.
+pub struct Panels<'a> {
+    /// The parameter (for messages).
+    pub name: &'a str,
+    /// Panel captions are `<caption> = <value>`.
+    pub caption: &'a str,
+    /// The panel value of each cell.
+    pub values: Vec<f64>,
+    /// The panel values shown (default: all, at most 9).
+    pub shown: Option<Vec<f64>>,
+}
+
+/// A heat map: cell `k` is at (`x[k]`, `y[k]`) with colour value `z[k]` (NaN: failed, grey).
+pub struct Heatmap<'a> {
+    pub title: &'a str,
+    pub x_label: String,
+    pub y_label: String,
+    pub color_label: String,
+    /// The x values are drawn multiplied by this.
+    pub x_scale: f64,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub z: Vec<f64>,
+    pub panels: Option<Panels<'a>>,
+    /// The colour scale `[lo, hi]` (default: the range of the values).
+    pub color_range: Option<[f64; 2]>,
+    /// The value a diverging colour scale is white at (none: a sequential scale).
+    pub center: Option<f64>,
+    /// Mark, for each x, the y whose colour value is smallest or largest.
+    pub best: Option<Best>,
+}
 
 /// The cells of one panel: `z[iy][ix]` over the sorted distinct `xs` and `ys`.
 struct Panel {
     value: f64,
     z: Vec<Vec<f64>>,
-}
-
-fn numbers(result: &StudyResult, col: usize) -> Result<Vec<f64>, String> {
-    result
-        .runs
-        .iter()
-        .map(|r| {
-            r.values[col].parse::<f64>().map_err(|_| {
-                format!(
-                    "{}: \"{}\" is not a number",
-                    result.parameter_columns[col], r.values[col]
-                )
-            })
-        })
-        .collect()
 }
 
 fn distinct(v: &[f64]) -> Vec<f64> {
@@ -106,56 +130,18 @@ impl Scale {
     }
 }
 
-/// Draw the heat map `spec` of `result` to the PNG `path`.
-pub fn plot(result: &StudyResult, spec: &PlotSpec, path: &Path) -> Result<(), String> {
-    let param = |name: &str, what: &str| {
-        result
-            .parameter_columns
-            .iter()
-            .position(|c| c == name)
-            .ok_or_else(|| format!("{what} = \"{name}\" is not a parameter column"))
-    };
-    let [y_name] = spec.y.as_slice() else {
-        return Err("a heat map needs exactly one y parameter".into());
-    };
-    let (xi, yi) = (param(&spec.x, "x")?, param(y_name, "y")?);
-    let color = spec
-        .color
-        .as_deref()
-        .ok_or("a heat map needs \"color\": the result column shown")?;
-    let cj = result
-        .number_columns
-        .iter()
-        .position(|c| c == color)
-        .ok_or_else(|| format!("color = \"{color}\" is not a result column"))?;
-    let pi = spec
-        .panels
-        .as_deref()
-        .map(|p| param(p, "panels"))
-        .transpose()?;
-    // Any other grid axis must have a single value: a cell is one run.
-    for (c, name) in result.parameter_columns.iter().enumerate() {
-        if c != xi && c != yi && Some(c) != pi {
-            let mut v: Vec<&String> = result.runs.iter().map(|r| &r.values[c]).collect();
-            v.sort();
-            v.dedup();
-            if v.len() > 1 {
-                return Err(format!(
-                    "{name} has {} values: a heat map shows x, y and panels only",
-                    v.len()
-                ));
-            }
-        }
-    }
-    let (x, y) = (numbers(result, xi)?, numbers(result, yi)?);
+/// Draw the heat map `spec` to the PNG `path`.
+pub fn plot(spec: &Heatmap, path: &Path) -> Result<(), String> {
+    let (x, y) = (&spec.x, &spec.y);
     let (xs, ys) = (distinct(&x), distinct(&y));
-    let pv = match pi {
-        Some(p) => numbers(result, p)?,
-        None => vec![0.0; result.runs.len()],
+    let pv = match &spec.panels {
+        Some(p) => p.values.clone(),
+        None => vec![0.0; x.len()],
     };
     let all_panels = distinct(&pv);
-    let shown: Vec<f64> = match (&spec.panel_values, pi) {
-        (Some(want), Some(_)) => want
+    let name = spec.panels.as_ref().map_or("", |p| p.name);
+    let shown: Vec<f64> = match spec.panels.as_ref().and_then(|p| p.shown.as_ref()) {
+        Some(want) => want
             .iter()
             .map(|w| {
                 all_panels
@@ -164,8 +150,7 @@ pub fn plot(result: &StudyResult, spec: &PlotSpec, path: &Path) -> Result<(), St
                     .find(|v| (v - w).abs() <= 1e-9 * (1.0 + w.abs()))
                     .ok_or_else(|| {
                         format!(
-                            "panel_values: {w} is not a value of {} ({})",
-                            spec.panels.as_deref().unwrap_or(""),
+                            "panel_values: {w} is not a value of {name} ({})",
                             all_panels
                                 .iter()
                                 .map(|v| v.to_string())
@@ -175,15 +160,13 @@ pub fn plot(result: &StudyResult, spec: &PlotSpec, path: &Path) -> Result<(), St
                     })
             })
             .collect::<Result<_, _>>()?,
-        (Some(_), None) => return Err("panel_values needs panels".into()),
-        (None, _) if all_panels.len() > 9 => {
+        None if all_panels.len() > 9 => {
             return Err(format!(
-                "{} has {} values: choose at most 9 with panel_values",
-                spec.panels.as_deref().unwrap_or(""),
+                "{name} has {} values: choose at most 9 with panel_values",
                 all_panels.len()
             ));
         }
-        (None, _) => all_panels.clone(),
+        None => all_panels.clone(),
     };
     let at = |v: f64, of: &[f64]| of.iter().position(|&u| u == v).expect("a grid value");
     let mut panels: Vec<Panel> = shown
@@ -193,9 +176,9 @@ pub fn plot(result: &StudyResult, spec: &PlotSpec, path: &Path) -> Result<(), St
             z: vec![vec![f64::NAN; xs.len()]; ys.len()],
         })
         .collect();
-    for (k, r) in result.runs.iter().enumerate() {
+    for (k, &z) in spec.z.iter().enumerate() {
         if let Some(p) = panels.iter_mut().find(|p| p.value == pv[k]) {
-            p.z[at(y[k], &ys)][at(x[k], &xs)] = r.numbers[cj];
+            p.z[at(y[k], &ys)][at(x[k], &xs)] = z;
         }
     }
     let finite = panels
@@ -212,9 +195,7 @@ pub fn plot(result: &StudyResult, spec: &PlotSpec, path: &Path) -> Result<(), St
     if let Some([a, b]) = spec.color_range {
         (lo, hi) = (a, b);
     }
-    let center = spec
-        .center
-        .or_else(|| color.ends_with("_ratio").then_some(1.0));
+    let center = spec.center;
     if let Some(c) = center {
         lo = lo.min(c);
         hi = hi.max(c);
@@ -223,18 +204,15 @@ pub fn plot(result: &StudyResult, spec: &PlotSpec, path: &Path) -> Result<(), St
         hi = lo + 1.0;
     }
     let scale = Scale { lo, hi, center };
-    draw(spec, &panels, &xs, &ys, &scale, color, y_name, path)
+    draw(spec, &panels, &xs, &ys, &scale, path)
 }
 
-#[allow(clippy::too_many_arguments)]
 fn draw(
-    spec: &PlotSpec,
+    spec: &Heatmap,
     panels: &[Panel],
     xs: &[f64],
     ys: &[f64],
     scale: &Scale,
-    color: &str,
-    y_name: &str,
     path: &Path,
 ) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<_>| e.to_string();
@@ -258,17 +236,10 @@ fn draw(
     let y_range = ye[0]..ye[ye.len() - 1];
     let areas = maps.split_evenly((rows, cols));
     for (p, area) in panels.iter().zip(&areas) {
-        let caption = format!(
-            "{} = {}",
-            spec.panel_label
-                .as_deref()
-                .or(spec.panels.as_deref())
-                .unwrap_or(""),
-            super::tick(p.value)
-        );
         let mut b = ChartBuilder::on(area);
         b.margin(10).x_label_area_size(40).y_label_area_size(56);
-        if spec.panels.is_some() {
+        if let Some(panels) = &spec.panels {
+            let caption = format!("{} = {}", panels.caption, super::tick(p.value));
             b.caption(caption, ("sans-serif", 18));
         }
         let mut chart = b
@@ -281,8 +252,8 @@ fn draw(
             .y_labels(8)
             .x_label_formatter(&|v: &f64| super::tick(*v))
             .y_label_formatter(&|v: &f64| super::tick(*v))
-            .x_desc(spec.x_label.clone().unwrap_or_else(|| spec.x.clone()))
-            .y_desc(spec.y_label.clone().unwrap_or_else(|| y_name.to_owned()))
+            .x_desc(&spec.x_label)
+            .y_desc(&spec.y_label)
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 15))
             .draw()
@@ -347,7 +318,7 @@ fn draw(
         .disable_x_axis()
         .y_labels(10)
         .y_label_formatter(&|v: &f64| super::tick(*v))
-        .y_desc(spec.color_label.clone().unwrap_or_else(|| color.to_owned()))
+        .y_desc(&spec.color_label)
         .label_style(("sans-serif", 14))
         .axis_desc_style(("sans-serif", 15))
         .draw()

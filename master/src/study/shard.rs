@@ -16,7 +16,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::{Analysis, RunResult, Study};
+use super::{RunResult, Study};
 use crate::Error;
 
 /// `K/N`: the K-th (1-based) of N parts.
@@ -79,15 +79,7 @@ fn fail(m: impl Into<String>) -> Error {
 impl Study {
     /// Why this study cannot be sharded (shards carry the per-run numbers only).
     fn shardable(&self) -> Result<(), Error> {
-        match &self.file.analysis {
-            Analysis::Transient { histories, .. } if !histories.is_empty() => Err(fail(
-                "this study writes time histories, which shards do not carry: drop \"histories\" or run it whole",
-            )),
-            Analysis::Psd { .. } => Err(fail(
-                "a psd study writes spectra, which shards do not carry: run it whole",
-            )),
-            _ => Ok(()),
-        }
+        self.file.analysis.shardable().map_err(fail)
     }
 
     /// The number of runs (grid, then baseline) that shards split.
