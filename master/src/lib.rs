@@ -9,18 +9,21 @@
 //! - [`InputTable`] is a CSV of inputs over time, linearly interpolated.
 //! - [`Recorder`] collects chosen variables of any number of components at communication
 //!   points into memory and writes them as CSV (`time`, then `<instance>.<name>`).
-//! - [`Simulation`] steps a list of components with their input sources and a recorder;
-//!   [`run_single`] is the one-FMU run behind `cosim run`. Coupling several FMUs
-//!   (connections, Jacobi / Gauss-Seidel, extrapolation) builds on the same pieces.
-//! - [`System`] ([`system`]) is a coupled system read from JSON and validated;
-//!   [`System::run`] ([`coupled`]) co-simulates it with fresh instances each time.
+//! - One stepping engine (`engine.rs`: inputs from connections and input tables, Jacobi /
+//!   Gauss-Seidel, extrapolation, multi-rate, algebraic loops, iterative coupling,
+//!   recording) runs both kinds of run:
+//!   - [`Simulation`] steps a list of components with an input table and a recorder;
+//!     [`run_single`] is the one-FMU run behind `cosim run`;
+//!   - [`System`] ([`system`]) is a coupled system read from JSON and validated;
+//!     [`System::run`] ([`coupled`]) co-simulates it with fresh instances each time.
 //! - [`Study`] ([`study`]) runs many simulations of a system in parallel (frequency
-//!   sweeps, shock sweeps, parameter grids) and reduces each to numbers; [`plot`] draws
-//!   them as PNG.
+//!   sweeps, shock sweeps, parameter grids) and reduces each to numbers, one analysis type
+//!   per file behind one trait; [`plot`] draws plain series and cells as PNG.
 //! - [`logger`] captures each instance's FMU messages, so that a failure is reported with
 //!   the failing component's log.
 
 pub mod coupled;
+mod engine;
 pub mod fmu_dir;
 pub mod font_path;
 pub mod input;
@@ -38,7 +41,7 @@ pub use coupled::{InstancePool, RunOptions, Stats};
 pub use input::InputTable;
 pub use model::{Kind, ModelInfo, Variable};
 pub use recorder::Recorder;
-pub use run::{Component, RunConfig, Simulation, run_single};
+pub use run::{RunConfig, Simulation, run_single};
 pub use slave::{Fmu, FmuState, Slave};
 pub use study::{Study, StudyResult};
 pub use system::{System, SystemFile};

@@ -1,33 +1,21 @@
-//! Stepping components with their input sources, and the one-FMU run of `cosim run`.
+//! Stepping FMUs with an input table, on the stepping engine ([`crate::engine`]), and the
+//! one-FMU run of `cosim run`.
 //!
-//! A [`Simulation`] holds any number of [`Component`]s, an optional [`InputTable`] and a
-//! [`Recorder`]. At every communication point `t` it gives each component its table
-//! inputs at `t` (and, for FMUs that interpolate inputs, their slopes over the step via
-//! `fmi2SetRealInputDerivatives`), records a row, and calls `fmi2DoStep(t, h)`. The
-//! components are not coupled yet: connections, Jacobi / Gauss-Seidel ordering and output
-//! extrapolation will be further input sources of the same loop. The loop allocates
-//! nothing: value references and buffers are resolved in [`Simulation::new`].
+//! A [`Simulation`] holds any number of components that do not feed each other, an
+//! optional [`InputTable`] and a [`Recorder`]. At every communication point `t` each
+//! component gets its table inputs at `t` (and, for FMUs that interpolate inputs, their
+//! slopes over the step via `fmi2SetRealInputDerivatives`), a row is recorded, and every
+//! component does `fmi2DoStep(t, h)`. Coupled components are a [`crate::System`], run by
+//! the same engine.
 
 use std::io::Write;
 use std::path::PathBuf;
 
-use crate::model::{Causality, Kind};
+use crate::engine::{Clock, Engine, Settings, points_per_interval};
 use crate::{Error, Fmu, InputTable, Recorder, Slave};
 
-/// A slave and the table columns that drive its Real inputs.
-pub struct Component {
-    pub slave: Slave,
-    vrs: Vec<u32>,
-    cols: Vec<usize>,
-    values: Vec<f64>,
-    slopes: Vec<f64>,
-    orders: Vec<i32>,
-    interpolate: bool,
-}
-
 pub struct Simulation {
-    pub components: Vec<Component>,
-    pub inputs: Option<InputTable>,
+    engine: Engine,
     pub recorder: Recorder,
 }
 
@@ -44,98 +32,19 @@ impl Simulation {
     ) -> Result<Simulation, Error> {
         let pairs: Vec<(&Slave, Vec<String>)> = slaves.iter().zip(record).collect();
         let recorder = Recorder::new(&pairs)?;
-        let single = slaves.len() == 1;
-        let mut bound = vec![false; inputs.as_ref().map_or(0, |t| t.names.len())];
-        let mut components = Vec::new();
-        for slave in slaves {
-            let (mut vrs, mut cols) = (Vec::new(), Vec::new());
-            if let Some(table) = &inputs {
-                let prefix = format!("{}.", slave.name());
-                for (j, col) in table.names.iter().enumerate() {
-                    let name = match col.strip_prefix(&prefix) {
-                        Some(n) => n,
-                        None if single => col.as_str(),
-                        None => continue,
-                    };
-                    let var = slave.variable(name).map_err(|e| {
-                        Error::new(
-                            slave.name(),
-                            "input table",
-                            format!("column \"{col}\": {}", e.message),
-                        )
-                    })?;
-                    if var.causality != Causality::Input || var.kind != Kind::Real {
-                        return Err(Error::new(
-                            slave.name(),
-                            "input table",
-                            format!("column \"{col}\": {name} is not a Real input"),
-                        ));
-                    }
-                    vrs.push(var.vr);
-                    cols.push(j);
-                    bound[j] = true;
-                }
-            }
-            if interpolate_inputs && !vrs.is_empty() && !slave.info.can_interpolate_inputs {
-                return Err(Error::new(
-                    slave.name(),
-                    "input table",
-                    "input derivatives requested but the FMU has canInterpolateInputs=false",
-                ));
-            }
-            let n = vrs.len();
-            components.push(Component {
-                slave,
-                vrs,
-                cols,
-                values: vec![0.0; n],
-                slopes: vec![0.0; n],
-                orders: vec![1; n],
-                interpolate: interpolate_inputs,
-            });
+        let n = slaves.len();
+        let nodes = slaves.into_iter().map(|s| (s, 1, false)).collect();
+        let mut engine = Engine::new(nodes, Settings::uncoupled(n));
+        if let Some(table) = inputs {
+            engine.set_table(table, interpolate_inputs)?;
         }
-        if let (Some(table), Some(j)) = (&inputs, bound.iter().position(|b| !b)) {
-            let name = components.first().map_or("", |c| c.slave.name());
-            return Err(Error::new(
-                name,
-                "input table",
-                format!("column \"{}\" matches no component input", table.names[j]),
-            ));
-        }
-        Ok(Simulation {
-            components,
-            inputs,
-            recorder,
-        })
+        engine.finish(0.0);
+        Ok(Simulation { engine, recorder })
     }
 
-    /// Give every component its table inputs at `t`; with `h > 0` and interpolation, also
-    /// their slopes over `[t, t + h]`.
-    #[inline]
-    fn apply_inputs(&mut self, t: f64, h: f64) -> Result<(), Error> {
-        let Some(table) = &mut self.inputs else {
-            return Ok(());
-        };
-        for c in &mut self.components {
-            if c.vrs.is_empty() {
-                continue;
-            }
-            let with_slopes = c.interpolate && h > 0.0;
-            table.sample(
-                t,
-                h,
-                &c.cols,
-                &mut c.values,
-                with_slopes.then_some(&mut c.slopes[..]),
-            );
-            c.slave.set_real(&c.vrs, &c.values).map_err(|e| e.at(t))?;
-            if with_slopes {
-                c.slave
-                    .set_real_input_derivatives(&c.vrs, &c.orders, &c.slopes)
-                    .map_err(|e| e.at(t))?;
-            }
-        }
-        Ok(())
+    /// Component `k`.
+    pub fn slave_mut(&mut self, k: usize) -> &mut Slave {
+        self.engine.slave_mut(k)
     }
 
     /// `fmi2SetupExperiment`, initialization mode with the inputs at `t0`, exit.
@@ -145,55 +54,27 @@ impl Simulation {
         t0: f64,
         stop: Option<f64>,
     ) -> Result<(), Error> {
-        for c in &mut self.components {
-            c.slave
-                .setup_experiment(tolerance, t0, stop)
-                .map_err(|e| e.at(t0))?;
-            c.slave.enter_initialization_mode().map_err(|e| e.at(t0))?;
-        }
-        self.apply_inputs(t0, 0.0)?;
-        for c in &mut self.components {
-            c.slave.exit_initialization_mode().map_err(|e| e.at(t0))?;
-        }
-        Ok(())
+        self.engine.initialize(tolerance, t0, stop)
     }
 
     /// One communication step from `t` to `t + h`: inputs, a row if `record`, `fmi2DoStep`.
     #[inline]
     pub fn advance(&mut self, t: f64, h: f64, record: bool) -> Result<(), Error> {
-        self.apply_inputs(t, h)?;
-        if record {
-            self.recorder
-                .record(t, self.components.iter().map(|c| &c.slave))?;
-        }
-        for c in &mut self.components {
-            c.slave.do_step(t, h).map_err(|e| e.at(t))?;
-        }
-        Ok(())
+        let rec = record.then_some(&mut self.recorder);
+        self.engine.advance(0, &Clock::open(t, h), rec)
     }
 
     /// Step from `t0` to `stop` with steps `h` (the last one shortened to end at `stop`),
     /// recording every `every`-th communication point and the final one. Times are
     /// `t0 + i h`, so they do not drift.
     pub fn run(&mut self, t0: f64, stop: f64, h: f64, every: usize) -> Result<(), Error> {
-        let n = ((stop - t0) / h - 1e-9).ceil().max(1.0) as usize;
-        self.recorder.reserve(n / every.max(1) + 2);
-        for i in 0..n {
-            let t = t0 + i as f64 * h;
-            let h_i = if i + 1 == n { stop - t } else { h };
-            self.advance(t, h_i, i % every.max(1) == 0)?;
-        }
-        self.apply_inputs(stop, 0.0)?;
-        self.recorder
-            .record(stop, self.components.iter().map(|c| &c.slave))
+        self.engine
+            .run(&mut self.recorder, Clock::new(t0, stop, h), every, false)
     }
 
     /// `fmi2Terminate` every component.
     pub fn terminate(&mut self) -> Result<(), Error> {
-        for c in &mut self.components {
-            c.slave.terminate()?;
-        }
-        Ok(())
+        self.engine.terminate()
     }
 }
 
@@ -246,15 +127,7 @@ pub fn run_single(cfg: &RunConfig, out: &mut impl Write) -> Result<usize, Error>
     }
     let every = match cfg.interval {
         None => 1,
-        Some(dt) => {
-            let k = (dt / h).round();
-            if !(k >= 1.0 && (k * h - dt).abs() <= 1e-9 * dt) {
-                return Err(usage(format!(
-                    "interval = {dt}: must be a positive multiple of the step {h}"
-                )));
-            }
-            k as usize
-        }
+        Some(dt) => points_per_interval(dt, h).map_err(usage)?,
     };
     let table = cfg
         .input
@@ -270,8 +143,7 @@ pub fn run_single(cfg: &RunConfig, out: &mut impl Write) -> Result<usize, Error>
     let mut sim = Simulation::new(vec![slave], table, cfg.interpolate_inputs, vec![record])?;
     let result = (|| {
         for (var, value) in &cfg.set {
-            sim.components[0]
-                .slave
+            sim.slave_mut(0)
                 .set_by_name(var, value)
                 .map_err(|e| e.at(t0))?;
         }

@@ -1,0 +1,667 @@
+//! The stepping engine: one loop for every run of the master, a coupled [`crate::System`]
+//! ([`crate::coupled`]) as well as the FMUs of `cosim run` driven by an input table
+//! ([`crate::Simulation`]).
+//!
+//! Inputs come from two sources: connections (links from other components' outputs) and
+//! an input table ([`table`]). Per communication step `[t, t + h]` (base step `h`; a
+//! component with step multiple `m` steps `[t, t + m h]` at every `m`-th point):
+//! - the table inputs of the components that step are set to their values at `t` (with
+//!   their slopes over the step for FMUs that interpolate inputs, when asked), then the row
+//!   at `t` is recorded, then the link inputs are set and the components step:
+//! - **Jacobi**: all active components get their inputs from the outputs known at `t`,
+//!   then all step.
+//! - **Gauss-Seidel**: components step one after another in the given order; a
+//!   component whose source has already stepped uses the source's new outputs.
+//! - **Extrapolation order 0** holds each source output constant over the step (the
+//!   newest value known). **Order 1** extends the line through the source's last two
+//!   communication points (so it interpolates a source that has already stepped): an FMU
+//!   with `canInterpolateInputs` gets the value at `t` and the slope through
+//!   `fmi2SetRealInputDerivatives`; any other gets the line's mean over the step, the
+//!   value at `t + H/2`, as a constant (second order for the integral of the input).
+//! - **Algebraic loops** (inputs on a cycle of direct feedthrough) are solved at each
+//!   communication point, after the steps, by relaxed fixed-point iteration or Newton's
+//!   method ([`loops`]); failure to converge within the iteration limit stops the run with
+//!   an error naming the loop's inputs. **Iterative coupling** repeats each Jacobi step
+//!   from saved states until the linked outputs agree.
+//!
+//! The link inputs recorded are the values the component was last given. Every error
+//! names the component (or the loop) and the time; the rows recorded before it stay in the
+//! recorder. The loop allocates nothing: value references and buffers are resolved when
+//! the engine is built.
+
+use crate::model::{Causality, Kind};
+use crate::system::{Algorithm, CouplingSpec, LoopSpec};
+use crate::{Error, InputTable, Recorder, Slave};
+
+mod loops;
+mod table;
+
+use table::TableInputs;
+
+/// How the run went besides the recorded rows.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Stats {
+    pub steps: usize,
+    /// Total algebraic-loop iterations and the largest number at one point.
+    pub loop_iterations: usize,
+    pub max_loop_iterations: usize,
+    /// Total repeated steps of iterative coupling.
+    pub coupling_iterations: usize,
+}
+
+struct RLink {
+    /// Index of the connection in the system file, and the input it drives (for messages).
+    conn: usize,
+    to: String,
+    dst: usize,
+    slot: usize,
+    terms: Vec<(usize, usize)>,
+    factor: f64,
+    offset: f64,
+}
+
+struct DLink {
+    dst: usize,
+    slot: usize,
+    boolean: bool,
+    src: (usize, usize),
+}
+
+#[derive(Default)]
+struct Buffers {
+    y_vrs: Vec<u32>,
+    y: Vec<f64>,
+    y_prev: Vec<f64>,
+    /// Outputs of the previous coupling iteration.
+    y_iter: Vec<f64>,
+    u_vrs: Vec<u32>,
+    u: Vec<f64>,
+    du: Vec<f64>,
+    orders: Vec<i32>,
+    yi_vrs: Vec<u32>,
+    yi: Vec<i32>,
+    yb_vrs: Vec<u32>,
+    yb: Vec<i32>,
+    ui_vrs: Vec<u32>,
+    ui: Vec<i32>,
+    ub_vrs: Vec<u32>,
+    ub: Vec<bool>,
+}
+
+struct Node {
+    slave: Slave,
+    /// Slots in `b.y` of the recorded variables, when they are read with the linked
+    /// outputs (see [`Engine::bind_recorder`]).
+    rec_slots: Vec<usize>,
+    mult: usize,
+    /// Link inputs get their slopes through `fmi2SetRealInputDerivatives`.
+    interpolate: bool,
+    /// The inputs an input table drives.
+    table: TableInputs,
+    /// Time of `b.y` and the step from `b.y_prev` to it (0: no slope yet).
+    t_y: f64,
+    h_y: f64,
+    b: Buffers,
+}
+
+fn push_slot(vrs: &mut Vec<u32>, vr: u32) -> usize {
+    vrs.iter().position(|&v| v == vr).unwrap_or_else(|| {
+        vrs.push(vr);
+        vrs.len() - 1
+    })
+}
+
+/// How the engine steps, besides its components and links.
+pub(crate) struct Settings {
+    pub algorithm: Algorithm,
+    /// The order components step in (Gauss-Seidel; any order for Jacobi).
+    pub order: Vec<usize>,
+    /// Input extrapolation of order 1 (else 0).
+    pub order1: bool,
+    pub coupling: Option<CouplingSpec>,
+    pub loops: LoopSpec,
+    /// The connections (indices given to [`Engine::link_real`]) on algebraic loops.
+    pub loop_connections: Vec<usize>,
+}
+
+impl Settings {
+    /// Jacobi, order 0, no loops, no iteration: `n` components that do not feed each other.
+    pub fn uncoupled(n: usize) -> Settings {
+        Settings {
+            algorithm: Algorithm::Jacobi,
+            order: (0..n).collect(),
+            order1: false,
+            coupling: None,
+            loops: LoopSpec::default(),
+            loop_connections: Vec::new(),
+        }
+    }
+}
+
+/// The communication points `t0 + i h` of a run, `i < steps`, then `stop` (the last step
+/// shortened to end there): computed from the index, so they do not drift.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Clock {
+    t0: f64,
+    h: f64,
+    stop: f64,
+    pub steps: usize,
+}
+
+impl Clock {
+    pub fn new(t0: f64, stop: f64, h: f64) -> Clock {
+        let steps = ((stop - t0) / h - 1e-9).ceil().max(1.0) as usize;
+        Clock { t0, h, stop, steps }
+    }
+
+    /// Steps `h` from `t0` with no end (one step at a time, [`crate::Simulation::advance`]).
+    pub fn open(t0: f64, h: f64) -> Clock {
+        Clock {
+            t0,
+            h,
+            stop: f64::INFINITY,
+            steps: usize::MAX,
+        }
+    }
+
+    #[inline]
+    pub fn time(&self, i: usize) -> f64 {
+        if i >= self.steps {
+            self.stop
+        } else {
+            self.t0 + i as f64 * self.h
+        }
+    }
+
+    /// The step of a component with step multiple `m` from point `i`: `m h` exactly, not
+    /// `time(i + m) - time(i)`: the difference of two rounded times wobbles by an ulp from
+    /// step to step, and FMUs that cache their discretization per step size (the bodies'
+    /// matrix exponentials) would rebuild it at every wobble.
+    #[inline]
+    pub fn span(&self, i: usize, m: usize) -> f64 {
+        if i.saturating_add(m) < self.steps {
+            m as f64 * self.h
+        } else {
+            self.stop - self.time(i)
+        }
+    }
+}
+
+/// Record every `k`-th point for a recording interval `dt` with steps `h`: `dt` must be a
+/// positive multiple of `h`.
+pub(crate) fn points_per_interval(dt: f64, h: f64) -> Result<usize, String> {
+    let k = (dt / h).round();
+    if !(k >= 1.0 && (k * h - dt).abs() <= 1e-9 * dt) {
+        return Err(format!(
+            "interval = {dt}: must be a positive multiple of the step {h}"
+        ));
+    }
+    Ok(k as usize)
+}
+
+pub(crate) struct Engine {
+    nodes: Vec<Node>,
+    rlinks: Vec<RLink>,
+    dlinks: Vec<DLink>,
+    /// Per node, its rlinks (indices).
+    inputs_of: Vec<Vec<usize>>,
+    order1: bool,
+    settings: Settings,
+    /// The rlinks on algebraic loops.
+    loop_links: Vec<usize>,
+    table: Option<InputTable>,
+    pub stats: Stats,
+    states: Vec<Option<crate::FmuState>>,
+}
+
+impl Engine {
+    /// An engine of `nodes`: `(slave, step multiple, interpolate link inputs)` each, in the
+    /// state after `fmi2Instantiate` (or with start values set). Add links and a table,
+    /// then [`Engine::finish`].
+    pub fn new(nodes: Vec<(Slave, usize, bool)>, settings: Settings) -> Engine {
+        let n = nodes.len();
+        Engine {
+            nodes: nodes
+                .into_iter()
+                .map(|(slave, mult, interpolate)| Node {
+                    slave,
+                    rec_slots: Vec::new(),
+                    mult,
+                    interpolate,
+                    table: TableInputs::default(),
+                    t_y: 0.0,
+                    h_y: 0.0,
+                    b: Buffers::default(),
+                })
+                .collect(),
+            rlinks: Vec::new(),
+            dlinks: Vec::new(),
+            inputs_of: vec![Vec::new(); n],
+            order1: settings.order1,
+            settings,
+            loop_links: Vec::new(),
+            table: None,
+            stats: Stats::default(),
+            states: vec![None; n],
+        }
+    }
+
+    /// Connection `conn`: the Real input `to_vr` (named `to`) of node `dst` is `factor`
+    /// times the sum of the outputs `sources` (`(node, value reference)`) plus `offset`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn link_real(
+        &mut self,
+        conn: usize,
+        to: &str,
+        dst: usize,
+        to_vr: u32,
+        sources: &[(usize, u32)],
+        factor: f64,
+        offset: f64,
+    ) {
+        let slot = push_slot(&mut self.nodes[dst].b.u_vrs, to_vr);
+        let terms = sources
+            .iter()
+            .map(|&(s, vr)| (s, push_slot(&mut self.nodes[s].b.y_vrs, vr)))
+            .collect();
+        self.inputs_of[dst].push(self.rlinks.len());
+        self.rlinks.push(RLink {
+            conn,
+            to: to.to_owned(),
+            dst,
+            slot,
+            terms,
+            factor,
+            offset,
+        });
+    }
+
+    /// An Integer (or Enumeration) or, with `boolean`, a Boolean input `to_vr` of node `dst`
+    /// set from the output `src` (`(node, value reference)`).
+    pub fn link_discrete(&mut self, boolean: bool, dst: usize, to_vr: u32, src: (usize, u32)) {
+        let (n, vr) = src;
+        let (j, slot) = if boolean {
+            (
+                push_slot(&mut self.nodes[n].b.yb_vrs, vr),
+                push_slot(&mut self.nodes[dst].b.ub_vrs, to_vr),
+            )
+        } else {
+            (
+                push_slot(&mut self.nodes[n].b.yi_vrs, vr),
+                push_slot(&mut self.nodes[dst].b.ui_vrs, to_vr),
+            )
+        };
+        self.dlinks.push(DLink {
+            dst,
+            slot,
+            boolean,
+            src: (n, j),
+        });
+    }
+
+    /// Let the columns of `table` drive Real inputs ([`table::bind`]).
+    pub fn set_table(&mut self, table: InputTable, interpolate: bool) -> Result<(), Error> {
+        let slaves: Vec<&Slave> = self.nodes.iter().map(|n| &n.slave).collect();
+        let bound = table::bind(&table, &slaves, interpolate)?;
+        for (n, t) in self.nodes.iter_mut().zip(bound) {
+            n.table = t;
+        }
+        self.table = Some(table);
+        Ok(())
+    }
+
+    /// Size the buffers; the FMUs' input start values are the first guess of the loops.
+    pub fn finish(&mut self, t0: f64) {
+        for n in &mut self.nodes {
+            n.t_y = t0;
+            let b = &mut n.b;
+            b.y = vec![0.0; b.y_vrs.len()];
+            b.y_prev = b.y.clone();
+            b.y_iter = b.y.clone();
+            b.u = vec![0.0; b.u_vrs.len()];
+            b.du = b.u.clone();
+            b.orders = vec![1; b.u_vrs.len()];
+            b.yi = vec![0; b.yi_vrs.len()];
+            b.yb = vec![0; b.yb_vrs.len()];
+            b.ui = vec![0; b.ui_vrs.len()];
+            b.ub = vec![false; b.ub_vrs.len()];
+        }
+        for (d, n) in self.nodes.iter_mut().enumerate() {
+            for &k in &self.inputs_of[d] {
+                let l: &RLink = &self.rlinks[k];
+                let vr = n.b.u_vrs[l.slot];
+                if let Some(v) =
+                    n.slave.info.variables.iter().find(|v| {
+                        v.vr == vr && v.causality == Causality::Input && v.kind == Kind::Real
+                    })
+                {
+                    n.b.u[l.slot] = v
+                        .start
+                        .as_deref()
+                        .and_then(|s| s.parse().ok())
+                        .unwrap_or(0.0);
+                }
+            }
+        }
+        let conns = &self.settings.loop_connections;
+        self.loop_links = conns
+            .iter()
+            .filter_map(|&k| self.rlinks.iter().position(|l| l.conn == k))
+            .collect();
+    }
+
+    /// Whether anything changes outputs between the steps and the next row: algebraic
+    /// loops, iterative coupling or an input table (see [`Engine::bind_recorder`]).
+    pub fn changes_outputs_between_steps(&self) -> bool {
+        !self.loop_links.is_empty() || self.settings.coupling.is_some() || self.table.is_some()
+    }
+
+    pub fn slaves(&self) -> impl Iterator<Item = &Slave> {
+        self.nodes.iter().map(|n| &n.slave)
+    }
+
+    pub fn slave_mut(&mut self, k: usize) -> &mut Slave {
+        &mut self.nodes[k].slave
+    }
+
+    /// The slaves, for the instance pool.
+    pub fn into_slaves(self) -> Vec<Slave> {
+        self.nodes.into_iter().map(|n| n.slave).collect()
+    }
+
+    /// `fmi2SetupExperiment`, initialization mode with the table inputs at `t0`, the link
+    /// inputs propagated once per component (enough for any acyclic chain of feedthrough)
+    /// and the loops solved, exit, then the loops solved again.
+    pub fn initialize(
+        &mut self,
+        tolerance: Option<f64>,
+        t0: f64,
+        stop: Option<f64>,
+    ) -> Result<(), Error> {
+        for node in &mut self.nodes {
+            node.slave
+                .setup_experiment(tolerance, t0, stop)
+                .map_err(|x| x.at(t0))?;
+            node.slave
+                .enter_initialization_mode()
+                .map_err(|x| x.at(t0))?;
+        }
+        self.apply_table(t0, None)?;
+        let n = self.nodes.len();
+        for _ in 0..n {
+            for d in 0..n {
+                self.read_outputs(d, None).map_err(|x| x.at(t0))?;
+            }
+            for d in 0..n {
+                self.set_inputs(d, t0, 0.0).map_err(|x| x.at(t0))?;
+            }
+        }
+        self.loops_at(t0)?;
+        for d in 0..n {
+            self.nodes[d]
+                .slave
+                .exit_initialization_mode()
+                .map_err(|x| x.at(t0))?;
+            self.read_outputs(d, None).map_err(|x| x.at(t0))?;
+            let b = &mut self.nodes[d].b;
+            b.y_prev.clone_from(&b.y);
+        }
+        self.loops_at(t0)
+    }
+
+    fn loops_at(&mut self, t: f64) -> Result<(), Error> {
+        if self.loop_links.is_empty() {
+            return Ok(());
+        }
+        let links = std::mem::take(&mut self.loop_links);
+        let r = self.solve_loops(t, &links);
+        self.loop_links = links;
+        r
+    }
+
+    /// Every step of `clock`, recording every `every`-th communication point and the last
+    /// one into `rec` (`fast`: from the outputs read after the steps, see
+    /// [`Engine::bind_recorder`]).
+    pub fn run(
+        &mut self,
+        rec: &mut Recorder,
+        clock: Clock,
+        every: usize,
+        fast: bool,
+    ) -> Result<(), Error> {
+        let every = every.max(1);
+        rec.reserve(clock.steps / every + 2);
+        for i in 0..clock.steps {
+            let t = clock.time(i);
+            self.apply_table(t, Some((i, &clock)))?;
+            if i % every == 0 {
+                self.record(rec, t, fast)?;
+            }
+            self.step(i, &clock)?;
+        }
+        self.apply_table(clock.stop, None)?;
+        self.record(rec, clock.stop, fast)
+    }
+
+    /// The table inputs at point `i` of `clock` and, with `rec`, the row there; then the
+    /// step from it (what [`Engine::run`] does at each point).
+    #[inline]
+    pub fn advance(
+        &mut self,
+        i: usize,
+        clock: &Clock,
+        rec: Option<&mut Recorder>,
+    ) -> Result<(), Error> {
+        let t = clock.time(i);
+        self.apply_table(t, Some((i, clock)))?;
+        if let Some(rec) = rec {
+            self.record(rec, t, false)?;
+        }
+        self.step(i, clock)
+    }
+
+    /// The step from point `i`: link inputs, `fmi2DoStep` of every component due, the
+    /// coupling iteration and the loops.
+    #[inline]
+    fn step(&mut self, i: usize, clock: &Clock) -> Result<(), Error> {
+        let t = clock.time(i);
+        let span = |m: usize| clock.span(i, m);
+        let n = self.nodes.len();
+        match self.settings.algorithm {
+            Algorithm::Jacobi => {
+                if self.settings.coupling.is_some() {
+                    for d in 0..n {
+                        let node = &mut self.nodes[d];
+                        match self.states[d] {
+                            Some(s) => node.slave.update_state(s).map(|_| ()),
+                            None => node.slave.get_state().map(|s| self.states[d] = Some(s)),
+                        }
+                        .map_err(|x| x.at(t))?;
+                    }
+                }
+                for k in 0..n {
+                    let d = self.settings.order[k];
+                    let m = self.nodes[d].mult;
+                    if i % m == 0 {
+                        self.set_inputs(d, t, span(m)).map_err(|x| x.at(t))?;
+                    }
+                }
+                for k in 0..n {
+                    let d = self.settings.order[k];
+                    let m = self.nodes[d].mult;
+                    if i % m == 0 {
+                        self.nodes[d]
+                            .slave
+                            .do_step(t, span(m))
+                            .map_err(|x| x.at(t))?;
+                        self.read_outputs(d, Some((clock.time(i + m), span(m))))
+                            .map_err(|x| x.at(t))?;
+                    }
+                }
+            }
+            Algorithm::GaussSeidel => {
+                for k in 0..n {
+                    let d = self.settings.order[k];
+                    let m = self.nodes[d].mult;
+                    if i % m == 0 {
+                        self.set_inputs(d, t, span(m)).map_err(|x| x.at(t))?;
+                        self.nodes[d]
+                            .slave
+                            .do_step(t, span(m))
+                            .map_err(|x| x.at(t))?;
+                        self.read_outputs(d, Some((clock.time(i + m), span(m))))
+                            .map_err(|x| x.at(t))?;
+                    }
+                }
+            }
+        }
+        if let Some(spec) = self.settings.coupling.clone() {
+            self.iterate_step(t, span(1), &spec).map_err(|x| x.at(t))?;
+        }
+        self.loops_at(clock.time(i + 1))?;
+        self.stats.steps += 1;
+        Ok(())
+    }
+
+    /// `fmi2Terminate` every component.
+    pub fn terminate(&mut self) -> Result<(), Error> {
+        for node in &mut self.nodes {
+            node.slave.terminate()?;
+        }
+        Ok(())
+    }
+
+    /// Read the recorded variables with the linked outputs (one `fmi2GetReal` per component
+    /// after each of its steps, instead of a second call per recorded row), when every
+    /// recorded variable is Real. Valid while nothing changes a component's outputs between
+    /// the end of its step and the next row: no algebraic loop is solved after the steps
+    /// and no step is iterated (the caller checks). Returns whether it could.
+    pub fn bind_recorder(&mut self, rec: &Recorder) -> bool {
+        let vrs: Option<Vec<Vec<u32>>> = (0..self.nodes.len())
+            .map(|k| rec.real_only_vrs(k).map(<[u32]>::to_vec))
+            .collect();
+        let Some(vrs) = vrs else {
+            return false;
+        };
+        for (n, vrs) in self.nodes.iter_mut().zip(vrs) {
+            n.rec_slots = vrs
+                .iter()
+                .map(|&vr| push_slot(&mut n.b.y_vrs, vr))
+                .collect();
+            let m = n.b.y_vrs.len();
+            for y in [&mut n.b.y, &mut n.b.y_prev, &mut n.b.y_iter] {
+                y.resize(m, 0.0);
+            }
+        }
+        true
+    }
+
+    /// A row of `rec` at `t`: from the outputs read after the steps (`fast`), or read now.
+    #[inline]
+    fn record(&self, rec: &mut Recorder, t: f64, fast: bool) -> Result<(), Error> {
+        if fast {
+            rec.record_with(t, |k, i| {
+                let n = &self.nodes[k];
+                n.b.y[n.rec_slots[i]]
+            });
+            Ok(())
+        } else {
+            rec.record(t, self.nodes.iter().map(|n| &n.slave))
+        }
+    }
+
+    #[inline]
+    fn source(&self, (s, j): (usize, usize), tau: f64) -> (f64, f64) {
+        let n = &self.nodes[s];
+        if self.order1 && n.h_y > 0.0 {
+            let slope = (n.b.y[j] - n.b.y_prev[j]) / n.h_y;
+            (n.b.y[j] + slope * (tau - n.t_y), slope)
+        } else {
+            (n.b.y[j], 0.0)
+        }
+    }
+
+    /// Set the inputs of node `d` for the step `[t, t + h]` (`h = 0`: values only).
+    #[inline]
+    fn set_inputs(&mut self, d: usize, t: f64, h: f64) -> Result<(), Error> {
+        // Written into the node's buffers link by link (the sources are other nodes, read
+        // between the writes), without moving the buffers out and back.
+        for &k in &self.inputs_of[d] {
+            let l = &self.rlinks[k];
+            let (mut v, mut s) = (0.0, 0.0);
+            for &term in &l.terms {
+                let (a, b) = self.source(term, t);
+                v += a;
+                s += b;
+            }
+            let b = &mut self.nodes[d].b;
+            b.u[l.slot] = l.factor * v + l.offset;
+            b.du[l.slot] = l.factor * s;
+        }
+        let n = &mut self.nodes[d];
+        let b = &mut n.b;
+        if b.u.is_empty() {
+        } else if n.interpolate && h > 0.0 {
+            n.slave.set_real(&b.u_vrs, &b.u)?;
+            n.slave
+                .set_real_input_derivatives(&b.u_vrs, &b.orders, &b.du)?;
+        } else if self.order1 && h > 0.0 {
+            for (x, d) in b.u.iter_mut().zip(&b.du) {
+                *x += 0.5 * h * d;
+            }
+            n.slave.set_real(&b.u_vrs, &b.u)?;
+        } else {
+            n.slave.set_real(&b.u_vrs, &b.u)?;
+        }
+        if !self.dlinks.is_empty() {
+            self.set_discrete(d)?;
+        }
+        Ok(())
+    }
+
+    fn set_discrete(&mut self, d: usize) -> Result<(), Error> {
+        for l in self.dlinks.iter().filter(|l| l.dst == d) {
+            let src = &self.nodes[l.src.0].b;
+            let (x, dst) = if l.boolean {
+                (src.yb[l.src.1], &mut self.nodes[d].b)
+            } else {
+                (src.yi[l.src.1], &mut self.nodes[d].b)
+            };
+            if l.boolean {
+                dst.ub[l.slot] = x != 0;
+            } else {
+                dst.ui[l.slot] = x;
+            }
+        }
+        let n = &mut self.nodes[d];
+        if !n.b.ui_vrs.is_empty() {
+            n.slave.set_integer(&n.b.ui_vrs, &n.b.ui)?;
+        }
+        if !n.b.ub_vrs.is_empty() {
+            n.slave.set_boolean(&n.b.ub_vrs, &n.b.ub)?;
+        }
+        Ok(())
+    }
+
+    /// Read the linked outputs of node `d`; with `shift`, as a new communication point
+    /// at `t` reached by a step `h`.
+    #[inline]
+    fn read_outputs(&mut self, d: usize, shift: Option<(f64, f64)>) -> Result<(), Error> {
+        let n = &mut self.nodes[d];
+        if let Some((t, h)) = shift {
+            std::mem::swap(&mut n.b.y, &mut n.b.y_prev);
+            n.t_y = t;
+            n.h_y = h;
+        }
+        if !n.b.y_vrs.is_empty() {
+            n.slave.get_real(&n.b.y_vrs, &mut n.b.y)?;
+        }
+        if !n.b.yi_vrs.is_empty() {
+            n.slave.get_integer(&n.b.yi_vrs, &mut n.b.yi)?;
+        }
+        if !n.b.yb_vrs.is_empty() {
+            n.slave.get_boolean(&n.b.yb_vrs, &mut n.b.yb)?;
+        }
+        Ok(())
+    }
+}
