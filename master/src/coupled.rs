@@ -108,8 +108,7 @@ impl System {
                     .ok_or_else(|| bad("unknown component"))?;
                 per[c].push(var.to_owned());
             }
-            let pairs: Vec<(&Slave, Vec<String>)> =
-                e.slaves().zip(per).collect();
+            let pairs: Vec<(&Slave, Vec<String>)> = e.slaves().zip(per).collect();
             Recorder::new(&pairs)
         };
         let mut recorder = match record(&engine) {
@@ -223,8 +222,9 @@ impl System {
         let r = &self.file.recording;
         let every = match (opts.decimation, r.interval, r.decimation) {
             (Some(k), _, _) => k.max(1),
-            (None, Some(dt), _) => points_per_interval(dt, h)
-                .map_err(|m| Error::new("system", "recording", m))?,
+            (None, Some(dt), _) => {
+                points_per_interval(dt, h).map_err(|m| Error::new("system", "recording", m))?
+            }
             (None, None, Some(k)) => k as usize,
             (None, None, None) => 1,
         };

@@ -141,10 +141,7 @@ impl Engine {
     }
 
     fn loop_error(&self, t: f64, links: &[usize], msg: String) -> Error {
-        let names: Vec<String> = links
-            .iter()
-            .map(|&k| self.rlinks[k].to.clone())
-            .collect();
+        let names: Vec<String> = links.iter().map(|&k| self.rlinks[k].to.clone()).collect();
         Error::new(
             "system",
             "algebraic loop",
@@ -162,4 +159,3 @@ fn solve_dense(a: &[f64], b: Vec<f64>, n: usize) -> Option<Vec<f64>> {
         .filter(|x| x.iter().all(|v| v.is_finite()))
         .map(|x| x.data.into())
 }
-

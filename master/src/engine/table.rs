@@ -90,7 +90,13 @@ impl TableInputs {
     /// Give `slave` its table inputs at `t`; with `h > 0` and slopes on, also their slopes
     /// over `[t, t + h]`.
     #[inline]
-    fn apply(&mut self, table: &mut InputTable, slave: &mut Slave, t: f64, h: f64) -> Result<(), Error> {
+    fn apply(
+        &mut self,
+        table: &mut InputTable,
+        slave: &mut Slave,
+        t: f64,
+        h: f64,
+    ) -> Result<(), Error> {
         if self.vrs.is_empty() {
             return Ok(());
         }
@@ -102,7 +108,9 @@ impl TableInputs {
             &mut self.values,
             with_slopes.then_some(&mut self.slopes[..]),
         );
-        slave.set_real(&self.vrs, &self.values).map_err(|e| e.at(t))?;
+        slave
+            .set_real(&self.vrs, &self.values)
+            .map_err(|e| e.at(t))?;
         if with_slopes {
             slave
                 .set_real_input_derivatives(&self.vrs, &self.orders, &self.slopes)
@@ -116,7 +124,11 @@ impl Engine {
     /// The table inputs at `t`: with `step = Some((i, clock))` of the nodes that step at
     /// point `i`, with their slopes over that step; with `None` of every node, values only.
     #[inline]
-    pub(super) fn apply_table(&mut self, t: f64, step: Option<(usize, &Clock)>) -> Result<(), Error> {
+    pub(super) fn apply_table(
+        &mut self,
+        t: f64,
+        step: Option<(usize, &Clock)>,
+    ) -> Result<(), Error> {
         let Some(table) = &mut self.table else {
             return Ok(());
         };
