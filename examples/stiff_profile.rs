@@ -1,4 +1,4 @@
-//! Callgrind driver for the cost floor of the stiff FMUs (`src/physics/stiff.rs` module doc):
+//! Callgrind driver for the cost floor of the stiff FMUs (`src/physics/stiff/mod.rs` module doc):
 //! TunableDamper variant 5 (`z = 0.05 sin(2 pi 5 t)`) or HydroPneumaticSuspension variant 4
 //! (`z_l = -z_r = 0.02 sin(2 pi 2 t)`) through the generic FMI 2.0 API, 1 ms communication
 //! steps at the default tolerance: 100 steps of warm-up, then 9900 inside `run_steps`, with
