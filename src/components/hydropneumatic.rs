@@ -243,7 +243,7 @@ impl<const N: usize> Serialize for Stiff<N> {
 impl<'de, const N: usize> Deserialize<'de> for Stiff<N> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let StiffOwned(system, options, state) = StiffOwned::deserialize(d)?;
-        let mut i = FixedStiffIntegrator::new(system, state.t, &state.y, options)
+        let mut i = FixedStiffIntegrator::new(system, state.t, state.y.as_slice(), options)
             .map_err(serde::de::Error::custom)?;
         i.set_state(&state).map_err(serde::de::Error::custom)?;
         Ok(Stiff(i))

@@ -1,21 +1,35 @@
 //! The integrator type ([`StiffIntegrator`], [`FixedStiffIntegrator`] for the FMUs): its
 //! construction, accessors, and the persistent state (save/restore as a serializable
-//! [`IntegratorState`], rollback through a [`Checkpoint`] on the stack). The step-size
+//! [`IntegratorState`], rollback through a copy of it on the stack). The step-size
 //! control is in `controller.rs`, one Rosenbrock step in `step.rs`.
 
 use super::{StiffOptions, StiffStats, StiffSystem, format_state};
 use crate::physics::error::{PResult, PhysicsError};
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector, U1};
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-/// Everything needed to continue an integration bit-identically.
+/// Everything that persists between the steps of a [`StiffIntegrator`], i.e. everything
+/// needed to continue an integration bit-identically: one type in two forms.
+/// * `IntegratorState<D>` of the integrator's own dimension (on the stack for
+///   `D = Const<N>`): [`StiffIntegrator::checkpoint`] copies it, [`StiffIntegrator::rollback`]
+///   puts it back, for a caller that must undo a successful [`StiffIntegrator::advance`]
+///   within one communication step (no heap allocation on that path).
+/// * `IntegratorState` (`D = Dyn`, the vector on the heap): [`StiffIntegrator::state`] and
+///   [`StiffIntegrator::set_state`] (which checks it), the form a saved FMU state holds
+///   without naming the dimension. Serialized as `t, y (a sequence), h, after_reject,
+///   h_first, stats` in either form, so the bytes of a saved FMU state are the same.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct IntegratorState {
+#[serde(bound(serialize = "", deserialize = ""))]
+pub struct IntegratorState<D: Dim = Dyn>
+where
+    DefaultAllocator: Allocator<D>,
+{
     /// Time (s).
     pub t: f64,
     /// State vector.
-    pub y: Vec<f64>,
+    #[serde(serialize_with = "serialize_y", deserialize_with = "deserialize_y")]
+    pub y: OVector<f64, D>,
     /// Step size to try first in the next call (s); 0 means the initial-step heuristic.
     pub h: f64,
     /// The last step was rejected: the next may not grow.
@@ -26,19 +40,25 @@ pub struct IntegratorState {
     pub stats: StiffStats,
 }
 
-/// What persists between the steps of a [`StiffIntegrator`]; [`StiffIntegrator::checkpoint`]
-/// copies it, [`StiffIntegrator::rollback`] puts it back.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Checkpoint<D: Dim>
+fn serialize_y<D: Dim, Se: Serializer>(y: &OVector<f64, D>, s: Se) -> Result<Se::Ok, Se::Error>
 where
     DefaultAllocator: Allocator<D>,
 {
-    pub(super) t: f64,
-    pub(super) y: OVector<f64, D>,
-    pub(super) h: f64,
-    pub(super) after_reject: bool,
-    pub(super) h_first: f64,
-    pub(super) stats: StiffStats,
+    y.as_slice().serialize(s)
+}
+
+fn deserialize_y<'de, D: Dim, De: Deserializer<'de>>(d: De) -> Result<OVector<f64, D>, De::Error>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    let y = Vec::<f64>::deserialize(d)?;
+    match D::try_to_usize() {
+        Some(n) if n != y.len() => Err(serde::de::Error::custom(format!(
+            "IntegratorState.y: {} values for {n} states",
+            y.len()
+        ))),
+        _ => Ok(OVector::from_vec_generic(D::from_usize(y.len()), U1, y)),
+    }
 }
 
 /// Work vectors of one step (overwritten before being read: not part of the state).
@@ -69,7 +89,7 @@ where
     pub(super) options: StiffOptions,
     pub(super) atol: OVector<f64, D>,
     /// Everything that persists between steps (a checkpoint is a copy of it).
-    pub(super) cur: Checkpoint<D>,
+    pub(super) cur: IntegratorState<D>,
     pub(super) work: Work<D>,
 }
 
@@ -118,7 +138,7 @@ where
         Ok(StiffIntegrator {
             system,
             atol,
-            cur: Checkpoint {
+            cur: IntegratorState {
                 t: t0,
                 y: OVector::<f64, D>::from_column_slice_generic(d, U1, y0),
                 h: 0.0,
@@ -170,15 +190,17 @@ where
         self.cur.stats
     }
 
-    /// Snapshot for save/restore (serializable, bit-exact).
+    /// Snapshot for save/restore (serializable, bit-exact): the persistent state with the
+    /// vector on the heap.
     pub fn state(&self) -> IntegratorState {
-        IntegratorState {
-            t: self.cur.t,
-            y: self.cur.y.as_slice().to_vec(),
-            h: self.cur.h,
-            after_reject: self.cur.after_reject,
-            h_first: self.cur.h_first,
-            stats: self.cur.stats,
+        let c = &self.cur;
+        IntegratorState::<Dyn> {
+            y: OVector::<f64, Dyn>::from_column_slice(c.y.as_slice()),
+            t: c.t,
+            h: c.h,
+            after_reject: c.after_reject,
+            h_first: c.h_first,
+            stats: c.stats,
         }
     }
 
@@ -202,15 +224,13 @@ where
                 "IntegratorState t = {}, h = {}, y = {}: must be finite (h >= 0)",
                 state.t,
                 state.h,
-                format_state(&state.y)
+                format_state(state.y.as_slice())
             )));
         }
-        self.cur.t = state.t;
-        self.cur.y.as_mut_slice().copy_from_slice(&state.y);
-        self.cur.h = state.h;
-        self.cur.after_reject = state.after_reject;
-        self.cur.h_first = state.h_first;
-        self.cur.stats = state.stats;
+        let c = &mut self.cur;
+        c.y.as_mut_slice().copy_from_slice(state.y.as_slice());
+        (c.t, c.h, c.after_reject) = (state.t, state.h, state.after_reject);
+        (c.h_first, c.stats) = (state.h_first, state.stats);
         Ok(())
     }
 
@@ -223,9 +243,9 @@ where
     /// Overwrite the state vector at the current time (e.g. re-initialization); the next
     /// step starts from the initial-step heuristic.
     pub fn reset_y(&mut self, y: &[f64]) -> PResult<()> {
-        let st = IntegratorState {
+        let st = IntegratorState::<Dyn> {
             t: self.cur.t,
-            y: y.to_vec(),
+            y: OVector::<f64, Dyn>::from_column_slice(y),
             h: 0.0,
             after_reject: false,
             h_first: 0.0,
@@ -253,12 +273,12 @@ where
 
     /// The state, on the stack for `D = Const<N>`: for a caller that
     /// must undo a successful [`Self::advance`] (see [`Self::rollback`]).
-    pub fn checkpoint(&self) -> Checkpoint<D> {
+    pub fn checkpoint(&self) -> IntegratorState<D> {
         self.cur.clone()
     }
 
     /// Return to a [`Self::checkpoint`] of this integrator.
-    pub fn rollback(&mut self, c: Checkpoint<D>) {
+    pub fn rollback(&mut self, c: IntegratorState<D>) {
         self.cur = c;
     }
 }

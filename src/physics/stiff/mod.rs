@@ -149,7 +149,7 @@ mod tableau;
 #[cfg(test)]
 mod tests;
 
-pub use integrator::{Checkpoint, FixedStiffIntegrator, IntegratorState, StiffIntegrator};
+pub use integrator::{FixedStiffIntegrator, IntegratorState, StiffIntegrator};
 pub use options::{StiffOptions, StiffStats};
 pub use system::{StiffSystem, finite_difference_jacobian, forward_difference_in_time};
 pub use tableau::{RODAS4, ROS34PW2, StiffMethod, Tableau};
