@@ -1,9 +1,10 @@
 //! HydroPneumaticSuspension, variant 4 (tunable, higher order: 10 strut states, the body
 //! adds 8 in a coupled run), under prescribed `z_l = -z_r = 0.02 sin(2 pi 2 t)`: 10 s with
-//! 1 ms communication steps at the default tolerance (1e-4), through the generic FMI 2.0 API
-//! (`suspension::fmi2::api`) in this process (one core), driven two ways: with input
-//! derivatives (`fmi2SetReal` + `fmi2SetRealInputDerivatives` + `fmi2DoStep`), and with the
-//! inputs held over each step (`fmi2SetReal` + `fmi2DoStep`, as FMPy's `simulate_fmu` and
+//! 1 ms communication steps at the default tolerance (1e-4), through the C API of the shared
+//! test harness (`tests/support`: the generic layer's functions behind C function pointers,
+//! exactly what the exported `fmi2*` symbols are) in this process (one core), driven two
+//! ways: with input derivatives (`fmi2SetReal` + `fmi2SetRealInputDerivatives` +
+//! `fmi2DoStep`), and with the inputs held over each step (`fmi2SetReal` + `fmi2DoStep`, as FMPy's `simulate_fmu` and
 //! libcosim drive an FMU). Targets (issue 13): at least 500 x real time with derivatives and
 //! 4 x the previous diffsol path; 250 x with the inputs held. The same runs of variant 5
 //! (interconnected compliant struts without valves, 6 states) follow in the table and in
@@ -19,17 +20,17 @@
 //! exits: that is what `benches/hydro_scipy.py` compares against SciPy's Radau.
 
 use std::f64::consts::PI;
-use std::ffi::CString;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group};
 use suspension::components::HydroPneumaticSuspension;
 use suspension::components::hydropneumatic::{StrutSystem, vr};
-use suspension::fmi2::api;
-use suspension::fmi2::ffi::*;
 use suspension::model::Model;
 use suspension::physics::hydropneumatic::{HydroParams, HydroStruts, StrutInputs, SuspensionModel};
 
+#[path = "../tests/support/mod.rs"]
+mod support;
+use support::{FMI2_OK, Fmu};
 #[path = "support/diffsol_tr_bdf2.rs"]
 mod diffsol_tr_bdf2;
 #[path = "support/table.rs"]
@@ -50,57 +51,36 @@ fn inputs(t: f64) -> ([f64; 4], [f64; 4]) {
     ([-z, -zd, z, zd], [-zd, -zdd, zd, zdd])
 }
 
-fn instance(variant: i32, rtol: f64) -> fmi2Component {
-    let guid = CString::new(suspension::model::guid::<M>()).unwrap();
-    unsafe {
-        let c = api::instantiate::<M>(
-            c"bench".as_ptr(),
-            FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            std::ptr::null(),
-            std::ptr::null(),
-            0,
-            0,
-        );
-        assert!(!c.is_null());
-        assert_eq!(api::setup_experiment::<M>(c, 1, rtol, 0.0, 0, 0.0), FMI2_OK);
-        assert_eq!(api::enter_initialization_mode::<M>(c), FMI2_OK);
-        assert_eq!(
-            api::set_integer::<M>(c, &vr::suspension_model, 1, &variant),
-            FMI2_OK
-        );
-        assert_eq!(api::exit_initialization_mode::<M>(c), FMI2_OK);
-        c
-    }
+/// An initialized instance of variant `variant` at tolerance `rtol`, through the C API of
+/// the shared harness (`tests/support`).
+fn instance(variant: i32, rtol: f64) -> Fmu {
+    let fmu = Fmu::of::<M>();
+    assert_eq!(fmu.setup_experiment(Some(rtol), 0.0, None), FMI2_OK);
+    assert_eq!(fmu.enter_init(), FMI2_OK);
+    assert_eq!(
+        fmu.set_integers(&[vr::suspension_model], &[variant]),
+        FMI2_OK
+    );
+    assert_eq!(fmu.exit_init(), FMI2_OK);
+    fmu
 }
 
 /// Runs the 10 s scenario; returns the right strut force at every communication point.
 fn run(variant: i32, rtol: f64, derivatives: bool) -> Vec<f64> {
-    let c = instance(variant, rtol);
+    let fmu = instance(variant, rtol);
     let vrs = [vr::z_l, vr::zdot_l, vr::z_r, vr::zdot_r];
     let orders = [1; 4];
     let mut f = Vec::with_capacity(N);
     for k in 0..N {
         let t = k as f64 * H;
         let (u, du) = inputs(t);
-        let mut f_r = 0.0;
-        unsafe {
-            api::set_real::<M>(c, vrs.as_ptr(), 4, u.as_ptr());
-            if derivatives {
-                api::set_real_input_derivatives::<M>(
-                    c,
-                    vrs.as_ptr(),
-                    4,
-                    orders.as_ptr(),
-                    du.as_ptr(),
-                );
-            }
-            assert_eq!(api::do_step::<M>(c, t, H, 1), FMI2_OK);
-            api::get_real::<M>(c, &vr::f_r, 1, &mut f_r);
+        fmu.set_reals(&vrs, &u);
+        if derivatives {
+            fmu.set_input_derivatives(&vrs, &orders, &du);
         }
-        f.push(f_r);
+        assert_eq!(fmu.step(t, H), FMI2_OK);
+        f.push(fmu.get_real(vr::f_r).1);
     }
-    unsafe { api::free_instance::<M>(c) };
     f
 }
 

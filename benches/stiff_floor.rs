@@ -27,8 +27,8 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use diffsol::{
-    NalgebraLU, NalgebraMat, NalgebraVec, OdeBuilder, OdeEquations, OdeSolverMethod,
-    OdeSolverStopReason, VectorCommon,
+    NalgebraContext, NalgebraLU, NalgebraMat, NalgebraVec, OdeBuilder, OdeEquations,
+    OdeEquationsImplicit, OdeSolverMethod, OdeSolverProblem, OdeSolverStopReason, VectorCommon,
 };
 use suspension::physics::relief_damper::{
     HigherOrderDamper, N_STATES, ReliefDamperModel, ReliefDamperParams,
@@ -80,6 +80,40 @@ struct Row {
     check: f64,
 }
 
+/// The one drive loop of every row: `interval(k)` advances the integrator to the
+/// communication point `k H` (`k = 1 ..= INTERVALS`) and returns the check value there;
+/// the wall time of all intervals and the largest check value.
+fn drive(mut interval: impl FnMut(usize) -> f64) -> (f64, f64) {
+    let start = Instant::now();
+    let mut check: f64 = 0.0;
+    for k in 1..=INTERVALS {
+        check = check.max(interval(k));
+    }
+    (start.elapsed().as_secs_f64(), check)
+}
+
+/// The error of the first Prothero-Robinson state `y_0` at `t` (exact solution `sin(W t)`).
+fn pr_error(t: f64, y_0: f64) -> f64 {
+    (black_box(y_0) - (W * t).sin()).abs()
+}
+
+/// A Prothero-Robinson row of an integrator that `advance(t)` steps to `t`, returning its
+/// first state and its accepted steps so far.
+fn pr_row(mut advance: impl FnMut(f64) -> (f64, u64)) -> Row {
+    let mut steps = 0;
+    let (seconds, check) = drive(|k| {
+        let t = k as f64 * H;
+        let y_0;
+        (y_0, steps) = advance(t);
+        pr_error(t, y_0)
+    });
+    Row {
+        seconds,
+        steps: steps as f64 / INTERVALS as f64,
+        check,
+    }
+}
+
 fn ours<const N: usize>() -> Row
 where
     nalgebra::Const<N>: nalgebra::DimMin<nalgebra::Const<N>, Output = nalgebra::Const<N>>,
@@ -92,18 +126,10 @@ where
         StiffOptions::new(RTOL, vec![1.0; N]),
     )
     .unwrap();
-    let start = Instant::now();
-    let mut error: f64 = 0.0;
-    for k in 1..=INTERVALS {
-        let t = k as f64 * H;
+    pr_row(|t| {
         integ.advance(t).unwrap();
-        error = error.max((black_box(integ.y()[0]) - (W * t).sin()).abs());
-    }
-    Row {
-        seconds: start.elapsed().as_secs_f64(),
-        steps: integ.stats().steps as f64 / INTERVALS as f64,
-        check: error,
-    }
+        (integ.y()[0], integ.stats().steps)
+    })
 }
 
 fn before(n: usize) -> Row {
@@ -115,18 +141,10 @@ fn before(n: usize) -> Row {
         diffsol_tr_bdf2::StiffOptions::new(RTOL, vec![1.0; n]),
     )
     .unwrap();
-    let start = Instant::now();
-    let mut error: f64 = 0.0;
-    for k in 1..=INTERVALS {
-        let t = k as f64 * H;
+    pr_row(|t| {
         integ.advance(t).unwrap();
-        error = error.max((black_box(integ.y()[0]) - (W * t).sin()).abs());
-    }
-    Row {
-        seconds: start.elapsed().as_secs_f64(),
-        steps: integ.state().n_steps as f64 / INTERVALS as f64,
-        check: error,
-    }
+        (integ.y()[0], integ.state().n_steps)
+    })
 }
 
 type M = NalgebraMat<f64>;
@@ -155,43 +173,26 @@ fn persistent(n: usize, bdf: bool) -> Row {
         .build()
         .unwrap();
     problem.ode_options.max_number_timesteps = usize::MAX;
-    let start = Instant::now();
-    let mut error: f64 = 0.0;
-    let mut observe =
-        |t: f64, y: &[f64]| error = error.max((black_box(y[0]) - (W * t).sin()).abs());
-    let steps = if bdf {
-        drive(&mut problem.bdf::<NalgebraLU<f64>>().unwrap(), &mut observe)
-    } else {
-        drive(
-            &mut problem.tr_bdf2::<NalgebraLU<f64>>().unwrap(),
-            &mut observe,
-        )
-    };
-    Row {
-        seconds: start.elapsed().as_secs_f64(),
-        steps: steps as f64 / INTERVALS as f64,
-        check: error,
-    }
+    persistent_row(&problem, bdf, |t, y| pr_error(t, y[0]))
 }
 
 /// The damper of issue 3 (variant 5, Tables 4.1, 4.2) under `z = 0.05 sin(2 pi 5 t)`, as
 /// the FMU runs it: inputs linear over each interval (value and derivative at its start).
 fn damper_as_fmu() -> Row {
     let mut d = HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, RTOL).unwrap();
-    let (w, a) = (2.0 * PI * 5.0, 0.05);
-    let start = Instant::now();
-    let mut peak: f64 = 0.0;
-    for k in 0..INTERVALS {
-        let t = k as f64 * H;
-        let (s, c) = (w * t).sin_cos();
-        d.advance(t, H, a * s, a * w * c, a * w * c, -a * w * w * s)
+    let a = 0.05;
+    let (seconds, check) = drive(|k| {
+        // The interval ending at k H starts at (k - 1) H.
+        let t = (k - 1) as f64 * H;
+        let (s, c) = (W * t).sin_cos();
+        d.advance(t, H, a * s, a * W * c, a * W * c, -a * W * W * s)
             .unwrap();
-        peak = peak.max(black_box(d.outputs().f).abs());
-    }
+        black_box(d.outputs().f).abs()
+    });
     Row {
-        seconds: start.elapsed().as_secs_f64(),
+        seconds,
         steps: d.n_steps() as f64 / INTERVALS as f64,
-        check: peak,
+        check,
     }
 }
 
@@ -230,33 +231,33 @@ fn damper_persistent(bdf: bool) -> Row {
         .build()
         .unwrap();
     problem.ode_options.max_number_timesteps = usize::MAX;
-    let start = Instant::now();
-    let mut peak: f64 = 0.0;
-    let mut observe = |_t: f64, y: &[f64]| peak = peak.max(black_box(model.outputs(y).f).abs());
-    let steps = if bdf {
-        drive(&mut problem.bdf::<NalgebraLU<f64>>().unwrap(), &mut observe)
+    persistent_row(&problem, bdf, |_t, y| black_box(model.outputs(y).f).abs())
+}
+
+/// One persistent diffsol solver (BDF if `bdf`, else TR-BDF2) of `problem` stepped through
+/// every communication point (diffsol's stop time), `check(t, y)` at each.
+fn persistent_row<E>(
+    problem: &OdeSolverProblem<E>,
+    bdf: bool,
+    check: impl Fn(f64, &[f64]) -> f64,
+) -> Row
+where
+    E: OdeEquationsImplicit<T = f64, V = NalgebraVec<f64>, M = M, C = NalgebraContext>,
+{
+    if bdf {
+        persistent_steps(&mut problem.bdf::<NalgebraLU<f64>>().unwrap(), check)
     } else {
-        drive(
-            &mut problem.tr_bdf2::<NalgebraLU<f64>>().unwrap(),
-            &mut observe,
-        )
-    };
-    Row {
-        seconds: start.elapsed().as_secs_f64(),
-        steps: steps as f64 / INTERVALS as f64,
-        check: peak,
+        persistent_steps(&mut problem.tr_bdf2::<NalgebraLU<f64>>().unwrap(), check)
     }
 }
 
-/// Steps a persistent solver through every communication point (diffsol's stop time),
-/// calling `observe(t, y)` at each; returns the number of steps.
-fn drive<'a, E, S>(s: &mut S, observe: &mut dyn FnMut(f64, &[f64])) -> usize
+fn persistent_steps<'a, E, S>(s: &mut S, check: impl Fn(f64, &[f64]) -> f64) -> Row
 where
     E: OdeEquations<T = f64, V = NalgebraVec<f64>> + 'a,
     S: OdeSolverMethod<'a, E>,
 {
     let mut steps = 0usize;
-    for k in 1..=INTERVALS {
+    let (seconds, check) = drive(|k| {
         let t = k as f64 * H;
         s.set_stop_time(t).unwrap();
         loop {
@@ -265,9 +266,13 @@ where
                 break;
             }
         }
-        observe(t, s.state().y.inner().as_slice());
+        check(t, s.state().y.inner().as_slice())
+    });
+    Row {
+        seconds,
+        steps: steps as f64 / INTERVALS as f64,
+        check,
     }
-    steps
 }
 
 fn print_row(name: &str, n: usize, row: &Row, check: String) {

@@ -1,5 +1,6 @@
-//! TunableDamper through the generic FMI 2.0 API (`suspension::fmi2::api`, the functions every
-//! exported symbol calls).
+//! TunableDamper through the C API of the shared test harness (`tests/support`: the generic
+//! FMI 2.0 layer's functions behind C function pointers, exactly what the exported `fmi2*`
+//! symbols are), in this process.
 //!
 //! * Variants 1-4 (algebraic, no state): `fmi2SetReal(z, zdot)` + `fmi2DoStep`, the cost a
 //!   master pays per communication step (issue 13 target: at most 150 ns), beside the same
@@ -21,7 +22,6 @@
 //! `cargo bench --bench tunable_damper`. The SciPy comparison is `benches/damper_scipy.py`.
 
 use std::f64::consts::PI;
-use std::ffi::CString;
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -30,12 +30,13 @@ use suspension::Model;
 use suspension::components::TunableDamper;
 use suspension::components::tire_road::{TireRoad, vr as tvr};
 use suspension::components::tunable_damper::vr;
-use suspension::fmi2::api;
-use suspension::fmi2::ffi::*;
 use suspension::physics::relief_damper::{
     DamperInputs, HigherOrderDamper, ReliefDamperModel, ReliefDamperParams,
 };
 
+#[path = "../tests/support/mod.rs"]
+mod support;
+use support::{FMI2_OK, Fmu};
 #[path = "support/diffsol_tr_bdf2.rs"]
 mod diffsol_tr_bdf2;
 #[path = "support/table.rs"]
@@ -49,31 +50,17 @@ const Z: f64 = 0.05;
 const H: f64 = 1e-3;
 const STEPS: usize = 10_000;
 
-fn instance<M: Model>(ints: &[(u32, i32)], tolerance: Option<f64>) -> fmi2Component {
-    let guid = CString::new(suspension::model::guid::<M>()).unwrap();
-    unsafe {
-        let c = api::instantiate::<M>(
-            c"bench".as_ptr(),
-            FMI2_CO_SIMULATION,
-            guid.as_ptr(),
-            std::ptr::null(),
-            std::ptr::null(),
-            0,
-            0,
-        );
-        assert!(!c.is_null());
-        let (defined, tol) = tolerance.map_or((0, 0.0), |t| (1, t));
-        assert_eq!(
-            api::setup_experiment::<M>(c, defined, tol, 0.0, 0, 0.0),
-            FMI2_OK
-        );
-        assert_eq!(api::enter_initialization_mode::<M>(c), FMI2_OK);
-        for (r, i) in ints {
-            assert_eq!(api::set_integer::<M>(c, r, 1, i), FMI2_OK);
-        }
-        assert_eq!(api::exit_initialization_mode::<M>(c), FMI2_OK);
-        c
+/// An initialized instance of `M` with the Integer parameters `ints` (`(vr, value)`) and the
+/// tolerance (`None`: the default experiment's).
+fn instance<M: Model>(ints: &[(u32, i32)], tolerance: Option<f64>) -> Fmu {
+    let fmu = Fmu::of::<M>();
+    assert_eq!(fmu.setup_experiment(tolerance, 0.0, None), FMI2_OK);
+    assert_eq!(fmu.enter_init(), FMI2_OK);
+    for &(r, i) in ints {
+        assert_eq!(fmu.set_integers(&[r], &[i]), FMI2_OK);
     }
+    assert_eq!(fmu.exit_init(), FMI2_OK);
+    fmu
 }
 
 /// `(z, zdot)` and their derivatives at `t`.
@@ -84,29 +71,23 @@ fn inputs(t: f64) -> ([f64; 2], [f64; 2]) {
 
 /// One communication step at time `t`; returns `f` after it.
 #[inline]
-fn step(c: fmi2Component, t: f64, derivatives: bool) -> f64 {
+fn step(fmu: &Fmu, t: f64, derivatives: bool) -> f64 {
     let (u, du) = inputs(t);
-    let (vrs, orders) = ([vr::z, vr::zdot], [1, 1]);
-    let mut f = 0.0;
-    unsafe {
-        api::set_real::<D>(c, vrs.as_ptr(), 2, u.as_ptr());
-        if derivatives {
-            api::set_real_input_derivatives::<D>(c, vrs.as_ptr(), 2, orders.as_ptr(), du.as_ptr());
-        }
-        assert_eq!(api::do_step::<D>(c, t, H, 1), FMI2_OK);
-        api::get_real::<D>(c, &vr::f, 1, &mut f);
+    let vrs = [vr::z, vr::zdot];
+    fmu.set_reals(&vrs, &u);
+    if derivatives {
+        fmu.set_input_derivatives(&vrs, &[1, 1], &du);
     }
-    f
+    assert_eq!(fmu.step(t, H), FMI2_OK);
+    fmu.get_real(vr::f).1
 }
 
 /// 10 s of variant `code` (5 or 6) through the C API; the force at every communication point.
 pub fn fmu_run(code: i32, derivatives: bool, tolerance: Option<f64>) -> Vec<f64> {
-    let c = instance::<D>(&[(vr::damper_model, code)], tolerance);
-    let f = (0..STEPS)
-        .map(|k| step(c, k as f64 * H, derivatives))
-        .collect();
-    unsafe { api::free_instance::<D>(c) };
-    f
+    let fmu = instance::<D>(&[(vr::damper_model, code)], tolerance);
+    (0..STEPS)
+        .map(|k| step(&fmu, k as f64 * H, derivatives))
+        .collect()
 }
 
 /// The same run on the physics level (no FMI layer), for the work counts per step.
@@ -185,15 +166,12 @@ fn table() {
     }
 }
 
-/// `fmi2SetReal(inputs)` + `fmi2DoStep` of model `M` through the C API, `k` advancing.
-fn set_and_step<M: Model>(c: fmi2Component, inputs: &[u32], k: &mut u64) {
+/// `fmi2SetReal(inputs)` + `fmi2DoStep` through the C API, `k` advancing.
+fn set_and_step(fmu: &Fmu, inputs: &[u32], k: &mut u64) {
     let h = 1e-4;
     let (s, co) = (20.0 * *k as f64 * h).sin_cos();
-    let u = [0.05 * s, co];
-    unsafe {
-        api::set_real::<M>(c, inputs.as_ptr(), inputs.len(), u.as_ptr());
-        assert_eq!(api::do_step::<M>(c, *k as f64 * h, h, 1), FMI2_OK);
-    }
+    fmu.set_reals(inputs, &[0.05 * s, co]);
+    assert_eq!(fmu.step(*k as f64 * h, h), FMI2_OK);
     *k += 1;
 }
 
@@ -206,33 +184,31 @@ fn bench(c: &mut Criterion) {
         (3, "TunableDamper 3 on-off I"),
         (4, "TunableDamper 4 on-off II"),
     ] {
-        let inst = instance::<D>(&[(vr::damper_model, code)], None);
+        let fmu = instance::<D>(&[(vr::damper_model, code)], None);
         let mut k = 0u64;
         g.bench_function(name, |b| {
-            b.iter(|| set_and_step::<D>(inst, &[vr::z, vr::zdot], &mut k))
+            b.iter(|| set_and_step(&fmu, &[vr::z, vr::zdot], &mut k))
         });
-        unsafe { api::free_instance::<D>(inst) };
     }
-    let inst = instance::<TireRoad>(&[], None);
+    let fmu = instance::<TireRoad>(&[], None);
     let mut k = 0u64;
     g.bench_function("TireRoad flat (layer baseline)", |b| {
-        b.iter(|| set_and_step::<TireRoad>(inst, &[tvr::x_u, tvr::xdot_u], &mut k))
+        b.iter(|| set_and_step(&fmu, &[tvr::x_u, tvr::xdot_u], &mut k))
     });
-    unsafe { api::free_instance::<TireRoad>(inst) };
+    drop(fmu);
     g.finish();
 
     let mut g = c.benchmark_group("TunableDamper doStep with fmi2GetReal (variants 1-4)");
     for code in 1..=4 {
-        let inst = instance::<D>(&[(vr::damper_model, code)], None);
+        let fmu = instance::<D>(&[(vr::damper_model, code)], None);
         let mut k = 0u64;
         g.bench_function(format!("variant {code}"), |b| {
             b.iter(|| {
-                let f = step(inst, k as f64 * H, false);
+                let f = step(&fmu, k as f64 * H, false);
                 k += 1;
                 black_box(f)
             })
         });
-        unsafe { api::free_instance::<D>(inst) };
     }
     g.finish();
 

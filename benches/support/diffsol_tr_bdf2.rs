@@ -16,89 +16,31 @@ use diffsol::{
     OdeSolverProblem, OdeSolverState, Op, ParameterisedOp, RkState, Tableau, UnitCallable, Vector,
     VectorCommon, ode_solver::state::StateCommon,
 };
-use serde::{Deserialize, Serialize};
-use suspension::physics::error::{PResult, PhysicsError, require_positive};
-use suspension::physics::stiff::StiffSystem;
+use suspension::physics::error::{PResult, PhysicsError};
+use suspension::physics::stiff::{StiffSystem, check_start, format_state};
 
 type M = NalgebraMat<f64>;
 type V = NalgebraVec<f64>;
 
-/// Which diffsol SDIRK tableau to use (see the module doc for the choice).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum StiffMethod {
-    /// TR-BDF2 (order 2, 2 implicit stages): the default.
-    TrBdf2,
-    /// ESDIRK3(4) (order 3, 3 implicit stages).
-    Esdirk34,
-}
+/// The product's options ([`StiffOptions::validate`] checks them the same way): `rtol`,
+/// `nominal`, `h_min` and `max_steps_per_advance` mean what they mean there; `method` (a
+/// Rosenbrock tableau) does not apply, this is TR-BDF2.
+pub use suspension::physics::stiff::StiffOptions;
 
-/// Tolerances and limits of the integrator.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct StiffOptions {
-    /// Relative tolerance (the FMI `tolerance`).
-    pub rtol: f64,
-    /// Nominal magnitude of each state: the absolute tolerance is `rtol * nominal[i]`.
-    pub nominal: Vec<f64>,
-    /// First trial step size (s), used at the start and after a restore with `h = 0`.
-    pub h_initial: f64,
-    /// Smallest admissible step size (s); below it the integration fails.
-    pub h_min: f64,
-    /// Largest number of internal steps per call of `advance`.
-    pub max_steps_per_advance: usize,
-    /// Tableau.
-    pub method: StiffMethod,
-}
-
-impl StiffOptions {
-    /// `rtol` with per-state nominal scales, TR-BDF2, `h_initial = 1e-5 s`, `h_min = 1e-14 s`.
-    pub fn new(rtol: f64, nominal: Vec<f64>) -> Self {
-        StiffOptions {
-            rtol,
-            nominal,
-            h_initial: 1e-5,
-            h_min: 1e-14,
-            max_steps_per_advance: 100_000,
-            method: StiffMethod::TrBdf2,
-        }
-    }
-
-    /// Check the options for a system of `n` states.
-    pub fn validate(&self, n: usize) -> PResult<()> {
-        require_positive("rtol", self.rtol)?;
-        if self.rtol >= 1.0 {
-            return Err(PhysicsError(format!("rtol = {}: must be < 1", self.rtol)));
-        }
-        if self.nominal.len() != n {
-            return Err(PhysicsError(format!(
-                "nominal: {} scales given for {n} states",
-                self.nominal.len()
-            )));
-        }
-        for (i, &s) in self.nominal.iter().enumerate() {
-            require_positive(&format!("nominal[{i}]"), s)?;
-        }
-        require_positive("h_initial", self.h_initial)?;
-        require_positive("h_min", self.h_min)?;
-        if self.max_steps_per_advance == 0 {
-            return Err(PhysicsError(
-                "max_steps_per_advance = 0: must be >= 1".into(),
-            ));
-        }
-        Ok(())
-    }
-}
+/// First trial step size (s), at the start and after a restore with `h = 0`.
+const H_INITIAL: f64 = 1e-5;
 
 /// Everything needed to continue an integration bit-identically.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct IntegratorState {
     /// Time (s).
     pub t: f64,
     /// State vector.
     pub y: Vec<f64>,
-    /// Step size to try first in the next call (s); 0 means `h_initial`.
+    /// Step size to try first in the next call (s); 0 means [`H_INITIAL`].
     pub h: f64,
     /// Derivative of the discrete solution at `t` from the last stage of the last step
-    /// (first-same-as-last); empty before the first step or after [`StiffIntegrator::reset_y`].
+    /// (first-same-as-last); empty before the first step.
     pub dy: Vec<f64>,
     /// `f(t, y)` evaluated at the end of the last interval with that interval's inputs; the
     /// next interval starts from `dy + f_new(t, y) - f_end` (see [`StiffIntegrator::advance`]).
@@ -220,37 +162,10 @@ impl<S: StiffSystem> OdeEquations for SystemEqn<S> {
 /// A stiff integrator that owns its system and advances it interval by interval.
 pub struct StiffIntegrator<S: StiffSystem> {
     problem: OdeSolverProblem<SystemEqn<S>>,
+    /// TR-BDF2 (built once, cloned into each interval's solver).
     tableau: Tableau<f64>,
     options: StiffOptions,
     state: IntegratorState,
-}
-
-impl<S: StiffSystem> Clone for StiffIntegrator<S> {
-    fn clone(&self) -> Self {
-        // The problem holds no solver state: rebuilding it from the same system and options
-        // gives an integrator that continues bit-identically.
-        let mut c = Self::new(
-            self.problem.eqn.system.clone(),
-            self.state.t,
-            &self.state.y,
-            self.options.clone(),
-        )
-        .expect("options and state were valid when this integrator was built");
-        c.state = self.state.clone();
-        c
-    }
-}
-
-fn tableau_of(method: StiffMethod) -> Tableau<f64> {
-    match method {
-        StiffMethod::TrBdf2 => Tableau::<f64>::tr_bdf2(),
-        StiffMethod::Esdirk34 => Tableau::<f64>::esdirk34(),
-    }
-}
-
-fn format_state(y: &[f64]) -> String {
-    let items: Vec<String> = y.iter().map(|v| format!("{v:.6e}")).collect();
-    format!("[{}]", items.join(", "))
 }
 
 impl<S: StiffSystem> StiffIntegrator<S> {
@@ -258,18 +173,7 @@ impl<S: StiffSystem> StiffIntegrator<S> {
     pub fn new(system: S, t0: f64, y0: &[f64], options: StiffOptions) -> PResult<Self> {
         let n = system.n_states();
         options.validate(n)?;
-        if y0.len() != n {
-            return Err(PhysicsError(format!(
-                "y0: {} values given for {n} states",
-                y0.len()
-            )));
-        }
-        if !t0.is_finite() || y0.iter().any(|v| !v.is_finite()) {
-            return Err(PhysicsError(format!(
-                "t0 = {t0}, y0 = {}: must be finite",
-                format_state(y0)
-            )));
-        }
+        check_start(n, t0, y0)?;
         let atol: Vec<f64> = options.nominal.iter().map(|s| s * options.rtol).collect();
         let eqn = SystemEqn {
             system,
@@ -277,12 +181,11 @@ impl<S: StiffSystem> StiffIntegrator<S> {
             ctx: NalgebraContext::default(),
             y0: y0.to_vec(),
         };
-        let mut builder = OdeBuilder::<M>::new()
+        let builder = OdeBuilder::<M>::new()
             .t0(t0)
-            .h0(options.h_initial)
+            .h0(H_INITIAL)
             .rtol(options.rtol)
             .atol(atol);
-        let _ = &mut builder;
         let mut problem = builder
             .build_from_eqn(eqn)
             .map_err(|e| PhysicsError(format!("stiff integrator setup failed: {e}")))?;
@@ -290,7 +193,7 @@ impl<S: StiffSystem> StiffIntegrator<S> {
         problem.ode_options.max_number_timesteps = options.max_steps_per_advance;
         Ok(StiffIntegrator {
             problem,
-            tableau: tableau_of(options.method),
+            tableau: Tableau::<f64>::tr_bdf2(),
             state: IntegratorState {
                 t: t0,
                 y: y0.to_vec(),
@@ -313,84 +216,14 @@ impl<S: StiffSystem> StiffIntegrator<S> {
         &mut self.problem.eqn.system
     }
 
-    /// Current time (s).
-    pub fn t(&self) -> f64 {
-        self.state.t
-    }
-
     /// Current state vector.
     pub fn y(&self) -> &[f64] {
         &self.state.y
     }
 
-    /// The options the integrator was built with.
-    pub fn options(&self) -> &StiffOptions {
-        &self.options
-    }
-
-    /// Snapshot for save/restore (serializable, bit-exact).
+    /// The state between intervals (the step counts are read from it).
     pub fn state(&self) -> &IntegratorState {
         &self.state
-    }
-
-    /// Restore a snapshot taken with [`Self::state`]; the integration continues exactly as
-    /// from the moment the snapshot was taken.
-    pub fn set_state(&mut self, state: IntegratorState) -> PResult<()> {
-        let n = self.problem.eqn.n;
-        if state.y.len() != n {
-            return Err(PhysicsError(format!(
-                "IntegratorState.y: {} values for {n} states",
-                state.y.len()
-            )));
-        }
-        let derivs_ok = (state.dy.is_empty() && state.f_end.is_empty())
-            || (state.dy.len() == n && state.f_end.len() == n);
-        if !derivs_ok {
-            return Err(PhysicsError(format!(
-                "IntegratorState: dy ({}) and f_end ({}) must both be empty or both have {n} values",
-                state.dy.len(),
-                state.f_end.len()
-            )));
-        }
-        if !state.t.is_finite()
-            || !state.h.is_finite()
-            || state.h < 0.0
-            || state
-                .y
-                .iter()
-                .chain(&state.dy)
-                .chain(&state.f_end)
-                .any(|v| !v.is_finite())
-        {
-            return Err(PhysicsError(format!(
-                "IntegratorState t = {}, h = {}, y = {}: must be finite (h >= 0)",
-                state.t,
-                state.h,
-                format_state(&state.y)
-            )));
-        }
-        self.state = state;
-        Ok(())
-    }
-
-    /// Move the current time to `t` without changing the state: for a caller whose clock
-    /// differs from the sum of the integrated intervals by rounding only.
-    pub fn sync_time(&mut self, t: f64) {
-        self.state.t = t;
-    }
-
-    /// Overwrite the state vector at the current time (e.g. re-initialization); the next
-    /// step starts from `h_initial`.
-    pub fn reset_y(&mut self, y: &[f64]) -> PResult<()> {
-        let st = IntegratorState {
-            t: self.state.t,
-            y: y.to_vec(),
-            h: 0.0,
-            dy: Vec::new(),
-            f_end: Vec::new(),
-            n_steps: self.state.n_steps,
-        };
-        self.set_state(st)
     }
 
     /// Advance from the current time to `t_end` (> current time), stopping exactly there.
@@ -433,7 +266,7 @@ impl<S: StiffSystem> StiffIntegrator<S> {
         let h_try = if self.state.h > 0.0 {
             self.state.h
         } else {
-            self.options.h_initial
+            H_INITIAL
         };
         let h = h_try;
         let common = StateCommon {

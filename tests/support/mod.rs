@@ -1,7 +1,8 @@
 //! The C-API test harness of the project: one way to drive an FMU through the FMI 2.0
 //! functions, shared by the integration tests (`mod support;`), by the memcheck driver
 //! `examples/fmi2_memcheck.rs` (`#[path]`), which runs the same calls on the built shared
-//! libraries, and by the benchmark `benches/fmu_step.rs` (`#[path]`).
+//! libraries, and by the benchmarks that drive an FMU through its C API (`benches/fmu_step.rs`,
+//! `benches/tunable_damper.rs`, `benches/hydropneumatic.rs`, `#[path]`).
 //!
 //! [`Api`] holds the FMI 2.0 functions as C function pointers, either the generic layer
 //! instantiated in this process for a model ([`Api::of`], through `extern "C"` shims over
@@ -356,11 +357,17 @@ impl Fmu {
     }
     pub fn get_reals(&self, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
         let mut x = vec![f64::NAN; vrs.len()];
-        let s = unsafe { (self.api.get_real)(self.c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr()) };
+        let s = self.get_reals_into(vrs, &mut x);
         (s, x)
     }
+    /// `fmi2GetReal` into `x` (no allocation: for the benchmarks' per-step calls).
+    pub fn get_reals_into(&self, vrs: &[u32], x: &mut [f64]) -> fmi2Status {
+        assert_eq!(vrs.len(), x.len());
+        unsafe { (self.api.get_real)(self.c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr()) }
+    }
     pub fn get_real(&self, r: u32) -> (fmi2Status, f64) {
-        let (s, x) = self.get_reals(&[r]);
+        let mut x = [f64::NAN];
+        let s = self.get_reals_into(&[r], &mut x);
         (s, x[0])
     }
     /// Real variables `vrs`; asserts the call succeeds.

@@ -61,6 +61,23 @@ where
     }
 }
 
+/// Check a start `(t0, y0)` for a system of `n` states: `n` values, all finite.
+pub fn check_start(n: usize, t0: f64, y0: &[f64]) -> PResult<()> {
+    if y0.len() != n {
+        return Err(PhysicsError(format!(
+            "y0: {} values given for {n} states",
+            y0.len()
+        )));
+    }
+    if !t0.is_finite() || y0.iter().any(|v| !v.is_finite()) {
+        return Err(PhysicsError(format!(
+            "t0 = {t0}, y0 = {}: must be finite",
+            format_state(y0)
+        )));
+    }
+    Ok(())
+}
+
 /// Work vectors of one step (overwritten before being read: not part of the state).
 #[derive(Clone)]
 pub(super) struct Work<D: Dim>
@@ -117,18 +134,7 @@ where
             },
         )?;
         options.validate(n)?;
-        if y0.len() != n {
-            return Err(PhysicsError(format!(
-                "y0: {} values given for {n} states",
-                y0.len()
-            )));
-        }
-        if !t0.is_finite() || y0.iter().any(|v| !v.is_finite()) {
-            return Err(PhysicsError(format!(
-                "t0 = {t0}, y0 = {}: must be finite",
-                format_state(y0)
-            )));
-        }
+        check_start(n, t0, y0)?;
         let zeros = || OVector::<f64, D>::zeros_generic(d, U1);
         let atol = OVector::<f64, D>::from_iterator_generic(
             d,

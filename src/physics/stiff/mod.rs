@@ -149,12 +149,13 @@ mod tableau;
 #[cfg(test)]
 mod tests;
 
-pub use integrator::{FixedStiffIntegrator, IntegratorState, StiffIntegrator};
+pub use integrator::{FixedStiffIntegrator, IntegratorState, StiffIntegrator, check_start};
 pub use options::{StiffOptions, StiffStats};
 pub use system::{StiffSystem, finite_difference_jacobian, forward_difference_in_time};
 pub use tableau::{RODAS4, ROS34PW2, StiffMethod, Tableau};
 
-fn format_state(y: &[f64]) -> String {
+/// A state vector for an error message: `[y_0, y_1, ...]` in `%.6e`.
+pub fn format_state(y: &[f64]) -> String {
     let items: Vec<String> = y.iter().map(|v| format!("{v:.6e}")).collect();
     format!("[{}]", items.join(", "))
 }
