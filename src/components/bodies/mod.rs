@@ -26,37 +26,62 @@ pub use sdof::{SdofBody, SdofBodyVars};
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Causality, Value, VarStore};
+use crate::model::{Causality, Context, Continuous, Model, ModelError, ModelInfo, Value, VarStore};
+use crate::physics::bodies::{BodyState, RigidBody};
 
-/// `$T { f: v.f + s * du(vr::f), .. }`: the inputs at `t + s` when they follow the rates `du`.
-macro_rules! inputs_at {
-    ($T:ident, $v:expr, $du:expr, $s:expr; $($f:ident),*) => {
-        $T { $($f: $v.$f + $s * $du(vr::$f)),* }
-    };
+/// A physics body as a co-simulation component: its variable table and how the variables
+/// map to the physics' parameters, inputs and outputs (one [`body_model!`] per body).
+pub trait BodyModel: RigidBody {
+    type Vars: VarStore;
+    const INFO: ModelInfo;
+    /// The physics parameters in the variables.
+    fn params(v: &Self::Vars) -> Self::Params;
+    /// The inputs now (their values in the variables).
+    fn inputs(v: &Self::Vars) -> Self::Inputs;
+    /// The inputs at `t + s` when they follow the rates `du` (by value reference).
+    fn inputs_at(v: &Self::Vars, du: impl Fn(u32) -> f64, s: f64) -> Self::Inputs;
+    /// The input rates `du` (by value reference) as physics inputs.
+    fn rates(du: impl Fn(u32) -> f64) -> Self::Inputs;
+    /// Copy the physics outputs into the output variables.
+    fn store(v: &mut Self::Vars, o: &Self::Outputs);
 }
 
-/// `$T { f: v.f, .. }`: the inputs now.
-macro_rules! inputs_now {
-    ($T:ident, $v:expr; $($f:ident),*) => {
-        $T { $($f: $v.$f),* }
+/// `body_model! { Body: Vars, INFO; params { .. } inputs { .. } outputs { .. } }`: the
+/// [`BodyModel`] of physics body `Body`, whose parameter, input and output structs have
+/// fields of the same names as the variables (value references in the module `vr` in scope).
+macro_rules! body_model {
+    (
+        $Body:ty : $Vars:ty, $info:expr;
+        params $P:ident { $($p:ident),* $(,)? }
+        inputs $I:ident { $($i:ident),* $(,)? }
+        outputs { $($o:ident),* $(,)? }
+    ) => {
+        impl $crate::components::bodies::BodyModel for $Body {
+            type Vars = $Vars;
+            const INFO: $crate::model::ModelInfo = $info;
+            fn params(v: &$Vars) -> $P {
+                $P { $($p: v.$p),* }
+            }
+            #[inline]
+            fn inputs(v: &$Vars) -> $I {
+                $I { $($i: v.$i),* }
+            }
+            #[inline]
+            fn inputs_at(v: &$Vars, du: impl Fn(u32) -> f64, s: f64) -> $I {
+                $I { $($i: v.$i + s * du(vr::$i)),* }
+            }
+            #[inline]
+            fn rates(du: impl Fn(u32) -> f64) -> $I {
+                $I { $($i: du(vr::$i)),* }
+            }
+            #[inline]
+            fn store(v: &mut $Vars, o: &<$Body as $crate::physics::bodies::RigidBody>::Outputs) {
+                $( v.$o = o.$o; )*
+            }
+        }
     };
 }
-
-/// `$T { f: du(vr::f), .. }`: the input rates over the step.
-macro_rules! input_rates {
-    ($T:ident, $du:expr; $($f:ident),*) => {
-        $T { $($f: $du(vr::$f)),* }
-    };
-}
-
-/// Copy the named output fields of the physics output struct into the variables.
-macro_rules! store_outputs {
-    ($v:expr, $o:expr; $($f:ident),*) => {
-        $( $v.$f = $o.$f; )*
-    };
-}
-
-pub(crate) use {input_rates, inputs_at, inputs_now, store_outputs};
+pub(crate) use body_model;
 
 /// The inputs at which the outputs stored in a body's variables were computed: `holds(u)`
 /// means the stored outputs are those of the current state at inputs `u`.
@@ -88,18 +113,124 @@ impl<I: Copy + Default + PartialEq> OutputsAt<I> {
     }
 }
 
-/// The value of output `vr` in the variables `derivative`, into which the outputs of the state
-/// derivative and input rates were stored; `None` for anything but a Real output.
-fn output_value<V: VarStore>(derivative: &V, vr: u32) -> Option<f64> {
-    match (V::VARS.get(vr as usize)?.causality, derivative.get(vr)?) {
-        (Causality::Output, Value::Real(x)) => Some(x),
-        _ => None,
+/// The co-simulation component of physics body `B` (the FMUs [`SdofBody`],
+/// [`QuarterCarBody`], [`PitchPlaneBody`], [`RollPlaneBody`]).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct Body<B: BodyModel> {
+    v: B::Vars,
+    state: B::State,
+    /// Built from the parameters at initialization (or when missing before it); serialized
+    /// with the FMU state, cached discretization included, so a restored state steps as the
+    /// saved one did.
+    body: Option<B>,
+    /// The inputs of the outputs stored in the variables, which belong to the current state:
+    /// `do_step` stores the outputs at the end of its step with the inputs there, so the
+    /// layer's `update_outputs` right after the step (it moved the inputs along their rates
+    /// to exactly these) has nothing to compute: no output is computed twice per step. Every
+    /// other change of the state (initialization, `set_states`) clears it.
+    outputs_at: OutputsAt<B::Inputs>,
+}
+
+impl<B: BodyModel> Body<B> {
+    fn body(&mut self) -> Result<&mut B, ModelError> {
+        if self.body.is_none() {
+            self.body = Some(B::build(B::params(&self.v))?);
+        }
+        self.body
+            .as_mut()
+            .ok_or_else(|| ModelError(format!("internal: {} not built", B::INFO.identifier)))
     }
 }
 
-/// The input-rate lookup of `Model::output_derivative`.
-fn rate_of(du: &[f64]) -> impl Fn(u32) -> f64 + '_ {
-    |k| du.get(k as usize).copied().unwrap_or(0.0)
+impl<B: BodyModel> Model for Body<B> {
+    type Vars = B::Vars;
+    const INFO: ModelInfo = B::INFO;
+    /// Every output is linear in the state and inputs (module doc).
+    const EXACT_OUTPUT_DERIVATIVES: bool = true;
+
+    fn new() -> Self {
+        Body {
+            v: B::Vars::default(),
+            state: B::State::default(),
+            body: None,
+            outputs_at: OutputsAt::default(),
+        }
+    }
+
+    fn vars(&self) -> &B::Vars {
+        &self.v
+    }
+
+    fn vars_mut(&mut self) -> &mut B::Vars {
+        &mut self.v
+    }
+
+    fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
+        self.body = Some(B::build(B::params(&self.v))?);
+        self.state = B::State::default();
+        self.outputs_at.clear();
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
+        let (inputs, state) = (B::inputs(&self.v), self.state);
+        if !self.outputs_at.holds(&inputs) {
+            let outputs = self.body()?.outputs(&state, &inputs)?;
+            B::store(&mut self.v, &outputs);
+            self.outputs_at.set(inputs);
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
+        let du = |r| ctx.du(r);
+        let (inputs, rates) = (B::inputs(&self.v), B::rates(du));
+        let end = B::inputs_at(&self.v, du, ctx.h);
+        let mut state = self.state;
+        let body = self.body()?;
+        body.step_at(&mut state, ctx.t, &inputs, &rates, ctx.h)?;
+        // The outputs at the end must exist too (finite inputs there): computed once, kept.
+        let outputs = body.outputs(&state, &end)?;
+        self.state = state;
+        B::store(&mut self.v, &outputs);
+        self.outputs_at.set(end);
+        Ok(())
+    }
+
+    fn output_derivative(&self, r: u32, order: u32, du: &[f64]) -> Option<f64> {
+        let body = self.body.as_ref().filter(|_| order == 1)?;
+        let rate_of = |k: u32| du.get(k as usize).copied().unwrap_or(0.0);
+        let o = body
+            .output_rates(&self.state, &B::inputs(&self.v), &B::rates(rate_of))
+            .ok()?;
+        let mut d = self.v.clone();
+        B::store(&mut d, &o);
+        match (B::Vars::VARS.get(r as usize)?.causality, d.get(r)?) {
+            (Causality::Output, Value::Real(x)) => Some(x),
+            _ => None,
+        }
+    }
+}
+
+/// Continuous-time view for the monolithic reference: the states of the body's state-space
+/// model, derivatives from the same equations of motion that the exact step integrates.
+impl<B: BodyModel> Continuous for Body<B> {
+    fn n_states(&self) -> usize {
+        B::State::N
+    }
+    fn get_states(&self, x: &mut [f64]) {
+        self.state.write_to(x);
+    }
+    fn set_states(&mut self, x: &[f64]) {
+        self.outputs_at.clear();
+        self.state = B::State::read_from(x);
+    }
+    fn derivatives(&mut self, t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
+        let (inputs, s) = (B::inputs(&self.v), self.state);
+        self.body()?.state_rate(t, &s, &inputs)?.write_to(dx);
+        Ok(())
+    }
 }
 
 #[cfg(test)]

@@ -1,12 +1,8 @@
 //! `PitchPlaneBody`: the in-plane bounce-pitch two-axle vehicle (5.3)-(5.8), Table 5.2.
 
-use serde::{Deserialize, Serialize};
-
-use super::{OutputsAt, input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
-use crate::model::{Context, Model, ModelError, ModelInfo};
-use crate::physics::bodies::{
-    self as phys, PitchPlaneInputs, PitchPlaneOutputs, PitchPlaneParams, PitchPlaneState,
-};
+use super::{Body, body_model};
+use crate::model::ModelInfo;
+use crate::physics::bodies::{self as phys, PitchPlaneInputs, PitchPlaneParams};
 use crate::variables;
 
 variables! {
@@ -50,210 +46,38 @@ variables! {
 const DOC: &str = include_str!("../doc/pitch_plane.html");
 
 /// The in-plane bounce-pitch vehicle (5.3)-(5.8).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct PitchPlaneBody {
-    v: PitchPlaneBodyVars,
-    state: PitchPlaneState,
-    /// Built from the parameters at initialization (or when missing before it); serialized
-    /// with the FMU state, cached discretization included, so a restored state steps as the
-    /// saved one did.
-    body: Option<phys::PitchPlaneBody>,
-    /// The inputs of the outputs stored in the variables, which belong to the current state:
-    /// `do_step` stores the outputs at the end of its step with the inputs there, so the
-    /// layer's `update_outputs` right after the step (it moved the inputs along their rates
-    /// to exactly these) has nothing to compute: no output is computed twice per step. Every
-    /// other change of the state (initialization, `set_states`) clears it.
-    outputs_at: OutputsAt<PitchPlaneInputs>,
-}
+pub type PitchPlaneBody = Body<phys::PitchPlaneBody>;
 
-impl PitchPlaneBody {
-    fn params(v: &PitchPlaneBodyVars) -> PitchPlaneParams {
-        PitchPlaneParams {
-            m_s: v.m_s,
-            I_s: v.I_s,
-            m_u1: v.m_u1,
-            m_u2: v.m_u2,
-            k_s1: v.k_s1,
-            k_s2: v.k_s2,
-            c_s1: v.c_s1,
-            c_s2: v.c_s2,
-            l_f: v.l_f,
-            l_r: v.l_r,
-        }
-    }
+/// The FMU's model identifier, description and default experiment.
+const INFO: ModelInfo = ModelInfo {
+    identifier: "PitchPlaneBody",
+    description: "Bounce-pitch two-axle vehicle of H. Su (1990), ch. 5: sprung mass with pitch, two wheels, suspension springs; suspension and tire forces as inputs",
+    version: env!("CARGO_PKG_VERSION"),
+    documentation_html: DOC,
+    default_experiment: (0.0, 2.0, 1e-3, 1e-6),
+};
 
-    fn body(&mut self) -> Result<&mut phys::PitchPlaneBody, ModelError> {
-        if self.body.is_none() {
-            self.body = Some(phys::PitchPlaneBody::new(Self::params(&self.v))?);
-        }
-        self.body
-            .as_mut()
-            .ok_or_else(|| ModelError("internal: PitchPlaneBody not built".into()))
-    }
-
-    /// The inputs now (their values in the variables).
-    fn current_inputs(v: &PitchPlaneBodyVars) -> PitchPlaneInputs {
-        inputs_now!(PitchPlaneInputs, v; f_s1, f_s2, f_t1, f_t2)
-    }
-
-    fn inputs(v: &PitchPlaneBodyVars, du: impl Fn(u32) -> f64, s: f64) -> PitchPlaneInputs {
-        inputs_at!(PitchPlaneInputs, v, du, s; f_s1, f_s2, f_t1, f_t2)
-    }
-
-    fn rates(du: impl Fn(u32) -> f64) -> PitchPlaneInputs {
-        input_rates!(PitchPlaneInputs, du; f_s1, f_s2, f_t1, f_t2)
-    }
-
-    fn store(v: &mut PitchPlaneBodyVars, o: &PitchPlaneOutputs) {
-        store_outputs!(v, o; x_s, theta_p, x_1, x_2, xdot_s, thetadot_p, xdot_1, xdot_2,
-            xddot_s, thetaddot_p, xddot_1, xddot_2, z_1, z_2, zdot_1, zdot_2);
-    }
-}
-
-impl Model for PitchPlaneBody {
-    type Vars = PitchPlaneBodyVars;
-    const INFO: ModelInfo = ModelInfo {
-        identifier: "PitchPlaneBody",
-        description: "Bounce-pitch two-axle vehicle of H. Su (1990), ch. 5: sprung mass with pitch, two wheels, suspension springs; suspension and tire forces as inputs",
-        version: env!("CARGO_PKG_VERSION"),
-        documentation_html: DOC,
-        default_experiment: (0.0, 2.0, 1e-3, 1e-6),
-    };
-    /// Every output is linear in the state and inputs (module doc of `bodies`).
-    const EXACT_OUTPUT_DERIVATIVES: bool = true;
-
-    fn new() -> Self {
-        PitchPlaneBody {
-            v: PitchPlaneBodyVars::default(),
-            state: PitchPlaneState::default(),
-            body: None,
-            outputs_at: OutputsAt::default(),
-        }
-    }
-
-    fn vars(&self) -> &PitchPlaneBodyVars {
-        &self.v
-    }
-
-    fn vars_mut(&mut self) -> &mut PitchPlaneBodyVars {
-        &mut self.v
-    }
-
-    fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
-        self.body = Some(phys::PitchPlaneBody::new(Self::params(&self.v))?);
-        self.state = PitchPlaneState::default();
-        self.outputs_at.clear();
-        Ok(())
-    }
-
-    fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
-        let (inputs, state) = (Self::current_inputs(&self.v), self.state);
-        if !self.outputs_at.holds(&inputs) {
-            let outputs = self.body()?.outputs(&state, &inputs)?;
-            Self::store(&mut self.v, &outputs);
-            self.outputs_at.set(inputs);
-        }
-        Ok(())
-    }
-
-    fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
-        let du = |r| ctx.du(r);
-        let (inputs, rates) = (Self::current_inputs(&self.v), Self::rates(du));
-        let end = Self::inputs(&self.v, du, ctx.h);
-        let mut state = self.state;
-        let body = self.body()?;
-        body.step(&mut state, &inputs, &rates, ctx.h)?;
-        // The outputs at the end must exist too (finite inputs there): computed once, kept.
-        let outputs = body.outputs(&state, &end)?;
-        self.state = state;
-        Self::store(&mut self.v, &outputs);
-        self.outputs_at.set(end);
-        Ok(())
-    }
-
-    fn output_derivative(&self, r: u32, order: u32, du: &[f64]) -> Option<f64> {
-        let body = self.body.as_ref().filter(|_| order == 1)?;
-        let s = self.state;
-        let a = body
-            .accelerations(&s, &Self::current_inputs(&self.v))
-            .ok()?;
-        let state_rate = PitchPlaneState {
-            x_s: s.xdot_s,
-            theta_p: s.thetadot_p,
-            x_1: s.xdot_1,
-            x_2: s.xdot_2,
-            xdot_s: a.xddot_s,
-            thetadot_p: a.thetaddot_p,
-            xdot_1: a.xddot_1,
-            xdot_2: a.xddot_2,
-        };
-        let o = body.outputs(&state_rate, &Self::rates(rate_of(du))).ok()?;
-        let mut d = self.v.clone();
-        Self::store(&mut d, &o);
-        output_value(&d, r)
-    }
-}
-
-/// Continuous-time view for the monolithic reference: states
-/// `(x_s, theta_p, x_1, x_2, xdot_s, thetadot_p, xdot_1, xdot_2)`, derivatives from the
-/// accelerations (5.3)-(5.6) that the exact step integrates.
-impl crate::model::Continuous for PitchPlaneBody {
-    fn n_states(&self) -> usize {
-        8
-    }
-    fn get_states(&self, x: &mut [f64]) {
-        let s = &self.state;
-        x.copy_from_slice(&[
-            s.x_s,
-            s.theta_p,
-            s.x_1,
-            s.x_2,
-            s.xdot_s,
-            s.thetadot_p,
-            s.xdot_1,
-            s.xdot_2,
-        ]);
-    }
-    fn set_states(&mut self, x: &[f64]) {
-        self.outputs_at.clear();
-        self.state = PitchPlaneState {
-            x_s: x[0],
-            theta_p: x[1],
-            x_1: x[2],
-            x_2: x[3],
-            xdot_s: x[4],
-            thetadot_p: x[5],
-            xdot_1: x[6],
-            xdot_2: x[7],
-        };
-    }
-    fn derivatives(&mut self, _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
-        let (inputs, s) = (Self::current_inputs(&self.v), self.state);
-        let a = self.body()?.accelerations(&s, &inputs)?;
-        dx.copy_from_slice(&[
-            s.xdot_s,
-            s.thetadot_p,
-            s.xdot_1,
-            s.xdot_2,
-            a.xddot_s,
-            a.thetaddot_p,
-            a.xddot_1,
-            a.xddot_2,
-        ]);
-        Ok(())
-    }
+body_model! {
+    phys::PitchPlaneBody: PitchPlaneBodyVars, INFO;
+    params PitchPlaneParams { m_s, I_s, m_u1, m_u2, k_s1, k_s2, c_s1, c_s2, l_f, l_r }
+    inputs PitchPlaneInputs { f_s1, f_s2, f_t1, f_t2 }
+    outputs { x_s, theta_p, x_1, x_2, xdot_s, thetadot_p, xdot_1, xdot_2, xddot_s, thetaddot_p, xddot_1, xddot_2, z_1, z_2, zdot_1, zdot_2 }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;
     use super::*;
+    use crate::model::Model;
     use approx::assert_relative_eq;
 
     #[test]
     fn start_values_are_the_physics_defaults() {
         let v = PitchPlaneBodyVars::default();
-        assert_eq!(PitchPlaneBody::params(&v), PitchPlaneParams::default());
+        assert_eq!(
+            <phys::PitchPlaneBody as super::super::BodyModel>::params(&v),
+            PitchPlaneParams::default()
+        );
     }
 
     /// (5.3)-(5.6) at t = 0 from equilibrium, by hand.

@@ -1,12 +1,8 @@
 //! `QuarterCarBody`: the quarter vehicle (5.1), (5.2), Table 5.1.
 
-use serde::{Deserialize, Serialize};
-
-use super::{OutputsAt, input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
-use crate::model::{Context, Model, ModelError, ModelInfo};
-use crate::physics::bodies::{
-    self as phys, QuarterCarInputs, QuarterCarOutputs, QuarterCarParams, QuarterCarState,
-};
+use super::{Body, body_model};
+use crate::model::ModelInfo;
+use crate::physics::bodies::{self as phys, QuarterCarInputs, QuarterCarParams};
 use crate::variables;
 
 variables! {
@@ -34,177 +30,38 @@ variables! {
 const DOC: &str = include_str!("../doc/quarter_car.html");
 
 /// The quarter vehicle (5.1), (5.2).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct QuarterCarBody {
-    v: QuarterCarBodyVars,
-    state: QuarterCarState,
-    /// Built from the parameters at initialization (or when missing before it); serialized
-    /// with the FMU state, cached discretization included, so a restored state steps as the
-    /// saved one did.
-    body: Option<phys::QuarterCarBody>,
-    /// The inputs of the outputs stored in the variables, which belong to the current state:
-    /// `do_step` stores the outputs at the end of its step with the inputs there, so the
-    /// layer's `update_outputs` right after the step (it moved the inputs along their rates
-    /// to exactly these) has nothing to compute: no output is computed twice per step. Every
-    /// other change of the state (initialization, `set_states`) clears it.
-    outputs_at: OutputsAt<QuarterCarInputs>,
-}
+pub type QuarterCarBody = Body<phys::QuarterCarBody>;
 
-impl QuarterCarBody {
-    fn params(v: &QuarterCarBodyVars) -> QuarterCarParams {
-        QuarterCarParams {
-            m_s: v.m_s,
-            m_u: v.m_u,
-            k_s: v.k_s,
-            c_s: v.c_s,
-        }
-    }
+/// The FMU's model identifier, description and default experiment.
+const INFO: ModelInfo = ModelInfo {
+    identifier: "QuarterCarBody",
+    description: "Quarter vehicle of H. Su (1990), ch. 5: sprung and unsprung mass with suspension spring; suspension and tire forces as inputs",
+    version: env!("CARGO_PKG_VERSION"),
+    documentation_html: DOC,
+    default_experiment: (0.0, 2.0, 1e-3, 1e-6),
+};
 
-    fn body(&mut self) -> Result<&mut phys::QuarterCarBody, ModelError> {
-        if self.body.is_none() {
-            self.body = Some(phys::QuarterCarBody::new(Self::params(&self.v))?);
-        }
-        self.body
-            .as_mut()
-            .ok_or_else(|| ModelError("internal: QuarterCarBody not built".into()))
-    }
-
-    /// The inputs now (their values in the variables).
-    fn current_inputs(v: &QuarterCarBodyVars) -> QuarterCarInputs {
-        inputs_now!(QuarterCarInputs, v; f_s, f_t)
-    }
-
-    fn inputs(v: &QuarterCarBodyVars, du: impl Fn(u32) -> f64, s: f64) -> QuarterCarInputs {
-        inputs_at!(QuarterCarInputs, v, du, s; f_s, f_t)
-    }
-
-    fn rates(du: impl Fn(u32) -> f64) -> QuarterCarInputs {
-        input_rates!(QuarterCarInputs, du; f_s, f_t)
-    }
-
-    fn store(v: &mut QuarterCarBodyVars, o: &QuarterCarOutputs) {
-        store_outputs!(v, o; x_s, xdot_s, xddot_s, x_u, xdot_u, xddot_u, z, zdot);
-    }
-}
-
-impl Model for QuarterCarBody {
-    type Vars = QuarterCarBodyVars;
-    const INFO: ModelInfo = ModelInfo {
-        identifier: "QuarterCarBody",
-        description: "Quarter vehicle of H. Su (1990), ch. 5: sprung and unsprung mass with suspension spring; suspension and tire forces as inputs",
-        version: env!("CARGO_PKG_VERSION"),
-        documentation_html: DOC,
-        default_experiment: (0.0, 2.0, 1e-3, 1e-6),
-    };
-    /// Every output is linear in the state and inputs (module doc of `bodies`).
-    const EXACT_OUTPUT_DERIVATIVES: bool = true;
-
-    fn new() -> Self {
-        QuarterCarBody {
-            v: QuarterCarBodyVars::default(),
-            state: QuarterCarState::default(),
-            body: None,
-            outputs_at: OutputsAt::default(),
-        }
-    }
-
-    fn vars(&self) -> &QuarterCarBodyVars {
-        &self.v
-    }
-
-    fn vars_mut(&mut self) -> &mut QuarterCarBodyVars {
-        &mut self.v
-    }
-
-    fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
-        self.body = Some(phys::QuarterCarBody::new(Self::params(&self.v))?);
-        self.state = QuarterCarState::default();
-        self.outputs_at.clear();
-        Ok(())
-    }
-
-    fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
-        let (inputs, state) = (Self::current_inputs(&self.v), self.state);
-        if !self.outputs_at.holds(&inputs) {
-            let outputs = self.body()?.outputs(&state, &inputs)?;
-            Self::store(&mut self.v, &outputs);
-            self.outputs_at.set(inputs);
-        }
-        Ok(())
-    }
-
-    fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
-        let du = |r| ctx.du(r);
-        let (inputs, rates) = (Self::current_inputs(&self.v), Self::rates(du));
-        let end = Self::inputs(&self.v, du, ctx.h);
-        let mut state = self.state;
-        let body = self.body()?;
-        body.step(&mut state, &inputs, &rates, ctx.h)?;
-        // The outputs at the end must exist too (finite inputs there): computed once, kept.
-        let outputs = body.outputs(&state, &end)?;
-        self.state = state;
-        Self::store(&mut self.v, &outputs);
-        self.outputs_at.set(end);
-        Ok(())
-    }
-
-    fn output_derivative(&self, r: u32, order: u32, du: &[f64]) -> Option<f64> {
-        let body = self.body.as_ref().filter(|_| order == 1)?;
-        let s = self.state;
-        let a = body
-            .accelerations(&s, &Self::current_inputs(&self.v))
-            .ok()?;
-        let state_rate = QuarterCarState {
-            x_s: s.xdot_s,
-            x_u: s.xdot_u,
-            xdot_s: a.xddot_s,
-            xdot_u: a.xddot_u,
-        };
-        let o = body.outputs(&state_rate, &Self::rates(rate_of(du))).ok()?;
-        let mut d = self.v.clone();
-        Self::store(&mut d, &o);
-        output_value(&d, r)
-    }
-}
-
-/// Continuous-time view for the monolithic reference: states `(x_s, x_u, xdot_s, xdot_u)`,
-/// derivatives from the accelerations (5.1), (5.2) that the exact step integrates.
-impl crate::model::Continuous for QuarterCarBody {
-    fn n_states(&self) -> usize {
-        4
-    }
-    fn get_states(&self, x: &mut [f64]) {
-        let s = &self.state;
-        x.copy_from_slice(&[s.x_s, s.x_u, s.xdot_s, s.xdot_u]);
-    }
-    fn set_states(&mut self, x: &[f64]) {
-        self.outputs_at.clear();
-        let (x_s, x_u, xdot_s, xdot_u) = (x[0], x[1], x[2], x[3]);
-        self.state = QuarterCarState {
-            x_s,
-            x_u,
-            xdot_s,
-            xdot_u,
-        };
-    }
-    fn derivatives(&mut self, _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
-        let (inputs, s) = (Self::current_inputs(&self.v), self.state);
-        let a = self.body()?.accelerations(&s, &inputs)?;
-        dx.copy_from_slice(&[s.xdot_s, s.xdot_u, a.xddot_s, a.xddot_u]);
-        Ok(())
-    }
+body_model! {
+    phys::QuarterCarBody: QuarterCarBodyVars, INFO;
+    params QuarterCarParams { m_s, m_u, k_s, c_s }
+    inputs QuarterCarInputs { f_s, f_t }
+    outputs { x_s, xdot_s, xddot_s, x_u, xdot_u, xddot_u, z, zdot }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;
     use super::*;
+    use crate::model::Model;
     use approx::assert_relative_eq;
 
     #[test]
     fn start_values_are_the_physics_defaults() {
         let v = QuarterCarBodyVars::default();
-        assert_eq!(QuarterCarBody::params(&v), QuarterCarParams::default());
+        assert_eq!(
+            <phys::QuarterCarBody as super::super::BodyModel>::params(&v),
+            QuarterCarParams::default()
+        );
     }
 
     /// (5.1), (5.2) at t = 0 from equilibrium: only the element forces act.

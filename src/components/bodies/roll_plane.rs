@@ -1,13 +1,9 @@
 //! `RollPlaneBody`: the roll-plane vehicle with beam axle (6.1)-(6.12) and the steady-turning
 //! roll moment (6.133)-(6.136), Table 6.1.
 
-use serde::{Deserialize, Serialize};
-
-use super::{OutputsAt, input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
-use crate::model::{Context, Model, ModelError, ModelInfo};
-use crate::physics::bodies::{
-    self as phys, RollPlaneInputs, RollPlaneOutputs, RollPlaneParams, RollPlaneState,
-};
+use super::{Body, body_model};
+use crate::model::ModelInfo;
+use crate::physics::bodies::{self as phys, RollPlaneInputs, RollPlaneParams};
 use crate::variables;
 
 variables! {
@@ -62,206 +58,38 @@ variables! {
 const DOC: &str = include_str!("../doc/roll_plane.html");
 
 /// The roll-plane vehicle (6.1)-(6.12), (6.133)-(6.136).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct RollPlaneBody {
-    v: RollPlaneBodyVars,
-    state: RollPlaneState,
-    /// Built from the parameters at initialization (or when missing before it); serialized
-    /// with the FMU state, cached discretization included, so a restored state steps as the
-    /// saved one did.
-    body: Option<phys::RollPlaneBody>,
-    /// The inputs of the outputs stored in the variables, which belong to the current state:
-    /// `do_step` stores the outputs at the end of its step with the inputs there, so the
-    /// layer's `update_outputs` right after the step (it moved the inputs along their rates
-    /// to exactly these) has nothing to compute: no output is computed twice per step. Every
-    /// other change of the state (initialization, `set_states`) clears it.
-    outputs_at: OutputsAt<RollPlaneInputs>,
-}
+pub type RollPlaneBody = Body<phys::RollPlaneBody>;
 
-impl RollPlaneBody {
-    fn params(v: &RollPlaneBodyVars) -> RollPlaneParams {
-        RollPlaneParams {
-            m_1: v.m_1,
-            m_2: v.m_2,
-            I_1: v.I_1,
-            I_2: v.I_2,
-            l_l: v.l_l,
-            l_r: v.l_r,
-            l_wl: v.l_wl,
-            l_wr: v.l_wr,
-            h_2: v.h_2,
-            g: v.g,
-            a_lat: v.a_lat,
-            t_turn: v.t_turn,
-            t_rise: v.t_rise,
-        }
-    }
+/// The FMU's model identifier, description and default experiment.
+const INFO: ModelInfo = ModelInfo {
+    identifier: "RollPlaneBody",
+    description: "Roll-plane vehicle with beam axle of H. Su (1990), ch. 6, with the steady-turning roll moment; strut and tire forces as inputs",
+    version: env!("CARGO_PKG_VERSION"),
+    documentation_html: DOC,
+    default_experiment: (0.0, 4.0, 1e-3, 1e-6),
+};
 
-    fn body(&mut self) -> Result<&mut phys::RollPlaneBody, ModelError> {
-        if self.body.is_none() {
-            self.body = Some(phys::RollPlaneBody::new(Self::params(&self.v))?);
-        }
-        self.body
-            .as_mut()
-            .ok_or_else(|| ModelError("internal: RollPlaneBody not built".into()))
-    }
-
-    /// The inputs now (their values in the variables).
-    fn current_inputs(v: &RollPlaneBodyVars) -> RollPlaneInputs {
-        inputs_now!(RollPlaneInputs, v; f_l, f_r, f_tl, f_tr, a_lat_in)
-    }
-
-    fn inputs(v: &RollPlaneBodyVars, du: impl Fn(u32) -> f64, s: f64) -> RollPlaneInputs {
-        inputs_at!(RollPlaneInputs, v, du, s; f_l, f_r, f_tl, f_tr, a_lat_in)
-    }
-
-    fn rates(du: impl Fn(u32) -> f64) -> RollPlaneInputs {
-        input_rates!(RollPlaneInputs, du; f_l, f_r, f_tl, f_tr, a_lat_in)
-    }
-
-    fn store(v: &mut RollPlaneBodyVars, o: &RollPlaneOutputs) {
-        store_outputs!(v, o; x_s, xdot_s, xddot_s, phi_s, phidot_s, phiddot_s, x_u, xdot_u,
-            xddot_u, phi_u, phidot_u, phiddot_u, z_l, zdot_l, z_r, zdot_r, x_tl, xdot_tl, x_tr,
-            xdot_tr, a_l, T_sphi);
-    }
-}
-
-impl Model for RollPlaneBody {
-    type Vars = RollPlaneBodyVars;
-    const INFO: ModelInfo = ModelInfo {
-        identifier: "RollPlaneBody",
-        description: "Roll-plane vehicle with beam axle of H. Su (1990), ch. 6, with the steady-turning roll moment; strut and tire forces as inputs",
-        version: env!("CARGO_PKG_VERSION"),
-        documentation_html: DOC,
-        default_experiment: (0.0, 4.0, 1e-3, 1e-6),
-    };
-    /// Every output is linear in the state and inputs (module doc of `bodies`).
-    const EXACT_OUTPUT_DERIVATIVES: bool = true;
-
-    fn new() -> Self {
-        RollPlaneBody {
-            v: RollPlaneBodyVars::default(),
-            state: RollPlaneState::default(),
-            body: None,
-            outputs_at: OutputsAt::default(),
-        }
-    }
-
-    fn vars(&self) -> &RollPlaneBodyVars {
-        &self.v
-    }
-
-    fn vars_mut(&mut self) -> &mut RollPlaneBodyVars {
-        &mut self.v
-    }
-
-    fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
-        self.body = Some(phys::RollPlaneBody::new(Self::params(&self.v))?);
-        self.state = RollPlaneState::default();
-        self.outputs_at.clear();
-        Ok(())
-    }
-
-    fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
-        let (inputs, state) = (Self::current_inputs(&self.v), self.state);
-        if !self.outputs_at.holds(&inputs) {
-            let outputs = self.body()?.outputs(&state, &inputs)?;
-            Self::store(&mut self.v, &outputs);
-            self.outputs_at.set(inputs);
-        }
-        Ok(())
-    }
-
-    fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
-        let du = |r| ctx.du(r);
-        let (inputs, rates) = (Self::current_inputs(&self.v), Self::rates(du));
-        let end = Self::inputs(&self.v, du, ctx.h);
-        let mut state = self.state;
-        let body = self.body()?;
-        body.step(&mut state, ctx.t, &inputs, &rates, ctx.h)?;
-        // The outputs at the end must exist too (finite inputs there): computed once, kept.
-        let outputs = body.outputs(&state, &end)?;
-        self.state = state;
-        Self::store(&mut self.v, &outputs);
-        self.outputs_at.set(end);
-        Ok(())
-    }
-
-    fn output_derivative(&self, r: u32, order: u32, du: &[f64]) -> Option<f64> {
-        let body = self.body.as_ref().filter(|_| order == 1)?;
-        let s = self.state;
-        let a = body
-            .accelerations(&s, &Self::current_inputs(&self.v))
-            .ok()?;
-        // The outputs read the maneuver only through a_man (a_l, T_sphi): its rate is adot_man.
-        let state_rate = RollPlaneState {
-            x_s: s.xdot_s,
-            x_u: s.xdot_u,
-            phi_s: s.phidot_s,
-            phi_u: s.phidot_u,
-            xdot_s: a.xddot_s,
-            xdot_u: a.xddot_u,
-            phidot_s: a.phiddot_s,
-            phidot_u: a.phiddot_u,
-            a_man: s.adot_man,
-            adot_man: 0.0,
-        };
-        let o = body.outputs(&state_rate, &Self::rates(rate_of(du))).ok()?;
-        let mut d = self.v.clone();
-        Self::store(&mut d, &o);
-        output_value(&d, r)
-    }
-}
-
-/// Continuous-time view for the monolithic reference: states
-/// `(x_s, x_u, phi_s, phi_u, xdot_s, xdot_u, phidot_s, phidot_u, a_man, adot_man)`: the
-/// accelerations (6.1)-(6.4) and the critically damped maneuver filter of
-/// [`phys::RollPlaneBody`], `a_man'' = lambda^2 (w - a_man) - 2 lambda a_man'` with
-/// `w = a_lat` from `t_turn` on (0 before), which generates the rounded step (3.38).
-impl crate::model::Continuous for RollPlaneBody {
-    fn n_states(&self) -> usize {
-        10
-    }
-    fn get_states(&self, x: &mut [f64]) {
-        let s = &self.state;
-        x.copy_from_slice(&[
-            s.x_s, s.x_u, s.phi_s, s.phi_u, s.xdot_s, s.xdot_u, s.phidot_s, s.phidot_u, s.a_man,
-            s.adot_man,
-        ]);
-    }
-    fn set_states(&mut self, x: &[f64]) {
-        self.outputs_at.clear();
-        self.state = RollPlaneState {
-            x_s: x[0],
-            x_u: x[1],
-            phi_s: x[2],
-            phi_u: x[3],
-            xdot_s: x[4],
-            xdot_u: x[5],
-            phidot_s: x[6],
-            phidot_u: x[7],
-            a_man: x[8],
-            adot_man: x[9],
-        };
-    }
-    fn derivatives(&mut self, t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
-        let (inputs, s) = (Self::current_inputs(&self.v), self.state);
-        let rate = self.body()?.derivatives(t, &s, &inputs)?;
-        dx.copy_from_slice(rate.as_slice());
-        Ok(())
-    }
+body_model! {
+    phys::RollPlaneBody: RollPlaneBodyVars, INFO;
+    params RollPlaneParams { m_1, m_2, I_1, I_2, l_l, l_r, l_wl, l_wr, h_2, g, a_lat, t_turn, t_rise }
+    inputs RollPlaneInputs { f_l, f_r, f_tl, f_tr, a_lat_in }
+    outputs { x_s, xdot_s, xddot_s, phi_s, phidot_s, phiddot_s, x_u, xdot_u, xddot_u, phi_u, phidot_u, phiddot_u, z_l, zdot_l, z_r, zdot_r, x_tl, xdot_tl, x_tr, xdot_tr, a_l, T_sphi }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;
     use super::*;
+    use crate::model::Model;
     use approx::assert_relative_eq;
 
     #[test]
     fn start_values_are_the_physics_defaults() {
         let v = RollPlaneBodyVars::default();
-        assert_eq!(RollPlaneBody::params(&v), RollPlaneParams::default());
+        assert_eq!(
+            <phys::RollPlaneBody as super::super::BodyModel>::params(&v),
+            RollPlaneParams::default()
+        );
     }
 
     /// (6.1)-(6.4) at t = 0 from equilibrium, by hand (left strut at -0.6 m, tires at +-1.25 m).
@@ -331,7 +159,7 @@ mod tests {
         set(&mut m, vr::a_lat, 0.5);
         set(&mut m, vr::t_turn, 0.1234);
         init(&mut m).unwrap();
-        let p = RollPlaneBody::params(m.vars());
+        let p = <phys::RollPlaneBody as super::super::BodyModel>::params(m.vars());
         let h = 1e-2;
         for k in 0..150 {
             step(&mut m, k as f64 * h, h, &rates::<RollPlaneBody>(&[])).unwrap();

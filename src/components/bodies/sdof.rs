@@ -2,11 +2,9 @@
 //! `m xddot + k z + c zdot + f_1 + f_2 + f_3 = 0`, `z = x - x_1` (2.1-2.3, 3.1-3.3, 4.1),
 //! Table 3.1.
 
-use serde::{Deserialize, Serialize};
-
-use super::{OutputsAt, input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
-use crate::model::{Context, Model, ModelError, ModelInfo};
-use crate::physics::bodies::{self as phys, SdofInputs, SdofOutputs, SdofParams, SdofState};
+use super::{Body, body_model};
+use crate::model::ModelInfo;
+use crate::physics::bodies::{self as phys, SdofInputs, SdofParams};
 use crate::variables;
 
 variables! {
@@ -35,168 +33,35 @@ variables! {
 const DOC: &str = include_str!("../doc/sdof.html");
 
 /// The base-excited SDOF isolator (2.1-2.3, 3.1-3.3, 4.1).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct SdofBody {
-    v: SdofBodyVars,
-    state: SdofState,
-    /// Built from the parameters at initialization (or when missing before it); serialized
-    /// with the FMU state, cached discretization included, so a restored state steps as the
-    /// saved one did.
-    body: Option<phys::SdofBody>,
-    /// The inputs of the outputs stored in the variables, which belong to the current state:
-    /// `do_step` stores the outputs at the end of its step with the inputs there, so the
-    /// layer's `update_outputs` right after the step (it moved the inputs along their rates
-    /// to exactly these) has nothing to compute: no output is computed twice per step. Every
-    /// other change of the state (initialization, `set_states`) clears it.
-    outputs_at: OutputsAt<SdofInputs>,
-}
+pub type SdofBody = Body<phys::SdofBody>;
 
-impl SdofBody {
-    fn params(v: &SdofBodyVars) -> SdofParams {
-        SdofParams {
-            m: v.m,
-            k: v.k,
-            c: v.c,
-        }
-    }
+/// The FMU's model identifier, description and default experiment.
+const INFO: ModelInfo = ModelInfo {
+    identifier: "SdofBody",
+    description: "Base-excited single-degree-of-freedom isolator of H. Su (1990), ch. 2-4: mass, spring, optional damper, element forces as inputs",
+    version: env!("CARGO_PKG_VERSION"),
+    documentation_html: DOC,
+    default_experiment: (0.0, 2.0, 1e-3, 1e-6),
+};
 
-    fn body(&mut self) -> Result<&mut phys::SdofBody, ModelError> {
-        if self.body.is_none() {
-            self.body = Some(phys::SdofBody::new(Self::params(&self.v))?);
-        }
-        self.body
-            .as_mut()
-            .ok_or_else(|| ModelError("internal: SdofBody not built".into()))
-    }
-
-    /// The inputs now (their values in the variables).
-    fn current_inputs(v: &SdofBodyVars) -> SdofInputs {
-        inputs_now!(SdofInputs, v; x_1, xdot_1, xddot_1, f_1, f_2, f_3)
-    }
-
-    /// The inputs at `t + s`, following the rates `du`.
-    fn inputs(v: &SdofBodyVars, du: impl Fn(u32) -> f64, s: f64) -> SdofInputs {
-        inputs_at!(SdofInputs, v, du, s; x_1, xdot_1, xddot_1, f_1, f_2, f_3)
-    }
-
-    fn rates(du: impl Fn(u32) -> f64) -> SdofInputs {
-        input_rates!(SdofInputs, du; x_1, xdot_1, xddot_1, f_1, f_2, f_3)
-    }
-
-    fn store(v: &mut SdofBodyVars, o: &SdofOutputs) {
-        store_outputs!(v, o; x, xdot, xddot, z, zdot, zddot);
-    }
-}
-
-impl Model for SdofBody {
-    type Vars = SdofBodyVars;
-    const INFO: ModelInfo = ModelInfo {
-        identifier: "SdofBody",
-        description: "Base-excited single-degree-of-freedom isolator of H. Su (1990), ch. 2-4: mass, spring, optional damper, element forces as inputs",
-        version: env!("CARGO_PKG_VERSION"),
-        documentation_html: DOC,
-        default_experiment: (0.0, 2.0, 1e-3, 1e-6),
-    };
-    /// Every output is linear in the state and inputs (module doc of `bodies`).
-    const EXACT_OUTPUT_DERIVATIVES: bool = true;
-
-    fn new() -> Self {
-        SdofBody {
-            v: SdofBodyVars::default(),
-            state: SdofState::default(),
-            body: None,
-            outputs_at: OutputsAt::default(),
-        }
-    }
-
-    fn vars(&self) -> &SdofBodyVars {
-        &self.v
-    }
-
-    fn vars_mut(&mut self) -> &mut SdofBodyVars {
-        &mut self.v
-    }
-
-    fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
-        self.body = Some(phys::SdofBody::new(Self::params(&self.v))?);
-        self.state = SdofState::default();
-        self.outputs_at.clear();
-        Ok(())
-    }
-
-    fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
-        let (inputs, state) = (Self::current_inputs(&self.v), self.state);
-        if !self.outputs_at.holds(&inputs) {
-            let outputs = self.body()?.outputs(&state, &inputs)?;
-            Self::store(&mut self.v, &outputs);
-            self.outputs_at.set(inputs);
-        }
-        Ok(())
-    }
-
-    fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
-        let du = |r| ctx.du(r);
-        let (inputs, rates) = (Self::current_inputs(&self.v), Self::rates(du));
-        let end = Self::inputs(&self.v, du, ctx.h);
-        let mut state = self.state;
-        let body = self.body()?;
-        body.step(&mut state, &inputs, &rates, ctx.h)?;
-        // The outputs at the end must exist too (finite inputs there): computed once, kept.
-        let outputs = body.outputs(&state, &end)?;
-        self.state = state;
-        Self::store(&mut self.v, &outputs);
-        self.outputs_at.set(end);
-        Ok(())
-    }
-
-    fn output_derivative(&self, r: u32, order: u32, du: &[f64]) -> Option<f64> {
-        let body = self.body.as_ref().filter(|_| order == 1)?;
-        let s = self.state;
-        let xddot = body.acceleration(&s, &Self::current_inputs(&self.v)).ok()?;
-        let state_rate = SdofState {
-            x: s.xdot,
-            xdot: xddot,
-        };
-        let o = body.outputs(&state_rate, &Self::rates(rate_of(du))).ok()?;
-        let mut d = self.v.clone();
-        Self::store(&mut d, &o);
-        output_value(&d, r)
-    }
-}
-
-/// Continuous-time view for the monolithic reference: states `(x, xdot)`, derivatives from
-/// the same acceleration (2.1)/(3.1) that the exact step integrates.
-impl crate::model::Continuous for SdofBody {
-    fn n_states(&self) -> usize {
-        2
-    }
-    fn get_states(&self, x: &mut [f64]) {
-        x.copy_from_slice(&[self.state.x, self.state.xdot]);
-    }
-    fn set_states(&mut self, x: &[f64]) {
-        self.outputs_at.clear();
-        self.state = SdofState {
-            x: x[0],
-            xdot: x[1],
-        };
-    }
-    fn derivatives(&mut self, _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
-        let (inputs, s) = (Self::current_inputs(&self.v), self.state);
-        dx.copy_from_slice(&[s.xdot, self.body()?.acceleration(&s, &inputs)?]);
-        Ok(())
-    }
+body_model! {
+    phys::SdofBody: SdofBodyVars, INFO;
+    params SdofParams { m, k, c }
+    inputs SdofInputs { x_1, xdot_1, xddot_1, f_1, f_2, f_3 }
+    outputs { x, xdot, xddot, z, zdot, zddot }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;
     use super::*;
+    use crate::model::Model;
     use approx::assert_relative_eq;
 
     #[test]
     fn start_values_are_the_physics_defaults() {
         assert_eq!(
-            SdofBody::params(&SdofBodyVars::default()),
+            <phys::SdofBody as super::super::BodyModel>::params(&SdofBodyVars::default()),
             SdofParams::default()
         );
     }

@@ -36,14 +36,113 @@ pub use quarter_car::*;
 pub use roll_plane::*;
 pub use sdof::*;
 
+use std::fmt::Debug;
+
 use nalgebra::{DMatrix, SMatrix, SVector};
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Serialize, de::DeserializeOwned};
 
 use super::error::{PResult, PhysicsError, require_finite, require_positive};
 
 /// `x` at which the rounded step `1 - e^{-x} (1 + x)` of (3.38) reaches 99 % of its final value.
 /// The roll-plane maneuver uses `lambda = ROUNDED_STEP_99_PERCENT / t_rise`.
 pub const ROUNDED_STEP_99_PERCENT: f64 = 6.638352067993817;
+
+// ---------------------------------------------------------------------------------------------
+// The interface every body offers (the one generic co-simulation component drives it)
+// ---------------------------------------------------------------------------------------------
+
+/// A rigid body of this module: what the generic body component
+/// (`components::bodies::Body`) needs to step it, read its outputs and offer its
+/// continuous-time view. Every body is linear without offset (module doc), which
+/// [`RigidBody::output_rates`] relies on.
+pub trait RigidBody: Clone + Debug + Send + Serialize + DeserializeOwned + 'static {
+    /// The parameters; `Default` is the thesis table.
+    type Params: Clone + Debug + Default + PartialEq;
+    type State: BodyState;
+    /// The inputs, also used for their rates `d/dt` over a step.
+    type Inputs: Copy + Debug + Default + PartialEq + Send + Serialize + DeserializeOwned;
+    type Outputs;
+
+    /// Validates `params` and builds the state-space model (the body's `new`).
+    fn build(params: Self::Params) -> PResult<Self>;
+
+    /// Exact step from time `t` to `t + h` for inputs `inputs + rates * s`; on error the state
+    /// is unchanged. `t` matters only to a body with a built-in time function (the roll plane's
+    /// maneuver); the others' `step` does not take it.
+    fn step_at(
+        &mut self,
+        state: &mut Self::State,
+        t: f64,
+        inputs: &Self::Inputs,
+        rates: &Self::Inputs,
+        h: f64,
+    ) -> PResult<()>;
+
+    /// Every output at the current instant (an error names a non-finite input).
+    fn outputs(&self, state: &Self::State, inputs: &Self::Inputs) -> PResult<Self::Outputs>;
+
+    /// Time derivative of the state at time `t`: the velocities and the accelerations of the
+    /// equations of motion (an error names a non-finite input).
+    fn state_rate(
+        &self,
+        t: f64,
+        state: &Self::State,
+        inputs: &Self::Inputs,
+    ) -> PResult<Self::State>;
+
+    /// Time derivative of every output: the outputs are linear in state and inputs without
+    /// offset, so it is the output map applied to the state rate and the input `rates`. The
+    /// default takes the state rate at `t = 0`, exact for a time-invariant body; the roll plane,
+    /// whose maneuver filter reads the time, overrides it.
+    fn output_rates(
+        &self,
+        state: &Self::State,
+        inputs: &Self::Inputs,
+        rates: &Self::Inputs,
+    ) -> PResult<Self::Outputs> {
+        self.outputs(&self.state_rate(0.0, state, inputs)?, rates)
+    }
+}
+
+/// The state of a body as a flat vector (the order of its state-space model).
+pub trait BodyState:
+    Copy + Debug + Default + PartialEq + Send + Serialize + DeserializeOwned + 'static
+{
+    /// Number of states.
+    const N: usize;
+    /// Copy the states into `x` (`x.len() == N`).
+    fn write_to(&self, x: &mut [f64]);
+    /// The state of the flat vector `x` (`x.len() == N`).
+    fn read_from(x: &[f64]) -> Self;
+}
+
+/// `state_vector!(T, N; a, b, ..)`: the flat vector `[a, b, ..]` of state struct `T`, as the
+/// inherent `to_vector`/`from_vector` (the stepper's `SVector<f64, N>`) and [`BodyState`].
+macro_rules! state_vector {
+    ($T:ident, $n:literal; $($f:ident),+) => {
+        impl $T {
+            #[inline]
+            fn to_vector(self) -> SVector<f64, $n> {
+                SVector::from([$(self.$f),+])
+            }
+            #[inline]
+            fn from_vector(v: &SVector<f64, $n>) -> Self {
+                let [$($f),+]: [f64; $n] = (*v).into();
+                Self { $($f),+ }
+            }
+        }
+        impl super::BodyState for $T {
+            const N: usize = $n;
+            fn write_to(&self, x: &mut [f64]) {
+                x.copy_from_slice(self.to_vector().as_slice());
+            }
+            fn read_from(x: &[f64]) -> Self {
+                Self::from_vector(&SVector::from_column_slice(x))
+            }
+        }
+    };
+}
+pub(crate) use state_vector;
 
 // ---------------------------------------------------------------------------------------------
 // Generic exact discretization

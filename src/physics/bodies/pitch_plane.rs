@@ -6,7 +6,8 @@ use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
 use super::{
-    BodyInputs, ExactStepper, require_finite_step, require_inputs_finite, require_positive_sum,
+    BodyInputs, ExactStepper, RigidBody, require_finite_step, require_inputs_finite,
+    require_positive_sum, state_vector,
 };
 
 /// Parameters of the in-plane two-axle vehicle. Defaults: Table 5.2. The tires (`k_t1, k_t2` =
@@ -87,32 +88,7 @@ pub struct PitchPlaneState {
     pub xdot_2: f64,
 }
 
-impl PitchPlaneState {
-    fn to_vector(self) -> SVector<f64, 8> {
-        SVector::from([
-            self.x_s,
-            self.theta_p,
-            self.x_1,
-            self.x_2,
-            self.xdot_s,
-            self.thetadot_p,
-            self.xdot_1,
-            self.xdot_2,
-        ])
-    }
-    fn from_vector(v: &SVector<f64, 8>) -> Self {
-        Self {
-            x_s: v[0],
-            theta_p: v[1],
-            x_1: v[2],
-            x_2: v[3],
-            xdot_s: v[4],
-            thetadot_p: v[5],
-            xdot_1: v[6],
-            xdot_2: v[7],
-        }
-    }
-}
+state_vector!(PitchPlaneState, 8; x_s, theta_p, x_1, x_2, xdot_s, thetadot_p, xdot_1, xdot_2);
 
 /// Inputs of the in-plane vehicle (also used for their rates). All forces in N, tension +.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -188,17 +164,7 @@ impl PitchPlaneBody {
                 f_t1: u[2],
                 f_t2: u[3],
             };
-            let a = Self::accelerations_unchecked(&p, &s, &i);
-            SVector::from([
-                s.xdot_s,
-                s.thetadot_p,
-                s.xdot_1,
-                s.xdot_2,
-                a.xddot_s,
-                a.thetaddot_p,
-                a.xddot_1,
-                a.xddot_2,
-            ])
+            Self::rate(&p, &s, &i).to_vector()
         });
         Ok(Self { params, stepper })
     }
@@ -233,6 +199,21 @@ impl PitchPlaneBody {
         }
     }
 
+    /// The state's time derivative: velocities and the accelerations (5.3)-(5.6).
+    fn rate(p: &PitchPlaneParams, s: &PitchPlaneState, i: &PitchPlaneInputs) -> PitchPlaneState {
+        let a = Self::accelerations_unchecked(p, s, i);
+        PitchPlaneState {
+            x_s: s.xdot_s,
+            theta_p: s.thetadot_p,
+            x_1: s.xdot_1,
+            x_2: s.xdot_2,
+            xdot_s: a.xddot_s,
+            thetadot_p: a.thetaddot_p,
+            xdot_1: a.xddot_1,
+            xdot_2: a.xddot_2,
+        }
+    }
+
     /// Accelerations at the current instant (direct feedthrough), (5.3)-(5.6).
     pub fn accelerations(
         &self,
@@ -243,7 +224,48 @@ impl PitchPlaneBody {
         Ok(Self::accelerations_unchecked(&self.params, state, inputs))
     }
 
-    pub fn outputs(
+    /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
+    pub fn step(
+        &mut self,
+        state: &mut PitchPlaneState,
+        inputs: &PitchPlaneInputs,
+        rates: &PitchPlaneInputs,
+        h: f64,
+    ) -> PResult<()> {
+        let x = self.stepper.advance(
+            &state.to_vector(),
+            &inputs.to_vector(),
+            &rates.to_vector(),
+            h,
+        )?;
+        require_finite_step(&x, "PitchPlaneBody", inputs, rates)?;
+        *state = PitchPlaneState::from_vector(&x);
+        Ok(())
+    }
+}
+
+impl RigidBody for PitchPlaneBody {
+    type Params = PitchPlaneParams;
+    type State = PitchPlaneState;
+    type Inputs = PitchPlaneInputs;
+    type Outputs = PitchPlaneOutputs;
+
+    fn build(params: PitchPlaneParams) -> PResult<Self> {
+        Self::new(params)
+    }
+
+    fn step_at(
+        &mut self,
+        state: &mut PitchPlaneState,
+        _t: f64,
+        inputs: &PitchPlaneInputs,
+        rates: &PitchPlaneInputs,
+        h: f64,
+    ) -> PResult<()> {
+        self.step(state, inputs, rates, h)
+    }
+
+    fn outputs(
         &self,
         state: &PitchPlaneState,
         inputs: &PitchPlaneInputs,
@@ -273,23 +295,14 @@ impl PitchPlaneBody {
         })
     }
 
-    /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
-    pub fn step(
-        &mut self,
-        state: &mut PitchPlaneState,
+    fn state_rate(
+        &self,
+        _t: f64,
+        s: &PitchPlaneState,
         inputs: &PitchPlaneInputs,
-        rates: &PitchPlaneInputs,
-        h: f64,
-    ) -> PResult<()> {
-        let x = self.stepper.advance(
-            &state.to_vector(),
-            &inputs.to_vector(),
-            &rates.to_vector(),
-            h,
-        )?;
-        require_finite_step(&x, "PitchPlaneBody", inputs, rates)?;
-        *state = PitchPlaneState::from_vector(&x);
-        Ok(())
+    ) -> PResult<PitchPlaneState> {
+        inputs.validate(false)?;
+        Ok(Self::rate(&self.params, s, inputs))
     }
 }
 

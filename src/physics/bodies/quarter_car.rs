@@ -5,7 +5,9 @@ use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
-use super::{BodyInputs, ExactStepper, require_finite_step, require_inputs_finite};
+use super::{
+    BodyInputs, ExactStepper, RigidBody, require_finite_step, require_inputs_finite, state_vector,
+};
 
 /// Parameters of the quarter vehicle. Defaults: Table 5.1. The tire (`k_t` = 160000 N/m in
 /// Table 5.1) is a separate element whose force `f_t` is an input.
@@ -51,6 +53,8 @@ pub struct QuarterCarState {
     pub xdot_s: f64,
     pub xdot_u: f64,
 }
+
+state_vector!(QuarterCarState, 4; x_s, x_u, xdot_s, xdot_u);
 
 /// Inputs of the quarter vehicle (also used for their rates).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -107,21 +111,11 @@ impl QuarterCarBody {
         params.validate()?;
         let p = params.clone();
         let stepper = ExactStepper::from_linear_rhs(|x, u| {
-            let s = QuarterCarState {
-                x_s: x[0],
-                x_u: x[1],
-                xdot_s: x[2],
-                xdot_u: x[3],
+            let i = QuarterCarInputs {
+                f_s: u[0],
+                f_t: u[1],
             };
-            let a = Self::accelerations_unchecked(
-                &p,
-                &s,
-                &QuarterCarInputs {
-                    f_s: u[0],
-                    f_t: u[1],
-                },
-            );
-            SVector::from([s.xdot_s, s.xdot_u, a.xddot_s, a.xddot_u])
+            Self::rate(&p, &QuarterCarState::from_vector(x), &i).to_vector()
         });
         Ok(Self { params, stepper })
     }
@@ -143,6 +137,17 @@ impl QuarterCarBody {
         }
     }
 
+    /// The state's time derivative: velocities and the accelerations (5.1), (5.2).
+    fn rate(p: &QuarterCarParams, s: &QuarterCarState, i: &QuarterCarInputs) -> QuarterCarState {
+        let a = Self::accelerations_unchecked(p, s, i);
+        QuarterCarState {
+            x_s: s.xdot_s,
+            x_u: s.xdot_u,
+            xdot_s: a.xddot_s,
+            xdot_u: a.xddot_u,
+        }
+    }
+
     /// Accelerations at the current instant (direct feedthrough), (5.1), (5.2).
     pub fn accelerations(
         &self,
@@ -153,7 +158,48 @@ impl QuarterCarBody {
         Ok(Self::accelerations_unchecked(&self.params, state, inputs))
     }
 
-    pub fn outputs(
+    /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
+    pub fn step(
+        &mut self,
+        state: &mut QuarterCarState,
+        inputs: &QuarterCarInputs,
+        rates: &QuarterCarInputs,
+        h: f64,
+    ) -> PResult<()> {
+        let x = self.stepper.advance(
+            &state.to_vector(),
+            &inputs.to_vector(),
+            &rates.to_vector(),
+            h,
+        )?;
+        require_finite_step(&x, "QuarterCarBody", inputs, rates)?;
+        *state = QuarterCarState::from_vector(&x);
+        Ok(())
+    }
+}
+
+impl RigidBody for QuarterCarBody {
+    type Params = QuarterCarParams;
+    type State = QuarterCarState;
+    type Inputs = QuarterCarInputs;
+    type Outputs = QuarterCarOutputs;
+
+    fn build(params: QuarterCarParams) -> PResult<Self> {
+        Self::new(params)
+    }
+
+    fn step_at(
+        &mut self,
+        state: &mut QuarterCarState,
+        _t: f64,
+        inputs: &QuarterCarInputs,
+        rates: &QuarterCarInputs,
+        h: f64,
+    ) -> PResult<()> {
+        self.step(state, inputs, rates, h)
+    }
+
+    fn outputs(
         &self,
         state: &QuarterCarState,
         inputs: &QuarterCarInputs,
@@ -171,26 +217,14 @@ impl QuarterCarBody {
         })
     }
 
-    /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
-    pub fn step(
-        &mut self,
-        state: &mut QuarterCarState,
+    fn state_rate(
+        &self,
+        _t: f64,
+        s: &QuarterCarState,
         inputs: &QuarterCarInputs,
-        rates: &QuarterCarInputs,
-        h: f64,
-    ) -> PResult<()> {
-        let x0 = SVector::from([state.x_s, state.x_u, state.xdot_s, state.xdot_u]);
-        let x = self
-            .stepper
-            .advance(&x0, &inputs.to_vector(), &rates.to_vector(), h)?;
-        require_finite_step(&x, "QuarterCarBody", inputs, rates)?;
-        *state = QuarterCarState {
-            x_s: x[0],
-            x_u: x[1],
-            xdot_s: x[2],
-            xdot_u: x[3],
-        };
-        Ok(())
+    ) -> PResult<QuarterCarState> {
+        inputs.validate(false)?;
+        Ok(Self::rate(&self.params, s, inputs))
     }
 }
 

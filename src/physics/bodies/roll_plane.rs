@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 use super::super::elements::G;
 use super::super::error::{PResult, require_finite, require_non_negative, require_positive};
 use super::{
-    BodyInputs, ExactStepper, ROUNDED_STEP_99_PERCENT, require_finite_step, require_inputs_finite,
-    require_positive_sum, rounded_step,
+    BodyInputs, ExactStepper, ROUNDED_STEP_99_PERCENT, RigidBody, require_finite_step,
+    require_inputs_finite, require_positive_sum, rounded_step, state_vector,
 };
 
 /// Parameters of the roll-plane vehicle. Body defaults: Table 6.1; maneuver defaults: see fields.
@@ -138,22 +138,10 @@ pub struct RollPlaneState {
     pub adot_man: f64,
 }
 
+state_vector!(RollPlaneState, 10;
+    x_s, x_u, phi_s, phi_u, xdot_s, xdot_u, phidot_s, phidot_u, a_man, adot_man);
+
 impl RollPlaneState {
-    fn to_vector(self) -> SVector<f64, 10> {
-        let m = self.mechanical();
-        SVector::from_fn(|k, _| match k {
-            8 => self.a_man,
-            9 => self.adot_man,
-            _ => m[k],
-        })
-    }
-    fn from_vector(v: &SVector<f64, 10>) -> Self {
-        Self {
-            a_man: v[8],
-            adot_man: v[9],
-            ..Self::from_mechanical(&v.fixed_rows::<8>(0).into_owned())
-        }
-    }
     /// The 8 mechanical states (all but the maneuver's).
     fn mechanical(&self) -> SVector<f64, 8> {
         SVector::from([
@@ -346,20 +334,6 @@ impl RollPlaneBody {
         ])
     }
 
-    /// [`Self::rate`] at time `t` (the maneuver's target is `a_lat` from `t_turn` on, 0 before),
-    /// with the inputs checked: the continuous-time view for a monolithic reference.
-    pub fn derivatives(
-        &self,
-        t: f64,
-        state: &RollPlaneState,
-        inputs: &RollPlaneInputs,
-    ) -> PResult<SVector<f64, 10>> {
-        inputs.validate(false)?;
-        let p = &self.params;
-        let target = if t >= p.t_turn { p.a_lat } else { 0.0 };
-        Ok(Self::rate(p, state, inputs, target))
-    }
-
     /// External roll moment (6.133)-(6.136): `T_sphi = m_1 a_l h_2 + m_1 g h_2 phi_s`. Sign: the
     /// thesis' `+T` on the right of (6.2) drives `+phi_s`, and the gravity term has the sign of
     /// `phi_s` (destabilizing). So `a_l > 0` rolls the body to `+phi_s` (left side down): the outward
@@ -399,43 +373,6 @@ impl RollPlaneBody {
     ) -> PResult<RollPlaneAccelerations> {
         inputs.validate(false)?;
         Ok(Self::accelerations_unchecked(&self.params, state, inputs))
-    }
-
-    pub fn outputs(
-        &self,
-        state: &RollPlaneState,
-        inputs: &RollPlaneInputs,
-    ) -> PResult<RollPlaneOutputs> {
-        let a = self.accelerations(state, inputs)?;
-        let p = &self.params;
-        let (q, qdot) = (state.q(), state.qdot());
-        let (z, zdot) = (p.TzM() * q, p.TzM() * qdot);
-        let (x_t, xdot_t) = (p.TzM1() * q, p.TzM1() * qdot);
-        let a_l = state.a_man + inputs.a_lat_in;
-        Ok(RollPlaneOutputs {
-            x_s: state.x_s,
-            x_u: state.x_u,
-            phi_s: state.phi_s,
-            phi_u: state.phi_u,
-            xdot_s: state.xdot_s,
-            xdot_u: state.xdot_u,
-            phidot_s: state.phidot_s,
-            phidot_u: state.phidot_u,
-            xddot_s: a.xddot_s,
-            xddot_u: a.xddot_u,
-            phiddot_s: a.phiddot_s,
-            phiddot_u: a.phiddot_u,
-            z_l: z[0],
-            z_r: z[1],
-            zdot_l: zdot[0],
-            zdot_r: zdot[1],
-            x_tl: x_t[0],
-            x_tr: x_t[1],
-            xdot_tl: xdot_t[0],
-            xdot_tr: xdot_t[1],
-            a_l,
-            T_sphi: Self::roll_moment(p, state.phi_s, a_l),
-        })
     }
 
     /// Exact step from time `t` to `t + h` for inputs `inputs + rates * s`; the step containing
@@ -482,6 +419,94 @@ impl RollPlaneBody {
         require_finite_step(&x, "RollPlaneBody", inputs, rates)?;
         *state = RollPlaneState::from_vector(&x);
         Ok(())
+    }
+}
+
+impl RigidBody for RollPlaneBody {
+    type Params = RollPlaneParams;
+    type State = RollPlaneState;
+    type Inputs = RollPlaneInputs;
+    type Outputs = RollPlaneOutputs;
+
+    fn build(params: RollPlaneParams) -> PResult<Self> {
+        Self::new(params)
+    }
+
+    fn step_at(
+        &mut self,
+        state: &mut RollPlaneState,
+        t: f64,
+        inputs: &RollPlaneInputs,
+        rates: &RollPlaneInputs,
+        h: f64,
+    ) -> PResult<()> {
+        self.step(state, t, inputs, rates, h)
+    }
+
+    fn outputs(
+        &self,
+        state: &RollPlaneState,
+        inputs: &RollPlaneInputs,
+    ) -> PResult<RollPlaneOutputs> {
+        let a = self.accelerations(state, inputs)?;
+        let p = &self.params;
+        let (q, qdot) = (state.q(), state.qdot());
+        let (z, zdot) = (p.TzM() * q, p.TzM() * qdot);
+        let (x_t, xdot_t) = (p.TzM1() * q, p.TzM1() * qdot);
+        let a_l = state.a_man + inputs.a_lat_in;
+        Ok(RollPlaneOutputs {
+            x_s: state.x_s,
+            x_u: state.x_u,
+            phi_s: state.phi_s,
+            phi_u: state.phi_u,
+            xdot_s: state.xdot_s,
+            xdot_u: state.xdot_u,
+            phidot_s: state.phidot_s,
+            phidot_u: state.phidot_u,
+            xddot_s: a.xddot_s,
+            xddot_u: a.xddot_u,
+            phiddot_s: a.phiddot_s,
+            phiddot_u: a.phiddot_u,
+            z_l: z[0],
+            z_r: z[1],
+            zdot_l: zdot[0],
+            zdot_r: zdot[1],
+            x_tl: x_t[0],
+            x_tr: x_t[1],
+            xdot_tl: xdot_t[0],
+            xdot_tr: xdot_t[1],
+            a_l,
+            T_sphi: Self::roll_moment(p, state.phi_s, a_l),
+        })
+    }
+
+    /// [`Self::rate`] at time `t` (the maneuver's target is `a_lat` from `t_turn` on, 0 before),
+    /// with the inputs checked: the continuous-time view for a monolithic reference.
+    fn state_rate(
+        &self,
+        t: f64,
+        state: &RollPlaneState,
+        inputs: &RollPlaneInputs,
+    ) -> PResult<RollPlaneState> {
+        inputs.validate(false)?;
+        let p = &self.params;
+        let target = if t >= p.t_turn { p.a_lat } else { 0.0 };
+        Ok(RollPlaneState::from_vector(&Self::rate(
+            p, state, inputs, target,
+        )))
+    }
+
+    /// The outputs read the maneuver only through `a_man` (`a_l`, `T_sphi`), whose rate
+    /// `adot_man` is a state: the time-dependent target (through `addot_man`) does not enter.
+    fn output_rates(
+        &self,
+        state: &RollPlaneState,
+        inputs: &RollPlaneInputs,
+        rates: &RollPlaneInputs,
+    ) -> PResult<RollPlaneOutputs> {
+        inputs.validate(false)?;
+        let rate = Self::rate(&self.params, state, inputs, 0.0);
+        self.outputs(&RollPlaneState::from_vector(&rate), rates)
     }
 }
 

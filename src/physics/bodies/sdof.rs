@@ -5,7 +5,9 @@ use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
-use super::{BodyInputs, ExactStepper, require_finite_step, require_inputs_finite};
+use super::{
+    BodyInputs, ExactStepper, RigidBody, require_finite_step, require_inputs_finite, state_vector,
+};
 
 /// Parameters of the base-excited SDOF isolator. Defaults: Table 3.1.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -51,6 +53,8 @@ pub struct SdofState {
     /// `xdot` (m/s)
     pub xdot: f64,
 }
+
+state_vector!(SdofState, 2; x, xdot);
 
 /// Inputs of the SDOF isolator (also used for their rates `d/dt` over a step).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -117,10 +121,7 @@ impl SdofBody {
         params.validate()?;
         let p = params.clone();
         let stepper = ExactStepper::from_linear_rhs(|x, u| {
-            let s = SdofState {
-                x: x[0],
-                xdot: x[1],
-            };
+            let s = SdofState::from_vector(x);
             let i = SdofInputs {
                 x_1: u[0],
                 xdot_1: u[1],
@@ -129,7 +130,7 @@ impl SdofBody {
                 f_2: u[3],
                 f_3: u[4],
             };
-            SVector::from([s.xdot, Self::acceleration_unchecked(&p, &s, &i)])
+            Self::rate(&p, &s, &i).to_vector()
         });
         Ok(Self { params, stepper })
     }
@@ -145,23 +146,18 @@ impl SdofBody {
         -(p.k * z + p.c * zdot + i.f_1 + i.f_2 + i.f_3) / p.m
     }
 
+    /// The state's time derivative `(xdot, xddot)`.
+    fn rate(p: &SdofParams, s: &SdofState, i: &SdofInputs) -> SdofState {
+        SdofState {
+            x: s.xdot,
+            xdot: Self::acceleration_unchecked(p, s, i),
+        }
+    }
+
     /// Acceleration `xddot` of the mass (direct feedthrough of the forces), (2.1)/(3.1).
     pub fn acceleration(&self, state: &SdofState, inputs: &SdofInputs) -> PResult<f64> {
         inputs.validate(false)?;
         Ok(Self::acceleration_unchecked(&self.params, state, inputs))
-    }
-
-    /// All outputs at the current instant.
-    pub fn outputs(&self, state: &SdofState, inputs: &SdofInputs) -> PResult<SdofOutputs> {
-        let xddot = self.acceleration(state, inputs)?;
-        Ok(SdofOutputs {
-            x: state.x,
-            xdot: state.xdot,
-            xddot,
-            z: state.x - inputs.x_1,
-            zdot: state.xdot - inputs.xdot_1,
-            zddot: xddot - inputs.xddot_1,
-        })
     }
 
     /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
@@ -176,16 +172,55 @@ impl SdofBody {
         // non-finite value of it would not show in the result.
         inputs.validate(false)?;
         rates.validate(true)?;
-        let x0 = SVector::from([state.x, state.xdot]);
-        let x = self
-            .stepper
-            .advance(&x0, &inputs.to_vector(), &rates.to_vector(), h)?;
+        let x = self.stepper.advance(
+            &state.to_vector(),
+            &inputs.to_vector(),
+            &rates.to_vector(),
+            h,
+        )?;
         require_finite_step(&x, "SdofBody", inputs, rates)?;
-        *state = SdofState {
-            x: x[0],
-            xdot: x[1],
-        };
+        *state = SdofState::from_vector(&x);
         Ok(())
+    }
+}
+
+impl RigidBody for SdofBody {
+    type Params = SdofParams;
+    type State = SdofState;
+    type Inputs = SdofInputs;
+    type Outputs = SdofOutputs;
+
+    fn build(params: SdofParams) -> PResult<Self> {
+        Self::new(params)
+    }
+
+    fn step_at(
+        &mut self,
+        state: &mut SdofState,
+        _t: f64,
+        inputs: &SdofInputs,
+        rates: &SdofInputs,
+        h: f64,
+    ) -> PResult<()> {
+        self.step(state, inputs, rates, h)
+    }
+
+    /// All outputs at the current instant.
+    fn outputs(&self, state: &SdofState, inputs: &SdofInputs) -> PResult<SdofOutputs> {
+        let xddot = self.acceleration(state, inputs)?;
+        Ok(SdofOutputs {
+            x: state.x,
+            xdot: state.xdot,
+            xddot,
+            z: state.x - inputs.x_1,
+            zdot: state.xdot - inputs.xdot_1,
+            zddot: xddot - inputs.xddot_1,
+        })
+    }
+
+    fn state_rate(&self, _t: f64, s: &SdofState, inputs: &SdofInputs) -> PResult<SdofState> {
+        inputs.validate(false)?;
+        Ok(Self::rate(&self.params, s, inputs))
     }
 }
 
