@@ -116,15 +116,27 @@ pub trait BodyState:
     fn read_from(x: &[f64]) -> Self;
 }
 
-/// `state_vector!(T, N; a, b, ..)`: the flat vector `[a, b, ..]` of state struct `T`, as the
-/// inherent `to_vector`/`from_vector` (the stepper's `SVector<f64, N>`) and [`BodyState`].
+/// A state or input struct as the vector of its body's state-space model.
+trait ToVector<const N: usize>: Copy {
+    fn to_vector(self) -> SVector<f64, N>;
+}
+
+/// A state struct from the state vector of its body's state-space model.
+trait FromVector<const N: usize> {
+    fn from_vector(v: &SVector<f64, N>) -> Self;
+}
+
+/// `state_vector!(T, N; a, b, ..)`: state struct `T` as the flat vector `[a, b, ..]`
+/// ([`ToVector`], [`FromVector`], [`BodyState`]).
 macro_rules! state_vector {
     ($T:ident, $n:literal; $($f:ident),+) => {
-        impl $T {
+        impl super::ToVector<$n> for $T {
             #[inline]
             fn to_vector(self) -> SVector<f64, $n> {
                 SVector::from([$(self.$f),+])
             }
+        }
+        impl super::FromVector<$n> for $T {
             #[inline]
             fn from_vector(v: &SVector<f64, $n>) -> Self {
                 let [$($f),+]: [f64; $n] = (*v).into();
@@ -134,10 +146,10 @@ macro_rules! state_vector {
         impl super::BodyState for $T {
             const N: usize = $n;
             fn write_to(&self, x: &mut [f64]) {
-                x.copy_from_slice(self.to_vector().as_slice());
+                x.copy_from_slice(super::ToVector::to_vector(*self).as_slice());
             }
             fn read_from(x: &[f64]) -> Self {
-                Self::from_vector(&SVector::from_column_slice(x))
+                super::FromVector::from_vector(&SVector::from_column_slice(x))
             }
         }
     };
@@ -307,6 +319,32 @@ impl<const N: usize, const M: usize> ExactStepper<N, M> {
             Some(d) => Ok(d.apply(x, u0, u1)),
             None => Err(PhysicsError::new("internal: missing discretization")),
         }
+    }
+
+    /// [`advance`](Self::advance) of a body whose state and input structs are the vectors of
+    /// its model (all but the roll plane, whose input vector adds the maneuver target); the
+    /// state is overwritten only by a finite result (see [`require_finite_step`]).
+    fn step_state<S, I>(
+        &mut self,
+        body: &str,
+        state: &mut S,
+        inputs: &I,
+        rates: &I,
+        h: f64,
+    ) -> PResult<()>
+    where
+        S: ToVector<N> + FromVector<N>,
+        I: ToVector<M> + BodyInputs,
+    {
+        let x = self.advance(
+            &state.to_vector(),
+            &inputs.to_vector(),
+            &rates.to_vector(),
+            h,
+        )?;
+        require_finite_step(&x, body, inputs, rates)?;
+        *state = S::from_vector(&x);
+        Ok(())
     }
 
     /// As [`advance`](Self::advance) but without touching the cache (one-off sub-steps).

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
 use super::{
-    BodyInputs, ExactStepper, RigidBody, require_finite_step, require_inputs_finite,
+    BodyInputs, ExactStepper, FromVector, RigidBody, ToVector, require_inputs_finite,
     require_positive_sum, state_vector,
 };
 
@@ -103,14 +103,18 @@ pub struct PitchPlaneInputs {
 
 impl PitchPlaneInputs {
     const NAMES: [&'static str; 4] = ["f_s1", "f_s2", "f_t1", "f_t2"];
-    fn to_vector(self) -> SVector<f64, 4> {
-        SVector::from([self.f_s1, self.f_s2, self.f_t1, self.f_t2])
-    }
 }
 
 impl BodyInputs for PitchPlaneInputs {
     fn validate(&self, rate: bool) -> PResult<()> {
         require_inputs_finite(&Self::NAMES, self.to_vector().as_slice(), rate)
+    }
+}
+
+impl ToVector<4> for PitchPlaneInputs {
+    #[inline]
+    fn to_vector(self) -> SVector<f64, 4> {
+        SVector::from([self.f_s1, self.f_s2, self.f_t1, self.f_t2])
     }
 }
 
@@ -232,15 +236,8 @@ impl PitchPlaneBody {
         rates: &PitchPlaneInputs,
         h: f64,
     ) -> PResult<()> {
-        let x = self.stepper.advance(
-            &state.to_vector(),
-            &inputs.to_vector(),
-            &rates.to_vector(),
-            h,
-        )?;
-        require_finite_step(&x, "PitchPlaneBody", inputs, rates)?;
-        *state = PitchPlaneState::from_vector(&x);
-        Ok(())
+        self.stepper
+            .step_state("PitchPlaneBody", state, inputs, rates, h)
     }
 }
 
@@ -254,6 +251,7 @@ impl RigidBody for PitchPlaneBody {
         Self::new(params)
     }
 
+    #[inline]
     fn step_at(
         &mut self,
         state: &mut PitchPlaneState,
@@ -265,6 +263,7 @@ impl RigidBody for PitchPlaneBody {
         self.step(state, inputs, rates, h)
     }
 
+    #[inline]
     fn outputs(
         &self,
         state: &PitchPlaneState,

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
 use super::{
-    BodyInputs, ExactStepper, RigidBody, require_finite_step, require_inputs_finite, state_vector,
+    BodyInputs, ExactStepper, FromVector, RigidBody, ToVector, require_inputs_finite, state_vector,
 };
 
 /// Parameters of the quarter vehicle. Defaults: Table 5.1. The tire (`k_t` = 160000 N/m in
@@ -67,14 +67,18 @@ pub struct QuarterCarInputs {
 
 impl QuarterCarInputs {
     const NAMES: [&'static str; 2] = ["f_s", "f_t"];
-    fn to_vector(self) -> SVector<f64, 2> {
-        SVector::from([self.f_s, self.f_t])
-    }
 }
 
 impl BodyInputs for QuarterCarInputs {
     fn validate(&self, rate: bool) -> PResult<()> {
         require_inputs_finite(&Self::NAMES, &[self.f_s, self.f_t], rate)
+    }
+}
+
+impl ToVector<2> for QuarterCarInputs {
+    #[inline]
+    fn to_vector(self) -> SVector<f64, 2> {
+        SVector::from([self.f_s, self.f_t])
     }
 }
 
@@ -166,15 +170,8 @@ impl QuarterCarBody {
         rates: &QuarterCarInputs,
         h: f64,
     ) -> PResult<()> {
-        let x = self.stepper.advance(
-            &state.to_vector(),
-            &inputs.to_vector(),
-            &rates.to_vector(),
-            h,
-        )?;
-        require_finite_step(&x, "QuarterCarBody", inputs, rates)?;
-        *state = QuarterCarState::from_vector(&x);
-        Ok(())
+        self.stepper
+            .step_state("QuarterCarBody", state, inputs, rates, h)
     }
 }
 
@@ -188,6 +185,7 @@ impl RigidBody for QuarterCarBody {
         Self::new(params)
     }
 
+    #[inline]
     fn step_at(
         &mut self,
         state: &mut QuarterCarState,
@@ -199,6 +197,7 @@ impl RigidBody for QuarterCarBody {
         self.step(state, inputs, rates, h)
     }
 
+    #[inline]
     fn outputs(
         &self,
         state: &QuarterCarState,

@@ -8,8 +8,8 @@ use serde::{Deserialize, Serialize};
 use super::super::elements::G;
 use super::super::error::{PResult, require_finite, require_non_negative, require_positive};
 use super::{
-    BodyInputs, ExactStepper, ROUNDED_STEP_99_PERCENT, RigidBody, require_finite_step,
-    require_inputs_finite, require_positive_sum, rounded_step, state_vector,
+    BodyInputs, ExactStepper, FromVector, ROUNDED_STEP_99_PERCENT, RigidBody, ToVector,
+    require_finite_step, require_inputs_finite, require_positive_sum, rounded_step, state_vector,
 };
 
 /// Parameters of the roll-plane vehicle. Body defaults: Table 6.1; maneuver defaults: see fields.
@@ -432,6 +432,7 @@ impl RigidBody for RollPlaneBody {
         Self::new(params)
     }
 
+    #[inline]
     fn step_at(
         &mut self,
         state: &mut RollPlaneState,
@@ -443,6 +444,7 @@ impl RigidBody for RollPlaneBody {
         self.step(state, t, inputs, rates, h)
     }
 
+    #[inline]
     fn outputs(
         &self,
         state: &RollPlaneState,

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
 use super::{
-    BodyInputs, ExactStepper, RigidBody, require_finite_step, require_inputs_finite, state_vector,
+    BodyInputs, ExactStepper, FromVector, RigidBody, ToVector, require_inputs_finite, state_vector,
 };
 
 /// Parameters of the base-excited SDOF isolator. Defaults: Table 3.1.
@@ -84,15 +84,19 @@ impl SdofInputs {
             self.f_3,
         ]
     }
-    /// Input vector of the state-space model (`xddot_1` enters only the output `zddot`).
-    fn to_vector(self) -> SVector<f64, 5> {
-        SVector::from([self.x_1, self.xdot_1, self.f_1, self.f_2, self.f_3])
-    }
 }
 
 impl BodyInputs for SdofInputs {
     fn validate(&self, rate: bool) -> PResult<()> {
         require_inputs_finite(&Self::NAMES, &self.values(), rate)
+    }
+}
+
+/// Input vector of the state-space model (`xddot_1` enters only the output `zddot`).
+impl ToVector<5> for SdofInputs {
+    #[inline]
+    fn to_vector(self) -> SVector<f64, 5> {
+        SVector::from([self.x_1, self.xdot_1, self.f_1, self.f_2, self.f_3])
     }
 }
 
@@ -155,6 +159,7 @@ impl SdofBody {
     }
 
     /// Acceleration `xddot` of the mass (direct feedthrough of the forces), (2.1)/(3.1).
+    #[inline]
     pub fn acceleration(&self, state: &SdofState, inputs: &SdofInputs) -> PResult<f64> {
         inputs.validate(false)?;
         Ok(Self::acceleration_unchecked(&self.params, state, inputs))
@@ -172,15 +177,7 @@ impl SdofBody {
         // non-finite value of it would not show in the result.
         inputs.validate(false)?;
         rates.validate(true)?;
-        let x = self.stepper.advance(
-            &state.to_vector(),
-            &inputs.to_vector(),
-            &rates.to_vector(),
-            h,
-        )?;
-        require_finite_step(&x, "SdofBody", inputs, rates)?;
-        *state = SdofState::from_vector(&x);
-        Ok(())
+        self.stepper.step_state("SdofBody", state, inputs, rates, h)
     }
 }
 
@@ -194,6 +191,7 @@ impl RigidBody for SdofBody {
         Self::new(params)
     }
 
+    #[inline]
     fn step_at(
         &mut self,
         state: &mut SdofState,
@@ -206,6 +204,7 @@ impl RigidBody for SdofBody {
     }
 
     /// All outputs at the current instant.
+    #[inline]
     fn outputs(&self, state: &SdofState, inputs: &SdofInputs) -> PResult<SdofOutputs> {
         let xddot = self.acceleration(state, inputs)?;
         Ok(SdofOutputs {
