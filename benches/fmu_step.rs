@@ -81,7 +81,7 @@ fn bench_model<M: Model>(c: &mut Criterion, name: &str, inputs: &[&str]) {
     let target = Target::of::<M>();
     let mut m = M::new();
     let mut log = |_: Severity, _: &str| {};
-    let mut du = vec![0.0; M::Vars::VARS.len()];
+    let mut du = vec![0.0; M::Vars::vars().len()];
     let vrs: Vec<u32> = inputs.iter().map(|n| target.vr(n)).collect();
     for &r in &vrs {
         du[r as usize] = 0.1;
@@ -251,7 +251,7 @@ fn em_actuator(c: &mut Criterion) {
     let mut log = |_: Severity, _: &str| {};
     m.initialize(&mut Context::new(0.0, 0.0, 1e-6, &[], &mut log))
         .unwrap();
-    let slopes = vec![0.0; <EmActuator as Model>::Vars::VARS.len()];
+    let slopes = vec![0.0; <EmActuator as Model>::Vars::vars().len()];
     let x = vr("x");
     let mut k = 0u64;
     c.bench_function("EmActuator/Model::do_step", |b| {

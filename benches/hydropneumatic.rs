@@ -127,7 +127,7 @@ fn counts(variant: i32, derivatives: bool) -> [f64; 5] {
     m.initialize(&mut Context::new(0.0, 0.0, 1e-4, &[], &mut sink))
         .unwrap();
     let vrs = [vr::z_l, vr::zdot_l, vr::z_r, vr::zdot_r];
-    let mut der = vec![0.0; <M as Model>::Vars::VARS.len()];
+    let mut der = vec![0.0; <M as Model>::Vars::vars().len()];
     for k in 0..N {
         let t = k as f64 * H;
         let (u, du) = inputs(t);

@@ -15,9 +15,15 @@ use std::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
 use libloading::{Library, Symbol};
 use suspension::components::TireRoad;
-use suspension::components::tire_road::vr;
+use suspension::components::tire_road::{TireRoadVars, vr};
 use suspension::fmi2::ffi::*;
+use suspension::model::VarStore;
 use suspension::physics::road::{RoadKind, RoadParams, RoadProfile};
+
+/// Value reference of a parameter of TireRoad's blocks (rows have `vr` constants).
+fn p(name: &str) -> u32 {
+    TireRoadVars::vr_of(name).expect(name)
+}
 
 type Instantiate = unsafe extern "C" fn(
     fmi2String,
@@ -99,11 +105,11 @@ fn bench(c: &mut Criterion) {
                 FMI2_FALSE,
             );
             assert!(!comp.is_null());
-            assert_eq!(set_integer(comp, &vr::road, 1, &road), FMI2_OK);
-            assert_eq!(set_integer(comp, &vr::n_freq, 1, &200), FMI2_OK);
+            assert_eq!(set_integer(comp, &p("road"), 1, &road), FMI2_OK);
+            assert_eq!(set_integer(comp, &p("n_freq"), 1, &200), FMI2_OK);
             // A slow bump, starting on it, so that every step evaluates the circle (5.11).
-            assert_eq!(set_real(comp, &vr::v, 1, &1e-7), FMI2_OK);
-            assert_eq!(set_real(comp, &vr::u_0, 1, &-0.09), FMI2_OK);
+            assert_eq!(set_real(comp, &p("v"), 1, &1e-7), FMI2_OK);
+            assert_eq!(set_real(comp, &p("u_0"), 1, &-0.09), FMI2_OK);
             assert_eq!(setup(comp, FMI2_FALSE, 0.0, 0.0, FMI2_FALSE, 0.0), FMI2_OK);
             assert_eq!(enter(comp), FMI2_OK);
             assert_eq!(exit(comp), FMI2_OK);

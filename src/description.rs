@@ -133,7 +133,7 @@ fn unknown<'a>(v: &Var, deps: &[u32]) -> BytesStart<'a> {
 
 /// The value references of the direct-feedthrough inputs of output `v`, sorted.
 fn deps_of<M: Model>(v: &Var) -> Result<Vec<u32>, String> {
-    let vars = M::Vars::VARS;
+    let vars = M::Vars::vars();
     let mut idx = Vec::new();
     for d in v.depends {
         let k = vars
@@ -151,7 +151,7 @@ fn deps_of<M: Model>(v: &Var) -> Result<Vec<u32>, String> {
 
 /// The complete `modelDescription.xml` of model `M`.
 pub fn model_description<M: Model>() -> Result<String, String> {
-    let vars = M::Vars::VARS;
+    let vars = M::Vars::vars();
     for (i, v) in vars.iter().enumerate() {
         if v.vr as usize != i {
             return Err(format!(
@@ -303,6 +303,16 @@ pub fn model_description<M: Model>() -> Result<String, String> {
             ty.push_attribute(("min", "1"));
             ty.push_attribute(("max", e.items.len().to_string().as_str()));
         }
+        // Bounds of the physics where declared (parameter blocks, `crate::params`).
+        let bound = |x: f64| match v.kind {
+            Kind::Real => num(x),
+            _ => (x as i64).to_string(),
+        };
+        for (attr, b) in [("min", v.min), ("max", v.max)] {
+            if let Some(x) = b {
+                ty.push_attribute((attr, bound(x).as_str()));
+            }
+        }
         if !v.unit.is_empty() {
             ty.push_attribute(("unit", v.unit));
         }
@@ -367,20 +377,12 @@ pub fn model_description<M: Model>() -> Result<String, String> {
 pub fn documentation_html<M: Model>() -> String {
     let info = M::INFO;
     let mut rows = String::new();
-    for v in M::Vars::VARS {
+    for v in M::Vars::vars() {
         let kind = match v.kind {
             Kind::Real => "Real".to_string(),
             Kind::Integer => "Integer".to_string(),
             Kind::Boolean => "Boolean".to_string(),
-            Kind::Enumeration(e) => {
-                let items: Vec<String> = e
-                    .items
-                    .iter()
-                    .enumerate()
-                    .map(|(i, (n, _))| format!("{} = {n}", i + 1))
-                    .collect();
-                format!("Enumeration {} ({})", e.name, items.join(", "))
-            }
+            Kind::Enumeration(e) => format!("Enumeration {} ({})", e.name, enum_items(e)),
         };
         let start = if v.has_start() {
             start_text(v)
@@ -394,7 +396,7 @@ pub fn documentation_html<M: Model>() -> String {
                     Ok(d) if d.is_empty() => "(none)".to_string(),
                     Ok(d) => d
                         .iter()
-                        .map(|&k| M::Vars::VARS[k as usize].name)
+                        .map(|&k| M::Vars::vars()[k as usize].name)
                         .collect::<Vec<_>>()
                         .join(", "),
                     Err(e) => e,

@@ -19,6 +19,7 @@ pub mod components;
 pub mod description;
 pub mod fmi2;
 pub mod model;
+pub mod params;
 pub mod monolithic;
 pub mod physics;
 

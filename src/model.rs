@@ -11,6 +11,8 @@
 
 use serde::{Serialize, de::DeserializeOwned};
 
+use crate::params::{ParamBlock, ParamValue};
+
 /// FMI causality of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
@@ -44,24 +46,7 @@ pub enum Initial {
     Calculated,
 }
 
-/// An enumeration type (FMI `TypeDefinitions/SimpleType/Enumeration`). Items are numbered
-/// from 1 in the order given.
-#[derive(Debug, PartialEq, Eq)]
-pub struct EnumType {
-    pub name: &'static str,
-    pub description: &'static str,
-    /// `(name, description)` of items 1, 2, ...
-    pub items: &'static [(&'static str, &'static str)],
-}
-
-/// The FMI base type of a variable and how it is stored.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    Real,
-    Integer,
-    Boolean,
-    Enumeration(&'static EnumType),
-}
+pub use crate::params::{EnumType, Kind, Value};
 
 /// One row of a component's variable table.
 #[derive(Debug, Clone, Copy)]
@@ -86,6 +71,9 @@ pub struct Var {
     /// inputs and parameters or of groups in [`VarStore::GROUPS`] (ModelStructure
     /// `InitialUnknowns` `dependencies`, resolved by [`VarStore::initial_dependencies`]).
     pub initial_depends: &'static [&'static str],
+    /// Bounds of the physics, where declared (parameter blocks: [`crate::params`]).
+    pub min: Option<f64>,
+    pub max: Option<f64>,
 }
 
 impl Var {
@@ -105,71 +93,67 @@ impl Var {
     }
 }
 
-/// A value read from or written to a variable store.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Value {
-    Real(f64),
-    Integer(i32),
-    Boolean(bool),
-}
-
-/// Conversion of a struct field to and from [`Value`]; implemented for the three storage
-/// types used by [`variables!`](crate::variables).
-pub trait FieldValue: Copy {
-    fn to_value(self) -> Value;
-    fn from_value(v: Value) -> Option<Self>;
+/// A field type of [`variables!`](crate::variables) rows: a [`ParamValue`] with its start
+/// value given as an f64 image in the row.
+pub trait FieldValue: ParamValue {
     fn from_start(start: f64) -> Self;
 }
 
 impl FieldValue for f64 {
-    fn to_value(self) -> Value {
-        Value::Real(self)
-    }
-    fn from_value(v: Value) -> Option<Self> {
-        match v {
-            Value::Real(x) => Some(x),
-            _ => None,
-        }
-    }
     fn from_start(start: f64) -> Self {
         start
     }
 }
 
 impl FieldValue for i32 {
-    fn to_value(self) -> Value {
-        Value::Integer(self)
-    }
-    fn from_value(v: Value) -> Option<Self> {
-        match v {
-            Value::Integer(x) => Some(x),
-            _ => None,
-        }
-    }
     fn from_start(start: f64) -> Self {
         start as i32
     }
 }
 
 impl FieldValue for bool {
-    fn to_value(self) -> Value {
-        Value::Boolean(self)
-    }
-    fn from_value(v: Value) -> Option<Self> {
-        match v {
-            Value::Boolean(x) => Some(x),
-            _ => None,
-        }
-    }
     fn from_start(start: f64) -> Self {
         start != 0.0
     }
 }
 
+/// Append the rows of parameter block `B` to `table`: causality parameter, value references
+/// continuing the table, start values read from `B::default()`.
+pub fn push_block<B: ParamBlock>(table: &mut Vec<Var>) {
+    let default = B::default();
+    for (i, m) in B::params().iter().enumerate() {
+        let start = default.get(i).map_or(0.0, Value::as_f64);
+        table.push(Var {
+            name: m.name,
+            vr: table.len() as u32,
+            kind: m.kind,
+            causality: Causality::Parameter,
+            variability: if m.tunable {
+                Variability::Tunable
+            } else {
+                Variability::Fixed
+            },
+            start,
+            unit: m.unit,
+            description: m.description,
+            depends: &[],
+            initial_depends: &[],
+            min: m.min,
+            max: m.max,
+        });
+    }
+}
+
 /// The generated variable struct of a component.
 pub trait VarStore: Clone + Default + Send + Serialize + DeserializeOwned + 'static {
-    /// The variable table, indexed by value reference.
-    const VARS: &'static [Var];
+    /// The variable table, indexed by value reference: the component's own rows in
+    /// declaration order, then the rows of each parameter block (`@params`). Built once, on
+    /// first use (start values of blocks are read from their `Default`).
+    fn vars() -> &'static [Var];
+    /// The parameter blocks (`@params name: Type;`): field name, first value reference and
+    /// number of parameters. In [`Var::initial_depends`] and groups, a block's field name
+    /// stands for all its parameters.
+    const BLOCKS: &'static [(&'static str, u32, u32)] = &[];
     /// Named groups of parameters for [`Var::initial_depends`] (`@groups { NAME = a, b; }`
     /// in [`variables!`](crate::variables)): parameters that enter an initial value
     /// together, e.g. every parameter of the road profile.
@@ -181,9 +165,16 @@ pub trait VarStore: Clone + Default + Send + Serialize + DeserializeOwned + 'sta
     /// neither a variable nor a group (or both), or a variable that is not a known at
     /// initialization (an input or a parameter with `initial="exact"`).
     fn initial_dependencies(v: &Var) -> Result<Vec<u32>, String> {
-        let find = |name: &str| Self::VARS.iter().find(|w| w.name == name);
+        let find = |name: &str| Self::vars().iter().find(|w| w.name == name);
         let mut out = Vec::new();
         let push = |name: &str, out: &mut Vec<u32>| -> Result<(), String> {
+            if let Some(&(_, first, len)) = Self::BLOCKS.iter().find(|(b, _, _)| *b == name) {
+                if find(name).is_some() {
+                    return Err(format!("{}: {name} is both a block and a variable", v.name));
+                }
+                out.extend(first..first + len);
+                return Ok(());
+            }
             let w = find(name)
                 .ok_or_else(|| format!("{}: {name} is neither a variable nor a group", v.name))?;
             let known = w.causality == Causality::Input
@@ -217,6 +208,10 @@ pub trait VarStore: Clone + Default + Send + Serialize + DeserializeOwned + 'sta
         out.dedup();
         Ok(out)
     }
+    /// The value reference of the variable `name` (rows and parameter blocks alike).
+    fn vr_of(name: &str) -> Option<u32> {
+        Self::vars().iter().find(|v| v.name == name).map(|v| v.vr)
+    }
     fn get(&self, vr: u32) -> Option<Value>;
     /// Store `v`; `false` if `vr` is unknown or `v` has the wrong type.
     fn set(&mut self, vr: u32, v: Value) -> bool;
@@ -224,7 +219,7 @@ pub trait VarStore: Clone + Default + Send + Serialize + DeserializeOwned + 'sta
     /// reference, one entry per variable). Straight-line code generated per model, so the
     /// FMI layer's step does not look each input up by its value reference.
     fn advance_inputs(&mut self, du: &[f64], h: f64);
-    /// Append the value of every Real output, in the order of [`Self::VARS`] (straight-line
+    /// Append the value of every Real output, in the order of [`Self::vars`] (straight-line
     /// code generated per model: the FMI layer records them after every step).
     fn push_real_outputs(&self, out: &mut Vec<f64>);
     /// Overwrite `out` with the values [`Self::push_real_outputs`] appends, when it has
@@ -383,7 +378,7 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 /// the packager writes it into modelDescription.xml, so a stale binary is detected.
 pub fn guid<M: Model>() -> String {
     let mut text = format!("{}|{}|", M::INFO.identifier, M::INFO.version);
-    for v in M::Vars::VARS {
+    for v in M::Vars::vars() {
         text.push_str(&format!(
             "{}:{}:{:?}:{:?}:{:?}:{:e}:{}:{:?}:{:?};",
             v.vr,
@@ -396,6 +391,10 @@ pub fn guid<M: Model>() -> String {
             v.depends,
             M::Vars::initial_dependencies(v)
         ));
+        // Bounds enter only where declared (the GUIDs of tables without any stay as they were).
+        if v.min.is_some() || v.max.is_some() {
+            text.push_str(&format!("{:?}:{:?};", v.min, v.max));
+        }
     }
     let h1 = fnv1a64(text.as_bytes(), FNV1A64_OFFSET_BASIS);
     let h2 = fnv1a64(text.as_bytes(), 0x8422_2325_cbf2_9ce4);
@@ -430,19 +429,28 @@ pub(crate) fn fnv1a64(bytes: &[u8], basis: u64) -> u64 {
 ///     /// Value references.
 ///     pub mod vr;
 ///     x_u: Real, input, 0.0, "m", "Wheel contact-point displacement (5.2)";
-///     road: Enumeration(&ROAD_KIND), parameter, 1, "", "Road input kind";
-///     f: Real, output(x_u, xdot_u), 0.0, "N", "Tire dynamic force, tension positive (5.2)";
+///     f: Real, output(x_u, xdot_u) init(tire), 0.0, "N", "Tire dynamic force (5.2)";
+///     @params tire: TireParams;
+///     @params profile: RoadParams;
 /// }
 /// ```
+/// Rows: inputs, outputs, locals, calculated parameters and component-only settings.
 /// Causalities: `parameter`, `tunable`, `calculated`, `input`, `output(deps...)`,
 /// `local`. Field types: `Real` -> f64, `Integer`/`Enumeration` -> i32, `Boolean` -> bool.
 ///
+/// `@params name: Type;` (after the rows) takes a [`ParamBlock`] declared with
+/// [`params!`](crate::params) whole: the struct gets a field `name: Type`, the table every
+/// parameter of the block (names, units, bounds, start values from `Type::default()`),
+/// after the rows; get and set are delegated to the block. Value references of rows are
+/// constants in the `vr` module; a block's follow from the table ([`VarStore::vr_of`]).
+///
 /// An output or calculated parameter may add `init(names...)` after its causality: the
 /// parameters (or further inputs) its value after `fmi2ExitInitializationMode` is computed
-/// from, besides its direct-feedthrough inputs; a name may be a group declared after the
-/// module line, `@groups { ROAD = road, X_1, f_exc; }`. Without `init(...)` the initial value
-/// depends on the feedthrough inputs only (e.g. a state that starts at zero: on nothing).
-/// `tests/model_structure.rs` checks every declaration numerically through the C API.
+/// from, besides its direct-feedthrough inputs; a name may be a parameter block (all its
+/// parameters) or a group declared after the module line, `@groups { ROAD = road, X_1; }`.
+/// Without `init(...)` the initial value depends on the feedthrough inputs only (e.g. a
+/// state that starts at zero: on nothing). `tests/model_structure.rs` checks every
+/// declaration numerically through the C API.
 #[macro_export]
 macro_rules! variables {
     (
@@ -452,6 +460,7 @@ macro_rules! variables {
         $( $name:ident : $kind:ident $(($etype:expr))? , $caus:ident $(( $($dep:ident),* ))?
            $( init( $($idep:ident),* ) )? ,
            $start:expr , $unit:literal , $desc:literal ; )*
+        $( @params $pname:ident : $pty:ty ; )*
     ) => {
         $(#[$mmeta])*
         #[allow(non_upper_case_globals, dead_code)]
@@ -460,6 +469,12 @@ macro_rules! variables {
             #[repr(u32)]
             enum Index { $($name),* }
             $( pub const $name: u32 = Index::$name as u32; )*
+            /// Number of rows (the first block's first value reference).
+            #[doc(hidden)]
+            pub const __ROWS: u32 = { let rows: &[&str] = &[$(stringify!($name)),*]; rows.len() as u32 };
+            #[doc(hidden)]
+            #[allow(non_camel_case_types)]
+            pub enum __Blocks { $($pname),* }
         }
 
         $(#[$smeta])*
@@ -467,28 +482,63 @@ macro_rules! variables {
         #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
         pub struct $Struct {
             $( #[doc = $desc] pub $name: $crate::variables!(@ty $kind), )*
+            $( pub $pname: $pty, )*
         }
 
         impl Default for $Struct {
             fn default() -> Self {
-                $Struct { $( $name: <$crate::variables!(@ty $kind) as $crate::model::FieldValue>::from_start(($start) as f64), )* }
+                $Struct {
+                    $( $name: <$crate::variables!(@ty $kind) as $crate::model::FieldValue>::from_start(($start) as f64), )*
+                    $( $pname: <$pty as Default>::default(), )*
+                }
+            }
+        }
+
+        impl $Struct {
+            /// Number of parameters of each block, in order.
+            #[doc(hidden)]
+            const __LENS: &'static [u32] = &[$( <$pty as $crate::params::ParamBlock>::LEN as u32 ),*];
+            /// First value reference of block `k`.
+            #[doc(hidden)]
+            #[allow(dead_code)]
+            const fn __base(k: usize) -> u32 {
+                let (mut b, mut j) = ($vrmod::__ROWS, 0);
+                while j < k {
+                    b += Self::__LENS[j];
+                    j += 1;
+                }
+                b
             }
         }
 
         impl $crate::model::VarStore for $Struct {
-            const VARS: &'static [$crate::model::Var] = &[
-                $( $crate::model::Var {
-                    name: stringify!($name),
-                    vr: $vrmod::$name,
-                    kind: $crate::variables!(@kind $kind $(($etype))?),
-                    causality: $crate::variables!(@caus $caus),
-                    variability: $crate::variables!(@var $caus $kind),
-                    start: ($start) as f64,
-                    unit: $unit,
-                    description: $desc,
-                    depends: &[$($(stringify!($dep)),*)?],
-                    initial_depends: &[$($(stringify!($idep)),*)?],
-                }, )*
+            fn vars() -> &'static [$crate::model::Var] {
+                static TABLE: std::sync::OnceLock<Vec<$crate::model::Var>> = std::sync::OnceLock::new();
+                TABLE.get_or_init(|| {
+                    #[allow(unused_mut)]
+                    let mut table = vec![
+                        $( $crate::model::Var {
+                            name: stringify!($name),
+                            vr: $vrmod::$name,
+                            kind: $crate::variables!(@kind $kind $(($etype))?),
+                            causality: $crate::variables!(@caus $caus),
+                            variability: $crate::variables!(@var $caus $kind),
+                            start: ($start) as f64,
+                            unit: $unit,
+                            description: $desc,
+                            depends: &[$($(stringify!($dep)),*)?],
+                            initial_depends: &[$($(stringify!($idep)),*)?],
+                            min: None,
+                            max: None,
+                        }, )*
+                    ];
+                    $( $crate::model::push_block::<$pty>(&mut table); )*
+                    table
+                })
+            }
+            const BLOCKS: &'static [(&'static str, u32, u32)] = &[
+                $( (stringify!($pname), $Struct::__base($vrmod::__Blocks::$pname as usize),
+                    <$pty as $crate::params::ParamBlock>::LEN as u32), )*
             ];
             const GROUPS: &'static [(&'static str, &'static [&'static str])] = &[
                 $($( (stringify!($gname), &[$(stringify!($gvar)),*]), )*)?
@@ -497,19 +547,35 @@ macro_rules! variables {
             #[inline]
             fn get(&self, vr: u32) -> Option<$crate::model::Value> {
                 match vr {
-                    $( $vrmod::$name => Some($crate::model::FieldValue::to_value(self.$name)), )*
-                    _ => None,
+                    $( $vrmod::$name => Some($crate::params::ParamValue::to_value(self.$name)), )*
+                    _ => {
+                        $( {
+                            const B: u32 = $Struct::__base($vrmod::__Blocks::$pname as usize);
+                            if vr >= B && vr - B < <$pty as $crate::params::ParamBlock>::LEN as u32 {
+                                return $crate::params::ParamBlock::get(&self.$pname, (vr - B) as usize);
+                            }
+                        } )*
+                        None
+                    }
                 }
             }
 
             #[inline]
             fn set(&mut self, vr: u32, v: $crate::model::Value) -> bool {
                 match vr {
-                    $( $vrmod::$name => match $crate::model::FieldValue::from_value(v) {
-                        Some(x) => { self.$name = x; true }
-                        None => false,
+                    $( $vrmod::$name => match $crate::params::ParamValue::from_value(v) {
+                        Ok(x) => { self.$name = x; true }
+                        Err(_) => false,
                     }, )*
-                    _ => false,
+                    _ => {
+                        $( {
+                            const B: u32 = $Struct::__base($vrmod::__Blocks::$pname as usize);
+                            if vr >= B && vr - B < <$pty as $crate::params::ParamBlock>::LEN as u32 {
+                                return $crate::params::ParamBlock::set(&mut self.$pname, (vr - B) as usize, v).is_ok();
+                            }
+                        } )*
+                        false
+                    }
                 }
             }
 
@@ -541,7 +607,18 @@ macro_rules! variables {
             fn real(&self, vr: u32) -> Option<f64> {
                 match vr {
                     $( $vrmod::$name => $crate::variables!(@real $kind, self.$name), )*
-                    _ => None,
+                    _ => {
+                        $( {
+                            const B: u32 = $Struct::__base($vrmod::__Blocks::$pname as usize);
+                            if vr >= B && vr - B < <$pty as $crate::params::ParamBlock>::LEN as u32 {
+                                return match $crate::params::ParamBlock::get(&self.$pname, (vr - B) as usize) {
+                                    Some($crate::model::Value::Real(x)) => Some(x),
+                                    _ => None,
+                                };
+                            }
+                        } )*
+                        None
+                    }
                 }
             }
 

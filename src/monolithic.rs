@@ -87,7 +87,7 @@ trait Unit {
 
 impl<M: Continuous> Unit for M {
     fn table(&self) -> &'static [Var] {
-        M::Vars::VARS
+        M::Vars::vars()
     }
     fn get(&self, vr: u32) -> Option<Value> {
         self.vars().get(vr)

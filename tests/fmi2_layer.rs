@@ -10,8 +10,9 @@ use std::ffi::{CStr, CString};
 use proptest::prelude::*;
 use support::*;
 use suspension::components::TireRoad;
-use suspension::components::tire_road::vr;
+use suspension::components::tire_road::{TireRoadVars, vr};
 use suspension::fmi2::api;
+use suspension::model::VarStore;
 
 type M = TireRoad;
 
@@ -68,17 +69,26 @@ enum Param {
 }
 use Param::{I, R};
 
+/// Value reference of a parameter of TireRoad's blocks (rows have `vr` constants).
+fn p(name: &str) -> u32 {
+    TireRoadVars::vr_of(name).expect(name)
+}
+
 fn harmonic() -> Vec<(u32, Param)> {
     vec![
-        (vr::road, I(2)),
-        (vr::X_1, R(0.02)),
-        (vr::f_exc, R(1.5)),
-        (vr::c_t, R(300.0)),
+        (p("road"), I(2)),
+        (p("X_1"), R(0.02)),
+        (p("f_exc"), R(1.5)),
+        (p("c_t"), R(300.0)),
     ]
 }
 
 fn random(seed: i32) -> Vec<(u32, Param)> {
-    vec![(vr::road, I(5)), (vr::seed, I(seed)), (vr::n_freq, I(200))]
+    vec![
+        (p("road"), I(5)),
+        (p("seed"), I(seed)),
+        (p("n_freq"), I(200)),
+    ]
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -114,7 +124,7 @@ fn in_state(s: S) -> Fmu {
 /// A call that is legal in state `s`, to show the instance still works after a rejected one.
 fn legal_call(f: &Fmu, s: S) -> fmi2Status {
     match s {
-        S::Instantiated => f.set_real(vr::k_t, 1.0e5),
+        S::Instantiated => f.set_real(p("k_t"), 1.0e5),
         S::StepComplete => f.step(0.0, 0.01),
         _ => f.get_real(vr::f).0,
     }
@@ -176,7 +186,7 @@ fn calls_in_the_wrong_state_fail_with_a_reason() {
         (
             "fmi2SetReal",
             S::StepComplete,
-            |f| f.set_real(vr::k_t, 1e5),
+            |f| f.set_real(p("k_t"), 1e5),
             "k_t",
         ),
         (
@@ -188,7 +198,7 @@ fn calls_in_the_wrong_state_fail_with_a_reason() {
         (
             "fmi2SetInteger",
             S::StepComplete,
-            |f| f.set(vr::road, I(2)),
+            |f| f.set(p("road"), I(2)),
             "road",
         ),
         (
@@ -251,12 +261,12 @@ fn bad_arguments_fail_with_a_reason() {
         ),
         (
             S::Instantiated,
-            |f| f.set(vr::road, I(7)),
+            |f| f.set(p("road"), I(7)),
             "road = 7 rejected",
         ),
         (
             S::Instantiated,
-            |f| f.set(vr::k_t, I(7)),
+            |f| f.set(p("k_t"), I(7)),
             "k_t has type Real",
         ),
         (
@@ -271,7 +281,7 @@ fn bad_arguments_fail_with_a_reason() {
         ),
         (
             S::StepComplete,
-            |f| f.output_derivative(vr::k_t, 1).0,
+            |f| f.output_derivative(p("k_t"), 1).0,
             "k_t is not a Real output",
         ),
         (
@@ -314,8 +324,8 @@ fn bad_arguments_fail_with_a_reason() {
 fn a_rejected_multi_value_set_changes_nothing() {
     let f = in_state(S::Init);
     let mut road = 0;
-    unsafe { api::get_integer::<M>(f.c, &vr::road, 1, &mut road) };
-    let (vrs, bad) = ([vr::road, vr::road], [4, 9]);
+    unsafe { api::get_integer::<M>(f.c, &p("road"), 1, &mut road) };
+    let (vrs, bad) = ([p("road"), p("road")], [4, 9]);
     assert_eq!(
         unsafe { api::set_integer::<M>(f.c, vrs.as_ptr(), 2, bad.as_ptr()) },
         FMI2_ERROR
@@ -326,13 +336,13 @@ fn a_rejected_multi_value_set_changes_nothing() {
         f.last_error()
     );
     let mut after = 0;
-    unsafe { api::get_integer::<M>(f.c, &vr::road, 1, &mut after) };
+    unsafe { api::get_integer::<M>(f.c, &p("road"), 1, &mut after) };
     assert_eq!(
         after, road,
         "the first, valid value must not have been stored"
     );
-    let (k_t, c_t) = (f.real(vr::k_t), f.real(vr::c_t));
-    let (vrs, bad) = ([vr::k_t, vr::c_t], [1.0e5, f64::NAN]);
+    let (k_t, c_t) = (f.real(p("k_t")), f.real(p("c_t")));
+    let (vrs, bad) = ([p("k_t"), p("c_t")], [1.0e5, f64::NAN]);
     assert_eq!(
         unsafe { api::set_real::<M>(f.c, vrs.as_ptr(), 2, bad.as_ptr()) },
         FMI2_ERROR
@@ -342,7 +352,7 @@ fn a_rejected_multi_value_set_changes_nothing() {
         "{}",
         f.last_error()
     );
-    assert_eq!((f.real(vr::k_t), f.real(vr::c_t)), (k_t, c_t));
+    assert_eq!((f.real(p("k_t")), f.real(p("c_t"))), (k_t, c_t));
 }
 
 #[test]
@@ -540,16 +550,28 @@ fn bad_inputs_fail_and_name_the_variable() {
     );
 
     let cases: &[(&[(u32, Param)], &str, &str)] = &[
-        (&[(vr::k_t, R(-1.0))], "k_t = -1", "non-negative"),
-        (&[(vr::road, I(4)), (vr::v, R(0.0))], "v = 0", "positive"),
-        (&[(vr::road, I(4)), (vr::v, R(-3.0))], "v = -3", "positive"),
+        (&[(p("k_t"), R(-1.0))], "k_t = -1", "non-negative"),
+        (&[(p("road"), I(4)), (p("v"), R(0.0))], "v = 0", "positive"),
         (
-            &[(vr::road, I(5)), (vr::f_min, R(10.0)), (vr::f_max, R(5.0))],
+            &[(p("road"), I(4)), (p("v"), R(-3.0))],
+            "v = -3",
+            "positive",
+        ),
+        (
+            &[
+                (p("road"), I(5)),
+                (p("f_min"), R(10.0)),
+                (p("f_max"), R(5.0)),
+            ],
             "f_min = 10",
             "below f_max",
         ),
         (
-            &[(vr::road, I(5)), (vr::f_min, R(5.0)), (vr::f_max, R(5.0))],
+            &[
+                (p("road"), I(5)),
+                (p("f_min"), R(5.0)),
+                (p("f_max"), R(5.0)),
+            ],
             "f_min = 5",
             "below f_max",
         ),
@@ -573,7 +595,7 @@ fn bad_inputs_fail_and_name_the_variable() {
 
 #[test]
 fn input_derivatives_extrapolate_the_external_road() {
-    let f = Fmu::initialized(&[(vr::road, I(6))]);
+    let f = Fmu::initialized(&[(p("road"), I(6))]);
     let (x0, v0, dx, dv, h) = (0.01, -0.2, 0.5, 3.0, 0.01);
     assert_eq!(f.set_real(vr::x_r_in, x0), FMI2_OK);
     assert_eq!(f.set_real(vr::xdot_r_in, v0), FMI2_OK);

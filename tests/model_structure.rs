@@ -94,7 +94,7 @@ impl<M: Model> Inst<M> {
     fn initialized(knowns: &BTreeMap<u32, Val>) -> Option<Inst<M>> {
         let inst = Inst::<M>::new();
         for (&r, &v) in knowns {
-            if !inst.set(&M::Vars::VARS[r as usize], v) {
+            if !inst.set(&M::Vars::vars()[r as usize], v) {
                 return None;
             }
         }
@@ -154,7 +154,7 @@ type Point = BTreeMap<u32, Val>;
 
 /// The default point: parameters at their start values, inputs at [`input_value`].
 fn default_point<M: Model>() -> Point {
-    M::Vars::VARS
+    M::Vars::vars()
         .iter()
         .filter_map(|v| match v.causality {
             Causality::Input => Some((v.vr, Val::of(v, input_value(v)))),
@@ -167,7 +167,7 @@ fn default_point<M: Model>() -> Point {
 /// Every combination of the Enumeration and Boolean parameter values over the default point.
 fn variant_points<M: Model>() -> Vec<Point> {
     let mut points = vec![default_point::<M>()];
-    for v in M::Vars::VARS
+    for v in M::Vars::vars()
         .iter()
         .filter(|v| v.causality == Causality::Parameter)
     {
@@ -191,7 +191,7 @@ fn variant_points<M: Model>() -> Vec<Point> {
 }
 
 fn vr_of<M: Model>(name: &str) -> u32 {
-    M::Vars::VARS
+    M::Vars::vars()
         .iter()
         .find(|v| v.name == name)
         .unwrap_or_else(|| panic!("{}: no variable {name}", M::INFO.identifier))
@@ -208,10 +208,10 @@ fn extra_points<M: Model>() -> Vec<Point> {
     };
     let set = |p: &mut Point, name: &str, x: f64| {
         let r = vr_of::<M>(name);
-        p.insert(r, Val::of(&M::Vars::VARS[r as usize], x));
+        p.insert(r, Val::of(&M::Vars::vars()[r as usize], x));
     };
     let scale = |p: &mut Point, f: f64| {
-        for v in M::Vars::VARS
+        for v in M::Vars::vars()
             .iter()
             .filter(|v| v.causality == Causality::Input)
         {
@@ -292,7 +292,7 @@ struct Seen {
 /// Perturb every known of `point` before initialization; record which initial unknowns
 /// change.
 fn initial_unknowns_at<M: Model>(point: &Point, seen: &mut Seen) {
-    let unknowns: Vec<&Var> = M::Vars::VARS
+    let unknowns: Vec<&Var> = M::Vars::vars()
         .iter()
         .filter(|v| is_initial_unknown(v))
         .collect();
@@ -300,7 +300,7 @@ fn initial_unknowns_at<M: Model>(point: &Point, seen: &mut Seen) {
         return;
     };
     for (&k, &x) in point {
-        let var = &M::Vars::VARS[k as usize];
+        let var = &M::Vars::vars()[k as usize];
         let mut tested = false;
         for y in perturbations(var, x) {
             let mut p = point.clone();
@@ -329,11 +329,11 @@ fn initial_unknowns_at<M: Model>(point: &Point, seen: &mut Seen) {
 
 /// Outputs: step once from `point`, then perturb each input at the communication point.
 fn outputs_at<M: Model>(point: &Point, seen: &mut Seen) {
-    let outputs: Vec<&Var> = M::Vars::VARS
+    let outputs: Vec<&Var> = M::Vars::vars()
         .iter()
         .filter(|v| v.causality == Causality::Output)
         .collect();
-    let inputs: Vec<&Var> = M::Vars::VARS
+    let inputs: Vec<&Var> = M::Vars::vars()
         .iter()
         .filter(|v| v.causality == Causality::Input)
         .collect();
@@ -382,7 +382,7 @@ fn variant_of<M: Model>(point: &Point) -> String {
     let parts: Vec<String> = point
         .iter()
         .filter_map(|(&r, &x)| {
-            let v = &M::Vars::VARS[r as usize];
+            let v = &M::Vars::vars()[r as usize];
             match (v.causality, v.kind, x) {
                 (Causality::Parameter, Kind::Enumeration(_), Val::Int(i)) => {
                     Some(format!("{} = {i}", v.name))
@@ -398,7 +398,7 @@ fn variant_of<M: Model>(point: &Point) -> String {
 }
 
 fn name<M: Model>(r: u32) -> &'static str {
-    M::Vars::VARS[r as usize].name
+    M::Vars::vars()[r as usize].name
 }
 
 /// Compare what was seen with what is declared: undeclared dependencies (a known changed an
@@ -415,7 +415,7 @@ fn compare<M: Model>(what: &str, seen: &Seen, declared: &Pairs) -> Vec<String> {
     }
     // A Boolean changes on a switching surface only, which the perturbations of a generic
     // point do not reach: its declared dependencies are checked for soundness only.
-    let boolean = |u: u32| M::Vars::VARS[u as usize].kind == Kind::Boolean;
+    let boolean = |u: u32| M::Vars::vars()[u as usize].kind == Kind::Boolean;
     for &(u, k) in declared.difference(&seen.changed) {
         if boolean(u) {
             continue;
@@ -434,7 +434,7 @@ fn compare<M: Model>(what: &str, seen: &Seen, declared: &Pairs) -> Vec<String> {
 fn declared<M: Model>() -> (Pairs, Pairs) {
     let mut initial = Pairs::new();
     let mut outputs = Pairs::new();
-    for v in M::Vars::VARS {
+    for v in M::Vars::vars() {
         if is_initial_unknown(v) {
             for k in M::Vars::initial_dependencies(v).unwrap() {
                 initial.insert((v.vr, k));

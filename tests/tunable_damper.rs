@@ -639,7 +639,7 @@ fn gas_collapse_fails_with_time_and_values_and_the_state_rolls_back() {
 fn model_description_declares_the_interface() {
     let xml = suspension::description::model_description::<D>().unwrap();
     let index = |name: &str| {
-        TunableDamperVars::VARS
+        TunableDamperVars::vars()
             .iter()
             .position(|v| v.name == name)
             .unwrap()
@@ -660,7 +660,7 @@ fn model_description_declares_the_interface() {
     )));
     assert_eq!(DAMPER_MODEL.items.len(), 6);
     for name in ["X_st", "p_0", "V_0", "p_12_0"] {
-        let v = &TunableDamperVars::VARS[index(name) - 1];
+        let v = &TunableDamperVars::vars()[index(name) - 1];
         assert_eq!(v.causality, Causality::CalculatedParameter);
     }
     // The checked-in copy (written by `cargo xtask descriptions`) is current.

@@ -296,7 +296,7 @@ mod tests {
     fn init(params: &[(&str, f64)]) -> Result<(EmActuator, Vec<(Severity, String)>), ModelError> {
         let mut m = EmActuator::new();
         for (name, value) in params {
-            let var = EmActuatorVars::VARS
+            let var = EmActuatorVars::vars()
                 .iter()
                 .find(|v| v.name == *name)
                 .unwrap();
@@ -317,7 +317,7 @@ mod tests {
     /// What the FMI layer does for one step: do_step with input slopes `du` (by value
     /// reference), inputs moved along them, outputs recomputed.
     fn step(m: &mut EmActuator, t: f64, h: f64, du: &[(u32, f64)]) -> Result<(), ModelError> {
-        let mut slopes = vec![0.0; EmActuatorVars::VARS.len()];
+        let mut slopes = vec![0.0; EmActuatorVars::vars().len()];
         for &(r, d) in du {
             slopes[r as usize] = d;
         }

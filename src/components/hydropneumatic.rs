@@ -573,7 +573,7 @@ mod tests {
             }
         }
         fn step(&mut self, h: f64, du: [f64; 4]) -> Result<(), String> {
-            let mut der = vec![0.0; HydroVars::VARS.len()];
+            let mut der = vec![0.0; HydroVars::vars().len()];
             for (r, d) in U.iter().zip(du) {
                 der[*r as usize] = d;
             }

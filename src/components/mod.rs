@@ -26,7 +26,7 @@ pub struct FmuEntry {
     pub documentation: fn() -> String,
     pub guid: fn() -> String,
     /// The variable table (value reference = index).
-    pub vars: &'static [crate::model::Var],
+    pub vars: fn() -> &'static [crate::model::Var],
     /// Default experiment: start, stop, step size, tolerance.
     pub default_experiment: (f64, f64, f64, f64),
 }
@@ -38,7 +38,7 @@ const fn entry<M: Model>(package: &'static str) -> FmuEntry {
         model_description: crate::description::model_description::<M>,
         documentation: crate::description::documentation_html::<M>,
         guid: crate::model::guid::<M>,
-        vars: <M::Vars as crate::model::VarStore>::VARS,
+        vars: <M::Vars as crate::model::VarStore>::vars,
         default_experiment: M::INFO.default_experiment,
     }
 }
@@ -63,7 +63,7 @@ mod tests {
     /// The generated straight-line accessors the FMI layer steps with (`advance_inputs`,
     /// `push_real_outputs`) against the generic by-value-reference `get`/`set`, for every FMU.
     fn generated_accessors_agree<M: Model>() {
-        let vars = M::Vars::VARS;
+        let vars = M::Vars::vars();
         let mut v = M::new().vars().clone();
         // Distinct values in every Real variable, distinct rates for every variable.
         for var in vars.iter().filter(|var| var.kind == Kind::Real) {

@@ -130,6 +130,8 @@ pub struct Instance<M: Model> {
     tolerance: Option<f64>,
     stop_time: Option<f64>,
     pub(crate) model: M,
+    /// `M::Vars::vars()`, looked up once (the per-value set and get paths index it).
+    vars: &'static [crate::model::Var],
     /// Real outputs at the end of the step before the last one, by position in
     /// `real_outputs`: the left end of the backward difference for output derivatives.
     prev_outputs: Vec<f64>,
@@ -179,12 +181,13 @@ impl<M: Model> Instance<M> {
             tolerance: None,
             stop_time: None,
             model: M::new(),
+            vars: M::Vars::vars(),
             prev_outputs: Vec::new(),
             cur_outputs: Vec::new(),
             real_outputs: Self::real_vrs(Causality::Output),
             last_h: 0.0,
             input_der_active: false,
-            input_der: vec![0.0; M::Vars::VARS.len()],
+            input_der: vec![0.0; M::Vars::vars().len()],
             outputs_dirty: true,
             real_inputs: Self::real_vrs(Causality::Input),
             start_time: 0.0,
@@ -194,7 +197,7 @@ impl<M: Model> Instance<M> {
 
     /// Value references of the Real variables of `causality`, in table order.
     fn real_vrs(causality: Causality) -> Vec<u32> {
-        M::Vars::VARS
+        M::Vars::vars()
             .iter()
             .filter(|v| v.causality == causality && v.kind == Kind::Real)
             .map(|v| v.vr)
@@ -357,7 +360,7 @@ impl<M: Model> Instance<M> {
             return;
         }
         self.cur_outputs.clear();
-        // In the order of `real_outputs` (both follow `VARS`).
+        // In the order of `real_outputs` (both follow `vars()`).
         self.model.vars().push_real_outputs(&mut self.cur_outputs);
     }
 
@@ -401,7 +404,7 @@ impl<M: Model> Instance<M> {
     }
 
     pub(crate) fn var(&self, vr: u32, function: &str) -> CallResult<&'static crate::model::Var> {
-        M::Vars::VARS
+        self.vars
             .get(vr as usize)
             .ok_or_else(|| format!("{function}: unknown value reference {vr}"))
     }
@@ -807,7 +810,7 @@ pub(crate) fn deserialize_snapshot<M: Model>(bytes: &[u8]) -> CallResult<Snapsho
             rest.len()
         ));
     }
-    if snap.input_der.len() != M::Vars::VARS.len() || !snap.time.is_finite() {
+    if snap.input_der.len() != M::Vars::vars().len() || !snap.time.is_finite() {
         return Err(format!("{f}: corrupted state (inconsistent contents)"));
     }
     Ok(snap)

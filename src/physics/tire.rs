@@ -18,33 +18,19 @@ use super::error::{PResult, PhysicsError, require_non_negative};
 /// (240 kg + 36 kg) and [`G`]: 2707.56 N.
 pub const TABLE_5_1_F_STATIC: f64 = (240.0 + 36.0) * G;
 
-/// Tire parameters.
-///
-/// Defaults: k_t = 160000 N/m (Table 5.1); c_t = 0, since the quarter car's tire has
-/// "negligible damping" (section 5.2.1; Table 5.1 lists no c_t); lift-off off (the thesis
-/// tire is linear); F_static = (m_s + m_u) g = 276 kg * 9.81 m/s^2 = 2707.56 N (Table 5.1
-/// masses), used only with lift-off on. Other thesis tires: [`TireParams::in_plane_table_5_2`],
-/// [`TireParams::roll_plane_table_6_1`].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TireParams {
-    /// Tire stiffness k_t (N/m).
-    pub k_t: f64,
-    /// Tire damping c_t (N s/m).
-    pub c_t: f64,
-    /// When true the tire cannot pull on the road: the contact force F_static - f stays >= 0.
-    pub lift_off: bool,
-    /// Static compressive tire load at equilibrium F_static (N).
-    pub F_static: f64,
-}
-
-impl Default for TireParams {
-    fn default() -> Self {
-        TireParams {
-            k_t: 160_000.0,
-            c_t: 0.0,
-            lift_off: false,
-            F_static: TABLE_5_1_F_STATIC,
-        }
+crate::params! {
+    /// Tire parameters.
+    ///
+    /// Defaults: k_t = 160000 N/m (Table 5.1); c_t = 0, since the quarter car's tire has
+    /// "negligible damping" (section 5.2.1; Table 5.1 lists no c_t); lift-off off (the thesis
+    /// tire is linear); F_static = (m_s + m_u) g = 276 kg * 9.81 m/s^2 = 2707.56 N (Table 5.1
+    /// masses), used only with lift-off on. Other thesis tires: [`TireParams::in_plane_table_5_2`],
+    /// [`TireParams::roll_plane_table_6_1`].
+    pub struct TireParams {
+        k_t: f64 = 160_000.0, "N/m", "Tire stiffness (Table 5.1)", min = 0.0;
+        c_t: f64 = 0.0, "N.s/m", "Tire damping (Table 5.1: negligible; Table 5.2: 800, Table 6.1: 200)", min = 0.0;
+        lift_off: bool = false, "", "When true the tire cannot pull: the dynamic force is limited to F_static";
+        F_static: f64 = TABLE_5_1_F_STATIC, "N", "Static tire load (Table 5.1: (m_s + m_u) g), the lift-off limit", min = 0.0;
     }
 }
 

@@ -135,7 +135,7 @@ impl Target {
         Target {
             api,
             identifier: entry.identifier,
-            vars: entry.vars,
+            vars: (entry.vars)(),
             guid: entry.guid,
             step: entry.default_experiment.2,
         }
@@ -616,7 +616,7 @@ pub fn allows(state: CsState, call: Call) -> bool {
     }
 }
 
-/// `VarStore::VARS` of `M` (for tests that know the model type).
+/// `VarStore::vars()` of `M` (for tests that know the model type).
 pub fn vars_of<M: Model>() -> &'static [Var] {
-    M::Vars::VARS
+    M::Vars::vars()
 }

@@ -91,7 +91,7 @@ impl<I: Copy + Default + PartialEq> OutputsAt<I> {
 /// The value of output `vr` in the variables `derivative`, into which the outputs of the state
 /// derivative and input rates were stored; `None` for anything but a Real output.
 fn output_value<V: VarStore>(derivative: &V, vr: u32) -> Option<f64> {
-    match (V::VARS.get(vr as usize)?.causality, derivative.get(vr)?) {
+    match (V::vars().get(vr as usize)?.causality, derivative.get(vr)?) {
         (Causality::Output, Value::Real(x)) => Some(x),
         _ => None,
     }
@@ -146,7 +146,7 @@ pub(crate) mod test_support {
 
     /// A vector of input rates for `M`, zero but for the given `(vr, rate)` pairs.
     pub fn rates<M: Model>(pairs: &[(u32, f64)]) -> Vec<f64> {
-        let mut du = vec![0.0; M::Vars::VARS.len()];
+        let mut du = vec![0.0; M::Vars::vars().len()];
         for &(k, d) in pairs {
             du[k as usize] = d;
         }
@@ -161,7 +161,7 @@ pub(crate) mod test_support {
         step(&mut now, t - dt, dt, du).unwrap();
         let mut after = now.clone();
         step(&mut after, t, dt, du).unwrap();
-        for var in M::Vars::VARS {
+        for var in M::Vars::vars() {
             if var.causality != crate::model::Causality::Output {
                 continue;
             }

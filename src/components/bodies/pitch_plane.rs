@@ -343,7 +343,7 @@ mod tests {
         for k in 0..500 {
             step(&mut m, k as f64 * 1e-2, 1e-2, &rates::<PitchPlaneBody>(&[])).unwrap();
         }
-        for var in <PitchPlaneBodyVars as crate::model::VarStore>::VARS {
+        for var in <PitchPlaneBodyVars as crate::model::VarStore>::vars() {
             if var.causality == crate::model::Causality::Output {
                 assert_eq!(get(&m, var.vr), 0.0, "{}", var.name);
             }

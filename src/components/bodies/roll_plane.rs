@@ -356,7 +356,7 @@ mod tests {
         for k in 0..500 {
             step(&mut m, k as f64 * 1e-2, 1e-2, &rates::<RollPlaneBody>(&[])).unwrap();
         }
-        for var in <RollPlaneBodyVars as crate::model::VarStore>::VARS {
+        for var in <RollPlaneBodyVars as crate::model::VarStore>::vars() {
             if var.causality == crate::model::Causality::Output {
                 assert_eq!(get(&m, var.vr), 0.0, "{}", var.name);
             }

@@ -36,138 +36,84 @@ pub const MU_0: f64 = 1.0 / (2.0 * PI);
 /// Largest accepted number of random-road sinusoids (a guard against absurd memory use).
 pub const N_FREQ_MAX: u32 = 100_000;
 
-/// Which profile the road produces. The integer codes are those of the FMU parameter `road`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum RoadKind {
-    /// 1: x_r = 0.
-    Flat = 1,
-    /// 2: X_1 sin(phase), fixed frequency or logarithmic sweep.
-    Harmonic = 2,
-    /// 3: rounded step (3.38).
-    RoundedStep = 3,
-    /// 4: half-round bump of radius r (5.10), (5.11).
-    HalfRoundBump = 4,
-    /// 5: random road, sum of sinusoids (5.29), (5.30) with the PSD (5.33), (5.34).
-    Random = 5,
-    /// 6: the FMU passes its inputs through; [`RoadProfile::eval`] returns zeros.
-    External = 6,
-}
-
-impl RoadKind {
-    /// The kind with FMU code `code` (1..=6), or an error naming `road`.
-    pub fn from_code(code: i64) -> PResult<Self> {
-        Ok(match code {
-            1 => RoadKind::Flat,
-            2 => RoadKind::Harmonic,
-            3 => RoadKind::RoundedStep,
-            4 => RoadKind::HalfRoundBump,
-            5 => RoadKind::Random,
-            6 => RoadKind::External,
-            _ => {
-                return Err(PhysicsError(format!(
-                    "road = {code}: must be 1 (flat), 2 (harmonic), 3 (rounded step), \
-                     4 (half-round bump), 5 (random) or 6 (external)"
-                )));
-            }
-        })
-    }
-
-    /// The FMU code of this kind (1..=6).
-    pub fn code(self) -> i64 {
-        self as i64
+crate::param_enum! {
+    /// Which profile the road produces (the FMU parameter `road`, items numbered from 1).
+    pub enum RoadKind: "RoadKind", "Road input under the tire" {
+        /// x_r = 0.
+        Flat = "flat", "No excitation";
+        /// X_1 sin(phase), fixed frequency or logarithmic sweep.
+        Harmonic = "harmonic", "X_1 sin(2 pi f t), optional logarithmic sweep to f_end over t_sweep";
+        /// Rounded step (3.38).
+        RoundedStep = "rounded_step", "Rounded step (3.38)";
+        /// Half-round bump of radius r (5.10), (5.11).
+        HalfRoundBump = "half_round_bump", "Half-round bump (5.10, 5.11) with filleted edges";
+        /// Random road, sum of sinusoids (5.29), (5.30) with the PSD (5.33), (5.34).
+        Random = "random", "Random road from the PSD (5.33, 5.34), sum of sinusoids (5.29, 5.30)";
+        /// The FMU passes its inputs through; [`RoadProfile::eval`] returns zeros.
+        External = "external", "Road taken from the inputs x_r_in, xdot_r_in";
     }
 }
 
-/// Parameters of all road profiles; only those of the selected `road` are used.
-///
-/// Defaults (thesis values where the thesis gives one):
-/// - `road` = Flat (no excitation until a kind is chosen).
-/// - `X_1` = 0.0186 m, the harmonic amplitude of section 5.3.1; `f_exc` = 1 Hz (the thesis
-///   sweeps frequency and gives no single value; 1 Hz is near the 1.08 Hz sprung-mass
-///   resonance of 5.3.1); no sweep (`f_end` = 0, `t_sweep` = 0).
-/// - `X_max` = 0.025 m (X_1r of section 6.7.1), `eta` = 10 (sections 3.8, 4, 6.7.1),
-///   `omega_n` = sqrt(k/m) = sqrt(4000/65) = 7.845 rad/s (Table 3.1).
-/// - `r` = 0.1016 m, `u_0` = -0.2524 m (section 5.3.2); `v` = 20 m/s (Table 5.3; section
-///   5.3.2 uses 10 and 5 m/s for the bump); `r_f` = 0.01 m (fillet, not in the thesis).
-/// - `S_0` = 252.8e-6 m^3/cycle, `w_1` = 2.1, `w_2` = 1.4 (Table 5.3); `f_min` = 0.5 Hz,
-///   `f_max` = 25 Hz, `n_freq` = 200, `seed` = 1 (not in the thesis: the band covers the
-///   1-10 Hz range the thesis discusses and the 9.5 Hz unsprung resonance of 5.5.2).
-/// - `delay` = 0 s (front wheel; a rear wheel uses [`wheelbase_delay`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RoadParams {
-    /// Selected profile.
-    pub road: RoadKind,
-    /// Harmonic amplitude X_1 (m).
-    pub X_1: f64,
-    /// Harmonic frequency, or sweep start frequency (Hz).
-    pub f_exc: f64,
-    /// Sweep end frequency (Hz); the sweep is active when `f_end > 0` and `t_sweep > 0`.
-    pub f_end: f64,
-    /// Duration of the logarithmic sweep from `f_exc` to `f_end` (s).
-    pub t_sweep: f64,
-    /// Rounded-step height X_max (m), (3.38).
-    pub X_max: f64,
-    /// Shock severity parameter eta (-), (3.38).
-    pub eta: f64,
-    /// Angular natural frequency omega_n scaling the rounded step (rad/s), (3.38).
-    pub omega_n: f64,
-    /// Bump radius r (m), (5.11).
-    pub r: f64,
-    /// Initial position u_0 of the contact point relative to the bump centre (m), (5.10).
-    pub u_0: f64,
-    /// Forward speed v (m/s), (5.10), (5.34), (5.36).
-    pub v: f64,
-    /// Radius of the concave tangent fillet at the bump edges (m); see [`half_round_bump`].
-    pub r_f: f64,
-    /// Roughness coefficient s(mu_0) (m^3/cycle), (5.33), Table 5.3.
-    pub S_0: f64,
-    /// Waviness exponent for mu <= mu_0 (-), (5.33).
-    pub w_1: f64,
-    /// Waviness exponent for mu > mu_0 (-), (5.33).
-    pub w_2: f64,
-    /// Lowest temporal frequency of the synthesized random road (Hz).
-    pub f_min: f64,
-    /// Highest temporal frequency of the synthesized random road (Hz).
-    pub f_max: f64,
-    /// Number of sinusoids N of (5.30).
-    pub n_freq: u32,
-    /// Seed of the random phases (ChaCha8).
-    pub seed: u64,
-    /// Time delay (s): the profile is evaluated at t - delay, (5.36).
-    pub delay: f64,
+crate::params! {
+    /// Parameters of all road profiles; only those of the selected `road` are used.
+    ///
+    /// Defaults (thesis values where the thesis gives one):
+    /// - `road` = Flat (no excitation until a kind is chosen).
+    /// - `X_1` = 0.0186 m, the harmonic amplitude of section 5.3.1; `f_exc` = 1 Hz (the thesis
+    ///   sweeps frequency and gives no single value; 1 Hz is near the 1.08 Hz sprung-mass
+    ///   resonance of 5.3.1); no sweep (`f_end` = 0, `t_sweep` = 0).
+    /// - `X_max` = 0.025 m (X_1r of section 6.7.1), `eta` = 10 (sections 3.8, 4, 6.7.1),
+    ///   `omega_n` = sqrt(k/m) = sqrt(4000/65) = 7.845 rad/s (Table 3.1).
+    /// - `r` = 0.1016 m, `u_0` = -0.2524 m (section 5.3.2); `v` = 20 m/s (Table 5.3; section
+    ///   5.3.2 uses 10 and 5 m/s for the bump); `r_f` = 0.01 m (fillet, not in the thesis).
+    /// - `S_0` = 252.8e-6 m^3/cycle, `w_1` = 2.1, `w_2` = 1.4 (Table 5.3); `f_min` = 0.5 Hz,
+    ///   `f_max` = 25 Hz, `n_freq` = 200, `seed` = 1 (not in the thesis: the band covers the
+    ///   1-10 Hz range the thesis discusses and the 9.5 Hz unsprung resonance of 5.5.2).
+    ///   `n_freq` and `seed` are i32 (the FMI Integer); [`RoadParams::validate`] checks
+    ///   `n_freq`, the seed's bits are used as given.
+    /// - `delay` = 0 s (front wheel; a rear wheel uses [`wheelbase_delay`]).
+    pub struct RoadParams {
+        road: RoadKind = RoadKind::Flat, "", "Road input under the tire";
+        X_1: f64 = 0.0186, "m", "Harmonic amplitude (section 5.3.1)", min = 0.0;
+        f_exc: f64 = 1.0, "Hz", "Harmonic frequency, or start frequency of the sweep", min = 0.0;
+        f_end: f64 = 0.0, "Hz", "End frequency of a logarithmic sweep (0: no sweep)", min = 0.0;
+        t_sweep: f64 = 0.0, "s", "Duration of the logarithmic sweep (0: no sweep)", min = 0.0;
+        X_max: f64 = 0.025, "m", "Rounded step height (3.38)", min = 0.0;
+        eta: f64 = 10.0, "", "Shock severity parameter of the rounded step (3.38)";
+        omega_n: f64 = table_3_1_omega_n(), "rad/s", "Natural frequency scaling the rounded step (3.38); default sqrt(k/m) of Table 3.1";
+        r: f64 = 0.1016, "m", "Half-round bump radius (5.11)";
+        u_0: f64 = -0.2524, "m", "Initial position of the contact point relative to the bump centre (5.10)";
+        v: f64 = 20.0, "m/s", "Vehicle speed (5.10, 5.34, 5.36)";
+        r_f: f64 = 0.01, "m", "Radius of the tangent fillet rounding the bump edges (not in the thesis: keeps the slope finite)";
+        S_0: f64 = 252.8e-6, "m3/cycle", "Road roughness coefficient s(mu_0) (5.33, Table 5.3)", min = 0.0;
+        w_1: f64 = 2.1, "", "Waviness exponent below mu_0 (5.33, Table 5.3)";
+        w_2: f64 = 1.4, "", "Waviness exponent above mu_0 (5.33, Table 5.3)";
+        f_min: f64 = 0.5, "Hz", "Lowest temporal frequency of the random road";
+        f_max: f64 = 25.0, "Hz", "Highest temporal frequency of the random road";
+        n_freq: i32 = 200, "", "Number of sinusoids of the random road (5.30)", min = 1;
+        seed: i32 = 1, "", "Seed of the random phases";
+        delay: f64 = 0.0, "s", "The profile is evaluated at t - delay (rear wheel following the front, 5.36)";
+    }
 }
 
-impl Default for RoadParams {
-    fn default() -> Self {
-        RoadParams {
-            road: RoadKind::Flat,
-            X_1: 0.0186,
-            f_exc: 1.0,
-            f_end: 0.0,
-            t_sweep: 0.0,
-            X_max: 0.025,
-            eta: 10.0,
-            omega_n: (4000.0_f64 / 65.0).sqrt(),
-            r: 0.1016,
-            u_0: -0.2524,
-            v: 20.0,
-            r_f: 0.01,
-            S_0: 252.8e-6,
-            w_1: 2.1,
-            w_2: 1.4,
-            f_min: 0.5,
-            f_max: 25.0,
-            n_freq: 200,
-            seed: 1,
-            delay: 0.0,
-        }
-    }
+/// sqrt(k/m) of the single-degree-of-freedom isolator of Table 3.1 (its defaults are those of
+/// [`SdofParams`](crate::physics::bodies::SdofParams)): the rounded step's default omega_n.
+fn table_3_1_omega_n() -> f64 {
+    let p = crate::physics::bodies::SdofParams::default();
+    (p.k / p.m).sqrt()
 }
 
 impl RoadParams {
     /// Checks every field is finite, amplitudes are non-negative, and the fields the selected
     /// `road` uses are consistent (e.g. v > 0 for the bump and the random road).
     pub fn validate(&self) -> PResult<()> {
+        // Checked whatever the road kind (the FMU's n_freq must always be meaningful).
+        if self.n_freq < 1 {
+            return Err(PhysicsError(format!(
+                "n_freq = {}: must be at least 1",
+                self.n_freq
+            )));
+        }
         for (name, value) in [
             ("u_0", self.u_0),
             ("v", self.v),
@@ -222,7 +168,7 @@ impl RoadParams {
                         self.f_min, self.f_max
                     )));
                 }
-                if self.n_freq < 1 || self.n_freq > N_FREQ_MAX {
+                if self.n_freq as u32 > N_FREQ_MAX {
                     return Err(PhysicsError(format!(
                         "n_freq = {}: must be between 1 and {N_FREQ_MAX}",
                         self.n_freq
@@ -286,7 +232,8 @@ impl RoadProfile {
             let n = params.n_freq as usize;
             let ln_span = (params.f_max / params.f_min).ln();
             let edge = |k: usize| params.f_min * (ln_span * k as f64 / n as f64).exp();
-            let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+            // The seed's 32 bits as given (a negative FMI Integer is a valid seed).
+            let mut rng = ChaCha8Rng::seed_from_u64(params.seed as u32 as u64);
             for k in 0..n {
                 let (f_a, f_b) = (
                     edge(k),
@@ -403,6 +350,7 @@ impl RoadProfile {
 mod tests {
     use super::test_support::*;
     use super::*;
+    use crate::params::ParamEnum;
     use rustfft::{FftPlanner, num_complex::Complex};
 
     #[test]
@@ -618,15 +566,18 @@ mod tests {
             },
             "f_exc = 0",
         );
-        assert!(
-            RoadKind::from_code(7)
-                .unwrap_err()
-                .0
-                .starts_with("road = 7")
+        bad(
+            RoadParams {
+                n_freq: -3,
+                ..d.clone()
+            },
+            "n_freq = -3: must be at least 1",
         );
+        assert_eq!(RoadKind::from_index(7), None);
+        assert_eq!(RoadKind::from_index(0), None);
         for code in 1..=6 {
-            let kind = RoadKind::from_code(code).unwrap();
-            assert_eq!(kind.code(), code);
+            let kind = RoadKind::from_index(code).unwrap();
+            assert_eq!(kind.index(), code);
             let profile = RoadProfile::new(&RoadParams {
                 road: kind,
                 ..d.clone()
