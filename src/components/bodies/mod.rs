@@ -206,7 +206,7 @@ impl<B: BodyModel> Model for Body<B> {
             .ok()?;
         let mut d = self.v.clone();
         B::store(&mut d, &o);
-        match (B::Vars::VARS.get(r as usize)?.causality, d.get(r)?) {
+        match (B::Vars::vars().get(r as usize)?.causality, d.get(r)?) {
             (Causality::Output, Value::Real(x)) => Some(x),
             _ => None,
         }
@@ -277,7 +277,7 @@ pub(crate) mod test_support {
 
     /// A vector of input rates for `M`, zero but for the given `(vr, rate)` pairs.
     pub fn rates<M: Model>(pairs: &[(u32, f64)]) -> Vec<f64> {
-        let mut du = vec![0.0; M::Vars::VARS.len()];
+        let mut du = vec![0.0; M::Vars::vars().len()];
         for &(k, d) in pairs {
             du[k as usize] = d;
         }
@@ -292,7 +292,7 @@ pub(crate) mod test_support {
         step(&mut now, t - dt, dt, du).unwrap();
         let mut after = now.clone();
         step(&mut after, t, dt, du).unwrap();
-        for var in M::Vars::VARS {
+        for var in M::Vars::vars() {
             if var.causality != crate::model::Causality::Output {
                 continue;
             }
