@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PitchPlaneBody" guid="{835fe3c2-7de2-4ad5-090b-2c4e6824d6c0}" description="Bounce-pitch two-axle vehicle of H. Su (1990), ch. 5: sprung mass with pitch, two wheels, suspension springs; suspension and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PitchPlaneBody" guid="{85538a4e-ed4b-1fd7-90ac-5ef1281e57ce}" description="Bounce-pitch two-axle vehicle of H. Su (1990), ch. 5: sprung mass with pitch, two wheels, suspension springs; suspension and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PitchPlaneBody" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -128,35 +128,35 @@
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="m_s" valueReference="20" description="Sprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="1460"/>
+      <Real min="0" unit="kg" start="1460"/>
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="I_s" valueReference="21" description="Pitch moment of inertia of the sprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" start="2460"/>
+      <Real min="0" unit="kg.m2" start="2460"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="m_u1" valueReference="22" description="Front unsprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="80"/>
+      <Real min="0" unit="kg" start="80"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="m_u2" valueReference="23" description="Rear unsprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="71"/>
+      <Real min="0" unit="kg" start="71"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="k_s1" valueReference="24" description="Front suspension spring (Table 5.2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" start="39920"/>
+      <Real min="0" unit="N/m" start="39920"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="k_s2" valueReference="25" description="Rear suspension spring (Table 5.2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" start="35500"/>
+      <Real min="0" unit="N/m" start="35500"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="c_s1" valueReference="26" description="Optional linear front suspension damper; not in the thesis (damping is the element force f_s1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" start="0"/>
+      <Real min="0" unit="N.s/m" start="0"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="c_s2" valueReference="27" description="Optional linear rear suspension damper; not in the thesis (damping is the element force f_s2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" start="0"/>
+      <Real min="0" unit="N.s/m" start="0"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="l_f" valueReference="28" description="Distance of the front axle from the sprung-mass cg (Table 5.2)" causality="parameter" variability="fixed" initial="exact">

@@ -34,8 +34,8 @@ use crate::physics::bodies::{BodyState, RigidBody};
 pub trait BodyModel: RigidBody {
     type Vars: VarStore;
     const INFO: ModelInfo;
-    /// The physics parameters in the variables.
-    fn params(v: &Self::Vars) -> Self::Params;
+    /// The physics parameter block in the variables (taken whole by the table: `@params`).
+    fn params(v: &Self::Vars) -> &Self::Params;
     /// The inputs now (their values in the variables).
     fn inputs(v: &Self::Vars) -> Self::Inputs;
     /// The inputs at `t + s` when they follow the rates `du` (by value reference).
@@ -46,21 +46,22 @@ pub trait BodyModel: RigidBody {
     fn store(v: &mut Self::Vars, o: &Self::Outputs);
 }
 
-/// `body_model! { Body: Vars, INFO; params { .. } inputs { .. } outputs { .. } }`: the
-/// [`BodyModel`] of physics body `Body`, whose parameter, input and output structs have
-/// fields of the same names as the variables (value references in the module `vr` in scope).
+/// `body_model! { Body: Vars, INFO; params p; inputs I { .. } outputs { .. } }`: the
+/// [`BodyModel`] of physics body `Body`, whose parameter block is the field `p` of the
+/// variables and whose input and output structs have fields of the same names as the
+/// variables (value references in the module `vr` in scope).
 macro_rules! body_model {
     (
         $Body:ty : $Vars:ty, $info:expr;
-        params $P:ident { $($p:ident),* $(,)? }
+        params $p:ident;
         inputs $I:ident { $($i:ident),* $(,)? }
         outputs { $($o:ident),* $(,)? }
     ) => {
         impl $crate::components::bodies::BodyModel for $Body {
             type Vars = $Vars;
             const INFO: $crate::model::ModelInfo = $info;
-            fn params(v: &$Vars) -> $P {
-                $P { $($p: v.$p),* }
+            fn params(v: &$Vars) -> &<$Body as $crate::physics::bodies::RigidBody>::Params {
+                &v.$p
             }
             #[inline]
             fn inputs(v: &$Vars) -> $I {
@@ -135,7 +136,7 @@ pub struct Body<B: BodyModel> {
 impl<B: BodyModel> Body<B> {
     fn body(&mut self) -> Result<&mut B, ModelError> {
         if self.body.is_none() {
-            self.body = Some(B::build(B::params(&self.v))?);
+            self.body = Some(B::build(B::params(&self.v).clone())?);
         }
         self.body
             .as_mut()
@@ -167,7 +168,7 @@ impl<B: BodyModel> Model for Body<B> {
     }
 
     fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
-        self.body = Some(B::build(B::params(&self.v))?);
+        self.body = Some(B::build(B::params(&self.v).clone())?);
         self.state = B::State::default();
         self.outputs_at.clear();
         Ok(())
@@ -240,6 +241,11 @@ pub(crate) mod test_support {
     /// Set Real variable `vr` of `m`.
     pub fn set<M: Model>(m: &mut M, vr: u32, x: f64) {
         assert!(m.vars_mut().set(vr, Value::Real(x)));
+    }
+
+    /// The value reference of parameter `name` of `M` (parameter blocks have no `vr` constants).
+    pub fn par<M: Model>(name: &str) -> u32 {
+        M::Vars::vr_of(name).unwrap_or_else(|| panic!("no variable {name}"))
     }
 
     /// Real variable `vr` of `m`.

@@ -30,16 +30,7 @@ variables! {
     z_2: Real, output, 0.0, "m", "Rear suspension deflection z_2 = x_s + l_r theta_p - x_2, extension positive (5.8)";
     zdot_1: Real, output, 0.0, "m/s", "Front suspension deflection rate (5.7)";
     zdot_2: Real, output, 0.0, "m/s", "Rear suspension deflection rate (5.8)";
-    m_s: Real, parameter, 1460.0, "kg", "Sprung mass (Table 5.2)";
-    I_s: Real, parameter, 2460.0, "kg.m2", "Pitch moment of inertia of the sprung mass (Table 5.2)";
-    m_u1: Real, parameter, 80.0, "kg", "Front unsprung mass (Table 5.2)";
-    m_u2: Real, parameter, 71.0, "kg", "Rear unsprung mass (Table 5.2)";
-    k_s1: Real, parameter, 39920.0, "N/m", "Front suspension spring (Table 5.2)";
-    k_s2: Real, parameter, 35500.0, "N/m", "Rear suspension spring (Table 5.2)";
-    c_s1: Real, parameter, 0.0, "N.s/m", "Optional linear front suspension damper; not in the thesis (damping is the element force f_s1)";
-    c_s2: Real, parameter, 0.0, "N.s/m", "Optional linear rear suspension damper; not in the thesis (damping is the element force f_s2)";
-    l_f: Real, parameter, 1.01, "m", "Distance of the front axle from the sprung-mass cg (Table 5.2)";
-    l_r: Real, parameter, 1.803, "m", "Distance of the rear axle from the sprung-mass cg (Table 5.2)";
+    @params p: PitchPlaneParams;
 }
 
 /// The model's equations and notes (`documentation/index.html` of the FMU).
@@ -59,7 +50,7 @@ const INFO: ModelInfo = ModelInfo {
 
 body_model! {
     phys::PitchPlaneBody: PitchPlaneBodyVars, INFO;
-    params PitchPlaneParams { m_s, I_s, m_u1, m_u2, k_s1, k_s2, c_s1, c_s2, l_f, l_r }
+    params p;
     inputs PitchPlaneInputs { f_s1, f_s2, f_t1, f_t2 }
     outputs { x_s, theta_p, x_1, x_2, xdot_s, thetadot_p, xdot_1, xdot_2, xddot_s, thetaddot_p, xddot_1, xddot_2, z_1, z_2, zdot_1, zdot_2 }
 }
@@ -71,13 +62,9 @@ mod tests {
     use crate::model::Model;
     use approx::assert_relative_eq;
 
-    #[test]
-    fn start_values_are_the_physics_defaults() {
-        let v = PitchPlaneBodyVars::default();
-        assert_eq!(
-            <phys::PitchPlaneBody as super::super::BodyModel>::params(&v),
-            PitchPlaneParams::default()
-        );
+    /// The value reference of parameter `name`.
+    fn par_vr(name: &str) -> u32 {
+        par::<PitchPlaneBody>(name)
     }
 
     /// (5.3)-(5.6) at t = 0 from equilibrium, by hand.
@@ -112,7 +99,7 @@ mod tests {
     fn decoupled_front_corner_free_vibration() {
         let mut m = PitchPlaneBody::new();
         let p = PitchPlaneParams::default();
-        set(&mut m, vr::I_s, p.m_s * p.l_f * p.l_r);
+        set(&mut m, par_vr("I_s"), p.m_s * p.l_f * p.l_r);
         init(&mut m).unwrap();
         let m_f = p.m_s * p.l_r / (p.l_f + p.l_r);
         let omega_1 = (p.k_s1 * (1.0 / m_f + 1.0 / p.m_u1)).sqrt();
@@ -177,7 +164,7 @@ mod tests {
     #[test]
     fn output_derivatives_match_central_differences() {
         let mut m = PitchPlaneBody::new();
-        set(&mut m, vr::c_s1, 1000.0);
+        set(&mut m, par_vr("c_s1"), 1000.0);
         init(&mut m).unwrap();
         set(&mut m, vr::f_s2, 80.0);
         let du = rates::<PitchPlaneBody>(&[(vr::f_s1, -300.0), (vr::f_t2, 2000.0)]);
@@ -190,10 +177,10 @@ mod tests {
     #[test]
     fn bad_parameters_are_named() {
         for (r, x, name) in [
-            (vr::m_s, 0.0, "m_s ="),
-            (vr::I_s, -1.0, "I_s ="),
-            (vr::m_u2, 0.0, "m_u2 ="),
-            (vr::l_f, -1.803, "l_f + l_r"),
+            (par_vr("m_s"), 0.0, "m_s ="),
+            (par_vr("I_s"), -1.0, "I_s ="),
+            (par_vr("m_u2"), 0.0, "m_u2 ="),
+            (par_vr("l_f"), -1.803, "l_f + l_r"),
         ] {
             let mut m = PitchPlaneBody::new();
             set(&mut m, r, x);

@@ -20,10 +20,7 @@ variables! {
     xddot_u: Real, output(f_s, f_t) init(m_u), 0.0, "m/s2", "Unsprung-mass acceleration, (k_s z + c_s zdot + f_s - f_t) / m_u (5.2)";
     z: Real, output, 0.0, "m", "Suspension deflection z = x_s - x_u, extension positive";
     zdot: Real, output, 0.0, "m/s", "Suspension deflection rate zdot = xdot_s - xdot_u";
-    m_s: Real, parameter, 240.0, "kg", "Sprung mass (Table 5.1)";
-    m_u: Real, parameter, 36.0, "kg", "Unsprung mass (Table 5.1)";
-    k_s: Real, parameter, 16000.0, "N/m", "Suspension spring (Table 5.1)";
-    c_s: Real, parameter, 0.0, "N.s/m", "Optional linear suspension damper; not in the thesis, whose damping is the shock-absorber element force f_s";
+    @params p: QuarterCarParams;
 }
 
 /// The model's equations and notes (`documentation/index.html` of the FMU).
@@ -43,7 +40,7 @@ const INFO: ModelInfo = ModelInfo {
 
 body_model! {
     phys::QuarterCarBody: QuarterCarBodyVars, INFO;
-    params QuarterCarParams { m_s, m_u, k_s, c_s }
+    params p;
     inputs QuarterCarInputs { f_s, f_t }
     outputs { x_s, xdot_s, xddot_s, x_u, xdot_u, xddot_u, z, zdot }
 }
@@ -55,13 +52,9 @@ mod tests {
     use crate::model::Model;
     use approx::assert_relative_eq;
 
-    #[test]
-    fn start_values_are_the_physics_defaults() {
-        let v = QuarterCarBodyVars::default();
-        assert_eq!(
-            <phys::QuarterCarBody as super::super::BodyModel>::params(&v),
-            QuarterCarParams::default()
-        );
+    /// The value reference of parameter `name`.
+    fn par_vr(name: &str) -> u32 {
+        par::<QuarterCarBody>(name)
     }
 
     /// (5.1), (5.2) at t = 0 from equilibrium: only the element forces act.
@@ -111,7 +104,7 @@ mod tests {
     #[test]
     fn momentum_balance_with_ramped_tire_force() {
         let mut m = QuarterCarBody::new();
-        set(&mut m, vr::c_s, 1500.0);
+        set(&mut m, par_vr("c_s"), 1500.0);
         init(&mut m).unwrap();
         set(&mut m, vr::f_t, 100.0);
         set(&mut m, vr::f_s, -60.0);
@@ -128,7 +121,7 @@ mod tests {
     #[test]
     fn zero_inputs_stay_at_rest_exactly() {
         let mut m = QuarterCarBody::new();
-        set(&mut m, vr::c_s, 1000.0);
+        set(&mut m, par_vr("c_s"), 1000.0);
         init(&mut m).unwrap();
         for k in 0..1000 {
             step(&mut m, k as f64 * 1e-2, 1e-2, &rates::<QuarterCarBody>(&[])).unwrap();
@@ -149,7 +142,7 @@ mod tests {
     #[test]
     fn output_derivatives_match_central_differences() {
         let mut m = QuarterCarBody::new();
-        set(&mut m, vr::c_s, 800.0);
+        set(&mut m, par_vr("c_s"), 800.0);
         init(&mut m).unwrap();
         set(&mut m, vr::f_s, 50.0);
         let du = rates::<QuarterCarBody>(&[(vr::f_s, -300.0), (vr::f_t, 2000.0)]);
@@ -162,9 +155,9 @@ mod tests {
     #[test]
     fn bad_parameters_are_named() {
         for (r, x, name) in [
-            (vr::m_s, 0.0, "m_s ="),
-            (vr::m_u, -1.0, "m_u ="),
-            (vr::k_s, -1.0, "k_s ="),
+            (par_vr("m_s"), 0.0, "m_s ="),
+            (par_vr("m_u"), -1.0, "m_u ="),
+            (par_vr("k_s"), -1.0, "k_s ="),
         ] {
             let mut m = QuarterCarBody::new();
             set(&mut m, r, x);

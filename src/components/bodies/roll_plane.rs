@@ -38,20 +38,7 @@ variables! {
     xdot_tr: Real, output, 0.0, "m/s", "Right tire upper point velocity (6.11)";
     a_l: Real, output(a_lat_in), 0.0, "m/s2", "Total lateral acceleration: built-in maneuver (rounded step 3.38) plus a_lat_in";
     T_sphi: Real, output(a_lat_in) init(m_1, h_2), 0.0, "N.m", "External roll moment on the sprung mass m_1 h_2 (a_l + g phi_s) (6.133-6.136)";
-    m_1: Real, parameter, 1460.0, "kg", "Sprung mass (Table 6.1)";
-    I_1: Real, parameter, 2020.0, "kg.m2", "Roll inertia of the sprung mass (Table 6.1)";
-    m_2: Real, parameter, 120.0, "kg", "Unsprung (beam axle) mass (Table 6.1)";
-    I_2: Real, parameter, 140.0, "kg.m2", "Roll inertia of the axle (Table 6.1)";
-    l_l: Real, parameter, 0.6, "m", "Lateral distance of the left strut from the cg (Table 6.1)";
-    l_r: Real, parameter, 0.6, "m", "Lateral distance of the right strut from the cg (Table 6.1)";
-    l_wl: Real, parameter, 1.25, "m", "Lateral distance of the left tire from the axle cg (Table 6.1)";
-    l_wr: Real, parameter, 1.25, "m", "Lateral distance of the right tire from the axle cg (Table 6.1)";
-    h_1: Real, parameter, 1.2, "m", "Height of the sprung-mass cg above ground (Table 6.1); not used by any equation of the model, listed for the interface";
-    h_2: Real, parameter, 1.4, "m", "Height of the sprung-mass cg above the roll centre (Table 6.1; 6.135, 6.136)";
-    g: Real, parameter, crate::physics::elements::G, "m/s2", "Acceleration of gravity in (6.136) (not stated in the thesis)";
-    a_lat: Real, parameter, 0.0, "m/s2", "Steady lateral acceleration of the built-in turn (0: no turn; Figs. 6.8, 6.9, 6.13, 6.14: 0.5; Figs. 6.10-6.12, 6.15: 1.0)";
-    t_turn: Real, parameter, 0.0, "s", "Onset time of the built-in turn";
-    t_rise: Real, parameter, 0.5, "s", "Time for the turn's rounded step (3.38) to reach 99 % of a_lat (assumed: Fig. 6.7 is lost)";
+    @params p: RollPlaneParams;
 }
 
 /// The model's equations and notes (`documentation/index.html` of the FMU).
@@ -71,7 +58,7 @@ const INFO: ModelInfo = ModelInfo {
 
 body_model! {
     phys::RollPlaneBody: RollPlaneBodyVars, INFO;
-    params RollPlaneParams { m_1, m_2, I_1, I_2, l_l, l_r, l_wl, l_wr, h_2, g, a_lat, t_turn, t_rise }
+    params p;
     inputs RollPlaneInputs { f_l, f_r, f_tl, f_tr, a_lat_in }
     outputs { x_s, xdot_s, xddot_s, phi_s, phidot_s, phiddot_s, x_u, xdot_u, xddot_u, phi_u, phidot_u, phiddot_u, z_l, zdot_l, z_r, zdot_r, x_tl, xdot_tl, x_tr, xdot_tr, a_l, T_sphi }
 }
@@ -83,13 +70,9 @@ mod tests {
     use crate::model::Model;
     use approx::assert_relative_eq;
 
-    #[test]
-    fn start_values_are_the_physics_defaults() {
-        let v = RollPlaneBodyVars::default();
-        assert_eq!(
-            <phys::RollPlaneBody as super::super::BodyModel>::params(&v),
-            RollPlaneParams::default()
-        );
+    /// The value reference of parameter `name`.
+    fn par_vr(name: &str) -> u32 {
+        par::<RollPlaneBody>(name)
     }
 
     /// (6.1)-(6.4) at t = 0 from equilibrium, by hand (left strut at -0.6 m, tires at +-1.25 m).
@@ -156,10 +139,10 @@ mod tests {
     #[test]
     fn built_in_turn_is_the_rounded_step() {
         let mut m = RollPlaneBody::new();
-        set(&mut m, vr::a_lat, 0.5);
-        set(&mut m, vr::t_turn, 0.1234);
+        set(&mut m, par_vr("a_lat"), 0.5);
+        set(&mut m, par_vr("t_turn"), 0.1234);
         init(&mut m).unwrap();
-        let p = <phys::RollPlaneBody as super::super::BodyModel>::params(m.vars());
+        let p = m.vars().p.clone();
         let h = 1e-2;
         for k in 0..150 {
             step(&mut m, k as f64 * h, h, &rates::<RollPlaneBody>(&[])).unwrap();
@@ -194,7 +177,7 @@ mod tests {
     #[test]
     fn output_derivatives_match_central_differences() {
         let mut m = RollPlaneBody::new();
-        set(&mut m, vr::a_lat, 1.0);
+        set(&mut m, par_vr("a_lat"), 1.0);
         init(&mut m).unwrap();
         set(&mut m, vr::f_l, 80.0);
         let du =
@@ -208,12 +191,12 @@ mod tests {
     #[test]
     fn bad_parameters_are_named() {
         for (r, x, name) in [
-            (vr::m_1, 0.0, "m_1 ="),
-            (vr::I_1, -1.0, "I_1 ="),
-            (vr::m_2, -1.0, "m_2 ="),
-            (vr::I_2, 0.0, "I_2 ="),
-            (vr::l_l, -0.6, "l_l + l_r"),
-            (vr::t_rise, 0.0, "t_rise ="),
+            (par_vr("m_1"), 0.0, "m_1 ="),
+            (par_vr("I_1"), -1.0, "I_1 ="),
+            (par_vr("m_2"), -1.0, "m_2 ="),
+            (par_vr("I_2"), 0.0, "I_2 ="),
+            (par_vr("l_l"), -0.6, "l_l + l_r"),
+            (par_vr("t_rise"), 0.0, "t_rise ="),
         ] {
             let mut m = RollPlaneBody::new();
             set(&mut m, r, x);

@@ -24,9 +24,7 @@ variables! {
     z: Real, output(x_1), 0.0, "m", "Relative displacement z = x - x_1, extension positive (2.3)";
     zdot: Real, output(xdot_1), 0.0, "m/s", "Relative velocity zdot = xdot - xdot_1 (2.3)";
     zddot: Real, output(f_1, f_2, f_3, x_1, xdot_1, xddot_1) init(m, k, c), 0.0, "m/s2", "Relative acceleration zddot = xddot - xddot_1";
-    m: Real, parameter, 65.0, "kg", "Isolated mass (Table 3.1; Table 4.1 uses 365 kg)";
-    k: Real, parameter, 4000.0, "N/m", "Linear spring (2.2, 3.2; Table 3.1; Table 4.1 uses 18730 N/m)";
-    c: Real, parameter, 0.0, "N.s/m", "Linear viscous damper (2.2); 0 for Table 3.1, whose damping is the damper element force";
+    @params p: SdofParams;
 }
 
 /// The model's equations and notes (`documentation/index.html` of the FMU).
@@ -46,7 +44,7 @@ const INFO: ModelInfo = ModelInfo {
 
 body_model! {
     phys::SdofBody: SdofBodyVars, INFO;
-    params SdofParams { m, k, c }
+    params p;
     inputs SdofInputs { x_1, xdot_1, xddot_1, f_1, f_2, f_3 }
     outputs { x, xdot, xddot, z, zdot, zddot }
 }
@@ -58,19 +56,16 @@ mod tests {
     use crate::model::Model;
     use approx::assert_relative_eq;
 
-    #[test]
-    fn start_values_are_the_physics_defaults() {
-        assert_eq!(
-            <phys::SdofBody as super::super::BodyModel>::params(&SdofBodyVars::default()),
-            SdofParams::default()
-        );
+    /// The value reference of parameter `name`.
+    fn par_vr(name: &str) -> u32 {
+        par::<SdofBody>(name)
     }
 
     /// (2.1) by hand: k z = 4000 * 0.01 = 40 N, c zdot = 100 * 0.2 = 20 N, forces 12 N.
     #[test]
     fn newton_at_t0() {
         let mut m = SdofBody::new();
-        set(&mut m, vr::c, 100.0);
+        set(&mut m, par_vr("c"), 100.0);
         init(&mut m).unwrap();
         for (k, x) in [(vr::f_1, 10.0), (vr::f_2, -3.0), (vr::f_3, 5.0)] {
             set(&mut m, k, x);
@@ -132,7 +127,7 @@ mod tests {
     #[test]
     fn momentum_balance_with_ramped_forces() {
         let mut m = SdofBody::new();
-        set(&mut m, vr::k, 0.0);
+        set(&mut m, par_vr("k"), 0.0);
         init(&mut m).unwrap();
         set(&mut m, vr::f_1, 20.0);
         set(&mut m, vr::f_3, -5.0);
@@ -150,7 +145,7 @@ mod tests {
     #[test]
     fn zero_inputs_stay_at_rest_exactly() {
         let mut m = SdofBody::new();
-        set(&mut m, vr::c, 50.0);
+        set(&mut m, par_vr("c"), 50.0);
         init(&mut m).unwrap();
         for k in 0..1000 {
             step(&mut m, k as f64 * 1e-2, 1e-2, &rates::<SdofBody>(&[])).unwrap();
@@ -163,7 +158,7 @@ mod tests {
     #[test]
     fn output_derivatives_match_central_differences() {
         let mut m = SdofBody::new();
-        set(&mut m, vr::c, 80.0);
+        set(&mut m, par_vr("c"), 80.0);
         init(&mut m).unwrap();
         set(&mut m, vr::f_1, 30.0);
         set(&mut m, vr::x_1, 0.01);
@@ -178,15 +173,15 @@ mod tests {
         }
         check_output_derivatives(&m, 0.1 + 1e-5, 1e-5, &du, 1e-6);
         assert_eq!(m.output_derivative(vr::x, 2, &du), None);
-        assert_eq!(m.output_derivative(vr::m, 1, &du), None);
+        assert_eq!(m.output_derivative(par_vr("m"), 1, &du), None);
     }
 
     #[test]
     fn bad_parameters_are_named() {
         for (r, x, name) in [
-            (vr::m, 0.0, "m ="),
-            (vr::m, -65.0, "m ="),
-            (vr::k, -1.0, "k ="),
+            (par_vr("m"), 0.0, "m ="),
+            (par_vr("m"), -65.0, "m ="),
+            (par_vr("k"), -1.0, "k ="),
         ] {
             let mut m = SdofBody::new();
             set(&mut m, r, x);

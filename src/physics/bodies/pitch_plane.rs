@@ -10,42 +10,20 @@ use super::{
     require_positive_sum, state_vector,
 };
 
-/// Parameters of the in-plane two-axle vehicle. Defaults: Table 5.2. The tires (`k_t1, k_t2` =
-/// 351000 N/m, `c_t1, c_t2` = 800 N s/m in Table 5.2) are separate elements (forces `f_t1, f_t2`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PitchPlaneParams {
-    /// Sprung mass `m_s` (kg); 1460 kg.
-    pub m_s: f64,
-    /// Pitch moment of inertia `I_s` (kg m^2); 2460 kg m^2.
-    pub I_s: f64,
-    /// Front / rear unsprung masses `m_u1`, `m_u2` (kg); 80, 71 kg.
-    pub m_u1: f64,
-    pub m_u2: f64,
-    /// Front / rear suspension springs `k_s1`, `k_s2` (N/m); 39920, 35500 N/m.
-    pub k_s1: f64,
-    pub k_s2: f64,
-    /// Optional linear suspension dampers `c_s1`, `c_s2` (N s/m); not in the thesis: default 0.
-    pub c_s1: f64,
-    pub c_s2: f64,
-    /// Distances of the front / rear axle from the sprung-mass cg `l_f`, `l_r` (m); 1.01, 1.803 m.
-    pub l_f: f64,
-    pub l_r: f64,
-}
-
-impl Default for PitchPlaneParams {
-    fn default() -> Self {
-        Self {
-            m_s: 1460.0,
-            I_s: 2460.0,
-            m_u1: 80.0,
-            m_u2: 71.0,
-            k_s1: 39920.0,
-            k_s2: 35500.0,
-            c_s1: 0.0,
-            c_s2: 0.0,
-            l_f: 1.01,
-            l_r: 1.803,
-        }
+crate::params! {
+    /// Parameters of the in-plane two-axle vehicle. Defaults: Table 5.2. The tires (`k_t1, k_t2` =
+    /// 351000 N/m, `c_t1, c_t2` = 800 N s/m in Table 5.2) are separate elements (forces `f_t1, f_t2`).
+    pub struct PitchPlaneParams {
+        m_s: f64 = 1460.0, "kg", "Sprung mass (Table 5.2)", min = 0.0;
+        I_s: f64 = 2460.0, "kg.m2", "Pitch moment of inertia of the sprung mass (Table 5.2)", min = 0.0;
+        m_u1: f64 = 80.0, "kg", "Front unsprung mass (Table 5.2)", min = 0.0;
+        m_u2: f64 = 71.0, "kg", "Rear unsprung mass (Table 5.2)", min = 0.0;
+        k_s1: f64 = 39920.0, "N/m", "Front suspension spring (Table 5.2)", min = 0.0;
+        k_s2: f64 = 35500.0, "N/m", "Rear suspension spring (Table 5.2)", min = 0.0;
+        c_s1: f64 = 0.0, "N.s/m", "Optional linear front suspension damper; not in the thesis (damping is the element force f_s1)", min = 0.0;
+        c_s2: f64 = 0.0, "N.s/m", "Optional linear rear suspension damper; not in the thesis (damping is the element force f_s2)", min = 0.0;
+        l_f: f64 = 1.01, "m", "Distance of the front axle from the sprung-mass cg (Table 5.2)";
+        l_r: f64 = 1.803, "m", "Distance of the rear axle from the sprung-mass cg (Table 5.2)";
     }
 }
 

@@ -9,29 +9,14 @@ use super::{
     BodyInputs, ExactStepper, FromVector, RigidBody, ToVector, require_inputs_finite, state_vector,
 };
 
-/// Parameters of the quarter vehicle. Defaults: Table 5.1. The tire (`k_t` = 160000 N/m in
-/// Table 5.1) is a separate element whose force `f_t` is an input.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct QuarterCarParams {
-    /// Sprung mass `m_s` (kg); Table 5.1: 240 kg.
-    pub m_s: f64,
-    /// Unsprung mass `m_u` (kg); Table 5.1: 36 kg.
-    pub m_u: f64,
-    /// Suspension spring `k_s` (N/m); Table 5.1: 16000 N/m.
-    pub k_s: f64,
-    /// Optional linear suspension damper `c_s` (N s/m); not in the thesis (its damping is the
-    /// shock-absorber element force): default 0.
-    pub c_s: f64,
-}
-
-impl Default for QuarterCarParams {
-    fn default() -> Self {
-        Self {
-            m_s: 240.0,
-            m_u: 36.0,
-            k_s: 16000.0,
-            c_s: 0.0,
-        }
+crate::params! {
+    /// Parameters of the quarter vehicle. Defaults: Table 5.1. The tire (`k_t` = 160000 N/m in
+    /// Table 5.1) is a separate element whose force `f_t` is an input.
+    pub struct QuarterCarParams {
+        m_s: f64 = 240.0, "kg", "Sprung mass (Table 5.1)", min = 0.0;
+        m_u: f64 = 36.0, "kg", "Unsprung mass (Table 5.1)", min = 0.0;
+        k_s: f64 = 16000.0, "N/m", "Suspension spring (Table 5.1)", min = 0.0;
+        c_s: f64 = 0.0, "N.s/m", "Optional linear suspension damper; not in the thesis, whose damping is the shock-absorber element force f_s", min = 0.0;
     }
 }
 

@@ -12,62 +12,33 @@ use super::{
     require_finite_step, require_inputs_finite, require_positive_sum, rounded_step, state_vector,
 };
 
-/// Parameters of the roll-plane vehicle. Body defaults: Table 6.1; maneuver defaults: see fields.
-///
-/// The thesis' roll-plane body has NO built-in springs: the suspension forces `f_kj + f_dj` of
-/// (6.1)-(6.4) come entirely from the hydro-pneumatic struts (`f_kj = f_aj`, the gas spring, 6.28),
-/// which are separate elements here. Table 6.1 also lists `h_1` = 1.2 m (cg above ground), which no
-/// equation of the body uses; it is not a parameter. (Note: `h_2` = 1.4 m above the roll centre
-/// with `h_1` = 1.2 m above ground puts the roll centre below ground; the table values are kept.)
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RollPlaneParams {
-    /// Sprung mass `m_1` (kg); 1460 kg.
-    pub m_1: f64,
-    /// Unsprung (beam axle) mass `m_2` (kg); 120 kg.
-    pub m_2: f64,
-    /// Roll inertia of the sprung mass about the roll centre `I_1` (kg m^2); 2020 kg m^2. Used
-    /// in (6.2) as the thesis does, although (6.1)-(6.2) write bounce and roll about the cg.
-    pub I_1: f64,
-    /// Roll inertia of the axle `I_2` (kg m^2); 140 kg m^2.
-    pub I_2: f64,
-    /// Lateral distances of the left / right struts from the cg `l_l`, `l_r` (m); 0.6, 0.6 m.
-    pub l_l: f64,
-    pub l_r: f64,
-    /// Lateral distances of the left / right tires from the axle cg `l_wl`, `l_wr` (m); 1.25, 1.25 m.
-    pub l_wl: f64,
-    pub l_wr: f64,
-    /// Height of the sprung-mass cg above the roll centre `h_2` (m), (6.135, 6.136); 1.4 m.
-    pub h_2: f64,
-    /// Acceleration of gravity `g` (m/s^2) in (6.136); default [`G`] (not stated in the thesis).
-    pub g: f64,
-    /// Steady lateral acceleration of the built-in turning maneuver `a_lat` (m/s^2). Default 0: no
-    /// turn. Figs. 6.8, 6.9, 6.13, 6.14 use 0.5 and Figs. 6.10-6.12, 6.15 use 1.0.
-    pub a_lat: f64,
-    /// Onset time of the maneuver `t_turn` (s). Default 0 (Fig. 6.7 is lost).
-    pub t_turn: f64,
-    /// Rise time `t_rise` (s) of the rounded step (3.38) of the maneuver: the time to reach 99 %
-    /// of `a_lat`, i.e. `lambda = 6.638 / t_rise`. Default 0.5 s, an assumption: the thesis only
-    /// says "a rounded step with steep rise" (Fig. 6.7, lost).
-    pub t_rise: f64,
-}
-
-impl Default for RollPlaneParams {
-    fn default() -> Self {
-        Self {
-            m_1: 1460.0,
-            m_2: 120.0,
-            I_1: 2020.0,
-            I_2: 140.0,
-            l_l: 0.6,
-            l_r: 0.6,
-            l_wl: 1.25,
-            l_wr: 1.25,
-            h_2: 1.4,
-            g: G,
-            a_lat: 0.0,
-            t_turn: 0.0,
-            t_rise: 0.5,
-        }
+crate::params! {
+    /// Parameters of the roll-plane vehicle. Body defaults: Table 6.1; maneuver defaults: see fields.
+    ///
+    /// The thesis' roll-plane body has NO built-in springs: the suspension forces `f_kj + f_dj` of
+    /// (6.1)-(6.4) come entirely from the hydro-pneumatic struts (`f_kj = f_aj`, the gas spring, 6.28),
+    /// which are separate elements here. Table 6.1 also lists `h_1` = 1.2 m (cg above ground), which no
+    /// equation of the body uses: it is in the block for the FMU's interface only. (Note: `h_2` = 1.4 m above the roll centre
+    /// with `h_1` = 1.2 m above ground puts the roll centre below ground; the table values are kept.)
+    pub struct RollPlaneParams {
+        m_1: f64 = 1460.0, "kg", "Sprung mass (Table 6.1)", min = 0.0;
+        /// Taken about the roll centre in (6.2), as the thesis does, although (6.1)-(6.2) write
+        /// bounce and roll about the cg.
+        I_1: f64 = 2020.0, "kg.m2", "Roll inertia of the sprung mass (Table 6.1)", min = 0.0;
+        m_2: f64 = 120.0, "kg", "Unsprung (beam axle) mass (Table 6.1)", min = 0.0;
+        I_2: f64 = 140.0, "kg.m2", "Roll inertia of the axle (Table 6.1)", min = 0.0;
+        l_l: f64 = 0.6, "m", "Lateral distance of the left strut from the cg (Table 6.1)";
+        l_r: f64 = 0.6, "m", "Lateral distance of the right strut from the cg (Table 6.1)";
+        l_wl: f64 = 1.25, "m", "Lateral distance of the left tire from the axle cg (Table 6.1)";
+        l_wr: f64 = 1.25, "m", "Lateral distance of the right tire from the axle cg (Table 6.1)";
+        h_1: f64 = 1.2, "m", "Height of the sprung-mass cg above ground (Table 6.1); not used by any equation of the model, listed for the interface";
+        h_2: f64 = 1.4, "m", "Height of the sprung-mass cg above the roll centre (Table 6.1; 6.135, 6.136)";
+        g: f64 = G, "m/s2", "Acceleration of gravity in (6.136) (not stated in the thesis)", min = 0.0;
+        a_lat: f64 = 0.0, "m/s2", "Steady lateral acceleration of the built-in turn (0: no turn; Figs. 6.8, 6.9, 6.13, 6.14: 0.5; Figs. 6.10-6.12, 6.15: 1.0)";
+        t_turn: f64 = 0.0, "s", "Onset time of the built-in turn";
+        /// `lambda = 6.638 / t_rise` ([`ROUNDED_STEP_99_PERCENT`]); 0.5 s is an assumption, the
+        /// thesis says only "a rounded step with steep rise".
+        t_rise: f64 = 0.5, "s", "Time for the turn's rounded step (3.38) to reach 99 % of a_lat (assumed: Fig. 6.7 is lost)", min = 0.0;
     }
 }
 

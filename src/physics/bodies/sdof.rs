@@ -9,25 +9,12 @@ use super::{
     BodyInputs, ExactStepper, FromVector, RigidBody, ToVector, require_inputs_finite, state_vector,
 };
 
-/// Parameters of the base-excited SDOF isolator. Defaults: Table 3.1.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SdofParams {
-    /// Isolated mass `m` (kg); Table 3.1: 65 kg (Table 4.1 uses 365 kg).
-    pub m: f64,
-    /// Linear spring `k` (N/m), (2.2)/(3.2); Table 3.1: 4000 N/m (Table 4.1: 18730 N/m).
-    pub k: f64,
-    /// Linear viscous damper `c` (N s/m), (2.2). Table 3.1 has none (the damping comes from the
-    /// hydraulic damper, an element force): default 0.
-    pub c: f64,
-}
-
-impl Default for SdofParams {
-    fn default() -> Self {
-        Self {
-            m: 65.0,
-            k: 4000.0,
-            c: 0.0,
-        }
+crate::params! {
+    /// Parameters of the base-excited SDOF isolator. Defaults: Table 3.1.
+    pub struct SdofParams {
+        m: f64 = 65.0, "kg", "Isolated mass (Table 3.1; Table 4.1 uses 365 kg)", min = 0.0;
+        k: f64 = 4000.0, "N/m", "Linear spring (2.2, 3.2; Table 3.1; Table 4.1 uses 18730 N/m)", min = 0.0;
+        c: f64 = 0.0, "N.s/m", "Linear viscous damper (2.2); 0 for Table 3.1, whose damping is the damper element force", min = 0.0;
     }
 }
 
