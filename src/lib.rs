@@ -20,6 +20,7 @@ pub mod description;
 pub mod fmi2;
 pub mod model;
 pub mod monolithic;
+pub mod params;
 pub mod physics;
 
 pub use model::{Context, Model, ModelError, ModelInfo};

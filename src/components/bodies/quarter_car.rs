@@ -1,12 +1,8 @@
 //! `QuarterCarBody`: the quarter vehicle (5.1), (5.2), Table 5.1.
 
-use serde::{Deserialize, Serialize};
-
-use super::{OutputsAt, input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
-use crate::model::{Context, Model, ModelError, ModelInfo};
-use crate::physics::bodies::{
-    self as phys, QuarterCarInputs, QuarterCarOutputs, QuarterCarParams, QuarterCarState,
-};
+use super::{Body, body_model};
+use crate::model::ModelInfo;
+use crate::physics::bodies::{self as phys, QuarterCarInputs, QuarterCarParams};
 use crate::variables;
 
 variables! {
@@ -24,187 +20,41 @@ variables! {
     xddot_u: Real, output(f_s, f_t) init(m_u), 0.0, "m/s2", "Unsprung-mass acceleration, (k_s z + c_s zdot + f_s - f_t) / m_u (5.2)";
     z: Real, output, 0.0, "m", "Suspension deflection z = x_s - x_u, extension positive";
     zdot: Real, output, 0.0, "m/s", "Suspension deflection rate zdot = xdot_s - xdot_u";
-    m_s: Real, parameter, 240.0, "kg", "Sprung mass (Table 5.1)";
-    m_u: Real, parameter, 36.0, "kg", "Unsprung mass (Table 5.1)";
-    k_s: Real, parameter, 16000.0, "N/m", "Suspension spring (Table 5.1)";
-    c_s: Real, parameter, 0.0, "N.s/m", "Optional linear suspension damper; not in the thesis, whose damping is the shock-absorber element force f_s";
+    @params p: QuarterCarParams;
 }
 
 /// The model's equations and notes (`documentation/index.html` of the FMU).
 const DOC: &str = include_str!("../doc/quarter_car.html");
 
 /// The quarter vehicle (5.1), (5.2).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct QuarterCarBody {
-    v: QuarterCarBodyVars,
-    state: QuarterCarState,
-    /// Built from the parameters at initialization (or when missing before it); serialized
-    /// with the FMU state, cached discretization included, so a restored state steps as the
-    /// saved one did.
-    body: Option<phys::QuarterCarBody>,
-    /// The inputs of the outputs stored in the variables, which belong to the current state:
-    /// `do_step` stores the outputs at the end of its step with the inputs there, so the
-    /// layer's `update_outputs` right after the step (it moved the inputs along their rates
-    /// to exactly these) has nothing to compute: no output is computed twice per step. Every
-    /// other change of the state (initialization, `set_states`) clears it.
-    outputs_at: OutputsAt<QuarterCarInputs>,
-}
+pub type QuarterCarBody = Body<phys::QuarterCarBody>;
 
-impl QuarterCarBody {
-    fn params(v: &QuarterCarBodyVars) -> QuarterCarParams {
-        QuarterCarParams {
-            m_s: v.m_s,
-            m_u: v.m_u,
-            k_s: v.k_s,
-            c_s: v.c_s,
-        }
-    }
+/// The FMU's model identifier, description and default experiment.
+const INFO: ModelInfo = ModelInfo {
+    identifier: "QuarterCarBody",
+    description: "Quarter vehicle of H. Su (1990), ch. 5: sprung and unsprung mass with suspension spring; suspension and tire forces as inputs",
+    version: env!("CARGO_PKG_VERSION"),
+    documentation_html: DOC,
+    default_experiment: (0.0, 2.0, 1e-3, 1e-6),
+};
 
-    fn body(&mut self) -> Result<&mut phys::QuarterCarBody, ModelError> {
-        if self.body.is_none() {
-            self.body = Some(phys::QuarterCarBody::new(Self::params(&self.v))?);
-        }
-        self.body
-            .as_mut()
-            .ok_or_else(|| ModelError("internal: QuarterCarBody not built".into()))
-    }
-
-    /// The inputs now (their values in the variables).
-    fn current_inputs(v: &QuarterCarBodyVars) -> QuarterCarInputs {
-        inputs_now!(QuarterCarInputs, v; f_s, f_t)
-    }
-
-    fn inputs(v: &QuarterCarBodyVars, du: impl Fn(u32) -> f64, s: f64) -> QuarterCarInputs {
-        inputs_at!(QuarterCarInputs, v, du, s; f_s, f_t)
-    }
-
-    fn rates(du: impl Fn(u32) -> f64) -> QuarterCarInputs {
-        input_rates!(QuarterCarInputs, du; f_s, f_t)
-    }
-
-    fn store(v: &mut QuarterCarBodyVars, o: &QuarterCarOutputs) {
-        store_outputs!(v, o; x_s, xdot_s, xddot_s, x_u, xdot_u, xddot_u, z, zdot);
-    }
-}
-
-impl Model for QuarterCarBody {
-    type Vars = QuarterCarBodyVars;
-    const INFO: ModelInfo = ModelInfo {
-        identifier: "QuarterCarBody",
-        description: "Quarter vehicle of H. Su (1990), ch. 5: sprung and unsprung mass with suspension spring; suspension and tire forces as inputs",
-        version: env!("CARGO_PKG_VERSION"),
-        documentation_html: DOC,
-        default_experiment: (0.0, 2.0, 1e-3, 1e-6),
-    };
-    /// Every output is linear in the state and inputs (module doc of `bodies`).
-    const EXACT_OUTPUT_DERIVATIVES: bool = true;
-
-    fn new() -> Self {
-        QuarterCarBody {
-            v: QuarterCarBodyVars::default(),
-            state: QuarterCarState::default(),
-            body: None,
-            outputs_at: OutputsAt::default(),
-        }
-    }
-
-    fn vars(&self) -> &QuarterCarBodyVars {
-        &self.v
-    }
-
-    fn vars_mut(&mut self) -> &mut QuarterCarBodyVars {
-        &mut self.v
-    }
-
-    fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
-        self.body = Some(phys::QuarterCarBody::new(Self::params(&self.v))?);
-        self.state = QuarterCarState::default();
-        self.outputs_at.clear();
-        Ok(())
-    }
-
-    fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
-        let (inputs, state) = (Self::current_inputs(&self.v), self.state);
-        if !self.outputs_at.holds(&inputs) {
-            let outputs = self.body()?.outputs(&state, &inputs)?;
-            Self::store(&mut self.v, &outputs);
-            self.outputs_at.set(inputs);
-        }
-        Ok(())
-    }
-
-    fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
-        let du = |r| ctx.du(r);
-        let (inputs, rates) = (Self::current_inputs(&self.v), Self::rates(du));
-        let end = Self::inputs(&self.v, du, ctx.h);
-        let mut state = self.state;
-        let body = self.body()?;
-        body.step(&mut state, &inputs, &rates, ctx.h)?;
-        // The outputs at the end must exist too (finite inputs there): computed once, kept.
-        let outputs = body.outputs(&state, &end)?;
-        self.state = state;
-        Self::store(&mut self.v, &outputs);
-        self.outputs_at.set(end);
-        Ok(())
-    }
-
-    fn output_derivative(&self, r: u32, order: u32, du: &[f64]) -> Option<f64> {
-        let body = self.body.as_ref().filter(|_| order == 1)?;
-        let s = self.state;
-        let a = body
-            .accelerations(&s, &Self::current_inputs(&self.v))
-            .ok()?;
-        let state_rate = QuarterCarState {
-            x_s: s.xdot_s,
-            x_u: s.xdot_u,
-            xdot_s: a.xddot_s,
-            xdot_u: a.xddot_u,
-        };
-        let o = body.outputs(&state_rate, &Self::rates(rate_of(du))).ok()?;
-        let mut d = self.v.clone();
-        Self::store(&mut d, &o);
-        output_value(&d, r)
-    }
-}
-
-/// Continuous-time view for the monolithic reference: states `(x_s, x_u, xdot_s, xdot_u)`,
-/// derivatives from the accelerations (5.1), (5.2) that the exact step integrates.
-impl crate::model::Continuous for QuarterCarBody {
-    fn n_states(&self) -> usize {
-        4
-    }
-    fn get_states(&self, x: &mut [f64]) {
-        let s = &self.state;
-        x.copy_from_slice(&[s.x_s, s.x_u, s.xdot_s, s.xdot_u]);
-    }
-    fn set_states(&mut self, x: &[f64]) {
-        self.outputs_at.clear();
-        let (x_s, x_u, xdot_s, xdot_u) = (x[0], x[1], x[2], x[3]);
-        self.state = QuarterCarState {
-            x_s,
-            x_u,
-            xdot_s,
-            xdot_u,
-        };
-    }
-    fn derivatives(&mut self, _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
-        let (inputs, s) = (Self::current_inputs(&self.v), self.state);
-        let a = self.body()?.accelerations(&s, &inputs)?;
-        dx.copy_from_slice(&[s.xdot_s, s.xdot_u, a.xddot_s, a.xddot_u]);
-        Ok(())
-    }
+body_model! {
+    phys::QuarterCarBody: QuarterCarBodyVars, INFO;
+    params p;
+    inputs QuarterCarInputs { f_s, f_t }
+    outputs { x_s, xdot_s, xddot_s, x_u, xdot_u, xddot_u, z, zdot }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;
     use super::*;
+    use crate::model::Model;
     use approx::assert_relative_eq;
 
-    #[test]
-    fn start_values_are_the_physics_defaults() {
-        let v = QuarterCarBodyVars::default();
-        assert_eq!(QuarterCarBody::params(&v), QuarterCarParams::default());
+    /// The value reference of parameter `name`.
+    fn par_vr(name: &str) -> u32 {
+        par::<QuarterCarBody>(name)
     }
 
     /// (5.1), (5.2) at t = 0 from equilibrium: only the element forces act.
@@ -254,7 +104,7 @@ mod tests {
     #[test]
     fn momentum_balance_with_ramped_tire_force() {
         let mut m = QuarterCarBody::new();
-        set(&mut m, vr::c_s, 1500.0);
+        set(&mut m, par_vr("c_s"), 1500.0);
         init(&mut m).unwrap();
         set(&mut m, vr::f_t, 100.0);
         set(&mut m, vr::f_s, -60.0);
@@ -271,7 +121,7 @@ mod tests {
     #[test]
     fn zero_inputs_stay_at_rest_exactly() {
         let mut m = QuarterCarBody::new();
-        set(&mut m, vr::c_s, 1000.0);
+        set(&mut m, par_vr("c_s"), 1000.0);
         init(&mut m).unwrap();
         for k in 0..1000 {
             step(&mut m, k as f64 * 1e-2, 1e-2, &rates::<QuarterCarBody>(&[])).unwrap();
@@ -292,7 +142,7 @@ mod tests {
     #[test]
     fn output_derivatives_match_central_differences() {
         let mut m = QuarterCarBody::new();
-        set(&mut m, vr::c_s, 800.0);
+        set(&mut m, par_vr("c_s"), 800.0);
         init(&mut m).unwrap();
         set(&mut m, vr::f_s, 50.0);
         let du = rates::<QuarterCarBody>(&[(vr::f_s, -300.0), (vr::f_t, 2000.0)]);
@@ -305,9 +155,9 @@ mod tests {
     #[test]
     fn bad_parameters_are_named() {
         for (r, x, name) in [
-            (vr::m_s, 0.0, "m_s ="),
-            (vr::m_u, -1.0, "m_u ="),
-            (vr::k_s, -1.0, "k_s ="),
+            (par_vr("m_s"), 0.0, "m_s ="),
+            (par_vr("m_u"), -1.0, "m_u ="),
+            (par_vr("k_s"), -1.0, "k_s ="),
         ] {
             let mut m = QuarterCarBody::new();
             set(&mut m, r, x);

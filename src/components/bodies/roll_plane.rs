@@ -1,13 +1,9 @@
 //! `RollPlaneBody`: the roll-plane vehicle with beam axle (6.1)-(6.12) and the steady-turning
 //! roll moment (6.133)-(6.136), Table 6.1.
 
-use serde::{Deserialize, Serialize};
-
-use super::{OutputsAt, input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
-use crate::model::{Context, Model, ModelError, ModelInfo};
-use crate::physics::bodies::{
-    self as phys, RollPlaneInputs, RollPlaneOutputs, RollPlaneParams, RollPlaneState,
-};
+use super::{Body, body_model};
+use crate::model::ModelInfo;
+use crate::physics::bodies::{self as phys, RollPlaneInputs, RollPlaneParams};
 use crate::variables;
 
 variables! {
@@ -42,226 +38,41 @@ variables! {
     xdot_tr: Real, output, 0.0, "m/s", "Right tire upper point velocity (6.11)";
     a_l: Real, output(a_lat_in), 0.0, "m/s2", "Total lateral acceleration: built-in maneuver (rounded step 3.38) plus a_lat_in";
     T_sphi: Real, output(a_lat_in) init(m_1, h_2), 0.0, "N.m", "External roll moment on the sprung mass m_1 h_2 (a_l + g phi_s) (6.133-6.136)";
-    m_1: Real, parameter, 1460.0, "kg", "Sprung mass (Table 6.1)";
-    I_1: Real, parameter, 2020.0, "kg.m2", "Roll inertia of the sprung mass (Table 6.1)";
-    m_2: Real, parameter, 120.0, "kg", "Unsprung (beam axle) mass (Table 6.1)";
-    I_2: Real, parameter, 140.0, "kg.m2", "Roll inertia of the axle (Table 6.1)";
-    l_l: Real, parameter, 0.6, "m", "Lateral distance of the left strut from the cg (Table 6.1)";
-    l_r: Real, parameter, 0.6, "m", "Lateral distance of the right strut from the cg (Table 6.1)";
-    l_wl: Real, parameter, 1.25, "m", "Lateral distance of the left tire from the axle cg (Table 6.1)";
-    l_wr: Real, parameter, 1.25, "m", "Lateral distance of the right tire from the axle cg (Table 6.1)";
-    h_1: Real, parameter, 1.2, "m", "Height of the sprung-mass cg above ground (Table 6.1); not used by any equation of the model, listed for the interface";
-    h_2: Real, parameter, 1.4, "m", "Height of the sprung-mass cg above the roll centre (Table 6.1; 6.135, 6.136)";
-    g: Real, parameter, crate::physics::elements::G, "m/s2", "Acceleration of gravity in (6.136) (not stated in the thesis)";
-    a_lat: Real, parameter, 0.0, "m/s2", "Steady lateral acceleration of the built-in turn (0: no turn; Figs. 6.8, 6.9, 6.13, 6.14: 0.5; Figs. 6.10-6.12, 6.15: 1.0)";
-    t_turn: Real, parameter, 0.0, "s", "Onset time of the built-in turn";
-    t_rise: Real, parameter, 0.5, "s", "Time for the turn's rounded step (3.38) to reach 99 % of a_lat (assumed: Fig. 6.7 is lost)";
+    @params p: RollPlaneParams;
 }
 
 /// The model's equations and notes (`documentation/index.html` of the FMU).
 const DOC: &str = include_str!("../doc/roll_plane.html");
 
 /// The roll-plane vehicle (6.1)-(6.12), (6.133)-(6.136).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct RollPlaneBody {
-    v: RollPlaneBodyVars,
-    state: RollPlaneState,
-    /// Built from the parameters at initialization (or when missing before it); serialized
-    /// with the FMU state, cached discretization included, so a restored state steps as the
-    /// saved one did.
-    body: Option<phys::RollPlaneBody>,
-    /// The inputs of the outputs stored in the variables, which belong to the current state:
-    /// `do_step` stores the outputs at the end of its step with the inputs there, so the
-    /// layer's `update_outputs` right after the step (it moved the inputs along their rates
-    /// to exactly these) has nothing to compute: no output is computed twice per step. Every
-    /// other change of the state (initialization, `set_states`) clears it.
-    outputs_at: OutputsAt<RollPlaneInputs>,
-}
+pub type RollPlaneBody = Body<phys::RollPlaneBody>;
 
-impl RollPlaneBody {
-    fn params(v: &RollPlaneBodyVars) -> RollPlaneParams {
-        RollPlaneParams {
-            m_1: v.m_1,
-            m_2: v.m_2,
-            I_1: v.I_1,
-            I_2: v.I_2,
-            l_l: v.l_l,
-            l_r: v.l_r,
-            l_wl: v.l_wl,
-            l_wr: v.l_wr,
-            h_2: v.h_2,
-            g: v.g,
-            a_lat: v.a_lat,
-            t_turn: v.t_turn,
-            t_rise: v.t_rise,
-        }
-    }
+/// The FMU's model identifier, description and default experiment.
+const INFO: ModelInfo = ModelInfo {
+    identifier: "RollPlaneBody",
+    description: "Roll-plane vehicle with beam axle of H. Su (1990), ch. 6, with the steady-turning roll moment; strut and tire forces as inputs",
+    version: env!("CARGO_PKG_VERSION"),
+    documentation_html: DOC,
+    default_experiment: (0.0, 4.0, 1e-3, 1e-6),
+};
 
-    fn body(&mut self) -> Result<&mut phys::RollPlaneBody, ModelError> {
-        if self.body.is_none() {
-            self.body = Some(phys::RollPlaneBody::new(Self::params(&self.v))?);
-        }
-        self.body
-            .as_mut()
-            .ok_or_else(|| ModelError("internal: RollPlaneBody not built".into()))
-    }
-
-    /// The inputs now (their values in the variables).
-    fn current_inputs(v: &RollPlaneBodyVars) -> RollPlaneInputs {
-        inputs_now!(RollPlaneInputs, v; f_l, f_r, f_tl, f_tr, a_lat_in)
-    }
-
-    fn inputs(v: &RollPlaneBodyVars, du: impl Fn(u32) -> f64, s: f64) -> RollPlaneInputs {
-        inputs_at!(RollPlaneInputs, v, du, s; f_l, f_r, f_tl, f_tr, a_lat_in)
-    }
-
-    fn rates(du: impl Fn(u32) -> f64) -> RollPlaneInputs {
-        input_rates!(RollPlaneInputs, du; f_l, f_r, f_tl, f_tr, a_lat_in)
-    }
-
-    fn store(v: &mut RollPlaneBodyVars, o: &RollPlaneOutputs) {
-        store_outputs!(v, o; x_s, xdot_s, xddot_s, phi_s, phidot_s, phiddot_s, x_u, xdot_u,
-            xddot_u, phi_u, phidot_u, phiddot_u, z_l, zdot_l, z_r, zdot_r, x_tl, xdot_tl, x_tr,
-            xdot_tr, a_l, T_sphi);
-    }
-}
-
-impl Model for RollPlaneBody {
-    type Vars = RollPlaneBodyVars;
-    const INFO: ModelInfo = ModelInfo {
-        identifier: "RollPlaneBody",
-        description: "Roll-plane vehicle with beam axle of H. Su (1990), ch. 6, with the steady-turning roll moment; strut and tire forces as inputs",
-        version: env!("CARGO_PKG_VERSION"),
-        documentation_html: DOC,
-        default_experiment: (0.0, 4.0, 1e-3, 1e-6),
-    };
-    /// Every output is linear in the state and inputs (module doc of `bodies`).
-    const EXACT_OUTPUT_DERIVATIVES: bool = true;
-
-    fn new() -> Self {
-        RollPlaneBody {
-            v: RollPlaneBodyVars::default(),
-            state: RollPlaneState::default(),
-            body: None,
-            outputs_at: OutputsAt::default(),
-        }
-    }
-
-    fn vars(&self) -> &RollPlaneBodyVars {
-        &self.v
-    }
-
-    fn vars_mut(&mut self) -> &mut RollPlaneBodyVars {
-        &mut self.v
-    }
-
-    fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
-        self.body = Some(phys::RollPlaneBody::new(Self::params(&self.v))?);
-        self.state = RollPlaneState::default();
-        self.outputs_at.clear();
-        Ok(())
-    }
-
-    fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
-        let (inputs, state) = (Self::current_inputs(&self.v), self.state);
-        if !self.outputs_at.holds(&inputs) {
-            let outputs = self.body()?.outputs(&state, &inputs)?;
-            Self::store(&mut self.v, &outputs);
-            self.outputs_at.set(inputs);
-        }
-        Ok(())
-    }
-
-    fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
-        let du = |r| ctx.du(r);
-        let (inputs, rates) = (Self::current_inputs(&self.v), Self::rates(du));
-        let end = Self::inputs(&self.v, du, ctx.h);
-        let mut state = self.state;
-        let body = self.body()?;
-        body.step(&mut state, ctx.t, &inputs, &rates, ctx.h)?;
-        // The outputs at the end must exist too (finite inputs there): computed once, kept.
-        let outputs = body.outputs(&state, &end)?;
-        self.state = state;
-        Self::store(&mut self.v, &outputs);
-        self.outputs_at.set(end);
-        Ok(())
-    }
-
-    fn output_derivative(&self, r: u32, order: u32, du: &[f64]) -> Option<f64> {
-        let body = self.body.as_ref().filter(|_| order == 1)?;
-        let s = self.state;
-        let a = body
-            .accelerations(&s, &Self::current_inputs(&self.v))
-            .ok()?;
-        // The outputs read the maneuver only through a_man (a_l, T_sphi): its rate is adot_man.
-        let state_rate = RollPlaneState {
-            x_s: s.xdot_s,
-            x_u: s.xdot_u,
-            phi_s: s.phidot_s,
-            phi_u: s.phidot_u,
-            xdot_s: a.xddot_s,
-            xdot_u: a.xddot_u,
-            phidot_s: a.phiddot_s,
-            phidot_u: a.phiddot_u,
-            a_man: s.adot_man,
-            adot_man: 0.0,
-        };
-        let o = body.outputs(&state_rate, &Self::rates(rate_of(du))).ok()?;
-        let mut d = self.v.clone();
-        Self::store(&mut d, &o);
-        output_value(&d, r)
-    }
-}
-
-/// Continuous-time view for the monolithic reference: states
-/// `(x_s, x_u, phi_s, phi_u, xdot_s, xdot_u, phidot_s, phidot_u, a_man, adot_man)`: the
-/// accelerations (6.1)-(6.4) and the critically damped maneuver filter of
-/// [`phys::RollPlaneBody`], `a_man'' = lambda^2 (w - a_man) - 2 lambda a_man'` with
-/// `w = a_lat` from `t_turn` on (0 before), which generates the rounded step (3.38).
-impl crate::model::Continuous for RollPlaneBody {
-    fn n_states(&self) -> usize {
-        10
-    }
-    fn get_states(&self, x: &mut [f64]) {
-        let s = &self.state;
-        x.copy_from_slice(&[
-            s.x_s, s.x_u, s.phi_s, s.phi_u, s.xdot_s, s.xdot_u, s.phidot_s, s.phidot_u, s.a_man,
-            s.adot_man,
-        ]);
-    }
-    fn set_states(&mut self, x: &[f64]) {
-        self.outputs_at.clear();
-        self.state = RollPlaneState {
-            x_s: x[0],
-            x_u: x[1],
-            phi_s: x[2],
-            phi_u: x[3],
-            xdot_s: x[4],
-            xdot_u: x[5],
-            phidot_s: x[6],
-            phidot_u: x[7],
-            a_man: x[8],
-            adot_man: x[9],
-        };
-    }
-    fn derivatives(&mut self, t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
-        let (inputs, s) = (Self::current_inputs(&self.v), self.state);
-        let rate = self.body()?.derivatives(t, &s, &inputs)?;
-        dx.copy_from_slice(rate.as_slice());
-        Ok(())
-    }
+body_model! {
+    phys::RollPlaneBody: RollPlaneBodyVars, INFO;
+    params p;
+    inputs RollPlaneInputs { f_l, f_r, f_tl, f_tr, a_lat_in }
+    outputs { x_s, xdot_s, xddot_s, phi_s, phidot_s, phiddot_s, x_u, xdot_u, xddot_u, phi_u, phidot_u, phiddot_u, z_l, zdot_l, z_r, zdot_r, x_tl, xdot_tl, x_tr, xdot_tr, a_l, T_sphi }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;
     use super::*;
+    use crate::model::Model;
     use approx::assert_relative_eq;
 
-    #[test]
-    fn start_values_are_the_physics_defaults() {
-        let v = RollPlaneBodyVars::default();
-        assert_eq!(RollPlaneBody::params(&v), RollPlaneParams::default());
+    /// The value reference of parameter `name`.
+    fn par_vr(name: &str) -> u32 {
+        par::<RollPlaneBody>(name)
     }
 
     /// (6.1)-(6.4) at t = 0 from equilibrium, by hand (left strut at -0.6 m, tires at +-1.25 m).
@@ -328,10 +139,10 @@ mod tests {
     #[test]
     fn built_in_turn_is_the_rounded_step() {
         let mut m = RollPlaneBody::new();
-        set(&mut m, vr::a_lat, 0.5);
-        set(&mut m, vr::t_turn, 0.1234);
+        set(&mut m, par_vr("a_lat"), 0.5);
+        set(&mut m, par_vr("t_turn"), 0.1234);
         init(&mut m).unwrap();
-        let p = RollPlaneBody::params(m.vars());
+        let p = m.vars().p.clone();
         let h = 1e-2;
         for k in 0..150 {
             step(&mut m, k as f64 * h, h, &rates::<RollPlaneBody>(&[])).unwrap();
@@ -356,7 +167,7 @@ mod tests {
         for k in 0..500 {
             step(&mut m, k as f64 * 1e-2, 1e-2, &rates::<RollPlaneBody>(&[])).unwrap();
         }
-        for var in <RollPlaneBodyVars as crate::model::VarStore>::VARS {
+        for var in <RollPlaneBodyVars as crate::model::VarStore>::vars() {
             if var.causality == crate::model::Causality::Output {
                 assert_eq!(get(&m, var.vr), 0.0, "{}", var.name);
             }
@@ -366,7 +177,7 @@ mod tests {
     #[test]
     fn output_derivatives_match_central_differences() {
         let mut m = RollPlaneBody::new();
-        set(&mut m, vr::a_lat, 1.0);
+        set(&mut m, par_vr("a_lat"), 1.0);
         init(&mut m).unwrap();
         set(&mut m, vr::f_l, 80.0);
         let du =
@@ -380,12 +191,12 @@ mod tests {
     #[test]
     fn bad_parameters_are_named() {
         for (r, x, name) in [
-            (vr::m_1, 0.0, "m_1 ="),
-            (vr::I_1, -1.0, "I_1 ="),
-            (vr::m_2, -1.0, "m_2 ="),
-            (vr::I_2, 0.0, "I_2 ="),
-            (vr::l_l, -0.6, "l_l + l_r"),
-            (vr::t_rise, 0.0, "t_rise ="),
+            (par_vr("m_1"), 0.0, "m_1 ="),
+            (par_vr("I_1"), -1.0, "I_1 ="),
+            (par_vr("m_2"), -1.0, "m_2 ="),
+            (par_vr("I_2"), 0.0, "I_2 ="),
+            (par_vr("l_l"), -0.6, "l_l + l_r"),
+            (par_vr("t_rise"), 0.0, "t_rise ="),
         ] {
             let mut m = RollPlaneBody::new();
             set(&mut m, r, x);

@@ -2,11 +2,9 @@
 //! `m xddot + k z + c zdot + f_1 + f_2 + f_3 = 0`, `z = x - x_1` (2.1-2.3, 3.1-3.3, 4.1),
 //! Table 3.1.
 
-use serde::{Deserialize, Serialize};
-
-use super::{OutputsAt, input_rates, inputs_at, inputs_now, output_value, rate_of, store_outputs};
-use crate::model::{Context, Model, ModelError, ModelInfo};
-use crate::physics::bodies::{self as phys, SdofInputs, SdofOutputs, SdofParams, SdofState};
+use super::{Body, body_model};
+use crate::model::ModelInfo;
+use crate::physics::bodies::{self as phys, SdofInputs, SdofParams};
 use crate::variables;
 
 variables! {
@@ -26,186 +24,48 @@ variables! {
     z: Real, output(x_1), 0.0, "m", "Relative displacement z = x - x_1, extension positive (2.3)";
     zdot: Real, output(xdot_1), 0.0, "m/s", "Relative velocity zdot = xdot - xdot_1 (2.3)";
     zddot: Real, output(f_1, f_2, f_3, x_1, xdot_1, xddot_1) init(m, k, c), 0.0, "m/s2", "Relative acceleration zddot = xddot - xddot_1";
-    m: Real, parameter, 65.0, "kg", "Isolated mass (Table 3.1; Table 4.1 uses 365 kg)";
-    k: Real, parameter, 4000.0, "N/m", "Linear spring (2.2, 3.2; Table 3.1; Table 4.1 uses 18730 N/m)";
-    c: Real, parameter, 0.0, "N.s/m", "Linear viscous damper (2.2); 0 for Table 3.1, whose damping is the damper element force";
+    @params p: SdofParams;
 }
 
 /// The model's equations and notes (`documentation/index.html` of the FMU).
 const DOC: &str = include_str!("../doc/sdof.html");
 
 /// The base-excited SDOF isolator (2.1-2.3, 3.1-3.3, 4.1).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct SdofBody {
-    v: SdofBodyVars,
-    state: SdofState,
-    /// Built from the parameters at initialization (or when missing before it); serialized
-    /// with the FMU state, cached discretization included, so a restored state steps as the
-    /// saved one did.
-    body: Option<phys::SdofBody>,
-    /// The inputs of the outputs stored in the variables, which belong to the current state:
-    /// `do_step` stores the outputs at the end of its step with the inputs there, so the
-    /// layer's `update_outputs` right after the step (it moved the inputs along their rates
-    /// to exactly these) has nothing to compute: no output is computed twice per step. Every
-    /// other change of the state (initialization, `set_states`) clears it.
-    outputs_at: OutputsAt<SdofInputs>,
-}
+pub type SdofBody = Body<phys::SdofBody>;
 
-impl SdofBody {
-    fn params(v: &SdofBodyVars) -> SdofParams {
-        SdofParams {
-            m: v.m,
-            k: v.k,
-            c: v.c,
-        }
-    }
+/// The FMU's model identifier, description and default experiment.
+const INFO: ModelInfo = ModelInfo {
+    identifier: "SdofBody",
+    description: "Base-excited single-degree-of-freedom isolator of H. Su (1990), ch. 2-4: mass, spring, optional damper, element forces as inputs",
+    version: env!("CARGO_PKG_VERSION"),
+    documentation_html: DOC,
+    default_experiment: (0.0, 2.0, 1e-3, 1e-6),
+};
 
-    fn body(&mut self) -> Result<&mut phys::SdofBody, ModelError> {
-        if self.body.is_none() {
-            self.body = Some(phys::SdofBody::new(Self::params(&self.v))?);
-        }
-        self.body
-            .as_mut()
-            .ok_or_else(|| ModelError("internal: SdofBody not built".into()))
-    }
-
-    /// The inputs now (their values in the variables).
-    fn current_inputs(v: &SdofBodyVars) -> SdofInputs {
-        inputs_now!(SdofInputs, v; x_1, xdot_1, xddot_1, f_1, f_2, f_3)
-    }
-
-    /// The inputs at `t + s`, following the rates `du`.
-    fn inputs(v: &SdofBodyVars, du: impl Fn(u32) -> f64, s: f64) -> SdofInputs {
-        inputs_at!(SdofInputs, v, du, s; x_1, xdot_1, xddot_1, f_1, f_2, f_3)
-    }
-
-    fn rates(du: impl Fn(u32) -> f64) -> SdofInputs {
-        input_rates!(SdofInputs, du; x_1, xdot_1, xddot_1, f_1, f_2, f_3)
-    }
-
-    fn store(v: &mut SdofBodyVars, o: &SdofOutputs) {
-        store_outputs!(v, o; x, xdot, xddot, z, zdot, zddot);
-    }
-}
-
-impl Model for SdofBody {
-    type Vars = SdofBodyVars;
-    const INFO: ModelInfo = ModelInfo {
-        identifier: "SdofBody",
-        description: "Base-excited single-degree-of-freedom isolator of H. Su (1990), ch. 2-4: mass, spring, optional damper, element forces as inputs",
-        version: env!("CARGO_PKG_VERSION"),
-        documentation_html: DOC,
-        default_experiment: (0.0, 2.0, 1e-3, 1e-6),
-    };
-    /// Every output is linear in the state and inputs (module doc of `bodies`).
-    const EXACT_OUTPUT_DERIVATIVES: bool = true;
-
-    fn new() -> Self {
-        SdofBody {
-            v: SdofBodyVars::default(),
-            state: SdofState::default(),
-            body: None,
-            outputs_at: OutputsAt::default(),
-        }
-    }
-
-    fn vars(&self) -> &SdofBodyVars {
-        &self.v
-    }
-
-    fn vars_mut(&mut self) -> &mut SdofBodyVars {
-        &mut self.v
-    }
-
-    fn initialize(&mut self, _ctx: &mut Context) -> Result<(), ModelError> {
-        self.body = Some(phys::SdofBody::new(Self::params(&self.v))?);
-        self.state = SdofState::default();
-        self.outputs_at.clear();
-        Ok(())
-    }
-
-    fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
-        let (inputs, state) = (Self::current_inputs(&self.v), self.state);
-        if !self.outputs_at.holds(&inputs) {
-            let outputs = self.body()?.outputs(&state, &inputs)?;
-            Self::store(&mut self.v, &outputs);
-            self.outputs_at.set(inputs);
-        }
-        Ok(())
-    }
-
-    fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
-        let du = |r| ctx.du(r);
-        let (inputs, rates) = (Self::current_inputs(&self.v), Self::rates(du));
-        let end = Self::inputs(&self.v, du, ctx.h);
-        let mut state = self.state;
-        let body = self.body()?;
-        body.step(&mut state, &inputs, &rates, ctx.h)?;
-        // The outputs at the end must exist too (finite inputs there): computed once, kept.
-        let outputs = body.outputs(&state, &end)?;
-        self.state = state;
-        Self::store(&mut self.v, &outputs);
-        self.outputs_at.set(end);
-        Ok(())
-    }
-
-    fn output_derivative(&self, r: u32, order: u32, du: &[f64]) -> Option<f64> {
-        let body = self.body.as_ref().filter(|_| order == 1)?;
-        let s = self.state;
-        let xddot = body.acceleration(&s, &Self::current_inputs(&self.v)).ok()?;
-        let state_rate = SdofState {
-            x: s.xdot,
-            xdot: xddot,
-        };
-        let o = body.outputs(&state_rate, &Self::rates(rate_of(du))).ok()?;
-        let mut d = self.v.clone();
-        Self::store(&mut d, &o);
-        output_value(&d, r)
-    }
-}
-
-/// Continuous-time view for the monolithic reference: states `(x, xdot)`, derivatives from
-/// the same acceleration (2.1)/(3.1) that the exact step integrates.
-impl crate::model::Continuous for SdofBody {
-    fn n_states(&self) -> usize {
-        2
-    }
-    fn get_states(&self, x: &mut [f64]) {
-        x.copy_from_slice(&[self.state.x, self.state.xdot]);
-    }
-    fn set_states(&mut self, x: &[f64]) {
-        self.outputs_at.clear();
-        self.state = SdofState {
-            x: x[0],
-            xdot: x[1],
-        };
-    }
-    fn derivatives(&mut self, _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
-        let (inputs, s) = (Self::current_inputs(&self.v), self.state);
-        dx.copy_from_slice(&[s.xdot, self.body()?.acceleration(&s, &inputs)?]);
-        Ok(())
-    }
+body_model! {
+    phys::SdofBody: SdofBodyVars, INFO;
+    params p;
+    inputs SdofInputs { x_1, xdot_1, xddot_1, f_1, f_2, f_3 }
+    outputs { x, xdot, xddot, z, zdot, zddot }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;
     use super::*;
+    use crate::model::Model;
     use approx::assert_relative_eq;
 
-    #[test]
-    fn start_values_are_the_physics_defaults() {
-        assert_eq!(
-            SdofBody::params(&SdofBodyVars::default()),
-            SdofParams::default()
-        );
+    /// The value reference of parameter `name`.
+    fn par_vr(name: &str) -> u32 {
+        par::<SdofBody>(name)
     }
 
     /// (2.1) by hand: k z = 4000 * 0.01 = 40 N, c zdot = 100 * 0.2 = 20 N, forces 12 N.
     #[test]
     fn newton_at_t0() {
         let mut m = SdofBody::new();
-        set(&mut m, vr::c, 100.0);
+        set(&mut m, par_vr("c"), 100.0);
         init(&mut m).unwrap();
         for (k, x) in [(vr::f_1, 10.0), (vr::f_2, -3.0), (vr::f_3, 5.0)] {
             set(&mut m, k, x);
@@ -267,7 +127,7 @@ mod tests {
     #[test]
     fn momentum_balance_with_ramped_forces() {
         let mut m = SdofBody::new();
-        set(&mut m, vr::k, 0.0);
+        set(&mut m, par_vr("k"), 0.0);
         init(&mut m).unwrap();
         set(&mut m, vr::f_1, 20.0);
         set(&mut m, vr::f_3, -5.0);
@@ -285,7 +145,7 @@ mod tests {
     #[test]
     fn zero_inputs_stay_at_rest_exactly() {
         let mut m = SdofBody::new();
-        set(&mut m, vr::c, 50.0);
+        set(&mut m, par_vr("c"), 50.0);
         init(&mut m).unwrap();
         for k in 0..1000 {
             step(&mut m, k as f64 * 1e-2, 1e-2, &rates::<SdofBody>(&[])).unwrap();
@@ -298,7 +158,7 @@ mod tests {
     #[test]
     fn output_derivatives_match_central_differences() {
         let mut m = SdofBody::new();
-        set(&mut m, vr::c, 80.0);
+        set(&mut m, par_vr("c"), 80.0);
         init(&mut m).unwrap();
         set(&mut m, vr::f_1, 30.0);
         set(&mut m, vr::x_1, 0.01);
@@ -313,15 +173,15 @@ mod tests {
         }
         check_output_derivatives(&m, 0.1 + 1e-5, 1e-5, &du, 1e-6);
         assert_eq!(m.output_derivative(vr::x, 2, &du), None);
-        assert_eq!(m.output_derivative(vr::m, 1, &du), None);
+        assert_eq!(m.output_derivative(par_vr("m"), 1, &du), None);
     }
 
     #[test]
     fn bad_parameters_are_named() {
         for (r, x, name) in [
-            (vr::m, 0.0, "m ="),
-            (vr::m, -65.0, "m ="),
-            (vr::k, -1.0, "k ="),
+            (par_vr("m"), 0.0, "m ="),
+            (par_vr("m"), -65.0, "m ="),
+            (par_vr("k"), -1.0, "k ="),
         ] {
             let mut m = SdofBody::new();
             set(&mut m, r, x);

@@ -6,45 +6,24 @@ use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
 use super::{
-    BodyInputs, ExactStepper, require_finite_step, require_inputs_finite, require_positive_sum,
+    BodyInputs, ExactStepper, FromVector, RigidBody, ToVector, require_inputs_finite,
+    require_positive_sum, state_vector,
 };
 
-/// Parameters of the in-plane two-axle vehicle. Defaults: Table 5.2. The tires (`k_t1, k_t2` =
-/// 351000 N/m, `c_t1, c_t2` = 800 N s/m in Table 5.2) are separate elements (forces `f_t1, f_t2`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct PitchPlaneParams {
-    /// Sprung mass `m_s` (kg); 1460 kg.
-    pub m_s: f64,
-    /// Pitch moment of inertia `I_s` (kg m^2); 2460 kg m^2.
-    pub I_s: f64,
-    /// Front / rear unsprung masses `m_u1`, `m_u2` (kg); 80, 71 kg.
-    pub m_u1: f64,
-    pub m_u2: f64,
-    /// Front / rear suspension springs `k_s1`, `k_s2` (N/m); 39920, 35500 N/m.
-    pub k_s1: f64,
-    pub k_s2: f64,
-    /// Optional linear suspension dampers `c_s1`, `c_s2` (N s/m); not in the thesis: default 0.
-    pub c_s1: f64,
-    pub c_s2: f64,
-    /// Distances of the front / rear axle from the sprung-mass cg `l_f`, `l_r` (m); 1.01, 1.803 m.
-    pub l_f: f64,
-    pub l_r: f64,
-}
-
-impl Default for PitchPlaneParams {
-    fn default() -> Self {
-        Self {
-            m_s: 1460.0,
-            I_s: 2460.0,
-            m_u1: 80.0,
-            m_u2: 71.0,
-            k_s1: 39920.0,
-            k_s2: 35500.0,
-            c_s1: 0.0,
-            c_s2: 0.0,
-            l_f: 1.01,
-            l_r: 1.803,
-        }
+crate::params! {
+    /// Parameters of the in-plane two-axle vehicle. Defaults: Table 5.2. The tires (`k_t1, k_t2` =
+    /// 351000 N/m, `c_t1, c_t2` = 800 N s/m in Table 5.2) are separate elements (forces `f_t1, f_t2`).
+    pub struct PitchPlaneParams {
+        m_s: f64 = 1460.0, "kg", "Sprung mass (Table 5.2)", min = 0.0;
+        I_s: f64 = 2460.0, "kg.m2", "Pitch moment of inertia of the sprung mass (Table 5.2)", min = 0.0;
+        m_u1: f64 = 80.0, "kg", "Front unsprung mass (Table 5.2)", min = 0.0;
+        m_u2: f64 = 71.0, "kg", "Rear unsprung mass (Table 5.2)", min = 0.0;
+        k_s1: f64 = 39920.0, "N/m", "Front suspension spring (Table 5.2)", min = 0.0;
+        k_s2: f64 = 35500.0, "N/m", "Rear suspension spring (Table 5.2)", min = 0.0;
+        c_s1: f64 = 0.0, "N.s/m", "Optional linear front suspension damper; not in the thesis (damping is the element force f_s1)", min = 0.0;
+        c_s2: f64 = 0.0, "N.s/m", "Optional linear rear suspension damper; not in the thesis (damping is the element force f_s2)", min = 0.0;
+        l_f: f64 = 1.01, "m", "Distance of the front axle from the sprung-mass cg (Table 5.2)";
+        l_r: f64 = 1.803, "m", "Distance of the rear axle from the sprung-mass cg (Table 5.2)";
     }
 }
 
@@ -87,32 +66,7 @@ pub struct PitchPlaneState {
     pub xdot_2: f64,
 }
 
-impl PitchPlaneState {
-    fn to_vector(self) -> SVector<f64, 8> {
-        SVector::from([
-            self.x_s,
-            self.theta_p,
-            self.x_1,
-            self.x_2,
-            self.xdot_s,
-            self.thetadot_p,
-            self.xdot_1,
-            self.xdot_2,
-        ])
-    }
-    fn from_vector(v: &SVector<f64, 8>) -> Self {
-        Self {
-            x_s: v[0],
-            theta_p: v[1],
-            x_1: v[2],
-            x_2: v[3],
-            xdot_s: v[4],
-            thetadot_p: v[5],
-            xdot_1: v[6],
-            xdot_2: v[7],
-        }
-    }
-}
+state_vector!(PitchPlaneState, 8; x_s, theta_p, x_1, x_2, xdot_s, thetadot_p, xdot_1, xdot_2);
 
 /// Inputs of the in-plane vehicle (also used for their rates). All forces in N, tension +.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -127,14 +81,18 @@ pub struct PitchPlaneInputs {
 
 impl PitchPlaneInputs {
     const NAMES: [&'static str; 4] = ["f_s1", "f_s2", "f_t1", "f_t2"];
-    fn to_vector(self) -> SVector<f64, 4> {
-        SVector::from([self.f_s1, self.f_s2, self.f_t1, self.f_t2])
-    }
 }
 
 impl BodyInputs for PitchPlaneInputs {
     fn validate(&self, rate: bool) -> PResult<()> {
         require_inputs_finite(&Self::NAMES, self.to_vector().as_slice(), rate)
+    }
+}
+
+impl ToVector<4> for PitchPlaneInputs {
+    #[inline]
+    fn to_vector(self) -> SVector<f64, 4> {
+        SVector::from([self.f_s1, self.f_s2, self.f_t1, self.f_t2])
     }
 }
 
@@ -188,17 +146,7 @@ impl PitchPlaneBody {
                 f_t1: u[2],
                 f_t2: u[3],
             };
-            let a = Self::accelerations_unchecked(&p, &s, &i);
-            SVector::from([
-                s.xdot_s,
-                s.thetadot_p,
-                s.xdot_1,
-                s.xdot_2,
-                a.xddot_s,
-                a.thetaddot_p,
-                a.xddot_1,
-                a.xddot_2,
-            ])
+            Self::rate(&p, &s, &i).to_vector()
         });
         Ok(Self { params, stepper })
     }
@@ -233,6 +181,21 @@ impl PitchPlaneBody {
         }
     }
 
+    /// The state's time derivative: velocities and the accelerations (5.3)-(5.6).
+    fn rate(p: &PitchPlaneParams, s: &PitchPlaneState, i: &PitchPlaneInputs) -> PitchPlaneState {
+        let a = Self::accelerations_unchecked(p, s, i);
+        PitchPlaneState {
+            x_s: s.xdot_s,
+            theta_p: s.thetadot_p,
+            x_1: s.xdot_1,
+            x_2: s.xdot_2,
+            xdot_s: a.xddot_s,
+            thetadot_p: a.thetaddot_p,
+            xdot_1: a.xddot_1,
+            xdot_2: a.xddot_2,
+        }
+    }
+
     /// Accelerations at the current instant (direct feedthrough), (5.3)-(5.6).
     pub fn accelerations(
         &self,
@@ -243,7 +206,43 @@ impl PitchPlaneBody {
         Ok(Self::accelerations_unchecked(&self.params, state, inputs))
     }
 
-    pub fn outputs(
+    /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
+    pub fn step(
+        &mut self,
+        state: &mut PitchPlaneState,
+        inputs: &PitchPlaneInputs,
+        rates: &PitchPlaneInputs,
+        h: f64,
+    ) -> PResult<()> {
+        self.stepper
+            .step_state("PitchPlaneBody", state, inputs, rates, h)
+    }
+}
+
+impl RigidBody for PitchPlaneBody {
+    type Params = PitchPlaneParams;
+    type State = PitchPlaneState;
+    type Inputs = PitchPlaneInputs;
+    type Outputs = PitchPlaneOutputs;
+
+    fn build(params: PitchPlaneParams) -> PResult<Self> {
+        Self::new(params)
+    }
+
+    #[inline]
+    fn step_at(
+        &mut self,
+        state: &mut PitchPlaneState,
+        _t: f64,
+        inputs: &PitchPlaneInputs,
+        rates: &PitchPlaneInputs,
+        h: f64,
+    ) -> PResult<()> {
+        self.step(state, inputs, rates, h)
+    }
+
+    #[inline]
+    fn outputs(
         &self,
         state: &PitchPlaneState,
         inputs: &PitchPlaneInputs,
@@ -273,23 +272,14 @@ impl PitchPlaneBody {
         })
     }
 
-    /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
-    pub fn step(
-        &mut self,
-        state: &mut PitchPlaneState,
+    fn state_rate(
+        &self,
+        _t: f64,
+        s: &PitchPlaneState,
         inputs: &PitchPlaneInputs,
-        rates: &PitchPlaneInputs,
-        h: f64,
-    ) -> PResult<()> {
-        let x = self.stepper.advance(
-            &state.to_vector(),
-            &inputs.to_vector(),
-            &rates.to_vector(),
-            h,
-        )?;
-        require_finite_step(&x, "PitchPlaneBody", inputs, rates)?;
-        *state = PitchPlaneState::from_vector(&x);
-        Ok(())
+    ) -> PResult<PitchPlaneState> {
+        inputs.validate(false)?;
+        Ok(Self::rate(&self.params, s, inputs))
     }
 }
 

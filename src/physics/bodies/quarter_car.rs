@@ -5,31 +5,18 @@ use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
-use super::{BodyInputs, ExactStepper, require_finite_step, require_inputs_finite};
+use super::{
+    BodyInputs, ExactStepper, FromVector, RigidBody, ToVector, require_inputs_finite, state_vector,
+};
 
-/// Parameters of the quarter vehicle. Defaults: Table 5.1. The tire (`k_t` = 160000 N/m in
-/// Table 5.1) is a separate element whose force `f_t` is an input.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct QuarterCarParams {
-    /// Sprung mass `m_s` (kg); Table 5.1: 240 kg.
-    pub m_s: f64,
-    /// Unsprung mass `m_u` (kg); Table 5.1: 36 kg.
-    pub m_u: f64,
-    /// Suspension spring `k_s` (N/m); Table 5.1: 16000 N/m.
-    pub k_s: f64,
-    /// Optional linear suspension damper `c_s` (N s/m); not in the thesis (its damping is the
-    /// shock-absorber element force): default 0.
-    pub c_s: f64,
-}
-
-impl Default for QuarterCarParams {
-    fn default() -> Self {
-        Self {
-            m_s: 240.0,
-            m_u: 36.0,
-            k_s: 16000.0,
-            c_s: 0.0,
-        }
+crate::params! {
+    /// Parameters of the quarter vehicle. Defaults: Table 5.1. The tire (`k_t` = 160000 N/m in
+    /// Table 5.1) is a separate element whose force `f_t` is an input.
+    pub struct QuarterCarParams {
+        m_s: f64 = 240.0, "kg", "Sprung mass (Table 5.1)", min = 0.0;
+        m_u: f64 = 36.0, "kg", "Unsprung mass (Table 5.1)", min = 0.0;
+        k_s: f64 = 16000.0, "N/m", "Suspension spring (Table 5.1)", min = 0.0;
+        c_s: f64 = 0.0, "N.s/m", "Optional linear suspension damper; not in the thesis, whose damping is the shock-absorber element force f_s", min = 0.0;
     }
 }
 
@@ -52,6 +39,8 @@ pub struct QuarterCarState {
     pub xdot_u: f64,
 }
 
+state_vector!(QuarterCarState, 4; x_s, x_u, xdot_s, xdot_u);
+
 /// Inputs of the quarter vehicle (also used for their rates).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct QuarterCarInputs {
@@ -63,14 +52,18 @@ pub struct QuarterCarInputs {
 
 impl QuarterCarInputs {
     const NAMES: [&'static str; 2] = ["f_s", "f_t"];
-    fn to_vector(self) -> SVector<f64, 2> {
-        SVector::from([self.f_s, self.f_t])
-    }
 }
 
 impl BodyInputs for QuarterCarInputs {
     fn validate(&self, rate: bool) -> PResult<()> {
         require_inputs_finite(&Self::NAMES, &[self.f_s, self.f_t], rate)
+    }
+}
+
+impl ToVector<2> for QuarterCarInputs {
+    #[inline]
+    fn to_vector(self) -> SVector<f64, 2> {
+        SVector::from([self.f_s, self.f_t])
     }
 }
 
@@ -107,21 +100,11 @@ impl QuarterCarBody {
         params.validate()?;
         let p = params.clone();
         let stepper = ExactStepper::from_linear_rhs(|x, u| {
-            let s = QuarterCarState {
-                x_s: x[0],
-                x_u: x[1],
-                xdot_s: x[2],
-                xdot_u: x[3],
+            let i = QuarterCarInputs {
+                f_s: u[0],
+                f_t: u[1],
             };
-            let a = Self::accelerations_unchecked(
-                &p,
-                &s,
-                &QuarterCarInputs {
-                    f_s: u[0],
-                    f_t: u[1],
-                },
-            );
-            SVector::from([s.xdot_s, s.xdot_u, a.xddot_s, a.xddot_u])
+            Self::rate(&p, &QuarterCarState::from_vector(x), &i).to_vector()
         });
         Ok(Self { params, stepper })
     }
@@ -143,6 +126,17 @@ impl QuarterCarBody {
         }
     }
 
+    /// The state's time derivative: velocities and the accelerations (5.1), (5.2).
+    fn rate(p: &QuarterCarParams, s: &QuarterCarState, i: &QuarterCarInputs) -> QuarterCarState {
+        let a = Self::accelerations_unchecked(p, s, i);
+        QuarterCarState {
+            x_s: s.xdot_s,
+            x_u: s.xdot_u,
+            xdot_s: a.xddot_s,
+            xdot_u: a.xddot_u,
+        }
+    }
+
     /// Accelerations at the current instant (direct feedthrough), (5.1), (5.2).
     pub fn accelerations(
         &self,
@@ -153,7 +147,43 @@ impl QuarterCarBody {
         Ok(Self::accelerations_unchecked(&self.params, state, inputs))
     }
 
-    pub fn outputs(
+    /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
+    pub fn step(
+        &mut self,
+        state: &mut QuarterCarState,
+        inputs: &QuarterCarInputs,
+        rates: &QuarterCarInputs,
+        h: f64,
+    ) -> PResult<()> {
+        self.stepper
+            .step_state("QuarterCarBody", state, inputs, rates, h)
+    }
+}
+
+impl RigidBody for QuarterCarBody {
+    type Params = QuarterCarParams;
+    type State = QuarterCarState;
+    type Inputs = QuarterCarInputs;
+    type Outputs = QuarterCarOutputs;
+
+    fn build(params: QuarterCarParams) -> PResult<Self> {
+        Self::new(params)
+    }
+
+    #[inline]
+    fn step_at(
+        &mut self,
+        state: &mut QuarterCarState,
+        _t: f64,
+        inputs: &QuarterCarInputs,
+        rates: &QuarterCarInputs,
+        h: f64,
+    ) -> PResult<()> {
+        self.step(state, inputs, rates, h)
+    }
+
+    #[inline]
+    fn outputs(
         &self,
         state: &QuarterCarState,
         inputs: &QuarterCarInputs,
@@ -171,26 +201,14 @@ impl QuarterCarBody {
         })
     }
 
-    /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
-    pub fn step(
-        &mut self,
-        state: &mut QuarterCarState,
+    fn state_rate(
+        &self,
+        _t: f64,
+        s: &QuarterCarState,
         inputs: &QuarterCarInputs,
-        rates: &QuarterCarInputs,
-        h: f64,
-    ) -> PResult<()> {
-        let x0 = SVector::from([state.x_s, state.x_u, state.xdot_s, state.xdot_u]);
-        let x = self
-            .stepper
-            .advance(&x0, &inputs.to_vector(), &rates.to_vector(), h)?;
-        require_finite_step(&x, "QuarterCarBody", inputs, rates)?;
-        *state = QuarterCarState {
-            x_s: x[0],
-            x_u: x[1],
-            xdot_s: x[2],
-            xdot_u: x[3],
-        };
-        Ok(())
+    ) -> PResult<QuarterCarState> {
+        inputs.validate(false)?;
+        Ok(Self::rate(&self.params, s, inputs))
     }
 }
 

@@ -8,66 +8,37 @@ use serde::{Deserialize, Serialize};
 use super::super::elements::G;
 use super::super::error::{PResult, require_finite, require_non_negative, require_positive};
 use super::{
-    BodyInputs, ExactStepper, ROUNDED_STEP_99_PERCENT, require_finite_step, require_inputs_finite,
-    require_positive_sum, rounded_step,
+    BodyInputs, ExactStepper, FromVector, ROUNDED_STEP_99_PERCENT, RigidBody, ToVector,
+    require_finite_step, require_inputs_finite, require_positive_sum, rounded_step, state_vector,
 };
 
-/// Parameters of the roll-plane vehicle. Body defaults: Table 6.1; maneuver defaults: see fields.
-///
-/// The thesis' roll-plane body has NO built-in springs: the suspension forces `f_kj + f_dj` of
-/// (6.1)-(6.4) come entirely from the hydro-pneumatic struts (`f_kj = f_aj`, the gas spring, 6.28),
-/// which are separate elements here. Table 6.1 also lists `h_1` = 1.2 m (cg above ground), which no
-/// equation of the body uses; it is not a parameter. (Note: `h_2` = 1.4 m above the roll centre
-/// with `h_1` = 1.2 m above ground puts the roll centre below ground; the table values are kept.)
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RollPlaneParams {
-    /// Sprung mass `m_1` (kg); 1460 kg.
-    pub m_1: f64,
-    /// Unsprung (beam axle) mass `m_2` (kg); 120 kg.
-    pub m_2: f64,
-    /// Roll inertia of the sprung mass about the roll centre `I_1` (kg m^2); 2020 kg m^2. Used
-    /// in (6.2) as the thesis does, although (6.1)-(6.2) write bounce and roll about the cg.
-    pub I_1: f64,
-    /// Roll inertia of the axle `I_2` (kg m^2); 140 kg m^2.
-    pub I_2: f64,
-    /// Lateral distances of the left / right struts from the cg `l_l`, `l_r` (m); 0.6, 0.6 m.
-    pub l_l: f64,
-    pub l_r: f64,
-    /// Lateral distances of the left / right tires from the axle cg `l_wl`, `l_wr` (m); 1.25, 1.25 m.
-    pub l_wl: f64,
-    pub l_wr: f64,
-    /// Height of the sprung-mass cg above the roll centre `h_2` (m), (6.135, 6.136); 1.4 m.
-    pub h_2: f64,
-    /// Acceleration of gravity `g` (m/s^2) in (6.136); default [`G`] (not stated in the thesis).
-    pub g: f64,
-    /// Steady lateral acceleration of the built-in turning maneuver `a_lat` (m/s^2). Default 0: no
-    /// turn. Figs. 6.8, 6.9, 6.13, 6.14 use 0.5 and Figs. 6.10-6.12, 6.15 use 1.0.
-    pub a_lat: f64,
-    /// Onset time of the maneuver `t_turn` (s). Default 0 (Fig. 6.7 is lost).
-    pub t_turn: f64,
-    /// Rise time `t_rise` (s) of the rounded step (3.38) of the maneuver: the time to reach 99 %
-    /// of `a_lat`, i.e. `lambda = 6.638 / t_rise`. Default 0.5 s, an assumption: the thesis only
-    /// says "a rounded step with steep rise" (Fig. 6.7, lost).
-    pub t_rise: f64,
-}
-
-impl Default for RollPlaneParams {
-    fn default() -> Self {
-        Self {
-            m_1: 1460.0,
-            m_2: 120.0,
-            I_1: 2020.0,
-            I_2: 140.0,
-            l_l: 0.6,
-            l_r: 0.6,
-            l_wl: 1.25,
-            l_wr: 1.25,
-            h_2: 1.4,
-            g: G,
-            a_lat: 0.0,
-            t_turn: 0.0,
-            t_rise: 0.5,
-        }
+crate::params! {
+    /// Parameters of the roll-plane vehicle. Body defaults: Table 6.1; maneuver defaults: see fields.
+    ///
+    /// The thesis' roll-plane body has NO built-in springs: the suspension forces `f_kj + f_dj` of
+    /// (6.1)-(6.4) come entirely from the hydro-pneumatic struts (`f_kj = f_aj`, the gas spring, 6.28),
+    /// which are separate elements here. Table 6.1 also lists `h_1` = 1.2 m (cg above ground), which no
+    /// equation of the body uses: it is in the block for the FMU's interface only. (Note: `h_2` = 1.4 m above the roll centre
+    /// with `h_1` = 1.2 m above ground puts the roll centre below ground; the table values are kept.)
+    pub struct RollPlaneParams {
+        m_1: f64 = 1460.0, "kg", "Sprung mass (Table 6.1)", min = 0.0;
+        /// Taken about the roll centre in (6.2), as the thesis does, although (6.1)-(6.2) write
+        /// bounce and roll about the cg.
+        I_1: f64 = 2020.0, "kg.m2", "Roll inertia of the sprung mass (Table 6.1)", min = 0.0;
+        m_2: f64 = 120.0, "kg", "Unsprung (beam axle) mass (Table 6.1)", min = 0.0;
+        I_2: f64 = 140.0, "kg.m2", "Roll inertia of the axle (Table 6.1)", min = 0.0;
+        l_l: f64 = 0.6, "m", "Lateral distance of the left strut from the cg (Table 6.1)";
+        l_r: f64 = 0.6, "m", "Lateral distance of the right strut from the cg (Table 6.1)";
+        l_wl: f64 = 1.25, "m", "Lateral distance of the left tire from the axle cg (Table 6.1)";
+        l_wr: f64 = 1.25, "m", "Lateral distance of the right tire from the axle cg (Table 6.1)";
+        h_1: f64 = 1.2, "m", "Height of the sprung-mass cg above ground (Table 6.1); not used by any equation of the model, listed for the interface";
+        h_2: f64 = 1.4, "m", "Height of the sprung-mass cg above the roll centre (Table 6.1; 6.135, 6.136)";
+        g: f64 = G, "m/s2", "Acceleration of gravity in (6.136) (not stated in the thesis)", min = 0.0;
+        a_lat: f64 = 0.0, "m/s2", "Steady lateral acceleration of the built-in turn (0: no turn; Figs. 6.8, 6.9, 6.13, 6.14: 0.5; Figs. 6.10-6.12, 6.15: 1.0)";
+        t_turn: f64 = 0.0, "s", "Onset time of the built-in turn";
+        /// `lambda = 6.638 / t_rise` ([`ROUNDED_STEP_99_PERCENT`]); 0.5 s is an assumption, the
+        /// thesis says only "a rounded step with steep rise".
+        t_rise: f64 = 0.5, "s", "Time for the turn's rounded step (3.38) to reach 99 % of a_lat (assumed: Fig. 6.7 is lost)", min = 0.0;
     }
 }
 
@@ -138,22 +109,10 @@ pub struct RollPlaneState {
     pub adot_man: f64,
 }
 
+state_vector!(RollPlaneState, 10;
+    x_s, x_u, phi_s, phi_u, xdot_s, xdot_u, phidot_s, phidot_u, a_man, adot_man);
+
 impl RollPlaneState {
-    fn to_vector(self) -> SVector<f64, 10> {
-        let m = self.mechanical();
-        SVector::from_fn(|k, _| match k {
-            8 => self.a_man,
-            9 => self.adot_man,
-            _ => m[k],
-        })
-    }
-    fn from_vector(v: &SVector<f64, 10>) -> Self {
-        Self {
-            a_man: v[8],
-            adot_man: v[9],
-            ..Self::from_mechanical(&v.fixed_rows::<8>(0).into_owned())
-        }
-    }
     /// The 8 mechanical states (all but the maneuver's).
     fn mechanical(&self) -> SVector<f64, 8> {
         SVector::from([
@@ -346,20 +305,6 @@ impl RollPlaneBody {
         ])
     }
 
-    /// [`Self::rate`] at time `t` (the maneuver's target is `a_lat` from `t_turn` on, 0 before),
-    /// with the inputs checked: the continuous-time view for a monolithic reference.
-    pub fn derivatives(
-        &self,
-        t: f64,
-        state: &RollPlaneState,
-        inputs: &RollPlaneInputs,
-    ) -> PResult<SVector<f64, 10>> {
-        inputs.validate(false)?;
-        let p = &self.params;
-        let target = if t >= p.t_turn { p.a_lat } else { 0.0 };
-        Ok(Self::rate(p, state, inputs, target))
-    }
-
     /// External roll moment (6.133)-(6.136): `T_sphi = m_1 a_l h_2 + m_1 g h_2 phi_s`. Sign: the
     /// thesis' `+T` on the right of (6.2) drives `+phi_s`, and the gravity term has the sign of
     /// `phi_s` (destabilizing). So `a_l > 0` rolls the body to `+phi_s` (left side down): the outward
@@ -399,43 +344,6 @@ impl RollPlaneBody {
     ) -> PResult<RollPlaneAccelerations> {
         inputs.validate(false)?;
         Ok(Self::accelerations_unchecked(&self.params, state, inputs))
-    }
-
-    pub fn outputs(
-        &self,
-        state: &RollPlaneState,
-        inputs: &RollPlaneInputs,
-    ) -> PResult<RollPlaneOutputs> {
-        let a = self.accelerations(state, inputs)?;
-        let p = &self.params;
-        let (q, qdot) = (state.q(), state.qdot());
-        let (z, zdot) = (p.TzM() * q, p.TzM() * qdot);
-        let (x_t, xdot_t) = (p.TzM1() * q, p.TzM1() * qdot);
-        let a_l = state.a_man + inputs.a_lat_in;
-        Ok(RollPlaneOutputs {
-            x_s: state.x_s,
-            x_u: state.x_u,
-            phi_s: state.phi_s,
-            phi_u: state.phi_u,
-            xdot_s: state.xdot_s,
-            xdot_u: state.xdot_u,
-            phidot_s: state.phidot_s,
-            phidot_u: state.phidot_u,
-            xddot_s: a.xddot_s,
-            xddot_u: a.xddot_u,
-            phiddot_s: a.phiddot_s,
-            phiddot_u: a.phiddot_u,
-            z_l: z[0],
-            z_r: z[1],
-            zdot_l: zdot[0],
-            zdot_r: zdot[1],
-            x_tl: x_t[0],
-            x_tr: x_t[1],
-            xdot_tl: xdot_t[0],
-            xdot_tr: xdot_t[1],
-            a_l,
-            T_sphi: Self::roll_moment(p, state.phi_s, a_l),
-        })
     }
 
     /// Exact step from time `t` to `t + h` for inputs `inputs + rates * s`; the step containing
@@ -482,6 +390,96 @@ impl RollPlaneBody {
         require_finite_step(&x, "RollPlaneBody", inputs, rates)?;
         *state = RollPlaneState::from_vector(&x);
         Ok(())
+    }
+}
+
+impl RigidBody for RollPlaneBody {
+    type Params = RollPlaneParams;
+    type State = RollPlaneState;
+    type Inputs = RollPlaneInputs;
+    type Outputs = RollPlaneOutputs;
+
+    fn build(params: RollPlaneParams) -> PResult<Self> {
+        Self::new(params)
+    }
+
+    #[inline]
+    fn step_at(
+        &mut self,
+        state: &mut RollPlaneState,
+        t: f64,
+        inputs: &RollPlaneInputs,
+        rates: &RollPlaneInputs,
+        h: f64,
+    ) -> PResult<()> {
+        self.step(state, t, inputs, rates, h)
+    }
+
+    #[inline]
+    fn outputs(
+        &self,
+        state: &RollPlaneState,
+        inputs: &RollPlaneInputs,
+    ) -> PResult<RollPlaneOutputs> {
+        let a = self.accelerations(state, inputs)?;
+        let p = &self.params;
+        let (q, qdot) = (state.q(), state.qdot());
+        let (z, zdot) = (p.TzM() * q, p.TzM() * qdot);
+        let (x_t, xdot_t) = (p.TzM1() * q, p.TzM1() * qdot);
+        let a_l = state.a_man + inputs.a_lat_in;
+        Ok(RollPlaneOutputs {
+            x_s: state.x_s,
+            x_u: state.x_u,
+            phi_s: state.phi_s,
+            phi_u: state.phi_u,
+            xdot_s: state.xdot_s,
+            xdot_u: state.xdot_u,
+            phidot_s: state.phidot_s,
+            phidot_u: state.phidot_u,
+            xddot_s: a.xddot_s,
+            xddot_u: a.xddot_u,
+            phiddot_s: a.phiddot_s,
+            phiddot_u: a.phiddot_u,
+            z_l: z[0],
+            z_r: z[1],
+            zdot_l: zdot[0],
+            zdot_r: zdot[1],
+            x_tl: x_t[0],
+            x_tr: x_t[1],
+            xdot_tl: xdot_t[0],
+            xdot_tr: xdot_t[1],
+            a_l,
+            T_sphi: Self::roll_moment(p, state.phi_s, a_l),
+        })
+    }
+
+    /// [`Self::rate`] at time `t` (the maneuver's target is `a_lat` from `t_turn` on, 0 before),
+    /// with the inputs checked: the continuous-time view for a monolithic reference.
+    fn state_rate(
+        &self,
+        t: f64,
+        state: &RollPlaneState,
+        inputs: &RollPlaneInputs,
+    ) -> PResult<RollPlaneState> {
+        inputs.validate(false)?;
+        let p = &self.params;
+        let target = if t >= p.t_turn { p.a_lat } else { 0.0 };
+        Ok(RollPlaneState::from_vector(&Self::rate(
+            p, state, inputs, target,
+        )))
+    }
+
+    /// The outputs read the maneuver only through `a_man` (`a_l`, `T_sphi`), whose rate
+    /// `adot_man` is a state: the time-dependent target (through `addot_man`) does not enter.
+    fn output_rates(
+        &self,
+        state: &RollPlaneState,
+        inputs: &RollPlaneInputs,
+        rates: &RollPlaneInputs,
+    ) -> PResult<RollPlaneOutputs> {
+        inputs.validate(false)?;
+        let rate = Self::rate(&self.params, state, inputs, 0.0);
+        self.outputs(&RollPlaneState::from_vector(&rate), rates)
     }
 }
 

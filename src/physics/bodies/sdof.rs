@@ -5,27 +5,16 @@ use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
-use super::{BodyInputs, ExactStepper, require_finite_step, require_inputs_finite};
+use super::{
+    BodyInputs, ExactStepper, FromVector, RigidBody, ToVector, require_inputs_finite, state_vector,
+};
 
-/// Parameters of the base-excited SDOF isolator. Defaults: Table 3.1.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SdofParams {
-    /// Isolated mass `m` (kg); Table 3.1: 65 kg (Table 4.1 uses 365 kg).
-    pub m: f64,
-    /// Linear spring `k` (N/m), (2.2)/(3.2); Table 3.1: 4000 N/m (Table 4.1: 18730 N/m).
-    pub k: f64,
-    /// Linear viscous damper `c` (N s/m), (2.2). Table 3.1 has none (the damping comes from the
-    /// hydraulic damper, an element force): default 0.
-    pub c: f64,
-}
-
-impl Default for SdofParams {
-    fn default() -> Self {
-        Self {
-            m: 65.0,
-            k: 4000.0,
-            c: 0.0,
-        }
+crate::params! {
+    /// Parameters of the base-excited SDOF isolator. Defaults: Table 3.1.
+    pub struct SdofParams {
+        m: f64 = 65.0, "kg", "Isolated mass (Table 3.1; Table 4.1 uses 365 kg)", min = 0.0;
+        k: f64 = 4000.0, "N/m", "Linear spring (2.2, 3.2; Table 3.1; Table 4.1 uses 18730 N/m)", min = 0.0;
+        c: f64 = 0.0, "N.s/m", "Linear viscous damper (2.2); 0 for Table 3.1, whose damping is the damper element force", min = 0.0;
     }
 }
 
@@ -51,6 +40,8 @@ pub struct SdofState {
     /// `xdot` (m/s)
     pub xdot: f64,
 }
+
+state_vector!(SdofState, 2; x, xdot);
 
 /// Inputs of the SDOF isolator (also used for their rates `d/dt` over a step).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -80,15 +71,19 @@ impl SdofInputs {
             self.f_3,
         ]
     }
-    /// Input vector of the state-space model (`xddot_1` enters only the output `zddot`).
-    fn to_vector(self) -> SVector<f64, 5> {
-        SVector::from([self.x_1, self.xdot_1, self.f_1, self.f_2, self.f_3])
-    }
 }
 
 impl BodyInputs for SdofInputs {
     fn validate(&self, rate: bool) -> PResult<()> {
         require_inputs_finite(&Self::NAMES, &self.values(), rate)
+    }
+}
+
+/// Input vector of the state-space model (`xddot_1` enters only the output `zddot`).
+impl ToVector<5> for SdofInputs {
+    #[inline]
+    fn to_vector(self) -> SVector<f64, 5> {
+        SVector::from([self.x_1, self.xdot_1, self.f_1, self.f_2, self.f_3])
     }
 }
 
@@ -117,10 +112,7 @@ impl SdofBody {
         params.validate()?;
         let p = params.clone();
         let stepper = ExactStepper::from_linear_rhs(|x, u| {
-            let s = SdofState {
-                x: x[0],
-                xdot: x[1],
-            };
+            let s = SdofState::from_vector(x);
             let i = SdofInputs {
                 x_1: u[0],
                 xdot_1: u[1],
@@ -129,7 +121,7 @@ impl SdofBody {
                 f_2: u[3],
                 f_3: u[4],
             };
-            SVector::from([s.xdot, Self::acceleration_unchecked(&p, &s, &i)])
+            Self::rate(&p, &s, &i).to_vector()
         });
         Ok(Self { params, stepper })
     }
@@ -145,23 +137,19 @@ impl SdofBody {
         -(p.k * z + p.c * zdot + i.f_1 + i.f_2 + i.f_3) / p.m
     }
 
+    /// The state's time derivative `(xdot, xddot)`.
+    fn rate(p: &SdofParams, s: &SdofState, i: &SdofInputs) -> SdofState {
+        SdofState {
+            x: s.xdot,
+            xdot: Self::acceleration_unchecked(p, s, i),
+        }
+    }
+
     /// Acceleration `xddot` of the mass (direct feedthrough of the forces), (2.1)/(3.1).
+    #[inline]
     pub fn acceleration(&self, state: &SdofState, inputs: &SdofInputs) -> PResult<f64> {
         inputs.validate(false)?;
         Ok(Self::acceleration_unchecked(&self.params, state, inputs))
-    }
-
-    /// All outputs at the current instant.
-    pub fn outputs(&self, state: &SdofState, inputs: &SdofInputs) -> PResult<SdofOutputs> {
-        let xddot = self.acceleration(state, inputs)?;
-        Ok(SdofOutputs {
-            x: state.x,
-            xdot: state.xdot,
-            xddot,
-            z: state.x - inputs.x_1,
-            zdot: state.xdot - inputs.xdot_1,
-            zddot: xddot - inputs.xddot_1,
-        })
     }
 
     /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
@@ -176,16 +164,49 @@ impl SdofBody {
         // non-finite value of it would not show in the result.
         inputs.validate(false)?;
         rates.validate(true)?;
-        let x0 = SVector::from([state.x, state.xdot]);
-        let x = self
-            .stepper
-            .advance(&x0, &inputs.to_vector(), &rates.to_vector(), h)?;
-        require_finite_step(&x, "SdofBody", inputs, rates)?;
-        *state = SdofState {
-            x: x[0],
-            xdot: x[1],
-        };
-        Ok(())
+        self.stepper.step_state("SdofBody", state, inputs, rates, h)
+    }
+}
+
+impl RigidBody for SdofBody {
+    type Params = SdofParams;
+    type State = SdofState;
+    type Inputs = SdofInputs;
+    type Outputs = SdofOutputs;
+
+    fn build(params: SdofParams) -> PResult<Self> {
+        Self::new(params)
+    }
+
+    #[inline]
+    fn step_at(
+        &mut self,
+        state: &mut SdofState,
+        _t: f64,
+        inputs: &SdofInputs,
+        rates: &SdofInputs,
+        h: f64,
+    ) -> PResult<()> {
+        self.step(state, inputs, rates, h)
+    }
+
+    /// All outputs at the current instant.
+    #[inline]
+    fn outputs(&self, state: &SdofState, inputs: &SdofInputs) -> PResult<SdofOutputs> {
+        let xddot = self.acceleration(state, inputs)?;
+        Ok(SdofOutputs {
+            x: state.x,
+            xdot: state.xdot,
+            xddot,
+            z: state.x - inputs.x_1,
+            zdot: state.xdot - inputs.xdot_1,
+            zddot: xddot - inputs.xddot_1,
+        })
+    }
+
+    fn state_rate(&self, _t: f64, s: &SdofState, inputs: &SdofInputs) -> PResult<SdofState> {
+        inputs.validate(false)?;
+        Ok(Self::rate(&self.params, s, inputs))
     }
 }
 
