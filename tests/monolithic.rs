@@ -164,7 +164,7 @@ fn quarter_car_rk4(model: DamperModel, t_end: f64, dt: f64, every: usize) -> Vec
         a_2: 3.14e-5,
         p_a: 14e5,
         V_a: 1.9e-4,
-        n: 2.0,
+        n: 2,
         ..DamperParams::default()
     };
     let eq = static_equilibrium(&p).unwrap();

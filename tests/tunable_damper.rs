@@ -19,9 +19,7 @@ use suspension::physics::damper::{
     DamperParams, StaticEquilibrium, fixed_orifice_energy_per_cycle, gas_spring_processed_energy,
     pressure_limited_energy_per_cycle,
 };
-use suspension::physics::relief_damper::{
-    DEFAULT_RTOL, ValveParams, quasi_static_p_12, table_4_1_damper,
-};
+use suspension::physics::relief_damper::{DEFAULT_RTOL, ReliefDamperParams, quasi_static_p_12};
 
 type D = TunableDamper;
 
@@ -341,9 +339,9 @@ fn higher_order_variants_approach_their_quasi_static_limits() {
     let (A_p, A_r, a_1, a_2): (f64, f64, f64, f64) = (2.5e-3, 3.14e-4, 3.14e-6, 6.28e-6);
     let ratio = (4.0 * a_1 * A_r / (a_2 * A_p)).powi(2); // C_d1 = C_d2
     let p_12_0 = 18730.0 * 0.05 / (A_p + ratio * A_r);
-    let valves = ValveParams::default();
-    assert!(rel(valves.p_12_0, p_12_0) < 1e-12);
-    let p_qs = quasi_static_p_12(&table_4_1_damper(), &valves, Z * w);
+    let resolved = ReliefDamperParams::default();
+    assert!(rel(resolved.compression.p_12_0, p_12_0) < 1e-12);
+    let p_qs = quasi_static_p_12(&resolved.damper, &resolved.compression, Z * w);
     let droop = p_qs / p_12_0 - 1.0;
     assert!(droop > 0.05 && droop < 0.6, "droop {droop}");
     let mut errs = Vec::new();

@@ -314,6 +314,7 @@ pub struct HydroPneumaticSuspension {
 const DOC: &str = include_str!("doc/hydropneumatic.html");
 
 impl HydroPneumaticSuspension {
+    /// The parameter block, copied field by field until the variable table takes it whole.
     fn params(v: &HydroVars) -> HydroParams {
         HydroParams {
             W_l: v.W_l,
@@ -358,9 +359,8 @@ impl HydroPneumaticSuspension {
             L_r: v.L_r,
             nu: v.nu,
             X_1: v.X_1,
-            p_23_0_set: (v.p_23_0_set != 0.0).then_some(v.p_23_0_set),
+            p_23_0_set: v.p_23_0_set,
             conserve_mass: v.conserve_mass,
-            ..HydroParams::default()
         }
     }
 

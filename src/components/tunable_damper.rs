@@ -1,7 +1,7 @@
 //! `TunableDamper`: the monotube hydraulic damper with gas spring of H. Su (1990), in the
 //! variants of chapter 3 (fixed orifice, ideal pressure-limited, semi-active on-off I and II;
-//! eqs. 3.1-3.37) and, once its physics lands, the higher-order relief-valve damper of
-//! chapter 4 (4.1-4.44).
+//! eqs. 3.1-3.37) and the higher-order relief-valve damper of chapter 4 (4.1-4.44), with or
+//! without its relief valves (variants 5, 6).
 //!
 //! Variants 1-4 are algebraic in the inputs: no state, every output is evaluated from
 //! `(z, zdot, xdot)` at the communication point, exactly (no integration error). The on-off
@@ -19,13 +19,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::{Context, EnumType, Model, ModelError, ModelInfo};
 use crate::physics::damper::{
-    DamperModel, DamperOutputs, DamperParams, StaticEquilibrium, damper_outputs_validated,
-    force_rate, static_equilibrium, stroke_limits,
+    DamperOutputs, DamperParams, StaticEquilibrium, damper_outputs_validated, force_rate,
+    static_equilibrium, stroke_limits,
 };
-use crate::physics::elements::laminar_transition_velocity;
 use crate::physics::relief_damper::{
-    ComplianceParams, DEFAULT_RTOL, HigherOrderDamper, HigherOrderDamperState, ReliefDamperParams,
-    ValveParams,
+    ComplianceParams, DEFAULT_RTOL, DamperVariant, HigherOrderDamper, HigherOrderDamperState,
+    ReliefDamperParams, ResolvedDamper, TunableDamperParams, ValveParams,
 };
 use crate::variables;
 
@@ -136,37 +135,6 @@ variables! {
     conserve_mass: Boolean, parameter, 0, "", "Variants 5, 6: liquid mass balance instead of the thesis's volume balances (4.21), (4.26), which create liquid at -(loop integral of V dp)/beta_e per dissipative cycle (drifting mean deflection and gas force); not a thesis option";
 }
 
-/// The damper variant selected by `damper_model`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Variant {
-    /// Chapter 3 (1-4): algebraic, no state.
-    Ideal(DamperModel),
-    /// Chapter 4 (5, 6): seven states; `relief_valves` false is variant 6, the fixed orifice
-    /// with compliance (Fig. 4.5).
-    HigherOrder { relief_valves: bool },
-}
-
-impl Variant {
-    pub fn from_code(code: i32) -> Result<Self, ModelError> {
-        Ok(Variant::Ideal(match code {
-            1 => DamperModel::FixedOrifice,
-            2 => DamperModel::PressureLimited,
-            3 => DamperModel::OnOffI,
-            4 => DamperModel::OnOffII,
-            5 | 6 => {
-                return Ok(Variant::HigherOrder {
-                    relief_valves: code == 5,
-                });
-            }
-            _ => {
-                return Err(ModelError(format!(
-                    "damper_model = {code}: must be one of 1..=6"
-                )));
-            }
-        }))
-    }
-}
-
 /// The chapter-4 damper with its integrator. Serialized as `(parameters, rtol, state)` and
 /// rebuilt on deserialization; [`HigherOrderDamper::restore`] continues bit-identically.
 #[derive(Clone)]
@@ -196,7 +164,7 @@ pub struct TunableDamper {
     v: TunableDamperVars,
     params: DamperParams,
     eq: StaticEquilibrium,
-    variant: Variant,
+    variant: DamperVariant,
     /// The last evaluation `((z, zdot, xdot), outputs)`: a step with unchanged inputs, and the
     /// outputs after a step whose end inputs [`Model::do_step`] checked, cost nothing.
     last: Option<([f64; 3], DamperOutputs)>,
@@ -210,137 +178,82 @@ pub struct TunableDamper {
 const DOC: &str = include_str!("doc/tunable_damper.html");
 
 impl TunableDamper {
-    fn params_from(v: &TunableDamperVars) -> Result<DamperParams, ModelError> {
-        if v.n < 1 {
-            return Err(ModelError(format!(
-                "n = {}: the number of piston orifices must be >= 1",
-                v.n
-            )));
-        }
-        Ok(DamperParams {
-            m: v.m,
-            k: v.k,
-            rho: v.rho,
-            A_p: v.A_p,
-            A_r: v.A_r,
-            C_d1: v.C_d1,
-            C_d2: v.C_d2,
-            a_1: v.a_1,
-            a_2: v.a_2,
-            n: v.n as f64,
-            gamma: v.gamma,
-            p_a: v.p_a,
-            V_a: v.V_a,
-            p_at: v.p_at,
-            nu: v.nu,
-            X_1: v.X_1,
-            p_12_0_set: v.p_12_0_set,
-            epsilon: v.epsilon,
-            l: v.l,
-            g: v.g,
-            u_t: v.u_t,
-        })
-    }
-
-    /// Chapter-4 parameters from the variables (Tables 4.1, 4.2 by default); `p_12_0` is the
-    /// limiting pressure in use (3.37) unless a valve has its own preset.
+    /// The parameter block from the variables (copied field by field until the variable
+    /// table takes the block whole).
     #[allow(non_snake_case)]
-    fn relief_params_from(
-        v: &TunableDamperVars,
-        damper: &DamperParams,
-        relief_valves_enabled: bool,
-    ) -> Result<ReliefDamperParams, ModelError> {
-        let mut damper = damper.clone();
-        if damper.u_t == 0.0 {
-            damper.u_t = laminar_transition_velocity(10.0, 2e-5, damper.a_1)?;
-        }
-        let p_12_0 = damper.p_12_0();
-        let valve = |m_r, k_r, c_r, a_r, R_r, L_r, C_dr, y_max, preset: f64, which: &str| {
-            let preset_name = format!("p_12_0_set_{which}");
-            if !(preset.is_finite() && preset >= 0.0) {
-                return Err(ModelError(format!(
-                    "{preset_name} = {preset}: must be >= 0 (0 uses p_12_0)"
-                )));
-            }
-            let p_12_0 = if preset > 0.0 { preset } else { p_12_0 };
-            let defaults = ValveParams::default();
-            let y_0 = p_12_0 * a_r / k_r;
-            if !(y_max > 0.0) {
-                return Err(ModelError(format!(
-                    "y_max_{which} = {y_max}: the spool travel beyond the overlap must be > 0"
-                )));
-            }
-            Ok(ValveParams {
-                m_r,
-                k_r,
-                c_r,
-                a_r,
-                R_r,
-                L_r,
-                C_dr,
-                p_12_0,
-                y_max: y_0 + y_max,
-                k_stop: defaults.k_stop,
-                c_stop: 2.0 * (defaults.k_stop * m_r.max(0.0)).sqrt(),
-            })
+    fn params_from(v: &TunableDamperVars) -> Result<TunableDamperParams, ModelError> {
+        let valve = |m_r, k_r, c_r, a_r, R_r, L_r, C_dr, y_max, p_12_0_set| ValveParams {
+            m_r,
+            k_r,
+            c_r,
+            a_r,
+            R_r,
+            L_r,
+            C_dr,
+            y_max,
+            p_12_0_set,
         };
-        let compression = valve(
-            v.m_r_c,
-            v.k_r_c,
-            v.c_r_c,
-            v.a_r_c,
-            v.R_r_c,
-            v.L_r_c,
-            v.C_dr_c,
-            v.y_max_c,
-            v.p_12_0_set_c,
-            "c",
-        )?;
-        let extension = valve(
-            v.m_r_e,
-            v.k_r_e,
-            v.c_r_e,
-            v.a_r_e,
-            v.R_r_e,
-            v.L_r_e,
-            v.C_dr_e,
-            v.y_max_e,
-            v.p_12_0_set_e,
-            "e",
-        )?;
-        // Name the FMU variable: the physics names the field of one valve.
-        let suffix = |e: crate::physics::error::PhysicsError| {
-            let m = e.0;
-            for (which, sfx) in [("compression valve: ", "_c"), ("extension valve: ", "_e")] {
-                if let Some(rest) = m.strip_prefix(which)
-                    && let Some((name, tail)) = rest.split_once(" = ")
-                {
-                    return ModelError(format!("{name}{sfx} = {tail}"));
-                }
-            }
-            ModelError(m)
-        };
-        let params = ReliefDamperParams {
-            damper,
-            compression,
-            extension,
+        Ok(TunableDamperParams {
+            damper_model: DamperVariant::from_code(v.damper_model)?,
+            damper: DamperParams {
+                m: v.m,
+                k: v.k,
+                rho: v.rho,
+                A_p: v.A_p,
+                A_r: v.A_r,
+                C_d1: v.C_d1,
+                C_d2: v.C_d2,
+                a_1: v.a_1,
+                a_2: v.a_2,
+                n: v.n,
+                gamma: v.gamma,
+                p_a: v.p_a,
+                V_a: v.V_a,
+                p_at: v.p_at,
+                nu: v.nu,
+                X_1: v.X_1,
+                p_12_0_set: v.p_12_0_set,
+                epsilon: v.epsilon,
+                l: v.l,
+                g: v.g,
+                u_t: v.u_t,
+            },
             compliance: ComplianceParams {
                 beta_e1: v.beta_e1,
                 beta_e2: v.beta_e2,
                 V_ro: v.V_ro,
                 conserve_mass: v.conserve_mass,
             },
-            relief_valves_enabled,
-        };
-        params.validate().map_err(suffix)?;
-        Ok(params)
+            compression: valve(
+                v.m_r_c,
+                v.k_r_c,
+                v.c_r_c,
+                v.a_r_c,
+                v.R_r_c,
+                v.L_r_c,
+                v.C_dr_c,
+                v.y_max_c,
+                v.p_12_0_set_c,
+            ),
+            extension: valve(
+                v.m_r_e,
+                v.k_r_e,
+                v.c_r_e,
+                v.a_r_e,
+                v.R_r_e,
+                v.L_r_e,
+                v.C_dr_e,
+                v.y_max_e,
+                v.p_12_0_set_e,
+            ),
+        })
     }
 
     /// The outputs at inputs `u = (z, zdot, xdot)`; the error names the values.
     /// Returned by reference into the cache: the outputs are not copied per call.
     fn evaluate(&mut self, u: [f64; 3]) -> Result<&DamperOutputs, String> {
         if !matches!(&self.last, Some((at, _)) if *at == u) {
-            let Variant::Ideal(model) = self.variant else {
+            let Some(model) = self.variant.chapter_3() else {
                 return Err("variants 5, 6 have no algebraic outputs".into());
             };
             let [z, zdot, xdot] = u;
@@ -389,7 +302,7 @@ impl Model for TunableDamper {
                 V_0: params.V_a,
             },
             params,
-            variant: Variant::Ideal(DamperModel::PressureLimited),
+            variant: DamperVariant::IdealPressureLimited,
             last: None,
             stroke_warned: false,
             ho: None,
@@ -405,8 +318,9 @@ impl Model for TunableDamper {
     }
 
     fn initialize(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
-        let variant = Variant::from_code(self.v.damper_model)?;
-        let params = Self::params_from(&self.v)?;
+        let p = Self::params_from(&self.v)?;
+        let resolved = p.resolve()?;
+        let (variant, params) = (p.damper_model, p.damper);
         let eq = static_equilibrium(&params)?;
         if eq.X_st < 0.0 || eq.X_st > params.l {
             ctx.warn(&format!(
@@ -427,10 +341,9 @@ impl Model for TunableDamper {
         self.v.p_0 = eq.p_0;
         self.v.V_0 = eq.V_0;
         self.v.p_12_0 = params.p_12_0();
-        self.ho = match variant {
-            Variant::Ideal(_) => None,
-            Variant::HigherOrder { relief_valves } => {
-                let rp = Self::relief_params_from(&self.v, &params, relief_valves)?;
+        self.ho = match resolved {
+            ResolvedDamper::Chapter3(_) => None,
+            ResolvedDamper::Chapter4(rp) => {
                 if self.v.z != 0.0 {
                     ctx.warn(&format!(
                         "z = {} m at initialization: variants 5, 6 start from the static state \
@@ -499,7 +412,7 @@ impl Model for TunableDamper {
         if order != 1 || !matches!(r, vr::f | vr::f_d | vr::f_a) {
             return None;
         }
-        let Variant::Ideal(model) = self.variant else {
+        let Some(model) = self.variant.chapter_3() else {
             return None; // variants 5, 6: backward differences of the layer
         };
         let zddot = du.get(vr::zdot as usize).copied().unwrap_or(0.0);

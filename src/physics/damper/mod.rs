@@ -80,7 +80,7 @@ pub struct DamperParams {
     /// Area of the cylinder orifice `a_2` (m^2), (3.12). Table 3.1: 1.35e-5.
     pub a_2: f64,
     /// Number `n` of identical piston orifices, (3.11). Table 3.1: 4.
-    pub n: f64,
+    pub n: i32,
     /// Polytropic exponent `gamma`, (3.6), (3.19). Table 3.1: 1.4 (thesis range 1..1.4).
     pub gamma: f64,
     /// Absolute gas charge pressure `p_a` (Pa) at volume `V_a`, (3.6). Table 3.1: 15e5.
@@ -129,7 +129,7 @@ impl Default for DamperParams {
             C_d2: 0.7,
             a_1: 1.35e-5,
             a_2: 1.35e-5,
-            n: 4.0,
+            n: 4,
             gamma: 1.4,
             p_a: 15e5,
             V_a: 2.8e-4,
@@ -178,7 +178,7 @@ impl DamperParams {
                 )));
             }
         }
-        if !(self.n.is_finite() && self.n >= 1.0) {
+        if self.n < 1 {
             return Err(PhysicsError(format!(
                 "n = {}: the number of piston orifices must be >= 1",
                 self.n
@@ -205,6 +205,11 @@ impl DamperParams {
         Ok(())
     }
 
+    /// The number of piston orifices `n` as a real number.
+    pub fn n_f64(&self) -> f64 {
+        f64::from(self.n)
+    }
+
     /// The piston orifices (`n` of area `a_1`, `C_d1`) and the cylinder orifice (`a_2`,
     /// `C_d2`) of (3.11), (3.12), with the regularization `u_t`.
     pub fn orifices(&self) -> (OrificeLaw, OrificeLaw) {
@@ -212,7 +217,7 @@ impl DamperParams {
             OrificeLaw {
                 rho: self.rho,
                 C_d: self.C_d1,
-                a: self.n * self.a_1,
+                a: self.n_f64() * self.a_1,
                 u_t: self.u_t,
             },
             OrificeLaw {
@@ -227,13 +232,14 @@ impl DamperParams {
     /// Orifice damping coefficient `C` (kg/m) of (3.23), (3.26); equal to `c_2` of (5.18).
     pub fn C(&self) -> f64 {
         0.5 * self.rho
-            * (self.A_p / (self.n * self.n * self.C_d1 * self.C_d1) * (self.A_p / self.a_1).powi(2)
+            * (self.A_p / (self.n_f64().powi(2) * self.C_d1 * self.C_d1)
+                * (self.A_p / self.a_1).powi(2)
                 + self.A_r / (self.C_d2 * self.C_d2) * (self.A_r / self.a_2).powi(2))
     }
 
     /// The constant ratio `p_32 / p_12` of (3.28) (thesis pure square-root law).
     pub fn p_32_over_p_12(&self) -> f64 {
-        (self.C_d1 / self.C_d2 * self.n * self.a_1 / self.a_2 * self.A_r / self.A_p).powi(2)
+        (self.C_d1 / self.C_d2 * self.n_f64() * self.a_1 / self.a_2 * self.A_r / self.A_p).powi(2)
     }
 
     /// Damping force coefficient `alpha` (m^2) of (3.29)-(3.30), (5.19):

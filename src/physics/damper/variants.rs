@@ -263,7 +263,7 @@ pub fn damping_parameter(p: &DamperParams, f_d: f64, zdot: f64) -> PResult<f64> 
 
 /// `rho/(2 n^2 C_d1^2) (A_p/a_1)^2`, the factor of `|zdot| zdot` in `p_12`, (3.17).
 pub(super) fn piston_pressure_coefficient(p: &DamperParams) -> f64 {
-    p.rho / (2.0 * (p.n * p.C_d1).powi(2)) * (p.A_p / p.a_1).powi(2)
+    p.rho / (2.0 * (p.n_f64() * p.C_d1).powi(2)) * (p.A_p / p.a_1).powi(2)
 }
 
 /// Closed form (3.33) of the fixed-orifice damping parameter (thesis law, `u_t` ignored).
@@ -425,7 +425,7 @@ mod tests {
         );
         // Exactly the laminar term (rho/2) u_t (A_p u_1 + A_r u_2) with the jet velocities u_i.
         let (u_1, u_2) = (
-            p.A_p * 0.5 / (p.n * p.C_d1 * p.a_1),
+            p.A_p * 0.5 / (p.n_f64() * p.C_d1 * p.a_1),
             p.A_r * 0.5 / (p.C_d2 * p.a_2),
         );
         let laminar = 0.5 * p.rho * reg.u_t * (p.A_p * u_1 + p.A_r * u_2);

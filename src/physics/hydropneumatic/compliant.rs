@@ -122,7 +122,7 @@ impl HydroStruts {
                 )));
             }
             let p_23 = e.p_2 - e.p_3;
-            let (g, dg) = regularized_orifice_flow(p_23, prm.rho, prm.p_lam);
+            let (g, dg) = regularized_orifice_flow(p_23, prm.rho, P_LAM);
             // (6.88)/(6.89) fixed orifice and (6.90)/(6.91) valve port, a_e(|y| - Y_0)
             let (a_e, dae_ds) = if self.model.has_spools() {
                 port_opening_area(e.y.abs() - self.Y_0[s], prm.R_r, prm.L_r)
@@ -143,12 +143,8 @@ impl HydroStruts {
             e.dV_23 = e.q_3 * (Q_or + Q_port) + 2.0 * side.a_r * e.ydot;
             if self.model.has_spools() {
                 // (6.129)-(6.132) plus the spool-stop penalty (not in the thesis)
-                let (F_stop, dF, _) = stop_contact_force(
-                    e.y.abs() - (self.Y_0[s] + prm.s_stop),
-                    0.0,
-                    prm.k_stop,
-                    0.0,
-                );
+                let (F_stop, dF, _) =
+                    stop_contact_force(e.y.abs() - (self.Y_0[s] + S_STOP), 0.0, K_STOP, 0.0);
                 let F_stop = F_stop * e.y.signum();
                 e.dF_stop_dy = dF;
                 e.dv = (side.a_r * p_23 - side.c_r * e.ydot - side.k_r * e.y - F_stop) / side.m_r;

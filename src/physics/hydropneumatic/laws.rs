@@ -95,7 +95,7 @@ mod tests {
         );
         assert!(rel(st.Y_0[0], st.p_23_0[0] * 5.5e-4 / 3000.0) < 1e-12); // (4.15)
         let set = HydroParams {
-            p_23_0_set: Some(2e5),
+            p_23_0_set: 2e5,
             nu: 0.7,
             ..HydroParams::default()
         };

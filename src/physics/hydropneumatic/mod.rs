@@ -54,9 +54,9 @@
 //!    (6.121)); the `2 a_r` is the compression/extension valve pair moving as one, as (4.13).
 //! 8. The valve flow (6.90), (6.91) uses one formula: port area `a_e = 0` for `|y| <= Y_0`,
 //!    `Y_0 = p_23_0 a_r / k_r` (4.15); port geometry (4.31)-(4.40) with Table 4.2's `R_r, L_r`.
-//! 9. Regularizations (variants 4, 5 only): square-root law linear below `p_lam`
-//!    ([`regularized_orifice_flow`]); spool stops as a penalty spring `k_stop` at
-//!    `|y| = Y_0 + s_stop`. The valve threshold itself needs none: `a_e` is C1 at `Y_0`.
+//! 9. Regularizations (variants 4, 5 only): square-root law linear below [`P_LAM`]
+//!    ([`regularized_orifice_flow`]); spool stops as a penalty spring [`K_STOP`] at
+//!    `|y| = Y_0 +` [`S_STOP`]. The valve threshold itself needs none: `a_e` is C1 at `Y_0`.
 //! 10. Tuning rule for `p_23_0`: derived in [`tuned_limiting_pressure`] (the thesis gives none).
 //! 11. Compliance (6.115)-(6.122): liquid leaving chamber II compressed enters chamber III as
 //!     incompressible volume, so steady states depend on the path at `O(p/beta_e)` (~1e-5).

@@ -4,10 +4,22 @@
 
 use super::*;
 
-/// Parameters of both struts. Defaults: Tables 6.2, 6.3 (identical common entries), 6.4;
-/// static loads from Table 6.1 via (6.14); port geometry `R_r, L_r` from Table 4.2 (Table
-/// 6.4 does not give one; §6.5.1 refers back to chapter 3/4 for the port). Entries not in
-/// the thesis (`nu`, `X_1`, `s_stop`, `k_stop`, `p_lam`) are documented one by one.
+/// Spool travel beyond the opening edge `Y_0` at which the spool meets its stop, m (variant
+/// 4). Not in the thesis: `L_r + 2 R_r` of Table 4.2, the port fully open (4.40).
+pub const S_STOP: f64 = 0.025;
+/// Stiffness of the spool stop (one-sided penalty spring), N/m. Not in the thesis: 100 k_r
+/// of Table 6.4.
+pub const K_STOP: f64 = 100.0 * 3000.0;
+/// Laminar-transition pressure of the regularized orifice law, Pa (see
+/// [`regularized_orifice_flow`]); used only by the compliant variants 4 and 5.
+pub const P_LAM: f64 = 1000.0;
+
+/// Parameters of both struts, as the user gives them (the parameters of the
+/// `HydroPneumaticSuspension` FMU, same names). Defaults: Tables 6.2, 6.3 (identical common
+/// entries), 6.4; static loads from Table 6.1 via (6.14); port geometry `R_r, L_r` from
+/// Table 4.2 (Table 6.4 does not give one; §6.5.1 refers back to chapter 3/4 for the port).
+/// Entries not in the thesis (`nu`, `X_1`, `p_23_0_set`) are documented one by one; the
+/// regularizations are [`S_STOP`], [`K_STOP`], [`P_LAM`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HydroParams {
     /// Static load on the left strut, N (6.14): m_1 g l_r / (l_l + l_r).
@@ -80,17 +92,9 @@ pub struct HydroParams {
     /// excitation (6.138) of the right-tire input X_1r = 0.025 m of §6.7 with
     /// l_wl = l_wr = 1.25 m (Table 6.1): 0.0125 m. See [`tuned_limiting_pressure`].
     pub X_1: f64,
-    /// Override of the limiting pressure p_23_0 (Pa) for both sides; `None` = tuning rule.
-    pub p_23_0_set: Option<f64>,
-    /// Spool travel beyond the opening edge `Y_0` at which the spool meets its stop, m.
-    /// Not in the thesis; default `L_r + 2 R_r` = port fully open (4.40).
-    pub s_stop: f64,
-    /// Stiffness of the spool stop (one-sided penalty spring), N/m. Not in the thesis;
-    /// default 100 k_r.
-    pub k_stop: f64,
-    /// Laminar-transition pressure of the regularized orifice law, Pa (see
-    /// [`regularized_orifice_flow`]); used only by the compliant variants 4 and 5.
-    pub p_lam: f64,
+    /// Limiting pressure p_23_0 (Pa) of both sides when > 0; 0 (default) uses the tuning
+    /// rule [`tuned_limiting_pressure`]. Not a thesis quantity.
+    pub p_23_0_set: f64,
     /// Liquid balance of the compliant variants 4 and 5. `false` (default): the thesis's
     /// volume balances (6.115)-(6.122), which create liquid at `-(loop integral of V dp) /
     /// beta_e` per dissipative cycle (a slow ride-height drift under sustained excitation).
@@ -102,7 +106,6 @@ pub struct HydroParams {
 impl Default for HydroParams {
     fn default() -> Self {
         let W = TABLE_6_1_M_1 * elements::G * TABLE_6_1_L_STRUT / (2.0 * TABLE_6_1_L_STRUT);
-        let (R_r, L_r) = (0.0025, 0.02);
         Self {
             W_l: W,
             W_r: W,
@@ -142,14 +145,11 @@ impl Default for HydroParams {
             l_1r: 0.25,
             l_2l: 0.25,
             l_2r: 0.25,
-            R_r,
-            L_r,
+            R_r: 0.0025,
+            L_r: 0.02,
             nu: 1.0,
             X_1: 0.0125,
-            p_23_0_set: None,
-            s_stop: L_r + 2.0 * R_r,
-            k_stop: 100.0 * 3000.0,
-            p_lam: 1000.0,
+            p_23_0_set: 0.0,
             conserve_mass: false,
         }
     }
@@ -190,9 +190,6 @@ impl HydroParams {
             ("R_r", self.R_r),
             ("nu", self.nu),
             ("X_1", self.X_1),
-            ("s_stop", self.s_stop),
-            ("k_stop", self.k_stop),
-            ("p_lam", self.p_lam),
         ];
         for (name, value) in positive {
             require_positive(name, value)?;
@@ -236,8 +233,8 @@ impl HydroParams {
                 )));
             }
         }
-        if let Some(p) = self.p_23_0_set {
-            require_positive("p_23_0_set", p)?;
+        if self.p_23_0_set != 0.0 {
+            require_positive("p_23_0_set", self.p_23_0_set)?;
         }
         Ok(())
     }
@@ -400,7 +397,7 @@ mod tests {
             ),
             (
                 HydroParams {
-                    p_23_0_set: Some(0.0),
+                    p_23_0_set: -1.0,
                     ..base.clone()
                 },
                 "p_23_0_set",

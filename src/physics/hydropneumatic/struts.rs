@@ -113,7 +113,9 @@ impl HydroStruts {
             } else {
                 sides[s].A_r
             };
-            p_23_0[s] = params.p_23_0_set.unwrap_or_else(|| {
+            p_23_0[s] = if params.p_23_0_set != 0.0 {
+                params.p_23_0_set
+            } else {
                 tuned_limiting_pressure(
                     params.nu,
                     params.gamma,
@@ -123,7 +125,7 @@ impl HydroStruts {
                     alpha,
                     params.X_1,
                 )
-            });
+            };
             Y_0[s] = p_23_0[s] * sides[s].a_r / sides[s].k_r;
             if model.is_compliant() {
                 let (V_1, V_2) = chamber_volumes(&sides[s], X_st[s], 0.0, 0.0);
@@ -156,7 +158,7 @@ impl HydroStruts {
             self.model,
             SuspensionModel::TunableIdeal | SuspensionModel::TunableHigherOrder
         ) {
-            let origin = if self.params.p_23_0_set.is_some() {
+            let origin = if self.params.p_23_0_set != 0.0 {
                 "p_23_0_set"
             } else {
                 "tuning rule"

@@ -63,11 +63,13 @@ mod params;
 mod quasi_static;
 #[cfg(test)]
 mod tests;
+mod tunable;
 
 pub use integrator::*;
 pub use model::*;
 pub use params::*;
 pub use quasi_static::*;
+pub use tunable::*;
 
 /// Number of states of the model.
 pub const N_STATES: usize = 7;

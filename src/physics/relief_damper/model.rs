@@ -93,7 +93,7 @@ impl ReliefDamperModel {
         let eq = damper::static_equilibrium(&params.damper)?;
         let (d, c, e) = (&params.damper, &params.compression, &params.extension);
         let k = Derived {
-            K_or: d.n * d.C_d1 * d.a_1,
+            K_or: d.n_f64() * d.C_d1 * d.a_1,
             K_cy: d.C_d2 * d.a_2,
             V_3_floor: GAS_COLLAPSE_FRACTION * GAS_COLLAPSE_FRACTION * eq.V_0,
             Y_0: [c.Y_0(), e.Y_0()],
@@ -274,7 +274,7 @@ impl ReliefDamperModel {
         dy[V_CY] = Q_cy; // (4.28), (4.30)
 
         // Spools (4.6)-(4.9) with seat and stop contacts.
-        let spool = |v: &ValveParams, inv_m_r: f64, sign: f64, pos: f64, vel: f64| {
+        let spool = |v: &Valve, inv_m_r: f64, sign: f64, pos: f64, vel: f64| {
             let (f_seat, ds_d, ds_v) = stop_contact_force(-pos, -vel, v.k_stop, v.c_stop);
             let (f_stop, dt_d, dt_v) = stop_contact_force(pos - v.y_max, vel, v.k_stop, v.c_stop);
             let force = sign * v.a_r * p_12 - v.c_r * vel - v.k_r * pos + f_seat - f_stop;

@@ -1,4 +1,7 @@
-//! Parameters of the higher-order damper (Tables 4.1, 4.2) and their validation.
+//! Parameters of the higher-order damper (Tables 4.1, 4.2) and their validation: the
+//! user-facing valve parameters [`ValveParams`] (the FMU's, suffixed `_c`/`_e`), and what
+//! the equations read, [`Valve`] and [`ReliefDamperParams`], derived from them by
+//! [`ReliefDamperParams::resolve`].
 #![allow(non_snake_case)]
 
 use super::super::damper::DamperParams;
@@ -6,37 +9,40 @@ use super::super::elements;
 use super::super::error::{PResult, PhysicsError, require_non_negative, require_positive};
 use serde::{Deserialize, Serialize};
 
-/// Table 4.1 as [`DamperParams`] (mass, spring, damper geometry of chapter 4), with the
-/// chapter-3 fields Table 4.1 does not set at the chapter-3 defaults (`p_at`, `g`, `nu = 1`,
-/// `epsilon`), and the orifice regularization `u_t` of the module doc (0.10 m/s).
+/// Table 4.1 as [`DamperParams`] (mass, spring, damper geometry of chapter 4); the fields
+/// Table 4.1 does not set keep the chapter-3 defaults of [`DamperParams::default`] (`p_at`,
+/// `g`, `nu = 1`, `epsilon`, `p_12_0_set = 0`, `u_t = 0`: in variants 5, 6 the default
+/// transition velocity [`default_transition_velocity`], 0.10 m/s).
 pub fn table_4_1_damper() -> DamperParams {
-    let a_1 = 3.14e-6;
     DamperParams {
         m: 365.0,
         k: 18730.0,
-        rho: 797.0,
         A_p: 2.5e-3,
         A_r: 3.14e-4,
-        C_d1: 0.7,
-        C_d2: 0.7,
-        a_1,
+        a_1: 3.14e-6,
         a_2: 6.28e-6,
-        n: 4.0,
-        gamma: 1.4,
-        p_a: 15e5,
         V_a: 3.0e-4,
-        p_at: 101300.0,
-        nu: 1.0,
-        X_1: 0.05,
-        p_12_0_set: 0.0,
-        epsilon: 0.1,
-        l: 0.4,
-        g: elements::G,
-        u_t: elements::laminar_transition_velocity(10.0, 2e-5, a_1).unwrap_or(0.1),
+        ..DamperParams::default()
     }
 }
 
-/// One pressure-relief valve (Table 4.2; Figure 4.2 port geometry).
+/// Transition Reynolds number `Re_t` of the default `u_t` of variants 5, 6 (module doc).
+pub const RE_T: f64 = 10.0;
+/// Kinematic viscosity `nu_k` (m^2/s) of the default `u_t` of variants 5, 6 (module doc).
+pub const NU_K: f64 = 2e-5;
+/// Contact stiffness of seat and stop (N/m), a regularization (module doc): 1e6.
+pub const K_STOP: f64 = 1e6;
+
+/// The jet velocity `u_t` the higher-order model uses when `u_t = 0` is given (it needs a
+/// finite slope at `p_12 = 0`): [`elements::laminar_transition_velocity`] with
+/// [`RE_T`], [`NU_K`] and one piston orifice `a_1`; 0.10 m/s for Table 4.1.
+pub fn default_transition_velocity(a_1: f64) -> PResult<f64> {
+    elements::laminar_transition_velocity(RE_T, NU_K, a_1)
+}
+
+/// One pressure-relief valve as the user gives it (Table 4.2; Figure 4.2 port geometry):
+/// the FMU's parameters of one valve, whose names carry the suffix `_c` (compression) or
+/// `_e` (extension). [`ValveParams::resolve`] derives the [`Valve`] the equations read.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ValveParams {
     /// Spool mass `m_r` (kg), (4.6)/(4.7). Table 4.2: 0.056.
@@ -53,77 +59,137 @@ pub struct ValveParams {
     pub L_r: f64,
     /// Discharge coefficient of the valve opening `C_dr`, (4.14). Table 4.2: 0.7.
     pub C_dr: f64,
-    /// Preset limiting pressure `(p_12)_0` (Pa), giving the overlap `Y_0 = (p_12)_0 a_r / k_r`
-    /// (4.15). Default: the tuning rule (3.37) with `nu = 1` for Table 4.1, 3.72e5 Pa.
-    pub p_12_0: f64,
-    /// Travel stop `y_max` (m), measured from the seat. Not in the thesis; default 0.07 m,
-    /// 7.8 mm beyond full opening `Y_0 + L_r + 2 R_r = 0.062 m` at the default preset.
+    /// Travel stop (m): the spool travel beyond the overlap `Y_0` (4.15) at which it meets
+    /// its stop. Not in the thesis; default `L_r + 2 R_r` (port fully open, (4.40)) + 8 mm
+    /// = 0.033 m.
     pub y_max: f64,
-    /// Contact stiffness of seat and stop (N/m) (regularization, see module doc). 1e6.
-    pub k_stop: f64,
-    /// Contact damping of seat and stop (N s/m). Default critical: `2 sqrt(k_stop m_r)`.
-    pub c_stop: f64,
+    /// Preset pressure `(p_12)_0` (Pa) of this valve, setting its overlap
+    /// `Y_0 = (p_12)_0 a_r / k_r` (4.15), when > 0; 0 (default) uses the damper's limiting
+    /// pressure [`DamperParams::p_12_0`] (the tuning rule (3.37)).
+    pub p_12_0_set: f64,
 }
 
 impl Default for ValveParams {
-    /// Table 4.2, preset pressure by (3.37) for Table 4.1 with `nu = 1`.
+    /// Table 4.2; stop 8 mm beyond full opening; preset from the damper.
     fn default() -> Self {
-        let (m_r, k_stop) = (0.056, 1e6);
+        let (R_r, L_r) = (0.0025, 0.02);
         ValveParams {
-            m_r,
+            m_r: 0.056,
             k_r: 2000.0,
             c_r: 8.5,
             a_r: 2.0e-4,
-            R_r: 0.0025,
-            L_r: 0.02,
+            R_r,
+            L_r,
             C_dr: 0.7,
-            p_12_0: table_4_1_damper().p_12_0(),
-            y_max: 0.07,
-            k_stop,
-            c_stop: 2.0 * (k_stop * m_r).sqrt(),
+            y_max: L_r + 2.0 * R_r + 0.008,
+            p_12_0_set: 0.0,
         }
     }
 }
 
 impl ValveParams {
+    /// The valve the equations read, for the damper's limiting pressure `p_12_0` (3.37):
+    /// the preset `p_12_0_set` if > 0, else `p_12_0`; the stop `Y_0 + y_max` from the seat;
+    /// seat and stop contact [`K_STOP`] with critical damping `2 sqrt(K_STOP m_r)`. Checks
+    /// what only the user-facing form has (`p_12_0_set >= 0`, `y_max > 0`), naming the
+    /// variable with `suffix`; [`Valve::validate`] checks the rest.
+    pub fn resolve(&self, p_12_0: f64, suffix: &str) -> PResult<Valve> {
+        let preset = self.p_12_0_set;
+        if !(preset.is_finite() && preset >= 0.0) {
+            return Err(PhysicsError(format!(
+                "p_12_0_set{suffix} = {preset}: must be >= 0 (0 uses p_12_0)"
+            )));
+        }
+        if !(self.y_max > 0.0) {
+            return Err(PhysicsError(format!(
+                "y_max{suffix} = {}: the spool travel beyond the overlap must be > 0",
+                self.y_max
+            )));
+        }
+        let p_12_0 = if preset > 0.0 { preset } else { p_12_0 };
+        Ok(Valve {
+            m_r: self.m_r,
+            k_r: self.k_r,
+            c_r: self.c_r,
+            a_r: self.a_r,
+            R_r: self.R_r,
+            L_r: self.L_r,
+            C_dr: self.C_dr,
+            p_12_0,
+            y_max: p_12_0 * self.a_r / self.k_r + self.y_max,
+            k_stop: K_STOP,
+            c_stop: 2.0 * (K_STOP * self.m_r.max(0.0)).sqrt(),
+        })
+    }
+}
+
+/// One pressure-relief valve as the equations read it, derived by [`ValveParams::resolve`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Valve {
+    /// Spool mass `m_r` (kg), (4.6)/(4.7).
+    pub m_r: f64,
+    /// Spring rate `k_r` (N/m), (4.6)/(4.7), (4.15).
+    pub k_r: f64,
+    /// Viscous damping `c_r` (N s/m), (4.6)/(4.7).
+    pub c_r: f64,
+    /// Spool end area `a_r` (m^2), (4.8)/(4.9), (4.14).
+    pub a_r: f64,
+    /// Radius of the port arc `R_r` (m), (4.31)-(4.40).
+    pub R_r: f64,
+    /// Distance between the two arc centres `L_r` (m), (4.35)-(4.40).
+    pub L_r: f64,
+    /// Discharge coefficient of the valve opening `C_dr`, (4.14).
+    pub C_dr: f64,
+    /// Preset limiting pressure `(p_12)_0` (Pa), giving the overlap `Y_0 = (p_12)_0 a_r / k_r`
+    /// (4.15). Default: the tuning rule (3.37) with `nu = 1` for Table 4.1, 3.72e5 Pa.
+    pub p_12_0: f64,
+    /// Travel stop `y_max` (m), measured from the seat: `Y_0` + the user's `y_max`.
+    pub y_max: f64,
+    /// Contact stiffness of seat and stop (N/m) (regularization, see module doc).
+    pub k_stop: f64,
+    /// Contact damping of seat and stop (N s/m), critical: `2 sqrt(k_stop m_r)`.
+    pub c_stop: f64,
+}
+
+impl Valve {
     /// Spool overlap `Y_0 = (p_12)_0 a_r / k_r` (m), (4.15).
     pub fn Y_0(&self) -> f64 {
         self.p_12_0 * self.a_r / self.k_r
     }
 
-    /// Check the valve parameters; `which` ("compression"/"extension") prefixes the message.
-    pub fn validate(&self, which: &str) -> PResult<()> {
-        let named = |e: PhysicsError| PhysicsError(format!("{which} valve: {}", e.0));
-        for (name, v) in [
+    /// Check the valve; `suffix` (`_c`, `_e`) completes the FMU variable names.
+    pub fn validate(&self, suffix: &str) -> PResult<()> {
+        let name = |n: &str| format!("{n}{suffix}");
+        for (n, v) in [
             ("m_r", self.m_r),
             ("k_r", self.k_r),
             ("a_r", self.a_r),
             ("R_r", self.R_r),
             ("p_12_0", self.p_12_0),
-            ("y_max", self.y_max),
+            ("y_max (from the seat)", self.y_max),
         ] {
-            require_positive(name, v).map_err(named)?;
+            require_positive(&name(n), v)?;
         }
-        for (name, v) in [
+        for (n, v) in [
             ("c_r", self.c_r),
             ("L_r", self.L_r),
             ("k_stop", self.k_stop),
             ("c_stop", self.c_stop),
         ] {
-            require_non_negative(name, v).map_err(named)?;
+            require_non_negative(&name(n), v)?;
         }
         if !(self.C_dr.is_finite() && self.C_dr > 0.0 && self.C_dr <= 1.0) {
-            return Err(named(PhysicsError(format!(
-                "C_dr = {}: must lie in (0, 1]",
+            return Err(PhysicsError(format!(
+                "C_dr{suffix} = {}: must lie in (0, 1]",
                 self.C_dr
-            ))));
+            )));
         }
         if self.y_max <= self.Y_0() {
-            return Err(named(PhysicsError(format!(
-                "y_max = {} m: must exceed the overlap Y_0 = p_12_0 a_r / k_r = {} m (4.15), else the valve never opens",
+            return Err(PhysicsError(format!(
+                "valve {suffix}: the stop y_max = {} m from the seat must exceed the overlap Y_0 = p_12_0 a_r / k_r = {} m (4.15), else the valve never opens",
                 self.y_max,
                 self.Y_0()
-            ))));
+            )));
         }
         Ok(())
     }
@@ -167,16 +233,17 @@ impl ComplianceParams {
     }
 }
 
-/// All parameters of the higher-order damper.
+/// All parameters of the higher-order damper, as the equations read them: derived from the
+/// user-facing parameters by [`ReliefDamperParams::resolve`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReliefDamperParams {
-    /// Damper and SDOF parameters (Table 4.1: [`table_4_1_damper`]).
+    /// Damper and SDOF parameters, `u_t > 0` (Table 4.1: [`table_4_1_damper`]).
     pub damper: DamperParams,
     /// Compression valve (opens for `p_12 > 0`), Table 4.2.
-    pub compression: ValveParams,
+    pub compression: Valve,
     /// Extension valve (opens for `p_12 < 0`), Table 4.2 (identical, as the thesis assumes
     /// for (4.13)).
-    pub extension: ValveParams,
+    pub extension: Valve,
     /// Compliance, Table 4.2.
     pub compliance: ComplianceParams,
     /// `false`: "variant 6", the fixed-orifice damper with compliance (Fig. 4.5): ports closed
@@ -185,20 +252,48 @@ pub struct ReliefDamperParams {
 }
 
 impl Default for ReliefDamperParams {
-    /// Tables 4.1 and 4.2.
+    /// Tables 4.1 and 4.2 (the defaults of the user-facing parameters, resolved).
     fn default() -> Self {
-        ReliefDamperParams {
-            damper: table_4_1_damper(),
-            compression: ValveParams::default(),
-            extension: ValveParams::default(),
-            compliance: ComplianceParams::default(),
-            relief_valves_enabled: true,
-        }
+        let valve = ValveParams::default();
+        ReliefDamperParams::resolve(
+            &table_4_1_damper(),
+            &ComplianceParams::default(),
+            [&valve, &valve],
+            true,
+        )
+        .expect("Tables 4.1 and 4.2 are valid parameters")
     }
 }
 
 impl ReliefDamperParams {
-    /// Check every parameter (the message names the thesis symbol, value and reason).
+    /// What the equations need, from the user-facing parameters: `u_t = 0` becomes
+    /// [`default_transition_velocity`], the valves `[compression, extension]` are resolved
+    /// against the limiting pressure [`DamperParams::p_12_0`] (suffixes `_c`, `_e`), and the
+    /// whole is validated (errors name the FMU variable).
+    pub fn resolve(
+        damper: &DamperParams,
+        compliance: &ComplianceParams,
+        [compression, extension]: [&ValveParams; 2],
+        relief_valves_enabled: bool,
+    ) -> PResult<Self> {
+        damper.validate()?;
+        let mut damper = damper.clone();
+        if damper.u_t == 0.0 {
+            damper.u_t = default_transition_velocity(damper.a_1)?;
+        }
+        let p_12_0 = damper.p_12_0();
+        let params = ReliefDamperParams {
+            damper,
+            compression: compression.resolve(p_12_0, "_c")?,
+            extension: extension.resolve(p_12_0, "_e")?,
+            compliance: compliance.clone(),
+            relief_valves_enabled,
+        };
+        params.validate()?;
+        Ok(params)
+    }
+
+    /// Check every parameter (the message names the variable, value and reason).
     pub fn validate(&self) -> PResult<()> {
         self.damper.validate()?;
         if !(self.damper.u_t > 0.0) {
@@ -207,8 +302,8 @@ impl ReliefDamperParams {
                 self.damper.u_t
             )));
         }
-        self.compression.validate("compression")?;
-        self.extension.validate("extension")?;
+        self.compression.validate("_c")?;
+        self.extension.validate("_e")?;
         self.compliance.validate()
     }
 }

@@ -61,6 +61,7 @@ fn check_jacobian(m: &ReliefDamperModel, y: &[f64], label: &str, rel_step: f64) 
 fn analytic_jacobian_matches_finite_differences() {
     let m = model(ReliefDamperParams::default());
     let (p0, Y0) = (m.equilibrium().p_0, m.params().compression.Y_0());
+    let y_stop = m.params().compression.y_max;
     // Compression valve open in regime A, extension spool pressed on its seat.
     check_jacobian(
         &m,
@@ -84,7 +85,7 @@ fn analytic_jacobian_matches_finite_differences() {
     );
     check_jacobian(
         &m,
-        &[p0 + 7e5, p0, 1e-6, 0.07 + 3e-5, 0.05, -1e-4, 0.0],
+        &[p0 + 7e5, p0, 1e-6, y_stop + 3e-5, 0.05, -1e-4, 0.0],
         "stop",
         1e-7,
     );
@@ -233,9 +234,9 @@ fn stiff_fluid_and_fast_valves_approach_the_pressure_limited_damper() {
     // valve needs the extra k_r s / a_r to open the port by s: the "droop" that makes the
     // higher-order force "considerably larger" than the ideal one, section 4.3.)
     let w = 2.0 * omega_n();
-    let d = table_4_1_damper();
-    let v = ValveParams::default();
-    let p_qs = quasi_static_p_12(&d, &v, d.X_1 * w);
+    let resolved = ReliefDamperParams::default();
+    let (d, v) = (&resolved.damper, &resolved.compression);
+    let p_qs = quasi_static_p_12(d, v, d.X_1 * w);
     assert!(
         p_qs > v.p_12_0 && p_qs < 1.6 * v.p_12_0,
         "droop {p_qs} vs preset {}",
@@ -402,7 +403,7 @@ fn bad_parameters_are_rejected_with_names() {
         ReliefDamperModel::new(p)
             .unwrap_err()
             .0
-            .contains("extension valve: m_r = -1")
+            .contains("m_r_e = -1")
     );
     let mut p = ReliefDamperParams::default();
     p.compression.y_max = 0.01;
@@ -630,4 +631,74 @@ fn analytic_time_derivative_matches_a_difference_quotient() {
         );
     }
     assert!(analytic[P_1] != 0.0 && analytic[P_2] != 0.0);
+}
+
+/// The user-facing parameters resolve to what the equations read: `u_t = 0` gives the
+/// transition velocity `Re_t nu_k / d` of one piston orifice (`d = sqrt(4 a_1 / pi) = 2 mm`:
+/// 0.10 m/s), a valve preset 0 the damper's limiting pressure (3.37), `y_max` counts from
+/// the overlap `Y_0` (4.15), the contact damping is critical; errors name the FMU variable.
+#[test]
+fn user_parameters_resolve_with_their_fmu_meaning() {
+    let user = TunableDamperParams {
+        damper_model: DamperVariant::HigherOrderTunable,
+        ..TunableDamperParams::default()
+    };
+    let chapter_4 = |p: &TunableDamperParams| match p.resolve() {
+        Ok(ResolvedDamper::Chapter4(r)) => Ok(r),
+        Ok(other) => panic!("{other:?}"),
+        Err(e) => Err(e.0),
+    };
+    let r = chapter_4(&user).unwrap();
+    assert_eq!(r, ReliefDamperParams::default());
+    let d = (4.0 * 3.14e-6 / PI).sqrt();
+    assert!((r.damper.u_t - 10.0 * 2e-5 / d).abs() < 1e-15 && (r.damper.u_t - 0.1).abs() < 1e-3);
+    let c = &r.compression;
+    assert_eq!(c.p_12_0, user.damper.p_12_0());
+    assert!((c.y_max - c.Y_0() - 0.033).abs() < 1e-15);
+    assert_eq!((c.k_stop, c.c_stop), (1e6, 2.0 * (1e6 * 0.056f64).sqrt()));
+    assert!(r.relief_valves_enabled);
+    // A preset moves one valve; a given u_t is kept; variant 6 closes the valves.
+    let mut p = user.clone();
+    p.extension.p_12_0_set = 6e5;
+    p.damper.u_t = 0.2;
+    p.damper_model = DamperVariant::HigherOrderFixedOrifice;
+    let r = chapter_4(&p).unwrap();
+    assert_eq!((r.extension.p_12_0, r.compression.p_12_0), (6e5, c.p_12_0));
+    assert!((r.extension.y_max - 6e5 * 2e-4 / 2000.0 - 0.033).abs() < 1e-15);
+    assert_eq!((r.damper.u_t, r.relief_valves_enabled), (0.2, false));
+    // Variants 1-4 keep the chapter-3 parameters as given.
+    for (code, model) in [
+        (1, damper::DamperModel::FixedOrifice),
+        (2, damper::DamperModel::PressureLimited),
+        (3, damper::DamperModel::OnOffI),
+        (4, damper::DamperModel::OnOffII),
+    ] {
+        let v = DamperVariant::from_code(code).unwrap();
+        assert_eq!(v.code(), code);
+        let p = TunableDamperParams {
+            damper_model: v,
+            ..user.clone()
+        };
+        assert_eq!(p.resolve().unwrap(), ResolvedDamper::Chapter3(model));
+    }
+    for bad in [0, 7, -1] {
+        let e = DamperVariant::from_code(bad).unwrap_err().0;
+        assert!(e.starts_with(&format!("damper_model = {bad}")), "{e}");
+    }
+    // Errors name the FMU variable.
+    type Edit = fn(&mut TunableDamperParams);
+    let cases: [(Edit, &str); 6] = [
+        (|p| p.extension.m_r = -1.0, "m_r_e = -1"),
+        (|p| p.compression.C_dr = 1.5, "C_dr_c = 1.5"),
+        (|p| p.compression.p_12_0_set = -5.0, "p_12_0_set_c = -5"),
+        (|p| p.extension.y_max = 0.0, "y_max_e = 0"),
+        (|p| p.compliance.beta_e2 = 0.0, "beta_e2 = 0"),
+        (|p| p.damper.n = 0, "n = 0"),
+    ];
+    for (edit, name) in cases {
+        let mut p = user.clone();
+        edit(&mut p);
+        let e = chapter_4(&p).unwrap_err();
+        assert!(e.starts_with(name), "{e}");
+    }
 }
