@@ -105,7 +105,7 @@ fn run(variant: i32, rtol: f64, derivatives: bool) -> Vec<f64> {
 }
 
 fn struts(variant: i32) -> HydroStruts {
-    let model = SuspensionModel::from_index(variant as i64).unwrap();
+    let model = <SuspensionModel as suspension::params::ParamEnum>::from_index(variant).unwrap();
     HydroStruts::new(HydroParams::default(), model).unwrap()
 }
 

@@ -29,9 +29,10 @@ use criterion::{Criterion, criterion_group};
 use suspension::Model;
 use suspension::components::TunableDamper;
 use suspension::components::tire_road::{TireRoad, vr as tvr};
-use suspension::components::tunable_damper::vr;
+use suspension::components::tunable_damper::{TunableDamperVars, vr};
 use suspension::fmi2::api;
 use suspension::fmi2::ffi::*;
+use suspension::model::VarStore;
 use suspension::physics::relief_damper::{
     DamperInputs, HigherOrderDamper, ReliefDamperModel, ReliefDamperParams,
 };
@@ -41,6 +42,11 @@ mod diffsol_tr_bdf2;
 #[path = "support/table.rs"]
 mod table;
 use table::{best_of, peak};
+
+/// Value reference of the parameter `damper_model` (in the parameter block).
+fn damper_model_vr() -> u32 {
+    TunableDamperVars::vr_of("damper_model").expect("damper_model")
+}
 
 type D = TunableDamper;
 
@@ -101,7 +107,7 @@ fn step(c: fmi2Component, t: f64, derivatives: bool) -> f64 {
 
 /// 10 s of variant `code` (5 or 6) through the C API; the force at every communication point.
 pub fn fmu_run(code: i32, derivatives: bool, tolerance: Option<f64>) -> Vec<f64> {
-    let c = instance::<D>(&[(vr::damper_model, code)], tolerance);
+    let c = instance::<D>(&[(damper_model_vr(), code)], tolerance);
     let f = (0..STEPS)
         .map(|k| step(c, k as f64 * H, derivatives))
         .collect();
@@ -206,7 +212,7 @@ fn bench(c: &mut Criterion) {
         (3, "TunableDamper 3 on-off I"),
         (4, "TunableDamper 4 on-off II"),
     ] {
-        let inst = instance::<D>(&[(vr::damper_model, code)], None);
+        let inst = instance::<D>(&[(damper_model_vr(), code)], None);
         let mut k = 0u64;
         g.bench_function(name, |b| {
             b.iter(|| set_and_step::<D>(inst, &[vr::z, vr::zdot], &mut k))
@@ -223,7 +229,7 @@ fn bench(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("TunableDamper doStep with fmi2GetReal (variants 1-4)");
     for code in 1..=4 {
-        let inst = instance::<D>(&[(vr::damper_model, code)], None);
+        let inst = instance::<D>(&[(damper_model_vr(), code)], None);
         let mut k = 0u64;
         g.bench_function(format!("variant {code}"), |b| {
             b.iter(|| {

@@ -18,10 +18,11 @@ use std::ffi::CString;
 
 use suspension::Model;
 use suspension::components::hydropneumatic::vr as hvr;
-use suspension::components::tunable_damper::vr as dvr;
+use suspension::components::tunable_damper::{TunableDamperVars, vr as dvr};
 use suspension::components::{HydroPneumaticSuspension, TunableDamper};
 use suspension::fmi2::api;
 use suspension::fmi2::ffi::*;
+use suspension::model::VarStore;
 
 const H: f64 = 1e-3;
 const WARM: usize = 100;
@@ -98,7 +99,7 @@ fn main() {
                 let (s, c) = (w * t).sin_cos();
                 ([0.05 * s, 0.05 * w * c], [0.05 * w * c, -0.05 * w * w * s])
             };
-            let c = instance::<D>(&[(dvr::damper_model, 5)]);
+            let c = instance::<D>(&[(TunableDamperVars::vr_of("damper_model").unwrap(), 5)]);
             let v = [dvr::z, dvr::zdot];
             run_steps::<D, 2>(c, (0, WARM), v, u, derivatives, dvr::f);
             let s = run_steps::<D, 2>(c, (WARM, WARM + STEPS), v, u, derivatives, dvr::f);

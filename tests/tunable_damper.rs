@@ -13,15 +13,23 @@ use std::f64::consts::PI;
 
 use support::{FMI2_ERROR, FMI2_OK, Fmu, fmi2FMUstate, fmi2Status};
 use suspension::components::TunableDamper;
-use suspension::components::tunable_damper::{DAMPER_MODEL, TunableDamperVars, vr};
+use suspension::components::tunable_damper::{TunableDamperVars, vr};
+use suspension::params::ParamEnum;
 use suspension::model::{Causality, VarStore};
 use suspension::physics::damper::{
     DamperParams, StaticEquilibrium, fixed_orifice_energy_per_cycle, gas_spring_processed_energy,
     pressure_limited_energy_per_cycle,
 };
-use suspension::physics::relief_damper::{DEFAULT_RTOL, ReliefDamperParams, quasi_static_p_12};
+use suspension::physics::relief_damper::{
+    DEFAULT_RTOL, DamperVariant, ReliefDamperParams, quasi_static_p_12,
+};
 
 type D = TunableDamper;
+
+/// Value reference of a parameter of the block (rows have `vr` constants).
+fn p(name: &str) -> u32 {
+    TunableDamperVars::vr_of(name).expect(name)
+}
 
 /// An instance with the tolerance `tol` (when given) in `fmi2SetupExperiment`, `reals` and
 /// `ints` set in initialization mode; the status of `fmi2ExitInitializationMode`.
@@ -50,7 +58,7 @@ fn damper(reals: &[(u32, f64)], ints: &[(u32, i32)]) -> (Fmu, fmi2Status) {
 
 /// Variant `code` with the chapter-3 system of Table 3.1.
 fn variant(code: i32) -> Fmu {
-    let (fmu, status) = damper(&t31(&[]), &[(vr::damper_model, code)]);
+    let (fmu, status) = damper(&t31(&[]), &[(p("damper_model"), code)]);
     assert_eq!(status, FMI2_OK);
     fmu
 }
@@ -74,16 +82,16 @@ const TABLE_3_1: (f64, f64, f64, f64, f64, f64, f64, f64) =
 fn t31(extra: &[(u32, f64)]) -> Vec<(u32, f64)> {
     let (rho, A_p, A_r, C_d1, C_d2, a_1, a_2, _) = TABLE_3_1;
     let mut v = vec![
-        (vr::m, 65.0),
-        (vr::k, 4000.0),
-        (vr::rho, rho),
-        (vr::A_p, A_p),
-        (vr::A_r, A_r),
-        (vr::C_d1, C_d1),
-        (vr::C_d2, C_d2),
-        (vr::a_1, a_1),
-        (vr::a_2, a_2),
-        (vr::V_a, 2.8e-4),
+        (p("m"), 65.0),
+        (p("k"), 4000.0),
+        (p("rho"), rho),
+        (p("A_p"), A_p),
+        (p("A_r"), A_r),
+        (p("C_d1"), C_d1),
+        (p("C_d2"), C_d2),
+        (p("a_1"), a_1),
+        (p("a_2"), a_2),
+        (p("V_a"), 2.8e-4),
     ];
     v.extend_from_slice(extra);
     v
@@ -102,7 +110,7 @@ fn c_and_ratio() -> (f64, f64) {
 fn static_equilibrium_3_5_to_3_7_and_zero_force_at_rest_in_every_variant() {
     for p_at in [101300.0, 0.0] {
         for code in 1..=6 {
-            let (fmu, status) = damper(&t31(&[(vr::p_at, p_at)]), &[(vr::damper_model, code)]);
+            let (fmu, status) = damper(&t31(&[(p("p_at"), p_at)]), &[(p("damper_model"), code)]);
             assert_eq!(status, FMI2_OK);
             let [X_st, p_0, V_0] = fmu.reals(&[vr::X_st, vr::p_0, vr::V_0])[..] else {
                 unreachable!()
@@ -348,14 +356,14 @@ fn higher_order_variants_approach_their_quasi_static_limits() {
     for (beta, mass) in [(1.0, 1.0), (10.0, 0.1)] {
         let (fmu, st) = damper_with_tolerance(
             &[
-                (vr::beta_e1, 6.9e8 * beta),
-                (vr::beta_e2, 6.9e8 * beta),
-                (vr::m_r_c, 0.056 * mass),
-                (vr::m_r_e, 0.056 * mass),
-                (vr::c_r_c, 8.5 * mass.sqrt()),
-                (vr::c_r_e, 8.5 * mass.sqrt()),
+                (p("beta_e1"), 6.9e8 * beta),
+                (p("beta_e2"), 6.9e8 * beta),
+                (p("m_r_c"), 0.056 * mass),
+                (p("m_r_e"), 0.056 * mass),
+                (p("c_r_c"), 8.5 * mass.sqrt()),
+                (p("c_r_e"), 8.5 * mass.sqrt()),
             ],
-            &[(vr::damper_model, 5)],
+            &[(p("damper_model"), 5)],
             Some(1e-5),
         );
         assert_eq!(st, FMI2_OK);
@@ -372,10 +380,10 @@ fn higher_order_variants_approach_their_quasi_static_limits() {
     // Variant 6, beta_e x 100, against variant 1 at omega/omega_n = 0.5 (all of the
     // difference that is left: compliance lag and the laminar term u_t of variant 6).
     let w = 0.5 * omega_n();
-    let stiff = [(vr::beta_e1, 6.9e10), (vr::beta_e2, 6.9e10)];
-    let (v6, st) = damper_with_tolerance(&stiff, &[(vr::damper_model, 6)], Some(1e-5));
+    let stiff = [(p("beta_e1"), 6.9e10), (p("beta_e2"), 6.9e10)];
+    let (v6, st) = damper_with_tolerance(&stiff, &[(p("damper_model"), 6)], Some(1e-5));
     assert_eq!(st, FMI2_OK);
-    let (v1, _) = damper(&[], &[(vr::damper_model, 1)]);
+    let (v1, _) = damper(&[], &[(p("damper_model"), 1)]);
     let r = drive(&[&v6, &v1], Z, w, 2, 200);
     let scale = peak(&r[1], 0);
     let worst = r[0]
@@ -403,8 +411,8 @@ fn energy_per_cycle_falls_with_the_bulk_modulus_at_high_frequency() {
             .map(|div| {
                 let b = 6.9e8 / div;
                 let (f, st) = damper(
-                    &[(vr::beta_e1, b), (vr::beta_e2, b)],
-                    &[(vr::damper_model, 5)],
+                    &[(p("beta_e1"), b), (p("beta_e2"), b)],
+                    &[(p("damper_model"), 5)],
                 );
                 assert_eq!(st, FMI2_OK);
                 f
@@ -437,7 +445,7 @@ fn halving_the_tolerance_moves_the_peak_force_by_less_than_0_1_percent() {
     let peaks: Vec<f64> = [DEFAULT_RTOL, DEFAULT_RTOL / 2.0]
         .iter()
         .map(|&tol| {
-            let (f, st) = damper_with_tolerance(&[], &[(vr::damper_model, 5)], Some(tol));
+            let (f, st) = damper_with_tolerance(&[], &[(p("damper_model"), 5)], Some(tol));
             assert_eq!(st, FMI2_OK);
             peak(&drive(&[&f], 0.05, w, 2, 400)[0], 0)
         })
@@ -449,7 +457,7 @@ fn halving_the_tolerance_moves_the_peak_force_by_less_than_0_1_percent() {
 fn zero_inputs_give_zero_dynamic_force_in_variants_5_and_6() {
     for code in [5, 6] {
         let fmu = variant(code);
-        let fmu4 = damper(&[], &[(vr::damper_model, code)]).0;
+        let fmu4 = damper(&[], &[(p("damper_model"), code)]).0;
         for f in [&fmu, &fmu4] {
             for i in 0..100 {
                 assert_eq!(f.step(i as f64 * 1e-3, 1e-3), FMI2_OK);
@@ -466,11 +474,11 @@ fn zero_inputs_give_zero_dynamic_force_in_variants_5_and_6() {
 #[test]
 fn gas_collapse_fails_naming_the_cause_and_rollback_and_serialization_continue_exactly() {
     let small_gas = [
-        (vr::V_a, 2e-5),
-        (vr::beta_e1, 6.9e12),
-        (vr::beta_e2, 6.9e12),
+        (p("V_a"), 2e-5),
+        (p("beta_e1"), 6.9e12),
+        (p("beta_e2"), 6.9e12),
     ];
-    let (fmu, st) = damper(&small_gas, &[(vr::damper_model, 5)]);
+    let (fmu, st) = damper(&small_gas, &[(p("damper_model"), 5)]);
     assert_eq!(st, FMI2_OK);
     let outs = [vr::f, vr::p_1, vr::p_2, vr::p_3, vr::y_c];
     let h = 1e-3;
@@ -507,7 +515,7 @@ fn gas_collapse_fails_naming_the_cause_and_rollback_and_serialization_continue_e
     assert_eq!(fmu.set_state(saved), FMI2_OK);
     assert_eq!(fmu.reals(&outs), good);
     // Serialize, deserialize into a second instance, and run both on.
-    let other = damper(&small_gas, &[(vr::damper_model, 5)]).0;
+    let other = damper(&small_gas, &[(p("damper_model"), 5)]).0;
     let bytes = fmu.serialize(saved);
     let (st, s2) = other.deserialize(&bytes);
     assert_eq!(st, FMI2_OK);
@@ -535,18 +543,18 @@ fn gas_collapse_fails_naming_the_cause_and_rollback_and_serialization_continue_e
 #[test]
 fn bad_chapter_4_parameters_name_the_fmu_variable() {
     for (r, x, name) in [
-        (vr::m_r_e, -1.0, "m_r_e = -1"),
-        (vr::C_dr_c, 1.5, "C_dr_c = 1.5"),
-        (vr::beta_e2, 0.0, "beta_e2 = 0"),
-        (vr::p_12_0_set_c, -5.0, "p_12_0_set_c = -5"),
-        (vr::y_max_e, 0.0, "y_max_e = 0"),
+        (p("m_r_e"), -1.0, "m_r_e = -1"),
+        (p("C_dr_c"), 1.5, "C_dr_c = 1.5"),
+        (p("beta_e2"), 0.0, "beta_e2 = 0"),
+        (p("p_12_0_set_c"), -5.0, "p_12_0_set_c = -5"),
+        (p("y_max_e"), 0.0, "y_max_e = 0"),
     ] {
-        let msg = init_error(&[(r, x)], &[(vr::damper_model, 5)]);
+        let msg = init_error(&[(r, x)], &[(p("damper_model"), 5)]);
         assert!(msg.contains(name), "{msg}");
     }
     // A per-valve preset moves that valve's overlap only: a higher extension preset
     // limits rebound (p_12 < 0) later than compression.
-    let (fmu, st) = damper(&[(vr::p_12_0_set_e, 6e5)], &[(vr::damper_model, 5)]);
+    let (fmu, st) = damper(&[(p("p_12_0_set_e"), 6e5)], &[(p("damper_model"), 5)]);
     assert_eq!(st, FMI2_OK);
     let s = &drive(&[&fmu], 0.05, 2.0 * omega_n(), 2, 400)[0];
     let p_max = s.iter().map(|x| x.2[3]).fold(f64::MIN, f64::max);
@@ -557,20 +565,20 @@ fn bad_chapter_4_parameters_name_the_fmu_variable() {
 #[test]
 fn bad_parameters_fail_initialization_naming_the_cause() {
     for (r, x, name) in [
-        (vr::nu, 0.0, "nu"),
-        (vr::nu, -1.0, "nu"),
-        (vr::A_p, 0.0, "A_p"),
-        (vr::A_r, -1e-4, "A_r"),
-        (vr::a_1, 0.0, "a_1"),
-        (vr::a_2, -1.0, "a_2"),
-        (vr::V_a, 0.0, "V_a"),
-        (vr::epsilon, 1.5, "epsilon"),
-        (vr::C_d1, 1.2, "C_d1"),
+        (p("nu"), 0.0, "nu"),
+        (p("nu"), -1.0, "nu"),
+        (p("A_p"), 0.0, "A_p"),
+        (p("A_r"), -1e-4, "A_r"),
+        (p("a_1"), 0.0, "a_1"),
+        (p("a_2"), -1.0, "a_2"),
+        (p("V_a"), 0.0, "V_a"),
+        (p("epsilon"), 1.5, "epsilon"),
+        (p("C_d1"), 1.2, "C_d1"),
     ] {
         let msg = init_error(&[(r, x)], &[]);
         assert!(msg.contains(&format!("{name} = {x}")), "{msg}");
     }
-    let msg = init_error(&[], &[(vr::n, 0)]);
+    let msg = init_error(&[], &[(p("n"), 0)]);
     assert!(msg.contains("n = 0"), "{msg}");
     // An initial input beyond the gas collapse fails at initialization too.
     let msg = init_error(&[(vr::z, -2.5)], &[]);
@@ -584,7 +592,7 @@ fn bad_parameters_fail_initialization_naming_the_cause() {
 /// the FMU stays at its last good state, to which fmi2SetFMUstate returns.
 #[test]
 fn gas_collapse_fails_with_time_and_values_and_the_state_rolls_back() {
-    let (fmu, status) = damper(&[], &[(vr::damper_model, 1)]);
+    let (fmu, status) = damper(&[], &[(p("damper_model"), 1)]);
     assert_eq!(status, FMI2_OK);
     assert_eq!(fmu.step(0.0, 0.01), FMI2_OK);
     assert_eq!(fmu.set_real(vr::z, -2.2), FMI2_OK);
@@ -637,7 +645,7 @@ fn gas_collapse_fails_with_time_and_values_and_the_state_rolls_back() {
 fn model_description_declares_the_interface() {
     let xml = suspension::description::model_description::<D>().unwrap();
     let index = |name: &str| {
-        TunableDamperVars::VARS
+        TunableDamperVars::vars()
             .iter()
             .position(|v| v.name == name)
             .unwrap()
@@ -656,9 +664,9 @@ fn model_description_declares_the_interface() {
         "<Unknown index=\"{}\" dependencies=\"\"",
         index("y_c")
     )));
-    assert_eq!(DAMPER_MODEL.items.len(), 6);
+    assert_eq!(DamperVariant::TYPE.items.len(), 6);
     for name in ["X_st", "p_0", "V_0", "p_12_0"] {
-        let v = &TunableDamperVars::VARS[index(name) - 1];
+        let v = &TunableDamperVars::vars()[index(name) - 1];
         assert_eq!(v.causality, Causality::CalculatedParameter);
     }
     // The checked-in copy (written by `cargo xtask descriptions`) is current.

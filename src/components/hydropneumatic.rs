@@ -20,7 +20,8 @@
 use nalgebra::{Const, DimMin};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use crate::model::{Context, EnumType, Model, ModelError, ModelInfo};
+use crate::model::{Context, Model, ModelError, ModelInfo};
+use crate::params::ParamEnum;
 use crate::physics::error::{PResult, PhysicsError};
 use crate::physics::hydropneumatic::{
     HydroOutputs, HydroParams, HydroStruts, StrutInputs, SuspensionModel,
@@ -30,33 +31,6 @@ use crate::physics::stiff::{
     forward_difference_in_time,
 };
 use crate::variables;
-
-pub static SUSPENSION_MODEL: EnumType = EnumType {
-    name: "SuspensionModel",
-    description: "Hydro-pneumatic strut variant of chapter 6",
-    items: &[
-        (
-            "independent",
-            "Independent struts, chamber I vented (6.13)-(6.29)",
-        ),
-        (
-            "interconnected",
-            "Interconnected struts, incompressible fluid, laminar pipes (6.30)-(6.85)",
-        ),
-        (
-            "tunable_ideal",
-            "Tunable interconnected struts, ideal limiting of p_23 to p_23_0 (6.30)-(6.85) with (3.31)",
-        ),
-        (
-            "tunable_higher_order",
-            "Tunable interconnected struts of higher order: compliance, spools, valve flows (6.86)-(6.132)",
-        ),
-        (
-            "interconnected_compliant",
-            "Interconnected struts with fluid and mechanical compliance, no valves (6.86)-(6.124)",
-        ),
-    ],
-};
 
 variables! {
     /// Variables of [`HydroPneumaticSuspension`].
@@ -98,51 +72,8 @@ variables! {
     V_0r: Real, calculated init(STATIC_R), 0.0, "m3", "Static gas volume of the right accumulator (6.15), (6.35)";
     p_23_0l: Real, calculated init(STATIC_L, LIMIT), 0.0, "Pa", "Limiting pressure of the left valves in use: p_23_0_set if > 0, else the tuning rule (variants 3, 4)";
     p_23_0r: Real, calculated init(STATIC_R, LIMIT), 0.0, "Pa", "Limiting pressure of the right valves in use (variants 3, 4)";
-    suspension_model: Enumeration(&SUSPENSION_MODEL), parameter, 2, "", "Strut variant (ch. 6)";
-    W_l: Real, parameter, 7161.3, "N", "Static load on the left strut (6.14): m_1 g l_r/(l_l + l_r) with Table 6.1 (m_1 = 1460 kg, l_l = l_r = 0.6 m)";
-    W_r: Real, parameter, 7161.3, "N", "Static load on the right strut (6.14) with Table 6.1";
-    rho: Real, parameter, 797.0, "kg/m3", "Fluid density (Tables 6.2-6.4)";
-    mu: Real, parameter, 0.006, "Pa.s", "Absolute fluid viscosity of the laminar pipe law (6.42)-(6.44) (Table 6.3)";
-    D: Real, parameter, 0.02, "m", "Inside diameter of the connecting pipes (6.42) (Table 6.3)";
-    L: Real, parameter, 1.2, "m", "Length of each connecting pipe (6.42) (Table 6.3)";
-    C_d: Real, parameter, 0.7, "", "Discharge coefficient of orifices and valve ports (6.18), (6.40), (6.90) (Tables 6.2, 6.3)";
-    gamma: Real, parameter, 1.4, "", "Polytropic exponent of the gas, in [1, 5/3] (6.15), (6.34) (Table 6.2)";
-    p_at: Real, parameter, 101300.0, "Pa", "Atmospheric pressure: gas laws on absolute pressure p + p_at (Table 6.2); 0 gives the thesis's literal equations";
-    A_cl: Real, parameter, 9.5e-3, "m2", "Left piston area (Tables 6.2, 6.3)";
-    A_cr: Real, parameter, 9.5e-3, "m2", "Right piston area (Tables 6.2, 6.3)";
-    A_rl: Real, parameter, 5.0e-3, "m2", "Left rod area; chamber I is the annulus A_cl - A_rl (Table 6.3)";
-    A_rr: Real, parameter, 5.0e-3, "m2", "Right rod area (Table 6.3)";
-    a_1l: Real, parameter, 5.1e-5, "m2", "Left strut-to-accumulator orifice area of the independent strut (6.18) (Table 6.2); variant 1";
-    a_1r: Real, parameter, 5.1e-5, "m2", "Right orifice area of the independent strut (6.18) (Table 6.2); variant 1";
-    a_2l: Real, parameter, 5.1e-5, "m2", "Left strut-to-accumulator orifice area of the interconnected strut (6.40), (6.88) (Table 6.3); variants 2-5";
-    a_2r: Real, parameter, 5.1e-5, "m2", "Right orifice area of the interconnected strut (6.41), (6.89) (Table 6.3); variants 2-5";
-    p_al: Real, parameter, 12.0e5, "Pa", "Left accumulator charge pressure, gauge (Tables 6.2, 6.3)";
-    p_ar: Real, parameter, 12.0e5, "Pa", "Right accumulator charge pressure, gauge (Tables 6.2, 6.3)";
-    V_al: Real, parameter, 1.5e-3, "m3", "Left accumulator charge gas volume (Tables 6.2, 6.3)";
-    V_ar: Real, parameter, 1.5e-3, "m3", "Right accumulator charge gas volume (Tables 6.2, 6.3)";
-    beta_e: Real, parameter, 6.9e8, "Pa", "Effective bulk modulus (6.98) (Table 6.4); variants 4, 5";
-    a_rl: Real, parameter, 5.5e-4, "m2", "Left spool end area (6.90), (6.129) (Table 6.4); variant 4";
-    a_rr: Real, parameter, 5.5e-4, "m2", "Right spool end area (6.91), (6.131) (Table 6.4); variant 4";
-    m_rl: Real, parameter, 0.05, "kg", "Left spool mass (6.129) (Table 6.4); variant 4";
-    m_rr: Real, parameter, 0.05, "kg", "Right spool mass (6.131) (Table 6.4); variant 4";
-    k_rl: Real, parameter, 3000.0, "N/m", "Left valve spring rate (6.129), (4.15) (Table 6.4); variant 4";
-    k_rr: Real, parameter, 3000.0, "N/m", "Right valve spring rate (6.131), (4.15) (Table 6.4); variant 4";
-    c_rl: Real, parameter, 9.7, "N.s/m", "Left spool viscous damping (6.129) (Table 6.4); variant 4";
-    c_rr: Real, parameter, 9.7, "N.s/m", "Right spool viscous damping (6.131) (Table 6.4); variant 4";
-    V_r01l: Real, parameter, 5e-5, "m3", "Equivalent pipe volume added to chamber I_l (6.99) (Table 6.4); variants 4, 5";
-    V_r02l: Real, parameter, 5e-5, "m3", "Equivalent pipe volume added to chamber II_l (6.107) (Table 6.4); variants 4, 5";
-    V_r01r: Real, parameter, 5e-5, "m3", "Equivalent pipe volume added to chamber I_r (6.100) (Table 6.4); variants 4, 5";
-    V_r02r: Real, parameter, 5e-5, "m3", "Equivalent pipe volume added to chamber II_r (6.108) (Table 6.4); variants 4, 5";
-    l_1l: Real, parameter, 0.25, "m", "Length of chamber I_l at the charge state (6.99) (Table 6.4); variants 4, 5";
-    l_1r: Real, parameter, 0.25, "m", "Length of chamber I_r at the charge state (6.100) (Table 6.4); variants 4, 5";
-    l_2l: Real, parameter, 0.25, "m", "Length of chamber II_l at the charge state (6.107) (Table 6.4); variants 4, 5";
-    l_2r: Real, parameter, 0.25, "m", "Length of chamber II_r at the charge state (6.108) (Table 6.4); variants 4, 5";
-    R_r: Real, parameter, 0.0025, "m", "Valve port arc radius (4.31)-(4.40) (Table 4.2; Table 6.4 gives none); variant 4";
-    L_r: Real, parameter, 0.02, "m", "Distance between the port arc centres (4.35)-(4.40) (Table 4.2); variant 4";
-    nu: Real, parameter, 1.0, "", "Tuning factor of the limiting pressure (3.37): p_23_0 = nu gamma (p_0 + p_at) alpha X_1 / V_0 (alpha = A_r, A_c independent)";
-    X_1: Real, parameter, 0.0125, "m", "Design amplitude of the tuning rule: equivalent vertical excitation (6.138) of X_1r = 0.025 m (section 6.7)";
-    p_23_0_set: Real, parameter, 0.0, "Pa", "Limiting pressure p_23_0 of both sides set directly when > 0; 0 uses the tuning rule (not a thesis quantity)";
-    conserve_mass: Boolean, parameter, 0, "", "Variants 4, 5: liquid mass balance instead of the thesis's volume balance (6.115)-(6.122), which creates liquid at -(loop integral of V dp)/beta_e per dissipative cycle (slow ride-height drift); not a thesis option";
+    suspension_model: Enumeration(SuspensionModel::TYPE), parameter, 2, "", "Strut variant (ch. 6)";
+    @params params: HydroParams;
 }
 
 /// The stiff system handed to the integrator: the struts with inputs linear in time over
@@ -314,56 +245,6 @@ pub struct HydroPneumaticSuspension {
 const DOC: &str = include_str!("doc/hydropneumatic.html");
 
 impl HydroPneumaticSuspension {
-    /// The parameter block, copied field by field until the variable table takes it whole.
-    fn params(v: &HydroVars) -> HydroParams {
-        HydroParams {
-            W_l: v.W_l,
-            W_r: v.W_r,
-            rho: v.rho,
-            mu: v.mu,
-            D: v.D,
-            L: v.L,
-            C_d: v.C_d,
-            gamma: v.gamma,
-            p_at: v.p_at,
-            A_cl: v.A_cl,
-            A_cr: v.A_cr,
-            A_rl: v.A_rl,
-            A_rr: v.A_rr,
-            a_1l: v.a_1l,
-            a_1r: v.a_1r,
-            a_2l: v.a_2l,
-            a_2r: v.a_2r,
-            p_al: v.p_al,
-            p_ar: v.p_ar,
-            V_al: v.V_al,
-            V_ar: v.V_ar,
-            beta_e: v.beta_e,
-            a_rl: v.a_rl,
-            a_rr: v.a_rr,
-            m_rl: v.m_rl,
-            m_rr: v.m_rr,
-            k_rl: v.k_rl,
-            k_rr: v.k_rr,
-            c_rl: v.c_rl,
-            c_rr: v.c_rr,
-            V_r01l: v.V_r01l,
-            V_r02l: v.V_r02l,
-            V_r01r: v.V_r01r,
-            V_r02r: v.V_r02r,
-            l_1l: v.l_1l,
-            l_1r: v.l_1r,
-            l_2l: v.l_2l,
-            l_2r: v.l_2r,
-            R_r: v.R_r,
-            L_r: v.L_r,
-            nu: v.nu,
-            X_1: v.X_1,
-            p_23_0_set: v.p_23_0_set,
-            conserve_mass: v.conserve_mass,
-        }
-    }
-
     fn inputs(&self) -> StrutInputs {
         let v = &self.v;
         StrutInputs {
@@ -426,9 +307,14 @@ impl Model for HydroPneumaticSuspension {
     }
 
     fn initialize(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
-        let model = SuspensionModel::from_index(self.v.suspension_model as i64)
-            .map_err(|e| ModelError(format!("suspension_model: {e}")))?;
-        let struts = HydroStruts::new(Self::params(&self.v), model)?;
+        let model = SuspensionModel::from_index(self.v.suspension_model).ok_or_else(|| {
+            ModelError(format!(
+                "suspension_model = {}: must be {}",
+                self.v.suspension_model,
+                SuspensionModel::items_text()
+            ))
+        })?;
+        let struts = HydroStruts::new(self.v.params.clone(), model)?;
         for w in struts.warnings() {
             ctx.warn(&w);
         }
@@ -529,6 +415,11 @@ mod tests {
     const ALL: [i32; 5] = [1, 2, 3, 4, 5];
     const U: [u32; 4] = [vr::z_l, vr::zdot_l, vr::z_r, vr::zdot_r];
 
+    /// Value reference of a parameter of the block (rows have `vr` constants).
+    fn p(name: &str) -> u32 {
+        HydroVars::vr_of(name).expect(name)
+    }
+
     /// The model driven as the FMI layer drives it: do_step, inputs advanced along their
     /// derivatives, update_outputs.
     struct Sim {
@@ -573,7 +464,7 @@ mod tests {
             }
         }
         fn step(&mut self, h: f64, du: [f64; 4]) -> Result<(), String> {
-            let mut der = vec![0.0; HydroVars::VARS.len()];
+            let mut der = vec![0.0; HydroVars::vars().len()];
             for (r, d) in U.iter().zip(du) {
                 der[*r as usize] = d;
             }
@@ -655,7 +546,7 @@ mod tests {
         for model in [4, 5] {
             let drift = |conserve_mass: bool| {
                 let mut sim =
-                    Sim::configured(model, &[], |v| v.conserve_mass = conserve_mass).unwrap();
+                    Sim::configured(model, &[], |v| v.params.conserve_mass = conserve_mass).unwrap();
                 let (w, h, per_cycle) = (2.0 * PI * 2.0, 1e-3, 500);
                 sim.harmonic([0.02, -0.02], w, h, 2 * per_cycle).unwrap();
                 let before = [sim.m.v.p_3l, sim.m.v.p_3r];
@@ -780,10 +671,10 @@ mod tests {
             f[100..].to_vec()
         };
         let (r2, r3) = (run(2, &[]), run(3, &[]));
-        let e5 = [6.9e8, 6.9e10].map(|b| trace_error(&run(5, &[(vr::beta_e, b)]), &r2));
+        let e5 = [6.9e8, 6.9e10].map(|b| trace_error(&run(5, &[(p("beta_e"), b)]), &r2));
         assert!(e5[1] < e5[0] / 5.0 && e5[1] < 2e-3, "{e5:?}");
-        let light = [(vr::beta_e, 6.9e10), (vr::m_rl, 5e-4), (vr::m_rr, 5e-4)];
-        let wide = [light.as_slice(), &[(vr::R_r, 0.02), (vr::L_r, 0.1)]].concat();
+        let light = [(p("beta_e"), 6.9e10), (p("m_rl"), 5e-4), (p("m_rr"), 5e-4)];
+        let wide = [light.as_slice(), &[(p("R_r"), 0.02), (p("L_r"), 0.1)]].concat();
         let e4 = [run(4, &[]), run(4, &wide)].map(|r| trace_error(&r, &r3));
         assert!(e4[1] < 0.6 * e4[0], "{e4:?}");
     }
@@ -799,10 +690,10 @@ mod tests {
         assert!(f2[1] > 1000.0 && f2[0] < -1000.0, "{f2:?}");
         let cases: [(i32, &[(u32, f64)], [f64; 2], f64); 5] = [
             (3, &[], f2, 1e-9),
-            (3, &[(vr::nu, 0.3)], f2, 1e-9),
+            (3, &[(p("nu"), 0.3)], f2, 1e-9),
             (4, &[], f5, 1e-4),
-            (4, &[(vr::nu, 0.4)], f5, 1e-4),
-            (4, &[(vr::p_23_0_set, 2e4)], f5, 1e-4),
+            (4, &[(p("nu"), 0.4)], f5, 1e-4),
+            (4, &[(p("p_23_0_set"), 2e4)], f5, 1e-4),
         ];
         for (model, p, reference, tol) in cases {
             let f = held(model, p, z);
@@ -819,12 +710,12 @@ mod tests {
     #[test]
     fn bad_parameters_fail_initialization_naming_the_variable() {
         for (r, x, name) in [
-            (vr::A_cl, 0.0, "A_cl"),
-            (vr::A_rr, -1e-3, "A_rr"),
-            (vr::D, 0.0, "D"),
-            (vr::mu, -0.006, "mu"),
-            (vr::V_al, 0.0, "V_al"),
-            (vr::p_23_0_set, -1.0, "p_23_0_set"),
+            (p("A_cl"), 0.0, "A_cl"),
+            (p("A_rr"), -1e-3, "A_rr"),
+            (p("D"), 0.0, "D"),
+            (p("mu"), -0.006, "mu"),
+            (p("V_al"), 0.0, "V_al"),
+            (p("p_23_0_set"), -1.0, "p_23_0_set"),
         ] {
             for model in [1, 4] {
                 let msg = Sim::new(model, &[(r, x)]).err().unwrap();

@@ -17,47 +17,17 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Context, EnumType, Model, ModelError, ModelInfo};
+use crate::model::{Context, Model, ModelError, ModelInfo};
+use crate::params::ParamEnum;
 use crate::physics::damper::{
     DamperOutputs, DamperParams, StaticEquilibrium, damper_outputs_validated, force_rate,
     static_equilibrium, stroke_limits,
 };
 use crate::physics::relief_damper::{
-    ComplianceParams, DEFAULT_RTOL, DamperVariant, HigherOrderDamper, HigherOrderDamperState,
-    ReliefDamperParams, ResolvedDamper, TunableDamperParams, ValveParams,
+    DEFAULT_RTOL, DamperVariant, HigherOrderDamper, HigherOrderDamperState, ReliefDamperParams,
+    ResolvedDamper, TunableDamperParams,
 };
 use crate::variables;
-
-pub static DAMPER_MODEL: EnumType = EnumType {
-    name: "DamperModel",
-    description: "Damper variant of chapters 3 and 4",
-    items: &[
-        (
-            "fixed_orifice",
-            "Passive fixed-orifice damper with gas spring (3.22)-(3.24)",
-        ),
-        (
-            "ideal_pressure_limited",
-            "Ideal tunable pressure-limited damper (3.29)-(3.31), (3.37)",
-        ),
-        (
-            "on_off_I",
-            "Semi-active on-off scheme I, relative-displacement switching (3.25)",
-        ),
-        (
-            "on_off_II",
-            "Semi-active on-off scheme II, skyhook-type switching (3.27)",
-        ),
-        (
-            "higher_order_tunable",
-            "Higher-order tunable damper: relief-valve dynamics and compliance (4.1)-(4.44)",
-        ),
-        (
-            "higher_order_fixed_orifice",
-            "Higher-order fixed-orifice damper: compliance, relief valves closed (4.1)-(4.44)",
-        ),
-    ],
-};
 
 variables! {
     /// Variables of [`TunableDamper`].
@@ -89,50 +59,7 @@ variables! {
     p_0: Real, calculated init(STATIC), 0.0, "Pa", "Static absolute gas and fluid pressure (3.6)";
     V_0: Real, calculated init(STATIC), 0.0, "m3", "Static gas volume (3.6), (3.7)";
     p_12_0: Real, calculated init(LIMIT), 0.0, "Pa", "Limiting pressure (p_12)_0 in use: p_12_0_set if > 0, else the tuning rule nu k X_1 / alpha (3.36), (3.37)";
-    damper_model: Enumeration(&DAMPER_MODEL), parameter, 2, "", "Damper variant (ch. 3, 4)";
-    m: Real, parameter, 365.0, "kg", "Static load mass of the static balance (3.5) and the tuning rule (Table 4.1; Table 3.1: 65)";
-    k: Real, parameter, 18730.0, "N/m", "Parallel spring stiffness of the static balance (3.5) and the tuning rule (3.37) (Table 4.1; Table 3.1: 4000)";
-    rho: Real, parameter, 797.0, "kg/m3", "Fluid mass density (3.11), (Tables 3.1, 4.1)";
-    A_p: Real, parameter, 2.5e-3, "m2", "Area of the piston on the rod side (chamber I annulus) (Table 4.1; Table 3.1: 2.03e-3)";
-    A_r: Real, parameter, 3.14e-4, "m2", "Rod cross-section area (Table 4.1; Table 3.1: 1.27e-4)";
-    C_d1: Real, parameter, 0.7, "", "Discharge coefficient of the piston orifices (3.11) (Tables 3.1, 4.1)";
-    C_d2: Real, parameter, 0.7, "", "Discharge coefficient of the cylinder orifice (3.12) (Tables 3.1, 4.1)";
-    a_1: Real, parameter, 3.14e-6, "m2", "Area of one piston orifice (3.11) (Table 4.1; Table 3.1: 1.35e-5)";
-    a_2: Real, parameter, 6.28e-6, "m2", "Area of the cylinder orifice (3.12) (Table 4.1; Table 3.1: 1.35e-5)";
-    n: Integer, parameter, 4, "", "Number of piston orifices (3.11) (Tables 3.1, 4.1)";
-    gamma: Real, parameter, 1.4, "", "Polytropic exponent of the gas (3.6), (3.19) (Tables 3.1, 4.1)";
-    p_a: Real, parameter, 15e5, "Pa", "Absolute gas charge pressure at V_a (3.6) (Tables 3.1, 4.1)";
-    V_a: Real, parameter, 3.0e-4, "m3", "Gas charge volume (3.6), (3.7) (Table 4.1; Table 3.1: 2.8e-4)";
-    p_at: Real, parameter, 101300.0, "Pa", "Atmospheric pressure on the rod end, static balance (3.5) only (Tables 3.1, 4.1); 0 gives the thesis's literal (3.5)";
-    g: Real, parameter, crate::physics::elements::G, "m/s2", "Gravitational acceleration of the static balance (3.5) (not stated in the thesis)";
-    nu: Real, parameter, 1.0, "", "Tuning factor of the limiting pressure (3.37); nu = 1 is the rule (3.36) of section 3.7";
-    X_1: Real, parameter, 0.05, "m", "Design amplitude of the tuning rule (3.36), (3.37) (Tables 3.1, 4.1)";
-    p_12_0_set: Real, parameter, 0.0, "Pa", "Limiting pressure (p_12)_0 set directly when > 0; 0 uses the tuning rule (3.37) (not a thesis quantity)";
-    epsilon: Real, parameter, 0.3, "", "Force-reduction coefficient of the on-off 'off' state (3.25), (3.27), in [0, 1]; not given in the thesis, calibrated on section 3.7";
-    u_t: Real, parameter, 0.0, "m/s", "Laminar-turbulent transition jet velocity of the regularized orifice law (not in the thesis); 0 gives the pure square-root law (3.11), (3.12) in variants 1-4 and the default 0.10 m/s (Re_t = 10) in variants 5, 6, which need a finite slope";
-    l: Real, parameter, 0.4, "m", "Damper stroke (4.25) (Table 4.1); the admissible z is [X_st - l, X_st]";
-    beta_e1: Real, parameter, 6.9e8, "Pa", "Effective bulk modulus of chamber I (4.18), (4.19) (Table 4.2); variants 5, 6";
-    beta_e2: Real, parameter, 6.9e8, "Pa", "Effective bulk modulus of chamber II (4.23), (4.24) (Table 4.2); variants 5, 6";
-    V_ro: Real, parameter, 5e-6, "m3", "Equivalent volume of the connecting pipes, in each of chambers I and II (4.20), (4.25) (Table 4.2); variants 5, 6";
-    m_r_c: Real, parameter, 0.056, "kg", "Spool mass of the compression relief valve (4.6) (Table 4.2); variant 5";
-    m_r_e: Real, parameter, 0.056, "kg", "Spool mass of the extension relief valve (4.7) (Table 4.2); variant 5";
-    k_r_c: Real, parameter, 2000.0, "N/m", "Spring stiffness of the compression relief valve (4.6), (4.15) (Table 4.2); variant 5";
-    k_r_e: Real, parameter, 2000.0, "N/m", "Spring stiffness of the extension relief valve (4.7), (4.15) (Table 4.2); variant 5";
-    c_r_c: Real, parameter, 8.5, "N.s/m", "Viscous damping of the compression relief-valve spool (4.6) (Table 4.2); variant 5";
-    c_r_e: Real, parameter, 8.5, "N.s/m", "Viscous damping of the extension relief-valve spool (4.7) (Table 4.2); variant 5";
-    a_r_c: Real, parameter, 2.0e-4, "m2", "Spool end area of the compression relief valve (4.8), (4.14) (Table 4.2); variant 5";
-    a_r_e: Real, parameter, 2.0e-4, "m2", "Spool end area of the extension relief valve (4.9), (4.14) (Table 4.2); variant 5";
-    R_r_c: Real, parameter, 0.0025, "m", "Port arc radius of the compression relief valve (4.31)-(4.40) (Table 4.2); variant 5";
-    R_r_e: Real, parameter, 0.0025, "m", "Port arc radius of the extension relief valve (4.31)-(4.40) (Table 4.2); variant 5";
-    L_r_c: Real, parameter, 0.02, "m", "Distance between the port arc centres, compression valve (4.35)-(4.40) (Table 4.2); variant 5";
-    L_r_e: Real, parameter, 0.02, "m", "Distance between the port arc centres, extension valve (4.35)-(4.40) (Table 4.2); variant 5";
-    C_dr_c: Real, parameter, 0.7, "", "Discharge coefficient of the compression relief-valve opening (4.14) (Table 4.2); variant 5";
-    C_dr_e: Real, parameter, 0.7, "", "Discharge coefficient of the extension relief-valve opening (4.14) (Table 4.2); variant 5";
-    y_max_c: Real, parameter, 0.033, "m", "Spool stop of the compression valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5";
-    y_max_e: Real, parameter, 0.033, "m", "Spool stop of the extension valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5";
-    p_12_0_set_c: Real, parameter, 0.0, "Pa", "Preset pressure (p_12)_0 of the compression valve, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when > 0; 0 uses p_12_0; variant 5";
-    p_12_0_set_e: Real, parameter, 0.0, "Pa", "Preset pressure (p_12)_0 of the extension valve (4.15) when > 0; 0 uses p_12_0; variant 5";
-    conserve_mass: Boolean, parameter, 0, "", "Variants 5, 6: liquid mass balance instead of the thesis's volume balances (4.21), (4.26), which create liquid at -(loop integral of V dp)/beta_e per dissipative cycle (drifting mean deflection and gas force); not a thesis option";
+    @params params: TunableDamperParams;
 }
 
 /// The chapter-4 damper with its integrator. Serialized as `(parameters, rtol, state)` and
@@ -178,77 +105,6 @@ pub struct TunableDamper {
 const DOC: &str = include_str!("doc/tunable_damper.html");
 
 impl TunableDamper {
-    /// The parameter block from the variables (copied field by field until the variable
-    /// table takes the block whole).
-    #[allow(non_snake_case)]
-    fn params_from(v: &TunableDamperVars) -> Result<TunableDamperParams, ModelError> {
-        let valve = |m_r, k_r, c_r, a_r, R_r, L_r, C_dr, y_max, p_12_0_set| ValveParams {
-            m_r,
-            k_r,
-            c_r,
-            a_r,
-            R_r,
-            L_r,
-            C_dr,
-            y_max,
-            p_12_0_set,
-        };
-        Ok(TunableDamperParams {
-            damper_model: DamperVariant::from_code(v.damper_model)?,
-            damper: DamperParams {
-                m: v.m,
-                k: v.k,
-                rho: v.rho,
-                A_p: v.A_p,
-                A_r: v.A_r,
-                C_d1: v.C_d1,
-                C_d2: v.C_d2,
-                a_1: v.a_1,
-                a_2: v.a_2,
-                n: v.n,
-                gamma: v.gamma,
-                p_a: v.p_a,
-                V_a: v.V_a,
-                p_at: v.p_at,
-                nu: v.nu,
-                X_1: v.X_1,
-                p_12_0_set: v.p_12_0_set,
-                epsilon: v.epsilon,
-                l: v.l,
-                g: v.g,
-                u_t: v.u_t,
-            },
-            compliance: ComplianceParams {
-                beta_e1: v.beta_e1,
-                beta_e2: v.beta_e2,
-                V_ro: v.V_ro,
-                conserve_mass: v.conserve_mass,
-            },
-            compression: valve(
-                v.m_r_c,
-                v.k_r_c,
-                v.c_r_c,
-                v.a_r_c,
-                v.R_r_c,
-                v.L_r_c,
-                v.C_dr_c,
-                v.y_max_c,
-                v.p_12_0_set_c,
-            ),
-            extension: valve(
-                v.m_r_e,
-                v.k_r_e,
-                v.c_r_e,
-                v.a_r_e,
-                v.R_r_e,
-                v.L_r_e,
-                v.C_dr_e,
-                v.y_max_e,
-                v.p_12_0_set_e,
-            ),
-        })
-    }
-
     /// The outputs at inputs `u = (z, zdot, xdot)`; the error names the values.
     /// Returned by reference into the cache: the outputs are not copied per call.
     fn evaluate(&mut self, u: [f64; 3]) -> Result<&DamperOutputs, String> {
@@ -318,9 +174,9 @@ impl Model for TunableDamper {
     }
 
     fn initialize(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
-        let p = Self::params_from(&self.v)?;
+        let p = &self.v.params;
         let resolved = p.resolve()?;
-        let (variant, params) = (p.damper_model, p.damper);
+        let (variant, params) = (p.damper_model, p.damper.clone());
         let eq = static_equilibrium(&params)?;
         if eq.X_st < 0.0 || eq.X_st > params.l {
             ctx.warn(&format!(
@@ -393,7 +249,10 @@ impl Model for TunableDamper {
                 ModelError(format!(
                     "damper_model = {} (inputs z = {} m, zdot = {} m/s, dz/dt = {dz} m/s, \
                          dzdot/dt = {dzdot} m/s2 at the step start): {}",
-                    self.v.damper_model, v.z, v.zdot, e.0
+                    self.v.params.damper_model.index(),
+                    v.z,
+                    v.zdot,
+                    e.0
                 ))
             });
         }

@@ -104,36 +104,27 @@ pub const TABLE_6_1_L_STRUT: f64 = 0.6;
 /// Upper Reynolds number of laminar pipe flow used for the check of (6.44).
 pub const RE_LAMINAR_LIMIT: f64 = 2000.0;
 
-/// The five strut models; the discriminant is the FMU's integer parameter.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum SuspensionModel {
-    /// 1: independent struts, chamber I vented (6.13)-(6.29).
-    Independent = 1,
-    /// 2: interconnected struts, incompressible fluid, laminar pipes (6.30)-(6.85).
-    Interconnected = 2,
-    /// 3: variant 2 with ideal limiting of the strut-to-accumulator drop `|p_23| <= p_23_0`.
-    TunableIdeal = 3,
-    /// 4: tunable interconnected, higher order: compliance, spools, valve flows (6.86)-(6.132).
-    TunableHigherOrder = 4,
-    /// 5: interconnected with fluid/mechanical compliance, no valves (variant 4 without spools).
-    InterconnectedCompliant = 5,
+crate::param_enum! {
+    /// The five strut models, numbered as the FMU's `suspension_model` (1..5).
+    pub enum SuspensionModel: "SuspensionModel", "Hydro-pneumatic strut variant of chapter 6" {
+        /// 1: independent struts, chamber I vented (6.13)-(6.29).
+        Independent = "independent", "Independent struts, chamber I vented (6.13)-(6.29)";
+        /// 2: interconnected struts, incompressible fluid, laminar pipes (6.30)-(6.85).
+        Interconnected = "interconnected",
+            "Interconnected struts, incompressible fluid, laminar pipes (6.30)-(6.85)";
+        /// 3: variant 2 with ideal limiting of the strut-to-accumulator drop `|p_23| <= p_23_0`.
+        TunableIdeal = "tunable_ideal",
+            "Tunable interconnected struts, ideal limiting of p_23 to p_23_0 (6.30)-(6.85) with (3.31)";
+        /// 4: tunable interconnected, higher order: compliance, spools, valve flows (6.86)-(6.132).
+        TunableHigherOrder = "tunable_higher_order",
+            "Tunable interconnected struts of higher order: compliance, spools, valve flows (6.86)-(6.132)";
+        /// 5: interconnected with fluid/mechanical compliance, no valves (variant 4 without spools).
+        InterconnectedCompliant = "interconnected_compliant",
+            "Interconnected struts with fluid and mechanical compliance, no valves (6.86)-(6.124)";
+    }
 }
 
 impl SuspensionModel {
-    /// The model with FMU index 1..=5.
-    pub fn from_index(index: i64) -> PResult<Self> {
-        match index {
-            1 => Ok(Self::Independent),
-            2 => Ok(Self::Interconnected),
-            3 => Ok(Self::TunableIdeal),
-            4 => Ok(Self::TunableHigherOrder),
-            5 => Ok(Self::InterconnectedCompliant),
-            _ => Err(PhysicsError(format!(
-                "SuspensionModel = {index}: must be 1, 2, 3, 4 or 5"
-            ))),
-        }
-    }
-
     /// Names of the state vector entries, in order (SI units: Pa, m^3, m, m/s).
     pub fn state_names(self) -> &'static [&'static str] {
         match self {

@@ -14,144 +14,105 @@ pub const K_STOP: f64 = 100.0 * 3000.0;
 /// [`regularized_orifice_flow`]); used only by the compliant variants 4 and 5.
 pub const P_LAM: f64 = 1000.0;
 
-/// Parameters of both struts, as the user gives them (the parameters of the
-/// `HydroPneumaticSuspension` FMU, same names). Defaults: Tables 6.2, 6.3 (identical common
-/// entries), 6.4; static loads from Table 6.1 via (6.14); port geometry `R_r, L_r` from
-/// Table 4.2 (Table 6.4 does not give one; §6.5.1 refers back to chapter 3/4 for the port).
-/// Entries not in the thesis (`nu`, `X_1`, `p_23_0_set`) are documented one by one; the
-/// regularizations are [`S_STOP`], [`K_STOP`], [`P_LAM`].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct HydroParams {
-    /// Static load on the left strut, N (6.14): m_1 g l_r / (l_l + l_r).
-    pub W_l: f64,
-    /// Static load on the right strut, N (6.14): m_1 g l_l / (l_l + l_r).
-    pub W_r: f64,
-    /// Fluid density, kg/m^3 (Tables 6.2-6.4).
-    pub rho: f64,
-    /// Absolute viscosity, N s/m^2 (Table 6.3).
-    pub mu: f64,
-    /// Inside diameter of the connecting pipes, m (Table 6.3).
-    pub D: f64,
-    /// Length of each connecting pipe, m (Table 6.3).
-    pub L: f64,
-    /// Discharge coefficient of orifices and valve ports (Tables 6.2, 6.3; (6.90)).
-    pub C_d: f64,
-    /// Polytropic exponent, 1 (isothermal) .. 1.4 (adiabatic) (Table 6.2).
-    pub gamma: f64,
-    /// Atmospheric pressure, Pa (Table 6.2).
-    pub p_at: f64,
-    /// Piston areas, m^2 (Tables 6.2, 6.3).
-    pub A_cl: f64,
-    pub A_cr: f64,
-    /// Rod cross-section areas, m^2 (Table 6.3); chamber I is the annulus `A_c - A_r`.
-    pub A_rl: f64,
-    pub A_rr: f64,
-    /// Orifice areas of the independent struts, m^2 (Table 6.2, (6.18)).
-    pub a_1l: f64,
-    pub a_1r: f64,
-    /// Orifice areas strut-to-accumulator of the interconnected struts, m^2 (Table 6.3).
-    pub a_2l: f64,
-    pub a_2r: f64,
-    /// Accumulator charge pressures (gauge), Pa (Tables 6.2, 6.3).
-    pub p_al: f64,
-    pub p_ar: f64,
-    /// Accumulator charge gas volumes, m^3 (Tables 6.2, 6.3).
-    pub V_al: f64,
-    pub V_ar: f64,
-    /// Effective bulk modulus (6.98), Pa (Table 6.4).
-    pub beta_e: f64,
-    /// Spool end areas, m^2 (Table 6.4).
-    pub a_rl: f64,
-    pub a_rr: f64,
-    /// Spool masses, kg (Table 6.4).
-    pub m_rl: f64,
-    pub m_rr: f64,
-    /// Valve spring rates, N/m (Table 6.4).
-    pub k_rl: f64,
-    pub k_rr: f64,
-    /// Spool viscous damping, N s/m (Table 6.4).
-    pub c_rl: f64,
-    pub c_rr: f64,
-    /// Equivalent pipe volumes added to chambers I and II, m^3 (Table 6.4; (6.99), (6.107)).
-    pub V_r01l: f64,
-    pub V_r02l: f64,
-    pub V_r01r: f64,
-    pub V_r02r: f64,
-    /// Strokes (lengths at the charge state) of chambers I and II, m (Table 6.4).
-    pub l_1l: f64,
-    pub l_1r: f64,
-    pub l_2l: f64,
-    pub l_2r: f64,
-    /// Port arc radius of the relief valves, m (Table 4.2; (4.31)-(4.40)).
-    pub R_r: f64,
-    /// Distance between the port arc centres, m (Table 4.2).
-    pub L_r: f64,
-    /// Tuning factor of the pressure limiting valves (3.37); thesis uses 0.3..1.3, default 1.
-    pub nu: f64,
-    /// Design excitation amplitude of the tuning rule, m. Default: the equivalent vertical
-    /// excitation (6.138) of the right-tire input X_1r = 0.025 m of §6.7 with
-    /// l_wl = l_wr = 1.25 m (Table 6.1): 0.0125 m. See [`tuned_limiting_pressure`].
-    pub X_1: f64,
-    /// Limiting pressure p_23_0 (Pa) of both sides when > 0; 0 (default) uses the tuning
-    /// rule [`tuned_limiting_pressure`]. Not a thesis quantity.
-    pub p_23_0_set: f64,
-    /// Liquid balance of the compliant variants 4 and 5. `false` (default): the thesis's
-    /// volume balances (6.115)-(6.122), which create liquid at `-(loop integral of V dp) /
-    /// beta_e` per dissipative cycle (a slow ride-height drift under sustained excitation).
-    /// `true`: a mass balance that conserves the liquid of each circuit exactly (see
-    /// `HydroStruts::evaluate_compliant`). Not a thesis option.
-    pub conserve_mass: bool,
-}
+/// Static load on each strut with Table 6.1, N (6.14): `m_1 g l_r / (l_l + l_r)`, 7161.3.
+pub const TABLE_6_1_W: f64 = TABLE_6_1_M_1 * elements::G * TABLE_6_1_L_STRUT / (2.0 * TABLE_6_1_L_STRUT);
 
-impl Default for HydroParams {
-    fn default() -> Self {
-        let W = TABLE_6_1_M_1 * elements::G * TABLE_6_1_L_STRUT / (2.0 * TABLE_6_1_L_STRUT);
-        Self {
-            W_l: W,
-            W_r: W,
-            rho: 797.0,
-            mu: 0.006,
-            D: 0.02,
-            L: 1.2,
-            C_d: 0.7,
-            gamma: 1.4,
-            p_at: 101_300.0,
-            A_cl: 9.5e-3,
-            A_cr: 9.5e-3,
-            A_rl: 5.0e-3,
-            A_rr: 5.0e-3,
-            a_1l: 5.1e-5,
-            a_1r: 5.1e-5,
-            a_2l: 5.1e-5,
-            a_2r: 5.1e-5,
-            p_al: 12.0e5,
-            p_ar: 12.0e5,
-            V_al: 1.5e-3,
-            V_ar: 1.5e-3,
-            beta_e: 6.9e8,
-            a_rl: 5.5e-4,
-            a_rr: 5.5e-4,
-            m_rl: 0.05,
-            m_rr: 0.05,
-            k_rl: 3000.0,
-            k_rr: 3000.0,
-            c_rl: 9.7,
-            c_rr: 9.7,
-            V_r01l: 5e-5,
-            V_r02l: 5e-5,
-            V_r01r: 5e-5,
-            V_r02r: 5e-5,
-            l_1l: 0.25,
-            l_1r: 0.25,
-            l_2l: 0.25,
-            l_2r: 0.25,
-            R_r: 0.0025,
-            L_r: 0.02,
-            nu: 1.0,
-            X_1: 0.0125,
-            p_23_0_set: 0.0,
-            conserve_mass: false,
-        }
+crate::params! {
+    /// Parameters of both struts, as the user gives them (the parameters of the
+    /// `HydroPneumaticSuspension` FMU, same names). Defaults: Tables 6.2, 6.3 (identical common
+    /// entries), 6.4; static loads from Table 6.1 via (6.14); port geometry `R_r, L_r` from
+    /// Table 4.2 (Table 6.4 does not give one; §6.5.1 refers back to chapter 3/4 for the port).
+    /// Entries not in the thesis (`nu`, `X_1`, `p_23_0_set`) are documented one by one; the
+    /// regularizations are [`S_STOP`], [`K_STOP`], [`P_LAM`].
+    pub struct HydroParams {
+        W_l: f64 = TABLE_6_1_W, "N",
+            "Static load on the left strut (6.14): m_1 g l_r/(l_l + l_r) with Table 6.1 (m_1 = 1460 kg, l_l = l_r = 0.6 m)";
+        W_r: f64 = TABLE_6_1_W, "N",
+            "Static load on the right strut (6.14) with Table 6.1";
+        rho: f64 = 797.0, "kg/m3",
+            "Fluid density (Tables 6.2-6.4)";
+        mu: f64 = 0.006, "Pa.s",
+            "Absolute fluid viscosity of the laminar pipe law (6.42)-(6.44) (Table 6.3)";
+        D: f64 = 0.02, "m",
+            "Inside diameter of the connecting pipes (6.42) (Table 6.3)";
+        L: f64 = 1.2, "m",
+            "Length of each connecting pipe (6.42) (Table 6.3)";
+        C_d: f64 = 0.7, "",
+            "Discharge coefficient of orifices and valve ports (6.18), (6.40), (6.90) (Tables 6.2, 6.3)";
+        gamma: f64 = 1.4, "",
+            "Polytropic exponent of the gas, in [1, 5/3] (6.15), (6.34) (Table 6.2)";
+        p_at: f64 = 101_300.0, "Pa",
+            "Atmospheric pressure: gas laws on absolute pressure p + p_at (Table 6.2); 0 gives the thesis's literal equations";
+        A_cl: f64 = 9.5e-3, "m2",
+            "Left piston area (Tables 6.2, 6.3)";
+        A_cr: f64 = 9.5e-3, "m2",
+            "Right piston area (Tables 6.2, 6.3)";
+        A_rl: f64 = 5.0e-3, "m2",
+            "Left rod area; chamber I is the annulus A_cl - A_rl (Table 6.3)";
+        A_rr: f64 = 5.0e-3, "m2",
+            "Right rod area (Table 6.3)";
+        a_1l: f64 = 5.1e-5, "m2",
+            "Left strut-to-accumulator orifice area of the independent strut (6.18) (Table 6.2); variant 1";
+        a_1r: f64 = 5.1e-5, "m2",
+            "Right orifice area of the independent strut (6.18) (Table 6.2); variant 1";
+        a_2l: f64 = 5.1e-5, "m2",
+            "Left strut-to-accumulator orifice area of the interconnected strut (6.40), (6.88) (Table 6.3); variants 2-5";
+        a_2r: f64 = 5.1e-5, "m2",
+            "Right orifice area of the interconnected strut (6.41), (6.89) (Table 6.3); variants 2-5";
+        p_al: f64 = 12.0e5, "Pa",
+            "Left accumulator charge pressure, gauge (Tables 6.2, 6.3)";
+        p_ar: f64 = 12.0e5, "Pa",
+            "Right accumulator charge pressure, gauge (Tables 6.2, 6.3)";
+        V_al: f64 = 1.5e-3, "m3",
+            "Left accumulator charge gas volume (Tables 6.2, 6.3)";
+        V_ar: f64 = 1.5e-3, "m3",
+            "Right accumulator charge gas volume (Tables 6.2, 6.3)";
+        beta_e: f64 = 6.9e8, "Pa",
+            "Effective bulk modulus (6.98) (Table 6.4); variants 4, 5";
+        a_rl: f64 = 5.5e-4, "m2",
+            "Left spool end area (6.90), (6.129) (Table 6.4); variant 4";
+        a_rr: f64 = 5.5e-4, "m2",
+            "Right spool end area (6.91), (6.131) (Table 6.4); variant 4";
+        m_rl: f64 = 0.05, "kg",
+            "Left spool mass (6.129) (Table 6.4); variant 4";
+        m_rr: f64 = 0.05, "kg",
+            "Right spool mass (6.131) (Table 6.4); variant 4";
+        k_rl: f64 = 3000.0, "N/m",
+            "Left valve spring rate (6.129), (4.15) (Table 6.4); variant 4";
+        k_rr: f64 = 3000.0, "N/m",
+            "Right valve spring rate (6.131), (4.15) (Table 6.4); variant 4";
+        c_rl: f64 = 9.7, "N.s/m",
+            "Left spool viscous damping (6.129) (Table 6.4); variant 4";
+        c_rr: f64 = 9.7, "N.s/m",
+            "Right spool viscous damping (6.131) (Table 6.4); variant 4";
+        V_r01l: f64 = 5e-5, "m3",
+            "Equivalent pipe volume added to chamber I_l (6.99) (Table 6.4); variants 4, 5";
+        V_r02l: f64 = 5e-5, "m3",
+            "Equivalent pipe volume added to chamber II_l (6.107) (Table 6.4); variants 4, 5";
+        V_r01r: f64 = 5e-5, "m3",
+            "Equivalent pipe volume added to chamber I_r (6.100) (Table 6.4); variants 4, 5";
+        V_r02r: f64 = 5e-5, "m3",
+            "Equivalent pipe volume added to chamber II_r (6.108) (Table 6.4); variants 4, 5";
+        l_1l: f64 = 0.25, "m",
+            "Length of chamber I_l at the charge state (6.99) (Table 6.4); variants 4, 5";
+        l_1r: f64 = 0.25, "m",
+            "Length of chamber I_r at the charge state (6.100) (Table 6.4); variants 4, 5";
+        l_2l: f64 = 0.25, "m",
+            "Length of chamber II_l at the charge state (6.107) (Table 6.4); variants 4, 5";
+        l_2r: f64 = 0.25, "m",
+            "Length of chamber II_r at the charge state (6.108) (Table 6.4); variants 4, 5";
+        R_r: f64 = 0.0025, "m",
+            "Valve port arc radius (4.31)-(4.40) (Table 4.2; Table 6.4 gives none); variant 4";
+        L_r: f64 = 0.02, "m",
+            "Distance between the port arc centres (4.35)-(4.40) (Table 4.2); variant 4";
+        nu: f64 = 1.0, "",
+            "Tuning factor of the limiting pressure (3.37): p_23_0 = nu gamma (p_0 + p_at) alpha X_1 / V_0 (alpha = A_r, A_c independent)";
+        X_1: f64 = 0.0125, "m",
+            "Design amplitude of the tuning rule: equivalent vertical excitation (6.138) of X_1r = 0.025 m (section 6.7)";
+        p_23_0_set: f64 = 0.0, "Pa",
+            "Limiting pressure p_23_0 of both sides set directly when > 0; 0 uses the tuning rule (not a thesis quantity)";
+        conserve_mass: bool = false, "",
+            "Variants 4, 5: liquid mass balance instead of the thesis's volume balance (6.115)-(6.122), which creates liquid at -(loop integral of V dp)/beta_e per dissipative cycle (slow ride-height drift); not a thesis option";
     }
 }
 
@@ -313,6 +274,7 @@ impl Side {
 mod tests {
     use super::super::test_support::*;
     use super::*;
+    use crate::params::ParamEnum;
 
     #[test]
     fn validate_rejects_impossible_parameters_naming_the_symbol() {
@@ -442,6 +404,7 @@ mod tests {
             SuspensionModel::from_index(4).unwrap(),
             SuspensionModel::TunableHigherOrder
         );
-        assert!(SuspensionModel::from_index(6).is_err());
+        assert!(SuspensionModel::from_index(6).is_none());
+        assert_eq!(SuspensionModel::TunableHigherOrder.index(), 4);
     }
 }

@@ -40,50 +40,30 @@ pub fn default_transition_velocity(a_1: f64) -> PResult<f64> {
     elements::laminar_transition_velocity(RE_T, NU_K, a_1)
 }
 
-/// One pressure-relief valve as the user gives it (Table 4.2; Figure 4.2 port geometry):
-/// the FMU's parameters of one valve, whose names carry the suffix `_c` (compression) or
-/// `_e` (extension). [`ValveParams::resolve`] derives the [`Valve`] the equations read.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ValveParams {
-    /// Spool mass `m_r` (kg), (4.6)/(4.7). Table 4.2: 0.056.
-    pub m_r: f64,
-    /// Spring rate `k_r` (N/m), (4.6)/(4.7), (4.15). Table 4.2: 2000.
-    pub k_r: f64,
-    /// Viscous damping `c_r` (N s/m), (4.6)/(4.7). Table 4.2: 8.5.
-    pub c_r: f64,
-    /// Spool end area `a_r` (m^2), (4.8)/(4.9), (4.14). Table 4.2: 2.0e-4.
-    pub a_r: f64,
-    /// Radius of the port arc `R_r` (m), (4.31)-(4.40). Table 4.2: 0.0025.
-    pub R_r: f64,
-    /// Distance between the two arc centres `L_r` (m), (4.35)-(4.40). Table 4.2: 0.02.
-    pub L_r: f64,
-    /// Discharge coefficient of the valve opening `C_dr`, (4.14). Table 4.2: 0.7.
-    pub C_dr: f64,
-    /// Travel stop (m): the spool travel beyond the overlap `Y_0` (4.15) at which it meets
-    /// its stop. Not in the thesis; default `L_r + 2 R_r` (port fully open, (4.40)) + 8 mm
-    /// = 0.033 m.
-    pub y_max: f64,
-    /// Preset pressure `(p_12)_0` (Pa) of this valve, setting its overlap
-    /// `Y_0 = (p_12)_0 a_r / k_r` (4.15), when > 0; 0 (default) uses the damper's limiting
-    /// pressure [`DamperParams::p_12_0`] (the tuning rule (3.37)).
-    pub p_12_0_set: f64,
-}
-
-impl Default for ValveParams {
-    /// Table 4.2; stop 8 mm beyond full opening; preset from the damper.
-    fn default() -> Self {
-        let (R_r, L_r) = (0.0025, 0.02);
-        ValveParams {
-            m_r: 0.056,
-            k_r: 2000.0,
-            c_r: 8.5,
-            a_r: 2.0e-4,
-            R_r,
-            L_r,
-            C_dr: 0.7,
-            y_max: L_r + 2.0 * R_r + 0.008,
-            p_12_0_set: 0.0,
-        }
+crate::params! {
+    /// One pressure-relief valve as the user gives it (Table 4.2; Figure 4.2 port geometry):
+    /// the FMU's parameters of one valve, whose names carry the suffix `_c` (compression) or
+    /// `_e` (extension). [`ValveParams::resolve`] derives the [`Valve`] the equations read.
+    pub struct ValveParams {
+        m_r: f64 = 0.056, "kg",
+            "Spool mass of the relief valve, _c compression (4.6), _e extension (4.7) (Table 4.2); variant 5";
+        k_r: f64 = 2000.0, "N/m",
+            "Spring stiffness of the relief valve, _c compression (4.6), _e extension (4.7), and (4.15) (Table 4.2); variant 5";
+        c_r: f64 = 8.5, "N.s/m",
+            "Viscous damping of the relief-valve spool, _c compression (4.6), _e extension (4.7) (Table 4.2); variant 5";
+        a_r: f64 = 2.0e-4, "m2",
+            "Spool end area of the relief valve, _c compression (4.8), _e extension (4.9), and (4.14) (Table 4.2); variant 5";
+        R_r: f64 = 0.0025, "m",
+            "Port arc radius of the relief valve, _c compression, _e extension (4.31)-(4.40) (Table 4.2); variant 5";
+        L_r: f64 = 0.02, "m",
+            "Distance between the port arc centres of the relief valve, _c compression, _e extension (4.35)-(4.40) (Table 4.2); variant 5";
+        C_dr: f64 = 0.7, "",
+            "Discharge coefficient of the relief-valve opening, _c compression, _e extension (4.14) (Table 4.2); variant 5";
+        /// 0.033 = `L_r + 2 R_r + 0.008` for Table 4.2.
+        y_max: f64 = 0.033, "m",
+            "Spool stop of the valve, _c compression, _e extension: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5";
+        p_12_0_set: f64 = 0.0, "Pa",
+            "Preset pressure (p_12)_0 of the valve, _c compression, _e extension, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when > 0; 0 uses p_12_0; variant 5";
     }
 }
 
@@ -195,32 +175,22 @@ impl Valve {
     }
 }
 
-/// Fluid and mechanical compliance (Table 4.2). The stroke `l` of (4.25) is
-/// `DamperParams::l` (Table 4.1), not repeated here.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ComplianceParams {
-    /// Effective bulk modulus of chamber I `beta_e1` (Pa), (4.18), (4.19). Table 4.2: 6.9e8.
-    pub beta_e1: f64,
-    /// Effective bulk modulus of chamber II `beta_e2` (Pa), (4.23), (4.24). Table 4.2: 6.9e8.
-    pub beta_e2: f64,
-    /// Equivalent volume of the connecting pipes `V_ro` (m^3), (4.20), (4.25). Table 4.2: 5e-6.
-    pub V_ro: f64,
-    /// `false` (default): the thesis's volume balances (4.21), (4.26), which create liquid at
-    /// `-(loop integral of V dp) / beta_e` per dissipative cycle, so the mean deflection and
-    /// gas force drift under sustained excitation. `true`: a mass balance that conserves the
-    /// liquid (see [`super::ReliefDamperModel::evaluate`]). Not a thesis option.
-    pub conserve_mass: bool,
-}
-
-impl Default for ComplianceParams {
-    /// Table 4.2.
-    fn default() -> Self {
-        ComplianceParams {
-            beta_e1: 6.9e8,
-            beta_e2: 6.9e8,
-            V_ro: 5e-6,
-            conserve_mass: false,
-        }
+crate::params! {
+    /// Fluid and mechanical compliance (Table 4.2). The stroke `l` of (4.25) is
+    /// `DamperParams::l` (Table 4.1), not repeated here.
+    pub struct ComplianceParams {
+        /// Table 4.2: 6.9e8.
+        beta_e1: f64 = 6.9e8, "Pa",
+            "Effective bulk modulus of chamber I (4.18), (4.19) (Table 4.2); variants 5, 6";
+        /// Table 4.2: 6.9e8.
+        beta_e2: f64 = 6.9e8, "Pa",
+            "Effective bulk modulus of chamber II (4.23), (4.24) (Table 4.2); variants 5, 6";
+        /// Table 4.2: 5e-6.
+        V_ro: f64 = 5e-6, "m3",
+            "Equivalent volume of the connecting pipes, in each of chambers I and II (4.20), (4.25) (Table 4.2); variants 5, 6";
+        /// `true`: the mass balance of [`super::ReliefDamperModel::evaluate`].
+        conserve_mass: bool = false, "",
+            "Variants 5, 6: liquid mass balance instead of the thesis's volume balances (4.21), (4.26), which create liquid at -(loop integral of V dp)/beta_e per dissipative cycle (drifting mean deflection and gas force); not a thesis option";
     }
 }
 

@@ -3,6 +3,7 @@
 #![allow(non_snake_case)]
 
 use super::*;
+use crate::params::ParamEnum;
 use crate::physics::damper;
 use crate::physics::stiff::{StiffSystem, finite_difference_jacobian};
 use std::f64::consts::PI;
@@ -673,8 +674,8 @@ fn user_parameters_resolve_with_their_fmu_meaning() {
         (3, damper::DamperModel::OnOffI),
         (4, damper::DamperModel::OnOffII),
     ] {
-        let v = DamperVariant::from_code(code).unwrap();
-        assert_eq!(v.code(), code);
+        let v = DamperVariant::from_index(code).unwrap();
+        assert_eq!(v.index(), code);
         let p = TunableDamperParams {
             damper_model: v,
             ..user.clone()
@@ -682,8 +683,7 @@ fn user_parameters_resolve_with_their_fmu_meaning() {
         assert_eq!(p.resolve().unwrap(), ResolvedDamper::Chapter3(model));
     }
     for bad in [0, 7, -1] {
-        let e = DamperVariant::from_code(bad).unwrap_err().0;
-        assert!(e.starts_with(&format!("damper_model = {bad}")), "{e}");
+        assert_eq!(DamperVariant::from_index(bad), None);
     }
     // Errors name the FMU variable.
     type Edit = fn(&mut TunableDamperParams);

@@ -4,52 +4,28 @@
 //! [`TunableDamperParams::resolve`], which derives what the equations of the variant need.
 
 use super::super::damper::{DamperModel, DamperParams};
-use super::super::error::{PResult, PhysicsError};
+use super::super::error::PResult;
 use super::{ComplianceParams, ReliefDamperParams, ValveParams, table_4_1_damper};
-use serde::{Deserialize, Serialize};
 
-/// Damper variant of chapters 3 and 4, numbered as the FMU's `damper_model` (1..6).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum DamperVariant {
-    /// 1: passive fixed-orifice damper with gas spring (3.22)-(3.24).
-    FixedOrifice,
-    /// 2: ideal tunable pressure-limited damper (3.29)-(3.31), (3.37).
-    IdealPressureLimited,
-    /// 3: semi-active on-off scheme I, relative-displacement switching (3.25).
-    OnOffI,
-    /// 4: semi-active on-off scheme II, skyhook-type switching (3.27).
-    OnOffII,
-    /// 5: higher-order tunable damper: relief-valve dynamics and compliance (4.1)-(4.44).
-    HigherOrderTunable,
-    /// 6: higher-order fixed-orifice damper: compliance, relief valves closed (Fig. 4.5).
-    HigherOrderFixedOrifice,
+crate::param_enum! {
+    /// Damper variant of chapters 3 and 4, numbered as the FMU's `damper_model` (1..6).
+    pub enum DamperVariant: "DamperModel", "Damper variant of chapters 3 and 4" {
+        FixedOrifice = "fixed_orifice",
+            "Passive fixed-orifice damper with gas spring (3.22)-(3.24)";
+        IdealPressureLimited = "ideal_pressure_limited",
+            "Ideal tunable pressure-limited damper (3.29)-(3.31), (3.37)";
+        OnOffI = "on_off_I",
+            "Semi-active on-off scheme I, relative-displacement switching (3.25)";
+        OnOffII = "on_off_II",
+            "Semi-active on-off scheme II, skyhook-type switching (3.27)";
+        HigherOrderTunable = "higher_order_tunable",
+            "Higher-order tunable damper: relief-valve dynamics and compliance (4.1)-(4.44)";
+        HigherOrderFixedOrifice = "higher_order_fixed_orifice",
+            "Higher-order fixed-orifice damper: compliance, relief valves closed (4.1)-(4.44)";
+    }
 }
 
 impl DamperVariant {
-    /// The variants in the order of their numbers 1..6.
-    pub const ALL: [DamperVariant; 6] = [
-        DamperVariant::FixedOrifice,
-        DamperVariant::IdealPressureLimited,
-        DamperVariant::OnOffI,
-        DamperVariant::OnOffII,
-        DamperVariant::HigherOrderTunable,
-        DamperVariant::HigherOrderFixedOrifice,
-    ];
-
-    /// The variant numbered `code` (1..6); the error names `damper_model`.
-    pub fn from_code(code: i32) -> PResult<Self> {
-        usize::try_from(code)
-            .ok()
-            .and_then(|i| i.checked_sub(1))
-            .and_then(|i| Self::ALL.get(i).copied())
-            .ok_or_else(|| PhysicsError(format!("damper_model = {code}: must be one of 1..=6")))
-    }
-
-    /// The variant's number (1..6).
-    pub fn code(self) -> i32 {
-        self as i32 + 1
-    }
-
     /// The chapter-3 model of variants 1-4 (algebraic, no state); `None` for 5, 6.
     pub fn chapter_3(self) -> Option<DamperModel> {
         match self {
@@ -62,31 +38,22 @@ impl DamperVariant {
     }
 }
 
-/// Every parameter of the tunable damper, as the user gives it (the FMU's parameters).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TunableDamperParams {
-    /// The variant (FMU `damper_model`). Default 2, the ideal pressure-limited damper.
-    pub damper_model: DamperVariant,
-    /// Damper and SDOF parameters (chapter 3 and (4.25)); Table 4.1.
-    pub damper: DamperParams,
-    /// Compliance of variants 5, 6; Table 4.2.
-    pub compliance: ComplianceParams,
-    /// Compression relief valve of variant 5 (FMU names suffixed `_c`); Table 4.2.
-    pub compression: ValveParams,
-    /// Extension relief valve of variant 5 (FMU names suffixed `_e`); Table 4.2.
-    pub extension: ValveParams,
-}
-
-impl Default for TunableDamperParams {
-    /// Variant 2; Tables 4.1 and 4.2.
-    fn default() -> Self {
-        TunableDamperParams {
-            damper_model: DamperVariant::IdealPressureLimited,
-            damper: table_4_1_damper(),
-            compliance: ComplianceParams::default(),
-            compression: ValveParams::default(),
-            extension: ValveParams::default(),
-        }
+crate::params! {
+    /// Every parameter of the tunable damper, as the user gives it: the FMU's parameters
+    /// (Tables 4.1, 4.2; the valves' names suffixed `_c`, `_e`).
+    pub struct TunableDamperParams {
+        damper_model: DamperVariant = DamperVariant::IdealPressureLimited, "",
+            "Damper variant (ch. 3, 4)";
+    }
+    nested {
+        /// Damper and SDOF parameters (chapter 3 and (4.25)); Table 4.1.
+        damper: DamperParams = table_4_1_damper(), "";
+        /// Compliance of variants 5, 6; Table 4.2.
+        compliance: ComplianceParams = ComplianceParams::default(), "";
+        /// Compression relief valve of variant 5; Table 4.2.
+        compression: ValveParams = ValveParams::default(), "_c";
+        /// Extension relief valve of variant 5; Table 4.2.
+        extension: ValveParams = ValveParams::default(), "_e";
     }
 }
 
