@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TunableDamper" guid="{cdc5cd28-449b-3e5f-9391-067065463d48}" description="Monotube hydraulic damper with gas spring of H. Su (1990): fixed orifice, ideal tunable pressure-limited, semi-active on-off I and II (ch. 3); higher-order relief-valve damper with compliance, with valves active or closed (ch. 4)" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TunableDamper" guid="{2695c5b2-fe86-0f4f-dbe4-01f7deedce0c}" description="Monotube hydraulic damper with gas spring of H. Su (1990): fixed orifice, ideal tunable pressure-limited, semi-active on-off I and II (ch. 3); higher-order relief-valve damper with compliance, with valves active or closed (ch. 4)" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TunableDamper" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -175,32 +175,32 @@
       <Real unit="Pa" start="101300"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="g" valueReference="32" description="Gravitational acceleration of the static balance (3.5) (not stated in the thesis)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="9.81"/>
-    </ScalarVariable>
-    <!-- index 34 -->
-    <ScalarVariable name="nu" valueReference="33" description="Tuning factor of the limiting pressure (3.37); nu = 1 is the rule (3.36) of section 3.7" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="nu" valueReference="32" description="Tuning factor of the limiting pressure (3.37); nu = 1 is the rule (3.36) of section 3.7" causality="parameter" variability="fixed" initial="exact">
       <Real start="1"/>
     </ScalarVariable>
-    <!-- index 35 -->
-    <ScalarVariable name="X_1" valueReference="34" description="Design amplitude of the tuning rule (3.36), (3.37) (Tables 3.1, 4.1)" causality="parameter" variability="fixed" initial="exact">
+    <!-- index 34 -->
+    <ScalarVariable name="X_1" valueReference="33" description="Design amplitude of the tuning rule (3.36), (3.37) (Tables 3.1, 4.1)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.05"/>
     </ScalarVariable>
-    <!-- index 36 -->
-    <ScalarVariable name="p_12_0_set" valueReference="35" description="Limiting pressure (p_12)_0 set directly when &gt; 0; 0 uses the tuning rule (3.37) (not a thesis quantity)" causality="parameter" variability="fixed" initial="exact">
+    <!-- index 35 -->
+    <ScalarVariable name="p_12_0_set" valueReference="34" description="Limiting pressure (p_12)_0 set directly when &gt; 0; 0 uses the tuning rule (3.37) (not a thesis quantity)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" start="0"/>
     </ScalarVariable>
-    <!-- index 37 -->
-    <ScalarVariable name="epsilon" valueReference="36" description="Force-reduction coefficient of the on-off &apos;off&apos; state (3.25), (3.27), in [0, 1]; not given in the thesis, calibrated on section 3.7" causality="parameter" variability="fixed" initial="exact">
+    <!-- index 36 -->
+    <ScalarVariable name="epsilon" valueReference="35" description="Force-reduction coefficient of the on-off &apos;off&apos; state (3.25), (3.27), in [0, 1]; not given in the thesis, calibrated on section 3.7" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.3"/>
     </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="l" valueReference="36" description="Damper stroke (4.25) (Table 4.1); the admissible z is [X_st - l, X_st]" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.4"/>
+    </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="u_t" valueReference="37" description="Laminar-turbulent transition jet velocity of the regularized orifice law (not in the thesis); 0 gives the pure square-root law (3.11), (3.12) in variants 1-4 and the default 0.10 m/s (Re_t = 10) in variants 5, 6, which need a finite slope" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="0"/>
+    <ScalarVariable name="g" valueReference="37" description="Gravitational acceleration of the static balance (3.5) (not stated in the thesis)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="9.81"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="l" valueReference="38" description="Damper stroke (4.25) (Table 4.1); the admissible z is [X_st - l, X_st]" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.4"/>
+    <ScalarVariable name="u_t" valueReference="38" description="Laminar-turbulent transition jet velocity of the regularized orifice law (not in the thesis); 0 gives the pure square-root law (3.11), (3.12) in variants 1-4 and the default 0.10 m/s (Re_t = 10) in variants 5, 6, which need a finite slope" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0"/>
     </ScalarVariable>
     <!-- index 40 -->
     <ScalarVariable name="beta_e1" valueReference="39" description="Effective bulk modulus of chamber I (4.18), (4.19) (Table 4.2); variants 5, 6" causality="parameter" variability="fixed" initial="exact">
@@ -215,80 +215,80 @@
       <Real unit="m3" start="5e-6"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="m_r_c" valueReference="42" description="Spool mass of the compression relief valve (4.6) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="0.056"/>
+    <ScalarVariable name="conserve_mass" valueReference="42" description="Variants 5, 6: liquid mass balance instead of the thesis&apos;s volume balances (4.21), (4.26), which create liquid at -(loop integral of V dp)/beta_e per dissipative cycle (drifting mean deflection and gas force); not a thesis option" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="m_r_e" valueReference="43" description="Spool mass of the extension relief valve (4.7) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m_r_c" valueReference="43" description="Spool mass of the relief valve, _c compression (4.6), _e extension (4.7) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" start="0.056"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="k_r_c" valueReference="44" description="Spring stiffness of the compression relief valve (4.6), (4.15) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="k_r_c" valueReference="44" description="Spring stiffness of the relief valve, _c compression (4.6), _e extension (4.7), and (4.15) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" start="2000"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="k_r_e" valueReference="45" description="Spring stiffness of the extension relief valve (4.7), (4.15) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" start="2000"/>
+    <ScalarVariable name="c_r_c" valueReference="45" description="Viscous damping of the relief-valve spool, _c compression (4.6), _e extension (4.7) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" start="8.5"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="c_r_c" valueReference="46" description="Viscous damping of the compression relief-valve spool (4.6) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" start="8.5"/>
+    <ScalarVariable name="a_r_c" valueReference="46" description="Spool end area of the relief valve, _c compression (4.8), _e extension (4.9), and (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" start="0.0002"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="c_r_e" valueReference="47" description="Viscous damping of the extension relief-valve spool (4.7) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" start="8.5"/>
+    <ScalarVariable name="R_r_c" valueReference="47" description="Port arc radius of the relief valve, _c compression, _e extension (4.31)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0025"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="a_r_c" valueReference="48" description="Spool end area of the compression relief valve (4.8), (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" start="0.0002"/>
+    <ScalarVariable name="L_r_c" valueReference="48" description="Distance between the port arc centres of the relief valve, _c compression, _e extension (4.35)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.02"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="a_r_e" valueReference="49" description="Spool end area of the extension relief valve (4.9), (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" start="0.0002"/>
+    <ScalarVariable name="C_dr_c" valueReference="49" description="Discharge coefficient of the relief-valve opening, _c compression, _e extension (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.7"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="R_r_c" valueReference="50" description="Port arc radius of the compression relief valve (4.31)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.0025"/>
+    <ScalarVariable name="y_max_c" valueReference="50" description="Spool stop of the valve, _c compression, _e extension: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.033"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="R_r_e" valueReference="51" description="Port arc radius of the extension relief valve (4.31)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.0025"/>
+    <ScalarVariable name="p_12_0_set_c" valueReference="51" description="Preset pressure (p_12)_0 of the valve, _c compression, _e extension, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when &gt; 0; 0 uses p_12_0; variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="0"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="L_r_c" valueReference="52" description="Distance between the port arc centres, compression valve (4.35)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.02"/>
+    <ScalarVariable name="m_r_e" valueReference="52" description="Spool mass of the relief valve, _c compression (4.6), _e extension (4.7) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="0.056"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="L_r_e" valueReference="53" description="Distance between the port arc centres, extension valve (4.35)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.02"/>
+    <ScalarVariable name="k_r_e" valueReference="53" description="Spring stiffness of the relief valve, _c compression (4.6), _e extension (4.7), and (4.15) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" start="2000"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="C_dr_c" valueReference="54" description="Discharge coefficient of the compression relief-valve opening (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.7"/>
+    <ScalarVariable name="c_r_e" valueReference="54" description="Viscous damping of the relief-valve spool, _c compression (4.6), _e extension (4.7) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" start="8.5"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="C_dr_e" valueReference="55" description="Discharge coefficient of the extension relief-valve opening (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real start="0.7"/>
+    <ScalarVariable name="a_r_e" valueReference="55" description="Spool end area of the relief valve, _c compression (4.8), _e extension (4.9), and (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" start="0.0002"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="y_max_c" valueReference="56" description="Spool stop of the compression valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.033"/>
+    <ScalarVariable name="R_r_e" valueReference="56" description="Port arc radius of the relief valve, _c compression, _e extension (4.31)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.0025"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="y_max_e" valueReference="57" description="Spool stop of the extension valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.033"/>
+    <ScalarVariable name="L_r_e" valueReference="57" description="Distance between the port arc centres of the relief valve, _c compression, _e extension (4.35)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.02"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="p_12_0_set_c" valueReference="58" description="Preset pressure (p_12)_0 of the compression valve, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when &gt; 0; 0 uses p_12_0; variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" start="0"/>
+    <ScalarVariable name="C_dr_e" valueReference="58" description="Discharge coefficient of the relief-valve opening, _c compression, _e extension (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.7"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="p_12_0_set_e" valueReference="59" description="Preset pressure (p_12)_0 of the extension valve (4.15) when &gt; 0; 0 uses p_12_0; variant 5" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" start="0"/>
+    <ScalarVariable name="y_max_e" valueReference="59" description="Spool stop of the valve, _c compression, _e extension: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.033"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="conserve_mass" valueReference="60" description="Variants 5, 6: liquid mass balance instead of the thesis&apos;s volume balances (4.21), (4.26), which create liquid at -(loop integral of V dp)/beta_e per dissipative cycle (drifting mean deflection and gas force); not a thesis option" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="false"/>
+    <ScalarVariable name="p_12_0_set_e" valueReference="60" description="Preset pressure (p_12)_0 of the valve, _c compression, _e extension, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when &gt; 0; 0 uses p_12_0; variant 5" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -305,20 +305,20 @@
       <Unknown index="13" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="4" dependencies="1 2 3 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="5" dependencies="1 2 3 18 20 21 22 23 24 25 26 27 28 34 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="6" dependencies="1 18 19 20 23 29 30 31 32 33" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="7" dependencies="1 2 3 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="8" dependencies="1 2 3 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="9" dependencies="1 18 19 20 23 29 30 31 32 33" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="10" dependencies="1 2 3 18 20 21 22 23 24 25 26 27 28 34 35 36 37 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="4" dependencies="1 2 3 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 38 39" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="5" dependencies="1 2 3 18 20 21 22 23 24 25 26 27 28 33 34 35 36 39" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="6" dependencies="1 18 19 20 23 29 30 31 32 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="7" dependencies="1 2 3 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 38 39" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="8" dependencies="1 2 3 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 38 39" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="9" dependencies="1 18 19 20 23 29 30 31 32 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="10" dependencies="1 2 3 18 20 21 22 23 24 25 26 27 28 33 34 35 36 39" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
       <Unknown index="13" dependencies=""/>
-      <Unknown index="14" dependencies="19 20 23 29 30 31 32 33" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="15" dependencies="19 20 23 29 30 31 32 33" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="16" dependencies="19 20 23 29 30 31 32 33" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="17" dependencies="20 22 23 24 25 26 27 28 34 35 36" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="14" dependencies="19 20 23 29 30 31 32 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="15" dependencies="19 20 23 29 30 31 32 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="16" dependencies="19 20 23 29 30 31 32 38" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="17" dependencies="20 22 23 24 25 26 27 28 33 34 35" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -14,8 +14,8 @@ use std::f64::consts::PI;
 use support::{FMI2_ERROR, FMI2_OK, Fmu, fmi2FMUstate, fmi2Status};
 use suspension::components::TunableDamper;
 use suspension::components::tunable_damper::{TunableDamperVars, vr};
-use suspension::params::ParamEnum;
 use suspension::model::{Causality, VarStore};
+use suspension::params::ParamEnum;
 use suspension::physics::damper::{
     DamperParams, StaticEquilibrium, fixed_orifice_energy_per_cycle, gas_spring_processed_energy,
     pressure_limited_energy_per_cycle,
@@ -129,7 +129,8 @@ fn static_equilibrium_3_5_to_3_7_and_zero_force_at_rest_in_every_variant() {
     let fmu = variant(1);
     assert!((fmu.reals(&[vr::X_st])[0] - 0.1114).abs() < 1e-3);
     // The defaults are Tables 4.1 and 4.2 (issue 3), both valves alike.
-    let d = TunableDamperVars::default();
+    let p = TunableDamperVars::default().params;
+    let (d, comp) = (&p.damper, &p.compliance);
     assert_eq!(
         [
             d.m, d.k, d.rho, d.A_p, d.A_r, d.C_d1, d.C_d2, d.a_1, d.a_2, d.gamma
@@ -143,17 +144,32 @@ fn static_equilibrium_3_5_to_3_7_and_zero_force_at_rest_in_every_variant() {
         [101300.0, 15e5, 3.0e-4, 4.0, 0.4, 0.05]
     );
     let c = [
-        d.m_r_c, d.k_r_c, d.c_r_c, d.a_r_c, d.R_r_c, d.L_r_c, d.C_dr_c,
+        p.compression.m_r,
+        p.compression.k_r,
+        p.compression.c_r,
+        p.compression.a_r,
+        p.compression.R_r,
+        p.compression.L_r,
+        p.compression.C_dr,
     ];
     let e = [
-        d.m_r_e, d.k_r_e, d.c_r_e, d.a_r_e, d.R_r_e, d.L_r_e, d.C_dr_e,
+        p.extension.m_r,
+        p.extension.k_r,
+        p.extension.c_r,
+        p.extension.a_r,
+        p.extension.R_r,
+        p.extension.L_r,
+        p.extension.C_dr,
     ];
     assert_eq!(c, [0.056, 2000.0, 8.5, 2.0e-4, 0.0025, 0.02, 0.7]);
     assert_eq!(
-        (c, d.y_max_c, d.p_12_0_set_c),
-        (e, d.y_max_e, d.p_12_0_set_e)
+        (c, p.compression.y_max, p.compression.p_12_0_set),
+        (e, p.extension.y_max, p.extension.p_12_0_set)
     );
-    assert_eq!([d.beta_e1, d.beta_e2, d.V_ro], [6.9e8, 6.9e8, 5e-6]);
+    assert_eq!(
+        [comp.beta_e1, comp.beta_e2, comp.V_ro],
+        [6.9e8, 6.9e8, 5e-6]
+    );
 }
 
 /// One cycle of z = Z sin(omega t) through the C API (inputs set and outputs read at each

@@ -546,7 +546,8 @@ mod tests {
         for model in [4, 5] {
             let drift = |conserve_mass: bool| {
                 let mut sim =
-                    Sim::configured(model, &[], |v| v.params.conserve_mass = conserve_mass).unwrap();
+                    Sim::configured(model, &[], |v| v.params.conserve_mass = conserve_mass)
+                        .unwrap();
                 let (w, h, per_cycle) = (2.0 * PI * 2.0, 1e-3, 500);
                 sim.harmonic([0.02, -0.02], w, h, 2 * per_cycle).unwrap();
                 let before = [sim.m.v.p_3l, sim.m.v.p_3r];

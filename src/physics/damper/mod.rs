@@ -140,7 +140,6 @@ crate::params! {
     }
 }
 
-
 impl DamperParams {
     /// Check every parameter; the error names the thesis symbol, its value and the reason.
     pub fn validate(&self) -> PResult<()> {

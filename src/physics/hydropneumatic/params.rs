@@ -15,7 +15,8 @@ pub const K_STOP: f64 = 100.0 * 3000.0;
 pub const P_LAM: f64 = 1000.0;
 
 /// Static load on each strut with Table 6.1, N (6.14): `m_1 g l_r / (l_l + l_r)`, 7161.3.
-pub const TABLE_6_1_W: f64 = TABLE_6_1_M_1 * elements::G * TABLE_6_1_L_STRUT / (2.0 * TABLE_6_1_L_STRUT);
+pub const TABLE_6_1_W: f64 =
+    TABLE_6_1_M_1 * elements::G * TABLE_6_1_L_STRUT / (2.0 * TABLE_6_1_L_STRUT);
 
 crate::params! {
     /// Parameters of both struts, as the user gives them (the parameters of the
