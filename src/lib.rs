@@ -19,8 +19,8 @@ pub mod components;
 pub mod description;
 pub mod fmi2;
 pub mod model;
-pub mod monolithic;
 pub mod params;
+pub mod monolithic;
 pub mod physics;
 
 pub use model::{Context, Model, ModelError, ModelInfo};
