@@ -54,9 +54,9 @@
 //!    (6.121)); the `2 a_r` is the compression/extension valve pair moving as one, as (4.13).
 //! 8. The valve flow (6.90), (6.91) uses one formula: port area `a_e = 0` for `|y| <= Y_0`,
 //!    `Y_0 = p_23_0 a_r / k_r` (4.15); port geometry (4.31)-(4.40) with Table 4.2's `R_r, L_r`.
-//! 9. Regularizations (variants 4, 5 only): square-root law linear below `p_lam`
-//!    ([`regularized_orifice_flow`]); spool stops as a penalty spring `k_stop` at
-//!    `|y| = Y_0 + s_stop`. The valve threshold itself needs none: `a_e` is C1 at `Y_0`.
+//! 9. Regularizations (variants 4, 5 only): square-root law linear below [`P_LAM`]
+//!    ([`regularized_orifice_flow`]); spool stops as a penalty spring [`K_STOP`] at
+//!    `|y| = Y_0 +` [`S_STOP`]. The valve threshold itself needs none: `a_e` is C1 at `Y_0`.
 //! 10. Tuning rule for `p_23_0`: derived in [`tuned_limiting_pressure`] (the thesis gives none).
 //! 11. Compliance (6.115)-(6.122): liquid leaving chamber II compressed enters chamber III as
 //!     incompressible volume, so steady states depend on the path at `O(p/beta_e)` (~1e-5).
@@ -104,36 +104,27 @@ pub const TABLE_6_1_L_STRUT: f64 = 0.6;
 /// Upper Reynolds number of laminar pipe flow used for the check of (6.44).
 pub const RE_LAMINAR_LIMIT: f64 = 2000.0;
 
-/// The five strut models; the discriminant is the FMU's integer parameter.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum SuspensionModel {
-    /// 1: independent struts, chamber I vented (6.13)-(6.29).
-    Independent = 1,
-    /// 2: interconnected struts, incompressible fluid, laminar pipes (6.30)-(6.85).
-    Interconnected = 2,
-    /// 3: variant 2 with ideal limiting of the strut-to-accumulator drop `|p_23| <= p_23_0`.
-    TunableIdeal = 3,
-    /// 4: tunable interconnected, higher order: compliance, spools, valve flows (6.86)-(6.132).
-    TunableHigherOrder = 4,
-    /// 5: interconnected with fluid/mechanical compliance, no valves (variant 4 without spools).
-    InterconnectedCompliant = 5,
+crate::param_enum! {
+    /// The five strut models, numbered as the FMU's `suspension_model` (1..5).
+    pub enum SuspensionModel: "SuspensionModel", "Hydro-pneumatic strut variant of chapter 6" {
+        /// 1: independent struts, chamber I vented (6.13)-(6.29).
+        Independent = "independent", "Independent struts, chamber I vented (6.13)-(6.29)";
+        /// 2: interconnected struts, incompressible fluid, laminar pipes (6.30)-(6.85).
+        Interconnected = "interconnected",
+            "Interconnected struts, incompressible fluid, laminar pipes (6.30)-(6.85)";
+        /// 3: variant 2 with ideal limiting of the strut-to-accumulator drop `|p_23| <= p_23_0`.
+        TunableIdeal = "tunable_ideal",
+            "Tunable interconnected struts, ideal limiting of p_23 to p_23_0 (6.30)-(6.85) with (3.31)";
+        /// 4: tunable interconnected, higher order: compliance, spools, valve flows (6.86)-(6.132).
+        TunableHigherOrder = "tunable_higher_order",
+            "Tunable interconnected struts of higher order: compliance, spools, valve flows (6.86)-(6.132)";
+        /// 5: interconnected with fluid/mechanical compliance, no valves (variant 4 without spools).
+        InterconnectedCompliant = "interconnected_compliant",
+            "Interconnected struts with fluid and mechanical compliance, no valves (6.86)-(6.124)";
+    }
 }
 
 impl SuspensionModel {
-    /// The model with FMU index 1..=5.
-    pub fn from_index(index: i64) -> PResult<Self> {
-        match index {
-            1 => Ok(Self::Independent),
-            2 => Ok(Self::Interconnected),
-            3 => Ok(Self::TunableIdeal),
-            4 => Ok(Self::TunableHigherOrder),
-            5 => Ok(Self::InterconnectedCompliant),
-            _ => Err(PhysicsError(format!(
-                "SuspensionModel = {index}: must be 1, 2, 3, 4 or 5"
-            ))),
-        }
-    }
-
     /// Names of the state vector entries, in order (SI units: Pa, m^3, m, m/s).
     pub fn state_names(self) -> &'static [&'static str] {
         match self {
