@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EmActuator" guid="{de4a278a-162f-0c5e-6a07-5d3226cda601}" description="Electro-magnetic active force generator of H. Su (1990), ch. 2: armature R-L circuit, external voltage or general control law (2.15), optional voltage and current limits" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EmActuator" guid="{232b186b-5b15-2150-5408-a001eb362045}" description="Electro-magnetic active force generator of H. Su (1990), ch. 2: armature R-L circuit, external voltage or general control law (2.15), optional voltage and current limits" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EmActuator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -23,6 +23,15 @@
     <Unit name="W">
       <BaseUnit kg="1" m="2" s="-3"/>
     </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
     <Unit name="N/A">
       <BaseUnit kg="1" m="1" s="-2" A="-1"/>
     </Unit>
@@ -40,15 +49,6 @@
     </Unit>
     <Unit name="V.s2/m">
       <BaseUnit kg="1" m="1" s="-1" A="-1"/>
-    </Unit>
-    <Unit name="kg">
-      <BaseUnit kg="1"/>
-    </Unit>
-    <Unit name="N/m">
-      <BaseUnit kg="1" s="-2"/>
-    </Unit>
-    <Unit name="N.s/m">
-      <BaseUnit kg="1" s="-1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -110,68 +110,68 @@
       <Boolean/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="control_mode" valueReference="12" description="Source of the control voltage: the input v_in, or the general law (2.15) [1 = external, 2 = general_law]" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="2" start="1"/>
+    <ScalarVariable name="m_plant" valueReference="12" description="Isolated mass m the loop is closed around, for the Routh-Hurwitz check (2.22) at initialization; 0 = unknown, no check" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="0"/>
     </ScalarVariable>
     <!-- index 14 -->
-    <ScalarVariable name="K_a" valueReference="13" description="Force constant K_a = A_1 A_2 i_f (2.4-2.6); the thesis gives no value (our choice)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/A" start="100"/>
+    <ScalarVariable name="k_plant" valueReference="13" description="Passive stiffness k of that isolator (2.2), for the check (2.22); 0 = unknown, no check" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" start="0"/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="R" valueReference="14" description="Armature resistance (2.7), &gt; 0; the thesis gives no value (our choice)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Ohm" start="1"/>
+    <ScalarVariable name="c_plant" valueReference="14" description="Passive damping c of that isolator (2.2), for the check (2.22)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" start="0"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="L" valueReference="15" description="Armature inductance (2.7), &gt;= 0; 0 = ideal generator (tau = 0). Default: tau&apos; = L w_n / R = 0.3 (section 2.5) on the Table 3.1 plant" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="H" start="0.03824264635194588"/>
+    <ScalarVariable name="control_mode" valueReference="15" description="Source of the control voltage: the input v_in, or the general law (2.15) [1 = external, 2 = general_law]" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="K_e" valueReference="16" description="Counter-emf constant, e = -K_e zdot (K_e &gt;= 0: a shorted coil damps; K_e = K_a for an ideal machine; 0 = neglected, as in the thesis)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s/m" start="0"/>
+    <ScalarVariable name="K_a" valueReference="16" description="Force constant K_a = A_1 A_2 i_f (2.4-2.6); the thesis gives no value (our choice)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" unit="N/A" start="100"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="k_1" valueReference="17" description="Absolute position gain (2.15); default nu_x = 0.5 (section 2.6.5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" start="20"/>
+    <ScalarVariable name="R" valueReference="17" description="Armature resistance (2.7), &gt; 0; the thesis gives no value (our choice)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" unit="Ohm" start="1"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="k_2" valueReference="18" description="Absolute velocity gain (2.15); default zeta_x = 1 (section 2.6.5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s/m" start="10.198039027185569"/>
+    <ScalarVariable name="L" valueReference="18" description="Armature inductance (2.7), &gt;= 0; 0 = ideal generator (tau = 0). Default: tau&apos; = L w_n / R = 0.3 (section 2.5) on the Table 3.1 plant" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" unit="H" start="0.03824264635194588"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="k_3" valueReference="19" description="Absolute acceleration gain (2.15)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s2/m" start="0"/>
+    <ScalarVariable name="K_e" valueReference="19" description="Counter-emf constant, e = -K_e zdot (K_e &gt;= 0: a shorted coil damps; K_e = K_a for an ideal machine; 0 = neglected, as in the thesis)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" unit="V.s/m" start="0"/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="k_4" valueReference="20" description="Relative position gain (2.15); default nu_z = -0.5 (section 2.6.5)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" start="-20"/>
+    <ScalarVariable name="k_1" valueReference="20" description="Absolute position gain (2.15); default nu_x = 0.5 (section 2.6.5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V/m" start="20"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="k_5" valueReference="21" description="Relative velocity gain (2.15)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V.s/m" start="0"/>
+    <ScalarVariable name="k_2" valueReference="21" description="Absolute velocity gain (2.15); default zeta_x = 1 (section 2.6.5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s/m" start="10.19803902718557"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="k_6" valueReference="22" description="Relative acceleration gain (2.15)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="k_3" valueReference="22" description="Absolute acceleration gain (2.15)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="V.s2/m" start="0"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="v_max" valueReference="23" description="Amplifier voltage limit |v| &lt;= v_max; 0 = none (thesis)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V" start="0"/>
+    <ScalarVariable name="k_4" valueReference="23" description="Relative position gain (2.15); default nu_z = -0.5 (section 2.6.5)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V/m" start="-20"/>
     </ScalarVariable>
     <!-- index 25 -->
-    <ScalarVariable name="i_max" valueReference="24" description="Amplifier current limit |i_a| &lt;= i_max; 0 = none (thesis)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="A" start="0"/>
+    <ScalarVariable name="k_5" valueReference="24" description="Relative velocity gain (2.15)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s/m" start="0"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="m_plant" valueReference="25" description="Isolated mass m the loop is closed around, for the Routh-Hurwitz check (2.22) at initialization; 0 = unknown, no check" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="0"/>
+    <ScalarVariable name="k_6" valueReference="25" description="Relative acceleration gain (2.15)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V.s2/m" start="0"/>
     </ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="k_plant" valueReference="26" description="Passive stiffness k of that isolator (2.2), for the check (2.22); 0 = unknown, no check" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" start="0"/>
+    <ScalarVariable name="v_max" valueReference="26" description="Amplifier voltage limit |v| &lt;= v_max; 0 = none (thesis)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" unit="V" start="0"/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="c_plant" valueReference="27" description="Passive damping c of that isolator (2.2), for the check (2.22)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" start="0"/>
+    <ScalarVariable name="i_max" valueReference="27" description="Amplifier current limit |i_a| &lt;= i_max; 0 = none (thesis)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" unit="A" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -183,11 +183,11 @@
       <Unknown index="12" dependencies="1 2 3 4 5 6 7" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="8" dependencies="1 2 3 4 5 6 7 13 14 15 16 17 18 19 20 21 22 23 24 25" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="9" dependencies="1 2 3 4 5 6 7 13 15 16 17 18 19 20 21 22 23 24 25" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="10" dependencies="1 2 3 4 5 6 7 13 15 16 17 18 19 20 21 22 23 24 25" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="11" dependencies="1 2 3 4 5 6 7 13 15 16 17 18 19 20 21 22 23 24 25" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 7 13 15 16 17 18 19 20 21 22 23 24 25" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="8" dependencies="1 2 3 4 5 6 7 16 17 18 19 20 21 22 23 24 25 26 27 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="9" dependencies="1 2 3 4 5 6 7 16 18 19 20 21 22 23 24 25 26 27 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="10" dependencies="1 2 3 4 5 6 7 16 18 19 20 21 22 23 24 25 26 27 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="11" dependencies="1 2 3 4 5 6 7 16 18 19 20 21 22 23 24 25 26 27 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="12" dependencies="1 2 3 4 5 6 7 16 18 19 20 21 22 23 24 25 26 27 28" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -4,25 +4,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Context, EnumType, Model, ModelError, ModelInfo};
+use crate::model::{Context, Model, ModelError, ModelInfo};
 use crate::physics::actuator::{
     ActuatorParams, ActuatorState, ControlMode, ControlSignals, IsolatorPlant, NormalizedDesign,
     closed_loop_stability,
 };
 use crate::physics::error::require_non_negative;
 use crate::variables;
-
-pub static CONTROL_MODE: EnumType = EnumType {
-    name: "ControlMode",
-    description: "Source of the armature control voltage",
-    items: &[
-        ("external", "v = v_in"),
-        (
-            "general_law",
-            "v = k_1 x + k_2 xdot + k_3 xddot + k_4 z + k_5 zdot + k_6 zddot (2.15)",
-        ),
-    ],
-};
 
 variables! {
     /// Variables of [`EmActuator`].
@@ -47,29 +35,16 @@ variables! {
     v: Real, output(v_in, x, xdot, xddot, z, zdot, zddot) init(LAW, CIRCUIT), 0.0, "V", "Armature terminal voltage: the demanded voltage clamped to v_max, or R i_a + e while the current limit holds i_a";
     P_el: Real, output(v_in, x, xdot, xddot, z, zdot, zddot) init(LAW, CIRCUIT), 0.0, "W", "Electrical power delivered by the amplifier, v i_a";
     saturated: Boolean, output(v_in, x, xdot, xddot, z, zdot, zddot) init(LAW, CIRCUIT), 0, "", "True while the voltage limit v_max or the current limit i_max is active";
-    control_mode: Enumeration(&CONTROL_MODE), parameter, 1, "", "Source of the control voltage: the input v_in, or the general law (2.15)";
-    K_a: Real, parameter, 100.0, "N/A", "Force constant K_a = A_1 A_2 i_f (2.4-2.6); the thesis gives no value (our choice)";
-    R: Real, parameter, 1.0, "Ohm", "Armature resistance (2.7), > 0; the thesis gives no value (our choice)";
-    L: Real, parameter, 0.03824264635194588, "H", "Armature inductance (2.7), >= 0; 0 = ideal generator (tau = 0). Default: tau' = L w_n / R = 0.3 (section 2.5) on the Table 3.1 plant";
-    K_e: Real, parameter, 0.0, "V.s/m", "Counter-emf constant, e = -K_e zdot (K_e >= 0: a shorted coil damps; K_e = K_a for an ideal machine; 0 = neglected, as in the thesis)";
-    k_1: Real, parameter, 20.0, "V/m", "Absolute position gain (2.15); default nu_x = 0.5 (section 2.6.5)";
-    k_2: Real, parameter, 10.198039027185569, "V.s/m", "Absolute velocity gain (2.15); default zeta_x = 1 (section 2.6.5)";
-    k_3: Real, parameter, 0.0, "V.s2/m", "Absolute acceleration gain (2.15)";
-    k_4: Real, parameter, -20.0, "V/m", "Relative position gain (2.15); default nu_z = -0.5 (section 2.6.5)";
-    k_5: Real, parameter, 0.0, "V.s/m", "Relative velocity gain (2.15)";
-    k_6: Real, parameter, 0.0, "V.s2/m", "Relative acceleration gain (2.15)";
-    v_max: Real, parameter, 0.0, "V", "Amplifier voltage limit |v| <= v_max; 0 = none (thesis)";
-    i_max: Real, parameter, 0.0, "A", "Amplifier current limit |i_a| <= i_max; 0 = none (thesis)";
     m_plant: Real, parameter, 0.0, "kg", "Isolated mass m the loop is closed around, for the Routh-Hurwitz check (2.22) at initialization; 0 = unknown, no check";
     k_plant: Real, parameter, 0.0, "N/m", "Passive stiffness k of that isolator (2.2), for the check (2.22); 0 = unknown, no check";
     c_plant: Real, parameter, 0.0, "N.s/m", "Passive damping c of that isolator (2.2), for the check (2.22)";
+    @params act: ActuatorParams;
 }
 
 /// The force generator: one state, the armature current.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct EmActuator {
     v: EmActuatorVars,
-    p: ActuatorParams,
     state: ActuatorState,
 }
 
@@ -105,28 +80,6 @@ pub fn design_parameters(
 }
 
 impl EmActuator {
-    fn params(v: &EmActuatorVars) -> ActuatorParams {
-        ActuatorParams {
-            control_mode: if v.control_mode == 2 {
-                ControlMode::GeneralLaw
-            } else {
-                ControlMode::External
-            },
-            K_a: v.K_a,
-            R: v.R,
-            L: v.L,
-            K_e: v.K_e,
-            k_1: v.k_1,
-            k_2: v.k_2,
-            k_3: v.k_3,
-            k_4: v.k_4,
-            k_5: v.k_5,
-            k_6: v.k_6,
-            v_max: v.v_max,
-            i_max: v.i_max,
-        }
-    }
-
     /// The control-law signals at the start of the step (`h = 0`) or, following the input
     /// derivatives, at its end.
     fn signals(&self, ctx: Option<&Context>) -> ControlSignals {
@@ -155,10 +108,8 @@ impl Model for EmActuator {
     };
 
     fn new() -> Self {
-        let v = EmActuatorVars::default();
         EmActuator {
-            p: Self::params(&v),
-            v,
+            v: EmActuatorVars::default(),
             state: ActuatorState::default(),
         }
     }
@@ -172,9 +123,9 @@ impl Model for EmActuator {
     }
 
     fn initialize(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
-        let p = Self::params(&self.v);
-        p.validate()?;
         let v = &self.v;
+        let p = &v.act;
+        p.validate()?;
         for (name, value) in [
             ("m_plant", v.m_plant),
             ("k_plant", v.k_plant),
@@ -188,7 +139,7 @@ impl Model for EmActuator {
                 k: v.k_plant,
                 c: v.c_plant,
             };
-            if let Err(e) = closed_loop_stability(&p, &plant) {
+            if let Err(e) = closed_loop_stability(p, &plant) {
                 ctx.warn(&format!(
                     "with m_plant = {} kg, k_plant = {} N/m, c_plant = {} N.s/m: {e}",
                     plant.m, plant.k, plant.c
@@ -199,13 +150,12 @@ impl Model for EmActuator {
         {
             ctx.info("L = 0 with acceleration feedback (k_3, k_6): f depends algebraically on xddot, zddot, an algebraic loop through the mass");
         }
-        self.p = p;
         self.state = ActuatorState::default();
         Ok(())
     }
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
-        let (p, s) = (&self.p, self.signals(None));
+        let (p, s) = (&self.v.act, self.signals(None));
         let (v_demand, voltage_limited) = p.limited_voltage(p.demanded_voltage(&s));
         let e = p.counter_emf(s.zdot);
         let free_current = if p.L == 0.0 {
@@ -222,9 +172,10 @@ impl Model for EmActuator {
                 "applied voltage v = {v} V, current i_a = {i_a} A: not finite (inputs overflow the control law)"
             )));
         }
+        let f = p.force(i_a);
         let out = &mut self.v;
         out.i_a = i_a;
-        out.f = p.force(i_a);
+        out.f = f;
         out.v = v;
         out.P_el = v * i_a;
         out.saturated = voltage_limited || current_limited;
@@ -233,14 +184,14 @@ impl Model for EmActuator {
 
     fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
         let (start, end) = (self.signals(None), self.signals(Some(ctx)));
-        self.state.advance(&self.p, ctx.h, &start, &end)?;
+        self.state.advance(&self.v.act, ctx.h, &start, &end)?;
         Ok(())
     }
 
     /// `di_a/dt = (v - e - R i_a)/L` from (2.7) (zero while the current limit holds, since
     /// then `v = R i_a + e`), and `df/dt = K_a di_a/dt`; for `L > 0` only.
     fn output_derivative(&self, r: u32, order: u32, _du: &[f64]) -> Option<f64> {
-        let p = &self.p;
+        let p = &self.v.act;
         if order != 1 || p.L == 0.0 {
             return None;
         }
@@ -260,7 +211,7 @@ impl Model for EmActuator {
 /// drive pushes further out (the amplifier holds the current).
 impl crate::model::Continuous for EmActuator {
     fn n_states(&self) -> usize {
-        usize::from(self.p.L > 0.0)
+        usize::from(self.v.act.L > 0.0)
     }
     fn get_states(&self, x: &mut [f64]) {
         if let Some(x) = x.first_mut() {
@@ -274,7 +225,7 @@ impl crate::model::Continuous for EmActuator {
     }
     fn derivatives(&mut self, _t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
         if let Some(d) = dx.first_mut() {
-            let (p, s, i_a) = (&self.p, self.signals(None), self.state.i_a);
+            let (p, s, i_a) = (&self.v.act, self.signals(None), self.state.i_a);
             let rate = p.current_rate(i_a, p.demanded_voltage(&s), s.zdot)?;
             let held = p.i_max > 0.0 && i_a.abs() >= p.i_max && rate * i_a > 0.0;
             *d = if held { 0.0 } else { rate };
@@ -352,28 +303,25 @@ mod tests {
 
     #[test]
     fn defaults_are_the_physics_default_design() {
-        let d = ActuatorParams::default();
+        // The FMU's parameters are the physics block: the section 2.6.5 design, bit for
+        // bit, with the voltage from the input until the law is selected.
         let m = EmActuator::new();
-        let p = EmActuator::params(m.vars());
-        assert_eq!(p.control_mode, ControlMode::External);
-        let law = ActuatorParams {
-            control_mode: ControlMode::GeneralLaw,
-            ..p
-        };
-        for (a, b) in [
-            (law.L, d.L),
-            (law.k_1, d.k_1),
-            (law.k_2, d.k_2),
-            (law.k_4, d.k_4),
-        ] {
-            assert!(rel(a, b) < 1e-15, "{a} vs {b}");
-        }
         assert_eq!(
-            (
-                law.K_a, law.R, law.K_e, law.k_3, law.k_5, law.k_6, law.v_max, law.i_max
-            ),
-            (d.K_a, d.R, d.K_e, d.k_3, d.k_5, d.k_6, d.v_max, d.i_max)
+            m.vars().act,
+            ActuatorParams {
+                control_mode: ControlMode::External,
+                ..crate::physics::actuator::default_design()
+            }
         );
+        let start = |name: &str| {
+            EmActuatorVars::vars()
+                .iter()
+                .find(|v| v.name == name)
+                .unwrap()
+                .start
+        };
+        assert_eq!(start("k_2").to_bits(), m.vars().act.k_2.to_bits());
+        assert_eq!(start("control_mode"), 1.0);
     }
 
     #[test]
@@ -426,7 +374,7 @@ mod tests {
             m.vars().v
         );
         // The current then rises towards v/R as for a voltage step.
-        let (r, l) = (m.p.R, m.p.L);
+        let (r, l) = (m.v.act.R, m.v.act.L);
         run(&mut m, 0.01, 0.1, &[], |t, m| {
             let exact = expected / r * (1.0 - (-t * r / l).exp());
             assert!(rel(m.vars().i_a, exact) < 1e-12);
@@ -604,7 +552,7 @@ mod tests {
         };
         let (m, log) = warnings(design.clone(), 2.0);
         assert!(log.is_empty(), "{log:?}");
-        let back = NormalizedDesign::from_params(&m.p, &plant).unwrap();
+        let back = NormalizedDesign::from_params(&m.v.act, &plant).unwrap();
         for (a, b) in [
             (back.tau_prime, design.tau_prime),
             (back.nu_x, design.nu_x),

@@ -61,53 +61,42 @@ mod test_support;
 
 pub use design::*;
 
-/// Where the control voltage comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum ControlMode {
-    /// `v = v_ext`, an input of the component.
-    External,
-    /// The generalized control law (2.15) from the motion signals.
-    GeneralLaw,
+crate::param_enum! {
+    /// Where the control voltage comes from (the FMU parameter `control_mode`).
+    pub enum ControlMode: "ControlMode", "Source of the armature control voltage" {
+        /// `v = v_ext`, an input of the component.
+        External = "external", "v = v_in";
+        /// The generalized control law (2.15) from the motion signals.
+        GeneralLaw = "general_law", "v = k_1 x + k_2 xdot + k_3 xddot + k_4 z + k_5 zdot + k_6 zddot (2.15)";
+    }
 }
 
-/// Parameters of the electro-magnetic force generator and its control law.
-///
-/// Chapter 2 of the thesis gives no dimensional values (no table): only `tau' = 0.3`
-/// (section 2.5) and normalized gains per figure. The defaults are therefore the section
-/// 2.6.5 design (absolute position, velocity and relative position control (2.32),
-/// `nu_x = 0.5`, `zeta_x = 1.0`, `nu_z = -0.5`, Figs. 2.16/2.17) with `tau' = 0.3`, realised
-/// on the Table 3.1 mass and spring (`m = 65 kg`, `k = 4000 N/m`) with a chosen
-/// `K_a = 100 N/A` and `R = 1 Ohm` (our choice, not the thesis's). See [`IsolatorPlant`] and
-/// [`NormalizedDesign`] for the conversion.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ActuatorParams {
-    /// Source of the control voltage.
-    pub control_mode: ControlMode,
-    /// Force constant `K_a = A_1 A_2 i_f` (N/A), (2.6). Must be positive.
-    pub K_a: f64,
-    /// Armature resistance `R` (Ohm), (2.7). Must be positive.
-    pub R: f64,
-    /// Armature inductance `L` (H), (2.7). `L = 0` is the ideal generator (`tau = 0`).
-    pub L: f64,
-    /// Counter-emf constant (V s/m): `e = -K_e zdot` (see module doc for the sign). `>= 0`;
-    /// `K_e = K_a` for an ideal machine, `0` in the thesis.
-    pub K_e: f64,
-    /// Absolute position gain `k_1` (V/m), (2.15).
-    pub k_1: f64,
-    /// Absolute velocity gain `k_2` (V s/m), (2.15).
-    pub k_2: f64,
-    /// Absolute acceleration gain `k_3` (V s^2/m), (2.15).
-    pub k_3: f64,
-    /// Relative position gain `k_4` (V/m), (2.15).
-    pub k_4: f64,
-    /// Relative velocity gain `k_5` (V s/m), (2.15).
-    pub k_5: f64,
-    /// Relative acceleration gain `k_6` (V s^2/m), (2.15).
-    pub k_6: f64,
-    /// Amplifier voltage limit `|v| <= v_max` (V); `0` = unlimited (thesis).
-    pub v_max: f64,
-    /// Amplifier current limit `|i_a| <= i_max` (A); `0` = unlimited (thesis).
-    pub i_max: f64,
+crate::params! {
+    /// Parameters of the electro-magnetic force generator and its control law.
+    ///
+    /// Chapter 2 of the thesis gives no dimensional values (no table): only `tau' = 0.3`
+    /// (section 2.5) and normalized gains per figure. The defaults are therefore the section
+    /// 2.6.5 design (absolute position, velocity and relative position control (2.32),
+    /// `nu_x = 0.5`, `zeta_x = 1.0`, `nu_z = -0.5`, Figs. 2.16/2.17) with `tau' = 0.3`, realised
+    /// on the Table 3.1 mass and spring (`m = 65 kg`, `k = 4000 N/m`) with a chosen
+    /// `K_a = 100 N/A` and `R = 1 Ohm` (our choice, not the thesis's), see [`default_design`];
+    /// the voltage comes from the input until `control_mode` selects the law. See
+    /// [`IsolatorPlant`] and [`NormalizedDesign`] for the conversion.
+    pub struct ActuatorParams {
+        control_mode: ControlMode = ControlMode::External, "", "Source of the control voltage: the input v_in, or the general law (2.15)";
+        K_a: f64 = DEFAULT_FORCE_CONSTANT, "N/A", "Force constant K_a = A_1 A_2 i_f (2.4-2.6); the thesis gives no value (our choice)", min = 0.0;
+        R: f64 = DEFAULT_RESISTANCE, "Ohm", "Armature resistance (2.7), > 0; the thesis gives no value (our choice)", min = 0.0;
+        L: f64 = default_design().L, "H", "Armature inductance (2.7), >= 0; 0 = ideal generator (tau = 0). Default: tau' = L w_n / R = 0.3 (section 2.5) on the Table 3.1 plant", min = 0.0;
+        K_e: f64 = 0.0, "V.s/m", "Counter-emf constant, e = -K_e zdot (K_e >= 0: a shorted coil damps; K_e = K_a for an ideal machine; 0 = neglected, as in the thesis)", min = 0.0;
+        k_1: f64 = default_design().k_1, "V/m", "Absolute position gain (2.15); default nu_x = 0.5 (section 2.6.5)";
+        k_2: f64 = default_design().k_2, "V.s/m", "Absolute velocity gain (2.15); default zeta_x = 1 (section 2.6.5)";
+        k_3: f64 = default_design().k_3, "V.s2/m", "Absolute acceleration gain (2.15)";
+        k_4: f64 = default_design().k_4, "V/m", "Relative position gain (2.15); default nu_z = -0.5 (section 2.6.5)";
+        k_5: f64 = default_design().k_5, "V.s/m", "Relative velocity gain (2.15)";
+        k_6: f64 = default_design().k_6, "V.s2/m", "Relative acceleration gain (2.15)";
+        v_max: f64 = 0.0, "V", "Amplifier voltage limit |v| <= v_max; 0 = none (thesis)", min = 0.0;
+        i_max: f64 = 0.0, "A", "Amplifier current limit |i_a| <= i_max; 0 = none (thesis)", min = 0.0;
+    }
 }
 
 /// `K_a` of the default actuator (N/A): our choice, the thesis gives no value.
@@ -115,14 +104,15 @@ pub const DEFAULT_FORCE_CONSTANT: f64 = 100.0;
 /// `R` of the default actuator (Ohm): our choice, the thesis gives no value.
 pub const DEFAULT_RESISTANCE: f64 = 1.0;
 
-impl Default for ActuatorParams {
-    fn default() -> Self {
-        NormalizedDesign::default().params_unchecked(
-            &IsolatorPlant::default(),
-            DEFAULT_FORCE_CONSTANT,
-            DEFAULT_RESISTANCE,
-        )
-    }
+/// The default design of [`ActuatorParams`] (section 2.6.5 on the Table 3.1 plant, with
+/// [`DEFAULT_FORCE_CONSTANT`] and [`DEFAULT_RESISTANCE`]), in general-law mode: where the
+/// defaults of `L` and the gains `k_i` come from.
+pub fn default_design() -> ActuatorParams {
+    NormalizedDesign::default().params_unchecked(
+        &IsolatorPlant::default(),
+        DEFAULT_FORCE_CONSTANT,
+        DEFAULT_RESISTANCE,
+    )
 }
 
 /// The six instantaneous signals of the control law (2.15) and the external voltage.
