@@ -513,7 +513,7 @@ macro_rules! variables {
 
         impl $crate::model::VarStore for $Struct {
             fn vars() -> &'static [$crate::model::Var] {
-                static TABLE: std::sync::OnceLock<Vec<$crate::model::Var>> = std::sync::OnceLock::new();
+                static TABLE: std::sync::OnceLock<&'static [$crate::model::Var]> = std::sync::OnceLock::new();
                 TABLE.get_or_init(|| {
                     #[allow(unused_mut)]
                     let mut table = vec![
@@ -533,7 +533,7 @@ macro_rules! variables {
                         }, )*
                     ];
                     $( $crate::model::push_block::<$pty>(&mut table); )*
-                    table
+                    $crate::params::table_slice(table)
                 })
             }
             const BLOCKS: &'static [(&'static str, u32, u32)] = &[

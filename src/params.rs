@@ -16,7 +16,7 @@
 //! Nothing here knows FMI causality or value references: the physics uses this module, the
 //! component layer ([`crate::model`]) builds the FMI table on it.
 
-use std::sync::OnceLock;
+use std::sync::{Mutex, OnceLock};
 
 /// An enumeration type (FMI `TypeDefinitions/SimpleType/Enumeration`). Items are numbered
 /// from 1 in the order given.
@@ -153,11 +153,11 @@ pub trait ParamBlock: Default + Clone + 'static {
 }
 
 /// The metadata list of a block: its own fields, then each nested block's parameters with
-/// `suffix` appended to their names. Built once per block type (the names of nested
-/// parameters are leaked once, into the `'static` list).
+/// `suffix` appended to their names. Built once per block type, into memory that
+/// [`free_tables`] returns.
 #[doc(hidden)]
 pub fn build_params(
-    cell: &'static OnceLock<Vec<ParamMeta>>,
+    cell: &'static OnceLock<&'static [ParamMeta]>,
     own: &[ParamMeta],
     nested: &[(fn() -> &'static [ParamMeta], &'static str)],
 ) -> &'static [ParamMeta] {
@@ -165,12 +165,67 @@ pub fn build_params(
         let mut out = own.to_vec();
         for (params, suffix) in nested {
             out.extend(params().iter().map(|m| ParamMeta {
-                name: Box::leak(format!("{}{suffix}", m.name).into_boxed_str()),
+                name: table_str(format!("{}{suffix}", m.name)),
                 ..*m
             }));
         }
-        out
+        table_slice(out)
     })
+}
+
+/// A raw pointer to memory of the tables, for the list of [`free_tables`].
+struct Owned<T: ?Sized>(*mut T);
+// SAFETY: the pointee is plain data (`Var`, `ParamMeta`, `str`) owned by the list only.
+unsafe impl<T: ?Sized> Send for Owned<T> {}
+impl<T: ?Sized> Owned<T> {
+    /// SAFETY: once, after which no reference to the pointee may be used.
+    unsafe fn free(self) {
+        drop(unsafe { Box::from_raw(self.0) });
+    }
+}
+
+/// How to free each table built in this process (or shared library).
+static TABLES: Mutex<Vec<Box<dyn FnOnce() + Send>>> = Mutex::new(Vec::new());
+
+fn own<T: ?Sized + 'static>(raw: *mut T) {
+    let owned = Owned(raw);
+    TABLES
+        .lock()
+        .unwrap_or_else(|e| e.into_inner())
+        .push(Box::new(move || unsafe { owned.free() }));
+}
+
+/// `items` as a `'static` slice: the variable and parameter tables, built once per type at
+/// run time (their start values come from `Default`, their names may carry a suffix).
+#[doc(hidden)]
+pub fn table_slice<T: 'static>(items: Vec<T>) -> &'static [T] {
+    let raw = Box::into_raw(items.into_boxed_slice());
+    own(raw);
+    // SAFETY: freed only by `free_tables`, when the library is unloaded.
+    unsafe { &*raw }
+}
+
+/// `s` as a `'static` str, freed with the tables.
+fn table_str(s: String) -> &'static str {
+    let raw = Box::into_raw(s.into_boxed_str());
+    own(raw);
+    // SAFETY: as in `table_slice`.
+    unsafe { &*raw }
+}
+
+/// Free every table. The destructor of an FMU's shared library calls it (`.fini_array`,
+/// emitted by [`export_fmi2!`](crate::export_fmi2)), so that a master which loads and unloads
+/// an FMU again and again does not lose the tables' memory each time (valgrind memcheck of
+/// `tools/memcheck.sh` counts them as definitely lost otherwise).
+///
+/// # Safety
+/// Nothing may use a table afterwards: only for the library's unloading.
+#[doc(hidden)]
+pub unsafe fn free_tables() {
+    let list = std::mem::take(&mut *TABLES.lock().unwrap_or_else(|e| e.into_inner()));
+    for free in list {
+        free();
+    }
 }
 
 /// The error of [`ParamBlock::set`] for an index past the block.
@@ -236,7 +291,7 @@ macro_rules! params {
                 $($( + <$nty as $crate::params::ParamBlock>::LEN )*)?;
 
             fn params() -> &'static [$crate::params::ParamMeta] {
-                static CELL: std::sync::OnceLock<Vec<$crate::params::ParamMeta>> =
+                static CELL: std::sync::OnceLock<&'static [$crate::params::ParamMeta]> =
                     std::sync::OnceLock::new();
                 $crate::params::build_params(
                     &CELL,

@@ -52,19 +52,26 @@ impl InputTable {
         }
         let mut times = Vec::new();
         let mut columns = vec![Vec::new(); names.len()];
+        // The line of the last record's start and its byte offset: newlines are counted
+        // from there on, so finding every record's line is linear in the file size.
+        let bytes = text.as_bytes();
+        let (mut counted_to, mut line) = (0usize, 1usize);
         for record in reader.records() {
             let record = record.map_err(|e| e.to_string())?;
             // The file's line (1-based, blank lines counted): the crate's line counter and
             // byte offset both start a record at the blank lines it skips before it.
-            let bytes = text.as_bytes();
             let mut start = record
                 .position()
                 .map_or(0, |p| p.byte() as usize)
-                .min(bytes.len());
+                .clamp(counted_to, bytes.len());
             while start < bytes.len() && matches!(bytes[start], b'\n' | b'\r') {
                 start += 1;
             }
-            let line = 1 + bytes[..start].iter().filter(|&&c| c == b'\n').count();
+            line += bytes[counted_to..start]
+                .iter()
+                .filter(|&&c| c == b'\n')
+                .count();
+            counted_to = start;
             if record.len() != names.len() + 1 {
                 return Err(format!(
                     "line {line}: {} fields, expected {}",

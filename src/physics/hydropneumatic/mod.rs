@@ -38,7 +38,7 @@
 //! The thesis gives the pipes no inertia (laminar resistance (6.42), (6.43) only), so the
 //! incompressible variants carry only the swept gas volumes; their derivatives are the
 //! kinematic flows (6.59), (6.60) and their Jacobian is zero. The compliant variants are
-//! stiff (`beta_e / V` ~ 3e11 Pa/m^3); integrate them with an implicit method (stiff.rs).
+//! stiff (`beta_e / V` ~ 3e11 Pa/m^3); integrate them with an implicit method (`physics::stiff`).
 //!
 //! # Readings of the thesis and deviations (all deliberate)
 //!

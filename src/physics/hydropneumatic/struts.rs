@@ -202,7 +202,7 @@ impl HydroStruts {
     }
 
     /// Never-failing right-hand side for a solver that must get finite values at trial
-    /// states (stiff.rs): equal to [`Self::rhs_into`] on physically possible states; beyond
+    /// states ([`crate::physics::stiff`]): equal to [`Self::rhs_into`] on physically possible states; beyond
     /// them the gas volumes are clamped to `1e-3 V_0` and the chamber volumes to `1e-3` of
     /// their static value (huge but finite restoring derivatives). Impossible states must be
     /// reported through [`Self::check_state`]. Wrong slice lengths leave `dy` untouched.

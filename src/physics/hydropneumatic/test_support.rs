@@ -57,7 +57,7 @@ pub(super) fn gas_static(st: &HydroStruts, s: usize) -> (f64, f64) {
 }
 
 /// TEST-ONLY fixed-step backward Euler with Newton on the analytic Jacobian, to get
-/// trajectories of the stiff variants; the product integrates with stiff.rs.
+/// trajectories of the stiff variants; the product integrates with `physics::stiff`.
 pub(super) fn backward_euler(
     st: &HydroStruts,
     mut y: Vec<f64>,
