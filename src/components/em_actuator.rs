@@ -543,7 +543,9 @@ mod tests {
                     .collect::<Vec<_>>(),
             )
         };
-        // The helper realises the design: the physics maps the FMU's parameters back to it.
+        // The helper's parameters reach the FMU unchanged: its actuator is the physics'
+        // realisation of the design (whose round trip `physics::actuator::design` tests with
+        // this design), and its plant parameters are the plant's.
         let design = NormalizedDesign {
             mu_x: 0.2,
             zeta_z: 0.1,
@@ -552,18 +554,11 @@ mod tests {
         };
         let (m, log) = warnings(design.clone(), 2.0);
         assert!(log.is_empty(), "{log:?}");
-        let back = NormalizedDesign::from_params(&m.v.act, &plant).unwrap();
-        for (a, b) in [
-            (back.tau_prime, design.tau_prime),
-            (back.nu_x, design.nu_x),
-            (back.zeta_x, design.zeta_x),
-            (back.mu_x, design.mu_x),
-            (back.nu_z, design.nu_z),
-            (back.zeta_z, design.zeta_z),
-            (back.mu_z, design.mu_z),
-        ] {
-            assert!((a - b).abs() < 1e-14, "{a} vs {b}");
-        }
+        assert_eq!(m.v.act, design.to_params(&plant, 100.0, 1.0).unwrap());
+        assert_eq!(
+            (m.v.m_plant, m.v.k_plant, m.v.c_plant),
+            (plant.m, plant.k, plant.c)
+        );
         // nu_x + nu_z < -1 violates the first condition of (2.22).
         let unstable = NormalizedDesign {
             nu_z: -1.7,

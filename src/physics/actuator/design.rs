@@ -312,6 +312,29 @@ mod tests {
     use super::super::test_support::*;
     use super::*;
 
+    /// `design` realised on `plant` with `K_a`, `R` and mapped back: the same seven numbers.
+    fn assert_round_trip(
+        design: &NormalizedDesign,
+        plant: &IsolatorPlant,
+        K_a: f64,
+        R: f64,
+    ) -> ActuatorParams {
+        let p = design.to_params(plant, K_a, R).unwrap();
+        let back = NormalizedDesign::from_params(&p, plant).unwrap();
+        for (a, b) in [
+            (back.tau_prime, design.tau_prime),
+            (back.nu_x, design.nu_x),
+            (back.zeta_x, design.zeta_x),
+            (back.mu_x, design.mu_x),
+            (back.nu_z, design.nu_z),
+            (back.zeta_z, design.zeta_z),
+            (back.mu_z, design.mu_z),
+        ] {
+            assert!(rel_diff(a, b) < 1e-14, "{a} vs {b} ({design:?})");
+        }
+        p
+    }
+
     #[test]
     fn normalized_design_round_trips() {
         let plant = IsolatorPlant::from_zeta(65.0, 4000.0, 0.3).unwrap();
@@ -324,21 +347,17 @@ mod tests {
             zeta_z: 0.2,
             mu_z: -0.3,
         };
-        let p = design.to_params(&plant, 80.0, 3.0).unwrap();
+        let p = assert_round_trip(&design, &plant, 80.0, 3.0);
         assert!(rel_diff(p.tau() * plant.omega_n(), 0.3) < 1e-14);
         assert!(rel_diff(p.K_a * p.k_1 / p.R, 0.5 * 4000.0) < 1e-14); // G_1 = nu_x k
-        let back = NormalizedDesign::from_params(&p, &plant).unwrap();
-        for (a, b) in [
-            (back.tau_prime, design.tau_prime),
-            (back.nu_x, design.nu_x),
-            (back.zeta_x, design.zeta_x),
-            (back.mu_x, design.mu_x),
-            (back.nu_z, design.nu_z),
-            (back.zeta_z, design.zeta_z),
-            (back.mu_z, design.mu_z),
-        ] {
-            assert!(rel_diff(a, b) < 1e-14);
-        }
+        // The design of the EmActuator's initialization test, on the default plant.
+        let stable = NormalizedDesign {
+            mu_x: 0.2,
+            zeta_z: 0.1,
+            mu_z: -0.1,
+            ..Default::default()
+        };
+        assert_round_trip(&stable, &IsolatorPlant::default(), 100.0, 1.0);
         // Counter-emf enters as relative velocity feedback.
         let with_emf = ActuatorParams {
             K_e: 5.0,
