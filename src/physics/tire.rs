@@ -11,12 +11,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::elements::G;
+use super::bodies::{QuarterCarParams, RollPlaneParams};
 use super::error::{PResult, PhysicsError, require_non_negative};
-
-/// Static load of the quarter-car tire, `(m_s + m_u) g` with the Table 5.1 masses
-/// (240 kg + 36 kg) and [`G`]: 2707.56 N.
-pub const TABLE_5_1_F_STATIC: f64 = (240.0 + 36.0) * G;
 
 crate::params! {
     /// Tire parameters.
@@ -30,7 +26,7 @@ crate::params! {
         k_t: f64 = 160_000.0, "N/m", "Tire stiffness (Table 5.1)", min = 0.0;
         c_t: f64 = 0.0, "N.s/m", "Tire damping (Table 5.1: negligible; Table 5.2: 800, Table 6.1: 200)", min = 0.0;
         lift_off: bool = false, "", "When true the tire cannot pull: the dynamic force is limited to F_static";
-        F_static: f64 = TABLE_5_1_F_STATIC, "N", "Static tire load (Table 5.1: (m_s + m_u) g), the lift-off limit", min = 0.0;
+        F_static: f64 = QuarterCarParams::default().static_tire_load(), "N", "Static tire load (Table 5.1: (m_s + m_u) g), the lift-off limit", min = 0.0;
     }
 }
 
@@ -46,13 +42,14 @@ impl TireParams {
     }
 
     /// Left and right tire of the roll-plane vehicle, Table 6.1: k_t = 451000 N/m,
-    /// c_t = 200 N s/m; F_static = (m_1 + m_2) g / 2 = (1460 + 120) kg g / 2 = 7749.9 N.
+    /// c_t = 200 N s/m; F_static = (m_1 + m_2) g / 2 = (1460 + 120) kg g / 2 = 7749.9 N
+    /// ([`RollPlaneParams::static_tire_load`]).
     pub fn roll_plane_table_6_1() -> Self {
         TireParams {
             k_t: 451_000.0,
             c_t: 200.0,
             lift_off: false,
-            F_static: (1460.0 + 120.0) * G / 2.0,
+            F_static: RollPlaneParams::default().static_tire_load(),
         }
     }
 

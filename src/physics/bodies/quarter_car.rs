@@ -4,6 +4,7 @@
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
+use super::super::elements::G;
 use super::super::error::{PResult, require_non_negative, require_positive};
 use super::{
     BodyInputs, ExactStepper, FromVector, RigidBody, ToVector, require_inputs_finite, state_vector,
@@ -27,6 +28,12 @@ impl QuarterCarParams {
         require_positive("m_u", self.m_u)?;
         require_non_negative("k_s", self.k_s)?;
         require_non_negative("c_s", self.c_s)
+    }
+
+    /// The static load of the tire, `(m_s + m_u) g` with [`G`]: 2707.56 N with Table 5.1
+    /// (the default `F_static` of [`crate::physics::tire::TireParams`]).
+    pub fn static_tire_load(&self) -> f64 {
+        (self.m_s + self.m_u) * G
     }
 }
 

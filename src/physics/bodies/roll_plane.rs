@@ -59,6 +59,22 @@ impl RollPlaneParams {
         require_positive("t_rise", self.t_rise)
     }
 
+    /// The static load of each tire, `(m_1 + m_2) g / 2`: 7749.9 N with Table 6.1 (the
+    /// vehicle is symmetric there, `l_l = l_r`, `l_wl = l_wr`).
+    pub fn static_tire_load(&self) -> f64 {
+        (self.m_1 + self.m_2) * self.g / 2.0
+    }
+
+    /// The static loads of the left and right struts (6.14), `m_1 g l_r / (l_l + l_r)` and
+    /// `m_1 g l_l / (l_l + l_r)`: 7161.3 N each with Table 6.1.
+    pub fn static_strut_loads(&self) -> [f64; 2] {
+        let track = self.l_l + self.l_r;
+        [
+            self.m_1 * self.g * self.l_r / track,
+            self.m_1 * self.g * self.l_l / track,
+        ]
+    }
+
     /// Rate `lambda` (1/s) of the maneuver's rounded step (3.38).
     pub fn maneuver_rate(&self) -> f64 {
         ROUNDED_STEP_99_PERCENT / self.t_rise

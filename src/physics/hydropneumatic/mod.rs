@@ -97,10 +97,6 @@ pub use params::*;
 pub use statics::*;
 pub use struts::*;
 
-/// Table 6.1: sprung mass m_1 (kg).
-pub const TABLE_6_1_M_1: f64 = 1460.0;
-/// Table 6.1: lateral distances of the struts from the sprung-mass cg, l_l = l_r (m).
-pub const TABLE_6_1_L_STRUT: f64 = 0.6;
 /// Upper Reynolds number of laminar pipe flow used for the check of (6.44).
 pub const RE_LAMINAR_LIMIT: f64 = 2000.0;
 

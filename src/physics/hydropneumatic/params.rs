@@ -3,6 +3,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::*;
+use crate::physics::bodies::RollPlaneParams;
 
 /// Spool travel beyond the opening edge `Y_0` at which the spool meets its stop, m (variant
 /// 4). Not in the thesis: `L_r + 2 R_r` of Table 4.2, the port fully open (4.40).
@@ -14,10 +15,6 @@ pub const K_STOP: f64 = 100.0 * 3000.0;
 /// [`regularized_orifice_flow`]); used only by the compliant variants 4 and 5.
 pub const P_LAM: f64 = 1000.0;
 
-/// Static load on each strut with Table 6.1, N (6.14): `m_1 g l_r / (l_l + l_r)`, 7161.3.
-pub const TABLE_6_1_W: f64 =
-    TABLE_6_1_M_1 * elements::G * TABLE_6_1_L_STRUT / (2.0 * TABLE_6_1_L_STRUT);
-
 crate::params! {
     /// Parameters of both struts, as the user gives them (the parameters of the
     /// `HydroPneumaticSuspension` FMU, same names). Defaults: Tables 6.2, 6.3 (identical common
@@ -26,9 +23,9 @@ crate::params! {
     /// Entries not in the thesis (`nu`, `X_1`, `p_23_0_set`) are documented one by one; the
     /// regularizations are [`S_STOP`], [`K_STOP`], [`P_LAM`].
     pub struct HydroParams {
-        W_l: f64 = TABLE_6_1_W, "N",
+        W_l: f64 = RollPlaneParams::default().static_strut_loads()[0], "N",
             "Static load on the left strut (6.14): m_1 g l_r/(l_l + l_r) with Table 6.1 (m_1 = 1460 kg, l_l = l_r = 0.6 m)";
-        W_r: f64 = TABLE_6_1_W, "N",
+        W_r: f64 = RollPlaneParams::default().static_strut_loads()[1], "N",
             "Static load on the right strut (6.14) with Table 6.1";
         rho: f64 = 797.0, "kg/m3",
             "Fluid density (Tables 6.2-6.4)";

@@ -213,7 +213,9 @@ mod tests {
     #[test]
     fn interconnected_steady_roll_angle_matches_the_thesis_magnitude() {
         let st = struts(SuspensionModel::Interconnected);
-        let (l_s, l_w, k_t, h_2, m_1) = (0.6, 1.25, 451_000.0, 1.4, TABLE_6_1_M_1);
+        let body = crate::physics::bodies::RollPlaneParams::default();
+        let k_t = crate::physics::tire::TireParams::roll_plane_table_6_1().k_t;
+        let (l_s, l_w, h_2, m_1) = (body.l_l, body.l_wl, body.h_2, body.m_1);
         let d = 1e-5;
         let k_roll = static_force(&st, -d, d)[1] / d; // per strut
         let K_susp = 2.0 * k_roll * l_s * l_s;
