@@ -8,7 +8,9 @@
 //! component's [`variables!`](crate::variables) table takes the block whole
 //! (`@params tire: TireParams;`) and no field-by-field copy exists. Blocks nest: a field
 //! that is itself a block flattens into the parent's list, its names followed by a suffix
-//! (e.g. the compression valve's parameters with `_c`).
+//! (e.g. the compression valve's parameters with `_c`), its descriptions with their
+//! placeholders `{key}` filled by that nesting (`valve = "compression"`), so that each
+//! flattened parameter names its own instance.
 //!
 //! [`param_enum!`](crate::param_enum) declares a Rust enum whose items carry their FMI item
 //! name and description (items numbered from 1, the FMI 2.0 Enumeration/Integer encoding).
@@ -152,25 +154,49 @@ pub trait ParamBlock: Default + Clone + 'static {
     fn set(&mut self, i: usize, v: Value) -> Result<(), String>;
 }
 
+/// One nested block of a [`params!`](crate::params) block: its metadata list, the suffix of
+/// its names, and the `(key, text)` that fill the placeholders `{key}` of its descriptions.
+#[doc(hidden)]
+pub type Nested = (
+    fn() -> &'static [ParamMeta],
+    &'static str,
+    &'static [(&'static str, &'static str)],
+);
+
 /// The metadata list of a block: its own fields, then each nested block's parameters with
-/// `suffix` appended to their names. Built once per block type, into memory that
-/// [`free_tables`] returns.
+/// `suffix` appended to their names and the nesting's texts in their descriptions' `{key}`
+/// placeholders. Built once per block type, into memory that [`free_tables`] returns.
 #[doc(hidden)]
 pub fn build_params(
     cell: &'static OnceLock<&'static [ParamMeta]>,
     own: &[ParamMeta],
-    nested: &[(fn() -> &'static [ParamMeta], &'static str)],
+    nested: &[Nested],
 ) -> &'static [ParamMeta] {
     cell.get_or_init(|| {
         let mut out = own.to_vec();
-        for (params, suffix) in nested {
+        for (params, suffix, fill) in nested {
             out.extend(params().iter().map(|m| ParamMeta {
                 name: table_str(format!("{}{suffix}", m.name)),
+                description: fill_placeholders(m.description, fill),
                 ..*m
             }));
         }
         table_slice(out)
     })
+}
+
+/// `description` with each `{key}` of `fill` replaced by its text (itself when `fill` has
+/// none of them).
+fn fill_placeholders(description: &'static str, fill: &[(&str, &str)]) -> &'static str {
+    let mut text = description.to_owned();
+    for (key, value) in fill {
+        text = text.replace(&format!("{{{key}}}"), value);
+    }
+    if text == description {
+        description
+    } else {
+        table_str(text)
+    }
 }
 
 /// A raw pointer to memory of the tables, for the list of [`free_tables`].
@@ -245,16 +271,19 @@ pub fn no_such_param(block: &str, i: usize) -> String {
 ///         lift_off: bool = false, "", "When true the tire cannot pull";
 ///         road: RoadKind = RoadKind::Flat, "", "Road input under the tire";
 ///     }
-///     // Optional: blocks nested under a name suffix (after the fields).
+///     // Optional: blocks nested under a name suffix (after the fields), each optionally
+///     // filling the placeholders `{key}` of the nested block's descriptions.
 ///     nested {
-///         valve_c: ValveParams = ValveParams::default(), "_c";
+///         valve_c: ValveParams = ValveParams::default(), "_c" { valve = "compression" };
 ///     }
 /// }
 /// ```
 /// Each field: `name: type = default, "unit", "description" [, min = x] [, max = x]
 /// [, tunable = true];` with type `f64`, `i32`, `bool` or a [`param_enum!`](crate::param_enum)
 /// enum. The description becomes the field's doc comment, the defaults the `Default`
-/// impl. The struct derives `Debug, Clone, PartialEq, Serialize, Deserialize`; add more
+/// impl. A description of a block meant to be nested may hold placeholders `{key}`; every
+/// nesting must fill them (`components::tests` checks that no description of an FMU keeps
+/// one). The struct derives `Debug, Clone, PartialEq, Serialize, Deserialize`; add more
 /// with attributes before `pub struct`.
 #[macro_export]
 macro_rules! params {
@@ -266,7 +295,8 @@ macro_rules! params {
                $(, min = $min:expr)? $(, max = $max:expr)? $(, tunable = $tunable:literal)? ; )*
         }
         $( nested {
-            $( $(#[$nmeta:meta])* $nname:ident : $nty:ty = $ndefault:expr , $suffix:literal ; )*
+            $( $(#[$nmeta:meta])* $nname:ident : $nty:ty = $ndefault:expr , $suffix:literal
+               $( { $( $key:ident = $fill:literal ),* $(,)? } )? ; )*
         } )?
     ) => {
         $(#[$smeta])*
@@ -304,7 +334,11 @@ macro_rules! params {
                         max: $crate::params!(@opt $($max)?),
                         tunable: $crate::params!(@tunable $($tunable)?),
                     }, )*],
-                    &[$($( (<$nty as $crate::params::ParamBlock>::params, $suffix), )*)?],
+                    &[$($( (
+                        <$nty as $crate::params::ParamBlock>::params,
+                        $suffix,
+                        &[$($( (stringify!($key), $fill), )*)?],
+                    ), )*)?],
                 )
             }
 
@@ -433,7 +467,7 @@ mod tests {
     crate::params! {
         /// Inner block.
         pub struct Inner {
-            a: f64 = 2.0_f64.sqrt(), "m", "Length a", min = 0.0;
+            a: f64 = 2.0_f64.sqrt(), "m", "Length a of the {side} part {eq}", min = 0.0;
             n: i32 = 3, "", "Count";
         }
     }
@@ -446,8 +480,8 @@ mod tests {
             shape: Shape = Shape::Square, "", "Shape used";
         }
         nested {
-            left: Inner = Inner::default(), "_l";
-            right: Inner = Inner { n: 7, ..Inner::default() }, "_r";
+            left: Inner = Inner::default(), "_l" { side = "left", eq = "(1.1)" };
+            right: Inner = Inner { n: 7, ..Inner::default() }, "_r" { eq = "(1.2)", side = "right", };
         }
     }
 
@@ -463,6 +497,21 @@ mod tests {
         );
         assert_eq!(Outer::params()[3].min, Some(0.0));
         assert_eq!(Outer::params()[2].kind, Kind::Enumeration(Shape::TYPE));
+        // Each nesting fills the placeholders of the nested descriptions with its own texts.
+        let descriptions: Vec<&str> = Outer::params().iter().map(|m| m.description).collect();
+        assert_eq!(
+            descriptions[3..],
+            [
+                "Length a of the left part (1.1)",
+                "Count",
+                "Length a of the right part (1.2)",
+                "Count"
+            ]
+        );
+        assert_eq!(
+            Inner::params()[0].description,
+            "Length a of the {side} part {eq}"
+        );
         // Built once: the same list (and leaked names) on every call.
         assert!(std::ptr::eq(Outer::params(), Outer::params()));
     }

@@ -60,6 +60,23 @@ mod tests {
     use super::*;
     use crate::model::{Causality, Kind, Value, VarStore};
 
+    /// Every nesting of a parameter block fills the placeholders `{key}` of the nested
+    /// block's descriptions (`params!`), so no variable of an FMU keeps one.
+    #[test]
+    fn no_description_keeps_a_placeholder() {
+        for fmu in FMUS {
+            for var in (fmu.vars)() {
+                assert!(
+                    !var.description.contains(['{', '}']),
+                    "{}.{}: {}",
+                    fmu.identifier,
+                    var.name,
+                    var.description
+                );
+            }
+        }
+    }
+
     /// The generated straight-line accessors the FMI layer steps with (`advance_inputs`,
     /// `push_real_outputs`) against the generic by-value-reference `get`/`set`, for every FMU.
     fn generated_accessors_agree<M: Model>() {

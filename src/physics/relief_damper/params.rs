@@ -43,27 +43,30 @@ pub fn default_transition_velocity(a_1: f64) -> PResult<f64> {
 crate::params! {
     /// One pressure-relief valve as the user gives it (Table 4.2; Figure 4.2 port geometry):
     /// the FMU's parameters of one valve, whose names carry the suffix `_c` (compression) or
-    /// `_e` (extension). [`ValveParams::resolve`] derives the [`Valve`] the equations read.
+    /// `_e` (extension). Its nesting fills the descriptions' placeholders: `{valve}` (which
+    /// valve), `{motion}` (its spool's equation of motion, (4.6) or (4.7)) and `{force}` (the
+    /// pressure force on its spool, (4.8) or (4.9)). [`ValveParams::resolve`] derives the
+    /// [`Valve`] the equations read.
     pub struct ValveParams {
         m_r: f64 = 0.056, "kg",
-            "Spool mass of the relief valve, _c compression (4.6), _e extension (4.7) (Table 4.2); variant 5";
+            "Spool mass of the {valve} relief valve {motion} (Table 4.2); variant 5";
         k_r: f64 = 2000.0, "N/m",
-            "Spring stiffness of the relief valve, _c compression (4.6), _e extension (4.7), and (4.15) (Table 4.2); variant 5";
+            "Spring stiffness of the {valve} relief valve {motion}, (4.15) (Table 4.2); variant 5";
         c_r: f64 = 8.5, "N.s/m",
-            "Viscous damping of the relief-valve spool, _c compression (4.6), _e extension (4.7) (Table 4.2); variant 5";
+            "Viscous damping of the {valve} relief-valve spool {motion} (Table 4.2); variant 5";
         a_r: f64 = 2.0e-4, "m2",
-            "Spool end area of the relief valve, _c compression (4.8), _e extension (4.9), and (4.14) (Table 4.2); variant 5";
+            "Spool end area of the {valve} relief valve {force}, (4.14) (Table 4.2); variant 5";
         R_r: f64 = 0.0025, "m",
-            "Port arc radius of the relief valve, _c compression, _e extension (4.31)-(4.40) (Table 4.2); variant 5";
+            "Port arc radius of the {valve} relief valve (4.31)-(4.40) (Table 4.2); variant 5";
         L_r: f64 = 0.02, "m",
-            "Distance between the port arc centres of the relief valve, _c compression, _e extension (4.35)-(4.40) (Table 4.2); variant 5";
+            "Distance between the port arc centres of the {valve} relief valve (4.35)-(4.40) (Table 4.2); variant 5";
         C_dr: f64 = 0.7, "",
-            "Discharge coefficient of the relief-valve opening, _c compression, _e extension (4.14) (Table 4.2); variant 5";
+            "Discharge coefficient of the {valve} relief-valve opening (4.14) (Table 4.2); variant 5";
         /// 0.033 = `L_r + 2 R_r + 0.008` for Table 4.2.
         y_max: f64 = 0.033, "m",
-            "Spool stop of the valve, _c compression, _e extension: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5";
+            "Spool stop of the {valve} relief valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5";
         p_12_0_set: f64 = 0.0, "Pa",
-            "Preset pressure (p_12)_0 of the valve, _c compression, _e extension, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when > 0; 0 uses p_12_0; variant 5";
+            "Preset pressure (p_12)_0 of the {valve} relief valve, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when > 0; 0 uses p_12_0; variant 5";
     }
 }
 

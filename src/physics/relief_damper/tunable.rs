@@ -51,9 +51,11 @@ crate::params! {
         /// Compliance of variants 5, 6; Table 4.2.
         compliance: ComplianceParams = ComplianceParams::default(), "";
         /// Compression relief valve of variant 5; Table 4.2.
-        compression: ValveParams = ValveParams::default(), "_c";
+        compression: ValveParams = ValveParams::default(), "_c"
+            { valve = "compression", motion = "(4.6)", force = "(4.8)" };
         /// Extension relief valve of variant 5; Table 4.2.
-        extension: ValveParams = ValveParams::default(), "_e";
+        extension: ValveParams = ValveParams::default(), "_e"
+            { valve = "extension", motion = "(4.7)", force = "(4.9)" };
     }
 }
 
