@@ -17,6 +17,9 @@ use crate::{Error, Slave};
 struct Gather {
     real_vrs: Vec<u32>,
     real_cols: Vec<usize>,
+    /// The first of `real_cols` when they are consecutive: `fmi2GetReal` then writes
+    /// straight into the row, without `real_buf`.
+    real_start: Option<usize>,
     real_buf: Vec<f64>,
     int_vrs: Vec<u32>,
     int_cols: Vec<usize>,
@@ -68,6 +71,11 @@ impl Recorder {
                 };
             }
             g.real_buf = vec![0.0; g.real_vrs.len()];
+            g.real_start = g
+                .real_cols
+                .first()
+                .copied()
+                .filter(|&c0| g.real_cols.iter().enumerate().all(|(k, &c)| c == c0 + k));
             g.int_buf = vec![0; g.int_vrs.len()];
             g.bool_buf = vec![0; g.bool_vrs.len()];
             gathers.push(g);
@@ -159,7 +167,9 @@ impl Recorder {
 
     #[inline]
     fn gather(g: &mut Gather, slave: &Slave, row: &mut [f64]) -> Result<(), Error> {
-        if !g.real_vrs.is_empty() {
+        if let Some(c) = g.real_start {
+            slave.get_real(&g.real_vrs, &mut row[c..c + g.real_vrs.len()])?;
+        } else if !g.real_vrs.is_empty() {
             slave.get_real(&g.real_vrs, &mut g.real_buf)?;
             for (&c, &x) in g.real_cols.iter().zip(&g.real_buf) {
                 row[c] = x;

@@ -27,7 +27,10 @@
 //! The link inputs recorded are the values the component was last given. Every error
 //! names the component (or the loop) and the time; the rows recorded before it stay in the
 //! recorder. The loop allocates nothing: value references and buffers are resolved when
-//! the engine is built.
+//! the engine is built. It does nothing for what a run lacks: a component without link
+//! inputs is not given any, one whose outputs nobody reads is not read, and with every
+//! step multiple 1 no component is checked for being due (so the one-FMU run of `cosim
+//! run` costs what a loop written for it alone would).
 
 use crate::model::{Causality, Kind};
 use crate::system::{Algorithm, CouplingSpec, LoopSpec};
@@ -94,6 +97,10 @@ struct Node {
     /// outputs (see [`Engine::bind_recorder`]).
     rec_slots: Vec<usize>,
     mult: usize,
+    /// It has link inputs (Real or discrete), set before each of its steps.
+    linked_in: bool,
+    /// Some of its outputs are read after each of its steps (linked, or recorded from them).
+    read_out: bool,
     /// Link inputs get their slopes through `fmi2SetRealInputDerivatives`.
     interpolate: bool,
     /// The inputs an input table drives.
@@ -187,6 +194,13 @@ impl Clock {
     }
 }
 
+/// Whether a component with step multiple `mult` steps from point `i` (every `mult`-th
+/// point; with `uniform`, every multiple is 1).
+#[inline(always)]
+fn due(uniform: bool, mult: usize, i: usize) -> bool {
+    uniform || i % mult == 0
+}
+
 /// Record every `k`-th point for a recording interval `dt` with steps `h`: `dt` must be a
 /// positive multiple of `h`.
 pub(crate) fn points_per_interval(dt: f64, h: f64) -> Result<usize, String> {
@@ -210,6 +224,10 @@ pub(crate) struct Engine {
     /// The rlinks on algebraic loops.
     loop_links: Vec<usize>,
     table: Option<InputTable>,
+    /// Every step multiple is 1: every component steps at every point.
+    uniform: bool,
+    /// The nodes with link inputs, in stepping order.
+    linked: Vec<usize>,
     pub stats: Stats,
     states: Vec<Option<crate::FmuState>>,
 }
@@ -227,6 +245,8 @@ impl Engine {
                     slave,
                     rec_slots: Vec::new(),
                     mult,
+                    linked_in: false,
+                    read_out: false,
                     interpolate,
                     table: TableInputs::default(),
                     t_y: 0.0,
@@ -241,6 +261,8 @@ impl Engine {
             settings,
             loop_links: Vec::new(),
             table: None,
+            uniform: false,
+            linked: Vec::new(),
             stats: Stats::default(),
             states: vec![None; n],
         }
@@ -325,7 +347,16 @@ impl Engine {
             b.yb = vec![0; b.yb_vrs.len()];
             b.ui = vec![0; b.ui_vrs.len()];
             b.ub = vec![false; b.ub_vrs.len()];
+            n.linked_in = !(b.u_vrs.is_empty() && b.ui_vrs.is_empty() && b.ub_vrs.is_empty());
+            n.read_out = !(b.y_vrs.is_empty() && b.yi_vrs.is_empty() && b.yb_vrs.is_empty());
         }
+        self.uniform = self.nodes.iter().all(|n| n.mult == 1);
+        let order = &self.settings.order;
+        self.linked = order
+            .iter()
+            .copied()
+            .filter(|&d| self.nodes[d].linked_in)
+            .collect();
         for (d, n) in self.nodes.iter_mut().enumerate() {
             for &k in &self.inputs_of[d] {
                 let l: &RLink = &self.rlinks[k];
@@ -431,13 +462,15 @@ impl Engine {
     ) -> Result<(), Error> {
         let every = every.max(1);
         rec.reserve(clock.steps / every + 2);
+        let mut next_row = 0;
         for i in 0..clock.steps {
             let t = clock.time(i);
             if self.table.is_some() {
                 self.apply_table(t, Some((i, &clock)))?;
             }
-            if i % every == 0 {
+            if i == next_row {
                 self.record(rec, t, fast)?;
+                next_row += every;
             }
             self.step(i, &clock)?;
         }
@@ -471,6 +504,7 @@ impl Engine {
         let t = clock.time(i);
         let span = |m: usize| clock.span(i, m);
         let n = self.nodes.len();
+        let uniform = self.uniform;
         match self.settings.algorithm {
             Algorithm::Jacobi => {
                 if self.settings.coupling.is_some() {
@@ -483,16 +517,16 @@ impl Engine {
                         .map_err(|x| x.at(t))?;
                     }
                 }
-                for k in 0..n {
-                    let d = self.settings.order[k];
-                    let m = self.nodes[d].mult;
-                    if i % m == 0 {
+                for k in 0..self.linked.len() {
+                    let d = self.linked[k];
+                    if due(uniform, self.nodes[d].mult, i) {
+                        let m = self.nodes[d].mult;
                         self.set_inputs(d, t, span(m)).map_err(|x| x.at(t))?;
                     }
                 }
                 for k in 0..n {
                     let d = self.settings.order[k];
-                    if i % self.nodes[d].mult == 0 {
+                    if due(uniform, self.nodes[d].mult, i) {
                         self.step_node(d, i, clock)?;
                     }
                 }
@@ -500,9 +534,11 @@ impl Engine {
             Algorithm::GaussSeidel => {
                 for k in 0..n {
                     let d = self.settings.order[k];
-                    let m = self.nodes[d].mult;
-                    if i % m == 0 {
-                        self.set_inputs(d, t, span(m)).map_err(|x| x.at(t))?;
+                    if due(uniform, self.nodes[d].mult, i) {
+                        if self.nodes[d].linked_in {
+                            let m = self.nodes[d].mult;
+                            self.set_inputs(d, t, span(m)).map_err(|x| x.at(t))?;
+                        }
                         self.step_node(d, i, clock)?;
                     }
                 }
@@ -526,6 +562,9 @@ impl Engine {
         let (t, m) = (clock.time(i), self.nodes[d].mult);
         let h = clock.span(i, m);
         self.nodes[d].slave.do_step(t, h).map_err(|x| x.at(t))?;
+        if !self.nodes[d].read_out {
+            return Ok(());
+        }
         self.read_outputs(d, Some((clock.time(i + m), h)))
             .map_err(|x| x.at(t))
     }
@@ -559,12 +598,14 @@ impl Engine {
             for y in [&mut n.b.y, &mut n.b.y_prev, &mut n.b.y_iter] {
                 y.resize(m, 0.0);
             }
+            n.read_out |= m > 0;
         }
         true
     }
 
     /// A row of `rec` at `t`: from the outputs read after the steps (`fast`), or read now.
-    #[inline]
+    /// Always inlined: a call of its own per row costs about 20 instructions (callgrind).
+    #[inline(always)]
     fn record(&self, rec: &mut Recorder, t: f64, fast: bool) -> Result<(), Error> {
         if fast {
             rec.record_with(t, |k, i| {

@@ -89,7 +89,7 @@ pub(crate) fn bind(
 impl TableInputs {
     /// Give `slave` its table inputs at `t`; with `h > 0` and slopes on, also their slopes
     /// over `[t, t + h]`.
-    #[inline]
+    #[inline(always)]
     fn apply(
         &mut self,
         table: &mut InputTable,
@@ -123,7 +123,8 @@ impl TableInputs {
 impl Engine {
     /// The table inputs at `t`: with `step = Some((i, clock))` of the nodes that step at
     /// point `i`, with their slopes over that step; with `None` of every node, values only.
-    #[inline]
+    /// Always inlined: in the loop `step` is known and the span is the step's own.
+    #[inline(always)]
     pub(super) fn apply_table(
         &mut self,
         t: f64,
@@ -132,11 +133,16 @@ impl Engine {
         let Some(table) = &mut self.table else {
             return Ok(());
         };
+        // With every step multiple 1, every node steps over the same span.
+        let uniform = step
+            .filter(|_| self.uniform)
+            .map(|(i, clock)| clock.span(i, 1));
         for n in &mut self.nodes {
-            let h = match step {
-                Some((i, _)) if i % n.mult != 0 => continue,
-                Some((i, clock)) => clock.span(i, n.mult),
-                None => 0.0,
+            let h = match (uniform, step) {
+                (Some(h), _) => h,
+                (None, Some((i, _))) if i % n.mult != 0 => continue,
+                (None, Some((i, clock))) => clock.span(i, n.mult),
+                (None, None) => 0.0,
             };
             n.table.apply(table, &mut n.slave, t, h)?;
         }

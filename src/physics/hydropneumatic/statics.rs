@@ -221,7 +221,7 @@ mod tests {
         let K_susp = 2.0 * k_roll * l_s * l_s;
         let K_tire = 2.0 * k_t * l_w * l_w;
         let K_series = 1.0 / (1.0 / K_susp + 1.0 / K_tire);
-        let phi = m_1 * 0.5 * h_2 / (K_series - m_1 * elements::G * h_2);
+        let phi = m_1 * 0.5 * h_2 / (K_series - m_1 * crate::physics::elements::G * h_2);
         assert!((phi - 0.6e-2).abs() < 0.1 * 0.6e-2, "phi = {phi}");
     }
 }
