@@ -67,14 +67,32 @@ pub trait Analysis: std::fmt::Debug + Send + Sync + Any {
 
     /// Simulate the run `spec` (with `opts` made from it, recording [`Analysis::recorded`])
     /// and fill `out.numbers` (NaN-initialized, one per column), and `out.histories` if the
-    /// analysis has [`Analysis::series`].
+    /// analysis has [`Analysis::series`]. The default is that of the time-domain analyses:
+    /// simulate to the stop time and [`Analysis::reduce`] the recording.
     fn run(
         &self,
         study: &Study,
         opts: RunOptions,
         spec: &RunSpec,
         out: &mut RunResult,
-    ) -> Result<(), Error>;
+    ) -> Result<(), Error> {
+        let _ = spec;
+        let (rec, time) = study.run_recorded(&opts)?;
+        let step = opts.step.unwrap_or(study.system.file.experiment.step);
+        self.reduce(Recording { rec, time, step }, out)
+    }
+
+    /// Reduce one run's recording into `out` as [`Analysis::run`] says: what an analysis
+    /// that keeps the default `run` implements. An analysis with its own `run` never gets
+    /// here; the default says so.
+    fn reduce(&self, run: Recording, out: &mut RunResult) -> Result<(), Error> {
+        let _ = (run, out);
+        Err(Error::new(
+            "study",
+            "analysis",
+            "this analysis type has its own run and reduces no recording",
+        ))
+    }
 
     /// The series written beside the CSV, if any.
     fn series(&self) -> Option<SeriesFile<'_>> {
@@ -124,6 +142,15 @@ impl<'de> Deserialize<'de> for Box<dyn Analysis> {
         })?;
         parse(serde_json::Value::Object(fields)).map_err(D::Error::custom)
     }
+}
+
+/// One run's recording, simulated to the stop time: what [`Analysis::reduce`] reduces.
+pub struct Recording {
+    pub rec: Recorder,
+    /// The recorded time column.
+    pub time: Vec<f64>,
+    /// The base communication step of the run (s).
+    pub step: f64,
 }
 
 /// The recorded column `name`.

@@ -7,9 +7,9 @@ use std::any::Any;
 
 use serde::Deserialize;
 
-use super::{Analysis, SeriesFile, Sweep, column, invalid};
-use crate::study::{RunResult, RunSpec, Study};
-use crate::{Error, RunOptions};
+use super::{Analysis, Recording, SeriesFile, Sweep, column, invalid};
+use crate::Error;
+use crate::study::{RunResult, Study};
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -54,23 +54,16 @@ impl Analysis for Psd {
         Ok(None)
     }
 
-    fn run(
-        &self,
-        study: &Study,
-        opts: RunOptions,
-        _: &RunSpec,
-        out: &mut RunResult,
-    ) -> Result<(), Error> {
-        let (rec, time) = study.run_recorded(&opts)?;
+    fn reduce(&self, run: Recording, out: &mut RunResult) -> Result<(), Error> {
+        let (rec, time, h) = (&run.rec, &run.time, run.step);
         let (from, segment, bands) = (self.from, self.segment, &self.bands);
         let first = time.iter().position(|&t| t >= from).unwrap_or(time.len());
-        let h = opts.step.unwrap_or(study.system.file.experiment.step);
         let n = (segment / h).round() as usize;
         let fail = |m: String| Error::new("study", "psd", m);
         let mut freq = Vec::new();
         let mut cols = Vec::new();
         for (j, v) in self.variables.iter().enumerate() {
-            let x = column(&rec, v)?;
+            let x = column(rec, v)?;
             let (f, p) = crate::spectrum::welch(&x[first..], 1.0 / h, n).ok_or_else(|| {
                 fail(format!(
                     "{v}: {} samples after t = {from} s, fewer than one segment of {n} (segment = {segment} s, step = {h} s)",

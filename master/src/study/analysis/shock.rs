@@ -7,10 +7,10 @@ use std::any::Any;
 
 use serde::Deserialize;
 
-use super::transient::{Reduce, Reduction, default_band, reduce_run};
-use super::{Analysis, Sweep, invalid};
-use crate::study::{RunResult, RunSpec, Study, Values};
-use crate::{Error, RunOptions};
+use super::transient::{Reduce, Reduction, default_band, reduce_recording};
+use super::{Analysis, Recording, Sweep, invalid};
+use crate::Error;
+use crate::study::{RunResult, Study, Values};
 
 /// The result columns, in the order of [`Shock::pairs`].
 const COLUMNS: [&str; 4] = ["SDR", "SVR", "SAR", "RDR"];
@@ -72,13 +72,7 @@ impl Analysis for Shock {
         }))
     }
 
-    fn run(
-        &self,
-        study: &Study,
-        opts: RunOptions,
-        _: &RunSpec,
-        out: &mut RunResult,
-    ) -> Result<(), Error> {
+    fn reduce(&self, run: Recording, out: &mut RunResult) -> Result<(), Error> {
         let reductions: Vec<Reduction> = self
             .pairs()
             .iter()
@@ -95,7 +89,7 @@ impl Analysis for Shock {
                 scale: 1.0,
             })
             .collect();
-        reduce_run(study, &opts, &reductions, &[], out)
+        reduce_recording(run, &reductions, &[], out)
     }
 
     fn as_any_mut(&mut self) -> &mut dyn Any {

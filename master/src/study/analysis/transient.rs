@@ -8,9 +8,9 @@ use std::any::Any;
 
 use serde::Deserialize;
 
-use super::{Analysis, SeriesFile, column, invalid, one};
-use crate::study::{RunResult, RunSpec, Study};
-use crate::{Error, RunOptions};
+use super::{Analysis, Recording, SeriesFile, column, invalid, one};
+use crate::Error;
+use crate::study::{RunResult, Study};
 
 /// How a recorded variable is reduced to one number.
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
@@ -108,14 +108,8 @@ impl Analysis for Transient {
         Ok(None)
     }
 
-    fn run(
-        &self,
-        study: &Study,
-        opts: RunOptions,
-        _: &RunSpec,
-        out: &mut RunResult,
-    ) -> Result<(), Error> {
-        reduce_run(study, &opts, &self.reductions, &self.histories, out)
+    fn reduce(&self, run: Recording, out: &mut RunResult) -> Result<(), Error> {
+        reduce_recording(run, &self.reductions, &self.histories, out)
     }
 
     fn series(&self) -> Option<SeriesFile<'_>> {
@@ -143,16 +137,15 @@ impl Analysis for Transient {
     }
 }
 
-/// Run to the stop time and reduce the recorded columns as `reductions` say (into
-/// `out.numbers`, in order); keep the `histories`.
-pub(super) fn reduce_run(
-    study: &Study,
-    opts: &RunOptions,
+/// Reduce the recorded columns as `reductions` say (into `out.numbers`, in order); keep
+/// the `histories`.
+pub(super) fn reduce_recording(
+    run: Recording,
     reductions: &[Reduction],
     histories: &[String],
     out: &mut RunResult,
 ) -> Result<(), Error> {
-    let (rec, time) = study.run_recorded(opts)?;
+    let Recording { rec, time, .. } = run;
     let against = |r: &Reduction| match &r.against {
         Some(x) => column(&rec, x).map(Some),
         None => Ok(None),
