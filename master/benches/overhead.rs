@@ -9,6 +9,14 @@
 //! The overhead is (b) - (a); the target is at most 200 ns. Baselines on this machine:
 //! FMPy's Python loop about 3-5 us per doStep + getReal, libcosim 20-60 us per FMU step.
 //!
+//! Instruction counts of the same path, deterministic where the timings are not (callgrind,
+//! `cosim run TireRoad.fmu --input T.csv --interpolate-inputs --stop 10 --step 1e-3` with a
+//! 1001-row table, `Engine::run` inclusive, 10,000 steps): 1664 per step. Of these, 1301 are
+//! the FMU's calls and the table's interpolation (`fmi2DoStep` 325, `fmi2GetReal` 249,
+//! `fmi2GetBoolean` 142, `fmi2SetReal` 110, `Slave::set_real_input_derivatives` 163,
+//! `InputTable::sample` 312), leaving 363 for the engine's loop and the row. The loop of
+//! `Simulation::run` before the stepping engine (e6c50ae) took 1678 with the same FMU.
+//!
 //! `cargo bench -p cosim --bench overhead -- --warm-up-time 1 --measurement-time 3`
 //! (needs `TireRoad.fmu` from `cargo xtask fmus`).
 
