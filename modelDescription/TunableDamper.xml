@@ -219,75 +219,75 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="m_r_c" valueReference="43" description="Spool mass of the relief valve, _c compression (4.6), _e extension (4.7) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m_r_c" valueReference="43" description="Spool mass of the compression relief valve (4.6) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" start="0.056"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="k_r_c" valueReference="44" description="Spring stiffness of the relief valve, _c compression (4.6), _e extension (4.7), and (4.15) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="k_r_c" valueReference="44" description="Spring stiffness of the compression relief valve (4.6), (4.15) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" start="2000"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="c_r_c" valueReference="45" description="Viscous damping of the relief-valve spool, _c compression (4.6), _e extension (4.7) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="c_r_c" valueReference="45" description="Viscous damping of the compression relief-valve spool (4.6) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" start="8.5"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="a_r_c" valueReference="46" description="Spool end area of the relief valve, _c compression (4.8), _e extension (4.9), and (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="a_r_c" valueReference="46" description="Spool end area of the compression relief valve (4.8), (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" start="0.0002"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="R_r_c" valueReference="47" description="Port arc radius of the relief valve, _c compression, _e extension (4.31)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="R_r_c" valueReference="47" description="Port arc radius of the compression relief valve (4.31)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.0025"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="L_r_c" valueReference="48" description="Distance between the port arc centres of the relief valve, _c compression, _e extension (4.35)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="L_r_c" valueReference="48" description="Distance between the port arc centres of the compression relief valve (4.35)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.02"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="C_dr_c" valueReference="49" description="Discharge coefficient of the relief-valve opening, _c compression, _e extension (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="C_dr_c" valueReference="49" description="Discharge coefficient of the compression relief-valve opening (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.7"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="y_max_c" valueReference="50" description="Spool stop of the valve, _c compression, _e extension: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="y_max_c" valueReference="50" description="Spool stop of the compression relief valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.033"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="p_12_0_set_c" valueReference="51" description="Preset pressure (p_12)_0 of the valve, _c compression, _e extension, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when &gt; 0; 0 uses p_12_0; variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="p_12_0_set_c" valueReference="51" description="Preset pressure (p_12)_0 of the compression relief valve, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when &gt; 0; 0 uses p_12_0; variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" start="0"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="m_r_e" valueReference="52" description="Spool mass of the relief valve, _c compression (4.6), _e extension (4.7) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="m_r_e" valueReference="52" description="Spool mass of the extension relief valve (4.7) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg" start="0.056"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="k_r_e" valueReference="53" description="Spring stiffness of the relief valve, _c compression (4.6), _e extension (4.7), and (4.15) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="k_r_e" valueReference="53" description="Spring stiffness of the extension relief valve (4.7), (4.15) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m" start="2000"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="c_r_e" valueReference="54" description="Viscous damping of the relief-valve spool, _c compression (4.6), _e extension (4.7) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="c_r_e" valueReference="54" description="Viscous damping of the extension relief-valve spool (4.7) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m" start="8.5"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="a_r_e" valueReference="55" description="Spool end area of the relief valve, _c compression (4.8), _e extension (4.9), and (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="a_r_e" valueReference="55" description="Spool end area of the extension relief valve (4.9), (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m2" start="0.0002"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="R_r_e" valueReference="56" description="Port arc radius of the relief valve, _c compression, _e extension (4.31)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="R_r_e" valueReference="56" description="Port arc radius of the extension relief valve (4.31)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.0025"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="L_r_e" valueReference="57" description="Distance between the port arc centres of the relief valve, _c compression, _e extension (4.35)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="L_r_e" valueReference="57" description="Distance between the port arc centres of the extension relief valve (4.35)-(4.40) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.02"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="C_dr_e" valueReference="58" description="Discharge coefficient of the relief-valve opening, _c compression, _e extension (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="C_dr_e" valueReference="58" description="Discharge coefficient of the extension relief-valve opening (4.14) (Table 4.2); variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.7"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="y_max_e" valueReference="59" description="Spool stop of the valve, _c compression, _e extension: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="y_max_e" valueReference="59" description="Spool stop of the extension relief valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.033"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="p_12_0_set_e" valueReference="60" description="Preset pressure (p_12)_0 of the valve, _c compression, _e extension, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when &gt; 0; 0 uses p_12_0; variant 5" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="p_12_0_set_e" valueReference="60" description="Preset pressure (p_12)_0 of the extension relief valve, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when &gt; 0; 0 uses p_12_0; variant 5" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" start="0"/>
     </ScalarVariable>
   </ModelVariables>
