@@ -5,7 +5,8 @@
 //! guarantees we need (state machine, panic safety, serialized state with version and
 //! GUID, input/output derivatives). An FMU crate contains one line,
 //! `suspension::export_fmi2!(MyModel);`, which emits the `fmi2*` symbols as thin
-//! wrappers over the generic functions of [`api`].
+//! wrappers over the generic functions of [`api`], themselves a skin of FMI 2.0 argument
+//! types and names over the instance core that FMI 3.0 shares ([`crate::fmu_core`]).
 //!
 //! Design, after the Reference-FMUs:
 //! - One [`Instance`] per `fmi2Instantiate`; no global mutable state, so any number of
@@ -20,9 +21,8 @@
 
 pub mod api;
 pub mod ffi;
-mod instance;
 
-pub use instance::{Instance, MachineState};
+pub use crate::fmu_core::{Instance, MachineState};
 
 /// Emit the complete set of FMI 2.0 functions for model type `$model`.
 ///
@@ -389,7 +389,17 @@ macro_rules! export_fmi2 {
     };
 }
 
-/// The log categories every FMU of this project declares, `(name, description)`.
+/// The log categories of the FMI 2.0 FMUs, `(name, description)`, in the order of
+/// modelDescription.xml.
 pub fn instance_log_categories() -> &'static [(&'static str, &'static str)] {
-    instance::LOG_CATEGORIES
+    use crate::fmu_core::log::LOG_CATEGORY_NAMES as N;
+    const CATEGORIES: [(&str, &str); 6] = [
+        (N[0], "Events and informational messages of the model"),
+        (N[1], "Messages with status fmi2Warning"),
+        (N[2], "Messages with status fmi2Discard"),
+        (N[3], "Messages with status fmi2Error"),
+        (N[4], "Messages with status fmi2Fatal"),
+        (N[5], "All messages"),
+    ];
+    &CATEGORIES
 }

@@ -1,5 +1,5 @@
 //! The C-API test harness of the project: one way to drive an FMU through the FMI 2.0
-//! functions, shared by the integration tests (`mod support;`), by the memcheck driver
+//! functions (and, in [`fmi3`], through the FMI 3.0 ones), shared by the integration tests (`mod support;`), by the memcheck driver
 //! `examples/fmi2_memcheck.rs` (`#[path]`), which runs the same calls on the built shared
 //! libraries, and by the benchmarks that drive an FMU through its C API (`benches/fmu_step.rs`,
 //! `benches/tunable_damper.rs`, `benches/hydropneumatic.rs`, `#[path]`).
@@ -32,6 +32,8 @@ compile_error!(
 
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::sync::Mutex;
+
+pub mod fmi3;
 
 use suspension::components::{self, FmuEntry};
 use suspension::fmi2::api;
@@ -168,18 +170,27 @@ pub fn entry(identifier: &str) -> &'static FmuEntry {
 /// Every FMU of the product, in process (the same order as `components::FMUS`; the test
 /// `harness_covers_every_fmu` keeps the two lists equal).
 pub fn every_fmu() -> Vec<Target> {
-    use suspension::components::*;
-    vec![
-        Target::of::<TireRoad>(),
-        Target::of::<TunableDamper>(),
-        Target::of::<EmActuator>(),
-        Target::of::<SdofBody>(),
-        Target::of::<QuarterCarBody>(),
-        Target::of::<PitchPlaneBody>(),
-        Target::of::<RollPlaneBody>(),
-        Target::of::<HydroPneumaticSuspension>(),
-    ]
+    every_component!(Target::of)
 }
+
+/// `[$f::<C>() for every component C]`, in the order of `components::FMUS`: the one list
+/// of the harness's model types (FMI 2.0 and 3.0 sides).
+macro_rules! every_component {
+    ($($f:ident)::+) => {{
+        use suspension::components::*;
+        vec![
+            $($f)::+::<TireRoad>(),
+            $($f)::+::<TunableDamper>(),
+            $($f)::+::<EmActuator>(),
+            $($f)::+::<SdofBody>(),
+            $($f)::+::<QuarterCarBody>(),
+            $($f)::+::<PitchPlaneBody>(),
+            $($f)::+::<RollPlaneBody>(),
+            $($f)::+::<HydroPneumaticSuspension>(),
+        ]
+    }};
+}
+use every_component;
 
 /// Messages `(status, text)` captured for one instance.
 #[derive(Default)]

@@ -1,19 +1,23 @@
-//! One FMU instance: the state machine of FMI 2.0 Co-Simulation around a [`Model`], in
-//! safe Rust. [`super::api`] converts the C arguments and calls these methods.
+//! One FMU instance: the Co-Simulation state machine around a [`Model`], in safe Rust, for
+//! both FMI versions. The skins (`fmi2::api`, `fmi3::api`) convert the C arguments and call
+//! these methods; every message names the calling function, which the skin passes in.
 
-use std::borrow::Cow;
 use std::collections::BTreeMap;
-use std::ffi::CString;
+use std::ffi::{CString, c_void};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use serde::{Deserialize, Serialize};
 
-use super::ffi::*;
+use super::log::{LOG_CATEGORY_NAMES, Logger};
+use super::{CallResult, ERROR, Flavor, OK, WARNING};
 use crate::model::{Causality, Context, Kind, Model, Severity, Value, VarStore, Variability};
 
-/// The states of FMI 2.0 Co-Simulation (section 4.2.4). `fmi2DoStep` is synchronous here,
-/// so "step in progress" and "step canceled" never occur.
+/// The states of Co-Simulation, named after FMI 2.0 (section 4.2.4); FMI 3.0 calls
+/// `StepComplete` Step Mode (its names: [`Flavor::state_names`]). `doStep` is synchronous
+/// here, so "step in progress" and "step canceled" never occur, and `StepFailed` is never
+/// entered (a failed step goes to `Error`); it stays in the enumeration because serialized
+/// states encode the state by its index.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum MachineState {
     Instantiated,
@@ -31,7 +35,9 @@ impl MachineState {
     }
 }
 
-/// Masks of the states in which each function may be called.
+/// Masks of the states in which each function may be called (the same shape in FMI 2.0
+/// and 3.0: `fmi3EnterInitializationMode` takes the place of `fmi2SetupExperiment` and
+/// `fmi2EnterInitializationMode`, both [`SETUP`](allowed::SETUP)).
 pub(crate) mod allowed {
     use super::MachineState::*;
     const fn m(states: &[super::MachineState]) -> u8 {
@@ -75,20 +81,7 @@ pub(crate) mod allowed {
     pub const STATUS: u8 = m(&[StepComplete, StepFailed, Terminated]);
 }
 
-/// Log categories of this FMU, in the order of modelDescription.xml.
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logEvents",
-        "Events and informational messages of the model",
-    ),
-    ("logStatusWarning", "Messages with status fmi2Warning"),
-    ("logStatusDiscard", "Messages with status fmi2Discard"),
-    ("logStatusError", "Messages with status fmi2Error"),
-    ("logStatusFatal", "Messages with status fmi2Fatal"),
-    ("logAll", "All messages"),
-];
-
-/// What an FMU state (`fmi2FMUstate`) holds: everything that determines the future.
+/// What an FMU state (`fmi2FMUstate`, `fmi3FMUState`) holds: everything that determines the future.
 #[derive(Clone, Serialize, Deserialize)]
 pub struct Snapshot<M> {
     pub(crate) state: MachineState,
@@ -117,14 +110,16 @@ const TIME_RESOLUTION: f64 = 1e-6;
 /// of a state freed with its instance cannot later name a state of another instance).
 static NEXT_STATE_HANDLE: AtomicUsize = AtomicUsize::new(1);
 
-/// An instance created by `fmi2Instantiate`.
+/// An instance created by `fmi2Instantiate` or `fmi3InstantiateCoSimulation`.
 pub struct Instance<M: Model> {
     pub(crate) name: CString,
     pub(crate) resource_dir: Option<PathBuf>,
-    logger: fmi2CallbackLogger,
-    env: fmi2ComponentEnvironment,
+    logger: Logger,
+    env: *mut c_void,
     logging_on: bool,
-    categories: [bool; LOG_CATEGORIES.len()],
+    categories: [bool; LOG_CATEGORY_NAMES.len()],
+    /// What differs between the FMI versions (state names, the `time` variable).
+    flavor: &'static Flavor,
     pub(crate) state: MachineState,
     pub(crate) time: f64,
     tolerance: Option<f64>,
@@ -158,16 +153,14 @@ pub struct Instance<M: Model> {
     states: BTreeMap<usize, Snapshot<M>>,
 }
 
-/// Why a call failed; logged by the caller with the right status.
-pub(crate) type CallResult<T> = Result<T, String>;
-
 impl<M: Model> Instance<M> {
     pub(crate) fn new(
         name: CString,
         resource_dir: Option<PathBuf>,
-        logger: fmi2CallbackLogger,
-        env: fmi2ComponentEnvironment,
+        logger: Logger,
+        env: *mut c_void,
         logging_on: bool,
+        flavor: &'static Flavor,
     ) -> Self {
         Instance {
             name,
@@ -175,7 +168,8 @@ impl<M: Model> Instance<M> {
             logger,
             env,
             logging_on,
-            categories: [true; LOG_CATEGORIES.len()],
+            categories: [true; LOG_CATEGORY_NAMES.len()],
+            flavor,
             state: MachineState::Instantiated,
             time: 0.0,
             tolerance: None,
@@ -206,34 +200,23 @@ impl<M: Model> Instance<M> {
 
     /// Send `msg` to the environment's logger. Errors are always logged; other messages
     /// only when logging is on and their category is enabled.
-    pub(crate) fn log(&self, status: fmi2Status, msg: &str) {
-        let (cat_index, cat) = match status {
-            FMI2_OK => (0, "logEvents"),
-            FMI2_WARNING => (1, "logStatusWarning"),
-            FMI2_DISCARD => (2, "logStatusDiscard"),
-            FMI2_ERROR => (3, "logStatusError"),
-            _ => (4, "logStatusFatal"),
-        };
-        let enabled = status >= FMI2_ERROR
+    pub(crate) fn log(&self, status: i32, msg: &str) {
+        let cat_index = super::log::category_of(status);
+        let enabled = status >= ERROR
             || (self.logging_on && (self.categories[cat_index] || self.categories[5]));
-        if !enabled {
-            return;
+        if enabled {
+            self.logger.send(self.env, &self.name, status, msg);
         }
-        let Some(logger) = self.logger else { return };
-        let category = CString::new(cat).unwrap_or_default();
-        let text = CString::new(compact_numbers(msg).replace('\0', " ")).unwrap_or_default();
-        // SAFETY: the logger is the environment's callback; "%s" consumes exactly one
-        // C string argument, which outlives the call.
-        unsafe {
-            logger(
-                self.env,
-                self.name.as_ptr(),
-                status,
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                text.as_ptr(),
-            )
-        };
+    }
+
+    /// How the standard of this instance names `state`.
+    pub(crate) fn state_name(&self, state: MachineState) -> &'static str {
+        self.flavor.state_names[state as usize]
+    }
+
+    /// Value reference of the independent variable `time` (FMI 3.0 only).
+    pub(crate) fn time_vr(&self) -> Option<u32> {
+        (self.flavor.time_variable).then(|| crate::fmi3::time_value_reference(self.vars))
     }
 
     pub(crate) fn check_state(&self, mask: u8, function: &str) -> CallResult<()> {
@@ -241,21 +224,26 @@ impl<M: Model> Instance<M> {
             Ok(())
         } else {
             Err(format!(
-                "{function} must not be called in state {:?}",
-                self.state
+                "{function} must not be called in state {}",
+                self.state_name(self.state)
             ))
         }
     }
 
-    pub(crate) fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> CallResult<()> {
+    pub(crate) fn set_debug_logging(
+        &mut self,
+        on: bool,
+        categories: &[String],
+        f: &str,
+    ) -> CallResult<()> {
         if categories.is_empty() {
             self.logging_on = on;
-            self.categories = [on; LOG_CATEGORIES.len()];
+            self.categories = [on; LOG_CATEGORY_NAMES.len()];
             return Ok(());
         }
         for c in categories {
-            let Some(i) = LOG_CATEGORIES.iter().position(|(n, _)| n == c) else {
-                return Err(format!("fmi2SetDebugLogging: unknown log category \"{c}\""));
+            let Some(i) = LOG_CATEGORY_NAMES.iter().position(|n| n == c) else {
+                return Err(format!("{f}: unknown log category \"{c}\""));
             };
             self.categories[i] = on;
         }
@@ -268,24 +256,21 @@ impl<M: Model> Instance<M> {
         tolerance: Option<f64>,
         start: f64,
         stop: Option<f64>,
+        f: &str,
     ) -> CallResult<()> {
         if !start.is_finite() {
-            return Err(format!(
-                "fmi2SetupExperiment: startTime = {start} is not finite"
-            ));
+            return Err(format!("{f}: startTime = {start} is not finite"));
         }
         if let Some(tol) = tolerance
             && !(tol.is_finite() && tol > 0.0)
         {
-            return Err(format!(
-                "fmi2SetupExperiment: tolerance = {tol} must be positive"
-            ));
+            return Err(format!("{f}: tolerance = {tol} must be positive"));
         }
         if let Some(stop) = stop
             && !(stop.is_finite() && stop >= start)
         {
             return Err(format!(
-                "fmi2SetupExperiment: stopTime = {stop} must be finite and >= startTime = {start}"
+                "{f}: stopTime = {stop} must be finite and >= startTime = {start}"
             ));
         }
         self.tolerance = tolerance;
@@ -327,9 +312,9 @@ impl<M: Model> Instance<M> {
     fn emit_all(&self, messages: Vec<(Severity, String)>) {
         for (s, m) in messages {
             let status = match s {
-                Severity::Info => FMI2_OK,
-                Severity::Warning => FMI2_WARNING,
-                Severity::Error => FMI2_ERROR,
+                Severity::Info => OK,
+                Severity::Warning => WARNING,
+                Severity::Error => ERROR,
             };
             self.log(status, &m);
         }
@@ -418,6 +403,90 @@ impl<M: Model> Instance<M> {
             .ok_or_else(|| format!("{function}: unknown value reference {vr}"))
     }
 
+    /// `fmi2GetReal`, `fmi3GetFloat64`: the Real variables `vrs` into `out` (as long).
+    /// `time`: the value reference of the independent variable, if the version has one.
+    #[inline(always)]
+    pub(crate) fn get_reals(
+        &mut self,
+        vrs: &[u32],
+        out: &mut [f64],
+        f: &str,
+        time: Option<u32>,
+    ) -> CallResult<()> {
+        // The outputs are brought up to date once, where the per-value path below would
+        // first do it (after checking the first value reference; later calls are no-ops).
+        if let Some(&first) = vrs.first() {
+            if Some(first) != time {
+                self.var(first, f)?;
+            }
+            self.ensure_outputs()?;
+        }
+        for (&r, o) in vrs.iter().zip(out.iter_mut()) {
+            if let Some(x) = self.model.vars().real(r)
+                && x.is_finite()
+            {
+                *o = x;
+                continue;
+            }
+            if Some(r) == time {
+                *o = self.time;
+                continue;
+            }
+            // Not a finite Real: the reason, by the general path.
+            match self.get(r, f)? {
+                Value::Real(x) if x.is_finite() => *o = x,
+                Value::Real(x) => {
+                    let name = self.var(r, f)?.name;
+                    return Err(format!("{f}: {name} = {x} is not finite (model failure)"));
+                }
+                _ => {
+                    let v = self.var(r, f)?;
+                    return Err(format!("{f}: {} has type {:?}", v.name, v.kind));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// `fmi2SetReal`, `fmi3SetFloat64`: every value checked first (a rejected call changes
+    /// nothing), with a short path for the per-step case: a finite value of a Real input,
+    /// which [`Self::check_set`] accepts in every state the mask lets through (FMI 2.0,
+    /// Table 3). `time` as in [`Self::get_reals`]: it cannot be set.
+    #[inline(always)]
+    pub(crate) fn set_reals(
+        &mut self,
+        vrs: &[u32],
+        vals: &[f64],
+        f: &str,
+        time: Option<u32>,
+    ) -> CallResult<()> {
+        for (&r, &x) in vrs.iter().zip(vals) {
+            if !(x.is_finite() && self.model.vars_mut().real_input_mut(r).is_some()) {
+                if Some(r) == time {
+                    return Err(Self::time_not_settable(r, f));
+                }
+                self.check_set(r, Value::Real(x), f)?;
+            }
+        }
+        for (&r, &x) in vrs.iter().zip(vals) {
+            if let Some(u) = self.model.vars_mut().real_input_mut(r) {
+                // `store` of an input, in place.
+                *u = x;
+                self.input_der[r as usize] = 0.0;
+                self.outputs_dirty = true;
+            } else {
+                let var = self.var(r, f)?;
+                self.store(var, Value::Real(x), f)?;
+            }
+        }
+        Ok(())
+    }
+
+    #[cold]
+    pub(crate) fn time_not_settable(r: u32, f: &str) -> String {
+        format!("{f}: time (value reference {r}) is the independent variable; it cannot be set")
+    }
+
     /// Everything a set function must reject, checked without changing anything: the
     /// variable exists, may be set in this state (FMI 2.0, section 4.2.4 and Table 3), and
     /// takes this value (type, finite Real, Enumeration item). Returns the variable for
@@ -465,8 +534,11 @@ impl<M: Model> Instance<M> {
     ) -> String {
         if !settable {
             return format!(
-                "{function}: variable {} (causality {:?}, variability {:?}) cannot be set in state {:?}",
-                var.name, var.causality, var.variability, self.state
+                "{function}: variable {} (causality {:?}, variability {:?}) cannot be set in state {}",
+                var.name,
+                var.causality,
+                var.variability,
+                self.state_name(self.state)
             );
         }
         match (var.kind, value) {
@@ -534,8 +606,7 @@ impl<M: Model> Instance<M> {
         self.input_der_active |= value != 0.0;
     }
 
-    pub(crate) fn output_derivative(&mut self, vr: u32, order: i32) -> CallResult<f64> {
-        let f = "fmi2GetRealOutputDerivatives";
+    pub(crate) fn output_derivative(&mut self, vr: u32, order: i32, f: &str) -> CallResult<f64> {
         let var = self.var(vr, f)?;
         if var.kind != Kind::Real || var.causality != Causality::Output {
             return Err(format!("{f}: {} is not a Real output", var.name));
@@ -579,8 +650,7 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    pub(crate) fn do_step(&mut self, t: f64, h: f64) -> CallResult<()> {
-        let f = "fmi2DoStep";
+    pub(crate) fn do_step(&mut self, t: f64, h: f64, f: &str) -> CallResult<()> {
         let scale = self.time.abs().max(self.start_time.abs());
         if !t.is_finite() || (t - self.time).abs() > TIME_RTOL * scale {
             return Err(format!(
@@ -611,7 +681,7 @@ impl<M: Model> Instance<M> {
             return Err(format!("{f}: step to {t_end} passes stopTime = {stop}"));
         }
         if self.input_der_active && !self.model.vars().inputs_finite_after(&self.input_der, h) {
-            self.check_inputs_at(h)?;
+            self.check_inputs_at(h, f)?;
         }
         // Models are transactional (see `Model::do_step`): on error they are unchanged,
         // so no copy is taken here; that keeps a step of a small model near 50 ns.
@@ -637,7 +707,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// Every Real input moved along its derivative over a step of `h` stays finite.
-    fn check_inputs_at(&self, h: f64) -> CallResult<()> {
+    fn check_inputs_at(&self, h: f64, f: &str) -> CallResult<()> {
         for &r in &self.real_inputs {
             let d = self.input_der[r as usize];
             if d == 0.0 {
@@ -646,9 +716,9 @@ impl<M: Model> Instance<M> {
             if let Some(Value::Real(u)) = self.model.vars().get(r)
                 && !(u + h * d).is_finite()
             {
-                let name = self.var(r, "fmi2DoStep")?.name;
+                let name = self.var(r, f)?.name;
                 return Err(format!(
-                    "fmi2DoStep: input {name} = {u} with derivative {d} overflows over communicationStepSize = {h}"
+                    "{f}: input {name} = {u} with derivative {d} overflows over communicationStepSize = {h}"
                 ));
             }
         }
@@ -670,18 +740,14 @@ impl<M: Model> Instance<M> {
     }
 
     /// Keep `snap` as a new FMU state of this instance; its handle for the master.
-    pub(crate) fn add_state(&mut self, snap: Snapshot<M>) -> fmi2FMUstate {
+    pub(crate) fn add_state(&mut self, snap: Snapshot<M>) -> *mut c_void {
         let handle = NEXT_STATE_HANDLE.fetch_add(1, Ordering::Relaxed);
         self.states.insert(handle, snap);
-        handle as fmi2FMUstate
+        handle as *mut c_void
     }
 
     /// The FMU state behind `handle`, if this instance allocated it and it is not freed.
-    pub(crate) fn state_of(
-        &self,
-        handle: fmi2FMUstate,
-        function: &str,
-    ) -> CallResult<&Snapshot<M>> {
+    pub(crate) fn state_of(&self, handle: *mut c_void, function: &str) -> CallResult<&Snapshot<M>> {
         self.states
             .get(&(handle as usize))
             .ok_or_else(|| Self::no_state(handle, function))
@@ -690,7 +756,7 @@ impl<M: Model> Instance<M> {
     /// As [`Self::state_of`], to overwrite it.
     pub(crate) fn state_mut(
         &mut self,
-        handle: fmi2FMUstate,
+        handle: *mut c_void,
         function: &str,
     ) -> CallResult<&mut Snapshot<M>> {
         self.states
@@ -699,23 +765,22 @@ impl<M: Model> Instance<M> {
     }
 
     /// Free the FMU state behind `handle`.
-    pub(crate) fn free_state(&mut self, handle: fmi2FMUstate) -> CallResult<()> {
+    pub(crate) fn free_state(&mut self, handle: *mut c_void, f: &str) -> CallResult<()> {
         match self.states.remove(&(handle as usize)) {
             Some(_) => Ok(()),
-            None => Err(Self::no_state(handle, "fmi2FreeFMUstate")),
+            None => Err(Self::no_state(handle, f)),
         }
     }
 
     #[cold]
-    fn no_state(handle: fmi2FMUstate, function: &str) -> String {
+    fn no_state(handle: *mut c_void, function: &str) -> String {
         format!(
             "{function}: FMUstate {handle:p} is not a state of this instance (freed, or from another instance)"
         )
     }
 
-    /// `fmi2SetFMUstate`: make the FMU state behind `handle` the current one.
-    pub(crate) fn restore(&mut self, handle: fmi2FMUstate) -> CallResult<()> {
-        let f = "fmi2SetFMUstate";
+    /// `fmi2SetFMUstate`, `fmi3SetFMUState`: make the FMU state behind `handle` the current one.
+    pub(crate) fn restore(&mut self, handle: *mut c_void, f: &str) -> CallResult<()> {
         let s = self
             .states
             .get(&(handle as usize))
@@ -740,164 +805,5 @@ impl<M: Model> Instance<M> {
 
     pub fn resource_dir(&self) -> Option<&std::path::Path> {
         self.resource_dir.as_deref()
-    }
-}
-
-/// Header of serialized FMU states: magic, format version, GUID length and GUID, then a
-/// 64-bit FNV-1a checksum of the body, then the postcard body. The checksum makes a
-/// corrupted buffer (a flipped bit in a float, which postcard would decode silently) an
-/// error instead of a wrong state.
-pub(crate) const STATE_MAGIC: &[u8; 8] = b"SUSPFMU\0";
-/// Version 3: the body components serialize their exact stepper (matrices and the cached
-/// discretization of the last step size) and output cache, which version 2 skipped.
-pub(crate) const STATE_FORMAT_VERSION: u32 = 3;
-
-fn checksum(body: &[u8]) -> u64 {
-    crate::model::fnv1a64(body, crate::model::FNV1A64_OFFSET_BASIS)
-}
-
-pub(crate) fn serialize_snapshot<M: Model>(s: &Snapshot<M>) -> CallResult<Vec<u8>> {
-    let guid = crate::model::guid::<M>();
-    let mut out = Vec::with_capacity(128);
-    out.extend_from_slice(STATE_MAGIC);
-    out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
-    out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
-    out.extend_from_slice(guid.as_bytes());
-    let body = postcard::to_stdvec(s).map_err(|e| format!("fmi2SerializeFMUstate: {e}"))?;
-    out.extend_from_slice(&checksum(&body).to_le_bytes());
-    out.extend_from_slice(&body);
-    Ok(out)
-}
-
-pub(crate) fn deserialize_snapshot<M: Model>(bytes: &[u8]) -> CallResult<Snapshot<M>> {
-    let f = "fmi2DeSerializeFMUstate";
-    let guid = crate::model::guid::<M>();
-    let header = STATE_MAGIC.len() + 8;
-    if bytes.len() < header || &bytes[..STATE_MAGIC.len()] != STATE_MAGIC {
-        return Err(format!(
-            "{f}: {} bytes are not a serialized state of this FMU",
-            bytes.len()
-        ));
-    }
-    let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap_or_default());
-    if version != STATE_FORMAT_VERSION {
-        return Err(format!(
-            "{f}: state format version {version}, this FMU reads version {STATE_FORMAT_VERSION}"
-        ));
-    }
-    let glen = u32::from_le_bytes(bytes[12..16].try_into().unwrap_or_default()) as usize;
-    let Some(g) = bytes.get(16..16usize.saturating_add(glen)) else {
-        return Err(format!("{f}: truncated state"));
-    };
-    if g != guid.as_bytes() {
-        return Err(format!(
-            "{f}: state was saved by an FMU with GUID {}, this FMU is {guid}",
-            String::from_utf8_lossy(g)
-        ));
-    }
-    let rest = &bytes[16 + glen..];
-    let Some((sum, body)) = rest.split_first_chunk::<8>() else {
-        return Err(format!("{f}: truncated state"));
-    };
-    if u64::from_le_bytes(*sum) != checksum(body) {
-        return Err(format!("{f}: corrupted state (checksum mismatch)"));
-    }
-    let (snap, rest): (Snapshot<M>, &[u8]) =
-        postcard::take_from_bytes(body).map_err(|e| format!("{f}: corrupted state ({e})"))?;
-    if !rest.is_empty() {
-        return Err(format!(
-            "{f}: {} trailing bytes after the state",
-            rest.len()
-        ));
-    }
-    if snap.input_der.len() != M::Vars::vars().len() || !snap.time.is_finite() {
-        return Err(format!("{f}: corrupted state (inconsistent contents)"));
-    }
-    Ok(snap)
-}
-
-/// `msg` with every number that Rust's `{}` wrote in full positional notation rewritten in
-/// scientific notation: `{}` of an `f64` never uses an exponent, so 1e300 is a 301-digit
-/// integer and 1e-300 a 302-character fraction. Every log line passes through here, so a
-/// message anywhere in the models may format its values with plain `{}`. A maximal run of
-/// digits (with at most one decimal point) that is not part of a word (hex of a GUID, a
-/// name like `x_1`, `1e-3`) and whose value is at least 1e16 or below 1e-5 is replaced by the
-/// shortest round-trip `{:e}` form of the same `f64` (Rust's `{}` is shortest round-trip too,
-/// so the value is unchanged). Integers of 17 or more digits would be rewritten as well; the
-/// layer and the models log none (value references and seeds have at most 10).
-pub(crate) fn compact_numbers(msg: &str) -> Cow<'_, str> {
-    let b = msg.as_bytes();
-    let word = |c: u8| c.is_ascii_alphanumeric() || c == b'_';
-    // Continues the token as a word: a letter, `_`, or a `.` followed by a digit (`1.2.3`).
-    let continues = |i: usize| {
-        i < b.len()
-            && (word(b[i]) || (b[i] == b'.' && b.get(i + 1).is_some_and(u8::is_ascii_digit)))
-    };
-    let mut out: Option<String> = None;
-    let (mut i, mut copied) = (0, 0);
-    while i < b.len() {
-        if !b[i].is_ascii_digit() || (i > 0 && (word(b[i - 1]) || b[i - 1] == b'.')) {
-            i += 1;
-            continue;
-        }
-        let start = i;
-        while i < b.len() && b[i].is_ascii_digit() {
-            i += 1;
-        }
-        if i + 1 < b.len() && b[i] == b'.' && b[i + 1].is_ascii_digit() {
-            i += 1;
-            while i < b.len() && b[i].is_ascii_digit() {
-                i += 1;
-            }
-        }
-        if continues(i) {
-            // Part of a word or a number in another notation: skip the rest of the word.
-            while continues(i) {
-                i += 1;
-            }
-            continue;
-        }
-        let token = &msg[start..i];
-        let Ok(x) = token.parse::<f64>() else {
-            continue;
-        };
-        if x >= 1e16 || (x > 0.0 && x < 1e-5) {
-            let o = out.get_or_insert_with(|| String::with_capacity(msg.len()));
-            o.push_str(&msg[copied..start]);
-            o.push_str(&format!("{x:e}"));
-            copied = i;
-        }
-    }
-    match out {
-        None => Cow::Borrowed(msg),
-        Some(mut o) => {
-            o.push_str(&msg[copied..]);
-            Cow::Owned(o)
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::compact_numbers;
-
-    #[test]
-    fn long_numbers_in_log_messages_become_scientific() {
-        let huge = format!("h = {} s, t = {}", 1e300, -2.5e16);
-        assert_eq!(compact_numbers(&huge), "h = 1e300 s, t = -2.5e16");
-        let tiny = format!("x = {} m", 1.25e-300);
-        assert_eq!(compact_numbers(&tiny), "x = 1.25e-300 m");
-        for kept in [
-            "x_1 = 0.001 m at t = 1234.5, vr 4294967295",
-            "GUID {8e3a0000-0000-1111-2222-333344445555}",
-            "already 1e300, and 12345678901234567890abc",
-            "v = 9999999999999998 and 0.00001",
-        ] {
-            assert_eq!(compact_numbers(kept), kept);
-        }
-        let value = 1.234_567_890_123_456_7e200;
-        let msg = format!("k = {value}.");
-        assert_eq!(compact_numbers(&msg), format!("k = {value:e}."));
-        assert_eq!(format!("{value:e}").parse::<f64>().unwrap(), value);
     }
 }

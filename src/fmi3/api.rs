@@ -1,0 +1,540 @@
+//! The FMI 3.0 skin: the C argument types and names of FMI 3.0 Co-Simulation over the shared
+//! core ([`crate::fmu_core`]). Each function here is called by a symbol of
+//! [`export_fmi3!`](crate::export_fmi3); what differs from FMI 2.0 is here, nothing else:
+//! instantiation with its flags and the `fmi3LogMessageCallback`, the experiment given to
+//! `fmi3EnterInitializationMode`, the typed getters and setters (Int32 for Integer, Int64
+//! for Enumeration variables, `nValues`), the independent variable `time`, and the output
+//! arguments of `fmi3DoStep`.
+
+use std::ffi::c_char;
+use std::panic::catch_unwind;
+use std::path::PathBuf;
+
+use super::ffi::*;
+use crate::fmu_core::calls::{self, c_str, scalars, slice, slice_mut, with_instance};
+use crate::fmu_core::instance::{Instance, MachineState, allowed};
+use crate::fmu_core::log::Logger;
+use crate::fmu_core::{CallResult, Flavor};
+use crate::model::{Kind, Model, Value, Var};
+
+/// FMI 3.0 names the states of Co-Simulation (section 4.2.1); `StepComplete` is Step Mode.
+static FLAVOR: Flavor = Flavor {
+    state_names: [
+        "Instantiated",
+        "Initialization Mode",
+        "Step Mode",
+        "Step Discarded",
+        "Terminated",
+        "Error",
+        "Fatal",
+    ],
+    time_variable: true,
+};
+
+pub fn version() -> *const c_char {
+    c"3.0".as_ptr()
+}
+
+/// Why a function of the FMI 3.0 API is not provided (`fmi3Error` with this reason).
+#[derive(Clone, Copy, Debug)]
+pub enum Unsupported {
+    ModelExchange,
+    ScheduledExecution,
+    EventMode,
+    Clocks,
+    Configuration,
+    Dependencies,
+    Derivatives,
+}
+
+impl Unsupported {
+    fn reason(self, id: &str) -> String {
+        match self {
+            Unsupported::ModelExchange => {
+                format!("{id} is a Co-Simulation FMU (no Model Exchange interface)")
+            }
+            Unsupported::ScheduledExecution => {
+                format!("{id} is a Co-Simulation FMU (no Scheduled Execution interface)")
+            }
+            Unsupported::EventMode => format!("{id} has no Event Mode (hasEventMode=\"false\")"),
+            Unsupported::Clocks => format!("{id} has no clocks"),
+            Unsupported::Configuration => format!("{id} has no structural parameters"),
+            Unsupported::Dependencies => format!(
+                "{id} gives its variable dependencies in modelDescription.xml (ModelStructure)"
+            ),
+            Unsupported::Derivatives => format!(
+                "{id} does not provide partial derivatives (providesDirectionalDerivatives and providesAdjointDerivatives are false)"
+            ),
+        }
+    }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn unsupported<M: Model>(c: fmi3Instance, f: &str, why: Unsupported) -> fmi3Status {
+    unsafe { calls::unsupported::<M>(c, f, &why.reason(M::INFO.identifier)) }
+}
+
+/// # Safety
+/// FMI calling convention.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_co_simulation<M: Model>(
+    name: fmi3String,
+    token: fmi3String,
+    resource_path: fmi3String,
+    _visible: fmi3Boolean,
+    logging_on: fmi3Boolean,
+    event_mode_used: fmi3Boolean,
+    _early_return_allowed: fmi3Boolean,
+    required_intermediate: *const fmi3ValueReference,
+    n_required_intermediate: usize,
+    env: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+    _intermediate_update: fmi3IntermediateUpdateCallback,
+) -> fmi3Instance {
+    let f = "fmi3InstantiateCoSimulation";
+    let result = catch_unwind(|| {
+        let name_s = unsafe { c_str(name) };
+        // FMI 3.0 passes a path (with a trailing separator), not a URI.
+        let resource_dir = unsafe { c_str(resource_path) }
+            .filter(|p| !p.is_empty())
+            .map(PathBuf::from);
+        let inst = Instance::<M>::new(
+            calls::instance_name(&name_s),
+            resource_dir,
+            Logger::Fmi3(log_message),
+            env,
+            logging_on != 0,
+            &FLAVOR,
+        );
+        let checks = || -> CallResult<()> {
+            calls::check_name(&name_s, f)?;
+            calls::check_token::<M>(unsafe { c_str(token) }, f, "instantiationToken")?;
+            if event_mode_used != 0 {
+                return Err(format!(
+                    "{f}: eventModeUsed = true, but {} has no Event Mode (hasEventMode=\"false\")",
+                    M::INFO.identifier
+                ));
+            }
+            if let Some(r) =
+                unsafe { slice(required_intermediate, n_required_intermediate) }?.first()
+            {
+                return Err(format!(
+                    "{f}: requiredIntermediateVariables: value reference {r} cannot be accessed in Intermediate Update Mode (providesIntermediateUpdate=\"false\")"
+                ));
+            }
+            Ok(())
+        };
+        if let Err(msg) = checks() {
+            inst.log(FMI3_ERROR, &msg);
+            return std::ptr::null_mut();
+        }
+        // earlyReturnAllowed needs nothing: fmi3DoStep never returns early.
+        calls::register(inst)
+    });
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi3InstantiateModelExchange`, `fmi3InstantiateScheduledExecution`: NULL, with the
+/// reason sent to `log_message`.
+///
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn refuse_instantiation<M: Model>(
+    name: fmi3String,
+    env: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+    f: &str,
+    why: Unsupported,
+) -> fmi3Instance {
+    let _ = catch_unwind(|| {
+        let name = calls::instance_name(&unsafe { c_str(name) });
+        let msg = format!("{f}: {}", why.reason(M::INFO.identifier));
+        Logger::Fmi3(log_message).send(env, &name, FMI3_ERROR, &msg);
+    });
+    std::ptr::null_mut()
+}
+
+/// # Safety
+/// FMI calling convention; `c` is null or from `instantiate_co_simulation::<M>`.
+pub unsafe fn free_instance<M: Model>(c: fmi3Instance) {
+    unsafe { calls::free_instance::<M>(c) }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn set_debug_logging<M: Model>(
+    c: fmi3Instance,
+    on: fmi3Boolean,
+    n: usize,
+    cats: *const fmi3String,
+) -> fmi3Status {
+    unsafe { calls::set_debug_logging::<M>(c, on != 0, n, cats, "fmi3SetDebugLogging") }
+}
+
+/// `fmi3EnterInitializationMode`: the experiment (what FMI 2.0 gives `fmi2SetupExperiment`),
+/// then Initialization Mode; a rejected experiment changes nothing.
+///
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn enter_initialization_mode<M: Model>(
+    c: fmi3Instance,
+    tol_defined: fmi3Boolean,
+    tol: f64,
+    start: f64,
+    stop_defined: fmi3Boolean,
+    stop: f64,
+) -> fmi3Status {
+    let f = "fmi3EnterInitializationMode";
+    unsafe {
+        with_instance::<M>(c, f, allowed::SETUP, |inst| {
+            inst.setup_experiment(
+                (tol_defined != 0).then_some(tol),
+                start,
+                (stop_defined != 0).then_some(stop),
+                f,
+            )?;
+            inst.state = MachineState::InitializationMode;
+            Ok(FMI3_OK)
+        })
+    }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn exit_initialization_mode<M: Model>(c: fmi3Instance) -> fmi3Status {
+    unsafe { calls::exit_initialization_mode::<M>(c, "fmi3ExitInitializationMode") }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
+    let f = "fmi3Terminate";
+    unsafe { calls::transition::<M>(c, f, allowed::TERMINATE, MachineState::Terminated) }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
+    unsafe { calls::reset::<M>(c, "fmi3Reset") }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn get_float64<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    out: *mut f64,
+    n_values: usize,
+) -> fmi3Status {
+    let f = "fmi3GetFloat64";
+    unsafe {
+        with_instance::<M>(c, f, allowed::GET, |inst| {
+            scalars(n, n_values, f)?;
+            let time = inst.time_vr();
+            inst.get_reals(slice(vr, n)?, slice_mut(out, n)?, f, time)?;
+            Ok(FMI3_OK)
+        })
+    }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn set_float64<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    v: *const f64,
+    n_values: usize,
+) -> fmi3Status {
+    let f = "fmi3SetFloat64";
+    unsafe {
+        with_instance::<M>(c, f, allowed::SET, |inst| {
+            scalars(n, n_values, f)?;
+            let time = inst.time_vr();
+            inst.set_reals(slice(vr, n)?, slice(v, n)?, f, time)?;
+            Ok(FMI3_OK)
+        })
+    }
+}
+
+/// The reason a variable of another type is refused by the setter of `type_name`.
+#[cold]
+fn wrong_type(f: &str, var: &Var, type_name: &str) -> String {
+    let kind = match var.kind {
+        Kind::Real => "Float64",
+        Kind::Integer => "Int32",
+        Kind::Boolean => "Boolean",
+        Kind::Enumeration(_) => "Enumeration (Int64)",
+    };
+    format!("{f}: {} is a {kind} variable, not {type_name}", var.name)
+}
+
+/// `fmi3GetInt32`: the Integer variables.
+///
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn get_int32<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    out: *mut fmi3Int32,
+    n_values: usize,
+) -> fmi3Status {
+    unsafe {
+        calls::get_values::<M, i32>(c, "fmi3GetInt32", vr, n, out, n_values, |var, v| {
+            match (var.kind, v) {
+                (Kind::Integer, Value::Integer(i)) => Some(i),
+                _ => None,
+            }
+        })
+    }
+}
+
+/// `fmi3GetInt64`: the Enumeration variables (FMI 3.0 accesses enumerations as Int64).
+///
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn get_int64<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    out: *mut fmi3Int64,
+    n_values: usize,
+) -> fmi3Status {
+    unsafe {
+        calls::get_values::<M, i64>(c, "fmi3GetInt64", vr, n, out, n_values, |var, v| {
+            match (var.kind, v) {
+                (Kind::Enumeration(_), Value::Integer(i)) => Some(i64::from(i)),
+                _ => None,
+            }
+        })
+    }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn get_boolean<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    out: *mut fmi3Boolean,
+    n_values: usize,
+) -> fmi3Status {
+    unsafe {
+        calls::get_values::<M, u8>(c, "fmi3GetBoolean", vr, n, out, n_values, |_, v| match v {
+            Value::Boolean(b) => Some(b as u8),
+            _ => None,
+        })
+    }
+}
+
+/// `fmi3SetInt32`: the Integer variables.
+///
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn set_int32<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    v: *const fmi3Int32,
+    n_values: usize,
+) -> fmi3Status {
+    let f = "fmi3SetInt32";
+    unsafe {
+        calls::set_values::<M, i32>(c, f, vr, n, v, n_values, |var, i| match var.kind {
+            Kind::Integer => Ok(Value::Integer(i)),
+            _ => Err(wrong_type(f, var, "Int32")),
+        })
+    }
+}
+
+/// `fmi3SetInt64`: the Enumeration variables (an item number; out of range is rejected).
+///
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn set_int64<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    v: *const fmi3Int64,
+    n_values: usize,
+) -> fmi3Status {
+    let f = "fmi3SetInt64";
+    unsafe {
+        calls::set_values::<M, i64>(c, f, vr, n, v, n_values, |var, i| match var.kind {
+            Kind::Enumeration(e) => i32::try_from(i).map(Value::Integer).map_err(|_| {
+                format!(
+                    "{f}: {} = {i} rejected: {} has items 1..={}",
+                    var.name,
+                    e.name,
+                    e.items.len()
+                )
+            }),
+            _ => Err(wrong_type(f, var, "Int64")),
+        })
+    }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn set_boolean<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    v: *const fmi3Boolean,
+    n_values: usize,
+) -> fmi3Status {
+    let f = "fmi3SetBoolean";
+    unsafe {
+        calls::set_values::<M, u8>(c, f, vr, n, v, n_values, |var, b| match var.kind {
+            Kind::Boolean => Ok(Value::Boolean(b != 0)),
+            _ => Err(wrong_type(f, var, "Boolean")),
+        })
+    }
+}
+
+/// A getter of a type no variable of these FMUs has (Float32, the 8-, 16-bit and unsigned
+/// integers, String, Binary): `fmi3Error` naming the variable; nothing for no variables.
+///
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn get_none<M: Model>(
+    c: fmi3Instance,
+    f: &str,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    type_name: &str,
+) -> fmi3Status {
+    unsafe { calls::no_such_type::<M>(c, f, allowed::GET, vr, n, type_name) }
+}
+
+/// A setter of a type no variable has: as [`get_none`].
+///
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn set_none<M: Model>(
+    c: fmi3Instance,
+    f: &str,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    type_name: &str,
+) -> fmi3Status {
+    unsafe { calls::no_such_type::<M>(c, f, allowed::SET, vr, n, type_name) }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, s: *mut fmi3FMUState) -> fmi3Status {
+    unsafe { calls::get_fmu_state::<M>(c, s, "fmi3GetFMUState") }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, s: fmi3FMUState) -> fmi3Status {
+    unsafe { calls::set_fmu_state::<M>(c, s, "fmi3SetFMUState") }
+}
+
+/// # Safety
+/// FMI calling convention. An instance already freed is detected (as in FMI 2.0).
+pub unsafe fn free_fmu_state<M: Model>(c: fmi3Instance, s: *mut fmi3FMUState) -> fmi3Status {
+    unsafe { calls::free_fmu_state::<M>(c, s, "fmi3FreeFMUState") }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi3Instance,
+    s: fmi3FMUState,
+    size: *mut usize,
+) -> fmi3Status {
+    unsafe { calls::serialized_fmu_state_size::<M>(c, s, size, "fmi3SerializedFMUStateSize") }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi3Instance,
+    s: fmi3FMUState,
+    bytes: *mut fmi3Byte,
+    size: usize,
+) -> fmi3Status {
+    unsafe { calls::serialize_fmu_state::<M>(c, s, bytes, size, "fmi3SerializeFMUState") }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi3Instance,
+    bytes: *const fmi3Byte,
+    size: usize,
+    s: *mut fmi3FMUState,
+) -> fmi3Status {
+    unsafe { calls::deserialize_fmu_state::<M>(c, bytes, size, s, "fmi3DeserializeFMUState") }
+}
+
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn get_output_derivatives<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    order: *const fmi3Int32,
+    v: *mut f64,
+    n_values: usize,
+) -> fmi3Status {
+    let f = "fmi3GetOutputDerivatives";
+    if n_values != n {
+        // Checked here (the shared body has no nValues); logged through the state check.
+        return unsafe {
+            with_instance::<M>(c, f, allowed::OUTPUT_DER, |_| {
+                scalars(n, n_values, f).map(|()| FMI3_OK)
+            })
+        };
+    }
+    unsafe { calls::get_output_derivatives::<M>(c, vr, n, order, v, f) }
+}
+
+/// `fmi3DoStep`: a synchronous step of the model, the inputs held over it (FMI 3.0
+/// Co-Simulation has no input derivatives). No events, no early return, never terminates:
+/// `eventHandlingNeeded`, `terminateSimulation`, `earlyReturn` false, `lastSuccessfulTime`
+/// the FMU's time after the call (the end of the step, or its start when the step failed:
+/// the model is then back there and the instance in the Error state, as in FMI 2.0).
+///
+/// # Safety
+/// FMI calling convention.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn do_step<M: Model>(
+    c: fmi3Instance,
+    t: f64,
+    h: f64,
+    _no_set_fmu_state_prior: fmi3Boolean,
+    event_handling_needed: *mut fmi3Boolean,
+    terminate_simulation: *mut fmi3Boolean,
+    early_return: *mut fmi3Boolean,
+    last_successful_time: *mut f64,
+) -> fmi3Status {
+    let f = "fmi3DoStep";
+    // SAFETY: output arguments: null or valid (FMI calling convention).
+    for flag in [event_handling_needed, terminate_simulation, early_return] {
+        if let Some(b) = unsafe { flag.as_mut() } {
+            *b = FMI3_FALSE;
+        }
+    }
+    unsafe {
+        with_instance::<M>(c, f, allowed::DO_STEP, |inst| {
+            let result = inst.do_step(t, h, f);
+            if let Some(last) = last_successful_time.as_mut() {
+                *last = inst.time;
+            }
+            match result {
+                Ok(()) => Ok(FMI3_OK),
+                Err(msg) => {
+                    inst.state = MachineState::Error;
+                    Err(msg)
+                }
+            }
+        })
+    }
+}
