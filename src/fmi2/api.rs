@@ -68,7 +68,7 @@ pub unsafe fn instantiate<M: Model>(
         let inst = Instance::<M>::new(
             calls::instance_name(&name_s),
             resource_dir,
-            Logger::Fmi2(logger),
+            Logger::fmi2(logger),
             env,
             logging_on != 0,
             &FLAVOR,

@@ -75,6 +75,15 @@ pub unsafe fn unsupported<M: Model>(c: fmi3Instance, f: &str, why: Unsupported) 
     unsafe { calls::unsupported::<M>(c, f, &why.reason(M::INFO.identifier)) }
 }
 
+/// `fmi3EnterStepMode`: Step Mode is entered from Event Mode only, which these FMUs do not
+/// have (`fmi3ExitInitializationMode` goes to Step Mode directly).
+///
+/// # Safety
+/// FMI calling convention.
+pub unsafe fn enter_step_mode<M: Model>(c: fmi3Instance) -> fmi3Status {
+    unsafe { unsupported::<M>(c, "fmi3EnterStepMode", Unsupported::EventMode) }
+}
+
 /// # Safety
 /// FMI calling convention.
 #[allow(clippy::too_many_arguments)]
@@ -102,7 +111,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         let inst = Instance::<M>::new(
             calls::instance_name(&name_s),
             resource_dir,
-            Logger::Fmi3(log_message),
+            Logger::fmi3(log_message),
             env,
             logging_on != 0,
             &FLAVOR,
@@ -150,7 +159,7 @@ pub unsafe fn refuse_instantiation<M: Model>(
     let _ = catch_unwind(|| {
         let name = calls::instance_name(&unsafe { c_str(name) });
         let msg = format!("{f}: {}", why.reason(M::INFO.identifier));
-        Logger::Fmi3(log_message).send(env, &name, FMI3_ERROR, &msg);
+        Logger::fmi3(log_message).send(env, &name, FMI3_ERROR, &msg);
     });
     std::ptr::null_mut()
 }

@@ -420,6 +420,10 @@ macro_rules! export_fmi3 {
                 unsafe { api::get_output_derivatives::<M>(c, vr, n, order, v, nv) }
             }
             #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi3EnterStepMode(c: fmi3Instance) -> fmi3Status {
+                unsafe { api::enter_step_mode::<M>(c) }
+            }
+            #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3DoStep(
                 c: fmi3Instance,
                 t: fmi3Float64,
@@ -435,7 +439,6 @@ macro_rules! export_fmi3 {
             $crate::__fmi3_unsupported! { M;
                 EventMode => {
                     fmi3EnterEventMode();
-                    fmi3EnterStepMode();
                     fmi3EvaluateDiscreteStates();
                     fmi3UpdateDiscreteStates(
                         update: *mut fmi3Boolean,

@@ -81,7 +81,6 @@ pub(crate) fn register<M: Model>(inst: Instance<M>) -> *mut c_void {
 ///
 /// # Safety
 /// `c` is null or an instance of `M` from [`register`].
-#[inline(always)]
 pub(crate) unsafe fn with_instance<M: Model>(
     c: *mut c_void,
     function: &str,

@@ -223,11 +223,19 @@ impl<M: Model> Instance<M> {
         if self.state.bit() & mask != 0 {
             Ok(())
         } else {
-            Err(format!(
-                "{function} must not be called in state {}",
-                self.state_name(self.state)
-            ))
+            Err(self.wrong_state(function))
         }
+    }
+
+    /// The reason of [`Self::check_state`] (out of line: the per-call path never touches the
+    /// state names, which cost two instructions per call when LLVM hoisted their load).
+    #[cold]
+    #[inline(never)]
+    fn wrong_state(&self, function: &str) -> String {
+        format!(
+            "{function} must not be called in state {}",
+            self.state_name(self.state)
+        )
     }
 
     pub(crate) fn set_debug_logging(
@@ -650,6 +658,9 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// Inlined into each skin's `doStep` (both skins call it; out of line, the call and
+    /// its arguments cost about 25 instructions per step).
+    #[inline(always)]
     pub(crate) fn do_step(&mut self, t: f64, h: f64, f: &str) -> CallResult<()> {
         let scale = self.time.abs().max(self.start_time.abs());
         if !t.is_finite() || (t - self.time).abs() > TIME_RTOL * scale {

@@ -31,25 +31,44 @@ pub(crate) fn category_of(status: i32) -> usize {
     }
 }
 
-/// The environment's logging callback.
+/// The environment's logging callback, in the form of the version that instantiated (the
+/// other is `None`). Two plain fields rather than an enum: the enum's discriminant shared a
+/// word with the machine state in `Instance` and cost two instructions on every call.
 #[derive(Clone, Copy)]
-pub(crate) enum Logger {
+pub(crate) struct Logger {
     /// `fmi2CallbackLogger` (C-variadic; called with the format `"%s"`).
-    Fmi2(fmi2CallbackLogger),
+    fmi2: fmi2CallbackLogger,
     /// `fmi3LogMessageCallback` (the message is passed as it is).
-    Fmi3(fmi3LogMessageCallback),
+    fmi3: fmi3LogMessageCallback,
 }
 
 impl Logger {
+    pub(crate) fn fmi2(logger: fmi2CallbackLogger) -> Logger {
+        Logger {
+            fmi2: logger,
+            fmi3: None,
+        }
+    }
+
+    pub(crate) fn fmi3(logger: fmi3LogMessageCallback) -> Logger {
+        Logger {
+            fmi2: None,
+            fmi3: logger,
+        }
+    }
+
     /// Send `msg` (its numbers compacted, NULs replaced) with `status` to the callback, if any.
     pub(crate) fn send(self, env: *mut c_void, name: &CString, status: i32, msg: &str) {
+        if self.fmi2.is_none() && self.fmi3.is_none() {
+            return;
+        }
         let cat = LOG_CATEGORY_NAMES[category_of(status)];
         let category = CString::new(cat).unwrap_or_default();
         let text = CString::new(compact_numbers(msg).replace('\0', " ")).unwrap_or_default();
-        match self {
+        if let Some(logger) = self.fmi2 {
             // SAFETY: the logger is the environment's callback; "%s" consumes exactly one
             // C string argument, which outlives the call.
-            Logger::Fmi2(Some(logger)) => unsafe {
+            unsafe {
                 logger(
                     env,
                     name.as_ptr(),
@@ -58,12 +77,10 @@ impl Logger {
                     c"%s".as_ptr(),
                     text.as_ptr(),
                 )
-            },
+            }
+        } else if let Some(logger) = self.fmi3 {
             // SAFETY: the environment's callback; both strings outlive the call.
-            Logger::Fmi3(Some(logger)) => unsafe {
-                logger(env, status, category.as_ptr(), text.as_ptr())
-            },
-            Logger::Fmi2(None) | Logger::Fmi3(None) => {}
+            unsafe { logger(env, status, category.as_ptr(), text.as_ptr()) }
         }
     }
 }

@@ -64,6 +64,7 @@ fmi3_api! {
     enter_initialization_mode = "fmi3EnterInitializationMode" (c: fmi3Instance,
         tol_defined: fmi3Boolean, tol: f64, start: f64, stop_defined: fmi3Boolean, stop: f64) -> fmi3Status;
     exit_initialization_mode = "fmi3ExitInitializationMode" (c: fmi3Instance) -> fmi3Status;
+    enter_step_mode = "fmi3EnterStepMode" (c: fmi3Instance) -> fmi3Status;
     terminate = "fmi3Terminate" (c: fmi3Instance) -> fmi3Status;
     reset = "fmi3Reset" (c: fmi3Instance) -> fmi3Status;
     get_float64 = "fmi3GetFloat64" (c: fmi3Instance, vr: *const u32, n: usize, v: *mut f64, nv: usize) -> fmi3Status;

@@ -1,0 +1,558 @@
+//! Random call sequences against the standard's state table, for either FMI version: the
+//! operations ([`Op`]) and their strategy, the model of the instance the test keeps
+//! ([`Expected`]), and [`run`], which applies one operation through a [`Subject`] (the
+//! FMI 2.0 [`Fmu`] or the FMI 3.0 [`Fmu3`]) and checks it: an illegal call answers the error
+//! status and changes nothing, no call panics, a rejected set changes nothing, a step
+//! succeeds only from the FMU's time with a sane step size. Included by `tests/fmi2_misuse.rs`
+//! and `tests/fmi3_misuse.rs` (`#[path]`), the version-specific tables beside each impl here.
+
+use std::ffi::c_void;
+
+use proptest::prelude::*;
+
+use crate::support::fmi3::{FMI3_FALSE, Fmu3};
+use crate::support::*;
+
+#[derive(Debug, Clone)]
+pub enum Op {
+    SetDebugLogging(bool),
+    /// FMI 2.0 `fmi2SetupExperiment`; FMI 3.0 `fmi3EnterInitializationMode` with this
+    /// experiment.
+    Setup {
+        start: f64,
+        stop: Option<f64>,
+    },
+    /// `EnterInitializationMode` (FMI 3.0: start 0, no stop time).
+    EnterInit,
+    ExitInit,
+    Terminate,
+    Reset,
+    DoStep {
+        offset: f64,
+        h: f64,
+    },
+    SetReal(Vec<(prop::sample::Index, f64)>),
+    SetInteger(Vec<(prop::sample::Index, i32)>),
+    /// FMI 3.0 only: `fmi3SetInt64` (enumerations).
+    SetInt64(Vec<(prop::sample::Index, i64)>),
+    SetBoolean(Vec<(prop::sample::Index, bool)>),
+    GetReal(Vec<prop::sample::Index>),
+    GetInteger(Vec<prop::sample::Index>),
+    /// FMI 3.0 only: `fmi3GetInt64`.
+    GetInt64(Vec<prop::sample::Index>),
+    GetBoolean(Vec<prop::sample::Index>),
+    /// FMI 2.0 only.
+    SetInputDerivatives(Vec<(prop::sample::Index, i32, f64)>),
+    GetOutputDerivatives(Vec<(prop::sample::Index, i32)>),
+    GetState,
+    UpdateState(prop::sample::Index),
+    SetState(prop::sample::Index),
+    FreeState(prop::sample::Index),
+    SerializeDeserialize(prop::sample::Index),
+    /// FMI 2.0 only (`fmi2GetStatus` and the typed status functions).
+    GetStatus(i32),
+    GetRealStatus(i32),
+    GetBooleanStatus(i32),
+    /// A function never legal here: `fmi2CancelStep`; FMI 3.0 `fmi3EnterStepMode` (no
+    /// Event Mode).
+    NeverLegal,
+}
+
+/// The functions of the state tables (`support::allows`, [`allows3`]).
+pub fn call_of(op: &Op) -> Call {
+    match op {
+        Op::SetDebugLogging(_) => Call::SetDebugLogging,
+        Op::Setup { .. } => Call::SetupExperiment,
+        Op::EnterInit => Call::EnterInitializationMode,
+        Op::ExitInit => Call::ExitInitializationMode,
+        Op::Terminate => Call::Terminate,
+        Op::Reset => Call::Reset,
+        Op::DoStep { .. } => Call::DoStep,
+        Op::SetReal(_) | Op::SetInteger(_) | Op::SetInt64(_) | Op::SetBoolean(_) => Call::Set,
+        Op::GetReal(_) | Op::GetInteger(_) | Op::GetInt64(_) | Op::GetBoolean(_) => Call::Get,
+        Op::SetInputDerivatives(_) => Call::SetRealInputDerivatives,
+        Op::GetOutputDerivatives(_) => Call::GetRealOutputDerivatives,
+        Op::GetState
+        | Op::UpdateState(_)
+        | Op::SetState(_)
+        | Op::FreeState(_)
+        | Op::SerializeDeserialize(_) => Call::FmuState,
+        Op::GetStatus(_) | Op::GetRealStatus(_) | Op::GetBooleanStatus(_) => Call::GetStatus,
+        Op::NeverLegal => Call::CancelStep,
+    }
+}
+
+fn real_value() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        6 => -2.0..2.0f64,
+        2 => Just(0.0),
+        1 => -1e6..1e6f64,
+        1 => Just(1e300),
+        1 => Just(-1e300),
+        1 => Just(f64::NAN),
+        1 => Just(f64::INFINITY),
+    ]
+}
+
+fn list<S: Strategy>(s: S) -> proptest::collection::VecStrategy<S> {
+    proptest::collection::vec(s, 0..4)
+}
+
+pub fn op() -> impl Strategy<Value = Op> {
+    let idx = any::<prop::sample::Index>;
+    prop_oneof![
+        1 => any::<bool>().prop_map(Op::SetDebugLogging),
+        2 => (prop_oneof![Just(0.0), Just(1.0), Just(-1.0), Just(1e3)], prop_oneof![Just(None), Just(Some(0.05)), Just(Some(5.0))])
+            .prop_map(|(start, stop)| Op::Setup { start, stop: stop.map(|d: f64| start + d) }),
+        3 => Just(Op::EnterInit),
+        3 => Just(Op::ExitInit),
+        1 => Just(Op::Terminate),
+        1 => Just(Op::Reset),
+        12 => (prop_oneof![8 => Just(0.0), 1 => Just(1e-3), 1 => Just(-0.5), 1 => Just(f64::NAN)],
+               prop_oneof![6 => Just(1e-3), 2 => 1e-5..2e-3f64, 1 => Just(0.0), 1 => Just(-1e-3),
+                           1 => Just(1e300), 1 => Just(1e6), 1 => Just(f64::NAN)])
+            .prop_map(|(offset, h)| Op::DoStep { offset, h }),
+        6 => list((idx(), real_value())).prop_map(Op::SetReal),
+        2 => list((idx(), -2..12i32)).prop_map(Op::SetInteger),
+        1 => list((idx(), prop_oneof![-2..12i64, Just(1i64 << 40)])).prop_map(Op::SetInt64),
+        1 => list((idx(), any::<bool>())).prop_map(Op::SetBoolean),
+        2 => list(idx()).prop_map(Op::GetReal),
+        1 => list(idx()).prop_map(Op::GetInteger),
+        1 => list(idx()).prop_map(Op::GetInt64),
+        1 => list(idx()).prop_map(Op::GetBoolean),
+        4 => list((idx(), prop_oneof![4 => Just(1), 1 => 0..3i32], real_value())).prop_map(Op::SetInputDerivatives),
+        2 => list((idx(), 0..3i32)).prop_map(Op::GetOutputDerivatives),
+        2 => Just(Op::GetState),
+        1 => idx().prop_map(Op::UpdateState),
+        2 => idx().prop_map(Op::SetState),
+        1 => idx().prop_map(Op::FreeState),
+        1 => idx().prop_map(Op::SerializeDeserialize),
+        1 => (-1..5i32).prop_map(Op::GetStatus),
+        1 => (-1..5i32).prop_map(Op::GetRealStatus),
+        1 => (-1..5i32).prop_map(Op::GetBooleanStatus),
+        1 => Just(Op::NeverLegal),
+    ]
+}
+
+/// The model of the instance the test keeps: its state in the standard's machine, its time,
+/// and the FMU states it holds (with the machine state and time each saved), plus handles
+/// already freed.
+pub struct Expected {
+    pub state: CsState,
+    pub time: f64,
+    pub states: Vec<(*mut c_void, CsState, f64)>,
+    pub freed: Vec<*mut c_void>,
+}
+
+impl Expected {
+    pub fn new() -> Expected {
+        Expected {
+            state: CsState::Instantiated,
+            time: 0.0,
+            states: Vec::new(),
+            freed: Vec::new(),
+        }
+    }
+}
+
+/// A value reference: one of the variables, or one past the table (FMI 3.0: `time`), or
+/// `u32::MAX`.
+fn pick_vr(t: &Target, i: &prop::sample::Index) -> u32 {
+    let k = i.index(t.vars.len() + 2);
+    match k.checked_sub(t.vars.len()) {
+        None => t.vars[k].vr,
+        Some(0) => t.vars.len() as u32,
+        Some(_) => u32::MAX,
+    }
+}
+
+fn pick_vrs(t: &Target, v: &[prop::sample::Index]) -> Vec<u32> {
+    v.iter().map(|i| pick_vr(t, i)).collect()
+}
+
+/// A state handle: one held (`Some(index)`), one freed, or null (both `None`).
+fn pick_state(e: &Expected, i: &prop::sample::Index) -> (*mut c_void, Option<usize>) {
+    let k = i.index(e.states.len() + e.freed.len() + 1);
+    if k < e.states.len() {
+        (e.states[k].0, Some(k))
+    } else if k < e.states.len() + e.freed.len() {
+        (e.freed[k - e.states.len()], None)
+    } else {
+        (std::ptr::null_mut(), None)
+    }
+}
+
+/// One FMU instance of either version, as the random sequences drive it.
+pub trait Subject {
+    fn messages(&self) -> Vec<(i32, String)>;
+    fn fingerprint(&self) -> Vec<u8>;
+    fn try_get_state(&self) -> (i32, *mut c_void);
+    fn update_state(&self, s: &mut *mut c_void) -> i32;
+    fn set_state(&self, s: *mut c_void) -> i32;
+    fn try_free_state(&self, s: &mut *mut c_void) -> i32;
+    fn try_serialize(&self, s: *mut c_void) -> (i32, Vec<u8>);
+    fn deserialize(&self, bytes: &[u8]) -> (i32, *mut c_void);
+    /// The call of `op` (other than the FMU-state ones), or `None` if this version has no
+    /// such function.
+    fn call(&self, op: &Op, e: &Expected) -> Result<Option<i32>, TestCaseError>;
+    /// Whether the standard of this version allows `op` in `state`.
+    fn allows(&self, state: CsState, op: &Op) -> bool;
+    /// The machine state and time after the legal `op` answered `fmi*OK`.
+    fn transition(&self, op: &Op, e: &mut Expected);
+}
+
+/// Apply `op` to `f` and check the answer against `e`, which it updates.
+pub fn run<S: Subject>(f: &S, e: &mut Expected, op: &Op) -> Result<(), TestCaseError> {
+    let legal = f.allows(e.state, op);
+    let set_like = matches!(call_of(op), Call::Set | Call::SetRealInputDerivatives);
+    let before = (!legal || set_like).then(|| f.fingerprint());
+    let status = match op {
+        Op::GetState => {
+            let (st, s) = f.try_get_state();
+            if st == FMI2_OK {
+                e.states.push((s, e.state, e.time));
+            }
+            st
+        }
+        Op::UpdateState(i) => {
+            let (mut s, k) = pick_state(e, i);
+            let was_null = s.is_null();
+            let st = f.update_state(&mut s);
+            if st == FMI2_OK {
+                // A null handle makes a new state; a held one is overwritten; a freed one
+                // must have been refused.
+                match k {
+                    Some(k) => e.states[k] = (s, e.state, e.time),
+                    None => {
+                        prop_assert!(was_null && !s.is_null(), "a freed state was updated");
+                        e.states.push((s, e.state, e.time));
+                    }
+                }
+            }
+            st
+        }
+        Op::SetState(i) => {
+            let (s, k) = pick_state(e, i);
+            let st = f.set_state(s);
+            if st == FMI2_OK {
+                let k =
+                    k.ok_or_else(|| TestCaseError::fail("a freed or null state was accepted"))?;
+                (e.state, e.time) = (e.states[k].1, e.states[k].2);
+            }
+            st
+        }
+        Op::FreeState(i) => {
+            let (mut s, k) = pick_state(e, i);
+            let was_null = s.is_null();
+            let st = f.try_free_state(&mut s);
+            if st == FMI2_OK {
+                prop_assert!(s.is_null());
+                match k {
+                    Some(k) => e.freed.push(e.states.remove(k).0),
+                    None => prop_assert!(was_null, "a freed state was freed again"),
+                }
+            }
+            st
+        }
+        Op::SerializeDeserialize(i) => {
+            let (s, k) = pick_state(e, i);
+            let (st, bytes) = f.try_serialize(s);
+            if st != FMI2_OK {
+                st
+            } else {
+                let k =
+                    k.ok_or_else(|| TestCaseError::fail("a freed or null state was serialized"))?;
+                let (st, s2) = f.deserialize(&bytes);
+                prop_assert_eq!(st, FMI2_OK);
+                e.states.push((s2, e.states[k].1, e.states[k].2));
+                st
+            }
+        }
+        _ => match f.call(op, e)? {
+            Some(st) => st,
+            None => return Ok(()), // not a function of this version
+        },
+    };
+    prop_assert!(
+        matches!(status, FMI2_OK | FMI2_WARNING | FMI2_DISCARD | FMI2_ERROR),
+        "status {}",
+        status
+    );
+    if let Some((_, m)) = f.messages().iter().find(|(_, m)| m.contains("panic")) {
+        return Err(TestCaseError::fail(format!("{op:?}: {m}")));
+    }
+    if !legal {
+        prop_assert_eq!(
+            status,
+            FMI2_ERROR,
+            "{:?} in state {:?} answered {}",
+            op,
+            e.state,
+            status
+        );
+    }
+    if let Some(before) = before
+        && status != FMI2_OK
+    {
+        prop_assert!(
+            f.fingerprint() == before,
+            "{:?} in {:?} was rejected but changed the FMU",
+            op,
+            e.state
+        );
+    }
+    if let Op::DoStep { offset, h } = op
+        && status == FMI2_OK
+    {
+        prop_assert!(*offset == 0.0 && *h > 0.0 && *h < 1e7, "{:?} accepted", op);
+    }
+    // The transitions of the machine; a rejected call leaves the state as it was, but a failed
+    // step puts the instance into Error (the layer's policy, in both versions).
+    if legal {
+        match (op, status) {
+            (_, FMI2_OK) => f.transition(op, e),
+            (Op::DoStep { .. }, _) => e.state = CsState::Error,
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+impl Subject for Fmu {
+    fn messages(&self) -> Vec<(i32, String)> {
+        Fmu::messages(self)
+    }
+    fn fingerprint(&self) -> Vec<u8> {
+        Fmu::fingerprint(self)
+    }
+    fn try_get_state(&self) -> (i32, *mut c_void) {
+        Fmu::try_get_state(self)
+    }
+    fn update_state(&self, s: &mut *mut c_void) -> i32 {
+        Fmu::update_state(self, s)
+    }
+    fn set_state(&self, s: *mut c_void) -> i32 {
+        Fmu::set_state(self, s)
+    }
+    fn try_free_state(&self, s: &mut *mut c_void) -> i32 {
+        Fmu::try_free_state(self, s)
+    }
+    fn try_serialize(&self, s: *mut c_void) -> (i32, Vec<u8>) {
+        Fmu::try_serialize(self, s)
+    }
+    fn deserialize(&self, bytes: &[u8]) -> (i32, *mut c_void) {
+        Fmu::deserialize(self, bytes)
+    }
+    fn call(&self, op: &Op, e: &Expected) -> Result<Option<i32>, TestCaseError> {
+        let t = &self.target;
+        Ok(Some(match op {
+            Op::SetDebugLogging(on) => self.logging(*on),
+            Op::Setup { start, stop } => self.setup_at(*start, *stop),
+            Op::EnterInit => self.enter_init(),
+            Op::ExitInit => self.exit_init(),
+            Op::Terminate => self.terminate(),
+            Op::Reset => self.reset(),
+            Op::DoStep { offset, h } => self.step(e.time + offset, *h),
+            Op::SetReal(v) => {
+                let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
+                self.set_reals(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>())
+            }
+            Op::SetInteger(v) => {
+                let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
+                self.set_integers(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>())
+            }
+            Op::SetBoolean(v) => {
+                let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
+                self.set_booleans(&vrs, &v.iter().map(|p| p.1 as i32).collect::<Vec<_>>())
+            }
+            Op::GetReal(v) => self.get_reals(&pick_vrs(t, v)).0,
+            Op::GetInteger(v) => self.get_integers(&pick_vrs(t, v)).0,
+            Op::GetBoolean(v) => self.get_booleans(&pick_vrs(t, v)).0,
+            Op::SetInputDerivatives(v) => {
+                let vrs: Vec<u32> = v.iter().map(|(i, _, _)| pick_vr(t, i)).collect();
+                let order: Vec<i32> = v.iter().map(|p| p.1).collect();
+                self.set_input_derivatives(&vrs, &order, &v.iter().map(|p| p.2).collect::<Vec<_>>())
+            }
+            Op::GetOutputDerivatives(v) => {
+                let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
+                self.output_derivatives(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>())
+                    .0
+            }
+            Op::GetStatus(kind) => {
+                let st = self.get_status(*kind).0;
+                // No step is ever pending: no kind is defined for fmi2GetStatus.
+                prop_assert_ne!(st, FMI2_OK);
+                st
+            }
+            Op::GetRealStatus(kind) => {
+                let mut x = f64::NAN;
+                unsafe { (self.api.get_real_status)(self.c, *kind, &mut x) }
+            }
+            Op::GetBooleanStatus(kind) => {
+                let mut b = -1;
+                unsafe { (self.api.get_boolean_status)(self.c, *kind, &mut b) }
+            }
+            Op::NeverLegal => self.cancel_step(),
+            Op::SetInt64(_) | Op::GetInt64(_) => return Ok(None),
+            Op::GetState
+            | Op::UpdateState(_)
+            | Op::SetState(_)
+            | Op::FreeState(_)
+            | Op::SerializeDeserialize(_) => unreachable!("run handles the FMU-state calls"),
+        }))
+    }
+    fn allows(&self, state: CsState, op: &Op) -> bool {
+        allows(state, call_of(op))
+    }
+    fn transition(&self, op: &Op, e: &mut Expected) {
+        match op {
+            Op::Setup { start, .. } => e.time = *start,
+            Op::EnterInit => e.state = CsState::InitializationMode,
+            Op::ExitInit => e.state = CsState::StepComplete,
+            Op::Terminate => e.state = CsState::Terminated,
+            Op::Reset => (e.state, e.time) = (CsState::Instantiated, 0.0),
+            Op::DoStep { offset, h } => e.time = e.time + offset + h,
+            _ => {}
+        }
+    }
+}
+
+/// Whether FMI 3.0 allows `call` in `state`: the functions callable in each state of
+/// Co-Simulation without Event Mode (FMI 3.0, section 4.2.1), written out independently of
+/// the layer's masks, in the terms of the FMI 2.0 table (`fmi3EnterInitializationMode` is
+/// both `SetupExperiment` and `EnterInitializationMode`; `Error` is the state after a failed
+/// call in which, as in FMI 2.0, values may be read for diagnosis and an FMU state restored).
+/// `fmi3EnterStepMode` (Event Mode only) is legal nowhere.
+pub fn allows3(state: CsState, call: Call) -> bool {
+    use CsState::*;
+    if state == Fatal {
+        return false;
+    }
+    match call {
+        Call::SetDebugLogging | Call::Reset | Call::FmuState => true,
+        Call::SetupExperiment | Call::EnterInitializationMode => state == Instantiated,
+        Call::ExitInitializationMode => state == InitializationMode,
+        Call::Terminate => state == StepComplete,
+        Call::Get => matches!(
+            state,
+            InitializationMode | StepComplete | Terminated | Error
+        ),
+        Call::Set => matches!(state, Instantiated | InitializationMode | StepComplete),
+        Call::GetRealOutputDerivatives => matches!(state, StepComplete | Terminated | Error),
+        Call::DoStep => state == StepComplete,
+        Call::CancelStep => false,
+        Call::SetRealInputDerivatives | Call::GetStatus => false, // not in FMI 3.0
+    }
+}
+
+impl Subject for Fmu3 {
+    fn messages(&self) -> Vec<(i32, String)> {
+        Fmu3::messages(self)
+    }
+    fn fingerprint(&self) -> Vec<u8> {
+        Fmu3::fingerprint(self)
+    }
+    fn try_get_state(&self) -> (i32, *mut c_void) {
+        Fmu3::try_get_state(self)
+    }
+    fn update_state(&self, s: &mut *mut c_void) -> i32 {
+        Fmu3::update_state(self, s)
+    }
+    fn set_state(&self, s: *mut c_void) -> i32 {
+        Fmu3::set_state(self, s)
+    }
+    fn try_free_state(&self, s: &mut *mut c_void) -> i32 {
+        Fmu3::try_free_state(self, s)
+    }
+    fn try_serialize(&self, s: *mut c_void) -> (i32, Vec<u8>) {
+        Fmu3::try_serialize(self, s)
+    }
+    fn deserialize(&self, bytes: &[u8]) -> (i32, *mut c_void) {
+        Fmu3::deserialize(self, bytes)
+    }
+    fn call(&self, op: &Op, e: &Expected) -> Result<Option<i32>, TestCaseError> {
+        let t = &self.target;
+        Ok(Some(match op {
+            Op::SetDebugLogging(on) => self.logging(*on),
+            Op::Setup { start, stop } => self.enter_init_with(None, *start, *stop),
+            Op::EnterInit => self.enter_init(),
+            Op::ExitInit => self.exit_init(),
+            Op::Terminate => self.terminate(),
+            Op::Reset => self.reset(),
+            Op::DoStep { offset, h } => {
+                let (st, o) = self.step_outcome(e.time + offset, *h);
+                let flags = [
+                    o.event_handling_needed,
+                    o.terminate_simulation,
+                    o.early_return,
+                ];
+                prop_assert_eq!(flags, [FMI3_FALSE; 3]);
+                if st == FMI2_OK {
+                    prop_assert_eq!(o.last_successful_time, e.time + offset + h);
+                } else if e.state == CsState::StepComplete {
+                    prop_assert_eq!(o.last_successful_time, e.time, "after a failed step");
+                }
+                st
+            }
+            Op::SetReal(v) => {
+                let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
+                self.set_float64s(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>())
+            }
+            Op::SetInteger(v) => {
+                let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
+                self.set_int32s(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>())
+            }
+            Op::SetInt64(v) => {
+                let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
+                self.set_int64s(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>())
+            }
+            Op::SetBoolean(v) => {
+                let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
+                self.set_booleans(&vrs, &v.iter().map(|p| p.1 as u8).collect::<Vec<_>>())
+            }
+            Op::GetReal(v) => {
+                let vrs = pick_vrs(t, v);
+                let (st, x) = self.get_float64s(&vrs);
+                if st == FMI2_OK {
+                    prop_assert!(x.iter().all(|x| x.is_finite()), "non-finite Float64");
+                    if let Some(p) = vrs.iter().position(|&r| r == self.time_vr()) {
+                        prop_assert_eq!(x[p], e.time, "time");
+                    }
+                }
+                st
+            }
+            Op::GetInteger(v) => self.get_int32s(&pick_vrs(t, v)).0,
+            Op::GetInt64(v) => self.get_int64s(&pick_vrs(t, v)).0,
+            Op::GetBoolean(v) => self.get_booleans(&pick_vrs(t, v)).0,
+            Op::GetOutputDerivatives(v) => {
+                let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
+                self.output_derivatives(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>())
+                    .0
+            }
+            Op::NeverLegal => unsafe { (self.api.enter_step_mode)(self.c) },
+            Op::SetInputDerivatives(_)
+            | Op::GetStatus(_)
+            | Op::GetRealStatus(_)
+            | Op::GetBooleanStatus(_) => return Ok(None),
+            Op::GetState
+            | Op::UpdateState(_)
+            | Op::SetState(_)
+            | Op::FreeState(_)
+            | Op::SerializeDeserialize(_) => unreachable!("run handles the FMU-state calls"),
+        }))
+    }
+    fn allows(&self, state: CsState, op: &Op) -> bool {
+        allows3(state, call_of(op))
+    }
+    fn transition(&self, op: &Op, e: &mut Expected) {
+        match op {
+            Op::Setup { start, .. } => (e.state, e.time) = (CsState::InitializationMode, *start),
+            Op::EnterInit => (e.state, e.time) = (CsState::InitializationMode, 0.0),
+            Op::ExitInit => e.state = CsState::StepComplete,
+            Op::Terminate => e.state = CsState::Terminated,
+            Op::Reset => (e.state, e.time) = (CsState::Instantiated, 0.0),
+            Op::DoStep { offset, h } => e.time = e.time + offset + h,
+            _ => {}
+        }
+    }
+}
