@@ -127,18 +127,9 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_defined: fmi2Boolean,
     stop: f64,
 ) -> fmi2Status {
+    let (tol_defined, stop_defined) = (tol_defined != 0, stop_defined != 0);
     let f = "fmi2SetupExperiment";
-    unsafe {
-        with_instance::<M>(c, f, allowed::SETUP, |inst| {
-            inst.setup_experiment(
-                (tol_defined != 0).then_some(tol),
-                start,
-                (stop_defined != 0).then_some(stop),
-                f,
-            )?;
-            Ok(FMI2_OK)
-        })
-    }
+    unsafe { calls::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop, f, None) }
 }
 
 /// # Safety

@@ -24,6 +24,25 @@ pub mod ffi;
 
 pub use crate::fmu_core::{Instance, MachineState};
 
+/// At `dlclose` of an FMU library (and at exit), free the variable tables it built
+/// ([`free_tables`](crate::params::free_tables)): no memory is lost per unload. Used by
+/// [`export_fmi2!`] and [`export_fmi3!`](crate::export_fmi3).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __free_tables_at_unload {
+    () => {
+        #[used]
+        #[unsafe(link_section = ".fini_array")]
+        static FREE_TABLES_AT_UNLOAD: extern "C" fn() = {
+            extern "C" fn free_tables_at_unload() {
+                // SAFETY: the library is being unloaded; no FMI function runs any more.
+                unsafe { $crate::params::free_tables() }
+            }
+            free_tables_at_unload
+        };
+    };
+}
+
 /// Emit the complete set of FMI 2.0 functions for model type `$model`.
 ///
 /// Use it once, in the `cdylib` crate of the FMU.
@@ -36,17 +55,7 @@ macro_rules! export_fmi2 {
             use $crate::fmi2::ffi::*;
             type M = $model;
 
-            /// At `dlclose` of the library (and at exit), free the variable tables it built
-            /// ([`free_tables`]($crate::params::free_tables)): no memory is lost per unload.
-            #[used]
-            #[unsafe(link_section = ".fini_array")]
-            static FREE_TABLES_AT_UNLOAD: extern "C" fn() = {
-                extern "C" fn free_tables_at_unload() {
-                    // SAFETY: the library is being unloaded; no FMI function runs any more.
-                    unsafe { $crate::params::free_tables() }
-                }
-                free_tables_at_unload
-            };
+            $crate::__free_tables_at_unload!();
 
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const std::ffi::c_char {

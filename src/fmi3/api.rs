@@ -194,19 +194,10 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     stop_defined: fmi3Boolean,
     stop: f64,
 ) -> fmi3Status {
+    let (tol_defined, stop_defined) = (tol_defined != 0, stop_defined != 0);
     let f = "fmi3EnterInitializationMode";
-    unsafe {
-        with_instance::<M>(c, f, allowed::SETUP, |inst| {
-            inst.setup_experiment(
-                (tol_defined != 0).then_some(tol),
-                start,
-                (stop_defined != 0).then_some(stop),
-                f,
-            )?;
-            inst.state = MachineState::InitializationMode;
-            Ok(FMI3_OK)
-        })
-    }
+    let then = Some(MachineState::InitializationMode);
+    unsafe { calls::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop, f, then) }
 }
 
 /// # Safety

@@ -117,17 +117,7 @@ macro_rules! export_fmi3 {
             use $crate::fmi3::ffi::*;
             type M = $model;
 
-            /// At `dlclose` of the library (and at exit), free the variable tables it built
-            /// ([`free_tables`]($crate::params::free_tables)): no memory is lost per unload.
-            #[used]
-            #[unsafe(link_section = ".fini_array")]
-            static FREE_TABLES_AT_UNLOAD: extern "C" fn() = {
-                extern "C" fn free_tables_at_unload() {
-                    // SAFETY: the library is being unloaded; no FMI function runs any more.
-                    unsafe { $crate::params::free_tables() }
-                }
-                free_tables_at_unload
-            };
+            $crate::__free_tables_at_unload!();
 
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi3GetVersion() -> *const std::ffi::c_char {

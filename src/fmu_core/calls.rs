@@ -213,6 +213,39 @@ pub(crate) unsafe fn transition<M: Model>(
     }
 }
 
+/// The experiment (tolerance, start and stop time, each `*_defined` flag nonzero when
+/// given): `fmi2SetupExperiment`, and `fmi3EnterInitializationMode`, which then enters
+/// `then`. A rejected experiment changes nothing.
+///
+/// # Safety
+/// FMI calling convention.
+#[allow(clippy::too_many_arguments)]
+pub(crate) unsafe fn setup_experiment<M: Model>(
+    c: *mut c_void,
+    tol_defined: bool,
+    tol: f64,
+    start: f64,
+    stop_defined: bool,
+    stop: f64,
+    f: &str,
+    then: Option<MachineState>,
+) -> i32 {
+    unsafe {
+        with_instance::<M>(c, f, allowed::SETUP, |inst| {
+            inst.setup_experiment(
+                tol_defined.then_some(tol),
+                start,
+                stop_defined.then_some(stop),
+                f,
+            )?;
+            if let Some(state) = then {
+                inst.state = state;
+            }
+            Ok(OK)
+        })
+    }
+}
+
 /// `ExitInitializationMode`.
 ///
 /// # Safety

@@ -318,31 +318,38 @@ pub fn run<S: Subject>(f: &S, e: &mut Expected, op: &Op) -> Result<(), TestCaseE
     Ok(())
 }
 
+/// The [`Subject`] methods both harness types have under the same names.
+macro_rules! forward_harness_calls {
+    ($T:ident) => {
+        fn messages(&self) -> Vec<(i32, String)> {
+            $T::messages(self)
+        }
+        fn fingerprint(&self) -> Vec<u8> {
+            $T::fingerprint(self)
+        }
+        fn try_get_state(&self) -> (i32, *mut c_void) {
+            $T::try_get_state(self)
+        }
+        fn update_state(&self, s: &mut *mut c_void) -> i32 {
+            $T::update_state(self, s)
+        }
+        fn set_state(&self, s: *mut c_void) -> i32 {
+            $T::set_state(self, s)
+        }
+        fn try_free_state(&self, s: &mut *mut c_void) -> i32 {
+            $T::try_free_state(self, s)
+        }
+        fn try_serialize(&self, s: *mut c_void) -> (i32, Vec<u8>) {
+            $T::try_serialize(self, s)
+        }
+        fn deserialize(&self, bytes: &[u8]) -> (i32, *mut c_void) {
+            $T::deserialize(self, bytes)
+        }
+    };
+}
+
 impl Subject for Fmu {
-    fn messages(&self) -> Vec<(i32, String)> {
-        Fmu::messages(self)
-    }
-    fn fingerprint(&self) -> Vec<u8> {
-        Fmu::fingerprint(self)
-    }
-    fn try_get_state(&self) -> (i32, *mut c_void) {
-        Fmu::try_get_state(self)
-    }
-    fn update_state(&self, s: &mut *mut c_void) -> i32 {
-        Fmu::update_state(self, s)
-    }
-    fn set_state(&self, s: *mut c_void) -> i32 {
-        Fmu::set_state(self, s)
-    }
-    fn try_free_state(&self, s: &mut *mut c_void) -> i32 {
-        Fmu::try_free_state(self, s)
-    }
-    fn try_serialize(&self, s: *mut c_void) -> (i32, Vec<u8>) {
-        Fmu::try_serialize(self, s)
-    }
-    fn deserialize(&self, bytes: &[u8]) -> (i32, *mut c_void) {
-        Fmu::deserialize(self, bytes)
-    }
+    forward_harness_calls!(Fmu);
     fn call(&self, op: &Op, e: &Expected) -> Result<Option<i32>, TestCaseError> {
         let t = &self.target;
         Ok(Some(match op {
@@ -446,30 +453,7 @@ pub fn allows3(state: CsState, call: Call) -> bool {
 }
 
 impl Subject for Fmu3 {
-    fn messages(&self) -> Vec<(i32, String)> {
-        Fmu3::messages(self)
-    }
-    fn fingerprint(&self) -> Vec<u8> {
-        Fmu3::fingerprint(self)
-    }
-    fn try_get_state(&self) -> (i32, *mut c_void) {
-        Fmu3::try_get_state(self)
-    }
-    fn update_state(&self, s: &mut *mut c_void) -> i32 {
-        Fmu3::update_state(self, s)
-    }
-    fn set_state(&self, s: *mut c_void) -> i32 {
-        Fmu3::set_state(self, s)
-    }
-    fn try_free_state(&self, s: &mut *mut c_void) -> i32 {
-        Fmu3::try_free_state(self, s)
-    }
-    fn try_serialize(&self, s: *mut c_void) -> (i32, Vec<u8>) {
-        Fmu3::try_serialize(self, s)
-    }
-    fn deserialize(&self, bytes: &[u8]) -> (i32, *mut c_void) {
-        Fmu3::deserialize(self, bytes)
-    }
+    forward_harness_calls!(Fmu3);
     fn call(&self, op: &Op, e: &Expected) -> Result<Option<i32>, TestCaseError> {
         let t = &self.target;
         Ok(Some(match op {
