@@ -5,7 +5,8 @@
 //! guarantees we need (state machine, panic safety, serialized state with version and
 //! GUID, input/output derivatives). An FMU crate contains one line,
 //! `suspension::export_fmi2!(MyModel);`, which emits the `fmi2*` symbols as thin
-//! wrappers over the generic functions of [`api`].
+//! wrappers over the generic functions of [`api`], themselves a skin of FMI 2.0 argument
+//! types and names over the instance core that FMI 3.0 shares ([`crate::fmu_core`]).
 //!
 //! Design, after the Reference-FMUs:
 //! - One [`Instance`] per `fmi2Instantiate`; no global mutable state, so any number of
@@ -20,9 +21,27 @@
 
 pub mod api;
 pub mod ffi;
-mod instance;
 
-pub use instance::{Instance, MachineState};
+pub use crate::fmu_core::{Instance, MachineState};
+
+/// At `dlclose` of an FMU library (and at exit), free the variable tables it built
+/// ([`free_tables`](crate::params::free_tables)): no memory is lost per unload. Used by
+/// [`export_fmi2!`] and [`export_fmi3!`](crate::export_fmi3).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __free_tables_at_unload {
+    () => {
+        #[used]
+        #[unsafe(link_section = ".fini_array")]
+        static FREE_TABLES_AT_UNLOAD: extern "C" fn() = {
+            extern "C" fn free_tables_at_unload() {
+                // SAFETY: the library is being unloaded; no FMI function runs any more.
+                unsafe { $crate::params::free_tables() }
+            }
+            free_tables_at_unload
+        };
+    };
+}
 
 /// Emit the complete set of FMI 2.0 functions for model type `$model`.
 ///
@@ -36,17 +55,7 @@ macro_rules! export_fmi2 {
             use $crate::fmi2::ffi::*;
             type M = $model;
 
-            /// At `dlclose` of the library (and at exit), free the variable tables it built
-            /// ([`free_tables`]($crate::params::free_tables)): no memory is lost per unload.
-            #[used]
-            #[unsafe(link_section = ".fini_array")]
-            static FREE_TABLES_AT_UNLOAD: extern "C" fn() = {
-                extern "C" fn free_tables_at_unload() {
-                    // SAFETY: the library is being unloaded; no FMI function runs any more.
-                    unsafe { $crate::params::free_tables() }
-                }
-                free_tables_at_unload
-            };
+            $crate::__free_tables_at_unload!();
 
             #[unsafe(no_mangle)]
             pub extern "C" fn fmi2GetTypesPlatform() -> *const std::ffi::c_char {
@@ -389,7 +398,17 @@ macro_rules! export_fmi2 {
     };
 }
 
-/// The log categories every FMU of this project declares, `(name, description)`.
+/// The log categories of the FMI 2.0 FMUs, `(name, description)`, in the order of
+/// modelDescription.xml.
 pub fn instance_log_categories() -> &'static [(&'static str, &'static str)] {
-    instance::LOG_CATEGORIES
+    use crate::fmu_core::log::LOG_CATEGORY_NAMES as N;
+    const CATEGORIES: [(&str, &str); 6] = [
+        (N[0], "Events and informational messages of the model"),
+        (N[1], "Messages with status fmi2Warning"),
+        (N[2], "Messages with status fmi2Discard"),
+        (N[3], "Messages with status fmi2Error"),
+        (N[4], "Messages with status fmi2Fatal"),
+        (N[5], "All messages"),
+    ];
+    &CATEGORIES
 }
