@@ -115,14 +115,61 @@ fn enum_items(e: &crate::model::EnumType) -> String {
     items.join(", ")
 }
 
-/// `<Unknown index=".." dependencies=".." dependenciesKind="..">` of `v` depending on the
-/// value references `deps` (sorted): an empty list is written (no dependency), never left
-/// out (which would mean "depends on every known"). Every kind is `dependent`: no known
-/// enters as a constant factor c*v with c fixed before initialization.
-fn unknown<'a>(v: &Var, deps: &[u32]) -> BytesStart<'a> {
-    let mut u = BytesStart::new("Unknown");
-    u.push_attribute(("index", (v.vr + 1).to_string().as_str()));
-    let list: Vec<String> = deps.iter().map(|d| (d + 1).to_string()).collect();
+/// The FMI version a description or documentation is written for: 2.0 (the `fmus/*`
+/// crates, `target/fmus/<Id>.fmu`) or 3.0 (the `fmus3/*` crates, `target/fmus/fmi3/<Id>.fmu`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Fmi {
+    V2,
+    V3,
+}
+
+impl Fmi {
+    /// `fmiVersion` of the description.
+    pub fn version(self) -> &'static str {
+        match self {
+            Fmi::V2 => "2.0",
+            Fmi::V3 => "3.0",
+        }
+    }
+}
+
+/// Capabilities both versions declare alike: `fmi2/3GetOutputDerivatives` up to order 1
+/// (exact or a backward difference, see `docs/architecture.md`); no directional
+/// derivatives.
+const MAX_OUTPUT_DERIVATIVE_ORDER: &str = "1";
+const PROVIDES_DIRECTIONAL_DERIVATIVES: &str = "false";
+
+/// The value reference of FMI 3.0's independent variable `time`: the first one after the
+/// variable table (every row keeps its 2.0 value reference).
+fn time_vr<M: Model>() -> u32 {
+    M::Vars::vars().len() as u32
+}
+
+/// Name and description of the log categories: the instance's, with the status names of
+/// the version (`fmi2Warning` / `fmi3Warning`).
+fn log_categories(fmi: Fmi) -> Vec<(&'static str, String)> {
+    instance_log_categories()
+        .iter()
+        .map(|(n, d)| match fmi {
+            Fmi::V2 => (*n, d.to_string()),
+            Fmi::V3 => (*n, d.replace("fmi2", "fmi3")),
+        })
+        .collect()
+}
+
+/// `<Unknown index=".." dependencies=".." dependenciesKind="..">` (2.0, indices: value
+/// reference + 1) or `<Output|InitialUnknown valueReference=".." ..>` (3.0) of `v`
+/// depending on the value references `deps` (sorted): an empty list is written (no
+/// dependency), never left out (which would mean "depends on every known"). Every kind is
+/// `dependent`: no known enters as a constant factor c*v with c fixed before initialization.
+fn unknown<'a>(fmi: Fmi, element: &'a str, v: &Var, deps: &[u32]) -> BytesStart<'a> {
+    let mut u = BytesStart::new(element);
+    let (attr, offset) = match fmi {
+        Fmi::V2 => ("index", 1),
+        Fmi::V3 => ("valueReference", 0),
+    };
+    u.push_attribute((attr, (v.vr + offset).to_string().as_str()));
+    let list: Vec<String> = deps.iter().map(|d| (d + offset).to_string()).collect();
     u.push_attribute(("dependencies", list.join(" ").as_str()));
     if !deps.is_empty() {
         let kinds = vec!["dependent"; deps.len()].join(" ");
@@ -149,8 +196,121 @@ fn deps_of<M: Model>(v: &Var) -> Result<Vec<u32>, String> {
     Ok(idx)
 }
 
-/// The complete `modelDescription.xml` of model `M`.
-pub fn model_description<M: Model>() -> Result<String, String> {
+/// The enumeration types of the table, in order of first use; two types of one name are an
+/// error (FMI 3.0 `declaredType` names them).
+fn enum_types(vars: &[Var]) -> Result<Vec<&'static crate::model::EnumType>, String> {
+    let mut types: Vec<&'static crate::model::EnumType> = Vec::new();
+    for v in vars {
+        if let Kind::Enumeration(e) = v.kind {
+            match types.iter().find(|t| t.name == e.name) {
+                Some(t) if *t != e => {
+                    return Err(format!("two enumeration types named {}", e.name));
+                }
+                Some(_) => {}
+                None => types.push(e),
+            }
+        }
+    }
+    Ok(types)
+}
+
+/// An XML writer whose errors are strings.
+struct Xml(Writer<Vec<u8>>);
+
+impl Xml {
+    fn event(&mut self, e: Event) -> Result<(), String> {
+        self.0.write_event(e).map_err(|e| e.to_string())
+    }
+    fn start(&mut self, e: BytesStart) -> Result<(), String> {
+        self.event(Event::Start(e))
+    }
+    fn empty(&mut self, e: BytesStart) -> Result<(), String> {
+        self.event(Event::Empty(e))
+    }
+    fn end(&mut self, name: &str) -> Result<(), String> {
+        self.event(Event::End(BytesEnd::new(name)))
+    }
+}
+
+/// The element of a variable: `<ScalarVariable ..>` with its type element inside (2.0) or
+/// one `<Float64|Int32|Boolean|Enumeration ..>` (3.0).
+fn write_variable(x: &mut Xml, fmi: Fmi, v: &Var) -> Result<(), String> {
+    let tag = match (fmi, v.kind) {
+        (Fmi::V2, Kind::Real) => "Real",
+        (Fmi::V2, Kind::Integer | Kind::Enumeration(_)) => "Integer",
+        (Fmi::V3, Kind::Real) => "Float64",
+        (Fmi::V3, Kind::Integer) => "Int32",
+        (Fmi::V3, Kind::Enumeration(_)) => "Enumeration",
+        (_, Kind::Boolean) => "Boolean",
+    };
+    let mut sv = BytesStart::new(match fmi {
+        Fmi::V2 => "ScalarVariable",
+        Fmi::V3 => tag,
+    });
+    sv.push_attribute(("name", v.name));
+    sv.push_attribute(("valueReference", v.vr.to_string().as_str()));
+    // 3.0 names the items in the type definition; 2.0's Integer encoding lists them here.
+    let description = match fmi {
+        Fmi::V2 => var_description(v),
+        Fmi::V3 => v.description.to_string(),
+    };
+    sv.push_attribute(("description", description.as_str()));
+    sv.push_attribute(("causality", causality_str(v.causality)));
+    sv.push_attribute(("variability", variability_str(v.variability)));
+    if let Some(init) = v.initial()
+        && v.causality != Causality::Input
+    {
+        let s = match init {
+            crate::model::Initial::Exact => "exact",
+            crate::model::Initial::Approx => "approx",
+            crate::model::Initial::Calculated => "calculated",
+        };
+        sv.push_attribute(("initial", s));
+    }
+    let mut ty = match fmi {
+        Fmi::V2 => {
+            x.start(sv)?;
+            BytesStart::new(tag)
+        }
+        Fmi::V3 => sv,
+    };
+    if let Kind::Enumeration(e) = v.kind {
+        match fmi {
+            Fmi::V2 => {
+                ty.push_attribute(("min", "1"));
+                ty.push_attribute(("max", e.items.len().to_string().as_str()));
+            }
+            Fmi::V3 => ty.push_attribute(("declaredType", e.name)),
+        }
+    }
+    // Bounds of the physics where declared (parameter blocks, `crate::params`).
+    let bound = |x: f64| match v.kind {
+        Kind::Real => num(x),
+        _ => (x as i64).to_string(),
+    };
+    for (attr, b) in [("min", v.min), ("max", v.max)] {
+        if let Some(x) = b {
+            ty.push_attribute((attr, bound(x).as_str()));
+        }
+    }
+    if !v.unit.is_empty() {
+        ty.push_attribute(("unit", v.unit));
+    }
+    if v.has_start() {
+        ty.push_attribute(("start", start_text(v).as_str()));
+    }
+    x.empty(ty)?;
+    if fmi == Fmi::V2 {
+        x.end("ScalarVariable")?;
+    }
+    Ok(())
+}
+
+/// The complete `modelDescription.xml` of model `M` for FMI version `fmi`. Both versions
+/// carry the same variables (same value references, units, bounds, starts) and the same
+/// dependency sets; 3.0 adds the independent variable `time` and declares enumerations as
+/// `Enumeration` variables of an `EnumerationType`.
+pub fn model_description<M: Model>(fmi: Fmi) -> Result<String, String> {
     let vars = M::Vars::vars();
     for (i, v) in vars.iter().enumerate() {
         if v.vr as usize != i {
@@ -174,14 +334,18 @@ pub fn model_description<M: Model>() -> Result<String, String> {
     }
     let info = M::INFO;
     let guid = crate::model::guid::<M>();
-    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    let io = |e: std::io::Error| e.to_string();
-    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
-        .map_err(io)?;
+    let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
+    x.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     let mut root = BytesStart::new("fmiModelDescription");
-    root.push_attribute(("fmiVersion", "2.0"));
+    root.push_attribute(("fmiVersion", fmi.version()));
     root.push_attribute(("modelName", info.identifier));
-    root.push_attribute(("guid", guid.as_str()));
+    root.push_attribute((
+        match fmi {
+            Fmi::V2 => "guid",
+            Fmi::V3 => "instantiationToken",
+        },
+        guid.as_str(),
+    ));
     root.push_attribute(("description", info.description));
     root.push_attribute((
         "author",
@@ -191,42 +355,72 @@ pub fn model_description<M: Model>() -> Result<String, String> {
     root.push_attribute(("license", "MIT OR Apache-2.0"));
     root.push_attribute(("generationTool", "suspension xtask"));
     root.push_attribute(("variableNamingConvention", "flat"));
-    root.push_attribute(("numberOfEventIndicators", "0"));
-    w.write_event(Event::Start(root)).map_err(io)?;
+    if fmi == Fmi::V2 {
+        root.push_attribute(("numberOfEventIndicators", "0"));
+    }
+    x.start(root)?;
 
     let mut cs = BytesStart::new("CoSimulation");
-    for (k, v) in [
-        ("modelIdentifier", info.identifier),
-        ("needsExecutionTool", "false"),
-        ("canHandleVariableCommunicationStepSize", "true"),
-        ("canInterpolateInputs", "true"),
-        ("maxOutputDerivativeOrder", "1"),
-        ("canRunAsynchronuously", "false"),
-        ("canBeInstantiatedOnlyOncePerProcess", "false"),
-        ("canNotUseMemoryManagementFunctions", "true"),
-        ("canGetAndSetFMUstate", "true"),
-        ("canSerializeFMUstate", "true"),
-        ("providesDirectionalDerivative", "false"),
-    ] {
-        cs.push_attribute((k, v));
+    let capabilities: &[(&str, &str)] = match fmi {
+        Fmi::V2 => &[
+            ("modelIdentifier", info.identifier),
+            ("needsExecutionTool", "false"),
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("canInterpolateInputs", "true"),
+            ("maxOutputDerivativeOrder", MAX_OUTPUT_DERIVATIVE_ORDER),
+            ("canRunAsynchronuously", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canNotUseMemoryManagementFunctions", "true"),
+            ("canGetAndSetFMUstate", "true"),
+            ("canSerializeFMUstate", "true"),
+            (
+                "providesDirectionalDerivative",
+                PROVIDES_DIRECTIONAL_DERIVATIVES,
+            ),
+        ],
+        // The inputs are held over a step (no input derivatives in 3.0 Co-Simulation, no
+        // intermediate update), a step always reaches its end, no event mode.
+        Fmi::V3 => &[
+            ("modelIdentifier", info.identifier),
+            ("needsExecutionTool", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canGetAndSetFMUState", "true"),
+            ("canSerializeFMUState", "true"),
+            (
+                "providesDirectionalDerivatives",
+                PROVIDES_DIRECTIONAL_DERIVATIVES,
+            ),
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("maxOutputDerivativeOrder", MAX_OUTPUT_DERIVATIVE_ORDER),
+            ("providesIntermediateUpdate", "false"),
+            ("mightReturnEarlyFromDoStep", "false"),
+            ("canReturnEarlyAfterIntermediateUpdate", "false"),
+            ("hasEventMode", "false"),
+            ("providesEvaluateDiscreteStates", "false"),
+        ],
+    };
+    for (k, v) in capabilities {
+        cs.push_attribute((*k, *v));
     }
-    w.write_event(Event::Empty(cs)).map_err(io)?;
+    x.empty(cs)?;
 
-    // Units, in order of first use.
+    // Units, in order of first use (3.0: the unit of `time` last).
     let mut units: Vec<&str> = Vec::new();
     for v in vars {
         if !v.unit.is_empty() && !units.contains(&v.unit) {
             units.push(v.unit);
         }
     }
+    if fmi == Fmi::V3 && !units.contains(&"s") {
+        units.push("s");
+    }
     if !units.is_empty() {
-        w.write_event(Event::Start(BytesStart::new("UnitDefinitions")))
-            .map_err(io)?;
+        x.start(BytesStart::new("UnitDefinitions"))?;
         for u in &units {
             let (exp, factor) = base_unit(u).ok_or_else(|| format!("unknown unit {u:?}"))?;
             let mut unit = BytesStart::new("Unit");
             unit.push_attribute(("name", *u));
-            w.write_event(Event::Start(unit)).map_err(io)?;
+            x.start(unit)?;
             let mut base = BytesStart::new("BaseUnit");
             let names = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
             for (n, e) in names.iter().zip(exp) {
@@ -237,28 +431,44 @@ pub fn model_description<M: Model>() -> Result<String, String> {
             if factor != 1.0 {
                 base.push_attribute(("factor", num(factor).as_str()));
             }
-            w.write_event(Event::Empty(base)).map_err(io)?;
-            w.write_event(Event::End(BytesEnd::new("Unit")))
-                .map_err(io)?;
+            x.empty(base)?;
+            x.end("Unit")?;
         }
-        w.write_event(Event::End(BytesEnd::new("UnitDefinitions")))
-            .map_err(io)?;
+        x.end("UnitDefinitions")?;
     }
 
-    // Enumerations are written as Integer variables with min/max and the items listed in
-    // the description: libcosim (one of the masters we support) ignores FMI 2.0
+    // FMI 2.0: enumerations are written as Integer variables with min/max and the items
+    // listed in the description: libcosim (one of the masters we support) ignores FMI 2.0
     // Enumeration variables, so it could not select a road or damper variant otherwise.
-
-    w.write_event(Event::Start(BytesStart::new("LogCategories")))
-        .map_err(io)?;
-    for (name, desc) in instance_log_categories() {
-        let mut c = BytesStart::new("Category");
-        c.push_attribute(("name", *name));
-        c.push_attribute(("description", *desc));
-        w.write_event(Event::Empty(c)).map_err(io)?;
+    // FMI 3.0: `Enumeration` variables of the types declared here, items numbered from 1.
+    let types = enum_types(vars)?;
+    if fmi == Fmi::V3 && !types.is_empty() {
+        x.start(BytesStart::new("TypeDefinitions"))?;
+        for e in types {
+            let mut t = BytesStart::new("EnumerationType");
+            t.push_attribute(("name", e.name));
+            t.push_attribute(("description", e.description));
+            x.start(t)?;
+            for (i, (name, desc)) in e.items.iter().enumerate() {
+                let mut item = BytesStart::new("Item");
+                item.push_attribute(("name", *name));
+                item.push_attribute(("value", (i + 1).to_string().as_str()));
+                item.push_attribute(("description", *desc));
+                x.empty(item)?;
+            }
+            x.end("EnumerationType")?;
+        }
+        x.end("TypeDefinitions")?;
     }
-    w.write_event(Event::End(BytesEnd::new("LogCategories")))
-        .map_err(io)?;
+
+    x.start(BytesStart::new("LogCategories"))?;
+    for (name, desc) in log_categories(fmi) {
+        let mut c = BytesStart::new("Category");
+        c.push_attribute(("name", name));
+        c.push_attribute(("description", desc.as_str()));
+        x.empty(c)?;
+    }
+    x.end("LogCategories")?;
 
     let (start, stop, step, tol) = info.default_experiment;
     let mut de = BytesStart::new("DefaultExperiment");
@@ -266,82 +476,36 @@ pub fn model_description<M: Model>() -> Result<String, String> {
     de.push_attribute(("stopTime", num(stop).as_str()));
     de.push_attribute(("tolerance", num(tol).as_str()));
     de.push_attribute(("stepSize", num(step).as_str()));
-    w.write_event(Event::Empty(de)).map_err(io)?;
+    x.empty(de)?;
 
-    w.write_event(Event::Start(BytesStart::new("ModelVariables")))
-        .map_err(io)?;
+    x.start(BytesStart::new("ModelVariables"))?;
     for v in vars {
-        w.write_event(Event::Comment(quick_xml::events::BytesText::new(&format!(
-            " index {} ",
-            v.vr + 1
-        ))))
-        .map_err(io)?;
-        let mut sv = BytesStart::new("ScalarVariable");
-        sv.push_attribute(("name", v.name));
-        sv.push_attribute(("valueReference", v.vr.to_string().as_str()));
-        sv.push_attribute(("description", var_description(v).as_str()));
-        sv.push_attribute(("causality", causality_str(v.causality)));
-        sv.push_attribute(("variability", variability_str(v.variability)));
-        if let Some(init) = v.initial()
-            && v.causality != Causality::Input
-        {
-            let s = match init {
-                crate::model::Initial::Exact => "exact",
-                crate::model::Initial::Approx => "approx",
-                crate::model::Initial::Calculated => "calculated",
-            };
-            sv.push_attribute(("initial", s));
+        if fmi == Fmi::V2 {
+            let index = format!(" index {} ", v.vr + 1);
+            x.event(Event::Comment(quick_xml::events::BytesText::new(&index)))?;
         }
-        w.write_event(Event::Start(sv)).map_err(io)?;
-        let tag = match v.kind {
-            Kind::Real => "Real",
-            Kind::Integer | Kind::Enumeration(_) => "Integer",
-            Kind::Boolean => "Boolean",
-        };
-        let mut ty = BytesStart::new(tag);
-        if let Kind::Enumeration(e) = v.kind {
-            ty.push_attribute(("min", "1"));
-            ty.push_attribute(("max", e.items.len().to_string().as_str()));
-        }
-        // Bounds of the physics where declared (parameter blocks, `crate::params`).
-        let bound = |x: f64| match v.kind {
-            Kind::Real => num(x),
-            _ => (x as i64).to_string(),
-        };
-        for (attr, b) in [("min", v.min), ("max", v.max)] {
-            if let Some(x) = b {
-                ty.push_attribute((attr, bound(x).as_str()));
-            }
-        }
-        if !v.unit.is_empty() {
-            ty.push_attribute(("unit", v.unit));
-        }
-        if v.has_start() {
-            ty.push_attribute(("start", start_text(v).as_str()));
-        }
-        w.write_event(Event::Empty(ty)).map_err(io)?;
-        w.write_event(Event::End(BytesEnd::new("ScalarVariable")))
-            .map_err(io)?;
+        write_variable(&mut x, fmi, v)?;
     }
-    w.write_event(Event::End(BytesEnd::new("ModelVariables")))
-        .map_err(io)?;
+    if fmi == Fmi::V3 {
+        let mut t = BytesStart::new("Float64");
+        t.push_attribute(("name", "time"));
+        t.push_attribute(("valueReference", time_vr::<M>().to_string().as_str()));
+        t.push_attribute(("description", "Simulation time"));
+        t.push_attribute(("causality", "independent"));
+        t.push_attribute(("variability", "continuous"));
+        t.push_attribute(("unit", "s"));
+        x.empty(t)?;
+    }
+    x.end("ModelVariables")?;
 
-    w.write_event(Event::Start(BytesStart::new("ModelStructure")))
-        .map_err(io)?;
+    x.start(BytesStart::new("ModelStructure"))?;
+    // 2.0 groups the unknowns in <Outputs> and <InitialUnknowns>; 3.0 lists <Output> and
+    // <InitialUnknown> elements. No continuous-state derivatives: Co-Simulation FMUs whose
+    // states are internal.
     let outputs: Vec<&Var> = vars
         .iter()
         .filter(|v| v.causality == Causality::Output)
         .collect();
-    if !outputs.is_empty() {
-        w.write_event(Event::Start(BytesStart::new("Outputs")))
-            .map_err(io)?;
-        for v in &outputs {
-            let deps = deps_of::<M>(v)?;
-            w.write_event(Event::Empty(unknown(v, &deps))).map_err(io)?;
-        }
-        w.write_event(Event::End(BytesEnd::new("Outputs")))
-            .map_err(io)?;
-    }
     let initial: Vec<&Var> = vars
         .iter()
         .filter(|v| {
@@ -351,38 +515,54 @@ pub fn model_description<M: Model>() -> Result<String, String> {
             )
         })
         .collect();
-    if !initial.is_empty() {
-        w.write_event(Event::Start(BytesStart::new("InitialUnknowns")))
-            .map_err(io)?;
-        for v in &initial {
-            // Knowns at initialization: inputs and parameters (initial="exact"); the start
-            // time is a known too but has no ScalarVariable here.
-            let deps = M::Vars::initial_dependencies(v)?;
-            w.write_event(Event::Empty(unknown(v, &deps))).map_err(io)?;
+    for (group, element, list) in [
+        ("Outputs", "Output", &outputs),
+        ("InitialUnknowns", "InitialUnknown", &initial),
+    ] {
+        if list.is_empty() {
+            continue;
         }
-        w.write_event(Event::End(BytesEnd::new("InitialUnknowns")))
-            .map_err(io)?;
+        let element = match fmi {
+            Fmi::V2 => {
+                x.start(BytesStart::new(group))?;
+                "Unknown"
+            }
+            Fmi::V3 => element,
+        };
+        for v in list {
+            // Outputs: the direct-feedthrough inputs. Initial unknowns: the knowns at
+            // initialization they come from (inputs and parameters with initial="exact";
+            // the start time is a known too, not listed).
+            let deps = match group {
+                "Outputs" => deps_of::<M>(v)?,
+                _ => M::Vars::initial_dependencies(v)?,
+            };
+            x.empty(unknown(fmi, element, v, &deps))?;
+        }
+        if fmi == Fmi::V2 {
+            x.end(group)?;
+        }
     }
-    w.write_event(Event::End(BytesEnd::new("ModelStructure")))
-        .map_err(io)?;
-    w.write_event(Event::End(BytesEnd::new("fmiModelDescription")))
-        .map_err(io)?;
-    let mut xml = String::from_utf8(w.into_inner()).map_err(|e| e.to_string())?;
+    x.end("ModelStructure")?;
+    x.end("fmiModelDescription")?;
+    let mut xml = String::from_utf8(x.0.into_inner()).map_err(|e| e.to_string())?;
     xml.push('\n');
     Ok(xml)
 }
 
 /// The FMU's `documentation/index.html`: what the model is, its equations with thesis
 /// references, and a table of all variables.
-pub fn documentation_html<M: Model>() -> String {
+pub fn documentation_html<M: Model>(fmi: Fmi) -> String {
     let info = M::INFO;
     let mut rows = String::new();
     for v in M::Vars::vars() {
-        let kind = match v.kind {
-            Kind::Real => "Real".to_string(),
-            Kind::Integer => "Integer".to_string(),
-            Kind::Boolean => "Boolean".to_string(),
-            Kind::Enumeration(e) => format!("Enumeration {} ({})", e.name, enum_items(e)),
+        let kind = match (fmi, v.kind) {
+            (Fmi::V2, Kind::Real) => "Real".to_string(),
+            (Fmi::V2, Kind::Integer) => "Integer".to_string(),
+            (Fmi::V3, Kind::Real) => "Float64".to_string(),
+            (Fmi::V3, Kind::Integer) => "Int32".to_string(),
+            (_, Kind::Boolean) => "Boolean".to_string(),
+            (_, Kind::Enumeration(e)) => format!("Enumeration {} ({})", e.name, enum_items(e)),
         };
         let start = if v.has_start() {
             start_text(v)
@@ -417,21 +597,45 @@ pub fn documentation_html<M: Model>() -> String {
             escape(&var_description(v))
         ));
     }
+    let (token, inputs, fmi_fn) = match fmi {
+        Fmi::V2 => (
+            "GUID",
+            "Inputs follow their derivatives \
+given by <code>fmi2SetRealInputDerivatives</code> over a step (first order); setting an input with \
+<code>fmi2SetReal</code> resets its derivative to zero.",
+            "fmi2",
+        ),
+        Fmi::V3 => {
+            rows.push_str(&format!(
+                "<tr><td><code>time</code></td><td>independent</td><td>continuous</td><td>Float64</td><td>s</td>\
+<td></td><td></td><td></td><td>Simulation time (value reference {}; read-only)</td></tr>\n",
+                time_vr::<M>()
+            ));
+            (
+                "instantiation token",
+                "Inputs are held constant over a \
+step at the value set before <code>fmi3DoStep</code> (FMI 3.0 Co-Simulation has no input derivatives; \
+this FMU provides no intermediate update and no event mode), the same result as the FMI 2.0 FMU \
+with zero input derivatives. Enumerations are <code>Enumeration</code> variables, set and read with \
+<code>fmi3SetInt64</code>/<code>fmi3GetInt64</code>.",
+                "fmi3",
+            )
+        }
+    };
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{id}</title>\n\
 <style>body{{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}}\
 table{{border-collapse:collapse}}td,th{{border:1px solid #aaa;padding:.2em .5em;vertical-align:top}}\
 code{{background:#f3f3f3}}</style>\n</head>\n<body>\n<h1>{id}</h1>\n<p>{desc}</p>\n\
-<p>FMI 2.0 Co-Simulation FMU, version {ver}, GUID <code>{guid}</code>. Equation numbers refer to \
+<p>FMI {fmi_version} Co-Simulation FMU, version {ver}, {token} <code>{guid}</code>. Equation numbers refer to \
 H. Su, <i>An Investigation of Vibration Isolation Systems Using Active, Semi-active and Tunable \
 Passive Mechanisms with Applications to Vehicle Suspensions</i>, PhD thesis, Concordia University, 1990.</p>\n\
 {doc}\n<h2>Conventions</h2>\n<p>All motions are measured from static equilibrium, vertical up positive. Element \
-forces are dynamic forces (from static equilibrium), positive in tension. Inputs follow their derivatives \
-given by <code>fmi2SetRealInputDerivatives</code> over a step (first order); setting an input with \
-<code>fmi2SetReal</code> resets its derivative to zero. Parameters are checked at \
-<code>fmi2ExitInitializationMode</code>: an impossible value gives <code>fmi2Error</code> with a message naming it.</p>\n\
+forces are dynamic forces (from static equilibrium), positive in tension. {inputs} Parameters are checked at \
+<code>{fmi_fn}ExitInitializationMode</code>: an impossible value gives <code>{fmi_fn}Error</code> with a message naming it.</p>\n\
 <h2>Variables</h2>\n<table>\n<tr><th>name</th><th>causality</th><th>variability</th><th>type</th><th>unit</th>\
 <th>start</th><th>direct feedthrough from</th><th>initial value from</th><th>description</th></tr>\n{rows}</table>\n</body>\n</html>\n",
+        fmi_version = fmi.version(),
         id = escape(info.identifier),
         desc = escape(info.description),
         ver = escape(info.version),

@@ -659,7 +659,8 @@ fn gas_collapse_fails_with_time_and_values_and_the_state_rolls_back() {
 
 #[test]
 fn model_description_declares_the_interface() {
-    let xml = suspension::description::model_description::<D>().unwrap();
+    let xml =
+        suspension::description::model_description::<D>(suspension::description::Fmi::V2).unwrap();
     let index = |name: &str| {
         TunableDamperVars::vars()
             .iter()

@@ -22,8 +22,8 @@ pub struct FmuEntry {
     pub identifier: &'static str,
     /// Cargo package name of the FMU crate.
     pub package: &'static str,
-    pub model_description: fn() -> Result<String, String>,
-    pub documentation: fn() -> String,
+    pub model_description: fn(crate::description::Fmi) -> Result<String, String>,
+    pub documentation: fn(crate::description::Fmi) -> String,
     pub guid: fn() -> String,
     /// The variable table (value reference = index).
     pub vars: fn() -> &'static [crate::model::Var],

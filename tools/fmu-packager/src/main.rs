@@ -1,9 +1,11 @@
 //! The packaging half of `cargo xtask` (see `tools/xtask`), in a crate of its own so that
 //! the task runner compiles nothing heavy before it has checked the machine:
 //! - `fmu-packager descriptions <root>` regenerates the checked-in
-//!   `<root>/modelDescription/*.xml`;
-//! - `fmu-packager package <root> <target-dir>` does that and zips every FMU built in
-//!   `<target-dir>/release` into `<target-dir>/fmus/<ModelIdentifier>.fmu`, printing the paths.
+//!   `<root>/modelDescription/*.xml` (FMI 2.0) and `<root>/modelDescription/fmi3/*.xml`;
+//! - `fmu-packager package <root>` does that and zips every FMU built in the target
+//!   directory's `release/` into `fmus/<ModelIdentifier>.fmu` (FMI 2.0) and
+//!   `fmus/fmi3/<ModelIdentifier>.fmu` (FMI 3.0), printing the paths; the target directory
+//!   is the one `master/src/fmu_dir.rs` names.
 
 use std::fs;
 use std::io::Write;
@@ -11,17 +13,61 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use suspension::components::{FMUS, FmuEntry};
+use suspension::description::Fmi;
 use zip::write::SimpleFileOptions;
 
-fn write_descriptions(root: &Path) -> Result<()> {
+#[path = "../../../master/src/fmu_dir.rs"]
+mod fmu_dir;
+
+/// Both versions of every FMU.
+const VERSIONS: [Fmi; 2] = [Fmi::V2, Fmi::V3];
+
+/// The checked-in descriptions of `fmi` under `<root>/modelDescription`.
+fn description_dir(root: &Path, fmi: Fmi) -> PathBuf {
     let dir = root.join("modelDescription");
-    fs::create_dir_all(&dir)?;
-    for fmu in FMUS {
-        let xml = (fmu.model_description)().map_err(anyhow::Error::msg)?;
-        let path = dir.join(format!("{}.xml", fmu.identifier));
-        if fs::read_to_string(&path).ok().as_deref() != Some(xml.as_str()) {
-            fs::write(&path, xml)?;
-            eprintln!("wrote {}", path.display());
+    match fmi {
+        Fmi::V2 => dir,
+        Fmi::V3 => dir.join("fmi3"),
+    }
+}
+
+/// Where the `.fmu` files of `fmi` go.
+fn fmus_dir(root: &Path, fmi: Fmi) -> PathBuf {
+    match fmi {
+        Fmi::V2 => fmu_dir::fmu_dir(root),
+        Fmi::V3 => fmu_dir::fmu3_dir(root),
+    }
+}
+
+/// The shared library cargo builds for `fmu` (2.0: crate `fmus/<name>`, lib `<Id>`; 3.0:
+/// crate `fmus3/<name>`, lib `<Id>_fmi3`, so that the two outputs do not collide) and its
+/// path inside the `.fmu` (the platform directory of each standard).
+fn binary(root: &Path, fmu: &FmuEntry, fmi: Fmi) -> (PathBuf, String) {
+    let release = fmu_dir::target_dir(root).join("release");
+    let id = fmu.identifier;
+    match fmi {
+        Fmi::V2 => (
+            release.join(format!("lib{id}.so")),
+            format!("binaries/linux64/{id}.so"),
+        ),
+        Fmi::V3 => (
+            release.join(format!("lib{id}_fmi3.so")),
+            format!("binaries/x86_64-linux/{id}.so"),
+        ),
+    }
+}
+
+fn write_descriptions(root: &Path) -> Result<()> {
+    for fmi in VERSIONS {
+        let dir = description_dir(root, fmi);
+        fs::create_dir_all(&dir)?;
+        for fmu in FMUS {
+            let xml = (fmu.model_description)(fmi).map_err(anyhow::Error::msg)?;
+            let path = dir.join(format!("{}.xml", fmu.identifier));
+            if fs::read_to_string(&path).ok().as_deref() != Some(xml.as_str()) {
+                fs::write(&path, xml)?;
+                eprintln!("wrote {}", path.display());
+            }
         }
     }
     Ok(())
@@ -29,24 +75,23 @@ fn write_descriptions(root: &Path) -> Result<()> {
 
 /// Entries in a fixed order with a fixed timestamp and mode: the same inputs give the
 /// same bytes.
-fn package(root: &Path, target: &Path, fmu: &FmuEntry) -> Result<PathBuf> {
-    let so = target
-        .join("release")
-        .join(format!("lib{}.so", fmu.identifier));
+fn package(root: &Path, fmu: &FmuEntry, fmi: Fmi) -> Result<PathBuf> {
+    let (so, entry) = binary(root, fmu, fmi);
     let binary = fs::read(&so).with_context(|| format!("reading {}", so.display()))?;
     let mut files: Vec<(String, Vec<u8>)> = vec![
         (
             "modelDescription.xml".into(),
-            (fmu.model_description)()
+            (fmu.model_description)(fmi)
                 .map_err(anyhow::Error::msg)?
                 .into_bytes(),
         ),
-        (format!("binaries/linux64/{}.so", fmu.identifier), binary),
+        (entry, binary),
         (
             "documentation/index.html".into(),
-            (fmu.documentation)().into_bytes(),
+            (fmu.documentation)(fmi).into_bytes(),
         ),
     ];
+    // Resources of the 2.0 crate, the same for both versions.
     let crate_dir = root
         .join("fmus")
         .join(fmu.package.trim_start_matches("fmu-").replace('-', "_"));
@@ -63,7 +108,7 @@ fn package(root: &Path, target: &Path, fmu: &FmuEntry) -> Result<PathBuf> {
             files.push((rel, fs::read(&p)?));
         }
     }
-    let out_dir = target.join("fmus");
+    let out_dir = fmus_dir(root, fmi);
     fs::create_dir_all(&out_dir)?;
     let out = out_dir.join(format!("{}.fmu", fmu.identifier));
     let mut zip = zip::ZipWriter::new(fs::File::create(&out)?);
@@ -100,14 +145,16 @@ fn main() -> Result<()> {
         .as_slice()
     {
         ["descriptions", root] => write_descriptions(Path::new(root)),
-        ["package", root, target] => {
+        ["package", root] => {
             let root = Path::new(root);
             write_descriptions(root)?;
-            for fmu in FMUS {
-                println!("{}", package(root, Path::new(target), fmu)?.display());
+            for fmi in VERSIONS {
+                for fmu in FMUS {
+                    println!("{}", package(root, fmu, fmi)?.display());
+                }
             }
             Ok(())
         }
-        _ => bail!("usage: fmu-packager descriptions <root> | package <root> <target-dir>"),
+        _ => bail!("usage: fmu-packager descriptions <root> | package <root>"),
     }
 }

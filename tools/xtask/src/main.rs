@@ -1,7 +1,10 @@
 //! Project tasks:
 //! - `cargo xtask fmus` builds every FMU crate in release mode and packages
-//!   `target/fmus/<ModelIdentifier>.fmu` (and the master `cosim` when the machine can);
-//! - `cargo xtask descriptions` only regenerates the checked-in `modelDescription/*.xml`;
+//!   `target/fmus/<ModelIdentifier>.fmu` (FMI 2.0, crates `fmus/*`) and
+//!   `target/fmus/fmi3/<ModelIdentifier>.fmu` (FMI 3.0, crates `fmus3/*`), and the master
+//!   `cosim` when the machine can;
+//! - `cargo xtask descriptions` only regenerates the checked-in `modelDescription/*.xml`
+//!   and `modelDescription/fmi3/*.xml`;
 //! - `cargo xtask demo` builds everything and runs a study on the bundled master `cosim`;
 //! - `cargo xtask studies` builds everything and runs every study of `examples/studies/`.
 //!
@@ -18,7 +21,8 @@ use std::process::Command;
 
 use anyhow::{Context, Result, bail};
 
-// The packager writes into `fmu_dir::fmu_dir`; here only `target_dir` is needed.
+// The packager writes into `fmu_dir::fmu_dir` and `fmu3_dir`; here only `target_dir` is
+// needed.
 #[allow(dead_code)]
 #[path = "../../../master/src/fmu_dir.rs"]
 mod fmu_dir;
@@ -82,7 +86,7 @@ fn build(root: &Path, master: bool) -> Result<PathBuf> {
     if master {
         cmd.args(["--workspace", "--exclude", "xtask"]);
     } else {
-        cmd.args(["-p", "fmu-*", "-p", "fmu-packager"]);
+        cmd.args(["-p", "fmu-*", "-p", "fmu3-*", "-p", "fmu-packager"]);
     }
     let status = cmd.status().context("running cargo build")?;
     if !status.success() {
@@ -109,8 +113,7 @@ fn packager(root: &Path, target: &Path, args: &[&str]) -> Result<()> {
 /// directory.
 fn fmus(root: &Path, master: bool) -> Result<PathBuf> {
     let target = build(root, master)?;
-    let (r, t) = (root.to_string_lossy(), target.to_string_lossy());
-    packager(root, &target, &["package", &r, &t])?;
+    packager(root, &target, &["package", &root.to_string_lossy()])?;
     Ok(target)
 }
 
