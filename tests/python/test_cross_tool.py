@@ -4,10 +4,12 @@ Each coupled example of `examples/` runs three times, with the same FMUs, step a
 algorithm (Jacobi, inputs held constant over the step):
 
 1. the bundled Rust master, `cosim run SYSTEM.json`;
-2. a small independent master written here on FMPy's `FMU2Slave`;
+2. a small independent master written here on FMPy's `FMU2Slave`, and the same master on
+   `FMU3Slave` with the FMI 3.0 builds of the FMUs;
 3. DNV's libcosim (through libcosimpy), whose fixed-step algorithm is Jacobi as well.
 
-The three must agree within 1e-6 of each variable's range. The Python master follows the
+The three must agree within 1e-6 of each variable's range; the FMI 3.0 run of the Python
+master must reproduce its FMI 2.0 run bit for bit (both hold the inputs over the step). The Python master follows the
 order of the Rust master: record at t, set every input from the outputs known at t, step
 every component, read the outputs. Initialization propagates outputs to inputs once per
 component (enough for any acyclic chain of direct feedthrough) in initialization mode.
@@ -22,8 +24,9 @@ import numpy as np
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
 
-from target_paths import COSIM, FMU_DIR, ROOT
+from target_paths import COSIM, FMU3_DIR, FMU_DIR, ROOT
 
 # (example, overrides of component parameters, stop time)
 CASES = [
@@ -63,12 +66,18 @@ def run_cosim(path):
 
 
 class Component:
-    def __init__(self, spec, tmp_path):
-        fmu = FMU_DIR / f"{spec['fmu']}.fmu"
+    """One FMU of the system on FMPy's FMU2Slave or FMU3Slave (by the version of the file)."""
+
+    def __init__(self, spec, tmp_path, fmu_dir):
+        fmu = fmu_dir / f"{spec['fmu']}.fmu"
         self.md = read_model_description(fmu)
         self.vars = {v.name: v for v in self.md.modelVariables}
+        self.fmi3 = self.md.fmiVersion.startswith("3.")
+        # The name suffix of the getter and setter of each variable type.
+        self.access = {"Real": "Real", "Integer": "Integer", "Boolean": "Boolean", "Float64": "Float64"}
+        self.access.update({"Int32": "Int32", "Enumeration": "Int64" if self.fmi3 else "Integer"})
         unzipped = extract(fmu, unzipdir=tmp_path / spec["name"])
-        self.slave = FMU2Slave(
+        self.slave = (FMU3Slave if self.fmi3 else FMU2Slave)(
             guid=self.md.guid,
             unzipDirectory=unzipped,
             modelIdentifier=self.md.coSimulation.modelIdentifier,
@@ -80,24 +89,23 @@ class Component:
 
     def set(self, name, value):
         v = self.vars[name]
-        if v.type == "Real":
-            self.slave.setReal([v.valueReference], [float(value)])
-        elif v.type in ("Integer", "Enumeration"):
-            self.slave.setInteger([v.valueReference], [int(value)])
-        elif v.type == "Boolean":
-            self.slave.setBoolean([v.valueReference], [bool(value)])
+        kind = {"Boolean": bool, "Real": float, "Float64": float}.get(v.type, int)
+        getattr(self.slave, "set" + self.access[v.type])([v.valueReference], [kind(value)])
 
     def get(self, name):
         v = self.vars[name]
-        if v.type == "Real":
-            return self.slave.getReal([v.valueReference])[0]
-        if v.type in ("Integer", "Enumeration"):
-            return float(self.slave.getInteger([v.valueReference])[0])
-        return float(self.slave.getBoolean([v.valueReference])[0])
+        return float(getattr(self.slave, "get" + self.access[v.type])([v.valueReference])[0])
+
+    def enter_initialization(self, t0, stop):
+        if self.fmi3:
+            self.slave.enterInitializationMode(startTime=t0, stopTime=stop)
+        else:
+            self.slave.setupExperiment(startTime=t0, stopTime=stop)
+            self.slave.enterInitializationMode()
 
 
-def run_fmpy_jacobi(sys_, tmp_path):
-    comps = {c["name"]: Component(c, tmp_path / "fmpy") for c in sys_["components"]}
+def run_fmpy_jacobi(sys_, tmp_path, fmu_dir=FMU_DIR):
+    comps = {c["name"]: Component(c, tmp_path / "fmpy", fmu_dir) for c in sys_["components"]}
     exp = sys_["experiment"]
     t0, stop, h = exp.get("start", 0.0), exp["stop"], exp["step"]
     links = [(c["from"].split(".", 1), c["to"].split(".", 1)) for c in sys_["connections"]]
@@ -108,8 +116,7 @@ def run_fmpy_jacobi(sys_, tmp_path):
             comps[b].set(vb, x)
 
     for c in comps.values():
-        c.slave.setupExperiment(startTime=t0, stopTime=stop)
-        c.slave.enterInitializationMode()
+        c.enter_initialization(t0, stop)
     for _ in comps:
         propagate()
     for c in comps.values():
@@ -207,6 +214,9 @@ def test_rust_master_fmpy_master_and_libcosim_agree(example, overrides, stop, tm
     py = run_fmpy_jacobi(sys_, tmp_path)
     np.testing.assert_allclose(rust["time"], py["time"], rtol=0, atol=1e-12)
     assert_agree(rust, py, names, "cosim vs FMPy master")
+    py3 = run_fmpy_jacobi(sys_, tmp_path / "fmi3", FMU3_DIR)
+    for n in ["time", *names]:
+        assert np.array_equal(py3[n].view(np.uint64), py[n].view(np.uint64)), f"FMI 3.0 vs 2.0 in FMPy: {n}"
     lc = run_libcosim(sys_)
     # libcosim's first observed sample is at t = h (after the first step).
     np.testing.assert_allclose(lc["time"][:5], rust["time"][1:6], rtol=0, atol=1e-9)
