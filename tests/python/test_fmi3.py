@@ -1,26 +1,22 @@
 """The FMI 3.0 FMUs (`target/fmus/fmi3/*.fmu`) against independent tools and against the FMI
 2.0 FMUs built from the same models.
 
-Run from the repository root after `cargo xtask fmus`. Truths used: FMPy's and fmutool's
-validators of FMI 3.0, FMPy's own reader of both descriptions, and the FMI 2.0 FMU run in FMPy
-(inputs held over each step: `simulate_fmu` sets no input derivatives on FMI 2.0, and FMI 3.0
-Co-Simulation has none), which the FMI 3.0 run must reproduce bit for bit.
+Run from the repository root after `cargo xtask fmus`. `fmpy validate` and `fmutool -check` of
+the 3.0 FMUs are in test_fmus.py, beside the 2.0 ones. Truths used here: FMPy's own reader of
+both descriptions, and the FMI 2.0 FMU run in FMPy (inputs held over each step: `simulate_fmu`
+sets no input derivatives on FMI 2.0, and FMI 3.0 Co-Simulation has none), which the FMI 3.0
+run must reproduce bit for bit.
 """
 
 import html
 import re
-import shutil
-import subprocess
-import sys
 import xml.etree.ElementTree as ET
 import zipfile
-from pathlib import Path
 
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi3 import FMU3Slave
-from fmpy.validation import validate_fmu
 
 from target_paths import FMU3_DIR, FMU_DIR, ROOT
 
@@ -48,22 +44,6 @@ def test_every_fmu_has_a_3_0_build():
     assert IDS, "no modelDescription/*.xml"
     built = sorted(p.stem for p in FMU3_DIR.glob("*.fmu"))
     assert built == IDS, f"{FMU3_DIR}: {built}, expected {IDS}: {BUILD_HINT}"
-
-
-@pytest.mark.parametrize("identifier", IDS)
-def test_fmpy_validate_finds_no_problem(identifier):
-    problems = validate_fmu(fmu3(identifier))
-    assert problems == [], "\n".join(problems)
-
-
-@pytest.mark.parametrize("identifier", IDS)
-def test_fmutool_check_finds_no_error(identifier):
-    exe = shutil.which("fmutool") or str(Path(sys.executable).with_name("fmutool"))
-    run = subprocess.run([exe, "-input", fmu3(identifier), "-check"], capture_output=True, text=True, timeout=120)
-    out = run.stdout + run.stderr
-    assert run.returncode == 0, out
-    assert not re.search(r"^\s*(ERROR|CRITICAL)\b", out, re.MULTILINE), out
-    assert "compliant with FMI-3.0" in out and "No semantic error against the FMI-3 standard" in out, out
 
 
 @pytest.mark.parametrize("identifier", IDS)

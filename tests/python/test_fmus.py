@@ -27,9 +27,11 @@ from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
-from target_paths import COSIM, FMU_DIR, RELEASE, ROOT
+from target_paths import COSIM, FMU3_DIR, FMU_DIR, RELEASE, ROOT
 
 FMUS = sorted(FMU_DIR.glob("*.fmu"))
+# The FMI 3.0 builds (tests/python/test_fmi3.py checks that every FMU has one).
+FMUS3 = sorted(FMU3_DIR.glob("*.fmu"))
 TIRE_ROAD = FMU_DIR / "TireRoad.fmu"
 TIRE_ROAD_SO = RELEASE / "libTireRoad.so"
 BUILD_HINT = "run `cargo xtask fmus` in the repository root first"
@@ -55,10 +57,12 @@ K_T = 160000.0
 MU_0 = 1.0 / (2.0 * math.pi)
 
 
-def fmu_params():
-    """The built FMUs as test parameters; one failing entry when there are none."""
+def fmu_params(with_fmi3=False):
+    """The built FMUs as test parameters (with the FMI 3.0 ones, `fmi3-<Id>`, if `with_fmi3`);
+    one failing entry when there are none."""
     if FMUS:
-        return [pytest.param(p, id=p.stem) for p in FMUS]
+        fmi3 = [pytest.param(p, id=f"fmi3-{p.stem}") for p in FMUS3] if with_fmi3 else []
+        return [pytest.param(p, id=p.stem) for p in FMUS] + fmi3
     return [pytest.param(None, id="no-fmus-built")]
 
 
@@ -87,13 +91,13 @@ def simulate(fmu, start_values, stop, h, output=("x_r", "xdot_r", "xddot_r", "f"
 # ----------------------------------------------------------------------------- validation
 
 
-@pytest.mark.parametrize("fmu", fmu_params())
+@pytest.mark.parametrize("fmu", fmu_params(with_fmi3=True))
 def test_fmpy_validate_finds_no_problem(fmu):
     problems = validate_fmu(require(fmu))
     assert problems == [], "\n".join(problems)
 
 
-@pytest.mark.parametrize("fmu", fmu_params())
+@pytest.mark.parametrize("fmu", fmu_params(with_fmi3=True))
 def test_fmutool_check_finds_no_error(fmu):
     exe = shutil.which("fmutool") or str(Path(sys.executable).with_name("fmutool"))
     run = subprocess.run([exe, "-input", require(fmu), "-check"], capture_output=True, text=True, timeout=120)
@@ -102,7 +106,8 @@ def test_fmutool_check_finds_no_error(fmu):
     assert not re.search(r"^\s*(ERROR|CRITICAL)\b", out, re.MULTILINE), out
     counts = [int(n) for n in re.findall(r"(\d+)\s+(?:semantic\s+)?error\(s\)", out)]
     assert all(n == 0 for n in counts), out
-    assert "compliant with FMI-2.0" in out and "No semantic error" in out, out
+    version = "3.0" if Path(fmu).parent == FMU3_DIR else "2.0"
+    assert f"compliant with FMI-{version}" in out and "No semantic error" in out, out
 
 
 @pytest.mark.parametrize("fmu", fmu_params())
