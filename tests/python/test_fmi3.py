@@ -8,7 +8,6 @@ sets no input derivatives on FMI 2.0, and FMI 3.0 Co-Simulation has none), which
 run must reproduce bit for bit.
 """
 
-import html
 import re
 import xml.etree.ElementTree as ET
 import zipfile
@@ -47,27 +46,18 @@ def test_every_fmu_has_a_3_0_build():
 
 
 @pytest.mark.parametrize("identifier", IDS)
-def test_archive_layout_and_checked_in_description(identifier):
+def test_archive_layout(identifier):
+    """FMI 3.0's platform tuple, the library named after the model identifier, and the
+    documentation written for 3.0 (the checked-in description and the documentation's
+    variable rows are checked in test_fmus.py for both versions)."""
     with zipfile.ZipFile(fmu3(identifier)) as z:
         names = z.namelist()
-        packaged = z.read("modelDescription.xml")
+        md = ET.fromstring(z.read("modelDescription.xml"))
         doc = z.read("documentation/index.html").decode()
-    # FMI 3.0 platform tuple, the library named after the model identifier.
     assert f"binaries/x86_64-linux/{identifier}.so" in names, names
     assert not any(n.startswith("binaries/linux64/") for n in names), names
-    checked_in = (ROOT / "modelDescription" / "fmi3" / f"{identifier}.xml").read_bytes()
-    assert packaged == checked_in, f"{identifier}: rebuild with `cargo xtask fmus` and commit modelDescription/fmi3/"
-    md = ET.fromstring(packaged)
-    assert md.get("fmiVersion") == "3.0"
-    variables = list(md.find("ModelVariables"))
-    assert any(v.get("name") == "time" for v in variables)
-    for v in variables:
-        name, causality = v.get("name"), v.get("causality", "local")
-        row = re.search(rf"<tr><td><code>{re.escape(html.escape(name))}</code></td><td>([^<]*)</td>(.*?)</tr>", doc)
-        assert row, f"documentation/index.html has no row for {name}"
-        assert row.group(1) == causality, f"{name}: causality {row.group(1)} in the documentation, {causality} in the XML"
-        assert v.get("description") in html.unescape(row.group(2)), f"{name}: description missing"
-    assert "FMI 3.0 Co-Simulation FMU" in doc and "fmi2SetRealInputDerivatives" not in doc
+    assert md.get("fmiVersion") == "3.0" and md.find("CoSimulation").get("modelIdentifier") == identifier
+    assert "<code>time</code>" in doc and "fmi2SetRealInputDerivatives" not in doc
 
 
 # ----------------------------------------------------------- the same interface as FMI 2.0

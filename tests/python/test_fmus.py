@@ -66,6 +66,10 @@ def fmu_params(with_fmi3=False):
     return [pytest.param(None, id="no-fmus-built")]
 
 
+def fmi_version(fmu):
+    return "3.0" if Path(fmu).parent == FMU3_DIR else "2.0"
+
+
 def require(path):
     assert path is not None and Path(path).exists(), f"{path or FMU_DIR / '*.fmu'} not found: {BUILD_HINT}"
     return str(path)
@@ -106,26 +110,29 @@ def test_fmutool_check_finds_no_error(fmu):
     assert not re.search(r"^\s*(ERROR|CRITICAL)\b", out, re.MULTILINE), out
     counts = [int(n) for n in re.findall(r"(\d+)\s+(?:semantic\s+)?error\(s\)", out)]
     assert all(n == 0 for n in counts), out
-    version = "3.0" if Path(fmu).parent == FMU3_DIR else "2.0"
-    assert f"compliant with FMI-{version}" in out and "No semantic error" in out, out
+    assert f"compliant with FMI-{fmi_version(fmu)}" in out and "No semantic error" in out, out
 
 
-@pytest.mark.parametrize("fmu", fmu_params())
+@pytest.mark.parametrize("fmu", fmu_params(with_fmi3=True))
 def test_checked_in_model_description_is_the_packaged_one(fmu):
     path = Path(require(fmu))
     with zipfile.ZipFile(path) as z:
         packaged = z.read("modelDescription.xml")
-    checked_in = (ROOT / "modelDescription" / f"{path.stem}.xml").read_bytes()
-    assert packaged == checked_in, f"{path.name}: rebuild with `cargo xtask fmus` and commit modelDescription/"
+    checked = ROOT / "modelDescription" / ("fmi3" if fmi_version(fmu) == "3.0" else "")
+    checked_in = (checked / f"{path.stem}.xml").read_bytes()
+    assert packaged == checked_in, f"{path.name}: rebuild with `cargo xtask fmus` and commit {checked}"
 
 
-@pytest.mark.parametrize("fmu", fmu_params())
+@pytest.mark.parametrize("fmu", fmu_params(with_fmi3=True))
 def test_documentation_lists_every_variable(fmu):
     with zipfile.ZipFile(require(fmu)) as z:
         md = ET.fromstring(z.read("modelDescription.xml"))
         doc = z.read("documentation/index.html").decode()
-    variables = md.findall("ModelVariables/ScalarVariable")
+    # <ScalarVariable> (2.0) or <Float64>, <Int32>, ... (3.0), `time` included.
+    variables = list(md.find("ModelVariables"))
     assert variables
+    assert md.get("fmiVersion") == fmi_version(fmu)
+    assert f"FMI {fmi_version(fmu)} Co-Simulation FMU" in doc
     for sv in variables:
         name, causality = sv.get("name"), sv.get("causality", "local")
         row = re.search(rf"<tr><td><code>{re.escape(html.escape(name))}</code></td><td>([^<]*)</td>(.*?)</tr>", doc)
