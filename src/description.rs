@@ -1,5 +1,7 @@
 //! `modelDescription.xml` and `documentation/index.html`, generated from a component's
-//! variable table, the single source of truth.
+//! variable table, the single source of truth, for FMI 2.0 and FMI 3.0 by one writer
+//! ([`Fmi`] selects what differs: element and attribute names, the 3.0 `time` variable and
+//! enumeration types); `tests/python` validates both with FMPy and fmutool.
 //!
 //! Written with `quick-xml` rather than `fmi-schema`: fmi-schema 0.8's FMI 2.0 types have
 //! no `unit` or `min`/`max` attributes on `<Real>`/`<Integer>` and cannot tell an
