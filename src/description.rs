@@ -12,7 +12,6 @@ use quick_xml::Writer;
 use quick_xml::escape::escape;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 
-use crate::fmi2::instance_log_categories;
 use crate::model::{Causality, Kind, Model, Var, VarStore, Variability};
 
 /// SI base-unit exponents (kg, m, s, A, K, mol, cd, rad) and factor of a unit symbol used
@@ -141,22 +140,18 @@ impl Fmi {
 const MAX_OUTPUT_DERIVATIVE_ORDER: &str = "1";
 const PROVIDES_DIRECTIONAL_DERIVATIVES: &str = "false";
 
-/// The value reference of FMI 3.0's independent variable `time`: the first one after the
-/// variable table (every row keeps its 2.0 value reference).
+/// The value reference of FMI 3.0's independent variable `time` (the FMI 3.0 layer's).
 fn time_vr<M: Model>() -> u32 {
-    M::Vars::vars().len() as u32
+    crate::fmi3::time_value_reference(M::Vars::vars())
 }
 
-/// Name and description of the log categories: the instance's, with the status names of
-/// the version (`fmi2Warning` / `fmi3Warning`).
-fn log_categories(fmi: Fmi) -> Vec<(&'static str, String)> {
-    instance_log_categories()
-        .iter()
-        .map(|(n, d)| match fmi {
-            Fmi::V2 => (*n, d.to_string()),
-            Fmi::V3 => (*n, d.replace("fmi2", "fmi3")),
-        })
-        .collect()
+/// Name and description of the log categories of each version's layer (the descriptions
+/// name its status values, `fmi2Warning` / `fmi3Warning`).
+fn log_categories(fmi: Fmi) -> &'static [(&'static str, &'static str)] {
+    match fmi {
+        Fmi::V2 => crate::fmi2::instance_log_categories(),
+        Fmi::V3 => crate::fmi3::log_categories(),
+    }
 }
 
 /// `<Unknown index=".." dependencies=".." dependenciesKind="..">` (2.0, indices: value
@@ -466,8 +461,8 @@ pub fn model_description<M: Model>(fmi: Fmi) -> Result<String, String> {
     x.start(BytesStart::new("LogCategories"))?;
     for (name, desc) in log_categories(fmi) {
         let mut c = BytesStart::new("Category");
-        c.push_attribute(("name", name));
-        c.push_attribute(("description", desc.as_str()));
+        c.push_attribute(("name", *name));
+        c.push_attribute(("description", *desc));
         x.empty(c)?;
     }
     x.end("LogCategories")?;

@@ -57,7 +57,7 @@ def test_archive_layout(identifier):
     assert f"binaries/x86_64-linux/{identifier}.so" in names, names
     assert not any(n.startswith("binaries/linux64/") for n in names), names
     assert md.get("fmiVersion") == "3.0" and md.find("CoSimulation").get("modelIdentifier") == identifier
-    assert "<code>time</code>" in doc and "fmi2SetRealInputDerivatives" not in doc
+    assert "<code>time</code>" in doc and "Inputs are held constant over a step" in doc
 
 
 # ----------------------------------------------------------- the same interface as FMI 2.0
