@@ -58,6 +58,10 @@ pub struct RunOptions {
     pub record: Option<Vec<String>>,
     /// Record every `k`-th communication point instead of the file's interval/decimation.
     pub decimation: Option<usize>,
+    /// Pass no input derivatives (`fmi2SetRealInputDerivatives`), also to FMUs that could
+    /// take them: every input is held over the step, as for an FMI 3.0 FMU (with
+    /// extrapolation 1, at the line's mean over the step).
+    pub hold_inputs: bool,
 }
 
 impl System {
@@ -163,7 +167,7 @@ impl System {
             for (k, v) in &set {
                 slave.set_by_name(k, v).map_err(|e| e.at(exp.start))?;
             }
-            let interpolate = order1 && fmu.info.can_interpolate_inputs;
+            let interpolate = order1 && fmu.info.can_interpolate_inputs && !opts.hold_inputs;
             nodes.push((slave, c.step_multiple as usize, interpolate));
         }
         let n = nodes.len();

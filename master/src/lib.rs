@@ -1,10 +1,11 @@
 //! `cosim`: the bundled co-simulation master.
 //!
 //! A tour of the crate:
-//! - [`Fmu`] opens a `.fmu` (with the `fmi` crate) and [`Fmu::instantiate`]s [`Slave`]s:
-//!   a thin, safe owner of one FMI 2.0 Co-Simulation instance that calls every FMI
-//!   function through the raw binding, including `fmi2SetRealInputDerivatives` and
-//!   `fmi2GetRealOutputDerivatives`, which `fmi` 0.8 lacks ([`slave`] says why).
+//! - [`Fmu`] opens a `.fmu` of FMI 2.0 or 3.0 (with the `fmi` crate) and
+//!   [`Fmu::instantiate`]s [`Slave`]s: a thin, safe owner of one Co-Simulation instance of
+//!   either version that calls every FMI function through the raw binding, including
+//!   `fmi2SetRealInputDerivatives` and `fmi2GetRealOutputDerivatives`, which `fmi` 0.8
+//!   lacks ([`slave`] says why, and what differs between the versions).
 //! - [`ModelInfo`] is what the master knows about an FMU's variables and capabilities.
 //! - [`InputTable`] is a CSV of inputs over time, linearly interpolated.
 //! - [`Recorder`] collects chosen variables of any number of components at communication
@@ -39,14 +40,15 @@ pub mod system;
 
 pub use coupled::{InstancePool, RunOptions, Stats};
 pub use input::InputTable;
-pub use model::{Kind, ModelInfo, Variable};
+pub use model::{FmiVersion, Kind, ModelInfo, Variable};
 pub use recorder::Recorder;
 pub use run::{RunConfig, Simulation, run_single};
-pub use slave::{Fmu, FmuState, Slave};
+pub use slave::{Fmu, FmuState, Slave, fmi_version};
 pub use study::{Study, StudyResult};
 pub use system::{System, SystemFile};
 
 use fmi::fmi2::binding as b;
+use fmi::fmi3::binding as b3;
 
 /// An FMI status returned by a function.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -60,13 +62,23 @@ pub enum Status {
 }
 
 impl Status {
-    fn from_raw(s: b::fmi2Status) -> Status {
+    pub(crate) fn from_fmi2(s: b::fmi2Status) -> Status {
         match s {
             b::fmi2Status_fmi2OK => Status::Ok,
             b::fmi2Status_fmi2Warning => Status::Warning,
             b::fmi2Status_fmi2Discard => Status::Discard,
             b::fmi2Status_fmi2Error => Status::Error,
             b::fmi2Status_fmi2Pending => Status::Pending,
+            _ => Status::Fatal,
+        }
+    }
+
+    pub(crate) fn from_fmi3(s: b3::fmi3Status) -> Status {
+        match s {
+            b3::fmi3Status_fmi3OK => Status::Ok,
+            b3::fmi3Status_fmi3Warning => Status::Warning,
+            b3::fmi3Status_fmi3Discard => Status::Discard,
+            b3::fmi3Status_fmi3Error => Status::Error,
             _ => Status::Fatal,
         }
     }

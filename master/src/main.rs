@@ -1,14 +1,17 @@
-//! `cosim`: run and inspect FMI 2.0 Co-Simulation FMUs. A thin shell over the library.
+//! `cosim`: run and inspect FMI 2.0 and 3.0 Co-Simulation FMUs. A thin shell over the library.
 
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use cosim::{Fmu, RunConfig, RunOptions, System, run_single};
+use cosim::{FmiVersion, Fmu, RunConfig, RunOptions, System, run_single};
 
 #[derive(Parser)]
-#[command(version, about = "Co-simulation master for FMI 2.0 Co-Simulation FMUs")]
+#[command(
+    version,
+    about = "Co-simulation master for FMI 2.0 and 3.0 Co-Simulation FMUs"
+)]
 struct Cli {
     /// Echo FMU log messages to stderr.
     #[arg(short, long, global = true)]
@@ -20,7 +23,7 @@ struct Cli {
 #[derive(Subcommand)]
 #[allow(clippy::large_enum_variant)] // parsed once
 enum Command {
-    /// List the variables of an FMU.
+    /// Say which FMI version an FMU is and list its variables.
     Info { fmu: PathBuf },
     /// Simulate a system (SYSTEM.json, see docs/system-format.md) or one FMU (X.fmu) and
     /// write the chosen variables as CSV.
@@ -57,6 +60,10 @@ enum Command {
         /// Recording interval, a multiple of the step (default: every step).
         #[arg(long)]
         interval: Option<f64>,
+        /// A system with the FMUs of this FMI version (2.0 or 3.0) for every component
+        /// named by model identifier (the 3.0 ones are target/fmus/fmi3/<Id>.fmu).
+        #[arg(long, value_name = "VERSION")]
+        fmi: Option<FmiVersion>,
     },
     /// Run a study (STUDY.json, see docs/study-format.md): many runs of one system in
     /// parallel, reduced to a results CSV and PNG plots; prints the results table.
@@ -83,6 +90,9 @@ enum Command {
         /// paths of the study file, the system file and each component's FMU.
         #[arg(long, conflicts_with = "merge")]
         manifest: bool,
+        /// The system with the FMUs of this FMI version (2.0 or 3.0), as `run --fmi`.
+        #[arg(long, value_name = "VERSION")]
+        fmi: Option<FmiVersion>,
     },
     /// Run a system and the monolithic reference of the same components; print the
     /// largest difference of every recorded variable.
@@ -95,6 +105,9 @@ enum Command {
         stop: Option<f64>,
         #[arg(long)]
         step: Option<f64>,
+        /// The system with the FMUs of this FMI version (2.0 or 3.0), as `run --fmi`.
+        #[arg(long, value_name = "VERSION")]
+        fmi: Option<FmiVersion>,
     },
 }
 
@@ -126,8 +139,13 @@ fn open_out(out: Option<&PathBuf>) -> Result<Box<dyn Write>, String> {
 }
 
 /// `cosim run SYSTEM.json`: the rows recorded up to a failure are written in any case.
-fn run_system(path: &Path, opts: &RunOptions, out: Option<PathBuf>) -> Result<(), String> {
-    let sys = System::load(path).map_err(|e| e.to_string())?;
+fn run_system(
+    path: &Path,
+    fmi: Option<FmiVersion>,
+    opts: &RunOptions,
+    out: Option<PathBuf>,
+) -> Result<(), String> {
+    let sys = System::load_with(path, fmi).map_err(|e| e.to_string())?;
     let out = out.or_else(|| sys.file.recording.csv.as_ref().map(|c| sys.base.join(c)));
     let (rec, result) = sys.run(opts);
     if let Some(rec) = rec {
@@ -149,11 +167,12 @@ enum StudyMode {
 /// `cosim study STUDY.json`: results of failed runs are written (with their error) too.
 fn run_study(
     path: &Path,
+    fmi: Option<FmiVersion>,
     threads: Option<usize>,
     quiet: bool,
     mode: StudyMode,
 ) -> Result<(), String> {
-    let study = cosim::Study::load(path).map_err(|e| e.to_string())?;
+    let study = cosim::Study::load_with(path, fmi).map_err(|e| e.to_string())?;
     let result = match mode {
         StudyMode::Whole => study.run(threads, quiet),
         StudyMode::Merge(files) => study.merge(&files),
@@ -256,9 +275,9 @@ fn manifest(path: &Path, study: &cosim::Study) -> Result<(), String> {
 const REFERENCE_RTOL: f64 = 1e-10;
 
 #[cfg(feature = "monolithic")]
-fn compare(path: &Path, opts: &RunOptions) -> Result<(), String> {
+fn compare(path: &Path, fmi: Option<FmiVersion>, opts: &RunOptions) -> Result<(), String> {
     use suspension::monolithic::{RefComponent, RefConnection, simulate};
-    let sys = System::load(path).map_err(|e| e.to_string())?;
+    let sys = System::load_with(path, fmi).map_err(|e| e.to_string())?;
     let (rec, result) = sys.run(opts);
     result.map_err(|e| e.to_string())?;
     let rec = rec.expect("a successful run has a recorder");
@@ -345,32 +364,50 @@ fn compare(path: &Path, opts: &RunOptions) -> Result<(), String> {
 }
 
 #[cfg(not(feature = "monolithic"))]
-fn compare(_: &Path, _: &RunOptions) -> Result<(), String> {
+fn compare(_: &Path, _: Option<FmiVersion>, _: &RunOptions) -> Result<(), String> {
     Err("cosim was built without the monolithic reference: cargo build -p cosim --features monolithic".into())
 }
 
 fn info(path: &PathBuf) -> Result<(), cosim::Error> {
     let fmu = Fmu::open(path)?;
     let i = &fmu.info;
-    println!(
-        "{} (modelIdentifier {}, guid {})",
-        i.model_name, i.model_identifier, i.guid
-    );
-    println!(
-        "canInterpolateInputs={} maxOutputDerivativeOrder={} canGetAndSetFMUstate={} canSerializeFMUstate={}",
-        i.can_interpolate_inputs,
-        i.max_output_derivative_order,
-        i.can_get_and_set_fmu_state,
-        i.can_serialize_fmu_state
-    );
+    let v = i.fmi_version;
+    println!("FMI {v} Co-Simulation FMU");
+    match v {
+        FmiVersion::V2 => {
+            println!(
+                "{} (modelIdentifier {}, guid {})",
+                i.model_name, i.model_identifier, i.guid
+            );
+            println!(
+                "canInterpolateInputs={} maxOutputDerivativeOrder={} canGetAndSetFMUstate={} canSerializeFMUstate={}",
+                i.can_interpolate_inputs,
+                i.max_output_derivative_order,
+                i.can_get_and_set_fmu_state,
+                i.can_serialize_fmu_state
+            );
+        }
+        FmiVersion::V3 => {
+            println!(
+                "{} (modelIdentifier {}, instantiationToken {})",
+                i.model_name, i.model_identifier, i.guid
+            );
+            println!(
+                "maxOutputDerivativeOrder={} canGetAndSetFMUState={} canSerializeFMUState={} (no input derivatives: inputs are held over each step)",
+                i.max_output_derivative_order,
+                i.can_get_and_set_fmu_state,
+                i.can_serialize_fmu_state
+            );
+        }
+    }
     println!(
         "{:<12} {:>4}  {:<20} {:<11} {:<24} {:<9} {:<10} description",
         "name", "vr", "causality", "variability", "type", "unit", "start"
     );
     for v in &i.variables {
         let ty = match &v.declared_type {
-            Some(d) => format!("{}({d})", v.kind.as_str()),
-            None => v.kind.as_str().to_owned(),
+            Some(d) => format!("{}({d})", v.kind.name_in(i.fmi_version)),
+            None => v.kind.name_in(i.fmi_version).to_owned(),
         };
         println!(
             "{:<12} {:>4}  {:<20} {:<11} {:<24} {:<9} {:<10} {}",
@@ -407,6 +444,7 @@ fn main() -> ExitCode {
             record,
             out,
             interval,
+            fmi,
         } => {
             let pairs = match set_pairs(&set) {
                 Ok(p) => p,
@@ -420,7 +458,11 @@ fn main() -> ExitCode {
                     logging: cli.verbose,
                     ..RunOptions::default()
                 };
-                return finish(run_system(&fmu, &opts, out));
+                return finish(run_system(&fmu, fmi, &opts, out));
+            }
+            if fmi.is_some() {
+                eprintln!("error: --fmi picks the FMUs of a system file; an .fmu file is its own version");
+                return ExitCode::from(2);
             }
             let cfg = RunConfig {
                 fmu,
@@ -456,6 +498,7 @@ fn main() -> ExitCode {
             out,
             merge,
             manifest,
+            fmi,
         } => {
             let mode = match (shard, merge.is_empty(), manifest) {
                 (Some(s), _, _) => StudyMode::Shard(s, out),
@@ -463,13 +506,14 @@ fn main() -> ExitCode {
                 (None, true, true) => StudyMode::Manifest,
                 (None, true, false) => StudyMode::Whole,
             };
-            return finish(run_study(&study, threads, quiet, mode));
+            return finish(run_study(&study, fmi, threads, quiet, mode));
         }
         Command::Compare {
             system,
             set,
             stop,
             step,
+            fmi,
         } => {
             let set = match set_pairs(&set) {
                 Ok(p) => p,
@@ -482,7 +526,7 @@ fn main() -> ExitCode {
                 logging: cli.verbose,
                 ..RunOptions::default()
             };
-            return finish(compare(&system, &opts));
+            return finish(compare(&system, fmi, &opts));
         }
     };
     match result {

@@ -1,17 +1,59 @@
 //! What the master needs to know about an FMU, from its `modelDescription.xml`.
 //!
-//! The structure (variables, causality, variability, capabilities) comes from `fmi-schema`
-//! (through the `fmi` crate). `fmi-schema` 0.8 drops a few attributes the master needs: the
-//! `unit` of a `Real`, the `start` of an `Enumeration` or `String`, the `declaredType`, and
-//! the items of an enumeration type; a short `quick-xml` pass over the same file recovers
-//! them.
+//! FMI 2.0: the structure (variables, causality, variability, capabilities) comes from
+//! `fmi-schema` (through the `fmi` crate). `fmi-schema` 0.8 drops a few attributes the master
+//! needs: the `unit` of a `Real`, the `start` of an `Enumeration` or `String`, the
+//! `declaredType`, and the items of an enumeration type; a short `quick-xml` pass over the
+//! same file recovers them.
+//!
+//! FMI 3.0: `fmi-schema` 0.8 cannot read the descriptions at all (its `Float64` rejects the
+//! `unit` attribute as unknown, and it has no `Enumeration` variable), so [`fmi3`] reads
+//! everything with one `quick-xml` pass, into the same [`ModelInfo`].
 
 use std::collections::HashMap;
 
 use fmi::fmi2::schema::{self as s, Fmi2ModelDescription, ScalarVariableElement};
 use quick_xml::events::{BytesStart, Event};
 
-/// FMI 2.0 base type of a variable.
+mod fmi3;
+
+/// The FMI version of an FMU: `"2.0"` or `"3.0"` in a system file and on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Deserialize)]
+pub enum FmiVersion {
+    #[serde(rename = "2.0")]
+    V2,
+    #[serde(rename = "3.0")]
+    V3,
+}
+
+impl FmiVersion {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FmiVersion::V2 => "2.0",
+            FmiVersion::V3 => "3.0",
+        }
+    }
+}
+
+impl std::fmt::Display for FmiVersion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl std::str::FromStr for FmiVersion {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim() {
+            "2" | "2.0" => Ok(FmiVersion::V2),
+            "3" | "3.0" => Ok(FmiVersion::V3),
+            _ => Err(format!("FMI version {s:?}: expected 2.0 or 3.0")),
+        }
+    }
+}
+
+/// Base type of a variable: FMI 2.0 `Real`, `Integer`, `Boolean`, `Enumeration`, `String`;
+/// FMI 3.0 `Float64`, `Int32`, `Boolean`, `Enumeration` (accessed as Int64), `String`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
     Real,
@@ -29,6 +71,15 @@ impl Kind {
             Kind::Boolean => "Boolean",
             Kind::Enumeration => "Enumeration",
             Kind::String => "String",
+        }
+    }
+
+    /// The type's element name in a description of FMI version `v`.
+    pub fn name_in(self, v: FmiVersion) -> &'static str {
+        match (v, self) {
+            (FmiVersion::V3, Kind::Real) => "Float64",
+            (FmiVersion::V3, Kind::Integer) => "Int32",
+            _ => self.as_str(),
         }
     }
 }
@@ -57,9 +108,13 @@ pub struct Variable {
 /// The facts about one FMU that the master uses.
 #[derive(Debug, Clone)]
 pub struct ModelInfo {
+    pub fmi_version: FmiVersion,
     pub model_name: String,
     pub model_identifier: String,
+    /// The `guid` (2.0) or `instantiationToken` (3.0).
     pub guid: String,
+    /// FMI 2.0 `canInterpolateInputs`; always false for 3.0, whose Co-Simulation has no
+    /// input derivatives (the master holds a 3.0 FMU's inputs over each step).
     pub can_interpolate_inputs: bool,
     pub max_output_derivative_order: u32,
     pub can_get_and_set_fmu_state: bool,
@@ -70,6 +125,8 @@ pub struct ModelInfo {
     pub variables: Vec<Variable>,
     /// Items `(name, value)` of each enumeration type, by type name.
     pub enumerations: HashMap<String, Vec<(String, i32)>>,
+    /// Index into `variables` by value reference.
+    by_vr: HashMap<u32, usize>,
 }
 
 #[derive(Default)]
@@ -135,6 +192,7 @@ impl ModelInfo {
         }
         let de = md.default_experiment.as_ref();
         Ok(ModelInfo {
+            fmi_version: FmiVersion::V2,
             model_name: md.model_name.clone(),
             model_identifier: cs.model_identifier.clone(),
             guid: md.guid.clone(),
@@ -151,9 +209,25 @@ impl ModelInfo {
                 de.and_then(|d| d.tolerance),
                 de.and_then(|d| d.step_size),
             ),
+            by_vr: index_by_vr(&variables),
             variables,
             enumerations,
         })
+    }
+
+    /// Build from the text of an FMI 3.0 `modelDescription.xml` ([`fmi3`]).
+    pub fn from_fmi3(xml: &str) -> Result<Self, String> {
+        fmi3::read(xml)
+    }
+
+    /// The variable of value reference `vr` (the first, if aliases share it).
+    pub fn variable_of_vr(&self, vr: u32) -> Option<&Variable> {
+        self.by_vr.get(&vr).map(|&i| &self.variables[i])
+    }
+
+    /// Whether any variable is an Enumeration (FMI 3.0 accesses those as Int64).
+    pub fn has_enumerations(&self) -> bool {
+        self.variables.iter().any(|v| v.kind == Kind::Enumeration)
     }
 
     pub fn variable(&self, name: &str) -> Option<&Variable> {
@@ -166,6 +240,14 @@ impl ModelInfo {
             .iter()
             .filter(|v| v.causality == Causality::Output)
     }
+}
+
+fn index_by_vr(variables: &[Variable]) -> HashMap<u32, usize> {
+    let mut m = HashMap::new();
+    for (i, v) in variables.iter().enumerate() {
+        m.entry(v.vr).or_insert(i);
+    }
+    m
 }
 
 fn attr(e: &BytesStart, key: &str) -> Result<Option<String>, String> {

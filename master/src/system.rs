@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::model::{Causality, Kind, ModelInfo};
+use crate::model::{Causality, FmiVersion, Kind, ModelInfo};
 use crate::{Error, Fmu};
 
 fn one() -> f64 {
@@ -48,8 +48,13 @@ pub struct ComponentSpec {
     /// Instance name (letters, digits, `_`; no `.`).
     pub name: String,
     /// A path ending in `.fmu`, relative to the JSON file, or a model identifier found as
-    /// `<Id>.fmu` in the workspace's FMU directory (see `fmu_dirs`).
+    /// `<Id>.fmu` in the workspace's FMU directory (see `fmu_dirs`; `fmi3/<Id>.fmu` there
+    /// with `"fmi": "3.0"`).
     pub fmu: String,
+    /// The FMI version: picks the FMU of a model identifier (2.0 when absent); for a path,
+    /// the version the file must be (any when absent).
+    #[serde(default)]
+    pub fmi: Option<FmiVersion>,
     /// Start values by variable name, set before initialization.
     #[serde(default)]
     pub parameters: BTreeMap<String, Value>,
@@ -242,6 +247,16 @@ impl SystemFile {
 
     pub fn index(&self, name: &str) -> Option<usize> {
         self.components.iter().position(|c| c.name == name)
+    }
+
+    /// Take the FMUs of version `v` for every component named by model identifier (the
+    /// `--fmi` option: a whole system with the 3.0 FMUs); paths to `.fmu` files stay.
+    pub fn use_fmi(&mut self, v: FmiVersion) {
+        for c in &mut self.components {
+            if !c.fmu.ends_with(".fmu") {
+                c.fmi = Some(v);
+            }
+        }
     }
 
     /// The checks that need no FMU.
@@ -493,13 +508,22 @@ fn fmu_dirs(base: &Path) -> Vec<PathBuf> {
 impl System {
     /// Read, validate and resolve `path`.
     pub fn load(path: impl AsRef<Path>) -> Result<System, Error> {
+        System::load_with(path, None)
+    }
+
+    /// [`System::load`], with the FMUs of version `fmi` for the components named by model
+    /// identifier ([`SystemFile::use_fmi`]) when given.
+    pub fn load_with(path: impl AsRef<Path>, fmi: Option<FmiVersion>) -> Result<System, Error> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path)
             .map_err(|e| Error::new("system", "read", format!("{}: {e}", path.display())))?;
-        let file = SystemFile::parse(&text).map_err(|mut e| {
+        let mut file = SystemFile::parse(&text).map_err(|mut e| {
             e.message = format!("{}: {}", path.display(), e.message);
             e
         })?;
+        if let Some(v) = fmi {
+            file.use_fmi(v);
+        }
         let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
         System::new(file, base)
     }
@@ -511,11 +535,16 @@ impl System {
         let mut fmus = Vec::new();
         let mut fmu_paths = Vec::new();
         for (i, c) in file.components.iter().enumerate() {
+            // The FMI 3.0 FMUs are packaged beside the 2.0 ones, in `fmi3/`.
+            let sub = match c.fmi {
+                Some(FmiVersion::V3) => "fmi3",
+                _ => "",
+            };
             let p = if c.fmu.ends_with(".fmu") {
                 base.join(&c.fmu)
             } else {
                 dirs.iter()
-                    .map(|d| d.join(format!("{}.fmu", c.fmu)))
+                    .map(|d| d.join(sub).join(format!("{}.fmu", c.fmu)))
                     .find(|p| p.exists())
                     .ok_or_else(|| {
                         invalid(
@@ -524,7 +553,7 @@ impl System {
                                 "no {}.fmu in {} (run `cargo xtask fmus`)",
                                 c.fmu,
                                 dirs.iter()
-                                    .map(|d| d.display().to_string())
+                                    .map(|d| d.join(sub).display().to_string())
                                     .collect::<Vec<_>>()
                                     .join(", ")
                             ),
@@ -546,6 +575,18 @@ impl System {
                     f
                 }
             };
+            if let Some(v) = c.fmi
+                && v != fmu.version()
+            {
+                return Err(invalid(
+                    &format!("$.components[{i}].fmi"),
+                    format!(
+                        "\"{v}\", but {} is an FMI {} FMU",
+                        fmu_paths[i].display(),
+                        fmu.version()
+                    ),
+                ));
+            }
             for k in c.parameters.keys() {
                 if fmu.info.variable(k).is_none() {
                     return Err(invalid(

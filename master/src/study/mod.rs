@@ -114,6 +114,14 @@ pub(crate) fn invalid(m: impl std::fmt::Display) -> Error {
 impl Study {
     /// Read and check a study file and the system it names (nothing is instantiated).
     pub fn load(path: impl AsRef<Path>) -> Result<Study, Error> {
+        Study::load_with(path, None)
+    }
+
+    /// [`Study::load`], the system with the FMUs of version `fmi` ([`System::load_with`]).
+    pub fn load_with(
+        path: impl AsRef<Path>,
+        fmi: Option<crate::FmiVersion>,
+    ) -> Result<Study, Error> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path)
             .map_err(|e| Error::new(path.display().to_string(), "read", e.to_string()))?;
@@ -126,7 +134,7 @@ impl Study {
             )
         })?;
         let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-        let system = System::load(base.join(&file.system))?;
+        let system = System::load_with(base.join(&file.system), fmi)?;
         let study = Study {
             file,
             base,
