@@ -317,7 +317,7 @@ fn schema_lists_exactly_the_fields_the_parser_accepts() {
     );
     assert_eq!(
         props(&defs["component"]),
-        ["fmu", "name", "parameters", "step_multiple"]
+        ["fmi", "fmu", "name", "parameters", "step_multiple"]
     );
     assert_eq!(
         props(&defs["connection"]),
