@@ -42,10 +42,9 @@ const H: f64 = 1e-3;
 const RUN: u64 = 20_000;
 
 fn open(id: &str, v: FmiVersion) -> Fmu {
-    let dir = cosim::system::workspace_fmu_dir();
     let path = match v {
-        FmiVersion::V2 => dir.join(format!("{id}.fmu")),
-        FmiVersion::V3 => dir.join("fmi3").join(format!("{id}.fmu")),
+        FmiVersion::V2 => cosim::system::workspace_fmu_dir().join(format!("{id}.fmu")),
+        FmiVersion::V3 => cosim::system::workspace_fmu3_dir().join(format!("{id}.fmu")),
     };
     assert!(
         path.exists(),

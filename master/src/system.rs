@@ -489,6 +489,12 @@ pub fn workspace_fmu_dir() -> PathBuf {
     crate::fmu_dir::fmu_dir(&Path::new(env!("CARGO_MANIFEST_DIR")).join(".."))
 }
 
+/// The FMI 3.0 FMUs of the workspace the master was built in (`fmi3/` in
+/// [`workspace_fmu_dir`]).
+pub fn workspace_fmu3_dir() -> PathBuf {
+    crate::fmu_dir::fmu3_dir(&Path::new(env!("CARGO_MANIFEST_DIR")).join(".."))
+}
+
 /// Where `<Id>.fmu` is looked for: the workspace's FMU directory first when
 /// `$CARGO_TARGET_DIR` names it, then `target/fmus` beside the JSON file's ancestors, then
 /// the workspace's.

@@ -24,10 +24,9 @@ fn root() -> PathBuf {
 }
 
 fn fmu(v: FmiVersion, id: &str) -> PathBuf {
-    let dir = cosim::system::workspace_fmu_dir();
     let p = match v {
-        FmiVersion::V2 => dir.join(format!("{id}.fmu")),
-        FmiVersion::V3 => dir.join("fmi3").join(format!("{id}.fmu")),
+        FmiVersion::V2 => cosim::system::workspace_fmu_dir().join(format!("{id}.fmu")),
+        FmiVersion::V3 => cosim::system::workspace_fmu3_dir().join(format!("{id}.fmu")),
     };
     assert!(p.exists(), "{} is missing: run `cargo xtask fmus`", p.display());
     p
