@@ -103,16 +103,23 @@ fn every_example_runs_with_the_3_0_fmus_bit_for_bit_as_with_2_0_holding_inputs()
 #[test]
 fn with_input_derivatives_2_0_differs_from_3_0_by_the_coupling_error_only() {
     // quarter_car_bump.json has extrapolation 1: the 2.0 FMUs get the extrapolated line
-    // (value and slope) and follow it over the step, the 3.0 FMUs hold its mean. Both are
-    // second-order approximations of the same input, so they differ by O(h^2) per step,
-    // far below the signal: bounded here at 1 % of each column's range (it is ~1e-4).
+    // (value and slope) and follow it over the step, the 3.0 FMUs hold its mean. Both
+    // approximate the same coupled solution, so the runs differ by a coupling error that
+    // falls with the step: halving the step divides the largest difference of the sprung
+    // mass's position by 1.6 to 5 (measured: 1.9, first order at the bump's kinks), and at
+    // the file's step each variable differs by less than 2 % of its range (measured, as a
+    // fraction of the range: x_s 1.2e-3, xdot_s 2.0e-3, xddot_s 1.1e-2, damper.f 4.3e-3,
+    // tire.f 4.6e-4).
     let path = root().join("examples/quarter_car_bump.json");
     let s2 = System::load(&path).unwrap();
     let s3 = System::load_with(&path, Some(FmiVersion::V3)).unwrap();
-    let (r2, r3) = (run(&s2, &RunOptions::default()), run(&s3, &held()));
-    let mut differ = false;
-    for (j, h) in r2.headers().iter().enumerate().skip(1) {
-        let (a, b) = (r2.column(h).unwrap(), r3.column(h).unwrap());
+    let diff = |h: f64, name: &str| {
+        let opts = RunOptions {
+            step: Some(h),
+            ..RunOptions::default()
+        };
+        let (r2, r3) = (run(&s2, &opts), run(&s3, &opts));
+        let (a, b) = (r2.column(name).unwrap(), r3.column(name).unwrap());
         let range = a.iter().cloned().fold(f64::MIN, f64::max)
             - a.iter().cloned().fold(f64::MAX, f64::min);
         let d = a
@@ -120,10 +127,16 @@ fn with_input_derivatives_2_0_differs_from_3_0_by_the_coupling_error_only() {
             .zip(&b)
             .map(|(x, y)| (x - y).abs())
             .fold(0.0, f64::max);
-        assert!(d <= 1e-2 * range, "{h} (column {j}): {d:e} of range {range:e}");
-        differ |= d > 0.0;
+        eprintln!("h = {h:e}, {name}: max |2.0 - 3.0| = {d:.3e}, {:.2e} of its range", d / range);
+        (d, range)
+    };
+    for name in ["body.x_s", "body.xdot_s", "body.xddot_s", "damper.f", "tire.f"] {
+        let (d, range) = diff(1e-4, name);
+        assert!(d > 0.0, "{name}: input derivatives changed nothing: were they passed?");
+        assert!(d <= 2e-2 * range, "{name}: {d:e} of range {range:e}");
     }
-    assert!(differ, "input derivatives changed nothing: were they passed?");
+    let ratio = diff(2e-4, "body.x_s").0 / diff(1e-4, "body.x_s").0;
+    assert!((1.6..5.0).contains(&ratio), "halving the step: ratio {ratio}");
 }
 
 #[test]
@@ -248,8 +261,11 @@ fn enumerations_go_through_int64_and_read_back_as_set() {
     let f = Fmu::open(fmu(FmiVersion::V3, "TunableDamper")).unwrap();
     assert_eq!(f.version(), FmiVersion::V3);
     let mut s = f.instantiate("damper", false).unwrap();
-    assert_eq!(s.get_by_name("damper_model").unwrap(), 2.0); // the start value
+    let start = f.info.variable("damper_model").unwrap().start.clone();
+    assert_eq!(start.as_deref(), Some("2"));
     s.set_by_name("damper_model", "on_off_II").unwrap();
+    s.setup_experiment(None, 0.0, None).unwrap();
+    s.enter_initialization_mode().unwrap(); // 3.0 getters need initialization mode
     assert_eq!(s.get_by_name("damper_model").unwrap(), 4.0);
     s.set_by_name("damper_model", "5").unwrap();
     let vr = s.info.variable("damper_model").unwrap().vr;
