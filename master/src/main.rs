@@ -461,7 +461,9 @@ fn main() -> ExitCode {
                 return finish(run_system(&fmu, fmi, &opts, out));
             }
             if fmi.is_some() {
-                eprintln!("error: --fmi picks the FMUs of a system file; an .fmu file is its own version");
+                eprintln!(
+                    "error: --fmi picks the FMUs of a system file; an .fmu file is its own version"
+                );
                 return ExitCode::from(2);
             }
             let cfg = RunConfig {

@@ -99,8 +99,8 @@ impl Fmu {
         let ctx = |m: String| Error::new(path.display().to_string(), "open", m);
         let (info, import) = match fmi_version(path)? {
             FmiVersion::V2 => {
-                let import: Fmi2Import = fmi::import::from_path(path)
-                    .map_err(|e| ctx(format!("cannot import: {e}")))?;
+                let import: Fmi2Import =
+                    fmi::import::from_path(path).map_err(|e| ctx(format!("cannot import: {e}")))?;
                 let xml =
                     std::fs::read_to_string(import.archive_path().join("modelDescription.xml"))
                         .map_err(|e| ctx(format!("modelDescription.xml: {e}")))?;
@@ -108,8 +108,8 @@ impl Fmu {
                 (info, Import::V2(import))
             }
             FmiVersion::V3 => {
-                let import: fmi3::Archive = fmi::import::from_path(path)
-                    .map_err(|e| ctx(format!("cannot import: {e}")))?;
+                let import: fmi3::Archive =
+                    fmi::import::from_path(path).map_err(|e| ctx(format!("cannot import: {e}")))?;
                 let info = import.model_description().0.clone();
                 (info, Import::V3(import))
             }
@@ -560,7 +560,10 @@ impl Slave {
         Error::new(
             &self.name,
             function,
-            format!("not a function of FMI {} (the instance's version)", self.version()),
+            format!(
+                "not a function of FMI {} (the instance's version)",
+                self.version()
+            ),
         )
     }
 
@@ -832,7 +835,12 @@ impl Slave {
         let f = self.pick("fmi2GetRealOutputDerivatives", "fmi3GetOutputDerivatives");
         self.lengths(f, vrs.len(), values.len())?;
         self.lengths(f, vrs.len(), orders.len())?;
-        let (p, n, o, v) = (vrs.as_ptr(), vrs.len(), orders.as_ptr(), values.as_mut_ptr());
+        let (p, n, o, v) = (
+            vrs.as_ptr(),
+            vrs.len(),
+            orders.as_ptr(),
+            values.as_mut_ptr(),
+        );
         call!(self, c => fmi2GetRealOutputDerivatives(c, p, n, o, v),
             fmi3GetOutputDerivatives(c, p, n, o, v, n))
     }

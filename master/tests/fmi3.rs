@@ -28,7 +28,11 @@ fn fmu(v: FmiVersion, id: &str) -> PathBuf {
         FmiVersion::V2 => cosim::system::workspace_fmu_dir().join(format!("{id}.fmu")),
         FmiVersion::V3 => cosim::system::workspace_fmu3_dir().join(format!("{id}.fmu")),
     };
-    assert!(p.exists(), "{} is missing: run `cargo xtask fmus`", p.display());
+    assert!(
+        p.exists(),
+        "{} is missing: run `cargo xtask fmus`",
+        p.display()
+    );
     p
 }
 
@@ -90,8 +94,14 @@ fn every_example_runs_with_the_3_0_fmus_bit_for_bit_as_with_2_0_holding_inputs()
         let s2 = System::load_with(&path, Some(FmiVersion::V2)).unwrap();
         let s3 = System::load_with(&path, Some(FmiVersion::V3))
             .unwrap_or_else(|e| panic!("{what}: {e}"));
-        assert!(s3.fmus.iter().all(|f| f.version() == FmiVersion::V3), "{what}");
-        assert!(s2.fmus.iter().all(|f| f.version() == FmiVersion::V2), "{what}");
+        assert!(
+            s3.fmus.iter().all(|f| f.version() == FmiVersion::V3),
+            "{what}"
+        );
+        assert!(
+            s2.fmus.iter().all(|f| f.version() == FmiVersion::V2),
+            "{what}"
+        );
         let (r2, r3) = (run(&s2, &held()), run(&s3, &held()));
         assert!(r3.rows() > 100, "{what}: {} rows", r3.rows());
         assert_identical(&what, &r2, &r3);
@@ -120,23 +130,38 @@ fn with_input_derivatives_2_0_differs_from_3_0_by_the_coupling_error_only() {
         };
         let (r2, r3) = (run(&s2, &opts), run(&s3, &opts));
         let (a, b) = (r2.column(name).unwrap(), r3.column(name).unwrap());
-        let range = a.iter().cloned().fold(f64::MIN, f64::max)
-            - a.iter().cloned().fold(f64::MAX, f64::min);
+        let range =
+            a.iter().cloned().fold(f64::MIN, f64::max) - a.iter().cloned().fold(f64::MAX, f64::min);
         let d = a
             .iter()
             .zip(&b)
             .map(|(x, y)| (x - y).abs())
             .fold(0.0, f64::max);
-        eprintln!("h = {h:e}, {name}: max |2.0 - 3.0| = {d:.3e}, {:.2e} of its range", d / range);
+        eprintln!(
+            "h = {h:e}, {name}: max |2.0 - 3.0| = {d:.3e}, {:.2e} of its range",
+            d / range
+        );
         (d, range)
     };
-    for name in ["body.x_s", "body.xdot_s", "body.xddot_s", "damper.f", "tire.f"] {
+    for name in [
+        "body.x_s",
+        "body.xdot_s",
+        "body.xddot_s",
+        "damper.f",
+        "tire.f",
+    ] {
         let (d, range) = diff(1e-4, name);
-        assert!(d > 0.0, "{name}: input derivatives changed nothing: were they passed?");
+        assert!(
+            d > 0.0,
+            "{name}: input derivatives changed nothing: were they passed?"
+        );
         assert!(d <= 2e-2 * range, "{name}: {d:e} of range {range:e}");
     }
     let ratio = diff(2e-4, "body.x_s").0 / diff(1e-4, "body.x_s").0;
-    assert!((1.6..5.0).contains(&ratio), "halving the step: ratio {ratio}");
+    assert!(
+        (1.6..5.0).contains(&ratio),
+        "halving the step: ratio {ratio}"
+    );
 }
 
 #[test]
@@ -178,7 +203,10 @@ fn a_system_may_mix_versions() {
         e.contains("$.components[2].fmi") && e.contains("is an FMI 3.0 FMU"),
         "{e}"
     );
-    let bad = text.replace(r#""fmu": "TireRoad","#, r#""fmu": "TireRoad", "fmi": "4.0","#);
+    let bad = text.replace(
+        r#""fmu": "TireRoad","#,
+        r#""fmu": "TireRoad", "fmi": "4.0","#,
+    );
     let e = SystemFile::parse(&bad).unwrap_err().to_string();
     assert!(e.contains("components[2].fmi"), "{e}");
 }
@@ -200,7 +228,10 @@ fn a_failing_3_0_step_names_the_component_and_keeps_the_rows() {
     let msg = e.to_string();
     assert_eq!(e.component, "damper");
     assert_eq!(e.function, "fmi3DoStep");
-    assert!(msg.contains("collapsed"), "the FMU's log is in the error: {msg}");
+    assert!(
+        msg.contains("collapsed"),
+        "the FMU's log is in the error: {msg}"
+    );
     let rec = rec.unwrap();
     let t = rec.column("time").unwrap();
     let t_fail = e.time.unwrap();
@@ -217,7 +248,11 @@ fn cosim_info_says_which_version_a_file_is() {
             .arg(&p)
             .output()
             .unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         String::from_utf8(out.stdout).unwrap()
     };
     let v2 = info(fmu(FmiVersion::V2, "TunableDamper"));
@@ -232,9 +267,15 @@ fn cosim_info_says_which_version_a_file_is() {
     };
     assert!(row(&v2, "f").contains(" Real "), "{v2}");
     assert!(row(&v3, "f").contains(" Float64 "), "{v3}");
-    assert!(row(&v3, "damper_model").contains("Enumeration(DamperModel)"), "{v3}");
+    assert!(
+        row(&v3, "damper_model").contains("Enumeration(DamperModel)"),
+        "{v3}"
+    );
     assert!(row(&v3, "time").contains("independent"), "{v3}");
-    assert!(v2.lines().all(|l| l.split_whitespace().next() != Some("time")));
+    assert!(
+        v2.lines()
+            .all(|l| l.split_whitespace().next() != Some("time"))
+    );
     // A system run with --fmi 3.0 from the command line, and its CSV.
     let csv = std::env::temp_dir().join(format!("cosim-fmi3-{}.csv", std::process::id()));
     let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
@@ -243,7 +284,11 @@ fn cosim_info_says_which_version_a_file_is() {
         .arg(root().join("examples/sdof_damper.json"))
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(&csv).unwrap();
     std::fs::remove_file(&csv).unwrap();
     assert_eq!(text.lines().count(), 12, "{text}"); // header, t = 0, 0.001, ..., 0.01
@@ -310,7 +355,8 @@ fn states_restore_bit_exactly_and_input_derivatives_are_refused() {
     let steps = |s: &mut cosim::Slave, from: usize| {
         for k in from..from + 50 {
             let t = k as f64 * h;
-            s.set_real(&inputs, &[100.0 * (3.0 * t).sin(), -50.0]).unwrap();
+            s.set_real(&inputs, &[100.0 * (3.0 * t).sin(), -50.0])
+                .unwrap();
             s.do_step(t, h).unwrap();
         }
         let mut y = [0.0; 3];

@@ -18,9 +18,7 @@ use std::collections::HashMap;
 
 use quick_xml::events::{BytesStart, Event};
 
-use super::{
-    Causality, FmiVersion, Kind, ModelInfo, Variability, Variable, attr, index_by_vr,
-};
+use super::{Causality, FmiVersion, Kind, ModelInfo, Variability, Variable, attr, index_by_vr};
 
 fn bad(m: impl std::fmt::Display) -> String {
     format!("modelDescription.xml: {m}")
@@ -53,8 +51,8 @@ struct Open {
 
 fn variable(e: &BytesStart, kind: Kind) -> Result<Variable, String> {
     let name = attr(e, "name")?.ok_or_else(|| bad("a variable without a name"))?;
-    let vr = number(e, "valueReference")?
-        .ok_or_else(|| bad(format!("{name}: no valueReference")))?;
+    let vr =
+        number(e, "valueReference")?.ok_or_else(|| bad(format!("{name}: no valueReference")))?;
     let causality = match attr(e, "causality")? {
         None => Causality::Local,
         Some(c) => c
@@ -131,8 +129,7 @@ pub(super) fn read(xml: &str) -> Result<ModelInfo, String> {
                 }
                 root = Some((
                     attr(e, "modelName")?.unwrap_or_default(),
-                    attr(e, "instantiationToken")?
-                        .ok_or_else(|| bad("no instantiationToken"))?,
+                    attr(e, "instantiationToken")?.ok_or_else(|| bad("no instantiationToken"))?,
                 ));
             }
             "CoSimulation" => {
