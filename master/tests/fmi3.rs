@@ -76,6 +76,20 @@ fn assert_identical(what: &str, a: &Recorder, b: &Recorder) {
     );
 }
 
+/// `cosim ARGS...`: its stdout; asserts it succeeded.
+fn cosim(args: &[&std::ffi::OsStr]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "cosim {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
 fn examples() -> Vec<PathBuf> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(root().join("examples"))
         .unwrap()
@@ -242,19 +256,7 @@ fn a_failing_3_0_step_names_the_component_and_keeps_the_rows() {
 
 #[test]
 fn cosim_info_says_which_version_a_file_is() {
-    let info = |p: PathBuf| {
-        let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
-            .arg("info")
-            .arg(&p)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        String::from_utf8(out.stdout).unwrap()
-    };
+    let info = |p: PathBuf| cosim(&["info".as_ref(), p.as_os_str()]);
     let v2 = info(fmu(FmiVersion::V2, "TunableDamper"));
     let v3 = info(fmu(FmiVersion::V3, "TunableDamper"));
     assert!(v2.starts_with("FMI 2.0 Co-Simulation FMU\n"), "{v2}");
@@ -278,17 +280,17 @@ fn cosim_info_says_which_version_a_file_is() {
     );
     // A system run with --fmi 3.0 from the command line, and its CSV.
     let csv = std::env::temp_dir().join(format!("cosim-fmi3-{}.csv", std::process::id()));
-    let out = Command::new(env!("CARGO_BIN_EXE_cosim"))
-        .args(["run", "--fmi", "3.0", "--stop", "0.01", "--out"])
-        .arg(&csv)
-        .arg(root().join("examples/sdof_damper.json"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let system = root().join("examples/sdof_damper.json");
+    cosim(&[
+        "run".as_ref(),
+        "--fmi".as_ref(),
+        "3.0".as_ref(),
+        "--stop".as_ref(),
+        "0.01".as_ref(),
+        "--out".as_ref(),
+        csv.as_os_str(),
+        system.as_os_str(),
+    ]);
     let text = std::fs::read_to_string(&csv).unwrap();
     std::fs::remove_file(&csv).unwrap();
     assert_eq!(text.lines().count(), 12, "{text}"); // header, t = 0, 0.001, ..., 0.01
