@@ -8,6 +8,7 @@ pub mod damper;
 pub mod elements;
 pub mod error;
 pub mod hydropneumatic;
+pub mod linearization;
 pub mod relief_damper;
 pub mod road;
 pub mod stiff;

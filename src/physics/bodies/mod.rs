@@ -104,6 +104,48 @@ pub trait RigidBody: Clone + Debug + Send + Serialize + DeserializeOwned + 'stat
     }
 }
 
+/// The continuous-time linear model of a body, `xdot = A x + B u`, `y = C x + D u`, for the
+/// frequency-domain analyses (the harmonic linearization of section 5.4): `A`, `B` are the
+/// matrices its [`ExactStepper`] integrates, `C`, `D` the columns of its `outputs` on unit
+/// vectors (exact: the outputs are linear without offset). One source of the physics.
+pub trait LinearBody: RigidBody {
+    /// Names of the output vector `y`, those of the body FMU's output variables.
+    const OUTPUTS: &'static [&'static str];
+    /// Names of the input vector `u`, those of the body FMU's input variables.
+    const INPUTS: &'static [&'static str];
+
+    /// `A` (states x states) and `B` (states x inputs).
+    fn state_matrices(&self) -> (DMatrix<f64>, DMatrix<f64>);
+
+    /// The output vector in the order of [`LinearBody::OUTPUTS`].
+    fn output_vector(outputs: &Self::Outputs) -> Vec<f64>;
+
+    /// The inputs of the vector `u` (order of [`LinearBody::INPUTS`]).
+    fn inputs_from(u: &[f64]) -> Self::Inputs;
+
+    /// `C` (outputs x states) and `D` (outputs x inputs).
+    fn output_matrices(&self) -> PResult<(DMatrix<f64>, DMatrix<f64>)> {
+        let (n, m, p) = (Self::State::N, Self::INPUTS.len(), Self::OUTPUTS.len());
+        let zero_u = Self::inputs_from(&vec![0.0; m]);
+        let mut C = DMatrix::zeros(p, n);
+        for i in 0..n {
+            let mut e = vec![0.0; n];
+            e[i] = 1.0;
+            let y = Self::output_vector(&self.outputs(&Self::State::read_from(&e), &zero_u)?);
+            C.set_column(i, &nalgebra::DVector::from_vec(y));
+        }
+        let zero_x = Self::State::read_from(&vec![0.0; n]);
+        let mut D = DMatrix::zeros(p, m);
+        for j in 0..m {
+            let mut e = vec![0.0; m];
+            e[j] = 1.0;
+            let y = Self::output_vector(&self.outputs(&zero_x, &Self::inputs_from(&e))?);
+            D.set_column(j, &nalgebra::DVector::from_vec(y));
+        }
+        Ok((C, D))
+    }
+}
+
 /// The state of a body as a flat vector (the order of its state-space model).
 pub trait BodyState:
     Copy + Debug + Default + PartialEq + Send + Serialize + DeserializeOwned + 'static

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
 use super::{
-    BodyInputs, ExactStepper, FromVector, RigidBody, ToVector, require_inputs_finite,
+    BodyInputs, ExactStepper, FromVector, LinearBody, RigidBody, ToVector, require_inputs_finite,
     require_positive_sum, state_vector,
 };
 
@@ -280,6 +280,66 @@ impl RigidBody for PitchPlaneBody {
     ) -> PResult<PitchPlaneState> {
         inputs.validate(false)?;
         Ok(Self::rate(&self.params, s, inputs))
+    }
+}
+
+impl LinearBody for PitchPlaneBody {
+    const OUTPUTS: &'static [&'static str] = &[
+        "x_s",
+        "theta_p",
+        "x_1",
+        "x_2",
+        "xdot_s",
+        "thetadot_p",
+        "xdot_1",
+        "xdot_2",
+        "xddot_s",
+        "thetaddot_p",
+        "xddot_1",
+        "xddot_2",
+        "z_1",
+        "z_2",
+        "zdot_1",
+        "zdot_2",
+    ];
+    const INPUTS: &'static [&'static str] = &PitchPlaneInputs::NAMES;
+
+    fn state_matrices(&self) -> (nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>) {
+        let (A, B) = (self.stepper.A(), self.stepper.B());
+        (
+            nalgebra::DMatrix::from_column_slice(8, 8, A.as_slice()),
+            nalgebra::DMatrix::from_column_slice(8, 4, B.as_slice()),
+        )
+    }
+
+    fn output_vector(o: &PitchPlaneOutputs) -> Vec<f64> {
+        vec![
+            o.x_s,
+            o.theta_p,
+            o.x_1,
+            o.x_2,
+            o.xdot_s,
+            o.thetadot_p,
+            o.xdot_1,
+            o.xdot_2,
+            o.xddot_s,
+            o.thetaddot_p,
+            o.xddot_1,
+            o.xddot_2,
+            o.z_1,
+            o.z_2,
+            o.zdot_1,
+            o.zdot_2,
+        ]
+    }
+
+    fn inputs_from(u: &[f64]) -> PitchPlaneInputs {
+        PitchPlaneInputs {
+            f_s1: u[0],
+            f_s2: u[1],
+            f_t1: u[2],
+            f_t2: u[3],
+        }
     }
 }
 

@@ -6,7 +6,8 @@ use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
 use super::{
-    BodyInputs, ExactStepper, FromVector, RigidBody, ToVector, require_inputs_finite, state_vector,
+    BodyInputs, ExactStepper, FromVector, LinearBody, RigidBody, ToVector, require_inputs_finite,
+    state_vector,
 };
 
 crate::params! {
@@ -209,6 +210,34 @@ impl RigidBody for QuarterCarBody {
     ) -> PResult<QuarterCarState> {
         inputs.validate(false)?;
         Ok(Self::rate(&self.params, s, inputs))
+    }
+}
+
+impl LinearBody for QuarterCarBody {
+    const OUTPUTS: &'static [&'static str] = &[
+        "x_s", "xdot_s", "xddot_s", "x_u", "xdot_u", "xddot_u", "z", "zdot",
+    ];
+    const INPUTS: &'static [&'static str] = &QuarterCarInputs::NAMES;
+
+    fn state_matrices(&self) -> (nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>) {
+        let (A, B) = (self.stepper.A(), self.stepper.B());
+        (
+            nalgebra::DMatrix::from_column_slice(4, 4, A.as_slice()),
+            nalgebra::DMatrix::from_column_slice(4, 2, B.as_slice()),
+        )
+    }
+
+    fn output_vector(o: &QuarterCarOutputs) -> Vec<f64> {
+        vec![
+            o.x_s, o.xdot_s, o.xddot_s, o.x_u, o.xdot_u, o.xddot_u, o.z, o.zdot,
+        ]
+    }
+
+    fn inputs_from(u: &[f64]) -> QuarterCarInputs {
+        QuarterCarInputs {
+            f_s: u[0],
+            f_t: u[1],
+        }
     }
 }
 

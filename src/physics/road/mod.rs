@@ -229,20 +229,9 @@ impl RoadProfile {
         params.validate()?;
         let mut sines = SineSeries::default();
         if params.road == RoadKind::Random {
-            let n = params.n_freq as usize;
-            let ln_span = (params.f_max / params.f_min).ln();
-            let edge = |k: usize| params.f_min * (ln_span * k as f64 / n as f64).exp();
             // The seed's 32 bits as given (a negative FMI Integer is a valid seed).
             let mut rng = ChaCha8Rng::seed_from_u64(params.seed as u32 as u64);
-            for k in 0..n {
-                let (f_a, f_b) = (
-                    edge(k),
-                    if k + 1 == n {
-                        params.f_max
-                    } else {
-                        edge(k + 1)
-                    },
-                );
+            for (f_a, f_b) in log_bands(params.f_min, params.f_max, params.n_freq as usize) {
                 let variance =
                     band_variance(params.S_0, params.w_1, params.w_2, params.v, f_a, f_b);
                 let amplitude = (2.0 * variance).sqrt();

@@ -1,5 +1,8 @@
-//! Road roughness PSD (5.33), (5.34) with Table 5.3, and its band variance.
+//! Road roughness PSD (5.33), (5.34) with Table 5.3, its band variance, the frequency bands
+//! of the random road, and the front-rear spectral matrix with the wheelbase delay (5.35)-(5.38).
 #![allow(non_snake_case)]
+
+use nalgebra::Complex;
 
 use super::*;
 
@@ -47,6 +50,30 @@ pub fn band_variance(S_0: f64, w_1: f64, w_2: f64, v: f64, f_a: f64, f_b: f64) -
         integral += power_law_integral(w_2, x_a.max(1.0), x_b);
     }
     S_0 * MU_0 * integral
+}
+
+/// The `n` bands `(f_a, f_b)` of equal logarithmic width covering `[f_min, f_max]` (Hz), the
+/// last one ending exactly at `f_max`: the bands of the random road's sinusoids (5.29) (their
+/// frequencies are the geometric centres `sqrt(f_a f_b)`). Requires `0 < f_min < f_max`.
+pub fn log_bands(f_min: f64, f_max: f64, n: usize) -> Vec<(f64, f64)> {
+    let ln_span = (f_max / f_min).ln();
+    let edge = |k: usize| f_min * (ln_span * k as f64 / n as f64).exp();
+    (0..n)
+        .map(|k| (edge(k), if k + 1 == n { f_max } else { edge(k + 1) }))
+        .collect()
+}
+
+/// Temporal displacement spectral matrix of the front and rear road inputs (5.38),
+/// `s(f) [[1, e^(-i 2 pi f tau)], [e^(i 2 pi f tau), 1]]`, for the auto-spectrum `s` (m^2/Hz)
+/// at `f` (Hz) and the delay `tau = l_fr / v` (s) of the rear input (5.35)-(5.37).
+///
+/// Convention (`docs/thesis-readings.md#wheelbase-delay`): with the rear road
+/// `x_12(t) = x_11(t - tau)` and frequency responses `H` to `e^(i omega t)`, the response
+/// spectrum is `conj(H) S H^T` (5.32); (5.40) written `H S H^H` needs the transpose of this
+/// matrix.
+pub fn road_spectral_matrix(s: f64, f: f64, tau: f64) -> [[Complex<f64>; 2]; 2] {
+    let e = Complex::from_polar(s, -TAU * f * tau);
+    [[Complex::new(s, 0.0), e], [e.conj(), Complex::new(s, 0.0)]]
 }
 
 #[cfg(test)]
