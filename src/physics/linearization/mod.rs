@@ -40,11 +40,15 @@ use nalgebra::{Complex, DMatrix};
 use serde::{Deserialize, Serialize};
 
 use super::bodies::{PitchPlaneParams, QuarterCarParams};
-use super::damper::DamperParams;
-use super::error::PResult;
-use super::relief_damper::TunableDamperParams;
-use super::road::RoadParams;
+use super::damper::{
+    DamperModel, DamperParams, StaticEquilibrium, damper_outputs, fixed_orifice_equivalent_damping,
+    gas_spring_equivalent_stiffness, pressure_limited_equivalent_damping, static_equilibrium,
+};
+use super::error::{PResult, PhysicsError, require_finite, require_non_negative, require_positive};
+use super::relief_damper::{DamperVariant, TunableDamperParams};
+use super::road::{RoadKind, RoadParams};
 use super::tire::TireParams;
+use crate::params::ParamEnum;
 
 mod iteration;
 mod response;
@@ -55,6 +59,11 @@ pub use iteration::linearized_psd;
 
 /// Complex numbers of the frequency responses.
 pub type C64 = Complex<f64>;
+
+/// The item name of an enumeration value (for error messages).
+fn item_name<E: ParamEnum>(e: E) -> &'static str {
+    E::TYPE.items[(e.index() - 1) as usize].0
+}
 
 // ---------------------------------------------------------------------------------------------
 // The nonlinear elements
@@ -102,21 +111,106 @@ impl DamperSite {
     /// The regularized orifice law (`u_t > 0`) is refused too: (5.17), (5.22) are the
     /// square-root law's.
     pub fn from_tunable(p: &TunableDamperParams) -> PResult<Self> {
-        todo!("{p:?}")
+        p.damper.validate()?;
+        let law = match p.damper_model {
+            DamperVariant::FixedOrifice => DamperLaw::FixedOrifice,
+            DamperVariant::IdealPressureLimited => DamperLaw::PressureLimited,
+            other => {
+                return Err(PhysicsError::new(format!(
+                    "damper_model = {} ({}): the harmonic linearization covers the fixed-orifice (1) \
+                     and ideal pressure-limited (2) dampers only; the on-off schemes switch on the \
+                     phase of the motion and the higher-order variants have valve dynamics, which \
+                     the energy rules (5.16)-(5.28) do not describe",
+                    other.index(),
+                    item_name(other)
+                )));
+            }
+        };
+        if p.damper.u_t > 0.0 {
+            return Err(PhysicsError::new(format!(
+                "u_t = {} m/s: the equivalent coefficients (5.17), (5.22) are those of the pure \
+                 square-root orifice law (u_t = 0)",
+                p.damper.u_t
+            )));
+        }
+        Ok(Self {
+            law,
+            params: p.damper.clone(),
+            gas_spring: true,
+        })
+    }
+
+    /// The static equilibrium (3.5)-(3.7) the gas spring is linearized about (`None` when
+    /// the gas spring is off), checked with the parameters.
+    fn equilibrium(&self) -> PResult<Option<StaticEquilibrium>> {
+        if let DamperLaw::Viscous { c } = self.law {
+            require_non_negative("c (viscous damper)", c)?;
+        } else {
+            self.params.validate()?;
+        }
+        Ok(if self.gas_spring {
+            Some(static_equilibrium(&self.params)?)
+        } else {
+            None
+        })
+    }
+
+    /// [`DamperSite::coefficients`] about a known equilibrium.
+    fn coefficients_at(
+        &self,
+        eq: Option<&StaticEquilibrium>,
+        Z: f64,
+        omega: f64,
+    ) -> PResult<Coefficients> {
+        let c_eq = match self.law {
+            DamperLaw::FixedOrifice => fixed_orifice_equivalent_damping(&self.params, Z, omega)?,
+            DamperLaw::PressureLimited => {
+                pressure_limited_equivalent_damping(&self.params, Z, omega)?
+            }
+            DamperLaw::Viscous { c } => c,
+        };
+        let k_eq = match eq {
+            Some(eq) => gas_spring_equivalent_stiffness(eq, &self.params, Z)?,
+            None => 0.0,
+        };
+        Ok(Coefficients { c_eq, k_eq })
     }
 
     /// `c_eq`, `k_eq` for the relative displacement `z = Z sin(omega t)` across the damper
     /// ((5.15); `Z >= 0` m, `omega > 0` rad/s): (5.17), (5.22) or the viscous `c`; (5.28)
     /// when the gas spring is on (its `Z -> 0` limit `gamma p_0 A_r^2 / V_0` at `Z = 0`).
     pub fn coefficients(&self, Z: f64, omega: f64) -> PResult<Coefficients> {
-        todo!("{Z} {omega}")
+        self.coefficients_at(self.equilibrium()?.as_ref(), Z, omega)
     }
 
     /// The nonlinear forces `(f_d, f_a)` (N, tension +) of this site at `(z, zdot)`: the same
     /// functions the `TunableDamper` FMU evaluates (for Figs. 5.11, 5.12: the equivalent
     /// forces are `c_eq zdot` and `k_eq z`).
     pub fn nonlinear_forces(&self, z: f64, zdot: f64) -> PResult<(f64, f64)> {
-        todo!("{z} {zdot}")
+        let eq = self.equilibrium()?;
+        let model = match self.law {
+            DamperLaw::FixedOrifice => DamperModel::FixedOrifice,
+            DamperLaw::PressureLimited => DamperModel::PressureLimited,
+            DamperLaw::Viscous { c } => {
+                let f_a = match &eq {
+                    Some(eq) => {
+                        damper_outputs(DamperModel::FixedOrifice, z, 0.0, 0.0, &self.params, eq)?
+                            .f_a
+                    }
+                    None => 0.0,
+                };
+                require_finite("zdot", zdot)?;
+                return Ok((c * zdot, f_a));
+            }
+        };
+        // Without the gas spring the orifice force does not depend on the equilibrium.
+        let eq = eq.unwrap_or(StaticEquilibrium {
+            X_st: 0.0,
+            p_0: self.params.p_a,
+            V_0: self.params.V_a,
+        });
+        let o = damper_outputs(model, z, zdot, 0.0, &self.params, &eq)?;
+        Ok((o.f_d, if self.gas_spring { o.f_a } else { 0.0 }))
     }
 }
 
@@ -207,7 +301,52 @@ impl RoadInput {
     /// both must be `road = random` with the same spectrum and speed; `tau` is
     /// `rear.delay - front.delay`.
     pub fn from_road_params(front: &RoadParams, rear: Option<&RoadParams>) -> PResult<Self> {
-        todo!("{front:?} {rear:?}")
+        for (which, r) in std::iter::once(("front", front)).chain(rear.map(|r| ("rear", r))) {
+            r.validate()
+                .map_err(|e| PhysicsError::new(format!("{which} road: {e}")))?;
+            if r.road != RoadKind::Random {
+                return Err(PhysicsError::new(format!(
+                    "{which} road: road = {} ({}), the linearized PSD needs the random road (5)",
+                    r.road.index(),
+                    item_name(r.road)
+                )));
+            }
+        }
+        if let Some(r) = rear {
+            for (name, a, b) in [
+                ("S_0", front.S_0, r.S_0),
+                ("w_1", front.w_1, r.w_1),
+                ("w_2", front.w_2, r.w_2),
+                ("v", front.v, r.v),
+            ] {
+                if a != b {
+                    return Err(PhysicsError::new(format!(
+                        "{name}: front {a} and rear {b} differ; (5.35) assumes the rear wheel \
+                         follows the front wheel's profile"
+                    )));
+                }
+            }
+        }
+        Ok(Self {
+            S_0: front.S_0,
+            w_1: front.w_1,
+            w_2: front.w_2,
+            v: front.v,
+            tau: rear.map_or(0.0, |r| r.delay - front.delay),
+        })
+    }
+
+    /// Variance (m^2) of the road between `f_a` and `f_b` (Hz), the bracket of (5.29).
+    pub fn band_variance(&self, f_a: f64, f_b: f64) -> f64 {
+        super::road::band_variance(self.S_0, self.w_1, self.w_2, self.v, f_a, f_b)
+    }
+
+    fn validate(&self) -> PResult<()> {
+        require_non_negative("S_0", self.S_0)?;
+        require_finite("w_1", self.w_1)?;
+        require_finite("w_2", self.w_2)?;
+        require_positive("v", self.v)?;
+        require_finite("tau", self.tau)
     }
 
     /// One-sided temporal PSD `s(f)` (m^2/Hz) (5.33), (5.34).
@@ -229,13 +368,27 @@ pub struct FrequencyGrid {
 impl FrequencyGrid {
     /// `n` bands of equal logarithmic width between `f_min` and `f_max` (Hz).
     pub fn log_bands(f_min: f64, f_max: f64, n: usize) -> PResult<Self> {
-        todo!("{f_min} {f_max} {n}")
+        require_positive("f_min", f_min)?;
+        require_finite("f_max", f_max)?;
+        if f_max <= f_min || n == 0 {
+            return Err(PhysicsError::new(format!(
+                "grid f_min = {f_min} Hz, f_max = {f_max} Hz, n = {n}: needs f_min < f_max and n >= 1"
+            )));
+        }
+        let bands = super::road::log_bands(f_min, f_max, n);
+        let mut edges: Vec<f64> = bands.iter().map(|b| b.0).collect();
+        edges.push(f_max);
+        Ok(Self {
+            f: bands.iter().map(|(a, b)| (a * b).sqrt()).collect(),
+            edges,
+        })
     }
 
     /// The bands and frequencies of the random road of `road` (`f_min`, `f_max`, `n_freq`),
     /// the same as the `TireRoad` FMU's sinusoids (5.29), (5.30).
     pub fn of_random_road(road: &RoadParams) -> PResult<Self> {
-        todo!("{road:?}")
+        road.validate()?;
+        Self::log_bands(road.f_min, road.f_max, road.n_freq as usize)
     }
 }
 
@@ -326,7 +479,12 @@ impl LinearizedPsd {
     /// RMS of output `name` in `[f_a, f_b]` (Hz): `sqrt(sum_j S(f_j) |band_j cap [f_a, f_b]|)`,
     /// each grid PSD value held over its band.
     pub fn band_rms(&self, name: &str, f_a: f64, f_b: f64) -> Option<f64> {
-        todo!("{name} {f_a} {f_b}")
+        let psd = self.psd(name)?;
+        let e = &self.grid.edges;
+        let variance: f64 = (0..psd.len())
+            .map(|j| psd[j] * (e[j + 1].min(f_b) - e[j].max(f_a)).max(0.0))
+            .sum();
+        Some(variance.sqrt())
     }
 
     /// Frequencies (Hz) where the iteration did not converge.
