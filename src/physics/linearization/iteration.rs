@@ -62,9 +62,9 @@ impl Problem<'_> {
     /// Deflection amplitudes `Z` (m) of every site for the coefficients `p` at `f`, road
     /// amplitude `X`.
     fn amplitudes(&self, p: &[f64], f: f64, X: f64) -> PResult<Vec<f64>> {
-        let Hz = self.model.deflections(&self.coefficients(p), f)?;
         let r = road_phasors(self.model.n_roads(), f, self.tau);
-        Ok((Hz * r).iter().map(|h| X * h.norm()).collect())
+        let z = self.model.deflections(&self.coefficients(p), f, &r)?;
+        Ok(z.iter().map(|h| X * h.norm()).collect())
     }
 
     /// The unknowns' coefficients at the amplitudes `Z`.
@@ -72,14 +72,26 @@ impl Problem<'_> {
         self.unknowns
             .iter()
             .map(|u| {
-                let c = self.sites[u.site].coefficients_at(
-                    self.eqs[u.site].as_ref(),
-                    Z[u.site],
-                    omega,
-                )?;
+                let Z = self.iteration_amplitude(u.site, Z[u.site]);
+                let c = self.sites[u.site].coefficients_at(self.eqs[u.site].as_ref(), Z, omega)?;
                 Ok(if u.damping { c.c_eq } else { c.k_eq })
             })
             .collect()
+    }
+
+    /// Amplitude `Z` limited, for the gas spring's `k_eq`, to 0.99 of the collapse amplitude
+    /// `V_0 / A_r` (5.28): a trial point of the iteration may overshoot it; a solution that
+    /// reaches it is reported as not converged ([`Problem::collapsed`]).
+    fn iteration_amplitude(&self, site: usize, Z: f64) -> f64 {
+        match &self.eqs[site] {
+            Some(eq) => Z.min(0.99 * eq.V_0 / self.sites[site].params.A_r),
+            None => Z,
+        }
+    }
+
+    /// Whether an amplitude of `Z` reaches the limit of [`Problem::iteration_amplitude`].
+    fn collapsed(&self, Z: &[f64]) -> bool {
+        (0..Z.len()).any(|i| self.iteration_amplitude(i, Z[i]) < Z[i])
     }
 
     /// The update `G(p)` of section 5.4.3.
@@ -112,18 +124,16 @@ struct Solved {
     error: f64,
 }
 
-/// Newton on `R(p) = p - G(p)` from `p0` (see the module doc).
+/// Newton on `R(p) = p - G(p)` from `p0` (see the module doc); `update` is `G`.
 fn solve(
-    problem: &Problem,
+    update: impl Fn(&[f64]) -> PResult<Vec<f64>>,
     p0: Vec<f64>,
-    f: f64,
-    X: f64,
     tol: f64,
     max_iter: u32,
 ) -> PResult<Solved> {
     let n = p0.len();
     let mut p = p0;
-    let mut g = problem.update(&p, f, X)?;
+    let mut g = update(&p)?;
     let mut error = relative_error(&p, &g);
     let norm = |p: &[f64], g: &[f64]| -> f64 {
         p.iter()
@@ -143,7 +153,7 @@ fn solve(
             let h = 1e-7 * p[k].abs().max(g[k].abs()).max(1e-3);
             let mut q = p.clone();
             q[k] += h;
-            let gq = problem.update(&q, f, X)?;
+            let gq = update(&q)?;
             for i in 0..n {
                 J[(i, k)] -= (gq[i] - g[i]) / h;
             }
@@ -160,7 +170,7 @@ fn solve(
                     .zip(step.iter())
                     .map(|(a, d)| (a + lambda * d).max(0.0))
                     .collect();
-                if let Ok(gq) = problem.update(&q, f, X) {
+                if let Ok(gq) = update(&q) {
                     if norm(&q, &gq) < current {
                         accepted = Some((q, gq));
                         break;
@@ -172,10 +182,28 @@ fn solve(
         let (q, gq) = match accepted {
             Some(a) => a,
             None => {
-                // Damped substitution p <- p + (G(p) - p) / 2.
-                let q: Vec<f64> = p.iter().zip(&g).map(|(a, b)| 0.5 * (a + b)).collect();
-                let gq = problem.update(&q, f, X)?;
-                (q, gq)
+                // Damped substitution p <- p + mu (G(p) - p), the largest mu in 1/2, 1/4, ...
+                // that decreases the error, else mu = 1/2.
+                let mut chosen = None;
+                let mut mu = 0.5;
+                for _ in 0..10 {
+                    let q: Vec<f64> = p.iter().zip(&g).map(|(a, b)| a + mu * (b - a)).collect();
+                    if let Ok(gq) = update(&q) {
+                        if norm(&q, &gq) < current {
+                            chosen = Some((q, gq));
+                            break;
+                        }
+                    }
+                    mu *= 0.5;
+                }
+                match chosen {
+                    Some(c) => c,
+                    None => {
+                        let q: Vec<f64> = p.iter().zip(&g).map(|(a, b)| 0.5 * (a + b)).collect();
+                        let gq = update(&q)?;
+                        (q, gq)
+                    }
+                }
             }
         };
         (p, g) = (q, gq);
@@ -276,39 +304,25 @@ pub fn linearized_psd(
         iterations: Vec::with_capacity(n),
         error: Vec::with_capacity(n),
     };
-    let mut previous: Option<Vec<f64>> = None;
-    for (j, &f) in grid.f.iter().enumerate() {
-        let omega = std::f64::consts::TAU * f;
+    // (5.29) over the band of f_j: the grid band, or band_octaves centred geometrically.
+    let band_amplitude = |j: usize| {
+        let f = grid.f[j];
         let (f_a, f_b) = if options.band_octaves > 0.0 {
             let half = 2f64.powf(0.5 * options.band_octaves);
             (f / half, f * half)
         } else {
             (grid.edges[j], grid.edges[j + 1])
         };
-        let X = options.psi * road.band_variance(f_a, f_b).sqrt(); // (5.29)
-        let at_road = || problem.from_amplitudes(&vec![X; problem.sites.len()], omega);
-        let p0 = match options.initial {
-            InitialGuess::Continuation => match previous.take() {
-                Some(p) => p,
-                None => at_road()?,
-            },
-            InitialGuess::RoadAmplitude => at_road()?,
-            InitialGuess::Given => problem
-                .unknowns
-                .iter()
-                .map(|u| {
-                    if u.damping {
-                        options.initial_c
-                    } else {
-                        options.initial_k
-                    }
-                })
-                .collect(),
-        };
-        let solved = solve(&problem, p0, f, X, options.tol, options.max_iter as u32)?;
-        let coefficients = problem.coefficients(&solved.p);
-        let Z = problem.amplitudes(&solved.p, f, X)?;
-        let H = problem.model.response(&coefficients, f)?;
+        options.psi * road.band_variance(f_a, f_b).sqrt()
+    };
+    let mut record = |j: usize,
+                      coefficients: &[Coefficients],
+                      Z: &[f64],
+                      X: f64,
+                      solved: &Solved|
+     -> PResult<()> {
+        let f = grid.f[j];
+        let H = problem.model.response(coefficients, f)?;
         let s = road.psd(f);
         let S = match problem.model.n_roads() {
             1 => DMatrix::from_element(1, 1, C64::new(s, 0.0)),
@@ -332,6 +346,104 @@ pub fn linearized_psd(
         out.converged.push(solved.converged);
         out.iterations.push(solved.iterations);
         out.error.push(solved.error);
+        Ok(())
+    };
+    if options.amplitude == AmplitudeRule::TotalRms {
+        // Band variances of the grid: the variances of the TireRoad sinusoids.
+        let variance: Vec<f64> = (0..n)
+            .map(|j| road.band_variance(grid.edges[j], grid.edges[j + 1]))
+            .collect();
+        let ns = problem.sites.len();
+        // sigma = [sigma_z, sigma_zdot] per site -> coefficients at f_j.
+        let coefficients_at = |sigma: &[f64], j: usize| -> PResult<(Vec<Coefficients>, Vec<f64>)> {
+            let omega = std::f64::consts::TAU * grid.f[j];
+            let mut c = Vec::with_capacity(ns);
+            let mut Z = Vec::with_capacity(ns);
+            for i in 0..ns {
+                let (site, eq) = (problem.sites[i], problem.eqs[i].as_ref());
+                let Z_d = options.psi * sigma[2 * i + 1] / omega;
+                let c_eq = site.coefficients_at(eq, Z_d, omega)?.c_eq;
+                let k_eq = site
+                    .coefficients_at(
+                        eq,
+                        problem.iteration_amplitude(i, options.psi * sigma[2 * i]),
+                        omega,
+                    )?
+                    .k_eq;
+                c.push(Coefficients { c_eq, k_eq });
+                Z.push(Z_d);
+            }
+            Ok((c, Z))
+        };
+        let update = |sigma: &[f64]| -> PResult<Vec<f64>> {
+            let mut acc = vec![0.0; 2 * ns];
+            for j in 0..n {
+                let f = grid.f[j];
+                let omega = std::f64::consts::TAU * f;
+                let (c, _) = coefficients_at(sigma, j)?;
+                let Hz = problem.model.deflections(
+                    &c,
+                    f,
+                    &road_phasors(problem.model.n_roads(), f, problem.tau),
+                )?;
+                for i in 0..ns {
+                    let v = Hz[i].norm_sqr() * variance[j];
+                    acc[2 * i] += v;
+                    acc[2 * i + 1] += omega * omega * v;
+                }
+            }
+            Ok(acc.into_iter().map(f64::sqrt).collect())
+        };
+        // Start from the road's own RMS displacement and velocity over the grid.
+        let road_z = variance.iter().sum::<f64>().sqrt();
+        let road_zdot = (0..n)
+            .map(|j| (std::f64::consts::TAU * grid.f[j]).powi(2) * variance[j])
+            .sum::<f64>()
+            .sqrt();
+        let p0 = (0..ns).flat_map(|_| [road_z, road_zdot]).collect();
+        let solved = solve(update, p0, options.tol, options.max_iter as u32)?;
+        for j in 0..n {
+            let (c, Z) = coefficients_at(&solved.p, j)?;
+            record(j, &c, &Z, options.psi * variance[j].sqrt(), &solved)?;
+        }
+        return Ok(out);
+    }
+    let mut previous: Option<Vec<f64>> = None;
+    for (j, &f) in grid.f.iter().enumerate() {
+        let omega = std::f64::consts::TAU * f;
+        let X = band_amplitude(j); // (5.29)
+        let at_road = || problem.from_amplitudes(&vec![X; problem.sites.len()], omega);
+        let p0 = match options.initial {
+            InitialGuess::Continuation => match previous.take() {
+                Some(p) => p,
+                None => at_road()?,
+            },
+            InitialGuess::RoadAmplitude => at_road()?,
+            InitialGuess::Given => problem
+                .unknowns
+                .iter()
+                .map(|u| {
+                    if u.damping {
+                        options.initial_c
+                    } else {
+                        options.initial_k
+                    }
+                })
+                .collect(),
+        };
+        let solved = solve(
+            |p| problem.update(p, f, X),
+            p0,
+            options.tol,
+            options.max_iter as u32,
+        )?;
+        let coefficients = problem.coefficients(&solved.p);
+        let Z = problem.amplitudes(&solved.p, f, X)?;
+        let solved = Solved {
+            converged: solved.converged && !problem.collapsed(&Z),
+            ..solved
+        };
+        record(j, &coefficients, &Z, X, &solved)?;
         if solved.converged {
             previous = Some(solved.p);
         }

@@ -21,6 +21,20 @@
 //! 5. the response PSD matrix is `H S_1 H^H` (5.32), (5.40) with the road's auto- and
 //!    cross-spectral matrix (5.38) ([`crate::physics::road::road_spectral_matrix`]).
 //!
+//! # Amplitude rules
+//! [`AmplitudeRule::Band`] is the thesis's method as above. [`AmplitudeRule::TotalRms`] (not
+//! in the thesis) evaluates the coefficients at `psi` times the RMS of each damper's whole
+//! deflection and deflection rate over the grid, one global fixed point: the random damper
+//! sees every frequency at once. On the Fig. 5.15 case (fixed orifice) it lands within about
+//! 10 % of the Welch band RMS of the nonlinear co-simulation where the band rule is off by
+//! up to 45 % (numbers in the `cost_of_one_case` test's output and `docs/validation.md`).
+//!
+//! # Cost
+//! One case of 800 frequencies is a few ten million instructions (the iteration's
+//! deflections use the second-order `d x d` form of the body, [`Vehicle`] outputs the full
+//! state-space response once per frequency); the time-domain estimate of the same PSD runs
+//! 410 s of co-simulation (about 5.5 s of CPU).
+//!
 //! # The linear equivalent vehicle
 //! The body's own state-space matrices `xdot = A x + B u` (the ones its FMU integrates,
 //! [`crate::physics::bodies::LinearBody`]), closed by the element laws the co-simulated
@@ -409,13 +423,31 @@ crate::param_enum! {
     }
 }
 
+crate::param_enum! {
+    /// Which amplitude the equivalent coefficients at `f_j` are evaluated at.
+    pub enum AmplitudeRule: "AmplitudeRule", "Amplitude of the energy similarity at each frequency" {
+        /// Section 5.4.3: the response at `f_j` to the road amplitude (5.29) of the band around
+        /// `f_j`, iterated per frequency.
+        Band = "band", "Thesis (5.29)-(5.31): the response amplitude to the band's road amplitude, per frequency";
+        /// Not in the thesis: each damper moves with the velocity amplitude
+        /// `psi sigma_zdot` (and displacement amplitude `psi sigma_z` for the gas spring), the
+        /// RMS values of its whole response over the grid (the sinusoid of equal variance for
+        /// `psi = sqrt(2)`); one iteration over all frequencies at once. The random
+        /// counterpart of (5.14): the damper sees every frequency at once.
+        TotalRms = "total_rms", "Not in the thesis: amplitudes psi times the RMS of the whole response, one global iteration";
+    }
+}
+
 crate::params! {
-    /// Options of the linearization (section 5.4.3).
+    /// Options of the linearization (section 5.4.3). Defaults and why:
+    /// `docs/thesis-readings.md#harmonic-linearization`.
     pub struct LinearizationOptions {
+        amplitude: AmplitudeRule = AmplitudeRule::Band, "",
+            "Amplitude rule of the equivalent coefficients: band (thesis 5.29-5.31) or total_rms";
         psi: f64 = std::f64::consts::SQRT_2, "",
-            "Constant psi of (5.29); sqrt(2) makes the sinusoid's variance X^2/2 equal the band's (the TireRoad synthesis)", min = 0.0;
-        band_octaves: f64 = 0.0, "",
-            "Width of the band of (5.29) around f_j in octaves; 0: the grid band of f_j", min = 0.0;
+            "Constant psi of (5.29) (and of total_rms); sqrt(2): the sinusoid whose variance X^2/2 is the band's", min = 0.0;
+        band_octaves: f64 = 1.0, "",
+            "Width of the band of (5.29) around f_j in octaves (geometric centre f_j); 0: the grid band of f_j (the TireRoad sinusoid amplitude)", min = 0.0;
         tol: f64 = 1e-9, "",
             "Relative tolerance on each component of the error vector (5.31)", min = 0.0;
         max_iter: i32 = 100, "",

@@ -12,7 +12,7 @@
 //! `u = K X + G R` (the element forces).
 #![allow(non_snake_case)]
 
-use nalgebra::DVector;
+use nalgebra::{DVector, SMatrix, SVector};
 
 use super::*;
 use crate::physics::bodies::{LinearBody, PitchPlaneBody, QuarterCarBody};
@@ -47,6 +47,134 @@ pub(super) struct LinearModel {
     names: Vec<&'static str>,
     sites: Vec<SiteIndex>,
     tires: Vec<TireIndex>,
+    fast: Option<SecondOrder>,
+}
+
+/// Largest number of degrees of freedom of the second-order path (the in-plane vehicle's 4).
+const DOF: usize = 4;
+
+/// The second-order form of a body whose state is `[q, qdot]` (`A = [[0, I], [A_q, A_v]]`,
+/// `B = [[0], [B_2]]`, deflections `z = C_zq q + C_zv qdot` without feedthrough), with the
+/// tires closed: the deflection responses the iteration needs come from the `d x d` dynamic
+/// matrix `-omega^2 I - L_q - i omega L_v` (stack-allocated, padded to [`DOF`]) instead of
+/// the `2d x 2d` state-space one: the same equations, a quarter of the work.
+#[derive(Debug, Clone)]
+struct SecondOrder {
+    /// Lower blocks of `A + B K_tires` (padded with zeros).
+    L_q: SMatrix<f64, DOF, DOF>,
+    L_v: SMatrix<f64, DOF, DOF>,
+    /// Per site: the force column `B_2[:, input]` and the rows `C_zq`, `C_zv` of `z` and of `zdot`.
+    site_b: Vec<SVector<f64, DOF>>,
+    site_z: Vec<(SVector<f64, DOF>, SVector<f64, DOF>)>,
+    site_zdot: Vec<(SVector<f64, DOF>, SVector<f64, DOF>)>,
+    /// Per tire: `B_2[:, input]` and its law.
+    tire_b: Vec<(SVector<f64, DOF>, f64, f64)>,
+}
+
+impl SecondOrder {
+    /// `None` when the body does not have the `[q, qdot]` structure (exactly) or more than
+    /// [`DOF`] degrees of freedom.
+    fn new(m: &LinearModel) -> Option<Self> {
+        let n = m.A.nrows();
+        let d = n / 2;
+        if n % 2 != 0 || d > DOF {
+            return None;
+        }
+        for i in 0..d {
+            for j in 0..n {
+                if m.A[(i, j)] != if j == d + i { 1.0 } else { 0.0 } {
+                    return None;
+                }
+            }
+            if m.B.row(i).iter().any(|b| *b != 0.0) {
+                return None;
+            }
+        }
+        for s in &m.sites {
+            if m.D
+                .row(s.z)
+                .iter()
+                .chain(m.D.row(s.zdot).iter())
+                .any(|v| *v != 0.0)
+            {
+                return None;
+            }
+        }
+        let pad = |f: &dyn Fn(usize) -> f64| {
+            SVector::<f64, DOF>::from_fn(|i, _| if i < d { f(i) } else { 0.0 })
+        };
+        let split = |row: usize| (pad(&|i| m.C[(row, i)]), pad(&|i| m.C[(row, d + i)]));
+        let (mut L_q, mut L_v) = (
+            SMatrix::<f64, DOF, DOF>::zeros(),
+            SMatrix::<f64, DOF, DOF>::zeros(),
+        );
+        for i in 0..d {
+            for j in 0..d {
+                L_q[(i, j)] = m.A[(d + i, j)];
+                L_v[(i, j)] = m.A[(d + i, d + j)];
+            }
+        }
+        let mut tire_b = vec![];
+        for t in &m.tires {
+            let b = pad(&|i| m.B[(d + i, t.input)]);
+            let (xq, xv) = split(t.x);
+            let (dq, dv) = split(t.xdot);
+            L_q += b * (xq * t.k_t + dq * t.c_t).transpose();
+            L_v += b * (xv * t.k_t + dv * t.c_t).transpose();
+            tire_b.push((b, t.k_t, t.c_t));
+        }
+        Some(Self {
+            L_q,
+            L_v,
+            site_b: m
+                .sites
+                .iter()
+                .map(|s| pad(&|i| m.B[(d + i, s.input)]))
+                .collect(),
+            site_z: m.sites.iter().map(|s| split(s.z)).collect(),
+            site_zdot: m.sites.iter().map(|s| split(s.zdot)).collect(),
+            tire_b,
+        })
+    }
+
+    /// Deflection phasors of every site for the road phasors `r` (one per tire).
+    fn deflections(
+        &self,
+        coefficients: &[Coefficients],
+        omega: f64,
+        r: &DVector<C64>,
+    ) -> Option<Vec<C64>> {
+        let (mut L_q, mut L_v) = (self.L_q, self.L_v);
+        for (i, c) in coefficients.iter().enumerate() {
+            let b = self.site_b[i];
+            let ((zq, zv), (dq, dv)) = (self.site_z[i], self.site_zdot[i]);
+            L_q += b * (zq * c.k_eq + dq * c.c_eq).transpose();
+            L_v += b * (zv * c.k_eq + dv * c.c_eq).transpose();
+        }
+        let M = SMatrix::<C64, DOF, DOF>::from_fn(|i, j| {
+            let diag = if i == j { -omega * omega } else { 0.0 };
+            C64::new(diag - L_q[(i, j)], -omega * L_v[(i, j)])
+        });
+        let mut rhs = SVector::<C64, DOF>::zeros();
+        for (j, (b, k_t, c_t)) in self.tire_b.iter().enumerate() {
+            let g = -C64::new(*k_t, omega * c_t) * r[j];
+            rhs += b.map(|v| C64::new(v, 0.0)) * g;
+        }
+        let q = M.lu().solve(&rhs)?;
+        let iw = C64::new(0.0, omega);
+        Some(
+            self.site_z
+                .iter()
+                .map(|(zq, zv)| {
+                    let (a, b) = (
+                        zq.map(|v| C64::new(v, 0.0)).dot(&q),
+                        zv.map(|v| C64::new(v, 0.0)).dot(&q),
+                    );
+                    a + iw * b
+                })
+                .collect(),
+        )
+    }
 }
 
 fn position(names: &[&'static str], name: &str) -> PResult<usize> {
@@ -89,7 +217,7 @@ impl LinearModel {
                 })
             })
             .collect::<PResult<Vec<_>>>()?;
-        Ok(Self {
+        let mut model = Self {
             A,
             B,
             C,
@@ -97,7 +225,10 @@ impl LinearModel {
             names: out.iter().chain(inp).copied().collect(),
             sites,
             tires,
-        })
+            fast: None,
+        };
+        model.fast = SecondOrder::new(&model);
+        Ok(model)
     }
 
     pub(super) fn new(vehicle: &Vehicle) -> PResult<Self> {
@@ -216,15 +347,42 @@ impl LinearModel {
         Ok(H)
     }
 
-    /// Response of each site's deflection `z` to each road input (sites x roads).
+    /// Deflection phasor `z` of each site for the road phasors `r` (one per tire).
     pub(super) fn deflections(
         &self,
         coefficients: &[Coefficients],
         f: f64,
-    ) -> PResult<DMatrix<C64>> {
+        r: &DVector<C64>,
+    ) -> PResult<Vec<C64>> {
+        if let (Some(fast), true) = (
+            &self.fast,
+            coefficients.len() == self.sites.len() && f > 0.0,
+        ) {
+            if coefficients
+                .iter()
+                .all(|c| c.c_eq.is_finite() && c.k_eq.is_finite())
+            {
+                return fast
+                    .deflections(coefficients, std::f64::consts::TAU * f, r)
+                    .ok_or_else(|| {
+                        PhysicsError::new(format!(
+                            "f = {f} Hz: the linear equivalent vehicle is singular (an undamped mode at this frequency)"
+                        ))
+                    });
+            }
+        }
         let (X, K, G) = self.states(coefficients, f)?;
         let rows: Vec<usize> = self.sites.iter().map(|s| s.z).collect();
-        Ok(self.output_rows(&rows, &X, &K, &G))
+        Ok((self.output_rows(&rows, &X, &K, &G) * r)
+            .iter()
+            .copied()
+            .collect())
+    }
+
+    /// Whether the second-order path is in use (tests).
+    #[cfg(test)]
+    pub(super) fn has_second_order(&self) -> bool {
+        self.fast.is_some()
     }
 }
 
