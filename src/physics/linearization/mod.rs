@@ -30,10 +30,12 @@
 //! up to 45 % (numbers in the `cost_of_one_case` test's output and `docs/validation.md`).
 //!
 //! # Cost
-//! One case of 800 frequencies is a few ten million instructions (the iteration's
-//! deflections use the second-order `d x d` form of the body, [`Vehicle`] outputs the full
-//! state-space response once per frequency); the time-domain estimate of the same PSD runs
-//! 410 s of co-simulation (about 5.5 s of CPU).
+//! One Fig. 5.15 case (800 frequencies, fixed orifice, rule `band`): 150 M instructions
+//! (`total_rms`: 175 M), against 34 G for the time-domain estimate of the same PSD (410 s
+//! co-simulated at 1 ms, `cosim run`, about 5.5 s of CPU): about 230 x cheaper (callgrind,
+//! 2026-12-17; command in the `cost_of_one_case` test). The iteration's deflections use the
+//! second-order `d x d` form of the body; the full state-space response is formed once per
+//! frequency for the outputs.
 //!
 //! # The linear equivalent vehicle
 //! The body's own state-space matrices `xdot = A x + B u` (the ones its FMU integrates,
