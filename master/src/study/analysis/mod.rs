@@ -20,7 +20,11 @@ pub(crate) use crate::study::schema::one;
 use crate::study::{RunResult, RunSpec, Study};
 use crate::{Error, Recorder, RunOptions};
 
+#[cfg(feature = "monolithic")]
+pub mod equivalent_cycle;
 pub mod frequency;
+#[cfg(feature = "monolithic")]
+pub mod linearized_psd;
 pub mod psd;
 pub mod shock;
 pub mod transient;
@@ -35,6 +39,13 @@ pub const TYPES: &[(&str, Parse)] = &[
     ("shock", parse::<shock::Shock>),
     ("psd", parse::<psd::Psd>),
     ("frequency", parse::<frequency::Frequency>),
+    #[cfg(feature = "monolithic")]
+    ("linearized_psd", parse::<linearized_psd::LinearizedPsd>),
+    #[cfg(feature = "monolithic")]
+    (
+        "equivalent_cycle",
+        parse::<equivalent_cycle::EquivalentCycle>,
+    ),
 ];
 
 /// A parameter an analysis sweeps: the last (fastest) axis of the runs, after the grid.
