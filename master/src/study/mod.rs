@@ -4,7 +4,9 @@
 //! optional grid of parameters (Cartesian product, first axis slowest) and one analysis,
 //! one of the types in [`analysis`] (one file each behind the [`Analysis`] trait):
 //! [`transient`](analysis::transient), [`shock`](analysis::shock),
-//! [`psd`](analysis::psd), [`frequency`](analysis::frequency).
+//! [`psd`](analysis::psd), [`frequency`](analysis::frequency), and (from the physics of the
+//! `suspension` crate, nothing simulated) [`linearized_psd`](analysis::linearized_psd),
+//! [`equivalent_cycle`](analysis::equivalent_cycle).
 //!
 //! - [`schema`]: the study file; [`plan`]: its runs, checked against the system;
 //! - this file: running them; [`output`]: the CSV files and (through [`plots`], on
