@@ -267,7 +267,8 @@ fn equivalent_elements_process_the_energy_of_the_nonlinear_ones() {
             assert!((x / y - 1.0).abs() < 1e-5, "run {k}: {a} = {x}, {b} = {y}");
         }
     }
-    let (rho, n, c_d, a_p, a_r, a_1, a_2) = (797.0, 2.0, 0.7, 2.51e-3, 3.14e-4, 3.14e-5, 3.14e-5);
+    let (rho, n, c_d, a_p, a_r, a_1, a_2): (f64, f64, f64, f64, f64, f64, f64) =
+        (797.0, 2.0, 0.7, 2.51e-3, 3.14e-4, 3.14e-5, 3.14e-5);
     let alpha = a_p + (n * a_1 / a_2).powi(2) * (a_r / a_p).powi(2) * a_r;
     let c_2 = rho / (2.0 * n * n * c_d * c_d) * (a_p / a_1).powi(2) * alpha;
     let w = 2.0 * PI * 2.5;
