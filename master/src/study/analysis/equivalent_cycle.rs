@@ -102,9 +102,10 @@ impl Analysis for EquivalentCycle {
         spec: &RunSpec,
         out: &mut RunResult,
     ) -> Result<(), Error> {
-        let c = study.system.file.index(&self.damper).ok_or_else(|| {
-            invalid(format!("analysis.damper: no component \"{}\"", self.damper))
-        })?;
+        let c =
+            study.system.file.index(&self.damper).ok_or_else(|| {
+                invalid(format!("analysis.damper: no component \"{}\"", self.damper))
+            })?;
         let d = Damper::from_study(study, c, &spec.set)?;
         let fail = |e: suspension::physics::error::PhysicsError| {
             Error::new(&d.name, "equivalent_cycle", e.0)

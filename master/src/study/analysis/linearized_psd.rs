@@ -679,9 +679,12 @@ impl Analysis for LinearizedPsd {
         }
         let mut series = self.variables.clone();
         if let Some(w) = &self.welch {
-            let data = Welch::read(&study.base.join(w))
-                .map_err(|e| invalid(format!("analysis.welch: {e}")))?;
-            let _ = self.welch_data.set(data);
+            // Read once: the study checks its analysis more than once.
+            if self.welch_data.get().is_none() {
+                let data = Welch::read(&study.base.join(w))
+                    .map_err(|e| invalid(format!("analysis.welch: {e}")))?;
+                let _ = self.welch_data.set(data);
+            }
             series.extend(self.variables.iter().map(|v| format!("{v} welch")));
         }
         series.extend(["converged", "iterations", "error"].map(String::from));
