@@ -631,9 +631,23 @@ impl Slave {
     /// same arguments; its `terminateSimulation` or `earlyReturn` is an error.
     #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status, Error> {
+        self.do_step_from(t, h, true)
+    }
+
+    /// The step of [`Slave::do_step`] that the master may take back: it will set an FMU state
+    /// saved before `t + h` (iterative coupling repeats the step from the state at `t`), so
+    /// `noSetFMUStatePriorToCurrentPoint` is false.
+    #[inline]
+    pub fn do_step_retractable(&mut self, t: f64, h: f64) -> Result<Status, Error> {
+        self.do_step_from(t, h, false)
+    }
+
+    #[inline(always)]
+    fn do_step_from(&mut self, t: f64, h: f64, no_set_prior: bool) -> Result<Status, Error> {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, t);
-        let s = call!(self, c => fmi2DoStep(c, t, h, b2::fmi2True as i32),
-            fmi3DoStep(c, t, h, true, &mut event, &mut terminate, &mut early, &mut last))?;
+        let flag2 = (if no_set_prior { b2::fmi2True } else { b2::fmi2False }) as i32;
+        let s = call!(self, c => fmi2DoStep(c, t, h, flag2),
+            fmi3DoStep(c, t, h, no_set_prior, &mut event, &mut terminate, &mut early, &mut last))?;
         if terminate || early {
             return Err(self.stopped(terminate, last));
         }

@@ -28,7 +28,7 @@ impl Engine {
                 self.set_inputs(d, t, h)?;
             }
             for d in 0..self.nodes.len() {
-                self.nodes[d].slave.do_step(t, h)?;
+                self.nodes[d].slave.do_step_retractable(t, h)?;
                 self.read_outputs(d, None)?;
             }
             self.stats.coupling_iterations += 1;
