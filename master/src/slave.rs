@@ -645,7 +645,11 @@ impl Slave {
     #[inline(always)]
     fn do_step_from(&mut self, t: f64, h: f64, no_set_prior: bool) -> Result<Status, Error> {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, t);
-        let flag2 = (if no_set_prior { b2::fmi2True } else { b2::fmi2False }) as i32;
+        let flag2 = (if no_set_prior {
+            b2::fmi2True
+        } else {
+            b2::fmi2False
+        }) as i32;
         let s = call!(self, c => fmi2DoStep(c, t, h, flag2),
             fmi3DoStep(c, t, h, no_set_prior, &mut event, &mut terminate, &mut early, &mut last))?;
         if terminate || early {

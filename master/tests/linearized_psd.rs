@@ -297,3 +297,79 @@ fn equivalent_elements_process_the_energy_of_the_nonlinear_ones() {
     assert!(col("c_eq")[1] < col("c_eq")[0]);
     assert_eq!(col("k_eq")[0], col("k_eq")[1]);
 }
+
+/// The linear quarter car of [`a_linear_quarter_car_gives_the_analytic_psd`] co-simulated on the
+/// same random road: the Welch estimate of its time response (`psd` study, 200 s after a 10 s
+/// transient, 20 s segments) has the band RMS of the linearized (here exact) PSD within the
+/// estimate's error. The road is a sum of sinusoids of fixed amplitudes and random phases, so
+/// the band powers carry no chi-square scatter; what is left is the Hann window's leakage
+/// across the band edges and the coupling error of the co-simulation at 1 ms (measured: at
+/// most 1.6 % with Gauss-Seidel and linear extrapolation, as the ch. 5 studies run; with the
+/// default Jacobi coupling and held inputs the one-step lag of the tire force undamps the
+/// wheel hop, and the Welch RMS of xddot_s is 6.4 % high in 1.5-10 Hz).
+#[test]
+fn a_linear_quarter_car_agrees_with_the_welch_psd_of_its_time_response() {
+    let body = r#"{ "name": "body", "fmu": "QuarterCarBody", "parameters": { "c_s": 1200 } }"#;
+    let bands = "[[1.0, 1.5], [1.5, 10.0], [10.0, 25.0]]";
+    let vars = r#"["body.xddot_s", "body.z", "body.x_u"]"#;
+    // 800 sinusoids, as the studies: with 60 a band edge cuts a sinusoid's band near the
+    // wheel-hop resonance, where the held value of the linearized PSD and the sinusoid's
+    // whole power on one side of the edge differ by several per cent.
+    let tire = TIRE.replace(r#""n_freq": 60"#, r#""n_freq": 800"#);
+    let welch = write_study(
+        "welch",
+        &[body, tire.as_str()].join(","),
+        TIRE_LINKS,
+        &format!(
+            r#"{{ "type": "psd", "variables": {vars}, "from": 10.0, "segment": 20.0,
+                 "bands": {bands} }}"#
+        ),
+        "",
+    );
+    let text = std::fs::read_to_string(&welch).unwrap();
+    std::fs::write(
+        &welch,
+        text.replacen('{', r#"{ "stop": 210.0, "step": 0.001,"#, 1),
+    )
+    .unwrap();
+    let sys = welch.with_file_name("system.json");
+    let text = std::fs::read_to_string(&sys).unwrap();
+    std::fs::write(
+        &sys,
+        text.replace(
+            r#""step": 1e-3"#,
+            r#""step": 1e-3, "algorithm": "gauss-seidel", "extrapolation": 1"#,
+        ),
+    )
+    .unwrap();
+    let lin = write_study(
+        "exact",
+        &[body, tire.as_str()].join(","),
+        TIRE_LINKS,
+        &format!(r#"{{ "type": "linearized_psd", "variables": {vars}, "bands": {bands} }}"#),
+        "",
+    );
+    let run = |p: &PathBuf| {
+        let r = load(p)
+            .unwrap_or_else(|e| panic!("{e}"))
+            .run(Some(1), true)
+            .unwrap();
+        assert_eq!(r.failures(), 0, "{:?}", r.runs[0].error);
+        r
+    };
+    let (w, l) = (run(&welch), run(&lin));
+    for var in ["body.xddot_s", "body.z", "body.x_u"] {
+        for (band, tol) in [("1-1.5", 0.03), ("1.5-10", 0.03), ("10-25", 0.03)] {
+            let col = format!("{var} rms {band} Hz");
+            let (got, want) = (l.column(&col).unwrap()[0], w.column(&col).unwrap()[0]);
+            eprintln!(
+                "{col}: linearized {got:.6e}, Welch {want:.6e}, {:+.4}",
+                got / want - 1.0
+            );
+            assert!(
+                (got / want - 1.0).abs() < tol,
+                "{col}: linearized {got:e} against the Welch estimate {want:e}"
+            );
+        }
+    }
+}
