@@ -5,6 +5,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 target="${CARGO_TARGET_DIR:-target}"
-cargo build --release --quiet --example fmi2_memcheck
+# The driver is the dev-profile build that `cargo test` already made (examples are built with
+# the tests): the release one would compile every dev-dependency a second time, optimized
+# (150 s on the CI machine), for a driver whose own code valgrind does not need fast. The
+# libraries under test are the release ones that are packaged.
+cargo build --quiet --example fmi2_memcheck
 valgrind --quiet --error-exitcode=1 --leak-check=full --show-leak-kinds=definite \
-  --errors-for-leak-kinds=definite "$target/release/examples/fmi2_memcheck" "$target/release"
+  --errors-for-leak-kinds=definite "$target/debug/examples/fmi2_memcheck" "$target/release"

@@ -15,6 +15,14 @@ pip=$!
 # Builds the master cosim too (with the FMUs, one feature resolution: a separate
 # `cargo build -p cosim` would compile cosim a second time).
 cargo xtask fmus
-cargo test --workspace --quiet
+# cargo-nextest, where installed, runs the tests of all binaries side by side (cargo test runs
+# one binary after another, leaving a core idle behind each long test); doctests it does not
+# run, so they run after it. Without nextest, cargo test runs everything.
+if cargo nextest --version >/dev/null 2>&1; then
+  cargo nextest run --workspace --no-fail-fast --status-level fail --final-status-level slow
+  cargo test --workspace --doc --quiet
+else
+  cargo test --workspace --quiet
+fi
 wait "$pip"
 .venv/bin/python -m pytest tests/python -q
