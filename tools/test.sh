@@ -12,8 +12,10 @@ fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt &
 pip=$!
 
-# Builds the master cosim too (with the FMUs, one feature resolution: a separate
-# `cargo build -p cosim` would compile cosim a second time).
+# The FMUs in release mode (what is shipped and what FMPy, libcosim and fmutool check); the
+# master cosim is the dev-profile one the Rust tests build, which the Python tests run too
+# (COSIM): compiling it optimized as well would double its dependencies' build for tests
+# that do not need its speed. `cargo xtask demo` builds the optimized master.
 cargo xtask fmus
 # cargo-nextest, where installed, runs the tests of all binaries side by side (cargo test runs
 # one binary after another, leaving a core idle behind each long test); doctests it does not
@@ -25,4 +27,4 @@ else
   cargo test --workspace --quiet
 fi
 wait "$pip"
-.venv/bin/python -m pytest tests/python -q
+COSIM="${CARGO_TARGET_DIR:-target}/debug/cosim" .venv/bin/python -m pytest tests/python -q

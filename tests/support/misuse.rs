@@ -304,7 +304,16 @@ pub fn run<S: Subject>(f: &S, e: &mut Expected, op: &Op) -> Result<(), TestCaseE
     if let Op::DoStep { offset, h } = op
         && status == FMI2_OK
     {
-        prop_assert!(*offset == 0.0 && *h > 0.0 && *h < 1e7, "{:?} accepted", op);
+        // The layer compares currentCommunicationPoint with its time to 1e-9 relative to the
+        // time (`TIME_RTOL` of `fmu_core::instance`): after steps of 1e6 s, an offset of 1e-3
+        // is that round-off and is accepted. (The start time, |start| <= 1e3 here, never
+        // widens the tolerance to an offset this strategy draws.)
+        prop_assert!(
+            offset.abs() <= 1e-9 * e.time.abs() && *h > 0.0 && *h < 1e7,
+            "{:?} at t = {} accepted",
+            op,
+            e.time
+        );
     }
     // The transitions of the machine; a rejected call leaves the state as it was, but a failed
     // step puts the instance into Error (the layer's policy, in both versions).

@@ -1,12 +1,11 @@
 //! Project tasks:
 //! - `cargo xtask fmus` builds every FMU crate in release mode and packages
 //!   `target/fmus/<ModelIdentifier>.fmu` (FMI 2.0, crates `fmus/*`) and
-//!   `target/fmus/fmi3/<ModelIdentifier>.fmu` (FMI 3.0, crates `fmus3/*`), and the master
-//!   `cosim` when the machine can;
+//!   `target/fmus/fmi3/<ModelIdentifier>.fmu` (FMI 3.0, crates `fmus3/*`);
 //! - `cargo xtask descriptions` only regenerates the checked-in `modelDescription/*.xml`
 //!   and `modelDescription/fmi3/*.xml`;
-//! - `cargo xtask demo` builds everything and runs a study on the bundled master `cosim`;
-//! - `cargo xtask studies` builds everything and runs every study of `examples/studies/`.
+//! - `cargo xtask demo` builds the FMUs and the master `cosim` (release) and runs a study on it;
+//! - `cargo xtask studies` builds the same and runs every study of `examples/studies/`.
 //!
 //! This crate is the light half: it depends on nothing that takes long to compile, so that
 //! it can say what the machine lacks before anything is built. Building the master needs
@@ -40,7 +39,7 @@ fn root() -> PathBuf {
 /// The Debian/Ubuntu packages of what building and running the master needs and this
 /// machine lacks, with what each is for. libclang is looked for by `clang-sys`, the search
 /// bindgen itself does (`LIBCLANG_PATH`, `llvm-config`, the usual library directories).
-fn missing_for_master(plots: bool) -> Vec<(&'static str, &'static str)> {
+fn missing_for_master() -> Vec<(&'static str, &'static str)> {
     let mut missing = Vec::new();
     if clang_sys::load().is_err() {
         missing.push((
@@ -48,7 +47,7 @@ fn missing_for_master(plots: bool) -> Vec<(&'static str, &'static str)> {
             "libclang, for bindgen in the master's fmi crate",
         ));
     }
-    if plots && font_path::find_font().is_none() {
+    if font_path::find_font().is_none() {
         missing.push((
             "fonts-dejavu-core",
             "the DejaVu font, for the labels of the plots (or set COSIM_FONT)",
@@ -72,27 +71,40 @@ fn cargo() -> Command {
     Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
 }
 
-/// Build the FMU crates and the packager, with the master when `master`: then the whole
-/// workspace, so that the FMUs and the master share one resolution and their common
-/// dependencies are compiled once; a later `cargo build --release --workspace` finds
-/// everything fresh. (`cargo build --release -p cosim` alone does not: its units hash
-/// differently and cosim is compiled again, 625 s on the loaded CI machine, so the scripts
-/// do not run it.) Without the master only the FMU crates (a machine without libclang):
-/// their own resolution, compiled once there.
-fn build(root: &Path, master: bool) -> Result<PathBuf> {
-    let mut cmd = cargo();
-    cmd.current_dir(root)
-        .args(["build", "--release", "--quiet"]);
-    if master {
-        cmd.args(["--workspace", "--exclude", "xtask"]);
-    } else {
-        cmd.args(["-p", "fmu-*", "-p", "fmu3-*", "-p", "fmu-packager"]);
-    }
-    let status = cmd.status().context("running cargo build")?;
+/// Build the FMU crates and the packager in release mode: one cargo invocation over exactly
+/// these crates, so one feature resolution, whoever calls it (`fmus`, `descriptions`, `demo`,
+/// `studies`): the FMUs that `tools/test.sh` tests are byte for byte the ones `demo` ships,
+/// and a second call finds everything fresh. The master is not in it: `tools/test.sh` runs
+/// the master that `cargo test` builds (dev profile), and compiling it and its dependencies
+/// (fmi, bindgen, plotters, zip) optimized here took 147 s of the 301 s of this build on the
+/// CI machine; see [`build_master`].
+fn build(root: &Path) -> Result<PathBuf> {
+    let status = cargo()
+        .current_dir(root)
+        .args(["build", "--release", "--quiet"])
+        .args(["-p", "fmu-*", "-p", "fmu3-*", "-p", "fmu-packager"])
+        .status()
+        .context("running cargo build")?;
     if !status.success() {
         bail!("cargo build of the FMU crates failed");
     }
     Ok(fmu_dir::target_dir(root))
+}
+
+/// Build the master `cosim` in release mode (for `demo` and `studies`), in an invocation of
+/// its own after [`build`]: a workspace-wide one would unify the features of the shared
+/// dependencies (serde, num-traits, ...) differently, so the FMUs would be compiled again and
+/// differ from the tested ones. `cargo build --release -p cosim` is the same invocation.
+fn build_master(root: &Path) -> Result<()> {
+    let status = cargo()
+        .current_dir(root)
+        .args(["build", "--release", "--quiet", "-p", "cosim"])
+        .status()
+        .context("running cargo build")?;
+    if !status.success() {
+        bail!("cargo build of the master cosim failed");
+    }
+    Ok(())
 }
 
 /// Run the packager built by [`build`] on the target directory.
@@ -109,10 +121,9 @@ fn packager(root: &Path, target: &Path, args: &[&str]) -> Result<()> {
     Ok(())
 }
 
-/// Build (with the master when `master`) and package every FMU; returns the target
-/// directory.
-fn fmus(root: &Path, master: bool) -> Result<PathBuf> {
-    let target = build(root, master)?;
+/// Build and package every FMU; returns the target directory.
+fn fmus(root: &Path) -> Result<PathBuf> {
+    let target = build(root)?;
     packager(root, &target, &["package", &root.to_string_lossy()])?;
     Ok(target)
 }
@@ -192,7 +203,7 @@ fn studies(root: &Path, target: &Path) -> Result<()> {
 /// The master's prerequisites for `task`, checked before anything is compiled: when one is
 /// missing, that one line and exit status 1 (no error chain or backtrace to read through).
 fn require_master(task: &str) {
-    let missing = missing_for_master(true);
+    let missing = missing_for_master();
     if !missing.is_empty() {
         eprintln!("cargo xtask {task}: {}", missing_line(&missing));
         std::process::exit(1);
@@ -206,26 +217,21 @@ fn main() -> Result<()> {
         "descriptions" => {
             // Built as `fmus` builds it (not `cargo run -p fmu-packager`, whose feature
             // resolution differs and would compile the shared dependencies a second time).
-            let target = build(&root, missing_for_master(false).is_empty())?;
+            let target = build(&root)?;
             packager(&root, &target, &["descriptions", &root.to_string_lossy()])
         }
-        "fmus" => {
-            let missing = missing_for_master(false);
-            if !missing.is_empty() {
-                eprintln!(
-                    "cargo xtask fmus: building the FMUs only, not the master cosim: {}",
-                    missing_line(&missing)
-                );
-            }
-            fmus(&root, missing.is_empty()).map(|_| ())
-        }
+        "fmus" => fmus(&root).map(|_| ()),
         "demo" => {
             require_master("demo");
-            demo(&root, &fmus(&root, true)?)
+            let target = fmus(&root)?;
+            build_master(&root)?;
+            demo(&root, &target)
         }
         "studies" => {
             require_master("studies");
-            studies(&root, &fmus(&root, true)?)
+            let target = fmus(&root)?;
+            build_master(&root)?;
+            studies(&root, &target)
         }
         _ => bail!("usage: cargo xtask fmus | descriptions | demo | studies"),
     }
