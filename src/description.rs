@@ -547,6 +547,50 @@ pub fn model_description<M: Model>(fmi: Fmi) -> Result<String, String> {
     Ok(xml)
 }
 
+/// The 2.0 function names the component documentation (`components/doc/*.html`) uses, and
+/// their FMI 3.0 counterparts: the tolerance is an argument of `fmi3EnterInitializationMode`
+/// (there is no `SetupExperiment`), and 3.0 spells `FMUState` with a capital S.
+const FMI3_NAMES: [(&str, &str); 6] = [
+    ("fmi2SetupExperiment", "fmi3EnterInitializationMode"),
+    ("fmi2ExitInitializationMode", "fmi3ExitInitializationMode"),
+    ("fmi2DoStep", "fmi3DoStep"),
+    ("fmi2Error", "fmi3Error"),
+    ("fmi2GetFMUstate", "fmi3GetFMUState"),
+    ("fmi2SetFMUstate", "fmi3SetFMUState"),
+];
+
+/// A component's documentation for one FMI version. The files are written for FMI 2.0; text
+/// that differs in 3.0 beyond a function name (input derivatives, which 3.0 Co-Simulation
+/// does not have) is marked `<!--fmi2-->2.0 text<!--fmi3-->3.0 text<!--/fmi-->`, and the
+/// version keeps its own half; for 3.0 the function names of [`FMI3_NAMES`] are renamed.
+/// (A test checks that no mark and no name of the other version is left.)
+pub fn component_doc(html: &str, fmi: Fmi) -> String {
+    let mut out = String::with_capacity(html.len());
+    let mut rest = html;
+    while let Some(a) = rest.find("<!--fmi2-->") {
+        let after = &rest[a + "<!--fmi2-->".len()..];
+        let (Some(b), Some(c)) = (after.find("<!--fmi3-->"), after.find("<!--/fmi-->")) else {
+            break;
+        };
+        if b > c {
+            break;
+        }
+        out.push_str(&rest[..a]);
+        out.push_str(match fmi {
+            Fmi::V2 => &after[..b],
+            Fmi::V3 => &after[b + "<!--fmi3-->".len()..c],
+        });
+        rest = &after[c + "<!--/fmi-->".len()..];
+    }
+    out.push_str(rest);
+    if fmi == Fmi::V3 {
+        for (v2, v3) in FMI3_NAMES {
+            out = out.replace(v2, v3);
+        }
+    }
+    out
+}
+
 /// The FMU's `documentation/index.html`: what the model is, its equations with thesis
 /// references, and a table of all variables.
 pub fn documentation_html<M: Model>(fmi: Fmi) -> String {
@@ -637,7 +681,7 @@ forces are dynamic forces (from static equilibrium), positive in tension. {input
         desc = escape(info.description),
         ver = escape(info.version),
         guid = crate::model::guid::<M>(),
-        doc = info.documentation_html,
+        doc = component_doc(info.documentation_html, fmi),
         rows = rows
     )
 }

@@ -19,9 +19,10 @@ pip=$!
 cargo xtask fmus
 # cargo-nextest, where installed, runs the tests of all binaries side by side (cargo test runs
 # one binary after another, leaving a core idle behind each long test); doctests it does not
-# run, so they run after it. Without nextest, cargo test runs everything.
+# run, so they run after it. Without nextest, cargo test runs everything. The order of the slow
+# tests is in .config/nextest.toml.
 if cargo nextest --version >/dev/null 2>&1; then
-  cargo nextest run --workspace --no-fail-fast --status-level fail --final-status-level slow
+  cargo nextest run --workspace --cargo-quiet --no-fail-fast --status-level fail --final-status-level slow
   cargo test --workspace --doc --quiet
 else
   cargo test --workspace --quiet
