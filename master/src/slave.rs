@@ -575,16 +575,13 @@ impl Slave {
         e
     }
 
-    fn lengths(&self, function: &'static str, n: usize, m: usize) -> Result<(), Error> {
-        if n == m {
-            Ok(())
-        } else {
-            Err(Error::new(
-                &self.name,
-                function,
-                format!("{n} value references but {m} values"),
-            ))
-        }
+    #[cold]
+    fn lengths(&self, function: &'static str, n: usize, m: usize) -> Error {
+        Error::new(
+            &self.name,
+            function,
+            format!("{n} value references but {m} values"),
+        )
     }
 
     /// `fmi2SetupExperiment`; for FMI 3.0 the values are kept for
@@ -673,10 +670,18 @@ impl Slave {
         e
     }
 
-    #[inline]
+    /// Inlined into the stepping loop and the recorder: out of line (with the version match
+    /// that FMI 3.0 added) this call and its two siblings cost 135 instructions more per step
+    /// of `cosim run TireRoad.fmu --input` than the 2.0-only slave did.
+    #[inline(always)]
     pub fn get_real(&self, vrs: &[u32], values: &mut [f64]) -> Result<Status, Error> {
-        let f = self.pick("fmi2GetReal", "fmi3GetFloat64");
-        self.lengths(f, vrs.len(), values.len())?;
+        if vrs.len() != values.len() {
+            return Err(self.lengths(
+                self.pick("fmi2GetReal", "fmi3GetFloat64"),
+                vrs.len(),
+                values.len(),
+            ));
+        }
         let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_mut_ptr());
         call!(self, c => fmi2GetReal(c, p, n, v), fmi3GetFloat64(c, p, n, v, n))
     }
@@ -685,8 +690,13 @@ impl Slave {
     /// Enumerations, whose values must fit an `i32`, as in 2.0).
     #[inline]
     pub fn get_integer(&self, vrs: &[u32], values: &mut [i32]) -> Result<Status, Error> {
-        let f = self.pick("fmi2GetInteger", "fmi3GetInt32");
-        self.lengths(f, vrs.len(), values.len())?;
+        if vrs.len() != values.len() {
+            return Err(self.lengths(
+                self.pick("fmi2GetInteger", "fmi3GetInt32"),
+                vrs.len(),
+                values.len(),
+            ));
+        }
         if self.int64 {
             return self.int_runs(vrs, |slave, int64, vrs, at| {
                 let values = &mut values[at..at + vrs.len()];
@@ -698,35 +708,50 @@ impl Slave {
     }
 
     /// Booleans as `fmi2Boolean` (C int, non-zero = true); FMI 3.0 `bool`s are converted.
-    #[inline]
+    /// (Inlined like [`Slave::get_real`]; the 3.0 conversion is out of line.)
+    #[inline(always)]
     pub fn get_boolean(&self, vrs: &[u32], values: &mut [i32]) -> Result<Status, Error> {
-        let f = self.pick("fmi2GetBoolean", "fmi3GetBoolean");
-        self.lengths(f, vrs.len(), values.len())?;
+        if vrs.len() != values.len() {
+            return Err(self.lengths(
+                self.pick("fmi2GetBoolean", "fmi3GetBoolean"),
+                vrs.len(),
+                values.len(),
+            ));
+        }
         match &self.api {
             Api::V2 { .. } => {
                 let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_mut_ptr());
                 call_v2!(self, c => fmi2GetBoolean(c, p, n, v))
             }
-            Api::V3 { .. } => {
-                let mut status = Status::Ok;
-                for (vrs, values) in vrs.chunks(CHUNK).zip(values.chunks_mut(CHUNK)) {
-                    let mut buf = [false; CHUNK];
-                    let (p, n, v) = (vrs.as_ptr(), vrs.len(), buf.as_mut_ptr());
-                    let s = call_v3!(self, c => fmi3GetBoolean(c, p, n, v, n))?;
-                    for (x, b) in values.iter_mut().zip(buf) {
-                        *x = b as i32;
-                    }
-                    status = worse(status, s);
-                }
-                Ok(status)
-            }
+            Api::V3 { .. } => self.get_boolean3(vrs, values),
         }
     }
 
-    #[inline]
+    #[inline(never)]
+    fn get_boolean3(&self, vrs: &[u32], values: &mut [i32]) -> Result<Status, Error> {
+        let mut status = Status::Ok;
+        for (vrs, values) in vrs.chunks(CHUNK).zip(values.chunks_mut(CHUNK)) {
+            let mut buf = [false; CHUNK];
+            let (p, n, v) = (vrs.as_ptr(), vrs.len(), buf.as_mut_ptr());
+            let s = call_v3!(self, c => fmi3GetBoolean(c, p, n, v, n))?;
+            for (x, b) in values.iter_mut().zip(buf) {
+                *x = b as i32;
+            }
+            status = worse(status, s);
+        }
+        Ok(status)
+    }
+
+    /// (Inlined like [`Slave::get_real`].)
+    #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<Status, Error> {
-        let f = self.pick("fmi2SetReal", "fmi3SetFloat64");
-        self.lengths(f, vrs.len(), values.len())?;
+        if vrs.len() != values.len() {
+            return Err(self.lengths(
+                self.pick("fmi2SetReal", "fmi3SetFloat64"),
+                vrs.len(),
+                values.len(),
+            ));
+        }
         let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_ptr());
         call!(self, c => fmi2SetReal(c, p, n, v), fmi3SetFloat64(c, p, n, v, n))
     }
@@ -734,8 +759,13 @@ impl Slave {
     /// Integer and Enumeration values (FMI 3.0: `fmi3SetInt32`, and `fmi3SetInt64` for the
     /// Enumerations).
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<Status, Error> {
-        let f = self.pick("fmi2SetInteger", "fmi3SetInt32");
-        self.lengths(f, vrs.len(), values.len())?;
+        if vrs.len() != values.len() {
+            return Err(self.lengths(
+                self.pick("fmi2SetInteger", "fmi3SetInt32"),
+                vrs.len(),
+                values.len(),
+            ));
+        }
         if self.int64 {
             return self.int_runs(vrs, |slave, int64, vrs, at| {
                 slave.set_int3(int64, vrs, &values[at..at + vrs.len()])
@@ -746,8 +776,13 @@ impl Slave {
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<Status, Error> {
-        let f = self.pick("fmi2SetBoolean", "fmi3SetBoolean");
-        self.lengths(f, vrs.len(), values.len())?;
+        if vrs.len() != values.len() {
+            return Err(self.lengths(
+                self.pick("fmi2SetBoolean", "fmi3SetBoolean"),
+                vrs.len(),
+                values.len(),
+            ));
+        }
         let raw: Vec<i32> = match self.api {
             Api::V2 { .. } => values.iter().map(|&v| v as i32).collect(),
             Api::V3 { .. } => Vec::new(),
@@ -821,7 +856,8 @@ impl Slave {
     /// used by the FMU to interpolate the input over the next step (missing in `fmi` 0.8).
     /// An error for FMI 3.0, whose Co-Simulation has no input derivatives (the engine never
     /// asks: a 3.0 FMU reports `canInterpolateInputs` false).
-    #[inline]
+    /// (Inlined like [`Slave::get_real`].)
+    #[inline(always)]
     pub fn set_real_input_derivatives(
         &mut self,
         vrs: &[u32],
@@ -836,8 +872,11 @@ impl Slave {
             ));
         }
         require!(self, fmi2SetRealInputDerivatives);
-        self.lengths("fmi2SetRealInputDerivatives", vrs.len(), values.len())?;
-        self.lengths("fmi2SetRealInputDerivatives", vrs.len(), orders.len())?;
+        for m in [values.len(), orders.len()] {
+            if vrs.len() != m {
+                return Err(self.lengths("fmi2SetRealInputDerivatives", vrs.len(), m));
+            }
+        }
         let (p, n, o, v) = (vrs.as_ptr(), vrs.len(), orders.as_ptr(), values.as_ptr());
         call_v2!(self, c => fmi2SetRealInputDerivatives(c, p, n, o, v))
     }
@@ -850,9 +889,12 @@ impl Slave {
         values: &mut [f64],
     ) -> Result<Status, Error> {
         require!(self, fmi2GetRealOutputDerivatives, fmi3GetOutputDerivatives);
-        let f = self.pick("fmi2GetRealOutputDerivatives", "fmi3GetOutputDerivatives");
-        self.lengths(f, vrs.len(), values.len())?;
-        self.lengths(f, vrs.len(), orders.len())?;
+        for m in [values.len(), orders.len()] {
+            if vrs.len() != m {
+                let f = self.pick("fmi2GetRealOutputDerivatives", "fmi3GetOutputDerivatives");
+                return Err(self.lengths(f, vrs.len(), m));
+            }
+        }
         let (p, n, o, v) = (
             vrs.as_ptr(),
             vrs.len(),
