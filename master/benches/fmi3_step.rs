@@ -42,10 +42,7 @@ const H: f64 = 1e-3;
 const RUN: u64 = 20_000;
 
 fn open(id: &str, v: FmiVersion) -> Fmu {
-    let path = match v {
-        FmiVersion::V2 => cosim::system::workspace_fmu_dir().join(format!("{id}.fmu")),
-        FmiVersion::V3 => cosim::system::workspace_fmu3_dir().join(format!("{id}.fmu")),
-    };
+    let path = cosim::system::workspace_fmu(v, id);
     assert!(
         path.exists(),
         "{} is missing: run `cargo xtask fmus` first",

@@ -79,6 +79,14 @@ pub fn fmi_version(path: impl AsRef<Path>) -> Result<FmiVersion, Error> {
 }
 
 /// Names of the functions of `list` that the library does not export.
+/// `[(name, exported), ...]` of the bindings' functions `f, ...`, for [`missing`]: each name
+/// written once.
+macro_rules! exported {
+    ($binding:ident; $($f:ident),+ $(,)?) => {
+        [$((stringify!($f), $binding.$f.is_ok())),+]
+    };
+}
+
 fn missing(list: &[(&'static str, bool)]) -> Result<(), String> {
     let m: Vec<&str> = list
         .iter()
@@ -174,29 +182,12 @@ impl Fmu {
         let binding = import
             .binding(id)
             .map_err(|e| fail(format!("cannot load the library of {id}: {e}")))?;
-        missing(&[
-            ("fmi2GetTypesPlatform", binding.fmi2GetTypesPlatform.is_ok()),
-            ("fmi2GetVersion", binding.fmi2GetVersion.is_ok()),
-            ("fmi2Instantiate", binding.fmi2Instantiate.is_ok()),
-            ("fmi2FreeInstance", binding.fmi2FreeInstance.is_ok()),
-            ("fmi2SetupExperiment", binding.fmi2SetupExperiment.is_ok()),
-            (
-                "fmi2EnterInitializationMode",
-                binding.fmi2EnterInitializationMode.is_ok(),
-            ),
-            (
-                "fmi2ExitInitializationMode",
-                binding.fmi2ExitInitializationMode.is_ok(),
-            ),
-            ("fmi2Terminate", binding.fmi2Terminate.is_ok()),
-            ("fmi2GetReal", binding.fmi2GetReal.is_ok()),
-            ("fmi2GetInteger", binding.fmi2GetInteger.is_ok()),
-            ("fmi2GetBoolean", binding.fmi2GetBoolean.is_ok()),
-            ("fmi2SetReal", binding.fmi2SetReal.is_ok()),
-            ("fmi2SetInteger", binding.fmi2SetInteger.is_ok()),
-            ("fmi2SetBoolean", binding.fmi2SetBoolean.is_ok()),
-            ("fmi2DoStep", binding.fmi2DoStep.is_ok()),
-        ])
+        missing(&exported!(binding;
+            fmi2GetTypesPlatform, fmi2GetVersion, fmi2Instantiate, fmi2FreeInstance,
+            fmi2SetupExperiment, fmi2EnterInitializationMode, fmi2ExitInitializationMode,
+            fmi2Terminate, fmi2GetReal, fmi2GetInteger, fmi2GetBoolean, fmi2SetReal,
+            fmi2SetInteger, fmi2SetBoolean, fmi2DoStep,
+        ))
         .map_err(fail)?;
         // SAFETY: both functions exist (checked above) and return static C strings.
         let (platform, version) = unsafe {
@@ -259,32 +250,12 @@ impl Fmu {
         let binding = import
             .binding(id)
             .map_err(|e| fail(format!("cannot load the library of {id}: {e}")))?;
-        missing(&[
-            ("fmi3GetVersion", binding.fmi3GetVersion.is_ok()),
-            (
-                "fmi3InstantiateCoSimulation",
-                binding.fmi3InstantiateCoSimulation.is_ok(),
-            ),
-            ("fmi3FreeInstance", binding.fmi3FreeInstance.is_ok()),
-            (
-                "fmi3EnterInitializationMode",
-                binding.fmi3EnterInitializationMode.is_ok(),
-            ),
-            (
-                "fmi3ExitInitializationMode",
-                binding.fmi3ExitInitializationMode.is_ok(),
-            ),
-            ("fmi3Terminate", binding.fmi3Terminate.is_ok()),
-            ("fmi3GetFloat64", binding.fmi3GetFloat64.is_ok()),
-            ("fmi3GetInt32", binding.fmi3GetInt32.is_ok()),
-            ("fmi3GetInt64", binding.fmi3GetInt64.is_ok()),
-            ("fmi3GetBoolean", binding.fmi3GetBoolean.is_ok()),
-            ("fmi3SetFloat64", binding.fmi3SetFloat64.is_ok()),
-            ("fmi3SetInt32", binding.fmi3SetInt32.is_ok()),
-            ("fmi3SetInt64", binding.fmi3SetInt64.is_ok()),
-            ("fmi3SetBoolean", binding.fmi3SetBoolean.is_ok()),
-            ("fmi3DoStep", binding.fmi3DoStep.is_ok()),
-        ])
+        missing(&exported!(binding;
+            fmi3GetVersion, fmi3InstantiateCoSimulation, fmi3FreeInstance,
+            fmi3EnterInitializationMode, fmi3ExitInitializationMode, fmi3Terminate,
+            fmi3GetFloat64, fmi3GetInt32, fmi3GetInt64, fmi3GetBoolean, fmi3SetFloat64,
+            fmi3SetInt32, fmi3SetInt64, fmi3SetBoolean, fmi3DoStep,
+        ))
         .map_err(fail)?;
         // SAFETY: the function exists (checked above) and returns a static C string.
         let version = unsafe { std::ffi::CStr::from_ptr(binding.fmi3GetVersion()) }

@@ -495,6 +495,16 @@ pub fn workspace_fmu3_dir() -> PathBuf {
     crate::fmu_dir::fmu3_dir(&Path::new(env!("CARGO_MANIFEST_DIR")).join(".."))
 }
 
+/// The workspace's `<id>.fmu` of FMI version `v` ([`workspace_fmu_dir`] or
+/// [`workspace_fmu3_dir`]), for the tests and benchmarks that open one FMU.
+pub fn workspace_fmu(v: FmiVersion, id: &str) -> PathBuf {
+    match v {
+        FmiVersion::V2 => workspace_fmu_dir(),
+        FmiVersion::V3 => workspace_fmu3_dir(),
+    }
+    .join(format!("{id}.fmu"))
+}
+
 /// Where `<Id>.fmu` is looked for: the workspace's FMU directory first when
 /// `$CARGO_TARGET_DIR` names it, then `target/fmus` beside the JSON file's ancestors, then
 /// the workspace's.

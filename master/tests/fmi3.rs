@@ -24,10 +24,7 @@ fn root() -> PathBuf {
 }
 
 fn fmu(v: FmiVersion, id: &str) -> PathBuf {
-    let p = match v {
-        FmiVersion::V2 => cosim::system::workspace_fmu_dir().join(format!("{id}.fmu")),
-        FmiVersion::V3 => cosim::system::workspace_fmu3_dir().join(format!("{id}.fmu")),
-    };
+    let p = cosim::system::workspace_fmu(v, id);
     assert!(
         p.exists(),
         "{} is missing: run `cargo xtask fmus`",
