@@ -28,7 +28,7 @@ DRIVER = ROOT / "tools" / "dask_study.py"
 BIN = Path(sys.executable).parent
 
 pytestmark = pytest.mark.skipif(
-    not COSIM.exists(), reason="build the master first: cargo build --release -p cosim"
+    not COSIM.exists(), reason=f"{COSIM} not found: build the master (cargo build --release -p cosim; tools/test.sh sets COSIM to the dev-profile build of cargo test)"
 )
 
 

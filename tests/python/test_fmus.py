@@ -415,7 +415,7 @@ def test_libcosim_harmonic_road_matches_the_formula(tire_road):
 
 def test_cosim_master_matches_fmpy_on_a_bump_run(tire_road, tmp_path):
     assert COSIM.exists(), (
-        f"{COSIM} not found: build the bundled master with `cargo build --release -p cosim` "
+        f"{COSIM} not found: build the bundled master with `cargo build --release -p cosim` (tools/test.sh sets COSIM to the dev-profile build of cargo test) "
         "(its `run` subcommand is the contract this test checks)"
     )
     params = {"road": 4, "v": 5.0, "c_t": 200.0}
