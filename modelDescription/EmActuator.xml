@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="EmActuator" guid="{232b186b-5b15-2150-5408-a001eb362045}" description="Electro-magnetic active force generator of H. Su (1990), ch. 2: armature R-L circuit, external voltage or general control law (2.15), optional voltage and current limits" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="EmActuator" guid="{4abc06c7-2e08-3172-255d-8f4db45842b5}" description="Electro-magnetic active force generator of H. Su (1990), ch. 2: armature R-L circuit, external voltage or general control law (2.15), optional voltage and current limits" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="EmActuator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -111,15 +111,15 @@
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="m_plant" valueReference="12" description="Isolated mass m the loop is closed around, for the Routh-Hurwitz check (2.22) at initialization; 0 = unknown, no check" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" start="0"/>
+      <Real min="0" unit="kg" start="0"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="k_plant" valueReference="13" description="Passive stiffness k of that isolator (2.2), for the check (2.22); 0 = unknown, no check" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" start="0"/>
+      <Real min="0" unit="N/m" start="0"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="c_plant" valueReference="14" description="Passive damping c of that isolator (2.2), for the check (2.22)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" start="0"/>
+      <Real min="0" unit="N.s/m" start="0"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="control_mode" valueReference="15" description="Source of the control voltage: the input v_in, or the general law (2.15) [1 = external, 2 = general_law]" causality="parameter" variability="fixed" initial="exact">
@@ -127,11 +127,11 @@
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable name="K_a" valueReference="16" description="Force constant K_a = A_1 A_2 i_f (2.4-2.6); the thesis gives no value (our choice)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" unit="N/A" start="100"/>
+      <Real min="1e-60" unit="N/A" start="100"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="R" valueReference="17" description="Armature resistance (2.7), &gt; 0; the thesis gives no value (our choice)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" unit="Ohm" start="1"/>
+      <Real min="1e-60" unit="Ohm" start="1"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="L" valueReference="18" description="Armature inductance (2.7), &gt;= 0; 0 = ideal generator (tau = 0). Default: tau&apos; = L w_n / R = 0.3 (section 2.5) on the Table 3.1 plant" causality="parameter" variability="fixed" initial="exact">

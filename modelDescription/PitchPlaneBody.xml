@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PitchPlaneBody" guid="{85538a4e-ed4b-1fd7-90ac-5ef1281e57ce}" description="Bounce-pitch two-axle vehicle of H. Su (1990), ch. 5: sprung mass with pitch, two wheels, suspension springs; suspension and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PitchPlaneBody" guid="{2f0b2511-6b5b-d065-f616-85ae0601d478}" description="Bounce-pitch two-axle vehicle of H. Su (1990), ch. 5: sprung mass with pitch, two wheels, suspension springs; suspension and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PitchPlaneBody" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -128,19 +128,19 @@
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="m_s" valueReference="20" description="Sprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" unit="kg" start="1460"/>
+      <Real min="1e-60" unit="kg" start="1460"/>
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="I_s" valueReference="21" description="Pitch moment of inertia of the sprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" unit="kg.m2" start="2460"/>
+      <Real min="1e-60" unit="kg.m2" start="2460"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="m_u1" valueReference="22" description="Front unsprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" unit="kg" start="80"/>
+      <Real min="1e-60" unit="kg" start="80"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="m_u2" valueReference="23" description="Rear unsprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" unit="kg" start="71"/>
+      <Real min="1e-60" unit="kg" start="71"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="k_s1" valueReference="24" description="Front suspension spring (Table 5.2)" causality="parameter" variability="fixed" initial="exact">

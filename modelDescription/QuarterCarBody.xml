@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuarterCarBody" guid="{4278e059-b6a2-46c8-5c20-842d79a6d019}" description="Quarter vehicle of H. Su (1990), ch. 5: sprung and unsprung mass with suspension spring; suspension and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuarterCarBody" guid="{866dafd0-c932-e158-da1d-e084be1c2049}" description="Quarter vehicle of H. Su (1990), ch. 5: sprung and unsprung mass with suspension spring; suspension and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuarterCarBody" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -76,11 +76,11 @@
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="m_s" valueReference="10" description="Sprung mass (Table 5.1)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" unit="kg" start="240"/>
+      <Real min="1e-60" unit="kg" start="240"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="m_u" valueReference="11" description="Unsprung mass (Table 5.1)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" unit="kg" start="36"/>
+      <Real min="1e-60" unit="kg" start="36"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="k_s" valueReference="12" description="Suspension spring (Table 5.1)" causality="parameter" variability="fixed" initial="exact">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RollPlaneBody" guid="{8c18d777-4227-fd82-3862-0960ee117807}" description="Roll-plane vehicle with beam axle of H. Su (1990), ch. 6, with the steady-turning roll moment; strut and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RollPlaneBody" guid="{79f9b4ac-2ad2-360f-643d-e3d01a2fc16a}" description="Roll-plane vehicle with beam axle of H. Su (1990), ch. 6, with the steady-turning roll moment; strut and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RollPlaneBody" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -156,19 +156,19 @@
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="m_1" valueReference="27" description="Sprung mass (Table 6.1)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" unit="kg" start="1460"/>
+      <Real min="1e-60" unit="kg" start="1460"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="I_1" valueReference="28" description="Roll inertia of the sprung mass (Table 6.1)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" unit="kg.m2" start="2020"/>
+      <Real min="1e-60" unit="kg.m2" start="2020"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="m_2" valueReference="29" description="Unsprung (beam axle) mass (Table 6.1)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" unit="kg" start="120"/>
+      <Real min="1e-60" unit="kg" start="120"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="I_2" valueReference="30" description="Roll inertia of the axle (Table 6.1)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" unit="kg.m2" start="140"/>
+      <Real min="1e-60" unit="kg.m2" start="140"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="l_l" valueReference="31" description="Lateral distance of the left strut from the cg (Table 6.1)" causality="parameter" variability="fixed" initial="exact">
@@ -208,7 +208,7 @@
     </ScalarVariable>
     <!-- index 41 -->
     <ScalarVariable name="t_rise" valueReference="40" description="Time for the turn&apos;s rounded step (3.38) to reach 99 % of a_lat (assumed: Fig. 6.7 is lost)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" unit="s" start="0.5"/>
+      <Real min="1e-60" unit="s" start="0.5"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SdofBody" guid="{0e6e8e1a-f114-74f7-f324-2378e295f882}" description="Base-excited single-degree-of-freedom isolator of H. Su (1990), ch. 2-4: mass, spring, optional damper, element forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SdofBody" guid="{993b1ea6-4279-bad4-3b78-d06c9363a695}" description="Base-excited single-degree-of-freedom isolator of H. Su (1990), ch. 2-4: mass, spring, optional damper, element forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SdofBody" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -84,7 +84,7 @@
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="m" valueReference="12" description="Isolated mass (Table 3.1; Table 4.1 uses 365 kg)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" unit="kg" start="65"/>
+      <Real min="1e-60" unit="kg" start="65"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="k" valueReference="13" description="Linear spring (2.2, 3.2; Table 3.1; Table 4.1 uses 18730 N/m)" causality="parameter" variability="fixed" initial="exact">

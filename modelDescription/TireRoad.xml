@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TireRoad" guid="{6bbf47b0-1191-002a-87bd-d6eb9a151223}" description="Point-contact tire with the road inputs of H. Su (1990): harmonic, rounded step, half-round bump, random road, external" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TireRoad" guid="{22b9f5f4-8614-b4fc-ec73-66e4df890cc5}" description="Point-contact tire with the road inputs of H. Su (1990): harmonic, rounded step, half-round bump, random road, external" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TireRoad" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -121,15 +121,15 @@
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="eta" valueReference="19" description="Shock severity parameter of the rounded step (3.38)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="10"/>
+      <Real min="1e-60" start="10"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="omega_n" valueReference="20" description="Natural frequency scaling the rounded step (3.38); default sqrt(k/m) of Table 3.1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" start="7.844645405527362"/>
+      <Real min="1e-60" unit="rad/s" start="7.844645405527362"/>
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="r" valueReference="21" description="Half-round bump radius (5.11)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.1016"/>
+      <Real min="1e-60" unit="m" start="0.1016"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="u_0" valueReference="22" description="Initial position of the contact point relative to the bump centre (5.10)" causality="parameter" variability="fixed" initial="exact">
@@ -137,11 +137,11 @@
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="v" valueReference="23" description="Vehicle speed (5.10, 5.34, 5.36)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" start="20"/>
+      <Real min="1e-60" unit="m/s" start="20"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="r_f" valueReference="24" description="Radius of the tangent fillet rounding the bump edges (not in the thesis: keeps the slope finite)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.01"/>
+      <Real min="1e-60" unit="m" start="0.01"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="S_0" valueReference="25" description="Road roughness coefficient s(mu_0) (5.33, Table 5.3)" causality="parameter" variability="fixed" initial="exact">
@@ -157,7 +157,7 @@
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="f_min" valueReference="28" description="Lowest temporal frequency of the random road" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" start="0.5"/>
+      <Real min="1e-60" unit="Hz" start="0.5"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="f_max" valueReference="29" description="Highest temporal frequency of the random road" causality="parameter" variability="fixed" initial="exact">
@@ -165,7 +165,7 @@
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="n_freq" valueReference="30" description="Number of sinusoids of the random road (5.30)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" start="200"/>
+      <Integer min="1" max="100000" start="200"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="seed" valueReference="31" description="Seed of the random phases" causality="parameter" variability="fixed" initial="exact">

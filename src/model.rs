@@ -434,7 +434,8 @@ pub(crate) fn fnv1a64(bytes: &[u8], basis: u64) -> u64 {
 ///     @params profile: RoadParams;
 /// }
 /// ```
-/// Rows: inputs, outputs, locals, calculated parameters and component-only settings.
+/// Rows: inputs, outputs, locals, calculated parameters and component-only settings; a
+/// parameter row may end in `, min = x` (the physics' lower bound, as in a parameter block).
 /// Causalities: `parameter`, `tunable`, `calculated`, `input`, `output(deps...)`,
 /// `local`. Field types: `Real` -> f64, `Integer`/`Enumeration` -> i32, `Boolean` -> bool.
 ///
@@ -459,7 +460,7 @@ macro_rules! variables {
         $( @groups { $( $gname:ident = $($gvar:ident),* ; )* } )?
         $( $name:ident : $kind:ident $(($etype:expr))? , $caus:ident $(( $($dep:ident),* ))?
            $( init( $($idep:ident),* ) )? ,
-           $start:expr , $unit:literal , $desc:literal ; )*
+           $start:expr , $unit:literal , $desc:literal $(, min = $rmin:expr)? ; )*
         $( @params $pname:ident : $pty:ty ; )*
     ) => {
         $(#[$mmeta])*
@@ -528,7 +529,7 @@ macro_rules! variables {
                             description: $desc,
                             depends: &[$($(stringify!($dep)),*)?],
                             initial_depends: &[$($(stringify!($idep)),*)?],
-                            min: None,
+                            min: $crate::params!(@opt $($rmin)?),
                             max: None,
                         }, )*
                     ];

@@ -20,6 +20,14 @@
 
 use std::sync::{Mutex, OnceLock};
 
+/// The declared `min` of a parameter the physics requires strictly positive (a mass, an
+/// area, a bulk modulus): FMI bounds are inclusive (FMI 2.0 section 2.2.7, "variable Value
+/// >= min"), so `min = 0` would declare the refused 0 acceptable. 1e-60 is
+/// `Modelica.Constants.small`, the bound Modelica libraries declare for such quantities
+/// (`min = Modelica.Constants.small`); the layer refuses values below it at the set call,
+/// and `require_positive` of the physics refuses the rest (0 and below).
+pub const POSITIVE: f64 = 1e-60;
+
 /// An enumeration type (FMI `TypeDefinitions/SimpleType/Enumeration`). Items are numbered
 /// from 1 in the order given.
 #[derive(Debug, PartialEq, Eq)]

@@ -121,13 +121,27 @@ fn in_state(s: S) -> Fmu {
     f
 }
 
-/// A call that is legal in state `s`, to show the instance still works after a rejected one.
+/// A call that is legal in state `s`.
 fn legal_call(f: &Fmu, s: S) -> fmi2Status {
     match s {
         S::Instantiated => f.set_real(p("k_t"), 1.0e5),
         S::StepComplete => f.step(0.0, 0.01),
         _ => f.get_real(vr::f).0,
     }
+}
+
+/// After a call answered `fmi2Error` the instance is in the Error state (FMI 2.0 section
+/// 4.2.4): a step is refused naming that state, and `fmi2Reset` brings it back to
+/// Instantiated, where it works again.
+fn assert_in_error_state(f: &Fmu, what: &str) {
+    assert_eq!(f.step(0.0, 0.01), FMI2_ERROR, "{what}");
+    assert!(
+        f.last_error().contains("in state Error"),
+        "{what}: {:?}",
+        f.messages()
+    );
+    assert_eq!(f.reset(), FMI2_OK, "{what}");
+    assert_eq!(legal_call(f, S::Instantiated), FMI2_OK, "{what}: {:?}", f.messages());
 }
 
 #[test]
@@ -231,12 +245,7 @@ fn calls_in_the_wrong_state_fail_with_a_reason() {
             msg.contains(function) && msg.contains(reason),
             "{function} in {state:?}: log line {msg:?} should name the function and {reason:?}"
         );
-        assert_eq!(
-            legal_call(&f, state),
-            FMI2_OK,
-            "{function} in {state:?} broke the instance: {:?}",
-            f.messages()
-        );
+        assert_in_error_state(&f, &format!("{function} in {state:?}"));
     }
 }
 
@@ -311,10 +320,9 @@ fn bad_arguments_fail_with_a_reason() {
         assert_eq!(call(&f), FMI2_ERROR, "{reason}");
         let msg = f.last_error();
         assert!(msg.contains(reason), "{reason}: {msg}");
-        assert_eq!(
-            f.get_real(vr::x_u).0 == FMI2_OK,
-            !matches!(state, S::Instantiated)
-        );
+        // Values stay readable for diagnosis in the Error state.
+        assert_eq!(f.get_real(vr::x_u).0, FMI2_OK, "{reason}");
+        assert_in_error_state(&f, reason);
     }
 }
 
@@ -341,6 +349,8 @@ fn a_rejected_multi_value_set_changes_nothing() {
         after, road,
         "the first, valid value must not have been stored"
     );
+    // The refusal left the instance in the Error state; a new one for the Real case.
+    let f = in_state(S::Init);
     let (k_t, c_t) = (f.real(p("k_t")), f.real(p("c_t")));
     let (vrs, bad) = ([p("k_t"), p("c_t")], [1.0e5, f64::NAN]);
     assert_eq!(
@@ -543,20 +553,32 @@ fn bad_inputs_fail_and_name_the_variable() {
         msg.contains("x_u") && msg.contains("not a finite number"),
         "{msg}"
     );
-    assert_eq!(
-        f.step(0.0, 0.01),
-        FMI2_OK,
-        "a rejected input must leave the instance usable"
+    // The Error state (FMI 2.0 section 4.2.4); an FMU state saved before the refusal
+    // continues as if the call had not been made.
+    assert_eq!(f.step(0.0, 0.01), FMI2_ERROR);
+    let g = in_state(S::StepComplete);
+    let s = g.get_state();
+    assert_eq!(g.set_real(vr::x_u, f64::NAN), FMI2_ERROR);
+    assert_eq!(g.set_state(s), FMI2_OK);
+    assert_eq!(g.step(0.0, 0.01), FMI2_OK, "{:?}", g.messages());
+    g.free_state(s);
+
+    // Outside the declared bounds: refused at the set call, naming the variable and range.
+    let f = fmu();
+    assert_eq!(f.set(p("k_t"), R(-1.0)), FMI2_ERROR);
+    let msg = f.last_error();
+    assert!(
+        msg.contains("k_t = -1") && msg.contains("declared range [0, inf]"),
+        "{msg}"
     );
 
+    let f = fmu();
+    assert_eq!(f.set(p("v"), R(0.0)), FMI2_ERROR);
+    assert!(f.last_error().contains("v = 0"), "{}", f.last_error());
+
+    // What a static bound cannot say (one frequency below another): refused at
+    // initialization with the reason.
     let cases: &[(&[(u32, Param)], &str, &str)] = &[
-        (&[(p("k_t"), R(-1.0))], "k_t = -1", "non-negative"),
-        (&[(p("road"), I(4)), (p("v"), R(0.0))], "v = 0", "positive"),
-        (
-            &[(p("road"), I(4)), (p("v"), R(-3.0))],
-            "v = -3",
-            "positive",
-        ),
         (
             &[
                 (p("road"), I(5)),
@@ -627,6 +649,7 @@ fn output_derivatives_of_the_harmonic_road_are_exact() {
         let (s, ddx) = f.output_derivative(vr::xdot_r, 1);
         assert_eq!(s, FMI2_OK);
         assert!((ddx + x1 * w * w * (w * t).sin()).abs() < 1e-11, "t = {t}");
-        assert_eq!(f.output_derivative(vr::x_r, 2).0, FMI2_ERROR);
     }
+    // Order 2 is not available: refused (and the instance then in the Error state).
+    assert_eq!(f.output_derivative(vr::x_r, 2).0, FMI2_ERROR);
 }

@@ -40,10 +40,8 @@ fn driven(target: Target, n: usize) -> Fmu {
 #[test]
 fn rejected_input_derivatives_change_nothing() {
     for target in every_fmu() {
-        let f = driven(target, 1);
         let input = target.vrs(Causality::Input, true)[0];
         let output = target.vrs(Causality::Output, true)[0];
-        let before = f.fingerprint();
         for (vrs, order, values, reason) in [
             (
                 [input, u32::MAX],
@@ -60,33 +58,37 @@ fn rejected_input_derivatives_change_nothing() {
             ([input, input], [1, 1], [1000.0, f64::NAN], "not finite"),
             ([input, input], [1, 2], [1000.0, 1.0], "order 2"),
         ] {
+            let f = driven(target, 1);
+            let (st, s) = f.try_get_state();
+            assert_eq!(st, FMI2_OK);
+            let before = f.fingerprint();
             assert_eq!(f.set_input_derivatives(&vrs, &order, &values), FMI2_ERROR);
             let msg = f.last_error();
             assert!(msg.contains(reason), "{}: {msg}", target.identifier);
+            let after = f.fingerprint();
             assert!(
-                f.fingerprint() == before,
+                without_machine_state(&after) == without_machine_state(&before),
                 "{}: {reason}: the call changed the FMU",
                 target.identifier
             );
+            // The refusal left the instance in the Error state; the state saved before it
+            // continues, and the next step sees no derivative: it is the step of an
+            // untouched copy.
+            let h = target.step;
+            assert_eq!(f.step(h, h), FMI2_ERROR, "{}", target.identifier);
+            assert_eq!(f.set_state(s), FMI2_OK);
+            assert_eq!(
+                f.step(h, h),
+                FMI2_OK,
+                "{}: {:?}",
+                target.identifier,
+                f.messages()
+            );
+            let after = f.observe();
+            let g = driven(target, 1);
+            assert_eq!(g.step(h, h), FMI2_OK);
+            assert_eq!(g.observe(), after, "{}: {reason}", target.identifier);
         }
-        // The next step sees no derivative: it is the step of an untouched copy.
-        let h = target.step;
-        let (st, s) = f.try_get_state();
-        assert_eq!(st, FMI2_OK);
-        assert_eq!(
-            f.step(h, h),
-            FMI2_OK,
-            "{}: {:?}",
-            target.identifier,
-            f.messages()
-        );
-        let after = f.observe();
-        let g = Fmu::new(target);
-        let bytes = f.serialize(s);
-        let (st, s2) = g.deserialize(&bytes);
-        assert_eq!((st, g.set_state(s2)), (FMI2_OK, FMI2_OK));
-        assert_eq!(g.step(h, h), FMI2_OK);
-        assert_eq!(g.observe(), after, "{}", target.identifier);
     }
 }
 
@@ -188,9 +190,9 @@ fn huge_steps_are_errors_with_a_reason() {
         assert_eq!((f.enter_init(), f.exit_init()), (FMI2_OK, FMI2_OK));
         assert_eq!(f.step(1e3, 1e-14), FMI2_ERROR, "{id}");
         assert!(
+            f.last_error().contains("does not advance the time"),
+            "{id}: {}",
             f.last_error()
-                .contains("not representable as a change of time"),
-            "{id}"
         );
 
         // The master's sum of steps may differ from the FMU's by rounding of the time.
@@ -252,8 +254,9 @@ fn do_step_status_is_not_defined_without_a_pending_step() {
             msg.contains("fmi2DoStepStatus") && msg.contains("fmi2Pending"),
             "{msg}"
         );
-        assert_eq!(f.get_status(99).0, FMI2_ERROR);
         assert_eq!(f.last_successful_time(), (FMI2_OK, target.step));
+        assert_eq!(f.get_status(99).0, FMI2_ERROR);
+        assert!(f.last_error().contains("is not an fmi2StatusKind"));
     }
 }
 
@@ -292,9 +295,11 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
 
     /// No call in a state where the standard does not allow it answers anything but
-    /// `fmi2Error`, and changes nothing; no call panics; a rejected set or set-derivatives
-    /// call of any kind and length changes nothing; only a step from the FMU's time with a
-    /// positive, representable step size succeeds.
+    /// `fmi2Error`; every `fmi2Error` enters the Error state and changes nothing else (a
+    /// rejected set or set-derivatives call of any kind and length included); no call
+    /// panics; only a step from the FMU's time with a positive step size that advances the
+    /// time succeeds; no getter returns a non-finite value with `fmi2OK`; with logging off
+    /// only warnings and errors reach the logger.
     #[test]
     fn random_call_sequences_follow_the_state_machine(
         which in 0..components::FMUS.len(),
@@ -302,9 +307,176 @@ proptest! {
     ) {
         let target = every_fmu()[which];
         let f = Fmu::new(target);
-        let mut e = misuse::Expected::new();
+        let mut e = misuse::Expected::new(false);
         for op in &ops {
             misuse::run(&f, &mut e, op)?;
+        }
+    }
+}
+
+/// Long runs at large times: from every start time in {0, 1 h, 1 day, 1e6 s} 2000 steps of
+/// 1 ms, and near the top of the time range 2000 steps of 0.1 ms, are all accepted, and the
+/// FMU's time (`fmi2LastSuccessfulTime`) is the master's `t + h` after every step, bit for bit
+/// (the master here sums its steps as FMPy and libcosim do, `t += h`).
+#[test]
+fn long_runs_at_large_times_keep_the_masters_time() {
+    for target in every_fmu() {
+        let id = target.identifier;
+        for (start, h) in misuse::long_runs(target.step) {
+            let f = Fmu::new(target);
+            assert_eq!(f.setup_at(start, None), FMI2_OK, "{id}: {:?}", f.messages());
+            assert_eq!((f.enter_init(), f.exit_init()), (FMI2_OK, FMI2_OK), "{id}");
+            let inputs = target.vrs(Causality::Input, true);
+            let mut t = start;
+            for k in 0..2000 {
+                let u = misuse::inputs_at(&inputs, k);
+                assert_eq!(f.set_reals(&inputs, &u), FMI2_OK, "{id}");
+                assert_eq!(
+                    f.step(t, h),
+                    FMI2_OK,
+                    "{id}: start {start}, step {k} at t = {t}: {:?}",
+                    f.messages()
+                );
+                t += h;
+                let (st, fmu_time) = f.last_successful_time();
+                assert_eq!(st, FMI2_OK);
+                assert_eq!(fmu_time.to_bits(), t.to_bits(), "{id}: start {start}, step {k}");
+            }
+        }
+    }
+}
+
+/// A start time outside the time range is refused at set-up, with the reason; the check of
+/// the communication point uses the FMU's current time, so a state restored at t = 0.05 in
+/// an instance started at 4e6 s takes steps from 0.05 only.
+#[test]
+fn start_times_outside_the_time_range_are_refused_and_restored_times_are_exact() {
+    for target in every_fmu() {
+        let id = target.identifier;
+        for start in [1e12, -1e12, 1e300, misuse::time_range(target.step) * 1.01] {
+            let f = Fmu::new(target);
+            assert_eq!(f.setup_at(start, None), FMI2_ERROR, "{id}: {start}");
+            assert!(f.last_error().contains("outside the time range"), "{id}");
+        }
+        let a = driven(target, 50);
+        let t = 50.0 * target.step;
+        let bytes = a.serialize(a.get_state());
+        let b = Fmu::new(target);
+        assert_eq!(b.setup_at(4e6, None), FMI2_OK, "{id}");
+        assert_eq!((b.enter_init(), b.exit_init()), (FMI2_OK, FMI2_OK));
+        let (st, s) = b.deserialize(&bytes);
+        assert_eq!((st, b.set_state(s)), (FMI2_OK, FMI2_OK), "{id}");
+        for wrong in [0.0, 7.0, 4e6] {
+            assert_eq!(b.step(wrong, target.step), FMI2_ERROR, "{id}: from {wrong}");
+            assert!(b.last_error().contains("differs from the FMU time"), "{id}");
+            assert_eq!(b.set_state(s), FMI2_OK);
+        }
+        assert_eq!(b.step(t, target.step), FMI2_OK, "{id}: {:?}", b.messages());
+        assert_eq!(b.last_successful_time(), (FMI2_OK, t + target.step), "{id}");
+    }
+}
+
+/// FMI 2.0's logging rule: warnings and errors always reach the logger (a function that
+/// returns them has called it, section 2.1.3), information and discard messages only with
+/// debug logging on. The harness instantiates with `loggingOn = false`.
+#[test]
+fn logging_follows_the_fmi2_rule() {
+    for target in every_fmu() {
+        let id = target.identifier;
+        let f = driven(target, 1);
+        assert_eq!(f.get_status(FMI2_DO_STEP_STATUS).0, FMI2_DISCARD);
+        assert!(f.messages().is_empty(), "{id}: {:?}", f.messages());
+        assert_eq!(f.logging(true), FMI2_OK);
+        assert_eq!(f.get_status(FMI2_DO_STEP_STATUS).0, FMI2_DISCARD);
+        assert!(f.last(FMI2_DISCARD).is_some(), "{id}");
+        assert_eq!(f.logging(false), FMI2_OK);
+        let n = f.messages().len();
+        assert_eq!(f.step(1.0, target.step), FMI2_ERROR);
+        assert_eq!(f.messages().len(), n + 1, "{id}: the error is logged");
+        // A tolerance of 0 (OMSimulator's default) is met with the default and a warning,
+        // which is logged with logging off too.
+        let g = Fmu::new(target);
+        assert_eq!(g.setup_experiment(Some(0.0), 0.0, None), FMI2_WARNING, "{id}");
+        let w = g.last(FMI2_WARNING).expect("a warning");
+        assert!(w.contains("tolerance = 0") && w.contains("default tolerance"), "{id}: {w}");
+        assert_eq!((g.enter_init(), g.exit_init()), (FMI2_OK, FMI2_OK), "{id}");
+        assert_eq!(g.step(0.0, target.step), FMI2_OK, "{id}");
+        let g = Fmu::new(target);
+        assert_eq!(g.setup_experiment(Some(f64::NAN), 0.0, None), FMI2_ERROR, "{id}");
+    }
+}
+
+/// Every getter applies the same finiteness rule: with the general law and a huge finite
+/// input, the voltage and the electrical power overflow; `fmi2GetReal` and
+/// `fmi2GetRealOutputDerivatives` return finite values or refuse with the reason, never
+/// an infinity with `fmi2OK`.
+#[test]
+fn output_derivatives_follow_the_finiteness_rule() {
+    let target = Target::of::<components::EmActuator>();
+    let mut refused = 0;
+    for input in ["x", "xdot", "z"] {
+        for huge in [1e300, -1e300] {
+            let f = Fmu::new(target);
+            assert_eq!((f.setup(), f.enter_init()), (FMI2_OK, FMI2_OK));
+            assert_eq!(f.set_integers(&[target.vr("control_mode")], &[2]), FMI2_OK);
+            assert_eq!(f.exit_init(), FMI2_OK, "{:?}", f.messages());
+            assert_eq!(f.step(0.0, target.step), FMI2_OK);
+            let s = f.get_state();
+            let outputs = target.vrs(Causality::Output, true);
+            for &r in &outputs {
+                // The huge input for one step: the current follows, the power overflows.
+                assert_eq!(f.set_real(target.vr(input), huge), FMI2_OK);
+                if f.step(target.step, target.step) != FMI2_OK {
+                    assert_eq!(f.set_state(s), FMI2_OK);
+                    continue;
+                }
+                let (st, x) = f.get_real(r);
+                let (sd, d) = f.output_derivative(r, 1);
+                for (st, x, what) in [(st, x, "value"), (sd, d, "derivative")] {
+                    assert!(
+                        (st == FMI2_OK && x.is_finite()) || st == FMI2_ERROR,
+                        "{input} = {huge}: {what} of vr {r} = {x} with status {st}"
+                    );
+                    if st == FMI2_ERROR {
+                        refused += 1;
+                        assert!(f.last_error().contains("not finite"), "{}", f.last_error());
+                    }
+                }
+                assert_eq!(f.set_state(s), FMI2_OK);
+            }
+        }
+    }
+    assert!(refused > 0, "no case reached a non-finite value");
+}
+
+/// A refused set (an unknown value reference, a value of the wrong type, NaN, a parameter
+/// outside its bounds) answers `fmi2Error` and leaves the instance in the Error state, as a
+/// refused step does (FMI 2.0 section 4.2.4); the FMU state saved before continues exactly
+/// as an instance that never saw the call.
+#[test]
+fn a_refused_set_enters_the_error_state() {
+    for target in every_fmu() {
+        let id = target.identifier;
+        let input = target.vrs(Causality::Input, true)[0];
+        let h = target.step;
+        type Refused = fn(&Fmu, u32) -> fmi2Status;
+        let cases: [(Refused, &str); 3] = [
+            (|f, _| f.set_real(u32::MAX, 1.0), "unknown value reference"),
+            (|f, r| f.set_real(r, f64::NAN), "not a finite number"),
+            (|f, r| f.set_integers(&[r], &[1]), "has type Real"),
+        ];
+        for (call, reason) in cases {
+            let f = driven(target, 2);
+            let s = f.get_state();
+            assert_eq!(call(&f, input), FMI2_ERROR, "{id}");
+            assert!(f.last_error().contains(reason), "{id}: {}", f.last_error());
+            assert_eq!(f.step(2.0 * h, h), FMI2_ERROR, "{id}: {reason}");
+            assert!(f.last_error().contains("in state Error"), "{id}");
+            assert_eq!(f.set_state(s), FMI2_OK);
+            assert_eq!(f.step(2.0 * h, h), FMI2_OK, "{id}: {:?}", f.messages());
+            let g = driven(target, 2);
+            assert_eq!(g.step(2.0 * h, h), FMI2_OK);
+            assert_eq!(f.observe(), g.observe(), "{id}: {reason}");
         }
     }
 }

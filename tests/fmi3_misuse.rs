@@ -145,14 +145,21 @@ fn time_is_read_only_and_enumerations_take_their_items() {
         let f = Fmu3::new(target, api);
         let t = f.time_vr();
         assert_eq!(f.get_float64s(&[t]).0, FMI3_ERROR, "{id}: Instantiated");
+        // Every refusal leaves the instance in the Error state (FMI 3.0 section 2.3.1): a
+        // reset, or a restore of the state saved before, continues.
+        assert_eq!(f.reset(), FMI3_OK);
         assert_eq!(f.enter_init_with(None, 2.5, Some(3.0)), FMI3_OK);
         assert_eq!(f.float64(t), 2.5, "{id}");
         assert_eq!(f.exit_init(), FMI3_OK);
         assert_eq!(f.step(2.5, 0.25), FMI3_OK, "{id}: {:?}", f.messages());
         assert_eq!(f.float64(t), 2.75, "{id}");
+        let saved = f.get_state();
         assert_eq!(f.set_float64s(&[t], &[1.0]), FMI3_ERROR, "{id}");
         assert!(f.last_error().contains("time"), "{id}");
+        assert_eq!(f.float64(t), 2.75, "{id}: Error state");
+        assert_eq!(f.set_state(saved), FMI3_OK);
         assert_eq!(f.get_int32s(&[t]).0, FMI3_ERROR, "{id}");
+        assert_eq!(f.set_state(saved), FMI3_OK);
         assert_eq!(f.float64(t), 2.75, "{id}");
         for v in target.vars {
             if let Kind::Enumeration(e) = v.kind {
@@ -164,9 +171,11 @@ fn time_is_read_only_and_enumerations_take_their_items() {
                         "{id}: {}",
                         v.name
                     );
+                    assert_eq!(f.set_state(saved), FMI3_OK);
                 }
             }
         }
+        f.free_state(saved);
         assert_eq!(f.terminate(), FMI3_OK);
         assert_eq!(f.float64(t), 2.75, "{id}: Terminated");
     }
@@ -248,12 +257,156 @@ proptest! {
     fn random_call_sequences_follow_the_state_machine(
         which in 0..components::FMUS.len(),
         ops in proptest::collection::vec(misuse::op(), 1..60),
+        logging_on in any::<bool>(),
     ) {
         let (target, api) = every_fmu3()[which];
-        let f = Fmu3::new(target, api);
-        let mut e = misuse::Expected::new();
+        let f = Fmu3::with_logging(target, api, logging_on);
+        let mut e = misuse::Expected::new(logging_on);
         for op in &ops {
             misuse::run(&f, &mut e, op)?;
         }
     }
+}
+
+/// Long runs at large times, as in FMI 2.0 (`tests/fmi2_misuse.rs`): every step accepted,
+/// `lastSuccessfulTime` and the variable `time` the master's `t + h` after every step.
+#[test]
+fn long_runs_at_large_times_keep_the_masters_time() {
+    for (target, api) in every_fmu3() {
+        let id = target.identifier;
+        for (start, h) in misuse::long_runs(target.step) {
+            let f = Fmu3::new(target, api);
+            assert_eq!(f.enter_init_with(None, start, None), FMI3_OK, "{id}");
+            assert_eq!(f.exit_init(), FMI3_OK, "{id}");
+            let inputs = target.vrs(Causality::Input, true);
+            let mut t = start;
+            for k in 0..2000 {
+                let u = misuse::inputs_at(&inputs, k);
+                assert_eq!(f.set_float64s(&inputs, &u), FMI3_OK, "{id}");
+                let (st, o) = f.step_outcome(t, h);
+                assert_eq!(st, FMI3_OK, "{id}: start {start}, step {k}: {:?}", f.messages());
+                t += h;
+                assert_eq!(o.last_successful_time.to_bits(), t.to_bits(), "{id}: step {k}");
+                assert_eq!(f.float64(f.time_vr()).to_bits(), t.to_bits(), "{id}: step {k}");
+            }
+        }
+    }
+}
+
+/// A start time outside the time range is refused by `fmi3EnterInitializationMode`; a
+/// tolerance of 0 gets the default tolerance and a warning.
+#[test]
+fn start_time_range_and_tolerance_at_initialization() {
+    for (target, api) in every_fmu3() {
+        let id = target.identifier;
+        for start in [1e12, 1e300] {
+            let f = Fmu3::new(target, api);
+            assert_eq!(f.enter_init_with(None, start, None), FMI3_ERROR, "{id}");
+            assert!(f.last_error().contains("outside the time range"), "{id}");
+        }
+        let f = Fmu3::new(target, api);
+        assert_eq!(f.enter_init_with(Some(0.0), 0.0, None), FMI3_WARNING, "{id}");
+        assert!(
+            f.messages()
+                .iter()
+                .any(|(s, m)| *s == FMI3_WARNING && m.contains("default tolerance")),
+            "{id}: {:?}",
+            f.messages()
+        );
+        assert_eq!(f.exit_init(), FMI3_OK, "{id}");
+        assert_eq!(f.step(0.0, target.step), FMI3_OK, "{id}");
+    }
+}
+
+/// FMI 3.0's logging rule (section 2.3.1): with `loggingOn = false` no message at all, errors
+/// included; with a category switched off by `fmi3SetDebugLogging`, none of that category.
+#[test]
+fn no_message_when_logging_is_off() {
+    for (target, api) in every_fmu3() {
+        let id = target.identifier;
+        let f = Fmu3::with_logging(target, api, false);
+        assert_eq!(f.get_float64s(&[u32::MAX]).0, FMI3_ERROR);
+        assert_eq!(f.reset(), FMI3_OK);
+        f.initialize();
+        assert_eq!(f.step(1.0, target.step), FMI3_ERROR);
+        assert!(f.messages().is_empty(), "{id}: {:?}", f.messages());
+
+        let f = Fmu3::new(target, api);
+        let cat = c"logStatusError";
+        let cats = [cat.as_ptr()];
+        assert_eq!(
+            unsafe { (f.api.set_debug_logging)(f.c, FMI3_FALSE, 1, cats.as_ptr()) },
+            FMI3_OK
+        );
+        f.initialize();
+        assert_eq!(f.step(1.0, target.step), FMI3_ERROR);
+        assert!(f.messages().is_empty(), "{id}: {:?}", f.messages());
+        assert_eq!(f.logging(true), FMI3_OK);
+        assert_eq!(f.step(1.0, target.step), FMI3_ERROR);
+        assert_eq!(f.messages().len(), 1, "{id}: {:?}", f.messages());
+        assert!(f.last_error().contains("in state Error"), "{id}");
+    }
+}
+
+/// A refused set leaves the instance in the Error state (FMI 3.0 section 2.3.1: any
+/// `fmi3Error` enters Terminated, where `fmi3DoStep` is not allowed), as a refused step
+/// does; the FMU state saved before it continues exactly.
+#[test]
+fn a_refused_set_enters_the_error_state() {
+    for (target, api) in every_fmu3() {
+        let id = target.identifier;
+        let input = target.vrs(Causality::Input, true)[0];
+        let h = target.step;
+        for (vr, x) in [(u32::MAX, 1.0), (input, f64::NAN), (f_time(target), 1.0)] {
+            let f = driven(target, api, 2);
+            let s = f.get_state();
+            assert_eq!(f.set_float64s(&[vr], &[x]), FMI3_ERROR, "{id}");
+            assert_eq!(f.step(2.0 * h, h), FMI3_ERROR, "{id}");
+            assert!(f.last_error().contains("in state Error"), "{id}: {}", f.last_error());
+            assert_eq!(f.set_state(s), FMI3_OK);
+            assert_eq!(f.step(2.0 * h, h), FMI3_OK, "{id}: {:?}", f.messages());
+            let g = driven(target, api, 2);
+            assert_eq!(g.step(2.0 * h, h), FMI3_OK);
+            assert_eq!(f.observe(), g.observe(), "{id}");
+        }
+    }
+}
+
+/// The value reference of `time` of `target`.
+fn f_time(target: Target) -> u32 {
+    suspension::fmi3::time_value_reference(target.vars)
+}
+
+/// The finiteness rule on every getter: EmActuator with the general law and a huge input
+/// gives finite values or refusals from `fmi3GetFloat64` and `fmi3GetOutputDerivatives`.
+#[test]
+fn output_derivatives_follow_the_finiteness_rule() {
+    let (target, api) = every_fmu3()
+        .into_iter()
+        .find(|(t, _)| t.identifier == "EmActuator")
+        .unwrap();
+    let mut refused = 0;
+    for input in ["x", "xdot", "z"] {
+        let f = Fmu3::new(target, api);
+        assert_eq!(f.enter_init(), FMI3_OK);
+        assert_eq!(f.set_int64s(&[target.vr("control_mode")], &[2]), FMI3_OK);
+        assert_eq!(f.exit_init(), FMI3_OK, "{:?}", f.messages());
+        assert_eq!(f.step(0.0, target.step), FMI3_OK);
+        let s = f.get_state();
+        for r in target.vrs(Causality::Output, true) {
+            assert_eq!(f.set_float64s(&[target.vr(input)], &[1e300]), FMI3_OK);
+            if f.step(target.step, target.step) != FMI3_OK {
+                assert_eq!(f.set_state(s), FMI3_OK);
+                continue;
+            }
+            let (st, x) = f.get_float64s(&[r]);
+            let (sd, d) = f.output_derivatives(&[r], &[1]);
+            for (st, x) in [(st, x[0]), (sd, d[0])] {
+                assert!((st == FMI3_OK && x.is_finite()) || st == FMI3_ERROR, "{input}: {x}");
+                refused += (st == FMI3_ERROR) as usize;
+            }
+            assert_eq!(f.set_state(s), FMI3_OK);
+        }
+    }
+    assert!(refused > 0, "no case reached a non-finite value");
 }

@@ -137,7 +137,7 @@ fn through_the_symbols_the_library_is_the_layer() {
         let null = std::ptr::null_mut();
         let cb = Some(refused_logger as unsafe extern "C" fn(_, _, _, _));
         assert!(
-            unsafe { me(c"x".as_ptr(), c"t".as_ptr(), c"/".as_ptr(), 0, 0, null, cb) }.is_null()
+            unsafe { me(c"x".as_ptr(), c"t".as_ptr(), c"/".as_ptr(), 0, 1, null, cb) }.is_null()
         );
         assert!(
             unsafe {
@@ -146,7 +146,7 @@ fn through_the_symbols_the_library_is_the_layer() {
                     c"t".as_ptr(),
                     c"/".as_ptr(),
                     0,
-                    0,
+                    1,
                     null,
                     cb,
                     None,
@@ -155,6 +155,10 @@ fn through_the_symbols_the_library_is_the_layer() {
                 )
             }
             .is_null()
+        );
+        // With loggingOn = false the refusal sends nothing (FMI 3.0 section 2.3.1).
+        assert!(
+            unsafe { me(c"x".as_ptr(), c"t".as_ptr(), c"/".as_ptr(), 0, 0, null, cb) }.is_null()
         );
         {
             let log = REFUSED.lock().unwrap();

@@ -64,6 +64,19 @@ fn variant(code: i32) -> Fmu {
 }
 
 /// The error message initialization fails with, for `reals` and `ints`.
+/// The reason a parameter set is refused, at the set call (a value outside the declared
+/// bounds) or at `fmi2ExitInitializationMode` (what the physics checks beyond them).
+fn refusal(reals: &[(u32, f64)], ints: &[(u32, i32)]) -> String {
+    let fmu = Fmu::of::<D>();
+    assert_eq!(fmu.setup_experiment(None, 0.0, None), FMI2_OK);
+    assert_eq!(fmu.enter_init(), FMI2_OK);
+    let refused = ints.iter().any(|&(r, i)| fmu.set_integers(&[r], &[i]) != FMI2_OK)
+        || reals.iter().any(|&(r, x)| fmu.set_real(r, x) != FMI2_OK)
+        || fmu.exit_init() != FMI2_OK;
+    assert!(refused, "accepted: {reals:?} {ints:?}");
+    fmu.last_error()
+}
+
 fn init_error(reals: &[(u32, f64)], ints: &[(u32, i32)]) -> String {
     let (fmu, status) = damper(reals, ints);
     assert_eq!(status, FMI2_ERROR, "{:?}", fmu.messages());
@@ -565,7 +578,7 @@ fn bad_chapter_4_parameters_name_the_fmu_variable() {
         (p("p_12_0_set_c"), -5.0, "p_12_0_set_c = -5"),
         (p("y_max_e"), 0.0, "y_max_e = 0"),
     ] {
-        let msg = init_error(&[(r, x)], &[(p("damper_model"), 5)]);
+        let msg = refusal(&[(r, x)], &[(p("damper_model"), 5)]);
         assert!(msg.contains(name), "{msg}");
     }
     // A per-valve preset moves that valve's overlap only: a higher extension preset
@@ -591,10 +604,10 @@ fn bad_parameters_fail_initialization_naming_the_cause() {
         (p("epsilon"), 1.5, "epsilon"),
         (p("C_d1"), 1.2, "C_d1"),
     ] {
-        let msg = init_error(&[(r, x)], &[]);
+        let msg = refusal(&[(r, x)], &[]);
         assert!(msg.contains(&format!("{name} = {x}")), "{msg}");
     }
-    let msg = init_error(&[], &[(p("n"), 0)]);
+    let msg = refusal(&[], &[(p("n"), 0)]);
     assert!(msg.contains("n = 0"), "{msg}");
     // An initial input beyond the gas collapse fails at initialization too.
     let msg = init_error(&[(vr::z, -2.5)], &[]);

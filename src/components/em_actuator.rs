@@ -35,9 +35,9 @@ variables! {
     v: Real, output(v_in, x, xdot, xddot, z, zdot, zddot) init(LAW, CIRCUIT), 0.0, "V", "Armature terminal voltage: the demanded voltage clamped to v_max, or R i_a + e while the current limit holds i_a";
     P_el: Real, output(v_in, x, xdot, xddot, z, zdot, zddot) init(LAW, CIRCUIT), 0.0, "W", "Electrical power delivered by the amplifier, v i_a";
     saturated: Boolean, output(v_in, x, xdot, xddot, z, zdot, zddot) init(LAW, CIRCUIT), 0, "", "True while the voltage limit v_max or the current limit i_max is active";
-    m_plant: Real, parameter, 0.0, "kg", "Isolated mass m the loop is closed around, for the Routh-Hurwitz check (2.22) at initialization; 0 = unknown, no check";
-    k_plant: Real, parameter, 0.0, "N/m", "Passive stiffness k of that isolator (2.2), for the check (2.22); 0 = unknown, no check";
-    c_plant: Real, parameter, 0.0, "N.s/m", "Passive damping c of that isolator (2.2), for the check (2.22)";
+    m_plant: Real, parameter, 0.0, "kg", "Isolated mass m the loop is closed around, for the Routh-Hurwitz check (2.22) at initialization; 0 = unknown, no check", min = 0.0;
+    k_plant: Real, parameter, 0.0, "N/m", "Passive stiffness k of that isolator (2.2), for the check (2.22); 0 = unknown, no check", min = 0.0;
+    c_plant: Real, parameter, 0.0, "N.s/m", "Passive damping c of that isolator (2.2), for the check (2.22)", min = 0.0;
     @params act: ActuatorParams;
 }
 

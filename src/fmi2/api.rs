@@ -24,6 +24,7 @@ static FLAVOR: Flavor = Flavor {
         "Fatal",
     ],
     time_variable: false,
+    always_logged: |status| status == FMI2_WARNING || status >= FMI2_ERROR,
 };
 
 pub fn types_platform() -> *const c_char {
@@ -391,16 +392,11 @@ pub unsafe fn do_step<M: Model>(
     _no_prior: fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
+        // A failed step leaves the model at the last good point and the instance in the
+        // Error state (`with_instance`); the master may roll back with fmi2SetFMUstate or reset.
         with_instance::<M>(c, "fmi2DoStep", allowed::DO_STEP, |inst| {
-            match inst.do_step(t, h, "fmi2DoStep") {
-                Ok(()) => Ok(FMI2_OK),
-                Err(msg) => {
-                    // The model is back at the last good point; the master may roll back with
-                    // fmi2SetFMUstate or reset.
-                    inst.state = MachineState::Error;
-                    Err(msg)
-                }
-            }
+            inst.do_step(t, h, "fmi2DoStep")?;
+            Ok(FMI2_OK)
         })
     }
 }

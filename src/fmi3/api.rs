@@ -29,6 +29,7 @@ static FLAVOR: Flavor = Flavor {
         "Fatal",
     ],
     time_variable: true,
+    always_logged: |_| false,
 };
 
 pub fn version() -> *const c_char {
@@ -145,17 +146,21 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
 }
 
 /// `fmi3InstantiateModelExchange`, `fmi3InstantiateScheduledExecution`: NULL, with the
-/// reason sent to `log_message`.
+/// reason sent to `log_message` when `logging_on` (FMI 3.0: no callback otherwise).
 ///
 /// # Safety
 /// FMI calling convention.
 pub unsafe fn refuse_instantiation<M: Model>(
     name: fmi3String,
+    logging_on: fmi3Boolean,
     env: fmi3InstanceEnvironment,
     log_message: fmi3LogMessageCallback,
     f: &str,
     why: Unsupported,
 ) -> fmi3Instance {
+    if logging_on == FMI3_FALSE {
+        return std::ptr::null_mut();
+    }
     let _ = catch_unwind(|| {
         let name = calls::instance_name(&unsafe { c_str(name) });
         let msg = format!("{f}: {}", why.reason(M::INFO.identifier));
@@ -528,13 +533,8 @@ pub unsafe fn do_step<M: Model>(
             if let Some(last) = last_successful_time.as_mut() {
                 *last = inst.time;
             }
-            match result {
-                Ok(()) => Ok(FMI3_OK),
-                Err(msg) => {
-                    inst.state = MachineState::Error;
-                    Err(msg)
-                }
-            }
+            // Failed: the Error state (`with_instance`), the model at the start of the step.
+            result.map(|()| FMI3_OK)
         })
     }
 }

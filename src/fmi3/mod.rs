@@ -22,6 +22,13 @@
 //!   model runs its path with zero input rates, the same as an FMI 2.0 step without
 //!   `fmi2SetRealInputDerivatives` (bit for bit: `tests/fmi3_layer.rs`).
 //! - `fmi3DoStep` never has events, never returns early and never asks to terminate.
+//! - Logging as section 2.3.1 asks: with `loggingOn = false` the FMU never calls
+//!   `logMessage` (errors included, instantiation refusals too), and a category switched off
+//!   with `fmi3SetDebugLogging` sends nothing.
+//! - Any function answering `fmi3Error` leaves the instance in the Error state (FMI 3.0's
+//!   Terminated after an error): values readable, FMU state restorable, `fmi3Reset`; a
+//!   tolerance of 0 or below in `fmi3EnterInitializationMode` is replaced by the default
+//!   with `fmi3Warning`.
 
 pub mod api;
 pub mod ffi;
@@ -138,14 +145,13 @@ macro_rules! export_fmi3 {
                 _token: fmi3String,
                 _res: fmi3String,
                 _visible: fmi3Boolean,
-                _logging_on: fmi3Boolean,
+                logging_on: fmi3Boolean,
                 env: fmi3InstanceEnvironment,
                 log: fmi3LogMessageCallback,
             ) -> fmi3Instance {
                 let f = "fmi3InstantiateModelExchange";
-                unsafe {
-                    api::refuse_instantiation::<M>(name, env, log, f, Unsupported::ModelExchange)
-                }
+                let why = Unsupported::ModelExchange;
+                unsafe { api::refuse_instantiation::<M>(name, logging_on, env, log, f, why) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
@@ -185,7 +191,7 @@ macro_rules! export_fmi3 {
                 _token: fmi3String,
                 _res: fmi3String,
                 _visible: fmi3Boolean,
-                _logging_on: fmi3Boolean,
+                logging_on: fmi3Boolean,
                 env: fmi3InstanceEnvironment,
                 log: fmi3LogMessageCallback,
                 _clock_update: fmi3ClockUpdateCallback,
@@ -193,15 +199,8 @@ macro_rules! export_fmi3 {
                 _unlock: fmi3UnlockPreemptionCallback,
             ) -> fmi3Instance {
                 let f = "fmi3InstantiateScheduledExecution";
-                unsafe {
-                    api::refuse_instantiation::<M>(
-                        name,
-                        env,
-                        log,
-                        f,
-                        Unsupported::ScheduledExecution,
-                    )
-                }
+                let why = Unsupported::ScheduledExecution;
+                unsafe { api::refuse_instantiation::<M>(name, logging_on, env, log, f, why) }
             }
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn fmi3FreeInstance(c: fmi3Instance) {

@@ -77,7 +77,9 @@ pub(crate) fn register<M: Model>(inst: Instance<M>) -> *mut c_void {
 }
 
 /// Run `body` on the instance behind `c`: checks the pointer and the state mask, catches
-/// panics, logs errors. `body` returns the status to report on success.
+/// panics, logs errors. `body` returns the status to report on success. Every `fmi*Error`
+/// answer (a call in the wrong state, a refused argument, a failed step, a panic) puts the
+/// instance into the Error state, as both standards ask ([`Instance::fail`]).
 ///
 /// # Safety
 /// `c` is null or an instance of `M` from [`register`].
@@ -93,13 +95,19 @@ pub(crate) unsafe fn with_instance<M: Model>(
     // SAFETY: a non-null instance is one we returned from instantiation.
     let inst = unsafe { &mut *(c as *mut Instance<M>) };
     if let Err(msg) = inst.check_state(mask, function) {
-        inst.log(ERROR, &msg);
+        inst.fail(&msg);
         return ERROR;
     }
     match catch_unwind(AssertUnwindSafe(|| body(inst))) {
-        Ok(Ok(status)) => status,
+        Ok(Ok(status)) => {
+            if status >= ERROR {
+                // A body that logged its own error (the status functions' unknown kinds).
+                inst.enter_error_state();
+            }
+            status
+        }
         Ok(Err(msg)) => {
-            inst.log(ERROR, &msg);
+            inst.fail(&msg);
             ERROR
         }
         Err(payload) => {
@@ -107,8 +115,7 @@ pub(crate) unsafe fn with_instance<M: Model>(
                 "{function}: internal error (panic): {}",
                 panic_text(&*payload)
             );
-            inst.state = MachineState::Error;
-            inst.log(ERROR, &msg);
+            inst.fail(&msg);
             ERROR
         }
     }
@@ -232,7 +239,7 @@ pub(crate) unsafe fn setup_experiment<M: Model>(
 ) -> i32 {
     unsafe {
         with_instance::<M>(c, f, allowed::SETUP, |inst| {
-            inst.setup_experiment(
+            let replaced = inst.setup_experiment(
                 tol_defined.then_some(tol),
                 start,
                 stop_defined.then_some(stop),
@@ -241,7 +248,7 @@ pub(crate) unsafe fn setup_experiment<M: Model>(
             if let Some(state) = then {
                 inst.state = state;
             }
-            Ok(OK)
+            Ok(if replaced { super::WARNING } else { OK })
         })
     }
 }

@@ -38,6 +38,19 @@ impl MachineState {
 /// Masks of the states in which each function may be called (the same shape in FMI 2.0
 /// and 3.0: `fmi3EnterInitializationMode` takes the place of `fmi2SetupExperiment` and
 /// `fmi2EnterInitializationMode`, both [`SETUP`](allowed::SETUP)).
+///
+/// A function that answers `fmi2Error` / `fmi3Error`, for whatever reason (called in a
+/// state where it is not allowed, an argument refused: an unknown value reference, a
+/// value of the wrong type, NaN, a parameter outside its declared bounds; a failed step),
+/// leaves the instance in the `Error` state, in both versions. FMI 2.0 (section 4.2.4, the
+/// state machine of Co-Simulation) takes any function returning `fmi2Error` to state
+/// `error`; FMI 3.0 (section 2.3.1) says "if any function called in super state FMU State
+/// Setable returns fmi3Error, the FMU enters state Terminated", which allows the same
+/// calls as our `Error`: the getters (for diagnosis), the FMU-state functions, `Reset`,
+/// `SetDebugLogging` and `FreeInstance`, and not `DoStep`. A refused call stores nothing
+/// (multi-value calls check every entry first), so restoring an FMU state saved before it
+/// (`fmi2SetFMUstate` is allowed in `Error`) continues exactly as if the call had not been
+/// made; `Reset` starts over. Only a null instance, which has no state, is left as it is.
 pub(crate) mod allowed {
     use super::MachineState::*;
     const fn m(states: &[super::MachineState]) -> u8 {
@@ -95,16 +108,26 @@ pub struct Snapshot<M> {
     pub(crate) outputs_dirty: bool,
 }
 
-/// Relative tolerance of time comparisons (`currentCommunicationPoint` against the FMU's
-/// time, the end of a step against `stopTime`): relative to the time, since the master's and
-/// the FMU's sums of the same steps differ by the rounding of the time, not of the step.
+/// Relative tolerance of the check of `currentCommunicationPoint` against the FMU's time:
+/// relative to the FMU's current time (never to the start time, which a restored state has
+/// left behind), since a master's and the FMU's sums of the same steps differ by the
+/// rounding of the time, not of the step. At t = 0 the communication point must be exact.
 const TIME_RTOL: f64 = 1e-9;
 
 /// The time of an FMU must resolve this fraction of its nominal communication step (the
 /// step of the default experiment): beyond `|t| = TIME_RESOLUTION * h_nominal / f64::EPSILON`
 /// (4.5e6 s for a 1 ms step) a step of nominal size is no longer representable as a change
-/// of time to one part in a million, and a little further `t + h == t`: time stops.
+/// of time to one part in a million, and a little further `t + h == t`: time stops. That is
+/// the FMU's time range: start times outside it are refused at set-up, steps that leave it
+/// are refused. Inside it every step with `t + h > t` is taken, whatever the rounding of
+/// `t + h` (at t = 86400 s, `(t + h) - t` differs from h = 1 ms by 1e-8 relative): the
+/// model advances by `h`, the master's step, and the FMU's time becomes the master's `t + h`.
 const TIME_RESOLUTION: f64 = 1e-6;
+
+/// The largest `|t|` in the time range of a model whose nominal step is `nominal`.
+fn time_range(nominal: f64) -> f64 {
+    TIME_RESOLUTION * nominal / f64::EPSILON
+}
 
 /// Handles of FMU states: a process-wide counter, so a handle is never reused (the handle
 /// of a state freed with its instance cannot later name a state of another instance).
@@ -140,11 +163,14 @@ pub struct Instance<M: Model> {
     /// First derivatives of real inputs, by value reference.
     pub(crate) input_der: Vec<f64>,
     pub(crate) outputs_dirty: bool,
+    /// Whether `Model::initialize` succeeded since instantiation or the last reset: until
+    /// then outputs are derived by initializing (as in Initialization Mode), so that an
+    /// instance whose initialization failed never serves outputs of bad parameters, in the
+    /// Error state included.
+    initialized: bool,
     /// Value references of the Real inputs (checked for overflow before a step that moves
     /// them along their derivatives).
     real_inputs: Vec<u32>,
-    /// `startTime` of `fmi2SetupExperiment`: with the time, the scale of time comparisons.
-    start_time: f64,
     /// The FMU states this instance allocated (`fmi2GetFMUstate`, `fmi2DeSerializeFMUstate`)
     /// and not yet freed, by handle. The `fmi2FMUstate` given to the master is the handle, not
     /// an address: every state function looks it up here, so a stale, foreign or freed handle
@@ -168,7 +194,7 @@ impl<M: Model> Instance<M> {
             logger,
             env,
             logging_on,
-            categories: [true; LOG_CATEGORY_NAMES.len()],
+            categories: [logging_on; LOG_CATEGORY_NAMES.len()],
             flavor,
             state: MachineState::Instantiated,
             time: 0.0,
@@ -183,8 +209,8 @@ impl<M: Model> Instance<M> {
             input_der_active: false,
             input_der: vec![0.0; M::Vars::vars().len()],
             outputs_dirty: true,
+            initialized: false,
             real_inputs: Self::real_vrs(Causality::Input),
-            start_time: 0.0,
             states: BTreeMap::new(),
         }
     }
@@ -198,14 +224,34 @@ impl<M: Model> Instance<M> {
             .collect()
     }
 
-    /// Send `msg` to the environment's logger. Errors are always logged; other messages
-    /// only when logging is on and their category is enabled.
+    /// Send `msg` to the environment's logger, if the version's rule lets it through
+    /// ([`Flavor::always_logged`]): otherwise only when logging is on and the message's
+    /// category is enabled (`logAll` switches every category).
     pub(crate) fn log(&self, status: i32, msg: &str) {
-        let cat_index = super::log::category_of(status);
-        let enabled = status >= ERROR
-            || (self.logging_on && (self.categories[cat_index] || self.categories[5]));
-        if enabled {
+        if self.log_enabled(status) {
             self.logger.send(self.env, &self.name, status, msg);
+        }
+    }
+
+    /// Whether a message with `status` reaches the environment's callback.
+    pub(crate) fn log_enabled(&self, status: i32) -> bool {
+        (self.flavor.always_logged)(status)
+            || (self.logging_on && self.categories[super::log::category_of(status)])
+    }
+
+    /// Log `msg` as an error and enter the Error state: what every function of either
+    /// version does when it answers `fmi*Error` (see [`allowed`]).
+    #[cold]
+    #[inline(never)]
+    pub(crate) fn fail(&mut self, msg: &str) {
+        self.enter_error_state();
+        self.log(ERROR, msg);
+    }
+
+    /// The Error state, unless the instance is already beyond it (Fatal).
+    pub(crate) fn enter_error_state(&mut self) {
+        if self.state != MachineState::Fatal {
+            self.state = MachineState::Error;
         }
     }
 
@@ -249,30 +295,53 @@ impl<M: Model> Instance<M> {
             self.categories = [on; LOG_CATEGORY_NAMES.len()];
             return Ok(());
         }
+        let mut categories_now = self.categories;
         for c in categories {
             let Some(i) = LOG_CATEGORY_NAMES.iter().position(|n| n == c) else {
                 return Err(format!("{f}: unknown log category \"{c}\""));
             };
-            self.categories[i] = on;
+            if LOG_CATEGORY_NAMES[i] == "logAll" {
+                // Every category at once.
+                categories_now = [on; LOG_CATEGORY_NAMES.len()];
+            } else {
+                categories_now[i] = on;
+            }
         }
+        // `logAll` reads as on while every other category is.
+        let last = LOG_CATEGORY_NAMES.len() - 1;
+        categories_now[last] = categories_now[..last].iter().all(|&c| c);
+        self.categories = categories_now;
         self.logging_on = self.categories.iter().any(|&c| c);
         Ok(())
     }
 
+    /// The experiment of `fmi2SetupExperiment` / `fmi3EnterInitializationMode`. Refused (and
+    /// nothing changed): a start time that is not finite or outside the time range of the
+    /// FMU, a stop time before the start, a tolerance that is not finite. A tolerance of 0
+    /// or below (OMSimulator passes `toleranceDefined = true, tolerance = 0` when a system
+    /// gives none) is met with the component's default tolerance and a warning, the
+    /// returned `Ok(true)`: the call then answers `fmi2Warning` / `fmi3Warning`.
     pub(crate) fn setup_experiment(
         &mut self,
         tolerance: Option<f64>,
         start: f64,
         stop: Option<f64>,
         f: &str,
-    ) -> CallResult<()> {
+    ) -> CallResult<bool> {
         if !start.is_finite() {
             return Err(format!("{f}: startTime = {start} is not finite"));
         }
+        let range = time_range(M::INFO.default_experiment.2);
+        if start.abs() > range {
+            return Err(format!(
+                "{f}: startTime = {start} is outside the time range of this FMU, |t| <= {range} s (beyond it a change of time of its nominal step {} s is not representable to {TIME_RESOLUTION} relative)",
+                M::INFO.default_experiment.2
+            ));
+        }
         if let Some(tol) = tolerance
-            && !(tol.is_finite() && tol > 0.0)
+            && !tol.is_finite()
         {
-            return Err(format!("{f}: tolerance = {tol} must be positive"));
+            return Err(format!("{f}: tolerance = {tol} is not finite"));
         }
         if let Some(stop) = stop
             && !(stop.is_finite() && stop >= start)
@@ -281,11 +350,22 @@ impl<M: Model> Instance<M> {
                 "{f}: stopTime = {stop} must be finite and >= startTime = {start}"
             ));
         }
-        self.tolerance = tolerance;
+        let replaced = tolerance.is_some_and(|tol| tol <= 0.0);
+        self.tolerance = tolerance.filter(|&tol| tol > 0.0);
         self.time = start;
-        self.start_time = start;
         self.stop_time = stop;
-        Ok(())
+        if replaced {
+            self.log(
+                WARNING,
+                &format!(
+                    "{f}: tolerance = {} is not positive; the default tolerance {} of {} is used",
+                    tolerance.unwrap_or_default(),
+                    M::INFO.default_experiment.3,
+                    M::INFO.identifier
+                ),
+            );
+        }
+        Ok(replaced)
     }
 
     /// The relative tolerance models use for internal solvers.
@@ -337,6 +417,7 @@ impl<M: Model> Instance<M> {
             .update_outputs(t)
             .map_err(|e| format!("initialization failed at t = {t}: {e}"))?;
         self.outputs_dirty = false;
+        self.initialized = true;
         self.record_outputs();
         self.prev_outputs.clone_from(&self.cur_outputs);
         Ok(())
@@ -366,7 +447,6 @@ impl<M: Model> Instance<M> {
     pub(crate) fn reset(&mut self) {
         self.state = MachineState::Instantiated;
         self.time = 0.0;
-        self.start_time = 0.0;
         self.tolerance = None;
         self.stop_time = None;
         self.model = M::new();
@@ -376,6 +456,7 @@ impl<M: Model> Instance<M> {
         self.input_der_active = false;
         self.input_der.iter_mut().for_each(|d| *d = 0.0);
         self.outputs_dirty = true;
+        self.initialized = false;
     }
 
     /// Bring outputs up to date with the inputs (lazy: only after an input changed).
@@ -383,7 +464,7 @@ impl<M: Model> Instance<M> {
         if !self.outputs_dirty {
             return Ok(());
         }
-        if self.state == MachineState::InitializationMode {
+        if self.state == MachineState::InitializationMode || !self.initialized {
             // Initial unknowns depend on the parameters set so far: derive them now.
             // `Model::initialize` only derives from parameters, so repeating it is safe.
             self.initialize()?;
@@ -518,9 +599,10 @@ impl<M: Model> Instance<M> {
             _ => false,
         };
         let valid = match (var.kind, value) {
-            (Kind::Real, Value::Real(x)) => x.is_finite(),
+            (Kind::Real, Value::Real(x)) => x.is_finite() && Self::within_bounds(var, x),
             (Kind::Enumeration(e), Value::Integer(i)) => i >= 1 && i as usize <= e.items.len(),
-            (Kind::Boolean, Value::Boolean(_)) | (Kind::Integer, Value::Integer(_)) => true,
+            (Kind::Integer, Value::Integer(i)) => Self::within_bounds(var, f64::from(i)),
+            (Kind::Boolean, Value::Boolean(_)) => true,
             _ => false,
         };
         if settable && valid {
@@ -528,6 +610,17 @@ impl<M: Model> Instance<M> {
         } else {
             Err(self.set_error(var, value, settable, function))
         }
+    }
+
+    /// A parameter's value lies within the `min`/`max` its model description declares (the
+    /// bounds of the physics, FMI 2.0 section 2.2.7: inclusive). The layer refuses a value
+    /// outside them at the set call, so that what a master's GUI and a checker read from the
+    /// model description is what the FMU accepts; the physics' own checks at initialization
+    /// (relations between parameters, the bounds again for the physics used on its own)
+    /// then name the reason of what remains. Inputs carry no bounds.
+    fn within_bounds(var: &crate::model::Var, x: f64) -> bool {
+        var.causality != Causality::Parameter
+            || (var.min.is_none_or(|m| x >= m) && var.max.is_none_or(|m| x <= m))
     }
 
     /// The reason [`Self::check_set`] refused (out of line: the per-step path never builds it).
@@ -549,7 +642,23 @@ impl<M: Model> Instance<M> {
                 self.state_name(self.state)
             );
         }
+        let range = || {
+            let lo = var.min.map_or("-inf".to_string(), |m| format!("{m}"));
+            let hi = var.max.map_or("inf".to_string(), |m| format!("{m}"));
+            format!("[{lo}, {hi}]")
+        };
         match (var.kind, value) {
+            (Kind::Real, Value::Real(x)) if x.is_finite() => format!(
+                "{function}: {} = {x} {} rejected: outside the declared range {} (min and max of the model description)",
+                var.name,
+                var.unit,
+                range()
+            ),
+            (Kind::Integer, Value::Integer(i)) => format!(
+                "{function}: {} = {i} rejected: outside the declared range {} (min and max of the model description)",
+                var.name,
+                range()
+            ),
             (Kind::Real, Value::Real(x)) => {
                 format!(
                     "{function}: {} = {x} rejected: not a finite number",
@@ -614,7 +723,23 @@ impl<M: Model> Instance<M> {
         self.input_der_active |= value != 0.0;
     }
 
+    /// `fmi2GetRealOutputDerivatives`, `fmi3GetOutputDerivatives`: the derivative of order
+    /// `order` of the Real output `vr`. The getters' finiteness rule holds here too: a
+    /// derivative that is not finite (an infinite output differenced, an exact derivative
+    /// that overflowed) is refused with the reason, never returned.
     pub(crate) fn output_derivative(&mut self, vr: u32, order: i32, f: &str) -> CallResult<f64> {
+        let d = self.output_derivative_value(vr, order, f)?;
+        if d.is_finite() {
+            Ok(d)
+        } else {
+            let name = self.var(vr, f)?.name;
+            Err(format!(
+                "{f}: derivative of {name} = {d} is not finite (model failure)"
+            ))
+        }
+    }
+
+    fn output_derivative_value(&mut self, vr: u32, order: i32, f: &str) -> CallResult<f64> {
         let var = self.var(vr, f)?;
         if var.kind != Kind::Real || var.causality != Causality::Output {
             return Err(format!("{f}: {} is not a Real output", var.name));
@@ -627,11 +752,7 @@ impl<M: Model> Instance<M> {
             .model
             .output_derivative(vr, order as u32, &self.input_der)
         {
-            return if d.is_finite() {
-                Ok(d)
-            } else {
-                Err(format!("{f}: derivative of {} is not finite", var.name))
-            };
+            return Ok(d);
         }
         if order > 1 {
             return Err(format!(
@@ -662,32 +783,24 @@ impl<M: Model> Instance<M> {
     /// its arguments cost about 25 instructions per step).
     #[inline(always)]
     pub(crate) fn do_step(&mut self, t: f64, h: f64, f: &str) -> CallResult<()> {
-        let scale = self.time.abs().max(self.start_time.abs());
-        if !t.is_finite() || (t - self.time).abs() > TIME_RTOL * scale {
-            return Err(format!(
-                "{f}: currentCommunicationPoint = {t} differs from the FMU time {} (tolerance {TIME_RTOL} relative to the time)",
-                self.time
-            ));
+        if !t.is_finite() || (t - self.time).abs() > TIME_RTOL * self.time.abs() {
+            return Err(self.not_at_time(t, f));
         }
         if !(h.is_finite() && h > 0.0) {
             return Err(format!("{f}: communicationStepSize = {h} must be positive"));
         }
         let t_end = t + h;
-        if !t_end.is_finite() || ((t_end - t) - h).abs() > TIME_RTOL * h {
-            return Err(format!(
-                "{f}: communicationStepSize = {h} is not representable as a change of time at t = {t} (t + h - t = {})",
-                t_end - t
-            ));
-        }
         let nominal = M::INFO.default_experiment.2;
-        if t_end.abs() * f64::EPSILON > TIME_RESOLUTION * nominal {
+        if !(t_end.abs() <= time_range(nominal)) {
+            return Err(self.out_of_range(t_end, f));
+        }
+        if t_end <= t {
             return Err(format!(
-                "{f}: the step to t = {t_end} leaves the time range of this FMU: beyond |t| = {} a change of time of its nominal step {nominal} s is not representable to {TIME_RESOLUTION} relative",
-                TIME_RESOLUTION * nominal / f64::EPSILON
+                "{f}: communicationStepSize = {h} does not advance the time at t = {t} (t + h == t in double precision)"
             ));
         }
         if let Some(stop) = self.stop_time
-            && t_end > stop + TIME_RTOL * scale.max(stop.abs())
+            && t_end > stop + TIME_RTOL * stop.abs().max(self.time.abs())
         {
             return Err(format!("{f}: step to {t_end} passes stopTime = {stop}"));
         }
@@ -734,6 +847,27 @@ impl<M: Model> Instance<M> {
             }
         }
         Ok(())
+    }
+
+    /// The reason a communication point is refused (out of line: never built per step).
+    #[cold]
+    #[inline(never)]
+    fn not_at_time(&self, t: f64, f: &str) -> String {
+        format!(
+            "{f}: currentCommunicationPoint = {t} differs from the FMU time {} (tolerance {TIME_RTOL} relative to the FMU time)",
+            self.time
+        )
+    }
+
+    /// The reason a step leaving the time range is refused.
+    #[cold]
+    #[inline(never)]
+    fn out_of_range(&self, t_end: f64, f: &str) -> String {
+        let nominal = M::INFO.default_experiment.2;
+        format!(
+            "{f}: the step to t = {t_end} leaves the time range of this FMU: beyond |t| = {} a change of time of its nominal step {nominal} s is not representable to {TIME_RESOLUTION} relative",
+            time_range(nominal)
+        )
     }
 
     pub(crate) fn snapshot(&self) -> Snapshot<M> {
@@ -811,6 +945,13 @@ impl<M: Model> Instance<M> {
         self.cur_outputs.clone_from(&s.cur_outputs);
         self.input_der_active = s.input_der_active;
         self.outputs_dirty = s.outputs_dirty;
+        // A state saved before initialization is not initialized; any other was (an Error
+        // state saved after a failed initialization re-derives its outputs by initializing,
+        // which fails again with the reason).
+        self.initialized = !matches!(
+            s.state,
+            MachineState::Instantiated | MachineState::InitializationMode
+        );
         Ok(())
     }
 

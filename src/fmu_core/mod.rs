@@ -49,4 +49,14 @@ pub(crate) struct Flavor {
     /// Whether the independent variable `time` is a variable (FMI 3.0: value reference
     /// `vars().len()`, read-only).
     pub time_variable: bool,
+    /// The messages sent whatever `loggingOn` and the enabled categories say (given the
+    /// status of the message). FMI 2.0: a function that returns `fmi2Warning` or `fmi2Error`
+    /// has called the logger "and it is expected that this function has shown the prepared
+    /// information message to the user" (section 2.1.3), so warnings and errors always go
+    /// out and the master filters them; only `fmi2OK` and `fmi2Discard` messages follow the
+    /// debug logging switches. FMI 3.0 (section 2.3.1): with `loggingOn == fmi3False` "any
+    /// logging is disabled and the logMessage callback function is not called by the FMU",
+    /// and "only messages are provided ... that have a category according to a call to
+    /// fmi3SetDebugLogging": nothing goes out unless its category is enabled.
+    pub always_logged: fn(i32) -> bool,
 }

@@ -262,11 +262,16 @@ def test_bad_input_and_parameters_fail_naming_the_cause(capsys):
     t_msg = float(line.split("step from t = ")[1].split(" to ")[0])
     assert t_msg == pytest.approx(first_bad, rel=1e-12), line
     assert "inputs z = -2.1 m" in line and "V_3" in line, line
+    # Outside the bounds the model description declares: refused when FMPy sets the start
+    # value, naming the variable and the declared range.
+    md = read_model_description(str(FMU))
+    bounds = {v.name: (v.min, v.max) for v in md.modelVariables}
     for name, value in [("nu", 0.0), ("A_p", 0.0), ("V_a", -1e-4), ("a_1", 0.0)]:
+        assert bounds[name][0] is not None and float(bounds[name][0]) > value, (name, bounds[name])
         with pytest.raises(Exception):
             simulate(harmonic(0.01, 5.0, n=10), 2, start={name: value})
         out = capsys.readouterr().out
-        assert f"initialization failed at t = 0: {name} = " in out and "must be" in out, (name, out)
+        assert f"{name} = " in out and "declared range" in out, (name, out)
 
 
 def test_failed_step_rolls_back_with_set_fmu_state():

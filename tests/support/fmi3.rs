@@ -124,13 +124,24 @@ pub struct Fmu3 {
     pub log: Box<Log>,
 }
 
-/// `fmi3InstantiateCoSimulation` with the given token and flags: the instance (maybe null)
-/// and the log.
+/// `fmi3InstantiateCoSimulation` with the given token and flags, logging on (FMI 3.0 sends
+/// no message at all otherwise, errors included): the instance (maybe null) and the log.
 pub fn instantiate3(
     api: &Api3,
     token: &CStr,
     event_mode_used: bool,
     required: &[u32],
+) -> (fmi3Instance, Box<Log>) {
+    instantiate3_logging(api, token, event_mode_used, required, true)
+}
+
+/// [`instantiate3`] with `loggingOn` given.
+pub fn instantiate3_logging(
+    api: &Api3,
+    token: &CStr,
+    event_mode_used: bool,
+    required: &[u32],
+    logging_on: bool,
 ) -> (fmi3Instance, Box<Log>) {
     let log = Box::<Log>::default();
     let c = unsafe {
@@ -139,7 +150,7 @@ pub fn instantiate3(
             token.as_ptr(),
             c"/tmp/".as_ptr(),
             FMI3_FALSE,
-            FMI3_FALSE,
+            logging_on as u8,
             event_mode_used as u8,
             FMI3_FALSE,
             required.as_ptr(),
@@ -153,10 +164,16 @@ pub fn instantiate3(
 }
 
 impl Fmu3 {
-    /// A Co-Simulation instance of `target` through `api`, with its GUID as the token.
+    /// A Co-Simulation instance of `target` through `api`, with its GUID as the token and
+    /// logging on.
     pub fn new(target: Target, api: Api3) -> Fmu3 {
+        Fmu3::with_logging(target, api, true)
+    }
+
+    /// [`Fmu3::new`] with `loggingOn` given.
+    pub fn with_logging(target: Target, api: Api3, logging_on: bool) -> Fmu3 {
         let token = CString::new((target.guid)()).unwrap();
-        let (c, log) = instantiate3(&api, &token, false, &[]);
+        let (c, log) = instantiate3_logging(&api, &token, false, &[], logging_on);
         assert!(
             !c.is_null(),
             "fmi3InstantiateCoSimulation failed: {:?}",
@@ -378,22 +395,35 @@ impl Fmu3 {
     /// output. Bits are 0 where the call failed.
     pub fn observe(&self) -> Vec<(String, fmi3Status, u64)> {
         let mut out = Vec::new();
+        // A refused call (an order-2 derivative, a variable that cannot be evaluated) puts
+        // the instance in the Error state: each is followed by a restore of the state the
+        // observation started from, so that the observation changes nothing.
+        let start = self.get_state();
+        let restore = |st: i32| {
+            if st == FMI3_ERROR {
+                assert_eq!(self.set_state(start), FMI3_OK, "{:?}", self.messages());
+            }
+        };
         for v in self.target.vars {
             let (s, bits) = match v.kind {
                 Kind::Real => {
                     let (s, x) = self.get_float64s(&[v.vr]);
+                    restore(s);
                     (s, x[0].to_bits())
                 }
                 Kind::Boolean => {
                     let (s, x) = self.get_booleans(&[v.vr]);
+                    restore(s);
                     (s, x[0] as u64)
                 }
                 Kind::Integer => {
                     let (s, x) = self.get_int32s(&[v.vr]);
+                    restore(s);
                     (s, x[0] as u64)
                 }
                 Kind::Enumeration(_) => {
                     let (s, x) = self.get_int64s(&[v.vr]);
+                    restore(s);
                     (s, x[0] as u64)
                 }
             };
@@ -401,17 +431,20 @@ impl Fmu3 {
             if v.causality == Causality::Output && v.kind == Kind::Real {
                 for order in [1, 2] {
                     let (s, d) = self.output_derivatives(&[v.vr], &[order]);
+                    restore(s);
                     let bits = if s == FMI3_OK { d[0].to_bits() } else { 0 };
                     out.push((format!("d{order}({})", v.name), s, bits));
                 }
             }
         }
         let (s, t) = self.get_float64s(&[self.time_vr()]);
+        restore(s);
         out.push((
             "time".into(),
             s,
             if s == FMI3_OK { t[0].to_bits() } else { 0 },
         ));
+        self.free_state(start);
         out
     }
 }

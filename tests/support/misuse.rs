@@ -2,8 +2,10 @@
 //! operations ([`Op`]) and their strategy, the model of the instance the test keeps
 //! ([`Expected`]), and [`run`], which applies one operation through a [`Subject`] (the
 //! FMI 2.0 [`Fmu`] or the FMI 3.0 [`Fmu3`]) and checks it: an illegal call answers the error
-//! status and changes nothing, no call panics, a rejected set changes nothing, a step
-//! succeeds only from the FMU's time with a sane step size. Included by `tests/fmi2_misuse.rs`
+//! status, every error enters the Error state and changes nothing else, no call panics, a step
+//! succeeds only from the FMU's time with a sane step size, no getter returns a non-finite
+//! value, no message of a disabled category reaches the logger, a start time outside the time
+//! range is refused. Included by `tests/fmi2_misuse.rs`
 //! and `tests/fmi3_misuse.rs` (`#[path]`), the version-specific tables beside each impl here.
 
 use std::ffi::c_void;
@@ -102,12 +104,13 @@ pub fn op() -> impl Strategy<Value = Op> {
     let idx = any::<prop::sample::Index>;
     prop_oneof![
         1 => any::<bool>().prop_map(Op::SetDebugLogging),
-        2 => (prop_oneof![Just(0.0), Just(1.0), Just(-1.0), Just(1e3)], prop_oneof![Just(None), Just(Some(0.05)), Just(Some(5.0))])
+        2 => (prop_oneof![3 => Just(0.0), 1 => Just(1.0), 1 => Just(-1.0), 1 => Just(1e3), 1 => Just(86400.0), 1 => Just(1e12)],
+              prop_oneof![Just(None), Just(Some(0.05)), Just(Some(5.0))])
             .prop_map(|(start, stop)| Op::Setup { start, stop: stop.map(|d: f64| start + d) }),
         3 => Just(Op::EnterInit),
         3 => Just(Op::ExitInit),
         1 => Just(Op::Terminate),
-        1 => Just(Op::Reset),
+        3 => Just(Op::Reset),
         12 => (prop_oneof![8 => Just(0.0), 1 => Just(1e-3), 1 => Just(-0.5), 1 => Just(f64::NAN)],
                prop_oneof![6 => Just(1e-3), 2 => 1e-5..2e-3f64, 1 => Just(0.0), 1 => Just(-1e-3),
                            1 => Just(1e300), 1 => Just(1e6), 1 => Just(f64::NAN)])
@@ -134,21 +137,52 @@ pub fn op() -> impl Strategy<Value = Op> {
     ]
 }
 
+/// The top of the time range of an FMU whose nominal step is `h` (`fmu_core::instance`:
+/// `1e-6 h / EPSILON`, 4.5e6 s for 1 ms), written out again.
+pub fn time_range(h: f64) -> f64 {
+    1e-6 * h / f64::EPSILON
+}
+
+/// The long runs both versions take at large times, `(startTime, h)`, each of 2000 steps:
+/// from t = 0, 1 h, 1 day and 1e6 s in steps of 1 ms, and in steps of 0.1 ms from 1 s below
+/// the top of the time range of an FMU of nominal step `nominal`.
+pub fn long_runs(nominal: f64) -> [(f64, f64); 5] {
+    [
+        (0.0, 1e-3),
+        (3600.0, 1e-3),
+        (86400.0, 1e-3),
+        (1e6, 1e-3),
+        (time_range(nominal) - 1.0, 1e-4),
+    ]
+}
+
+/// Values of the Real `inputs` at step `k` of a run: small, different per input and step.
+pub fn inputs_at(inputs: &[u32], k: usize) -> Vec<f64> {
+    inputs
+        .iter()
+        .map(|&r| 1e-3 * (0.7 * k as f64 + 1.3 * r as f64).sin())
+        .collect()
+}
+
 /// The model of the instance the test keeps: its state in the standard's machine, its time,
 /// and the FMU states it holds (with the machine state and time each saved), plus handles
 /// already freed.
 pub struct Expected {
     pub state: CsState,
     pub time: f64,
+    /// Whether debug logging is on (`loggingOn` of the instantiation, then
+    /// `SetDebugLogging` for every category).
+    pub logging: bool,
     pub states: Vec<(*mut c_void, CsState, f64)>,
     pub freed: Vec<*mut c_void>,
 }
 
 impl Expected {
-    pub fn new() -> Expected {
+    pub fn new(logging: bool) -> Expected {
         Expected {
             state: CsState::Instantiated,
             time: 0.0,
+            logging,
             states: Vec::new(),
             freed: Vec::new(),
         }
@@ -199,6 +233,11 @@ pub trait Subject {
     fn allows(&self, state: CsState, op: &Op) -> bool;
     /// The machine state and time after the legal `op` answered `fmi*OK`.
     fn transition(&self, op: &Op, e: &mut Expected);
+    /// Whether this version may send a message with `status` when debug logging is
+    /// `logging` (the rule of `fmu_core::Flavor::always_logged`, written out again).
+    fn may_log(&self, logging: bool, status: i32) -> bool;
+    /// The step of the default experiment, which sets the FMU's time range.
+    fn nominal_step(&self) -> f64;
 }
 
 /// Apply `op` to `f` and check the answer against `e`, which it updates.
@@ -206,6 +245,7 @@ pub fn run<S: Subject>(f: &S, e: &mut Expected, op: &Op) -> Result<(), TestCaseE
     let legal = f.allows(e.state, op);
     let set_like = matches!(call_of(op), Call::Set | Call::SetRealInputDerivatives);
     let before = (!legal || set_like).then(|| f.fingerprint());
+    let logged_before = f.messages().len();
     let status = match op {
         Op::GetState => {
             let (st, s) = f.try_get_state();
@@ -278,8 +318,21 @@ pub fn run<S: Subject>(f: &S, e: &mut Expected, op: &Op) -> Result<(), TestCaseE
         "status {}",
         status
     );
-    if let Some((_, m)) = f.messages().iter().find(|(_, m)| m.contains("panic")) {
+    let messages = f.messages();
+    if let Some((_, m)) = messages.iter().find(|(_, m)| m.contains("panic")) {
         return Err(TestCaseError::fail(format!("{op:?}: {m}")));
+    }
+    // The logging rule: no callback for a disabled category (FMI 3.0: none at all with
+    // logging off; FMI 2.0: warnings and errors always, the rest only with logging on).
+    for (st, m) in &messages[logged_before..] {
+        prop_assert!(
+            f.may_log(e.logging, *st),
+            "{:?} with logging {}: message with status {} sent: {}",
+            op,
+            e.logging,
+            st,
+            m
+        );
     }
     if !legal {
         prop_assert_eq!(
@@ -294,8 +347,10 @@ pub fn run<S: Subject>(f: &S, e: &mut Expected, op: &Op) -> Result<(), TestCaseE
     if let Some(before) = before
         && status != FMI2_OK
     {
+        // A refused call changes nothing but the machine state (now Error).
+        let after = f.fingerprint();
         prop_assert!(
-            f.fingerprint() == before,
+            without_machine_state(&after) == without_machine_state(&before),
             "{:?} in {:?} was rejected but changed the FMU",
             op,
             e.state
@@ -315,14 +370,24 @@ pub fn run<S: Subject>(f: &S, e: &mut Expected, op: &Op) -> Result<(), TestCaseE
             e.time
         );
     }
-    // The transitions of the machine; a rejected call leaves the state as it was, but a failed
-    // step puts the instance into Error (the layer's policy, in both versions).
-    if legal {
-        match (op, status) {
-            (_, FMI2_OK) => f.transition(op, e),
-            (Op::DoStep { .. }, _) => e.state = CsState::Error,
-            _ => {}
+    if let Op::Setup { start, .. } = op
+        && status == FMI2_OK
+    {
+        let range = time_range(f.nominal_step());
+        prop_assert!(start.abs() <= range, "startTime {} outside the time range accepted", start);
+    }
+    // The transitions of the machine: a legal call answered OK (or Warning) takes its
+    // transition; any call answered Error, legal or not, enters the Error state (FMI 2.0
+    // section 4.2.4, FMI 3.0 section 2.3.1: `fmu_core::instance::allowed`).
+    match status {
+        FMI2_OK | FMI2_WARNING if legal => {
+            if let Op::SetDebugLogging(on) = op {
+                e.logging = *on;
+            }
+            f.transition(op, e)
         }
+        FMI2_ERROR if e.state != CsState::Fatal => e.state = CsState::Error,
+        _ => {}
     }
     Ok(())
 }
@@ -381,7 +446,13 @@ impl Subject for Fmu {
                 let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
                 self.set_booleans(&vrs, &v.iter().map(|p| p.1 as i32).collect::<Vec<_>>())
             }
-            Op::GetReal(v) => self.get_reals(&pick_vrs(t, v)).0,
+            Op::GetReal(v) => {
+                let (st, x) = self.get_reals(&pick_vrs(t, v));
+                if st == FMI2_OK {
+                    prop_assert!(x.iter().all(|x| x.is_finite()), "non-finite Real {:?}", x);
+                }
+                st
+            }
             Op::GetInteger(v) => self.get_integers(&pick_vrs(t, v)).0,
             Op::GetBoolean(v) => self.get_booleans(&pick_vrs(t, v)).0,
             Op::SetInputDerivatives(v) => {
@@ -391,8 +462,12 @@ impl Subject for Fmu {
             }
             Op::GetOutputDerivatives(v) => {
                 let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
-                self.output_derivatives(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>())
-                    .0
+                let (st, d) =
+                    self.output_derivatives(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>());
+                if st == FMI2_OK {
+                    prop_assert!(d.iter().all(|x| x.is_finite()), "non-finite derivative {:?}", d);
+                }
+                st
             }
             Op::GetStatus(kind) => {
                 let st = self.get_status(*kind).0;
@@ -419,6 +494,12 @@ impl Subject for Fmu {
     }
     fn allows(&self, state: CsState, op: &Op) -> bool {
         allows(state, call_of(op))
+    }
+    fn may_log(&self, logging: bool, status: i32) -> bool {
+        logging || status == FMI2_WARNING || status >= FMI2_ERROR
+    }
+    fn nominal_step(&self) -> f64 {
+        self.target.step
     }
     fn transition(&self, op: &Op, e: &mut Expected) {
         match op {
@@ -519,8 +600,12 @@ impl Subject for Fmu3 {
             Op::GetBoolean(v) => self.get_booleans(&pick_vrs(t, v)).0,
             Op::GetOutputDerivatives(v) => {
                 let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
-                self.output_derivatives(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>())
-                    .0
+                let (st, d) =
+                    self.output_derivatives(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>());
+                if st == FMI2_OK {
+                    prop_assert!(d.iter().all(|x| x.is_finite()), "non-finite derivative {:?}", d);
+                }
+                st
             }
             Op::NeverLegal => unsafe { (self.api.enter_step_mode)(self.c) },
             Op::SetInputDerivatives(_)
@@ -536,6 +621,12 @@ impl Subject for Fmu3 {
     }
     fn allows(&self, state: CsState, op: &Op) -> bool {
         allows3(state, call_of(op))
+    }
+    fn may_log(&self, logging: bool, _status: i32) -> bool {
+        logging
+    }
+    fn nominal_step(&self) -> f64 {
+        self.target.step
     }
     fn transition(&self, op: &Op, e: &mut Expected) {
         match op {

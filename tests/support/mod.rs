@@ -528,18 +528,30 @@ impl Fmu {
     /// status. Bits are 0 where the call failed.
     pub fn observe(&self) -> Vec<(String, fmi2Status, u64)> {
         let mut out = Vec::new();
+        // A refused call (an order-2 derivative, a variable that cannot be evaluated) puts
+        // the instance in the Error state: each is followed by a restore of the state the
+        // observation started from, so that the observation changes nothing.
+        let start = self.get_state();
+        let restore = |st: i32| {
+            if st == FMI2_ERROR {
+                assert_eq!(self.set_state(start), FMI2_OK, "{:?}", self.messages());
+            }
+        };
         for v in self.target.vars {
             let (s, bits) = match v.kind {
                 Kind::Real => {
                     let (s, x) = self.get_real(v.vr);
+                    restore(s);
                     (s, x.to_bits())
                 }
                 Kind::Boolean => {
                     let (s, x) = self.get_booleans(&[v.vr]);
+                    restore(s);
                     (s, x[0] as u64)
                 }
                 Kind::Integer | Kind::Enumeration(_) => {
                     let (s, x) = self.get_integers(&[v.vr]);
+                    restore(s);
                     (s, x[0] as u64)
                 }
             };
@@ -547,15 +559,19 @@ impl Fmu {
             if v.causality == Causality::Output && v.kind == Kind::Real {
                 for order in [1, 2] {
                     let (s, d) = self.output_derivative(v.vr, order);
+                    restore(s);
                     let bits = if s == FMI2_OK { d.to_bits() } else { 0 };
                     out.push((format!("d{order}({})", v.name), s, bits));
                 }
             }
         }
         let (s, t) = self.last_successful_time();
+        restore(s);
         out.push(("lastSuccessfulTime".into(), s, t.to_bits()));
         let (s, b) = self.terminated();
+        restore(s);
         out.push(("terminated".into(), s, b as u64));
+        self.free_state(start);
         out
     }
 
@@ -579,6 +595,15 @@ impl Drop for Fmu {
     fn drop(&mut self) {
         unsafe { (self.api.free_instance)(self.c) }
     }
+}
+
+/// A fingerprint (a serialized FMU state) without its machine state: the header (magic,
+/// format version, GUID), the checksum and the first byte of the body, which is the machine
+/// state (`Snapshot::state`, the first field, one postcard byte). What a refused call must
+/// leave unchanged: everything but the machine state, which it sets to Error.
+pub fn without_machine_state(fingerprint: &[u8]) -> &[u8] {
+    let glen = u32::from_le_bytes(fingerprint[12..16].try_into().unwrap()) as usize;
+    &fingerprint[16 + glen + 8 + 1..]
 }
 
 /// The states of FMI 2.0 Co-Simulation, named as in the layer. `fmi2DoStep` never returns

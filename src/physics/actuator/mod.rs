@@ -84,8 +84,8 @@ crate::params! {
     /// [`IsolatorPlant`] and [`NormalizedDesign`] for the conversion.
     pub struct ActuatorParams {
         control_mode: ControlMode = ControlMode::External, "", "Source of the control voltage: the input v_in, or the general law (2.15)";
-        K_a: f64 = DEFAULT_FORCE_CONSTANT, "N/A", "Force constant K_a = A_1 A_2 i_f (2.4-2.6); the thesis gives no value (our choice)", min = 0.0;
-        R: f64 = DEFAULT_RESISTANCE, "Ohm", "Armature resistance (2.7), > 0; the thesis gives no value (our choice)", min = 0.0;
+        K_a: f64 = DEFAULT_FORCE_CONSTANT, "N/A", "Force constant K_a = A_1 A_2 i_f (2.4-2.6); the thesis gives no value (our choice)", min = crate::params::POSITIVE;
+        R: f64 = DEFAULT_RESISTANCE, "Ohm", "Armature resistance (2.7), > 0; the thesis gives no value (our choice)", min = crate::params::POSITIVE;
         L: f64 = default_design().L, "H", "Armature inductance (2.7), >= 0; 0 = ideal generator (tau = 0). Default: tau' = L w_n / R = 0.3 (section 2.5) on the Table 3.1 plant", min = 0.0;
         K_e: f64 = 0.0, "V.s/m", "Counter-emf constant, e = -K_e zdot (K_e >= 0: a shorted coil damps; K_e = K_a for an ideal machine; 0 = neglected, as in the thesis)", min = 0.0;
         k_1: f64 = default_design().k_1, "V/m", "Absolute position gain (2.15); default nu_x = 0.5 (section 2.6.5)";

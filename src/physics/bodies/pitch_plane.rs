@@ -14,10 +14,10 @@ crate::params! {
     /// Parameters of the in-plane two-axle vehicle. Defaults: Table 5.2. The tires (`k_t1, k_t2` =
     /// 351000 N/m, `c_t1, c_t2` = 800 N s/m in Table 5.2) are separate elements (forces `f_t1, f_t2`).
     pub struct PitchPlaneParams {
-        m_s: f64 = 1460.0, "kg", "Sprung mass (Table 5.2)", min = 0.0;
-        I_s: f64 = 2460.0, "kg.m2", "Pitch moment of inertia of the sprung mass (Table 5.2)", min = 0.0;
-        m_u1: f64 = 80.0, "kg", "Front unsprung mass (Table 5.2)", min = 0.0;
-        m_u2: f64 = 71.0, "kg", "Rear unsprung mass (Table 5.2)", min = 0.0;
+        m_s: f64 = 1460.0, "kg", "Sprung mass (Table 5.2)", min = crate::params::POSITIVE;
+        I_s: f64 = 2460.0, "kg.m2", "Pitch moment of inertia of the sprung mass (Table 5.2)", min = crate::params::POSITIVE;
+        m_u1: f64 = 80.0, "kg", "Front unsprung mass (Table 5.2)", min = crate::params::POSITIVE;
+        m_u2: f64 = 71.0, "kg", "Rear unsprung mass (Table 5.2)", min = crate::params::POSITIVE;
         k_s1: f64 = 39920.0, "N/m", "Front suspension spring (Table 5.2)", min = 0.0;
         k_s2: f64 = 35500.0, "N/m", "Rear suspension spring (Table 5.2)", min = 0.0;
         c_s1: f64 = 0.0, "N.s/m", "Optional linear front suspension damper; not in the thesis (damping is the element force f_s1)", min = 0.0;

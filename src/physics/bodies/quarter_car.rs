@@ -15,8 +15,8 @@ crate::params! {
     /// Parameters of the quarter vehicle. Defaults: Table 5.1. The tire (`k_t` = 160000 N/m in
     /// Table 5.1) is a separate element whose force `f_t` is an input.
     pub struct QuarterCarParams {
-        m_s: f64 = 240.0, "kg", "Sprung mass (Table 5.1)", min = 0.0;
-        m_u: f64 = 36.0, "kg", "Unsprung mass (Table 5.1)", min = 0.0;
+        m_s: f64 = 240.0, "kg", "Sprung mass (Table 5.1)", min = crate::params::POSITIVE;
+        m_u: f64 = 36.0, "kg", "Unsprung mass (Table 5.1)", min = crate::params::POSITIVE;
         k_s: f64 = 16000.0, "N/m", "Suspension spring (Table 5.1)", min = 0.0;
         c_s: f64 = 0.0, "N.s/m", "Optional linear suspension damper; not in the thesis, whose damping is the shock-absorber element force f_s", min = 0.0;
     }

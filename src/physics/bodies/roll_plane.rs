@@ -21,12 +21,12 @@ crate::params! {
     /// equation of the body uses: it is in the block for the FMU's interface only. (Note: `h_2` = 1.4 m above the roll centre
     /// with `h_1` = 1.2 m above ground puts the roll centre below ground; the table values are kept.)
     pub struct RollPlaneParams {
-        m_1: f64 = 1460.0, "kg", "Sprung mass (Table 6.1)", min = 0.0;
+        m_1: f64 = 1460.0, "kg", "Sprung mass (Table 6.1)", min = crate::params::POSITIVE;
         /// Taken about the roll centre in (6.2), as the thesis does, although (6.1)-(6.2) write
         /// bounce and roll about the cg.
-        I_1: f64 = 2020.0, "kg.m2", "Roll inertia of the sprung mass (Table 6.1)", min = 0.0;
-        m_2: f64 = 120.0, "kg", "Unsprung (beam axle) mass (Table 6.1)", min = 0.0;
-        I_2: f64 = 140.0, "kg.m2", "Roll inertia of the axle (Table 6.1)", min = 0.0;
+        I_1: f64 = 2020.0, "kg.m2", "Roll inertia of the sprung mass (Table 6.1)", min = crate::params::POSITIVE;
+        m_2: f64 = 120.0, "kg", "Unsprung (beam axle) mass (Table 6.1)", min = crate::params::POSITIVE;
+        I_2: f64 = 140.0, "kg.m2", "Roll inertia of the axle (Table 6.1)", min = crate::params::POSITIVE;
         l_l: f64 = 0.6, "m", "Lateral distance of the left strut from the cg (Table 6.1)";
         l_r: f64 = 0.6, "m", "Lateral distance of the right strut from the cg (Table 6.1)";
         l_wl: f64 = 1.25, "m", "Lateral distance of the left tire from the axle cg (Table 6.1)";
@@ -38,7 +38,7 @@ crate::params! {
         t_turn: f64 = 0.0, "s", "Onset time of the built-in turn";
         /// `lambda = 6.638 / t_rise` ([`ROUNDED_STEP_99_PERCENT`]); 0.5 s is an assumption, the
         /// thesis says only "a rounded step with steep rise".
-        t_rise: f64 = 0.5, "s", "Time for the turn's rounded step (3.38) to reach 99 % of a_lat (assumed: Fig. 6.7 is lost)", min = 0.0;
+        t_rise: f64 = 0.5, "s", "Time for the turn's rounded step (3.38) to reach 99 % of a_lat (assumed: Fig. 6.7 is lost)", min = crate::params::POSITIVE;
     }
 }
 

@@ -12,7 +12,7 @@ use super::{
 crate::params! {
     /// Parameters of the base-excited SDOF isolator. Defaults: Table 3.1.
     pub struct SdofParams {
-        m: f64 = 65.0, "kg", "Isolated mass (Table 3.1; Table 4.1 uses 365 kg)", min = 0.0;
+        m: f64 = 65.0, "kg", "Isolated mass (Table 3.1; Table 4.1 uses 365 kg)", min = crate::params::POSITIVE;
         k: f64 = 4000.0, "N/m", "Linear spring (2.2, 3.2; Table 3.1; Table 4.1 uses 18730 N/m)", min = 0.0;
         c: f64 = 0.0, "N.s/m", "Linear viscous damper (2.2); 0 for Table 3.1, whose damping is the damper element force", min = 0.0;
     }

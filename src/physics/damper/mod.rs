@@ -64,79 +64,79 @@ crate::params! {
     pub struct DamperParams {
         /// Static load mass `m` (kg), (3.1), (3.5). Table 3.1: 65 kg.
         m: f64 = 65.0, "kg",
-            "Static load mass of the static balance (3.5) and the tuning rule (Table 4.1; Table 3.1: 65)";
+            "Static load mass of the static balance (3.5) and the tuning rule (Table 4.1; Table 3.1: 65)", min = crate::params::POSITIVE;
         /// Stiffness `k` of the parallel linear spring (N/m), (3.2), (3.5). Table 3.1: 4000 N/m.
         k: f64 = 4000.0, "N/m",
-            "Parallel spring stiffness of the static balance (3.5) and the tuning rule (3.37) (Table 4.1; Table 3.1: 4000)";
+            "Parallel spring stiffness of the static balance (3.5) and the tuning rule (3.37) (Table 4.1; Table 3.1: 4000)", min = crate::params::POSITIVE;
         /// Fluid mass density `rho` (kg/m^3), (3.11). Table 3.1: 797.
         rho: f64 = 797.0, "kg/m3",
-            "Fluid mass density (3.11), (Tables 3.1, 4.1)";
+            "Fluid mass density (3.11), (Tables 3.1, 4.1)", min = crate::params::POSITIVE;
         /// Area of the piston on the rod side `A_p` (m^2) = annulus area of chamber I
         /// (the full bore is `A_p + A_r`, (3.8), (3.14)). Table 3.1: 2.03e-3.
         A_p: f64 = 2.03e-3, "m2",
-            "Area of the piston on the rod side (chamber I annulus) (Table 4.1; Table 3.1: 2.03e-3)";
+            "Area of the piston on the rod side (chamber I annulus) (Table 4.1; Table 3.1: 2.03e-3)", min = crate::params::POSITIVE;
         /// Rod cross-section area `A_r` (m^2). Table 3.1: 1.27e-4.
         A_r: f64 = 1.27e-4, "m2",
-            "Rod cross-section area (Table 4.1; Table 3.1: 1.27e-4)";
+            "Rod cross-section area (Table 4.1; Table 3.1: 1.27e-4)", min = crate::params::POSITIVE;
         /// Discharge coefficient of the piston orifices `C_d1`, (3.11). Table 3.1: 0.7.
         C_d1: f64 = 0.7, "",
-            "Discharge coefficient of the piston orifices (3.11) (Tables 3.1, 4.1)";
+            "Discharge coefficient of the piston orifices (3.11) (Tables 3.1, 4.1)", min = crate::params::POSITIVE, max = 1.0;
         /// Discharge coefficient of the cylinder orifice `C_d2`, (3.12). Table 3.1: 0.7.
         C_d2: f64 = 0.7, "",
-            "Discharge coefficient of the cylinder orifice (3.12) (Tables 3.1, 4.1)";
+            "Discharge coefficient of the cylinder orifice (3.12) (Tables 3.1, 4.1)", min = crate::params::POSITIVE, max = 1.0;
         /// Area of ONE piston orifice `a_1` (m^2), (3.11). Table 3.1: 1.35e-5.
         a_1: f64 = 1.35e-5, "m2",
-            "Area of one piston orifice (3.11) (Table 4.1; Table 3.1: 1.35e-5)";
+            "Area of one piston orifice (3.11) (Table 4.1; Table 3.1: 1.35e-5)", min = crate::params::POSITIVE;
         /// Area of the cylinder orifice `a_2` (m^2), (3.12). Table 3.1: 1.35e-5.
         a_2: f64 = 1.35e-5, "m2",
-            "Area of the cylinder orifice (3.12) (Table 4.1; Table 3.1: 1.35e-5)";
+            "Area of the cylinder orifice (3.12) (Table 4.1; Table 3.1: 1.35e-5)", min = crate::params::POSITIVE;
         /// Number `n` of identical piston orifices, (3.11). Table 3.1: 4.
         n: i32 = 4, "",
-            "Number of piston orifices (3.11) (Tables 3.1, 4.1)";
+            "Number of piston orifices (3.11) (Tables 3.1, 4.1)", min = 1;
         /// Polytropic exponent `gamma`, (3.6), (3.19). Table 3.1: 1.4 (thesis range 1..1.4).
         gamma: f64 = 1.4, "",
-            "Polytropic exponent of the gas (3.6), (3.19) (Tables 3.1, 4.1)";
+            "Polytropic exponent of the gas (3.6), (3.19) (Tables 3.1, 4.1)", min = 1.0, max = 5.0 / 3.0;
         /// Absolute gas charge pressure `p_a` (Pa) at volume `V_a`, (3.6). Table 3.1: 15e5.
         p_a: f64 = 15e5, "Pa",
-            "Absolute gas charge pressure at V_a (3.6) (Tables 3.1, 4.1)";
+            "Absolute gas charge pressure at V_a (3.6) (Tables 3.1, 4.1)", min = crate::params::POSITIVE;
         /// Gas charge volume `V_a` (m^3), (3.6), (3.7). Table 3.1: 2.8e-4.
         V_a: f64 = 2.8e-4, "m3",
-            "Gas charge volume (3.6), (3.7) (Table 4.1; Table 3.1: 2.8e-4)";
+            "Gas charge volume (3.6), (3.7) (Table 4.1; Table 3.1: 2.8e-4)", min = crate::params::POSITIVE;
         /// Atmospheric pressure `p_at` (Pa), used in the static balance (3.5) only (see module
         /// doc). Table 3.1: 101300.
         p_at: f64 = 101300.0, "Pa",
-            "Atmospheric pressure on the rod end, static balance (3.5) only (Tables 3.1, 4.1); 0 gives the thesis's literal (3.5)";
+            "Atmospheric pressure on the rod end, static balance (3.5) only (Tables 3.1, 4.1); 0 gives the thesis's literal (3.5)", min = 0.0;
         /// Tuning factor `nu` of the limiting pressure, (3.37). Not fixed by Table 3.1; the
         /// thesis's reference case is `nu = 1` (section 3.7), the default.
         nu: f64 = 1.0, "",
-            "Tuning factor of the limiting pressure (3.37); nu = 1 is the rule (3.36) of section 3.7";
+            "Tuning factor of the limiting pressure (3.37); nu = 1 is the rule (3.36) of section 3.7", min = crate::params::POSITIVE;
         /// Design amplitude `X_1` (m) of the base excitation in the tuning rule (3.36)-(3.37).
         /// Table 3.1: 0.05 m.
         X_1: f64 = 0.05, "m",
-            "Design amplitude of the tuning rule (3.36), (3.37) (Tables 3.1, 4.1)";
+            "Design amplitude of the tuning rule (3.36), (3.37) (Tables 3.1, 4.1)", min = crate::params::POSITIVE;
         /// Override of the limiting pressure `(p_12)_0` (Pa): used when > 0, otherwise the
         /// tuning rule (3.37) gives it. Not a thesis quantity; default 0 (tuning rule).
         p_12_0_set: f64 = 0.0, "Pa",
-            "Limiting pressure (p_12)_0 set directly when > 0; 0 uses the tuning rule (3.37) (not a thesis quantity)";
+            "Limiting pressure (p_12)_0 set directly when > 0; 0 uses the tuning rule (3.37) (not a thesis quantity)", min = 0.0;
         /// Force-reduction coefficient `epsilon` of the 'off' state of the on-off schemes
         /// (3.25), (3.27), 0 <= epsilon <= 1. The thesis does not state its value; default 0.3,
         /// calibrated so that scheme II reproduces the thesis's acceleration ratio 0.79 at
         /// omega/omega_n = 3 (section 3.7; our SDOF simulation gives 0.78).
         epsilon: f64 = 0.3, "",
-            "Force-reduction coefficient of the on-off 'off' state (3.25), (3.27), in [0, 1]; not given in the thesis, calibrated on section 3.7";
+            "Force-reduction coefficient of the on-off 'off' state (3.25), (3.27), in [0, 1]; not given in the thesis, calibrated on section 3.7", min = 0.0, max = 1.0;
         /// Damper stroke `l` (m). Not in Table 3.1; Table 4.1: 0.4 m. Only used by
         /// [`stroke_limits`] (and by the chapter-4 model).
         l: f64 = 0.4, "m",
-            "Damper stroke (4.25) (Table 4.1); the admissible z is [X_st - l, X_st]";
+            "Damper stroke (4.25) (Table 4.1); the admissible z is [X_st - l, X_st]", min = crate::params::POSITIVE;
         /// Gravitational acceleration `g` (m/s^2) of the static balance (3.5). Not stated in the
         /// thesis; default [`elements::G`].
         g: f64 = elements::G, "m/s2",
-            "Gravitational acceleration of the static balance (3.5) (not stated in the thesis)";
+            "Gravitational acceleration of the static balance (3.5) (not stated in the thesis)", min = crate::params::POSITIVE;
         /// Regularization (not in the thesis): orifice jet velocity `u_t` (m/s) of the
         /// laminar-turbulent transition, see [`OrificeLaw`]. 0 (default) gives the
         /// thesis's pure turbulent square-root law (3.11), (3.12).
         u_t: f64 = 0.0, "m/s",
-            "Laminar-turbulent transition jet velocity of the regularized orifice law (not in the thesis); 0 gives the pure square-root law (3.11), (3.12) in variants 1-4 and the default 0.10 m/s (Re_t = 10) in variants 5, 6, which need a finite slope";
+            "Laminar-turbulent transition jet velocity of the regularized orifice law (not in the thesis); 0 gives the pure square-root law (3.11), (3.12) in variants 1-4 and the default 0.10 m/s (Re_t = 10) in variants 5, 6, which need a finite slope", min = 0.0;
     }
 }
 

@@ -24,91 +24,91 @@ crate::params! {
     /// regularizations are [`S_STOP`], [`K_STOP`], [`P_LAM`].
     pub struct HydroParams {
         W_l: f64 = RollPlaneParams::default().static_strut_loads()[0], "N",
-            "Static load on the left strut (6.14): m_1 g l_r/(l_l + l_r) with Table 6.1 (m_1 = 1460 kg, l_l = l_r = 0.6 m)";
+            "Static load on the left strut (6.14): m_1 g l_r/(l_l + l_r) with Table 6.1 (m_1 = 1460 kg, l_l = l_r = 0.6 m)", min = crate::params::POSITIVE;
         W_r: f64 = RollPlaneParams::default().static_strut_loads()[1], "N",
-            "Static load on the right strut (6.14) with Table 6.1";
+            "Static load on the right strut (6.14) with Table 6.1", min = crate::params::POSITIVE;
         rho: f64 = 797.0, "kg/m3",
-            "Fluid density (Tables 6.2-6.4)";
+            "Fluid density (Tables 6.2-6.4)", min = crate::params::POSITIVE;
         mu: f64 = 0.006, "Pa.s",
-            "Absolute fluid viscosity of the laminar pipe law (6.42)-(6.44) (Table 6.3)";
+            "Absolute fluid viscosity of the laminar pipe law (6.42)-(6.44) (Table 6.3)", min = crate::params::POSITIVE;
         D: f64 = 0.02, "m",
-            "Inside diameter of the connecting pipes (6.42) (Table 6.3)";
+            "Inside diameter of the connecting pipes (6.42) (Table 6.3)", min = crate::params::POSITIVE;
         L: f64 = 1.2, "m",
-            "Length of each connecting pipe (6.42) (Table 6.3)";
+            "Length of each connecting pipe (6.42) (Table 6.3)", min = crate::params::POSITIVE;
         C_d: f64 = 0.7, "",
-            "Discharge coefficient of orifices and valve ports (6.18), (6.40), (6.90) (Tables 6.2, 6.3)";
+            "Discharge coefficient of orifices and valve ports (6.18), (6.40), (6.90) (Tables 6.2, 6.3)", min = crate::params::POSITIVE, max = 1.0;
         gamma: f64 = 1.4, "",
-            "Polytropic exponent of the gas, in [1, 5/3] (6.15), (6.34) (Table 6.2)";
+            "Polytropic exponent of the gas, in [1, 5/3] (6.15), (6.34) (Table 6.2)", min = 1.0, max = 5.0 / 3.0;
         p_at: f64 = 101_300.0, "Pa",
-            "Atmospheric pressure: gas laws on absolute pressure p + p_at (Table 6.2); 0 gives the thesis's literal equations";
+            "Atmospheric pressure: gas laws on absolute pressure p + p_at (Table 6.2); 0 gives the thesis's literal equations", min = 0.0;
         A_cl: f64 = 9.5e-3, "m2",
-            "Left piston area (Tables 6.2, 6.3)";
+            "Left piston area (Tables 6.2, 6.3)", min = crate::params::POSITIVE;
         A_cr: f64 = 9.5e-3, "m2",
-            "Right piston area (Tables 6.2, 6.3)";
+            "Right piston area (Tables 6.2, 6.3)", min = crate::params::POSITIVE;
         A_rl: f64 = 5.0e-3, "m2",
-            "Left rod area; chamber I is the annulus A_cl - A_rl (Table 6.3)";
+            "Left rod area; chamber I is the annulus A_cl - A_rl (Table 6.3)", min = crate::params::POSITIVE;
         A_rr: f64 = 5.0e-3, "m2",
-            "Right rod area (Table 6.3)";
+            "Right rod area (Table 6.3)", min = crate::params::POSITIVE;
         a_1l: f64 = 5.1e-5, "m2",
-            "Left strut-to-accumulator orifice area of the independent strut (6.18) (Table 6.2); variant 1";
+            "Left strut-to-accumulator orifice area of the independent strut (6.18) (Table 6.2); variant 1", min = crate::params::POSITIVE;
         a_1r: f64 = 5.1e-5, "m2",
-            "Right orifice area of the independent strut (6.18) (Table 6.2); variant 1";
+            "Right orifice area of the independent strut (6.18) (Table 6.2); variant 1", min = crate::params::POSITIVE;
         a_2l: f64 = 5.1e-5, "m2",
-            "Left strut-to-accumulator orifice area of the interconnected strut (6.40), (6.88) (Table 6.3); variants 2-5";
+            "Left strut-to-accumulator orifice area of the interconnected strut (6.40), (6.88) (Table 6.3); variants 2-5", min = crate::params::POSITIVE;
         a_2r: f64 = 5.1e-5, "m2",
-            "Right orifice area of the interconnected strut (6.41), (6.89) (Table 6.3); variants 2-5";
+            "Right orifice area of the interconnected strut (6.41), (6.89) (Table 6.3); variants 2-5", min = crate::params::POSITIVE;
         p_al: f64 = 12.0e5, "Pa",
-            "Left accumulator charge pressure, gauge (Tables 6.2, 6.3)";
+            "Left accumulator charge pressure, gauge (Tables 6.2, 6.3)", min = crate::params::POSITIVE;
         p_ar: f64 = 12.0e5, "Pa",
-            "Right accumulator charge pressure, gauge (Tables 6.2, 6.3)";
+            "Right accumulator charge pressure, gauge (Tables 6.2, 6.3)", min = crate::params::POSITIVE;
         V_al: f64 = 1.5e-3, "m3",
-            "Left accumulator charge gas volume (Tables 6.2, 6.3)";
+            "Left accumulator charge gas volume (Tables 6.2, 6.3)", min = crate::params::POSITIVE;
         V_ar: f64 = 1.5e-3, "m3",
-            "Right accumulator charge gas volume (Tables 6.2, 6.3)";
+            "Right accumulator charge gas volume (Tables 6.2, 6.3)", min = crate::params::POSITIVE;
         beta_e: f64 = 6.9e8, "Pa",
-            "Effective bulk modulus (6.98) (Table 6.4); variants 4, 5";
+            "Effective bulk modulus (6.98) (Table 6.4); variants 4, 5", min = crate::params::POSITIVE;
         a_rl: f64 = 5.5e-4, "m2",
-            "Left spool end area (6.90), (6.129) (Table 6.4); variant 4";
+            "Left spool end area (6.90), (6.129) (Table 6.4); variant 4", min = crate::params::POSITIVE;
         a_rr: f64 = 5.5e-4, "m2",
-            "Right spool end area (6.91), (6.131) (Table 6.4); variant 4";
+            "Right spool end area (6.91), (6.131) (Table 6.4); variant 4", min = crate::params::POSITIVE;
         m_rl: f64 = 0.05, "kg",
-            "Left spool mass (6.129) (Table 6.4); variant 4";
+            "Left spool mass (6.129) (Table 6.4); variant 4", min = crate::params::POSITIVE;
         m_rr: f64 = 0.05, "kg",
-            "Right spool mass (6.131) (Table 6.4); variant 4";
+            "Right spool mass (6.131) (Table 6.4); variant 4", min = crate::params::POSITIVE;
         k_rl: f64 = 3000.0, "N/m",
-            "Left valve spring rate (6.129), (4.15) (Table 6.4); variant 4";
+            "Left valve spring rate (6.129), (4.15) (Table 6.4); variant 4", min = crate::params::POSITIVE;
         k_rr: f64 = 3000.0, "N/m",
-            "Right valve spring rate (6.131), (4.15) (Table 6.4); variant 4";
+            "Right valve spring rate (6.131), (4.15) (Table 6.4); variant 4", min = crate::params::POSITIVE;
         c_rl: f64 = 9.7, "N.s/m",
-            "Left spool viscous damping (6.129) (Table 6.4); variant 4";
+            "Left spool viscous damping (6.129) (Table 6.4); variant 4", min = 0.0;
         c_rr: f64 = 9.7, "N.s/m",
-            "Right spool viscous damping (6.131) (Table 6.4); variant 4";
+            "Right spool viscous damping (6.131) (Table 6.4); variant 4", min = 0.0;
         V_r01l: f64 = 5e-5, "m3",
-            "Equivalent pipe volume added to chamber I_l (6.99) (Table 6.4); variants 4, 5";
+            "Equivalent pipe volume added to chamber I_l (6.99) (Table 6.4); variants 4, 5", min = 0.0;
         V_r02l: f64 = 5e-5, "m3",
-            "Equivalent pipe volume added to chamber II_l (6.107) (Table 6.4); variants 4, 5";
+            "Equivalent pipe volume added to chamber II_l (6.107) (Table 6.4); variants 4, 5", min = 0.0;
         V_r01r: f64 = 5e-5, "m3",
-            "Equivalent pipe volume added to chamber I_r (6.100) (Table 6.4); variants 4, 5";
+            "Equivalent pipe volume added to chamber I_r (6.100) (Table 6.4); variants 4, 5", min = 0.0;
         V_r02r: f64 = 5e-5, "m3",
-            "Equivalent pipe volume added to chamber II_r (6.108) (Table 6.4); variants 4, 5";
+            "Equivalent pipe volume added to chamber II_r (6.108) (Table 6.4); variants 4, 5", min = 0.0;
         l_1l: f64 = 0.25, "m",
-            "Length of chamber I_l at the charge state (6.99) (Table 6.4); variants 4, 5";
+            "Length of chamber I_l at the charge state (6.99) (Table 6.4); variants 4, 5", min = crate::params::POSITIVE;
         l_1r: f64 = 0.25, "m",
-            "Length of chamber I_r at the charge state (6.100) (Table 6.4); variants 4, 5";
+            "Length of chamber I_r at the charge state (6.100) (Table 6.4); variants 4, 5", min = crate::params::POSITIVE;
         l_2l: f64 = 0.25, "m",
-            "Length of chamber II_l at the charge state (6.107) (Table 6.4); variants 4, 5";
+            "Length of chamber II_l at the charge state (6.107) (Table 6.4); variants 4, 5", min = crate::params::POSITIVE;
         l_2r: f64 = 0.25, "m",
-            "Length of chamber II_r at the charge state (6.108) (Table 6.4); variants 4, 5";
+            "Length of chamber II_r at the charge state (6.108) (Table 6.4); variants 4, 5", min = crate::params::POSITIVE;
         R_r: f64 = 0.0025, "m",
-            "Valve port arc radius (4.31)-(4.40) (Table 4.2; Table 6.4 gives none); variant 4";
+            "Valve port arc radius (4.31)-(4.40) (Table 4.2; Table 6.4 gives none); variant 4", min = crate::params::POSITIVE;
         L_r: f64 = 0.02, "m",
-            "Distance between the port arc centres (4.35)-(4.40) (Table 4.2); variant 4";
+            "Distance between the port arc centres (4.35)-(4.40) (Table 4.2); variant 4", min = 0.0;
         nu: f64 = 1.0, "",
-            "Tuning factor of the limiting pressure (3.37): p_23_0 = nu gamma (p_0 + p_at) alpha X_1 / V_0 (alpha = A_r, A_c independent)";
+            "Tuning factor of the limiting pressure (3.37): p_23_0 = nu gamma (p_0 + p_at) alpha X_1 / V_0 (alpha = A_r, A_c independent)", min = crate::params::POSITIVE;
         X_1: f64 = 0.0125, "m",
-            "Design amplitude of the tuning rule: equivalent vertical excitation (6.138) of X_1r = 0.025 m (section 6.7)";
+            "Design amplitude of the tuning rule: equivalent vertical excitation (6.138) of X_1r = 0.025 m (section 6.7)", min = crate::params::POSITIVE;
         p_23_0_set: f64 = 0.0, "Pa",
-            "Limiting pressure p_23_0 of both sides set directly when > 0; 0 uses the tuning rule (not a thesis quantity)";
+            "Limiting pressure p_23_0 of both sides set directly when > 0; 0 uses the tuning rule (not a thesis quantity)", min = 0.0;
         conserve_mass: bool = false, "",
             "Variants 4, 5: liquid mass balance instead of the thesis's volume balance (6.115)-(6.122), which creates liquid at -(loop integral of V dp)/beta_e per dissipative cycle (slow ride-height drift); not a thesis option";
     }

@@ -49,24 +49,24 @@ crate::params! {
     /// [`Valve`] the equations read.
     pub struct ValveParams {
         m_r: f64 = 0.056, "kg",
-            "Spool mass of the {valve} relief valve {motion} (Table 4.2); variant 5";
+            "Spool mass of the {valve} relief valve {motion} (Table 4.2); variant 5", min = crate::params::POSITIVE;
         k_r: f64 = 2000.0, "N/m",
-            "Spring stiffness of the {valve} relief valve {motion}, (4.15) (Table 4.2); variant 5";
+            "Spring stiffness of the {valve} relief valve {motion}, (4.15) (Table 4.2); variant 5", min = crate::params::POSITIVE;
         c_r: f64 = 8.5, "N.s/m",
-            "Viscous damping of the {valve} relief-valve spool {motion} (Table 4.2); variant 5";
+            "Viscous damping of the {valve} relief-valve spool {motion} (Table 4.2); variant 5", min = 0.0;
         a_r: f64 = 2.0e-4, "m2",
-            "Spool end area of the {valve} relief valve {force}, (4.14) (Table 4.2); variant 5";
+            "Spool end area of the {valve} relief valve {force}, (4.14) (Table 4.2); variant 5", min = crate::params::POSITIVE;
         R_r: f64 = 0.0025, "m",
-            "Port arc radius of the {valve} relief valve (4.31)-(4.40) (Table 4.2); variant 5";
+            "Port arc radius of the {valve} relief valve (4.31)-(4.40) (Table 4.2); variant 5", min = crate::params::POSITIVE;
         L_r: f64 = 0.02, "m",
-            "Distance between the port arc centres of the {valve} relief valve (4.35)-(4.40) (Table 4.2); variant 5";
+            "Distance between the port arc centres of the {valve} relief valve (4.35)-(4.40) (Table 4.2); variant 5", min = 0.0;
         C_dr: f64 = 0.7, "",
-            "Discharge coefficient of the {valve} relief-valve opening (4.14) (Table 4.2); variant 5";
+            "Discharge coefficient of the {valve} relief-valve opening (4.14) (Table 4.2); variant 5", min = crate::params::POSITIVE, max = 1.0;
         /// 0.033 = `L_r + 2 R_r + 0.008` for Table 4.2.
         y_max: f64 = 0.033, "m",
-            "Spool stop of the {valve} relief valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5";
+            "Spool stop of the {valve} relief valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5", min = crate::params::POSITIVE;
         p_12_0_set: f64 = 0.0, "Pa",
-            "Preset pressure (p_12)_0 of the {valve} relief valve, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when > 0; 0 uses p_12_0; variant 5";
+            "Preset pressure (p_12)_0 of the {valve} relief valve, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when > 0; 0 uses p_12_0; variant 5", min = 0.0;
     }
 }
 
@@ -184,13 +184,13 @@ crate::params! {
     pub struct ComplianceParams {
         /// Table 4.2: 6.9e8.
         beta_e1: f64 = 6.9e8, "Pa",
-            "Effective bulk modulus of chamber I (4.18), (4.19) (Table 4.2); variants 5, 6";
+            "Effective bulk modulus of chamber I (4.18), (4.19) (Table 4.2); variants 5, 6", min = crate::params::POSITIVE;
         /// Table 4.2: 6.9e8.
         beta_e2: f64 = 6.9e8, "Pa",
-            "Effective bulk modulus of chamber II (4.23), (4.24) (Table 4.2); variants 5, 6";
+            "Effective bulk modulus of chamber II (4.23), (4.24) (Table 4.2); variants 5, 6", min = crate::params::POSITIVE;
         /// Table 4.2: 5e-6.
         V_ro: f64 = 5e-6, "m3",
-            "Equivalent volume of the connecting pipes, in each of chambers I and II (4.20), (4.25) (Table 4.2); variants 5, 6";
+            "Equivalent volume of the connecting pipes, in each of chambers I and II (4.20), (4.25) (Table 4.2); variants 5, 6", min = crate::params::POSITIVE;
         /// `true`: the mass balance of [`super::ReliefDamperModel::evaluate`].
         conserve_mass: bool = false, "",
             "Variants 5, 6: liquid mass balance instead of the thesis's volume balances (4.21), (4.26), which create liquid at -(loop integral of V dp)/beta_e per dissipative cycle (drifting mean deflection and gas force); not a thesis option";

@@ -79,18 +79,18 @@ crate::params! {
         f_end: f64 = 0.0, "Hz", "End frequency of a logarithmic sweep (0: no sweep)", min = 0.0;
         t_sweep: f64 = 0.0, "s", "Duration of the logarithmic sweep (0: no sweep)", min = 0.0;
         X_max: f64 = 0.025, "m", "Rounded step height (3.38)", min = 0.0;
-        eta: f64 = 10.0, "", "Shock severity parameter of the rounded step (3.38)";
-        omega_n: f64 = table_3_1_omega_n(), "rad/s", "Natural frequency scaling the rounded step (3.38); default sqrt(k/m) of Table 3.1";
-        r: f64 = 0.1016, "m", "Half-round bump radius (5.11)";
+        eta: f64 = 10.0, "", "Shock severity parameter of the rounded step (3.38)", min = crate::params::POSITIVE;
+        omega_n: f64 = table_3_1_omega_n(), "rad/s", "Natural frequency scaling the rounded step (3.38); default sqrt(k/m) of Table 3.1", min = crate::params::POSITIVE;
+        r: f64 = 0.1016, "m", "Half-round bump radius (5.11)", min = crate::params::POSITIVE;
         u_0: f64 = -0.2524, "m", "Initial position of the contact point relative to the bump centre (5.10)";
-        v: f64 = 20.0, "m/s", "Vehicle speed (5.10, 5.34, 5.36)";
-        r_f: f64 = 0.01, "m", "Radius of the tangent fillet rounding the bump edges (not in the thesis: keeps the slope finite)";
+        v: f64 = 20.0, "m/s", "Vehicle speed (5.10, 5.34, 5.36)", min = crate::params::POSITIVE;
+        r_f: f64 = 0.01, "m", "Radius of the tangent fillet rounding the bump edges (not in the thesis: keeps the slope finite)", min = crate::params::POSITIVE;
         S_0: f64 = 252.8e-6, "m3/cycle", "Road roughness coefficient s(mu_0) (5.33, Table 5.3)", min = 0.0;
         w_1: f64 = 2.1, "", "Waviness exponent below mu_0 (5.33, Table 5.3)";
         w_2: f64 = 1.4, "", "Waviness exponent above mu_0 (5.33, Table 5.3)";
-        f_min: f64 = 0.5, "Hz", "Lowest temporal frequency of the random road";
+        f_min: f64 = 0.5, "Hz", "Lowest temporal frequency of the random road", min = crate::params::POSITIVE;
         f_max: f64 = 25.0, "Hz", "Highest temporal frequency of the random road";
-        n_freq: i32 = 200, "", "Number of sinusoids of the random road (5.30)", min = 1;
+        n_freq: i32 = 200, "", "Number of sinusoids of the random road (5.30)", min = 1, max = N_FREQ_MAX;
         seed: i32 = 1, "", "Seed of the random phases";
         delay: f64 = 0.0, "s", "The profile is evaluated at t - delay (rear wheel following the front, 5.36)";
     }
@@ -108,9 +108,9 @@ impl RoadParams {
     /// `road` uses are consistent (e.g. v > 0 for the bump and the random road).
     pub fn validate(&self) -> PResult<()> {
         // Checked whatever the road kind (the FMU's n_freq must always be meaningful).
-        if self.n_freq < 1 {
+        if !(1..=N_FREQ_MAX as i32).contains(&self.n_freq) {
             return Err(PhysicsError(format!(
-                "n_freq = {}: must be at least 1",
+                "n_freq = {}: must be between 1 and {N_FREQ_MAX}",
                 self.n_freq
             )));
         }
@@ -166,12 +166,6 @@ impl RoadParams {
                     return Err(PhysicsError(format!(
                         "f_min = {} Hz, f_max = {} Hz: f_min must be below f_max",
                         self.f_min, self.f_max
-                    )));
-                }
-                if self.n_freq as u32 > N_FREQ_MAX {
-                    return Err(PhysicsError(format!(
-                        "n_freq = {}: must be between 1 and {N_FREQ_MAX}",
-                        self.n_freq
                     )));
                 }
             }
@@ -560,7 +554,7 @@ mod tests {
                 n_freq: -3,
                 ..d.clone()
             },
-            "n_freq = -3: must be at least 1",
+            "n_freq = -3: must be between 1 and 100000",
         );
         assert_eq!(RoadKind::from_index(7), None);
         assert_eq!(RoadKind::from_index(0), None);
