@@ -263,6 +263,9 @@ fn through_the_symbols_the_library_is_the_layer() {
         // With the 44 other functions (every getter and setter, the lifecycle, FMU states,
         // output derivatives, doStep), checked in fmi3_misuse and fmi3_layer in process.
         assert_eq!(n, 31);
+        // Each refusal above left the instance in the Error state: start over.
+        assert_eq!(loaded.reset(), FMI3_OK, "{id}");
+        loaded.initialize();
         // Getters and setters of types no variable has: an error naming the variable.
         for name in [
             "fmi3GetFloat32",
@@ -281,6 +284,7 @@ fn through_the_symbols_the_library_is_the_layer() {
                 unsafe { lib.get(format!("{name}\0").as_bytes()) }.unwrap();
             let mut buf = [0u64; 1];
             let vr = [0u32];
+            let saved = loaded.get_state();
             assert_eq!(
                 unsafe { f(loaded.c, vr.as_ptr(), 1, buf.as_mut_ptr().cast(), 1) },
                 FMI3_ERROR,
@@ -291,6 +295,9 @@ fn through_the_symbols_the_library_is_the_layer() {
                 "{id}: {}",
                 loaded.last_error()
             );
+            // The refusal left the instance in the Error state: back to the saved state.
+            assert_eq!(loaded.set_state(saved), FMI3_OK, "{id}");
+            loaded.free_state(saved);
         }
         drop(loaded);
         drop(lib);

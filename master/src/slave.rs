@@ -134,12 +134,15 @@ impl Fmu {
     }
 
     /// Instantiate a Co-Simulation slave named `name` (`fmi2Instantiate` /
-    /// `fmi3InstantiateCoSimulation`). With `logging_on` the FMU logs all categories;
-    /// errors are logged (and captured) in any case by well-behaved FMUs.
+    /// `fmi3InstantiateCoSimulation`). With `logging_on` the FMU logs all categories.
+    /// FMI 2.0 FMUs log warnings and errors in any case (the master filters); an FMI 3.0
+    /// FMU sends nothing at all with `loggingOn = false` (section 2.3.1), errors included,
+    /// so 3.0 slaves are always instantiated with logging on: their messages are captured
+    /// (the last [`logger::MAX_LINES`]) for the error reports and echoed only when verbose.
     pub fn instantiate(&self, name: &str, logging_on: bool) -> Result<Slave, Error> {
         let api = match &*self.import {
             Import::V2(i) => self.instantiate2(i, name, logging_on)?,
-            Import::V3(a) => self.instantiate3(a, name, logging_on)?,
+            Import::V3(a) => self.instantiate3(a, name)?,
         };
         let (api, instance, log) = api;
         Ok(Slave {
@@ -243,7 +246,6 @@ impl Fmu {
         &self,
         import: &fmi3::Archive,
         name: &str,
-        logging_on: bool,
     ) -> Result<(Api, String, LogBuffer), Error> {
         let fail = |m: String| Error::new(name, "fmi3InstantiateCoSimulation", m);
         let id = &self.info.model_identifier;
@@ -281,7 +283,7 @@ impl Fmu {
                 token.as_ptr(),
                 resources.as_ptr(),
                 false,
-                logging_on,
+                true,
                 false,
                 false,
                 std::ptr::null(),
