@@ -24,24 +24,32 @@ pub mod ffi;
 
 pub use crate::fmu_core::{Instance, MachineState};
 
-/// At `dlclose` of an FMU library (and at exit), free the variable tables it built
-/// ([`free_tables`](crate::params::free_tables)): no memory is lost per unload. Used by
-/// [`export_fmi2!`] and [`export_fmi3!`](crate::export_fmi3).
+/// At the unloading of an FMU library (`dlclose`, `FreeLibrary`, and at exit), free the
+/// variable tables it built ([`free_tables`](crate::params::free_tables)): no memory is lost
+/// per unload. Each platform's form, from the `dtor` crate: an ELF `.fini_array` entry on
+/// Linux; on macOS, whose dyld no longer runs `__mod_term_func` entries, and on Windows,
+/// where no section of the CRT is run at `DLL_PROCESS_DETACH` for certain, a constructor
+/// registers the function with the module's own exit list (`__cxa_atexit` with the image's
+/// `__dso_handle`, run by dyld at unload; the DLL's `atexit` table of the MinGW CRT, run at
+/// `DLL_PROCESS_DETACH`). Used by [`export_fmi2!`] and [`export_fmi3!`](crate::export_fmi3).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __free_tables_at_unload {
     () => {
-        #[used]
-        #[unsafe(link_section = ".fini_array")]
-        static FREE_TABLES_AT_UNLOAD: extern "C" fn() = {
-            extern "C" fn free_tables_at_unload() {
+        $crate::fmi2::__dtor::declarative::dtor! {
+            #[dtor(unsafe, crate_path = $crate::fmi2::__dtor)]
+            fn free_tables_at_unload() {
                 // SAFETY: the library is being unloaded; no FMI function runs any more.
                 unsafe { $crate::params::free_tables() }
             }
-            free_tables_at_unload
-        };
+        }
     };
 }
+
+/// The crate behind [`__free_tables_at_unload!`], for the FMU crates, which depend on this
+/// crate only.
+#[doc(hidden)]
+pub use dtor as __dtor;
 
 /// Emit the complete set of FMI 2.0 functions for model type `$model`.
 ///
