@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The whole test suite: builds every FMU, runs the Rust tests of every crate, then the
 # cross-tool checks in Python (FMPy, libcosim, fmutool) against the built .fmu files.
-# Needs: a Rust toolchain, libclang (for the fmi crate's bindgen), python3 with venv.
+# Needs: a Rust toolchain, libclang (for the fmi crate's bindgen), python3 with venv; for the
+# FMUs' Windows, Linux aarch64 and macOS libraries and their checks, what tools/cross-setup.sh
+# installs (without it those platforms are left out, and the summary says which and why).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -28,4 +30,4 @@ else
   cargo test --workspace --quiet
 fi
 wait "$pip"
-COSIM="${CARGO_TARGET_DIR:-target}/debug/cosim" .venv/bin/python -m pytest tests/python -q
+COSIM="${CARGO_TARGET_DIR:-target}/debug/cosim" .venv/bin/python -m pytest tests/python -q -rs

@@ -2,10 +2,11 @@
 //! the task runner compiles nothing heavy before it has checked the machine:
 //! - `fmu-packager descriptions <root>` regenerates the checked-in
 //!   `<root>/modelDescription/*.xml` (FMI 2.0) and `<root>/modelDescription/fmi3/*.xml`;
-//! - `fmu-packager package <root>` does that and zips every FMU built in the target
-//!   directory's `release/` into `fmus/<ModelIdentifier>.fmu` (FMI 2.0) and
-//!   `fmus/fmi3/<ModelIdentifier>.fmu` (FMI 3.0), printing the paths; the target directory
-//!   is the one `master/src/fmu_dir.rs` names.
+//! - `fmu-packager package <root> <build>...` does that and zips every FMU into
+//!   `fmus/<ModelIdentifier>.fmu` (FMI 2.0) and `fmus/fmi3/<ModelIdentifier>.fmu` (FMI 3.0)
+//!   with the libraries of the named builds (`platform.rs`: `linux`, `windows`,
+//!   `linux-aarch64`, `macos`), each in its platform's directory, printing the paths; the
+//!   target directory is the one `master/src/fmu_dir.rs` names.
 
 use std::fs;
 use std::io::Write;
@@ -18,6 +19,11 @@ use zip::write::SimpleFileOptions;
 
 #[path = "../../../master/src/fmu_dir.rs"]
 mod fmu_dir;
+// The table of platforms; what to build with which linker is the xtask's.
+#[allow(dead_code)]
+mod platform;
+
+use platform::Platform;
 
 /// Both versions of every FMU.
 const VERSIONS: [Fmi; 2] = [Fmi::V2, Fmi::V3];
@@ -39,22 +45,21 @@ fn fmus_dir(root: &Path, fmi: Fmi) -> PathBuf {
     }
 }
 
-/// The shared library cargo builds for `fmu` (2.0: crate `fmus/<name>`, lib `<Id>`; 3.0:
-/// crate `fmus3/<name>`, lib `<Id>_fmi3`, so that the two outputs do not collide) and its
-/// path inside the `.fmu` (the platform directory of each standard).
-fn binary(root: &Path, fmu: &FmuEntry, fmi: Fmi) -> (PathBuf, String) {
-    let release = fmu_dir::target_dir(root).join("release");
-    let id = fmu.identifier;
-    match fmi {
-        Fmi::V2 => (
-            release.join(format!("lib{id}.so")),
-            format!("binaries/linux64/{id}.so"),
-        ),
-        Fmi::V3 => (
-            release.join(format!("lib{id}_fmi3.so")),
-            format!("binaries/x86_64-linux/{id}.so"),
-        ),
-    }
+/// The shared libraries cargo builds for `fmu` (2.0: crate `fmus/<name>`, lib `<Id>`; 3.0:
+/// crate `fmus3/<name>`, lib `<Id>_fmi3`, so that the two outputs do not collide) on
+/// `platforms`, with their paths inside the `.fmu` (the platform directories of each
+/// standard, [`platform::library`]).
+fn binaries(
+    root: &Path,
+    fmu: &FmuEntry,
+    fmi: Fmi,
+    platforms: &[Platform],
+) -> Vec<(PathBuf, String)> {
+    let target = fmu_dir::target_dir(root);
+    platforms
+        .iter()
+        .filter_map(|p| platform::library(&target, p, fmu.identifier, fmi == Fmi::V3))
+        .collect()
 }
 
 fn write_descriptions(root: &Path) -> Result<()> {
@@ -75,22 +80,21 @@ fn write_descriptions(root: &Path) -> Result<()> {
 
 /// Entries in a fixed order with a fixed timestamp and mode: the same inputs give the
 /// same bytes.
-fn package(root: &Path, fmu: &FmuEntry, fmi: Fmi) -> Result<PathBuf> {
-    let (so, entry) = binary(root, fmu, fmi);
-    let binary = fs::read(&so).with_context(|| format!("reading {}", so.display()))?;
-    let mut files: Vec<(String, Vec<u8>)> = vec![
-        (
-            "modelDescription.xml".into(),
-            (fmu.model_description)(fmi)
-                .map_err(anyhow::Error::msg)?
-                .into_bytes(),
-        ),
-        (entry, binary),
-        (
-            "documentation/index.html".into(),
-            (fmu.documentation)(fmi).into_bytes(),
-        ),
-    ];
+fn package(root: &Path, fmu: &FmuEntry, fmi: Fmi, platforms: &[Platform]) -> Result<PathBuf> {
+    let mut files: Vec<(String, Vec<u8>)> = vec![(
+        "modelDescription.xml".into(),
+        (fmu.model_description)(fmi)
+            .map_err(anyhow::Error::msg)?
+            .into_bytes(),
+    )];
+    for (lib, entry) in binaries(root, fmu, fmi, platforms) {
+        let bytes = fs::read(&lib).with_context(|| format!("reading {}", lib.display()))?;
+        files.push((entry, bytes));
+    }
+    files.push((
+        "documentation/index.html".into(),
+        (fmu.documentation)(fmi).into_bytes(),
+    ));
     // Resources of the 2.0 crate, the same for both versions.
     let crate_dir = root
         .join("fmus")
@@ -145,16 +149,26 @@ fn main() -> Result<()> {
         .as_slice()
     {
         ["descriptions", root] => write_descriptions(Path::new(root)),
-        ["package", root] => {
+        ["package", root, builds @ ..] => {
             let root = Path::new(root);
+            let mut platforms = Vec::new();
+            for name in builds {
+                let Some(build) = platform::build(name) else {
+                    bail!("unknown build {name}");
+                };
+                platforms.extend_from_slice(build.platforms);
+            }
+            if platforms.is_empty() {
+                bail!("package: no build named, so no binaries for the FMUs");
+            }
             write_descriptions(root)?;
             for fmi in VERSIONS {
                 for fmu in FMUS {
-                    println!("{}", package(root, fmu, fmi)?.display());
+                    println!("{}", package(root, fmu, fmi, &platforms)?.display());
                 }
             }
             Ok(())
         }
-        _ => bail!("usage: fmu-packager descriptions <root> | package <root>"),
+        _ => bail!("usage: fmu-packager descriptions <root> | package <root> <build>..."),
     }
 }

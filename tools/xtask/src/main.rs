@@ -1,7 +1,12 @@
 //! Project tasks:
-//! - `cargo xtask fmus` builds every FMU crate in release mode and packages
+//! - `cargo xtask fmus` builds every FMU crate in release mode, for Linux x86-64 and for each
+//!   other platform this machine can build (Windows x86-64, Linux aarch64, macOS x86-64 and
+//!   arm64: `tools/cross-setup.sh` installs what they need), and packages
 //!   `target/fmus/<ModelIdentifier>.fmu` (FMI 2.0, crates `fmus/*`) and
-//!   `target/fmus/fmi3/<ModelIdentifier>.fmu` (FMI 3.0, crates `fmus3/*`);
+//!   `target/fmus/fmi3/<ModelIdentifier>.fmu` (FMI 3.0, crates `fmus3/*`) with every
+//!   platform's library. `FMU_PLATFORMS=linux` (a comma-separated list of `linux`,
+//!   `windows`, `linux-aarch64`, `macos`) builds only those, and fails when one of them
+//!   cannot be built;
 //! - `cargo xtask descriptions` only regenerates the checked-in `modelDescription/*.xml`
 //!   and `modelDescription/fmi3/*.xml`;
 //! - `cargo xtask demo` builds the FMUs and the master `cosim` (release) and runs a study on it;
@@ -10,7 +15,8 @@
 //! This crate is the light half: it depends on nothing that takes long to compile, so that
 //! it can say what the machine lacks before anything is built. Building the master needs
 //! libclang (bindgen, in the `fmi` crate's build script) and a font for the plot labels;
-//! the FMUs need neither. The packaging half is `tools/fmu-packager`, built together with
+//! the FMUs need neither. What a cross build lacks (a rustup target, the MinGW-w64 linker,
+//! zig) is said in one line per platform before anything compiles. The packaging half is `tools/fmu-packager`, built together with
 //! the FMUs (one cargo invocation: one feature resolution, shared dependencies compiled
 //! once) and run afterwards.
 
@@ -27,6 +33,12 @@ use anyhow::{Context, Result, bail};
 mod fmu_dir;
 #[path = "../../../master/src/font_path.rs"]
 mod font_path;
+// The table of platforms; the library paths in it are the packager's.
+#[allow(dead_code)]
+#[path = "../../fmu-packager/src/platform.rs"]
+mod platform;
+
+use platform::{BUILDS, Build, Linker};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -91,6 +103,269 @@ fn build(root: &Path) -> Result<PathBuf> {
     Ok(fmu_dir::target_dir(root))
 }
 
+/// The FMU crates for a cross `build`, in one cargo invocation for its targets (`cargo
+/// zigbuild` for the zig-linked ones, with the project's venv first on `PATH`, where
+/// `tools/cross-setup.sh` installs zig and cargo-zigbuild; for macOS `ld64.lld` against
+/// zig's `libSystem.tbd`, then `llvm-lipo` merges the two architectures' libraries).
+fn build_cross(root: &Path, build: &Build) -> Result<()> {
+    let path = tool_path(root);
+    let mut cmd = cargo();
+    cmd.current_dir(root).env("PATH", &path);
+    cmd.arg(if build.linker == Linker::Zig {
+        "zigbuild"
+    } else {
+        "build"
+    });
+    cmd.args(["--release", "--quiet"]);
+    for t in build.rust_targets {
+        cmd.args(["--target", t]);
+    }
+    for package in fmu_packages(root)? {
+        cmd.args(["-p", &package]);
+    }
+    if build.linker == Linker::Ld64 {
+        let ld = find_tool(&path, "ld64.lld").context("ld64.lld")?;
+        let stubs = libsystem_stubs(root, &path)?;
+        for t in build.rust_targets {
+            let var = t.to_uppercase().replace('-', "_");
+            cmd.env(format!("CARGO_TARGET_{var}_LINKER"), &ld).env(
+                format!("CARGO_TARGET_{var}_RUSTFLAGS"),
+                format!(
+                    "-C linker-flavor=ld64.lld -C link-arg=-L{}",
+                    stubs.display()
+                ),
+            );
+        }
+    }
+    let status = cmd.status().context("running cargo")?;
+    if !status.success() {
+        bail!("cargo build of the FMU crates for {} failed", build.name);
+    }
+    if build.linker == Linker::Ld64 {
+        universal_dylibs(root, &path)?;
+    }
+    Ok(())
+}
+
+/// A directory of `libSystem.tbd`, the text stubs of macOS's C library that PyPI's zig
+/// ships, under the names Rust's standard library links (`-lSystem -lc -lm`: on macOS
+/// libc and libm are libSystem).
+fn libsystem_stubs(root: &Path, path: &std::ffi::OsStr) -> Result<PathBuf> {
+    let out = Command::new("python3")
+        .env("PATH", path)
+        .args([
+            "-c",
+            "import os, ziglang; print(os.path.dirname(ziglang.__file__))",
+        ])
+        .output()
+        .context("python3 -c 'import ziglang'")?;
+    let zig = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim());
+    let tbd = fs::read(zig.join("lib/libc/darwin/libSystem.tbd"))
+        .with_context(|| format!("libSystem.tbd of zig in {}", zig.display()))?;
+    let dir = fmu_dir::target_dir(root).join("macos-libsystem");
+    fs::create_dir_all(&dir)?;
+    for name in ["libSystem.tbd", "libc.tbd", "libm.tbd"] {
+        let p = dir.join(name);
+        if fs::read(&p).ok().as_ref() != Some(&tbd) {
+            fs::write(&p, &tbd)?;
+        }
+    }
+    Ok(dir)
+}
+
+/// Every FMU library of both macOS targets merged into a universal one in
+/// `<target>/universal-apple-darwin/release` (FMI 2.0's `darwin64`).
+fn universal_dylibs(root: &Path, path: &std::ffi::OsStr) -> Result<()> {
+    let lipo = find_tool(path, "llvm-lipo").context("llvm-lipo")?;
+    let target = fmu_dir::target_dir(root);
+    let out_dir = target
+        .join(platform::UNIVERSAL_APPLE_DARWIN)
+        .join("release");
+    fs::create_dir_all(&out_dir)?;
+    let x86 = target.join("x86_64-apple-darwin/release");
+    for e in fs::read_dir(&x86)? {
+        let name = e?.file_name();
+        if !name.to_string_lossy().ends_with(".dylib") {
+            continue;
+        }
+        let arm = target.join("aarch64-apple-darwin/release").join(&name);
+        let status = Command::new(&lipo)
+            .arg("-create")
+            .arg(x86.join(&name))
+            .arg(&arm)
+            .arg("-output")
+            .arg(out_dir.join(&name))
+            .status()
+            .with_context(|| format!("running {}", lipo.display()))?;
+        if !status.success() {
+            bail!("llvm-lipo -create of {} failed", name.to_string_lossy());
+        }
+    }
+    Ok(())
+}
+
+/// `name` on `path`, or the newest versioned one (`name-20` ... `name-14`: Debian installs
+/// LLVM's tools with the version appended).
+fn find_tool(path: &std::ffi::OsStr, name: &str) -> Option<PathBuf> {
+    std::iter::once(name.to_owned())
+        .chain((14..=20).rev().map(|v| format!("{name}-{v}")))
+        .find_map(|n| {
+            std::env::split_paths(path)
+                .map(|d| d.join(&n))
+                .find(|p| p.is_file())
+        })
+}
+
+/// The FMU crates' package names (`fmus/<name>`: `fmu-<name>`, `fmus3/<name>`:
+/// `fmu3-<name>`, underscores as hyphens), named one by one: the pattern `fmu-*` would take
+/// the packager too, which no cross build needs.
+fn fmu_packages(root: &Path) -> Result<Vec<String>> {
+    let mut names = Vec::new();
+    for (dir, prefix) in [("fmus", "fmu-"), ("fmus3", "fmu3-")] {
+        for e in fs::read_dir(root.join(dir))? {
+            let e = e?;
+            if e.path().join("Cargo.toml").is_file() {
+                let name = e.file_name().to_string_lossy().replace('_', "-");
+                names.push(format!("{prefix}{name}"));
+            }
+        }
+    }
+    names.sort();
+    Ok(names)
+}
+
+/// `PATH` with the project's venv (`.venv/bin`: zig, cargo-zigbuild) first.
+fn tool_path(root: &Path) -> std::ffi::OsString {
+    let mut dirs = vec![root.join(".venv/bin")];
+    dirs.extend(std::env::split_paths(
+        &std::env::var_os("PATH").unwrap_or_default(),
+    ));
+    std::env::join_paths(dirs).expect("PATH entries without separators")
+}
+
+/// `program` found on `path`.
+fn on_path(path: &std::ffi::OsStr, program: &str) -> bool {
+    std::env::split_paths(path).any(|d| d.join(program).is_file())
+}
+
+/// PyPI's zig (`ziglang`) importable by `python3` on `path`.
+fn has_ziglang(path: &std::ffi::OsStr) -> bool {
+    Command::new("python3")
+        .env("PATH", path)
+        .args(["-c", "import ziglang"])
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// What `build` needs and this machine lacks, each as a short phrase: the rustup targets
+/// (their standard libraries in the toolchain's sysroot), the linker.
+fn missing_for_build(root: &Path, build: &Build) -> Vec<String> {
+    let mut missing = Vec::new();
+    let sysroot = Command::new(std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into()))
+        .args(["--print", "sysroot"])
+        .output()
+        .ok()
+        .map(|o| PathBuf::from(String::from_utf8_lossy(&o.stdout).trim()));
+    for t in build.rust_targets {
+        let present = sysroot
+            .as_ref()
+            .is_some_and(|s| s.join("lib/rustlib").join(t).join("lib").is_dir());
+        if !present {
+            missing.push(format!("the rustup target {t}"));
+        }
+    }
+    let path = tool_path(root);
+    match build.linker {
+        Linker::Host => {}
+        Linker::MinGw => {
+            if !on_path(&path, "x86_64-w64-mingw32-gcc") {
+                missing.push("the MinGW-w64 linker x86_64-w64-mingw32-gcc".into());
+            }
+        }
+        Linker::Zig => {
+            if !on_path(&path, "cargo-zigbuild") {
+                missing.push("cargo-zigbuild".into());
+            }
+            // cargo-zigbuild runs `zig`, else `python3 -m ziglang` (PyPI's zig).
+            if !on_path(&path, "zig") && !has_ziglang(&path) {
+                missing.push("zig (PyPI ziglang)".into());
+            }
+        }
+        Linker::Ld64 => {
+            for (tool, what) in [
+                ("ld64.lld", "LLVM's Mach-O linker ld64.lld (Debian lld)"),
+                ("llvm-lipo", "llvm-lipo (Debian llvm)"),
+            ] {
+                if find_tool(&path, tool).is_none() {
+                    missing.push(what.into());
+                }
+            }
+            if !has_ziglang(&path) {
+                missing.push("the libSystem stubs of PyPI's ziglang".into());
+            }
+        }
+    }
+    missing
+}
+
+/// The builds of `FMU_PLATFORMS` (a comma-separated list of build names, or `all`; unset:
+/// every build this machine can do), each checked for what the machine lacks before anything
+/// compiles. A build that `FMU_PLATFORMS` asks for and that cannot be done is an error; when
+/// it is unset, such a build is left out with a line saying what is missing. Linux x86-64 is
+/// always built: it is the platform of the tests, the master and the descriptions.
+fn selected_builds(root: &Path, task: &str) -> Vec<&'static Build> {
+    let requested = std::env::var("FMU_PLATFORMS")
+        .ok()
+        .filter(|v| !v.is_empty());
+    let names: Vec<String> = match requested.as_deref() {
+        None | Some("all") => BUILDS.iter().map(|b| b.name.to_owned()).collect(),
+        Some(list) => list.split(',').map(|n| n.trim().to_owned()).collect(),
+    };
+    let mut chosen = vec![&BUILDS[0]];
+    let mut fail = false;
+    for name in &names {
+        let Some(b) = platform::build(name) else {
+            let known: Vec<&str> = BUILDS.iter().map(|b| b.name).collect();
+            eprintln!(
+                "cargo xtask {task}: FMU_PLATFORMS names {name}, which is none of {}",
+                known.join(", ")
+            );
+            std::process::exit(1);
+        };
+        if chosen.iter().any(|c| c.name == b.name) {
+            continue;
+        }
+        let missing = missing_for_build(root, b);
+        if missing.is_empty() {
+            chosen.push(b);
+            continue;
+        }
+        let tuples: Vec<&str> = b.platforms.iter().map(|p| p.tuple).collect();
+        eprintln!(
+            "cargo xtask {task}: {} {} ({}): missing {}; install with `tools/cross-setup.sh` \
+             (Debian, as root){}",
+            if requested.is_some() {
+                "cannot build"
+            } else {
+                "not building"
+            },
+            b.name,
+            tuples.join(", "),
+            missing.join(" and "),
+            if requested.is_some() {
+                ""
+            } else {
+                ", or set FMU_PLATFORMS=linux for a Linux-only build"
+            }
+        );
+        fail |= requested.is_some();
+    }
+    if fail {
+        std::process::exit(1);
+    }
+    chosen
+}
+
 /// Build the master `cosim` in release mode (for `demo` and `studies`), in an invocation of
 /// its own after [`build`]: a workspace-wide one would unify the features of the shared
 /// dependencies (serde, num-traits, ...) differently, so the FMUs would be compiled again and
@@ -121,10 +396,16 @@ fn packager(root: &Path, target: &Path, args: &[&str]) -> Result<()> {
     Ok(())
 }
 
-/// Build and package every FMU; returns the target directory.
-fn fmus(root: &Path) -> Result<PathBuf> {
+/// Build every FMU for the `builds` and package them; returns the target directory.
+fn fmus(root: &Path, builds: &[&Build]) -> Result<PathBuf> {
     let target = build(root)?;
-    packager(root, &target, &["package", &root.to_string_lossy()])?;
+    for b in &builds[1..] {
+        build_cross(root, b)?;
+    }
+    let root_arg = root.to_string_lossy();
+    let mut args = vec!["package", &root_arg];
+    args.extend(builds.iter().map(|b| b.name));
+    packager(root, &target, &args)?;
     Ok(target)
 }
 
@@ -220,16 +501,16 @@ fn main() -> Result<()> {
             let target = build(&root)?;
             packager(&root, &target, &["descriptions", &root.to_string_lossy()])
         }
-        "fmus" => fmus(&root).map(|_| ()),
+        "fmus" => fmus(&root, &selected_builds(&root, "fmus")).map(|_| ()),
         "demo" => {
             require_master("demo");
-            let target = fmus(&root)?;
+            let target = fmus(&root, &selected_builds(&root, "demo"))?;
             build_master(&root)?;
             demo(&root, &target)
         }
         "studies" => {
             require_master("studies");
-            let target = fmus(&root)?;
+            let target = fmus(&root, &selected_builds(&root, "studies"))?;
             build_master(&root)?;
             studies(&root, &target)
         }
