@@ -13,7 +13,7 @@ def pytest_terminal_summary(terminalreporter):
         return
     tr = terminalreporter
     platforms = sorted({p for p, _ in checked})
-    tr.write_sep("-", f"FMU platforms: {len(platforms)} checked")
+    tr.write_sep("-", f"FMU libraries: {len(platforms)} platform directories checked")
     for p in platforms:
         hows = ", ".join(f"{how} ({n} libraries)" for (q, how), n in sorted(checked.items()) if q == p)
         diff = REPORT["max_rel_diff"].get(p)

@@ -75,11 +75,11 @@ WINDOWS_IMPORTS = re.compile(
 MACOS_IMPORTS = re.compile(r"^/usr/lib/libSystem\.B\.dylib$")
 
 # Every value of a foreign run equals the Linux x86-64 run's within this relative tolerance
-# (and ABS_TOLERANCE near zero). Measured: the largest difference of all runs is printed in the
-# summary (conftest.py); it was 0 (bit for bit) for every FMU, both versions, on wine and qemu
-# when written. The models call the platform's libm (sin, exp, pow, sqrt are exact or
-# correctly rounded on every platform here, others are not), so a future model may differ in
-# the last bits: the tolerance allows 1e-12 relative.
+# (and ABS_TOLERANCE near zero). Measured when written (2026-12-23): every value of every FMU,
+# both versions, on wine and on qemu, equal to the last bit; the summary (conftest.py) prints
+# the largest difference of each run. The models call the platform's libm (MinGW-w64's on
+# Windows, glibc's on Linux), which need not round every function alike, hence a tolerance
+# of a few thousand ulps rather than none.
 TOLERANCE = 1e-12
 ABS_TOLERANCE = 1e-300
 

@@ -120,8 +120,13 @@ fn build_cross(root: &Path, build: &Build) -> Result<()> {
     for t in build.rust_targets {
         cmd.args(["--target", t]);
     }
+    // FMI 2.0 names no directory for some platforms (Linux aarch64): their 2.0 crates are
+    // not built.
+    let fmi2 = build.platforms.iter().any(|p| p.fmi2_dir.is_some());
     for package in fmu_packages(root)? {
-        cmd.args(["-p", &package]);
+        if fmi2 || package.starts_with("fmu3-") {
+            cmd.args(["-p", &package]);
+        }
     }
     if build.linker == Linker::Ld64 {
         let ld = find_tool(&path, "ld64.lld").context("ld64.lld")?;
