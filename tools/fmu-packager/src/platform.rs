@@ -3,9 +3,9 @@
 //! where) and the tests (what to run or inspect), compiled into each with `#[path]`.
 //!
 //! Directory names: FMI 2.0 section 2.3 (`binaries/win64`, `linux64`, `darwin64`; the
-//! standard has no name for 64-bit ARM) and the platform tuples `<arch>-<sys>` of FMI 3.0
-//! section 2.5.1.4 (`x86_64-linux`, `aarch64-linux`, `x86_64-windows`, `x86_64-darwin`,
-//! `aarch64-darwin`). FMI 2.0's `darwin64` holds a universal (x86-64 and arm64) library, so
+//! standard has no name for 64-bit ARM) and the platform tuples `<arch>-<sys>` of the
+//! `binaries` directory, FMI 3.0 section 2.5.1 (`x86_64-linux`, `aarch64-linux`,
+//! `x86_64-windows`, `x86_64-darwin`, `aarch64-darwin`). FMI 2.0's `darwin64` holds a universal (x86-64 and arm64) library, so
 //! that a 2.0 importer on either kind of Mac loads it natively; FMI 3.0 has a directory per
 //! architecture.
 
