@@ -16,9 +16,10 @@
 //! it can say what the machine lacks before anything is built. Building the master needs
 //! libclang (bindgen, in the `fmi` crate's build script) and a font for the plot labels;
 //! the FMUs need neither. What a cross build lacks (a rustup target, the MinGW-w64 linker,
-//! zig) is said in one line per platform before anything compiles. The packaging half is `tools/fmu-packager`, built together with
-//! the FMUs (one cargo invocation: one feature resolution, shared dependencies compiled
-//! once) and run afterwards.
+//! zig, LLVM's tools) is said in one line per platform before anything compiles. The
+//! packaging half is `tools/fmu-packager`, built together with the FMUs (one cargo
+//! invocation: one feature resolution, shared dependencies compiled once) and run
+//! afterwards.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -178,8 +179,9 @@ fn libsystem_stubs(root: &Path, path: &std::ffi::OsStr) -> Result<PathBuf> {
     Ok(dir)
 }
 
-/// Every FMU library of both macOS targets merged into a universal one in
-/// `<target>/universal-apple-darwin/release` (FMI 2.0's `darwin64`).
+/// Every FMI 2.0 library of both macOS targets merged into a universal one in
+/// `<target>/universal-apple-darwin/release` (FMI 2.0's `darwin64`; FMI 3.0 has a directory
+/// per architecture).
 fn universal_dylibs(root: &Path, path: &std::ffi::OsStr) -> Result<()> {
     let lipo = find_tool(path, "llvm-lipo").context("llvm-lipo")?;
     let target = fmu_dir::target_dir(root);
@@ -190,7 +192,8 @@ fn universal_dylibs(root: &Path, path: &std::ffi::OsStr) -> Result<()> {
     let x86 = target.join("x86_64-apple-darwin/release");
     for e in fs::read_dir(&x86)? {
         let name = e?.file_name();
-        if !name.to_string_lossy().ends_with(".dylib") {
+        let n = name.to_string_lossy();
+        if !n.ends_with(".dylib") || n.ends_with("_fmi3.dylib") {
             continue;
         }
         let arm = target.join("aarch64-apple-darwin/release").join(&name);
