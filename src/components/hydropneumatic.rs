@@ -27,8 +27,7 @@ use crate::physics::hydropneumatic::{
     HydroOutputs, HydroParams, HydroStruts, StrutInputs, SuspensionModel,
 };
 use crate::physics::stiff::{
-    FixedStiffIntegrator, IntegratorState, StiffOptions, StiffStats, StiffSystem,
-    forward_difference_in_time,
+    FixedStiffIntegrator, IntegratorState, StiffOptions, StiffStats, StiffSystem, blocks,
 };
 use crate::variables;
 
@@ -129,14 +128,33 @@ impl StiffSystem for StrutSystem {
     fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]) {
         self.struts.jacobian_into(t, y, &self.inputs(t), jac)
     }
-    /// Zero with the inputs held; else a forward difference (one right-hand side).
+    /// One evaluation for both (measured: one right-hand side fewer per step).
+    fn rhs_and_jacobian(&self, t: f64, y: &[f64], dy: &mut [f64], jac: &mut [f64]) {
+        self.struts
+            .rhs_and_jacobian_into(y, &self.inputs(t), dy, jac)
+    }
+    /// Analytic ([`HydroStruts::input_time_derivative`]); zero with the inputs held.
     fn time_derivative(&self, t: f64, y: &[f64], f: &[f64], dfdt: &mut [f64]) -> u64 {
-        if self.du == StrutInputs::default() {
-            dfdt.fill(0.0);
-            0
+        self.struts
+            .input_time_derivative(y, &self.inputs(t), &self.du, f, dfdt);
+        0
+    }
+    /// The two circuits' blocks ([`HydroStruts::circuits`]), each an LU on the stack.
+    fn factor_structured(&self, g: f64, jac: &[f64], factor: &mut [f64]) -> Option<bool> {
+        if let Some(b) = self.struts.circuits::<5>() {
+            Some(blocks::factor_blocks(&b, g, jac, factor))
         } else {
-            forward_difference_in_time(self, t, y, f, dfdt);
-            1
+            let b = self.struts.circuits::<3>()?;
+            Some(blocks::factor_blocks(&b, g, jac, factor))
+        }
+    }
+    fn solve_structured(&self, factor: &[f64], b: &mut [f64]) -> bool {
+        if let Some(c) = self.struts.circuits::<5>() {
+            blocks::solve_blocks(&c, factor, b)
+        } else if let Some(c) = self.struts.circuits::<3>() {
+            blocks::solve_blocks(&c, factor, b)
+        } else {
+            false
         }
     }
     fn check_state(&self, t: f64, y: &[f64]) -> PResult<()> {

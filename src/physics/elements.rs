@@ -5,7 +5,7 @@
 //! | element | thesis equations | used by |
 //! |---|---|---|
 //! | gravity [`G`] | (3.5), (6.13), (6.136), Table 5.1 loads | dampers, struts, tires, roll plane |
-//! | polytropic gas [`polytropic_pressure`], [`polytropic_volume`] | (3.6), (3.19), (4.43), (6.15), (6.34), (6.35), (6.70), (6.119) | ch. 3, 4, 6 |
+//! | polytropic gas [`polytropic_pressure`], [`polytropic_pressure_at_change`], [`polytropic_volume`] | (3.6), (3.19), (4.43), (6.15), (6.34), (6.35), (6.70), (6.119) | ch. 3, 4, 6 |
 //! | turbulent orifice [`OrificeLaw`], [`jet_velocity`] | (3.11), (3.12), (4.12), (4.14), (4.16), (6.57), (6.58), (6.88)-(6.91) | ch. 3, 4, 6 |
 //! | relief-valve port [`port_opening_area`] | (4.31)-(4.40) | ch. 4, 6 |
 //! | spool seat and stop [`stop_contact_force`] | none (the thesis has no stops) | ch. 4, 6 |
@@ -43,6 +43,18 @@ pub const G: f64 = 9.81;
 pub fn polytropic_pressure(p_ref: f64, V_ref: f64, V: f64, gamma: f64) -> (f64, f64) {
     let p = p_ref * (V_ref / V).powf(gamma);
     (p, -gamma * p / V)
+}
+
+/// [`polytropic_pressure`] at `V = V_ref + dV`, written for the right-hand sides of the stiff
+/// models, whose gas volume stays near its static value: `p = p_ref exp(-gamma ln(1 + dV /
+/// V_ref))`, `dp/dV = -gamma p / V`. The same law to round-off (a few ulp: `ln_1p` of the small
+/// relative change keeps every bit that `V_ref / V` rounds away), and cheaper: glibc's `exp`
+/// and `log1p` cost 99 instructions per call against 124 for its `pow` (callgrind of a loop
+/// over volumes within 10 % of `V_ref`). The caller checks `V > 0`.
+#[inline]
+pub fn polytropic_pressure_at_change(p_ref: f64, V_ref: f64, dV: f64, gamma: f64) -> (f64, f64) {
+    let p = p_ref * (-gamma * (dV / V_ref).ln_1p()).exp();
+    (p, -gamma * p / (V_ref + dV))
 }
 
 /// Inverse of [`polytropic_pressure`]: the gas volume at ABSOLUTE pressure `p` of a charge
@@ -147,8 +159,11 @@ pub fn laminar_transition_velocity(Re_t: f64, nu_k: f64, a: f64) -> PResult<f64>
 pub fn regularized_orifice_flow(p: f64, rho: f64, p_lam: f64) -> (f64, f64) {
     let k = (2.0 / rho).sqrt();
     let s = p * p + p_lam * p_lam;
-    let g = k * p / s.powf(0.25);
-    let dg = k * (0.5 * p * p + p_lam * p_lam) / s.powf(1.25);
+    // s^(1/4) by two square roots (correctly rounded, 27 instructions against 148 for
+    // `powf(0.25)`, callgrind), s^(5/4) = s s^(1/4).
+    let q = s.sqrt().sqrt();
+    let g = k * p / q;
+    let dg = k * (0.5 * p * p + p_lam * p_lam) / (s * q);
     (g, dg)
 }
 
@@ -254,6 +269,20 @@ mod tests {
                 / (2.0 * h);
             assert!(rel(fd, dp) < 1e-6, "V = {V}");
             assert!(rel(polytropic_volume(p_a, V_a, p, gamma).unwrap(), V) < 1e-13);
+            // The form for the stiff right-hand sides: the same law to a few ulp.
+            let (p_c, dp_c) = polytropic_pressure_at_change(p_a, V_a, V - V_a, gamma);
+            assert!(rel(p_c, p) < 8.0 * f64::EPSILON, "V = {V}: {p_c} vs {p}");
+            assert!(
+                rel(dp_c, dp) < 8.0 * f64::EPSILON,
+                "V = {V}: {dp_c} vs {dp}"
+            );
+        }
+        // Near the static volume, where the stiff models evaluate it.
+        for k in -50..=50 {
+            let dV = V_a * 1e-3 * k as f64;
+            let (p, _) = polytropic_pressure(p_a, V_a, V_a + dV, gamma);
+            let (p_c, _) = polytropic_pressure_at_change(p_a, V_a, dV, gamma);
+            assert!(rel(p_c, p) < 4.0 * f64::EPSILON, "dV = {dV}: {p_c} vs {p}");
         }
         // Isothermal gamma = 1: Boyle's law.
         assert!(rel(polytropic_volume(2e5, 1e-3, 4e5, 1.0).unwrap(), 5e-4) < 1e-15);

@@ -12,12 +12,23 @@ impl HydroStruts {
         y: &[f64],
         u: &StrutInputs,
         strict: bool,
-        mut set: impl FnMut(usize, usize, f64),
+        set: impl FnMut(usize, usize, f64),
     ) -> PResult<()> {
         if !self.model.is_compliant() {
             return Ok(());
         }
         let ev = self.evaluate_compliant(y, u, strict)?;
+        self.jacobian_of(&ev, u, set);
+        Ok(())
+    }
+
+    /// The Jacobian of [`Self::jacobian_impl`] from an evaluation `ev` at the inputs `u`.
+    pub(super) fn jacobian_of(
+        &self,
+        ev: &[SideEval; 2],
+        u: &StrutInputs,
+        mut set: impl FnMut(usize, usize, f64),
+    ) {
         let beta = self.params.beta_e;
         let G = pipe_conductance(self.params.D, self.params.mu, self.params.L);
         let n = self.model.per_side();
@@ -69,7 +80,79 @@ impl HydroStruts {
                 set(iv, iv, -side.c_r / side.m_r);
             }
         }
-        Ok(())
+    }
+
+    /// The two hydraulic circuits of the compliant variants as state indices: circuit `s` is
+    /// chamber II, the accumulator `V_23` (and the spool `y, ydot` of variant 4) of side `s`,
+    /// and chamber I of the other side, which its pipe feeds (6.92), (6.93). The Jacobian of
+    /// (6.115)-(6.132) couples no state of one circuit to one of the other (tested): the
+    /// circuits meet only through the inputs, so `W = g I - J` is block diagonal after this
+    /// permutation. `M` is 5 for variant 4, 3 for variant 5; `None` for another `M` or
+    /// variant.
+    pub fn circuits<const M: usize>(&self) -> Option<[[usize; M]; 2]> {
+        let n = self.model.per_side();
+        if !self.model.is_compliant() || M != n {
+            return None;
+        }
+        Some(std::array::from_fn(|s| {
+            std::array::from_fn(|k| {
+                if k + 1 < M {
+                    s * n + 1 + k
+                } else {
+                    (1 - s) * n
+                }
+            })
+        }))
+    }
+
+    /// `df/dt` at `(y, u)` for inputs moving at the rates `du` (`du.z_l = dz_l/dt`,
+    /// `du.zdot_l = dzdot_l/dt`, ...), given `f` = the right-hand side there, analytically:
+    /// the inputs enter (6.115)-(6.118) only through the chamber volumes (6.99), (6.100),
+    /// (6.107), (6.108) (`dV_1/dz = -(A_c - A_r)`, `dV_2/dz = A_c`) and the swept flows
+    /// `(A_c - A_r) zdot`, `A_c zdot`, so with `f_1 = beta N_1 / V_1`,
+    /// `df_1/dt = -f_1 / V_1 dV_1/dt + beta (A_c - A_r) / V_1 dzdot/dt` and
+    /// `df_2/dt = -f_2 / V_2 dV_2/dt - beta A_c / V_2 dzdot/dt`; the other rows do not depend
+    /// on the inputs. Volumes clamped as in [`Self::rhs_total_into`] (slope 0 on the clamp).
+    pub fn input_time_derivative(
+        &self,
+        y: &[f64],
+        u: &StrutInputs,
+        du: &StrutInputs,
+        f: &[f64],
+        dfdt: &mut [f64],
+    ) {
+        dfdt.fill(0.0);
+        if !self.model.is_compliant() || y.len() != self.state_len() || f.len() != y.len() {
+            return;
+        }
+        let n = self.model.per_side();
+        let X_st = [self.statics.X_stl, self.statics.X_str];
+        let beta = self.params.beta_e;
+        for s in 0..2 {
+            let side = &self.sides[s];
+            let spool = if self.model.has_spools() {
+                y[s * n + 3]
+            } else {
+                0.0
+            };
+            let z = self.input_deflection(u, s);
+            let (V_1, V_2) = chamber_volumes(side, X_st[s], z, spool);
+            let (V_1s, V_2s) = chamber_volumes(side, X_st[s], 0.0, 0.0);
+            let (dz, dzdot) = (self.input_deflection(du, s), self.input_rate(du, s));
+            let A_a = side.A_annulus();
+            let (V_1, dV_1) = if V_1 > 1e-3 * V_1s {
+                (V_1, -A_a * dz)
+            } else {
+                (1e-3 * V_1s, 0.0)
+            };
+            let (V_2, dV_2) = if V_2 > 1e-3 * V_2s {
+                (V_2, side.A_c * dz)
+            } else {
+                (1e-3 * V_2s, 0.0)
+            };
+            dfdt[s * n] = -f[s * n] / V_1 * dV_1 + beta * A_a / V_1 * dzdot;
+            dfdt[s * n + 1] = -f[s * n + 1] / V_2 * dV_2 - beta * side.A_c / V_2 * dzdot;
+        }
     }
 
     /// `strict`: physically impossible volumes are errors; otherwise they are clamped
@@ -379,37 +462,13 @@ mod tests {
     #[test]
     fn jacobian_matches_finite_differences() {
         let mut rng = Lcg(13);
-        for (model, conserve_mass) in [
-            (SuspensionModel::TunableHigherOrder, false),
-            (SuspensionModel::InterconnectedCompliant, false),
-            (SuspensionModel::TunableHigherOrder, true),
-            (SuspensionModel::InterconnectedCompliant, true),
-        ] {
+        for (model, conserve_mass) in COMPLIANT_CASES {
             let params = HydroParams {
                 conserve_mass,
                 ..HydroParams::default()
             };
             let st = HydroStruts::new(params, model).unwrap();
-            let n = model.per_side();
-            for case in 0..40 {
-                let (z_l, z_r) = (0.03 * rng.next(), 0.03 * rng.next());
-                let u = StrutInputs {
-                    z_l,
-                    z_r,
-                    zdot_l: 0.5 * rng.next(),
-                    zdot_r: 0.5 * rng.next(),
-                };
-                let mut y = st.quasi_static_state(z_l, z_r).unwrap();
-                for s in 0..2 {
-                    y[s * n] += 1e5 * rng.next();
-                    y[s * n + 1] += 1e5 * rng.next();
-                    if model.has_spools() {
-                        // sweep closed, regions A-D of (4.31)-(4.40) and the stop
-                        let travel = st.Y_0[s] + 0.035 * (case as f64 / 40.0) + 1e-4 * rng.next();
-                        y[s * n + 3] = travel * rng.next().signum();
-                        y[s * n + 4] = 0.2 * rng.next();
-                    }
-                }
+            for (case, (y, u)) in random_states(&st, &mut rng, 40).into_iter().enumerate() {
                 let J = st.jacobian(0.0, &y, &u).unwrap();
                 let typical: Vec<f64> = st.nominal_magnitudes().iter().map(|m| 0.1 * m).collect();
                 for j in 0..y.len() {
@@ -428,6 +487,149 @@ mod tests {
                         );
                     }
                 }
+            }
+        }
+    }
+
+    /// The compliant variants, with and without the mass balance.
+    const COMPLIANT_CASES: [(SuspensionModel, bool); 4] = [
+        (SuspensionModel::TunableHigherOrder, false),
+        (SuspensionModel::InterconnectedCompliant, false),
+        (SuspensionModel::TunableHigherOrder, true),
+        (SuspensionModel::InterconnectedCompliant, true),
+    ];
+
+    /// Random states of a compliant variant around the quasi-static state of random
+    /// deflections, spools swept over their regimes, with random input rates.
+    fn random_states(
+        st: &HydroStruts,
+        rng: &mut Lcg,
+        cases: usize,
+    ) -> Vec<(Vec<f64>, StrutInputs)> {
+        let n = st.model.per_side();
+        (0..cases)
+            .map(|case| {
+                let (z_l, z_r) = (0.03 * rng.next(), 0.03 * rng.next());
+                let u = StrutInputs {
+                    z_l,
+                    z_r,
+                    zdot_l: 0.5 * rng.next(),
+                    zdot_r: 0.5 * rng.next(),
+                };
+                let mut y = st.quasi_static_state(z_l, z_r).unwrap();
+                for s in 0..2 {
+                    y[s * n] += 1e5 * rng.next();
+                    y[s * n + 1] += 1e5 * rng.next();
+                    if st.model.has_spools() {
+                        // sweep closed, regions A-D of (4.31)-(4.40) and the stop
+                        let travel =
+                            st.Y_0[s] + 0.035 * (case as f64 / cases as f64) + 1e-4 * rng.next();
+                        y[s * n + 3] = travel * rng.next().signum();
+                        y[s * n + 4] = 0.2 * rng.next();
+                    }
+                }
+                (y, u)
+            })
+            .collect()
+    }
+
+    /// The block structure the stiff solve relies on ([`HydroStruts::circuits`]): no
+    /// Jacobian entry couples the two circuits, and every state is in exactly one of them;
+    /// the shared evaluation gives the same right-hand side and Jacobian as the separate ones.
+    #[test]
+    fn jacobian_is_block_diagonal_over_the_two_circuits() {
+        let mut rng = Lcg(29);
+        for (model, conserve_mass) in COMPLIANT_CASES {
+            let params = HydroParams {
+                conserve_mass,
+                ..HydroParams::default()
+            };
+            let st = HydroStruts::new(params, model).unwrap();
+            let n = st.state_len();
+            let circuit: Vec<usize> = match (st.circuits::<5>(), st.circuits::<3>()) {
+                (Some(c), None) => (0..n)
+                    .map(|i| c.iter().position(|b| b.contains(&i)).unwrap())
+                    .collect(),
+                (None, Some(c)) => (0..n)
+                    .map(|i| c.iter().position(|b| b.contains(&i)).unwrap())
+                    .collect(),
+                _ => panic!("{model:?}: one block size"),
+            };
+            let mut coupled = 0;
+            for (y, u) in random_states(&st, &mut rng, 40) {
+                let (mut dy, mut jac) = (vec![0.0; n], vec![f64::NAN; n * n]);
+                st.rhs_and_jacobian_into(&y, &u, &mut dy, &mut jac);
+                assert_eq!(dy, st.rhs(0.0, &y, &u).unwrap(), "{model:?}");
+                let J = st.jacobian(0.0, &y, &u).unwrap();
+                for i in 0..n {
+                    for j in 0..n {
+                        assert_eq!(jac[i + n * j], J[(i, j)], "{model:?} J[{i},{j}]");
+                        if circuit[i] != circuit[j] {
+                            assert_eq!(
+                                J[(i, j)],
+                                0.0,
+                                "{model:?}: J[{i},{j}] couples the circuits"
+                            );
+                        } else if J[(i, j)] != 0.0 {
+                            coupled += 1;
+                        }
+                    }
+                }
+            }
+            assert!(coupled > 40 * 2 * n, "{model:?}: the blocks are not empty");
+        }
+        assert!(
+            struts(SuspensionModel::Interconnected)
+                .circuits::<3>()
+                .is_none()
+        );
+    }
+
+    /// The analytic `df/dt` against a central difference of the right-hand side along the
+    /// inputs `u + s du`.
+    #[test]
+    fn input_time_derivative_matches_a_difference_along_the_inputs() {
+        let mut rng = Lcg(31);
+        for model in [
+            SuspensionModel::TunableHigherOrder,
+            SuspensionModel::InterconnectedCompliant,
+        ] {
+            let st = struts(model);
+            let n = st.state_len();
+            for (y, u) in random_states(&st, &mut rng, 30) {
+                let du = StrutInputs {
+                    z_l: u.zdot_l,
+                    z_r: u.zdot_r,
+                    zdot_l: 40.0 * rng.next(),
+                    zdot_r: 40.0 * rng.next(),
+                };
+                let at = |s: f64| StrutInputs {
+                    z_l: u.z_l + s * du.z_l,
+                    z_r: u.z_r + s * du.z_r,
+                    zdot_l: u.zdot_l + s * du.zdot_l,
+                    zdot_r: u.zdot_r + s * du.zdot_r,
+                };
+                let f = st.rhs(0.0, &y, &u).unwrap();
+                let mut dfdt = vec![0.0; n];
+                st.input_time_derivative(&y, &u, &du, &f, &mut dfdt);
+                let h = 1e-6;
+                let (fp, fm) = (
+                    st.rhs(0.0, &y, &at(h)).unwrap(),
+                    st.rhs(0.0, &y, &at(-h)).unwrap(),
+                );
+                for i in 0..n {
+                    let fd = (fp[i] - fm[i]) / (2.0 * h);
+                    let tol = 1e-6 * fd.abs() + 1e-9 * f[i].abs() / h;
+                    assert!(
+                        (fd - dfdt[i]).abs() <= tol,
+                        "{model:?}: df_{i}/dt = {} vs {fd}",
+                        dfdt[i]
+                    );
+                }
+                assert!(
+                    dfdt[0] != 0.0 && dfdt[1] != 0.0,
+                    "{model:?}: the test moves the inputs"
+                );
             }
         }
     }

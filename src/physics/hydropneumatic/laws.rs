@@ -24,7 +24,7 @@ pub fn gas_pressure(
             "V_3{side} = {V_3} m^3: gas volume collapsed (V_0{side} = {V_0} m^3, V_23{side} = {V_23} m^3)"
         )));
     }
-    let (p_abs, dp_dV_3) = polytropic_pressure(p_0 + p_at, V_0, V_3, gamma);
+    let (p_abs, dp_dV_3) = polytropic_pressure_at_change(p_0 + p_at, V_0, -V_23, gamma);
     Ok((p_abs - p_at, -dp_dV_3))
 }
 

@@ -75,8 +75,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::elements::{
-    OrificeLaw, liquid_pressure_rate, polytropic_pressure, polytropic_volume, port_opening_area,
-    regularized_orifice_flow, stop_contact_force,
+    OrificeLaw, liquid_pressure_rate, polytropic_pressure_at_change, polytropic_volume,
+    port_opening_area, regularized_orifice_flow, stop_contact_force,
 };
 use super::error::{PResult, PhysicsError, require_finite, require_non_negative, require_positive};
 use nalgebra::DMatrix;

@@ -222,6 +222,30 @@ impl HydroStruts {
         }
     }
 
+    /// [`Self::rhs_total_into`] and [`Self::jacobian_into`] from one evaluation (the
+    /// Jacobian shares every term of the right-hand side); `jac` in any state on entry.
+    pub fn rhs_and_jacobian_into(
+        &self,
+        y: &[f64],
+        u: &StrutInputs,
+        dy: &mut [f64],
+        jac: &mut [f64],
+    ) {
+        let n = y.len();
+        if n != self.state_len() || dy.len() != n || jac.len() != n * n {
+            return;
+        }
+        jac.fill(0.0);
+        if !self.model.is_compliant() {
+            self.rhs_impl(y, u, dy, false).ok();
+            return;
+        }
+        if let Ok(ev) = self.evaluate_compliant(y, u, false) {
+            self.write_rhs(&ev, dy);
+            self.jacobian_of(&ev, u, |i, j, v| jac[i + n * j] = v);
+        }
+    }
+
     /// State at static equilibrium (all inputs zero): `V_23 = 0`; in the compliant
     /// variants `p_2s = p_0s`, `p_1s = p_0o` (6.32), (6.33), spools centred and at rest.
     pub fn initial_state(&self) -> Vec<f64> {
@@ -341,6 +365,12 @@ impl HydroStruts {
             return Ok(());
         }
         let ev = self.evaluate_compliant(y, u, strict)?;
+        self.write_rhs(&ev, dy);
+        Ok(())
+    }
+
+    /// The right-hand side of the compliant variants from an evaluation.
+    fn write_rhs(&self, ev: &[SideEval; 2], dy: &mut [f64]) {
         let n = self.model.per_side();
         for s in 0..2 {
             let o = s * n;
@@ -352,7 +382,6 @@ impl HydroStruts {
                 dy[o + 4] = ev[s].dv;
             }
         }
-        Ok(())
     }
 
     /// Time derivative of the state (allocating convenience over [`Self::rhs_into`]).

@@ -230,9 +230,12 @@ impl ReliefDamperModel {
         // Gas chamber (4.29), (4.43).
         let V_3_floor = self.k.V_3_floor;
         let V_3_raw = self.eq.V_0 + V_cy;
-        let V_3 = V_3_raw.max(V_3_floor);
-        let (p_3, dp3_dV3) = elements::polytropic_pressure(self.eq.p_0, self.eq.V_0, V_3, d.gamma);
-        let dp3_dVcy = if V_3_raw > V_3_floor { dp3_dV3 } else { 0.0 };
+        let (p_3, dp3_dVcy) = if V_3_raw > V_3_floor {
+            elements::polytropic_pressure_at_change(self.eq.p_0, self.eq.V_0, V_cy, d.gamma)
+        } else {
+            let p = elements::polytropic_pressure(self.eq.p_0, self.eq.V_0, V_3_floor, d.gamma);
+            (p.0, 0.0)
+        };
         let p_32 = p_3 - p_2;
 
         // Orifice flows (4.12), (4.16) and relief-valve flows (4.14).
@@ -369,8 +372,11 @@ impl ReliefDamperModel {
     /// open port area. They depend on the state only (no direct feedthrough of `z`, `zdot`).
     pub fn outputs(&self, y: &[f64]) -> ReliefDamperOutputs {
         let d = &self.params.damper;
-        let V_3 = (self.eq.V_0 + y[V_CY]).max(self.k.V_3_floor);
-        let (p_3, _) = elements::polytropic_pressure(self.eq.p_0, self.eq.V_0, V_3, d.gamma);
+        let (p_3, _) = if self.eq.V_0 + y[V_CY] > self.k.V_3_floor {
+            elements::polytropic_pressure_at_change(self.eq.p_0, self.eq.V_0, y[V_CY], d.gamma)
+        } else {
+            elements::polytropic_pressure(self.eq.p_0, self.eq.V_0, self.k.V_3_floor, d.gamma)
+        };
         let p_12 = y[P_1] - y[P_2];
         let p_32 = p_3 - y[P_2];
         let f_d = p_12 * d.A_p + p_32 * d.A_r; // (4.5)

@@ -85,6 +85,9 @@
 //! | stage sums as slice axpys, `1/h` hoisted, stages solved in place | 19.4 k | 42.2 k | 36.7 k | 60.4 k |
 //! | damper RHS constants once per parameter set | 19.2 k | 41.9 k | | |
 //! | filtered error estimate (above) | 19.2 k | 38.3 k | 36.4 k | 36.0 k |
+//! | main ed9596d, re-measured | 18.9 k | 38.0 k | 35.7 k | 35.5 k |
+//! | gas law as `exp(-gamma ln_1p(dV / V_0))` ([`polytropic_pressure_at_change`](crate::physics::elements::polytropic_pressure_at_change)); strut orifice law `s^(1/4)` by two `sqrt` | 18.4 k | 36.9 k | | |
+//! | strut: one evaluation for `f` and `J`, analytic `df/dt`, `W` as two 5x5 circuit blocks ([`blocks`]) | | | 23.5 k | 25.0 k |
 //!
 //! Tried and not kept: one fused pass per element over all stage coefficients (+1.6 k on
 //! the damper with derivatives: the coefficient loop inside defeats vectorization), `1/cbrt`
@@ -98,8 +101,10 @@
 //! structured solve = 2.1 k; the integrator's bookkeeping (stage sums, error norm, state
 //! checks, `df/dt`, the damper's own transaction) 1.5 k per step attempt = 5.3 k; the FMI
 //! layer and the driver 1 k. Against the dense path the structured solve saves 1.0 k per
-//! factorization (nalgebra's 7x7 LU: 1.5 k) and 0.15 k per solve (0.26 k). The strut keeps
-//! the dense LU: 3.3 k per 10x10 factorization, 0.5 k per solve, 25 % of its 36.4 k.
+//! factorization (nalgebra's 7x7 LU: 1.5 k) and 0.15 k per solve (0.26 k). The strut's
+//! dense 10x10 LU (3.3 k per factorization, 0.5 k per solve, 25 % of its 36.4 k) is now two
+//! 5x5 blocks, one per hydraulic circuit (its Jacobian couples no state of one circuit to
+//! the other, [`HydroStruts::circuits`](crate::physics::hydropneumatic::HydroStruts::circuits)).
 //!
 //! The floor: this method needs 4 right-hand sides per step and, on this input, 3.2 steps per
 //! millisecond at rtol 1e-4 (the accuracy rule); at 640 instructions per right-hand side
@@ -138,6 +143,7 @@
 //! the state values.
 #![allow(non_snake_case)]
 
+pub mod blocks;
 mod controller;
 mod integrator;
 mod options;
