@@ -4,7 +4,9 @@
 //! growth right after a rejection), the first step of an interval bounded by the first
 //! accepted step of the last one (module doc of [`super`]).
 
-use super::{RODAS4, ROS34PW2, StiffIntegrator, StiffMethod, StiffSystem, Tableau, format_state};
+use super::{
+    RODAS4, ROS2, ROS3, ROS34PW2, StiffIntegrator, StiffMethod, StiffSystem, Tableau, format_state,
+};
 use crate::physics::error::{PResult, PhysicsError};
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, DimMin};
@@ -28,6 +30,8 @@ where
         match self.options.method {
             StiffMethod::Ros34Pw2 => self.advance_with(&ROS34PW2, t_end),
             StiffMethod::Rodas4 => self.advance_with(&RODAS4, t_end),
+            StiffMethod::Ros3 => self.advance_with(&ROS3, t_end),
+            StiffMethod::Ros2 => self.advance_with(&ROS2, t_end),
         }
     }
 

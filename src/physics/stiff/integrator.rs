@@ -89,6 +89,8 @@ where
     pub(super) stage: OVector<f64, D>,
     pub(super) y_new: OVector<f64, D>,
     pub(super) err: OVector<f64, D>,
+    /// The right-hand side of the last stage, for a stage that reuses it.
+    pub(super) f_last: OVector<f64, D>,
     pub(super) u: [OVector<f64, D>; 6],
     pub(super) jac: OMatrix<f64, D, D>,
     /// Storage of [`StiffSystem::factor_structured`].
@@ -158,6 +160,7 @@ where
                 stage: zeros(),
                 y_new: zeros(),
                 err: zeros(),
+                f_last: zeros(),
                 u: std::array::from_fn(|_| zeros()),
                 jac: OMatrix::<f64, D, D>::zeros_generic(d, d),
                 factor: OMatrix::<f64, D, D>::zeros_generic(d, d),

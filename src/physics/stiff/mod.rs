@@ -12,12 +12,18 @@
 //! y_new = y + sum_i m_i u_i,   error = sum_i (m_i - mhat_i) u_i
 //! ```
 //!
-//! Two tableaus are implemented ([`StiffMethod`]):
+//! Four tableaus are implemented ([`StiffMethod`]); the two cheaper ones, ROS3 and ROS2,
+//! are candidates of the work-precision study in `docs/stiff-integrator-choice.md`:
 //! * **ROS34PW2** (default): 4 stages, order 3, embedded order 2, L-stable and stiffly
 //!   accurate (`R(inf) = 0`), a W-method (it keeps its order with an approximate Jacobian).
 //!   4 right-hand sides, 1 Jacobian, 1 LU per step.
 //! * **RODAS4** (Hairer & Wanner, `rodas.f`): 6 stages, order 4, embedded order 3, L-stable,
 //!   stiffly accurate. 6 right-hand sides, 1 Jacobian, 1 LU per step.
+//! * **ROS3** (Sandu et al. 1997): 3 stages, order 3, embedded order 2, L-stable, not stiffly
+//!   accurate; its third stage reuses the second's right-hand side: 2 right-hand sides per
+//!   step ([`Tableau::new_f`]).
+//! * **ROS2** (Verwer et al. 1999): 2 stages, order 2, embedded order 1, L-stable; 2
+//!   right-hand sides per step.
 //!
 //! Measured on the benchmark runs (10 s, 1 ms communication steps, rtol 1e-4; the first
 //! second of them in the accuracy tests of `relief_damper` and `components::hydropneumatic`,
@@ -158,7 +164,7 @@ mod tests;
 pub use integrator::{FixedStiffIntegrator, IntegratorState, StiffIntegrator, check_start};
 pub use options::{StiffOptions, StiffStats};
 pub use system::{StiffSystem, finite_difference_jacobian, forward_difference_in_time};
-pub use tableau::{RODAS4, ROS34PW2, StiffMethod, Tableau};
+pub use tableau::{RODAS4, ROS2, ROS3, ROS34PW2, StiffMethod, Tableau};
 
 /// A state vector for an error message: `[y_0, y_1, ...]` in `%.6e`.
 pub fn format_state(y: &[f64]) -> String {

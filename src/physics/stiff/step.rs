@@ -61,6 +61,8 @@ where
             let ui = &mut rest[0];
             if i == 0 {
                 ui.copy_from(&w.f0);
+            } else if !tab.new_f[i] {
+                ui.copy_from(&w.f_last);
             } else {
                 let stage = w.stage.as_mut_slice();
                 stage.copy_from_slice(y);
@@ -72,6 +74,9 @@ where
                 self.system
                     .rhs(t + tab.alpha[i] * h, stage, ui.as_mut_slice());
                 self.cur.stats.rhs += 1;
+            }
+            if i + 1 < NS && !tab.new_f[i + 1] {
+                w.f_last.copy_from(ui);
             }
             let ui_s = ui.as_mut_slice();
             for (j, uj) in done.iter().enumerate() {

@@ -1,4 +1,4 @@
-//! The Rosenbrock-Wanner tableaus: ROS34PW2 (the default) and RODAS4, in the transformed
+//! The Rosenbrock-Wanner tableaus: ROS34PW2, RODAS4, ROS3 and ROS2, in the transformed
 //! form of the module doc of [`super`], and the choice between them ([`StiffMethod`]).
 
 use serde::{Deserialize, Serialize};
@@ -25,6 +25,9 @@ pub struct Tableau<const S: usize> {
     pub e: [f64; S],
     /// Exponent of the step-size controller: `1 / (embedded order + 1)`.
     pub exponent: f64,
+    /// Stage `i` evaluates the right-hand side (`true`) or reuses that of stage `i - 1`,
+    /// whose argument it shares (`false`: the same row of `a` and the same `alpha`).
+    pub new_f: [bool; S],
 }
 
 impl<const S: usize> Tableau<S> {
@@ -98,6 +101,7 @@ impl<const S: usize> Tableau<S> {
             m,
             e,
             exponent: 1.0 / (embedded_order as f64 + 1.0),
+            new_f: [true; S],
         }
     }
 }
@@ -203,7 +207,71 @@ pub const RODAS4: Tableau<6> = {
         m: [a51, a52, a53, a54, 1.0, 1.0],
         e: [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
         exponent: 0.25,
+        new_f: [true; 6],
     }
+};
+
+/// ROS3 of A. Sandu, J. G. Verwer, J. G. Blom, E. J. Spee, G. R. Carmichael and F. A. Potra,
+/// Atmos. Environ. 31 (1997) 3459-3472: 3 stages, order 3 (embedded 2), L-stable, the same
+/// `gamma` as ROS34PW2. Its third stage has the argument of the second, so a step costs two
+/// right-hand sides (the first comes with the Jacobian) against ROS34PW2's four.
+/// Transformed coefficients as in KPP's `Ros3` (`rosenbrock.f90`, Sandu's implementation).
+#[allow(clippy::excessive_precision)]
+pub const ROS3: Tableau<3> = Tableau {
+    name: "ROS3",
+    gamma: 0.43586652150845899941601945119356,
+    a: [[0.0; 3], [1.0, 0.0, 0.0], [1.0, 0.0, 0.0]],
+    c: [
+        [0.0; 3],
+        [-1.0156171083877702091975600115545, 0.0, 0.0],
+        [
+            4.0759956452537699824805835358067,
+            9.2076794298330791242156818474003,
+            0.0,
+        ],
+    ],
+    alpha: [
+        0.0,
+        0.43586652150845899941601945119356,
+        0.43586652150845899941601945119356,
+    ],
+    gamma_i: [
+        0.43586652150845899941601945119356,
+        0.24291996454816804366592249683314,
+        2.1851380027664058511513169485832,
+    ],
+    m: [
+        1.0,
+        6.1697947043828245592553615689730,
+        -0.42772256543218573326238373806514,
+    ],
+    e: [
+        0.5,
+        -2.9079558716805469821718236208017,
+        0.22354069897811569627360909276199,
+    ],
+    exponent: 1.0 / 3.0,
+    new_f: [true, true, false],
+};
+
+/// `1 + 1/sqrt(2)`, the `gamma` of [`ROS2`].
+const ROS2_GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
+
+/// ROS2 of J. G. Verwer, E. J. Spee, J. G. Blom and W. Hundsdorfer, SIAM J. Sci. Comput. 20
+/// (1999) 1456-1480: 2 stages, order 2 (embedded 1), L-stable, `gamma = 1 + 1/sqrt(2)`; one
+/// right-hand side per step besides the one that comes with the Jacobian. Transformed
+/// coefficients as in KPP's `Ros2`.
+pub const ROS2: Tableau<2> = Tableau {
+    name: "ROS2",
+    gamma: ROS2_GAMMA,
+    a: [[0.0; 2], [1.0 / ROS2_GAMMA, 0.0]],
+    c: [[0.0; 2], [-2.0 / ROS2_GAMMA, 0.0]],
+    alpha: [0.0, 1.0],
+    gamma_i: [ROS2_GAMMA, -ROS2_GAMMA],
+    m: [3.0 / (2.0 * ROS2_GAMMA), 1.0 / (2.0 * ROS2_GAMMA)],
+    e: [1.0 / (2.0 * ROS2_GAMMA), 1.0 / (2.0 * ROS2_GAMMA)],
+    exponent: 0.5,
+    new_f: [true, true],
 };
 
 /// Which Rosenbrock tableau to use (see the module doc for the choice).
@@ -213,4 +281,23 @@ pub enum StiffMethod {
     Ros34Pw2,
     /// RODAS4 (order 4, 6 stages).
     Rodas4,
+    /// ROS3 (order 3, 3 stages, 2 right-hand sides per step).
+    Ros3,
+    /// ROS2 (order 2, 2 stages).
+    Ros2,
+}
+
+impl StiffMethod {
+    /// Every method, in the order of the work-precision tables.
+    pub const ALL: [StiffMethod; 4] = [Self::Ros2, Self::Ros3, Self::Ros34Pw2, Self::Rodas4];
+
+    /// The tableau's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Ros34Pw2 => ROS34PW2.name,
+            Self::Rodas4 => RODAS4.name,
+            Self::Ros3 => ROS3.name,
+            Self::Ros2 => ROS2.name,
+        }
+    }
 }

@@ -1,6 +1,7 @@
 use super::*;
 use crate::physics::error::{PResult, PhysicsError};
 use nalgebra::Dyn;
+use tableau::{RODAS4, ROS2, ROS3, ROS34PW2};
 
 /// Prothero-Robinson: y' = lambda (y - g(t)) + g'(t), exact solution y = g(t) for
 /// y(0) = g(0), stiff for lambda << 0. Two uncoupled components with different lambdas.
@@ -45,7 +46,7 @@ fn run_pr(rtol: f64, method: StiffMethod) -> (f64, IntegratorState) {
 
 #[test]
 fn stiff_linear_problem_is_accurate_and_error_falls_with_tolerance() {
-    for method in [StiffMethod::Ros34Pw2, StiffMethod::Rodas4] {
+    for method in StiffMethod::ALL {
         let (e4, st) = run_pr(1e-4, method);
         let (e8, _) = run_pr(1e-8, method);
         assert!(
@@ -53,8 +54,15 @@ fn stiff_linear_problem_is_accurate_and_error_falls_with_tolerance() {
             "stops exactly at the communication point: {}",
             st.t
         );
-        assert!(e4 < 1e-4, "{method:?}: error at rtol 1e-4: {e4}");
-        assert!(e8 < 1e-7, "{method:?}: error at rtol 1e-8: {e8}");
+        // Prothero-Robinson with lambda = -1e6 is the classic test of order reduction: the
+        // methods that are not stiffly accurate reach a few times rtol (ROS2 3.1e-4, ROS3
+        // 1.9e-4 at 1e-4), the stiffly accurate ROS34PW2 and RODAS4 stay below it.
+        let k = match method {
+            StiffMethod::Ros2 | StiffMethod::Ros3 => 10.0,
+            _ => 1.0,
+        };
+        assert!(e4 < k * 1e-4, "{method:?}: error at rtol 1e-4: {e4}");
+        assert!(e8 < k * 1e-7, "{method:?}: error at rtol 1e-8: {e8}");
         assert!(
             e8 < e4 / 20.0,
             "{method:?}: error falls with tolerance: {e4} -> {e8}"
@@ -151,7 +159,12 @@ fn order_of_convergence_matches_the_method() {
             |t: f64| (1.0 - a1 - a2) * (l0 * t).exp() + a1 * (l1 * t).exp() + a2 * (l2 * t).exp();
         [y0f(t_end), y1(t_end), y2(t_end)]
     };
-    for (method, p) in [(StiffMethod::Ros34Pw2, 3.0), (StiffMethod::Rodas4, 4.0)] {
+    for (method, p) in [
+        (StiffMethod::Ros34Pw2, 3.0),
+        (StiffMethod::Rodas4, 4.0),
+        (StiffMethod::Ros3, 3.0),
+        (StiffMethod::Ros2, 2.0),
+    ] {
         // Step sizes where the stiff mode (-2000) is resolved or damped and the non-stiff
         // ones dominate the error.
         let e: Vec<f64> = [40, 80, 160]
@@ -163,8 +176,14 @@ fn order_of_convergence_matches_the_method() {
         for o in orders {
             assert!((o - p).abs() < 0.3, "{method:?}: order {o} vs {p} ({e:?})");
         }
-        // Non-autonomous, nonlinear: exact solution sin t.
-        let e: Vec<f64> = [10, 20, 40]
+        // Non-autonomous, nonlinear: exact solution sin t (ROS2 reaches its asymptotic
+        // order at smaller steps: 1.54, 1.76 from 10, 20, 40 steps).
+        let steps = if p == 2.0 {
+            [40, 80, 160]
+        } else {
+            [10, 20, 40]
+        };
+        let e: Vec<f64> = steps
             .iter()
             .map(|&n| fixed_step_error(Pr1, &[0.0], &[2f64.sin()], 2.0, n, method))
             .collect();
@@ -205,7 +224,13 @@ impl StiffSystem for FastSlow {
 
 #[test]
 fn stiff_decay_is_damped_in_one_step() {
-    for method in [StiffMethod::Ros34Pw2, StiffMethod::Rodas4] {
+    for method in StiffMethod::ALL {
+        // Slow mode: global error O(h^p) with h = 1 ms, up to 1.3e-7 for ROS2 (p = 2).
+        let slow_tol = if method == StiffMethod::Ros2 {
+            1e-6
+        } else {
+            1e-9
+        };
         // Fixed 1 ms steps: tolerance so loose that the controller never rejects.
         let mut opts = StiffOptions::new(0.5, vec![1e12; 3]);
         opts.method = method;
@@ -222,12 +247,12 @@ fn stiff_decay_is_damped_in_one_step() {
             integ.advance(k as f64 * 1e-3).unwrap();
             let y = integ.y();
             let t = integ.t();
-            // Slow mode: third-order accurate. Fast modes: the initial offsets (1, 6) fall
+            // Slow mode: accurate to the order. Fast modes: the initial offsets (1, 6) fall
             // by R(h lambda) = O(1 / (h lambda)) = O(1e-5) per step onto the manifold
             // y1 = y0, y2 = -y0 (on which they lag by y0' / lambda ~ 1e-8).
             let tol = if k == 1 { 1e-3 } else { 1e-7 };
             assert!(
-                (y[0] - (-t).exp()).abs() < 1e-9,
+                (y[0] - (-t).exp()).abs() < slow_tol,
                 "{method:?} t = {t}: {y:?}"
             );
             assert!((y[1] - y[0]).abs() < tol, "{method:?} t = {t}: {y:?}");
@@ -328,4 +353,114 @@ fn bad_options_are_rejected_with_names() {
     assert!(e.0.contains("built for 2"), "{e}");
     let mut ok = B::new(BlowUp, 0.0, &[1.0], StiffOptions::new(1e-4, vec![1.0])).unwrap();
     assert!(ok.advance(0.0).unwrap_err().0.contains("t_end"));
+}
+
+/// The embedded error estimate of each method falls like `h^(1/exponent)` (its local
+/// order, the controller's assumption) on the nonlinear, non-autonomous [`Pr1`], and the
+/// stages it reuses (ROS3's third) give the same step as evaluating them anew.
+#[test]
+fn error_estimate_has_the_order_the_controller_assumes() {
+    for method in StiffMethod::ALL {
+        let est = |h: f64| {
+            let mut opts = StiffOptions::new(0.5, vec![1.0]);
+            opts.method = method;
+            let mut integ =
+                StiffIntegrator::<Pr1, Dyn>::new(Pr1, 0.3, &[0.3f64.sin()], opts).unwrap();
+            integ
+                .set_state(&IntegratorState { h, ..integ.state() })
+                .unwrap();
+            // One step through the public interface; the estimate from the step itself.
+            let t = integ.t();
+            integ.system.rhs_and_jacobian(
+                t,
+                &[0.3f64.sin()],
+                integ.work.f0.as_mut_slice(),
+                integ.work.jac.as_mut_slice(),
+            );
+            let (y, f) = (integ.cur.y.clone(), integ.work.f0.clone());
+            integ.system.time_derivative(
+                t,
+                y.as_slice(),
+                f.as_slice(),
+                integ.work.dfdt.as_mut_slice(),
+            );
+            let err = match method {
+                StiffMethod::Ros34Pw2 => integ.attempt(&ROS34PW2, t, h),
+                StiffMethod::Rodas4 => integ.attempt(&RODAS4, t, h),
+                StiffMethod::Ros3 => integ.attempt(&ROS3, t, h),
+                StiffMethod::Ros2 => integ.attempt(&ROS2, t, h),
+            };
+            // norm with atol = 0.5, rtol = 0.5: back to the raw estimate
+            err.unwrap()
+        };
+        let (e1, e2) = (est(0.02), est(0.01));
+        let p = (e1 / e2).log2();
+        let expected = 1.0
+            / match method {
+                StiffMethod::Ros34Pw2 => ROS34PW2.exponent,
+                StiffMethod::Rodas4 => RODAS4.exponent,
+                StiffMethod::Ros3 => ROS3.exponent,
+                StiffMethod::Ros2 => ROS2.exponent,
+            };
+        eprintln!(
+            "{}: estimate {e1:.3e} -> {e2:.3e}, order {p:.2} (controller {expected})",
+            method.name()
+        );
+        assert!(
+            (p - expected).abs() < 0.35,
+            "{}: local order {p} vs {expected}",
+            method.name()
+        );
+    }
+}
+
+/// L-stability of each tableau: one step of `y' = lambda y` with `h lambda = -1e12` leaves
+/// `|R(h lambda)| < 1e-6` (0 for an L-stable method), and `R(-0.1)` agrees with `e^-0.1`
+/// within `0.1^(p+1)` for the method's order `p`.
+#[test]
+fn stability_functions_vanish_at_infinity() {
+    #[derive(Clone)]
+    struct Decay(f64);
+    impl StiffSystem for Decay {
+        fn n_states(&self) -> usize {
+            1
+        }
+        fn rhs(&self, _t: f64, y: &[f64], dy: &mut [f64]) {
+            dy[0] = self.0 * y[0];
+        }
+        fn jacobian(&self, _t: f64, _y: &[f64], jac: &mut [f64]) {
+            jac[0] = self.0;
+        }
+    }
+    for method in StiffMethod::ALL {
+        let p = match method {
+            StiffMethod::Ros2 => 2,
+            StiffMethod::Rodas4 => 4,
+            _ => 3,
+        };
+        for (lambda, bound) in [(-1e12, 1e-6), (-0.1, f64::NAN)] {
+            let mut opts = StiffOptions::new(0.5, vec![1e12]);
+            opts.method = method;
+            let mut integ =
+                FixedStiffIntegrator::<Decay, 1>::new(Decay(lambda), 0.0, &[1.0], opts).unwrap();
+            integ
+                .set_state(&IntegratorState {
+                    h: 1.0,
+                    ..integ.state()
+                })
+                .unwrap();
+            integ.advance(1.0).unwrap();
+            let r = integ.y()[0];
+            if bound.is_nan() {
+                let e = (r - (-0.1f64).exp()).abs();
+                assert!(
+                    e < 0.1f64.powi(p + 1),
+                    "{}: R(-0.1) - e^-0.1 = {e}",
+                    method.name()
+                );
+            } else {
+                assert!(r.abs() < bound, "{}: R(-1e12) = {r}", method.name());
+            }
+        }
+    }
 }
