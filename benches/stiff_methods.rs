@@ -12,8 +12,13 @@
 //! rtol 1e-10 against that run, state by state, relative to each state's range).
 //!
 //! `cargo bench --bench stiff_methods -- --only <damper5|strut4|strut5> <deriv|held>
-//! <ros|esdirk|esdirk-equal|diffsol>` runs that one 10 s run once (for `valgrind --tool=callgrind
-//! --toggle-collect='*measured_run*'`: instructions per communication step = Ir / 10 000).
+//! <ros [ROS2|ROS3|ROS34PW2|RODAS4 [rtol]]|esdirk|esdirk-equal|diffsol>` runs that one 10 s run
+//! once (for `valgrind --tool=callgrind --toggle-collect='*measured_run*'`: instructions per
+//! communication step = Ir / 10 000).
+//!
+//! `cargo bench --bench stiff_methods -- --work-precision [file.csv]` writes the
+//! work-precision table of `docs/stiff-integrator-choice.md` (`support/work_precision.rs`);
+//! `tools/plot_work_precision.py` draws it.
 
 use std::f64::consts::PI;
 use std::hint::black_box;
@@ -21,7 +26,7 @@ use std::hint::black_box;
 use suspension::components::hydropneumatic::StrutSystem;
 use suspension::physics::hydropneumatic::{HydroParams, HydroStruts, StrutInputs, SuspensionModel};
 use suspension::physics::relief_damper::{DamperInputs, ReliefDamperModel, ReliefDamperParams};
-use suspension::physics::stiff::{FixedStiffIntegrator, StiffOptions, StiffSystem};
+use suspension::physics::stiff::{FixedStiffIntegrator, StiffMethod, StiffOptions, StiffSystem};
 
 #[path = "support/diffsol_tr_bdf2.rs"]
 mod diffsol_tr_bdf2;
@@ -29,6 +34,8 @@ mod diffsol_tr_bdf2;
 mod esdirk;
 #[path = "support/table.rs"]
 mod table;
+#[path = "support/work_precision.rs"]
+mod work_precision;
 use esdirk::{Esdirk, EsdirkOptions};
 use table::best_of;
 
@@ -247,10 +254,22 @@ fn measured_run<C: Case, I: Integ<C::Sys>>(
 
 #[derive(Clone, Copy, Debug)]
 enum Method {
-    Ros,
+    /// The product's Rosenbrock integrator with one of its tableaus.
+    Ros(StiffMethod),
     /// The integrator before issue 13 (diffsol TR-BDF2 rebuilt per interval): steps only.
     Diffsol,
     Esdirk(EsdirkOptions),
+}
+
+/// The product's default, ROS34PW2.
+const ROS: Method = Method::Ros(StiffMethod::Ros34Pw2);
+
+/// The tableau of a name of [`StiffMethod::name`].
+fn method_named(name: &str) -> StiffMethod {
+    StiffMethod::ALL
+        .into_iter()
+        .find(|m| m.name() == name)
+        .unwrap_or_else(|| panic!("method {name}: one of ROS2, ROS3, ROS34PW2, RODAS4"))
 }
 
 fn run_n<C: Case, const N: usize>(
@@ -265,10 +284,12 @@ where
 {
     let (sys, y0, nom) = (case.system(), case.y0(), case.nominal());
     match m {
-        Method::Ros => {
-            let mut i =
-                FixedStiffIntegrator::<C::Sys, N>::new(sys, 0.0, &y0, StiffOptions::new(rtol, nom))
-                    .unwrap();
+        Method::Ros(method) => {
+            let opts = StiffOptions {
+                method,
+                ..StiffOptions::new(rtol, nom)
+            };
+            let mut i = FixedStiffIntegrator::<C::Sys, N>::new(sys, 0.0, &y0, opts).unwrap();
             measured_run(case, &mut i, derivatives, keep)
         }
         Method::Diffsol => {
@@ -362,7 +383,7 @@ fn variants() -> Vec<(String, Method)> {
     let d = EsdirkOptions::new(1e-4);
     if let Ok(spec) = std::env::var("ESDIRK_GRID") {
         // Exploration: "theta_jac,kappa,lu_band,equal,extrapolate;..."
-        let mut v = vec![("ROS34PW2".to_string(), Method::Ros)];
+        let mut v = vec![("ROS34PW2".to_string(), ROS)];
         for item in spec.split(';') {
             let x: Vec<f64> = item.split(',').map(|s| s.parse().unwrap()).collect();
             let o = EsdirkOptions {
@@ -378,7 +399,7 @@ fn variants() -> Vec<(String, Method)> {
         return v;
     }
     vec![
-        ("ROS34PW2".into(), Method::Ros),
+        ("ROS34PW2".into(), ROS),
         ("ESDIRK3(2)4L".into(), Method::Esdirk(d)),
         (
             "ESDIRK, J every step".into(),
@@ -411,7 +432,7 @@ fn table(which: &[Which]) {
     for &w in which {
         for derivatives in [true, false] {
             let how = if derivatives { "deriv" } else { "held" };
-            let reference = run(w, Method::Ros, 1e-10, derivatives, true);
+            let reference = run(w, ROS, 1e-10, derivatives, true);
             let (p_ref, e_ref) = peak_and_energy(&reference, cycle(w));
             let name = match w {
                 Which::Damper5 => "damper v5",
@@ -469,7 +490,9 @@ fn main() {
         };
         let derivatives = args[i + 2] == "deriv";
         let m = match args[i + 3].as_str() {
-            "ros" => Method::Ros,
+            "ros" => args
+                .get(i + 4)
+                .map_or(ROS, |name| Method::Ros(method_named(name))),
             "diffsol" => Method::Diffsol,
             "esdirk-equal" => Method::Esdirk(EsdirkOptions {
                 equal_steps: true,
@@ -477,11 +500,16 @@ fn main() {
             }),
             _ => Method::Esdirk(EsdirkOptions::new(1e-4)),
         };
-        let r = black_box(run(w, m, 1e-4, derivatives, false));
+        let rtol = args.get(i + 5).map_or(1e-4, |r| r.parse().unwrap());
+        let r = black_box(run(w, m, rtol, derivatives, false));
         println!(
             "{:?} per comm. step",
             r.counts.map(|c| c as f64 / STEPS as f64)
         );
+        return;
+    }
+    if let Some(i) = args.iter().position(|a| a == "--work-precision") {
+        work_precision::write(args.get(i + 1).map_or("docs/work-precision.csv", |s| s));
         return;
     }
     let mut which = vec![];

@@ -12,9 +12,9 @@
 //!   flows (6.19), (6.59), (6.60) as derivatives; these are linear in the input rates, which
 //!   are linear in time over a step, so the midpoint rule integrates them **exactly**.
 //! * Variants 4 and 5 are stiff (`beta_e / V` ~ 1e13 Pa/m^3) and are integrated by the
-//!   fixed-size Rosenbrock integrator (ROS34PW2) of [`crate::physics::stiff`], 10 and 6
-//!   states, at the relative tolerance of
-//!   `fmi2SetupExperiment` (default 1e-4), per-state absolute tolerance
+//!   fixed-size Rosenbrock integrator of [`crate::physics::stiff`] ([`DEFAULT_METHOD`],
+//!   ROS3), 10 and 6 states, at the relative tolerance of
+//!   `fmi2SetupExperiment` (default [`DEFAULT_RTOL`], 1e-3), per-state absolute tolerance
 //!   `rtol * nominal` ([`HydroStruts::nominal_magnitudes`]).
 
 use nalgebra::{Const, DimMin};
@@ -27,7 +27,8 @@ use crate::physics::hydropneumatic::{
     HydroOutputs, HydroParams, HydroStruts, StrutInputs, SuspensionModel,
 };
 use crate::physics::stiff::{
-    FixedStiffIntegrator, IntegratorState, StiffOptions, StiffStats, StiffSystem, blocks,
+    FixedStiffIntegrator, IntegratorState, StiffMethod, StiffOptions, StiffStats, StiffSystem,
+    blocks,
 };
 use crate::variables;
 
@@ -74,6 +75,15 @@ variables! {
     suspension_model: Enumeration(SuspensionModel::TYPE), parameter, 2, "", "Strut variant (ch. 6)";
     @params params: HydroParams;
 }
+
+/// Default relative tolerance of the stiff variants 4 and 5 (the FMI default experiment
+/// tolerance; `fmi2SetupExperiment`'s tolerance replaces it when given), chosen with
+/// [`DEFAULT_METHOD`] from the work-precision study of `docs/stiff-integrator-choice.md`:
+/// the cheapest setting whose peak-force and energy-per-cycle errors stay below half the
+/// 1e-3 rule (a margin of 2) on the benchmark runs of variant 4 in both input modes.
+pub const DEFAULT_RTOL: f64 = 1e-3;
+/// Default tableau of the stiff variants (see [`DEFAULT_RTOL`]).
+pub const DEFAULT_METHOD: StiffMethod = StiffMethod::Ros3;
 
 /// The stiff system handed to the integrator: the struts with inputs linear in time over
 /// the current interval, `u(t) = u_0 + (t - t_0) du`.
@@ -305,7 +315,7 @@ impl Model for HydroPneumaticSuspension {
         description: "Left and right hydro-pneumatic struts of H. Su (1990), ch. 6: independent, interconnected, tunable (ideal and higher order), compliant",
         version: env!("CARGO_PKG_VERSION"),
         documentation_html: DOC,
-        default_experiment: (0.0, 10.0, 1e-3, 1e-4),
+        default_experiment: (0.0, 10.0, 1e-3, DEFAULT_RTOL),
     };
 
     fn new() -> Self {
@@ -346,7 +356,10 @@ impl Model for HydroPneumaticSuspension {
         (v.X_stl, v.X_str, v.p_0l, v.p_0r) = (s.X_stl, s.X_str, s.p_0l, s.p_0r);
         (v.V_0l, v.V_0r) = (s.V_0l, s.V_0r);
         [v.p_23_0l, v.p_23_0r] = struts.p_23_0;
-        let options = StiffOptions::new(ctx.tolerance, struts.nominal_magnitudes());
+        let options = StiffOptions {
+            method: DEFAULT_METHOD,
+            ..StiffOptions::new(ctx.tolerance, struts.nominal_magnitudes())
+        };
         let system = |struts| StrutSystem::new(struts, ctx.t, u, StrutInputs::default());
         self.dyn_ = match model {
             SuspensionModel::TunableHigherOrder => Dynamics::HigherOrder(Box::new(Stiff(
@@ -841,9 +854,10 @@ mod tests {
     }
 
     /// The accuracy rule of issue 13 on the benchmark run (variant 4, 1 ms communication
-    /// steps), with input derivatives and with the inputs held: at the default tolerance the
-    /// peak strut force over 1 s and the energy dissipated by both struts in the last cycle
-    /// (`sum of f dz`) lie within 1e-3 of a run at rtol 1e-10.
+    /// steps), with input derivatives and with the inputs held: at the default tolerance and
+    /// method the peak strut force over 1 s and the energy dissipated by both struts in the
+    /// last cycle (`sum of f dz`) lie within 5e-4 (the 1e-3 rule with a margin of 2) of a run
+    /// at rtol 1e-10.
     #[test]
     fn default_tolerance_keeps_peak_force_and_energy_within_1e_3_of_a_tight_run() {
         let h = 1e-3;
@@ -873,14 +887,15 @@ mod tests {
             (peak, energy, s.m.integrator_stats())
         };
         for derivatives in [true, false] {
-            let (p4, e4, st) = run(1e-4, derivatives);
+            let (p4, e4, st) = run(DEFAULT_RTOL, derivatives);
             let (p10, e10, _) = run(1e-10, derivatives);
             eprintln!(
                 "derivatives {derivatives}: peak {p4} vs {p10} N, energy {e4} vs {e10} J; {st:?}"
             );
-            assert!((p4 - p10).abs() < 1e-3 * p10, "peak {p4} vs {p10} N");
+            // The rule (1e-3) with the margin of 2 the defaults were chosen with.
+            assert!((p4 - p10).abs() < 5e-4 * p10, "peak {p4} vs {p10} N");
             assert!(
-                (e4 - e10).abs() < 1e-3 * e10.abs(),
+                (e4 - e10).abs() < 5e-4 * e10.abs(),
                 "energy {e4} vs {e10} J"
             );
         }

@@ -28,7 +28,10 @@ impl HigherOrderDamper {
     pub fn new(params: ReliefDamperParams, t_0: f64, rtol: f64) -> PResult<Self> {
         let model = ReliefDamperModel::new(params)?;
         let y_0 = model.equilibrium_state();
-        let options = StiffOptions::new(rtol, model.nominal_scales());
+        let options = StiffOptions {
+            method: DEFAULT_METHOD,
+            ..StiffOptions::new(rtol, model.nominal_scales())
+        };
         let mut integrator = FixedStiffIntegrator::new(model, t_0, &y_0, options)?;
         integrator.system_mut().set_inputs(DamperInputs {
             t_0,

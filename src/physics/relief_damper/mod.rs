@@ -91,5 +91,11 @@ pub const YDOT_E: usize = 6;
 /// Gas volume, as a fraction of `V_0`, below which chamber III counts as collapsed
 /// (`p_3 > 630 p_0` for `gamma = 1.4`).
 pub const GAS_COLLAPSE_FRACTION: f64 = 1e-2;
-/// Default relative tolerance of [`HigherOrderDamper`] (FMI default experiment tolerance).
-pub const DEFAULT_RTOL: f64 = 1e-4;
+/// Default relative tolerance of [`HigherOrderDamper`] (FMI default experiment tolerance;
+/// `fmi2SetupExperiment`'s tolerance replaces it when given), chosen with
+/// [`DEFAULT_METHOD`] from the work-precision study of `docs/stiff-integrator-choice.md`:
+/// the cheapest setting whose peak-force and energy-per-cycle errors stay below half the
+/// 1e-3 rule (a margin of 2) on the benchmark runs in both input modes.
+pub const DEFAULT_RTOL: f64 = 5e-4;
+/// Default tableau of [`HigherOrderDamper`] (see [`DEFAULT_RTOL`]).
+pub const DEFAULT_METHOD: super::stiff::StiffMethod = super::stiff::StiffMethod::Ros34Pw2;

@@ -515,9 +515,10 @@ fn default_tolerance_keeps_peak_force_and_energy_within_1e_3_of_a_tight_run() {
         let (p4, e4, s) = run(DEFAULT_RTOL, derivatives);
         let (p10, e10, _) = run(1e-10, derivatives);
         eprintln!("derivatives {derivatives}: peak {p4} vs {p10} N, energy {e4} vs {e10} J; {s:?}");
-        assert!((p4 - p10).abs() < 1e-3 * p10, "peak {p4} vs {p10} N");
+        // The rule (1e-3) with the margin of 2 the defaults were chosen with.
+        assert!((p4 - p10).abs() < 5e-4 * p10, "peak {p4} vs {p10} N");
         assert!(
-            (e4 - e10).abs() < 1e-3 * e10.abs(),
+            (e4 - e10).abs() < 5e-4 * e10.abs(),
             "energy {e4} vs {e10} J"
         );
     }
