@@ -96,6 +96,6 @@ pub const GAS_COLLAPSE_FRACTION: f64 = 1e-2;
 /// [`DEFAULT_METHOD`] from the work-precision study of `docs/stiff-integrator-choice.md`:
 /// the cheapest setting whose peak-force and energy-per-cycle errors stay below half the
 /// 1e-3 rule (a margin of 2) on the benchmark runs in both input modes.
-pub const DEFAULT_RTOL: f64 = 5e-4;
+pub const DEFAULT_RTOL: f64 = 1e-2;
 /// Default tableau of [`HigherOrderDamper`] (see [`DEFAULT_RTOL`]).
-pub const DEFAULT_METHOD: super::stiff::StiffMethod = super::stiff::StiffMethod::Ros34Pw2;
+pub const DEFAULT_METHOD: super::stiff::StiffMethod = super::stiff::StiffMethod::Rodas4;
