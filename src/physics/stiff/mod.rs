@@ -12,12 +12,18 @@
 //! y_new = y + sum_i m_i u_i,   error = sum_i (m_i - mhat_i) u_i
 //! ```
 //!
-//! Two tableaus are implemented ([`StiffMethod`]):
+//! Four tableaus are implemented ([`StiffMethod`]); the two cheaper ones, ROS3 and ROS2,
+//! are candidates of the work-precision study in `docs/stiff-integrator-choice.md`:
 //! * **ROS34PW2** (default): 4 stages, order 3, embedded order 2, L-stable and stiffly
 //!   accurate (`R(inf) = 0`), a W-method (it keeps its order with an approximate Jacobian).
 //!   4 right-hand sides, 1 Jacobian, 1 LU per step.
 //! * **RODAS4** (Hairer & Wanner, `rodas.f`): 6 stages, order 4, embedded order 3, L-stable,
 //!   stiffly accurate. 6 right-hand sides, 1 Jacobian, 1 LU per step.
+//! * **ROS3** (Sandu et al. 1997): 3 stages, order 3, embedded order 2, L-stable, not stiffly
+//!   accurate; its third stage reuses the second's right-hand side: 2 right-hand sides per
+//!   step ([`Tableau::new_f`]).
+//! * **ROS2** (Verwer et al. 1999): 2 stages, order 2, embedded order 1, L-stable; 2
+//!   right-hand sides per step.
 //!
 //! Measured on the benchmark runs (10 s, 1 ms communication steps, rtol 1e-4; the first
 //! second of them in the accuracy tests of `relief_damper` and `components::hydropneumatic`,
@@ -85,6 +91,9 @@
 //! | stage sums as slice axpys, `1/h` hoisted, stages solved in place | 19.4 k | 42.2 k | 36.7 k | 60.4 k |
 //! | damper RHS constants once per parameter set | 19.2 k | 41.9 k | | |
 //! | filtered error estimate (above) | 19.2 k | 38.3 k | 36.4 k | 36.0 k |
+//! | main ed9596d, re-measured | 18.9 k | 38.0 k | 35.7 k | 35.5 k |
+//! | gas law as `exp(-gamma ln_1p(dV / V_0))` ([`polytropic_pressure_at_change`](crate::physics::elements::polytropic_pressure_at_change)); strut orifice law `s^(1/4)` by two `sqrt` | 18.4 k | 36.9 k | | |
+//! | strut: one evaluation for `f` and `J`, analytic `df/dt`, `W` as two 5x5 circuit blocks ([`blocks`]) | | | 23.5 k | 25.0 k |
 //!
 //! Tried and not kept: one fused pass per element over all stage coefficients (+1.6 k on
 //! the damper with derivatives: the coefficient loop inside defeats vectorization), `1/cbrt`
@@ -98,8 +107,10 @@
 //! structured solve = 2.1 k; the integrator's bookkeeping (stage sums, error norm, state
 //! checks, `df/dt`, the damper's own transaction) 1.5 k per step attempt = 5.3 k; the FMI
 //! layer and the driver 1 k. Against the dense path the structured solve saves 1.0 k per
-//! factorization (nalgebra's 7x7 LU: 1.5 k) and 0.15 k per solve (0.26 k). The strut keeps
-//! the dense LU: 3.3 k per 10x10 factorization, 0.5 k per solve, 25 % of its 36.4 k.
+//! factorization (nalgebra's 7x7 LU: 1.5 k) and 0.15 k per solve (0.26 k). The strut's
+//! dense 10x10 LU (3.3 k per factorization, 0.5 k per solve, 25 % of its 36.4 k) is now two
+//! 5x5 blocks, one per hydraulic circuit (its Jacobian couples no state of one circuit to
+//! the other, [`HydroStruts::circuits`](crate::physics::hydropneumatic::HydroStruts::circuits)).
 //!
 //! The floor: this method needs 4 right-hand sides per step and, on this input, 3.2 steps per
 //! millisecond at rtol 1e-4 (the accuracy rule); at 640 instructions per right-hand side
@@ -138,6 +149,7 @@
 //! the state values.
 #![allow(non_snake_case)]
 
+pub mod blocks;
 mod controller;
 mod integrator;
 mod options;
@@ -152,7 +164,7 @@ mod tests;
 pub use integrator::{FixedStiffIntegrator, IntegratorState, StiffIntegrator, check_start};
 pub use options::{StiffOptions, StiffStats};
 pub use system::{StiffSystem, finite_difference_jacobian, forward_difference_in_time};
-pub use tableau::{RODAS4, ROS34PW2, StiffMethod, Tableau};
+pub use tableau::{RODAS4, ROS2, ROS3, ROS34PW2, StiffMethod, Tableau};
 
 /// A state vector for an error message: `[y_0, y_1, ...]` in `%.6e`.
 pub fn format_state(y: &[f64]) -> String {
