@@ -35,6 +35,7 @@ pub mod recorder;
 pub mod run;
 pub mod slave;
 pub mod spectrum;
+pub mod ssp;
 pub mod study;
 pub mod system;
 

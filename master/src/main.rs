@@ -25,8 +25,9 @@ struct Cli {
 enum Command {
     /// Say which FMI version an FMU is and list its variables.
     Info { fmu: PathBuf },
-    /// Simulate a system (SYSTEM.json, see docs/system-format.md) or one FMU (X.fmu) and
-    /// write the chosen variables as CSV.
+    /// Simulate a system (SYSTEM.json, see docs/system-format.md, or an SSP archive
+    /// SYSTEM.ssp, see docs/ssp.md) or one FMU (X.fmu) and write the chosen variables as
+    /// CSV.
     Run {
         fmu: PathBuf,
         /// Instance name (default: the model identifier); CSV columns are <instance>.<name>.
@@ -62,6 +63,17 @@ enum Command {
         interval: Option<f64>,
         /// A system with the FMUs of this FMI version (2.0 or 3.0) for every component
         /// named by model identifier (the 3.0 ones are target/fmus/fmi3/<Id>.fmu).
+        #[arg(long, value_name = "VERSION")]
+        fmi: Option<FmiVersion>,
+    },
+    /// Write a system (SYSTEM.json) as an SSP 1.0 archive with its FMUs, which
+    /// OMSimulator, libcosim, FMPy and `cosim run` run (docs/ssp.md).
+    ExportSsp {
+        system: PathBuf,
+        /// The archive (default: SYSTEM.ssp beside SYSTEM.json).
+        #[arg(short, long)]
+        out: Option<PathBuf>,
+        /// The system with the FMUs of this FMI version (2.0 or 3.0), as `run --fmi`.
         #[arg(long, value_name = "VERSION")]
         fmi: Option<FmiVersion>,
     },
@@ -146,6 +158,7 @@ fn run_system(
     out: Option<PathBuf>,
 ) -> Result<(), String> {
     let sys = System::load_with(path, fmi).map_err(|e| e.to_string())?;
+    warn_archive(&sys);
     let out = out.or_else(|| sys.file.recording.csv.as_ref().map(|c| sys.base.join(c)));
     let (rec, result) = sys.run(opts);
     if let Some(rec) = rec {
@@ -154,6 +167,29 @@ fn run_system(
             .map_err(|e| format!("write CSV: {e}"))?;
     }
     result.map(|_| ()).map_err(|e| e.to_string())
+}
+
+/// What an imported SSP archive set that the system ignores (parameters of no variable).
+fn warn_archive(sys: &System) {
+    for w in sys.archive.iter().flat_map(|a| &a.warnings) {
+        eprintln!("warning: {w}");
+    }
+}
+
+/// `cosim export-ssp SYSTEM.json`: the archive, and a note of what only `cosim` applies.
+fn export_ssp(path: &Path, fmi: Option<FmiVersion>, out: Option<PathBuf>) -> Result<(), String> {
+    let sys = System::load_with(path, fmi).map_err(|e| e.to_string())?;
+    let out = out.unwrap_or_else(|| path.with_extension("ssp"));
+    let notes = cosim::ssp::export(&sys, path, &out).map_err(|e| e.to_string())?;
+    if !notes.is_empty() {
+        eprintln!(
+            "note: kept in cosim's annotation, which OMSimulator, libcosim and FMPy skip \
+             (they run their own fixed-step master): {}",
+            notes.join(", ")
+        );
+    }
+    println!("wrote {}", out.display());
+    Ok(())
 }
 
 /// What `cosim study` does besides running the study whole.
@@ -173,6 +209,7 @@ fn run_study(
     mode: StudyMode,
 ) -> Result<(), String> {
     let study = cosim::Study::load_with(path, fmi).map_err(|e| e.to_string())?;
+    warn_archive(&study.system);
     let result = match mode {
         StudyMode::Whole => study.run(threads, quiet),
         StudyMode::Merge(files) => study.merge(&files),
@@ -450,7 +487,10 @@ fn main() -> ExitCode {
                 Ok(p) => p,
                 Err(code) => return code,
             };
-            if fmu.extension().is_some_and(|e| e == "json") {
+            if fmu
+                .extension()
+                .is_some_and(|e| e == "json" || e.eq_ignore_ascii_case("ssp"))
+            {
                 let opts = RunOptions {
                     set: pairs,
                     stop,
@@ -509,6 +549,9 @@ fn main() -> ExitCode {
                 (None, true, false) => StudyMode::Whole,
             };
             return finish(run_study(&study, fmi, threads, quiet, mode));
+        }
+        Command::ExportSsp { system, out, fmi } => {
+            return finish(export_ssp(&system, fmi, out));
         }
         Command::Compare {
             system,

@@ -481,6 +481,8 @@ pub struct System {
     pub order: Vec<usize>,
     /// Links whose input lies on a cycle of direct feedthrough (solved by iteration).
     pub loop_links: Vec<usize>,
+    /// The SSP archive the system was read from, whose extracted FMUs it runs.
+    pub archive: Option<std::sync::Arc<crate::ssp::Archive>>,
 }
 
 /// The FMU directory of the workspace the master was built in ([`crate::fmu_dir`]: it
@@ -531,6 +533,12 @@ impl System {
     /// identifier ([`SystemFile::use_fmi`]) when given.
     pub fn load_with(path: impl AsRef<Path>, fmi: Option<FmiVersion>) -> Result<System, Error> {
         let path = path.as_ref();
+        if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("ssp"))
+        {
+            return System::load_ssp(path, fmi);
+        }
         let text = std::fs::read_to_string(path)
             .map_err(|e| Error::new("system", "read", format!("{}: {e}", path.display())))?;
         let mut file = SystemFile::parse(&text).map_err(|mut e| {
@@ -542,6 +550,31 @@ impl System {
         }
         let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
         System::new(file, base)
+    }
+
+    /// An SSP archive ([`crate::ssp::import`]): its FMUs are extracted to a temporary
+    /// directory that lives as long as the system; errors name the archive's elements.
+    fn load_ssp(path: &Path, fmi: Option<FmiVersion>) -> Result<System, Error> {
+        if let Some(v) = fmi {
+            return Err(Error::new(
+                "system",
+                "--fmi",
+                format!(
+                    "{}: an SSP archive carries its FMUs; --fmi {v} picks FMUs by model \
+                     identifier in a JSON system",
+                    path.display()
+                ),
+            ));
+        }
+        let archive = crate::ssp::import(path)?;
+        let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        let mut sys = System::new(archive.file.clone(), base).map_err(|e| {
+            let mut e = archive.locate(e);
+            e.message = format!("{}: {}", path.display(), e.message);
+            e
+        })?;
+        sys.archive = Some(std::sync::Arc::new(archive));
+        Ok(sys)
     }
 
     pub fn new(file: SystemFile, base: PathBuf) -> Result<System, Error> {
@@ -726,6 +759,7 @@ impl System {
             links,
             order,
             loop_links: Vec::new(),
+            archive: None,
         };
         let (loop_links, cycle) = sys.feedthrough_loops();
         if let Some(cycle) = cycle
