@@ -6,7 +6,8 @@ algorithm (Jacobi, inputs held constant over the step):
 1. the bundled Rust master, `cosim run SYSTEM.json`;
 2. a small independent master written here on FMPy's `FMU2Slave`, and the same master on
    `FMU3Slave` with the FMI 3.0 builds of the FMUs;
-3. DNV's libcosim (through libcosimpy), whose fixed-step algorithm is Jacobi as well.
+3. DNV's libcosim (through libcosimpy), whose fixed-step algorithm is Jacobi as well, on the
+   system's SSP archive (`cosim export-ssp`), connections and parameters read from it.
 
 The three must agree within 1e-6 of each variable's range; the FMI 3.0 run of the Python
 master must reproduce its FMI 2.0 run bit for bit (both hold the inputs over the step). The Python master follows the
@@ -26,6 +27,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 
+from libcosim_ssp import export_ssp, run_libcosim
 from target_paths import COSIM, FMU3_DIR, FMU_DIR, ROOT
 
 # (example, overrides of component parameters, stop time)
@@ -144,57 +146,6 @@ def run_fmpy_jacobi(sys_, tmp_path, fmu_dir=FMU_DIR):
     return res
 
 
-def run_libcosim(sys_):
-    from libcosimpy import CosimConstants
-    from libcosimpy.CosimEnums import CosimVariableType
-    from libcosimpy.CosimExecution import CosimExecution
-    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-    from libcosimpy.CosimObserver import CosimObserver
-    from libcosimpy.CosimSlave import CosimLocalSlave
-
-    log_output_level(CosimLogLevel.WARNING)
-    exp = sys_["experiment"]
-    h_ns = int(round(exp["step"] * 1e9))
-    steps = int(round(exp["stop"] / exp["step"]))
-    ex = CosimExecution.from_step_size(step_size=h_ns)
-    index, vrs = {}, {}
-    for c in sys_["components"]:
-        fmu = FMU_DIR / f"{c['fmu']}.fmu"
-        i = ex.add_local_slave(local_slave=CosimLocalSlave(fmu_path=str(fmu), instance_name=c["name"]))
-        assert i >= 0, f"libcosim could not load {fmu}"
-        index[c["name"]] = i
-        vrs[c["name"]] = {v.name: v for v in read_model_description(fmu).modelVariables}
-        for name, value in c.get("parameters", {}).items():
-            v = vrs[c["name"]][name]
-            if v.type == "Real":
-                assert ex.real_initial_value(i, v.valueReference, float(value))
-            elif v.type in ("Integer", "Enumeration"):
-                assert ex.integer_initial_value(i, v.valueReference, int(value))
-            else:
-                assert ex.boolean_initial_value(i, v.valueReference, bool(value))
-    for conn in sys_["connections"]:
-        (a, va), (b, vb) = conn["from"].split(".", 1), conn["to"].split(".", 1)
-        assert CosimConstants.success == ex.connect_real_variables(
-            index[a], vrs[a][va].valueReference, index[b], vrs[b][vb].valueReference
-        ), conn
-    observer = CosimObserver.create_time_series(buffer_size=steps + 10)
-    assert ex.add_observer(observer)
-    names = sys_["recording"]["variables"]
-    for n in names:
-        inst, var = n.split(".", 1)
-        assert observer.start_time_series(index[inst], vrs[inst][var].valueReference, CosimVariableType.REAL)
-    assert ex.simulate_until(target_time=steps * h_ns)
-    res = {}
-    for n in names:
-        inst, var = n.split(".", 1)
-        times, _, values = observer.time_series_real_samples(
-            index[inst], vrs[inst][var].valueReference, from_step=1, sample_count=steps
-        )
-        res[n] = np.array(values)
-        res["time"] = np.array(times) * 1e-9
-    return res
-
-
 def assert_agree(a, b, names, what, skip_first=0):
     for n in names:
         x, y = a[n][skip_first:], b[n]
@@ -217,8 +168,11 @@ def test_rust_master_fmpy_master_and_libcosim_agree(example, overrides, stop, tm
     py3 = run_fmpy_jacobi(sys_, tmp_path / "fmi3", FMU3_DIR)
     for n in ["time", *names]:
         assert np.array_equal(py3[n].view(np.uint64), py[n].view(np.uint64)), f"FMI 3.0 vs 2.0 in FMPy: {n}"
-    lc = run_libcosim(sys_)
-    # libcosim's first observed sample is at t = h (after the first step).
+    # libcosim runs the system's SSP archive as it is (connections and parameters from the
+    # archive); its first observed sample is at t = h (after the first step).
+    exp = sys_["experiment"]
+    steps = int(round(exp["stop"] / exp["step"]))
+    lc = run_libcosim(export_ssp(path, tmp_path / "system.ssp"), names, exp["step"], steps)
     np.testing.assert_allclose(lc["time"][:5], rust["time"][1:6], rtol=0, atol=1e-9)
     assert_agree(rust, lc, names, "cosim vs libcosim", skip_first=1)
 

@@ -37,6 +37,7 @@ import numpy as np
 import pytest
 from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
 
+from libcosim_ssp import export_ssp, run_libcosim
 from target_paths import COSIM, ROOT
 
 EXAMPLES = sorted(p.stem for p in (ROOT / "examples").glob("*.json"))
@@ -56,14 +57,7 @@ def archives(tmp_path_factory):
     d = tmp_path_factory.mktemp("ssp")
     out = {}
     for name in EXAMPLES:
-        p = d / f"{name}.ssp"
-        r = subprocess.run(
-            [str(COSIM), "export-ssp", str(ROOT / "examples" / f"{name}.json"), "-o", str(p)],
-            capture_output=True,
-            text=True,
-        )
-        assert r.returncode == 0, r.stderr
-        out[name] = p
+        out[name] = export_ssp(ROOT / "examples" / f"{name}.json", d / f"{name}.ssp")
     return out
 
 
@@ -105,36 +99,6 @@ def test_export_validates_against_the_ssp_schema(archives, name):
     assert ssd.version == "1.0"
     comps = [c.name for c in ssd.system.elements]
     assert comps == [c["name"] for c in system(name)["components"]]
-
-
-def run_libcosim(path, names, h, steps):
-    from libcosimpy.CosimEnums import CosimVariableType
-    from libcosimpy.CosimExecution import CosimExecution
-    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-    from libcosimpy.CosimObserver import CosimObserver
-
-    log_output_level(CosimLogLevel.WARNING)
-    ex = CosimExecution.from_ssp_file(ssp_path=str(path))
-    index = {s.name.decode(): s.index for s in ex.slave_infos()}
-    vrs = {
-        inst: {v.name.decode(): v.reference for v in ex.slave_variables(i)} for inst, i in index.items()
-    }
-    observer = CosimObserver.create_time_series(buffer_size=steps + 10)
-    assert ex.add_observer(observer)
-    for n in names:
-        inst, var = n.split(".", 1)
-        assert observer.start_time_series(index[inst], vrs[inst][var], CosimVariableType.REAL)
-    h_ns = int(round(h * 1e9))
-    assert ex.simulate_until(target_time=steps * h_ns)
-    res = {}
-    for n in names:
-        inst, var = n.split(".", 1)
-        times, _, values = observer.time_series_real_samples(
-            index[inst], vrs[inst][var], from_step=1, sample_count=steps
-        )
-        res[n] = np.array(values)
-        res["time"] = np.array(times) * 1e-9
-    return res
 
 
 @pytest.mark.parametrize("name", EXAMPLES)
