@@ -335,3 +335,29 @@ fn what_ssp_cannot_carry_is_refused_with_its_json_path() {
         "{e}"
     );
 }
+
+/// A study of an archive is the study of the JSON it was exported from, number for number.
+#[test]
+fn a_study_runs_on_an_archive_as_on_its_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = root().join("examples/quarter_car_bump.json");
+    let sys = System::load(&json).unwrap();
+    cosim::ssp::export(&sys, &json, &dir.path().join("qc.ssp")).unwrap();
+    let study = |system: &str| {
+        let text = format!(
+            r#"{{ "system": "{system}", "stop": 0.05, "csv": "out.csv",
+                 "grid": [{{ "parameter": "damper.damper_model", "values": [1, 2] }}],
+                 "analysis": {{ "type": "transient",
+                   "reductions": [{{ "name": "peak_x_s", "of": "body.x_s", "reduce": "peak" }}] }} }}"#
+        );
+        let p = dir.path().join("study.json");
+        std::fs::write(&p, text).unwrap();
+        let s = cosim::Study::load(&p).unwrap_or_else(|e| panic!("{e}"));
+        let r = s.run(Some(1), true).unwrap();
+        r.runs.iter().map(|r| r.numbers.clone()).collect::<Vec<_>>()
+    };
+    let (a, b) = (study(&json.display().to_string()), study("qc.ssp"));
+    assert_eq!(a.len(), 2);
+    assert!(a[0][0] > 0.0 && a[0][0] != a[1][0], "{a:?}");
+    assert_eq!(a, b);
+}
