@@ -573,6 +573,10 @@ impl System {
             e.message = format!("{}: {}", path.display(), e.message);
             e
         })?;
+        archive.check_units(&sys).map_err(|mut e| {
+            e.message = format!("{}: {}", path.display(), e.message);
+            e
+        })?;
         sys.archive = Some(std::sync::Arc::new(archive));
         Ok(sys)
     }

@@ -65,8 +65,10 @@ fn every_example_round_trips_through_an_archive_to_the_same_csv() {
 fn write_zip(path: &Path, entries: &[(&str, Vec<u8>)]) {
     let mut z = zip::ZipWriter::new(std::fs::File::create(path).unwrap());
     for (name, bytes) in entries {
-        z.start_file(*name, zip::write::SimpleFileOptions::default())
-            .unwrap();
+        // Stored: deflating the FMUs again would only slow the test.
+        let opts = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Stored);
+        z.start_file(*name, opts).unwrap();
         z.write_all(bytes).unwrap();
     }
     z.finish().unwrap();
@@ -238,6 +240,15 @@ fn bad_archives_are_refused_with_the_place_named() {
     let e = import_error(&good.replace(r#"startConnector="x_r""#, r#"startConnector="contact""#));
     assert!(
         e.contains("type mismatch: road.contact is Boolean, body.x_1 is Real"),
+        "{e}"
+    );
+    // Different units without suppressUnitConversion: cosim converts none.
+    let e = import_error(&good.replace(
+        r#"startConnector="x_r" endElement="body" endConnector="x_1""#,
+        r#"startConnector="xdot_r" endElement="body" endConnector="x_1""#,
+    ));
+    assert!(
+        e.contains("from unit m/s to unit m") && e.contains("suppressUnitConversion"),
         "{e}"
     );
     // An output connected to an output: the JSON check, located in the archive.

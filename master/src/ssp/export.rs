@@ -398,15 +398,22 @@ pub fn export(sys: &System, json: &Path, out: &Path) -> Result<Vec<String>, Erro
             };
             let (se, sc) = end(l.from[0]);
             let (ee, ec) = end(l.to);
-            w.empty(
-                "ssd:Connection",
-                &[
-                    ("startElement", se),
-                    ("startConnector", sc),
-                    ("endElement", ee),
-                    ("endConnector", ec),
-                ],
-            );
+            let mut attrs = vec![
+                ("startElement", se),
+                ("startConnector", sc),
+                ("endElement", ee),
+                ("endConnector", ec),
+            ];
+            // The JSON passes values unchanged between variables of different units; SSP
+            // asks the master to convert unless told not to.
+            let unit =
+                |p: crate::system::Port| &sys.fmus[p.component].info.variables[p.variable].unit;
+            if let (Some(a), Some(b)) = (unit(l.from[0]), unit(l.to))
+                && a != b
+            {
+                attrs.push(("suppressUnitConversion", "true".into()));
+            }
+            w.empty("ssd:Connection", &attrs);
         }
         w.end("ssd:Connections");
     }

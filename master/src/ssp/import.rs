@@ -37,6 +37,9 @@ pub struct Archive {
     pub warnings: Vec<String>,
     /// JSON path of each part of `file` -> where it came from in the archive.
     locations: Vec<(String, String)>,
+    /// Per connection: `suppressUnitConversion="true"` (the master runs no unit conversion,
+    /// so a connection between different units without it is refused).
+    suppress_unit_conversion: Vec<bool>,
     dir: tempfile::TempDir,
 }
 
@@ -61,6 +64,36 @@ impl Archive {
             }
         }
         e
+    }
+
+    /// Refuse a connection between variables of different units unless the archive says
+    /// `suppressUnitConversion="true"`: SSP asks the master to convert, and `cosim` does not.
+    pub fn check_units(&self, sys: &crate::System) -> Result<(), Error> {
+        for (i, l) in sys.links.iter().enumerate() {
+            let unit = |p: crate::system::Port| {
+                sys.fmus[p.component].info.variables[p.variable]
+                    .unit
+                    .clone()
+            };
+            if let (Some(a), Some(b)) = (unit(l.from[0]), unit(l.to))
+                && a != b
+                && !self
+                    .suppress_unit_conversion
+                    .get(i)
+                    .copied()
+                    .unwrap_or(false)
+            {
+                return Err(self.locate(Error::new(
+                    "ssp",
+                    "import",
+                    format!(
+                        "$.connections[{i}]: from unit {a} to unit {b}: cosim converts no \
+                         units; set suppressUnitConversion=\"true\" to pass the value unchanged"
+                    ),
+                )));
+            }
+        }
+        Ok(())
     }
 
     /// The directory the FMUs were extracted to (removed when the archive is dropped).
@@ -466,6 +499,7 @@ pub fn import(path: &Path) -> Result<Archive, Error> {
 
     // Connections.
     let mut connections = Vec::new();
+    let mut suppress_unit_conversion = Vec::new();
     if let Some(cs) = system.child("Connections") {
         for c in cs.all("Connection") {
             let i = connections.len();
@@ -518,6 +552,7 @@ pub fn import(path: &Path) -> Result<Archive, Error> {
                 format!("$.connections[{i}]"),
                 format!("{loc} {se}.{sc} -> {ee}.{ec}"),
             ));
+            suppress_unit_conversion.push(c.attr("suppressUnitConversion") == Some("true"));
             connections.push(ConnectionSpec {
                 from: Sources::One(format!("{se}.{sc}")),
                 to: format!("{ee}.{ec}"),
@@ -666,6 +701,7 @@ pub fn import(path: &Path) -> Result<Archive, Error> {
         },
         warnings,
         locations,
+        suppress_unit_conversion,
         dir,
     };
     // The checks of the JSON format that need no FMU, located in the archive.
