@@ -155,15 +155,18 @@ fn log_categories(fmi: Fmi) -> &'static [(&'static str, &'static str)] {
 }
 
 /// `<Unknown index=".." dependencies=".." dependenciesKind="..">` (2.0, indices: value
-/// reference + 1) or `<Output|InitialUnknown valueReference=".." ..>` (3.0) of `v`
+/// reference + 1) or `<Output|InitialUnknown valueReference=".." ..>` (3.0, value
+/// references: the same numbers) of `v`
 /// depending on the value references `deps` (sorted): an empty list is written (no
 /// dependency), never left out (which would mean "depends on every known"). Every kind is
 /// `dependent`: no known enters as a constant factor c*v with c fixed before initialization.
 fn unknown<'a>(fmi: Fmi, element: &'a str, v: &Var, deps: &[u32]) -> BytesStart<'a> {
     let mut u = BytesStart::new(element);
+    // 2.0: the 1-based index in ModelVariables; 3.0: the value reference, which is that
+    // same position (`fmi3::value_reference`), so both readings of the list agree.
     let (attr, offset) = match fmi {
         Fmi::V2 => ("index", 1),
-        Fmi::V3 => ("valueReference", 0),
+        Fmi::V3 => ("valueReference", crate::fmi3::value_reference(0)),
     };
     u.push_attribute((attr, (v.vr + offset).to_string().as_str()));
     let list: Vec<String> = deps.iter().map(|d| (d + offset).to_string()).collect();
@@ -245,7 +248,11 @@ fn write_variable(x: &mut Xml, fmi: Fmi, v: &Var) -> Result<(), String> {
         Fmi::V3 => tag,
     });
     sv.push_attribute(("name", v.name));
-    sv.push_attribute(("valueReference", v.vr.to_string().as_str()));
+    let vr = match fmi {
+        Fmi::V2 => v.vr,
+        Fmi::V3 => crate::fmi3::value_reference(v.vr),
+    };
+    sv.push_attribute(("valueReference", vr.to_string().as_str()));
     // 3.0 names the items in the type definition; 2.0's Integer encoding lists them here.
     let description = match fmi {
         Fmi::V2 => var_description(v),
@@ -304,8 +311,8 @@ fn write_variable(x: &mut Xml, fmi: Fmi, v: &Var) -> Result<(), String> {
 }
 
 /// The complete `modelDescription.xml` of model `M` for FMI version `fmi`. Both versions
-/// carry the same variables (same value references, units, bounds, starts) and the same
-/// dependency sets; 3.0 adds the independent variable `time` and declares enumerations as
+/// carry the same variables (same order, units, bounds, starts; 3.0's value references are
+/// the positions, 2.0's + 1: `fmi3::value_reference`) and the same dependency sets; 3.0 adds the independent variable `time` and declares enumerations as
 /// `Enumeration` variables of an `EnumerationType`.
 pub fn model_description<M: Model>(fmi: Fmi) -> Result<String, String> {
     let vars = M::Vars::vars();

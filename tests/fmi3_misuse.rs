@@ -198,15 +198,23 @@ fn fmi3_arguments_are_checked() {
         let f = driven(target, api, 1);
         let out = target.vrs(Causality::Output, true);
         let mut x = vec![0.0; out.len() + 1];
-        let st =
-            unsafe { (f.api.get_float64)(f.c, out.as_ptr(), out.len(), x.as_mut_ptr(), x.len()) };
+        let st = unsafe {
+            (f.api.get_float64)(f.c, refs(&out).as_ptr(), out.len(), x.as_mut_ptr(), x.len())
+        };
         assert_eq!(st, FMI3_ERROR, "{id}");
         assert!(f.last_error().contains("nValues"), "{id}");
         let before = f.fingerprint();
         let inputs = target.vrs(Causality::Input, true);
         let u = vec![0.25; inputs.len() + 1];
-        let st =
-            unsafe { (f.api.set_float64)(f.c, inputs.as_ptr(), inputs.len(), u.as_ptr(), u.len()) };
+        let st = unsafe {
+            (f.api.set_float64)(
+                f.c,
+                refs(&inputs).as_ptr(),
+                inputs.len(),
+                u.as_ptr(),
+                u.len(),
+            )
+        };
         assert_eq!(st, FMI3_ERROR, "{id}");
         assert!(f.fingerprint() == before, "{id}");
         assert_eq!(unsafe { (f.api.enter_step_mode)(f.c) }, FMI3_ERROR, "{id}");
@@ -254,6 +262,46 @@ proptest! {
         let mut e = misuse::Expected::new();
         for op in &ops {
             misuse::run(&f, &mut e, op)?;
+        }
+    }
+}
+
+/// The value references of the C calls are the positions in `ModelVariables`: 0 and one
+/// past `time` name nothing, `time` is read only by `fmi3GetFloat64`, and each message
+/// gives the caller's number.
+#[test]
+fn value_references_outside_the_positions_are_refused_in_the_callers_numbering() {
+    for (target, api) in every_fmu3() {
+        let id = target.identifier;
+        let f = driven(target, api, 1);
+        let time = suspension::fmi3::time_value_reference(target.vars);
+        let mut x = [0.0];
+        for bad in [0, time + 1] {
+            let st = unsafe { (f.api.get_float64)(f.c, &bad, 1, x.as_mut_ptr(), 1) };
+            assert_eq!(st, FMI3_ERROR, "{id}");
+            let e = f.last_error();
+            assert!(
+                e.contains(&format!("unknown value reference {bad} ")),
+                "{id}: {e}"
+            );
+        }
+        let st = unsafe { (f.api.get_float64)(f.c, &time, 1, x.as_mut_ptr(), 1) };
+        assert_eq!(st, FMI3_OK, "{id}");
+        assert_eq!(x[0], f.float64(f.time_vr()), "{id}");
+        let st = unsafe { (f.api.set_float64)(f.c, &time, 1, [1.0].as_ptr(), 1) };
+        assert_eq!(st, FMI3_ERROR, "{id}");
+        let e = f.last_error();
+        assert!(
+            e.contains(&format!("time (value reference {time})")),
+            "{id}: {e}"
+        );
+        // The first variable is at 1, the 2.0 reference 0.
+        let mut y = [0.0];
+        let v0 = &target.vars[0];
+        if v0.kind == Kind::Real {
+            let st = unsafe { (f.api.get_float64)(f.c, &1, 1, y.as_mut_ptr(), 1) };
+            assert_eq!(st, FMI3_OK, "{id}");
+            assert_eq!(y[0].to_bits(), f.float64(0).to_bits(), "{id}");
         }
     }
 }

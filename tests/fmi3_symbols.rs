@@ -276,7 +276,8 @@ fn through_the_symbols_the_library_is_the_layer() {
             let f: libloading::Symbol<Typed> =
                 unsafe { lib.get(format!("{name}\0").as_bytes()) }.unwrap();
             let mut buf = [0u64; 1];
-            let vr = [0u32];
+            // The first variable (value reference 1: its position).
+            let vr = [suspension::fmi3::value_reference(0)];
             assert_eq!(
                 unsafe { f(loaded.c, vr.as_ptr(), 1, buf.as_mut_ptr().cast(), 1) },
                 FMI3_ERROR,

@@ -78,3 +78,87 @@ fn documentation_names_the_functions_of_its_own_version() {
     );
     assert!((damper.documentation)(Fmi::V3).contains("<code>fmi3GetFMUState</code>"));
 }
+
+/// FMI 3.0 value references are the 1-based positions in `ModelVariables`
+/// (`suspension::fmi3::value_reference`), `time` the last: a `dependencies` list then names
+/// the same variables read as 3.0 value references and read as FMI 2.0-style indices, the
+/// way OMSimulator reads it. Checked on the generated description of every FMU: every
+/// reference is its position, and every listed dependency of an output is an input under
+/// both readings.
+#[test]
+fn fmi3_value_references_are_positions_in_model_variables() {
+    use quick_xml::events::Event;
+    for fmu in FMUS {
+        let xml = (fmu.model_description)(Fmi::V3).unwrap();
+        let mut reader = quick_xml::Reader::from_str(&xml);
+        let (mut in_vars, mut in_structure) = (false, false);
+        // (name, valueReference, causality) in document order.
+        let mut vars: Vec<(String, u32, String)> = Vec::new();
+        let mut unknowns: Vec<(String, u32, Vec<u32>)> = Vec::new();
+        let attr = |e: &quick_xml::events::BytesStart, k: &str| {
+            e.try_get_attribute(k).unwrap().map(|a| a.value.to_string())
+        };
+        loop {
+            match reader.read_event().unwrap() {
+                Event::Start(e) | Event::Empty(e) => {
+                    let name = e.name().as_ref().to_owned();
+                    match name.as_str() {
+                        "ModelVariables" => in_vars = true,
+                        "ModelStructure" => in_structure = true,
+                        _ if in_vars && attr(&e, "valueReference").is_some() => vars.push((
+                            attr(&e, "name").unwrap(),
+                            attr(&e, "valueReference").unwrap().parse().unwrap(),
+                            attr(&e, "causality").unwrap_or_default(),
+                        )),
+                        _ if in_structure => unknowns.push((
+                            name,
+                            attr(&e, "valueReference").unwrap().parse().unwrap(),
+                            attr(&e, "dependencies")
+                                .unwrap_or_default()
+                                .split_whitespace()
+                                .map(|d| d.parse().unwrap())
+                                .collect(),
+                        )),
+                        _ => {}
+                    }
+                }
+                Event::End(e) => match e.name().as_ref() {
+                    "ModelVariables" => in_vars = false,
+                    "ModelStructure" => in_structure = false,
+                    _ => {}
+                },
+                Event::Eof => break,
+                _ => {}
+            }
+        }
+        let id = fmu.identifier;
+        assert!(vars.len() > 2, "{id}");
+        for (position, (name, vr, _)) in (1..).zip(&vars) {
+            assert_eq!(*vr, position, "{id}: {name}");
+        }
+        let (last, vr, causality) = vars.last().unwrap();
+        assert_eq!(
+            (last.as_str(), causality.as_str()),
+            ("time", "independent"),
+            "{id}"
+        );
+        assert_eq!(*vr as usize, vars.len(), "{id}");
+        let by_vr = |r: u32| vars.iter().find(|v| v.1 == r);
+        let by_index = |i: u32| vars.get(i as usize - 1);
+        assert!(!unknowns.is_empty(), "{id}");
+        for (element, vr, deps) in &unknowns {
+            assert_eq!(
+                by_vr(*vr).map(|v| &v.0),
+                by_index(*vr).map(|v| &v.0),
+                "{id}"
+            );
+            for &d in deps {
+                let (a, b) = (by_vr(d).unwrap(), by_index(d).unwrap());
+                assert_eq!(a.0, b.0, "{id}: {element} {vr} depends on {d}");
+                if element == "Output" {
+                    assert_eq!(a.2, "input", "{id}: {element} {vr} depends on {}", a.0);
+                }
+            }
+        }
+    }
+}

@@ -53,51 +53,51 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="2" tolerance="1e-6" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="x_u" valueReference="0" description="Vertical displacement of the wheel contact point from static equilibrium (5.2)" causality="input" variability="continuous" unit="m" start="0"/>
-    <Float64 name="xdot_u" valueReference="1" description="Vertical velocity of the wheel contact point (5.2)" causality="input" variability="continuous" unit="m/s" start="0"/>
-    <Float64 name="x_r_in" valueReference="2" description="Road elevation, used when road = external" causality="input" variability="continuous" unit="m" start="0"/>
-    <Float64 name="xdot_r_in" valueReference="3" description="Road velocity, used when road = external" causality="input" variability="continuous" unit="m/s" start="0"/>
-    <Float64 name="f" valueReference="4" description="Tire dynamic force, positive in tension: k_t (x_u - x_r) + c_t (xdot_u - xdot_r) (5.2, 5.5, 6.3)" causality="output" variability="continuous" initial="calculated" unit="N"/>
-    <Float64 name="x_r" valueReference="5" description="Road elevation under the tire" causality="output" variability="continuous" initial="calculated" unit="m"/>
-    <Float64 name="xdot_r" valueReference="6" description="Road elevation rate under the tire" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
-    <Float64 name="xddot_r" valueReference="7" description="Road elevation acceleration under the tire" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
-    <Boolean name="contact" valueReference="8" description="False while the tire has lifted off (lift_off on)" causality="output" variability="discrete" initial="calculated"/>
-    <Float64 name="k_t" valueReference="9" description="Tire stiffness (Table 5.1)" causality="parameter" variability="fixed" initial="exact" min="0" unit="N/m" start="160000"/>
-    <Float64 name="c_t" valueReference="10" description="Tire damping (Table 5.1: negligible; Table 5.2: 800, Table 6.1: 200)" causality="parameter" variability="fixed" initial="exact" min="0" unit="N.s/m" start="0"/>
-    <Boolean name="lift_off" valueReference="11" description="When true the tire cannot pull: the dynamic force is limited to F_static" causality="parameter" variability="fixed" initial="exact" start="false"/>
-    <Float64 name="F_static" valueReference="12" description="Static tire load (Table 5.1: (m_s + m_u) g), the lift-off limit" causality="parameter" variability="fixed" initial="exact" min="0" unit="N" start="2707.56"/>
-    <Enumeration name="road" valueReference="13" description="Road input under the tire" causality="parameter" variability="fixed" initial="exact" declaredType="RoadKind" start="1"/>
-    <Float64 name="X_1" valueReference="14" description="Harmonic amplitude (section 5.3.1)" causality="parameter" variability="fixed" initial="exact" min="0" unit="m" start="0.0186"/>
-    <Float64 name="f_exc" valueReference="15" description="Harmonic frequency, or start frequency of the sweep" causality="parameter" variability="fixed" initial="exact" min="0" unit="Hz" start="1"/>
-    <Float64 name="f_end" valueReference="16" description="End frequency of a logarithmic sweep (0: no sweep)" causality="parameter" variability="fixed" initial="exact" min="0" unit="Hz" start="0"/>
-    <Float64 name="t_sweep" valueReference="17" description="Duration of the logarithmic sweep (0: no sweep)" causality="parameter" variability="fixed" initial="exact" min="0" unit="s" start="0"/>
-    <Float64 name="X_max" valueReference="18" description="Rounded step height (3.38)" causality="parameter" variability="fixed" initial="exact" min="0" unit="m" start="0.025"/>
-    <Float64 name="eta" valueReference="19" description="Shock severity parameter of the rounded step (3.38)" causality="parameter" variability="fixed" initial="exact" start="10"/>
-    <Float64 name="omega_n" valueReference="20" description="Natural frequency scaling the rounded step (3.38); default sqrt(k/m) of Table 3.1" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="7.844645405527362"/>
-    <Float64 name="r" valueReference="21" description="Half-round bump radius (5.11)" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.1016"/>
-    <Float64 name="u_0" valueReference="22" description="Initial position of the contact point relative to the bump centre (5.10)" causality="parameter" variability="fixed" initial="exact" unit="m" start="-0.2524"/>
-    <Float64 name="v" valueReference="23" description="Vehicle speed (5.10, 5.34, 5.36)" causality="parameter" variability="fixed" initial="exact" unit="m/s" start="20"/>
-    <Float64 name="r_f" valueReference="24" description="Radius of the tangent fillet rounding the bump edges (not in the thesis: keeps the slope finite)" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.01"/>
-    <Float64 name="S_0" valueReference="25" description="Road roughness coefficient s(mu_0) (5.33, Table 5.3)" causality="parameter" variability="fixed" initial="exact" min="0" unit="m3/cycle" start="0.0002528"/>
-    <Float64 name="w_1" valueReference="26" description="Waviness exponent below mu_0 (5.33, Table 5.3)" causality="parameter" variability="fixed" initial="exact" start="2.1"/>
-    <Float64 name="w_2" valueReference="27" description="Waviness exponent above mu_0 (5.33, Table 5.3)" causality="parameter" variability="fixed" initial="exact" start="1.4"/>
-    <Float64 name="f_min" valueReference="28" description="Lowest temporal frequency of the random road" causality="parameter" variability="fixed" initial="exact" unit="Hz" start="0.5"/>
-    <Float64 name="f_max" valueReference="29" description="Highest temporal frequency of the random road" causality="parameter" variability="fixed" initial="exact" unit="Hz" start="25"/>
-    <Int32 name="n_freq" valueReference="30" description="Number of sinusoids of the random road (5.30)" causality="parameter" variability="fixed" initial="exact" min="1" start="200"/>
-    <Int32 name="seed" valueReference="31" description="Seed of the random phases" causality="parameter" variability="fixed" initial="exact" start="1"/>
-    <Float64 name="delay" valueReference="32" description="The profile is evaluated at t - delay (rear wheel following the front, 5.36)" causality="parameter" variability="fixed" initial="exact" unit="s" start="0"/>
-    <Float64 name="time" valueReference="33" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="x_u" valueReference="1" description="Vertical displacement of the wheel contact point from static equilibrium (5.2)" causality="input" variability="continuous" unit="m" start="0"/>
+    <Float64 name="xdot_u" valueReference="2" description="Vertical velocity of the wheel contact point (5.2)" causality="input" variability="continuous" unit="m/s" start="0"/>
+    <Float64 name="x_r_in" valueReference="3" description="Road elevation, used when road = external" causality="input" variability="continuous" unit="m" start="0"/>
+    <Float64 name="xdot_r_in" valueReference="4" description="Road velocity, used when road = external" causality="input" variability="continuous" unit="m/s" start="0"/>
+    <Float64 name="f" valueReference="5" description="Tire dynamic force, positive in tension: k_t (x_u - x_r) + c_t (xdot_u - xdot_r) (5.2, 5.5, 6.3)" causality="output" variability="continuous" initial="calculated" unit="N"/>
+    <Float64 name="x_r" valueReference="6" description="Road elevation under the tire" causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="xdot_r" valueReference="7" description="Road elevation rate under the tire" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
+    <Float64 name="xddot_r" valueReference="8" description="Road elevation acceleration under the tire" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
+    <Boolean name="contact" valueReference="9" description="False while the tire has lifted off (lift_off on)" causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="k_t" valueReference="10" description="Tire stiffness (Table 5.1)" causality="parameter" variability="fixed" initial="exact" min="0" unit="N/m" start="160000"/>
+    <Float64 name="c_t" valueReference="11" description="Tire damping (Table 5.1: negligible; Table 5.2: 800, Table 6.1: 200)" causality="parameter" variability="fixed" initial="exact" min="0" unit="N.s/m" start="0"/>
+    <Boolean name="lift_off" valueReference="12" description="When true the tire cannot pull: the dynamic force is limited to F_static" causality="parameter" variability="fixed" initial="exact" start="false"/>
+    <Float64 name="F_static" valueReference="13" description="Static tire load (Table 5.1: (m_s + m_u) g), the lift-off limit" causality="parameter" variability="fixed" initial="exact" min="0" unit="N" start="2707.56"/>
+    <Enumeration name="road" valueReference="14" description="Road input under the tire" causality="parameter" variability="fixed" initial="exact" declaredType="RoadKind" start="1"/>
+    <Float64 name="X_1" valueReference="15" description="Harmonic amplitude (section 5.3.1)" causality="parameter" variability="fixed" initial="exact" min="0" unit="m" start="0.0186"/>
+    <Float64 name="f_exc" valueReference="16" description="Harmonic frequency, or start frequency of the sweep" causality="parameter" variability="fixed" initial="exact" min="0" unit="Hz" start="1"/>
+    <Float64 name="f_end" valueReference="17" description="End frequency of a logarithmic sweep (0: no sweep)" causality="parameter" variability="fixed" initial="exact" min="0" unit="Hz" start="0"/>
+    <Float64 name="t_sweep" valueReference="18" description="Duration of the logarithmic sweep (0: no sweep)" causality="parameter" variability="fixed" initial="exact" min="0" unit="s" start="0"/>
+    <Float64 name="X_max" valueReference="19" description="Rounded step height (3.38)" causality="parameter" variability="fixed" initial="exact" min="0" unit="m" start="0.025"/>
+    <Float64 name="eta" valueReference="20" description="Shock severity parameter of the rounded step (3.38)" causality="parameter" variability="fixed" initial="exact" start="10"/>
+    <Float64 name="omega_n" valueReference="21" description="Natural frequency scaling the rounded step (3.38); default sqrt(k/m) of Table 3.1" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="7.844645405527362"/>
+    <Float64 name="r" valueReference="22" description="Half-round bump radius (5.11)" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.1016"/>
+    <Float64 name="u_0" valueReference="23" description="Initial position of the contact point relative to the bump centre (5.10)" causality="parameter" variability="fixed" initial="exact" unit="m" start="-0.2524"/>
+    <Float64 name="v" valueReference="24" description="Vehicle speed (5.10, 5.34, 5.36)" causality="parameter" variability="fixed" initial="exact" unit="m/s" start="20"/>
+    <Float64 name="r_f" valueReference="25" description="Radius of the tangent fillet rounding the bump edges (not in the thesis: keeps the slope finite)" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.01"/>
+    <Float64 name="S_0" valueReference="26" description="Road roughness coefficient s(mu_0) (5.33, Table 5.3)" causality="parameter" variability="fixed" initial="exact" min="0" unit="m3/cycle" start="0.0002528"/>
+    <Float64 name="w_1" valueReference="27" description="Waviness exponent below mu_0 (5.33, Table 5.3)" causality="parameter" variability="fixed" initial="exact" start="2.1"/>
+    <Float64 name="w_2" valueReference="28" description="Waviness exponent above mu_0 (5.33, Table 5.3)" causality="parameter" variability="fixed" initial="exact" start="1.4"/>
+    <Float64 name="f_min" valueReference="29" description="Lowest temporal frequency of the random road" causality="parameter" variability="fixed" initial="exact" unit="Hz" start="0.5"/>
+    <Float64 name="f_max" valueReference="30" description="Highest temporal frequency of the random road" causality="parameter" variability="fixed" initial="exact" unit="Hz" start="25"/>
+    <Int32 name="n_freq" valueReference="31" description="Number of sinusoids of the random road (5.30)" causality="parameter" variability="fixed" initial="exact" min="1" start="200"/>
+    <Int32 name="seed" valueReference="32" description="Seed of the random phases" causality="parameter" variability="fixed" initial="exact" start="1"/>
+    <Float64 name="delay" valueReference="33" description="The profile is evaluated at t - delay (rear wheel following the front, 5.36)" causality="parameter" variability="fixed" initial="exact" unit="s" start="0"/>
+    <Float64 name="time" valueReference="34" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="4" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="5" dependencies="2" dependenciesKind="dependent"/>
+    <Output valueReference="5" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
     <Output valueReference="6" dependencies="3" dependenciesKind="dependent"/>
-    <Output valueReference="7" dependencies=""/>
-    <Output valueReference="8" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
-    <InitialUnknown valueReference="4" dependencies="0 1 2 3 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <InitialUnknown valueReference="5" dependencies="2 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <InitialUnknown valueReference="6" dependencies="3 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <InitialUnknown valueReference="7" dependencies="13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-    <InitialUnknown valueReference="8" dependencies="0 1 2 3 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="7" dependencies="4" dependenciesKind="dependent"/>
+    <Output valueReference="8" dependencies=""/>
+    <Output valueReference="9" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="5" dependencies="1 2 3 4 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="6" dependencies="3 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="7" dependencies="4 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="8" dependencies="14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="9" dependencies="1 2 3 4 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -15,7 +15,7 @@ use crate::fmu_core::calls::{self, c_str, scalars, slice, slice_mut, with_instan
 use crate::fmu_core::instance::{Instance, MachineState, allowed};
 use crate::fmu_core::log::Logger;
 use crate::fmu_core::{CallResult, Flavor};
-use crate::model::{Kind, Model, Value, Var};
+use crate::model::{Kind, Model, Value, Var, VarStore};
 
 /// FMI 3.0 names the states of Co-Simulation (section 4.2.1); `StepComplete` is Step Mode.
 static FLAVOR: Flavor = Flavor {
@@ -219,6 +219,137 @@ pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
     unsafe { calls::reset::<M>(c, "fmi3Reset") }
 }
 
+/// Which references a call takes besides the table's variables: `time` (the last index)
+/// only for `fmi3GetFloat64`.
+#[derive(Clone, Copy, PartialEq)]
+enum Refs {
+    WithTime,
+    Variables,
+}
+
+/// Up to this many value references of one call are mapped on the stack.
+const STACK: usize = 16;
+
+/// Run `body` with the value references of the call as table indices (`vr - 1`,
+/// [`super::index_of`]): one subtraction and one comparison per value, into a buffer on the
+/// stack (on the heap beyond [`STACK`] values). A reference past the table (0, which
+/// wraps, or one past `time`), and `time` where `refs` excludes it, is refused here, in
+/// the caller's numbering; a null or misaligned array goes through unchanged for the core
+/// to refuse.
+///
+/// # Safety
+/// `vr` is null or points to `n` value references (FMI calling convention).
+#[inline(always)]
+unsafe fn with_indices<M: Model>(
+    c: fmi3Instance,
+    f: &str,
+    mask: u8,
+    refs: Refs,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    body: impl FnOnce(*const u32) -> fmi3Status,
+) -> fmi3Status {
+    if n == 0 || vr.is_null() || !vr.is_aligned() {
+        return body(vr);
+    }
+    // SAFETY: non-null, aligned, `n` values (FMI calling convention).
+    let src = unsafe { std::slice::from_raw_parts(vr, n) };
+    let time = super::time_index(M::Vars::vars());
+    let last = match refs {
+        Refs::WithTime => time,
+        Refs::Variables => time.wrapping_sub(1),
+    };
+    let mut stack = [0u32; STACK];
+    let mut heap = Vec::new();
+    let dst: &mut [u32] = if n <= STACK {
+        &mut stack[..n]
+    } else {
+        heap.resize(n, 0);
+        &mut heap
+    };
+    let mut bad = false;
+    for (d, &r) in dst.iter_mut().zip(src) {
+        let i = super::index_of(r);
+        bad |= i > last;
+        *d = i;
+    }
+    if bad {
+        return unsafe { refuse_references::<M>(c, f, mask, src, last, time) };
+    }
+    body(dst.as_ptr())
+}
+
+/// The reason of [`with_indices`] (out of line: the per-call path never formats).
+#[cold]
+#[inline(never)]
+unsafe fn refuse_references<M: Model>(
+    c: fmi3Instance,
+    f: &str,
+    mask: u8,
+    src: &[u32],
+    last: u32,
+    time: u32,
+) -> fmi3Status {
+    let r = src
+        .iter()
+        .copied()
+        .find(|&r| super::index_of(r) > last)
+        .unwrap_or(0);
+    let msg = if super::index_of(r) == time {
+        format!(
+            "{f}: time (value reference {r}) is the independent variable: read it with \
+             fmi3GetFloat64; it cannot be set"
+        )
+    } else {
+        format!(
+            "{f}: unknown value reference {r} (the value references are 1 to {}, the \
+             positions in ModelVariables)",
+            super::value_reference(time)
+        )
+    };
+    unsafe { with_instance::<M>(c, f, mask, |_| Err(msg)) }
+}
+
+/// [`calls::get_values`] on the value references as table indices ([`with_indices`]).
+///
+/// # Safety
+/// FMI calling convention.
+unsafe fn get_values<M: Model, T>(
+    c: fmi3Instance,
+    f: &str,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    out: *mut T,
+    n_values: usize,
+    convert: impl Fn(&Var, Value) -> Option<T>,
+) -> fmi3Status {
+    unsafe {
+        with_indices::<M>(c, f, allowed::GET, Refs::Variables, vr, n, |vr| {
+            calls::get_values::<M, T>(c, f, vr, n, out, n_values, convert)
+        })
+    }
+}
+
+/// [`calls::set_values`] on the value references as table indices ([`with_indices`]).
+///
+/// # Safety
+/// FMI calling convention.
+unsafe fn set_values<M: Model, T: Copy>(
+    c: fmi3Instance,
+    f: &str,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    values: *const T,
+    n_values: usize,
+    convert: impl Fn(&Var, T) -> CallResult<Value>,
+) -> fmi3Status {
+    unsafe {
+        with_indices::<M>(c, f, allowed::SET, Refs::Variables, vr, n, |vr| {
+            calls::set_values::<M, T>(c, f, vr, n, values, n_values, convert)
+        })
+    }
+}
+
 /// # Safety
 /// FMI calling convention.
 pub unsafe fn get_float64<M: Model>(
@@ -230,11 +361,13 @@ pub unsafe fn get_float64<M: Model>(
 ) -> fmi3Status {
     let f = "fmi3GetFloat64";
     unsafe {
-        with_instance::<M>(c, f, allowed::GET, |inst| {
-            scalars(n, n_values, f)?;
-            let time = inst.time_vr();
-            inst.get_reals(slice(vr, n)?, slice_mut(out, n)?, f, time)?;
-            Ok(FMI3_OK)
+        with_indices::<M>(c, f, allowed::GET, Refs::WithTime, vr, n, |vr| {
+            with_instance::<M>(c, f, allowed::GET, |inst| {
+                scalars(n, n_values, f)?;
+                let time = inst.time_vr();
+                inst.get_reals(slice(vr, n)?, slice_mut(out, n)?, f, time)?;
+                Ok(FMI3_OK)
+            })
         })
     }
 }
@@ -250,11 +383,13 @@ pub unsafe fn set_float64<M: Model>(
 ) -> fmi3Status {
     let f = "fmi3SetFloat64";
     unsafe {
-        with_instance::<M>(c, f, allowed::SET, |inst| {
-            scalars(n, n_values, f)?;
-            let time = inst.time_vr();
-            inst.set_reals(slice(vr, n)?, slice(v, n)?, f, time)?;
-            Ok(FMI3_OK)
+        with_indices::<M>(c, f, allowed::SET, Refs::Variables, vr, n, |vr| {
+            with_instance::<M>(c, f, allowed::SET, |inst| {
+                scalars(n, n_values, f)?;
+                let time = inst.time_vr();
+                inst.set_reals(slice(vr, n)?, slice(v, n)?, f, time)?;
+                Ok(FMI3_OK)
+            })
         })
     }
 }
@@ -283,7 +418,7 @@ pub unsafe fn get_int32<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        calls::get_values::<M, i32>(c, "fmi3GetInt32", vr, n, out, n_values, |var, v| {
+        get_values::<M, i32>(c, "fmi3GetInt32", vr, n, out, n_values, |var, v| {
             match (var.kind, v) {
                 (Kind::Integer, Value::Integer(i)) => Some(i),
                 _ => None,
@@ -304,7 +439,7 @@ pub unsafe fn get_int64<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        calls::get_values::<M, i64>(c, "fmi3GetInt64", vr, n, out, n_values, |var, v| {
+        get_values::<M, i64>(c, "fmi3GetInt64", vr, n, out, n_values, |var, v| {
             match (var.kind, v) {
                 (Kind::Enumeration(_), Value::Integer(i)) => Some(i64::from(i)),
                 _ => None,
@@ -323,7 +458,7 @@ pub unsafe fn get_boolean<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     unsafe {
-        calls::get_values::<M, u8>(c, "fmi3GetBoolean", vr, n, out, n_values, |_, v| match v {
+        get_values::<M, u8>(c, "fmi3GetBoolean", vr, n, out, n_values, |_, v| match v {
             Value::Boolean(b) => Some(b as u8),
             _ => None,
         })
@@ -343,7 +478,7 @@ pub unsafe fn set_int32<M: Model>(
 ) -> fmi3Status {
     let f = "fmi3SetInt32";
     unsafe {
-        calls::set_values::<M, i32>(c, f, vr, n, v, n_values, |var, i| match var.kind {
+        set_values::<M, i32>(c, f, vr, n, v, n_values, |var, i| match var.kind {
             Kind::Integer => Ok(Value::Integer(i)),
             _ => Err(wrong_type(f, var, "Int32")),
         })
@@ -363,7 +498,7 @@ pub unsafe fn set_int64<M: Model>(
 ) -> fmi3Status {
     let f = "fmi3SetInt64";
     unsafe {
-        calls::set_values::<M, i64>(c, f, vr, n, v, n_values, |var, i| match var.kind {
+        set_values::<M, i64>(c, f, vr, n, v, n_values, |var, i| match var.kind {
             Kind::Enumeration(e) => i32::try_from(i).map(Value::Integer).map_err(|_| {
                 format!(
                     "{f}: {} = {i} rejected: {} has items 1..={}",
@@ -388,7 +523,7 @@ pub unsafe fn set_boolean<M: Model>(
 ) -> fmi3Status {
     let f = "fmi3SetBoolean";
     unsafe {
-        calls::set_values::<M, u8>(c, f, vr, n, v, n_values, |var, b| match var.kind {
+        set_values::<M, u8>(c, f, vr, n, v, n_values, |var, b| match var.kind {
             Kind::Boolean => Ok(Value::Boolean(b != 0)),
             _ => Err(wrong_type(f, var, "Boolean")),
         })
@@ -407,7 +542,11 @@ pub unsafe fn get_none<M: Model>(
     n: usize,
     type_name: &str,
 ) -> fmi3Status {
-    unsafe { calls::no_such_type::<M>(c, f, allowed::GET, vr, n, type_name) }
+    unsafe {
+        with_indices::<M>(c, f, allowed::GET, Refs::Variables, vr, n, |vr| {
+            calls::no_such_type::<M>(c, f, allowed::GET, vr, n, type_name)
+        })
+    }
 }
 
 /// A setter of a type no variable has: as [`get_none`].
@@ -421,7 +560,11 @@ pub unsafe fn set_none<M: Model>(
     n: usize,
     type_name: &str,
 ) -> fmi3Status {
-    unsafe { calls::no_such_type::<M>(c, f, allowed::SET, vr, n, type_name) }
+    unsafe {
+        with_indices::<M>(c, f, allowed::SET, Refs::Variables, vr, n, |vr| {
+            calls::no_such_type::<M>(c, f, allowed::SET, vr, n, type_name)
+        })
+    }
 }
 
 /// # Safety
@@ -493,7 +636,11 @@ pub unsafe fn get_output_derivatives<M: Model>(
             })
         };
     }
-    unsafe { calls::get_output_derivatives::<M>(c, vr, n, order, v, f) }
+    unsafe {
+        with_indices::<M>(c, f, allowed::OUTPUT_DER, Refs::Variables, vr, n, |vr| {
+            calls::get_output_derivatives::<M>(c, vr, n, order, v, f)
+        })
+    }
 }
 
 /// `fmi3DoStep`: a synchronous step of the model, the inputs held over it (FMI 3.0

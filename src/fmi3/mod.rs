@@ -11,7 +11,9 @@
 //!   `fmi3InstantiateScheduledExecution` return NULL with the reason logged; Event Mode,
 //!   clocks, configuration mode, variable-dependency queries and partial derivatives return
 //!   `fmi3Error` with the reason.
-//! - Value references as in FMI 2.0; the independent variable `time` is
+//! - Value references are the 1-based positions in `ModelVariables` (the FMI 2.0 value
+//!   reference + 1, [`value_reference`]), so that dependencies read the same as 3.0 value
+//!   references and as 2.0-style indices; the independent variable `time` is the last,
 //!   [`time_value_reference`], readable with `fmi3GetFloat64` (the instance's time), never
 //!   settable.
 //! - Real variables are Float64, Integer ones Int32, Enumerations are read and written with
@@ -28,10 +30,37 @@ pub mod ffi;
 
 pub use crate::fmu_core::{Instance, MachineState};
 
-/// Value reference of FMI 3.0's mandatory independent variable `time`: the first one after
-/// the variable table (`vars.len()`); every other value reference is that of FMI 2.0.
-pub fn time_value_reference(vars: &[crate::model::Var]) -> u32 {
+/// The FMI 3.0 value reference of the variable at `index` of the table (its FMI 2.0 value
+/// reference): its 1-based position in `ModelVariables`, `index + 1`.
+///
+/// FMI 3.0 lists `dependencies` by value reference, FMI 2.0 by 1-based index into
+/// `ModelVariables`. OMSimulator (3.0.0) reads a 3.0 description's dependencies the 2.0 way
+/// (an open upstream pull request, OpenModelica/OMSimulator #1646, reports it) and refused
+/// these FMUs ("bad dependency on variable with index 0") while references were the
+/// 0-based indices. With each reference equal to its position, both readings name the same
+/// variables. The layer maps a reference back with one subtraction ([`index_of`]).
+#[inline(always)]
+pub const fn value_reference(index: u32) -> u32 {
+    index + 1
+}
+
+/// The table index of FMI 3.0 value reference `vr` (`vr - 1`); 0, which names no variable,
+/// wraps to `u32::MAX`, past every table.
+#[inline(always)]
+pub const fn index_of(vr: u32) -> u32 {
+    vr.wrapping_sub(1)
+}
+
+/// The table index of FMI 3.0's independent variable `time`: the one after the variable
+/// table (`vars.len()`), the last in `ModelVariables`.
+pub fn time_index(vars: &[crate::model::Var]) -> u32 {
     vars.len() as u32
+}
+
+/// Value reference of FMI 3.0's mandatory independent variable `time`: its position,
+/// `vars.len() + 1` ([`value_reference`] of [`time_index`]).
+pub fn time_value_reference(vars: &[crate::model::Var]) -> u32 {
+    value_reference(time_index(vars))
 }
 
 /// The log categories of the FMI 3.0 FMUs, `(name, description)`, in the order of

@@ -214,9 +214,10 @@ impl<M: Model> Instance<M> {
         self.flavor.state_names[state as usize]
     }
 
-    /// Value reference of the independent variable `time` (FMI 3.0 only).
+    /// Table index of the independent variable `time` (FMI 3.0 only; the skin maps value
+    /// references to indices).
     pub(crate) fn time_vr(&self) -> Option<u32> {
-        (self.flavor.time_variable).then(|| crate::fmi3::time_value_reference(self.vars))
+        (self.flavor.time_variable).then(|| crate::fmi3::time_index(self.vars))
     }
 
     pub(crate) fn check_state(&self, mask: u8, function: &str) -> CallResult<()> {

@@ -71,19 +71,22 @@ def dependencies(unknowns):
 
 @pytest.mark.parametrize("identifier", IDS)
 def test_3_0_description_has_the_2_0_interface(identifier):
-    """Read by FMPy from the checked-in files: every 2.0 variable is in 3.0 with the same value
-    reference, causality, variability, initial, unit, bounds and start; 2.0's Integer encoding
-    of an enumeration (min 1, items in the description) is a 3.0 Enumeration with those items;
-    `time` is the one extra variable, at the first free value reference; Outputs and
-    InitialUnknowns have the same dependency sets."""
+    """Read by FMPy from the checked-in files: every 2.0 variable is in 3.0 at the same
+    position, with the same causality, variability, initial, unit, bounds and start, and as
+    value reference its 1-based position (the 2.0 one + 1, so that OMSimulator's 2.0-style
+    reading of 3.0 `dependencies` names the right variables); 2.0's Integer encoding of an
+    enumeration (min 1, items in the description) is a 3.0 Enumeration with those items;
+    `time` is the one extra variable, the last; Outputs and InitialUnknowns have the same
+    dependency sets."""
     md2 = read_model_description(str(ROOT / "modelDescription" / f"{identifier}.xml"))
     md3 = read_model_description(str(ROOT / "modelDescription" / "fmi3" / f"{identifier}.xml"))
     v3 = {v.name: v for v in md3.modelVariables}
     assert set(v3) == {v.name for v in md2.modelVariables} | {"time"}
     for a in md2.modelVariables:
         b = v3[a.name]
-        for attr in ("valueReference", "causality", "variability", "initial", "unit", "start"):
+        for attr in ("causality", "variability", "initial", "unit", "start"):
             assert getattr(a, attr) == getattr(b, attr), f"{a.name}.{attr}: {getattr(a, attr)} vs {getattr(b, attr)}"
+        assert b.valueReference == a.valueReference + 1, a.name
         items = re.search(r"\[(1 = .*)\]$", a.description or "")
         if a.type == "Integer" and items and a.min == "1":
             assert b.type == "Enumeration", a.name
@@ -96,7 +99,9 @@ def test_3_0_description_has_the_2_0_interface(identifier):
             assert (a.description, a.min, a.max) == (b.description, b.min, b.max), a.name
     time = v3["time"]
     assert (time.causality, time.variability, time.type, time.unit) == ("independent", "continuous", "Float64", "s")
-    assert time.valueReference == len(md2.modelVariables)
+    assert time.valueReference == len(md2.modelVariables) + 1
+    assert [v.valueReference for v in md3.modelVariables] == list(range(1, len(md3.modelVariables) + 1))
+    assert md3.modelVariables[-1].name == "time"
     assert dependencies(md3.outputs) == dependencies(md2.outputs)
     assert dependencies(md3.initialUnknowns) == dependencies(md2.initialUnknowns)
     cs2 = ET.parse(ROOT / "modelDescription" / f"{identifier}.xml").find("CoSimulation").attrib

@@ -15,6 +15,43 @@ use suspension::fmi3::api;
 pub use suspension::fmi3::ffi::*;
 use suspension::model::{Causality, Kind, Model};
 
+/// The FMI 3.0 value references of table indices `vrs` (the harness's numbering, that of
+/// FMI 2.0): `index + 1`, wrapping, so that `u32::MAX` (a reference past every table in the
+/// misuse tests) stays one: 0. On the stack, for the per-step calls.
+pub fn refs(vrs: &[u32]) -> Refs {
+    let mut r = Refs {
+        stack: [0; 32],
+        heap: Vec::new(),
+        n: vrs.len(),
+    };
+    let map = |&i: &u32| i.wrapping_add(suspension::fmi3::value_reference(0));
+    if vrs.len() <= r.stack.len() {
+        for (d, s) in r.stack.iter_mut().zip(vrs) {
+            *d = map(s);
+        }
+    } else {
+        r.heap = vrs.iter().map(map).collect();
+    }
+    r
+}
+
+/// What [`refs`] returns.
+pub struct Refs {
+    stack: [u32; 32],
+    heap: Vec<u32>,
+    n: usize,
+}
+
+impl Refs {
+    pub fn as_ptr(&self) -> *const u32 {
+        if self.n <= self.stack.len() {
+            self.stack.as_ptr()
+        } else {
+            self.heap.as_ptr()
+        }
+    }
+}
+
 macro_rules! fmi3_api {
     ($( $field:ident = $sym:literal ($($a:ident : $t:ty),*) $(-> $r:ty)? ; )*) => {
         /// The FMI 3.0 functions the harness calls, as C function pointers.
@@ -175,9 +212,10 @@ impl Fmu3 {
         Fmu3::new(Target::of::<M>(), Api3::of::<M>())
     }
 
-    /// Value reference of the independent variable `time`.
+    /// The independent variable `time` in the harness's numbering (the table index one past
+    /// the variables; the C calls get [`suspension::fmi3::time_value_reference`]).
     pub fn time_vr(&self) -> u32 {
-        suspension::fmi3::time_value_reference(self.target.vars)
+        suspension::fmi3::time_index(self.target.vars)
     }
 
     pub fn messages(&self) -> Vec<(fmi3Status, String)> {
@@ -248,27 +286,37 @@ impl Fmu3 {
 
     pub fn set_float64s(&self, vrs: &[u32], x: &[f64]) -> fmi3Status {
         assert_eq!(vrs.len(), x.len());
-        unsafe { (self.api.set_float64)(self.c, vrs.as_ptr(), vrs.len(), x.as_ptr(), x.len()) }
+        unsafe {
+            (self.api.set_float64)(self.c, refs(vrs).as_ptr(), vrs.len(), x.as_ptr(), x.len())
+        }
     }
     pub fn set_int32s(&self, vrs: &[u32], x: &[i32]) -> fmi3Status {
-        unsafe { (self.api.set_int32)(self.c, vrs.as_ptr(), vrs.len(), x.as_ptr(), x.len()) }
+        unsafe { (self.api.set_int32)(self.c, refs(vrs).as_ptr(), vrs.len(), x.as_ptr(), x.len()) }
     }
     pub fn set_int64s(&self, vrs: &[u32], x: &[i64]) -> fmi3Status {
-        unsafe { (self.api.set_int64)(self.c, vrs.as_ptr(), vrs.len(), x.as_ptr(), x.len()) }
+        unsafe { (self.api.set_int64)(self.c, refs(vrs).as_ptr(), vrs.len(), x.as_ptr(), x.len()) }
     }
     pub fn set_booleans(&self, vrs: &[u32], x: &[u8]) -> fmi3Status {
-        unsafe { (self.api.set_boolean)(self.c, vrs.as_ptr(), vrs.len(), x.as_ptr(), x.len()) }
+        unsafe {
+            (self.api.set_boolean)(self.c, refs(vrs).as_ptr(), vrs.len(), x.as_ptr(), x.len())
+        }
     }
     pub fn get_float64s(&self, vrs: &[u32]) -> (fmi3Status, Vec<f64>) {
         let mut x = vec![f64::NAN; vrs.len()];
-        let s = unsafe {
-            (self.api.get_float64)(self.c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr(), x.len())
-        };
+        let s = self.get_float64s_into(vrs, &mut x);
         (s, x)
     }
     /// `fmi3GetFloat64` into `x` (no allocation: for per-step calls).
     pub fn get_float64s_into(&self, vrs: &[u32], x: &mut [f64]) -> fmi3Status {
-        unsafe { (self.api.get_float64)(self.c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr(), x.len()) }
+        unsafe {
+            (self.api.get_float64)(
+                self.c,
+                refs(vrs).as_ptr(),
+                vrs.len(),
+                x.as_mut_ptr(),
+                x.len(),
+            )
+        }
     }
     /// Float64 variable `r`; asserts the call succeeds.
     pub fn float64(&self, r: u32) -> f64 {
@@ -279,21 +327,39 @@ impl Fmu3 {
     pub fn get_int32s(&self, vrs: &[u32]) -> (fmi3Status, Vec<i32>) {
         let mut x = vec![i32::MIN; vrs.len()];
         let s = unsafe {
-            (self.api.get_int32)(self.c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr(), x.len())
+            (self.api.get_int32)(
+                self.c,
+                refs(vrs).as_ptr(),
+                vrs.len(),
+                x.as_mut_ptr(),
+                x.len(),
+            )
         };
         (s, x)
     }
     pub fn get_int64s(&self, vrs: &[u32]) -> (fmi3Status, Vec<i64>) {
         let mut x = vec![i64::MIN; vrs.len()];
         let s = unsafe {
-            (self.api.get_int64)(self.c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr(), x.len())
+            (self.api.get_int64)(
+                self.c,
+                refs(vrs).as_ptr(),
+                vrs.len(),
+                x.as_mut_ptr(),
+                x.len(),
+            )
         };
         (s, x)
     }
     pub fn get_booleans(&self, vrs: &[u32]) -> (fmi3Status, Vec<u8>) {
         let mut x = vec![7u8; vrs.len()];
         let s = unsafe {
-            (self.api.get_boolean)(self.c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr(), x.len())
+            (self.api.get_boolean)(
+                self.c,
+                refs(vrs).as_ptr(),
+                vrs.len(),
+                x.as_mut_ptr(),
+                x.len(),
+            )
         };
         (s, x)
     }
@@ -303,7 +369,7 @@ impl Fmu3 {
         let s = unsafe {
             (self.api.get_output_derivatives)(
                 self.c,
-                vrs.as_ptr(),
+                refs(vrs).as_ptr(),
                 vrs.len(),
                 order.as_ptr(),
                 x.as_mut_ptr(),
