@@ -285,7 +285,10 @@ fn an_entry_escaping_the_archive_is_refused_and_nothing_is_written() {
             ("../../escaped.fmu", fmu("TireRoad")),
         ],
     );
-    let e = System::load(&ssp).err().expect("accepted").to_string();
+    let e = System::load(&ssp)
+        .map(|_| ())
+        .expect_err("accepted")
+        .to_string();
     assert!(
         e.contains("\"../../escaped.fmu\" leaves the archive"),
         "{e}"
@@ -299,8 +302,7 @@ fn export_error(json: &str) -> String {
     let sys = System::new(SystemFile::parse(json).unwrap(), root()).unwrap();
     let out = dir.path().join("x.ssp");
     let e = cosim::ssp::export(&sys, &dir.path().join("x.json"), &out)
-        .err()
-        .expect("exported")
+        .expect_err("exported")
         .to_string();
     // Nothing written: no archive, no temporary file.
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "{e}");

@@ -429,15 +429,15 @@ pub fn import(path: &Path) -> Result<Archive, Error> {
                     fmu.info.model_identifier
                 ))
             })?;
-            let agrees = match (*ty, v.kind) {
-                (None, _) => true,
-                (Some("Real"), Kind::Real) => true,
-                (Some("Integer"), Kind::Integer | Kind::Enumeration) => true,
-                (Some("Enumeration"), Kind::Enumeration) => true,
-                (Some("Boolean"), Kind::Boolean) => true,
-                (Some("String"), Kind::String) => true,
-                _ => false,
-            };
+            let agrees = matches!(
+                (*ty, v.kind),
+                (None, _)
+                    | (Some("Real"), Kind::Real)
+                    | (Some("Integer"), Kind::Integer | Kind::Enumeration)
+                    | (Some("Enumeration"), Kind::Enumeration)
+                    | (Some("Boolean"), Kind::Boolean)
+                    | (Some("String"), Kind::String)
+            );
             if !agrees {
                 return Err(err(format!(
                     "{loc}: connector \"{cname}\" of {name} is ssc:{}, but {} is {} in {}",
