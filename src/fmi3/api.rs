@@ -219,23 +219,16 @@ pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
     unsafe { calls::reset::<M>(c, "fmi3Reset") }
 }
 
-/// Which references a call takes besides the table's variables: `time` (the last index)
-/// only for `fmi3GetFloat64`.
-#[derive(Clone, Copy, PartialEq)]
-enum Refs {
-    WithTime,
-    Variables,
-}
-
 /// Up to this many value references of one call are mapped on the stack.
 const STACK: usize = 16;
 
 /// Run `body` with the value references of the call as table indices (`vr - 1`,
-/// [`super::index_of`]): one subtraction and one comparison per value, into a buffer on the
-/// stack (on the heap beyond [`STACK`] values). A reference past the table (0, which
-/// wraps, or one past `time`), and `time` where `refs` excludes it, is refused here, in
-/// the caller's numbering; a null or misaligned array goes through unchanged for the core
-/// to refuse.
+/// [`super::index_of`]), for the calls whose body `fmu_core::calls` shares with FMI 2.0 (the
+/// Float64 calls map inside the instance call, [`map_indices`]): one subtraction, one
+/// comparison and one store per value, into an uninitialized buffer on the stack (beyond
+/// [`STACK`] values, [`with_indices_slow`]). A reference past the variables (0, which
+/// wraps, `time`, or one past it) is refused here, in the caller's numbering; a null or
+/// misaligned array goes through unchanged for the core to refuse.
 ///
 /// # Safety
 /// `vr` is null or points to `n` value references (FMI calling convention).
@@ -244,7 +237,94 @@ unsafe fn with_indices<M: Model>(
     c: fmi3Instance,
     f: &str,
     mask: u8,
-    refs: Refs,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    body: impl FnOnce(*const u32) -> fmi3Status,
+) -> fmi3Status {
+    if n > STACK || n == 0 || vr.is_null() || !vr.is_aligned() {
+        return unsafe { with_indices_slow::<M>(c, f, mask, vr, n, body) };
+    }
+    let last = last_variable::<M>();
+    let mut buf = [std::mem::MaybeUninit::<u32>::uninit(); STACK];
+    let mut bad = false;
+    for (k, d) in buf[..n].iter_mut().enumerate() {
+        // SAFETY: k < n values behind an aligned, non-null pointer.
+        let i = super::index_of(unsafe { *vr.add(k) });
+        bad |= i > last;
+        d.write(i);
+    }
+    if bad {
+        // SAFETY: as above.
+        let src = unsafe { std::slice::from_raw_parts(vr, n) };
+        return unsafe { refuse_references::<M>(c, f, mask, src, last) };
+    }
+    // The first n entries are written.
+    body(buf.as_ptr().cast())
+}
+
+/// The table indices of `src` ([`super::index_of`]: one subtraction, one comparison and one
+/// store per value) written into `buf` (into `heap` beyond [`STACK`] values), or the reason
+/// one names no variable up to table index `last`, in the caller's numbering. For the
+/// Float64 calls, inside the core's instance call (`last` from the instance's table, no
+/// return value larger than two words to move).
+#[inline(always)]
+fn map_indices<'a, M: Model>(
+    src: &[u32],
+    last: u32,
+    buf: &'a mut [std::mem::MaybeUninit<u32>; STACK],
+    heap: &'a mut Vec<u32>,
+    f: &str,
+) -> CallResult<&'a [u32]> {
+    if src.len() > STACK {
+        return map_indices_heap::<M>(src, last, heap, f).map(|v| &v[..]);
+    }
+    let mut bad = false;
+    for (d, &r) in buf.iter_mut().zip(src) {
+        let i = super::index_of(r);
+        bad |= i > last;
+        d.write(i);
+    }
+    if bad {
+        return Err(reference_error::<M>(f, src, last));
+    }
+    // SAFETY: the first src.len() entries are written.
+    Ok(unsafe { std::slice::from_raw_parts(buf.as_ptr().cast(), src.len()) })
+}
+
+/// [`map_indices`] beyond [`STACK`] values.
+#[cold]
+#[inline(never)]
+fn map_indices_heap<'a, M: Model>(
+    src: &[u32],
+    last: u32,
+    heap: &'a mut Vec<u32>,
+    f: &str,
+) -> CallResult<&'a Vec<u32>> {
+    *heap = src.iter().map(|&r| super::index_of(r)).collect();
+    if heap.iter().any(|&i| i > last) {
+        return Err(reference_error::<M>(f, src, last));
+    }
+    Ok(heap)
+}
+
+/// The table index of the last variable (`time`, one past it, is only for
+/// `fmi3GetFloat64`).
+#[inline(always)]
+fn last_variable<M: Model>() -> u32 {
+    super::time_index(M::Vars::vars()).wrapping_sub(1)
+}
+
+/// [`with_indices`] for more than [`STACK`] values (on the heap) and for what the core
+/// refuses (null, misaligned) or skips (no values).
+///
+/// # Safety
+/// As [`with_indices`].
+#[cold]
+#[inline(never)]
+unsafe fn with_indices_slow<M: Model>(
+    c: fmi3Instance,
+    f: &str,
+    mask: u8,
     vr: *const fmi3ValueReference,
     n: usize,
     body: impl FnOnce(*const u32) -> fmi3Status,
@@ -254,48 +334,26 @@ unsafe fn with_indices<M: Model>(
     }
     // SAFETY: non-null, aligned, `n` values (FMI calling convention).
     let src = unsafe { std::slice::from_raw_parts(vr, n) };
-    let time = super::time_index(M::Vars::vars());
-    let last = match refs {
-        Refs::WithTime => time,
-        Refs::Variables => time.wrapping_sub(1),
-    };
-    let mut stack = [0u32; STACK];
-    let mut heap = Vec::new();
-    let dst: &mut [u32] = if n <= STACK {
-        &mut stack[..n]
-    } else {
-        heap.resize(n, 0);
-        &mut heap
-    };
-    let mut bad = false;
-    for (d, &r) in dst.iter_mut().zip(src) {
-        let i = super::index_of(r);
-        bad |= i > last;
-        *d = i;
+    let last = last_variable::<M>();
+    let mapped: Vec<u32> = src.iter().map(|&r| super::index_of(r)).collect();
+    if mapped.iter().any(|&i| i > last) {
+        return unsafe { refuse_references::<M>(c, f, mask, src, last) };
     }
-    if bad {
-        return unsafe { refuse_references::<M>(c, f, mask, src, last, time) };
-    }
-    body(dst.as_ptr())
+    body(mapped.as_ptr())
 }
 
-/// The reason of [`with_indices`] (out of line: the per-call path never formats).
+/// The reason of [`with_indices`] and [`map_indices`] (out of line: the per-call path never
+/// formats): the first reference past `last`, in the caller's numbering.
 #[cold]
 #[inline(never)]
-unsafe fn refuse_references<M: Model>(
-    c: fmi3Instance,
-    f: &str,
-    mask: u8,
-    src: &[u32],
-    last: u32,
-    time: u32,
-) -> fmi3Status {
+fn reference_error<M: Model>(f: &str, src: &[u32], last: u32) -> String {
     let r = src
         .iter()
         .copied()
         .find(|&r| super::index_of(r) > last)
         .unwrap_or(0);
-    let msg = if super::index_of(r) == time {
+    let time = super::time_index(M::Vars::vars());
+    if super::index_of(r) == time {
         format!(
             "{f}: time (value reference {r}) is the independent variable: read it with \
              fmi3GetFloat64; it cannot be set"
@@ -306,7 +364,23 @@ unsafe fn refuse_references<M: Model>(
              positions in ModelVariables)",
             super::value_reference(time)
         )
-    };
+    }
+}
+
+/// [`reference_error`], logged through the instance.
+///
+/// # Safety
+/// FMI calling convention.
+#[cold]
+#[inline(never)]
+unsafe fn refuse_references<M: Model>(
+    c: fmi3Instance,
+    f: &str,
+    mask: u8,
+    src: &[u32],
+    last: u32,
+) -> fmi3Status {
+    let msg = reference_error::<M>(f, src, last);
     unsafe { with_instance::<M>(c, f, mask, |_| Err(msg)) }
 }
 
@@ -324,7 +398,7 @@ unsafe fn get_values<M: Model, T>(
     convert: impl Fn(&Var, Value) -> Option<T>,
 ) -> fmi3Status {
     unsafe {
-        with_indices::<M>(c, f, allowed::GET, Refs::Variables, vr, n, |vr| {
+        with_indices::<M>(c, f, allowed::GET, vr, n, |vr| {
             calls::get_values::<M, T>(c, f, vr, n, out, n_values, convert)
         })
     }
@@ -344,7 +418,7 @@ unsafe fn set_values<M: Model, T: Copy>(
     convert: impl Fn(&Var, T) -> CallResult<Value>,
 ) -> fmi3Status {
     unsafe {
-        with_indices::<M>(c, f, allowed::SET, Refs::Variables, vr, n, |vr| {
+        with_indices::<M>(c, f, allowed::SET, vr, n, |vr| {
             calls::set_values::<M, T>(c, f, vr, n, values, n_values, convert)
         })
     }
@@ -361,13 +435,14 @@ pub unsafe fn get_float64<M: Model>(
 ) -> fmi3Status {
     let f = "fmi3GetFloat64";
     unsafe {
-        with_indices::<M>(c, f, allowed::GET, Refs::WithTime, vr, n, |vr| {
-            with_instance::<M>(c, f, allowed::GET, |inst| {
-                scalars(n, n_values, f)?;
-                let time = inst.time_vr();
-                inst.get_reals(slice(vr, n)?, slice_mut(out, n)?, f, time)?;
-                Ok(FMI3_OK)
-            })
+        with_instance::<M>(c, f, allowed::GET, |inst| {
+            scalars(n, n_values, f)?;
+            let time = inst.time_vr();
+            let last = time.unwrap_or(0);
+            let (mut buf, mut heap) = ([std::mem::MaybeUninit::uninit(); STACK], Vec::new());
+            let ix = map_indices::<M>(slice(vr, n)?, last, &mut buf, &mut heap, f)?;
+            inst.get_reals(ix, slice_mut(out, n)?, f, time)?;
+            Ok(FMI3_OK)
         })
     }
 }
@@ -383,13 +458,14 @@ pub unsafe fn set_float64<M: Model>(
 ) -> fmi3Status {
     let f = "fmi3SetFloat64";
     unsafe {
-        with_indices::<M>(c, f, allowed::SET, Refs::Variables, vr, n, |vr| {
-            with_instance::<M>(c, f, allowed::SET, |inst| {
-                scalars(n, n_values, f)?;
-                let time = inst.time_vr();
-                inst.set_reals(slice(vr, n)?, slice(v, n)?, f, time)?;
-                Ok(FMI3_OK)
-            })
+        with_instance::<M>(c, f, allowed::SET, |inst| {
+            scalars(n, n_values, f)?;
+            let time = inst.time_vr();
+            let last = time.unwrap_or(0).wrapping_sub(1);
+            let (mut buf, mut heap) = ([std::mem::MaybeUninit::uninit(); STACK], Vec::new());
+            let ix = map_indices::<M>(slice(vr, n)?, last, &mut buf, &mut heap, f)?;
+            inst.set_reals(ix, slice(v, n)?, f, time)?;
+            Ok(FMI3_OK)
         })
     }
 }
@@ -543,7 +619,7 @@ pub unsafe fn get_none<M: Model>(
     type_name: &str,
 ) -> fmi3Status {
     unsafe {
-        with_indices::<M>(c, f, allowed::GET, Refs::Variables, vr, n, |vr| {
+        with_indices::<M>(c, f, allowed::GET, vr, n, |vr| {
             calls::no_such_type::<M>(c, f, allowed::GET, vr, n, type_name)
         })
     }
@@ -561,7 +637,7 @@ pub unsafe fn set_none<M: Model>(
     type_name: &str,
 ) -> fmi3Status {
     unsafe {
-        with_indices::<M>(c, f, allowed::SET, Refs::Variables, vr, n, |vr| {
+        with_indices::<M>(c, f, allowed::SET, vr, n, |vr| {
             calls::no_such_type::<M>(c, f, allowed::SET, vr, n, type_name)
         })
     }
@@ -637,7 +713,7 @@ pub unsafe fn get_output_derivatives<M: Model>(
         };
     }
     unsafe {
-        with_indices::<M>(c, f, allowed::OUTPUT_DER, Refs::Variables, vr, n, |vr| {
+        with_indices::<M>(c, f, allowed::OUTPUT_DER, vr, n, |vr| {
             calls::get_output_derivatives::<M>(c, vr, n, order, v, f)
         })
     }
