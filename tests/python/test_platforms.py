@@ -49,7 +49,7 @@ FMI3_FUNCTIONS = re.findall(
 assert len(FMI3_FUNCTIONS) == 75 and len(FMI2_FUNCTIONS) == 44
 
 # Platform directory -> (format, architecture). FMI 2.0 section 2.3 and FMI 3.0 section
-# 2.5.1.4; `darwin64` holds a universal library (x86-64 and arm64).
+# 2.5.1; `darwin64` holds a universal library (x86-64 and arm64).
 PLATFORMS = {
     "2.0": {
         "linux64": ("elf", "x86_64"),
@@ -83,9 +83,9 @@ MACOS_IMPORTS = re.compile(r"^/usr/lib/libSystem\.B\.dylib$")
 TOLERANCE = 1e-12
 ABS_TOLERANCE = 1e-300
 
-# Load-unload cycles per run, and the memory growth over them that fails (KiB): the tables a
-# library builds are some tens of KiB per load, so a library whose unload hook did not run
-# would grow by megabytes here.
+# Load-unload cycles per run, and the memory growth over them that fails (KiB): a Windows
+# TireRoad built without the unload hook grew by 1446 KiB over 200 cycles under wine (7 KiB of
+# tables per load), with the hook by 8.
 CYCLES = {"native": 200, "wine": 200, "qemu": 50}
 MAX_UNLOAD_GROWTH_KIB = 512
 
