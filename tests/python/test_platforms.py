@@ -83,9 +83,9 @@ MACOS_IMPORTS = re.compile(r"^/usr/lib/libSystem\.B\.dylib$")
 TOLERANCE = 1e-12
 ABS_TOLERANCE = 1e-300
 
-# Load-unload cycles per run, and the memory growth over them that fails (KiB): a Windows
-# TireRoad built without the unload hook grew by 1446 KiB over 200 cycles under wine (7 KiB of
-# tables per load), with the hook by 8.
+# Load-unload cycles per run, and the memory growth over them that fails (KiB): a TireRoad
+# built without the unload hook grew by 1446 KiB over 200 cycles under wine (7 KiB of tables
+# per load) and by 1627 KiB on Linux x86-64; with the hook by 8 and 18.
 CYCLES = {"native": 200, "wine": 200, "qemu": 50}
 MAX_UNLOAD_GROWTH_KIB = 512
 
