@@ -239,10 +239,13 @@ fn table_str(s: String) -> &'static str {
     unsafe { &*raw }
 }
 
-/// Free every table. The destructor of an FMU's shared library calls it (`.fini_array`,
-/// emitted by [`export_fmi2!`](crate::export_fmi2)), so that a master which loads and unloads
-/// an FMU again and again does not lose the tables' memory each time (valgrind memcheck of
-/// `tools/memcheck.sh` counts them as definitely lost otherwise).
+/// Free every table. The unload hook of an FMU's shared library calls it
+/// (`__free_tables_at_unload!`, each platform's form, emitted by
+/// [`export_fmi2!`](crate::export_fmi2) and [`export_fmi3!`](crate::export_fmi3)), so that a
+/// master which loads and unloads an FMU again and again does not lose the tables' memory
+/// each time (valgrind memcheck of `tools/memcheck.sh` counts them as definitely lost
+/// otherwise; the load-unload cycles of `tests/cross/fmu_driver.c` measure it on Linux and
+/// Windows).
 ///
 /// # Safety
 /// Nothing may use a table afterwards: only for the library's unloading.
