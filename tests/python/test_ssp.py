@@ -15,7 +15,8 @@ Every example of `examples/` is exported once (module fixture) and:
    only runs with the loop solved, so that archive is only run, not compared;
 3. FMPy's `simulate_ssp` runs the archive with what a user passes it: the start, stop and
    step (it ignores `DefaultExperiment`) and the SSD's parameter bindings, read with
-   `fmpy.ssp.ssd.read_ssd` and converted to numbers (it applies none itself). Its master
+   `fmpy.ssp.ssd.read_ssd` and converted to numbers (it applies none itself), as
+   `tools/fmpy_ssp.py` passes them. Its master
    is Jacobi with every connected input 0 in the first step, and its row at t holds the
    values after the step from t, i.e. at t + h. Where the start outputs are 0 (the quarter
    car, the roll plane) that is cosim's Jacobi run shifted by one row, to round-off
@@ -29,16 +30,22 @@ Each run is `STEPS` communication steps: the identity of the algorithms shows fr
 first steps, and the suite stays fast.
 """
 
+import importlib.util
 import json
 import shutil
 import subprocess
 
 import numpy as np
 import pytest
-from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
+from fmpy.ssp.ssd import read_ssd
 
 from libcosim_ssp import export_ssp, run_libcosim
 from target_paths import COSIM, ROOT
+
+# What a user passes FMPy: tools/fmpy_ssp.py's parameter set of the archive's bindings.
+_spec = importlib.util.spec_from_file_location("fmpy_ssp", ROOT / "tools" / "fmpy_ssp.py")
+fmpy_ssp = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(fmpy_ssp)
 
 EXAMPLES = sorted(p.stem for p in (ROOT / "examples").glob("*.json"))
 STEPS = 200
@@ -116,23 +123,6 @@ def test_libcosim_runs_the_export_as_cosim_runs_jacobi(archives, name, tmp_path)
     assert_close(shifted, lc, names, f"{name}: cosim vs libcosim")
 
 
-def user_parameter_set(ssd):
-    """The SSD's parameter bindings as the `parameter_set` FMPy's `simulate_ssp` takes:
-    `component.variable` names, numbers for values."""
-    params = []
-    for c in ssd.system.elements:
-        for b in c.parameterBindings:
-            for s in b.parameterValues:
-                for p in s.parameters:
-                    value = {
-                        "Real": float,
-                        "Integer": int,
-                        "Boolean": lambda v: 1.0 if v == "true" else 0.0,
-                    }[p.type](p.value)
-                    params.append(Parameter(name=f"{c.name}.{p.name}", type=p.type, value=value))
-    return ParameterSet(parameters=params)
-
-
 @pytest.mark.parametrize("name", EXAMPLES)
 def test_fmpy_simulate_ssp_runs_the_export(archives, name, tmp_path):
     from fmpy.ssp.simulation import simulate_ssp
@@ -146,7 +136,7 @@ def test_fmpy_simulate_ssp_runs_the_export(archives, name, tmp_path):
         start_time=t0,
         stop_time=t0 + (STEPS - 0.5) * h,
         step_size=h,
-        parameter_set=user_parameter_set(ssd),
+        parameter_set=fmpy_ssp.parameter_set(ssd),
     )
     assert len(res) == STEPS
     # FMPy records the connectors: the outputs among the recorded variables.
@@ -158,6 +148,23 @@ def test_fmpy_simulate_ssp_runs_the_export(archives, name, tmp_path):
     # FMPy's row k (t = k h) holds the values after the step, at (k + 1) h: cosim's row k + 1.
     shifted = {n: ref[n][1 : STEPS + 1] for n in names}
     assert_close(shifted, {n: res[n] for n in names}, names, f"{name}: cosim vs FMPy simulate_ssp")
+
+
+def test_the_fmpy_tool_runs_an_archive_from_its_own_experiment(archives, tmp_path):
+    """`tools/fmpy_ssp.py X.ssp`: start, stop and step from the archive, every connector."""
+    import sys
+
+    out = tmp_path / "fmpy.csv"
+    r = subprocess.run(
+        [sys.executable, str(ROOT / "tools" / "fmpy_ssp.py"), str(archives["sdof_base_excited"]),
+         "--stop", "0.1", "--out", str(out)],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stderr
+    data = np.genfromtxt(out, delimiter=",", names=True, deletechars="")
+    assert len(data) == 100 and "body.x" in data.dtype.names
+    assert np.all(np.isfinite(data["body.x"])) and np.max(np.abs(data["road.x_r"])) > 1e-3
 
 
 @pytest.mark.skipif(
