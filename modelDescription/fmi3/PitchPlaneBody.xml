@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="PitchPlaneBody" instantiationToken="{85538a4e-ed4b-1fd7-90ac-5ef1281e57ce}" description="Bounce-pitch two-axle vehicle of H. Su (1990), ch. 5: sprung mass with pitch, two wheels, suspension springs; suspension and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="PitchPlaneBody" instantiationToken="{2f0b2511-6b5b-d065-f616-85ae0601d478}" description="Bounce-pitch two-axle vehicle of H. Su (1990), ch. 5: sprung mass with pitch, two wheels, suspension springs; suspension and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="PitchPlaneBody" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="1" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -69,10 +69,10 @@
     <Float64 name="z_2" valueReference="18" description="Rear suspension deflection z_2 = x_s + l_r theta_p - x_2, extension positive (5.8)" causality="output" variability="continuous" initial="calculated" unit="m"/>
     <Float64 name="zdot_1" valueReference="19" description="Front suspension deflection rate (5.7)" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
     <Float64 name="zdot_2" valueReference="20" description="Rear suspension deflection rate (5.8)" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
-    <Float64 name="m_s" valueReference="21" description="Sprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact" min="0" unit="kg" start="1460"/>
-    <Float64 name="I_s" valueReference="22" description="Pitch moment of inertia of the sprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact" min="0" unit="kg.m2" start="2460"/>
-    <Float64 name="m_u1" valueReference="23" description="Front unsprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact" min="0" unit="kg" start="80"/>
-    <Float64 name="m_u2" valueReference="24" description="Rear unsprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact" min="0" unit="kg" start="71"/>
+    <Float64 name="m_s" valueReference="21" description="Sprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="kg" start="1460"/>
+    <Float64 name="I_s" valueReference="22" description="Pitch moment of inertia of the sprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="kg.m2" start="2460"/>
+    <Float64 name="m_u1" valueReference="23" description="Front unsprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="kg" start="80"/>
+    <Float64 name="m_u2" valueReference="24" description="Rear unsprung mass (Table 5.2)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="kg" start="71"/>
     <Float64 name="k_s1" valueReference="25" description="Front suspension spring (Table 5.2)" causality="parameter" variability="fixed" initial="exact" min="0" unit="N/m" start="39920"/>
     <Float64 name="k_s2" valueReference="26" description="Rear suspension spring (Table 5.2)" causality="parameter" variability="fixed" initial="exact" min="0" unit="N/m" start="35500"/>
     <Float64 name="c_s1" valueReference="27" description="Optional linear front suspension damper; not in the thesis (damping is the element force f_s1)" causality="parameter" variability="fixed" initial="exact" min="0" unit="N.s/m" start="0"/>

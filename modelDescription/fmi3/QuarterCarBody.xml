@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="QuarterCarBody" instantiationToken="{4278e059-b6a2-46c8-5c20-842d79a6d019}" description="Quarter vehicle of H. Su (1990), ch. 5: sprung and unsprung mass with suspension spring; suspension and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="QuarterCarBody" instantiationToken="{866dafd0-c932-e158-da1d-e084be1c2049}" description="Quarter vehicle of H. Su (1990), ch. 5: sprung and unsprung mass with suspension spring; suspension and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="QuarterCarBody" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="1" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -47,8 +47,8 @@
     <Float64 name="xddot_u" valueReference="8" description="Unsprung-mass acceleration, (k_s z + c_s zdot + f_s - f_t) / m_u (5.2)" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
     <Float64 name="z" valueReference="9" description="Suspension deflection z = x_s - x_u, extension positive" causality="output" variability="continuous" initial="calculated" unit="m"/>
     <Float64 name="zdot" valueReference="10" description="Suspension deflection rate zdot = xdot_s - xdot_u" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
-    <Float64 name="m_s" valueReference="11" description="Sprung mass (Table 5.1)" causality="parameter" variability="fixed" initial="exact" min="0" unit="kg" start="240"/>
-    <Float64 name="m_u" valueReference="12" description="Unsprung mass (Table 5.1)" causality="parameter" variability="fixed" initial="exact" min="0" unit="kg" start="36"/>
+    <Float64 name="m_s" valueReference="11" description="Sprung mass (Table 5.1)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="kg" start="240"/>
+    <Float64 name="m_u" valueReference="12" description="Unsprung mass (Table 5.1)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="kg" start="36"/>
     <Float64 name="k_s" valueReference="13" description="Suspension spring (Table 5.1)" causality="parameter" variability="fixed" initial="exact" min="0" unit="N/m" start="16000"/>
     <Float64 name="c_s" valueReference="14" description="Optional linear suspension damper; not in the thesis, whose damping is the shock-absorber element force f_s" causality="parameter" variability="fixed" initial="exact" min="0" unit="N.s/m" start="0"/>
     <Float64 name="time" valueReference="15" description="Simulation time" causality="independent" variability="continuous" unit="s"/>

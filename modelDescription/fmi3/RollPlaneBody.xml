@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="RollPlaneBody" instantiationToken="{8c18d777-4227-fd82-3862-0960ee117807}" description="Roll-plane vehicle with beam axle of H. Su (1990), ch. 6, with the steady-turning roll moment; strut and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="RollPlaneBody" instantiationToken="{79f9b4ac-2ad2-360f-643d-e3d01a2fc16a}" description="Roll-plane vehicle with beam axle of H. Su (1990), ch. 6, with the steady-turning roll moment; strut and tire forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="RollPlaneBody" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="1" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -73,10 +73,10 @@
     <Float64 name="xdot_tr" valueReference="25" description="Right tire upper point velocity (6.11)" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
     <Float64 name="a_l" valueReference="26" description="Total lateral acceleration: built-in maneuver (rounded step 3.38) plus a_lat_in" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
     <Float64 name="T_sphi" valueReference="27" description="External roll moment on the sprung mass m_1 h_2 (a_l + g phi_s) (6.133-6.136)" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
-    <Float64 name="m_1" valueReference="28" description="Sprung mass (Table 6.1)" causality="parameter" variability="fixed" initial="exact" min="0" unit="kg" start="1460"/>
-    <Float64 name="I_1" valueReference="29" description="Roll inertia of the sprung mass (Table 6.1)" causality="parameter" variability="fixed" initial="exact" min="0" unit="kg.m2" start="2020"/>
-    <Float64 name="m_2" valueReference="30" description="Unsprung (beam axle) mass (Table 6.1)" causality="parameter" variability="fixed" initial="exact" min="0" unit="kg" start="120"/>
-    <Float64 name="I_2" valueReference="31" description="Roll inertia of the axle (Table 6.1)" causality="parameter" variability="fixed" initial="exact" min="0" unit="kg.m2" start="140"/>
+    <Float64 name="m_1" valueReference="28" description="Sprung mass (Table 6.1)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="kg" start="1460"/>
+    <Float64 name="I_1" valueReference="29" description="Roll inertia of the sprung mass (Table 6.1)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="kg.m2" start="2020"/>
+    <Float64 name="m_2" valueReference="30" description="Unsprung (beam axle) mass (Table 6.1)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="kg" start="120"/>
+    <Float64 name="I_2" valueReference="31" description="Roll inertia of the axle (Table 6.1)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="kg.m2" start="140"/>
     <Float64 name="l_l" valueReference="32" description="Lateral distance of the left strut from the cg (Table 6.1)" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.6"/>
     <Float64 name="l_r" valueReference="33" description="Lateral distance of the right strut from the cg (Table 6.1)" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.6"/>
     <Float64 name="l_wl" valueReference="34" description="Lateral distance of the left tire from the axle cg (Table 6.1)" causality="parameter" variability="fixed" initial="exact" unit="m" start="1.25"/>
@@ -86,7 +86,7 @@
     <Float64 name="g" valueReference="38" description="Acceleration of gravity in (6.136) (not stated in the thesis)" causality="parameter" variability="fixed" initial="exact" min="0" unit="m/s2" start="9.81"/>
     <Float64 name="a_lat" valueReference="39" description="Steady lateral acceleration of the built-in turn (0: no turn; Figs. 6.8, 6.9, 6.13, 6.14: 0.5; Figs. 6.10-6.12, 6.15: 1.0)" causality="parameter" variability="fixed" initial="exact" unit="m/s2" start="0"/>
     <Float64 name="t_turn" valueReference="40" description="Onset time of the built-in turn" causality="parameter" variability="fixed" initial="exact" unit="s" start="0"/>
-    <Float64 name="t_rise" valueReference="41" description="Time for the turn&apos;s rounded step (3.38) to reach 99 % of a_lat (assumed: Fig. 6.7 is lost)" causality="parameter" variability="fixed" initial="exact" min="0" unit="s" start="0.5"/>
+    <Float64 name="t_rise" valueReference="41" description="Time for the turn&apos;s rounded step (3.38) to reach 99 % of a_lat (assumed: Fig. 6.7 is lost)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="s" start="0.5"/>
     <Float64 name="time" valueReference="42" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
   </ModelVariables>
   <ModelStructure>

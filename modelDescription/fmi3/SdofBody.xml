@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="SdofBody" instantiationToken="{0e6e8e1a-f114-74f7-f324-2378e295f882}" description="Base-excited single-degree-of-freedom isolator of H. Su (1990), ch. 2-4: mass, spring, optional damper, element forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="SdofBody" instantiationToken="{993b1ea6-4279-bad4-3b78-d06c9363a695}" description="Base-excited single-degree-of-freedom isolator of H. Su (1990), ch. 2-4: mass, spring, optional damper, element forces as inputs" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="SdofBody" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="1" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="N">
@@ -49,7 +49,7 @@
     <Float64 name="z" valueReference="10" description="Relative displacement z = x - x_1, extension positive (2.3)" causality="output" variability="continuous" initial="calculated" unit="m"/>
     <Float64 name="zdot" valueReference="11" description="Relative velocity zdot = xdot - xdot_1 (2.3)" causality="output" variability="continuous" initial="calculated" unit="m/s"/>
     <Float64 name="zddot" valueReference="12" description="Relative acceleration zddot = xddot - xddot_1" causality="output" variability="continuous" initial="calculated" unit="m/s2"/>
-    <Float64 name="m" valueReference="13" description="Isolated mass (Table 3.1; Table 4.1 uses 365 kg)" causality="parameter" variability="fixed" initial="exact" min="0" unit="kg" start="65"/>
+    <Float64 name="m" valueReference="13" description="Isolated mass (Table 3.1; Table 4.1 uses 365 kg)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="kg" start="65"/>
     <Float64 name="k" valueReference="14" description="Linear spring (2.2, 3.2; Table 3.1; Table 4.1 uses 18730 N/m)" causality="parameter" variability="fixed" initial="exact" min="0" unit="N/m" start="4000"/>
     <Float64 name="c" valueReference="15" description="Linear viscous damper (2.2); 0 for Table 3.1, whose damping is the damper element force" causality="parameter" variability="fixed" initial="exact" min="0" unit="N.s/m" start="0"/>
     <Float64 name="time" valueReference="16" description="Simulation time" causality="independent" variability="continuous" unit="s"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="TireRoad" instantiationToken="{6bbf47b0-1191-002a-87bd-d6eb9a151223}" description="Point-contact tire with the road inputs of H. Su (1990): harmonic, rounded step, half-round bump, random road, external" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="TireRoad" instantiationToken="{22b9f5f4-8614-b4fc-ec73-66e4df890cc5}" description="Point-contact tire with the road inputs of H. Su (1990): harmonic, rounded step, half-round bump, random road, external" author="suspension project (after H. Su, Concordia University, 1990)" version="0.1.0" license="MIT OR Apache-2.0" generationTool="suspension xtask" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="TireRoad" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="1" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -72,18 +72,18 @@
     <Float64 name="f_end" valueReference="17" description="End frequency of a logarithmic sweep (0: no sweep)" causality="parameter" variability="fixed" initial="exact" min="0" unit="Hz" start="0"/>
     <Float64 name="t_sweep" valueReference="18" description="Duration of the logarithmic sweep (0: no sweep)" causality="parameter" variability="fixed" initial="exact" min="0" unit="s" start="0"/>
     <Float64 name="X_max" valueReference="19" description="Rounded step height (3.38)" causality="parameter" variability="fixed" initial="exact" min="0" unit="m" start="0.025"/>
-    <Float64 name="eta" valueReference="20" description="Shock severity parameter of the rounded step (3.38)" causality="parameter" variability="fixed" initial="exact" start="10"/>
-    <Float64 name="omega_n" valueReference="21" description="Natural frequency scaling the rounded step (3.38); default sqrt(k/m) of Table 3.1" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="7.844645405527362"/>
-    <Float64 name="r" valueReference="22" description="Half-round bump radius (5.11)" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.1016"/>
+    <Float64 name="eta" valueReference="20" description="Shock severity parameter of the rounded step (3.38)" causality="parameter" variability="fixed" initial="exact" min="1e-60" start="10"/>
+    <Float64 name="omega_n" valueReference="21" description="Natural frequency scaling the rounded step (3.38); default sqrt(k/m) of Table 3.1" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="rad/s" start="7.844645405527362"/>
+    <Float64 name="r" valueReference="22" description="Half-round bump radius (5.11)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="m" start="0.1016"/>
     <Float64 name="u_0" valueReference="23" description="Initial position of the contact point relative to the bump centre (5.10)" causality="parameter" variability="fixed" initial="exact" unit="m" start="-0.2524"/>
-    <Float64 name="v" valueReference="24" description="Vehicle speed (5.10, 5.34, 5.36)" causality="parameter" variability="fixed" initial="exact" unit="m/s" start="20"/>
-    <Float64 name="r_f" valueReference="25" description="Radius of the tangent fillet rounding the bump edges (not in the thesis: keeps the slope finite)" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.01"/>
+    <Float64 name="v" valueReference="24" description="Vehicle speed (5.10, 5.34, 5.36)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="m/s" start="20"/>
+    <Float64 name="r_f" valueReference="25" description="Radius of the tangent fillet rounding the bump edges (not in the thesis: keeps the slope finite)" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="m" start="0.01"/>
     <Float64 name="S_0" valueReference="26" description="Road roughness coefficient s(mu_0) (5.33, Table 5.3)" causality="parameter" variability="fixed" initial="exact" min="0" unit="m3/cycle" start="0.0002528"/>
     <Float64 name="w_1" valueReference="27" description="Waviness exponent below mu_0 (5.33, Table 5.3)" causality="parameter" variability="fixed" initial="exact" start="2.1"/>
     <Float64 name="w_2" valueReference="28" description="Waviness exponent above mu_0 (5.33, Table 5.3)" causality="parameter" variability="fixed" initial="exact" start="1.4"/>
-    <Float64 name="f_min" valueReference="29" description="Lowest temporal frequency of the random road" causality="parameter" variability="fixed" initial="exact" unit="Hz" start="0.5"/>
+    <Float64 name="f_min" valueReference="29" description="Lowest temporal frequency of the random road" causality="parameter" variability="fixed" initial="exact" min="1e-60" unit="Hz" start="0.5"/>
     <Float64 name="f_max" valueReference="30" description="Highest temporal frequency of the random road" causality="parameter" variability="fixed" initial="exact" unit="Hz" start="25"/>
-    <Int32 name="n_freq" valueReference="31" description="Number of sinusoids of the random road (5.30)" causality="parameter" variability="fixed" initial="exact" min="1" start="200"/>
+    <Int32 name="n_freq" valueReference="31" description="Number of sinusoids of the random road (5.30)" causality="parameter" variability="fixed" initial="exact" min="1" max="100000" start="200"/>
     <Int32 name="seed" valueReference="32" description="Seed of the random phases" causality="parameter" variability="fixed" initial="exact" start="1"/>
     <Float64 name="delay" valueReference="33" description="The profile is evaluated at t - delay (rear wheel following the front, 5.36)" causality="parameter" variability="fixed" initial="exact" unit="s" start="0"/>
     <Float64 name="time" valueReference="34" description="Simulation time" causality="independent" variability="continuous" unit="s"/>

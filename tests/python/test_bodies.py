@@ -34,16 +34,18 @@ def test_quarter_car_newton_at_t0():
     assert r["x_s"][0] == 0.0
 
 
-@pytest.mark.parametrize("name, start, named", [
-    ("SdofBody", {"m": -65.0}, "m = -65"),
-    ("QuarterCarBody", {"m_u": 0.0}, "m_u = 0"),
-    ("PitchPlaneBody", {"I_s": -1.0}, "I_s = -1"),
-    ("RollPlaneBody", {"l_l": -0.6}, "l_l + l_r"),
+# Outside a declared bound (a mass below its min): refused by the set call; a relation
+# between parameters (the strut track): refused at initialization.
+@pytest.mark.parametrize("name, start, named, function", [
+    ("SdofBody", {"m": -65.0}, "m = -65", "fmi2SetReal"),
+    ("QuarterCarBody", {"m_u": 0.0}, "m_u = 0", "fmi2SetReal"),
+    ("PitchPlaneBody", {"I_s": -1.0}, "I_s = -1", "fmi2SetReal"),
+    ("RollPlaneBody", {"l_l": -0.6}, "l_l + l_r", "fmi2ExitInitializationMode"),
 ])
-def test_bad_parameter_is_an_error_naming_it(name, start, named, capsys):
+def test_bad_parameter_is_an_error_naming_it(name, start, named, function, capsys):
     # FMPy's default logger prints to stdout; a custom `logger=` is unsafe with FMPy 0.3.32,
     # whose native logger proxy keeps a global callback that outlives it.
-    with pytest.raises(Exception, match="fmi2ExitInitializationMode"):
+    with pytest.raises(Exception, match=function):
         simulate_fmu(fmu(name), start_values=start, stop_time=0.1, step_size=1e-3)
     out = capsys.readouterr().out
     assert any(named in m for m in out.splitlines() if m.startswith("[ERROR]")), out
