@@ -427,6 +427,8 @@ fn value_references_outside_the_positions_are_refused_in_the_callers_numbering()
     for (target, api) in every_fmu3() {
         let id = target.identifier;
         let f = driven(target, api, 1);
+        // Each refusal leaves the instance in the Error state: restored after each.
+        let s = f.get_state();
         let time = suspension::fmi3::time_value_reference(target.vars);
         let mut x = [0.0];
         for bad in [0, time + 1] {
@@ -437,6 +439,7 @@ fn value_references_outside_the_positions_are_refused_in_the_callers_numbering()
                 e.contains(&format!("unknown value reference {bad} ")),
                 "{id}: {e}"
             );
+            assert_eq!(f.set_state(s), FMI3_OK, "{id}");
         }
         let st = unsafe { (f.api.get_float64)(f.c, &time, 1, x.as_mut_ptr(), 1) };
         assert_eq!(st, FMI3_OK, "{id}");
@@ -448,6 +451,7 @@ fn value_references_outside_the_positions_are_refused_in_the_callers_numbering()
             e.contains(&format!("time (value reference {time})")),
             "{id}: {e}"
         );
+        assert_eq!(f.set_state(s), FMI3_OK, "{id}");
         // The first variable is at 1, the 2.0 reference 0.
         let mut y = [0.0];
         let v0 = &target.vars[0];
