@@ -312,14 +312,23 @@ static void run(const Api *a, Inst c, int from, int to, const char *what, double
 static void misuse(const Api *a, const char *token) {
     double x = 0.0, nan = NAN;
     unsigned int unknown = 0x7fffffffu;
+    /* Every refused call leaves the instance in the Error state (FMI 2.0 section 4.2.4,
+     * FMI 3.0 section 2.3.1): the FMU state saved before the refusals brings it back. */
     Inst c = a->instantiate(a->lib, token, 1);
     if (!c) fail("instantiate for misuse");
+    void *s0 = NULL;
+    if (a->get_state(c, &s0) != FMI_OK) fail("state before misuse");
     printf("misuse step_before_init %d\n", a->step(a->lib, c, 0.0, g_h));
     printf("misuse null_instance %d\n", a->step(a->lib, NULL, 0.0, g_h));
+    if (a->set_state(c, s0) != FMI_OK) fail("restore before initialization");
     if (a->setup_init(a->lib, c) != FMI_OK) fail("initialize for misuse");
+    if (a->get_state(c, &s0) != FMI_OK) fail("state after initialization");
     printf("misuse unknown_reference %d\n", a->get_reals(a->lib, c, &unknown, 1, &x));
+    if (a->set_state(c, s0) != FMI_OK) fail("restore after unknown_reference");
     if (g_nin) printf("misuse non_finite_input %d\n", a->set_reals(a->lib, c, g_in, 1, &nan));
+    if (a->set_state(c, s0) != FMI_OK) fail("restore after non_finite_input");
     printf("misuse null_values %d\n", a->get_reals(a->lib, c, g_reals, 1, NULL));
+    if (a->set_state(c, s0) != FMI_OK) fail("restore after null_values");
     void *s = NULL;
     size_t size = 0;
     if (a->get_state(c, &s) != FMI_OK || a->serialized_size(c, s, &size) != FMI_OK)
@@ -328,9 +337,11 @@ static void misuse(const Api *a, const char *token) {
     if (a->serialize(c, s, bytes, size) != FMI_OK) fail("serialize for misuse");
     void *t = NULL;
     printf("misuse truncated_state %d\n", a->deserialize(c, bytes, size / 2, &t));
+    if (a->set_state(c, s0) != FMI_OK) fail("restore after truncated_state");
     printf("misuse step_after_errors %d\n", a->step(a->lib, c, 0.0, g_h));
     free(bytes);
     a->free_state(c, &s);
+    a->free_state(c, &s0);
     a->free_instance(a->lib, c);
 }
 

@@ -367,7 +367,8 @@ def check_run(out, platform, runner):
     assert facts["restored_equal"] == "1" and facts["state_equal"] == "1", out[-500:]
     refused = [k for k in facts if k.startswith("misuse ") and k != "misuse step_after_errors"]
     assert len(refused) >= 5 and all(facts[k] == "3" for k in refused), {k: facts[k] for k in refused}
-    # The refused calls did not break the instance: a correct step still succeeds.
+    # Each refusal leaves the instance in the Error state; restored to the state saved
+    # before them, a correct step succeeds.
     assert facts["misuse step_after_errors"] == "0"
     growth = float(facts["unload_growth_kib"])
     assert growth <= MAX_UNLOAD_GROWTH_KIB, f"{platform} {runner}: {growth} KiB more over {CYCLES[runner]} unloads"
