@@ -47,7 +47,7 @@
     <Category name="logStatusFatal" description="Messages with status fmi2Fatal"/>
     <Category name="logAll" description="All messages"/>
   </LogCategories>
-  <DefaultExperiment startTime="0" stopTime="10" tolerance="0.0001" stepSize="0.001"/>
+  <DefaultExperiment startTime="0" stopTime="10" tolerance="0.001" stepSize="0.001"/>
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="z_l" valueReference="0" description="Left strut deflection from static equilibrium, extension positive" causality="input" variability="continuous">

@@ -59,7 +59,7 @@
     <Category name="logStatusFatal" description="Messages with status fmi3Fatal"/>
     <Category name="logAll" description="All messages"/>
   </LogCategories>
-  <DefaultExperiment startTime="0" stopTime="10" tolerance="0.0001" stepSize="0.001"/>
+  <DefaultExperiment startTime="0" stopTime="10" tolerance="0.001" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="z_l" valueReference="0" description="Left strut deflection from static equilibrium, extension positive" causality="input" variability="continuous" unit="m" start="0"/>
     <Float64 name="zdot_l" valueReference="1" description="Left strut deflection rate, extension positive" causality="input" variability="continuous" unit="m/s" start="0"/>

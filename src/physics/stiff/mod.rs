@@ -14,7 +14,7 @@
 //!
 //! Four tableaus are implemented ([`StiffMethod`]); the two cheaper ones, ROS3 and ROS2,
 //! are candidates of the work-precision study in `docs/stiff-integrator-choice.md`:
-//! * **ROS34PW2** (default): 4 stages, order 3, embedded order 2, L-stable and stiffly
+//! * **ROS34PW2** ([`StiffOptions::new`]'s default): 4 stages, order 3, embedded order 2, L-stable and stiffly
 //!   accurate (`R(inf) = 0`), a W-method (it keeps its order with an approximate Jacobian).
 //!   4 right-hand sides, 1 Jacobian, 1 LU per step.
 //! * **RODAS4** (Hairer & Wanner, `rodas.f`): 6 stages, order 4, embedded order 3, L-stable,
@@ -62,6 +62,15 @@
 //! 2 iterations per stage after every held-input jump. It wins only on the struts with input
 //! derivatives, where ROS34PW2 pays a finite-difference `df/dt`; a looser Newton tolerance
 //! that would widen that lead broke the peak-force rule (1.3-2.4e-3). ROS34PW2 stays.
+
+//! # The components' defaults: work-precision
+//! Each stiff component picks its own method and default tolerance, the cheapest point of the
+//! work-precision study (`cargo bench --bench stiff_methods -- --work-precision`,
+//! `docs/stiff-integrator-choice.md`) that keeps the peak force and the energy per cycle within
+//! 5e-4 of an rtol 1e-10 run (the 1e-3 rule with a margin of 2): the damper RODAS4 at rtol
+//! 1e-2 (`relief_damper::DEFAULT_METHOD`), the struts ROS3 at 1e-3
+//! (`components::hydropneumatic::DEFAULT_METHOD`). The tables above and below were measured
+//! at the former default, ROS34PW2 at rtol 1e-4.
 
 //! # Filtered error estimate
 //! The embedded solution of ROS34PW2 is not L-stable, so after an input jump its error
