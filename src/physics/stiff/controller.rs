@@ -11,6 +11,8 @@ use crate::physics::error::{PResult, PhysicsError};
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, DimMin};
 
+/// Rejections of a step by [`StiffSystem::check_state`] before its error is returned.
+const STATE_RETRIES: u32 = 6;
 /// Step-size factor bounds of the controller.
 const FAC_MIN: f64 = 0.2;
 const FAC_MAX: f64 = 6.0;
@@ -70,6 +72,7 @@ where
             self.cur.h
         };
         let mut first = true;
+        let mut state_rejects = 0u32;
         let mut need_f0 = true;
         loop {
             let remaining = t_end - self.cur.t;
@@ -139,7 +142,19 @@ where
             }
             let err = self.attempt(tab, t, h)?;
             self.cur.stats.lus += 1;
-            let accepted = err <= 1.0;
+            let mut accepted = err <= 1.0;
+            let t_new = if truncated { t_end } else { t + h };
+            if accepted && let Err(e) = self.system.check_state(t_new, self.work.y_new.as_slice()) {
+                // A step the error estimate accepts may still land on a state the system
+                // rejects (a gas volume collapsed within a loose tolerance's step): reject
+                // it and shrink, and fail only if the state stays impossible at
+                // FAC_MIN^STATE_RETRIES of the step.
+                state_rejects += 1;
+                if state_rejects > STATE_RETRIES {
+                    return Err(e);
+                }
+                accepted = false;
+            }
             let mut fac = if err.is_finite() && err > 0.0 {
                 // `powf`: `1 / cbrt` measured 0.1 k instructions more per communication step.
                 (SAFETY * err.powf(-tab.exponent)).clamp(FAC_MIN, FAC_MAX)
@@ -152,7 +167,6 @@ where
                 if self.cur.after_reject {
                     fac = fac.min(1.0);
                 }
-                let t_new = if truncated { t_end } else { t + h };
                 std::mem::swap(&mut self.cur.y, &mut self.work.y_new);
                 self.cur.t = t_new;
                 self.cur.stats.steps += 1;
@@ -161,7 +175,6 @@ where
                     self.cur.h_first = h;
                     first = false;
                 }
-                self.system.check_state(t_new, self.cur.y.as_slice())?;
                 // A truncated step says little about the step wanted next: keep the larger.
                 h_wanted = if truncated {
                     (h * fac).max(h_wanted)
@@ -172,7 +185,7 @@ where
             } else {
                 self.cur.stats.rejected += 1;
                 self.cur.after_reject = true;
-                h_wanted = h * fac;
+                h_wanted = if err <= 1.0 { h * FAC_MIN } else { h * fac };
             }
         }
         self.cur.h = h_wanted;
