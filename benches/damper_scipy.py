@@ -1,4 +1,4 @@
-"""Issue 3 speed comparison: TunableDamper variant 5 (Rust FMU, ROS34PW2 Rosenbrock inside
+"""Speed comparison: TunableDamper variant 5 (Rust FMU, ROS34PW2 Rosenbrock inside
 fmi2DoStep) against the same equations in SciPy's solve_ivp(Radau), at equal accuracy.
 
 Run: `cargo xtask fmus`, then `python benches/damper_scipy.py` (FMPy, NumPy, SciPy).

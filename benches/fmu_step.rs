@@ -6,7 +6,7 @@
 //! `TireRoad` doStep (flat road) is the baseline of the layer itself.
 //!
 //! Inputs are set once with a rate (`fmi2SetRealInputDerivatives`) and the FMU steps on from
-//! there, as in a co-simulation with extrapolated inputs. Target (issue 5): at most 150 ns
+//! there, as in a co-simulation with extrapolated inputs. Target: at most 150 ns
 //! per body doStep.
 //!
 //! `cargo bench --bench fmu_step` (all), `cargo bench --bench fmu_step -- fmi2DoStep/`

@@ -5,7 +5,7 @@
 //! exactly what the exported `fmi2*` symbols are) in this process (one core), driven two
 //! ways: with input derivatives (`fmi2SetReal` + `fmi2SetRealInputDerivatives` +
 //! `fmi2DoStep`), and with the inputs held over each step (`fmi2SetReal` + `fmi2DoStep`, as FMPy's `simulate_fmu` and
-//! libcosim drive an FMU). Targets (issue 13): at least 500 x real time with derivatives and
+//! libcosim drive an FMU). Targets: at least 500 x real time with derivatives and
 //! 4 x the previous diffsol path; 250 x with the inputs held. The same runs of variant 5
 //! (interconnected compliant struts without valves, 6 states) follow in the table and in
 //! criterion.

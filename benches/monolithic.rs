@@ -1,6 +1,6 @@
 //! The monolithic reference on the thesis's quarter car (Table 5.1: QuarterCarBody, the
 //! pressure-limited TunableDamper, TireRoad's half-round bump), 2 s at rtol 1e-9 with 1 ms
-//! output. Target (issue 7): well under 1 s per run in release.
+//! output. Target: well under 1 s per run in release.
 //! `cargo bench --bench monolithic`
 
 use std::hint::black_box;

@@ -1,18 +1,18 @@
 //! The floor of a stiff integrator step in this library, to put the targets of the two
-//! higher-order FMUs (issue 3: 1000 x real time for the 5-state damper, i.e. <= 1 µs per 1 ms
-//! communication step; issue 6: 500 x for the 10-state struts, <= 2 µs) next to what the
+//! higher-order FMUs (target: 1000 x real time for the 5-state damper, i.e. <= 1 µs per 1 ms
+//! communication step; 500 x for the 10-state struts, <= 2 µs) next to what the
 //! solver crate can do at all.
 //!
 //! 1. Prothero-Robinson, `y_i' = lambda_i (y_i - g(t)) + g'(t)`, `g = sin(2 pi 5 t)`,
 //!    `lambda_i` from -10 to -1e6 /s (as stiff as the damper), exact solution `y_i = g`: so
 //!    smooth that every integrator takes one step per interval, and so cheap (a few ns for
 //!    the right-hand side and the diagonal Jacobian) that what is measured is the integrator.
-//! 2. The damper of issue 3 itself (variant 5, Tables 4.1, 4.2, `z = 0.05 sin(2 pi 5 t)`).
+//! 2. The higher-order damper itself (variant 5, Tables 4.1, 4.2, `z = 0.05 sin(2 pi 5 t)`).
 //!
 //! 10 s in 1 ms intervals at rtol 1e-4, each four ways:
-//! * `FixedStiffIntegrator` as the FMUs use it since issue 13 (ROS34PW2 on fixed-size
+//! * `FixedStiffIntegrator` as the FMUs use it since the fixed-size integrator (ROS34PW2 on fixed-size
 //!   nalgebra vectors, see `physics::stiff`);
-//! * the integrator before issue 13 (diffsol TR-BDF2, a fresh solver per interval, restart
+//! * the integrator before the fixed-size integrator (diffsol TR-BDF2, a fresh solver per interval, restart
 //!   from `(t, y, h, dy)`; `benches/support/diffsol_tr_bdf2.rs`);
 //! * one persistent diffsol TR-BDF2 solver, `set_stop_time` at every communication point;
 //! * one persistent diffsol BDF solver, the same (for the damper with the exact, smooth
@@ -176,7 +176,7 @@ fn persistent(n: usize, bdf: bool) -> Row {
     persistent_row(&problem, bdf, |t, y| pr_error(t, y[0]))
 }
 
-/// The damper of issue 3 (variant 5, Tables 4.1, 4.2) under `z = 0.05 sin(2 pi 5 t)`, as
+/// The higher-order damper (variant 5, Tables 4.1, 4.2) under `z = 0.05 sin(2 pi 5 t)`, as
 /// the FMU runs it: inputs linear over each interval (value and derivative at its start).
 fn damper_as_fmu() -> Row {
     let mut d = HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, RTOL).unwrap();
@@ -302,7 +302,7 @@ fn main() {
             print_row(name, n, &row, format!("{:.1e}", row.check));
         }
     }
-    println!("\nTunableDamper variant 5 (issue 3), z = 0.05 sin(2 pi 5 t), 10 s, rtol {RTOL:e}");
+    println!("\nTunableDamper variant 5, z = 0.05 sin(2 pi 5 t), 10 s, rtol {RTOL:e}");
     println!(
         "{:<40} {:>3} {:>12} {:>10} {:>12} {:>12}",
         "integrator", "n", "µs/interval", "steps", "x real time", "peak |f| N"

@@ -1,4 +1,4 @@
-//! The method choice of issue 13, measured: the product's ROS34PW2 Rosenbrock
+//! The stiff method choice, measured: the product's ROS34PW2 Rosenbrock
 //! (`suspension::physics::stiff`) against the ESDIRK candidate with a simplified Newton that
 //! reuses the Jacobian and its LU (`benches/support/esdirk.rs`), on the physics level (no FMI
 //! layer, the same system objects and input sequence for both), on the benchmark runs of
@@ -7,7 +7,7 @@
 //!
 //! `cargo bench --bench stiff_methods` prints, per run and method: time per communication
 //! step, real-time factor, steps, rejected steps, right-hand sides, Jacobians, LUs and Newton
-//! iterations per communication step, and the accuracy rule of the issue: peak force and
+//! iterations per communication step, and the accuracy rule: peak force and
 //! energy dissipated in the last cycle against a rtol 1e-10 ROS34PW2 run (and the ESDIRK at
 //! rtol 1e-10 against that run, state by state, relative to each state's range).
 //!
@@ -256,7 +256,7 @@ fn measured_run<C: Case, I: Integ<C::Sys>>(
 enum Method {
     /// The product's Rosenbrock integrator with one of its tableaus.
     Ros(StiffMethod),
-    /// The integrator before issue 13 (diffsol TR-BDF2 rebuilt per interval): steps only.
+    /// The integrator before the fixed-size integrator (diffsol TR-BDF2 rebuilt per interval): steps only.
     Diffsol,
     Esdirk(EsdirkOptions),
 }

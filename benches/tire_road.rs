@@ -2,7 +2,7 @@
 //! `fmi2GetReal(f)`, on the released shared library loaded with `libloading`, as a master
 //! would call it.
 //!
-//! Targets (issue 2): at most 100 ns per step for the deterministic roads (1-4), at most
+//! Targets: at most 100 ns per step for the deterministic roads (1-4), at most
 //! 2 us for the random road with 200 sinusoids (5). Build the library first:
 //! `cargo xtask fmus` (or `cargo build --release -p fmu-tire-road`), then
 //! `cargo bench --bench tire_road`.

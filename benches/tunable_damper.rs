@@ -3,14 +3,14 @@
 //! symbols are), in this process.
 //!
 //! * Variants 1-4 (algebraic, no state): `fmi2SetReal(z, zdot)` + `fmi2DoStep`, the cost a
-//!   master pays per communication step (issue 13 target: at most 150 ns), beside the same
+//!   master pays per communication step (target: at most 150 ns), beside the same
 //!   pair on `TireRoad` (flat road) as the baseline of the layer; and the full step with
 //!   `fmi2GetReal(f)`.
 //! * Variant 5: `z = 0.05 sin(2 pi 5 t)`, 10 s simulated with 1 ms communication steps at the
 //!   default tolerance (1e-4), driven two ways: with input derivatives (`fmi2SetReal` +
 //!   `fmi2SetRealInputDerivatives` + `fmi2DoStep` + `fmi2GetReal`), and with the inputs held
 //!   over each step (no derivatives, as FMPy's `simulate_fmu` and libcosim drive an FMU).
-//!   Targets (issue 13): at least 1000 x real time with derivatives (at most 1 us per
+//!   Targets: at least 1000 x real time with derivatives (at most 1 us per
 //!   communication step) and 8 x the previous diffsol path; 500 x with the inputs held.
 //!
 //! Before criterion runs, a table is printed: time per communication step, real-time factor,

@@ -1,6 +1,6 @@
 //! The monolithic reference: a system made only of this project's components, assembled
 //! in-process into one ODE and solved at a tight tolerance, as the truth against which a
-//! co-simulation's coupling error is measured (`cosim compare`, issue 7).
+//! co-simulation's coupling error is measured (`cosim compare`).
 //!
 //! It uses exactly the physics behind the FMUs: each component is instantiated through its
 //! [`Model`] implementation, parameterized and initialized as the FMI layer does, and seen

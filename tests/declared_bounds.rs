@@ -28,6 +28,7 @@ const INTEGER_PROBES: [i32; 7] = [-1000, -1, 0, 1, 2, 10, 1000];
 /// Refusals inside the declared range that a static bound cannot express: `(FMU, parameter,
 /// a fragment of the reason)`. Each is a relation between parameters (one below another, a
 /// stop beyond the port it must clear, the static deflection within the strokes).
+#[rustfmt::skip] // one refusal a line
 const RELATIONAL: &[(&str, &str, &str)] = &[
     ("HydroPneumaticSuspension", "W_l", "static deflection outside the strokes"),
     ("HydroPneumaticSuspension", "W_r", "static deflection outside the strokes"),
@@ -99,7 +100,9 @@ fn probes(var: &Var) -> Vec<f64> {
         out.extend([m, step_out(m, false)]);
     }
     // Integers outside i32 are not values of the variable.
-    out.retain(|x| var.kind == Kind::Real || (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(x));
+    out.retain(|x| {
+        var.kind == Kind::Real || (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(x)
+    });
     out
 }
 
@@ -120,7 +123,12 @@ fn every_refused_parameter_value_lies_outside_the_declared_bounds() {
         }
     }
     assert!(probed > 500, "{probed} probes");
-    assert!(wrong.is_empty(), "{} of {probed} probes:\n{}", wrong.len(), wrong.join("\n"));
+    assert!(
+        wrong.is_empty(),
+        "{} of {probed} probes:\n{}",
+        wrong.len(),
+        wrong.join("\n")
+    );
 }
 
 /// The variants probed: the defaults, then each item of each Enumeration parameter (a
@@ -140,7 +148,13 @@ fn variants(target: Target) -> Vec<Vec<(u32, i32)>> {
     out
 }
 
-fn probe(target: Target, variant: &[(u32, i32)], var: &Var, probed: &mut usize, wrong: &mut Vec<String>) {
+fn probe(
+    target: Target,
+    variant: &[(u32, i32)],
+    var: &Var,
+    probed: &mut usize,
+    wrong: &mut Vec<String>,
+) {
     {
         {
             for x in probes(var) {
@@ -162,7 +176,11 @@ fn probe(target: Target, variant: &[(u32, i32)], var: &Var, probed: &mut usize, 
                     var.name,
                     var.min,
                     var.max,
-                    if ok { "accepted outside the bounds" } else { "refused inside the bounds: " },
+                    if ok {
+                        "accepted outside the bounds"
+                    } else {
+                        "refused inside the bounds: "
+                    },
                     why
                 ));
             }

@@ -1,10 +1,10 @@
-//! Verification of the ESDIRK candidate of issue 13 (`benches/support/esdirk.rs`, measured
+//! Verification of the ESDIRK candidate (`benches/support/esdirk.rs`, measured
 //! against the product's ROS34PW2 by `benches/stiff_methods.rs`): its tableau satisfies the
 //! order conditions, its global error falls like h^3 on a linear stiff system solved by the
 //! matrix exponential and on a nonlinear non-autonomous problem with known solution, it damps
 //! a mode of -1e8 /s in 1 ms steps, and on the damper (variant 5) benchmark input it follows
 //! an independent tight-tolerance run (ROS34PW2 at rtol 1e-10) and meets the accuracy rule
-//! of the issue at rtol 1e-4.
+//! of the accuracy rule at rtol 1e-4.
 
 #[path = "../benches/support/esdirk.rs"]
 mod esdirk;

@@ -141,7 +141,12 @@ fn assert_in_error_state(f: &Fmu, what: &str) {
         f.messages()
     );
     assert_eq!(f.reset(), FMI2_OK, "{what}");
-    assert_eq!(legal_call(f, S::Instantiated), FMI2_OK, "{what}: {:?}", f.messages());
+    assert_eq!(
+        legal_call(f, S::Instantiated),
+        FMI2_OK,
+        "{what}: {:?}",
+        f.messages()
+    );
 }
 
 #[test]

@@ -340,7 +340,11 @@ fn long_runs_at_large_times_keep_the_masters_time() {
                 t += h;
                 let (st, fmu_time) = f.last_successful_time();
                 assert_eq!(st, FMI2_OK);
-                assert_eq!(fmu_time.to_bits(), t.to_bits(), "{id}: start {start}, step {k}");
+                assert_eq!(
+                    fmu_time.to_bits(),
+                    t.to_bits(),
+                    "{id}: start {start}, step {k}"
+                );
             }
         }
     }
@@ -396,13 +400,24 @@ fn logging_follows_the_fmi2_rule() {
         // A tolerance of 0 (OMSimulator's default) is met with the default and a warning,
         // which is logged with logging off too.
         let g = Fmu::new(target);
-        assert_eq!(g.setup_experiment(Some(0.0), 0.0, None), FMI2_WARNING, "{id}");
+        assert_eq!(
+            g.setup_experiment(Some(0.0), 0.0, None),
+            FMI2_WARNING,
+            "{id}"
+        );
         let w = g.last(FMI2_WARNING).expect("a warning");
-        assert!(w.contains("tolerance = 0") && w.contains("default tolerance"), "{id}: {w}");
+        assert!(
+            w.contains("tolerance = 0") && w.contains("default tolerance"),
+            "{id}: {w}"
+        );
         assert_eq!((g.enter_init(), g.exit_init()), (FMI2_OK, FMI2_OK), "{id}");
         assert_eq!(g.step(0.0, target.step), FMI2_OK, "{id}");
         let g = Fmu::new(target);
-        assert_eq!(g.setup_experiment(Some(f64::NAN), 0.0, None), FMI2_ERROR, "{id}");
+        assert_eq!(
+            g.setup_experiment(Some(f64::NAN), 0.0, None),
+            FMI2_ERROR,
+            "{id}"
+        );
     }
 }
 

@@ -292,10 +292,23 @@ fn long_runs_at_large_times_keep_the_masters_time() {
                 let u = misuse::inputs_at(&inputs, k);
                 assert_eq!(f.set_float64s(&inputs, &u), FMI3_OK, "{id}");
                 let (st, o) = f.step_outcome(t, h);
-                assert_eq!(st, FMI3_OK, "{id}: start {start}, step {k}: {:?}", f.messages());
+                assert_eq!(
+                    st,
+                    FMI3_OK,
+                    "{id}: start {start}, step {k}: {:?}",
+                    f.messages()
+                );
                 t += h;
-                assert_eq!(o.last_successful_time.to_bits(), t.to_bits(), "{id}: step {k}");
-                assert_eq!(f.float64(f.time_vr()).to_bits(), t.to_bits(), "{id}: step {k}");
+                assert_eq!(
+                    o.last_successful_time.to_bits(),
+                    t.to_bits(),
+                    "{id}: step {k}"
+                );
+                assert_eq!(
+                    f.float64(f.time_vr()).to_bits(),
+                    t.to_bits(),
+                    "{id}: step {k}"
+                );
             }
         }
     }
@@ -313,7 +326,11 @@ fn start_time_range_and_tolerance_at_initialization() {
             assert!(f.last_error().contains("outside the time range"), "{id}");
         }
         let f = Fmu3::new(target, api);
-        assert_eq!(f.enter_init_with(Some(0.0), 0.0, None), FMI3_WARNING, "{id}");
+        assert_eq!(
+            f.enter_init_with(Some(0.0), 0.0, None),
+            FMI3_WARNING,
+            "{id}"
+        );
         assert!(
             f.messages()
                 .iter()
@@ -370,7 +387,11 @@ fn a_refused_set_enters_the_error_state() {
             let s = f.get_state();
             assert_eq!(f.set_float64s(&[vr], &[x]), FMI3_ERROR, "{id}");
             assert_eq!(f.step(2.0 * h, h), FMI3_ERROR, "{id}");
-            assert!(f.last_error().contains("in state Error"), "{id}: {}", f.last_error());
+            assert!(
+                f.last_error().contains("in state Error"),
+                "{id}: {}",
+                f.last_error()
+            );
             assert_eq!(f.set_state(s), FMI3_OK);
             assert_eq!(f.step(2.0 * h, h), FMI3_OK, "{id}: {:?}", f.messages());
             let g = driven(target, api, 2);
@@ -410,7 +431,10 @@ fn output_derivatives_follow_the_finiteness_rule() {
             let (st, x) = f.get_float64s(&[r]);
             let (sd, d) = f.output_derivatives(&[r], &[1]);
             for (st, x) in [(st, x[0]), (sd, d[0])] {
-                assert!((st == FMI3_OK && x.is_finite()) || st == FMI3_ERROR, "{input}: {x}");
+                assert!(
+                    (st == FMI3_OK && x.is_finite()) || st == FMI3_ERROR,
+                    "{input}: {x}"
+                );
                 refused += (st == FMI3_ERROR) as usize;
             }
             assert_eq!(f.set_state(s), FMI3_OK);

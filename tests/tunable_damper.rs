@@ -70,7 +70,9 @@ fn refusal(reals: &[(u32, f64)], ints: &[(u32, i32)]) -> String {
     let fmu = Fmu::of::<D>();
     assert_eq!(fmu.setup_experiment(None, 0.0, None), FMI2_OK);
     assert_eq!(fmu.enter_init(), FMI2_OK);
-    let refused = ints.iter().any(|&(r, i)| fmu.set_integers(&[r], &[i]) != FMI2_OK)
+    let refused = ints
+        .iter()
+        .any(|&(r, i)| fmu.set_integers(&[r], &[i]) != FMI2_OK)
         || reals.iter().any(|&(r, x)| fmu.set_real(r, x) != FMI2_OK)
         || fmu.exit_init() != FMI2_OK;
     assert!(refused, "accepted: {reals:?} {ints:?}");
@@ -141,7 +143,7 @@ fn static_equilibrium_3_5_to_3_7_and_zero_force_at_rest_in_every_variant() {
     // Table 3.1 reading: X_st = 0.1114 m.
     let fmu = variant(1);
     assert!((fmu.reals(&[vr::X_st])[0] - 0.1114).abs() < 1e-3);
-    // The defaults are Tables 4.1 and 4.2 (issue 3), both valves alike.
+    // The defaults are Tables 4.1 and 4.2, both valves alike.
     let p = TunableDamperVars::default().params;
     let (d, comp) = (&p.damper, &p.compliance);
     assert_eq!(

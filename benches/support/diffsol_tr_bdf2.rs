@@ -1,4 +1,4 @@
-//! The integrator the stiff FMUs used before issue 13, kept (moved out of the product) as the
+//! The integrator the stiff FMUs used before the fixed-size integrator, kept (moved out of the product) as the
 //! baseline of the stiff benchmarks: a thin, deterministic wrapper around diffsol's TR-BDF2
 //! (`Sdirk` with `Tableau::tr_bdf2`), with a fresh diffsol solver built from `(t, y, h, dy)` at
 //! every communication interval. It drives any `suspension::physics::stiff::StiffSystem`.

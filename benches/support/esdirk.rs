@@ -1,4 +1,4 @@
-//! The ESDIRK candidate of issue 13, kept as a measured alternative to the product's
+//! The ESDIRK candidate, kept as a measured alternative to the product's
 //! Rosenbrock integrator (`suspension::physics::stiff`, ROS34PW2): a fixed-size,
 //! allocation-free ESDIRK with an embedded error estimate and a simplified Newton iteration
 //! that reuses the Jacobian and its LU over several steps while convergence holds. It drives

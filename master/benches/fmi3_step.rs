@@ -2,7 +2,7 @@
 //! against the FMI 2.0 one (`fmi2DoStep` of `target/fmus/<Id>.fmu`), per component: the
 //! packaged libraries loaded with `dlopen` and called through the master's [`Slave`], the
 //! same wrapper for both versions (one `match` on the version per call), so the difference
-//! is the difference of the exported C layers. Target (issue 16): 3.0 within 10 % of 2.0.
+//! is the difference of the exported C layers. Target: 3.0 within 10 % of 2.0.
 //!
 //! Every Real input is set once to a small value (1e-3 in its unit) and held: FMI 3.0 has
 //! no input derivatives, so the 2.0 instance gets none either and both step the same model

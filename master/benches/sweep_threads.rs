@@ -1,6 +1,6 @@
 //! A 100-frequency sweep of the quarter car (`examples/studies/fig5_3_...json` with the
 //! tunable damper, 100 log-spaced frequencies 0.5-20 Hz, 10 settling periods each) on one
-//! thread and on two: prints both wall times and the speed-up. Target (issue 7): at least
+//! thread and on two: prints both wall times and the speed-up. Target: at least
 //! 1.7 on 2 cores. Not a criterion bench: one sweep takes seconds, so it is timed as the
 //! best of three runs each. Needs `cargo xtask fmus`. Run: `cargo bench -p cosim --bench
 //! sweep_threads`.

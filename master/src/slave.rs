@@ -13,9 +13,9 @@
 //! it does well (unzipping, parsing the 2.0 `modelDescription.xml` with `fmi-schema`,
 //! loading the library into the raw [`Fmi2Binding`] / [`Fmi3Binding`], the C-variadic 2.0
 //! logger) and owns the instance itself: every FMI function is called through the raw
-//! binding, and `Drop` frees the saved states and the instance. This is the "small
-//! extension" the issue asks for; it is tested against TireRoad in `tests/tire_road.rs` and
-//! for 3.0 in `tests/fmi3.rs`.
+//! binding, and `Drop` frees the saved states and the instance: a small extension of the
+//! `fmi` crate, tested against TireRoad in `tests/tire_road.rs` and for 3.0 in
+//! `tests/fmi3.rs`.
 //!
 //! The differences the master sees between the versions, all here:
 //! - `fmi2SetupExperiment` has no 3.0 twin: [`Slave::setup_experiment`] keeps the

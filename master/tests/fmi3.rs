@@ -1,7 +1,7 @@
 //! FMI 3.0 FMUs in the master, against the 2.0 FMUs of the same models as the truth.
 //!
-//! Both versions are built from the same `Model` code and the same variable table (issue
-//! 16), so under the same inputs they must compute the same numbers. FMI 3.0 Co-Simulation
+//! Both versions are built from the same `Model` code and the same variable table, so
+//! under the same inputs they must compute the same numbers. FMI 3.0 Co-Simulation
 //! has no input derivatives: the master holds a 3.0 FMU's inputs over each step (with
 //! extrapolation 1 at the extrapolated line's mean over the step). The 2.0 run it is
 //! compared with is made to do the same ([`RunOptions::hold_inputs`]: no

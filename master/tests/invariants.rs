@@ -1,4 +1,4 @@
-//! Invariants the thesis states, checked on the coupled example systems (issue 8):
+//! Invariants the thesis states, checked on the coupled example systems:
 //! - the tunable damper behaves like the fixed orifice while its valves stay closed (3.31);
 //! - the on-off dampers make the acceleration jump at switching, the tunable damper keeps
 //!   it continuous (section 3.7: "the jerk ... can be eliminated");

@@ -853,7 +853,7 @@ mod tests {
         );
     }
 
-    /// The accuracy rule of issue 13 on the benchmark run (variant 4, 1 ms communication
+    /// The accuracy rule (within 1e-3 of an rtol 1e-10 run) on the benchmark run (variant 4, 1 ms communication
     /// steps), with input derivatives and with the inputs held: at the default tolerance and
     /// method the peak strut force over 1 s and the energy dissipated by both struts in the
     /// last cycle (`sum of f dz`) lie within 5e-4 (the 1e-3 rule with a margin of 2) of a run

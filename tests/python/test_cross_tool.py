@@ -1,4 +1,4 @@
-"""Cross-tool validation of the example systems (issue 8).
+"""Cross-tool validation of the example systems.
 
 Each coupled example of `examples/` runs three times, with the same FMUs, step and
 algorithm (Jacobi, inputs held constant over the step):
@@ -182,7 +182,7 @@ def dependency_graph(sys_, structure, declared=True):
     FMU, input -> output for every dependency that `structure` ("outputs" for a
     communication point, "initialUnknowns" for initialization) declares. An absent
     `dependencies` attribute means "depends on every input" (FMI 2.0); `declared=False`
-    reads every list as absent (the InitialUnknowns before issue 19)."""
+    reads every list as absent (the InitialUnknowns before the fixed-size integrator)."""
     edges = {}
     for c in sys_["components"]:
         md = read_model_description(str(FMU_DIR / f"{c['fmu']}.fmu"))

@@ -374,7 +374,11 @@ pub fn run<S: Subject>(f: &S, e: &mut Expected, op: &Op) -> Result<(), TestCaseE
         && status == FMI2_OK
     {
         let range = time_range(f.nominal_step());
-        prop_assert!(start.abs() <= range, "startTime {} outside the time range accepted", start);
+        prop_assert!(
+            start.abs() <= range,
+            "startTime {} outside the time range accepted",
+            start
+        );
     }
     // The transitions of the machine: a legal call answered OK (or Warning) takes its
     // transition; any call answered Error, legal or not, enters the Error state (FMI 2.0
@@ -465,7 +469,11 @@ impl Subject for Fmu {
                 let (st, d) =
                     self.output_derivatives(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>());
                 if st == FMI2_OK {
-                    prop_assert!(d.iter().all(|x| x.is_finite()), "non-finite derivative {:?}", d);
+                    prop_assert!(
+                        d.iter().all(|x| x.is_finite()),
+                        "non-finite derivative {:?}",
+                        d
+                    );
                 }
                 st
             }
@@ -603,7 +611,11 @@ impl Subject for Fmu3 {
                 let (st, d) =
                     self.output_derivatives(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>());
                 if st == FMI2_OK {
-                    prop_assert!(d.iter().all(|x| x.is_finite()), "non-finite derivative {:?}", d);
+                    prop_assert!(
+                        d.iter().all(|x| x.is_finite()),
+                        "non-finite derivative {:?}",
+                        d
+                    );
                 }
                 st
             }

@@ -482,7 +482,7 @@ fn rosenbrock_matches_diffsol_bdf_at_tight_tolerance() {
     );
 }
 
-/// The accuracy rule of issue 13 on the benchmark run (z = 0.05 sin(2 pi 5 t), 1 ms
+/// The accuracy rule (within 1e-3 of an rtol 1e-10 run) on the benchmark run (z = 0.05 sin(2 pi 5 t), 1 ms
 /// communication steps), with input derivatives and with the inputs held: at the default
 /// tolerance the peak force over 1 s and the energy dissipated in the last cycle lie within
 /// 1e-3 of a run at rtol 1e-10.
