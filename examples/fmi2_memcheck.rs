@@ -27,6 +27,8 @@ fn lifecycle(target: Target) {
         FMI2_ERROR,
         "{id}: doStep before initialization"
     );
+    // The refusal left the instance in the Error state: a reset starts over.
+    assert_eq!(f.reset(), FMI2_OK, "{id}");
     f.initialize();
     for k in 0..20 {
         assert_eq!(f.drive(k, h), [FMI2_OK; 3], "{id}: {:?}", f.messages());
@@ -41,15 +43,20 @@ fn lifecycle(target: Target) {
     assert!(f.observe() == seen, "{id}: the deserialized state differs");
     assert_eq!(f.update_state(&mut s), FMI2_OK);
     // Rejected calls: unknown and wrong variables, a multi-value set with a bad value,
-    // bad derivatives, a corrupt state, status kinds without a pending step.
+    // bad derivatives, a corrupt state, status kinds without a pending step. Each leaves the
+    // instance in the Error state, from which the state `s` brings it back.
     let input = target.vrs(Causality::Input, true)[0];
     assert_eq!(f.set_reals(&[input, u32::MAX], &[0.0, 1.0]), FMI2_ERROR);
+    assert_eq!(f.set_state(s), FMI2_OK);
     assert_eq!(
         f.set_input_derivatives(&[input, input], &[1, 2], &[1.0, 1.0]),
         FMI2_ERROR
     );
+    assert_eq!(f.set_state(s), FMI2_OK);
     assert_eq!(f.get_reals(&[u32::MAX]).0, FMI2_ERROR);
+    assert_eq!(f.set_state(s), FMI2_OK);
     assert_eq!(f.deserialize(&bytes[..bytes.len() / 2]).0, FMI2_ERROR);
+    assert_eq!(f.set_state(s), FMI2_OK);
     assert_eq!(f.get_status(FMI2_DO_STEP_STATUS).0, FMI2_DISCARD);
     // A failed step, a restore, a reset and a second run.
     assert_eq!(f.step(21.0 * h, 1e300), FMI2_ERROR, "{id}");
