@@ -216,6 +216,19 @@ fn pick_state(e: &Expected, i: &prop::sample::Index) -> (*mut c_void, Option<usi
     }
 }
 
+/// The finiteness rule of every getter: a call answered OK returned finite values only.
+fn finite_if_ok(status: i32, values: &[f64], what: &str) -> Result<(), TestCaseError> {
+    if status == FMI2_OK {
+        prop_assert!(
+            values.iter().all(|x| x.is_finite()),
+            "non-finite {} {:?}",
+            what,
+            values
+        );
+    }
+    Ok(())
+}
+
 /// One FMU instance of either version, as the random sequences drive it.
 pub trait Subject {
     fn messages(&self) -> Vec<(i32, String)>;
@@ -452,9 +465,7 @@ impl Subject for Fmu {
             }
             Op::GetReal(v) => {
                 let (st, x) = self.get_reals(&pick_vrs(t, v));
-                if st == FMI2_OK {
-                    prop_assert!(x.iter().all(|x| x.is_finite()), "non-finite Real {:?}", x);
-                }
+                finite_if_ok(st, &x, "Real")?;
                 st
             }
             Op::GetInteger(v) => self.get_integers(&pick_vrs(t, v)).0,
@@ -468,13 +479,7 @@ impl Subject for Fmu {
                 let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
                 let (st, d) =
                     self.output_derivatives(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>());
-                if st == FMI2_OK {
-                    prop_assert!(
-                        d.iter().all(|x| x.is_finite()),
-                        "non-finite derivative {:?}",
-                        d
-                    );
-                }
+                finite_if_ok(st, &d, "derivative")?;
                 st
             }
             Op::GetStatus(kind) => {
@@ -595,8 +600,8 @@ impl Subject for Fmu3 {
             Op::GetReal(v) => {
                 let vrs = pick_vrs(t, v);
                 let (st, x) = self.get_float64s(&vrs);
+                finite_if_ok(st, &x, "Float64")?;
                 if st == FMI2_OK {
-                    prop_assert!(x.iter().all(|x| x.is_finite()), "non-finite Float64");
                     if let Some(p) = vrs.iter().position(|&r| r == self.time_vr()) {
                         prop_assert_eq!(x[p], e.time, "time");
                     }
@@ -610,13 +615,7 @@ impl Subject for Fmu3 {
                 let vrs: Vec<u32> = v.iter().map(|(i, _)| pick_vr(t, i)).collect();
                 let (st, d) =
                     self.output_derivatives(&vrs, &v.iter().map(|p| p.1).collect::<Vec<_>>());
-                if st == FMI2_OK {
-                    prop_assert!(
-                        d.iter().all(|x| x.is_finite()),
-                        "non-finite derivative {:?}",
-                        d
-                    );
-                }
+                finite_if_ok(st, &d, "derivative")?;
                 st
             }
             Op::NeverLegal => unsafe { (self.api.enter_step_mode)(self.c) },
