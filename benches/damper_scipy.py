@@ -1,36 +1,26 @@
-"""Speed comparison: TunableDamper variant 5 (Rust FMU, ROS34PW2 Rosenbrock inside
-fmi2DoStep) against the same equations in SciPy's solve_ivp(Radau), at equal accuracy.
+"""Speed comparison: TunableDamper variant 5 (the Rust FMU, its stiff Rosenbrock integrator
+inside fmi2DoStep at the default settings) against the same equations in SciPy's
+solve_ivp(Radau), at equal accuracy.
 
-Run: `cargo xtask fmus`, then `python benches/damper_scipy.py` (FMPy, NumPy, SciPy).
+Run: `cargo xtask fmus`, then `.venv/bin/python benches/damper_scipy.py` (FMPy, NumPy, SciPy;
+about 15 minutes, most of it SciPy's reference). `--check [T]` only compares the two models over
+the first T seconds (default 1) with the same inputs at rtol 1e-10, `--conserve-mass` both with
+the mass balance of the compliant chambers.
 
-Case: z = 0.05 sin(2 pi 5 t), 10 s simulated, Tables 4.1/4.2 (the FMU defaults).
-* Reference: the SciPy model below at rtol 1e-7 (peak force within ~4e-6 of rtol 1e-6 and
-  1e-4, so well converged; a tighter reference costs minutes).  Runtime: ~3-5 minutes.
-* Rust: the FMU through FMPy's FMU2Slave, 1 ms communication steps with input derivatives,
-  default tolerance (1e-4). Its accuracy is the error of the peak force against the
-  reference. Its time is the FMPy loop time with variant 5 minus the same loop with variant
-  1, whose doStep is algebraic (< 0.2 us): what remains is the time spent inside the
-  variant-5 doStep (the Python/ctypes overhead of the loop cancels).
-* Times are CPU seconds of this process (`time.process_time`, the FMU runs in it), so that a
-  loaded machine does not distort the ratio.
-* SciPy: one solve_ivp(Radau) call over the 10 s (the smooth input: no restarts, the most
-  favourable setting for SciPy), finite-difference Jacobian, tolerance chosen from a ladder as
-  the loosest whose peak-force error is not larger than the Rust error.
-Prints the times and the ratio SciPy / Rust. The SciPy model is an independent transcription
-of the equations of src/physics/relief_damper.rs, so the peak-force agreement also
-cross-checks the Rust implementation.
+Case: z = 0.05 sin(2 pi 5 t), 10 s in 1 ms communication steps with input derivatives, Tables
+4.1/4.2 (the FMU defaults). The SciPy model is an independent transcription of the equations of
+src/physics/relief_damper/ (model.rs, params.rs) with the element laws of
+src/physics/elements.rs and the static balance and tuning rule of src/physics/damper/, so the
+agreement also cross-checks the Rust implementation. The inputs, the errors, the equal-accuracy
+choice and the times: benches/scipy_common.py.
 """
 
-import os
-import pathlib
-import time
+import sys
 
 import numpy as np
-from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-FMU = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmus" / "TunableDamper.fmu"
+import scipy_common as sc
 
 # Tables 4.1, 4.2 (SI), plus the documented non-thesis defaults of the FMU.
 m, k, rho, A_p, A_r, C_d1, C_d2 = 365.0, 18730.0, 797.0, 2.5e-3, 3.14e-4, 0.7, 0.7
@@ -51,7 +41,8 @@ Y_0 = p_12_0 * a_r / k_r                                                        
 y_max = Y_0 + 0.033
 
 W = 2 * np.pi * 5.0
-T_END, H = 10.0, 1e-3
+PERIOD = 200                                       # steps of one input cycle (0.2 s)
+CONSERVE_MASS = False                              # the FMU's conserve_mass (default false)
 
 
 def port_area(s):
@@ -83,10 +74,21 @@ def contact(d, ddot):
     return max(k_stop * d + c_stop * ddot * d / (d + RAMP), 0.0)
 
 
-def rhs(t, y):
-    p_1, p_2, V_cy, y_c, v_c, y_e, v_e = y
+def inputs(t):
+    """The FMU's inputs at t and their derivatives (the sinusoid's slope and curvature)."""
     s, c = np.sin(W * t), np.cos(W * t)
-    z, zdot = 0.05 * s, 0.05 * W * c
+    return ("z", "zdot"), (0.05 * s, 0.05 * W * c), (0.05 * W * c, -0.05 * W * W * s)
+
+
+def rhs(t, y):
+    """The smooth problem: the exact sinusoid."""
+    return rhs_inputs(y, (0.05 * np.sin(W * t), 0.05 * W * np.cos(W * t)))
+
+
+def rhs_inputs(y, u):
+    """Right-hand side at the inputs u = (z, zdot): model.rs `ReliefDamperModel::evaluate`."""
+    z, zdot = u
+    p_1, p_2, V_cy, y_c, v_c, y_e, v_e = y
     V_3 = max(V_0 + V_cy, 1e-4 * V_0)
     p_3 = p_0 * (V_0 / V_3) ** gamma                                               # (4.43)
     p_12, p_32 = p_1 - p_2, p_3 - p_2
@@ -97,7 +99,10 @@ def rhs(t, y):
     V_1 = max((X_st - z) * A_p + V_ro + a_r * y_c - a_r * y_e, 1e-12)              # (4.20)
     V_2 = max((l - X_st + z) * (A_p + A_r) + V_ro - a_r * y_c + a_r * y_e, 1e-12)  # (4.25)
     N_1 = A_p * zdot - Q_or - Q_v - a_r * v_c + a_r * v_e
-    N_2 = Q_or + Q_v + Q_cy - (A_p + A_r) * zdot + a_r * v_c - a_r * v_e
+    # Mass balance (conserve_mass): the flows into chamber II carry the density of chamber I
+    # (r_12) and of the gas-side liquid at p_0 (r_32), rho(p) = rho_0 exp(p / beta).
+    r_12, r_32 = (np.exp((p_1 - p_2) / beta), np.exp((p_0 - p_2) / beta)) if CONSERVE_MASS else (1.0, 1.0)
+    N_2 = r_12 * (Q_or + Q_v) + r_32 * Q_cy - (A_p + A_r) * zdot + a_r * v_c - a_r * v_e
     acc = []
     for sign, pos, vel in [(1.0, y_c, v_c), (-1.0, y_e, v_e)]:                    # (4.6)-(4.9)
         f = sign * a_r * p_12 - c_r * vel - k_r * pos + contact(-pos, -vel) - contact(pos - y_max, vel)
@@ -112,75 +117,21 @@ def force(y):
 
 
 NOMINAL = np.array([p_12_0, p_12_0, A_r * X_1, R_r, R_r * np.sqrt(k_r / m_r), R_r, R_r * np.sqrt(k_r / m_r)])
-T_EVAL = np.arange(1, int(round(T_END / H)) + 1) * H
+Y0 = [p_0, p_0, 0.0, 0.0, 0.0, 0.0, 0.0]
+OUTPUTS = ["f", "p_1", "p_2", "y_c", "y_e"]
+STATE_OF_OUTPUT = [0, 1, 3, 5]                     # the state of each output after f
 
 
-def scipy_run(rtol):
-    y0 = [p_0, p_0, 0.0, 0.0, 0.0, 0.0, 0.0]
-    t0 = time.process_time()
-    sol = solve_ivp(rhs, (0.0, T_END), y0, method="Radau", t_eval=T_EVAL, rtol=rtol, atol=rtol * NOMINAL)
-    elapsed = time.process_time() - t0
-    assert sol.success, sol.message
-    return float(np.max(np.abs(force(sol.y)))), elapsed, sol.nfev
+def forces(Y):
+    return np.array([force(y) for y in Y])
 
 
-def fmu_run(model, tolerance=None):
-    from fmpy import extract, read_model_description
-    from fmpy.fmi2 import FMU2Slave
-    md = read_model_description(str(FMU))
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(FMU)),
-                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
-    fmu.instantiate()
-    fmu.setupExperiment(startTime=0.0, tolerance=tolerance)
-    fmu.enterInitializationMode()
-    fmu.setInteger([vr["damper_model"]], [model])
-    fmu.exitInitializationMode()
-    u, f = [vr["z"], vr["zdot"]], [vr["f"]]
-    steps = int(round(T_END / H))
-    ts = np.arange(steps) * H
-    s, c = np.sin(W * ts), np.cos(W * ts)
-    peak = 0.0
-    t0 = time.process_time()
-    for i in range(steps):
-        fmu.setReal(u, [0.05 * s[i], 0.05 * W * c[i]])
-        fmu.setRealInputDerivatives(u, [1, 1], [0.05 * W * c[i], -0.05 * W * W * s[i]])
-        fmu.doStep(ts[i], H)
-        peak = max(peak, abs(fmu.getReal(f)[0]))
-    elapsed = time.process_time() - t0
-    fmu.terminate()
-    fmu.freeInstance()
-    return peak, elapsed
+IDENT, VARIANT_NAME, VARIANT, BASELINE = "TunableDamper", "damper_model", 5, 1   # 1: algebraic
 
 
-def main():
-    assert FMU.is_file(), f"{FMU} missing: run `cargo xtask fmus`"
-    ref, t_ref, _ = scipy_run(1e-7)
-    print(f"reference (Radau rtol 1e-7): peak |f| = {ref:.4f} N ({t_ref:.1f} s)")
-    tight, _ = fmu_run(5, 1e-10)
-    print(f"Rust FMU, variant 5, rtol 1e-10: peak |f| = {tight:.4f} N, {abs(tight - ref) / ref:.2e} from the SciPy reference")
-    peak5, t5 = fmu_run(5)
-    _, t1 = fmu_run(1)
-    t_rust = max(min(t5 - t1, t5), 1e-9)
-    err_rust = abs(peak5 - ref) / ref
-    print(f"Rust FMU, variant 5, rtol 1e-4: peak |f| = {peak5:.4f} N, error {err_rust:.2e}; "
-          f"FMPy loop {t5 * 1e3:.1f} ms, minus variant-1 loop {t1 * 1e3:.1f} ms = {t_rust * 1e3:.1f} ms "
-          f"in doStep ({t_rust / T_END * 1e6 / 1e3:.2f} us per step, {T_END / t_rust:.0f} x real time)")
-    chosen = None
-    for rtol in [1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7]:
-        peak, elapsed, nfev = scipy_run(rtol)
-        err = abs(peak - ref) / ref
-        print(f"  SciPy Radau rtol {rtol:.0e}: peak error {err:.2e}, {elapsed:.2f} s, {nfev} rhs evaluations")
-        if err <= err_rust:
-            chosen = (rtol, elapsed)
-            break
-    if chosen is None:
-        print("no SciPy tolerance in the ladder reached the Rust accuracy")
-        return
-    rtol, elapsed = chosen
-    print(f"equal accuracy: SciPy Radau rtol {rtol:.0e} takes {elapsed:.2f} s, Rust {t_rust * 1e3:.1f} ms: "
-          f"ratio SciPy / Rust = {elapsed / t_rust:.0f}")
+def displacement(t):
+    return 0.05 * np.sin(W * t)
 
 
 if __name__ == "__main__":
-    main()
+    sc.main(sys.modules[__name__])

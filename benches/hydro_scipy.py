@@ -1,20 +1,24 @@
-"""Variant 4 of HydroPneumaticSuspension (tunable interconnected struts of higher order,
-thesis (6.86)-(6.132) with the readings of src/physics/hydropneumatic.rs) written out again
-in NumPy and solved with SciPy's solve_ivp(Radau) under z_l = -z_r = 0.02 sin(2 pi 2 t),
-10 s; compared with the Rust model at equal accuracy.
+"""Speed comparison: HydroPneumaticSuspension variant 4 (tunable interconnected struts of
+higher order; the Rust FMU, its stiff Rosenbrock integrator inside fmi2DoStep at the default
+settings) against the same equations in SciPy's solve_ivp(Radau), at equal accuracy.
 
-Run from the repository root: `python benches/hydro_scipy.py` (needs cargo; the Rust side
-runs `cargo bench --bench hydropneumatic` with HYDRO_BENCH_OUT set, which times 10 s at 1 ms
-communication steps for rtol 1e-4, 1e-6, 1e-8). Accuracy: max |f_r - f_ref| / max |f_ref| on
-the 1 ms grid against a Radau solution at rtol 1e-10. SciPy is given its best case: one
-solve_ivp call over the whole 10 s with the input as a smooth function of time (no restarts at
-communication points) and dense output at the grid. Prints the CPU-time ratio.
+Run: `cargo xtask fmus`, then `.venv/bin/python benches/hydro_scipy.py` (FMPy, NumPy, SciPy;
+about 10 minutes). `--check [T]` only compares the two models over the first T seconds
+(default 1) with the same inputs at rtol 1e-10, `--conserve-mass` both with the mass balance.
+
+Case: z_l = -z_r = 0.02 sin(2 pi 2 t), 10 s in 1 ms communication steps with input
+derivatives, the FMU defaults (Tables 6.1-6.4, R_r and L_r of Table 4.2). The SciPy model is an
+independent transcription of thesis (6.86)-(6.132) with the readings and regularizations of
+src/physics/hydropneumatic/ (compliant.rs, laws.rs, params.rs, statics.rs) and the element laws
+of src/physics/elements.rs. The inputs, the errors, the equal-accuracy choice and the times:
+benches/scipy_common.py. The force compared is f_r.
 """
-import json, os, pathlib, subprocess, sys, tempfile, time
-import numpy as np
-from scipy.integrate import solve_ivp
+import sys
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
+import numpy as np
+
+import scipy_common as sc
+
 # Tables 6.1-6.4, 4.2 (R_r, L_r) and the regularizations of the Rust model (same defaults).
 W = 1460 * 9.81 / 2; rho, mu, D, L, C_d, gam, p_at = 797.0, 0.006, 0.02, 1.2, 0.7, 1.4, 101300.0
 A_c, A_r, a_2, p_a, V_a = 9.5e-3, 5.0e-3, 5.1e-5, 12e5, 1.5e-3
@@ -45,12 +49,21 @@ def port(s):
 
 
 def inputs(t):
-    z, zd = 0.02 * np.sin(w * t), 0.02 * w * np.cos(w * t)
-    return (-z, z), (-zd, zd)
+    """The FMU's inputs at t and their derivatives."""
+    s, c = np.sin(w * t), np.cos(w * t)
+    z, zd, zdd = 0.02 * s, 0.02 * w * c, -0.02 * w * w * s
+    return ("z_l", "zdot_l", "z_r", "zdot_r"), (-z, -zd, z, zd), (-zd, -zdd, zd, zdd)
 
 
 def rhs(t, y):
-    z, zd = inputs(t)
+    """The smooth problem: the exact sinusoids."""
+    return rhs_inputs(y, inputs(t)[1])
+
+
+def rhs_inputs(y, u):
+    """Right-hand side at the inputs u = (z_l, zdot_l, z_r, zdot_r): compliant.rs
+    `HydroStruts::evaluate_compliant`."""
+    z, zd = (u[0], u[2]), (u[1], u[3])
     y = y.reshape(2, 5)
     dy = np.empty((2, 5)); Qp = [0.0, 0.0]; side = []
     for s in range(2):
@@ -65,52 +78,43 @@ def rhs(t, y):
         ex = abs(ys) - (Y_0 + s_stop)
         F = k_stop * ex * np.sign(ys) if ex > 0 else 0.0
         side.append((V1, V2, Q23))
-        dy[s, 2], dy[s, 3], dy[s, 4] = Q23, v, (a_r * p23 - c_r * v - k_r * ys - F) / m_r
+        # Mass balance (conserve_mass): the orifice flows reach the incompressible liquid of
+        # III at the density ratio q_3 = rho(p_2) / rho(p_0), rho(p) = rho_0 exp(p / beta).
+        q_3 = np.exp((p2 - p_0) / beta) if CONSERVE_MASS else 1.0
+        dy[s, 2] = q_3 * (Q23 - 2 * a_r * v) + 2 * a_r * v          # (6.121), (6.122)
+        dy[s, 3], dy[s, 4] = v, (a_r * p23 - c_r * v - k_r * ys - F) / m_r   # (6.129)-(6.132)
     for s in range(2):
         V1, V2, Q23 = side[s]
-        dy[s, 0] = beta / V1 * (Qp[1 - s] + A_a * zd[s])           # (6.115)
+        # Mass balance: the pipe inflow into I_s at r_1 = rho(p_2o) / rho(p_1s).
+        r_1 = np.exp((y[1 - s][1] - y[s][0]) / beta) if CONSERVE_MASS else 1.0
+        dy[s, 0] = beta / V1 * (r_1 * Qp[1 - s] + A_a * zd[s])     # (6.115)
         dy[s, 1] = -beta / V2 * (Q23 + Qp[s] + A_c * zd[s])        # (6.117)
     return dy.ravel()
 
 
 def force_r(y):
+    """f_r, tension positive: minus (6.126) with the static push removed (laws.rs)."""
     return -((y[6] - p_0) * A_c - (y[5] - p_0) * A_a)
 
 
-def radau(rtol, t_grid):
-    y0 = np.array([p_0, p_0, 0, 0, 0] * 2, float)
-    atol = rtol * np.array([1e6, 1e6, 1e-4, 1e-2, 1.0] * 2)         # as nominal_magnitudes
-    c0 = time.process_time()
-    sol = solve_ivp(rhs, (0, t_grid[-1]), y0, method="Radau", rtol=rtol, atol=atol, t_eval=t_grid)
-    return time.process_time() - c0, force_r(sol.y), sol.nfev
+def forces(Y):
+    return force_r(Y.T)
 
 
-def main():
-    t = np.arange(1, 10001) * 1e-3
-    with tempfile.TemporaryDirectory() as d:
-        out = pathlib.Path(d) / "rust.json"
-        env = dict(os.environ, HYDRO_BENCH_OUT=str(out), CARGO_BUILD_JOBS="1")
-        subprocess.run(["cargo", "bench", "--bench", "hydropneumatic"], cwd=ROOT, env=env, check=True,
-                       stdout=subprocess.DEVNULL)
-        rust = json.loads(out.read_text())
-    _, f_ref, _ = radau(1e-10, t)
-    peak = np.max(np.abs(f_ref))
-    err = lambda f: np.max(np.abs(np.asarray(f) - f_ref)) / peak
-    print(f"reference: Radau rtol 1e-10, peak |f_r| = {peak:.1f} N")
-    for key in ["1e-4", "1e-6", "1e-8"]:
-        r = rust[key]
-        print(f"Rust ROS34PW2 rtol {key}: {r['seconds'] * 1e3:8.2f} ms, {10 / r['seconds']:7.0f} x real time, error {err(r['f_r']):.2e}")
-    e_rust = err(rust["1e-4"]["f_r"])
-    for rtol in [1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8]:
-        cpu, f, nfev = radau(rtol, t)
-        e = err(f)
-        print(f"SciPy Radau rtol {rtol:.0e}: {cpu * 1e3:8.1f} ms CPU, {nfev} rhs calls, error {e:.2e}")
-        if e <= e_rust:
-            print(f"equal accuracy (error <= {e_rust:.2e} of Rust at rtol 1e-4): "
-                  f"SciPy/Rust time ratio = {cpu / rust['1e-4']['seconds']:.0f}")
-            return
-    print("SciPy did not reach the Rust accuracy")
+PERIOD = 500                                       # steps of one input cycle (0.5 s)
+CONSERVE_MASS = False                              # the FMU's conserve_mass (default false)
+NOMINAL = np.array([1e6, 1e6, 1e-4, 1e-2, 1.0] * 2)   # HydroStruts::nominal_magnitudes
+Y0 = np.array([p_0, p_0, 0, 0, 0] * 2, float)
+OUTPUTS = ["f_r", "p_1r", "p_2r", "p_1l", "p_2l"]
+STATE_OF_OUTPUT = [5, 6, 0, 1]                     # the state of each output after f_r
+
+
+IDENT, VARIANT_NAME, VARIANT, BASELINE = "HydroPneumaticSuspension", "suspension_model", 4, 2   # 2: kinematic
+
+
+def displacement(t):
+    return 0.02 * np.sin(w * t)                    # z_r, the deflection f_r works against
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sc.main(sys.modules[__name__])
