@@ -14,7 +14,10 @@ with the grid restricted to the stiff variants (the others are algebraic or inte
 fixed steps: the tolerance does not reach them) and no plots, and every reduced quantity of
 `old` and `new` is compared with `ref`. A column's deviation is `|x - x_ref| / |x_ref|` for
 each row, except for signed means and final values, which cross or sit near zero: there it is
-`|x - x_ref| / max |x_ref|` over the column. The accuracy rule is 1e-3.
+`|x - x_ref| / max |x_ref|` over the column. The accuracy rule is 1e-3. A frequency sweep's
+row counts periods until its amplitudes change by less than the sweep's settling tolerance
+(1e-3); rows that settled after another number of periods than the reference's carry that
+tolerance too, so the tables also give the deviation over the rows with the same periods.
 
     .venv/bin/python tools/stiff_study_columns.py --build-old     # builds the ROS34PW2 FMUs first
     .venv/bin/python tools/stiff_study_columns.py                 # reuses target/stiff-old-fmus
@@ -137,8 +140,15 @@ def number(s):
         return None
 
 
-def compare(rows, ref, grid_cols):
-    """Per column: the largest deviation of `rows` from `ref` and the row where it is."""
+def compare(rows, ref, grid_cols, same_periods=False):
+    """Per column: the largest deviation of `rows` from `ref` and the row where it is; with
+    `same_periods`, over the rows of a frequency sweep that settled after as many periods as
+    the reference's (elsewhere the settling test's own tolerance, 1e-3, is in the deviation)."""
+    if same_periods:
+        keep = [i for i, (r, q) in enumerate(zip(rows, ref)) if r.get("periods") == q.get("periods")]
+        rows, ref = [rows[i] for i in keep], [ref[i] for i in keep]
+        if not ref:
+            return {}
     out = {}
     for col in ref[0]:
         if col in grid_cols or col in ("periods", "settled", "error"):
@@ -203,36 +213,42 @@ def main():
         if study["analysis"]["type"] == "frequency":
             grid_cols.add(study["analysis"]["parameter"])
         dev = {s: compare(data[s], data["ref"], grid_cols) for s in ("old", "new")}
+        same = {s: compare(data[s], data["ref"], grid_cols, True) for s in ("old", "new")}
         for i, r in enumerate(data["ref"]):
             for col in dev["old"]:
-                table.append([name, i] + [r.get(c, "") for c in sorted(grid_cols) if c in r][:3]
+                grid = [f"{c}={r[c]}" for c in sorted(grid_cols) if c in r][:3]
+                table.append([name, i] + grid + [""] * (3 - len(grid))
                              + [col, data["old"][i][col], data["new"][i][col], r[col]])
         errors = {s: sum(1 for r in data[s] if r.get("error")) for s in SETTINGS}
         periods = {s: [r.get("periods") for r in data[s]] for s in SETTINGS}
         for col in dev["old"]:
             (do, io), (dn, inn) = dev["old"][col], dev["new"][col]
-            summary.append((name, col, len(data["ref"]), do, dn, data["ref"][inn] if inn is not None else {},
-                            errors, periods["new"] != periods["ref"] or periods["old"] != periods["ref"]))
+            so, sn = (same[s].get(col, (math.nan, None))[0] for s in ("old", "new"))
+            summary.append((name, col, len(data["ref"]), do, dn, so, sn, errors,
+                            sum(a != b for a, b in zip(periods["old"], periods["ref"])),
+                            sum(a != b for a, b in zip(periods["new"], periods["ref"]))))
     with open(args.csv, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["study", "row", "grid_1", "grid_2", "grid_3", "quantity", "old (ROS34PW2 1e-4)",
                     "new (default)", "ref (ROS34PW2 1e-10)"])
         w.writerows(table)
-    print("| study | quantity | rows | old: max dev | new: max dev |")
-    print("|---|---|---|---|---|")
-    for name, col, n, do, dn, _, errors, per in summary:
-        flag = " **> 1e-3**" if dn > 1e-3 else ""
-        print(f"| {name} | {col} | {n} | {do:.1e} | {dn:.1e}{flag} |")
+    print("| study | quantity | rows | old | new | old, same periods | new, same periods |")
+    print("|---|---|---|---|---|---|---|")
+    flag = lambda d: f"{d:.1e}" + (" **> 1e-3**" if d > 1e-3 else "")
+    for name, col, n, do, dn, so, sn, errors, po, pn in summary:
+        print(f"| {name} | {col} | {n} | {flag(do)} | {flag(dn)} | {flag(so)} | {flag(sn)} |")
     worst = {}
-    for name, col, n, do, dn, _, errors, per in summary:
-        w = worst.setdefault(name, [0.0, 0.0, errors, per])
-        w[0], w[1] = max(w[0], do), max(w[1], dn)
+    for name, col, n, do, dn, so, sn, errors, po, pn in summary:
+        w = worst.setdefault(name, [0.0, 0.0, 0.0, 0.0, errors, po, pn, n])
+        for k, d in enumerate((do, dn, so, sn)):
+            w[k] = max(w[k], d) if not math.isnan(d) else w[k]
     print()
-    print("| study | old (ROS34PW2 1e-4): max dev | new (default): max dev | failed runs old/new/ref | settled periods differ |")
-    print("|---|---|---|---|---|")
-    for name, (do, dn, errors, per) in worst.items():
-        flag = " **> 1e-3**" if dn > 1e-3 else ""
-        print(f"| {name} | {do:.1e} | {dn:.1e}{flag} | {errors['old']}/{errors['new']}/{errors['ref']} | {'yes' if per else 'no'} |")
+    print("| study | rows | old (ROS34PW2 1e-4) | new (default) | old, same periods | new, same periods | "
+          "rows settled after other periods than ref, old/new | failed runs old/new/ref |")
+    print("|---|---|---|---|---|---|---|---|")
+    for name, (do, dn, so, sn, errors, po, pn, n) in worst.items():
+        print(f"| {name} | {n} | {flag(do)} | {flag(dn)} | {flag(so)} | {flag(sn)} | {po}/{pn} | "
+              f"{errors['old']}/{errors['new']}/{errors['ref']} |")
 
 
 if __name__ == "__main__":
