@@ -2,10 +2,11 @@
 inside fmi2DoStep at the default settings) against the same equations in SciPy's
 solve_ivp(Radau), at equal accuracy.
 
-Run: `cargo xtask fmus`, then `.venv/bin/python benches/damper_scipy.py` (FMPy, NumPy, SciPy;
-about 15 minutes, most of it SciPy's reference). `--check [T]` only compares the two models over
-the first T seconds (default 1) with the same inputs at rtol 1e-10, `--conserve-mass` both with
-the mass balance of the compliant chambers.
+Run: `cargo xtask fmus` and `cargo build --release -p cosim`, then
+`.venv/bin/python benches/damper_scipy.py` (FMPy, NumPy, SciPy; about 110 s of SciPy CPU with
+the FMU's inputs, about 7 minutes more for the smooth reference). `--check [T]` only compares
+the two models over the first T seconds (default 1) with the same inputs at rtol 1e-10,
+`--conserve-mass` both with the mass balance of the compliant chambers.
 
 Case: z = 0.05 sin(2 pi 5 t), 10 s in 1 ms communication steps with input derivatives, Tables
 4.1/4.2 (the FMU defaults). The SciPy model is an independent transcription of the equations of

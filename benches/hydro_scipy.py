@@ -2,9 +2,11 @@
 higher order; the Rust FMU, its stiff Rosenbrock integrator inside fmi2DoStep at the default
 settings) against the same equations in SciPy's solve_ivp(Radau), at equal accuracy.
 
-Run: `cargo xtask fmus`, then `.venv/bin/python benches/hydro_scipy.py` (FMPy, NumPy, SciPy;
-about 10 minutes). `--check [T]` only compares the two models over the first T seconds
-(default 1) with the same inputs at rtol 1e-10, `--conserve-mass` both with the mass balance.
+Run: `cargo xtask fmus` and `cargo build --release -p cosim`, then
+`.venv/bin/python benches/hydro_scipy.py` (FMPy, NumPy, SciPy; about 46 s of SciPy CPU with the
+FMU's inputs, about 2 minutes more for the smooth reference). `--check [T]` only compares the
+two models over the first T seconds (default 1) with the same inputs at rtol 1e-10,
+`--conserve-mass` both with the mass balance.
 
 Case: z_l = -z_r = 0.02 sin(2 pi 2 t), 10 s in 1 ms communication steps with input
 derivatives, the FMU defaults (Tables 6.1-6.4, R_r and L_r of Table 4.2). The SciPy model is an
