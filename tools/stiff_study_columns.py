@@ -20,7 +20,8 @@ row counts periods until its amplitudes change by less than the sweep's settling
 tolerance too, so the tables also give the deviation over the rows with the same periods.
 
     .venv/bin/python tools/stiff_study_columns.py --build-old     # builds the ROS34PW2 FMUs first
-    .venv/bin/python tools/stiff_study_columns.py                 # reuses target/stiff-old-fmus
+    .venv/bin/python tools/stiff_study_columns.py                 # reuses target/stiff-old-fmus and
+                                                                  # the CSVs of target/stiff-study-columns
 
 Needs `target/release/cosim` and `target/fmus` (`cargo xtask fmus`). `--build-old` patches the
 two `DEFAULT_METHOD` constants to ROS34PW2 in the working tree, builds the two FMU crates,
@@ -183,6 +184,7 @@ def main():
     args = ap.parse_args()
     if args.build_old:
         build_old()
+        args.rerun = True  # new FMUs: no result of an earlier invocation is kept
     cosim = TARGET / "release" / "cosim"
     for p in [cosim] + [OLD_DIR / f"{i}.fmu" for i in CRATES]:
         if not p.is_file():
