@@ -24,9 +24,10 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group};
 use suspension::components::HydroPneumaticSuspension;
-use suspension::components::hydropneumatic::{StrutSystem, vr};
+use suspension::components::hydropneumatic::vr;
 use suspension::model::Model;
 use suspension::physics::hydropneumatic::{HydroParams, HydroStruts, StrutInputs, SuspensionModel};
+use suspension::physics::stiff::Driven;
 
 #[path = "../tests/support/mod.rs"]
 mod support;
@@ -127,7 +128,7 @@ fn diffsol_run(variant: i32, derivatives: bool) -> (Vec<f64>, f64) {
     let st = struts(variant);
     let y0 = st.quasi_static_state(0.0, 0.0).unwrap();
     let opts = diffsol_tr_bdf2::StiffOptions::new(1e-4, st.nominal_magnitudes());
-    let sys = StrutSystem::new(st, 0.0, StrutInputs::default(), StrutInputs::default());
+    let sys = Driven::new(st, 0.0, StrutInputs::default(), StrutInputs::default());
     let mut integ = diffsol_tr_bdf2::StiffIntegrator::new(sys, 0.0, &y0, opts).unwrap();
     let mut f = Vec::with_capacity(N);
     for k in 0..N {
@@ -138,15 +139,8 @@ fn diffsol_run(variant: i32, derivatives: bool) -> (Vec<f64>, f64) {
             .system_mut()
             .set_inputs(t, strut_inputs(u), strut_inputs(du));
         integ.advance(t + H).unwrap();
-        let end = integ.system().inputs(t + H);
-        f.push(
-            integ
-                .system()
-                .struts()
-                .outputs(integ.y(), &end)
-                .unwrap()
-                .f_r,
-        );
+        let end = integ.system().inputs_at(t + H);
+        f.push(integ.system().model().outputs(integ.y(), &end).unwrap().f_r);
     }
     (f, integ.state().n_steps as f64 / N as f64)
 }

@@ -31,7 +31,7 @@ use diffsol::{
     OdeEquationsImplicit, OdeSolverMethod, OdeSolverProblem, OdeSolverStopReason, VectorCommon,
 };
 use suspension::physics::relief_damper::{
-    HigherOrderDamper, N_STATES, ReliefDamperModel, ReliefDamperParams,
+    DamperInputs, HigherOrderDamper, N_STATES, ReliefDamperModel, ReliefDamperParams,
 };
 use suspension::physics::stiff::{FixedStiffIntegrator, StiffOptions, StiffSystem};
 
@@ -185,13 +185,20 @@ fn damper_as_fmu() -> Row {
         // The interval ending at k H starts at (k - 1) H.
         let t = (k - 1) as f64 * H;
         let (s, c) = (W * t).sin_cos();
-        d.advance(t, H, a * s, a * W * c, a * W * c, -a * W * W * s)
-            .unwrap();
+        let u = DamperInputs {
+            z: a * s,
+            zdot: a * W * c,
+        };
+        let du = DamperInputs {
+            z: a * W * c,
+            zdot: -a * W * W * s,
+        };
+        d.advance(t, H, u, du).unwrap();
         black_box(d.outputs().f).abs()
     });
     Row {
         seconds,
-        steps: d.n_steps() as f64 / INTERVALS as f64,
+        steps: d.stats().steps as f64 / INTERVALS as f64,
         check,
     }
 }

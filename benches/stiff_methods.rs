@@ -23,10 +23,11 @@
 use std::f64::consts::PI;
 use std::hint::black_box;
 
-use suspension::components::hydropneumatic::StrutSystem;
 use suspension::physics::hydropneumatic::{HydroParams, HydroStruts, StrutInputs, SuspensionModel};
 use suspension::physics::relief_damper::{DamperInputs, ReliefDamperModel, ReliefDamperParams};
-use suspension::physics::stiff::{FixedStiffIntegrator, StiffMethod, StiffOptions, StiffSystem};
+use suspension::physics::stiff::{
+    Driven, FixedStiffIntegrator, StiffMethod, StiffOptions, StiffSystem,
+};
 
 #[path = "support/diffsol_tr_bdf2.rs"]
 mod diffsol_tr_bdf2;
@@ -61,34 +62,32 @@ struct Damper5;
 const WD: f64 = 2.0 * PI * 5.0;
 const ZD: f64 = 0.05;
 impl Case for Damper5 {
-    type Sys = ReliefDamperModel;
-    fn system(&self) -> ReliefDamperModel {
-        ReliefDamperModel::new(ReliefDamperParams::default()).unwrap()
+    type Sys = Driven<ReliefDamperModel>;
+    fn system(&self) -> Driven<ReliefDamperModel> {
+        let m = ReliefDamperModel::new(ReliefDamperParams::default()).unwrap();
+        Driven::new(m, 0.0, DamperInputs::default(), DamperInputs::default())
     }
     fn y0(&self) -> Vec<f64> {
-        self.system().equilibrium_state().to_vec()
+        self.system().model().equilibrium_state().to_vec()
     }
     fn nominal(&self) -> Vec<f64> {
-        self.system().nominal_scales()
+        self.system().model().nominal_scales()
     }
-    fn set_inputs(&self, sys: &mut ReliefDamperModel, t: f64, derivatives: bool) {
+    fn set_inputs(&self, sys: &mut Driven<ReliefDamperModel>, t: f64, derivatives: bool) {
         let (s, c) = (WD * t).sin_cos();
         let (dz, dzdot) = if derivatives {
             (ZD * WD * c, -ZD * WD * WD * s)
         } else {
             (0.0, 0.0)
         };
-        sys.set_inputs(DamperInputs {
-            t_0: t,
+        let u = DamperInputs {
             z: ZD * s,
-            z_der: dz,
             zdot: ZD * WD * c,
-            zdot_der: dzdot,
-        })
-        .unwrap();
+        };
+        sys.set_inputs(t, u, DamperInputs { z: dz, zdot: dzdot });
     }
-    fn forces(&self, sys: &ReliefDamperModel, y: &[f64], t: f64) -> [(f64, f64); 2] {
-        [(sys.outputs(y).f, ZD * (WD * t).sin()), (0.0, 0.0)]
+    fn forces(&self, sys: &Driven<ReliefDamperModel>, y: &[f64], t: f64) -> [(f64, f64); 2] {
+        [(sys.model().outputs(y).f, ZD * (WD * t).sin()), (0.0, 0.0)]
     }
     fn cycle(&self) -> usize {
         200
@@ -123,9 +122,9 @@ impl Strut {
     }
 }
 impl Case for Strut {
-    type Sys = StrutSystem;
-    fn system(&self) -> StrutSystem {
-        StrutSystem::new(
+    type Sys = Driven<HydroStruts>;
+    fn system(&self) -> Driven<HydroStruts> {
+        Driven::new(
             self.struts(),
             0.0,
             StrutInputs::default(),
@@ -138,7 +137,7 @@ impl Case for Strut {
     fn nominal(&self) -> Vec<f64> {
         self.struts().nominal_magnitudes()
     }
-    fn set_inputs(&self, sys: &mut StrutSystem, t: f64, derivatives: bool) {
+    fn set_inputs(&self, sys: &mut Driven<HydroStruts>, t: f64, derivatives: bool) {
         let (u, du) = strut_inputs(t);
         sys.set_inputs(
             t,
@@ -150,9 +149,9 @@ impl Case for Strut {
             },
         );
     }
-    fn forces(&self, sys: &StrutSystem, y: &[f64], t: f64) -> [(f64, f64); 2] {
-        let u = sys.inputs(t);
-        let o = sys.struts().outputs(y, &u).unwrap();
+    fn forces(&self, sys: &Driven<HydroStruts>, y: &[f64], t: f64) -> [(f64, f64); 2] {
+        let u = sys.inputs_at(t);
+        let o = sys.model().outputs(y, &u).unwrap();
         let (exact, _) = strut_inputs(t);
         [(o.f_l, exact.z_l), (o.f_r, exact.z_r)]
     }

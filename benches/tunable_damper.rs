@@ -34,6 +34,7 @@ use suspension::model::VarStore;
 use suspension::physics::relief_damper::{
     DamperInputs, HigherOrderDamper, ReliefDamperModel, ReliefDamperParams,
 };
+use suspension::physics::stiff::Driven;
 
 #[path = "../tests/support/mod.rs"]
 mod support;
@@ -103,7 +104,17 @@ fn counts(derivatives: bool) -> [f64; 5] {
         let t = k as f64 * H;
         let (u, du) = inputs(t);
         let du = if derivatives { du } else { [0.0; 2] };
-        d.advance(t, H, u[0], du[0], u[1], du[1]).unwrap();
+        let (u, du) = (
+            DamperInputs {
+                z: u[0],
+                zdot: u[1],
+            },
+            DamperInputs {
+                z: du[0],
+                zdot: du[1],
+            },
+        );
+        d.advance(t, H, u, du).unwrap();
     }
     let s = d.stats();
     [s.steps, s.rejected, s.rhs, s.jacobians, s.lus].map(|x| x as f64 / STEPS as f64)
@@ -115,22 +126,26 @@ fn diffsol_run(derivatives: bool) -> (Vec<f64>, f64) {
     let model = ReliefDamperModel::new(ReliefDamperParams::default()).unwrap();
     let y0 = model.equilibrium_state();
     let opts = diffsol_tr_bdf2::StiffOptions::new(1e-4, model.nominal_scales());
-    let mut integ = diffsol_tr_bdf2::StiffIntegrator::new(model, 0.0, &y0, opts).unwrap();
+    let sys = Driven::new(model, 0.0, DamperInputs::default(), DamperInputs::default());
+    let mut integ = diffsol_tr_bdf2::StiffIntegrator::new(sys, 0.0, &y0, opts).unwrap();
     let mut f = Vec::with_capacity(STEPS);
     for k in 0..STEPS {
         let t = k as f64 * H;
         let (u, du) = inputs(t);
         let du = if derivatives { du } else { [0.0; 2] };
-        let input = DamperInputs {
-            t_0: t,
-            z: u[0],
-            z_der: du[0],
-            zdot: u[1],
-            zdot_der: du[1],
-        };
-        integ.system_mut().set_inputs(input).unwrap();
+        let (u, du) = (
+            DamperInputs {
+                z: u[0],
+                zdot: u[1],
+            },
+            DamperInputs {
+                z: du[0],
+                zdot: du[1],
+            },
+        );
+        integ.system_mut().set_inputs(t, u, du);
         integ.advance(t + H).unwrap();
-        f.push(integ.system().outputs(integ.y()).f);
+        f.push(integ.system().model().outputs(integ.y()).f);
     }
     let steps = integ.state().n_steps as f64 / STEPS as f64;
     (f, steps)

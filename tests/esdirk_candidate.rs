@@ -12,7 +12,7 @@ mod esdirk;
 use esdirk::{Esdirk, EsdirkOptions, KVAERNO_423};
 use std::f64::consts::PI;
 use suspension::physics::relief_damper::{DamperInputs, ReliefDamperModel, ReliefDamperParams};
-use suspension::physics::stiff::{FixedStiffIntegrator, StiffOptions, StiffSystem};
+use suspension::physics::stiff::{Driven, FixedStiffIntegrator, StiffOptions, StiffSystem};
 
 #[test]
 fn tableau_satisfies_the_order_conditions() {
@@ -179,7 +179,7 @@ fn stiff_decay_is_damped_in_one_step() {
 /// `secs`; the states and the force at every communication point.
 fn damper_run<I>(mut integ: I, secs: f64, derivatives: bool) -> (Vec<Vec<f64>>, Vec<f64>)
 where
-    I: FnMut(&mut dyn FnMut(&mut ReliefDamperModel), f64) -> (Vec<f64>, f64),
+    I: FnMut(&mut dyn FnMut(&mut Driven<ReliefDamperModel>), f64) -> (Vec<f64>, f64),
 {
     let w = 2.0 * PI * 5.0;
     let n = (secs / 1e-3).round() as usize;
@@ -192,14 +192,12 @@ where
         } else {
             (0.0, 0.0)
         };
-        let inputs = DamperInputs {
-            t_0: t,
+        let u = DamperInputs {
             z: 0.05 * s,
-            z_der: dz,
             zdot: 0.05 * w * c,
-            zdot_der: dzdot,
         };
-        let (y, f) = integ(&mut |m| m.set_inputs(inputs).unwrap(), t + 1e-3);
+        let du = DamperInputs { z: dz, zdot: dzdot };
+        let (y, f) = integ(&mut |m| m.set_inputs(t, u, du), t + 1e-3);
         ys.push(y);
         fs.push(f);
     }
@@ -213,7 +211,7 @@ macro_rules! damper_with {
             |set, t| {
                 set($i.system_mut());
                 $i.advance(t).unwrap();
-                ($i.y().to_vec(), $i.system().outputs($i.y()).f)
+                ($i.y().to_vec(), $i.system().model().outputs($i.y()).f)
             },
             $secs,
             $derivatives,
@@ -228,6 +226,7 @@ fn esdirk_damper(
 ) -> (Vec<Vec<f64>>, Vec<f64>, esdirk::EsdirkStats) {
     let m = ReliefDamperModel::new(ReliefDamperParams::default()).unwrap();
     let (y0, nom) = (m.equilibrium_state(), m.nominal_scales());
+    let m = Driven::new(m, 0.0, DamperInputs::default(), DamperInputs::default());
     let mut i = Esdirk::<_, 7>::new(m, 0.0, &y0, &nom, EsdirkOptions::new(rtol)).unwrap();
     let (ys, fs) = damper_with!(i, secs, derivatives);
     (ys, fs, i.stats())
@@ -236,6 +235,7 @@ fn esdirk_damper(
 fn ros_damper(rtol: f64, secs: f64, derivatives: bool) -> (Vec<Vec<f64>>, Vec<f64>) {
     let m = ReliefDamperModel::new(ReliefDamperParams::default()).unwrap();
     let (y0, nom) = (m.equilibrium_state(), m.nominal_scales());
+    let m = Driven::new(m, 0.0, DamperInputs::default(), DamperInputs::default());
     let mut i =
         FixedStiffIntegrator::<_, 7>::new(m, 0.0, &y0, StiffOptions::new(rtol, nom)).unwrap();
     damper_with!(i, secs, derivatives)

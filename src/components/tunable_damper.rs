@@ -10,9 +10,10 @@
 //! in between, so no event location is needed.
 //!
 //! Variants 5 and 6 (chapter 4) have seven states, integrated inside `fmi2DoStep` by the
-//! error-controlled, fixed-size Rosenbrock integrator (ROS34PW2, [`crate::physics::stiff`]) of
-//! [`crate::physics::relief_damper::HigherOrderDamper`] at the experiment tolerance, with the
-//! inputs following their derivatives over the step (held when the master sets none).
+//! error-controlled, fixed-size Rosenbrock integrator ([`crate::physics::stiff`], RODAS4 by
+//! default) of [`crate::physics::relief_damper::HigherOrderDamper`] at the experiment
+//! tolerance, with the inputs following their derivatives over the step (held when the master
+//! sets none).
 //! Their outputs depend on the state only. Defaults are Tables 4.1 and 4.2.
 
 use serde::{Deserialize, Serialize};
@@ -24,8 +25,8 @@ use crate::physics::damper::{
     static_equilibrium, stroke_limits,
 };
 use crate::physics::relief_damper::{
-    DEFAULT_RTOL, DamperVariant, HigherOrderDamper, HigherOrderDamperState, ReliefDamperParams,
-    ResolvedDamper, TunableDamperParams,
+    DEFAULT_RTOL, DamperInputs, DamperVariant, HigherOrderDamper, ResolvedDamper,
+    TunableDamperParams,
 };
 use crate::variables;
 
@@ -62,29 +63,6 @@ variables! {
     @params params: TunableDamperParams;
 }
 
-/// The chapter-4 damper with its integrator. Serialized as `(parameters, rtol, state)` and
-/// rebuilt on deserialization; [`HigherOrderDamper::restore`] continues bit-identically.
-#[derive(Clone)]
-struct Chapter4(HigherOrderDamper);
-
-impl Serialize for Chapter4 {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        (self.0.model().params(), self.0.rtol(), self.0.save()).serialize(s)
-    }
-}
-
-impl<'de> Deserialize<'de> for Chapter4 {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        use serde::de::Error;
-        let (params, rtol, state): (ReliefDamperParams, f64, HigherOrderDamperState) =
-            Deserialize::deserialize(d)?;
-        let mut h = HigherOrderDamper::new(params, state.integrator.t, rtol)
-            .map_err(|e| D::Error::custom(e.0))?;
-        h.restore(&state).map_err(|e| D::Error::custom(e.0))?;
-        Ok(Chapter4(h))
-    }
-}
-
 /// The damper between two bodies: inputs `(z, zdot, xdot)`, outputs the force and pressures.
 #[derive(Clone, Serialize, Deserialize)]
 pub struct TunableDamper {
@@ -98,7 +76,7 @@ pub struct TunableDamper {
     /// The stroke warning is logged once per run.
     stroke_warned: bool,
     /// Variants 5 and 6: the seven-state damper (None for variants 1-4).
-    ho: Option<Chapter4>,
+    ho: Option<HigherOrderDamper>,
 }
 
 /// The model's equations and notes (`documentation/index.html` of the FMU).
@@ -207,8 +185,7 @@ impl Model for TunableDamper {
                         self.v.z
                     ));
                 }
-                let h = HigherOrderDamper::new(rp, ctx.t, ctx.tolerance)?;
-                Some(Chapter4(h))
+                Some(HigherOrderDamper::new(rp, ctx.t, ctx.tolerance)?)
             }
         };
         (self.params, self.eq, self.variant) = (params, eq, variant);
@@ -217,7 +194,7 @@ impl Model for TunableDamper {
     }
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
-        if let Some(Chapter4(h)) = &self.ho {
+        if let Some(h) = &self.ho {
             // State outputs, no direct feedthrough: valid whatever the inputs are.
             let o = h.outputs();
             let v = &mut self.v;
@@ -242,10 +219,15 @@ impl Model for TunableDamper {
     /// instead of the outputs after it.
     fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
         let (h, v) = (ctx.h, &self.v);
-        if let Some(Chapter4(ho)) = &mut self.ho {
+        if let Some(ho) = &mut self.ho {
             // Transactional: `advance` leaves the damper unchanged on error.
             let (dz, dzdot) = (ctx.du(vr::z), ctx.du(vr::zdot));
-            return ho.advance(ctx.t, h, v.z, dz, v.zdot, dzdot).map_err(|e| {
+            let u = DamperInputs {
+                z: v.z,
+                zdot: v.zdot,
+            };
+            let du = DamperInputs { z: dz, zdot: dzdot };
+            return ho.advance(ctx.t, h, u, du).map_err(|e| {
                 ModelError(format!(
                     "damper_model = {} (inputs z = {} m, zdot = {} m/s, dz/dt = {dz} m/s, \
                          dzdot/dt = {dzdot} m/s2 at the step start): {}",

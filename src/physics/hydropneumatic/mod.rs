@@ -83,6 +83,7 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 mod compliant;
+mod driven;
 mod incompressible;
 mod laws;
 mod params;

@@ -1,36 +1,42 @@
 //! The right-hand side (4.6)-(4.44), its Jacobian and the structured solve: the model as a
-//! [`StiffSystem`].
+//! [`DrivenSystem`].
 #![allow(non_snake_case)]
 
 use super::super::damper::{self, StaticEquilibrium};
 use super::super::elements::{self, jet_velocity, port_opening_area, stop_contact_force};
-use super::super::error::{PResult, PhysicsError, require_finite};
-use super::super::stiff::StiffSystem;
+use super::super::error::{PResult, PhysicsError};
+use super::super::stiff::{DrivenSystem, InputSignals};
 use super::*;
 use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
 
-/// The inputs over one communication interval, linear in time from `t_0` (FMI input
-/// derivatives): `z(t) = z + z_der (t - t_0)`, `zdot(t) = zdot + zdot_der (t - t_0)`.
+/// The inputs of the damper: the relative displacement and velocity across it. Over a
+/// communication step they are linear in time (FMI input derivatives), `z(t) = z + dz/dt (t -
+/// t_0)`: a [`Driven`](super::super::stiff::Driven) damper holds the values at `t_0` and their derivatives, each a
+/// `DamperInputs`.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct DamperInputs {
-    /// Start of the interval (s).
-    pub t_0: f64,
-    /// Relative displacement `z` at `t_0` (m), extension positive.
+    /// Relative displacement `z` (m), extension positive.
     pub z: f64,
-    /// Its time derivative over the interval (m/s).
-    pub z_der: f64,
-    /// Relative velocity `zdot` at `t_0` (m/s).
+    /// Relative velocity `zdot` (m/s).
     pub zdot: f64,
-    /// Its time derivative over the interval (m/s^2).
-    pub zdot_der: f64,
 }
 
-impl DamperInputs {
-    /// `(z(t), zdot(t))`.
-    pub fn at(&self, t: f64) -> (f64, f64) {
-        let s = t - self.t_0;
-        (self.z + self.z_der * s, self.zdot + self.zdot_der * s)
+impl InputSignals for DamperInputs {
+    #[inline]
+    fn along(&self, rate: &Self, s: f64) -> Self {
+        DamperInputs {
+            z: self.z + rate.z * s,
+            zdot: self.zdot + rate.zdot * s,
+        }
+    }
+    fn non_finite(&self) -> Option<(&'static str, f64)> {
+        if self.z.is_finite() & self.zdot.is_finite() {
+            return None;
+        }
+        [("z", self.z), ("zdot", self.zdot)]
+            .into_iter()
+            .find(|(_, v)| !v.is_finite())
     }
 }
 
@@ -59,13 +65,28 @@ pub struct ReliefDamperOutputs {
     pub a_e: f64,
 }
 
-/// The model as a stiff system: parameters, static equilibrium and the current inputs.
-#[derive(Debug, Clone, PartialEq)]
+/// The model as a stiff system of its inputs ([`DrivenSystem`]): parameters, static
+/// equilibrium and the constants derived from them. Serialized as its parameters and rebuilt
+/// from them (the same constants, bit for bit).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(into = "ReliefDamperParams", try_from = "ReliefDamperParams")]
 pub struct ReliefDamperModel {
     params: ReliefDamperParams,
     eq: StaticEquilibrium,
-    pub(super) inputs: DamperInputs,
     k: Derived,
+}
+
+impl From<ReliefDamperModel> for ReliefDamperParams {
+    fn from(m: ReliefDamperModel) -> Self {
+        m.params
+    }
+}
+
+impl TryFrom<ReliefDamperParams> for ReliefDamperModel {
+    type Error = PhysicsError;
+    fn try_from(params: ReliefDamperParams) -> PResult<Self> {
+        ReliefDamperModel::new(params)
+    }
 }
 
 /// Constants of the right-hand side, computed once per parameter set (each is written where
@@ -100,12 +121,7 @@ impl ReliefDamperModel {
             inv_m_r: [1.0 / c.m_r, 1.0 / e.m_r],
             stroke: damper::stroke_limits(d, &eq),
         };
-        Ok(ReliefDamperModel {
-            params,
-            eq,
-            inputs: DamperInputs::default(),
-            k,
-        })
+        Ok(ReliefDamperModel { params, eq, k })
     }
 
     /// Parameters.
@@ -116,26 +132,6 @@ impl ReliefDamperModel {
     /// Static equilibrium (3.5)-(3.7).
     pub fn equilibrium(&self) -> &StaticEquilibrium {
         &self.eq
-    }
-
-    /// Current inputs.
-    pub fn inputs(&self) -> &DamperInputs {
-        &self.inputs
-    }
-
-    /// Set the inputs of the next interval.
-    pub fn set_inputs(&mut self, inputs: DamperInputs) -> PResult<()> {
-        for (name, v) in [
-            ("t_0", inputs.t_0),
-            ("z", inputs.z),
-            ("z_der", inputs.z_der),
-            ("zdot", inputs.zdot),
-            ("zdot_der", inputs.zdot_der),
-        ] {
-            require_finite(name, v)?;
-        }
-        self.inputs = inputs;
-        Ok(())
     }
 
     /// The static equilibrium state: all pressures `p_0`, `V_cy = 0`, spools at rest on their
@@ -210,7 +206,7 @@ impl ReliefDamperModel {
     /// (4.14), (4.16), (4.17), (4.20)-(4.22), (4.25), (4.28)-(4.30), (4.41)-(4.43), with the
     /// regularizations of the module doc. Volumes are floored (1e-12 m^3, `V_3` at
     /// `GAS_COLLAPSE_FRACTION^2 V_0`) so the rhs stays finite on trial states of the solver;
-    /// [`StiffSystem::check_state`] rejects such states.
+    /// [`DrivenSystem::check_state`] rejects such states.
     pub fn evaluate(
         &self,
         y: &[f64],
@@ -413,24 +409,18 @@ fn describe(y: &[f64]) -> String {
     )
 }
 
-impl StiffSystem for ReliefDamperModel {
+impl DrivenSystem for ReliefDamperModel {
+    type Inputs = DamperInputs;
     fn n_states(&self) -> usize {
         N_STATES
     }
-    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
-        let (z, zdot) = self.inputs.at(t);
-        self.evaluate(y, z, zdot, dy, None);
-    }
-    fn jacobian(&self, t: f64, y: &[f64], jac: &mut [f64]) {
-        let (z, zdot) = self.inputs.at(t);
-        let mut dy = [0.0; N_STATES];
-        self.evaluate(y, z, zdot, &mut dy, Some(jac));
+    fn rhs(&self, y: &[f64], u: &DamperInputs, dy: &mut [f64]) {
+        self.evaluate(y, u.z, u.zdot, dy, None);
     }
     /// One [`Self::evaluate`] for both: the Jacobian shares every term of the right-hand side.
-    fn rhs_and_jacobian(&self, t: f64, y: &[f64], dy: &mut [f64], jac: &mut [f64]) {
-        let (z, zdot) = self.inputs.at(t);
+    fn rhs_and_jacobian(&self, y: &[f64], u: &DamperInputs, dy: &mut [f64], jac: &mut [f64]) {
         jac.fill(0.0);
-        self.evaluate(y, z, zdot, dy, Some(jac));
+        self.evaluate(y, u.z, u.zdot, dy, Some(jac));
     }
     /// Block elimination on the structure of `W = g I - J` (see [`ARROWHEAD_CORE`]): each
     /// spool's 2x2 block is inverted and eliminated into the 3x3 core `{p_1, p_2, V_cy}`
@@ -521,23 +511,29 @@ impl StiffSystem for ReliefDamperModel {
     /// `d f_1/dt = f_1 A_p / V_1 dz/dt + b_1 A_p dzdot/dt`, and for chamber II
     /// `d f_2/dt = -f_2 (A_p + A_r) / V_2 dz/dt - b_2 (A_p + A_r) dzdot/dt`. Zero with the
     /// inputs held.
-    fn time_derivative(&self, t: f64, y: &[f64], f: &[f64], dfdt: &mut [f64]) -> u64 {
+    fn time_derivative(
+        &self,
+        y: &[f64],
+        u: &DamperInputs,
+        du: &DamperInputs,
+        f: &[f64],
+        dfdt: &mut [f64],
+    ) -> u64 {
         dfdt.fill(0.0);
-        let u = &self.inputs;
-        if u.z_der == 0.0 && u.zdot_der == 0.0 {
+        if du.z == 0.0 && du.zdot == 0.0 {
             return 0;
         }
         let (d, c) = (&self.params.damper, &self.params.compliance);
-        let ((V_1, dV1), (V_2, dV2)) = self.floored_volumes(y, u.at(t).0);
+        let ((V_1, dV1), (V_2, dV2)) = self.floored_volumes(y, u.z);
         let A_2 = d.A_p + d.A_r;
-        dfdt[P_1] = f[P_1] * d.A_p / V_1 * dV1 * u.z_der + c.beta_e1 / V_1 * d.A_p * u.zdot_der;
-        dfdt[P_2] = -f[P_2] * A_2 / V_2 * dV2 * u.z_der - c.beta_e2 / V_2 * A_2 * u.zdot_der;
+        dfdt[P_1] = f[P_1] * d.A_p / V_1 * dV1 * du.z + c.beta_e1 / V_1 * d.A_p * du.zdot;
+        dfdt[P_2] = -f[P_2] * A_2 / V_2 * dV2 * du.z - c.beta_e2 / V_2 * A_2 * du.zdot;
         0
     }
     /// Rejects a collapsed gas volume (`V_3 < GAS_COLLAPSE_FRACTION V_0`), an exceeded
     /// stroke (`z` outside `(X_st - l, X_st)`, (4.20), (4.25)) and non-finite states.
-    fn check_state(&self, t: f64, y: &[f64]) -> PResult<()> {
-        let (z, _) = self.inputs.at(t);
+    fn check_state(&self, t: f64, y: &[f64], u: &DamperInputs) -> PResult<()> {
+        let z = u.z;
         let (V_1, V_2, V_3) = self.volumes(y, z);
         if y.iter().any(|v| !v.is_finite()) {
             return Err(PhysicsError(format!(

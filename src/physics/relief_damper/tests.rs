@@ -5,11 +5,47 @@
 use super::*;
 use crate::params::ParamEnum;
 use crate::physics::damper;
-use crate::physics::stiff::{StiffSystem, finite_difference_jacobian};
+use crate::physics::error::PResult;
+use crate::physics::stiff::{Driven, StiffSystem, finite_difference_jacobian};
 use std::f64::consts::PI;
 
 fn model(params: ReliefDamperParams) -> ReliefDamperModel {
     ReliefDamperModel::new(params).unwrap()
+}
+
+/// The model driven by inputs `z + z_der (t - t_0)`, `zdot + zdot_der (t - t_0)`.
+fn driven(
+    m: ReliefDamperModel,
+    t_0: f64,
+    [z, z_der, zdot, zdot_der]: [f64; 4],
+) -> Driven<ReliefDamperModel> {
+    let (u, du) = (
+        DamperInputs { z, zdot },
+        DamperInputs {
+            z: z_der,
+            zdot: zdot_der,
+        },
+    );
+    Driven::new(m, t_0, u, du)
+}
+
+/// One communication step of `d` from `t` by `h` with `z + z_der (t' - t)`,
+/// `zdot + zdot_der (t' - t)`.
+fn advance(
+    d: &mut HigherOrderDamper,
+    t: f64,
+    h: f64,
+    [z, z_der, zdot, zdot_der]: [f64; 4],
+) -> PResult<()> {
+    d.advance(
+        t,
+        h,
+        DamperInputs { z, zdot },
+        DamperInputs {
+            z: z_der,
+            zdot: zdot_der,
+        },
+    )
 }
 
 #[test]
@@ -30,15 +66,7 @@ fn static_equilibrium_is_a_rest_point_with_zero_force() {
 }
 
 fn check_jacobian(m: &ReliefDamperModel, y: &[f64], label: &str, rel_step: f64) {
-    let mut m = m.clone();
-    m.set_inputs(DamperInputs {
-        t_0: 0.0,
-        z: 0.02,
-        z_der: 0.0,
-        zdot: -0.4,
-        zdot_der: 0.0,
-    })
-    .unwrap();
+    let m = driven(m.clone(), 0.0, [0.02, 0.0, -0.4, 0.0]);
     let mut jac = vec![0.0; N_STATES * N_STATES];
     m.jacobian(0.0, y, &mut jac);
     let scale = [1e3, 1e3, 1e-9, 1e-6, 1e-4, 1e-6, 1e-4];
@@ -152,8 +180,13 @@ fn mass_balance_stops_the_drift_of_the_compliant_damper() {
             for k in 0..n {
                 let t = (c * n + k) as f64 * dt;
                 let (sn, cs) = (w * t).sin_cos();
-                d.advance(t, dt, Z * sn, Z * w * cs, Z * w * cs, -Z * w * w * sn)
-                    .unwrap();
+                advance(
+                    &mut d,
+                    t,
+                    dt,
+                    [Z * sn, Z * w * cs, Z * w * cs, -Z * w * w * sn],
+                )
+                .unwrap();
                 s += d.outputs().f_a;
             }
             cycle_means.push(s / n as f64);
@@ -198,8 +231,13 @@ fn run_harmonic(
     for k in 0..cycles * steps_per_cycle {
         let t = k as f64 * dt;
         let (s, c) = (w * t).sin_cos();
-        dmp.advance(t, dt, Z * s, Z * w * c, Z * w * c, -Z * w * w * s)
-            .unwrap();
+        advance(
+            &mut dmp,
+            t,
+            dt,
+            [Z * s, Z * w * c, Z * w * c, -Z * w * w * s],
+        )
+        .unwrap();
         if k >= (cycles - 1) * steps_per_cycle {
             let t1 = t + dt;
             last.push((Z * (w * t1).sin(), Z * w * (w * t1).cos(), dmp.outputs()));
@@ -330,7 +368,7 @@ fn gas_collapse_returns_an_error_naming_time_and_values() {
     let mut err = None;
     for k in 0..2000 {
         let t = k as f64 * 1e-3;
-        if let Err(e) = dmp.advance(t, 1e-3, -0.5 * t, -0.5, -0.5, 0.0) {
+        if let Err(e) = advance(&mut dmp, t, 1e-3, [-0.5 * t, -0.5, -0.5, 0.0]) {
             err = Some(e);
             break;
         }
@@ -349,13 +387,11 @@ fn save_and_restore_continue_bit_identically() {
     let step = |d: &mut HigherOrderDamper, k: usize| {
         let t = k as f64 * dt;
         let (s, c) = (w * t).sin_cos();
-        d.advance(
+        advance(
+            d,
             t,
             dt,
-            0.05 * s,
-            0.05 * w * c,
-            0.05 * w * c,
-            -0.05 * w * w * s,
+            [0.05 * s, 0.05 * w * c, 0.05 * w * c, -0.05 * w * w * s],
         )
         .unwrap();
     };
@@ -363,14 +399,16 @@ fn save_and_restore_continue_bit_identically() {
     for k in 0..300 {
         step(&mut a, k);
     }
-    let saved = a.save();
-    let mut b = HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, DEFAULT_RTOL).unwrap();
-    b.restore(&saved).unwrap();
+    let saved = postcard::to_stdvec(&a).unwrap();
+    let mut b: HigherOrderDamper = postcard::from_bytes(&saved).unwrap();
     for k in 300..600 {
         step(&mut a, k);
         step(&mut b, k);
     }
-    assert_eq!(a.save(), b.save());
+    assert_eq!(
+        postcard::to_stdvec(&a).unwrap(),
+        postcard::to_stdvec(&b).unwrap()
+    );
     assert_eq!(a.outputs(), b.outputs());
 }
 
@@ -417,13 +455,13 @@ fn bad_parameters_are_rejected_with_names() {
     assert!(ReliefDamperModel::new(p).unwrap_err().0.contains("beta_e1"));
     let mut d = HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, DEFAULT_RTOL).unwrap();
     assert!(
-        d.advance(0.0, 1e-3, f64::NAN, 0.0, 0.0, 0.0)
+        advance(&mut d, 0.0, 1e-3, [f64::NAN, 0.0, 0.0, 0.0])
             .unwrap_err()
             .0
             .contains("z = NaN")
     );
     assert!(
-        d.advance(1.0, 1e-3, 0.0, 0.0, 0.0, 0.0)
+        advance(&mut d, 1.0, 1e-3, [0.0; 4])
             .unwrap_err()
             .0
             .contains("t = 1")
@@ -436,11 +474,12 @@ fn bad_parameters_are_rejected_with_names() {
 #[test]
 fn the_master_clock_wins_within_rounding() {
     let mut d = HigherOrderDamper::new(ReliefDamperParams::default(), 18.69, DEFAULT_RTOL).unwrap();
-    d.advance(18.69, 5e-4, 0.0, 0.01, 0.01, 0.0).unwrap();
+    advance(&mut d, 18.69, 5e-4, [0.0, 0.01, 0.01, 0.0]).unwrap();
     let t = 18.69 + 5e-4 + 2e-11;
-    d.advance(t, 5e-4, 5e-6, 0.01, 0.01, 0.0).unwrap();
+    advance(&mut d, t, 5e-4, [5e-6, 0.01, 0.01, 0.0]).unwrap();
     assert_eq!(d.t(), t + 5e-4);
-    assert!(d.advance(d.t() + 1e-6, 5e-4, 0.0, 0.0, 0.0, 0.0).is_err());
+    let later = d.t() + 1e-6;
+    assert!(advance(&mut d, later, 5e-4, [0.0; 4]).is_err());
 }
 
 /// The damper of the benchmark (Tables 4.1, 4.2) under `z = 0.05 sin(2 pi 5 t)` as a smooth
@@ -502,7 +541,7 @@ fn default_tolerance_keeps_peak_force_and_energy_within_1e_3_of_a_tight_run() {
             } else {
                 (0.0, 0.0)
             };
-            d.advance(t, dt, 0.05 * s, dz, 0.05 * w * c, dzdot).unwrap();
+            advance(&mut d, t, dt, [0.05 * s, dz, 0.05 * w * c, dzdot]).unwrap();
             peak = peak.max(d.outputs().f.abs());
             if k >= n - 200 {
                 let t1 = t + dt;
@@ -542,22 +581,16 @@ fn structured_solve_matches_dense_lu_on_random_states() {
             p.relief_valves_enabled = enabled;
             p.compliance.conserve_mass = conserve_mass;
             p.compliance.beta_e2 = 4e8;
-            let mut m = model(p);
-            let (p0, nominal) = (m.equilibrium().p_0, m.nominal_scales());
+            let m0 = model(p);
+            let (p0, nominal) = (m0.equilibrium().p_0, m0.nominal_scales());
             let scaled = |v: &SVector<f64, N_STATES>| {
                 (0..N_STATES)
                     .map(|i| v[i].abs() / nominal[i])
                     .fold(0.0, f64::max)
             };
             for _ in 0..500 {
-                m.set_inputs(DamperInputs {
-                    t_0: 0.0,
-                    z: rng.random_range(-0.1..0.04),
-                    z_der: 0.0,
-                    zdot: rng.random_range(-1.5..1.5),
-                    zdot_der: 0.0,
-                })
-                .unwrap();
+                let (z, zdot) = (rng.random_range(-0.1..0.04), rng.random_range(-1.5..1.5));
+                let m = driven(m0.clone(), 0.0, [z, 0.0, zdot, 0.0]);
                 let mut y = [0.0; N_STATES];
                 y[P_1] = p0 + rng.random_range(-3e5..1e6);
                 y[P_2] = p0 + rng.random_range(-3e5..1e6);
@@ -604,26 +637,20 @@ fn structured_solve_matches_dense_lu_on_random_states() {
 
 #[test]
 fn analytic_time_derivative_matches_a_difference_quotient() {
-    let mut m = model(ReliefDamperParams::default());
-    let (p0, Y0) = (m.equilibrium().p_0, m.params().compression.Y_0());
-    m.set_inputs(DamperInputs {
-        t_0: 0.0,
-        z: 0.02,
-        z_der: 0.7,
-        zdot: -0.4,
-        zdot_der: 30.0,
-    })
-    .unwrap();
+    let m0 = model(ReliefDamperParams::default());
+    let (p0, Y0) = (m0.equilibrium().p_0, m0.params().compression.Y_0());
+    let m = driven(m0, 0.0, [0.02, 0.7, -0.4, 30.0]);
     let y = [p0 + 3e5, p0 + 2e4, -3e-6, Y0 + 0.01, -0.5, 0.002, 0.1];
     let t = 1e-4;
-    let f = m.rhs_at(&y, m.inputs().at(t).0, m.inputs().at(t).1);
+    let at = |t: f64| {
+        let u = m.inputs_at(t);
+        m.model().rhs_at(&y, u.z, u.zdot)
+    };
+    let f = at(t);
     let mut analytic = [0.0; N_STATES];
     assert_eq!(m.time_derivative(t, &y, &f, &mut analytic), 0);
     let dt = 1e-7;
-    let (fp, fm) = (
-        m.rhs_at(&y, m.inputs().at(t + dt).0, m.inputs().at(t + dt).1),
-        m.rhs_at(&y, m.inputs().at(t - dt).0, m.inputs().at(t - dt).1),
-    );
+    let (fp, fm) = (at(t + dt), at(t - dt));
     for i in 0..N_STATES {
         let fd = (fp[i] - fm[i]) / (2.0 * dt);
         assert!(

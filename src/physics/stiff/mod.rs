@@ -135,10 +135,13 @@
 //! time (the monolithic reference), which then allocate their work vectors once, at
 //! construction, and the LU permutation per step.
 //!
-//! # Inputs held over a step, restarts
+//! # Inputs over a step, restarts
 //! Inputs are held in the system itself ([`StiffIntegrator::system_mut`]) and may change (and
 //! jump) between calls of [`StiffIntegrator::advance`]; within one call the system must be a
-//! smooth function of `(t, y)`. A one-step method needs nothing but `(t, y, h)` to go on, so an
+//! smooth function of `(t, y)`. The stiff components go through [`Stepped`], which holds the
+//! inputs of each communication step as values and derivatives ([`Driven`]: linear in time,
+//! constant when the master holds them), advances to the communication point and undoes a
+//! failed step; its serialized form is the components' saved FMU state. A one-step method needs nothing but `(t, y, h)` to go on, so an
 //! input jump costs nothing but the steps its transient needs: the next interval starts with
 //! the last step size the controller proposed (not truncated to hit the communication point),
 //! but at most 1.25 times the first accepted step of the last interval (an input jump excites
@@ -150,7 +153,8 @@
 //! The persistent state is [`IntegratorState`] `{t, y, h, after_reject, h_first}` and statistics, plain
 //! `f64`s and integers that serialize bit-exactly; nothing else survives a call of
 //! [`StiffIntegrator::advance`] (the work vectors are overwritten before they are read), so a
-//! restored run repeats the original to the last bit.
+//! restored run repeats the original to the last bit. [`Stepped`] serializes it with the
+//! model, its inputs and the options: `(model and inputs, options, state)`.
 //!
 //! # Failures
 //! Step-size underflow, too many steps, a singular iteration matrix and any state that
@@ -165,6 +169,7 @@ mod options;
 #[cfg(test)]
 pub(crate) mod reference;
 mod step;
+mod stepped;
 mod system;
 mod tableau;
 #[cfg(test)]
@@ -172,6 +177,7 @@ mod tests;
 
 pub use integrator::{FixedStiffIntegrator, IntegratorState, StiffIntegrator, check_start};
 pub use options::{StiffOptions, StiffStats};
+pub use stepped::{Driven, DrivenSystem, InputSignals, Stepped};
 pub use system::{StiffSystem, finite_difference_jacobian, forward_difference_in_time};
 pub use tableau::{RODAS4, ROS2, ROS3, ROS34PW2, StiffMethod, Tableau};
 
