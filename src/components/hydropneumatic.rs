@@ -237,12 +237,17 @@ impl Model for HydroPneumaticSuspension {
         let u_end = u.along(&du, h);
         let fail =
             |e: PhysicsError, t: f64, u: &StrutInputs| ModelError(format!("t = {t} s, {u}: {e}"));
-        // The stiff variants: outputs at the end, whose failure undoes the step too.
+        // The Reynolds check (6.44) of the outputs at the end, once per run.
+        let warned = self.reynolds_warned;
+        let reynolds = move |o: &HydroOutputs| if warned { None } else { o.reynolds_warning() };
+        // The stiff variants: outputs at the end, whose failure undoes the step too; only
+        // the warning leaves (moving the outputs out cost 60 instructions a step).
         let outputs = |st: &HydroStruts, y: &[f64], u_end: &StrutInputs| {
             st.outputs(y, u_end)
+                .map(|o| reynolds(&o))
                 .map_err(|e| PhysicsError(format!("t = {} s, {u_end}: {e}", t + h)))
         };
-        let out = match &mut self.dyn_ {
+        let warning = match &mut self.dyn_ {
             Dynamics::None => return Err(ModelError("do_step before initialization".into())),
             Dynamics::Kinematic(st, y) => {
                 // Flows linear in the rates, rates linear in time: the midpoint rule is exact.
@@ -254,7 +259,7 @@ impl Model for HydroPneumaticSuspension {
                     .outputs(&y_new, &u_end)
                     .map_err(|e| fail(e, t + h, &u_end))?;
                 *y = y_new;
-                out
+                reynolds(&out)
             }
             Dynamics::HigherOrder(s) => s
                 .advance_then(t, h, u, du, outputs)
@@ -263,9 +268,7 @@ impl Model for HydroPneumaticSuspension {
                 .advance_then(t, h, u, du, outputs)
                 .map_err(ModelError::from)?,
         };
-        if !self.reynolds_warned
-            && let Some(w) = out.reynolds_warning()
-        {
+        if let Some(w) = warning {
             ctx.warn(&format!("t = {} s: {w} (reported once per run)", t + h));
             self.reynolds_warned = true;
         }

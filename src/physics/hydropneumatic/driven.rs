@@ -16,20 +16,13 @@ impl InputSignals for StrutInputs {
             zdot_r: self.zdot_r + s * rate.zdot_r,
         }
     }
-    fn non_finite(&self) -> Option<(&'static str, f64)> {
-        // The common case without building the list (measured: ~40 instructions a call).
-        let u = self;
-        if u.z_l.is_finite() & u.z_r.is_finite() & u.zdot_l.is_finite() & u.zdot_r.is_finite() {
-            return None;
-        }
+    fn signals(&self) -> impl IntoIterator<Item = (&'static str, f64)> {
         [
             ("z_l", self.z_l),
             ("z_r", self.z_r),
             ("zdot_l", self.zdot_l),
             ("zdot_r", self.zdot_r),
         ]
-        .into_iter()
-        .find(|(_, v)| !v.is_finite())
     }
 }
 

@@ -30,13 +30,8 @@ impl InputSignals for DamperInputs {
             zdot: self.zdot + rate.zdot * s,
         }
     }
-    fn non_finite(&self) -> Option<(&'static str, f64)> {
-        if self.z.is_finite() & self.zdot.is_finite() {
-            return None;
-        }
+    fn signals(&self) -> impl IntoIterator<Item = (&'static str, f64)> {
         [("z", self.z), ("zdot", self.zdot)]
-            .into_iter()
-            .find(|(_, v)| !v.is_finite())
     }
 }
 

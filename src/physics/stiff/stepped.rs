@@ -25,8 +25,8 @@ pub trait InputSignals:
 {
     /// `self + s rate`, signal by signal: the inputs a time `s` into a step.
     fn along(&self, rate: &Self, s: f64) -> Self;
-    /// The name and value of the first signal that is not finite, if any.
-    fn non_finite(&self) -> Option<(&'static str, f64)>;
+    /// Each signal with its name.
+    fn signals(&self) -> impl IntoIterator<Item = (&'static str, f64)>;
 }
 
 /// A stiff model `dy/dt = f(y, u)` driven by inputs `u` (which [`Driven`] makes functions of
@@ -197,11 +197,14 @@ where
     /// `u(t') = u + (t' - t) du`. Transactional: on error the model is unchanged (state, clock,
     /// inputs), so the caller can continue or retry.
     pub fn advance(&mut self, t: f64, h: f64, u: M::Inputs, du: M::Inputs) -> PResult<()> {
-        let before = self.begin(t, h, u, du)?;
-        let result = self.run(t, h);
+        Self::check_call(self.integrator.t(), t, h, &u, &du)?;
+        let (clock, inputs) = (self.integrator.t(), self.integrator.system().inputs());
+        let result = self.run(t, h, u, du);
         if result.is_err() {
             // The integrator keeps its state on error; put the inputs and the clock back.
-            self.undo_inputs(before);
+            let (t_0, u_0, du_0) = inputs;
+            self.integrator.system_mut().set_inputs(t_0, u_0, du_0);
+            self.integrator.sync_time(clock);
         }
         result
     }
@@ -217,66 +220,73 @@ where
         du: M::Inputs,
         accept: impl FnOnce(&M, &[f64], &M::Inputs) -> PResult<T>,
     ) -> PResult<T> {
-        let start = self.integrator.checkpoint();
-        let before = self.begin(t, h, u, du)?;
+        Self::check_call(self.integrator.t(), t, h, &u, &du)?;
+        let (start, inputs) = (
+            self.integrator.checkpoint(),
+            self.integrator.system().inputs(),
+        );
         let u_end = u.along(&du, h);
-        let result = self.run(t, h).and_then(|()| {
+        let result = self.run(t, h, u, du).and_then(|()| {
             let i = &self.integrator;
             accept(i.system().model(), i.y(), &u_end)
         });
         if result.is_err() {
+            // The checkpoint holds the clock too.
             self.integrator.rollback(start);
-            self.undo_inputs(before);
+            let (t_0, u_0, du_0) = inputs;
+            self.integrator.system_mut().set_inputs(t_0, u_0, du_0);
         }
         result
     }
 
-    /// Check the call, adopt the caller's clock and set the inputs of the step; returns what
-    /// an undo puts back.
-    fn begin(
-        &mut self,
-        t: f64,
-        h: f64,
-        u: M::Inputs,
-        du: M::Inputs,
-    ) -> PResult<(f64, (f64, M::Inputs, M::Inputs))> {
-        let now = self.integrator.t();
+    /// The checks of a call at `t` by `h` of a model at `now`.
+    #[inline]
+    fn check_call(now: f64, t: f64, h: f64, u: &M::Inputs, du: &M::Inputs) -> PResult<()> {
         // A master computes communication points as t_0 + k h, the integrator sums its
         // intervals: the two differ by rounding (~1e-11 s after 1e5 steps). Within 1e-9
         // (the FMI layer's tolerance for currentCommunicationPoint) the call is at the
         // current time; beyond, it is an error.
+        let on_time = (t - now).abs() <= 1e-9 * now.abs().max(h.abs()).max(1.0);
+        // One test for all signals: `x * 0` is 0 for a finite `x`, NaN otherwise.
+        let zero = |s: &M::Inputs| s.signals().into_iter().map(|(_, v)| v * 0.0).sum::<f64>();
+        if on_time && h > 0.0 && h < f64::INFINITY && zero(u) + zero(du) == 0.0 {
+            return Ok(());
+        }
+        Self::refuse(now, t, h, u, du)
+    }
+
+    /// The error of a call [`Self::check_call`] refuses.
+    #[cold]
+    fn refuse(now: f64, t: f64, h: f64, u: &M::Inputs, du: &M::Inputs) -> PResult<()> {
         if !((t - now).abs() <= 1e-9 * now.abs().max(h.abs()).max(1.0)) {
             return Err(PhysicsError(format!(
                 "t = {t} s: the model is at t = {now} s"
             )));
         }
         require_positive("h (communication step)", h)?;
-        if let Some((name, v)) = u.non_finite() {
+        let bad = |s: &M::Inputs| s.signals().into_iter().find(|(_, v)| !v.is_finite());
+        if let Some((name, v)) = bad(u) {
             return Err(PhysicsError(format!("input {name} = {v}: must be finite")));
         }
-        if let Some((name, v)) = du.non_finite() {
+        if let Some((name, v)) = bad(du) {
             return Err(PhysicsError(format!(
                 "input derivative d{name}/dt = {v}: must be finite"
             )));
         }
-        let before = (now, self.integrator.system().inputs());
-        if M::ADOPT_CALLER_TIME {
-            self.integrator.sync_time(t);
-        }
-        self.integrator.system_mut().set_inputs(t, u, du);
-        Ok(before)
+        Ok(())
     }
 
-    /// The state check at the start (the inputs may have jumped) and the advance to `t + h`.
-    fn run(&mut self, t: f64, h: f64) -> PResult<()> {
+    /// Adopt the caller's clock (see [`DrivenSystem::ADOPT_CALLER_TIME`]), set the inputs of
+    /// the step, check the state at its start (the inputs may have jumped) and advance to
+    /// `t + h`. On error the integrator keeps its state; the caller puts the inputs back.
+    fn run(&mut self, t: f64, h: f64, u: M::Inputs, du: M::Inputs) -> PResult<()> {
         let i = &mut self.integrator;
+        if M::ADOPT_CALLER_TIME {
+            i.sync_time(t);
+        }
+        i.system_mut().set_inputs(t, u, du);
         i.system().check_state(t, i.y())?;
         i.advance(t + h)
-    }
-
-    fn undo_inputs(&mut self, (clock, (t_0, u_0, du)): (f64, (f64, M::Inputs, M::Inputs))) {
-        self.integrator.system_mut().set_inputs(t_0, u_0, du);
-        self.integrator.sync_time(clock);
     }
 
     /// The model.
