@@ -1,7 +1,7 @@
 //! The checked-in `modelDescription/<Id>.xml` (FMI 2.0) and `modelDescription/fmi3/<Id>.xml`
 //! (FMI 3.0) files are the generated ones: a change to a variable table without
-//! `cargo xtask descriptions` fails here; and the documentation of each version names its own
-//! functions.
+//! `cargo xtask descriptions` fails here, and so does an FMU crate that is not the generated
+//! one; and the documentation of each version names its own functions.
 
 use suspension::components::FMUS;
 use suspension::description::Fmi;
@@ -35,6 +35,41 @@ fn checked_in_model_descriptions_are_not_stale() {
             assert!(
                 checked_in.contains(&version),
                 "{}: no {version}",
+                path.display()
+            );
+        }
+    }
+}
+
+/// The FMU crates `fmus/<dir>/` and `fmus3/<dir>/` are the ones `FmuEntry::crate_files`
+/// generates from the one list (`for_every_fmu!`): a component added to the list without
+/// `cargo xtask descriptions`, or a crate edited by hand, fails here. No crate and no checked-in
+/// description is left of a component that is not in the list.
+#[test]
+fn fmu_crates_and_descriptions_follow_the_list() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for fmu in FMUS {
+        for fmi in [Fmi::V2, Fmi::V3] {
+            for (path, generated) in fmu.crate_files(fmi) {
+                let checked_in = std::fs::read_to_string(root.join(&path))
+                    .unwrap_or_else(|e| panic!("{path}: {e}; run `cargo xtask descriptions`"));
+                assert!(
+                    generated == checked_in,
+                    "{path} is stale: run `cargo xtask descriptions` and commit the result"
+                );
+            }
+        }
+    }
+    let listed = |name: &str| FMUS.iter().any(|f| f.dir == name || f.identifier == name);
+    for dir in ["fmus", "fmus3", "modelDescription", "modelDescription/fmi3"] {
+        for e in std::fs::read_dir(root.join(dir)).unwrap() {
+            let path = e.unwrap().path();
+            let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
+            let generated =
+                path.join("Cargo.toml").is_file() || path.extension().is_some_and(|x| x == "xml");
+            assert!(
+                !generated || listed(&stem),
+                "{}: no such FMU in `for_every_fmu!` (src/components/mod.rs); delete it",
                 path.display()
             );
         }

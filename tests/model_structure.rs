@@ -21,7 +21,6 @@ mod support;
 use std::collections::{BTreeMap, BTreeSet};
 
 use support::{FMI2_OK, Fmu, fmi2Boolean};
-use suspension::components::*;
 use suspension::model::{Causality, Kind, Model, Var, VarStore};
 
 /// Start time of every test point (off zero, see the module documentation).
@@ -487,28 +486,12 @@ fn check<M: Model>() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// One test per FMU, and a test that the list is every FMU of the product.
+/// One test per FMU of the one list (`suspension::for_every_fmu!`), named after its crate
+/// directory.
 macro_rules! checks {
-    ($($test:ident: $M:ty),* $(,)?) => {
+    (; $($M:path: $test:ident),* $(,)?) => {
         $( #[test] fn $test() { check::<$M>(); } )*
-
-        #[test]
-        fn every_fmu_is_checked() {
-            let checked = [$(<$M as Model>::INFO.identifier),*];
-            for fmu in FMUS {
-                assert!(checked.contains(&fmu.identifier), "{} is not checked", fmu.identifier);
-            }
-        }
     };
 }
 
-checks! {
-    tire_road: TireRoad,
-    tunable_damper: TunableDamper,
-    em_actuator: EmActuator,
-    sdof_body: SdofBody,
-    quarter_car_body: QuarterCarBody,
-    pitch_plane_body: PitchPlaneBody,
-    roll_plane_body: RollPlaneBody,
-    hydropneumatic_suspension: HydroPneumaticSuspension,
-}
+suspension::for_every_fmu!(checks);

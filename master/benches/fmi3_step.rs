@@ -24,17 +24,21 @@ use std::time::Duration;
 use cosim::{FmiVersion, Fmu, Kind, Slave};
 use criterion::{Criterion, criterion_group};
 
-/// The components, by model identifier.
-const IDS: &[&str] = &[
-    "TireRoad",
-    "SdofBody",
-    "QuarterCarBody",
-    "PitchPlaneBody",
-    "RollPlaneBody",
-    "EmActuator",
-    "TunableDamper",
-    "HydroPneumaticSuspension",
-];
+/// The model identifiers of the product, in name order: the checked-in FMI 3.0 model
+/// descriptions (`modelDescription/fmi3/<Id>.xml`, one per FMU of the list in
+/// `src/components/mod.rs`).
+fn ids() -> Vec<String> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../modelDescription/fmi3");
+    let mut ids: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .filter_map(|e| {
+            let p = e.ok()?.path();
+            (p.extension()? == "xml").then(|| p.file_stem().unwrap().to_string_lossy().into())
+        })
+        .collect();
+    ids.sort();
+    ids
+}
 
 /// Communication step.
 const H: f64 = 1e-3;
@@ -91,9 +95,9 @@ fn bench_one(c: &mut Criterion, id: &str, v: FmiVersion) {
 }
 
 fn bench(c: &mut Criterion) {
-    for id in IDS {
+    for id in ids() {
         for v in [FmiVersion::V2, FmiVersion::V3] {
-            bench_one(c, id, v);
+            bench_one(c, &id, v);
         }
     }
 }

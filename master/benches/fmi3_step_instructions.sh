@@ -16,7 +16,8 @@ for l in sys.stdin:
     if m.get("reason") == "compiler-artifact" and m["target"]["name"] == "fmi3_step" and m.get("executable"):
         print(m["executable"])')
 ids=("$@")
-[ ${#ids[@]} -gt 0 ] || ids=(TireRoad SdofBody QuarterCarBody PitchPlaneBody RollPlaneBody EmActuator TunableDamper HydroPneumaticSuspension)
+# Default: every FMU of the product, one checked-in description each.
+[ ${#ids[@]} -gt 0 ] || ids=($(cd modelDescription/fmi3 && ls -- *.xml | sed 's/\.xml$//'))
 ir() { # id version steps -> total instructions
   FMI3_STEP_COUNT="$1:$2:$3" valgrind --tool=callgrind --callgrind-out-file=/dev/null "$bin" 2>&1 |
     sed -n 's/.*Collected : \([0-9]*\).*/\1/p'

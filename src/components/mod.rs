@@ -1,6 +1,8 @@
 //! Components: each implements [`crate::model::Model`] over the physics of [`crate::physics`].
 //!
-//! [`FMUS`] lists every FMU of the product; the packager and the tests iterate over it.
+//! [`for_every_fmu!`](crate::for_every_fmu) is the one list of the FMUs of the product; it
+//! generates [`FMUS`], which the packager, the tests and the generated FMU crates under
+//! `fmus/` and `fmus3/` ([`FmuEntry::crate_files`]) follow.
 
 pub mod bodies;
 pub mod em_actuator;
@@ -16,12 +18,39 @@ pub use tunable_damper::TunableDamper;
 
 use crate::model::Model;
 
-/// One FMU of the product: its model identifier, the crate under `fmus/` that exports it,
-/// and the generators of its modelDescription.xml and documentation.
+/// The one list of the FMUs of the product: each component's model type and the directory
+/// of its two generated FMU crates (`fmus/<dir>`, `fmus3/<dir>`). Adding a component to the
+/// product is one line here, then `cargo xtask descriptions` (which writes its crates and
+/// model descriptions; `tests/model_description.rs` fails while they are missing or stale).
+///
+/// `for_every_fmu!(callback args...)` expands to `callback! { args... ; Type: dir, ... }`,
+/// the types as `$crate::components::Type` paths: [`FMUS`] and the test lists (one test per
+/// FMU, the generic harnesses over every model type) are such callbacks.
+#[macro_export]
+macro_rules! for_every_fmu {
+    ($callback:ident $($args:tt)*) => {
+        $callback! {
+            $($args)* ;
+            $crate::components::TireRoad: tire_road,
+            $crate::components::TunableDamper: tunable_damper,
+            $crate::components::EmActuator: em_actuator,
+            $crate::components::SdofBody: sdof_body,
+            $crate::components::QuarterCarBody: quarter_car_body,
+            $crate::components::PitchPlaneBody: pitch_plane_body,
+            $crate::components::RollPlaneBody: roll_plane_body,
+            $crate::components::HydroPneumaticSuspension: hydropneumatic_suspension,
+        }
+    };
+}
+
+/// One FMU of the product: its model identifier, the directory of its FMU crates, and the
+/// generators of its modelDescription.xml and documentation.
 pub struct FmuEntry {
     pub identifier: &'static str,
-    /// Cargo package name of the FMU crate.
-    pub package: &'static str,
+    /// Directory of its FMU crates: `fmus/<dir>` (FMI 2.0, package `fmu-<dir>` with
+    /// underscores as hyphens) and `fmus3/<dir>` (FMI 3.0, package `fmu3-<dir>`).
+    pub dir: &'static str,
+    pub description: &'static str,
     pub model_description: fn(crate::description::Fmi) -> Result<String, String>,
     pub documentation: fn(crate::description::Fmi) -> String,
     pub guid: fn() -> String,
@@ -31,10 +60,11 @@ pub struct FmuEntry {
     pub default_experiment: (f64, f64, f64, f64),
 }
 
-const fn entry<M: Model>(package: &'static str) -> FmuEntry {
+const fn entry<M: Model>(dir: &'static str) -> FmuEntry {
     FmuEntry {
         identifier: M::INFO.identifier,
-        package,
+        dir,
+        description: M::INFO.description,
         model_description: crate::description::model_description::<M>,
         documentation: crate::description::documentation_html::<M>,
         guid: crate::model::guid::<M>,
@@ -43,17 +73,85 @@ const fn entry<M: Model>(package: &'static str) -> FmuEntry {
     }
 }
 
-/// Every FMU of the product.
-pub const FMUS: &[FmuEntry] = &[
-    entry::<TireRoad>("fmu-tire-road"),
-    entry::<TunableDamper>("fmu-tunable-damper"),
-    entry::<EmActuator>("fmu-em-actuator"),
-    entry::<SdofBody>("fmu-sdof-body"),
-    entry::<QuarterCarBody>("fmu-quarter-car-body"),
-    entry::<PitchPlaneBody>("fmu-pitch-plane-body"),
-    entry::<RollPlaneBody>("fmu-roll-plane-body"),
-    entry::<HydroPneumaticSuspension>("fmu-hydropneumatic-suspension"),
-];
+macro_rules! fmu_entries {
+    (; $($M:path: $dir:ident),* $(,)?) => {
+        /// Every FMU of the product, in the order of [`for_every_fmu!`](crate::for_every_fmu).
+        pub const FMUS: &[FmuEntry] = &[$(entry::<$M>(stringify!($dir))),*];
+    };
+}
+for_every_fmu!(fmu_entries);
+
+impl FmuEntry {
+    /// Cargo package name of its FMU crate of `fmi`: `fmu-<dir>` (2.0), `fmu3-<dir>` (3.0).
+    pub fn package(&self, fmi: crate::description::Fmi) -> String {
+        let prefix = match fmi {
+            crate::description::Fmi::V2 => "fmu-",
+            crate::description::Fmi::V3 => "fmu3-",
+        };
+        format!("{prefix}{}", self.dir.replace('_', "-"))
+    }
+
+    /// The files of its generated FMU crate of `fmi`, paths relative to the workspace root:
+    /// `Cargo.toml` (a `cdylib` named `<Id>` for 2.0, `<Id>_fmi3` for 3.0, so that both
+    /// versions' libraries sit side by side in one target directory; the packager names
+    /// them `<Id>` inside the `.fmu`) and `src/lib.rs`, one `export_fmi2!` or `export_fmi3!`.
+    /// `cargo xtask descriptions` writes them; `tests/model_description.rs` compares.
+    pub fn crate_files(&self, fmi: crate::description::Fmi) -> [(String, String); 2] {
+        use crate::description::Fmi;
+        let id = self.identifier;
+        let (root, version, lib, export, lib_note) = match fmi {
+            Fmi::V2 => (
+                "fmus",
+                "FMI 2.0",
+                id.to_owned(),
+                "export_fmi2",
+                "the crate (library) name is the FMI model identifier",
+            ),
+            Fmi::V3 => (
+                "fmus3",
+                "FMI 3.0",
+                format!("{id}_fmi3"),
+                "export_fmi3",
+                "library `<Id>_fmi3`, packaged as `binaries/<platform>/<Id>.<ext>`",
+            ),
+        };
+        let description = format!("{id} {version} FMU: {}", self.description)
+            .replace('\\', "\\\\")
+            .replace('"', "\\\"");
+        let manifest = format!(
+            "# Generated from `suspension::for_every_fmu!` by `cargo xtask descriptions`: do not\n\
+             # edit (tests/model_description.rs fails while this file differs from the generated one).\n\
+             [package]\n\
+             name = \"{package}\"\n\
+             description = \"{description}\"\n\
+             version.workspace = true\n\
+             edition.workspace = true\n\
+             license.workspace = true\n\
+             \n\
+             [lib]\n\
+             name = \"{lib}\"\n\
+             crate-type = [\"cdylib\"]\n\
+             # No unit tests or doctests here (the crate is one macro call): none to build or run.\n\
+             test = false\n\
+             doctest = false\n\
+             \n\
+             [dependencies]\n\
+             suspension.workspace = true\n",
+            package = self.package(fmi),
+        );
+        let lib_rs = format!(
+            "//! The {id} {version} FMU: see `suspension::components::{id}`. Generated from\n\
+             //! `suspension::for_every_fmu!` by `cargo xtask descriptions`: do not edit.\n\
+             #![allow(non_snake_case)] // {lib_note}\n\
+             suspension::{export}!(suspension::components::{id});\n"
+        );
+        let dir = format!("{root}/{}", self.dir);
+        [
+            (format!("{dir}/Cargo.toml"), manifest),
+            (format!("{dir}/src/lib.rs"), lib_rs),
+        ]
+    }
+}
 
 #[cfg(test)]
 mod tests {
@@ -150,15 +248,14 @@ mod tests {
         assert!(v.inputs_finite_after(&vec![0.0; vars.len()], f64::MAX));
     }
 
+    macro_rules! accessors_agree_for {
+        (; $($M:path: $dir:ident),* $(,)?) => {
+            $( generated_accessors_agree::<$M>(); )*
+        };
+    }
+
     #[test]
     fn generated_accessors_agree_with_get_and_set() {
-        generated_accessors_agree::<TireRoad>();
-        generated_accessors_agree::<TunableDamper>();
-        generated_accessors_agree::<EmActuator>();
-        generated_accessors_agree::<SdofBody>();
-        generated_accessors_agree::<QuarterCarBody>();
-        generated_accessors_agree::<PitchPlaneBody>();
-        generated_accessors_agree::<RollPlaneBody>();
-        generated_accessors_agree::<HydroPneumaticSuspension>();
+        for_every_fmu!(accessors_agree_for);
     }
 }

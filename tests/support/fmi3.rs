@@ -10,7 +10,7 @@
 
 use std::ffi::{CStr, CString, c_char, c_void};
 
-use super::{Log, Target};
+use super::{Log, Target, call_for_each_model};
 use suspension::fmi3::api;
 pub use suspension::fmi3::ffi::*;
 use suspension::model::{Causality, Kind, Model};
@@ -524,7 +524,7 @@ impl Drop for Fmu3 {
 /// Every FMU of the product through the FMI 3.0 layer in process, in the order of
 /// [`super::every_fmu`].
 pub fn every_fmu3() -> Vec<(Target, Api3)> {
-    super::every_component!(pair)
+    suspension::for_every_fmu!(call_for_each_model pair)
 }
 
 fn pair<M: Model>() -> (Target, Api3) {

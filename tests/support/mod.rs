@@ -167,30 +167,23 @@ pub fn entry(identifier: &str) -> &'static FmuEntry {
         .unwrap_or_else(|| panic!("{identifier} is not in components::FMUS"))
 }
 
-/// Every FMU of the product, in process (the same order as `components::FMUS`; the test
-/// `harness_covers_every_fmu` keeps the two lists equal).
+/// Every FMU of the product, in process (the order of `components::FMUS`).
 pub fn every_fmu() -> Vec<Target> {
-    every_component!(Target::of)
+    fn target<M: Model>() -> Target {
+        Target::of::<M>()
+    }
+    suspension::for_every_fmu!(call_for_each_model target)
 }
 
-/// `[$f::<C>() for every component C]`, in the order of `components::FMUS`: the one list
-/// of the harness's model types (FMI 2.0 and 3.0 sides).
-macro_rules! every_component {
-    ($($f:ident)::+) => {{
-        use suspension::components::*;
-        vec![
-            $($f)::+::<TireRoad>(),
-            $($f)::+::<TunableDamper>(),
-            $($f)::+::<EmActuator>(),
-            $($f)::+::<SdofBody>(),
-            $($f)::+::<QuarterCarBody>(),
-            $($f)::+::<PitchPlaneBody>(),
-            $($f)::+::<RollPlaneBody>(),
-            $($f)::+::<HydroPneumaticSuspension>(),
-        ]
-    }};
+/// `vec![$f::<M>() for every model type M]` in the order of `components::FMUS`, as the
+/// callback of `suspension::for_every_fmu!(call_for_each_model $f)`: the harness's model
+/// types (FMI 2.0 and 3.0 sides) from the one list of FMUs.
+macro_rules! call_for_each_model {
+    ($f:ident ; $($M:path: $dir:ident),* $(,)?) => {
+        vec![$($f::<$M>()),*]
+    };
 }
-use every_component;
+use call_for_each_model;
 
 /// Messages `(status, text)` captured for one instance.
 #[derive(Default)]

@@ -1,3 +1,4 @@
-//! The SdofBody FMI 3.0 FMU: see `suspension::components::SdofBody`.
-#![allow(non_snake_case)] // library `<Id>_fmi3`, packaged as `binaries/x86_64-linux/<Id>.so`
+//! The SdofBody FMI 3.0 FMU: see `suspension::components::SdofBody`. Generated from
+//! `suspension::for_every_fmu!` by `cargo xtask descriptions`: do not edit.
+#![allow(non_snake_case)] // library `<Id>_fmi3`, packaged as `binaries/<platform>/<Id>.<ext>`
 suspension::export_fmi3!(suspension::components::SdofBody);

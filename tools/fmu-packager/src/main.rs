@@ -1,7 +1,9 @@
 //! The packaging half of `cargo xtask` (see `tools/xtask`), in a crate of its own so that
 //! the task runner compiles nothing heavy before it has checked the machine:
 //! - `fmu-packager descriptions <root>` regenerates the checked-in
-//!   `<root>/modelDescription/*.xml` (FMI 2.0) and `<root>/modelDescription/fmi3/*.xml`;
+//!   `<root>/modelDescription/*.xml` (FMI 2.0) and `<root>/modelDescription/fmi3/*.xml`,
+//!   and the FMU crates `<root>/fmus/<dir>/` and `<root>/fmus3/<dir>/` of every entry of
+//!   `FMUS` ([`FmuEntry::crate_files`]);
 //! - `fmu-packager package <root> <build>...` does that and zips every FMU into
 //!   `fmus/<ModelIdentifier>.fmu` (FMI 2.0) and `fmus/fmi3/<ModelIdentifier>.fmu` (FMI 3.0)
 //!   with the libraries of the named builds (`platform.rs`: `linux`, `windows`,
@@ -62,16 +64,28 @@ fn binaries(
         .collect()
 }
 
+/// `text` into `path` unless it already holds it (an unchanged file keeps its time stamp, so
+/// cargo rebuilds nothing).
+fn write_if_changed(path: &Path, text: &str) -> Result<()> {
+    if fs::read_to_string(path).ok().as_deref() != Some(text) {
+        if let Some(dir) = path.parent() {
+            fs::create_dir_all(dir)?;
+        }
+        fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// The model descriptions and the FMU crates of every entry of `FMUS`.
 fn write_descriptions(root: &Path) -> Result<()> {
     for fmi in VERSIONS {
         let dir = description_dir(root, fmi);
-        fs::create_dir_all(&dir)?;
         for fmu in FMUS {
             let xml = (fmu.model_description)(fmi).map_err(anyhow::Error::msg)?;
-            let path = dir.join(format!("{}.xml", fmu.identifier));
-            if fs::read_to_string(&path).ok().as_deref() != Some(xml.as_str()) {
-                fs::write(&path, xml)?;
-                eprintln!("wrote {}", path.display());
+            write_if_changed(&dir.join(format!("{}.xml", fmu.identifier)), &xml)?;
+            for (path, text) in fmu.crate_files(fmi) {
+                write_if_changed(&root.join(path), &text)?;
             }
         }
     }
@@ -96,9 +110,7 @@ fn package(root: &Path, fmu: &FmuEntry, fmi: Fmi, platforms: &[Platform]) -> Res
         (fmu.documentation)(fmi).into_bytes(),
     ));
     // Resources of the 2.0 crate, the same for both versions.
-    let crate_dir = root
-        .join("fmus")
-        .join(fmu.package.trim_start_matches("fmu-").replace('-', "_"));
+    let crate_dir = root.join("fmus").join(fmu.dir);
     let resources = crate_dir.join("resources");
     if resources.is_dir() {
         let mut found = Vec::new();

@@ -8,7 +8,8 @@
 //!   `windows`, `linux-aarch64`, `macos`) builds only those, and fails when one of them
 //!   cannot be built;
 //! - `cargo xtask descriptions` only regenerates the checked-in `modelDescription/*.xml`
-//!   and `modelDescription/fmi3/*.xml`;
+//!   and `modelDescription/fmi3/*.xml` and the FMU crates `fmus/*`, `fmus3/*` from the one
+//!   list of FMUs (`for_every_fmu!` in `src/components/mod.rs`), and builds the new ones;
 //! - `cargo xtask demo` builds the FMUs and the master `cosim` (release) and runs a study on it;
 //! - `cargo xtask studies` builds the same and runs every study of `examples/studies/`.
 //!
@@ -404,9 +405,23 @@ fn packager(root: &Path, target: &Path, args: &[&str]) -> Result<()> {
     Ok(())
 }
 
+/// [`build`], then the packager's `descriptions`: the model descriptions and the FMU crates
+/// of `fmus/` and `fmus3/`, generated from the one list of FMUs (`for_every_fmu!` in
+/// `src/components/mod.rs`). When that adds a crate (a component just added to the list),
+/// [`build`] again, so that its libraries are built too.
+fn build_generated(root: &Path) -> Result<PathBuf> {
+    let crates = fmu_packages(root)?;
+    let target = build(root)?;
+    packager(root, &target, &["descriptions", &root.to_string_lossy()])?;
+    if fmu_packages(root)? == crates {
+        return Ok(target);
+    }
+    build(root)
+}
+
 /// Build every FMU for the `builds` and package them; returns the target directory.
 fn fmus(root: &Path, builds: &[&Build]) -> Result<PathBuf> {
-    let target = build(root)?;
+    let target = build_generated(root)?;
     for b in &builds[1..] {
         build_cross(root, b)?;
     }
@@ -503,12 +518,9 @@ fn main() -> Result<()> {
     let root = root();
     let task = std::env::args().nth(1).unwrap_or_default();
     match task.as_str() {
-        "descriptions" => {
-            // Built as `fmus` builds it (not `cargo run -p fmu-packager`, whose feature
-            // resolution differs and would compile the shared dependencies a second time).
-            let target = build(&root)?;
-            packager(&root, &target, &["descriptions", &root.to_string_lossy()])
-        }
+        // Built as `fmus` builds it (not `cargo run -p fmu-packager`, whose feature
+        // resolution differs and would compile the shared dependencies a second time).
+        "descriptions" => build_generated(&root).map(|_| ()),
         "fmus" => fmus(&root, &selected_builds(&root, "fmus")).map(|_| ()),
         "demo" => {
             require_master("demo");
