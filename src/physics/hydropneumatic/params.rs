@@ -4,13 +4,16 @@
 
 use super::*;
 use crate::physics::bodies::RollPlaneParams;
+use crate::physics::relief_damper::{PORT_L_R, PORT_OPEN_TRAVEL, PORT_R_R};
 
 /// Spool travel beyond the opening edge `Y_0` at which the spool meets its stop, m (variant
-/// 4). Not in the thesis: `L_r + 2 R_r` of Table 4.2, the port fully open (4.40).
-pub const S_STOP: f64 = 0.025;
+/// 4). Not in the thesis: `L_r + 2 R_r` of Table 4.2, the port fully open (4.40), 0.025 m.
+pub const S_STOP: f64 = PORT_OPEN_TRAVEL;
+/// Valve spring rate `k_r` of Table 6.4, N/m: the default of `k_rl` and `k_rr`.
+const K_R: f64 = 3000.0;
 /// Stiffness of the spool stop (one-sided penalty spring), N/m. Not in the thesis: 100 k_r
 /// of Table 6.4.
-pub const K_STOP: f64 = 100.0 * 3000.0;
+pub const K_STOP: f64 = 100.0 * K_R;
 /// Laminar-transition pressure of the regularized orifice law, Pa (see
 /// [`regularized_orifice_flow`]); used only by the compliant variants 4 and 5.
 pub const P_LAM: f64 = 1000.0;
@@ -75,9 +78,9 @@ crate::params! {
             "Left spool mass (6.129) (Table 6.4); variant 4", min = crate::params::POSITIVE;
         m_rr: f64 = 0.05, "kg",
             "Right spool mass (6.131) (Table 6.4); variant 4", min = crate::params::POSITIVE;
-        k_rl: f64 = 3000.0, "N/m",
+        k_rl: f64 = K_R, "N/m",
             "Left valve spring rate (6.129), (4.15) (Table 6.4); variant 4", min = crate::params::POSITIVE;
-        k_rr: f64 = 3000.0, "N/m",
+        k_rr: f64 = K_R, "N/m",
             "Right valve spring rate (6.131), (4.15) (Table 6.4); variant 4", min = crate::params::POSITIVE;
         c_rl: f64 = 9.7, "N.s/m",
             "Left spool viscous damping (6.129) (Table 6.4); variant 4", min = 0.0;
@@ -99,9 +102,9 @@ crate::params! {
             "Length of chamber II_l at the charge state (6.107) (Table 6.4); variants 4, 5", min = crate::params::POSITIVE;
         l_2r: f64 = 0.25, "m",
             "Length of chamber II_r at the charge state (6.108) (Table 6.4); variants 4, 5", min = crate::params::POSITIVE;
-        R_r: f64 = 0.0025, "m",
+        R_r: f64 = PORT_R_R, "m",
             "Valve port arc radius (4.31)-(4.40) (Table 4.2; Table 6.4 gives none); variant 4", min = crate::params::POSITIVE;
-        L_r: f64 = 0.02, "m",
+        L_r: f64 = PORT_L_R, "m",
             "Distance between the port arc centres (4.35)-(4.40) (Table 4.2); variant 4", min = 0.0;
         nu: f64 = 1.0, "",
             "Tuning factor of the limiting pressure (3.37): p_23_0 = nu gamma (p_0 + p_at) alpha X_1 / V_0 (alpha = A_r, A_c independent)", min = crate::params::POSITIVE;

@@ -32,6 +32,14 @@ pub const RE_T: f64 = 10.0;
 pub const NU_K: f64 = 2e-5;
 /// Contact stiffness of seat and stop (N/m), a regularization (module doc): 1e6.
 pub const K_STOP: f64 = 1e6;
+/// Port arc radius `R_r` of Table 4.2 (Figure 4.2), m: the default of both chapters' valves
+/// (chapter 6 takes its port geometry from Table 4.2).
+pub const PORT_R_R: f64 = 0.0025;
+/// Distance `L_r` between the port arc centres of Table 4.2, m.
+pub const PORT_L_R: f64 = 0.02;
+/// Spool travel beyond the opening edge at which the Table 4.2 port is fully open,
+/// `L_r + 2 R_r` (4.40), m.
+pub const PORT_OPEN_TRAVEL: f64 = PORT_L_R + 2.0 * PORT_R_R;
 
 /// The jet velocity `u_t` the higher-order model uses when `u_t = 0` is given (it needs a
 /// finite slope at `p_12 = 0`): [`elements::laminar_transition_velocity`] with
@@ -56,14 +64,14 @@ crate::params! {
             "Viscous damping of the {valve} relief-valve spool {motion} (Table 4.2); variant 5", min = 0.0;
         a_r: f64 = 2.0e-4, "m2",
             "Spool end area of the {valve} relief valve {force}, (4.14) (Table 4.2); variant 5", min = crate::params::POSITIVE;
-        R_r: f64 = 0.0025, "m",
+        R_r: f64 = PORT_R_R, "m",
             "Port arc radius of the {valve} relief valve (4.31)-(4.40) (Table 4.2); variant 5", min = crate::params::POSITIVE;
-        L_r: f64 = 0.02, "m",
+        L_r: f64 = PORT_L_R, "m",
             "Distance between the port arc centres of the {valve} relief valve (4.35)-(4.40) (Table 4.2); variant 5", min = 0.0;
         C_dr: f64 = 0.7, "",
             "Discharge coefficient of the {valve} relief-valve opening (4.14) (Table 4.2); variant 5", min = crate::params::POSITIVE, max = 1.0;
-        /// 0.033 = `L_r + 2 R_r + 0.008` for Table 4.2.
-        y_max: f64 = 0.033, "m",
+        /// 0.033 m for Table 4.2.
+        y_max: f64 = PORT_OPEN_TRAVEL + 0.008, "m",
             "Spool stop of the {valve} relief valve: travel beyond the overlap Y_0 (4.15); not in the thesis, default L_r + 2 R_r (port fully open, (4.40)) + 8 mm; variant 5", min = crate::params::POSITIVE;
         p_12_0_set: f64 = 0.0, "Pa",
             "Preset pressure (p_12)_0 of the {valve} relief valve, setting its overlap Y_0 = (p_12)_0 a_r / k_r (4.15), when > 0; 0 uses p_12_0; variant 5", min = 0.0;
