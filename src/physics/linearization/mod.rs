@@ -27,13 +27,14 @@
 //! deflection and deflection rate over the grid, one global fixed point: the random damper
 //! sees every frequency at once. On the Fig. 5.15 case (fixed orifice) it lands within about
 //! 10 % of the Welch band RMS of the nonlinear co-simulation where the band rule is off by
-//! up to 45 % (numbers in the `cost_of_one_case` test's output and `docs/validation.md`).
+//! up to 45 % (numbers in `docs/validation.md`; band RMS values of every rule: the
+//! `linearization` benchmark, `benches/linearization.rs`).
 //!
 //! # Cost
 //! One Fig. 5.15 case (800 frequencies, fixed orifice, rule `band`): 150 M instructions
 //! (`total_rms`: 175 M), against 34 G for the time-domain estimate of the same PSD (410 s
 //! co-simulated at 1 ms, `cosim run`, about 5.5 s of CPU): about 230 x cheaper (callgrind,
-//! 2026-12-17; command in the `cost_of_one_case` test). The iteration's deflections use the
+//! 2026-12-17; `benches/linearization.rs` says how to count them). The iteration's deflections use the
 //! second-order `d x d` form of the body; the full state-space response is formed once per
 //! frequency for the outputs.
 //!
@@ -66,6 +67,7 @@ use super::road::{RoadKind, RoadParams};
 use super::tire::TireParams;
 use crate::params::ParamEnum;
 
+pub mod cases;
 mod iteration;
 mod response;
 #[cfg(test)]

@@ -5,82 +5,12 @@
 
 use std::f64::consts::TAU;
 
+use super::cases::*;
 use super::*;
 use crate::model::{Model, VarStore};
-use crate::params::{ParamBlock, Value};
 
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
-}
-
-/// The `TunableDamper` parameters of `examples/pitch_plane_random_road.json` (front with
-/// `front = true`), set by name on the FMU's defaults like the master does.
-fn tunable(front: bool, model: DamperVariant, nu: f64) -> TunableDamperParams {
-    let mut p = TunableDamperParams::default();
-    let (m, k) = if front {
-        (935.8, 39920.0)
-    } else {
-        (524.2, 35500.0)
-    };
-    let set = |p: &mut TunableDamperParams, name: &str, v: Value| {
-        let i = TunableDamperParams::params()
-            .iter()
-            .position(|m| m.name == name)
-            .unwrap();
-        p.set(i, v).unwrap();
-    };
-    set(&mut p, "damper_model", Value::Integer(model.index()));
-    for (name, v) in [
-        ("m", m),
-        ("k", k),
-        ("A_p", 2.51e-3),
-        ("A_r", 3.14e-4),
-        ("a_1", 3.14e-5),
-        ("a_2", 3.14e-5),
-        ("p_a", 14e5),
-        ("V_a", 1.9e-4),
-        ("X_1", 0.0186),
-        ("nu", nu),
-    ] {
-        set(&mut p, name, Value::Real(v));
-    }
-    set(&mut p, "n", Value::Integer(2));
-    p
-}
-
-/// The in-plane vehicle of Table 5.2 with the given damper sites.
-fn pitch_plane(front: DamperSite, rear: DamperSite) -> Vehicle {
-    Vehicle::PitchPlane {
-        body: PitchPlaneParams::default(),
-        front,
-        rear,
-        tire_f: TireParams::in_plane_table_5_2(),
-        tire_r: TireParams::in_plane_table_5_2(),
-    }
-}
-
-fn table_5_2(model: DamperVariant, nu_f: f64, nu_r: f64) -> Vehicle {
-    pitch_plane(
-        DamperSite::from_tunable(&tunable(true, model, nu_f)).unwrap(),
-        DamperSite::from_tunable(&tunable(false, model, nu_r)).unwrap(),
-    )
-}
-
-/// Table 5.3 road at 20 m/s, rear delayed by l_fr / v (the example system's tires).
-fn table_5_3() -> (RoadInput, FrequencyGrid) {
-    let front = RoadParams {
-        road: RoadKind::Random,
-        n_freq: 800,
-        ..Default::default()
-    };
-    let rear = RoadParams {
-        delay: 0.14065,
-        ..front.clone()
-    };
-    (
-        RoadInput::from_road_params(&front, Some(&rear)).unwrap(),
-        FrequencyGrid::of_random_road(&front).unwrap(),
-    )
 }
 
 /// Closed-form quarter car with a viscous suspension damper `c` and tire `k_t`, `c_t`:
@@ -450,61 +380,6 @@ fn total_rms_rule_is_a_fixed_point_of_the_whole_response() {
                     c.c_eq
                 );
                 assert!(rel(r.sites[i].k_eq[j], k.k_eq) < 1e-7);
-            }
-        }
-    }
-}
-
-/// Cost and band RMS values of the Fig. 5.15-5.20 cases (800 frequencies) under each
-/// amplitude rule, for `valgrind --tool=callgrind` and docs/validation.md:
-/// `CASES=all cargo test --release -p suspension --lib linearization::tests::cost -- --ignored --nocapture`
-/// (`RULE=Band1.00` etc. selects one rule).
-#[test]
-#[ignore]
-fn cost_of_one_case() {
-    let (road, grid) = table_5_3();
-    let rule = std::env::var("RULE").unwrap_or_default();
-    let cases: Vec<(DamperVariant, f64)> = match std::env::var("CASES").as_deref() {
-        Ok("all") => vec![
-            (DamperVariant::FixedOrifice, 1.0),
-            (DamperVariant::IdealPressureLimited, 0.7),
-            (DamperVariant::IdealPressureLimited, 1.0),
-            (DamperVariant::IdealPressureLimited, 1.3),
-        ],
-        _ => vec![(DamperVariant::FixedOrifice, 1.0)],
-    };
-    for (model, nu) in cases {
-        let vehicle = table_5_2(model, nu, nu);
-        for (amplitude, band_octaves) in [
-            (AmplitudeRule::Band, 0.0),
-            (AmplitudeRule::Band, 1.0 / 3.0),
-            (AmplitudeRule::Band, 1.0),
-            (AmplitudeRule::TotalRms, 1.0),
-        ] {
-            if !rule.is_empty() && rule != format!("{amplitude:?}{band_octaves:.2}") {
-                continue;
-            }
-            let o = LinearizationOptions {
-                amplitude,
-                band_octaves,
-                ..Default::default()
-            };
-            let t = std::time::Instant::now();
-            let r = linearized_psd(&vehicle, &road, &grid, &o).unwrap();
-            let el = t.elapsed();
-            let it: u32 = r.iterations.iter().sum();
-            println!(
-                "{model:?} nu {nu} {amplitude:?} band {band_octaves:.2}: {el:?}, iterations {it}, non-converged {}",
-                r.non_converged().len()
-            );
-            for (a, b) in [(0.5, 1.5), (1.5, 10.0), (10.0, 25.0)] {
-                println!(
-                    "  {a}-{b} Hz RMS: xddot_s {:.3} thetaddot_p {:.3} xddot_1 {:.2} xddot_2 {:.2}",
-                    r.band_rms("xddot_s", a, b).unwrap(),
-                    r.band_rms("thetaddot_p", a, b).unwrap(),
-                    r.band_rms("xddot_1", a, b).unwrap(),
-                    r.band_rms("xddot_2", a, b).unwrap()
-                );
             }
         }
     }
