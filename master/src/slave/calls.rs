@@ -1,0 +1,419 @@
+//! The calls of a live [`Slave`]: initialization, steps, values by type and by name.
+
+use fmi::fmi2::binding as b2;
+
+use super::{Api, CHUNK, Slave, worse};
+use crate::model::{Kind, Variable};
+use crate::{Error, Status};
+
+impl Slave {
+    /// `fmi2SetupExperiment`; for FMI 3.0 the values are kept for
+    /// [`Slave::enter_initialization_mode`] (`fmi3EnterInitializationMode` takes them).
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<Status, Error> {
+        if let Api::V3 { experiment, .. } = &mut self.api {
+            *experiment = (tolerance, start, stop);
+            return Ok(Status::Ok);
+        }
+        let (has_tol, tol) = (tolerance.is_some() as i32, tolerance.unwrap_or(0.0));
+        let (has_stop, stop) = (stop.is_some() as i32, stop.unwrap_or(0.0));
+        call_v2!(self, c => fmi2SetupExperiment(c, has_tol, tol, start, has_stop, stop))
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Result<Status, Error> {
+        let (tol, start, stop) = match self.api {
+            Api::V3 { experiment, .. } => experiment,
+            Api::V2 { .. } => (None, 0.0, None),
+        };
+        call!(self, c => fmi2EnterInitializationMode(c),
+            fmi3EnterInitializationMode(c, tol.is_some(), tol.unwrap_or(0.0), start,
+                stop.is_some(), stop.unwrap_or(0.0)))
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Result<Status, Error> {
+        call!(self, c => fmi2ExitInitializationMode(c), fmi3ExitInitializationMode(c))
+    }
+
+    pub fn terminate(&mut self) -> Result<Status, Error> {
+        call!(self, c => fmi2Terminate(c), fmi3Terminate(c))
+    }
+
+    pub fn reset(&mut self) -> Result<Status, Error> {
+        require!(self, fmi2Reset, fmi3Reset);
+        call!(self, c => fmi2Reset(c), fmi3Reset(c))
+    }
+
+    /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`, or `fmi3DoStep` with the
+    /// same arguments; its `terminateSimulation` or `earlyReturn` is an error.
+    #[inline]
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status, Error> {
+        self.do_step_from(t, h, true)
+    }
+
+    /// The step of [`Slave::do_step`] that the master may take back: it will set an FMU state
+    /// saved before `t + h` (iterative coupling repeats the step from the state at `t`), so
+    /// `noSetFMUStatePriorToCurrentPoint` is false.
+    #[inline]
+    pub fn do_step_retractable(&mut self, t: f64, h: f64) -> Result<Status, Error> {
+        self.do_step_from(t, h, false)
+    }
+
+    #[inline(always)]
+    fn do_step_from(&mut self, t: f64, h: f64, no_set_prior: bool) -> Result<Status, Error> {
+        let (mut event, mut terminate, mut early, mut last) = (false, false, false, t);
+        let flag2 = (if no_set_prior {
+            b2::fmi2True
+        } else {
+            b2::fmi2False
+        }) as i32;
+        let s = call!(self, c => fmi2DoStep(c, t, h, flag2),
+            fmi3DoStep(c, t, h, no_set_prior, &mut event, &mut terminate, &mut early, &mut last))?;
+        if terminate || early {
+            return Err(self.stopped(terminate, last));
+        }
+        Ok(s)
+    }
+
+    #[cold]
+    fn stopped(&self, terminate: bool, last: f64) -> Error {
+        let mut e = Error::new(
+            &self.name,
+            "fmi3DoStep",
+            if terminate {
+                format!("the FMU asks to terminate the simulation (last successful time {last})")
+            } else {
+                format!("the FMU returned early at {last} (early return was not allowed)")
+            },
+        );
+        e.log = self.log();
+        e
+    }
+
+    /// Inlined into the stepping loop and the recorder: out of line (with the version match
+    /// that FMI 3.0 added) this call and its two siblings cost 135 instructions more per step
+    /// of `cosim run TireRoad.fmu --input` than the 2.0-only slave did.
+    #[inline(always)]
+    pub fn get_real(&self, vrs: &[u32], values: &mut [f64]) -> Result<Status, Error> {
+        if vrs.len() != values.len() {
+            return Err(self.lengths(
+                self.pick("fmi2GetReal", "fmi3GetFloat64"),
+                vrs.len(),
+                values.len(),
+            ));
+        }
+        let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_mut_ptr());
+        call!(self, c => fmi2GetReal(c, p, n, v), fmi3GetFloat64(c, p, n, v, n))
+    }
+
+    /// Integer and Enumeration values (FMI 3.0: `fmi3GetInt32`, and `fmi3GetInt64` for the
+    /// Enumerations, whose values must fit an `i32`, as in 2.0).
+    #[inline]
+    pub fn get_integer(&self, vrs: &[u32], values: &mut [i32]) -> Result<Status, Error> {
+        if vrs.len() != values.len() {
+            return Err(self.lengths(
+                self.pick("fmi2GetInteger", "fmi3GetInt32"),
+                vrs.len(),
+                values.len(),
+            ));
+        }
+        if self.int64 {
+            return self.int_runs(vrs, |slave, int64, vrs, at| {
+                let values = &mut values[at..at + vrs.len()];
+                slave.get_int3(int64, vrs, values)
+            });
+        }
+        let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_mut_ptr());
+        call!(self, c => fmi2GetInteger(c, p, n, v), fmi3GetInt32(c, p, n, v, n))
+    }
+
+    /// Booleans as `fmi2Boolean` (C int, non-zero = true); FMI 3.0 `bool`s are converted.
+    /// (Inlined like [`Slave::get_real`]; the 3.0 conversion is out of line.)
+    #[inline(always)]
+    pub fn get_boolean(&self, vrs: &[u32], values: &mut [i32]) -> Result<Status, Error> {
+        if vrs.len() != values.len() {
+            return Err(self.lengths(
+                self.pick("fmi2GetBoolean", "fmi3GetBoolean"),
+                vrs.len(),
+                values.len(),
+            ));
+        }
+        match &self.api {
+            Api::V2 { .. } => {
+                let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_mut_ptr());
+                call_v2!(self, c => fmi2GetBoolean(c, p, n, v))
+            }
+            Api::V3 { .. } => self.get_boolean3(vrs, values),
+        }
+    }
+
+    #[inline(never)]
+    fn get_boolean3(&self, vrs: &[u32], values: &mut [i32]) -> Result<Status, Error> {
+        let mut status = Status::Ok;
+        for (vrs, values) in vrs.chunks(CHUNK).zip(values.chunks_mut(CHUNK)) {
+            let mut buf = [false; CHUNK];
+            let (p, n, v) = (vrs.as_ptr(), vrs.len(), buf.as_mut_ptr());
+            let s = call_v3!(self, c => fmi3GetBoolean(c, p, n, v, n))?;
+            for (x, b) in values.iter_mut().zip(buf) {
+                *x = b as i32;
+            }
+            status = worse(status, s);
+        }
+        Ok(status)
+    }
+
+    /// (Inlined like [`Slave::get_real`].)
+    #[inline(always)]
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<Status, Error> {
+        if vrs.len() != values.len() {
+            return Err(self.lengths(
+                self.pick("fmi2SetReal", "fmi3SetFloat64"),
+                vrs.len(),
+                values.len(),
+            ));
+        }
+        let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_ptr());
+        call!(self, c => fmi2SetReal(c, p, n, v), fmi3SetFloat64(c, p, n, v, n))
+    }
+
+    /// Integer and Enumeration values (FMI 3.0: `fmi3SetInt32`, and `fmi3SetInt64` for the
+    /// Enumerations).
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<Status, Error> {
+        if vrs.len() != values.len() {
+            return Err(self.lengths(
+                self.pick("fmi2SetInteger", "fmi3SetInt32"),
+                vrs.len(),
+                values.len(),
+            ));
+        }
+        if self.int64 {
+            return self.int_runs(vrs, |slave, int64, vrs, at| {
+                slave.set_int3(int64, vrs, &values[at..at + vrs.len()])
+            });
+        }
+        let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_ptr());
+        call!(self, c => fmi2SetInteger(c, p, n, v), fmi3SetInt32(c, p, n, v, n))
+    }
+
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<Status, Error> {
+        if vrs.len() != values.len() {
+            return Err(self.lengths(
+                self.pick("fmi2SetBoolean", "fmi3SetBoolean"),
+                vrs.len(),
+                values.len(),
+            ));
+        }
+        let raw: Vec<i32> = match self.api {
+            Api::V2 { .. } => values.iter().map(|&v| v as i32).collect(),
+            Api::V3 { .. } => Vec::new(),
+        };
+        let (p, n) = (vrs.as_ptr(), vrs.len());
+        call!(self, c => fmi2SetBoolean(c, p, n, raw.as_ptr()),
+            fmi3SetBoolean(c, p, n, values.as_ptr(), n))
+    }
+
+    /// Split `vrs` (of an FMI 3.0 instance) into runs of Int32 and of Enumeration
+    /// variables (at most [`CHUNK`] each) and call `f(self, is_enumeration, run, offset)`.
+    fn int_runs(
+        &self,
+        vrs: &[u32],
+        mut f: impl FnMut(&Slave, bool, &[u32], usize) -> Result<Status, Error>,
+    ) -> Result<Status, Error> {
+        let is_enum = |vr: u32| {
+            self.info
+                .variable_of_vr(vr)
+                .is_some_and(|v| v.kind == Kind::Enumeration)
+        };
+        let (mut status, mut i) = (Status::Ok, 0);
+        while i < vrs.len() {
+            let e = is_enum(vrs[i]);
+            let mut j = i + 1;
+            while j < vrs.len() && j - i < CHUNK && is_enum(vrs[j]) == e {
+                j += 1;
+            }
+            status = worse(status, f(self, e, &vrs[i..j], i)?);
+            i = j;
+        }
+        Ok(status)
+    }
+
+    fn get_int3(&self, int64: bool, vrs: &[u32], values: &mut [i32]) -> Result<Status, Error> {
+        let (p, n) = (vrs.as_ptr(), vrs.len());
+        if !int64 {
+            let v = values.as_mut_ptr();
+            return call_v3!(self, c => fmi3GetInt32(c, p, n, v, n));
+        }
+        let mut buf = [0i64; CHUNK];
+        let v = buf.as_mut_ptr();
+        let s = call_v3!(self, c => fmi3GetInt64(c, p, n, v, n))?;
+        for ((x, &b), &vr) in values.iter_mut().zip(&buf).zip(vrs) {
+            *x = i32::try_from(b).map_err(|_| {
+                Error::new(
+                    &self.name,
+                    "fmi3GetInt64",
+                    format!("enumeration value {b} of valueReference {vr} exceeds 32 bits"),
+                )
+            })?;
+        }
+        Ok(s)
+    }
+
+    fn set_int3(&self, int64: bool, vrs: &[u32], values: &[i32]) -> Result<Status, Error> {
+        let (p, n) = (vrs.as_ptr(), vrs.len());
+        if !int64 {
+            let v = values.as_ptr();
+            return call_v3!(self, c => fmi3SetInt32(c, p, n, v, n));
+        }
+        let mut buf = [0i64; CHUNK];
+        for (b, &x) in buf.iter_mut().zip(values) {
+            *b = x.into();
+        }
+        let v = buf.as_ptr();
+        call_v3!(self, c => fmi3SetInt64(c, p, n, v, n))
+    }
+
+    /// `fmi2SetRealInputDerivatives`: the `orders[i]`-th time derivative of input `vrs[i]`,
+    /// used by the FMU to interpolate the input over the next step (missing in `fmi` 0.8).
+    /// An error for FMI 3.0, whose Co-Simulation has no input derivatives (the engine never
+    /// asks: a 3.0 FMU reports `canInterpolateInputs` false).
+    /// (Inlined like [`Slave::get_real`].)
+    #[inline(always)]
+    pub fn set_real_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Result<Status, Error> {
+        if let Api::V3 { .. } = self.api {
+            return Err(Error::new(
+                &self.name,
+                "set input derivatives",
+                "FMI 3.0 Co-Simulation has no input derivatives (the inputs are held over each step)",
+            ));
+        }
+        require!(self, fmi2SetRealInputDerivatives);
+        for m in [values.len(), orders.len()] {
+            if vrs.len() != m {
+                return Err(self.lengths("fmi2SetRealInputDerivatives", vrs.len(), m));
+            }
+        }
+        let (p, n, o, v) = (vrs.as_ptr(), vrs.len(), orders.as_ptr(), values.as_ptr());
+        call_v2!(self, c => fmi2SetRealInputDerivatives(c, p, n, o, v))
+    }
+
+    /// `fmi2GetRealOutputDerivatives` (missing in `fmi` 0.8) or `fmi3GetOutputDerivatives`.
+    pub fn get_real_output_derivatives(
+        &self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &mut [f64],
+    ) -> Result<Status, Error> {
+        require!(self, fmi2GetRealOutputDerivatives, fmi3GetOutputDerivatives);
+        for m in [values.len(), orders.len()] {
+            if vrs.len() != m {
+                let f = self.pick("fmi2GetRealOutputDerivatives", "fmi3GetOutputDerivatives");
+                return Err(self.lengths(f, vrs.len(), m));
+            }
+        }
+        let (p, n, o, v) = (
+            vrs.as_ptr(),
+            vrs.len(),
+            orders.as_ptr(),
+            values.as_mut_ptr(),
+        );
+        call!(self, c => fmi2GetRealOutputDerivatives(c, p, n, o, v),
+            fmi3GetOutputDerivatives(c, p, n, o, v, n))
+    }
+
+    pub fn variable(&self, name: &str) -> Result<&Variable, Error> {
+        self.info
+            .variable(name)
+            .ok_or_else(|| Error::new(&self.name, "set", format!("no variable named \"{name}\"")))
+    }
+
+    /// Set variable `name` from text, with the fmi2Set* function of its type: Real as f64;
+    /// Integer as i32; Enumeration as an item name or its number; Boolean as
+    /// `true`/`false`/`1`/`0`.
+    pub fn set_by_name(&mut self, name: &str, text: &str) -> Result<Status, Error> {
+        let var = self.variable(name)?.clone();
+        let bad =
+            |what: &str| Error::new(&self.name, "set", format!("{name} = \"{text}\": {what}"));
+        let t = text.trim();
+        match var.kind {
+            Kind::Real => {
+                let x: f64 = t.parse().map_err(|_| bad("not a number"))?;
+                if !x.is_finite() {
+                    return Err(bad("not finite"));
+                }
+                self.set_real(&[var.vr], &[x])
+            }
+            Kind::Integer => {
+                let x: i32 = t.parse().map_err(|_| bad("not an integer"))?;
+                self.set_integer(&[var.vr], &[x])
+            }
+            Kind::Enumeration => {
+                let items = var
+                    .declared_type
+                    .as_ref()
+                    .and_then(|d| self.info.enumerations.get(d));
+                let x = match t.parse::<i32>() {
+                    Ok(x) => x,
+                    Err(_) => items
+                        .and_then(|items| items.iter().find(|(n, _)| n == t).map(|(_, v)| *v))
+                        .ok_or_else(|| {
+                            let names: Vec<&str> = items
+                                .into_iter()
+                                .flatten()
+                                .map(|(n, _)| n.as_str())
+                                .collect();
+                            bad(&format!(
+                                "not an item of the enumeration ({})",
+                                names.join(", ")
+                            ))
+                        })?,
+                };
+                self.set_integer(&[var.vr], &[x])
+            }
+            Kind::Boolean => {
+                let x = match t {
+                    "true" | "1" => true,
+                    "false" | "0" => false,
+                    _ => return Err(bad("expected true, false, 1 or 0")),
+                };
+                self.set_boolean(&[var.vr], &[x])
+            }
+            Kind::String => Err(bad("String variables are not supported")),
+        }
+    }
+
+    /// The value of variable `name`, as f64 (Integer/Enumeration exactly, Boolean as 0/1).
+    pub fn get_by_name(&self, name: &str) -> Result<f64, Error> {
+        let var = self.variable(name)?;
+        let vr = [var.vr];
+        match var.kind {
+            Kind::Real => {
+                let mut x = [0.0];
+                self.get_real(&vr, &mut x)?;
+                Ok(x[0])
+            }
+            Kind::Integer | Kind::Enumeration => {
+                let mut x = [0];
+                self.get_integer(&vr, &mut x)?;
+                Ok(x[0] as f64)
+            }
+            Kind::Boolean => {
+                let mut x = [0];
+                self.get_boolean(&vr, &mut x)?;
+                Ok((x[0] != 0) as i32 as f64)
+            }
+            Kind::String => Err(Error::new(
+                &self.name,
+                "get",
+                format!("{name}: String variables are not supported"),
+            )),
+        }
+    }
+}

@@ -1,0 +1,289 @@
+//! One FMI 2.0 or 3.0 Co-Simulation instance, behind one type.
+//!
+//! [`Fmu::open`] reads the FMI version of the file's `modelDescription.xml` and opens it
+//! as 2.0 or 3.0; a [`Slave`] holds the library and the instance of either version and
+//! translates each call of the master (set inputs, step, get outputs, save and restore
+//! states) into the function of its version. The engine, the studies and the coupled runs
+//! see only [`Slave`], so a system may mix versions and nothing is stepped twice.
+//!
+//! Why not `fmi::fmi2::instance::Instance<CS>`: it keeps its `fmi2Component` private and has
+//! no wrapper for `fmi2SetRealInputDerivatives` / `fmi2GetRealOutputDerivatives`, so those
+//! calls cannot be added from outside without forking the crate. Nor the 3.0 instance of
+//! the crate, for the reasons in [`fmi3`]. [`Slave`] therefore uses the `fmi` crate for what
+//! it does well (unzipping, parsing the 2.0 `modelDescription.xml` with `fmi-schema`,
+//! loading the library into the raw [`Fmi2Binding`] / [`Fmi3Binding`], the C-variadic 2.0
+//! logger) and owns the instance itself: every FMI function is called through the raw
+//! binding, and `Drop` frees the saved states and the instance: a small extension of the
+//! `fmi` crate, tested against TireRoad in `tests/tire_road.rs` and for 3.0 in
+//! `tests/fmi3.rs`.
+//!
+//! The differences the master sees between the versions, all here:
+//! - `fmi2SetupExperiment` has no 3.0 twin: [`Slave::setup_experiment`] keeps the
+//!   tolerance, start and stop for `fmi3EnterInitializationMode`, which takes them.
+//! - 3.0 Co-Simulation has no input derivatives: [`Slave::set_real_input_derivatives`] is
+//!   an error, and a 3.0 FMU reports `canInterpolateInputs` false ([`ModelInfo`]), so the
+//!   engine holds its inputs over each step (extrapolation order 1 gives it the line's mean
+//!   over the step, as any FMU that cannot interpolate).
+//! - Enumerations are `Integer` in 2.0 and `Int64` in 3.0: [`Slave::get_integer`] and
+//!   [`Slave::set_integer`] take `i32` values for both and call `fmi3Get/SetInt32` or
+//!   `fmi3Get/SetInt64` by the variable's type.
+//! - 3.0 Booleans are C `bool`, 2.0 ones `int`: converted here.
+//! - `fmi3DoStep` returning `terminateSimulation` or `earlyReturn` (never allowed: the
+//!   master instantiates without early return) is an error naming the component.
+
+use std::ffi::c_void;
+use std::sync::Arc;
+
+use fmi::fmi2::CallbackFunctions;
+use fmi::fmi2::binding::{self as b2, Fmi2Binding};
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi3::binding::{self as b3, Fmi3Binding};
+
+use crate::logger::{self, LogBuffer};
+use crate::model::{FmiVersion, ModelInfo};
+use crate::{Error, Status};
+
+/// The unzipped archive of either version (one per FMU, behind an `Arc`).
+#[allow(clippy::large_enum_variant)]
+enum Import {
+    V2(Fmi2Import),
+    V3(fmi3::Archive),
+}
+
+/// The library and the live instance, of either version. Inline in the [`Slave`], not
+/// boxed: the function pointers of the hot calls stay one load from the slave.
+#[allow(clippy::large_enum_variant)]
+enum Api {
+    V2 {
+        binding: Fmi2Binding,
+        c: b2::fmi2Component,
+        _callbacks: Box<CallbackFunctions>,
+    },
+    V3 {
+        binding: Fmi3Binding,
+        c: b3::fmi3Instance,
+        _env: Box<logger::Environment>,
+        /// Tolerance, start and stop of [`Slave::setup_experiment`], for
+        /// `fmi3EnterInitializationMode`.
+        experiment: (Option<f64>, f64, Option<f64>),
+    },
+}
+
+/// A live FMI 2.0 or 3.0 Co-Simulation instance. Every call returns the FMI status (`OK`
+/// or `Warning`) or an [`Error`] naming the instance and the function, with the instance's
+/// captured log. Field order matters: the binding (library, in `api`) must outlive the
+/// instance, and the import (temporary directory) the library.
+pub struct Slave {
+    name: String,
+    /// The instance name given to the FMU (unique among live instances, see the logger).
+    instance: String,
+    api: Api,
+    /// `fmi2FMUstate` / `fmi3FMUState` pointers.
+    states: Vec<*mut c_void>,
+    log: LogBuffer,
+    /// FMI 3.0 with Enumeration variables: integer calls look up each variable's type.
+    int64: bool,
+    pub info: Arc<ModelInfo>,
+    _import: Arc<Import>,
+}
+
+// SAFETY: a Slave owns its instance exclusively (`&mut self` for every call that changes
+// it, no shared handles), so moving it to another thread cannot create concurrent calls
+// into one instance; FMI 2.0 and 3.0 instances keep no thread-affine state (our FMUs are
+// plain heap objects, the 2.0 logger callback routes messages by instance name, the 3.0 one
+// by the instance's own environment, not by thread). Studies move instances between their
+// worker threads through the instance pool.
+unsafe impl Send for Slave {}
+
+impl Drop for Slave {
+    fn drop(&mut self) {
+        // SAFETY: the instance and states are ours and freed exactly once.
+        unsafe {
+            match &self.api {
+                Api::V2 { binding, c, .. } => {
+                    if binding.fmi2FreeFMUstate.is_ok() {
+                        for s in &mut self.states {
+                            binding.fmi2FreeFMUstate(*c, s);
+                        }
+                    }
+                    binding.fmi2FreeInstance(*c);
+                }
+                Api::V3 { binding, c, .. } => {
+                    if binding.fmi3FreeFMUState.is_ok() {
+                        for s in &mut self.states {
+                            binding.fmi3FreeFMUState(*c, s);
+                        }
+                    }
+                    binding.fmi3FreeInstance(*c);
+                }
+            }
+        }
+        logger::unregister(&self.instance, &self.log);
+    }
+}
+
+/// Call the 2.0 or the 3.0 function with its arguments, `$c` naming the instance pointer
+/// in both, and check the status under the function's name.
+macro_rules! call {
+    ($self:ident, $c:ident => $f2:ident($($a2:expr),* $(,)?), $f3:ident($($a3:expr),* $(,)?)) => {
+        match &$self.api {
+            Api::V2 { binding, c, .. } => {
+                let $c = *c;
+                // SAFETY: the instance is live; the callers pass slices valid for the
+                // lengths they pass and pointers to live locals.
+                let s = unsafe { binding.$f2($($a2),*) };
+                $self.check(stringify!($f2), Status::from_fmi2(s))
+            }
+            Api::V3 { binding, c, .. } => {
+                let $c = *c;
+                // SAFETY: as above.
+                let s = unsafe { binding.$f3($($a3),*) };
+                $self.check(stringify!($f3), Status::from_fmi3(s))
+            }
+        }
+    };
+}
+
+/// A function of one version only; an error for an instance of the other.
+macro_rules! call_v2 {
+    ($self:ident, $c:ident => $f:ident($($a:expr),* $(,)?)) => {
+        match &$self.api {
+            Api::V2 { binding, c, .. } => {
+                let $c = *c;
+                // SAFETY: as in `call!`.
+                let s = unsafe { binding.$f($($a),*) };
+                $self.check(stringify!($f), Status::from_fmi2(s))
+            }
+            Api::V3 { .. } => Err($self.other_version(stringify!($f))),
+        }
+    };
+}
+
+macro_rules! call_v3 {
+    ($self:ident, $c:ident => $f:ident($($a:expr),* $(,)?)) => {
+        match &$self.api {
+            Api::V3 { binding, c, .. } => {
+                let $c = *c;
+                // SAFETY: as in `call!`.
+                let s = unsafe { binding.$f($($a),*) };
+                $self.check(stringify!($f), Status::from_fmi3(s))
+            }
+            Api::V2 { .. } => Err($self.other_version(stringify!($f))),
+        }
+    };
+}
+
+/// Return an error unless the library exports the function of the instance's version
+/// (the bindings panic when a missing function is called).
+macro_rules! require {
+    ($self:ident, $f2:ident) => {
+        if let Api::V2 { binding, .. } = &$self.api
+            && binding.$f2.is_err()
+        {
+            return Err(Error::new(
+                &$self.name,
+                stringify!($f2),
+                "the FMU does not export this function",
+            ));
+        }
+    };
+    ($self:ident, $f2:ident, $f3:ident) => {
+        let (ok, f) = match &$self.api {
+            Api::V2 { binding, .. } => (binding.$f2.is_ok(), stringify!($f2)),
+            Api::V3 { binding, .. } => (binding.$f3.is_ok(), stringify!($f3)),
+        };
+        if !ok {
+            return Err(Error::new(
+                &$self.name,
+                f,
+                "the FMU does not export this function",
+            ));
+        }
+    };
+}
+
+/// Values converted per call through a stack buffer of this many (3.0 Int64 and Boolean).
+const CHUNK: usize = 32;
+
+/// The worse of two successful statuses.
+fn worse(a: Status, b: Status) -> Status {
+    if a == Status::Warning { a } else { b }
+}
+
+impl Slave {
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The FMI version of the instance.
+    pub fn version(&self) -> FmiVersion {
+        self.info.fmi_version
+    }
+
+    /// Forget the captured messages (a reused instance starts its next run with an empty log).
+    pub fn clear_log(&self) {
+        if let Ok(mut l) = self.log.lock() {
+            l.clear();
+        }
+    }
+
+    /// The FMU messages captured for this instance so far (at most [`logger::MAX_LINES`]).
+    pub fn log(&self) -> Vec<String> {
+        self.log.lock().map(|l| l.clone()).unwrap_or_default()
+    }
+
+    /// The name of the 2.0 or the 3.0 function, for messages.
+    fn pick(&self, f2: &'static str, f3: &'static str) -> &'static str {
+        match self.api {
+            Api::V2 { .. } => f2,
+            Api::V3 { .. } => f3,
+        }
+    }
+
+    /// Map an FMI status to `Ok(status)` (OK, Warning) or an error with the captured log.
+    #[inline]
+    fn check(&self, function: &'static str, status: Status) -> Result<Status, Error> {
+        match status {
+            Status::Ok | Status::Warning => Ok(status),
+            other => Err(self.fail(function, other)),
+        }
+    }
+
+    #[cold]
+    fn other_version(&self, function: &'static str) -> Error {
+        Error::new(
+            &self.name,
+            function,
+            format!(
+                "not a function of FMI {} (the instance's version)",
+                self.version()
+            ),
+        )
+    }
+
+    #[cold]
+    fn fail(&self, function: &'static str, status: Status) -> Error {
+        let mut e = Error::new(&self.name, function, "");
+        e.status = Some(status);
+        e.log = self.log();
+        e
+    }
+
+    #[cold]
+    fn lengths(&self, function: &'static str, n: usize, m: usize) -> Error {
+        Error::new(
+            &self.name,
+            function,
+            format!("{n} value references but {m} values"),
+        )
+    }
+}
+
+pub mod fmi3;
+mod open;
+mod states;
+// After the macros above: `calls` uses them.
+mod calls;
+
+pub use open::{Fmu, fmi_version};
+pub use states::FmuState;
