@@ -97,7 +97,7 @@ impl System {
                     .zip(&self.fmus)
                     .flat_map(|(c, f)| {
                         f.info
-                            .outputs()
+                            .recordable_outputs()
                             .map(move |v| format!("{}.{}", c.name, v.name))
                     })
                     .collect(),
@@ -196,8 +196,13 @@ impl System {
                     let to = &self.file.connections[conn].to;
                     engine.link_real(conn, to, d, to_vr, &sources, l.factor, l.offset);
                 }
-                Kind::Boolean => engine.link_discrete(true, d, to_vr, src),
-                _ => engine.link_discrete(false, d, to_vr, src),
+                Kind::Boolean => engine.link_discrete(true, d, to_vr, src, 1.0, 0.0),
+                Kind::String | Kind::Binary => {
+                    let var =
+                        |p: crate::system::Port| &self.fmus[p.component].info.variables[p.variable];
+                    engine.link_text(d, var(l.to), src.0, var(l.from[0]));
+                }
+                _ => engine.link_discrete(false, d, to_vr, src, l.factor, l.offset),
             }
         }
         engine.finish(exp.start);

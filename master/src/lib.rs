@@ -24,6 +24,7 @@
 //!   the failing component's log.
 
 pub mod coupled;
+pub mod csv_out;
 mod engine;
 pub mod fmu_dir;
 pub mod font_path;
@@ -43,7 +44,7 @@ pub use coupled::{InstancePool, RunOptions, Stats};
 pub use input::InputTable;
 pub use model::{FmiVersion, Kind, ModelInfo, Variable};
 pub use recorder::Recorder;
-pub use run::{RunConfig, Simulation, run_single};
+pub use run::{Finished, RunConfig, Simulation, run_single};
 pub use slave::{Fmu, FmuState, Slave, fmi_version};
 pub use study::{Study, StudyResult};
 pub use system::{System, SystemFile};
@@ -99,6 +100,27 @@ pub struct Error {
     pub message: String,
     /// The component's captured FMU log.
     pub log: Vec<String>,
+    /// Set when the FMU asked to end the simulation (not a failure): its last successful
+    /// time, where the engine ends the run normally ([`Ended`]).
+    pub end: Option<f64>,
+}
+
+/// A run that a component ended before the stop time by asking to terminate (FMI 2.0
+/// `fmi2Terminated`, 3.0 `terminateSimulation`): which one, and the time of the last row.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Ended {
+    pub component: String,
+    pub time: f64,
+}
+
+impl std::fmt::Display for Ended {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "component \"{}\" ended the simulation at t = {} (the FMU asked to terminate)",
+            self.component, self.time
+        )
+    }
 }
 
 impl Error {
@@ -114,6 +136,7 @@ impl Error {
             time: None,
             message: message.into(),
             log: Vec::new(),
+            end: None,
         }
     }
 

@@ -165,6 +165,9 @@ fn run_system(
         let mut w = open_out(out.as_ref())?;
         rec.write_csv(&mut w)
             .map_err(|e| format!("write CSV: {e}"))?;
+        if let Some(e) = &rec.ended {
+            eprintln!("note: {e}");
+        }
     }
     result.map(|_| ()).map_err(|e| e.to_string())
 }
@@ -443,8 +446,8 @@ fn info(path: &PathBuf) -> Result<(), cosim::Error> {
     );
     for v in &i.variables {
         let ty = match &v.declared_type {
-            Some(d) => format!("{}({d})", v.kind.name_in(i.fmi_version)),
-            None => v.kind.name_in(i.fmi_version).to_owned(),
+            Some(d) => format!("{}({d})", v.type_name(i.fmi_version)),
+            None => v.type_name(i.fmi_version),
         };
         println!(
             "{:<12} {:>4}  {:<20} {:<11} {:<24} {:<9} {:<10} {}",
@@ -530,7 +533,11 @@ fn main() -> ExitCode {
                 },
                 None => Box::new(BufWriter::new(std::io::stdout().lock())),
             };
-            run_single(&cfg, &mut w).map(|_| ())
+            run_single(&cfg, &mut w).map(|f| {
+                if let Some(e) = f.ended {
+                    eprintln!("note: {e}");
+                }
+            })
         }
         Command::Study {
             study,

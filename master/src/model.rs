@@ -52,8 +52,10 @@ impl std::str::FromStr for FmiVersion {
     }
 }
 
-/// Base type of a variable: FMI 2.0 `Real`, `Integer`, `Boolean`, `Enumeration`, `String`;
-/// FMI 3.0 `Float64`, `Int32`, `Boolean`, `Enumeration` (accessed as Int64), `String`.
+/// What the master does with a variable, whatever its width: `Real` (FMI 2.0 `Real`, 3.0
+/// `Float64` and `Float32`), `Integer` (2.0 `Integer`, 3.0 `Int8` ... `UInt64`), `Boolean`,
+/// `Enumeration` (2.0 Integer-valued, 3.0 accessed as Int64), `String`, and the 3.0 `Binary`
+/// and `Clock`. The exact type is [`Variable::ty`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
     Real,
@@ -61,6 +63,8 @@ pub enum Kind {
     Boolean,
     Enumeration,
     String,
+    Binary,
+    Clock,
 }
 
 impl Kind {
@@ -71,16 +75,103 @@ impl Kind {
             Kind::Boolean => "Boolean",
             Kind::Enumeration => "Enumeration",
             Kind::String => "String",
+            Kind::Binary => "Binary",
+            Kind::Clock => "Clock",
+        }
+    }
+}
+
+/// The exact type of a variable: FMI 2.0 `Real` is [`Type::Float64`], `Integer`
+/// [`Type::Int32`]; the rest are the FMI 3.0 element names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Type {
+    Float64,
+    Float32,
+    Int8,
+    UInt8,
+    Int16,
+    UInt16,
+    Int32,
+    UInt32,
+    Int64,
+    UInt64,
+    Boolean,
+    String,
+    Binary,
+    Enumeration,
+    Clock,
+}
+
+impl Type {
+    /// Every type, in the order of the FMI 3.0 standard's variable elements.
+    pub const ALL: [Type; 15] = [
+        Type::Float32,
+        Type::Float64,
+        Type::Int8,
+        Type::UInt8,
+        Type::Int16,
+        Type::UInt16,
+        Type::Int32,
+        Type::UInt32,
+        Type::Int64,
+        Type::UInt64,
+        Type::Boolean,
+        Type::String,
+        Type::Binary,
+        Type::Enumeration,
+        Type::Clock,
+    ];
+
+    /// The FMI 3.0 element name.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Type::Float64 => "Float64",
+            Type::Float32 => "Float32",
+            Type::Int8 => "Int8",
+            Type::UInt8 => "UInt8",
+            Type::Int16 => "Int16",
+            Type::UInt16 => "UInt16",
+            Type::Int32 => "Int32",
+            Type::UInt32 => "UInt32",
+            Type::Int64 => "Int64",
+            Type::UInt64 => "UInt64",
+            Type::Boolean => "Boolean",
+            Type::String => "String",
+            Type::Binary => "Binary",
+            Type::Enumeration => "Enumeration",
+            Type::Clock => "Clock",
+        }
+    }
+
+    /// The type of the FMI 3.0 variable element `tag`.
+    pub fn from_fmi3(tag: &str) -> Option<Type> {
+        Type::ALL.into_iter().find(|t| t.as_str() == tag)
+    }
+
+    pub fn kind(self) -> Kind {
+        match self {
+            Type::Float64 | Type::Float32 => Kind::Real,
+            Type::Boolean => Kind::Boolean,
+            Type::String => Kind::String,
+            Type::Binary => Kind::Binary,
+            Type::Enumeration => Kind::Enumeration,
+            Type::Clock => Kind::Clock,
+            _ => Kind::Integer,
         }
     }
 
     /// The type's element name in a description of FMI version `v`.
     pub fn name_in(self, v: FmiVersion) -> &'static str {
         match (v, self) {
-            (FmiVersion::V3, Kind::Real) => "Float64",
-            (FmiVersion::V3, Kind::Integer) => "Int32",
+            (FmiVersion::V2, Type::Float64) => "Real",
+            (FmiVersion::V2, Type::Int32) => "Integer",
             _ => self.as_str(),
         }
+    }
+
+    /// A number the master carries as `f64` (exactly: integers up to 2^53 in magnitude).
+    pub fn is_numeric(self) -> bool {
+        matches!(self.kind(), Kind::Real | Kind::Integer)
     }
 }
 
@@ -92,6 +183,11 @@ pub struct Variable {
     pub name: String,
     pub vr: u32,
     pub kind: Kind,
+    /// The exact type ([`Variable::kind`] is what the master does with it).
+    pub ty: Type,
+    /// FMI 3.0 arrays: the size of each dimension (from its `start` or the `start` of its
+    /// structural parameter); empty for a scalar.
+    pub dims: Vec<usize>,
     pub causality: Causality,
     pub variability: Variability,
     pub unit: Option<String>,
@@ -103,6 +199,28 @@ pub struct Variable {
     /// directly, from `ModelStructure/Outputs`; `None` when the FMU does not say, which
     /// FMI 2.0 defines as "depends on every input".
     pub dependencies: Option<Vec<usize>>,
+}
+
+impl Variable {
+    /// The number of values: 1 for a scalar, the product of the dimensions for an array.
+    pub fn len(&self) -> usize {
+        self.dims.iter().product()
+    }
+
+    pub fn is_array(&self) -> bool {
+        !self.dims.is_empty()
+    }
+
+    /// The type as written in its FMI version's description (`Real`, `Float32`, ...), with
+    /// the dimensions of an array (`Float64[3]`).
+    pub fn type_name(&self, v: FmiVersion) -> String {
+        let mut s = self.ty.name_in(v).to_owned();
+        if self.is_array() {
+            let d: Vec<String> = self.dims.iter().map(usize::to_string).collect();
+            s.push_str(&format!("[{}]", d.join(",")));
+        }
+        s
+    }
 }
 
 /// The facts about one FMU that the master uses.
@@ -143,7 +261,7 @@ impl ModelInfo {
             .co_simulation
             .as_ref()
             .ok_or("the FMU does not support FMI 2.0 Co-Simulation")?;
-        let (extras, enumerations, outputs) = scan(xml)?;
+        let (extras, enumerations, outputs, type_units) = scan(xml)?;
         let vars = &md.model_variables.variables;
         if extras.len() != vars.len() {
             return Err(format!(
@@ -155,23 +273,33 @@ impl ModelInfo {
         let mut variables: Vec<Variable> = vars
             .iter()
             .zip(extras)
-            .map(|(v, x)| Variable {
-                name: v.name.clone(),
-                vr: v.value_reference,
-                kind: match v.elem {
-                    ScalarVariableElement::Real(_) => Kind::Real,
-                    ScalarVariableElement::Integer(_) => Kind::Integer,
-                    ScalarVariableElement::Boolean(_) => Kind::Boolean,
-                    ScalarVariableElement::Enumeration => Kind::Enumeration,
-                    ScalarVariableElement::String => Kind::String,
-                },
-                causality: v.causality.clone(),
-                variability: v.variability.unwrap_or(Variability::Continuous),
-                unit: x.unit,
-                start: x.start,
-                declared_type: x.declared_type,
-                description: v.description.clone(),
-                dependencies: None,
+            .map(|(v, x)| {
+                let ty = match v.elem {
+                    ScalarVariableElement::Real(_) => Type::Float64,
+                    ScalarVariableElement::Integer(_) => Type::Int32,
+                    ScalarVariableElement::Boolean(_) => Type::Boolean,
+                    ScalarVariableElement::Enumeration => Type::Enumeration,
+                    ScalarVariableElement::String => Type::String,
+                };
+                Variable {
+                    name: v.name.clone(),
+                    vr: v.value_reference,
+                    kind: ty.kind(),
+                    ty,
+                    dims: Vec::new(),
+                    causality: v.causality.clone(),
+                    variability: v.variability.unwrap_or(Variability::Continuous),
+                    // A variable without a unit of its own has its declared type's.
+                    unit: x.unit.or_else(|| {
+                        x.declared_type
+                            .as_ref()
+                            .and_then(|t| type_units.get(t).cloned())
+                    }),
+                    start: x.start,
+                    declared_type: x.declared_type,
+                    description: v.description.clone(),
+                    dependencies: None,
+                }
             })
             .collect();
         for (index, deps) in outputs {
@@ -225,11 +353,6 @@ impl ModelInfo {
         self.by_vr.get(&vr).map(|&i| &self.variables[i])
     }
 
-    /// Whether any variable is an Enumeration (FMI 3.0 accesses those as Int64).
-    pub fn has_enumerations(&self) -> bool {
-        self.variables.iter().any(|v| v.kind == Kind::Enumeration)
-    }
-
     pub fn variable(&self, name: &str) -> Option<&Variable> {
         self.variables.iter().find(|v| v.name == name)
     }
@@ -239,6 +362,12 @@ impl ModelInfo {
         self.variables
             .iter()
             .filter(|v| v.causality == Causality::Output)
+    }
+
+    /// The outputs a default recording takes: every output but the clocks (which have no
+    /// value to record).
+    pub fn recordable_outputs(&self) -> impl Iterator<Item = &Variable> {
+        self.outputs().filter(|v| v.kind != Kind::Clock)
     }
 }
 
@@ -264,7 +393,8 @@ fn attr(e: &BytesStart, key: &str) -> Result<Option<String>, String> {
 }
 
 /// The attributes of each ScalarVariable's type element, and the enumeration items.
-/// Also the `Unknown`s of `ModelStructure/Outputs`: (1-based index, dependencies if given).
+/// Also the `Unknown`s of `ModelStructure/Outputs`: (1-based index, dependencies if given),
+/// and the unit of each `SimpleType` with a `Real` unit.
 #[allow(clippy::type_complexity)]
 fn scan(
     xml: &str,
@@ -273,9 +403,11 @@ fn scan(
         Vec<Extra>,
         HashMap<String, Vec<(String, i32)>>,
         Vec<(usize, Option<Vec<usize>>)>,
+        HashMap<String, String>,
     ),
     String,
 > {
+    let mut type_units = HashMap::new();
     let mut outputs = Vec::new();
     let mut in_outputs = false;
     let mut reader = quick_xml::Reader::from_str(xml);
@@ -332,6 +464,11 @@ fn scan(
                     enums.entry(t.clone()).or_default().push((name, value));
                 }
             }
+            "Real" if !in_var && simple_type.is_some() => {
+                if let (Some(t), Some(u)) = (&simple_type, attr(e, "unit")?) {
+                    type_units.insert(t.clone(), u);
+                }
+            }
             "Real" | "Integer" | "Boolean" | "String" | "Enumeration" if in_var => {
                 if let Some(x) = extras.last_mut() {
                     x.unit = attr(e, "unit")?;
@@ -342,5 +479,5 @@ fn scan(
             _ => {}
         }
     }
-    Ok((extras, enums, outputs))
+    Ok((extras, enums, outputs, type_units))
 }

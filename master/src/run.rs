@@ -12,7 +12,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use crate::engine::{Clock, Engine, Settings, points_per_interval};
-use crate::{Error, Fmu, InputTable, Recorder, Slave};
+use crate::{Ended, Error, Fmu, InputTable, Recorder, Slave};
 
 pub struct Simulation {
     engine: Engine,
@@ -58,6 +58,8 @@ impl Simulation {
     }
 
     /// One communication step from `t` to `t + h`: inputs, a row if `record`, `fmi2DoStep`.
+    /// A component that asks to end the simulation does not make it fail: see
+    /// [`Simulation::ended`] after each step.
     #[inline]
     pub fn advance(&mut self, t: f64, h: f64, record: bool) -> Result<(), Error> {
         let rec = record.then_some(&mut self.recorder);
@@ -70,6 +72,11 @@ impl Simulation {
     pub fn run(&mut self, t0: f64, stop: f64, h: f64, every: usize) -> Result<(), Error> {
         self.engine
             .run(&mut self.recorder, Clock::new(t0, stop, h), every, false)
+    }
+
+    /// The component that ended the run by asking to terminate, and when.
+    pub fn ended(&self) -> Option<&Ended> {
+        self.engine.ended()
     }
 
     /// `fmi2Terminate` every component.
@@ -101,10 +108,21 @@ pub struct RunConfig {
     pub logging: bool,
 }
 
+/// How a successful [`run_single`] went.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Finished {
+    /// Rows written.
+    pub rows: usize,
+    /// Set when the FMU ended the run before the stop time by asking to terminate.
+    pub ended: Option<Ended>,
+}
+
 /// Run one FMU as `cfg` says and write the recorded CSV to `out`. On failure the rows
 /// recorded up to it are still written (only the header if it failed before the first row)
-/// and the error names the component, the time and carries its FMU log.
-pub fn run_single(cfg: &RunConfig, out: &mut impl Write) -> Result<usize, Error> {
+/// and the error names the component, the time and carries its FMU log. An FMU that asks
+/// to end the simulation ends the run normally, with its last row at its last successful
+/// time ([`Finished::ended`]).
+pub fn run_single(cfg: &RunConfig, out: &mut impl Write) -> Result<Finished, Error> {
     let fmu = Fmu::open(&cfg.fmu)?;
     let info = fmu.info.clone();
     let name = cfg
@@ -137,7 +155,7 @@ pub fn run_single(cfg: &RunConfig, out: &mut impl Write) -> Result<usize, Error>
         .map_err(|e| Error::new(&name, "input table", e))?;
     let record = match &cfg.record {
         Some(r) => r.clone(),
-        None => info.outputs().map(|v| v.name.clone()).collect(),
+        None => info.recordable_outputs().map(|v| v.name.clone()).collect(),
     };
     let slave = fmu.instantiate(&name, cfg.logging)?;
     let mut sim = Simulation::new(vec![slave], table, cfg.interpolate_inputs, vec![record])?;
@@ -155,5 +173,8 @@ pub fn run_single(cfg: &RunConfig, out: &mut impl Write) -> Result<usize, Error>
         .recorder
         .write_csv(out)
         .map_err(|e| Error::new(&name, "write CSV", e.to_string()));
-    result.and(written).map(|()| sim.recorder.rows())
+    result.and(written).map(|()| Finished {
+        rows: sim.recorder.rows(),
+        ended: sim.recorder.ended.clone(),
+    })
 }

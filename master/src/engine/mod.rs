@@ -34,7 +34,7 @@
 
 use crate::model::{Causality, Kind};
 use crate::system::{Algorithm, CouplingSpec, LoopSpec};
-use crate::{Error, InputTable, Recorder, Slave};
+use crate::{Ended, Error, InputTable, Recorder, Slave};
 
 mod loops;
 mod table;
@@ -63,11 +63,22 @@ struct RLink {
     offset: f64,
 }
 
+/// A link of discrete values: Integer (or Enumeration, with a linear transformation that
+/// must give an integer), Boolean, or text (String or Binary, copied as bytes).
 struct DLink {
     dst: usize,
     slot: usize,
-    boolean: bool,
+    kind: DKind,
     src: (usize, usize),
+    factor: f64,
+    offset: f64,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum DKind {
+    Integer,
+    Boolean,
+    Text,
 }
 
 #[derive(Default)]
@@ -89,6 +100,11 @@ struct Buffers {
     ui: Vec<i32>,
     ub_vrs: Vec<u32>,
     ub: Vec<bool>,
+    /// String and Binary outputs read for links, and the inputs they set.
+    yt_vars: Vec<crate::Variable>,
+    yt: Vec<Vec<u8>>,
+    ut_vars: Vec<crate::Variable>,
+    ut: Vec<Vec<u8>>,
 }
 
 struct Node {
@@ -230,6 +246,8 @@ pub(crate) struct Engine {
     linked: Vec<usize>,
     pub stats: Stats,
     states: Vec<Option<crate::FmuState>>,
+    /// The component that asked to end the simulation, and its last successful time.
+    ended: Option<Ended>,
 }
 
 impl Engine {
@@ -265,6 +283,7 @@ impl Engine {
             linked: Vec::new(),
             stats: Stats::default(),
             states: vec![None; n],
+            ended: None,
         }
     }
 
@@ -298,9 +317,19 @@ impl Engine {
         });
     }
 
-    /// An Integer (or Enumeration) or, with `boolean`, a Boolean input `to_vr` of node `dst`
-    /// set from the output `src` (`(node, value reference)`).
-    pub fn link_discrete(&mut self, boolean: bool, dst: usize, to_vr: u32, src: (usize, u32)) {
+    /// An Integer (or Enumeration) input `to_vr` of node `dst` set to `factor` times the
+    /// output `src` (`(node, value reference)`) plus `offset` (which must be an integer
+    /// for 32 bits: else the step fails naming the connection's input), or with `boolean`,
+    /// a Boolean input set from a Boolean output.
+    pub fn link_discrete(
+        &mut self,
+        boolean: bool,
+        dst: usize,
+        to_vr: u32,
+        src: (usize, u32),
+        factor: f64,
+        offset: f64,
+    ) {
         let (n, vr) = src;
         let (j, slot) = if boolean {
             (
@@ -316,8 +345,41 @@ impl Engine {
         self.dlinks.push(DLink {
             dst,
             slot,
-            boolean,
+            kind: if boolean {
+                DKind::Boolean
+            } else {
+                DKind::Integer
+            },
             src: (n, j),
+            factor,
+            offset,
+        });
+    }
+
+    /// A String or Binary input `to` of node `dst` set from the output `from` of node
+    /// `src` (of the same type).
+    pub fn link_text(
+        &mut self,
+        dst: usize,
+        to: &crate::Variable,
+        src: usize,
+        from: &crate::Variable,
+    ) {
+        let slot_of = |vars: &mut Vec<crate::Variable>, v: &crate::Variable| {
+            vars.iter().position(|x| x.vr == v.vr).unwrap_or_else(|| {
+                vars.push(v.clone());
+                vars.len() - 1
+            })
+        };
+        let j = slot_of(&mut self.nodes[src].b.yt_vars, from);
+        let slot = slot_of(&mut self.nodes[dst].b.ut_vars, to);
+        self.dlinks.push(DLink {
+            dst,
+            slot,
+            kind: DKind::Text,
+            src: (src, j),
+            factor: 1.0,
+            offset: 0.0,
         });
     }
 
@@ -347,8 +409,16 @@ impl Engine {
             b.yb = vec![0; b.yb_vrs.len()];
             b.ui = vec![0; b.ui_vrs.len()];
             b.ub = vec![false; b.ub_vrs.len()];
-            n.linked_in = !(b.u_vrs.is_empty() && b.ui_vrs.is_empty() && b.ub_vrs.is_empty());
-            n.read_out = !(b.y_vrs.is_empty() && b.yi_vrs.is_empty() && b.yb_vrs.is_empty());
+            b.yt = vec![Vec::new(); b.yt_vars.len()];
+            b.ut = vec![Vec::new(); b.ut_vars.len()];
+            n.linked_in = !(b.u_vrs.is_empty()
+                && b.ui_vrs.is_empty()
+                && b.ub_vrs.is_empty()
+                && b.ut_vars.is_empty());
+            n.read_out = !(b.y_vrs.is_empty()
+                && b.yi_vrs.is_empty()
+                && b.yb_vrs.is_empty()
+                && b.yt_vars.is_empty());
         }
         self.uniform = self.nodes.iter().all(|n| n.mult == 1);
         let order = &self.settings.order;
@@ -473,9 +543,21 @@ impl Engine {
                 next_row += every;
             }
             self.step(i, &clock)?;
+            if let Some(end) = self.ended.clone() {
+                // A component asked to end the simulation: the last row is at its last
+                // successful time, and the run ends normally.
+                self.apply_table(end.time, None)?;
+                rec.ended = Some(end.clone());
+                return self.record(rec, end.time, fast);
+            }
         }
         self.apply_table(clock.stop, None)?;
         self.record(rec, clock.stop, fast)
+    }
+
+    /// The component that ended the run by asking to terminate, if one did.
+    pub fn ended(&self) -> Option<&Ended> {
+        self.ended.as_ref()
     }
 
     /// The table inputs at point `i` of `clock` and, with `rec`, the row there; then the
@@ -544,6 +626,12 @@ impl Engine {
                 }
             }
         }
+        if self.ended.is_some() {
+            // Every other component has finished the step; nothing is iterated or solved
+            // after the end.
+            self.stats.steps += 1;
+            return Ok(());
+        }
         if let Some(spec) = self.settings.coupling.clone() {
             self.iterate_step(t, span(1), &spec).map_err(|x| x.at(t))?;
         }
@@ -561,12 +649,35 @@ impl Engine {
     fn step_node(&mut self, d: usize, i: usize, clock: &Clock) -> Result<(), Error> {
         let (t, m) = (clock.time(i), self.nodes[d].mult);
         let h = clock.span(i, m);
-        self.nodes[d].slave.do_step(t, h).map_err(|x| x.at(t))?;
+        if let Err(e) = self.nodes[d].slave.do_step(t, h) {
+            return self.end_or_fail(d, e.at(t));
+        }
         if !self.nodes[d].read_out {
             return Ok(());
         }
         self.read_outputs(d, Some((clock.time(i + m), h)))
             .map_err(|x| x.at(t))
+    }
+
+    /// A failed step of node `d`, or its request to end the simulation ([`Error::end`]):
+    /// then the run ends after this step, with the node's outputs at its last successful
+    /// time (the first component to ask names the end).
+    #[cold]
+    fn end_or_fail(&mut self, d: usize, e: Error) -> Result<(), Error> {
+        let Some(time) = e.end else {
+            return Err(e);
+        };
+        let n = &self.nodes[d];
+        self.ended.get_or_insert_with(|| Ended {
+            component: n.slave.name().to_owned(),
+            time,
+        });
+        if n.read_out {
+            let h = time - n.t_y;
+            self.read_outputs(d, Some((time, h)))
+                .map_err(|x| x.at(time))?;
+        }
+        Ok(())
     }
 
     /// `fmi2Terminate` every component.
@@ -670,15 +781,34 @@ impl Engine {
     fn set_discrete(&mut self, d: usize) -> Result<(), Error> {
         for l in self.dlinks.iter().filter(|l| l.dst == d) {
             let src = &self.nodes[l.src.0].b;
-            let (x, dst) = if l.boolean {
-                (src.yb[l.src.1], &mut self.nodes[d].b)
-            } else {
-                (src.yi[l.src.1], &mut self.nodes[d].b)
-            };
-            if l.boolean {
-                dst.ub[l.slot] = x != 0;
-            } else {
-                dst.ui[l.slot] = x;
+            match l.kind {
+                DKind::Boolean => {
+                    let x = src.yb[l.src.1];
+                    self.nodes[d].b.ub[l.slot] = x != 0;
+                }
+                DKind::Integer => {
+                    let x = src.yi[l.src.1];
+                    let y = if l.factor == 1.0 && l.offset == 0.0 {
+                        x
+                    } else {
+                        let y = l.factor * f64::from(x) + l.offset;
+                        crate::slave::int32(y).ok_or_else(|| {
+                            let n = &self.nodes[d];
+                            let vr = n.b.ui_vrs[l.slot];
+                            let name = n.slave.info.variable_of_vr(vr).map_or("?", |v| &v.name);
+                            Error::new(
+                                n.slave.name(),
+                                "link",
+                                format!("{name} = {y}: not an integer of 32 bits (factor and offset of its connection)"),
+                            )
+                        })?
+                    };
+                    self.nodes[d].b.ui[l.slot] = y;
+                }
+                DKind::Text => {
+                    let x = src.yt[l.src.1].clone();
+                    self.nodes[d].b.ut[l.slot] = x;
+                }
             }
         }
         let n = &mut self.nodes[d];
@@ -687,6 +817,9 @@ impl Engine {
         }
         if !n.b.ub_vrs.is_empty() {
             n.slave.set_boolean(&n.b.ub_vrs, &n.b.ub)?;
+        }
+        for (v, x) in n.b.ut_vars.iter().zip(&n.b.ut) {
+            n.slave.set_bytes(v, x)?;
         }
         Ok(())
     }
@@ -709,6 +842,11 @@ impl Engine {
         }
         if !n.b.yb_vrs.is_empty() {
             n.slave.get_boolean(&n.b.yb_vrs, &mut n.b.yb)?;
+        }
+        if !n.b.yt_vars.is_empty() {
+            for (v, y) in n.b.yt_vars.iter().zip(&mut n.b.yt) {
+                *y = n.slave.get_bytes(v)?;
+            }
         }
         Ok(())
     }

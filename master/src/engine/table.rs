@@ -47,11 +47,16 @@ pub(crate) fn bind(
                     format!("column \"{col}\": {}", e.message),
                 )
             })?;
-            if var.causality != Causality::Input || var.kind != Kind::Real {
+            if var.causality != Causality::Input || var.kind != Kind::Real || var.is_array() {
+                let what = if var.is_array() {
+                    "an array (a column drives one scalar Real input)"
+                } else {
+                    "not a Real input"
+                };
                 return Err(Error::new(
                     slave.name(),
                     "input table",
-                    format!("column \"{col}\": {name} is not a Real input"),
+                    format!("column \"{col}\": {name} is {what}"),
                 ));
             }
             vrs.push(var.vr);

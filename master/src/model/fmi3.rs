@@ -7,18 +7,24 @@
 //! needs is small: the root and `CoSimulation` attributes, the default experiment, the
 //! enumeration types, the scalar variables and the `Output` dependencies.
 //!
-//! Mapped onto the master's types: `Float64` -> [`Kind::Real`], `Int32` -> [`Kind::Integer`],
-//! `Boolean`, `String`, `Enumeration` (with its `declaredType`'s items). Other types
-//! (`Float32`, the other integer widths, `Binary`, `Clock`) and arrays (`Dimension`) are
-//! rejected by name: the master has no getter for them, and a silently missing variable
-//! would surface later as a confusing "no variable named". `Output` dependencies are value
-//! references in 3.0 (indices in 2.0); they become indices into [`ModelInfo::variables`].
+//! Every variable element is read, with its exact [`Type`] and its [`Kind`] (what the
+//! master does with it: `Float32`/`Float64` are Real, `Int8` ... `UInt64` Integer), and
+//! arrays with their dimensions (a `Dimension`'s `start`, or the `start` of its structural
+//! parameter). Nothing is refused here: what the master cannot do with a variable (a Clock,
+//! an array in a connection) is refused when a run touches it, naming the variable, so
+//! `cosim info` shows every FMU. `Output` dependencies are value references in 3.0
+//! (indices in 2.0); they become indices into [`ModelInfo::variables`].
+//!
+//! An FMU without `CoSimulation` (Model Exchange or Scheduled Execution only) is refused
+//! with what it offers instead.
 
 use std::collections::HashMap;
 
 use quick_xml::events::{BytesStart, Event};
 
-use super::{Causality, FmiVersion, Kind, ModelInfo, Variability, Variable, attr, index_by_vr};
+use super::{
+    Causality, FmiVersion, Kind, ModelInfo, Type, Variability, Variable, attr, index_by_vr,
+};
 
 fn bad(m: impl std::fmt::Display) -> String {
     format!("modelDescription.xml: {m}")
@@ -42,19 +48,30 @@ fn number<T: std::str::FromStr>(e: &BytesStart, key: &str) -> Result<Option<T>, 
         .transpose()
 }
 
-/// A variable whose element has children (a String's `Start`, annotations, aliases): kept
-/// until its end tag.
+/// A variable whose element has children (a String's `Start`, annotations, aliases,
+/// dimensions): kept until its end tag.
 struct Open {
     var: Variable,
     tag: String,
 }
 
-fn variable(e: &BytesStart, kind: Kind) -> Result<Variable, String> {
+/// A `Dimension` of an array: a fixed size, or the value reference of the structural
+/// parameter that holds it.
+enum Dim {
+    Fixed(usize),
+    Parameter(u32),
+}
+
+fn variable(e: &BytesStart, ty: Type) -> Result<Variable, String> {
+    let kind = ty.kind();
     let name = attr(e, "name")?.ok_or_else(|| bad("a variable without a name"))?;
     let vr =
         number(e, "valueReference")?.ok_or_else(|| bad(format!("{name}: no valueReference")))?;
     let causality = match attr(e, "causality")? {
         None => Causality::Local,
+        // A structural parameter (an array's size) is set like any parameter, before
+        // initialization; the arrays keep the sizes of its start value.
+        Some(c) if c == "structuralParameter" => Causality::Parameter,
         Some(c) => c
             .parse()
             .map_err(|_| bad(format!("{name}: causality \"{c}\" is not supported")))?,
@@ -76,6 +93,8 @@ fn variable(e: &BytesStart, kind: Kind) -> Result<Variable, String> {
         name,
         vr,
         kind,
+        ty,
+        dims: Vec::new(),
         causality,
         variability,
         unit: attr(e, "unit")?,
@@ -99,6 +118,9 @@ pub(super) fn read(xml: &str) -> Result<ModelInfo, String> {
     let mut current: Option<Open> = None;
     let mut variables: Vec<Variable> = Vec::new();
     let mut outputs: Vec<(u32, Option<Vec<u32>>)> = Vec::new();
+    // The dimensions of each array, by its index in `variables`, resolved at the end.
+    let mut dims: Vec<(usize, Vec<Dim>)> = Vec::new();
+    let mut interfaces: Vec<&str> = Vec::new();
     loop {
         let ev = reader.read_event().map_err(bad)?;
         let (e, empty) = match &ev {
@@ -114,6 +136,11 @@ pub(super) fn read(xml: &str) -> Result<ModelInfo, String> {
                 }
                 if let Some(c) = current.take_if(|c| c.tag == name.as_ref()) {
                     variables.push(c.var);
+                    if let Some((i, _)) = dims.last_mut()
+                        && *i == usize::MAX
+                    {
+                        *i = variables.len() - 1;
+                    }
                 }
                 continue;
             }
@@ -152,7 +179,9 @@ pub(super) fn read(xml: &str) -> Result<ModelInfo, String> {
                     number(e, "stepSize")?,
                 )
             }
-            "Float64Type" => {
+            "ModelExchange" => interfaces.push("Model Exchange"),
+            "ScheduledExecution" => interfaces.push("Scheduled Execution"),
+            "Float64Type" | "Float32Type" => {
                 if let (Some(n), Some(u)) = (attr(e, "name")?, attr(e, "unit")?) {
                     type_units.insert(n, u);
                 }
@@ -187,21 +216,11 @@ pub(super) fn read(xml: &str) -> Result<ModelInfo, String> {
                 outputs.push((vr, deps));
             }
             _ if in_vars && current.is_none() => {
-                let kind = match tag.as_str() {
-                    "Float64" => Kind::Real,
-                    "Int32" => Kind::Integer,
-                    "Boolean" => Kind::Boolean,
-                    "String" => Kind::String,
-                    "Enumeration" => Kind::Enumeration,
-                    other => {
-                        let name = attr(e, "name")?.unwrap_or_default();
-                        return Err(bad(format!(
-                            "variable {name}: type {other} is not supported by cosim \
-                             (Float64, Int32, Boolean, Enumeration, String)"
-                        )));
-                    }
-                };
-                let var = variable(e, kind)?;
+                let ty = Type::from_fmi3(&tag).ok_or_else(|| {
+                    let name = attr(e, "name").ok().flatten().unwrap_or_default();
+                    bad(format!("variable {name}: unknown element {tag}"))
+                })?;
+                let var = variable(e, ty)?;
                 if empty {
                     variables.push(var);
                 } else {
@@ -216,16 +235,58 @@ pub(super) fn read(xml: &str) -> Result<ModelInfo, String> {
             }
             "Dimension" if current.is_some() => {
                 let name = &current.as_ref().expect("checked").var.name;
-                return Err(bad(format!(
-                    "variable {name}: arrays are not supported by cosim"
-                )));
+                let dim = match (number(e, "start")?, number(e, "valueReference")?) {
+                    (Some(n), _) => Dim::Fixed(n),
+                    (None, Some(vr)) => Dim::Parameter(vr),
+                    (None, None) => {
+                        return Err(bad(format!(
+                            "variable {name}: Dimension without start or valueReference"
+                        )));
+                    }
+                };
+                // `usize::MAX`: the open variable, whose index is known at its end tag.
+                match dims.last_mut() {
+                    Some((usize::MAX, d)) => d.push(dim),
+                    _ => dims.push((usize::MAX, vec![dim])),
+                }
             }
             _ => {}
         }
     }
     let (model_name, guid) = root.ok_or_else(|| bad("no fmiModelDescription element"))?;
     let (model_identifier, [get_set, serialize, variable_step], max_order) =
-        cs.ok_or("the FMU does not support FMI 3.0 Co-Simulation")?;
+        cs.ok_or_else(|| {
+            if interfaces.is_empty() {
+                "no Co-Simulation interface (the description declares no interface)".to_owned()
+            } else {
+                format!(
+                    "no Co-Simulation interface: the FMU offers {} only, and cosim runs \
+                     Co-Simulation FMUs",
+                    interfaces.join(" and ")
+                )
+            }
+        })?;
+    for (i, d) in dims {
+        let size = |d: &Dim| -> Result<usize, String> {
+            match *d {
+                Dim::Fixed(n) => Ok(n),
+                Dim::Parameter(vr) => variables
+                    .iter()
+                    .find(|v| v.vr == vr)
+                    .and_then(|p| p.start.as_deref())
+                    .and_then(|s| s.trim().parse().ok())
+                    .ok_or_else(|| {
+                        bad(format!(
+                            "variable {}: its Dimension's structural parameter \
+                             (valueReference {vr}) has no integer start",
+                            variables[i].name
+                        ))
+                    }),
+            }
+        };
+        let sizes = d.iter().map(size).collect::<Result<Vec<_>, _>>()?;
+        variables[i].dims = sizes;
+    }
     for v in &mut variables {
         if v.unit.is_none()
             && let Some(u) = v.declared_type.as_ref().and_then(|t| type_units.get(t))

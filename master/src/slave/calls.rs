@@ -2,8 +2,8 @@
 
 use fmi::fmi2::binding as b2;
 
-use super::{Api, CHUNK, Slave, worse};
-use crate::model::{Kind, Variable};
+use super::{Api, CHUNK, Slave, int32, worse};
+use crate::model::Type;
 use crate::{Error, Status};
 
 impl Slave {
@@ -48,7 +48,11 @@ impl Slave {
     }
 
     /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`, or `fmi3DoStep` with the
-    /// same arguments; its `terminateSimulation` or `earlyReturn` is an error.
+    /// same arguments. An FMU that asks to end the simulation (2.0: `fmi2Discard` with
+    /// `fmi2GetBooleanStatus(fmi2Terminated)` true; 3.0: `terminateSimulation`) gives an
+    /// [`Error`] whose [`Error::end`] is its last successful time: a normal end of the run
+    /// for the engine. An early return (never allowed: the master instantiates without it)
+    /// is an error.
     #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status, Error> {
         self.do_step_from(t, h, true)
@@ -71,11 +75,50 @@ impl Slave {
             b2::fmi2False
         }) as i32;
         let s = call!(self, c => fmi2DoStep(c, t, h, flag2),
-            fmi3DoStep(c, t, h, no_set_prior, &mut event, &mut terminate, &mut early, &mut last))?;
+            fmi3DoStep(c, t, h, no_set_prior, &mut event, &mut terminate, &mut early, &mut last))
+        .map_err(|e| self.discarded(e, t))?;
         if terminate || early {
             return Err(self.stopped(terminate, last));
         }
         Ok(s)
+    }
+
+    /// An `fmi2DoStep` that returned `fmi2Discard`: when the FMU says it has terminated
+    /// (`fmi2Terminated`), the error carries its end time (`fmi2LastSuccessfulTime`, else
+    /// the step's start `t`, the last point it is known to have reached).
+    #[cold]
+    fn discarded(&self, mut e: Error, t: f64) -> Error {
+        let Api::V2 { binding, c, .. } = &self.api else {
+            return e;
+        };
+        if e.status != Some(Status::Discard) || binding.fmi2GetBooleanStatus.is_err() {
+            return e;
+        }
+        let mut terminated = 0;
+        // SAFETY: the instance is live; the kind is one of the standard's and the result a
+        // live local.
+        let s = unsafe {
+            binding.fmi2GetBooleanStatus(*c, b2::fmi2StatusKind_fmi2Terminated, &mut terminated)
+        };
+        if Status::from_fmi2(s) != Status::Ok || terminated == 0 {
+            return e;
+        }
+        let mut last = t;
+        if binding.fmi2GetRealStatus.is_ok() {
+            let mut x = t;
+            // SAFETY: as above.
+            let s = unsafe {
+                binding.fmi2GetRealStatus(*c, b2::fmi2StatusKind_fmi2LastSuccessfulTime, &mut x)
+            };
+            if Status::from_fmi2(s) == Status::Ok && x.is_finite() {
+                last = x;
+            }
+        }
+        e.end = Some(last);
+        e.message = format!(
+            "the FMU ended the simulation (fmi2Terminated) at t = {last}, its last successful time"
+        );
+        e
     }
 
     #[cold]
@@ -84,11 +127,16 @@ impl Slave {
             &self.name,
             "fmi3DoStep",
             if terminate {
-                format!("the FMU asks to terminate the simulation (last successful time {last})")
+                format!(
+                    "the FMU ended the simulation (terminateSimulation) at t = {last}, its last successful time"
+                )
             } else {
                 format!("the FMU returned early at {last} (early return was not allowed)")
             },
         );
+        if terminate {
+            e.end = Some(last);
+        }
         e.log = self.log();
         e
     }
@@ -105,6 +153,11 @@ impl Slave {
                 values.len(),
             ));
         }
+        if self.mixed_real {
+            return self.typed_runs(vrs, Type::Float64, |slave, ty, vrs, at| {
+                slave.get3(ty, vrs, &mut values[at..at + vrs.len()])
+            });
+        }
         let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_mut_ptr());
         call!(self, c => fmi2GetReal(c, p, n, v), fmi3GetFloat64(c, p, n, v, n))
     }
@@ -120,10 +173,10 @@ impl Slave {
                 values.len(),
             ));
         }
-        if self.int64 {
-            return self.int_runs(vrs, |slave, int64, vrs, at| {
+        if self.mixed_int {
+            return self.typed_runs(vrs, Type::Int32, |slave, ty, vrs, at| {
                 let values = &mut values[at..at + vrs.len()];
-                slave.get_int3(int64, vrs, values)
+                slave.get_int3(ty, vrs, values)
             });
         }
         let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_mut_ptr());
@@ -175,6 +228,11 @@ impl Slave {
                 values.len(),
             ));
         }
+        if self.mixed_real {
+            return self.typed_runs(vrs, Type::Float64, |slave, ty, vrs, at| {
+                slave.set3(ty, vrs, &values[at..at + vrs.len()])
+            });
+        }
         let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_ptr());
         call!(self, c => fmi2SetReal(c, p, n, v), fmi3SetFloat64(c, p, n, v, n))
     }
@@ -189,9 +247,9 @@ impl Slave {
                 values.len(),
             ));
         }
-        if self.int64 {
-            return self.int_runs(vrs, |slave, int64, vrs, at| {
-                slave.set_int3(int64, vrs, &values[at..at + vrs.len()])
+        if self.mixed_int {
+            return self.typed_runs(vrs, Type::Int32, |slave, ty, vrs, at| {
+                slave.set_int3(ty, vrs, &values[at..at + vrs.len()])
             });
         }
         let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_ptr());
@@ -215,64 +273,70 @@ impl Slave {
             fmi3SetBoolean(c, p, n, values.as_ptr(), n))
     }
 
-    /// Split `vrs` (of an FMI 3.0 instance) into runs of Int32 and of Enumeration
-    /// variables (at most [`CHUNK`] each) and call `f(self, is_enumeration, run, offset)`.
-    fn int_runs(
+    /// Split `vrs` (of an FMI 3.0 instance) into runs of one type (at most [`CHUNK`] each;
+    /// `default` for a value reference the description does not have) and call
+    /// `f(self, type, run, offset)`.
+    pub(super) fn typed_runs(
         &self,
         vrs: &[u32],
-        mut f: impl FnMut(&Slave, bool, &[u32], usize) -> Result<Status, Error>,
+        default: Type,
+        mut f: impl FnMut(&Slave, Type, &[u32], usize) -> Result<Status, Error>,
     ) -> Result<Status, Error> {
-        let is_enum = |vr: u32| {
-            self.info
-                .variable_of_vr(vr)
-                .is_some_and(|v| v.kind == Kind::Enumeration)
-        };
+        let ty = |vr: u32| self.info.variable_of_vr(vr).map_or(default, |v| v.ty);
         let (mut status, mut i) = (Status::Ok, 0);
         while i < vrs.len() {
-            let e = is_enum(vrs[i]);
+            let t = ty(vrs[i]);
             let mut j = i + 1;
-            while j < vrs.len() && j - i < CHUNK && is_enum(vrs[j]) == e {
+            while j < vrs.len() && j - i < CHUNK && ty(vrs[j]) == t {
                 j += 1;
             }
-            status = worse(status, f(self, e, &vrs[i..j], i)?);
+            status = worse(status, f(self, t, &vrs[i..j], i)?);
             i = j;
         }
         Ok(status)
     }
 
-    fn get_int3(&self, int64: bool, vrs: &[u32], values: &mut [i32]) -> Result<Status, Error> {
-        let (p, n) = (vrs.as_ptr(), vrs.len());
-        if !int64 {
-            let v = values.as_mut_ptr();
+    /// A run of 3.0 integers of type `ty` as `i32`, the master's integer links: a value
+    /// that does not fit is an error naming the variable.
+    fn get_int3(&self, ty: Type, vrs: &[u32], values: &mut [i32]) -> Result<Status, Error> {
+        if ty == Type::Int32 {
+            let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_mut_ptr());
             return call_v3!(self, c => fmi3GetInt32(c, p, n, v, n));
         }
-        let mut buf = [0i64; CHUNK];
-        let v = buf.as_mut_ptr();
-        let s = call_v3!(self, c => fmi3GetInt64(c, p, n, v, n))?;
+        let mut buf = [0.0; CHUNK];
+        let s = self.get3(ty, vrs, &mut buf[..vrs.len()])?;
         for ((x, &b), &vr) in values.iter_mut().zip(&buf).zip(vrs) {
-            *x = i32::try_from(b).map_err(|_| {
-                Error::new(
-                    &self.name,
-                    "fmi3GetInt64",
-                    format!("enumeration value {b} of valueReference {vr} exceeds 32 bits"),
-                )
-            })?;
+            *x = int32(b).ok_or_else(|| self.too_wide(ty, vr, b))?;
         }
         Ok(s)
     }
 
-    fn set_int3(&self, int64: bool, vrs: &[u32], values: &[i32]) -> Result<Status, Error> {
-        let (p, n) = (vrs.as_ptr(), vrs.len());
-        if !int64 {
-            let v = values.as_ptr();
+    fn set_int3(&self, ty: Type, vrs: &[u32], values: &[i32]) -> Result<Status, Error> {
+        if ty == Type::Int32 {
+            let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_ptr());
             return call_v3!(self, c => fmi3SetInt32(c, p, n, v, n));
         }
-        let mut buf = [0i64; CHUNK];
+        let mut buf = [0.0; CHUNK];
         for (b, &x) in buf.iter_mut().zip(values) {
             *b = x.into();
         }
-        let v = buf.as_ptr();
-        call_v3!(self, c => fmi3SetInt64(c, p, n, v, n))
+        self.set3(ty, vrs, &buf[..vrs.len()])
+    }
+
+    #[cold]
+    fn too_wide(&self, ty: Type, vr: u32, x: f64) -> Error {
+        let name = self
+            .info
+            .variable_of_vr(vr)
+            .map_or("?", |v| v.name.as_str());
+        Error::new(
+            &self.name,
+            format!("fmi3Get{}", ty.as_str()),
+            format!(
+                "{name} = {x}: an integer link carries 32-bit values (record the variable \
+                 instead: recordings hold integers exactly up to 2^53)"
+            ),
+        )
     }
 
     /// `fmi2SetRealInputDerivatives`: the `orders[i]`-th time derivative of input `vrs[i]`,
@@ -326,94 +390,5 @@ impl Slave {
         );
         call!(self, c => fmi2GetRealOutputDerivatives(c, p, n, o, v),
             fmi3GetOutputDerivatives(c, p, n, o, v, n))
-    }
-
-    pub fn variable(&self, name: &str) -> Result<&Variable, Error> {
-        self.info
-            .variable(name)
-            .ok_or_else(|| Error::new(&self.name, "set", format!("no variable named \"{name}\"")))
-    }
-
-    /// Set variable `name` from text, with the fmi2Set* function of its type: Real as f64;
-    /// Integer as i32; Enumeration as an item name or its number; Boolean as
-    /// `true`/`false`/`1`/`0`.
-    pub fn set_by_name(&mut self, name: &str, text: &str) -> Result<Status, Error> {
-        let var = self.variable(name)?.clone();
-        let bad =
-            |what: &str| Error::new(&self.name, "set", format!("{name} = \"{text}\": {what}"));
-        let t = text.trim();
-        match var.kind {
-            Kind::Real => {
-                let x: f64 = t.parse().map_err(|_| bad("not a number"))?;
-                if !x.is_finite() {
-                    return Err(bad("not finite"));
-                }
-                self.set_real(&[var.vr], &[x])
-            }
-            Kind::Integer => {
-                let x: i32 = t.parse().map_err(|_| bad("not an integer"))?;
-                self.set_integer(&[var.vr], &[x])
-            }
-            Kind::Enumeration => {
-                let items = var
-                    .declared_type
-                    .as_ref()
-                    .and_then(|d| self.info.enumerations.get(d));
-                let x = match t.parse::<i32>() {
-                    Ok(x) => x,
-                    Err(_) => items
-                        .and_then(|items| items.iter().find(|(n, _)| n == t).map(|(_, v)| *v))
-                        .ok_or_else(|| {
-                            let names: Vec<&str> = items
-                                .into_iter()
-                                .flatten()
-                                .map(|(n, _)| n.as_str())
-                                .collect();
-                            bad(&format!(
-                                "not an item of the enumeration ({})",
-                                names.join(", ")
-                            ))
-                        })?,
-                };
-                self.set_integer(&[var.vr], &[x])
-            }
-            Kind::Boolean => {
-                let x = match t {
-                    "true" | "1" => true,
-                    "false" | "0" => false,
-                    _ => return Err(bad("expected true, false, 1 or 0")),
-                };
-                self.set_boolean(&[var.vr], &[x])
-            }
-            Kind::String => Err(bad("String variables are not supported")),
-        }
-    }
-
-    /// The value of variable `name`, as f64 (Integer/Enumeration exactly, Boolean as 0/1).
-    pub fn get_by_name(&self, name: &str) -> Result<f64, Error> {
-        let var = self.variable(name)?;
-        let vr = [var.vr];
-        match var.kind {
-            Kind::Real => {
-                let mut x = [0.0];
-                self.get_real(&vr, &mut x)?;
-                Ok(x[0])
-            }
-            Kind::Integer | Kind::Enumeration => {
-                let mut x = [0];
-                self.get_integer(&vr, &mut x)?;
-                Ok(x[0] as f64)
-            }
-            Kind::Boolean => {
-                let mut x = [0];
-                self.get_boolean(&vr, &mut x)?;
-                Ok((x[0] != 0) as i32 as f64)
-            }
-            Kind::String => Err(Error::new(
-                &self.name,
-                "get",
-                format!("{name}: String variables are not supported"),
-            )),
-        }
     }
 }

@@ -28,8 +28,10 @@
 //!   [`Slave::set_integer`] take `i32` values for both and call `fmi3Get/SetInt32` or
 //!   `fmi3Get/SetInt64` by the variable's type.
 //! - 3.0 Booleans are C `bool`, 2.0 ones `int`: converted here.
-//! - `fmi3DoStep` returning `terminateSimulation` or `earlyReturn` (never allowed: the
-//!   master instantiates without early return) is an error naming the component.
+//! - An FMU asks to end the simulation with `fmi2Discard` and `fmi2Terminated` (2.0) or
+//!   `terminateSimulation` (3.0): [`Slave::do_step`] reports either as an [`Error`] with
+//!   [`Error::end`] set, which the engine turns into the normal end of the run. An
+//!   `earlyReturn` (never allowed: the master instantiates without it) is an error.
 
 use std::ffi::c_void;
 use std::sync::Arc;
@@ -81,8 +83,11 @@ pub struct Slave {
     /// `fmi2FMUstate` / `fmi3FMUState` pointers.
     states: Vec<*mut c_void>,
     log: LogBuffer,
-    /// FMI 3.0 with Enumeration variables: integer calls look up each variable's type.
-    int64: bool,
+    /// FMI 3.0 with integers other than Int32 (Enumerations, Int8 ... UInt64): integer
+    /// calls look up each variable's type.
+    mixed_int: bool,
+    /// FMI 3.0 with Float32 variables: Real calls look up each variable's type.
+    mixed_real: bool,
     pub info: Arc<ModelInfo>,
     _import: Arc<Import>,
 }
@@ -205,6 +210,11 @@ macro_rules! require {
 /// Values converted per call through a stack buffer of this many (3.0 Int64 and Boolean).
 const CHUNK: usize = 32;
 
+/// `x` (an integer value read as f64) as an `i32`, if it is one.
+pub(crate) fn int32(x: f64) -> Option<i32> {
+    (x.fract() == 0.0 && x >= i32::MIN as f64 && x <= i32::MAX as f64).then_some(x as i32)
+}
+
 /// The worse of two successful statuses.
 fn worse(a: Status, b: Status) -> Status {
     if a == Status::Warning { a } else { b }
@@ -282,8 +292,9 @@ impl Slave {
 pub mod fmi3;
 mod open;
 mod states;
-// After the macros above: `calls` uses them.
+// After the macros above: `calls` and `values` use them.
 mod calls;
+mod values;
 
 pub use open::{Fmu, fmi_version};
 pub use states::FmuState;

@@ -14,7 +14,7 @@ use fmi::traits::FmiImport;
 use super::{Api, Import, Slave, fmi3};
 use crate::Error;
 use crate::logger::{self, LogBuffer};
-use crate::model::{FmiVersion, ModelInfo};
+use crate::model::{FmiVersion, Kind, ModelInfo, Type};
 
 /// An unzipped FMU: its model description, ready to instantiate (any number of times).
 pub struct Fmu {
@@ -105,13 +105,18 @@ impl Fmu {
             Import::V3(a) => self.instantiate3(a, name)?,
         };
         let (api, instance, log) = api;
+        let v3 = self.info.fmi_version == FmiVersion::V3;
         Ok(Slave {
             name: name.to_owned(),
             instance,
             api,
             states: Vec::new(),
             log,
-            int64: self.info.fmi_version == FmiVersion::V3 && self.info.has_enumerations(),
+            mixed_int: v3
+                && self.info.variables.iter().any(|v| {
+                    matches!(v.kind, Kind::Integer | Kind::Enumeration) && v.ty != Type::Int32
+                }),
+            mixed_real: v3 && self.info.variables.iter().any(|v| v.ty == Type::Float32),
             info: self.info.clone(),
             _import: self.import.clone(),
         })

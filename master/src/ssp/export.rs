@@ -104,6 +104,8 @@ fn type_element(
         Kind::Integer | Kind::Enumeration => ("ssc:Integer", Vec::new()),
         Kind::Boolean => ("ssc:Boolean", Vec::new()),
         Kind::String => ("ssc:String", Vec::new()),
+        // SSP 1.0 has no clock type: clocks are left out of the connectors.
+        Kind::Binary | Kind::Clock => ("ssc:Binary", Vec::new()),
     }
 }
 
@@ -332,7 +334,7 @@ pub fn export(sys: &System, json: &Path, out: &Path) -> Result<Vec<String>, Erro
                     c.parameters.contains_key(&v.name)
                 }
                 _ => false,
-            })
+            } && v.kind != Kind::Clock)
             .map(|(_, v)| v)
             .collect();
         if !connectors.is_empty() {

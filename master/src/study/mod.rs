@@ -61,6 +61,9 @@ pub struct RunResult {
     pub periods: Option<u32>,
     pub settled: Option<bool>,
     pub error: Option<String>,
+    /// Set when a component ended the run before the stop time by asking to terminate
+    /// (the results CSV then has `end_time` and `ended_by` columns).
+    pub ended: Option<crate::Ended>,
     /// The series of [`Analysis::series`]: the axis (time or frequency), then one column
     /// per variable.
     pub histories: Option<(Vec<f64>, Vec<Vec<f64>>)>,

@@ -5,37 +5,59 @@ use std::path::{Path, PathBuf};
 
 use super::{RunResult, Study, StudyResult};
 use crate::Error;
+use crate::csv_out::{CsvWriter, one_line};
 
 impl StudyResult {
-    /// CSV: parameter columns, reductions, then `periods,settled` for frequency sweeps
-    /// and `error` (empty when the run succeeded).
+    /// CSV: parameter columns, reductions, then `periods,settled` for frequency sweeps,
+    /// `end_time,ended_by` when a component ended some run before the stop time (empty for
+    /// the runs that reached it), and `error` (empty when the run succeeded).
     pub fn write_csv(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
         let freq = self.runs.iter().any(|r| r.periods.is_some());
+        let ended = self.runs.iter().any(|r| r.ended.is_some());
         let mut head: Vec<String> = self.parameter_columns.clone();
         head.extend(self.number_columns.iter().cloned());
         if freq {
             head.push("periods".into());
             head.push("settled".into());
         }
-        head.push("error".into());
-        writeln!(w, "{}", head.join(","))?;
-        for r in &self.runs {
-            let mut cells: Vec<String> = r.values.iter().map(|v| csv_text(v)).collect();
-            cells.extend(r.numbers.iter().map(|x| {
-                if x.is_finite() {
-                    format!("{x:e}")
-                } else {
-                    String::new()
-                }
-            }));
-            if freq {
-                cells.push(r.periods.map(|p| p.to_string()).unwrap_or_default());
-                cells.push(r.settled.map(|s| s.to_string()).unwrap_or_default());
-            }
-            cells.push(csv_text(r.error.as_deref().unwrap_or("")));
-            writeln!(w, "{}", cells.join(","))?;
+        if ended {
+            head.push("end_time".into());
+            head.push("ended_by".into());
         }
-        Ok(())
+        head.push("error".into());
+        let mut out = CsvWriter::new(w);
+        out.row(&head)?;
+        for r in &self.runs {
+            for v in &r.values {
+                out.text(&one_line(v))?;
+            }
+            for x in &r.numbers {
+                if x.is_finite() {
+                    out.cell(format_args!("{x:e}"))?;
+                } else {
+                    out.text("")?;
+                }
+            }
+            if freq {
+                out.text(&r.periods.map(|p| p.to_string()).unwrap_or_default())?;
+                out.text(&r.settled.map(|s| s.to_string()).unwrap_or_default())?;
+            }
+            if ended {
+                match &r.ended {
+                    Some(e) => {
+                        out.cell(format_args!("{:e}", e.time))?;
+                        out.text(&one_line(&e.component))?;
+                    }
+                    None => {
+                        out.text("")?;
+                        out.text("")?;
+                    }
+                }
+            }
+            out.text(&one_line(r.error.as_deref().unwrap_or("")))?;
+            out.end_row()?;
+        }
+        out.flush()
     }
 
     /// The time histories (or spectra) of every run side by side: `axis` (`time` or
@@ -54,15 +76,16 @@ impl StudyResult {
         else {
             return Ok(());
         };
-        let mut head = vec![axis.to_owned()];
+        let mut out = CsvWriter::new(w);
+        out.text(axis)?;
         for r in &self.runs {
             for v in variables {
-                head.push(csv_text(&format!("{v} @ {}", self.label(r))));
+                out.text(&one_line(&format!("{v} @ {}", self.label(r))))?;
             }
         }
-        writeln!(w, "{}", head.join(","))?;
+        out.end_row()?;
         for (i, t) in time.iter().enumerate() {
-            let mut row = vec![format!("{t:e}")];
+            out.cell(format_args!("{t:e}"))?;
             for r in &self.runs {
                 for j in 0..variables.len() {
                     let x = r
@@ -70,12 +93,15 @@ impl StudyResult {
                         .as_ref()
                         .filter(|h| h.0.len() == time.len())
                         .map(|h| h.1[j][i]);
-                    row.push(x.map(|x| format!("{x:e}")).unwrap_or_default());
+                    match x {
+                        Some(x) => out.cell(format_args!("{x:e}"))?,
+                        None => out.text("")?,
+                    }
                 }
             }
-            writeln!(w, "{}", row.join(","))?;
+            out.end_row()?;
         }
-        Ok(())
+        out.flush()
     }
 }
 
@@ -170,12 +196,4 @@ fn tidy(p: &Path) -> PathBuf {
         }
     }
     out
-}
-
-fn csv_text(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\"").replace('\n', " "))
-    } else {
-        s.to_owned()
-    }
 }

@@ -70,6 +70,8 @@ struct Row {
     periods: Option<u32>,
     settled: Option<bool>,
     error: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    ended: Option<crate::Ended>,
 }
 
 fn fail(m: impl Into<String>) -> Error {
@@ -115,6 +117,7 @@ impl Study {
                 periods: r.periods,
                 settled: r.settled,
                 error: r.error.clone(),
+                ended: r.ended.clone(),
             };
             write_line(w, &row)?;
         }
@@ -173,6 +176,7 @@ impl Study {
                     periods: row.periods,
                     settled: row.settled,
                     error: row.error,
+                    ended: row.ended,
                     histories: None,
                 };
                 match &runs[row.index] {
@@ -205,6 +209,7 @@ fn same(a: &RunResult, b: &RunResult) -> bool {
         && a.periods == b.periods
         && a.settled == b.settled
         && a.error == b.error
+        && a.ended == b.ended
         && a.numbers.len() == b.numbers.len()
         && a.numbers
             .iter()

@@ -19,7 +19,7 @@
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
-use crate::model::{Causality, FmiVersion, Kind, ModelInfo};
+use crate::model::{Causality, FmiVersion, Kind, ModelInfo, Type};
 use crate::{Error, Fmu};
 
 mod file;
@@ -281,37 +281,50 @@ impl System {
                         format!("{s} is not an output (causality {})", v.causality),
                     ));
                 }
-                let int = |k: Kind| {
-                    if k == Kind::Enumeration {
-                        Kind::Integer
-                    } else {
-                        k
-                    }
-                };
-                if int(v.kind) != int(tv.kind) {
+                if !connectable(v.ty, tv.ty) {
+                    let version = |k: usize| info(k).fmi_version;
                     return Err(invalid(
                         &q,
                         format!(
                             "type mismatch: {s} is {}, {} is {}",
-                            v.kind.as_str(),
+                            v.type_name(version(port.component)),
                             c.to,
-                            tv.kind.as_str()
+                            tv.type_name(version(to.component))
                         ),
+                    ));
+                }
+                if v.is_array() {
+                    return Err(invalid(
+                        &q,
+                        format!("{s} is an array: arrays cannot be connected"),
                     ));
                 }
                 from.push(port);
             }
-            if tv.kind == Kind::String {
-                return Err(invalid(&p, "String connections are not supported"));
+            if tv.is_array() {
+                return Err(invalid(
+                    &format!("{p}.to"),
+                    format!("{} is an array: arrays cannot be connected", c.to),
+                ));
             }
-            if tv.kind != Kind::Real && (sources.len() > 1 || c.factor != 1.0 || c.offset != 0.0) {
+            if tv.kind == Kind::Clock {
+                return Err(invalid(&p, "Clock connections are not supported"));
+            }
+            let numeric = matches!(tv.kind, Kind::Real | Kind::Integer | Kind::Enumeration);
+            if !numeric && (c.factor != 1.0 || c.offset != 0.0) {
                 return Err(invalid(
                     &p,
                     format!(
-                        "{} is {}: sums, factor and offset need Real variables",
+                        "{} is {}: factor and offset need numbers",
                         c.to,
                         tv.kind.as_str()
                     ),
+                ));
+            }
+            if tv.kind != Kind::Real && sources.len() > 1 {
+                return Err(invalid(
+                    &p,
+                    format!("{} is {}: sums need Real variables", c.to, tv.kind.as_str()),
                 ));
             }
             links.push(Link {
@@ -512,4 +525,16 @@ fn derive_order(n: usize, links: &[Link]) -> Vec<usize> {
         order.push(next);
     }
     order
+}
+
+/// Whether an output of type `from` may drive an input of type `to`: equal types, or two
+/// floating-point types (Float32 and Float64), or Int32 and Enumeration (2.0 describes
+/// enumerations as integers).
+fn connectable(from: Type, to: Type) -> bool {
+    from == to
+        || (from.kind() == Kind::Real && to.kind() == Kind::Real)
+        || matches!(
+            (from, to),
+            (Type::Int32, Type::Enumeration) | (Type::Enumeration, Type::Int32)
+        )
 }

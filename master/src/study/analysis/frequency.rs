@@ -174,6 +174,7 @@ impl Analysis for Frequency {
             // `periods` settling periods, then the measured one.
             opts.stop = Some(t0 + (periods + 1) as f64 * period);
             let rec = study.run_system(&opts)?;
+            out.ended.clone_from(&rec.ended);
             // Each recorded column is copied out of the recorder once, then measured over
             // the last period (back = 0) and the one before (back = 1).
             let amp = |v: &[f64], name: &str, back: usize| -> Result<f64, Error> {

@@ -89,6 +89,7 @@ pub trait Analysis: std::fmt::Debug + Send + Sync + Any {
     ) -> Result<(), Error> {
         let _ = spec;
         let (rec, time) = study.run_recorded(&opts)?;
+        out.ended.clone_from(&rec.ended);
         let step = opts.step.unwrap_or(study.system.file.experiment.step);
         self.reduce(Recording { rec, time, step }, out)
     }
