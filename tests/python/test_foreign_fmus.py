@@ -142,26 +142,34 @@ def test_scheduled_execution_only_is_refused_as_having_no_co_simulation(fmus):
 # ------------------------------------------------------------------- one FMU: cosim run
 
 
-def by_hand(path, version, start_values, steps, read):
-    """Step the FMU through FMPy's slave class as `simulate_fmu` does (start values, then
-    initialization, then fixed steps until the FMU ends the run): `read(fmu, vrs)` at each
-    communication point."""
+SETTERS = {"Real": "setReal", "Float64": "setFloat64", "String": "setString"}
+
+
+def slave(path, version, name, start_values, unzipdir):
+    """An FMPy slave of the FMU unzipped in `unzipdir`, instantiated as `name`, its start
+    values set, in initialization mode; and the value references by name."""
     md = read_model_description(path)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    unzipdir = extract(path)
+    var = {v.name: v for v in md.modelVariables}
     cls = FMU2Slave if version == 2 else FMU3Slave
     fmu = cls(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier,
-              instanceName="probe")
+              instanceName=name)
     fmu.instantiate()
-    for name, value in start_values.items():
-        v = next(x for x in md.modelVariables if x.name == name)
-        setter = {"Real": "setReal", "Float64": "setFloat64", "String": "setString"}[v.type]
-        getattr(fmu, setter)([vr[name]], [value])
+    for k, value in start_values.items():
+        getattr(fmu, SETTERS[var[k].type])([var[k].valueReference], [value])
     if version == 2:
         fmu.setupExperiment(startTime=0.0)
         fmu.enterInitializationMode()
     else:
         fmu.enterInitializationMode(startTime=0.0)
+    return fmu, {k: v.valueReference for k, v in var.items()}
+
+
+def by_hand(path, version, start_values, steps, read):
+    """Step the FMU through FMPy's slave class as `simulate_fmu` does (start values, then
+    initialization, then fixed steps until the FMU ends the run): `read(fmu, vrs)` at each
+    communication point."""
+    unzipdir = extract(path)
+    fmu, vr = slave(path, version, "probe", start_values, unzipdir)
     fmu.exitInitializationMode()
     out, t = [(0.0, read(fmu, vr))], 0.0
     for i in range(steps):
@@ -278,23 +286,10 @@ def jacobi_by_hand(path, version, links, params, read, steps):
     """Two instances a, b stepped as `cosim` steps a Jacobi system with extrapolation 0: the
     links set once before initialization ends (b's inputs from a's initial outputs), then at
     each point b's inputs from a's outputs there, both step; `read(a, b, vr)` per point."""
-    md = read_model_description(path)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
     unzipdir = extract(path)
-    cls = FMU2Slave if version == 2 else FMU3Slave
     inst = {}
     for name in "ab":
-        f = cls(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier,
-                instanceName=name)
-        f.instantiate()
-        for k, (setter, value) in params.get(name, {}).items():
-            getattr(f, setter)([vr[k]], [value])
-        if version == 2:
-            f.setupExperiment(startTime=0.0)
-            f.enterInitializationMode()
-        else:
-            f.enterInitializationMode(startTime=0.0)
-        inst[name] = f
+        inst[name], vr = slave(path, version, name, params.get(name, {}), unzipdir)
     a, b = inst["a"], inst["b"]
 
     def propagate():
@@ -341,7 +336,7 @@ def test_2_0_coupled_system_ends_when_one_component_ends_it(fmus, tmp_path):
     assert 'component "a" ended the simulation at t = 0.6' in r.stderr, r.stderr
     head, rows = table(r.stdout)
     ref, ended_by = jacobi_by_hand(
-        path, 2, [("getReal", "setReal", "y", "u", 0.5)], {"a": {"t_end": ("setReal", 0.55)}},
+        path, 2, [("getReal", "setReal", "y", "u", 0.5)], {"a": {"t_end": 0.55}},
         lambda a, b, vr: (a.getReal([vr["y"]])[0], b.getReal([vr["y"]])[0],
                           text(a.getString([vr["label"]])[0]), b.getInteger([vr["n"]])[0]),
         10)
@@ -391,7 +386,7 @@ def test_3_0_coupled_system_links_every_type_and_ends_when_one_component_ends_it
     FMU3Slave.setFloat32 = set_f32
     try:
         links.append(("getBinary", "setBinary", "y_bin", "u_bin", 1))
-        ref, ended_by = jacobi_by_hand(path, 3, links, {"b": {"t_end": ("setFloat64", 0.75)}}, read, 10)
+        ref, ended_by = jacobi_by_hand(path, 3, links, {"b": {"t_end": 0.75}}, read, 10)
     finally:
         FMU3Slave.setFloat32 = orig3
     assert ended_by == "b" and len(rows) == len(ref) == 9
@@ -414,3 +409,32 @@ def test_connections_the_master_cannot_make_are_refused_naming_them(fmus, tmp_pa
     p = system(tmp_path, fmus["Foreign3"], [conn], {}, ["a.y_f64"])
     r = cosim("run", p, ok=False)
     assert r.returncode == 1 and message in r.stderr, r.stderr
+
+
+# ----------------------------------------------------------------------------- studies
+
+
+def test_a_study_records_the_end_time_of_each_run(fmus, tmp_path):
+    """A transient study over t_end: the run that the FMU ends early gets its end time and
+    component in the results CSV, the one that reaches the stop time empty cells; its
+    reductions are those of the shorter recording (FMPy's `simulate_fmu` of the same run)."""
+    path = fmus["Foreign2"]
+    sys_file = system(tmp_path, path, [{"from": "a.y", "to": "b.u"}], {}, ["a.y", "b.y"])
+    study = {
+        "system": str(sys_file),
+        "grid": [{"parameter": "a.t_end", "values": [0.55, 10.0]}],
+        "analysis": {"type": "transient", "reductions": [
+            {"name": "final_y", "of": "a.y", "reduce": "final"}]},
+        "csv": "out.csv",
+    }
+    p = tmp_path / "study.json"
+    p.write_text(json.dumps(study))
+    cosim("study", p, "--quiet")
+    head, rows = table((tmp_path / "out.csv").read_text())
+    assert head == ["a.t_end", "final_y", "end_time", "ended_by", "error"], head
+    ended, full = rows
+    assert ended[2:] == ["6e-1", "a", ""] and full[2:] == ["", "", ""], rows
+    for row, t_end in [(ended, 0.55), (full, 10.0)]:
+        ref = simulate_fmu(path, start_values={"t_end": t_end}, stop_time=STOP, output_interval=STEP,
+                           output=["y"])
+        close([float(row[1])], [ref["y"][-1]])
