@@ -60,3 +60,29 @@ impl<W: Write> CsvWriter<W> {
 pub fn one_line(s: &str) -> String {
     s.replace("\r\n", " ").replace('\n', " ")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// RFC 4180 quoting, and exactly the bytes of the hand-written writers it replaced:
+    /// a field is quoted only when it holds a comma, a quote or a line break.
+    #[test]
+    fn fields_are_quoted_only_when_needed() {
+        let mut v = Vec::new();
+        let mut w = CsvWriter::new(&mut v);
+        w.row(["time", "a.x", "a,b", "say \"hi\"", ""]).unwrap();
+        w.cell(0.1).unwrap();
+        w.cell(format_args!("{:e}", 1500.0)).unwrap();
+        w.text("two\nlines").unwrap();
+        w.text(&one_line("two\nlines")).unwrap();
+        w.text("").unwrap();
+        w.end_row().unwrap();
+        w.flush().unwrap();
+        drop(w);
+        assert_eq!(
+            String::from_utf8(v).unwrap(),
+            "time,a.x,\"a,b\",\"say \"\"hi\"\"\",\n0.1,1.5e3,\"two\nlines\",two lines,\n"
+        );
+    }
+}

@@ -309,3 +309,33 @@ fn element_names(var: &Variable) -> Vec<String> {
     }
     names
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Causality, Variability};
+
+    #[test]
+    fn array_columns_are_numbered_from_one_last_index_fastest() {
+        let mut v = Variable {
+            name: "m".into(),
+            vr: 0,
+            kind: Kind::Real,
+            ty: Type::Float64,
+            dims: vec![2, 3],
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            unit: None,
+            start: None,
+            declared_type: None,
+            description: None,
+            dependencies: None,
+        };
+        assert_eq!(
+            element_names(&v),
+            ["[1,1]", "[1,2]", "[1,3]", "[2,1]", "[2,2]", "[2,3]"]
+        );
+        v.dims.clear();
+        assert_eq!(element_names(&v), [""]);
+    }
+}

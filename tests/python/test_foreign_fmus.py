@@ -31,10 +31,6 @@ from fmpy.validation import validate_fmu
 import c_fmus
 from target_paths import COSIM
 
-pytestmark = pytest.mark.skipif(
-    shutil.which("cc") is None and shutil.which("gcc") is None, reason="no C compiler"
-)
-
 STEP, STOP = 0.1, 1.0
 INT_TYPES = ["i8", "u8", "i16", "u16", "i32", "u32", "i64", "u64"]
 

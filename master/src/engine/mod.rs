@@ -543,16 +543,22 @@ impl Engine {
                 next_row += every;
             }
             self.step(i, &clock)?;
-            if let Some(end) = self.ended.clone() {
-                // A component asked to end the simulation: the last row is at its last
-                // successful time, and the run ends normally.
-                self.apply_table(end.time, None)?;
-                rec.ended = Some(end.clone());
-                return self.record(rec, end.time, fast);
+            if self.ended.is_some() {
+                return self.end_run(rec, fast);
             }
         }
         self.apply_table(clock.stop, None)?;
         self.record(rec, clock.stop, fast)
+    }
+
+    /// A component asked to end the simulation: the last row is at its last successful
+    /// time, and the run ends normally.
+    #[cold]
+    fn end_run(&mut self, rec: &mut Recorder, fast: bool) -> Result<(), Error> {
+        let end = self.ended.clone().expect("a component ended the run");
+        self.apply_table(end.time, None)?;
+        rec.ended = Some(end.clone());
+        self.record(rec, end.time, fast)
     }
 
     /// The component that ended the run by asking to terminate, if one did.

@@ -153,13 +153,22 @@ impl Slave {
                 values.len(),
             ));
         }
-        if self.mixed_real {
-            return self.typed_runs(vrs, Type::Float64, |slave, ty, vrs, at| {
-                slave.get3(ty, vrs, &mut values[at..at + vrs.len()])
-            });
-        }
         let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_mut_ptr());
-        call!(self, c => fmi2GetReal(c, p, n, v), fmi3GetFloat64(c, p, n, v, n))
+        match &self.api {
+            Api::V2 { .. } => call_v2!(self, c => fmi2GetReal(c, p, n, v)),
+            Api::V3 { .. } if !self.mixed_real => {
+                call_v3!(self, c => fmi3GetFloat64(c, p, n, v, n))
+            }
+            Api::V3 { .. } => self.get_real_mixed(vrs, values),
+        }
+    }
+
+    /// [`Slave::get_real`] of a 3.0 FMU with Float32 variables: runs of one type each.
+    #[inline(never)]
+    fn get_real_mixed(&self, vrs: &[u32], values: &mut [f64]) -> Result<Status, Error> {
+        self.typed_runs(vrs, Type::Float64, |slave, ty, vrs, at| {
+            slave.get3(ty, vrs, &mut values[at..at + vrs.len()])
+        })
     }
 
     /// Integer and Enumeration values (FMI 3.0: `fmi3GetInt32`, and `fmi3GetInt64` for the
@@ -228,13 +237,22 @@ impl Slave {
                 values.len(),
             ));
         }
-        if self.mixed_real {
-            return self.typed_runs(vrs, Type::Float64, |slave, ty, vrs, at| {
-                slave.set3(ty, vrs, &values[at..at + vrs.len()])
-            });
-        }
         let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_ptr());
-        call!(self, c => fmi2SetReal(c, p, n, v), fmi3SetFloat64(c, p, n, v, n))
+        match &self.api {
+            Api::V2 { .. } => call_v2!(self, c => fmi2SetReal(c, p, n, v)),
+            Api::V3 { .. } if !self.mixed_real => {
+                call_v3!(self, c => fmi3SetFloat64(c, p, n, v, n))
+            }
+            Api::V3 { .. } => self.set_real_mixed(vrs, values),
+        }
+    }
+
+    /// [`Slave::set_real`] of a 3.0 FMU with Float32 variables: runs of one type each.
+    #[inline(never)]
+    fn set_real_mixed(&self, vrs: &[u32], values: &[f64]) -> Result<Status, Error> {
+        self.typed_runs(vrs, Type::Float64, |slave, ty, vrs, at| {
+            slave.set3(ty, vrs, &values[at..at + vrs.len()])
+        })
     }
 
     /// Integer and Enumeration values (FMI 3.0: `fmi3SetInt32`, and `fmi3SetInt64` for the

@@ -476,3 +476,29 @@ fn hex(t: &str) -> Option<Vec<u8>> {
         .map(|i| u8::from_str_radix(t.get(i..i + 2)?, 16).ok())
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn integers_convert_only_when_integral_and_in_range() {
+        assert_eq!(integer::<u8>(255.0), Some(255));
+        assert_eq!(integer::<u8>(256.0), None);
+        assert_eq!(integer::<u8>(-1.0), None);
+        assert_eq!(integer::<i8>(-128.0), Some(-128));
+        assert_eq!(integer::<i32>(1.5), None);
+        assert_eq!(integer::<i64>(f64::NAN), None);
+        assert_eq!(integer::<u64>(2f64.powi(53)), Some(1 << 53));
+        assert_eq!(integer::<i64>(2f64.powi(63)), None);
+    }
+
+    #[test]
+    fn hex_takes_two_digits_per_byte() {
+        assert_eq!(hex("0a0B ff"), None);
+        assert_eq!(hex("0a0Bff"), Some(vec![10, 11, 255]));
+        assert_eq!(hex(""), Some(vec![]));
+        assert_eq!(hex("abc"), None);
+        assert_eq!(hex("0g"), None);
+    }
+}
