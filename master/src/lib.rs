@@ -6,7 +6,9 @@
 //!   either version that calls every FMI function through the raw binding, including
 //!   `fmi2SetRealInputDerivatives` and `fmi2GetRealOutputDerivatives`, which `fmi` 0.8
 //!   lacks ([`slave`] says why, and what differs between the versions).
-//! - [`ModelInfo`] is what the master knows about an FMU's variables and capabilities.
+//! - [`ModelInfo`] is what the master knows about an FMU's variables and capabilities:
+//!   every FMI 3.0 type and array, each variable with its exact [`model::Type`]
+//!   (`docs/master.md` lists what the master does with each, per version).
 //! - [`InputTable`] is a CSV of inputs over time, linearly interpolated.
 //! - [`Recorder`] collects chosen variables of any number of components at communication
 //!   points into memory and writes them as CSV (`time`, then `<instance>.<name>`).

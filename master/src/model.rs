@@ -260,7 +260,12 @@ impl ModelInfo {
         let cs = md
             .co_simulation
             .as_ref()
-            .ok_or("the FMU does not support FMI 2.0 Co-Simulation")?;
+            .ok_or(if md.model_exchange.is_some() {
+                "no Co-Simulation interface: the FMU offers Model Exchange only, and cosim runs \
+                 Co-Simulation FMUs"
+            } else {
+                "no Co-Simulation interface (the description declares no interface)"
+            })?;
         let (extras, enumerations, outputs, type_units) = scan(xml)?;
         let vars = &md.model_variables.variables;
         if extras.len() != vars.len() {

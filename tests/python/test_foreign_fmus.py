@@ -135,6 +135,24 @@ def test_scheduled_execution_only_is_refused_as_having_no_co_simulation(fmus):
         assert "Clock" not in r.stderr.replace("Clocked3", ""), r.stderr
 
 
+def test_model_exchange_only_is_refused_as_having_no_co_simulation(fmus, tmp_path):
+    """Foreign2's description with Model Exchange instead of Co-Simulation (the archive is
+    rewritten; no library is loaded before the refusal)."""
+    import zipfile
+
+    with zipfile.ZipFile(fmus["Foreign2"]) as z:
+        md = z.read("modelDescription.xml").decode()
+    md = md.replace('<CoSimulation modelIdentifier="Foreign2" canHandleVariableCommunicationStepSize="true"/>',
+                    '<ModelExchange modelIdentifier="Foreign2"/>')
+    assert "<ModelExchange" in md
+    me = tmp_path / "Foreign2me.fmu"
+    with zipfile.ZipFile(me, "w") as z:
+        z.writestr("modelDescription.xml", md)
+    assert read_model_description(str(me)).coSimulation is None
+    r = cosim("run", me, ok=False)
+    assert r.returncode == 1 and "no Co-Simulation interface" in r.stderr and "Model Exchange" in r.stderr, r.stderr
+
+
 # ------------------------------------------------------------------- one FMU: cosim run
 
 

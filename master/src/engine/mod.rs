@@ -26,7 +26,9 @@
 //!
 //! The link inputs recorded are the values the component was last given. Every error
 //! names the component (or the loop) and the time; the rows recorded before it stay in the
-//! recorder. The loop allocates nothing: value references and buffers are resolved when
+//! recorder. A component that asks to end the simulation (FMI 2.0 `fmi2Terminated`, 3.0
+//! `terminateSimulation`) is no error: the others finish the step, and the run ends with a
+//! last row at its last successful time ([`crate::Ended`], in [`Recorder::ended`]). The loop allocates nothing: value references and buffers are resolved when
 //! the engine is built. It does nothing for what a run lacks: a component without link
 //! inputs is not given any, one whose outputs nobody reads is not read, and with every
 //! step multiple 1 no component is checked for being due (so the one-FMU run of `cosim
