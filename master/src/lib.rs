@@ -6,7 +6,9 @@
 //!   either version that calls every FMI function through the raw binding, including
 //!   `fmi2SetRealInputDerivatives` and `fmi2GetRealOutputDerivatives`, which `fmi` 0.8
 //!   lacks ([`slave`] says why, and what differs between the versions).
-//! - [`ModelInfo`] is what the master knows about an FMU's variables and capabilities.
+//! - [`ModelInfo`] is what the master knows about an FMU's variables and capabilities:
+//!   every FMI 3.0 type and array, each variable with its exact [`model::Type`]
+//!   (`docs/master.md` lists what the master does with each, per version).
 //! - [`InputTable`] is a CSV of inputs over time, linearly interpolated.
 //! - [`Recorder`] collects chosen variables of any number of components at communication
 //!   points into memory and writes them as CSV (`time`, then `<instance>.<name>`).
@@ -24,6 +26,7 @@
 //!   the failing component's log.
 
 pub mod coupled;
+pub mod csv_out;
 mod engine;
 pub mod fmu_dir;
 pub mod font_path;
@@ -43,7 +46,7 @@ pub use coupled::{InstancePool, RunOptions, Stats};
 pub use input::InputTable;
 pub use model::{FmiVersion, Kind, ModelInfo, Variable};
 pub use recorder::Recorder;
-pub use run::{RunConfig, Simulation, run_single};
+pub use run::{Finished, RunConfig, Simulation, run_single};
 pub use slave::{Fmu, FmuState, Slave, fmi_version};
 pub use study::{Study, StudyResult};
 pub use system::{System, SystemFile};
@@ -99,6 +102,27 @@ pub struct Error {
     pub message: String,
     /// The component's captured FMU log.
     pub log: Vec<String>,
+    /// Set when the FMU asked to end the simulation (not a failure): its last successful
+    /// time, where the engine ends the run normally ([`Ended`]).
+    pub end: Option<f64>,
+}
+
+/// A run that a component ended before the stop time by asking to terminate (FMI 2.0
+/// `fmi2Terminated`, 3.0 `terminateSimulation`): which one, and the time of the last row.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Ended {
+    pub component: String,
+    pub time: f64,
+}
+
+impl std::fmt::Display for Ended {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "component \"{}\" ended the simulation at t = {} (the FMU asked to terminate)",
+            self.component, self.time
+        )
+    }
 }
 
 impl Error {
@@ -114,6 +138,7 @@ impl Error {
             time: None,
             message: message.into(),
             log: Vec::new(),
+            end: None,
         }
     }
 
