@@ -26,5 +26,6 @@ pub mod model;
 pub mod monolithic;
 pub mod params;
 pub mod physics;
+pub mod signals;
 
 pub use model::{Context, Model, ModelError, ModelInfo};

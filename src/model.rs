@@ -439,6 +439,16 @@ pub(crate) fn fnv1a64(bytes: &[u8], basis: u64) -> u64 {
 /// Causalities: `parameter`, `tunable`, `calculated`, `input`, `output(deps...)`,
 /// `local`. Field types: `Real` -> f64, `Integer`/`Enumeration` -> i32, `Boolean` -> bool.
 ///
+/// `@inputs name = list;` and `@outputs name = list;` take a signal block declared with
+/// [`signals!`](crate::signals) whole, through its list macro `list` (in scope, or a path):
+/// the struct gets a field `name` of the block's type, the table a Real input (output) row
+/// per signal, with its unit, description and, for outputs, `depends` and `init` from the
+/// declaration. The signals come at the block's place: after the rows written before the
+/// first block, before the rows written after the blocks (rows may stand before, blocks in
+/// any number after them, then the remaining rows). Each signal has its constant in the `vr`
+/// module, and `vr::name::FIRST` is the block's first value reference (its signals follow in
+/// declaration order).
+///
 /// `@params name: Type;` (after the rows) takes a [`ParamBlock`] declared with
 /// [`params!`](crate::params) whole: the struct gets a field `name: Type`, the table every
 /// parameter of the block (names, units, bounds, start values from `Type::default()`),
@@ -454,10 +464,49 @@ pub(crate) fn fnv1a64(bytes: &[u8], basis: u64) -> u64 {
 /// declaration numerically through the C API.
 #[macro_export]
 macro_rules! variables {
+    // The table, item by item: `@groups` joins the header; the rows before the first signal
+    // block go to the front list (their names in order, to number them); each signal block
+    // (`@inputs`, `@outputs`) is read through its list macro, which calls back with its
+    // fields (`@signals`); the rest (rows after the blocks, `@params`) ends in `@final`.
+    (@munch [$($h:tt)*] $pn:tt $pr:tt $b:tt @groups $g:tt $($rest:tt)*) => {
+        $crate::variables! { @munch [$($h)* @groups $g] $pn $pr $b $($rest)* }
+    };
+    (@munch $h:tt $pn:tt $pr:tt $b:tt @inputs $bname:ident = $list:path ; $($rest:tt)*) => {
+        $list! { $crate::variables { @got $h $pn $pr $b input $bname ; $($rest)* } }
+    };
+    (@munch $h:tt $pn:tt $pr:tt $b:tt @outputs $bname:ident = $list:path ; $($rest:tt)*) => {
+        $list! { $crate::variables { @got $h $pn $pr $b output $bname ; $($rest)* } }
+    };
+    (@signals ($BTy:ident $fields:tt) @got $h:tt $pn:tt $pr:tt [$($b:tt)*]
+     $bcaus:ident $bname:ident ; $($rest:tt)*) => {
+        $crate::variables! { @munch $h $pn $pr [$($b)* { $bcaus $bname $BTy $fields }] $($rest)* }
+    };
+    (@munch $h:tt [$($pn:ident)*] [$($pr:tt)*] []
+        $name:ident : $kind:ident $(($etype:expr))? , $caus:ident $(( $($dep:ident),* ))?
+        $( init( $($idep:ident),* ) )? ,
+        $start:expr , $unit:literal , $desc:literal $(, min = $rmin:expr)? ; $($rest:tt)*) => {
+        $crate::variables! {
+            @munch $h [$($pn)* $name] [$($pr)*
+                $name : $kind $(($etype))? , $caus $(( $($dep),* ))? $( init( $($idep),* ) )? ,
+                $start , $unit , $desc $(, min = $rmin)? ;
+            ] [] $($rest)*
+        }
+    };
+    (@munch $h:tt $pn:tt [$($pr:tt)*] $b:tt $($rest:tt)*) => {
+        $crate::variables! { @final $h $pn $b $($pr)* $($rest)* }
+    };
     (
-        $(#[$smeta:meta])* pub struct $Struct:ident;
-        $(#[$mmeta:meta])* pub mod $vrmod:ident;
-        $( @groups { $( $gname:ident = $($gvar:ident),* ; )* } )?
+        @final
+        [
+            $(#[$smeta:meta])* pub struct $Struct:ident;
+            $(#[$mmeta:meta])* pub mod $vrmod:ident;
+            $( @groups { $( $gname:ident = $($gvar:ident),* ; )* } )?
+        ]
+        [ $($pn:ident)* ]
+        [ $( { $bcaus:ident $bname:ident $BTy:ident {
+            $( $sf:ident , $sunit:literal , $sdesc:literal ,
+               [$($sdep:ident),*] , [$($sidep:ident),*] ; )*
+        } } )* ]
         $( $name:ident : $kind:ident $(($etype:expr))? , $caus:ident $(( $($dep:ident),* ))?
            $( init( $($idep:ident),* ) )? ,
            $start:expr , $unit:literal , $desc:literal $(, min = $rmin:expr)? ; )*
@@ -467,12 +516,37 @@ macro_rules! variables {
         #[allow(non_upper_case_globals, dead_code)]
         pub mod $vrmod {
             #[allow(non_camel_case_types, clippy::upper_case_acronyms)]
-            #[repr(u32)]
-            enum Index { $($name),* }
-            $( pub const $name: u32 = Index::$name as u32; )*
+            enum Index { $( $name, )* }
+            #[allow(non_camel_case_types, clippy::upper_case_acronyms)]
+            enum SignalIndex { $($( $sf, )*)* }
+            /// Number of rows before the signal blocks.
+            #[doc(hidden)]
+            pub const __FRONT: u32 = { let front: &[&str] = &[$( stringify!($pn) ),*]; front.len() as u32 };
+            /// Number of signals of the blocks.
+            #[doc(hidden)]
+            pub const __SIGNALS: u32 = {
+                let signals: &[&str] = &[$($( stringify!($sf), )*)*];
+                signals.len() as u32
+            };
+            // Rows before the blocks, the blocks' signals, the rows after them.
+            $($( pub const $sf: u32 = __FRONT + SignalIndex::$sf as u32; )*)*
+            $( pub const $name: u32 = {
+                let k = Index::$name as u32;
+                if k < __FRONT { k } else { k + __SIGNALS }
+            }; )*
+            $(
+                /// The signal block's first value reference (its signals follow in order).
+                #[allow(non_snake_case)]
+                pub mod $bname {
+                    pub const FIRST: u32 = [$( super::$sf ),*][0];
+                }
+            )*
             /// Number of rows (the first block's first value reference).
             #[doc(hidden)]
-            pub const __ROWS: u32 = { let rows: &[&str] = &[$(stringify!($name)),*]; rows.len() as u32 };
+            pub const __ROWS: u32 = {
+                let rows: &[&str] = &[$($( stringify!($sf), )*)* $( stringify!($name), )*];
+                rows.len() as u32
+            };
             #[doc(hidden)]
             #[allow(non_camel_case_types)]
             pub enum __Blocks { $($pname),* }
@@ -482,6 +556,7 @@ macro_rules! variables {
         #[allow(non_snake_case)]
         #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
         pub struct $Struct {
+            $( pub $bname: $BTy, )*
             $( #[doc = $desc] pub $name: $crate::variables!(@ty $kind), )*
             $( pub $pname: $pty, )*
         }
@@ -489,6 +564,7 @@ macro_rules! variables {
         impl Default for $Struct {
             fn default() -> Self {
                 $Struct {
+                    $( $bname: <$BTy as Default>::default(), )*
                     $( $name: <$crate::variables!(@ty $kind) as $crate::model::FieldValue>::from_start(($start) as f64), )*
                     $( $pname: <$pty as Default>::default(), )*
                 }
@@ -518,6 +594,20 @@ macro_rules! variables {
                 TABLE.get_or_init(|| {
                     #[allow(unused_mut)]
                     let mut table = vec![
+                        $($( $crate::model::Var {
+                            name: stringify!($sf),
+                            vr: $vrmod::$sf,
+                            kind: $crate::model::Kind::Real,
+                            causality: $crate::variables!(@caus $bcaus),
+                            variability: $crate::variables!(@var $bcaus Real),
+                            start: 0.0,
+                            unit: $sunit,
+                            description: $sdesc,
+                            depends: &[$(stringify!($sdep)),*],
+                            initial_depends: &[$(stringify!($sidep)),*],
+                            min: None,
+                            max: None,
+                        }, )*)*
                         $( $crate::model::Var {
                             name: stringify!($name),
                             vr: $vrmod::$name,
@@ -533,6 +623,7 @@ macro_rules! variables {
                             max: None,
                         }, )*
                     ];
+                    table.sort_by_key(|v| v.vr);
                     $( $crate::model::push_block::<$pty>(&mut table); )*
                     $crate::params::table_slice(table)
                 })
@@ -548,6 +639,7 @@ macro_rules! variables {
             #[inline]
             fn get(&self, vr: u32) -> Option<$crate::model::Value> {
                 match vr {
+                    $($( $vrmod::$sf => Some($crate::model::Value::Real(self.$bname.$sf)), )*)*
                     $( $vrmod::$name => Some($crate::params::ParamValue::to_value(self.$name)), )*
                     _ => {
                         $( {
@@ -564,6 +656,10 @@ macro_rules! variables {
             #[inline]
             fn set(&mut self, vr: u32, v: $crate::model::Value) -> bool {
                 match vr {
+                    $($( $vrmod::$sf => match v {
+                        $crate::model::Value::Real(x) => { self.$bname.$sf = x; true }
+                        _ => false,
+                    }, )*)*
                     $( $vrmod::$name => match $crate::params::ParamValue::from_value(v) {
                         Ok(x) => { self.$name = x; true }
                         Err(_) => false,
@@ -582,24 +678,31 @@ macro_rules! variables {
 
             #[inline]
             fn advance_inputs(&mut self, du: &[f64], h: f64) {
+                $($( $crate::variables!(@advance $bcaus Real, self.$bname.$sf, du, $vrmod::$sf, h); )*)*
                 $( $crate::variables!(@advance $caus $kind, self.$name, du, $vrmod::$name, h); )*
             }
 
             #[inline]
             fn push_real_outputs(&self, out: &mut Vec<f64>) {
-                $( $crate::variables!(@output $caus $kind, self.$name, out); )*
+                // In value-reference order: rows before the blocks, the blocks, the rest.
+                $( $crate::variables!(@output $caus $kind, self.$name, out, $vrmod::$name < $vrmod::__FRONT); )*
+                $($( $crate::variables!(@output $bcaus Real, self.$bname.$sf, out, true); )*)*
+                $( $crate::variables!(@output $caus $kind, self.$name, out, $vrmod::$name >= $vrmod::__FRONT); )*
             }
 
             #[inline]
             fn write_real_outputs(&self, out: &mut [f64]) -> bool {
                 // The counts fold to a constant, so the stores carry no bounds checks.
                 let mut n = 0usize;
+                $($( $crate::variables!(@count $bcaus Real, n); let _ = stringify!($sf); )*)*
                 $( $crate::variables!(@count $caus $kind, n); )*
                 if n != out.len() {
                     return false;
                 }
                 let mut i = 0usize;
-                $( $crate::variables!(@write $caus $kind, self.$name, out, i); )*
+                $( $crate::variables!(@write $caus $kind, self.$name, out, i, $vrmod::$name < $vrmod::__FRONT); )*
+                $($( $crate::variables!(@write $bcaus Real, self.$bname.$sf, out, i, true); )*)*
+                $( $crate::variables!(@write $caus $kind, self.$name, out, i, $vrmod::$name >= $vrmod::__FRONT); )*
                 let _ = i;
                 true
             }
@@ -607,6 +710,7 @@ macro_rules! variables {
             #[inline]
             fn real(&self, vr: u32) -> Option<f64> {
                 match vr {
+                    $($( $vrmod::$sf => Some(self.$bname.$sf), )*)*
                     $( $vrmod::$name => $crate::variables!(@real $kind, self.$name), )*
                     _ => {
                         $( {
@@ -626,6 +730,7 @@ macro_rules! variables {
             #[inline]
             fn real_input_mut(&mut self, vr: u32) -> Option<&mut f64> {
                 match vr {
+                    $($( $vrmod::$sf => $crate::variables!(@input_mut $bcaus Real, self.$bname.$sf), )*)*
                     $( $vrmod::$name => $crate::variables!(@input_mut $caus $kind, self.$name), )*
                     _ => None,
                 }
@@ -634,16 +739,32 @@ macro_rules! variables {
             #[inline]
             fn inputs_finite_after(&self, du: &[f64], h: f64) -> bool {
                 let mut ok = true;
+                $($( $crate::variables!(@finite $bcaus Real, self.$bname.$sf, du, $vrmod::$sf, h, ok); )*)*
                 $( $crate::variables!(@finite $caus $kind, self.$name, du, $vrmod::$name, h, ok); )*
                 ok
             }
         }
     };
+    (
+        $(#[$smeta:meta])* pub struct $Struct:ident;
+        $(#[$mmeta:meta])* pub mod $vrmod:ident;
+        $($rest:tt)*
+    ) => {
+        $crate::variables! {
+            @munch [
+                $(#[$smeta])* pub struct $Struct;
+                $(#[$mmeta])* pub mod $vrmod;
+            ] [] [] []
+            $($rest)*
+        }
+    };
     (@count output Real, $n:ident) => { $n += 1; };
     (@count $caus:ident $kind:ident, $n:ident) => {};
-    (@write output Real, $field:expr, $out:ident, $i:ident) => {
-        $out[$i] = $field;
-        $i += 1;
+    (@write output Real, $field:expr, $out:ident, $i:ident, $here:expr) => {
+        if $here {
+            $out[$i] = $field;
+            $i += 1;
+        }
     };
     (@write $caus:ident $kind:ident, $($rest:tt)*) => {};
     (@real Real, $field:expr) => { Some($field) };
@@ -656,8 +777,10 @@ macro_rules! variables {
         }
     };
     (@finite $caus:ident $kind:ident, $($rest:tt)*) => {};
-    (@output output Real, $field:expr, $out:expr) => {
-        $out.push($field);
+    (@output output Real, $field:expr, $out:expr, $here:expr) => {
+        if $here {
+            $out.push($field);
+        }
     };
     (@output $caus:ident $kind:ident, $($rest:tt)*) => {};
     (@advance input Real, $field:expr, $du:expr, $vr:expr, $h:expr) => {

@@ -20,8 +20,8 @@ use serde::{Deserialize, Serialize};
 use crate::model::{Context, Model, ModelError, ModelInfo};
 use crate::params::ParamEnum;
 use crate::physics::damper::{
-    DamperOutputs, DamperParams, StaticEquilibrium, damper_outputs_validated, force_rate,
-    static_equilibrium, stroke_limits,
+    Chapter3Outputs, DamperOutputs, DamperParams, StaticEquilibrium, damper_output_signals,
+    damper_outputs_validated, force_rate, static_equilibrium, stroke_limits,
 };
 use crate::physics::relief_damper::{
     DEFAULT_RTOL, DamperVariant, HigherOrderDamper, HigherOrderDamperState, ReliefDamperParams,
@@ -45,16 +45,7 @@ variables! {
     z: Real, input, 0.0, "m", "Relative displacement across the damper from static equilibrium, extension positive: z = x - x_1 (3.3)";
     zdot: Real, input, 0.0, "m/s", "Relative velocity across the damper, extension positive (3.3)";
     xdot: Real, input, 0.0, "m/s", "Absolute velocity of the upper (sprung) mass; used by on-off scheme II only (3.27)";
-    f: Real, output(z, zdot, xdot) init(damper_model, epsilon, STATIC, FLOW, LIMIT), 0.0, "N", "Total dynamic damper force from static equilibrium, tension positive: f = f_d + f_a (3.1), (3.4), (4.1), (5.1)";
-    f_d: Real, output(z, zdot, xdot) init(damper_model, epsilon, FLOW, LIMIT), 0.0, "N", "Damping force f_d = p_12 A_p + p_32 A_r (3.10), (3.23), (3.25), (3.27), (3.31), (4.5)";
-    f_a: Real, output(z) init(damper_model, STATIC), 0.0, "N", "Gas-spring force f_a = (p_0 - p_3) A_r (3.21), (3.24), (4.4)";
-    p_1: Real, output(z, zdot, xdot) init(damper_model, epsilon, STATIC, FLOW, LIMIT), 0.0, "Pa", "Absolute pressure in chamber I (rod side)";
-    p_2: Real, output(z, zdot, xdot) init(damper_model, epsilon, STATIC, FLOW, LIMIT), 0.0, "Pa", "Absolute pressure in chamber II (full bore)";
-    p_3: Real, output(z) init(damper_model, STATIC), 0.0, "Pa", "Absolute gas pressure in chamber III (3.19), (4.43)";
-    p_12: Real, output(z, zdot, xdot) init(damper_model, epsilon, FLOW, LIMIT), 0.0, "Pa", "Pressure differential across the piston p_1 - p_2 (3.17), limited by (3.31)";
-    y_c: Real, output, 0.0, "m", "Compression relief-valve spool displacement (4.6); 0 for variants 1-4";
-    y_e: Real, output, 0.0, "m", "Extension relief-valve spool displacement (4.7); 0 for variants 1-4";
-    a_e: Real, output, 0.0, "m2", "Relief-valve opening area (4.31)-(4.40); 0 for variants 1-4";
+    @outputs y = damper_output_signals;
     X_st: Real, calculated init(STATIC), 0.0, "m", "Static deflection, compression positive (3.5), (3.7)";
     p_0: Real, calculated init(STATIC), 0.0, "Pa", "Static absolute gas and fluid pressure (3.6)";
     V_0: Real, calculated init(STATIC), 0.0, "m3", "Static gas volume (3.6), (3.7)";
@@ -94,7 +85,7 @@ pub struct TunableDamper {
     variant: DamperVariant,
     /// The last evaluation `((z, zdot, xdot), outputs)`: a step with unchanged inputs, and the
     /// outputs after a step whose end inputs [`Model::do_step`] checked, cost nothing.
-    last: Option<([f64; 3], DamperOutputs)>,
+    last: Option<([f64; 3], Chapter3Outputs)>,
     /// The stroke warning is logged once per run.
     stroke_warned: bool,
     /// Variants 5 and 6: the seven-state damper (None for variants 1-4).
@@ -107,7 +98,7 @@ const DOC: &str = include_str!("doc/tunable_damper.html");
 impl TunableDamper {
     /// The outputs at inputs `u = (z, zdot, xdot)`; the error names the values.
     /// Returned by reference into the cache: the outputs are not copied per call.
-    fn evaluate(&mut self, u: [f64; 3]) -> Result<&DamperOutputs, String> {
+    fn evaluate(&mut self, u: [f64; 3]) -> Result<&Chapter3Outputs, String> {
         if !matches!(&self.last, Some((at, _)) if *at == u) {
             let Some(model) = self.variant.chapter_3() else {
                 return Err("variants 5, 6 have no algebraic outputs".into());
@@ -219,21 +210,14 @@ impl Model for TunableDamper {
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
         if let Some(Chapter4(h)) = &self.ho {
             // State outputs, no direct feedthrough: valid whatever the inputs are.
-            let o = h.outputs();
-            let v = &mut self.v;
-            (v.f, v.f_d, v.f_a) = (o.f, o.f_d, o.f_a);
-            (v.p_1, v.p_2, v.p_3, v.p_12) = (o.p_1, o.p_2, o.p_3, o.p_12);
-            (v.y_c, v.y_e, v.a_e) = (o.y_c, o.y_e, o.a_e);
+            self.v.y = h.outputs();
             return Ok(());
         }
         // On error the outputs keep their last good values; the layer reports it.
-        let o = *self
+        self.v.y = self
             .evaluate([self.v.z, self.v.zdot, self.v.xdot])
-            .map_err(ModelError)?;
-        let v = &mut self.v;
-        (v.f, v.f_d, v.f_a) = (o.f, o.f_d, o.f_a);
-        (v.p_1, v.p_2, v.p_3, v.p_12) = (o.p_1, o.p_2, o.p_3, o.p_12);
-        (v.y_c, v.y_e, v.a_e) = (0.0, 0.0, 0.0);
+            .map_err(ModelError)?
+            .outputs;
         Ok(())
     }
 

@@ -46,16 +46,16 @@ pub trait BodyModel: RigidBody {
     fn store(v: &mut Self::Vars, o: &Self::Outputs);
 }
 
-/// `body_model! { Body: Vars, INFO; params p; inputs I { .. } outputs { .. } }`: the
-/// [`BodyModel`] of physics body `Body`, whose parameter block is the field `p` of the
-/// variables and whose input and output structs have fields of the same names as the
-/// variables (value references in the module `vr` in scope).
+/// `body_model! { Body: Vars, INFO; params p; inputs u; outputs y; }`: the [`BodyModel`] of
+/// physics body `Body`, whose parameter block is the field `p` of the variables and whose
+/// input and output signal blocks are the fields `u` and `y` (taken whole by the table:
+/// `@inputs u = ..;`, `@outputs y = ..;`; value references in the module `vr` in scope).
 macro_rules! body_model {
     (
         $Body:ty : $Vars:ty, $info:expr;
         params $p:ident;
-        inputs $I:ident { $($i:ident),* $(,)? }
-        outputs { $($o:ident),* $(,)? }
+        inputs $u:ident;
+        outputs $y:ident;
     ) => {
         impl $crate::components::bodies::BodyModel for $Body {
             type Vars = $Vars;
@@ -64,20 +64,27 @@ macro_rules! body_model {
                 &v.$p
             }
             #[inline]
-            fn inputs(v: &$Vars) -> $I {
-                $I { $($i: v.$i),* }
+            fn inputs(v: &$Vars) -> <$Body as $crate::physics::bodies::RigidBody>::Inputs {
+                v.$u
             }
             #[inline]
-            fn inputs_at(v: &$Vars, du: impl Fn(u32) -> f64, s: f64) -> $I {
-                $I { $($i: v.$i + s * du(vr::$i)),* }
+            fn inputs_at(
+                v: &$Vars,
+                du: impl Fn(u32) -> f64,
+                s: f64,
+            ) -> <$Body as $crate::physics::bodies::RigidBody>::Inputs {
+                let u = v.$u.to_array();
+                $crate::signals::Signals::from_fn(|k| u[k] + s * du(vr::$u::FIRST + k as u32))
             }
             #[inline]
-            fn rates(du: impl Fn(u32) -> f64) -> $I {
-                $I { $($i: du(vr::$i)),* }
+            fn rates(
+                du: impl Fn(u32) -> f64,
+            ) -> <$Body as $crate::physics::bodies::RigidBody>::Inputs {
+                $crate::signals::Signals::from_fn(|k| du(vr::$u::FIRST + k as u32))
             }
             #[inline]
             fn store(v: &mut $Vars, o: &<$Body as $crate::physics::bodies::RigidBody>::Outputs) {
-                $( v.$o = o.$o; )*
+                v.$y = *o;
             }
         }
     };

@@ -2,7 +2,10 @@
 
 use super::{Body, body_model};
 use crate::model::ModelInfo;
-use crate::physics::bodies::{self as phys, PitchPlaneInputs, PitchPlaneParams};
+use crate::physics::bodies::{
+    self as phys, PitchPlaneInputs, PitchPlaneOutputs, PitchPlaneParams, pitch_plane_inputs,
+    pitch_plane_outputs,
+};
 use crate::variables;
 
 variables! {
@@ -10,26 +13,8 @@ variables! {
     pub struct PitchPlaneBodyVars;
     /// Value references of [`PitchPlaneBody`].
     pub mod vr;
-    f_s1: Real, input, 0.0, "N", "Front shock-absorber (suspension element) force, positive in tension (5.3-5.5, 5.9)";
-    f_s2: Real, input, 0.0, "N", "Rear shock-absorber (suspension element) force, positive in tension (5.3, 5.4, 5.6, 5.9)";
-    f_t1: Real, input, 0.0, "N", "Front tire force on the front wheel, positive in tension: k_t1 (x_1 - x_11) + c_t1 (xdot_1 - xdot_11) (5.5)";
-    f_t2: Real, input, 0.0, "N", "Rear tire force on the rear wheel, positive in tension: k_t2 (x_2 - x_21) + c_t2 (xdot_2 - xdot_21) (5.6)";
-    x_s: Real, output, 0.0, "m", "Bounce of the sprung-mass cg from static equilibrium, up positive (5.3)";
-    theta_p: Real, output, 0.0, "rad", "Pitch angle of the sprung mass, positive when the rear rises / front goes down (5.4, 5.7, 5.8)";
-    x_1: Real, output, 0.0, "m", "Front wheel (unsprung mass) displacement, up positive: upper point of the front tire (5.5)";
-    x_2: Real, output, 0.0, "m", "Rear wheel (unsprung mass) displacement, up positive: upper point of the rear tire (5.6)";
-    xdot_s: Real, output, 0.0, "m/s", "Bounce velocity";
-    thetadot_p: Real, output, 0.0, "rad/s", "Pitch rate";
-    xdot_1: Real, output, 0.0, "m/s", "Front wheel velocity";
-    xdot_2: Real, output, 0.0, "m/s", "Rear wheel velocity";
-    xddot_s: Real, output(f_s1, f_s2) init(m_s), 0.0, "m/s2", "Bounce acceleration (5.3)";
-    thetaddot_p: Real, output(f_s1, f_s2) init(I_s, l_f, l_r), 0.0, "rad/s2", "Pitch acceleration (5.4)";
-    xddot_1: Real, output(f_s1, f_t1) init(m_u1), 0.0, "m/s2", "Front wheel acceleration (5.5)";
-    xddot_2: Real, output(f_s2, f_t2) init(m_u2), 0.0, "m/s2", "Rear wheel acceleration (5.6)";
-    z_1: Real, output, 0.0, "m", "Front suspension deflection z_1 = x_s - l_f theta_p - x_1, extension positive (5.7)";
-    z_2: Real, output, 0.0, "m", "Rear suspension deflection z_2 = x_s + l_r theta_p - x_2, extension positive (5.8)";
-    zdot_1: Real, output, 0.0, "m/s", "Front suspension deflection rate (5.7)";
-    zdot_2: Real, output, 0.0, "m/s", "Rear suspension deflection rate (5.8)";
+    @inputs u = pitch_plane_inputs;
+    @outputs y = pitch_plane_outputs;
     @params p: PitchPlaneParams;
 }
 
@@ -51,8 +36,8 @@ const INFO: ModelInfo = ModelInfo {
 body_model! {
     phys::PitchPlaneBody: PitchPlaneBodyVars, INFO;
     params p;
-    inputs PitchPlaneInputs { f_s1, f_s2, f_t1, f_t2 }
-    outputs { x_s, theta_p, x_1, x_2, xdot_s, thetadot_p, xdot_1, xdot_2, xddot_s, thetaddot_p, xddot_1, xddot_2, z_1, z_2, zdot_1, zdot_2 }
+    inputs u;
+    outputs y;
 }
 
 #[cfg(test)]

@@ -2,7 +2,10 @@
 
 use super::{Body, body_model};
 use crate::model::ModelInfo;
-use crate::physics::bodies::{self as phys, QuarterCarInputs, QuarterCarParams};
+use crate::physics::bodies::{
+    self as phys, QuarterCarInputs, QuarterCarOutputs, QuarterCarParams, quarter_car_inputs,
+    quarter_car_outputs,
+};
 use crate::variables;
 
 variables! {
@@ -10,16 +13,8 @@ variables! {
     pub struct QuarterCarBodyVars;
     /// Value references of [`QuarterCarBody`].
     pub mod vr;
-    f_s: Real, input, 0.0, "N", "Suspension element force between sprung and unsprung mass, positive in tension, e.g. f_a + f_d (5.1, 5.2)";
-    f_t: Real, input, 0.0, "N", "Tire force on the wheel, positive in tension (pulls the wheel down), k_t (x_u - x_r) in (5.2)";
-    x_s: Real, output, 0.0, "m", "Sprung-mass displacement from static equilibrium, up positive (x of 5.1)";
-    xdot_s: Real, output, 0.0, "m/s", "Sprung-mass velocity";
-    xddot_s: Real, output(f_s) init(m_s), 0.0, "m/s2", "Sprung-mass acceleration, -(k_s z + c_s zdot + f_s) / m_s (5.1)";
-    x_u: Real, output, 0.0, "m", "Unsprung-mass (wheel) displacement from static equilibrium, up positive (5.2)";
-    xdot_u: Real, output, 0.0, "m/s", "Unsprung-mass velocity";
-    xddot_u: Real, output(f_s, f_t) init(m_u), 0.0, "m/s2", "Unsprung-mass acceleration, (k_s z + c_s zdot + f_s - f_t) / m_u (5.2)";
-    z: Real, output, 0.0, "m", "Suspension deflection z = x_s - x_u, extension positive";
-    zdot: Real, output, 0.0, "m/s", "Suspension deflection rate zdot = xdot_s - xdot_u";
+    @inputs u = quarter_car_inputs;
+    @outputs y = quarter_car_outputs;
     @params p: QuarterCarParams;
 }
 
@@ -41,8 +36,8 @@ const INFO: ModelInfo = ModelInfo {
 body_model! {
     phys::QuarterCarBody: QuarterCarBodyVars, INFO;
     params p;
-    inputs QuarterCarInputs { f_s, f_t }
-    outputs { x_s, xdot_s, xddot_s, x_u, xdot_u, xddot_u, z, zdot }
+    inputs u;
+    outputs y;
 }
 
 #[cfg(test)]

@@ -3,7 +3,10 @@
 
 use super::{Body, body_model};
 use crate::model::ModelInfo;
-use crate::physics::bodies::{self as phys, RollPlaneInputs, RollPlaneParams};
+use crate::physics::bodies::{
+    self as phys, RollPlaneInputs, RollPlaneOutputs, RollPlaneParams, roll_plane_inputs,
+    roll_plane_outputs,
+};
 use crate::variables;
 
 variables! {
@@ -11,33 +14,8 @@ variables! {
     pub struct RollPlaneBodyVars;
     /// Value references of [`RollPlaneBody`].
     pub mod vr;
-    f_l: Real, input, 0.0, "N", "Left strut force f_kl + f_dl between body and axle, positive in tension (6.1-6.4)";
-    f_r: Real, input, 0.0, "N", "Right strut force f_kr + f_dr between body and axle, positive in tension (6.1-6.4)";
-    f_tl: Real, input, 0.0, "N", "Left tire force on the axle, positive in tension: k_tl z_tl + c_tl zdot_tl (6.3, 6.4, 6.12)";
-    f_tr: Real, input, 0.0, "N", "Right tire force on the axle, positive in tension: k_tr z_tr + c_tr zdot_tr (6.3, 6.4, 6.12)";
-    a_lat_in: Real, input, 0.0, "m/s2", "External lateral acceleration, added to the built-in maneuver; positive toward the right side (6.135)";
-    x_s: Real, output, 0.0, "m", "Bounce of the sprung-mass cg from static equilibrium, up positive (6.1, 6.5)";
-    xdot_s: Real, output, 0.0, "m/s", "Sprung-mass bounce velocity";
-    xddot_s: Real, output(f_l, f_r) init(m_1), 0.0, "m/s2", "Sprung-mass bounce acceleration (6.1)";
-    phi_s: Real, output, 0.0, "rad", "Roll angle of the sprung mass, positive when the right side rises (6.2, 6.5)";
-    phidot_s: Real, output, 0.0, "rad/s", "Sprung-mass roll rate";
-    phiddot_s: Real, output(f_l, f_r, a_lat_in) init(m_1, I_1, l_l, l_r, h_2), 0.0, "rad/s2", "Sprung-mass roll acceleration (6.2)";
-    x_u: Real, output, 0.0, "m", "Bounce of the axle (unsprung mass) cg, up positive (6.3, 6.5)";
-    xdot_u: Real, output, 0.0, "m/s", "Axle bounce velocity";
-    xddot_u: Real, output(f_l, f_r, f_tl, f_tr) init(m_2), 0.0, "m/s2", "Axle bounce acceleration (6.3)";
-    phi_u: Real, output, 0.0, "rad", "Roll angle of the axle, positive when the right side rises (6.4, 6.5)";
-    phidot_u: Real, output, 0.0, "rad/s", "Axle roll rate";
-    phiddot_u: Real, output(f_l, f_r, f_tl, f_tr) init(I_2, l_l, l_r, l_wl, l_wr), 0.0, "rad/s2", "Axle roll acceleration (6.4)";
-    z_l: Real, output, 0.0, "m", "Left strut deflection, extension positive (6.8, 6.10)";
-    zdot_l: Real, output, 0.0, "m/s", "Left strut deflection rate (6.10)";
-    z_r: Real, output, 0.0, "m", "Right strut deflection, extension positive (6.8, 6.10)";
-    zdot_r: Real, output, 0.0, "m/s", "Right strut deflection rate (6.10)";
-    x_tl: Real, output, 0.0, "m", "Left tire upper (axle) point displacement x_u - l_wl phi_u (6.9, 6.11)";
-    xdot_tl: Real, output, 0.0, "m/s", "Left tire upper point velocity (6.11)";
-    x_tr: Real, output, 0.0, "m", "Right tire upper (axle) point displacement x_u + l_wr phi_u (6.9, 6.11)";
-    xdot_tr: Real, output, 0.0, "m/s", "Right tire upper point velocity (6.11)";
-    a_l: Real, output(a_lat_in), 0.0, "m/s2", "Total lateral acceleration: built-in maneuver (rounded step 3.38) plus a_lat_in";
-    T_sphi: Real, output(a_lat_in) init(m_1, h_2), 0.0, "N.m", "External roll moment on the sprung mass m_1 h_2 (a_l + g phi_s) (6.133-6.136)";
+    @inputs u = roll_plane_inputs;
+    @outputs y = roll_plane_outputs;
     @params p: RollPlaneParams;
 }
 
@@ -59,8 +37,8 @@ const INFO: ModelInfo = ModelInfo {
 body_model! {
     phys::RollPlaneBody: RollPlaneBodyVars, INFO;
     params p;
-    inputs RollPlaneInputs { f_l, f_r, f_tl, f_tr, a_lat_in }
-    outputs { x_s, xdot_s, xddot_s, phi_s, phidot_s, phiddot_s, x_u, xdot_u, xddot_u, phi_u, phidot_u, phiddot_u, z_l, zdot_l, z_r, zdot_r, x_tl, xdot_tl, x_tr, xdot_tr, a_l, T_sphi }
+    inputs u;
+    outputs y;
 }
 
 #[cfg(test)]

@@ -4,7 +4,9 @@
 
 use super::{Body, body_model};
 use crate::model::ModelInfo;
-use crate::physics::bodies::{self as phys, SdofInputs, SdofParams};
+use crate::physics::bodies::{
+    self as phys, SdofInputs, SdofOutputs, SdofParams, sdof_inputs, sdof_outputs,
+};
 use crate::variables;
 
 variables! {
@@ -12,18 +14,8 @@ variables! {
     pub struct SdofBodyVars;
     /// Value references of [`SdofBody`].
     pub mod vr;
-    f_1: Real, input, 0.0, "N", "Element force between mass and base, positive in tension (pulls the mass down), e.g. the damper force f_ds (3.1, 4.1) or the actuator force f_ca (2.1)";
-    f_2: Real, input, 0.0, "N", "Second element force between mass and base, positive in tension (2.1, 3.1)";
-    f_3: Real, input, 0.0, "N", "Third element force between mass and base, positive in tension (2.1, 3.1)";
-    x_1: Real, input, 0.0, "m", "Base displacement from static equilibrium, up positive (2.3)";
-    xdot_1: Real, input, 0.0, "m/s", "Base velocity (keep it consistent with the rate of x_1)";
-    xddot_1: Real, input, 0.0, "m/s2", "Base acceleration, used only for the output zddot";
-    x: Real, output, 0.0, "m", "Displacement of the mass from static equilibrium, up positive (2.1)";
-    xdot: Real, output, 0.0, "m/s", "Velocity of the mass";
-    xddot: Real, output(f_1, f_2, f_3, x_1, xdot_1) init(m, k, c), 0.0, "m/s2", "Acceleration of the mass, -(k z + c zdot + f_1 + f_2 + f_3) / m (2.1, 3.1, 4.1)";
-    z: Real, output(x_1), 0.0, "m", "Relative displacement z = x - x_1, extension positive (2.3)";
-    zdot: Real, output(xdot_1), 0.0, "m/s", "Relative velocity zdot = xdot - xdot_1 (2.3)";
-    zddot: Real, output(f_1, f_2, f_3, x_1, xdot_1, xddot_1) init(m, k, c), 0.0, "m/s2", "Relative acceleration zddot = xddot - xddot_1";
+    @inputs u = sdof_inputs;
+    @outputs y = sdof_outputs;
     @params p: SdofParams;
 }
 
@@ -45,8 +37,8 @@ const INFO: ModelInfo = ModelInfo {
 body_model! {
     phys::SdofBody: SdofBodyVars, INFO;
     params p;
-    inputs SdofInputs { x_1, xdot_1, xddot_1, f_1, f_2, f_3 }
-    outputs { x, xdot, xddot, z, zdot, zddot }
+    inputs u;
+    outputs y;
 }
 
 #[cfg(test)]

@@ -42,6 +42,7 @@ use nalgebra::{DMatrix, SMatrix, SVector};
 use serde::{Deserialize, Serialize, de::DeserializeOwned};
 
 use super::error::{PResult, PhysicsError, require_finite, require_positive};
+use crate::signals::Signals;
 
 /// `x` at which the rounded step `1 - e^{-x} (1 + x)` of (3.38) reaches 99 % of its final value.
 /// The roll-plane maneuver uses `lambda = ROUNDED_STEP_99_PERCENT / t_rise`.
@@ -59,9 +60,11 @@ pub trait RigidBody: Clone + Debug + Send + Serialize + DeserializeOwned + 'stat
     /// The parameters; `Default` is the thesis table.
     type Params: Clone + Debug + Default + PartialEq;
     type State: BodyState;
-    /// The inputs, also used for their rates `d/dt` over a step.
-    type Inputs: Copy + Debug + Default + PartialEq + Send + Serialize + DeserializeOwned;
-    type Outputs;
+    /// The inputs, also used for their rates `d/dt` over a step: the body FMU's input
+    /// variables (a [`signals!`](crate::signals) block).
+    type Inputs: Signals;
+    /// Every output: the body FMU's output variables (a [`signals!`](crate::signals) block).
+    type Outputs: Signals;
 
     /// Validates `params` and builds the state-space model (the body's `new`).
     fn build(params: Self::Params) -> PResult<Self>;
@@ -110,28 +113,22 @@ pub trait RigidBody: Clone + Debug + Send + Serialize + DeserializeOwned + 'stat
 /// vectors (exact: the outputs are linear without offset). One source of the physics.
 pub trait LinearBody: RigidBody {
     /// Names of the output vector `y`, those of the body FMU's output variables.
-    const OUTPUTS: &'static [&'static str];
+    const OUTPUTS: &'static [&'static str] = <Self::Outputs as Signals>::NAMES;
     /// Names of the input vector `u`, those of the body FMU's input variables.
-    const INPUTS: &'static [&'static str];
+    const INPUTS: &'static [&'static str] = <Self::Inputs as Signals>::NAMES;
 
     /// `A` (states x states) and `B` (states x inputs).
     fn state_matrices(&self) -> (DMatrix<f64>, DMatrix<f64>);
 
-    /// The output vector in the order of [`LinearBody::OUTPUTS`].
-    fn output_vector(outputs: &Self::Outputs) -> Vec<f64>;
-
-    /// The inputs of the vector `u` (order of [`LinearBody::INPUTS`]).
-    fn inputs_from(u: &[f64]) -> Self::Inputs;
-
     /// `C` (outputs x states) and `D` (outputs x inputs).
     fn output_matrices(&self) -> PResult<(DMatrix<f64>, DMatrix<f64>)> {
         let (n, m, p) = (Self::State::N, Self::INPUTS.len(), Self::OUTPUTS.len());
-        let zero_u = Self::inputs_from(&vec![0.0; m]);
+        let zero_u = Self::Inputs::default();
         let mut C = DMatrix::zeros(p, n);
         for i in 0..n {
             let mut e = vec![0.0; n];
             e[i] = 1.0;
-            let y = Self::output_vector(&self.outputs(&Self::State::read_from(&e), &zero_u)?);
+            let y = self.outputs(&Self::State::read_from(&e), &zero_u)?.values();
             C.set_column(i, &nalgebra::DVector::from_vec(y));
         }
         let zero_x = Self::State::read_from(&vec![0.0; n]);
@@ -139,10 +136,131 @@ pub trait LinearBody: RigidBody {
         for j in 0..m {
             let mut e = vec![0.0; m];
             e[j] = 1.0;
-            let y = Self::output_vector(&self.outputs(&zero_x, &Self::inputs_from(&e))?);
+            let y = self
+                .outputs(&zero_x, &Self::Inputs::from_slice(&e))?
+                .values();
             D.set_column(j, &nalgebra::DVector::from_vec(y));
         }
         Ok((C, D))
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The time-invariant bodies: their physics is one function, the rest is generic
+// ---------------------------------------------------------------------------------------------
+
+/// The physics of a time-invariant body whose state struct is the state vector of its
+/// state-space model (`N` states, `M` model inputs): every output from the parameters, the
+/// state and the inputs, and the state rate. [`ExactBody`] builds the state-space model from
+/// [`LinearPhysics::rate`] and steps it exactly; the SDOF isolator, the quarter vehicle and
+/// the pitch plane are such bodies (the roll plane, with its time-dependent maneuver, is not).
+pub trait LinearPhysics<const N: usize, const M: usize>:
+    Clone + Debug + Send + Serialize + DeserializeOwned + 'static
+{
+    /// The body's name in error messages (its FMU's model identifier).
+    const NAME: &'static str;
+    /// Whether the inputs are checked before a step: needed when an input does not enter the
+    /// step (then a non-finite value of it would not show in the result).
+    const CHECK_INPUTS_BEFORE_STEP: bool = false;
+    type Params: Clone + Debug + Default + PartialEq + Send + Serialize + DeserializeOwned;
+    type State: BodyState + ToVector<N> + FromVector<N>;
+    type Inputs: Signals + ToVector<M>;
+    type Outputs: Signals;
+
+    /// Refuses parameters outside the physics' domain, naming them.
+    fn validate(p: &Self::Params) -> PResult<()>;
+    /// The inputs of the model's input vector `u` (the inverse of [`ToVector::to_vector`]):
+    /// by default the signals in declaration order.
+    fn inputs_of(u: &SVector<f64, M>) -> Self::Inputs {
+        Self::Inputs::from_slice(u.as_slice())
+    }
+    /// Every output at an instant, accelerations included (inputs unchecked).
+    fn evaluate(p: &Self::Params, s: &Self::State, i: &Self::Inputs) -> Self::Outputs;
+    /// The state's time derivative (inputs unchecked).
+    fn rate(p: &Self::Params, s: &Self::State, i: &Self::Inputs) -> Self::State;
+}
+
+/// A time-invariant body of physics `P` with its exact stepper: the SDOF isolator, quarter
+/// vehicle and pitch plane ([`SdofBody`], [`QuarterCarBody`], [`PitchPlaneBody`]).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(bound = "")]
+pub struct ExactBody<P: LinearPhysics<N, M>, const N: usize, const M: usize> {
+    params: P::Params,
+    stepper: ExactStepper<N, M>,
+}
+
+impl<P: LinearPhysics<N, M>, const N: usize, const M: usize> ExactBody<P, N, M> {
+    /// Validates `params` and builds the state-space model (`A`, `B` from
+    /// [`LinearPhysics::rate`] on unit vectors).
+    pub fn new(params: P::Params) -> PResult<Self> {
+        P::validate(&params)?;
+        let p = params.clone();
+        let stepper = ExactStepper::from_linear_rhs(|x, u| {
+            P::rate(&p, &P::State::from_vector(x), &P::inputs_of(u)).to_vector()
+        });
+        Ok(Self { params, stepper })
+    }
+
+    pub fn params(&self) -> &P::Params {
+        &self.params
+    }
+
+    /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
+    pub fn step(
+        &mut self,
+        state: &mut P::State,
+        inputs: &P::Inputs,
+        rates: &P::Inputs,
+        h: f64,
+    ) -> PResult<()> {
+        if P::CHECK_INPUTS_BEFORE_STEP {
+            inputs.validate(false)?;
+            rates.validate(true)?;
+        }
+        self.stepper.step_state(P::NAME, state, inputs, rates, h)
+    }
+
+    /// `A` and `B` of the stepper as dynamic matrices.
+    fn matrices(&self) -> (DMatrix<f64>, DMatrix<f64>) {
+        let (A, B) = (self.stepper.A(), self.stepper.B());
+        (
+            DMatrix::from_column_slice(N, N, A.as_slice()),
+            DMatrix::from_column_slice(N, M, B.as_slice()),
+        )
+    }
+}
+
+impl<P: LinearPhysics<N, M>, const N: usize, const M: usize> RigidBody for ExactBody<P, N, M> {
+    type Params = P::Params;
+    type State = P::State;
+    type Inputs = P::Inputs;
+    type Outputs = P::Outputs;
+
+    fn build(params: P::Params) -> PResult<Self> {
+        Self::new(params)
+    }
+
+    #[inline]
+    fn step_at(
+        &mut self,
+        state: &mut P::State,
+        _t: f64,
+        inputs: &P::Inputs,
+        rates: &P::Inputs,
+        h: f64,
+    ) -> PResult<()> {
+        self.step(state, inputs, rates, h)
+    }
+
+    #[inline]
+    fn outputs(&self, state: &P::State, inputs: &P::Inputs) -> PResult<P::Outputs> {
+        inputs.validate(false)?;
+        Ok(P::evaluate(&self.params, state, inputs))
+    }
+
+    fn state_rate(&self, _t: f64, s: &P::State, inputs: &P::Inputs) -> PResult<P::State> {
+        inputs.validate(false)?;
+        Ok(P::rate(&self.params, s, inputs))
     }
 }
 
@@ -159,12 +277,12 @@ pub trait BodyState:
 }
 
 /// A state or input struct as the vector of its body's state-space model.
-trait ToVector<const N: usize>: Copy {
+pub trait ToVector<const N: usize>: Copy {
     fn to_vector(self) -> SVector<f64, N>;
 }
 
 /// A state struct from the state vector of its body's state-space model.
-trait FromVector<const N: usize> {
+pub trait FromVector<const N: usize> {
     fn from_vector(v: &SVector<f64, N>) -> Self;
 }
 
@@ -401,16 +519,7 @@ impl<const N: usize, const M: usize> ExactStepper<N, M> {
     }
 }
 
-/// Rejects the first non-finite input value (or input rate, `rate = true`), naming it.
-#[inline]
-fn require_inputs_finite(names: &[&str], values: &[f64], rate: bool) -> PResult<()> {
-    if values.iter().all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        non_finite_input(names, values, rate)
-    }
-}
-
+/// The error naming the first non-finite input value (or input rate, `rate = true`).
 #[cold]
 #[inline(never)]
 fn non_finite_input(names: &[&str], values: &[f64], rate: bool) -> PResult<()> {
@@ -428,6 +537,17 @@ fn non_finite_input(names: &[&str], values: &[f64], rate: bool) -> PResult<()> {
 trait BodyInputs {
     /// The first non-finite value as an error naming it (`rate`: as the rate of an input).
     fn validate(&self, rate: bool) -> PResult<()>;
+}
+
+impl<I: Signals> BodyInputs for I {
+    #[inline]
+    fn validate(&self, rate: bool) -> PResult<()> {
+        if self.all_finite() {
+            Ok(())
+        } else {
+            non_finite_input(I::NAMES, &self.values(), rate)
+        }
+    }
 }
 
 /// Rejects a step result that is not finite (overflow, or a non-finite input) instead of

@@ -5,10 +5,7 @@ use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
-use super::{
-    BodyInputs, ExactStepper, FromVector, LinearBody, RigidBody, ToVector, require_inputs_finite,
-    require_positive_sum, state_vector,
-};
+use super::{ExactBody, LinearBody, LinearPhysics, ToVector, require_positive_sum, state_vector};
 
 crate::params! {
     /// Parameters of the in-plane two-axle vehicle. Defaults: Table 5.2. The tires (`k_t1, k_t2` =
@@ -68,101 +65,72 @@ pub struct PitchPlaneState {
 
 state_vector!(PitchPlaneState, 8; x_s, theta_p, x_1, x_2, xdot_s, thetadot_p, xdot_1, xdot_2);
 
-/// Inputs of the in-plane vehicle (also used for their rates). All forces in N, tension +.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct PitchPlaneInputs {
-    /// Front / rear shock-absorber forces `f_s1`, `f_s2` (5.9).
-    pub f_s1: f64,
-    pub f_s2: f64,
-    /// Front / rear tire forces `f_t1 = k_t1 (x_1 - x_11) + c_t1 (xdot_1 - xdot_11)`, `f_t2` (5.5, 5.6).
-    pub f_t1: f64,
-    pub f_t2: f64,
-}
-
-impl PitchPlaneInputs {
-    const NAMES: [&'static str; 4] = ["f_s1", "f_s2", "f_t1", "f_t2"];
-}
-
-impl BodyInputs for PitchPlaneInputs {
-    fn validate(&self, rate: bool) -> PResult<()> {
-        require_inputs_finite(&Self::NAMES, self.to_vector().as_slice(), rate)
+crate::signals! {
+    /// Inputs of the in-plane vehicle (also used for their rates). All forces in N, tension +.
+    pub struct PitchPlaneInputs, list pitch_plane_inputs {
+        f_s1: "N", "Front shock-absorber (suspension element) force, positive in tension (5.3-5.5, 5.9)";
+        f_s2: "N", "Rear shock-absorber (suspension element) force, positive in tension (5.3, 5.4, 5.6, 5.9)";
+        f_t1: "N", "Front tire force on the front wheel, positive in tension: k_t1 (x_1 - x_11) + c_t1 (xdot_1 - xdot_11) (5.5)";
+        f_t2: "N", "Rear tire force on the rear wheel, positive in tension: k_t2 (x_2 - x_21) + c_t2 (xdot_2 - xdot_21) (5.6)";
     }
 }
 
 impl ToVector<4> for PitchPlaneInputs {
     #[inline]
     fn to_vector(self) -> SVector<f64, 4> {
-        SVector::from([self.f_s1, self.f_s2, self.f_t1, self.f_t2])
+        SVector::from(self.to_array())
     }
 }
 
-/// Accelerations of the in-plane vehicle.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct PitchPlaneAccelerations {
-    pub xddot_s: f64,
-    pub thetaddot_p: f64,
-    pub xddot_1: f64,
-    pub xddot_2: f64,
+crate::signals! {
+    /// Outputs of the in-plane vehicle (the wheel motions for the tires are `x_1, xdot_1, x_2, xdot_2`).
+    pub struct PitchPlaneOutputs, list pitch_plane_outputs {
+        x_s: "m", "Bounce of the sprung-mass cg from static equilibrium, up positive (5.3)";
+        theta_p: "rad", "Pitch angle of the sprung mass, positive when the rear rises / front goes down (5.4, 5.7, 5.8)";
+        x_1: "m", "Front wheel (unsprung mass) displacement, up positive: upper point of the front tire (5.5)";
+        x_2: "m", "Rear wheel (unsprung mass) displacement, up positive: upper point of the rear tire (5.6)";
+        xdot_s: "m/s", "Bounce velocity";
+        thetadot_p: "rad/s", "Pitch rate";
+        xdot_1: "m/s", "Front wheel velocity";
+        xdot_2: "m/s", "Rear wheel velocity";
+        xddot_s: "m/s2", "Bounce acceleration (5.3)", depends(f_s1, f_s2), init(m_s);
+        thetaddot_p: "rad/s2", "Pitch acceleration (5.4)", depends(f_s1, f_s2), init(I_s, l_f, l_r);
+        xddot_1: "m/s2", "Front wheel acceleration (5.5)", depends(f_s1, f_t1), init(m_u1);
+        xddot_2: "m/s2", "Rear wheel acceleration (5.6)", depends(f_s2, f_t2), init(m_u2);
+        z_1: "m", "Front suspension deflection z_1 = x_s - l_f theta_p - x_1, extension positive (5.7)";
+        z_2: "m", "Rear suspension deflection z_2 = x_s + l_r theta_p - x_2, extension positive (5.8)";
+        zdot_1: "m/s", "Front suspension deflection rate (5.7)";
+        zdot_2: "m/s", "Rear suspension deflection rate (5.8)";
+    }
 }
 
-/// Outputs of the in-plane vehicle (the wheel motions for the tires are `x_1, xdot_1, x_2, xdot_2`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct PitchPlaneOutputs {
-    pub x_s: f64,
-    pub theta_p: f64,
-    pub x_1: f64,
-    pub x_2: f64,
-    pub xdot_s: f64,
-    pub thetadot_p: f64,
-    pub xdot_1: f64,
-    pub xdot_2: f64,
-    pub xddot_s: f64,
-    pub thetaddot_p: f64,
-    pub xddot_1: f64,
-    pub xddot_2: f64,
-    /// Suspension deflections (5.7), (5.8) and their rates.
-    pub z_1: f64,
-    pub z_2: f64,
-    pub zdot_1: f64,
-    pub zdot_2: f64,
-}
-
-/// In-plane bounce-pitch vehicle (5.3)-(5.8) with built-in springs `k_s1`, `k_s2`.
+/// The physics of the in-plane bounce-pitch vehicle (5.3)-(5.8) with built-in springs
+/// `k_s1`, `k_s2`: the body is [`PitchPlaneBody`].
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct PitchPlaneBody {
-    params: PitchPlaneParams,
-    stepper: ExactStepper<8, 4>,
-}
+pub struct PitchPlane;
 
-impl PitchPlaneBody {
-    pub fn new(params: PitchPlaneParams) -> PResult<Self> {
-        params.validate()?;
-        let p = params.clone();
-        let stepper = ExactStepper::from_linear_rhs(|x, u| {
-            let s = PitchPlaneState::from_vector(x);
-            let i = PitchPlaneInputs {
-                f_s1: u[0],
-                f_s2: u[1],
-                f_t1: u[2],
-                f_t2: u[3],
-            };
-            Self::rate(&p, &s, &i).to_vector()
-        });
-        Ok(Self { params, stepper })
-    }
+/// In-plane bounce-pitch vehicle (5.3)-(5.8), stepped exactly.
+pub type PitchPlaneBody = ExactBody<PitchPlane, 8, 4>;
 
-    pub fn params(&self) -> &PitchPlaneParams {
-        &self.params
+impl LinearPhysics<8, 4> for PitchPlane {
+    const NAME: &'static str = "PitchPlaneBody";
+    type Params = PitchPlaneParams;
+    type State = PitchPlaneState;
+    type Inputs = PitchPlaneInputs;
+    type Outputs = PitchPlaneOutputs;
+
+    fn validate(p: &PitchPlaneParams) -> PResult<()> {
+        p.validate()
     }
 
     /// (5.3)-(5.6) as `M qddot = -T^T (k_s z + c_s zdot + f_s) - [0, 0, f_t1, f_t2]`, with
     /// `z = T q` (5.7, 5.8) and `M = diag(m_s, I_s, m_u1, m_u2)`: the tension forces' virtual work is
     /// `-f . dz`, so the same matrix `T` gives the deflections and the generalized forces.
-    fn accelerations_unchecked(
+    fn evaluate(
         p: &PitchPlaneParams,
         s: &PitchPlaneState,
         i: &PitchPlaneInputs,
-    ) -> PitchPlaneAccelerations {
+    ) -> PitchPlaneOutputs {
         let T = p.suspension_transform();
         let q = SVector::<f64, 4>::from([s.x_s, s.theta_p, s.x_1, s.x_2]);
         let qdot = SVector::<f64, 4>::from([s.xdot_s, s.thetadot_p, s.xdot_1, s.xdot_2]);
@@ -173,86 +141,7 @@ impl PitchPlaneBody {
         ]);
         let Q = -(T.transpose() * suspension_tension)
             - SVector::<f64, 4>::from([0.0, 0.0, i.f_t1, i.f_t2]);
-        PitchPlaneAccelerations {
-            xddot_s: Q[0] / p.m_s,
-            thetaddot_p: Q[1] / p.I_s,
-            xddot_1: Q[2] / p.m_u1,
-            xddot_2: Q[3] / p.m_u2,
-        }
-    }
-
-    /// The state's time derivative: velocities and the accelerations (5.3)-(5.6).
-    fn rate(p: &PitchPlaneParams, s: &PitchPlaneState, i: &PitchPlaneInputs) -> PitchPlaneState {
-        let a = Self::accelerations_unchecked(p, s, i);
-        PitchPlaneState {
-            x_s: s.xdot_s,
-            theta_p: s.thetadot_p,
-            x_1: s.xdot_1,
-            x_2: s.xdot_2,
-            xdot_s: a.xddot_s,
-            thetadot_p: a.thetaddot_p,
-            xdot_1: a.xddot_1,
-            xdot_2: a.xddot_2,
-        }
-    }
-
-    /// Accelerations at the current instant (direct feedthrough), (5.3)-(5.6).
-    pub fn accelerations(
-        &self,
-        state: &PitchPlaneState,
-        inputs: &PitchPlaneInputs,
-    ) -> PResult<PitchPlaneAccelerations> {
-        inputs.validate(false)?;
-        Ok(Self::accelerations_unchecked(&self.params, state, inputs))
-    }
-
-    /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
-    pub fn step(
-        &mut self,
-        state: &mut PitchPlaneState,
-        inputs: &PitchPlaneInputs,
-        rates: &PitchPlaneInputs,
-        h: f64,
-    ) -> PResult<()> {
-        self.stepper
-            .step_state("PitchPlaneBody", state, inputs, rates, h)
-    }
-}
-
-impl RigidBody for PitchPlaneBody {
-    type Params = PitchPlaneParams;
-    type State = PitchPlaneState;
-    type Inputs = PitchPlaneInputs;
-    type Outputs = PitchPlaneOutputs;
-
-    fn build(params: PitchPlaneParams) -> PResult<Self> {
-        Self::new(params)
-    }
-
-    #[inline]
-    fn step_at(
-        &mut self,
-        state: &mut PitchPlaneState,
-        _t: f64,
-        inputs: &PitchPlaneInputs,
-        rates: &PitchPlaneInputs,
-        h: f64,
-    ) -> PResult<()> {
-        self.step(state, inputs, rates, h)
-    }
-
-    #[inline]
-    fn outputs(
-        &self,
-        state: &PitchPlaneState,
-        inputs: &PitchPlaneInputs,
-    ) -> PResult<PitchPlaneOutputs> {
-        let a = self.accelerations(state, inputs)?;
-        let T = self.params.suspension_transform();
-        let s = state;
-        let z = T * SVector::<f64, 4>::from([s.x_s, s.theta_p, s.x_1, s.x_2]);
-        let zdot = T * SVector::<f64, 4>::from([s.xdot_s, s.thetadot_p, s.xdot_1, s.xdot_2]);
-        Ok(PitchPlaneOutputs {
+        PitchPlaneOutputs {
             x_s: s.x_s,
             theta_p: s.theta_p,
             x_1: s.x_1,
@@ -261,85 +150,36 @@ impl RigidBody for PitchPlaneBody {
             thetadot_p: s.thetadot_p,
             xdot_1: s.xdot_1,
             xdot_2: s.xdot_2,
-            xddot_s: a.xddot_s,
-            thetaddot_p: a.thetaddot_p,
-            xddot_1: a.xddot_1,
-            xddot_2: a.xddot_2,
+            xddot_s: Q[0] / p.m_s,
+            thetaddot_p: Q[1] / p.I_s,
+            xddot_1: Q[2] / p.m_u1,
+            xddot_2: Q[3] / p.m_u2,
             z_1: z[0],
             z_2: z[1],
             zdot_1: zdot[0],
             zdot_2: zdot[1],
-        })
+        }
     }
 
-    fn state_rate(
-        &self,
-        _t: f64,
-        s: &PitchPlaneState,
-        inputs: &PitchPlaneInputs,
-    ) -> PResult<PitchPlaneState> {
-        inputs.validate(false)?;
-        Ok(Self::rate(&self.params, s, inputs))
+    /// The state's time derivative: velocities and the accelerations (5.3)-(5.6).
+    fn rate(p: &PitchPlaneParams, s: &PitchPlaneState, i: &PitchPlaneInputs) -> PitchPlaneState {
+        let o = Self::evaluate(p, s, i);
+        PitchPlaneState {
+            x_s: s.xdot_s,
+            theta_p: s.thetadot_p,
+            x_1: s.xdot_1,
+            x_2: s.xdot_2,
+            xdot_s: o.xddot_s,
+            thetadot_p: o.thetaddot_p,
+            xdot_1: o.xddot_1,
+            xdot_2: o.xddot_2,
+        }
     }
 }
 
 impl LinearBody for PitchPlaneBody {
-    const OUTPUTS: &'static [&'static str] = &[
-        "x_s",
-        "theta_p",
-        "x_1",
-        "x_2",
-        "xdot_s",
-        "thetadot_p",
-        "xdot_1",
-        "xdot_2",
-        "xddot_s",
-        "thetaddot_p",
-        "xddot_1",
-        "xddot_2",
-        "z_1",
-        "z_2",
-        "zdot_1",
-        "zdot_2",
-    ];
-    const INPUTS: &'static [&'static str] = &PitchPlaneInputs::NAMES;
-
     fn state_matrices(&self) -> (nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>) {
-        let (A, B) = (self.stepper.A(), self.stepper.B());
-        (
-            nalgebra::DMatrix::from_column_slice(8, 8, A.as_slice()),
-            nalgebra::DMatrix::from_column_slice(8, 4, B.as_slice()),
-        )
-    }
-
-    fn output_vector(o: &PitchPlaneOutputs) -> Vec<f64> {
-        vec![
-            o.x_s,
-            o.theta_p,
-            o.x_1,
-            o.x_2,
-            o.xdot_s,
-            o.thetadot_p,
-            o.xdot_1,
-            o.xdot_2,
-            o.xddot_s,
-            o.thetaddot_p,
-            o.xddot_1,
-            o.xddot_2,
-            o.z_1,
-            o.z_2,
-            o.zdot_1,
-            o.zdot_2,
-        ]
-    }
-
-    fn inputs_from(u: &[f64]) -> PitchPlaneInputs {
-        PitchPlaneInputs {
-            f_s1: u[0],
-            f_s2: u[1],
-            f_t1: u[2],
-            f_t2: u[3],
-        }
+        self.matrices()
     }
 }
 
@@ -347,6 +187,7 @@ impl LinearBody for PitchPlaneBody {
 mod tests {
     use super::*;
     use crate::physics::bodies::test_support::{rk4, simpson};
+    use crate::physics::bodies::{FromVector, RigidBody};
     use approx::assert_relative_eq;
 
     #[test]
@@ -355,7 +196,7 @@ mod tests {
         let at_rest = PitchPlaneState::default();
         // Front shock absorber pulling 100 N: body front down, front wheel up, nose-down pitch +.
         let a = body
-            .accelerations(
+            .outputs(
                 &at_rest,
                 &PitchPlaneInputs {
                     f_s1: 100.0,
@@ -369,7 +210,7 @@ mod tests {
         assert_eq!(a.xddot_2, 0.0);
         // Rear tire pulling 200 N: only the rear wheel accelerates (down).
         let a = body
-            .accelerations(
+            .outputs(
                 &at_rest,
                 &PitchPlaneInputs {
                     f_t2: 200.0,
@@ -470,7 +311,7 @@ mod tests {
         let (h, n) = (1e-3, 1000);
         let reference = rk4(s.to_vector(), h * n as f64, 20 * n, |x, t| {
             let st = PitchPlaneState::from_vector(x);
-            let a = PitchPlaneBody::accelerations_unchecked(&p, &st, &at(t));
+            let a = PitchPlane::evaluate(&p, &st, &at(t));
             SVector::from([
                 x[4],
                 x[5],

@@ -6,10 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::super::elements::G;
 use super::super::error::{PResult, require_non_negative, require_positive};
-use super::{
-    BodyInputs, ExactStepper, FromVector, LinearBody, RigidBody, ToVector, require_inputs_finite,
-    state_vector,
-};
+use super::{ExactBody, LinearBody, LinearPhysics, ToVector, state_vector};
 
 crate::params! {
     /// Parameters of the quarter vehicle. Defaults: Table 5.1. The tire (`k_t` = 160000 N/m in
@@ -49,208 +46,95 @@ pub struct QuarterCarState {
 
 state_vector!(QuarterCarState, 4; x_s, x_u, xdot_s, xdot_u);
 
-/// Inputs of the quarter vehicle (also used for their rates).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct QuarterCarInputs {
-    /// Suspension element force `f_s` (N, tension +), e.g. `f_a + f_d` of (5.1).
-    pub f_s: f64,
-    /// Tire force `f_t` (N, tension +: pulls the wheel down when stretched), `k_t (x_u - x_1)` in (5.2).
-    pub f_t: f64,
-}
-
-impl QuarterCarInputs {
-    const NAMES: [&'static str; 2] = ["f_s", "f_t"];
-}
-
-impl BodyInputs for QuarterCarInputs {
-    fn validate(&self, rate: bool) -> PResult<()> {
-        require_inputs_finite(&Self::NAMES, &[self.f_s, self.f_t], rate)
+crate::signals! {
+    /// Inputs of the quarter vehicle (also used for their rates).
+    pub struct QuarterCarInputs, list quarter_car_inputs {
+        f_s: "N", "Suspension element force between sprung and unsprung mass, positive in tension, e.g. f_a + f_d (5.1, 5.2)";
+        f_t: "N", "Tire force on the wheel, positive in tension (pulls the wheel down), k_t (x_u - x_r) in (5.2)";
     }
 }
 
 impl ToVector<2> for QuarterCarInputs {
     #[inline]
     fn to_vector(self) -> SVector<f64, 2> {
-        SVector::from([self.f_s, self.f_t])
+        SVector::from(self.to_array())
     }
 }
 
-/// Accelerations of the quarter vehicle.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct QuarterCarAccelerations {
-    pub xddot_s: f64,
-    pub xddot_u: f64,
+crate::signals! {
+    /// Outputs of the quarter vehicle.
+    pub struct QuarterCarOutputs, list quarter_car_outputs {
+        x_s: "m", "Sprung-mass displacement from static equilibrium, up positive (x of 5.1)";
+        xdot_s: "m/s", "Sprung-mass velocity";
+        xddot_s: "m/s2", "Sprung-mass acceleration, -(k_s z + c_s zdot + f_s) / m_s (5.1)", depends(f_s), init(m_s);
+        x_u: "m", "Unsprung-mass (wheel) displacement from static equilibrium, up positive (5.2)";
+        xdot_u: "m/s", "Unsprung-mass velocity";
+        xddot_u: "m/s2", "Unsprung-mass acceleration, (k_s z + c_s zdot + f_s - f_t) / m_u (5.2)", depends(f_s, f_t), init(m_u);
+        z: "m", "Suspension deflection z = x_s - x_u, extension positive";
+        zdot: "m/s", "Suspension deflection rate zdot = xdot_s - xdot_u";
+    }
 }
 
-/// Outputs of the quarter vehicle.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct QuarterCarOutputs {
-    pub x_s: f64,
-    pub xdot_s: f64,
-    pub xddot_s: f64,
-    pub x_u: f64,
-    pub xdot_u: f64,
-    pub xddot_u: f64,
-    /// Suspension deflection `z = x_s - x_u` (extension +).
-    pub z: f64,
-    pub zdot: f64,
-}
-
-/// Quarter vehicle (5.1), (5.2) with built-in spring `k_s` and optional damper `c_s`.
+/// The physics of the quarter vehicle (5.1), (5.2) with built-in spring `k_s` and optional
+/// damper `c_s`: the body is [`QuarterCarBody`].
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct QuarterCarBody {
-    params: QuarterCarParams,
-    stepper: ExactStepper<4, 2>,
-}
+pub struct QuarterCar;
 
-impl QuarterCarBody {
-    pub fn new(params: QuarterCarParams) -> PResult<Self> {
-        params.validate()?;
-        let p = params.clone();
-        let stepper = ExactStepper::from_linear_rhs(|x, u| {
-            let i = QuarterCarInputs {
-                f_s: u[0],
-                f_t: u[1],
-            };
-            Self::rate(&p, &QuarterCarState::from_vector(x), &i).to_vector()
-        });
-        Ok(Self { params, stepper })
-    }
+/// Quarter vehicle (5.1), (5.2), stepped exactly.
+pub type QuarterCarBody = ExactBody<QuarterCar, 4, 2>;
 
-    pub fn params(&self) -> &QuarterCarParams {
-        &self.params
-    }
-
-    /// (5.1): `m_s xddot_s = -(k_s z + c_s zdot + f_s)`; (5.2): `m_u xddot_u = k_s z + c_s zdot + f_s - f_t`.
-    fn accelerations_unchecked(
-        p: &QuarterCarParams,
-        s: &QuarterCarState,
-        i: &QuarterCarInputs,
-    ) -> QuarterCarAccelerations {
-        let suspension_tension = p.k_s * (s.x_s - s.x_u) + p.c_s * (s.xdot_s - s.xdot_u) + i.f_s;
-        QuarterCarAccelerations {
-            xddot_s: -suspension_tension / p.m_s,
-            xddot_u: (suspension_tension - i.f_t) / p.m_u,
-        }
-    }
-
-    /// The state's time derivative: velocities and the accelerations (5.1), (5.2).
-    fn rate(p: &QuarterCarParams, s: &QuarterCarState, i: &QuarterCarInputs) -> QuarterCarState {
-        let a = Self::accelerations_unchecked(p, s, i);
-        QuarterCarState {
-            x_s: s.xdot_s,
-            x_u: s.xdot_u,
-            xdot_s: a.xddot_s,
-            xdot_u: a.xddot_u,
-        }
-    }
-
-    /// Accelerations at the current instant (direct feedthrough), (5.1), (5.2).
-    pub fn accelerations(
-        &self,
-        state: &QuarterCarState,
-        inputs: &QuarterCarInputs,
-    ) -> PResult<QuarterCarAccelerations> {
-        inputs.validate(false)?;
-        Ok(Self::accelerations_unchecked(&self.params, state, inputs))
-    }
-
-    /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
-    pub fn step(
-        &mut self,
-        state: &mut QuarterCarState,
-        inputs: &QuarterCarInputs,
-        rates: &QuarterCarInputs,
-        h: f64,
-    ) -> PResult<()> {
-        self.stepper
-            .step_state("QuarterCarBody", state, inputs, rates, h)
-    }
-}
-
-impl RigidBody for QuarterCarBody {
+impl LinearPhysics<4, 2> for QuarterCar {
+    const NAME: &'static str = "QuarterCarBody";
     type Params = QuarterCarParams;
     type State = QuarterCarState;
     type Inputs = QuarterCarInputs;
     type Outputs = QuarterCarOutputs;
 
-    fn build(params: QuarterCarParams) -> PResult<Self> {
-        Self::new(params)
+    fn validate(p: &QuarterCarParams) -> PResult<()> {
+        p.validate()
     }
 
-    #[inline]
-    fn step_at(
-        &mut self,
-        state: &mut QuarterCarState,
-        _t: f64,
-        inputs: &QuarterCarInputs,
-        rates: &QuarterCarInputs,
-        h: f64,
-    ) -> PResult<()> {
-        self.step(state, inputs, rates, h)
-    }
-
-    #[inline]
-    fn outputs(
-        &self,
-        state: &QuarterCarState,
-        inputs: &QuarterCarInputs,
-    ) -> PResult<QuarterCarOutputs> {
-        let a = self.accelerations(state, inputs)?;
-        Ok(QuarterCarOutputs {
-            x_s: state.x_s,
-            xdot_s: state.xdot_s,
-            xddot_s: a.xddot_s,
-            x_u: state.x_u,
-            xdot_u: state.xdot_u,
-            xddot_u: a.xddot_u,
-            z: state.x_s - state.x_u,
-            zdot: state.xdot_s - state.xdot_u,
-        })
-    }
-
-    fn state_rate(
-        &self,
-        _t: f64,
+    /// (5.1): `m_s xddot_s = -(k_s z + c_s zdot + f_s)`; (5.2): `m_u xddot_u = k_s z + c_s zdot + f_s - f_t`.
+    fn evaluate(
+        p: &QuarterCarParams,
         s: &QuarterCarState,
-        inputs: &QuarterCarInputs,
-    ) -> PResult<QuarterCarState> {
-        inputs.validate(false)?;
-        Ok(Self::rate(&self.params, s, inputs))
+        i: &QuarterCarInputs,
+    ) -> QuarterCarOutputs {
+        let suspension_tension = p.k_s * (s.x_s - s.x_u) + p.c_s * (s.xdot_s - s.xdot_u) + i.f_s;
+        QuarterCarOutputs {
+            x_s: s.x_s,
+            xdot_s: s.xdot_s,
+            xddot_s: -suspension_tension / p.m_s,
+            x_u: s.x_u,
+            xdot_u: s.xdot_u,
+            xddot_u: (suspension_tension - i.f_t) / p.m_u,
+            z: s.x_s - s.x_u,
+            zdot: s.xdot_s - s.xdot_u,
+        }
+    }
+
+    /// The state's time derivative: velocities and the accelerations (5.1), (5.2).
+    fn rate(p: &QuarterCarParams, s: &QuarterCarState, i: &QuarterCarInputs) -> QuarterCarState {
+        let o = Self::evaluate(p, s, i);
+        QuarterCarState {
+            x_s: s.xdot_s,
+            x_u: s.xdot_u,
+            xdot_s: o.xddot_s,
+            xdot_u: o.xddot_u,
+        }
     }
 }
 
 impl LinearBody for QuarterCarBody {
-    const OUTPUTS: &'static [&'static str] = &[
-        "x_s", "xdot_s", "xddot_s", "x_u", "xdot_u", "xddot_u", "z", "zdot",
-    ];
-    const INPUTS: &'static [&'static str] = &QuarterCarInputs::NAMES;
-
     fn state_matrices(&self) -> (nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>) {
-        let (A, B) = (self.stepper.A(), self.stepper.B());
-        (
-            nalgebra::DMatrix::from_column_slice(4, 4, A.as_slice()),
-            nalgebra::DMatrix::from_column_slice(4, 2, B.as_slice()),
-        )
-    }
-
-    fn output_vector(o: &QuarterCarOutputs) -> Vec<f64> {
-        vec![
-            o.x_s, o.xdot_s, o.xddot_s, o.x_u, o.xdot_u, o.xddot_u, o.z, o.zdot,
-        ]
-    }
-
-    fn inputs_from(u: &[f64]) -> QuarterCarInputs {
-        QuarterCarInputs {
-            f_s: u[0],
-            f_t: u[1],
-        }
+        self.matrices()
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::bodies::RigidBody;
     use crate::physics::bodies::test_support::{rk4, simpson};
     use approx::assert_relative_eq;
 
@@ -272,7 +156,7 @@ mod tests {
             f_t: -400.0,
         };
         // k_s z = 16000 * 0.03 = 480, c_s zdot = 1000 * (-0.2) = -200, + f_s = 150: tension 430 N.
-        let a = body.accelerations(&s, &i).unwrap();
+        let a = body.outputs(&s, &i).unwrap();
         assert_relative_eq!(a.xddot_s, -430.0 / 240.0, max_relative = 1e-14);
         assert_relative_eq!(a.xddot_u, (430.0 + 400.0) / 36.0, max_relative = 1e-14);
         let o = body.outputs(&s, &i).unwrap();
@@ -341,7 +225,7 @@ mod tests {
                         xdot_s: x[2],
                         xdot_u: x[3],
                     };
-                    let a = QuarterCarBody::accelerations_unchecked(
+                    let a = QuarterCar::evaluate(
                         &p,
                         &st,
                         &QuarterCarInputs {

@@ -5,9 +5,7 @@ use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
 use super::super::error::{PResult, require_non_negative, require_positive};
-use super::{
-    BodyInputs, ExactStepper, FromVector, RigidBody, ToVector, require_inputs_finite, state_vector,
-};
+use super::{ExactBody, LinearPhysics, ToVector, state_vector};
 
 crate::params! {
     /// Parameters of the base-excited SDOF isolator. Defaults: Table 3.1.
@@ -43,39 +41,17 @@ pub struct SdofState {
 
 state_vector!(SdofState, 2; x, xdot);
 
-/// Inputs of the SDOF isolator (also used for their rates `d/dt` over a step).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct SdofInputs {
-    /// Base displacement `x_1` (m), (2.3).
-    pub x_1: f64,
-    /// Base velocity `xdot_1` (m/s).
-    pub xdot_1: f64,
-    /// Base acceleration `xddot_1` (m/s^2): used only for the output `zddot`.
-    pub xddot_1: f64,
-    /// Element forces `f_1, f_2, f_3` (N, tension +) between mass and base, e.g. the damper force
-    /// `f_ds` of (3.1)/(4.1) or the active force `f_ca` of (2.1).
-    pub f_1: f64,
-    pub f_2: f64,
-    pub f_3: f64,
-}
-
-impl SdofInputs {
-    const NAMES: [&'static str; 6] = ["x_1", "xdot_1", "xddot_1", "f_1", "f_2", "f_3"];
-    fn values(&self) -> [f64; 6] {
-        [
-            self.x_1,
-            self.xdot_1,
-            self.xddot_1,
-            self.f_1,
-            self.f_2,
-            self.f_3,
-        ]
-    }
-}
-
-impl BodyInputs for SdofInputs {
-    fn validate(&self, rate: bool) -> PResult<()> {
-        require_inputs_finite(&Self::NAMES, &self.values(), rate)
+crate::signals! {
+    /// Inputs of the SDOF isolator (also used for their rates `d/dt` over a step): the element
+    /// forces between mass and base (e.g. the damper force `f_ds` of (3.1)/(4.1) or the active
+    /// force `f_ca` of (2.1)) and the base motion.
+    pub struct SdofInputs, list sdof_inputs {
+        f_1: "N", "Element force between mass and base, positive in tension (pulls the mass down), e.g. the damper force f_ds (3.1, 4.1) or the actuator force f_ca (2.1)";
+        f_2: "N", "Second element force between mass and base, positive in tension (2.1, 3.1)";
+        f_3: "N", "Third element force between mass and base, positive in tension (2.1, 3.1)";
+        x_1: "m", "Base displacement from static equilibrium, up positive (2.3)";
+        xdot_1: "m/s", "Base velocity (keep it consistent with the rate of x_1)";
+        xddot_1: "m/s2", "Base acceleration, used only for the output zddot";
     }
 }
 
@@ -87,132 +63,79 @@ impl ToVector<5> for SdofInputs {
     }
 }
 
-/// Outputs of the SDOF isolator.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct SdofOutputs {
-    pub x: f64,
-    pub xdot: f64,
-    pub xddot: f64,
-    /// `z = x - x_1` (2.3)
-    pub z: f64,
-    pub zdot: f64,
-    pub zddot: f64,
+crate::signals! {
+    /// Outputs of the SDOF isolator.
+    pub struct SdofOutputs, list sdof_outputs {
+        x: "m", "Displacement of the mass from static equilibrium, up positive (2.1)";
+        xdot: "m/s", "Velocity of the mass";
+        xddot: "m/s2", "Acceleration of the mass, -(k z + c zdot + f_1 + f_2 + f_3) / m (2.1, 3.1, 4.1)", depends(f_1, f_2, f_3, x_1, xdot_1), init(m, k, c);
+        z: "m", "Relative displacement z = x - x_1, extension positive (2.3)", depends(x_1);
+        zdot: "m/s", "Relative velocity zdot = xdot - xdot_1 (2.3)", depends(xdot_1);
+        zddot: "m/s2", "Relative acceleration zddot = xddot - xddot_1", depends(f_1, f_2, f_3, x_1, xdot_1, xddot_1), init(m, k, c);
+    }
 }
 
-/// SDOF isolator `m xddot + k z + c zdot + f_1 + f_2 + f_3 = 0`, `z = x - x_1` (2.1-2.3, 3.1-3.3, 4.1).
+/// The physics of the SDOF isolator `m xddot + k z + c zdot + f_1 + f_2 + f_3 = 0`,
+/// `z = x - x_1` (2.1-2.3, 3.1-3.3, 4.1): the body is [`SdofBody`].
 #[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct SdofBody {
-    params: SdofParams,
-    stepper: ExactStepper<2, 5>,
-}
+pub struct Sdof;
 
-impl SdofBody {
-    /// Validates `params` and builds the state-space model.
-    pub fn new(params: SdofParams) -> PResult<Self> {
-        params.validate()?;
-        let p = params.clone();
-        let stepper = ExactStepper::from_linear_rhs(|x, u| {
-            let s = SdofState::from_vector(x);
-            let i = SdofInputs {
-                x_1: u[0],
-                xdot_1: u[1],
-                xddot_1: 0.0,
-                f_1: u[2],
-                f_2: u[3],
-                f_3: u[4],
-            };
-            Self::rate(&p, &s, &i).to_vector()
-        });
-        Ok(Self { params, stepper })
+/// The SDOF isolator, stepped exactly.
+pub type SdofBody = ExactBody<Sdof, 2, 5>;
+
+impl LinearPhysics<2, 5> for Sdof {
+    const NAME: &'static str = "SdofBody";
+    /// `xddot_1` does not enter the step, so a non-finite value of it would not show in the
+    /// result: the inputs are checked up front, unlike the other bodies.
+    const CHECK_INPUTS_BEFORE_STEP: bool = true;
+    type Params = SdofParams;
+    type State = SdofState;
+    type Inputs = SdofInputs;
+    type Outputs = SdofOutputs;
+
+    fn validate(p: &SdofParams) -> PResult<()> {
+        p.validate()
     }
 
-    pub fn params(&self) -> &SdofParams {
-        &self.params
+    fn inputs_of(u: &SVector<f64, 5>) -> SdofInputs {
+        SdofInputs {
+            x_1: u[0],
+            xdot_1: u[1],
+            xddot_1: 0.0,
+            f_1: u[2],
+            f_2: u[3],
+            f_3: u[4],
+        }
     }
 
     /// (2.1)/(3.1) with (2.2)/(3.2): `xddot = -(k z + c zdot + f_1 + f_2 + f_3) / m`.
-    fn acceleration_unchecked(p: &SdofParams, s: &SdofState, i: &SdofInputs) -> f64 {
+    fn evaluate(p: &SdofParams, s: &SdofState, i: &SdofInputs) -> SdofOutputs {
         let z = s.x - i.x_1;
         let zdot = s.xdot - i.xdot_1;
-        -(p.k * z + p.c * zdot + i.f_1 + i.f_2 + i.f_3) / p.m
+        let xddot = -(p.k * z + p.c * zdot + i.f_1 + i.f_2 + i.f_3) / p.m;
+        SdofOutputs {
+            x: s.x,
+            xdot: s.xdot,
+            xddot,
+            z,
+            zdot,
+            zddot: xddot - i.xddot_1,
+        }
     }
 
     /// The state's time derivative `(xdot, xddot)`.
     fn rate(p: &SdofParams, s: &SdofState, i: &SdofInputs) -> SdofState {
         SdofState {
             x: s.xdot,
-            xdot: Self::acceleration_unchecked(p, s, i),
+            xdot: Self::evaluate(p, s, i).xddot,
         }
-    }
-
-    /// Acceleration `xddot` of the mass (direct feedthrough of the forces), (2.1)/(3.1).
-    #[inline]
-    pub fn acceleration(&self, state: &SdofState, inputs: &SdofInputs) -> PResult<f64> {
-        inputs.validate(false)?;
-        Ok(Self::acceleration_unchecked(&self.params, state, inputs))
-    }
-
-    /// Exact step of length `h` for inputs `inputs + rates * s`. On error the state is unchanged.
-    pub fn step(
-        &mut self,
-        state: &mut SdofState,
-        inputs: &SdofInputs,
-        rates: &SdofInputs,
-        h: f64,
-    ) -> PResult<()> {
-        // Checked up front, unlike the other bodies: `xddot_1` does not enter the step, so a
-        // non-finite value of it would not show in the result.
-        inputs.validate(false)?;
-        rates.validate(true)?;
-        self.stepper.step_state("SdofBody", state, inputs, rates, h)
-    }
-}
-
-impl RigidBody for SdofBody {
-    type Params = SdofParams;
-    type State = SdofState;
-    type Inputs = SdofInputs;
-    type Outputs = SdofOutputs;
-
-    fn build(params: SdofParams) -> PResult<Self> {
-        Self::new(params)
-    }
-
-    #[inline]
-    fn step_at(
-        &mut self,
-        state: &mut SdofState,
-        _t: f64,
-        inputs: &SdofInputs,
-        rates: &SdofInputs,
-        h: f64,
-    ) -> PResult<()> {
-        self.step(state, inputs, rates, h)
-    }
-
-    /// All outputs at the current instant.
-    #[inline]
-    fn outputs(&self, state: &SdofState, inputs: &SdofInputs) -> PResult<SdofOutputs> {
-        let xddot = self.acceleration(state, inputs)?;
-        Ok(SdofOutputs {
-            x: state.x,
-            xdot: state.xdot,
-            xddot,
-            z: state.x - inputs.x_1,
-            zdot: state.xdot - inputs.xdot_1,
-            zddot: xddot - inputs.xddot_1,
-        })
-    }
-
-    fn state_rate(&self, _t: f64, s: &SdofState, inputs: &SdofInputs) -> PResult<SdofState> {
-        inputs.validate(false)?;
-        Ok(Self::rate(&self.params, s, inputs))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::bodies::RigidBody;
     use crate::physics::bodies::test_support::{rk4, simpson};
     use approx::assert_relative_eq;
 
@@ -324,7 +247,7 @@ mod tests {
                     f_2: i.f_2 + r.f_2 * t,
                     f_3: i.f_3 + r.f_3 * t,
                 };
-                SVector::from([x[1], SdofBody::acceleration_unchecked(&p, &st, &it)])
+                SVector::from([x[1], Sdof::evaluate(&p, &st, &it).xddot])
             });
             body.step(&mut s, &i, &r, h).unwrap();
             assert_relative_eq!(s.x, reference[0], epsilon = 1e-13, max_relative = 1e-10);

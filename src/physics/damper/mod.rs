@@ -53,6 +53,27 @@ mod variants;
 pub use energy::*;
 pub use variants::*;
 
+crate::signals! {
+    /// What the damper publishes at an instant, in every variant: the forces and pressures of
+    /// chapter 3 (variants 1-4, from `(z, zdot, xdot)` at the instant) and chapter 4 (variants
+    /// 5, 6, from the state: the dependencies declared are those of chapter 3, which include
+    /// none of chapter 4's), and the relief-valve motion of chapter 4. The dependency names are
+    /// the damper FMU's inputs, parameters and groups of parameters (`STATIC` (3.5)-(3.7),
+    /// `FLOW` (3.11)-(3.18), `LIMIT` (3.36), (3.37)).
+    pub struct DamperOutputs, list damper_output_signals {
+        f: "N", "Total dynamic damper force from static equilibrium, tension positive: f = f_d + f_a (3.1), (3.4), (4.1), (5.1)", depends(z, zdot, xdot), init(damper_model, epsilon, STATIC, FLOW, LIMIT);
+        f_d: "N", "Damping force f_d = p_12 A_p + p_32 A_r (3.10), (3.23), (3.25), (3.27), (3.31), (4.5)", depends(z, zdot, xdot), init(damper_model, epsilon, FLOW, LIMIT);
+        f_a: "N", "Gas-spring force f_a = (p_0 - p_3) A_r (3.21), (3.24), (4.4)", depends(z), init(damper_model, STATIC);
+        p_1: "Pa", "Absolute pressure in chamber I (rod side)", depends(z, zdot, xdot), init(damper_model, epsilon, STATIC, FLOW, LIMIT);
+        p_2: "Pa", "Absolute pressure in chamber II (full bore)", depends(z, zdot, xdot), init(damper_model, epsilon, STATIC, FLOW, LIMIT);
+        p_3: "Pa", "Absolute gas pressure in chamber III (3.19), (4.43)", depends(z), init(damper_model, STATIC);
+        p_12: "Pa", "Pressure differential across the piston p_1 - p_2 (3.17), limited by (3.31)", depends(z, zdot, xdot), init(damper_model, epsilon, FLOW, LIMIT);
+        y_c: "m", "Compression relief-valve spool displacement (4.6); 0 for variants 1-4";
+        y_e: "m", "Extension relief-valve spool displacement (4.7); 0 for variants 1-4";
+        a_e: "m2", "Relief-valve opening area (4.31)-(4.40); 0 for variants 1-4";
+    }
+}
+
 crate::params! {
     /// Parameters of the chapter-3 damper and of the SDOF system it belongs to.
     ///

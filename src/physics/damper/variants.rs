@@ -17,23 +17,12 @@ pub enum DamperModel {
     OnOffII,
 }
 
-/// Everything the damper FMU publishes at one instant.
+/// A chapter-3 damper at one instant: what the FMU publishes ([`DamperOutputs`], read
+/// through `Deref`: `o.f`, `o.p_12`) and the intermediate quantities of its evaluation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct DamperOutputs {
-    /// Total dynamic force `f = f_d + f_a` (N), tension positive, (3.4) (thesis `f_ds`).
-    pub f: f64,
-    /// Orifice damping force `f_d = p_12 A_p + p_32 A_r` (N), (3.10), (3.23), (3.25), (3.27), (3.31).
-    pub f_d: f64,
-    /// Gas-spring force `f_a = -p_30 A_r = (p_0 - p_3) A_r` (N), (3.21), (3.24).
-    pub f_a: f64,
-    /// Absolute pressure in chamber I (rod side) `p_1 = p_2 + p_12` (Pa).
-    pub p_1: f64,
-    /// Absolute pressure in chamber II (full bore) `p_2 = p_3 - p_32` (Pa).
-    pub p_2: f64,
-    /// Absolute gas pressure in chamber III `p_3` (Pa), (3.19).
-    pub p_3: f64,
-    /// Pressure differential across the piston `p_12` (Pa), (3.17), limited by (3.31).
-    pub p_12: f64,
+pub struct Chapter3Outputs {
+    /// The published outputs; the relief-valve ones (`y_c`, `y_e`, `a_e`) are 0 in chapter 3.
+    pub outputs: DamperOutputs,
     /// Pressure differential across the cylinder orifice `p_32` (Pa), (3.18).
     pub p_32: f64,
     /// The constant ratio `p_32 / p_12` of (3.28) (a parameter function; with `u_t > 0` the
@@ -44,6 +33,13 @@ pub struct DamperOutputs {
     /// Factor applied to the fixed-orifice pressure drops: 1 ('on' / below the limit),
     /// `epsilon` (on-off 'off'), `(p_12)_0/|p_12|` (pressure limit active).
     pub damping_scale: f64,
+}
+
+impl std::ops::Deref for Chapter3Outputs {
+    type Target = DamperOutputs;
+    fn deref(&self) -> &DamperOutputs {
+        &self.outputs
+    }
 }
 
 /// Fixed-orifice pressure drops `(p_12, p_32)` for the relative velocity `zdot`:
@@ -65,7 +61,7 @@ pub(super) fn orifice_pressure_slopes(p: &DamperParams, zdot: f64) -> (f64, f64)
     )
 }
 
-/// The damping scale of each variant (see [`DamperOutputs::damping_scale`]).
+/// The damping scale of each variant (see [`Chapter3Outputs::damping_scale`]).
 ///
 /// On the switching boundaries (`z zdot = 0` for (3.25), `xdot zdot = 0` for (3.27)), which
 /// the thesis leaves open, the damper is 'on' (full damping).
@@ -125,7 +121,7 @@ pub fn damper_outputs(
     xdot: f64,
     p: &DamperParams,
     eq: &StaticEquilibrium,
-) -> PResult<DamperOutputs> {
+) -> PResult<Chapter3Outputs> {
     p.validate()?;
     damper_outputs_validated(model, z, zdot, xdot, p, eq)
 }
@@ -139,7 +135,7 @@ pub fn damper_outputs_validated(
     xdot: f64,
     p: &DamperParams,
     eq: &StaticEquilibrium,
-) -> PResult<DamperOutputs> {
+) -> PResult<Chapter3Outputs> {
     require_finite("z", z)?;
     require_finite("zdot", zdot)?;
     require_finite("xdot", xdot)?;
@@ -152,14 +148,19 @@ pub fn damper_outputs_validated(
     let f_d = p_12 * p.A_p + p_32 * p.A_r;
     let f_a = (eq.p_0 - p_3) * p.A_r;
     let p_2 = p_3 - p_32;
-    let out = DamperOutputs {
-        f: f_d + f_a,
-        f_d,
-        f_a,
-        p_1: p_2 + p_12,
-        p_2,
-        p_3,
-        p_12,
+    let out = Chapter3Outputs {
+        outputs: DamperOutputs {
+            f: f_d + f_a,
+            f_d,
+            f_a,
+            p_1: p_2 + p_12,
+            p_2,
+            p_3,
+            p_12,
+            y_c: 0.0,
+            y_e: 0.0,
+            a_e: 0.0,
+        },
         p_32,
         p_32_over_p_12: p.p_32_over_p_12(),
         V_3,
@@ -183,7 +184,7 @@ pub fn fixed_orifice(
     zdot: f64,
     p: &DamperParams,
     eq: &StaticEquilibrium,
-) -> PResult<DamperOutputs> {
+) -> PResult<Chapter3Outputs> {
     damper_outputs(DamperModel::FixedOrifice, z, zdot, 0.0, p, eq)
 }
 
@@ -193,7 +194,7 @@ pub fn pressure_limited(
     zdot: f64,
     p: &DamperParams,
     eq: &StaticEquilibrium,
-) -> PResult<DamperOutputs> {
+) -> PResult<Chapter3Outputs> {
     damper_outputs(DamperModel::PressureLimited, z, zdot, 0.0, p, eq)
 }
 
@@ -203,7 +204,7 @@ pub fn on_off_scheme_1(
     zdot: f64,
     p: &DamperParams,
     eq: &StaticEquilibrium,
-) -> PResult<DamperOutputs> {
+) -> PResult<Chapter3Outputs> {
     damper_outputs(DamperModel::OnOffI, z, zdot, 0.0, p, eq)
 }
 
@@ -214,7 +215,7 @@ pub fn on_off_scheme_2(
     xdot: f64,
     p: &DamperParams,
     eq: &StaticEquilibrium,
-) -> PResult<DamperOutputs> {
+) -> PResult<Chapter3Outputs> {
     damper_outputs(DamperModel::OnOffII, z, zdot, xdot, p, eq)
 }
 

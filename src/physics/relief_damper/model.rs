@@ -2,7 +2,7 @@
 //! [`StiffSystem`].
 #![allow(non_snake_case)]
 
-use super::super::damper::{self, StaticEquilibrium};
+use super::super::damper::{self, DamperOutputs, StaticEquilibrium};
 use super::super::elements::{self, jet_velocity, port_opening_area, stop_contact_force};
 use super::super::error::{PResult, PhysicsError, require_finite};
 use super::super::stiff::StiffSystem;
@@ -34,30 +34,9 @@ impl DamperInputs {
     }
 }
 
-/// Everything the higher-order damper publishes.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ReliefDamperOutputs {
-    /// Total dynamic force `f = f_d + f_a` (N), tension positive, (4.1), (4.3).
-    pub f: f64,
-    /// Damping force `f_d = p_12 A_p + p_32 A_r` (N), (4.5).
-    pub f_d: f64,
-    /// Gas-spring force `f_a = -p_30 A_r` (N), (4.4), (4.44).
-    pub f_a: f64,
-    /// Chamber I pressure `p_1` (Pa, absolute).
-    pub p_1: f64,
-    /// Chamber II pressure `p_2` (Pa, absolute).
-    pub p_2: f64,
-    /// Gas pressure `p_3` (Pa, absolute), (4.43).
-    pub p_3: f64,
-    /// Pressure differential across the piston `p_12` (Pa).
-    pub p_12: f64,
-    /// Compression-spool position `y_c` (m).
-    pub y_c: f64,
-    /// Extension-spool position `y_e` (m).
-    pub y_e: f64,
-    /// Total open port area of both relief valves `a_e` (m^2), (4.31)-(4.40).
-    pub a_e: f64,
-}
+/// Everything the higher-order damper publishes: the outputs of every damper variant (the
+/// chapter-4 name of [`DamperOutputs`], which the integrator returns).
+pub type ReliefDamperOutputs = DamperOutputs;
 
 /// The model as a stiff system: parameters, static equilibrium and the current inputs.
 #[derive(Debug, Clone, PartialEq)]
@@ -370,7 +349,7 @@ impl ReliefDamperModel {
 
     /// Outputs at state `y`: forces (4.3)-(4.5), (4.44), pressures, spool positions and the
     /// open port area. They depend on the state only (no direct feedthrough of `z`, `zdot`).
-    pub fn outputs(&self, y: &[f64]) -> ReliefDamperOutputs {
+    pub fn outputs(&self, y: &[f64]) -> DamperOutputs {
         let d = &self.params.damper;
         let (p_3, _) = if self.eq.V_0 + y[V_CY] > self.k.V_3_floor {
             elements::polytropic_pressure_at_change(self.eq.p_0, self.eq.V_0, y[V_CY], d.gamma)
@@ -382,7 +361,7 @@ impl ReliefDamperModel {
         let f_d = p_12 * d.A_p + p_32 * d.A_r; // (4.5)
         let f_a = (self.eq.p_0 - p_3) * d.A_r; // (4.4) with (4.44): -p_30 A_r
         let ((a_c, _), (a_ee, _)) = self.port_areas(y);
-        ReliefDamperOutputs {
+        DamperOutputs {
             f: f_d + f_a,
             f_d,
             f_a,

@@ -4,7 +4,7 @@
 
 use super::*;
 use crate::params::ParamEnum;
-use crate::physics::damper;
+use crate::physics::damper::{self, DamperOutputs};
 use crate::physics::stiff::{StiffSystem, finite_difference_jacobian};
 use std::f64::consts::PI;
 
@@ -191,7 +191,7 @@ fn run_harmonic(
     cycles: usize,
     steps_per_cycle: usize,
     rtol: f64,
-) -> Vec<(f64, f64, ReliefDamperOutputs)> {
+) -> Vec<(f64, f64, DamperOutputs)> {
     let mut dmp = HigherOrderDamper::new(params, 0.0, rtol).unwrap();
     let dt = 2.0 * PI / w / steps_per_cycle as f64;
     let mut last = Vec::new();
@@ -215,8 +215,8 @@ fn omega_n() -> f64 {
 
 /// Energy dissipated in one cycle, E = closed integral of f dz (trapezoidal in time).
 fn energy_per_cycle(
-    samples: &[(f64, f64, ReliefDamperOutputs)],
-    force: impl Fn(&ReliefDamperOutputs) -> f64,
+    samples: &[(f64, f64, DamperOutputs)],
+    force: impl Fn(&DamperOutputs) -> f64,
 ) -> f64 {
     let n = samples.len();
     (0..n)
