@@ -30,7 +30,7 @@ use crate::model::{Causality, Context, Continuous, Model, ModelError, ModelInfo,
 use crate::physics::bodies::{BodyState, RigidBody};
 
 /// A physics body as a co-simulation component: its variable table and how the variables
-/// map to the physics' parameters, inputs and outputs (one [`body_model!`] per body).
+/// map to the physics' parameters, inputs and outputs (one [`body_component!`] per body).
 pub trait BodyModel: RigidBody {
     type Vars: VarStore;
     const INFO: ModelInfo;
@@ -46,26 +46,49 @@ pub trait BodyModel: RigidBody {
     fn store(v: &mut Self::Vars, o: &Self::Outputs);
 }
 
-/// `body_model! { Body: Vars, INFO; params p; inputs u; outputs y; }`: the [`BodyModel`] of
-/// physics body `Body`, whose parameter block is the field `p` of the variables and whose
-/// input and output signal blocks are the fields `u` and `y` (taken whole by the table:
-/// `@inputs u = ..;`, `@outputs y = ..;`; value references in the module `vr` in scope).
-macro_rules! body_model {
+/// `body_component! { /// doc  pub type Name = phys::Body, vars NameVars; inputs list; outputs
+/// list; params Params; info "Identifier", "description", include_str!("doc.html"),
+/// (start, stop, step, tolerance); }`: the co-simulation component of physics body
+/// `phys::Body`: its variable table (the body's input and output signal blocks, fields `u`
+/// and `y`, and its parameter block, field `p`, taken whole), its [`ModelInfo`] and the
+/// [`BodyModel`] that maps the variables to the physics.
+macro_rules! body_component {
     (
-        $Body:ty : $Vars:ty, $info:expr;
-        params $p:ident;
-        inputs $u:ident;
-        outputs $y:ident;
+        $(#[$doc:meta])*
+        pub type $Name:ident = $Body:ty, vars $Vars:ident;
+        inputs $inputs:ident;
+        outputs $outputs:ident;
+        params $Params:ty;
+        info $id:literal, $description:literal, $html:expr, $experiment:expr;
     ) => {
+        $crate::variables! {
+            #[doc = concat!("Variables of [`", stringify!($Name), "`].")]
+            pub struct $Vars;
+            #[doc = concat!("Value references of [`", stringify!($Name), "`].")]
+            pub mod vr;
+            @inputs u = $inputs;
+            @outputs y = $outputs;
+            @params p: $Params;
+        }
+
+        $(#[$doc])*
+        pub type $Name = $crate::components::bodies::Body<$Body>;
+
         impl $crate::components::bodies::BodyModel for $Body {
             type Vars = $Vars;
-            const INFO: $crate::model::ModelInfo = $info;
-            fn params(v: &$Vars) -> &<$Body as $crate::physics::bodies::RigidBody>::Params {
-                &v.$p
+            const INFO: $crate::model::ModelInfo = $crate::model::ModelInfo {
+                identifier: $id,
+                description: $description,
+                version: env!("CARGO_PKG_VERSION"),
+                documentation_html: $html,
+                default_experiment: $experiment,
+            };
+            fn params(v: &$Vars) -> &$Params {
+                &v.p
             }
             #[inline]
             fn inputs(v: &$Vars) -> <$Body as $crate::physics::bodies::RigidBody>::Inputs {
-                v.$u
+                v.u
             }
             #[inline]
             fn inputs_at(
@@ -73,23 +96,21 @@ macro_rules! body_model {
                 du: impl Fn(u32) -> f64,
                 s: f64,
             ) -> <$Body as $crate::physics::bodies::RigidBody>::Inputs {
-                let u = v.$u.to_array();
-                $crate::signals::Signals::from_fn(|k| u[k] + s * du(vr::$u::FIRST + k as u32))
+                let u = v.u.to_array();
+                $crate::signals::Signals::from_fn(|k| u[k] + s * du(vr::u::FIRST + k as u32))
             }
             #[inline]
-            fn rates(
-                du: impl Fn(u32) -> f64,
-            ) -> <$Body as $crate::physics::bodies::RigidBody>::Inputs {
-                $crate::signals::Signals::from_fn(|k| du(vr::$u::FIRST + k as u32))
+            fn rates(du: impl Fn(u32) -> f64) -> <$Body as $crate::physics::bodies::RigidBody>::Inputs {
+                $crate::signals::Signals::from_fn(|k| du(vr::u::FIRST + k as u32))
             }
             #[inline]
             fn store(v: &mut $Vars, o: &<$Body as $crate::physics::bodies::RigidBody>::Outputs) {
-                v.$y = *o;
+                v.y = *o;
             }
         }
     };
 }
-pub(crate) use body_model;
+pub(crate) use body_component;
 
 /// The inputs at which the outputs stored in a body's variables were computed: `holds(u)`
 /// means the stored outputs are those of the current state at inputs `u`.

@@ -1,43 +1,19 @@
 //! `PitchPlaneBody`: the in-plane bounce-pitch two-axle vehicle (5.3)-(5.8), Table 5.2.
 
-use super::{Body, body_model};
-use crate::model::ModelInfo;
+use super::body_component;
 use crate::physics::bodies::{
     self as phys, PitchPlaneInputs, PitchPlaneOutputs, PitchPlaneParams, pitch_plane_inputs,
     pitch_plane_outputs,
 };
-use crate::variables;
 
-variables! {
-    /// Variables of [`PitchPlaneBody`].
-    pub struct PitchPlaneBodyVars;
-    /// Value references of [`PitchPlaneBody`].
-    pub mod vr;
-    @inputs u = pitch_plane_inputs;
-    @outputs y = pitch_plane_outputs;
-    @params p: PitchPlaneParams;
-}
-
-/// The model's equations and notes (`documentation/index.html` of the FMU).
-const DOC: &str = include_str!("../doc/pitch_plane.html");
-
-/// The in-plane bounce-pitch vehicle (5.3)-(5.8).
-pub type PitchPlaneBody = Body<phys::PitchPlaneBody>;
-
-/// The FMU's model identifier, description and default experiment.
-const INFO: ModelInfo = ModelInfo {
-    identifier: "PitchPlaneBody",
-    description: "Bounce-pitch two-axle vehicle of H. Su (1990), ch. 5: sprung mass with pitch, two wheels, suspension springs; suspension and tire forces as inputs",
-    version: env!("CARGO_PKG_VERSION"),
-    documentation_html: DOC,
-    default_experiment: (0.0, 2.0, 1e-3, 1e-6),
-};
-
-body_model! {
-    phys::PitchPlaneBody: PitchPlaneBodyVars, INFO;
-    params p;
-    inputs u;
-    outputs y;
+body_component! {
+    /// The in-plane bounce-pitch vehicle (5.3)-(5.8).
+    pub type PitchPlaneBody = phys::PitchPlaneBody, vars PitchPlaneBodyVars;
+    inputs pitch_plane_inputs;
+    outputs pitch_plane_outputs;
+    params PitchPlaneParams;
+    info "PitchPlaneBody", "Bounce-pitch two-axle vehicle of H. Su (1990), ch. 5: sprung mass with pitch, two wheels, suspension springs; suspension and tire forces as inputs",
+        include_str!("../doc/pitch_plane.html"), (0.0, 2.0, 1e-3, 1e-6);
 }
 
 #[cfg(test)]

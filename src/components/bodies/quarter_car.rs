@@ -1,43 +1,19 @@
 //! `QuarterCarBody`: the quarter vehicle (5.1), (5.2), Table 5.1.
 
-use super::{Body, body_model};
-use crate::model::ModelInfo;
+use super::body_component;
 use crate::physics::bodies::{
     self as phys, QuarterCarInputs, QuarterCarOutputs, QuarterCarParams, quarter_car_inputs,
     quarter_car_outputs,
 };
-use crate::variables;
 
-variables! {
-    /// Variables of [`QuarterCarBody`].
-    pub struct QuarterCarBodyVars;
-    /// Value references of [`QuarterCarBody`].
-    pub mod vr;
-    @inputs u = quarter_car_inputs;
-    @outputs y = quarter_car_outputs;
-    @params p: QuarterCarParams;
-}
-
-/// The model's equations and notes (`documentation/index.html` of the FMU).
-const DOC: &str = include_str!("../doc/quarter_car.html");
-
-/// The quarter vehicle (5.1), (5.2).
-pub type QuarterCarBody = Body<phys::QuarterCarBody>;
-
-/// The FMU's model identifier, description and default experiment.
-const INFO: ModelInfo = ModelInfo {
-    identifier: "QuarterCarBody",
-    description: "Quarter vehicle of H. Su (1990), ch. 5: sprung and unsprung mass with suspension spring; suspension and tire forces as inputs",
-    version: env!("CARGO_PKG_VERSION"),
-    documentation_html: DOC,
-    default_experiment: (0.0, 2.0, 1e-3, 1e-6),
-};
-
-body_model! {
-    phys::QuarterCarBody: QuarterCarBodyVars, INFO;
-    params p;
-    inputs u;
-    outputs y;
+body_component! {
+    /// The quarter vehicle (5.1), (5.2).
+    pub type QuarterCarBody = phys::QuarterCarBody, vars QuarterCarBodyVars;
+    inputs quarter_car_inputs;
+    outputs quarter_car_outputs;
+    params QuarterCarParams;
+    info "QuarterCarBody", "Quarter vehicle of H. Su (1990), ch. 5: sprung and unsprung mass with suspension spring; suspension and tire forces as inputs",
+        include_str!("../doc/quarter_car.html"), (0.0, 2.0, 1e-3, 1e-6);
 }
 
 #[cfg(test)]

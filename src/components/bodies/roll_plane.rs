@@ -1,44 +1,20 @@
 //! `RollPlaneBody`: the roll-plane vehicle with beam axle (6.1)-(6.12) and the steady-turning
 //! roll moment (6.133)-(6.136), Table 6.1.
 
-use super::{Body, body_model};
-use crate::model::ModelInfo;
+use super::body_component;
 use crate::physics::bodies::{
     self as phys, RollPlaneInputs, RollPlaneOutputs, RollPlaneParams, roll_plane_inputs,
     roll_plane_outputs,
 };
-use crate::variables;
 
-variables! {
-    /// Variables of [`RollPlaneBody`].
-    pub struct RollPlaneBodyVars;
-    /// Value references of [`RollPlaneBody`].
-    pub mod vr;
-    @inputs u = roll_plane_inputs;
-    @outputs y = roll_plane_outputs;
-    @params p: RollPlaneParams;
-}
-
-/// The model's equations and notes (`documentation/index.html` of the FMU).
-const DOC: &str = include_str!("../doc/roll_plane.html");
-
-/// The roll-plane vehicle (6.1)-(6.12), (6.133)-(6.136).
-pub type RollPlaneBody = Body<phys::RollPlaneBody>;
-
-/// The FMU's model identifier, description and default experiment.
-const INFO: ModelInfo = ModelInfo {
-    identifier: "RollPlaneBody",
-    description: "Roll-plane vehicle with beam axle of H. Su (1990), ch. 6, with the steady-turning roll moment; strut and tire forces as inputs",
-    version: env!("CARGO_PKG_VERSION"),
-    documentation_html: DOC,
-    default_experiment: (0.0, 4.0, 1e-3, 1e-6),
-};
-
-body_model! {
-    phys::RollPlaneBody: RollPlaneBodyVars, INFO;
-    params p;
-    inputs u;
-    outputs y;
+body_component! {
+    /// The roll-plane vehicle (6.1)-(6.12), (6.133)-(6.136).
+    pub type RollPlaneBody = phys::RollPlaneBody, vars RollPlaneBodyVars;
+    inputs roll_plane_inputs;
+    outputs roll_plane_outputs;
+    params RollPlaneParams;
+    info "RollPlaneBody", "Roll-plane vehicle with beam axle of H. Su (1990), ch. 6, with the steady-turning roll moment; strut and tire forces as inputs",
+        include_str!("../doc/roll_plane.html"), (0.0, 4.0, 1e-3, 1e-6);
 }
 
 #[cfg(test)]

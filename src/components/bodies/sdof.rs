@@ -2,43 +2,19 @@
 //! `m xddot + k z + c zdot + f_1 + f_2 + f_3 = 0`, `z = x - x_1` (2.1-2.3, 3.1-3.3, 4.1),
 //! Table 3.1.
 
-use super::{Body, body_model};
-use crate::model::ModelInfo;
+use super::body_component;
 use crate::physics::bodies::{
     self as phys, SdofInputs, SdofOutputs, SdofParams, sdof_inputs, sdof_outputs,
 };
-use crate::variables;
 
-variables! {
-    /// Variables of [`SdofBody`].
-    pub struct SdofBodyVars;
-    /// Value references of [`SdofBody`].
-    pub mod vr;
-    @inputs u = sdof_inputs;
-    @outputs y = sdof_outputs;
-    @params p: SdofParams;
-}
-
-/// The model's equations and notes (`documentation/index.html` of the FMU).
-const DOC: &str = include_str!("../doc/sdof.html");
-
-/// The base-excited SDOF isolator (2.1-2.3, 3.1-3.3, 4.1).
-pub type SdofBody = Body<phys::SdofBody>;
-
-/// The FMU's model identifier, description and default experiment.
-const INFO: ModelInfo = ModelInfo {
-    identifier: "SdofBody",
-    description: "Base-excited single-degree-of-freedom isolator of H. Su (1990), ch. 2-4: mass, spring, optional damper, element forces as inputs",
-    version: env!("CARGO_PKG_VERSION"),
-    documentation_html: DOC,
-    default_experiment: (0.0, 2.0, 1e-3, 1e-6),
-};
-
-body_model! {
-    phys::SdofBody: SdofBodyVars, INFO;
-    params p;
-    inputs u;
-    outputs y;
+body_component! {
+    /// The base-excited SDOF isolator (2.1-2.3, 3.1-3.3, 4.1).
+    pub type SdofBody = phys::SdofBody, vars SdofBodyVars;
+    inputs sdof_inputs;
+    outputs sdof_outputs;
+    params SdofParams;
+    info "SdofBody", "Base-excited single-degree-of-freedom isolator of H. Su (1990), ch. 2-4: mass, spring, optional damper, element forces as inputs",
+        include_str!("../doc/sdof.html"), (0.0, 2.0, 1e-3, 1e-6);
 }
 
 #[cfg(test)]
