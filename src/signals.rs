@@ -53,6 +53,10 @@ pub trait Signals:
     /// Whether every value is finite (straight-line code: the check of a body's inputs at
     /// every evaluation).
     fn all_finite(&self) -> bool;
+    /// Overwrite every field with `other`'s, field by field (straight-line stores: a
+    /// whole-struct copy of a large block is a `memcpy` call, ~15 instructions more per
+    /// store of the roll plane's 22 outputs).
+    fn assign(&mut self, other: &Self);
     /// The signals whose `k`-th field is `f(k)`, for `k` in declaration order.
     fn from_fn(f: impl FnMut(usize) -> f64) -> Self;
     /// The signals of the vector `x` (declaration order; `x.len() >= LEN`).
@@ -141,6 +145,10 @@ macro_rules! signals {
             #[inline]
             fn all_finite(&self) -> bool {
                 true $( && self.$name.is_finite() )*
+            }
+            #[inline]
+            fn assign(&mut self, other: &Self) {
+                $( self.$name = other.$name; )*
             }
             #[inline]
             #[allow(unused_assignments, unused_mut, unused_variables)]
@@ -263,6 +271,9 @@ mod tests {
         assert_eq!(Two::from_slice(&[1.5, -2.0, 9.0]), x);
         assert_eq!(Two::from_fn(|k| k as f64), Two { a: 0.0, b: 1.0 });
         assert!(x.all_finite());
+        let mut y = Two::default();
+        y.assign(&x);
+        assert_eq!(y, x);
         assert!(
             !Two {
                 a: 1.0,

@@ -20,13 +20,14 @@ use serde::{Deserialize, Serialize};
 use crate::model::{Context, Model, ModelError, ModelInfo};
 use crate::params::ParamEnum;
 use crate::physics::damper::{
-    Chapter3Outputs, DamperOutputs, DamperParams, StaticEquilibrium, damper_output_signals,
+    DamperOutputs, DamperParams, StaticEquilibrium, damper_output_signals,
     damper_outputs_validated, force_rate, static_equilibrium, stroke_limits,
 };
 use crate::physics::relief_damper::{
     DEFAULT_RTOL, DamperVariant, HigherOrderDamper, HigherOrderDamperState, ReliefDamperParams,
     ResolvedDamper, TunableDamperParams,
 };
+use crate::signals::Signals;
 use crate::variables;
 
 variables! {
@@ -85,7 +86,7 @@ pub struct TunableDamper {
     variant: DamperVariant,
     /// The last evaluation `((z, zdot, xdot), outputs)`: a step with unchanged inputs, and the
     /// outputs after a step whose end inputs [`Model::do_step`] checked, cost nothing.
-    last: Option<([f64; 3], Chapter3Outputs)>,
+    last: Option<([f64; 3], DamperOutputs)>,
     /// The stroke warning is logged once per run.
     stroke_warned: bool,
     /// Variants 5 and 6: the seven-state damper (None for variants 1-4).
@@ -98,7 +99,7 @@ const DOC: &str = include_str!("doc/tunable_damper.html");
 impl TunableDamper {
     /// The outputs at inputs `u = (z, zdot, xdot)`; the error names the values.
     /// Returned by reference into the cache: the outputs are not copied per call.
-    fn evaluate(&mut self, u: [f64; 3]) -> Result<&Chapter3Outputs, String> {
+    fn evaluate(&mut self, u: [f64; 3]) -> Result<&DamperOutputs, String> {
         if !matches!(&self.last, Some((at, _)) if *at == u) {
             let Some(model) = self.variant.chapter_3() else {
                 return Err("variants 5, 6 have no algebraic outputs".into());
@@ -108,7 +109,7 @@ impl TunableDamper {
                 .map_err(|e| {
                     format!("inputs z = {z} m, zdot = {zdot} m/s, xdot = {xdot} m/s: {e}")
                 })?;
-            self.last = Some((u, out));
+            self.last = Some((u, out.outputs));
         }
         match &self.last {
             Some((_, out)) => Ok(out),
@@ -210,14 +211,14 @@ impl Model for TunableDamper {
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
         if let Some(Chapter4(h)) = &self.ho {
             // State outputs, no direct feedthrough: valid whatever the inputs are.
-            self.v.y = h.outputs();
+            self.v.y.assign(&h.outputs());
             return Ok(());
         }
         // On error the outputs keep their last good values; the layer reports it.
-        self.v.y = self
+        let o = *self
             .evaluate([self.v.z, self.v.zdot, self.v.xdot])
-            .map_err(ModelError)?
-            .outputs;
+            .map_err(ModelError)?;
+        self.v.y.assign(&o);
         Ok(())
     }
 

@@ -105,7 +105,7 @@ macro_rules! body_component {
             }
             #[inline]
             fn store(v: &mut $Vars, o: &<$Body as $crate::physics::bodies::RigidBody>::Outputs) {
-                v.y = *o;
+                $crate::signals::Signals::assign(&mut v.y, o);
             }
         }
     };
