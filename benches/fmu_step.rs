@@ -22,6 +22,7 @@ use suspension::components::{
 };
 use suspension::model::{Context, Model, Severity, Value, VarStore};
 use suspension::physics::bodies as phys;
+use suspension::physics::bodies::RigidBody as _;
 
 #[path = "../tests/support/mod.rs"]
 mod support;
@@ -211,7 +212,7 @@ fn physics(c: &mut Criterion) {
                     (s, k) = (Default::default(), 0);
                 }
                 k += 1;
-                b.step(black_box(&mut s), 1.0, &i, &i, H).unwrap()
+                b.step_at(black_box(&mut s), 1.0, &i, &i, H).unwrap()
             })
         });
     }

@@ -12,7 +12,10 @@ use crate::model::{Model, VarStore};
 pub(crate) const STATE_MAGIC: &[u8; 8] = b"SUSPFMU\0";
 /// Version 3: the body components serialize their exact stepper (matrices and the cached
 /// discretization of the last step size) and output cache, which version 2 skipped.
-pub(crate) const STATE_FORMAT_VERSION: u32 = 3;
+/// Version 4: the stiff components save one form (`physics::stiff::Stepped`: the model with
+/// its inputs over the step, the options, the integrator state), and the variable stores nest
+/// their signal blocks.
+pub(crate) const STATE_FORMAT_VERSION: u32 = 4;
 
 fn checksum(body: &[u8]) -> u64 {
     crate::model::fnv1a64(body, crate::model::FNV1A64_OFFSET_BASIS)

@@ -2,51 +2,19 @@
 //! `m xddot + k z + c zdot + f_1 + f_2 + f_3 = 0`, `z = x - x_1` (2.1-2.3, 3.1-3.3, 4.1),
 //! Table 3.1.
 
-use super::{Body, body_model};
-use crate::model::ModelInfo;
-use crate::physics::bodies::{self as phys, SdofInputs, SdofParams};
-use crate::variables;
-
-variables! {
-    /// Variables of [`SdofBody`].
-    pub struct SdofBodyVars;
-    /// Value references of [`SdofBody`].
-    pub mod vr;
-    f_1: Real, input, 0.0, "N", "Element force between mass and base, positive in tension (pulls the mass down), e.g. the damper force f_ds (3.1, 4.1) or the actuator force f_ca (2.1)";
-    f_2: Real, input, 0.0, "N", "Second element force between mass and base, positive in tension (2.1, 3.1)";
-    f_3: Real, input, 0.0, "N", "Third element force between mass and base, positive in tension (2.1, 3.1)";
-    x_1: Real, input, 0.0, "m", "Base displacement from static equilibrium, up positive (2.3)";
-    xdot_1: Real, input, 0.0, "m/s", "Base velocity (keep it consistent with the rate of x_1)";
-    xddot_1: Real, input, 0.0, "m/s2", "Base acceleration, used only for the output zddot";
-    x: Real, output, 0.0, "m", "Displacement of the mass from static equilibrium, up positive (2.1)";
-    xdot: Real, output, 0.0, "m/s", "Velocity of the mass";
-    xddot: Real, output(f_1, f_2, f_3, x_1, xdot_1) init(m, k, c), 0.0, "m/s2", "Acceleration of the mass, -(k z + c zdot + f_1 + f_2 + f_3) / m (2.1, 3.1, 4.1)";
-    z: Real, output(x_1), 0.0, "m", "Relative displacement z = x - x_1, extension positive (2.3)";
-    zdot: Real, output(xdot_1), 0.0, "m/s", "Relative velocity zdot = xdot - xdot_1 (2.3)";
-    zddot: Real, output(f_1, f_2, f_3, x_1, xdot_1, xddot_1) init(m, k, c), 0.0, "m/s2", "Relative acceleration zddot = xddot - xddot_1";
-    @params p: SdofParams;
-}
-
-/// The model's equations and notes (`documentation/index.html` of the FMU).
-const DOC: &str = include_str!("../doc/sdof.html");
-
-/// The base-excited SDOF isolator (2.1-2.3, 3.1-3.3, 4.1).
-pub type SdofBody = Body<phys::SdofBody>;
-
-/// The FMU's model identifier, description and default experiment.
-const INFO: ModelInfo = ModelInfo {
-    identifier: "SdofBody",
-    description: "Base-excited single-degree-of-freedom isolator of H. Su (1990), ch. 2-4: mass, spring, optional damper, element forces as inputs",
-    version: env!("CARGO_PKG_VERSION"),
-    documentation_html: DOC,
-    default_experiment: (0.0, 2.0, 1e-3, 1e-6),
+use super::body_component;
+use crate::physics::bodies::{
+    self as phys, SdofInputs, SdofOutputs, SdofParams, sdof_inputs, sdof_outputs,
 };
 
-body_model! {
-    phys::SdofBody: SdofBodyVars, INFO;
-    params p;
-    inputs SdofInputs { x_1, xdot_1, xddot_1, f_1, f_2, f_3 }
-    outputs { x, xdot, xddot, z, zdot, zddot }
+body_component! {
+    /// The base-excited SDOF isolator (2.1-2.3, 3.1-3.3, 4.1).
+    pub type SdofBody = phys::SdofBody, vars SdofBodyVars;
+    inputs sdof_inputs;
+    outputs sdof_outputs;
+    params SdofParams;
+    info "SdofBody", "Base-excited single-degree-of-freedom isolator of H. Su (1990), ch. 2-4: mass, spring, optional damper, element forces as inputs",
+        include_str!("../doc/sdof.html"), (0.0, 2.0, 1e-3, 1e-6);
 }
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! steps ([`Stepped`]: inputs over the step, undo on error, save and restore).
 
 use super::super::error::PResult;
+use super::super::damper::DamperOutputs;
 use super::super::stiff::{Stepped, StiffOptions};
 use super::*;
 
@@ -29,7 +30,7 @@ impl HigherOrderDamper {
     }
 
     /// Outputs at the current time.
-    pub fn outputs(&self) -> ReliefDamperOutputs {
+    pub fn outputs(&self) -> DamperOutputs {
         self.model().outputs(self.y())
     }
 }
