@@ -27,6 +27,35 @@ static FLAVOR: Flavor = Flavor {
     always_logged: |status| status == FMI2_WARNING || status >= FMI2_ERROR,
 };
 
+// The core's statuses are this version's.
+const _: () = {
+    use crate::fmu_core as core;
+    assert!(FMI2_OK == core::OK && FMI2_WARNING == core::WARNING);
+    assert!(FMI2_DISCARD == core::DISCARD && FMI2_ERROR == core::ERROR);
+};
+
+/// The core's [`Logger`] over the environment's `fmi2CallbackLogger`.
+fn logger_of(logger: fmi2CallbackLogger) -> Logger {
+    /// Calls the variadic logger with the format `"%s"`, which consumes exactly the one C
+    /// string argument after it.
+    unsafe fn send(
+        callback: *const std::ffi::c_void,
+        env: *mut std::ffi::c_void,
+        name: &std::ffi::CStr,
+        status: i32,
+        category: &std::ffi::CStr,
+        text: &std::ffi::CStr,
+    ) {
+        // SAFETY: `callback` is the non-null `fmi2CallbackLogger` erased in `logger_of`.
+        let logger: fmi2CallbackLogger = unsafe { std::mem::transmute(callback) };
+        if let Some(logger) = logger {
+            let (n, c, t) = (name.as_ptr(), category.as_ptr(), text.as_ptr());
+            unsafe { logger(env, n, status, c, c"%s".as_ptr(), t) }
+        }
+    }
+    Logger::new(logger.map_or(std::ptr::null(), |f| f as *const _), send)
+}
+
 pub fn types_platform() -> *const c_char {
     c"default".as_ptr()
 }
@@ -69,7 +98,7 @@ pub unsafe fn instantiate<M: Model>(
         let inst = Instance::<M>::new(
             calls::instance_name(&name_s),
             resource_dir,
-            Logger::fmi2(logger),
+            logger_of(logger),
             env,
             logging_on != 0,
             &FLAVOR,
@@ -170,7 +199,10 @@ pub unsafe fn get_real<M: Model>(
     let f = "fmi2GetReal";
     unsafe {
         with_instance::<M>(c, f, allowed::GET, |inst| {
-            inst.get_reals(slice(vr, n)?, slice_mut(out, n)?, f, None)?;
+            let (vrs, out) = (slice(vr, n)?, slice_mut(out, n)?);
+            if !inst.try_get_reals(vrs, out, 0) {
+                inst.get_reals(vrs, out, f, None)?;
+            }
             Ok(FMI2_OK)
         })
     }
@@ -232,7 +264,10 @@ pub unsafe fn set_real<M: Model>(
     let f = "fmi2SetReal";
     unsafe {
         with_instance::<M>(c, f, allowed::SET, |inst| {
-            inst.set_reals(slice(vr, n)?, slice(v, n)?, f, None)?;
+            let (vrs, vals) = (slice(vr, n)?, slice(v, n)?);
+            if !inst.try_set_reals(vrs, vals, 0) {
+                inst.set_reals(vrs, vals, f, None)?;
+            }
             Ok(FMI2_OK)
         })
     }
@@ -355,16 +390,20 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
             let vrs = slice(vr, n)?;
             let orders = slice(order, n)?;
             let vals = slice(v, n)?;
-            // Check everything first, so a rejected call changes nothing (as `set_values`).
+            // Check everything first, so a rejected call changes nothing (as `set_values`):
+            // one pass for what the check accepts (order 1, finite, of a Real input), without
+            // a branch per value; the reason, if any, by the check.
+            let mut ok = true;
             for ((&r, &o), &x) in vrs.iter().zip(orders).zip(vals) {
-                // Short path: order 1, finite, of a Real input (what the check accepts).
-                if !(o == 1 && x.is_finite() && inst.model.vars_mut().real_input_mut(r).is_some()) {
+                let input = inst.model.vars_mut().real_input_mut(r).is_some();
+                ok &= (o == 1) & x.is_finite() & input;
+            }
+            if !ok {
+                for ((&r, &o), &x) in vrs.iter().zip(orders).zip(vals) {
                     inst.check_input_derivative(r, o, x)?;
                 }
             }
-            for (&r, &x) in vrs.iter().zip(vals) {
-                inst.store_input_derivative(r, x);
-            }
+            inst.store_input_derivatives(vrs, vals);
             Ok(FMI2_OK)
         })
     }

@@ -112,7 +112,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         let inst = Instance::<M>::new(
             calls::instance_name(&name_s),
             resource_dir,
-            Logger::fmi3(log_message),
+            logger_of(log_message),
             env,
             logging_on != 0,
             &FLAVOR,
@@ -164,7 +164,7 @@ pub unsafe fn refuse_instantiation<M: Model>(
     let _ = catch_unwind(|| {
         let name = calls::instance_name(&unsafe { c_str(name) });
         let msg = format!("{f}: {}", why.reason(M::INFO.identifier));
-        Logger::fmi3(log_message).send(env, &name, FMI3_ERROR, &msg);
+        logger_of(log_message).send(env, &name, FMI3_ERROR, &msg);
     });
     std::ptr::null_mut()
 }
@@ -222,6 +222,33 @@ pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
 /// FMI calling convention.
 pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
     unsafe { calls::reset::<M>(c, "fmi3Reset") }
+}
+
+// The core's statuses are this version's.
+const _: () = {
+    use crate::fmu_core as core;
+    assert!(FMI3_OK == core::OK && FMI3_WARNING == core::WARNING);
+    assert!(FMI3_DISCARD == core::DISCARD && FMI3_ERROR == core::ERROR);
+};
+
+/// The core's [`Logger`] over the environment's `fmi3LogMessageCallback`.
+fn logger_of(logger: fmi3LogMessageCallback) -> Logger {
+    /// Passes the message as it is.
+    unsafe fn send(
+        callback: *const std::ffi::c_void,
+        env: *mut std::ffi::c_void,
+        _name: &std::ffi::CStr,
+        status: i32,
+        category: &std::ffi::CStr,
+        text: &std::ffi::CStr,
+    ) {
+        // SAFETY: `callback` is the non-null `fmi3LogMessageCallback` erased in `logger_of`.
+        let logger: fmi3LogMessageCallback = unsafe { std::mem::transmute(callback) };
+        if let Some(logger) = logger {
+            unsafe { logger(env, status, category.as_ptr(), text.as_ptr()) }
+        }
+    }
+    Logger::new(logger.map_or(std::ptr::null(), |f| f as *const _), send)
 }
 
 /// Up to this many value references of one call are mapped on the stack.
@@ -442,11 +469,17 @@ pub unsafe fn get_float64<M: Model>(
     unsafe {
         with_instance::<M>(c, f, allowed::GET, |inst| {
             scalars(n, n_values, f)?;
+            let (vrs, out) = (slice(vr, n)?, slice_mut(out, n)?);
+            // The references are mapped inside the core's loop (`value_reference(0)` is the
+            // offset); what it does not serve (time, a refusal) goes by the general path.
+            if inst.try_get_reals(vrs, out, super::value_reference(0)) {
+                return Ok(FMI3_OK);
+            }
             let time = inst.time_vr();
             let last = time.unwrap_or(0);
             let (mut buf, mut heap) = ([std::mem::MaybeUninit::uninit(); STACK], Vec::new());
-            let ix = map_indices::<M>(slice(vr, n)?, last, &mut buf, &mut heap, f)?;
-            inst.get_reals(ix, slice_mut(out, n)?, f, time)?;
+            let ix = map_indices::<M>(vrs, last, &mut buf, &mut heap, f)?;
+            inst.get_reals(ix, out, f, time)?;
             Ok(FMI3_OK)
         })
     }
@@ -465,11 +498,15 @@ pub unsafe fn set_float64<M: Model>(
     unsafe {
         with_instance::<M>(c, f, allowed::SET, |inst| {
             scalars(n, n_values, f)?;
+            let (vrs, vals) = (slice(vr, n)?, slice(v, n)?);
+            if inst.try_set_reals(vrs, vals, super::value_reference(0)) {
+                return Ok(FMI3_OK);
+            }
             let time = inst.time_vr();
             let last = time.unwrap_or(0).wrapping_sub(1);
             let (mut buf, mut heap) = ([std::mem::MaybeUninit::uninit(); STACK], Vec::new());
-            let ix = map_indices::<M>(slice(vr, n)?, last, &mut buf, &mut heap, f)?;
-            inst.set_reals(ix, slice(v, n)?, f, time)?;
+            let ix = map_indices::<M>(vrs, last, &mut buf, &mut heap, f)?;
+            inst.set_reals(ix, vals, f, time)?;
             Ok(FMI3_OK)
         })
     }

@@ -59,10 +59,8 @@ pub const fn index_of(vr: u32) -> u32 {
 }
 
 /// The table index of FMI 3.0's independent variable `time`: the one after the variable
-/// table (`vars.len()`), the last in `ModelVariables`.
-pub fn time_index(vars: &[crate::model::Var]) -> u32 {
-    vars.len() as u32
-}
+/// table (`vars.len()`), the last in `ModelVariables` (the core's, [`crate::fmu_core::time_index`]).
+pub use crate::fmu_core::time_index;
 
 /// Value reference of FMI 3.0's mandatory independent variable `time`: its position,
 /// `vars.len() + 1` ([`value_reference`] of [`time_index`]).

@@ -263,7 +263,7 @@ impl<M: Model> Instance<M> {
     /// Table index of the independent variable `time` (FMI 3.0 only; the skin maps value
     /// references to indices).
     pub(crate) fn time_vr(&self) -> Option<u32> {
-        (self.flavor.time_variable).then(|| crate::fmi3::time_index(self.vars))
+        (self.flavor.time_variable).then(|| super::time_index(self.vars))
     }
 
     pub(crate) fn check_state(&self, mask: u8, function: &str) -> CallResult<()> {
@@ -426,14 +426,22 @@ impl<M: Model> Instance<M> {
 
     /// Shift the outputs of the last communication point into `prev_outputs` and read
     /// the current Real outputs into `cur_outputs` (for backward differences).
+    /// Inlined: out of line, the call cost about 10 instructions per step.
+    #[inline(always)]
     fn record_outputs(&mut self) {
         if M::EXACT_OUTPUT_DERIVATIVES {
             return; // never differenced
         }
         std::mem::swap(&mut self.prev_outputs, &mut self.cur_outputs);
-        if self.model.vars().write_real_outputs(&mut self.cur_outputs) {
-            return;
+        if !self.model.vars().write_real_outputs(&mut self.cur_outputs) {
+            self.first_record();
         }
+    }
+
+    /// [`Self::record_outputs`] into a cache not yet of the outputs' length (the first).
+    #[cold]
+    #[inline(never)]
+    fn first_record(&mut self) {
         self.cur_outputs.clear();
         // In the order of `real_outputs` (both follow `vars()`).
         self.model.vars().push_real_outputs(&mut self.cur_outputs);
@@ -491,6 +499,56 @@ impl<M: Model> Instance<M> {
             .vars()
             .get(vr)
             .ok_or_else(|| format!("{function}: unknown value reference {vr}"))
+    }
+
+    /// The per-step path of `fmi2GetReal` and `fmi3GetFloat64`: the Real variables at table
+    /// indices `vrs[k] - offset` (the version's numbering: 0 in FMI 2.0, 1 in FMI 3.0) into
+    /// `out`, when the outputs are up to date and every value is a finite Real; `false`
+    /// otherwise, and the caller answers by the general path ([`Self::get_reals`]), which
+    /// updates the outputs or names the reason. One pass, one test at the end: the
+    /// finiteness of every value is accumulated without a branch per value.
+    #[inline(always)]
+    pub(crate) fn try_get_reals(&self, vrs: &[u32], out: &mut [f64], offset: u32) -> bool {
+        if self.outputs_dirty {
+            return false;
+        }
+        let vars = self.model.vars();
+        let mut ok = true;
+        for (&r, o) in vrs.iter().zip(out.iter_mut()) {
+            let x = vars.real(r.wrapping_sub(offset));
+            ok &= x.is_some_and(f64::is_finite);
+            *o = x.unwrap_or(0.0);
+        }
+        ok
+    }
+
+    /// The per-step path of `fmi2SetReal` and `fmi3SetFloat64` (value references numbered as
+    /// in [`Self::try_get_reals`]): when every value is a finite number for a Real input, which
+    /// [`Self::check_set`] accepts in every state the mask lets through (FMI 2.0, Table 3),
+    /// store them all and return `true`; otherwise change nothing and return `false`, and the
+    /// caller answers by the general path ([`Self::set_reals`]: parameters, the reasons).
+    #[inline(always)]
+    pub(crate) fn try_set_reals(&mut self, vrs: &[u32], vals: &[f64], offset: u32) -> bool {
+        let vars = self.model.vars_mut();
+        let mut ok = vrs.len() == vals.len();
+        for (&r, &x) in vrs.iter().zip(vals) {
+            ok &= x.is_finite() & vars.real_input_mut(r.wrapping_sub(offset)).is_some();
+        }
+        if !ok {
+            return false;
+        }
+        for (&r, &x) in vrs.iter().zip(vals) {
+            let i = r.wrapping_sub(offset);
+            if let Some(u) = vars.real_input_mut(i) {
+                // `store` of an input, in place; a new value starts a new extrapolation.
+                *u = x;
+            }
+            if let Some(d) = self.input_der.get_mut(i as usize) {
+                *d = 0.0;
+            }
+        }
+        self.outputs_dirty |= !vrs.is_empty();
+        true
     }
 
     /// `fmi2GetReal`, `fmi3GetFloat64`: the Real variables `vrs` into `out` (as long).
@@ -718,10 +776,18 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// Store a derivative [`Self::check_input_derivative`] accepted.
-    pub(crate) fn store_input_derivative(&mut self, vr: u32, value: f64) {
-        self.input_der[vr as usize] = value;
-        self.input_der_active |= value != 0.0;
+    /// Store the derivatives `values` of the inputs `vrs` that [`Self::check_input_derivative`]
+    /// accepted (whether any is non-zero is noted once for the call).
+    #[inline(always)]
+    pub(crate) fn store_input_derivatives(&mut self, vrs: &[u32], values: &[f64]) {
+        let mut active = false;
+        for (&r, &x) in vrs.iter().zip(values) {
+            if let Some(d) = self.input_der.get_mut(r as usize) {
+                *d = x;
+            }
+            active |= x != 0.0;
+        }
+        self.input_der_active |= active;
     }
 
     /// `fmi2GetRealOutputDerivatives`, `fmi3GetOutputDerivatives`: the derivative of order
@@ -787,7 +853,8 @@ impl<M: Model> Instance<M> {
         if !t.is_finite() || (t - self.time).abs() > TIME_RTOL * self.time.abs() {
             return Err(self.not_at_time(t, f));
         }
-        if !(h.is_finite() && h > 0.0) {
+        // Positive and finite; NaN fails both comparisons.
+        if !(h > 0.0 && h <= f64::MAX) {
             return Err(format!("{f}: communicationStepSize = {h} must be positive"));
         }
         let t_end = t + h;

@@ -2,11 +2,9 @@
 //! the log categories, and the rewriting of long numbers in messages.
 
 use std::borrow::Cow;
-use std::ffi::{CString, c_void};
+use std::ffi::{CStr, CString, c_void};
 
 use super::{DISCARD, ERROR, OK, WARNING};
-use crate::fmi2::ffi::fmi2CallbackLogger;
-use crate::fmi3::ffi::fmi3LogMessageCallback;
 
 /// Names of the log categories every FMU of this project declares, in the order of
 /// `modelDescription.xml`; the descriptions are per version (`fmi2::instance_log_categories`,
@@ -31,57 +29,44 @@ pub(crate) fn category_of(status: i32) -> usize {
     }
 }
 
-/// The environment's logging callback, in the form of the version that instantiated (the
-/// other is `None`). Two plain fields rather than an enum: the enum's discriminant shared a
-/// word with the machine state in `Instance` and cost two instructions on every call.
+/// How a skin calls its version's logging callback `callback` (the environment's function
+/// pointer, erased): with `env`, the instance `name`, `status`, `category` and the message
+/// `text`, which must reach the user as it is (FMI 2.0's variadic logger gets the format
+/// `"%s"`). Each skin supplies its own, so the core names no C type of either version.
+pub(crate) type SendFn = unsafe fn(
+    callback: *const c_void,
+    env: *mut c_void,
+    name: &CStr,
+    status: i32,
+    category: &CStr,
+    text: &CStr,
+);
+
+/// The environment's logging callback and the skin's way to call it ([`SendFn`]).
 #[derive(Clone, Copy)]
 pub(crate) struct Logger {
-    /// `fmi2CallbackLogger` (C-variadic; called with the format `"%s"`).
-    fmi2: fmi2CallbackLogger,
-    /// `fmi3LogMessageCallback` (the message is passed as it is).
-    fmi3: fmi3LogMessageCallback,
+    /// The callback; null when the environment gave none.
+    callback: *const c_void,
+    send: SendFn,
 }
 
 impl Logger {
-    pub(crate) fn fmi2(logger: fmi2CallbackLogger) -> Logger {
-        Logger {
-            fmi2: logger,
-            fmi3: None,
-        }
-    }
-
-    pub(crate) fn fmi3(logger: fmi3LogMessageCallback) -> Logger {
-        Logger {
-            fmi2: None,
-            fmi3: logger,
-        }
+    /// `callback` (null: no logger) called through `send`.
+    pub(crate) fn new(callback: *const c_void, send: SendFn) -> Logger {
+        Logger { callback, send }
     }
 
     /// Send `msg` (its numbers compacted, NULs replaced) with `status` to the callback, if any.
     pub(crate) fn send(self, env: *mut c_void, name: &CString, status: i32, msg: &str) {
-        if self.fmi2.is_none() && self.fmi3.is_none() {
+        if self.callback.is_null() {
             return;
         }
         let cat = LOG_CATEGORY_NAMES[category_of(status)];
         let category = CString::new(cat).unwrap_or_default();
         let text = CString::new(compact_numbers(msg).replace('\0', " ")).unwrap_or_default();
-        if let Some(logger) = self.fmi2 {
-            // SAFETY: the logger is the environment's callback; "%s" consumes exactly one
-            // C string argument, which outlives the call.
-            unsafe {
-                logger(
-                    env,
-                    name.as_ptr(),
-                    status,
-                    category.as_ptr(),
-                    c"%s".as_ptr(),
-                    text.as_ptr(),
-                )
-            }
-        } else if let Some(logger) = self.fmi3 {
-            // SAFETY: the environment's callback; both strings outlive the call.
-            unsafe { logger(env, status, category.as_ptr(), text.as_ptr()) }
-        }
+        // SAFETY: `send` is the skin's caller of this very callback; the strings outlive
+        // the call.
+        unsafe { (self.send)(self.callback, env, name, status, &category, &text) }
     }
 }
 

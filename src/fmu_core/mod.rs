@@ -22,6 +22,9 @@ pub(crate) mod state;
 
 pub use instance::{Instance, MachineState};
 
+// The skins check that their status values are these (`fmi2::api`, `fmi3::api`): the core
+// names no type or constant of either version.
+
 /// Why a call failed; logged by the caller with the right status.
 pub(crate) type CallResult<T> = Result<T, String>;
 
@@ -34,13 +37,12 @@ pub(crate) const DISCARD: i32 = 2;
 /// `fmi2Error`, `fmi3Error`.
 pub(crate) const ERROR: i32 = 3;
 
-const _: () = {
-    use crate::{fmi2::ffi as f2, fmi3::ffi as f3};
-    assert!(f2::FMI2_OK == OK && f3::FMI3_OK == OK);
-    assert!(f2::FMI2_WARNING == WARNING && f3::FMI3_WARNING == WARNING);
-    assert!(f2::FMI2_DISCARD == DISCARD && f3::FMI3_DISCARD == DISCARD);
-    assert!(f2::FMI2_ERROR == ERROR && f3::FMI3_ERROR == ERROR);
-};
+/// The table index of the independent variable `time` where a version makes it a variable
+/// (FMI 3.0): the one after the variable table, `vars.len()`, the last in `ModelVariables`.
+/// The core answers it (`Instance::time_vr`) for the getters; the skin numbers it.
+pub fn time_index(vars: &[crate::model::Var]) -> u32 {
+    vars.len() as u32
+}
 
 /// What the core needs to know of the FMI version an instance was created by.
 pub(crate) struct Flavor {
