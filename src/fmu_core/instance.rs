@@ -13,6 +13,11 @@ use super::log::{LOG_CATEGORY_NAMES, Logger};
 use super::{CallResult, ERROR, Flavor, OK, WARNING};
 use crate::model::{Causality, Context, Kind, Model, Severity, Value, VarStore, Variability};
 
+mod snapshots;
+mod values;
+
+pub use snapshots::Snapshot;
+
 /// The states of Co-Simulation, named after FMI 2.0 (section 4.2.4); FMI 3.0 calls
 /// `StepComplete` Step Mode (its names: [`Flavor::state_names`]). `doStep` is synchronous
 /// here, so "step in progress" and "step canceled" never occur, and `StepFailed` is never
@@ -94,20 +99,6 @@ pub(crate) mod allowed {
     pub const STATUS: u8 = m(&[StepComplete, StepFailed, Terminated]);
 }
 
-/// What an FMU state (`fmi2FMUstate`, `fmi3FMUState`) holds: everything that determines the future.
-#[derive(Clone, Serialize, Deserialize)]
-pub struct Snapshot<M> {
-    pub(crate) state: MachineState,
-    pub(crate) time: f64,
-    pub(crate) model: M,
-    pub(crate) input_der: Vec<f64>,
-    pub(crate) last_h: f64,
-    pub(crate) prev_outputs: Vec<f64>,
-    pub(crate) cur_outputs: Vec<f64>,
-    pub(crate) input_der_active: bool,
-    pub(crate) outputs_dirty: bool,
-}
-
 /// Relative tolerance of the check of `currentCommunicationPoint` against the FMU's time:
 /// relative to the FMU's current time (never to the start time, which a restored state has
 /// left behind), since a master's and the FMU's sums of the same steps differ by the
@@ -128,10 +119,6 @@ const TIME_RESOLUTION: f64 = 1e-6;
 fn time_range(nominal: f64) -> f64 {
     TIME_RESOLUTION * nominal / f64::EPSILON
 }
-
-/// Handles of FMU states: a process-wide counter, so a handle is never reused (the handle
-/// of a state freed with its instance cannot later name a state of another instance).
-static NEXT_STATE_HANDLE: AtomicUsize = AtomicUsize::new(1);
 
 /// An instance created by `fmi2Instantiate` or `fmi3InstantiateCoSimulation`.
 pub struct Instance<M: Model> {
@@ -263,7 +250,7 @@ impl<M: Model> Instance<M> {
     /// Table index of the independent variable `time` (FMI 3.0 only; the skin maps value
     /// references to indices).
     pub(crate) fn time_vr(&self) -> Option<u32> {
-        (self.flavor.time_variable).then(|| crate::fmi3::time_index(self.vars))
+        (self.flavor.time_variable).then(|| super::time_index(self.vars))
     }
 
     pub(crate) fn check_state(&self, mask: u8, function: &str) -> CallResult<()> {
@@ -426,14 +413,22 @@ impl<M: Model> Instance<M> {
 
     /// Shift the outputs of the last communication point into `prev_outputs` and read
     /// the current Real outputs into `cur_outputs` (for backward differences).
+    /// Inlined: out of line, the call cost about 10 instructions per step.
+    #[inline(always)]
     fn record_outputs(&mut self) {
         if M::EXACT_OUTPUT_DERIVATIVES {
             return; // never differenced
         }
         std::mem::swap(&mut self.prev_outputs, &mut self.cur_outputs);
-        if self.model.vars().write_real_outputs(&mut self.cur_outputs) {
-            return;
+        if !self.model.vars().write_real_outputs(&mut self.cur_outputs) {
+            self.first_record();
         }
+    }
+
+    /// [`Self::record_outputs`] into a cache not yet of the outputs' length (the first).
+    #[cold]
+    #[inline(never)]
+    fn first_record(&mut self) {
         self.cur_outputs.clear();
         // In the order of `real_outputs` (both follow `vars()`).
         self.model.vars().push_real_outputs(&mut self.cur_outputs);
@@ -478,308 +473,6 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    pub(crate) fn var(&self, vr: u32, function: &str) -> CallResult<&'static crate::model::Var> {
-        self.vars
-            .get(vr as usize)
-            .ok_or_else(|| format!("{function}: unknown value reference {vr}"))
-    }
-
-    pub(crate) fn get(&mut self, vr: u32, function: &str) -> CallResult<Value> {
-        self.var(vr, function)?;
-        self.ensure_outputs()?;
-        self.model
-            .vars()
-            .get(vr)
-            .ok_or_else(|| format!("{function}: unknown value reference {vr}"))
-    }
-
-    /// `fmi2GetReal`, `fmi3GetFloat64`: the Real variables `vrs` into `out` (as long).
-    /// `time`: the value reference of the independent variable, if the version has one.
-    #[inline(always)]
-    pub(crate) fn get_reals(
-        &mut self,
-        vrs: &[u32],
-        out: &mut [f64],
-        f: &str,
-        time: Option<u32>,
-    ) -> CallResult<()> {
-        // The outputs are brought up to date once, where the per-value path below would
-        // first do it (after checking the first value reference; later calls are no-ops).
-        if let Some(&first) = vrs.first() {
-            if Some(first) != time {
-                self.var(first, f)?;
-            }
-            self.ensure_outputs()?;
-        }
-        for (&r, o) in vrs.iter().zip(out.iter_mut()) {
-            if let Some(x) = self.model.vars().real(r)
-                && x.is_finite()
-            {
-                *o = x;
-                continue;
-            }
-            if Some(r) == time {
-                *o = self.time;
-                continue;
-            }
-            // Not a finite Real: the reason, by the general path.
-            match self.get(r, f)? {
-                Value::Real(x) if x.is_finite() => *o = x,
-                Value::Real(x) => {
-                    let name = self.var(r, f)?.name;
-                    return Err(format!("{f}: {name} = {x} is not finite (model failure)"));
-                }
-                _ => {
-                    let v = self.var(r, f)?;
-                    return Err(format!("{f}: {} has type {:?}", v.name, v.kind));
-                }
-            }
-        }
-        Ok(())
-    }
-
-    /// `fmi2SetReal`, `fmi3SetFloat64`: every value checked first (a rejected call changes
-    /// nothing), with a short path for the per-step case: a finite value of a Real input,
-    /// which [`Self::check_set`] accepts in every state the mask lets through (FMI 2.0,
-    /// Table 3). `time` as in [`Self::get_reals`]: it cannot be set.
-    #[inline(always)]
-    pub(crate) fn set_reals(
-        &mut self,
-        vrs: &[u32],
-        vals: &[f64],
-        f: &str,
-        time: Option<u32>,
-    ) -> CallResult<()> {
-        for (&r, &x) in vrs.iter().zip(vals) {
-            if !(x.is_finite() && self.model.vars_mut().real_input_mut(r).is_some()) {
-                if Some(r) == time {
-                    return Err(Self::time_not_settable(r, f));
-                }
-                self.check_set(r, Value::Real(x), f)?;
-            }
-        }
-        for (&r, &x) in vrs.iter().zip(vals) {
-            if let Some(u) = self.model.vars_mut().real_input_mut(r) {
-                // `store` of an input, in place.
-                *u = x;
-                self.input_der[r as usize] = 0.0;
-                self.outputs_dirty = true;
-            } else {
-                let var = self.var(r, f)?;
-                self.store(var, Value::Real(x), f)?;
-            }
-        }
-        Ok(())
-    }
-
-    #[cold]
-    pub(crate) fn time_not_settable(r: u32, f: &str) -> String {
-        format!("{f}: time (value reference {r}) is the independent variable; it cannot be set")
-    }
-
-    /// Everything a set function must reject, checked without changing anything: the
-    /// variable exists, may be set in this state (FMI 2.0, section 4.2.4 and Table 3), and
-    /// takes this value (type, finite Real, Enumeration item). Returns the variable for
-    /// [`Self::store`].
-    pub(crate) fn check_set(
-        &self,
-        vr: u32,
-        value: Value,
-        function: &str,
-    ) -> CallResult<&'static crate::model::Var> {
-        let var = self.var(vr, function)?;
-        let settable = match (var.causality, self.state) {
-            (
-                Causality::Parameter,
-                MachineState::Instantiated | MachineState::InitializationMode,
-            ) => true,
-            (Causality::Parameter, MachineState::StepComplete) => {
-                var.variability == Variability::Tunable
-            }
-            (Causality::Input, _) => true,
-            _ => false,
-        };
-        let valid = match (var.kind, value) {
-            (Kind::Real, Value::Real(x)) => x.is_finite() && Self::within_bounds(var, x),
-            (Kind::Enumeration(e), Value::Integer(i)) => i >= 1 && i as usize <= e.items.len(),
-            (Kind::Integer, Value::Integer(i)) => Self::within_bounds(var, f64::from(i)),
-            (Kind::Boolean, Value::Boolean(_)) => true,
-            _ => false,
-        };
-        if settable && valid {
-            Ok(var)
-        } else {
-            Err(self.set_error(var, value, settable, function))
-        }
-    }
-
-    /// A parameter's value lies within the `min`/`max` its model description declares (the
-    /// bounds of the physics, FMI 2.0 section 2.2.7: inclusive). The layer refuses a value
-    /// outside them at the set call, so that what a master's GUI and a checker read from the
-    /// model description is what the FMU accepts; the physics' own checks at initialization
-    /// (relations between parameters, the bounds again for the physics used on its own)
-    /// then name the reason of what remains. Inputs carry no bounds.
-    fn within_bounds(var: &crate::model::Var, x: f64) -> bool {
-        var.causality != Causality::Parameter
-            || (var.min.is_none_or(|m| x >= m) && var.max.is_none_or(|m| x <= m))
-    }
-
-    /// The reason [`Self::check_set`] refused (out of line: the per-step path never builds it).
-    #[cold]
-    #[inline(never)]
-    fn set_error(
-        &self,
-        var: &crate::model::Var,
-        value: Value,
-        settable: bool,
-        function: &str,
-    ) -> String {
-        if !settable {
-            return format!(
-                "{function}: variable {} (causality {:?}, variability {:?}) cannot be set in state {}",
-                var.name,
-                var.causality,
-                var.variability,
-                self.state_name(self.state)
-            );
-        }
-        let range = || {
-            let lo = var.min.map_or("-inf".to_string(), |m| format!("{m}"));
-            let hi = var.max.map_or("inf".to_string(), |m| format!("{m}"));
-            format!("[{lo}, {hi}]")
-        };
-        match (var.kind, value) {
-            (Kind::Real, Value::Real(x)) if x.is_finite() => format!(
-                "{function}: {} = {x} {} rejected: outside the declared range {} (min and max of the model description)",
-                var.name,
-                var.unit,
-                range()
-            ),
-            (Kind::Integer, Value::Integer(i)) => format!(
-                "{function}: {} = {i} rejected: outside the declared range {} (min and max of the model description)",
-                var.name,
-                range()
-            ),
-            (Kind::Real, Value::Real(x)) => {
-                format!(
-                    "{function}: {} = {x} rejected: not a finite number",
-                    var.name
-                )
-            }
-            (Kind::Enumeration(e), Value::Integer(i)) => format!(
-                "{function}: {} = {i} rejected: {} has items 1..={}",
-                var.name,
-                e.name,
-                e.items.len()
-            ),
-            _ => format!("{function}: {} has type {:?}", var.name, var.kind),
-        }
-    }
-
-    /// Store a value [`Self::check_set`] accepted for `var`.
-    pub(crate) fn store(
-        &mut self,
-        var: &crate::model::Var,
-        value: Value,
-        function: &str,
-    ) -> CallResult<()> {
-        if !self.model.vars_mut().set(var.vr, value) {
-            return Err(format!("{function}: could not store {}", var.name));
-        }
-        // A new input value starts a new extrapolation: its derivative must be given anew.
-        if var.causality == Causality::Input {
-            self.input_der[var.vr as usize] = 0.0;
-        }
-        self.outputs_dirty = true;
-        Ok(())
-    }
-
-    /// Everything `fmi2SetRealInputDerivatives` must reject, checked without changing
-    /// anything (the call is all or nothing, like the set calls): a Real input, order 1,
-    /// a finite value.
-    pub(crate) fn check_input_derivative(&self, vr: u32, order: i32, value: f64) -> CallResult<()> {
-        let f = "fmi2SetRealInputDerivatives";
-        let var = self.var(vr, f)?;
-        if var.causality != Causality::Input || var.kind != Kind::Real {
-            return Err(format!("{f}: {} is not a Real input", var.name));
-        }
-        if order != 1 {
-            return Err(format!(
-                "{f}: order {order} for {} not supported (inputs are extrapolated to first order)",
-                var.name
-            ));
-        }
-        if !value.is_finite() {
-            return Err(format!(
-                "{f}: derivative of {} = {value} rejected: not finite",
-                var.name
-            ));
-        }
-        Ok(())
-    }
-
-    /// Store a derivative [`Self::check_input_derivative`] accepted.
-    pub(crate) fn store_input_derivative(&mut self, vr: u32, value: f64) {
-        self.input_der[vr as usize] = value;
-        self.input_der_active |= value != 0.0;
-    }
-
-    /// `fmi2GetRealOutputDerivatives`, `fmi3GetOutputDerivatives`: the derivative of order
-    /// `order` of the Real output `vr`. The getters' finiteness rule holds here too: a
-    /// derivative that is not finite (an infinite output differenced, an exact derivative
-    /// that overflowed) is refused with the reason, never returned.
-    pub(crate) fn output_derivative(&mut self, vr: u32, order: i32, f: &str) -> CallResult<f64> {
-        let d = self.output_derivative_value(vr, order, f)?;
-        if d.is_finite() {
-            Ok(d)
-        } else {
-            let name = self.var(vr, f)?.name;
-            Err(format!(
-                "{f}: derivative of {name} = {d} is not finite (model failure)"
-            ))
-        }
-    }
-
-    fn output_derivative_value(&mut self, vr: u32, order: i32, f: &str) -> CallResult<f64> {
-        let var = self.var(vr, f)?;
-        if var.kind != Kind::Real || var.causality != Causality::Output {
-            return Err(format!("{f}: {} is not a Real output", var.name));
-        }
-        if order < 1 {
-            return Err(format!("{f}: order {order} is not positive"));
-        }
-        self.ensure_outputs()?;
-        if let Some(d) = self
-            .model
-            .output_derivative(vr, order as u32, &self.input_der)
-        {
-            return Ok(d);
-        }
-        if order > 1 {
-            return Err(format!(
-                "{f}: order {order} of {} not available (maximum 1)",
-                var.name
-            ));
-        }
-        if M::EXACT_OUTPUT_DERIVATIVES {
-            // The model knows every first derivative; it has none now (non-finite inputs).
-            return Err(format!(
-                "{f}: derivative of {} cannot be evaluated at the current inputs",
-                var.name
-            ));
-        }
-        // Backward difference over the last step.
-        let now = match self.model.vars().get(vr) {
-            Some(Value::Real(x)) => x,
-            _ => return Ok(0.0),
-        };
-        let pos = self.real_outputs.iter().position(|&r| r == vr);
-        match pos.and_then(|p| self.prev_outputs.get(p)) {
-            Some(before) if self.last_h > 0.0 => Ok((now - before) / self.last_h),
-            _ => Ok(0.0),
-        }
-    }
-
     /// Inlined into each skin's `doStep` (both skins call it; out of line, the call and
     /// its arguments cost about 25 instructions per step).
     #[inline(always)]
@@ -787,7 +480,8 @@ impl<M: Model> Instance<M> {
         if !t.is_finite() || (t - self.time).abs() > TIME_RTOL * self.time.abs() {
             return Err(self.not_at_time(t, f));
         }
-        if !(h.is_finite() && h > 0.0) {
+        // Positive and finite; NaN fails both comparisons.
+        if !(h > 0.0 && h <= f64::MAX) {
             return Err(format!("{f}: communicationStepSize = {h} must be positive"));
         }
         let t_end = t + h;
@@ -869,91 +563,6 @@ impl<M: Model> Instance<M> {
             "{f}: the step to t = {t_end} leaves the time range of this FMU: beyond |t| = {} a change of time of its nominal step {nominal} s is not representable to {TIME_RESOLUTION} relative",
             time_range(nominal)
         )
-    }
-
-    pub(crate) fn snapshot(&self) -> Snapshot<M> {
-        Snapshot {
-            state: self.state,
-            time: self.time,
-            model: self.model.clone(),
-            input_der: self.input_der.clone(),
-            last_h: self.last_h,
-            prev_outputs: self.prev_outputs.clone(),
-            cur_outputs: self.cur_outputs.clone(),
-            input_der_active: self.input_der_active,
-            outputs_dirty: self.outputs_dirty,
-        }
-    }
-
-    /// Keep `snap` as a new FMU state of this instance; its handle for the master.
-    pub(crate) fn add_state(&mut self, snap: Snapshot<M>) -> *mut c_void {
-        let handle = NEXT_STATE_HANDLE.fetch_add(1, Ordering::Relaxed);
-        self.states.insert(handle, snap);
-        handle as *mut c_void
-    }
-
-    /// The FMU state behind `handle`, if this instance allocated it and it is not freed.
-    pub(crate) fn state_of(&self, handle: *mut c_void, function: &str) -> CallResult<&Snapshot<M>> {
-        self.states
-            .get(&(handle as usize))
-            .ok_or_else(|| Self::no_state(handle, function))
-    }
-
-    /// As [`Self::state_of`], to overwrite it.
-    pub(crate) fn state_mut(
-        &mut self,
-        handle: *mut c_void,
-        function: &str,
-    ) -> CallResult<&mut Snapshot<M>> {
-        self.states
-            .get_mut(&(handle as usize))
-            .ok_or_else(|| Self::no_state(handle, function))
-    }
-
-    /// Free the FMU state behind `handle`.
-    pub(crate) fn free_state(&mut self, handle: *mut c_void, f: &str) -> CallResult<()> {
-        match self.states.remove(&(handle as usize)) {
-            Some(_) => Ok(()),
-            None => Err(Self::no_state(handle, f)),
-        }
-    }
-
-    #[cold]
-    fn no_state(handle: *mut c_void, function: &str) -> String {
-        format!(
-            "{function}: FMUstate {handle:p} is not a state of this instance (freed, or from another instance)"
-        )
-    }
-
-    /// `fmi2SetFMUstate`, `fmi3SetFMUState`: make the FMU state behind `handle` the current one.
-    pub(crate) fn restore(&mut self, handle: *mut c_void, f: &str) -> CallResult<()> {
-        let s = self
-            .states
-            .get(&(handle as usize))
-            .ok_or_else(|| Self::no_state(handle, f))?;
-        if s.input_der.len() != self.input_der.len() {
-            return Err(format!("{f}: state belongs to another model"));
-        }
-        if matches!(s.state, MachineState::Fatal) {
-            return Err(format!("{f}: cannot restore a fatal state"));
-        }
-        self.state = s.state;
-        self.time = s.time;
-        self.model.clone_from(&s.model);
-        self.input_der.copy_from_slice(&s.input_der);
-        self.last_h = s.last_h;
-        self.prev_outputs.clone_from(&s.prev_outputs);
-        self.cur_outputs.clone_from(&s.cur_outputs);
-        self.input_der_active = s.input_der_active;
-        self.outputs_dirty = s.outputs_dirty;
-        // A state saved before initialization is not initialized; any other was (an Error
-        // state saved after a failed initialization re-derives its outputs by initializing,
-        // which fails again with the reason).
-        self.initialized = !matches!(
-            s.state,
-            MachineState::Instantiated | MachineState::InitializationMode
-        );
-        Ok(())
     }
 
     pub fn resource_dir(&self) -> Option<&std::path::Path> {
