@@ -3,7 +3,8 @@
 The stiff variants (TunableDamper 5, 6 and HydroPneumaticSuspension 4, 5) changed their
 default method and tolerance after the work-precision study of
 docs/stiff-integrator-choice.md: ROS34PW2 at rtol 1e-4 before (both components), now RODAS4
-at 1e-2 (damper) and ROS3 at 1e-3 (strut). Every study of chapters 4 and 6 that runs one of
+at 3e-4 with the absolute tolerance capped at 1e-4 (damper; the diagram alone gave 1e-2, which
+these columns showed too loose for Fig. 4.15) and ROS3 at 1e-3 (strut). Every study of chapters 4 and 6 that runs one of
 these variants is run here
 
 * `old`: the FMUs built with the former method (ROS34PW2) at rtol 1e-4,

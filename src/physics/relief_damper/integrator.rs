@@ -1,8 +1,8 @@
 //! [`HigherOrderDamper`]: the model with its stiff integrator, advanced by communication
 //! steps ([`Stepped`]: inputs over the step, undo on error, save and restore).
 
-use super::super::error::PResult;
 use super::super::damper::DamperOutputs;
+use super::super::error::PResult;
 use super::super::stiff::{Stepped, StiffOptions};
 use super::*;
 
@@ -19,6 +19,7 @@ impl HigherOrderDamper {
         let y_0 = model.equilibrium_state();
         let options = StiffOptions {
             method: DEFAULT_METHOD,
+            atol_cap: ATOL_CAP,
             ..StiffOptions::new(rtol, model.nominal_scales())
         };
         Stepped::start(model, t_0, &y_0, DamperInputs::default(), options)

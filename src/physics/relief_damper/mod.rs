@@ -92,10 +92,16 @@ pub const YDOT_E: usize = 6;
 /// (`p_3 > 630 p_0` for `gamma = 1.4`).
 pub const GAS_COLLAPSE_FRACTION: f64 = 1e-2;
 /// Default relative tolerance of [`HigherOrderDamper`] (FMI default experiment tolerance;
-/// `fmi2SetupExperiment`'s tolerance replaces it when given), chosen with
-/// [`DEFAULT_METHOD`] from the work-precision study of `docs/stiff-integrator-choice.md`:
-/// the cheapest setting whose peak-force and energy-per-cycle errors stay below half the
-/// 1e-3 rule (a margin of 2) on the benchmark runs in both input modes.
-pub const DEFAULT_RTOL: f64 = 1e-2;
+/// `fmi2SetupExperiment`'s tolerance replaces it when given), chosen with [`DEFAULT_METHOD`]
+/// and [`ATOL_CAP`] from the work-precision study of `docs/stiff-integrator-choice.md` and the
+/// chapter-4 studies: the cheapest setting measured whose errors stay within the 1e-3 rule with
+/// a margin of 2.5 on the studies (Fig. 4.15, the acceleration transmissibility `T_a`, is the
+/// binding one: 3.9e-4 at 3e-4, 1.5e-3 at 1e-3, 3.1e-3 at 1e-2) and of 2 on the benchmark runs.
+pub const DEFAULT_RTOL: f64 = 3e-4;
+/// Cap on the factor of the nominal scales in the absolute tolerance (`StiffOptions::atol_cap`):
+/// pressures are resolved to at least 1e-4 of `p_12_0` (37 Pa for Table 4.2) at any `rtol`, which
+/// the low-frequency transmissibility runs of Fig. 4.15 need (there the `p_12` amplitude is about
+/// 240 Pa: at rtol 1e-2 without the cap its error was 37 %).
+pub const ATOL_CAP: f64 = 1e-4;
 /// Default tableau of [`HigherOrderDamper`] (see [`DEFAULT_RTOL`]).
 pub const DEFAULT_METHOD: super::stiff::StiffMethod = super::stiff::StiffMethod::Rodas4;

@@ -141,7 +141,10 @@ where
         let atol = OVector::<f64, D>::from_iterator_generic(
             d,
             U1,
-            options.nominal.iter().map(|s| s * options.rtol),
+            options
+                .nominal
+                .iter()
+                .map(|s| s * options.rtol.min(options.atol_cap)),
         );
         Ok(StiffIntegrator {
             system,

@@ -67,8 +67,10 @@
 //! Each stiff component picks its own method and default tolerance, the cheapest point of the
 //! work-precision study (`cargo bench --bench stiff_methods -- --work-precision`,
 //! `docs/stiff-integrator-choice.md`) that keeps the peak force and the energy per cycle within
-//! 5e-4 of an rtol 1e-10 run (the 1e-3 rule with a margin of 2): the damper RODAS4 at rtol
-//! 1e-2 (`relief_damper::DEFAULT_METHOD`), the struts ROS3 at 1e-3
+//! 5e-4 of an rtol 1e-10 run (the 1e-3 rule with a margin of 2), and the 1e-3 rule on the
+//! studies that use them: the damper RODAS4 at rtol 3e-4 with the absolute tolerance capped
+//! at 1e-4 of the nominal scales (`relief_damper::{DEFAULT_METHOD, DEFAULT_RTOL, ATOL_CAP}`:
+//! Fig. 4.15's acceleration transmissibility needs it), the struts ROS3 at 1e-3
 //! (`components::hydropneumatic::DEFAULT_METHOD`). The tables above and below were measured
 //! at the former default, ROS34PW2 at rtol 1e-4.
 

@@ -10,7 +10,8 @@ use serde::{Deserialize, Serialize};
 pub struct StiffOptions {
     /// Relative tolerance (the FMI `tolerance`).
     pub rtol: f64,
-    /// Nominal magnitude of each state: the absolute tolerance is `rtol * nominal[i]`.
+    /// Nominal magnitude of each state: the absolute tolerance is
+    /// `min(rtol, atol_cap) * nominal[i]`.
     pub nominal: Vec<f64>,
     /// Smallest admissible step size (s); below it the integration fails.
     pub h_min: f64,
@@ -18,6 +19,11 @@ pub struct StiffOptions {
     pub max_steps_per_advance: usize,
     /// Tableau.
     pub method: StiffMethod,
+    /// Largest factor of `nominal[i]` in the absolute tolerance, so that a loose `rtol` does
+    /// not also coarsen the resolution of small states: at rtol 1e-2 the damper's pressure
+    /// `p_12` would otherwise be resolved to 1 % of its nominal (3.7 kPa), above the whole
+    /// `p_12` amplitude of the low-frequency transmissibility runs. 1 (no cap) by default.
+    pub atol_cap: f64,
 }
 
 impl StiffOptions {
@@ -29,6 +35,7 @@ impl StiffOptions {
             h_min: 1e-14,
             max_steps_per_advance: 100_000,
             method: StiffMethod::Ros34Pw2,
+            atol_cap: 1.0,
         }
     }
 
@@ -48,6 +55,7 @@ impl StiffOptions {
             require_positive(&format!("nominal[{i}]"), s)?;
         }
         require_positive("h_min", self.h_min)?;
+        require_positive("atol_cap", self.atol_cap)?;
         if self.max_steps_per_advance == 0 {
             return Err(PhysicsError(
                 "max_steps_per_advance = 0: must be >= 1".into(),
