@@ -44,7 +44,7 @@
     <Category name="logStatusFatal" description="Messages with status fmi2Fatal"/>
     <Category name="logAll" description="All messages"/>
   </LogCategories>
-  <DefaultExperiment startTime="0" stopTime="2" tolerance="0.01" stepSize="0.001"/>
+  <DefaultExperiment startTime="0" stopTime="2" tolerance="0.0003" stepSize="0.001"/>
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="z" valueReference="0" description="Relative displacement across the damper from static equilibrium, extension positive: z = x - x_1 (3.3)" causality="input" variability="continuous">

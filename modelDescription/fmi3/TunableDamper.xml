@@ -57,7 +57,7 @@
     <Category name="logStatusFatal" description="Messages with status fmi3Fatal"/>
     <Category name="logAll" description="All messages"/>
   </LogCategories>
-  <DefaultExperiment startTime="0" stopTime="2" tolerance="0.01" stepSize="0.001"/>
+  <DefaultExperiment startTime="0" stopTime="2" tolerance="0.0003" stepSize="0.001"/>
   <ModelVariables>
     <Float64 name="z" valueReference="1" description="Relative displacement across the damper from static equilibrium, extension positive: z = x - x_1 (3.3)" causality="input" variability="continuous" unit="m" start="0"/>
     <Float64 name="zdot" valueReference="2" description="Relative velocity across the damper, extension positive (3.3)" causality="input" variability="continuous" unit="m/s" start="0"/>
