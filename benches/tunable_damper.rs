@@ -76,6 +76,18 @@ fn inputs(t: f64) -> ([f64; 2], [f64; 2]) {
     ([Z * s, Z * W * co], [Z * W * co, -Z * W * W * s])
 }
 
+/// [`inputs`] as the physics takes them: the values and their rates, the rates zero when the
+/// inputs are held over the step.
+fn physics_inputs(t: f64, derivatives: bool) -> (DamperInputs, DamperInputs) {
+    let (u, du) = inputs(t);
+    let du = if derivatives { du } else { [0.0; 2] };
+    let inp = |v: [f64; 2]| DamperInputs {
+        z: v[0],
+        zdot: v[1],
+    };
+    (inp(u), inp(du))
+}
+
 /// One communication step at time `t`; returns `f` after it.
 #[inline]
 fn step(fmu: &Fmu, t: f64, derivatives: bool) -> f64 {
@@ -102,18 +114,7 @@ fn counts(derivatives: bool) -> [f64; 5] {
     let mut d = HigherOrderDamper::new(ReliefDamperParams::default(), 0.0, 1e-4).unwrap();
     for k in 0..STEPS {
         let t = k as f64 * H;
-        let (u, du) = inputs(t);
-        let du = if derivatives { du } else { [0.0; 2] };
-        let (u, du) = (
-            DamperInputs {
-                z: u[0],
-                zdot: u[1],
-            },
-            DamperInputs {
-                z: du[0],
-                zdot: du[1],
-            },
-        );
+        let (u, du) = physics_inputs(t, derivatives);
         d.advance(t, H, u, du).unwrap();
     }
     let s = d.stats();
@@ -131,18 +132,7 @@ fn diffsol_run(derivatives: bool) -> (Vec<f64>, f64) {
     let mut f = Vec::with_capacity(STEPS);
     for k in 0..STEPS {
         let t = k as f64 * H;
-        let (u, du) = inputs(t);
-        let du = if derivatives { du } else { [0.0; 2] };
-        let (u, du) = (
-            DamperInputs {
-                z: u[0],
-                zdot: u[1],
-            },
-            DamperInputs {
-                z: du[0],
-                zdot: du[1],
-            },
-        );
+        let (u, du) = physics_inputs(t, derivatives);
         integ.system_mut().set_inputs(t, u, du);
         integ.advance(t + H).unwrap();
         f.push(integ.system().model().outputs(integ.y()).f);
