@@ -174,19 +174,19 @@ fn step_model(b: &mut Bare) {
     let (k, [x_u, xdot_u]) = (b.k, b.u);
     {
         let v = b.model.vars_mut();
-        (v.x_u, v.xdot_u) = (x_u, xdot_u);
+        (v.u.x_u, v.u.xdot_u) = (x_u, xdot_u);
     }
     let mut log = |_: Severity, _: &str| {};
     let mut ctx = Context::new(k as f64 * H, H, 1e-6, &b.du, &mut log);
     b.model.do_step(&mut ctx).expect("do_step");
     if b.rates {
         let v = b.model.vars_mut();
-        v.x_u += H * b.du[0];
-        v.xdot_u += H * b.du[1];
+        v.u.x_u += H * b.du[0];
+        v.u.xdot_u += H * b.du[1];
     }
     b.model.update_outputs((k + 1) as f64 * H).expect("outputs");
     let v = b.model.vars();
-    black_box([v.f, v.x_r, v.xdot_r, v.xddot_r]);
+    black_box(v.y.to_array());
 }
 
 /// The step after `b`'s: the inputs (and rates) of step `k + 1`.

@@ -24,8 +24,8 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group};
 use suspension::components::HydroPneumaticSuspension;
-use suspension::components::hydropneumatic::vr;
-use suspension::model::Model;
+use suspension::components::hydropneumatic::{HydroVars, vr};
+use suspension::model::{Model, VarStore};
 use suspension::physics::hydropneumatic::{HydroParams, HydroStruts, StrutInputs, SuspensionModel};
 use suspension::physics::stiff::Driven;
 
@@ -59,7 +59,7 @@ fn instance(variant: i32, rtol: f64) -> Fmu {
     assert_eq!(fmu.setup_experiment(Some(rtol), 0.0, None), FMI2_OK);
     assert_eq!(fmu.enter_init(), FMI2_OK);
     assert_eq!(
-        fmu.set_integers(&[vr::suspension_model], &[variant]),
+        fmu.set_integers(&[HydroVars::vr_of("suspension_model").unwrap()], &[variant]),
         FMI2_OK
     );
     assert_eq!(fmu.exit_init(), FMI2_OK);
@@ -69,7 +69,7 @@ fn instance(variant: i32, rtol: f64) -> Fmu {
 /// Runs the 10 s scenario; returns the right strut force at every communication point.
 fn run(variant: i32, rtol: f64, derivatives: bool) -> Vec<f64> {
     let fmu = instance(variant, rtol);
-    let vrs = [vr::z_l, vr::zdot_l, vr::z_r, vr::zdot_r];
+    let vrs = input_vrs();
     let orders = [1; 4];
     let mut f = Vec::with_capacity(N);
     for k in 0..N {
@@ -91,23 +91,24 @@ fn struts(variant: i32) -> HydroStruts {
 }
 
 fn strut_inputs(u: [f64; 4]) -> StrutInputs {
-    StrutInputs {
-        z_l: u[0],
-        zdot_l: u[1],
-        z_r: u[2],
-        zdot_r: u[3],
-    }
+    StrutInputs::from_array(u)
+}
+
+/// The value references of the inputs `[z_l, zdot_l, z_r, zdot_r]` (the signal block's order).
+fn input_vrs() -> [u32; 4] {
+    std::array::from_fn(|k| vr::u::FIRST + k as u32)
 }
 
 /// The work counts per communication step of the same run, through the `Model` trait.
 fn counts(variant: i32, derivatives: bool) -> [f64; 5] {
-    use suspension::model::{Context, Severity, Value, VarStore};
+    use suspension::model::{Context, Severity, Value};
     let mut m = M::new();
-    m.vars_mut().suspension_model = variant;
+    let r = HydroVars::vr_of("suspension_model").unwrap();
+    assert!(m.vars_mut().set(r, Value::Integer(variant)));
     let mut sink = |_: Severity, _: &str| {};
     m.initialize(&mut Context::new(0.0, 0.0, 1e-4, &[], &mut sink))
         .unwrap();
-    let vrs = [vr::z_l, vr::zdot_l, vr::z_r, vr::zdot_r];
+    let vrs = input_vrs();
     let mut der = vec![0.0; <M as Model>::Vars::vars().len()];
     for k in 0..N {
         let t = k as f64 * H;

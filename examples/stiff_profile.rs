@@ -17,7 +17,7 @@ use std::f64::consts::PI;
 use std::ffi::CString;
 
 use suspension::Model;
-use suspension::components::hydropneumatic::vr as hvr;
+use suspension::components::hydropneumatic::{HydroVars, vr as hvr};
 use suspension::components::tunable_damper::{TunableDamperVars, vr as dvr};
 use suspension::components::{HydroPneumaticSuspension, TunableDamper};
 use suspension::fmi2::api;
@@ -114,8 +114,8 @@ fn main() {
                 let (z, zd, zdd) = (0.02 * s, 0.02 * w * c, -0.02 * w * w * s);
                 ([-z, -zd, z, zd], [-zd, -zdd, zd, zdd])
             };
-            let c = instance::<S>(&[(hvr::suspension_model, 4)]);
-            let v = [hvr::z_l, hvr::zdot_l, hvr::z_r, hvr::zdot_r];
+            let c = instance::<S>(&[(HydroVars::vr_of("suspension_model").unwrap(), 4)]);
+            let v = std::array::from_fn(|k| hvr::u::FIRST + k as u32);
             run_steps::<S, 4>(c, (0, WARM), v, u, derivatives, hvr::f_r);
             let s = run_steps::<S, 4>(c, (WARM, WARM + STEPS), v, u, derivatives, hvr::f_r);
             unsafe { api::free_instance::<S>(c) };

@@ -6,10 +6,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::{Context, Model, ModelError, ModelInfo};
 use crate::physics::actuator::{
-    ActuatorParams, ActuatorState, ControlMode, ControlSignals, IsolatorPlant, NormalizedDesign,
-    closed_loop_stability,
+    ActuatorOutputs, ActuatorParams, ActuatorState, ControlMode, ControlSignals, IsolatorPlant,
+    NormalizedDesign, actuator_outputs, closed_loop_stability, control_signals,
 };
 use crate::physics::error::require_non_negative;
+use crate::signals::Signals;
 use crate::variables;
 
 variables! {
@@ -23,17 +24,8 @@ variables! {
         // The armature circuit (2.7) with its current limit: i_a = (v - e) / R when L = 0.
         CIRCUIT = R, L, K_e, i_max;
     }
-    v_in: Real, input, 0.0, "V", "External control voltage, used when control_mode = external (2.7)";
-    x: Real, input, 0.0, "m", "Absolute displacement of the isolated mass from static equilibrium, up positive (2.15)";
-    xdot: Real, input, 0.0, "m/s", "Absolute velocity of the isolated mass (2.15)";
-    xddot: Real, input, 0.0, "m/s2", "Absolute acceleration of the isolated mass (2.15)";
-    z: Real, input, 0.0, "m", "Relative displacement z = x - x_1, extension positive (2.3, 2.15)";
-    zdot: Real, input, 0.0, "m/s", "Relative velocity (2.15); also drives the counter-emf e = -K_e zdot";
-    zddot: Real, input, 0.0, "m/s2", "Relative acceleration (2.15)";
-    f: Real, output(v_in, x, xdot, xddot, z, zdot, zddot) init(K_a, LAW, CIRCUIT), 0.0, "N", "Active force f_ca = K_a i_a, positive in tension: pulls the mass down and the base up (2.6, 2.1)";
-    i_a: Real, output(v_in, x, xdot, xddot, z, zdot, zddot) init(LAW, CIRCUIT), 0.0, "A", "Armature current, L di_a/dt + R i_a + e = v (2.7)";
-    v: Real, output(v_in, x, xdot, xddot, z, zdot, zddot) init(LAW, CIRCUIT), 0.0, "V", "Armature terminal voltage: the demanded voltage clamped to v_max, or R i_a + e while the current limit holds i_a";
-    P_el: Real, output(v_in, x, xdot, xddot, z, zdot, zddot) init(LAW, CIRCUIT), 0.0, "W", "Electrical power delivered by the amplifier, v i_a";
+    @inputs u = control_signals;
+    @outputs y = actuator_outputs;
     saturated: Boolean, output(v_in, x, xdot, xddot, z, zdot, zddot) init(LAW, CIRCUIT), 0, "", "True while the voltage limit v_max or the current limit i_max is active";
     m_plant: Real, parameter, 0.0, "kg", "Isolated mass m the loop is closed around, for the Routh-Hurwitz check (2.22) at initialization; 0 = unknown, no check", min = 0.0;
     k_plant: Real, parameter, 0.0, "N/m", "Passive stiffness k of that isolator (2.2), for the check (2.22); 0 = unknown, no check", min = 0.0;
@@ -83,17 +75,11 @@ impl EmActuator {
     /// The control-law signals at the start of the step (`h = 0`) or, following the input
     /// derivatives, at its end.
     fn signals(&self, ctx: Option<&Context>) -> ControlSignals {
-        let v = &self.v;
-        let at = |u: f64, r: u32| ctx.map_or(u, |c| u + c.h * c.du(r));
-        ControlSignals {
-            v_ext: at(v.v_in, vr::v_in),
-            x: at(v.x, vr::x),
-            xdot: at(v.xdot, vr::xdot),
-            xddot: at(v.xddot, vr::xddot),
-            z: at(v.z, vr::z),
-            zdot: at(v.zdot, vr::zdot),
-            zddot: at(v.zddot, vr::zddot),
-        }
+        let Some(c) = ctx else {
+            return self.v.u;
+        };
+        let u = self.v.u.to_array();
+        Signals::from_fn(|k| u[k] + c.h * c.du(vr::u::FIRST + k as u32))
     }
 }
 
@@ -155,30 +141,9 @@ impl Model for EmActuator {
     }
 
     fn update_outputs(&mut self, _t: f64) -> Result<(), ModelError> {
-        let (p, s) = (&self.v.act, self.signals(None));
-        let (v_demand, voltage_limited) = p.limited_voltage(p.demanded_voltage(&s));
-        let e = p.counter_emf(s.zdot);
-        let free_current = if p.L == 0.0 {
-            (v_demand - e) / p.R
-        } else {
-            self.state.i_a
-        };
-        let (i_a, current_limited) = p.limited_current(free_current);
-        // The current-limited amplifier holds i_a while the drive pushes past the limit.
-        let held = current_limited && (v_demand - e - p.R * i_a) * i_a >= 0.0;
-        let v = if held { p.R * i_a + e } else { v_demand };
-        if !(v.is_finite() && i_a.is_finite()) {
-            return Err(ModelError(format!(
-                "applied voltage v = {v} V, current i_a = {i_a} A: not finite (inputs overflow the control law)"
-            )));
-        }
-        let f = p.force(i_a);
-        let out = &mut self.v;
-        out.i_a = i_a;
-        out.f = f;
-        out.v = v;
-        out.P_el = v * i_a;
-        out.saturated = voltage_limited || current_limited;
+        let (y, limits) = self.v.act.outputs(&self.state, &self.v.u)?;
+        self.v.y.assign(&y);
+        self.v.saturated = limits.voltage_limited || limits.current_limited;
         Ok(())
     }
 
@@ -195,7 +160,7 @@ impl Model for EmActuator {
         if order != 1 || p.L == 0.0 {
             return None;
         }
-        let rate = (self.v.v - p.counter_emf(self.v.zdot) - p.R * self.v.i_a) / p.L;
+        let rate = (self.v.y.v - p.counter_emf(self.v.u.zdot) - p.R * self.v.y.i_a) / p.L;
         match r {
             vr::i_a => Some(rate),
             vr::f => Some(p.K_a * rate),
@@ -329,19 +294,19 @@ mod tests {
         let (big_r, l, volts) = (2.0, 0.05, 12.0);
         for h in [1e-4, 1e-3, 0.01, 0.1] {
             let (mut m, _) = init(&[("R", big_r), ("L", l), ("K_a", 50.0)]).unwrap();
-            m.vars_mut().v_in = volts;
+            m.vars_mut().u.v_in = volts;
             m.update_outputs(0.0).unwrap();
-            assert_eq!((m.vars().i_a, m.vars().v), (0.0, volts));
+            assert_eq!((m.vars().y.i_a, m.vars().y.v), (0.0, volts));
             run(&mut m, h, 0.2, &[], |t, m| {
                 let exact = volts / big_r * (1.0 - (-t * big_r / l).exp());
                 let o = m.vars();
                 assert!(
-                    rel(o.i_a, exact) < 1e-13,
+                    rel(o.y.i_a, exact) < 1e-13,
                     "h={h} t={t}: {} vs {exact}",
-                    o.i_a
+                    o.y.i_a
                 );
-                assert_eq!(o.f, 50.0 * o.i_a);
-                assert_eq!(o.P_el, volts * o.i_a);
+                assert_eq!(o.y.f, 50.0 * o.y.i_a);
+                assert_eq!(o.y.P_el, volts * o.y.i_a);
                 assert!(!o.saturated);
             });
         }
@@ -362,39 +327,39 @@ mod tests {
         .unwrap();
         let signals = [0.01, -0.2, 3.0, 0.004, 0.05, -1.0];
         let o = m.vars_mut();
-        (o.x, o.xdot, o.xddot, o.z, o.zdot, o.zddot) = (
+        (o.u.x, o.u.xdot, o.u.xddot, o.u.z, o.u.zdot, o.u.zddot) = (
             signals[0], signals[1], signals[2], signals[3], signals[4], signals[5],
         );
-        o.v_in = 99.0; // ignored by the law
+        o.u.v_in = 99.0; // ignored by the law
         m.update_outputs(0.0).unwrap();
         let expected: f64 = gains.iter().zip(signals).map(|(k, s)| k * s).sum();
         assert!(
-            (m.vars().v - expected).abs() < 1e-15,
+            (m.vars().y.v - expected).abs() < 1e-15,
             "{} vs {expected}",
-            m.vars().v
+            m.vars().y.v
         );
         // The current then rises towards v/R as for a voltage step.
         let (r, l) = (m.v.act.R, m.v.act.L);
         run(&mut m, 0.01, 0.1, &[], |t, m| {
             let exact = expected / r * (1.0 - (-t * r / l).exp());
-            assert!(rel(m.vars().i_a, exact) < 1e-12);
+            assert!(rel(m.vars().y.i_a, exact) < 1e-12);
         });
     }
 
     #[test]
     fn voltage_limit_clips_v_and_the_current() {
         let (mut m, _) = init(&[("R", 2.0), ("L", 0.01), ("v_max", 5.0)]).unwrap();
-        m.vars_mut().v_in = -12.0;
+        m.vars_mut().u.v_in = -12.0;
         m.update_outputs(0.0).unwrap();
-        assert_eq!((m.vars().v, m.vars().saturated), (-5.0, true));
+        assert_eq!((m.vars().y.v, m.vars().saturated), (-5.0, true));
         run(&mut m, 0.01, 0.2, &[], |t, m| {
             let exact = -2.5 * (1.0 - (-t * 200.0).exp());
-            assert!(rel(m.vars().i_a, exact) < 1e-12);
+            assert!(rel(m.vars().y.i_a, exact) < 1e-12);
             assert!(m.vars().saturated);
         });
-        m.vars_mut().v_in = 4.0;
+        m.vars_mut().u.v_in = 4.0;
         m.update_outputs(0.2).unwrap();
-        assert_eq!((m.vars().v, m.vars().saturated), (4.0, false));
+        assert_eq!((m.vars().y.v, m.vars().saturated), (4.0, false));
     }
 
     #[test]
@@ -403,18 +368,18 @@ mod tests {
         for l in [0.0, 0.01] {
             let (mut m, _) = init(&[("R", r), ("L", l), ("i_max", i_max), ("K_e", k_e)]).unwrap();
             let o = m.vars_mut();
-            (o.v_in, o.zdot) = (12.0, zdot);
+            (o.u.v_in, o.u.zdot) = (12.0, zdot);
             run(&mut m, 0.01, 0.5, &[], |_, _| {});
             let o = m.vars();
-            assert_eq!((o.i_a, o.saturated), (i_max, true), "L={l}");
+            assert_eq!((o.y.i_a, o.saturated), (i_max, true), "L={l}");
             // The amplifier applies what holds the current: v = R i_a + e, e = -K_e zdot.
-            assert!((o.v - (r * i_max - k_e * zdot)).abs() < 1e-14);
-            assert!((o.P_el - o.v * i_max).abs() < 1e-14);
+            assert!((o.y.v - (r * i_max - k_e * zdot)).abs() < 1e-14);
+            assert!((o.y.P_el - o.y.v * i_max).abs() < 1e-14);
             // Below the limit the current is free again.
-            m.vars_mut().v_in = 1.0;
+            m.vars_mut().u.v_in = 1.0;
             run(&mut m, 0.01, 0.5, &[], |_, _| {});
             let free = (1.0 + k_e * zdot) / r;
-            assert!((m.vars().i_a - free).abs() < 1e-9 && !m.vars().saturated);
+            assert!((m.vars().y.i_a - free).abs() < 1e-9 && !m.vars().saturated);
         }
     }
 
@@ -427,20 +392,20 @@ mod tests {
         let (mut without, _) = init(&[("R", r), ("L", l)]).unwrap();
         for m in [&mut with, &mut without] {
             let o = m.vars_mut();
-            (o.v_in, o.zdot) = (volts, zdot);
+            (o.u.v_in, o.u.zdot) = (volts, zdot);
         }
         run(&mut without, 0.01, 0.3, &[], |_, _| {});
         run(&mut with, 0.01, 0.3, &[], |t, m| {
             let exact = (volts + k_e * zdot) / r * (1.0 - (-t * r / l).exp());
-            assert!(rel(m.vars().i_a, exact) < 1e-12);
+            assert!(rel(m.vars().y.i_a, exact) < 1e-12);
         });
-        assert!(with.vars().i_a < 0.7 * without.vars().i_a);
+        assert!(with.vars().y.i_a < 0.7 * without.vars().y.i_a);
         // A shorted coil is a damper: f = (K_a K_e / R) zdot, dissipating f zdot > 0.
         let (mut short, _) = init(&[("R", r), ("L", 0.0), ("K_e", k_e), ("K_a", 80.0)]).unwrap();
-        short.vars_mut().zdot = 0.3;
+        short.vars_mut().u.zdot = 0.3;
         short.update_outputs(0.0).unwrap();
-        assert!((short.vars().f - 80.0 * k_e / r * 0.3).abs() < 1e-12);
-        assert!(short.vars().f * 0.3 > 0.0 && short.vars().P_el == 0.0);
+        assert!((short.vars().y.f - 80.0 * k_e / r * 0.3).abs() < 1e-12);
+        assert!(short.vars().y.f * 0.3 > 0.0 && short.vars().y.P_el == 0.0);
     }
 
     /// i for `L di/dt + R i = a t`, `i(0) = 0`: `(a/R)(t - tau (1 - e^(-t/tau)))`.
@@ -456,9 +421,9 @@ mod tests {
             // External voltage ramp v_in = a t.
             let (mut m, _) = init(&[("R", r), ("L", l)]).unwrap();
             run(&mut m, h, 0.5, &[(vr::v_in, a)], |t, m| {
-                assert!(rel(m.vars().v, a * t) < 1e-12);
+                assert!(rel(m.vars().y.v, a * t) < 1e-12);
                 assert!(
-                    rel(m.vars().i_a, ramp_response(a, r, l, t)) < 1e-12,
+                    rel(m.vars().y.i_a, ramp_response(a, r, l, t)) < 1e-12,
                     "h={h} t={t}"
                 );
             });
@@ -476,7 +441,7 @@ mod tests {
             .unwrap();
             run(&mut m, h, 0.5, &[(vr::x, 1.0), (vr::zdot, -1.0)], |t, m| {
                 let exact = ramp_response(a - 5.0, r, l, t);
-                assert!(rel(m.vars().i_a, exact) < 1e-12, "h={h} t={t}");
+                assert!(rel(m.vars().y.i_a, exact) < 1e-12, "h={h} t={t}");
             });
         }
     }
@@ -485,19 +450,19 @@ mod tests {
     fn ideal_generator_follows_the_current_inputs_algebraically() {
         let (mut m, _) = init(&[("R", 4.0), ("L", 0.0), ("K_a", 10.0), ("K_e", 2.0)]).unwrap();
         let o = m.vars_mut();
-        (o.v_in, o.zdot) = (8.0, 0.5);
+        (o.u.v_in, o.u.zdot) = (8.0, 0.5);
         m.update_outputs(0.0).unwrap();
-        assert_eq!((m.vars().i_a, m.vars().f), (2.25, 22.5)); // (8 + 2 * 0.5)/4
+        assert_eq!((m.vars().y.i_a, m.vars().y.f), (2.25, 22.5)); // (8 + 2 * 0.5)/4
         // After a step the outputs are those of the inputs at t + h (ramped v_in).
         step(&mut m, 0.0, 0.1, &[(vr::v_in, 10.0)]).unwrap();
-        assert_eq!(m.vars().i_a, 2.5);
+        assert_eq!(m.vars().y.i_a, 2.5);
         assert_eq!(m.output_derivative(vr::f, 1, &[]), None);
     }
 
     #[test]
     fn output_derivative_is_the_armature_equation() {
         let (mut m, _) = init(&[("R", 2.0), ("L", 0.05), ("K_a", 10.0)]).unwrap();
-        m.vars_mut().v_in = 6.0;
+        m.vars_mut().u.v_in = 6.0;
         step(&mut m, 0.0, 0.01, &[]).unwrap();
         let t = 0.01_f64;
         let exact = 6.0 / 0.05 * (-t * 40.0).exp(); // d/dt of (V/R)(1 - e^(-t R/L))
@@ -518,10 +483,10 @@ mod tests {
         // Overflowing inputs fail the step, naming the voltage, and leave the state alone.
         let (mut m, _) = init(&[("control_mode", 2.0), ("k_1", 1e300), ("k_4", -1e300)]).unwrap();
         let o = m.vars_mut();
-        (o.x, o.z) = (1e300, 1e300);
+        (o.u.x, o.u.z) = (1e300, 1e300);
         // It may fail on the overflowing inputs; the outputs stay finite either way.
         let _ = m.update_outputs(0.0);
-        assert!(m.vars().i_a.is_finite() && m.vars().v.is_finite());
+        assert!(m.vars().y.i_a.is_finite() && m.vars().y.v.is_finite());
         let err = step(&mut m, 0.0, 0.01, &[]).unwrap_err().0;
         assert!(err.starts_with("v (start of step)"), "{err}");
         assert_eq!(m.state.i_a, 0.0);

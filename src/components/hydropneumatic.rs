@@ -21,12 +21,13 @@
 use serde::{Deserialize, Serialize};
 
 use crate::model::{Context, Model, ModelError, ModelInfo};
-use crate::params::ParamEnum;
 use crate::physics::error::{PResult, PhysicsError};
 use crate::physics::hydropneumatic::{
-    HydroOutputs, HydroParams, HydroStruts, StrutInputs, SuspensionModel,
+    HydroOutputs, HydroStruts, HydroSuspensionParams, StrutInputs, StrutOutputs, SuspensionModel,
+    strut_inputs, strut_outputs,
 };
 use crate::physics::stiff::{InputSignals, Stepped, StiffMethod, StiffOptions, StiffStats};
+use crate::signals::Signals;
 use crate::variables;
 
 variables! {
@@ -45,22 +46,8 @@ variables! {
         // The limiting pressure p_23_0 of the tunable variants (3.37).
         LIMIT = nu, X_1, p_23_0_set;
     }
-    z_l: Real, input, 0.0, "m", "Left strut deflection from static equilibrium, extension positive";
-    zdot_l: Real, input, 0.0, "m/s", "Left strut deflection rate, extension positive";
-    z_r: Real, input, 0.0, "m", "Right strut deflection from static equilibrium, extension positive";
-    zdot_r: Real, input, 0.0, "m/s", "Right strut deflection rate, extension positive";
-    f_l: Real, output(zdot_l, zdot_r) init(z_l, z_r, PIPE, LIMIT, STATIC_L, STATIC_R, a_1l, a_2l, a_2r), 0.0, "N", "Left total dynamic strut force from static equilibrium, tension positive: -f_ds of (6.28), (6.78), (6.125)";
-    f_r: Real, output(zdot_l, zdot_r) init(z_l, z_r, PIPE, LIMIT, STATIC_L, STATIC_R, a_1r, a_2l, a_2r), 0.0, "N", "Right total dynamic strut force from static equilibrium, tension positive: -f_ds of (6.29), (6.79), (6.126)";
-    p_1l: Real, output(zdot_l, zdot_r) init(z_l, z_r, PIPE, LIMIT, STATIC_R, a_2r), 0.0, "Pa", "Gauge pressure in chamber I (annulus) of the left strut; 0 (vented) for independent struts (6.61), (6.115)";
-    p_2l: Real, output(zdot_l, zdot_r) init(z_l, z_r, rho, C_d, LIMIT, STATIC_L, a_1l, a_2l), 0.0, "Pa", "Gauge pressure in chamber II (full bore) of the left strut (6.72), (6.117)";
-    p_3l: Real, output init(z_l, z_r, STATIC_L), 0.0, "Pa", "Gauge gas pressure in the left accumulator (6.21), (6.70), (6.119)";
-    p_1r: Real, output(zdot_l, zdot_r) init(z_l, z_r, PIPE, LIMIT, STATIC_L, a_2l), 0.0, "Pa", "Gauge pressure in chamber I of the right strut (6.62), (6.116)";
-    p_2r: Real, output(zdot_l, zdot_r) init(z_l, z_r, rho, C_d, LIMIT, STATIC_R, a_1r, a_2r), 0.0, "Pa", "Gauge pressure in chamber II of the right strut (6.73), (6.118)";
-    p_3r: Real, output init(z_l, z_r, STATIC_R), 0.0, "Pa", "Gauge gas pressure in the right accumulator (6.71), (6.120)";
-    y_l: Real, output, 0.0, "m", "Left valve spool displacement (6.129); 0 without spools (variants 1, 2, 3, 5)";
-    y_r: Real, output, 0.0, "m", "Right valve spool displacement (6.131); 0 without spools";
-    Q_pipe_l: Real, output(zdot_r) init(suspension_model, A_cr, A_rr), 0.0, "m3/s", "Pipe flow from chamber II_l to chamber I_r (6.63), (6.92); 0 for independent struts";
-    Q_pipe_r: Real, output(zdot_l) init(suspension_model, A_cl, A_rl), 0.0, "m3/s", "Pipe flow from chamber II_r to chamber I_l (6.64), (6.93); 0 for independent struts";
+    @inputs u = strut_inputs;
+    @outputs y = strut_outputs;
     X_stl: Real, calculated init(STATIC_L, STATIC_R), 0.0, "m", "Left static deflection from the charge state, compression positive (6.16), (6.38)";
     X_str: Real, calculated init(STATIC_L, STATIC_R), 0.0, "m", "Right static deflection from the charge state, compression positive (6.16), (6.39)";
     p_0l: Real, calculated init(LOADS), 0.0, "Pa", "Static gauge pressure of the left strut (6.13) / of circuit II_l-III_l-I_r (6.30), (6.32)";
@@ -69,8 +56,7 @@ variables! {
     V_0r: Real, calculated init(STATIC_R), 0.0, "m3", "Static gas volume of the right accumulator (6.15), (6.35)";
     p_23_0l: Real, calculated init(STATIC_L, LIMIT), 0.0, "Pa", "Limiting pressure of the left valves in use: p_23_0_set if > 0, else the tuning rule (variants 3, 4)";
     p_23_0r: Real, calculated init(STATIC_R, LIMIT), 0.0, "Pa", "Limiting pressure of the right valves in use (variants 3, 4)";
-    suspension_model: Enumeration(SuspensionModel::TYPE), parameter, 2, "", "Strut variant (ch. 6)";
-    @params params: HydroParams;
+    @params params: HydroSuspensionParams;
 }
 
 /// Default relative tolerance of the stiff variants 4 and 5 (the FMI default experiment
@@ -109,16 +95,6 @@ pub struct HydroPneumaticSuspension {
 const DOC: &str = include_str!("doc/hydropneumatic.html");
 
 impl HydroPneumaticSuspension {
-    fn inputs(&self) -> StrutInputs {
-        let v = &self.v;
-        StrutInputs {
-            z_l: v.z_l,
-            z_r: v.z_r,
-            zdot_l: v.zdot_l,
-            zdot_r: v.zdot_r,
-        }
-    }
-
     /// Outputs at the current state for inputs `u`.
     fn evaluate(&self, u: &StrutInputs) -> PResult<Option<HydroOutputs>> {
         match &self.dyn_ {
@@ -171,18 +147,12 @@ impl Model for HydroPneumaticSuspension {
     }
 
     fn initialize(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
-        let model = SuspensionModel::from_index(self.v.suspension_model).ok_or_else(|| {
-            ModelError(format!(
-                "suspension_model = {}: must be {}",
-                self.v.suspension_model,
-                SuspensionModel::items_text()
-            ))
-        })?;
-        let struts = HydroStruts::new(self.v.params.clone(), model)?;
+        let model = self.v.params.suspension_model;
+        let struts = HydroStruts::new(self.v.params.struts.clone(), model)?;
         for w in struts.warnings() {
             ctx.warn(&w);
         }
-        let u = self.inputs();
+        let u = self.v.u;
         let y = struts
             .quasi_static_state(u.z_l, u.z_r)
             .and_then(|y| struts.outputs(&y, &u).map(|_| y))
@@ -210,30 +180,21 @@ impl Model for HydroPneumaticSuspension {
     }
 
     fn update_outputs(&mut self, t: f64) -> Result<(), ModelError> {
-        let u = self.inputs();
+        let u = self.v.u;
         let Some(o) = self
             .evaluate(&u)
             .map_err(|e| ModelError(format!("t = {t} s, {u}: {e}")))?
         else {
             return Ok(());
         };
-        let v = &mut self.v;
-        (v.f_l, v.f_r) = (o.f_l, o.f_r);
-        (v.p_1l, v.p_2l, v.p_3l) = (o.p_1l, o.p_2l, o.p_3l);
-        (v.p_1r, v.p_2r, v.p_3r) = (o.p_1r, o.p_2r, o.p_3r);
-        (v.y_l, v.y_r, v.Q_pipe_l, v.Q_pipe_r) = (o.y_l, o.y_r, o.Q_pipe_l, o.Q_pipe_r);
+        self.v.y.assign(&o.outputs);
         Ok(())
     }
 
     fn do_step(&mut self, ctx: &mut Context) -> Result<(), ModelError> {
         let (t, h) = (ctx.t, ctx.h);
-        let u = self.inputs();
-        let du = StrutInputs {
-            z_l: ctx.du(vr::z_l),
-            z_r: ctx.du(vr::z_r),
-            zdot_l: ctx.du(vr::zdot_l),
-            zdot_r: ctx.du(vr::zdot_r),
-        };
+        let u = self.v.u;
+        let du: StrutInputs = Signals::from_fn(|k| ctx.du(vr::u::FIRST + k as u32));
         let u_end = u.along(&du, h);
         let fail =
             |e: PhysicsError, t: f64, u: &StrutInputs| ModelError(format!("t = {t} s, {u}: {e}"));

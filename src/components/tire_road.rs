@@ -5,7 +5,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::{Context, Model, ModelError, ModelInfo};
 use crate::physics::road::{RoadKind, RoadParams, RoadPoint, RoadProfile};
-use crate::physics::tire::{TireParams, tire_force, tire_force_rate};
+use crate::physics::tire::{
+    TireParams, TireRoadInputs, TireRoadOutputs, tire_force_rate, tire_on_road, tire_road_inputs,
+    tire_road_outputs,
+};
+use crate::signals::Signals;
 use crate::variables;
 
 variables! {
@@ -13,16 +17,8 @@ variables! {
     pub struct TireRoadVars;
     /// Value references of [`TireRoad`].
     pub mod vr;
-    x_u: Real, input, 0.0, "m", "Vertical displacement of the wheel contact point from static equilibrium (5.2)";
-    xdot_u: Real, input, 0.0, "m/s", "Vertical velocity of the wheel contact point (5.2)";
-    x_r_in: Real, input, 0.0, "m", "Road elevation, used when road = external";
-    xdot_r_in: Real, input, 0.0, "m/s", "Road velocity, used when road = external";
-    // Initial values: the tire law (5.2, 5.5, 6.3) with its lift-off limit, and the road
-    // profile at the start time (every kind's parameters).
-    f: Real, output(x_u, xdot_u, x_r_in, xdot_r_in) init(tire, profile), 0.0, "N", "Tire dynamic force, positive in tension: k_t (x_u - x_r) + c_t (xdot_u - xdot_r) (5.2, 5.5, 6.3)";
-    x_r: Real, output(x_r_in) init(profile), 0.0, "m", "Road elevation under the tire";
-    xdot_r: Real, output(xdot_r_in) init(profile), 0.0, "m/s", "Road elevation rate under the tire";
-    xddot_r: Real, output init(profile), 0.0, "m/s2", "Road elevation acceleration under the tire";
+    @inputs u = tire_road_inputs;
+    @outputs y = tire_road_outputs;
     contact: Boolean, output(x_u, xdot_u, x_r_in, xdot_r_in) init(tire, profile), 1, "", "False while the tire has lifted off (lift_off on)";
     @params tire: TireParams;
     @params profile: RoadParams;
@@ -45,9 +41,9 @@ impl TireRoad {
         match &self.profile {
             Some(p) if p.params().road != RoadKind::External => p.eval(t),
             _ => RoadPoint {
-                x_r: self.v.x_r_in,
-                xdot_r: self.v.xdot_r_in,
-                xddot_r: self.v.xddot_r,
+                x_r: self.v.u.x_r_in,
+                xdot_r: self.v.u.xdot_r_in,
+                xddot_r: self.v.y.xddot_r,
             },
         }
     }
@@ -85,26 +81,10 @@ impl Model for TireRoad {
     }
 
     fn update_outputs(&mut self, t: f64) -> Result<(), ModelError> {
-        let road = self.road_at(t);
-        let force = tire_force(
-            &self.v.tire,
-            self.v.x_u,
-            self.v.xdot_u,
-            road.x_r,
-            road.xdot_r,
-        );
-        let v = &mut self.v;
-        v.x_r = road.x_r;
-        v.xdot_r = road.xdot_r;
-        if self
-            .profile
-            .as_ref()
-            .is_some_and(|p| p.params().road != RoadKind::External)
-        {
-            v.xddot_r = road.xddot_r;
-        }
-        v.f = force.f;
-        v.contact = force.contact;
+        // For the external road, `road_at` carries the held xddot_r through unchanged.
+        let (y, contact) = tire_on_road(&self.v.tire, &self.v.u, &self.road_at(t));
+        self.v.y.assign(&y);
+        self.v.contact = contact;
         Ok(())
     }
 
@@ -115,7 +95,7 @@ impl Model for TireRoad {
             .as_ref()
             .is_some_and(|p| p.params().road == RoadKind::External)
         {
-            self.v.xddot_r = ctx.du(vr::xdot_r_in);
+            self.v.y.xddot_r = ctx.du(vr::xdot_r_in);
         }
         Ok(())
     }
@@ -129,18 +109,18 @@ impl Model for TireRoad {
         let (xdot_r, xddot_r) = if external {
             (d(vr::x_r_in), d(vr::xdot_r_in))
         } else {
-            (self.v.xdot_r, self.v.xddot_r)
+            (self.v.y.xdot_r, self.v.y.xddot_r)
         };
         match (r, order) {
             (vr::x_r, 1) => Some(xdot_r),
             (vr::xdot_r, 1) => Some(xddot_r),
             (vr::f, 1) => Some(tire_force_rate(
                 &self.v.tire,
-                self.v.x_u,
-                self.v.xdot_u,
+                self.v.u.x_u,
+                self.v.u.xdot_u,
                 d(vr::xdot_u),
-                self.v.x_r,
-                self.v.xdot_r,
+                self.v.y.x_r,
+                self.v.y.xdot_r,
                 xddot_r,
             )),
             _ => None,

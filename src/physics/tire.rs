@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use super::bodies::{QuarterCarParams, RollPlaneParams};
 use super::error::{PResult, PhysicsError, require_non_negative};
+use super::road::RoadPoint;
 
 crate::params! {
     /// Tire parameters.
@@ -105,6 +106,48 @@ pub fn tire_force(p: &TireParams, x_u: f64, xdot_u: f64, x_r: f64, xdot_r: f64) 
         contact,
         F_contact: p.F_static - f,
     }
+}
+
+crate::signals! {
+    /// Inputs of the tire on its road (the `TireRoad` component): the wheel contact point
+    /// and, for the external road, the road under it.
+    pub struct TireRoadInputs, list tire_road_inputs {
+        x_u: "m", "Vertical displacement of the wheel contact point from static equilibrium (5.2)";
+        xdot_u: "m/s", "Vertical velocity of the wheel contact point (5.2)";
+        x_r_in: "m", "Road elevation, used when road = external";
+        xdot_r_in: "m/s", "Road velocity, used when road = external";
+    }
+}
+
+crate::signals! {
+    /// What the tire on its road publishes at an instant ([`tire_on_road`]); the contact flag
+    /// of [`TireForce`] is published beside it (a Boolean). Initial values: the tire law
+    /// (5.2, 5.5, 6.3) with its lift-off limit (`tire`, the [`TireParams`]), and the road
+    /// profile at the start time (`profile`, every kind's parameters).
+    pub struct TireRoadOutputs, list tire_road_outputs {
+        f: "N", "Tire dynamic force, positive in tension: k_t (x_u - x_r) + c_t (xdot_u - xdot_r) (5.2, 5.5, 6.3)", depends(x_u, xdot_u, x_r_in, xdot_r_in), init(tire, profile);
+        x_r: "m", "Road elevation under the tire", depends(x_r_in), init(profile);
+        xdot_r: "m/s", "Road elevation rate under the tire", depends(xdot_r_in), init(profile);
+        xddot_r: "m/s2", "Road elevation acceleration under the tire", init(profile);
+    }
+}
+
+/// The tire at inputs `u` on the road point `road` (the profile's, or the external inputs
+/// with their acceleration): the outputs ([`tire_force`] and the road) and whether the
+/// tire touches.
+pub fn tire_on_road(
+    p: &TireParams,
+    u: &TireRoadInputs,
+    road: &RoadPoint,
+) -> (TireRoadOutputs, bool) {
+    let force = tire_force(p, u.x_u, u.xdot_u, road.x_r, road.xdot_r);
+    let outputs = TireRoadOutputs {
+        f: force.f,
+        x_r: road.x_r,
+        xdot_r: road.xdot_r,
+        xddot_r: road.xddot_r,
+    };
+    (outputs, force.contact)
 }
 
 /// Time derivative df/dt of [`tire_force`]: k_t (xdot_u - xdot_r) + c_t (xddot_u - xddot_r)

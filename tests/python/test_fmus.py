@@ -153,15 +153,14 @@ def test_shared_library_exports_exactly_the_fmi2_functions():
 
 # ----------------------------------------------------------------- road profiles vs formulas
 
-INPUTS = ("x_u", "xdot_u", "x_r_in", "xdot_r_in")
-
-
-def input_signal(t, **columns):
-    """An FMPy input table with every input of TireRoad (FMPy's input derivatives need all of
-    them), zero where not given."""
+def input_signal(fmu, t, **columns):
+    """An FMPy input table with every input of `fmu` (FMPy's input derivatives need all of
+    them; their names from its model description), zero where not given."""
+    inputs = [v.name for v in read_model_description(fmu).modelVariables if v.causality == "input"]
+    assert set(columns) <= set(inputs), f"{sorted(columns)}: not all inputs of {inputs}"
     return np.array(
-        list(zip(t, *(columns.get(n, np.zeros_like(t)) for n in INPUTS))),
-        dtype=[("time", float)] + [(n, float) for n in INPUTS],
+        list(zip(t, *(columns.get(n, np.zeros_like(t)) for n in inputs))),
+        dtype=[("time", float)] + [(n, float) for n in inputs],
     )
 
 
@@ -169,7 +168,7 @@ def input_signal(t, **columns):
 def test_flat_road_and_tire_force(tire_road):
     t = np.arange(0, 1.0001, 0.01)
     x_u = 0.01 * np.sin(2 * t)
-    r = simulate(tire_road, {"road": 1, "k_t": 2.0e5}, 1.0, 0.01, input=input_signal(t, x_u=x_u))
+    r = simulate(tire_road, {"road": 1, "k_t": 2.0e5}, 1.0, 0.01, input=input_signal(tire_road, t, x_u=x_u))
     assert np.all(r["x_r"] == 0) and np.all(r["xdot_r"] == 0)
     # f = k_t (x_u - x_r) (5.2); FMPy holds each input over the step that follows it.
     np.testing.assert_allclose(r["f"][1:], 2.0e5 * x_u[: len(r) - 1], rtol=0, atol=1e-9)
@@ -277,7 +276,7 @@ def test_external_road_zero_order_hold(tire_road):
     h = 0.01
     t = np.arange(0, 2 + h / 2, h)
     x_in = 0.01 * np.sin(3 * t)
-    r = simulate(tire_road, {"road": 6}, 2.0, h, input=input_signal(t, x_r_in=x_in))
+    r = simulate(tire_road, {"road": 6}, 2.0, h, input=input_signal(tire_road, t, x_r_in=x_in))
     # FMPy sets the input at the start of each step; the output after it is that value.
     np.testing.assert_array_equal(r["x_r"][1:], x_in[: len(r) - 1])
     np.testing.assert_allclose(r["f"], -K_T * r["x_r"], rtol=0, atol=1e-12)

@@ -3,12 +3,12 @@
 #![allow(non_snake_case)]
 
 use super::*;
-use crate::model::{Severity, VarStore};
+use crate::model::{Severity, Value, VarStore};
+use crate::physics::hydropneumatic::HydroParams;
 use crate::physics::stiff::StiffSystem;
 use std::f64::consts::PI;
 
 const ALL: [i32; 5] = [1, 2, 3, 4, 5];
-const U: [u32; 4] = [vr::z_l, vr::zdot_l, vr::z_r, vr::zdot_r];
 
 /// Value reference of a parameter of the block (rows have `vr` constants).
 fn p(name: &str) -> u32 {
@@ -41,10 +41,10 @@ impl Sim {
         rtol: f64,
     ) -> Result<Sim, String> {
         let mut m = HydroPneumaticSuspension::new();
-        m.v.suspension_model = model;
+        assert!(m.v.set(p("suspension_model"), Value::Integer(model)));
         configure(&mut m.v);
         for (r, x) in params {
-            assert!(m.v.set(*r, crate::model::Value::Real(*x)));
+            assert!(m.v.set(*r, Value::Real(*x)));
         }
         let mut log = Vec::new();
         let mut sink = |_: Severity, s: &str| log.push(s.to_string());
@@ -53,15 +53,16 @@ impl Sim {
         m.update_outputs(0.0).map_err(|e| e.0)?;
         Ok(Sim { m, t: 0.0, log })
     }
+    /// Set the inputs `(z_l, zdot_l, z_r, zdot_r)` through the variable store.
     fn set(&mut self, u: [f64; 4]) {
-        for (r, x) in U.iter().zip(u) {
-            self.m.v.set(*r, crate::model::Value::Real(x));
+        for (k, x) in u.into_iter().enumerate() {
+            assert!(self.m.v.set(vr::u::FIRST + k as u32, Value::Real(x)));
         }
     }
     fn step(&mut self, h: f64, du: [f64; 4]) -> Result<(), String> {
         let mut der = vec![0.0; HydroVars::vars().len()];
-        for (r, d) in U.iter().zip(du) {
-            der[*r as usize] = d;
+        for (k, d) in du.into_iter().enumerate() {
+            der[vr::u::FIRST as usize + k] = d;
         }
         let mut log = Vec::new();
         let mut sink = |_: Severity, s: &str| log.push(s.to_string());
@@ -76,11 +77,10 @@ impl Sim {
         self.m.update_outputs(self.t).map_err(|e| e.0)
     }
     fn u(&self) -> [f64; 4] {
-        let v = &self.m.v;
-        [v.z_l, v.zdot_l, v.z_r, v.zdot_r]
+        self.m.v.u.to_array()
     }
     fn f(&self) -> [f64; 2] {
-        [self.m.v.f_l, self.m.v.f_r]
+        [self.m.v.y.f_l, self.m.v.y.f_r]
     }
     /// Harmonic deflections z_l = a_l sin(w t), z_r = a_r sin(w t) over `n` steps of `h`,
     /// inputs exact at every communication point with their derivatives.
@@ -134,13 +134,15 @@ fn independent_gas() -> (f64, f64) {
 fn conserve_mass_stops_the_drift_of_the_compliant_variants() {
     for model in [4, 5] {
         let drift = |conserve_mass: bool| {
-            let mut sim =
-                Sim::configured(model, &[], |v| v.params.conserve_mass = conserve_mass).unwrap();
+            let mut sim = Sim::configured(model, &[], |v| {
+                v.params.struts.conserve_mass = conserve_mass
+            })
+            .unwrap();
             let (w, h, per_cycle) = (2.0 * PI * 2.0, 1e-3, 500);
             sim.harmonic([0.02, -0.02], w, h, 2 * per_cycle).unwrap();
-            let before = [sim.m.v.p_3l, sim.m.v.p_3r];
+            let before = [sim.m.v.y.p_3l, sim.m.v.y.p_3r];
             sim.harmonic([0.02, -0.02], w, h, 4 * per_cycle).unwrap();
-            [sim.m.v.p_3l - before[0], sim.m.v.p_3r - before[1]]
+            [sim.m.v.y.p_3l - before[0], sim.m.v.y.p_3r - before[1]]
         };
         let (thesis, mass) = (drift(false), drift(true));
         eprintln!(
@@ -229,7 +231,7 @@ fn tunable_ideal_equals_interconnected_below_the_preset_and_limits_above() {
         assert_eq!(same, equal, "amplitude {a}");
         let p_23_0 = runs[1].m.v.p_23_0l;
         let v = &runs[1].m.v;
-        assert!((v.p_2l - v.p_3l).abs() <= p_23_0 * (1.0 + 1e-12));
+        assert!((v.y.p_2l - v.y.p_3l).abs() <= p_23_0 * (1.0 + 1e-12));
     }
 }
 
@@ -311,14 +313,15 @@ fn bad_parameters_fail_initialization_naming_the_variable() {
             assert!(msg.contains(name), "{msg}");
         }
     }
+    // The variant is an enumeration of the parameter block: no other value can be stored.
     let mut m = HydroPneumaticSuspension::new();
-    m.v.suspension_model = 6;
-    let mut sink = |_: Severity, _: &str| {};
-    let msg = m
-        .initialize(&mut Context::new(0.0, 0.0, 1e-4, &[], &mut sink))
-        .unwrap_err()
-        .0;
-    assert!(msg.contains("suspension_model"), "{msg}");
+    for bad in [0, 6] {
+        assert!(!m.v.set(p("suspension_model"), Value::Integer(bad)));
+    }
+    assert_eq!(
+        m.v.params.suspension_model,
+        HydroSuspensionParams::default().suspension_model
+    );
 }
 
 /// Compressing the left strut at 1 m/s collapses its gas volume: the failing step names

@@ -64,7 +64,7 @@ pub use design::*;
 crate::param_enum! {
     /// Where the control voltage comes from (the FMU parameter `control_mode`).
     pub enum ControlMode: "ControlMode", "Source of the armature control voltage" {
-        /// `v = v_ext`, an input of the component.
+        /// `v = v_in`, an input of the component.
         External = "external", "v = v_in";
         /// The generalized control law (2.15) from the motion signals.
         GeneralLaw = "general_law", "v = k_1 x + k_2 xdot + k_3 xddot + k_4 z + k_5 zdot + k_6 zddot (2.15)";
@@ -115,23 +115,33 @@ pub fn default_design() -> ActuatorParams {
     )
 }
 
-/// The six instantaneous signals of the control law (2.15) and the external voltage.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct ControlSignals {
-    /// External control voltage (V), used in [`ControlMode::External`].
-    pub v_ext: f64,
-    /// Absolute displacement of the mass `x` (m).
-    pub x: f64,
-    /// Absolute velocity `xdot` (m/s).
-    pub xdot: f64,
-    /// Absolute acceleration `xddot` (m/s^2).
-    pub xddot: f64,
-    /// Relative displacement `z = x - x_1` (m), (2.3).
-    pub z: f64,
-    /// Relative velocity `zdot` (m/s); also drives the counter-emf.
-    pub zdot: f64,
-    /// Relative acceleration `zddot` (m/s^2).
-    pub zddot: f64,
+crate::signals! {
+    /// The inputs of the generator (the FMU's, also used for their values at the end of a
+    /// step): the external voltage and the six instantaneous signals of the control law
+    /// (2.15).
+    pub struct ControlSignals, list control_signals {
+        v_in: "V", "External control voltage, used when control_mode = external (2.7)";
+        x: "m", "Absolute displacement of the isolated mass from static equilibrium, up positive (2.15)";
+        xdot: "m/s", "Absolute velocity of the isolated mass (2.15)";
+        xddot: "m/s2", "Absolute acceleration of the isolated mass (2.15)";
+        z: "m", "Relative displacement z = x - x_1, extension positive (2.3, 2.15)";
+        zdot: "m/s", "Relative velocity (2.15); also drives the counter-emf e = -K_e zdot";
+        zddot: "m/s2", "Relative acceleration (2.15)";
+    }
+}
+
+crate::signals! {
+    /// What the generator publishes at an instant ([`ActuatorParams::outputs`]). Every output
+    /// follows the inputs at once (the demanded voltage (2.15) or `v_in`, and `zdot` through
+    /// the counter-emf). The initial dependencies name the FMU's parameter groups: `LAW`
+    /// (the demanded voltage (2.15) or `v_in`, and its limit `v_max`) and `CIRCUIT` (the
+    /// armature circuit (2.7) with its current limit: `R, L, K_e, i_max`).
+    pub struct ActuatorOutputs, list actuator_outputs {
+        f: "N", "Active force f_ca = K_a i_a, positive in tension: pulls the mass down and the base up (2.6, 2.1)", depends(v_in, x, xdot, xddot, z, zdot, zddot), init(K_a, LAW, CIRCUIT);
+        i_a: "A", "Armature current, L di_a/dt + R i_a + e = v (2.7)", depends(v_in, x, xdot, xddot, z, zdot, zddot), init(LAW, CIRCUIT);
+        v: "V", "Armature terminal voltage: the demanded voltage clamped to v_max, or R i_a + e while the current limit holds i_a", depends(v_in, x, xdot, xddot, z, zdot, zddot), init(LAW, CIRCUIT);
+        P_el: "W", "Electrical power delivered by the amplifier, v i_a", depends(v_in, x, xdot, xddot, z, zdot, zddot), init(LAW, CIRCUIT);
+    }
 }
 
 /// Which amplifier limits are active at the end of a step.
@@ -210,10 +220,10 @@ impl ActuatorParams {
         -self.K_e * zdot
     }
 
-    /// Demanded (unlimited) control voltage (V): `v_ext`, or the general law (2.15).
+    /// Demanded (unlimited) control voltage (V): `v_in`, or the general law (2.15).
     pub fn demanded_voltage(&self, s: &ControlSignals) -> f64 {
         match self.control_mode {
-            ControlMode::External => s.v_ext,
+            ControlMode::External => s.v_in,
             ControlMode::GeneralLaw => {
                 self.k_1 * s.x
                     + self.k_2 * s.xdot
@@ -276,6 +286,47 @@ impl ActuatorParams {
         require_finite("v", v_demanded)?;
         require_finite("zdot", zdot)?;
         Ok((self.drive(v_demanded, zdot) - self.R * i_a) / self.L)
+    }
+
+    /// The outputs at an instant for the armature current `state` (used when `L > 0`) and
+    /// the inputs `s`, with the limits active: the demanded voltage (2.15) or `v_in`
+    /// clamped to `v_max`; the current `(v - e) / R` for the ideal generator `L = 0`
+    /// ((2.7) with `L = 0`), else the state, clamped to `i_max`; while the current-limited
+    /// amplifier holds `i_a` against a drive pushing past the limit, the terminal voltage is
+    /// `R i_a + e`; `f_ca = K_a i_a` (2.6) and `P_el = v i_a`. An error if the voltage or the
+    /// current is not finite (inputs overflowing the control law).
+    pub fn outputs(
+        &self,
+        state: &ActuatorState,
+        s: &ControlSignals,
+    ) -> PResult<(ActuatorOutputs, LimitStatus)> {
+        let (v_demand, voltage_limited) = self.limited_voltage(self.demanded_voltage(s));
+        let e = self.counter_emf(s.zdot);
+        let free_current = if self.L == 0.0 {
+            (v_demand - e) / self.R
+        } else {
+            state.i_a
+        };
+        let (i_a, current_limited) = self.limited_current(free_current);
+        // The current-limited amplifier holds i_a while the drive pushes past the limit.
+        let held = current_limited && (v_demand - e - self.R * i_a) * i_a >= 0.0;
+        let v = if held { self.R * i_a + e } else { v_demand };
+        if !(v.is_finite() && i_a.is_finite()) {
+            return Err(PhysicsError(format!(
+                "applied voltage v = {v} V, current i_a = {i_a} A: not finite (inputs overflow the control law)"
+            )));
+        }
+        let outputs = ActuatorOutputs {
+            f: self.force(i_a),
+            i_a,
+            v,
+            P_el: v * i_a,
+        };
+        let limits = LimitStatus {
+            voltage_limited,
+            current_limited,
+        };
+        Ok((outputs, limits))
     }
 }
 
@@ -498,7 +549,7 @@ mod tests {
         p.control_mode = ControlMode::GeneralLaw;
         (p.k_1, p.k_2, p.k_3, p.k_4, p.k_5, p.k_6) = (2.0, -3.0, 0.5, 7.0, 11.0, -0.25);
         let s = ControlSignals {
-            v_ext: 99.0,
+            v_in: 99.0,
             x: 0.01,
             xdot: -0.2,
             xddot: 3.0,

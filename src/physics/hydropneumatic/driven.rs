@@ -5,34 +5,27 @@
 
 use super::*;
 use crate::physics::stiff::{DrivenSystem, InputSignals, blocks};
+use crate::signals::Signals;
 
 impl InputSignals for StrutInputs {
     #[inline]
     fn along(&self, rate: &Self, s: f64) -> Self {
-        StrutInputs {
-            z_l: self.z_l + s * rate.z_l,
-            z_r: self.z_r + s * rate.z_r,
-            zdot_l: self.zdot_l + s * rate.zdot_l,
-            zdot_r: self.zdot_r + s * rate.zdot_r,
-        }
+        let (u, r) = (self.to_array(), rate.to_array());
+        Signals::from_fn(|k| u[k] + s * r[k])
     }
     fn signals(&self) -> impl IntoIterator<Item = (&'static str, f64)> {
-        [
-            ("z_l", self.z_l),
-            ("z_r", self.z_r),
-            ("zdot_l", self.zdot_l),
-            ("zdot_r", self.zdot_r),
-        ]
+        Self::NAMES.iter().copied().zip(self.to_array())
     }
 }
 
+/// `z_l = 0.01 m, zdot_l = 0 m/s, ...`: every input with its unit, in the FMU's order.
 impl std::fmt::Display for StrutInputs {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "z_l = {} m, zdot_l = {} m/s, z_r = {} m, zdot_r = {} m/s",
-            self.z_l, self.zdot_l, self.z_r, self.zdot_r
-        )
+        for (k, (m, v)) in Self::META.iter().zip(self.to_array()).enumerate() {
+            let sep = if k == 0 { "" } else { ", " };
+            write!(f, "{sep}{} = {v} {}", m.name, m.unit)?;
+        }
+        Ok(())
     }
 }
 

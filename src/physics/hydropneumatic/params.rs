@@ -117,6 +117,20 @@ crate::params! {
     }
 }
 
+crate::params! {
+    /// Every parameter of the `HydroPneumaticSuspension` FMU, as the user gives it: the
+    /// strut variant (default: variant 2, the interconnected struts of section 6.4) and the
+    /// struts' parameters.
+    pub struct HydroSuspensionParams {
+        suspension_model: SuspensionModel = SuspensionModel::Interconnected, "",
+            "Strut variant (ch. 6)";
+    }
+    nested {
+        /// Both struts; Tables 6.1-6.4.
+        struts: HydroParams = HydroParams::default(), "";
+    }
+}
+
 impl HydroParams {
     /// Every parameter physically possible; the message names the thesis symbol.
     pub fn validate(&self) -> PResult<()> {

@@ -5,33 +5,54 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::*;
+use crate::signals::Signals;
 
-/// Inputs of both struts (m, m/s; extension positive, from static equilibrium).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct StrutInputs {
-    pub z_l: f64,
-    pub z_r: f64,
-    pub zdot_l: f64,
-    pub zdot_r: f64,
+crate::signals! {
+    /// Inputs of both struts (m, m/s; extension positive, from static equilibrium), also used
+    /// for their rates over a step.
+    pub struct StrutInputs, list strut_inputs {
+        z_l: "m", "Left strut deflection from static equilibrium, extension positive";
+        zdot_l: "m/s", "Left strut deflection rate, extension positive";
+        z_r: "m", "Right strut deflection from static equilibrium, extension positive";
+        zdot_r: "m/s", "Right strut deflection rate, extension positive";
+    }
 }
 
-/// Outputs. Forces dynamic, tension positive; pressures gauge. `Q_pipe_l = Q_2l1r` (from
-/// chamber II_l to I_r), `Q_pipe_r = Q_2r1l`. Spool displacements are 0 in models without
-/// spools, pipe flows 0 for independent struts, `p_1 = 0` (vented) for independent struts.
+crate::signals! {
+    /// What the struts publish at an instant ([`HydroStruts::outputs`]). Forces dynamic,
+    /// tension positive; pressures gauge. `Q_pipe_l = Q_2l1r` (from chamber II_l to I_r),
+    /// `Q_pipe_r = Q_2r1l`. Spool displacements are 0 in models without spools, pipe flows 0
+    /// for independent struts, `p_1 = 0` (vented) for independent struts.
+    ///
+    /// Direct feedthrough: the rates, through the kinematic flows of the incompressible
+    /// variants 1-3 (the compliant variants 4, 5 depend on their state only; the declared
+    /// dependencies are those of variants 1-3, which include all of theirs). The initial
+    /// values follow the quasi-static start state from `z_l, z_r`; the names are the FMU's
+    /// parameters and groups: `LOADS` (the static loads on their areas), `STATIC_L`,
+    /// `STATIC_R` (the static balance of each strut with its accumulator), `PIPE` (the
+    /// laminar pipe (6.63) and the orifice law), `LIMIT` (the limiting pressure (3.37)).
+    pub struct StrutOutputs, list strut_outputs {
+        f_l: "N", "Left total dynamic strut force from static equilibrium, tension positive: -f_ds of (6.28), (6.78), (6.125)", depends(zdot_l, zdot_r), init(z_l, z_r, PIPE, LIMIT, STATIC_L, STATIC_R, a_1l, a_2l, a_2r);
+        f_r: "N", "Right total dynamic strut force from static equilibrium, tension positive: -f_ds of (6.29), (6.79), (6.126)", depends(zdot_l, zdot_r), init(z_l, z_r, PIPE, LIMIT, STATIC_L, STATIC_R, a_1r, a_2l, a_2r);
+        p_1l: "Pa", "Gauge pressure in chamber I (annulus) of the left strut; 0 (vented) for independent struts (6.61), (6.115)", depends(zdot_l, zdot_r), init(z_l, z_r, PIPE, LIMIT, STATIC_R, a_2r);
+        p_2l: "Pa", "Gauge pressure in chamber II (full bore) of the left strut (6.72), (6.117)", depends(zdot_l, zdot_r), init(z_l, z_r, rho, C_d, LIMIT, STATIC_L, a_1l, a_2l);
+        p_3l: "Pa", "Gauge gas pressure in the left accumulator (6.21), (6.70), (6.119)", init(z_l, z_r, STATIC_L);
+        p_1r: "Pa", "Gauge pressure in chamber I of the right strut (6.62), (6.116)", depends(zdot_l, zdot_r), init(z_l, z_r, PIPE, LIMIT, STATIC_L, a_2l);
+        p_2r: "Pa", "Gauge pressure in chamber II of the right strut (6.73), (6.118)", depends(zdot_l, zdot_r), init(z_l, z_r, rho, C_d, LIMIT, STATIC_R, a_1r, a_2r);
+        p_3r: "Pa", "Gauge gas pressure in the right accumulator (6.71), (6.120)", init(z_l, z_r, STATIC_R);
+        y_l: "m", "Left valve spool displacement (6.129); 0 without spools (variants 1, 2, 3, 5)";
+        y_r: "m", "Right valve spool displacement (6.131); 0 without spools";
+        Q_pipe_l: "m3/s", "Pipe flow from chamber II_l to chamber I_r (6.63), (6.92); 0 for independent struts", depends(zdot_r), init(suspension_model, A_cr, A_rr);
+        Q_pipe_r: "m3/s", "Pipe flow from chamber II_r to chamber I_l (6.64), (6.93); 0 for independent struts", depends(zdot_l), init(suspension_model, A_cl, A_rl);
+    }
+}
+
+/// The struts at one instant: what they publish ([`StrutOutputs`], read through `Deref`:
+/// `o.f_l`, `o.p_2r`) and the flows and the Reynolds check of the same evaluation.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct HydroOutputs {
-    pub f_l: f64,
-    pub f_r: f64,
-    pub p_1l: f64,
-    pub p_2l: f64,
-    pub p_3l: f64,
-    pub p_1r: f64,
-    pub p_2r: f64,
-    pub p_3r: f64,
-    pub y_l: f64,
-    pub y_r: f64,
-    pub Q_pipe_l: f64,
-    pub Q_pipe_r: f64,
+    /// The published outputs.
+    pub outputs: StrutOutputs,
     /// Total flows chamber II -> III (orifice + valve), m^3/s.
     pub Q_23l: f64,
     pub Q_23r: f64,
@@ -39,6 +60,13 @@ pub struct HydroOutputs {
     pub Re_pipe: f64,
     /// `Re_pipe <= 2000`: the laminar pipe law (6.42), (6.43) is valid.
     pub pipe_flow_laminar: bool,
+}
+
+impl std::ops::Deref for HydroOutputs {
+    type Target = StrutOutputs;
+    fn deref(&self) -> &StrutOutputs {
+        &self.outputs
+    }
 }
 
 impl HydroOutputs {
@@ -321,12 +349,7 @@ impl HydroStruts {
                 self.state_len()
             )));
         }
-        for (name, v) in [
-            ("z_l", u.z_l),
-            ("z_r", u.z_r),
-            ("zdot_l", u.zdot_l),
-            ("zdot_r", u.zdot_r),
-        ] {
+        for (name, v) in StrutInputs::NAMES.iter().zip(u.to_array()) {
             require_finite(name, v)?;
         }
         for (name, v) in self.state_names().iter().zip(y) {
@@ -438,18 +461,20 @@ impl HydroStruts {
             .map(|Q| pipe_reynolds(*Q, self.params.rho, self.params.mu, self.params.D))
             .fold(0.0, f64::max);
         Ok(HydroOutputs {
-            f_l: f[0],
-            f_r: f[1],
-            p_1l: p_1[0],
-            p_2l: p_2[0],
-            p_3l: p_3[0],
-            p_1r: p_1[1],
-            p_2r: p_2[1],
-            p_3r: p_3[1],
-            y_l: y_spool[0],
-            y_r: y_spool[1],
-            Q_pipe_l: Q_pipe[0],
-            Q_pipe_r: Q_pipe[1],
+            outputs: StrutOutputs {
+                f_l: f[0],
+                f_r: f[1],
+                p_1l: p_1[0],
+                p_2l: p_2[0],
+                p_3l: p_3[0],
+                p_1r: p_1[1],
+                p_2r: p_2[1],
+                p_3r: p_3[1],
+                y_l: y_spool[0],
+                y_r: y_spool[1],
+                Q_pipe_l: Q_pipe[0],
+                Q_pipe_r: Q_pipe[1],
+            },
             Q_23l: Q_23[0],
             Q_23r: Q_23[1],
             Re_pipe,
