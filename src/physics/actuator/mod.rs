@@ -295,6 +295,7 @@ impl ActuatorParams {
     /// amplifier holds `i_a` against a drive pushing past the limit, the terminal voltage is
     /// `R i_a + e`; `f_ca = K_a i_a` (2.6) and `P_el = v i_a`. An error if the voltage or the
     /// current is not finite (inputs overflowing the control law).
+    #[inline]
     pub fn outputs(
         &self,
         state: &ActuatorState,
@@ -312,9 +313,7 @@ impl ActuatorParams {
         let held = current_limited && (v_demand - e - self.R * i_a) * i_a >= 0.0;
         let v = if held { self.R * i_a + e } else { v_demand };
         if !(v.is_finite() && i_a.is_finite()) {
-            return Err(PhysicsError(format!(
-                "applied voltage v = {v} V, current i_a = {i_a} A: not finite (inputs overflow the control law)"
-            )));
+            return Err(overflowed_outputs(v, i_a));
         }
         let outputs = ActuatorOutputs {
             f: self.force(i_a),
@@ -328,6 +327,15 @@ impl ActuatorParams {
         };
         Ok((outputs, limits))
     }
+}
+
+/// The error of [`ActuatorParams::outputs`] (out of line: the per-step path never builds it).
+#[cold]
+#[inline(never)]
+fn overflowed_outputs(v: f64, i_a: f64) -> PhysicsError {
+    PhysicsError(format!(
+        "applied voltage v = {v} V, current i_a = {i_a} A: not finite (inputs overflow the control law)"
+    ))
 }
 
 /// `1 - (1 - e^-x) / x` for `x > 0`, given `expm1_neg_x = e^-x - 1`: the weight of the
