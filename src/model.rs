@@ -226,9 +226,12 @@ pub trait VarStore: Clone + Default + Send + Serialize + DeserializeOwned + 'sta
     /// exactly their number (`false`, nothing written, otherwise): the per-step recording
     /// without a length check per value.
     fn write_real_outputs(&self, out: &mut [f64]) -> bool;
-    /// The value of Real variable `vr` (`None`: unknown or not Real). One generated `match`,
-    /// without the [`Value`] round trip of [`Self::get`]: `fmi2GetReal`'s per-value path.
+    /// The value of Real variable `vr` (`None`: unknown or not Real). A load at the field's
+    /// offset from a table generated per model, without the [`Value`] round trip of
+    /// [`Self::get`]: `fmi2GetReal`'s per-value path.
     fn real(&self, vr: u32) -> Option<f64>;
+    /// Number of Real outputs ([`Self::write_real_outputs`] writes them).
+    const REAL_OUTPUTS: usize;
     /// The Real input `vr`, to overwrite (`None`: unknown, or not a Real input): the
     /// per-value path of `fmi2SetReal` for inputs, which every state that allows setting
     /// accepts (FMI 2.0, Table 3).
@@ -572,6 +575,24 @@ macro_rules! variables {
         }
 
         impl $Struct {
+            /// The byte offset of the field of every Real row and signal, by value reference
+            /// (`u32::MAX`: not a Real), for the per-value paths of the getters (one load in
+            /// place of a `match` over the rows, which compiled to a jump table).
+            #[doc(hidden)]
+            const __REAL_AT: [u32; $vrmod::__ROWS as usize] = {
+                let mut at = [u32::MAX; $vrmod::__ROWS as usize];
+                $($( at[$vrmod::$sf as usize] = std::mem::offset_of!($Struct, $bname.$sf) as u32; )*)*
+                $( $crate::variables!(@at Real $kind, at, $vrmod::$name, std::mem::offset_of!($Struct, $name)); )*
+                at
+            };
+            /// As `__REAL_AT`, for the Real inputs only (the setters' per-value path).
+            #[doc(hidden)]
+            const __INPUT_AT: [u32; $vrmod::__ROWS as usize] = {
+                let mut at = [u32::MAX; $vrmod::__ROWS as usize];
+                $($( $crate::variables!(@at input $bcaus, at, $vrmod::$sf, std::mem::offset_of!($Struct, $bname.$sf)); )*)*
+                $( $crate::variables!(@at input $caus $kind, at, $vrmod::$name, std::mem::offset_of!($Struct, $name)); )*
+                at
+            };
             /// Number of parameters of each block, in order.
             #[doc(hidden)]
             const __LENS: &'static [u32] = &[$( <$pty as $crate::params::ParamBlock>::LEN as u32 ),*];
@@ -707,12 +728,24 @@ macro_rules! variables {
                 true
             }
 
+            const REAL_OUTPUTS: usize = {
+                let mut n = 0usize;
+                $($( $crate::variables!(@count $bcaus Real, n); let _ = stringify!($sf); )*)*
+                $( $crate::variables!(@count $caus $kind, n); )*
+                n
+            };
+
             #[inline]
             fn real(&self, vr: u32) -> Option<f64> {
-                match vr {
-                    $($( $vrmod::$sf => Some(self.$bname.$sf), )*)*
-                    $( $vrmod::$name => $crate::variables!(@real $kind, self.$name), )*
-                    _ => {
+                let table: &'static [u32] = &$Struct::__REAL_AT;
+                match table.get(vr as usize) {
+                    Some(&at) if at != u32::MAX => {
+                        // SAFETY: `at` is the `offset_of!` of an `f64` field of this struct
+                        // (`__REAL_AT`, built by this macro).
+                        Some(unsafe { *(self as *const Self).cast::<u8>().add(at as usize).cast::<f64>() })
+                    }
+                    Some(_) => None,
+                    None => {
                         $( {
                             const B: u32 = $Struct::__base($vrmod::__Blocks::$pname as usize);
                             if vr >= B && vr - B < <$pty as $crate::params::ParamBlock>::LEN as u32 {
@@ -729,9 +762,13 @@ macro_rules! variables {
 
             #[inline]
             fn real_input_mut(&mut self, vr: u32) -> Option<&mut f64> {
-                match vr {
-                    $($( $vrmod::$sf => $crate::variables!(@input_mut $bcaus Real, self.$bname.$sf), )*)*
-                    $( $vrmod::$name => $crate::variables!(@input_mut $caus $kind, self.$name), )*
+                let table: &'static [u32] = &$Struct::__INPUT_AT;
+                match table.get(vr as usize) {
+                    // SAFETY: `at` is the `offset_of!` of an `f64` field of this struct
+                    // (`__INPUT_AT`, built by this macro), borrowed with `self`.
+                    Some(&at) if at != u32::MAX => {
+                        Some(unsafe { &mut *(self as *mut Self).cast::<u8>().add(at as usize).cast::<f64>() })
+                    }
                     _ => None,
                 }
             }
@@ -767,10 +804,13 @@ macro_rules! variables {
         }
     };
     (@write $caus:ident $kind:ident, $($rest:tt)*) => {};
-    (@real Real, $field:expr) => { Some($field) };
-    (@real $kind:ident, $field:expr) => { None };
-    (@input_mut input Real, $field:expr) => { Some(&mut $field) };
-    (@input_mut $caus:ident $kind:ident, $field:expr) => { None };
+    // The offset tables: a Real row (`@at Real kind`), a Real input (`@at input caus kind`,
+    // a signal `@at input caus`).
+    (@at Real Real, $at:ident, $vr:expr, $off:expr) => { $at[$vr as usize] = $off as u32; };
+    (@at Real $kind:ident, $($rest:tt)*) => {};
+    (@at input input Real, $at:ident, $vr:expr, $off:expr) => { $at[$vr as usize] = $off as u32; };
+    (@at input input, $at:ident, $vr:expr, $off:expr) => { $at[$vr as usize] = $off as u32; };
+    (@at input $caus:ident $($kind:ident)?, $($rest:tt)*) => {};
     (@finite input Real, $field:expr, $du:expr, $vr:expr, $h:expr, $ok:ident) => {
         if let Some(&d) = $du.get($vr as usize) {
             $ok &= d == 0.0 || ($field + $h * d).is_finite();

@@ -6,7 +6,7 @@ use std::ffi::c_char;
 use std::panic::catch_unwind;
 
 use super::ffi::*;
-use crate::fmu_core::calls::{self, c_str, slice, slice_mut, with_instance};
+use crate::fmu_core::calls::{self, c_str, with_instance, with_instance_status};
 use crate::fmu_core::instance::{Instance, MachineState, allowed};
 use crate::fmu_core::log::Logger;
 use crate::fmu_core::{CallResult, Flavor};
@@ -198,12 +198,8 @@ pub unsafe fn get_real<M: Model>(
 ) -> fmi2Status {
     let f = "fmi2GetReal";
     unsafe {
-        with_instance::<M>(c, f, allowed::GET, |inst| {
-            let (vrs, out) = (slice(vr, n)?, slice_mut(out, n)?);
-            if !inst.try_get_reals(vrs, out, 0) {
-                inst.get_reals(vrs, out, f, None)?;
-            }
-            Ok(FMI2_OK)
+        calls::get_real_values::<M>(c, f, vr, n, out, n, 0, |inst, vrs, out| {
+            inst.get_reals(vrs, out, f, None)
         })
     }
 }
@@ -263,12 +259,8 @@ pub unsafe fn set_real<M: Model>(
 ) -> fmi2Status {
     let f = "fmi2SetReal";
     unsafe {
-        with_instance::<M>(c, f, allowed::SET, |inst| {
-            let (vrs, vals) = (slice(vr, n)?, slice(v, n)?);
-            if !inst.try_set_reals(vrs, vals, 0) {
-                inst.set_reals(vrs, vals, f, None)?;
-            }
-            Ok(FMI2_OK)
+        calls::set_real_values::<M>(c, f, vr, n, v, n, 0, |inst, vrs, vals| {
+            inst.set_reals(vrs, vals, f, None)
         })
     }
 }
@@ -386,10 +378,16 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     v: *const f64,
 ) -> fmi2Status {
     unsafe {
-        with_instance::<M>(c, "fmi2SetRealInputDerivatives", allowed::SET, |inst| {
-            let vrs = slice(vr, n)?;
-            let orders = slice(order, n)?;
-            let vals = slice(v, n)?;
+        with_instance_status::<M>(c, "fmi2SetRealInputDerivatives", allowed::SET, |inst| {
+            let n = match calls::arrays(n, &[vr.cast(), order.cast(), v.cast()]) {
+                Ok(Some(n)) => n,
+                Ok(None) => return FMI2_OK,
+                Err(e) => return calls::refuse(inst, e),
+            };
+            // SAFETY: non-null arrays of n elements (FMI calling convention).
+            let vrs = std::slice::from_raw_parts(vr, n);
+            let orders = std::slice::from_raw_parts(order, n);
+            let vals = std::slice::from_raw_parts(v, n);
             // Check everything first, so a rejected call changes nothing (as `set_values`):
             // one pass for what the check accepts (order 1, finite, of a Real input), without
             // a branch per value; the reason, if any, by the check.
@@ -398,13 +396,11 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
                 let input = inst.model.vars_mut().real_input_mut(r).is_some();
                 ok &= (o == 1) & x.is_finite() & input;
             }
-            if !ok {
-                for ((&r, &o), &x) in vrs.iter().zip(orders).zip(vals) {
-                    inst.check_input_derivative(r, o, x)?;
-                }
+            if !ok && let Err(e) = inst.check_input_derivatives(vrs, orders, vals) {
+                return calls::refuse(inst, e);
             }
             inst.store_input_derivatives(vrs, vals);
-            Ok(FMI2_OK)
+            FMI2_OK
         })
     }
 }
@@ -433,9 +429,11 @@ pub unsafe fn do_step<M: Model>(
     unsafe {
         // A failed step leaves the model at the last good point and the instance in the
         // Error state (`with_instance`); the master may roll back with fmi2SetFMUstate or reset.
-        with_instance::<M>(c, "fmi2DoStep", allowed::DO_STEP, |inst| {
-            inst.do_step(t, h, "fmi2DoStep")?;
-            Ok(FMI2_OK)
+        with_instance_status::<M>(c, "fmi2DoStep", allowed::DO_STEP, |inst| {
+            match inst.do_step(t, h, "fmi2DoStep") {
+                Ok(()) => FMI2_OK,
+                Err(e) => calls::refuse(inst, e),
+            }
         })
     }
 }

@@ -11,7 +11,7 @@ use std::panic::catch_unwind;
 use std::path::PathBuf;
 
 use super::ffi::*;
-use crate::fmu_core::calls::{self, c_str, scalars, slice, slice_mut, with_instance};
+use crate::fmu_core::calls::{self, c_str, scalars, slice, with_instance, with_instance_status};
 use crate::fmu_core::instance::{Instance, MachineState, allowed};
 use crate::fmu_core::log::Logger;
 use crate::fmu_core::{CallResult, Flavor};
@@ -465,24 +465,26 @@ pub unsafe fn get_float64<M: Model>(
     out: *mut f64,
     n_values: usize,
 ) -> fmi3Status {
+    // The references are mapped inside the core's loop (`value_reference(0)` is the offset);
+    // what it does not serve (time, a refusal) goes by the general path.
+    let (f, offset) = ("fmi3GetFloat64", super::value_reference(0));
+    unsafe { calls::get_real_values::<M>(c, f, vr, n, out, n_values, offset, get_float64_general) }
+}
+
+/// `fmi3GetFloat64` by the general path (out of line: the per-step path is the core's
+/// `try_get_reals`): the references mapped to table indices, `time` served.
+#[inline(never)]
+fn get_float64_general<M: Model>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    out: &mut [f64],
+) -> CallResult<()> {
     let f = "fmi3GetFloat64";
-    unsafe {
-        with_instance::<M>(c, f, allowed::GET, |inst| {
-            scalars(n, n_values, f)?;
-            let (vrs, out) = (slice(vr, n)?, slice_mut(out, n)?);
-            // The references are mapped inside the core's loop (`value_reference(0)` is the
-            // offset); what it does not serve (time, a refusal) goes by the general path.
-            if inst.try_get_reals(vrs, out, super::value_reference(0)) {
-                return Ok(FMI3_OK);
-            }
-            let time = inst.time_vr();
-            let last = time.unwrap_or(0);
-            let (mut buf, mut heap) = ([std::mem::MaybeUninit::uninit(); STACK], Vec::new());
-            let ix = map_indices::<M>(vrs, last, &mut buf, &mut heap, f)?;
-            inst.get_reals(ix, out, f, time)?;
-            Ok(FMI3_OK)
-        })
-    }
+    let time = inst.time_vr();
+    let last = time.unwrap_or(0);
+    let (mut buf, mut heap) = ([std::mem::MaybeUninit::uninit(); STACK], Vec::new());
+    let ix = map_indices::<M>(vrs, last, &mut buf, &mut heap, f)?;
+    inst.get_reals(ix, out, f, time)
 }
 
 /// # Safety
@@ -494,22 +496,23 @@ pub unsafe fn set_float64<M: Model>(
     v: *const f64,
     n_values: usize,
 ) -> fmi3Status {
+    let (f, offset) = ("fmi3SetFloat64", super::value_reference(0));
+    unsafe { calls::set_real_values::<M>(c, f, vr, n, v, n_values, offset, set_float64_general) }
+}
+
+/// `fmi3SetFloat64` by the general path (out of line, as [`get_float64_general`]).
+#[inline(never)]
+fn set_float64_general<M: Model>(
+    inst: &mut Instance<M>,
+    vrs: &[u32],
+    vals: &[f64],
+) -> CallResult<()> {
     let f = "fmi3SetFloat64";
-    unsafe {
-        with_instance::<M>(c, f, allowed::SET, |inst| {
-            scalars(n, n_values, f)?;
-            let (vrs, vals) = (slice(vr, n)?, slice(v, n)?);
-            if inst.try_set_reals(vrs, vals, super::value_reference(0)) {
-                return Ok(FMI3_OK);
-            }
-            let time = inst.time_vr();
-            let last = time.unwrap_or(0).wrapping_sub(1);
-            let (mut buf, mut heap) = ([std::mem::MaybeUninit::uninit(); STACK], Vec::new());
-            let ix = map_indices::<M>(vrs, last, &mut buf, &mut heap, f)?;
-            inst.set_reals(ix, vals, f, time)?;
-            Ok(FMI3_OK)
-        })
-    }
+    let time = inst.time_vr();
+    let last = time.unwrap_or(0).wrapping_sub(1);
+    let (mut buf, mut heap) = ([std::mem::MaybeUninit::uninit(); STACK], Vec::new());
+    let ix = map_indices::<M>(vrs, last, &mut buf, &mut heap, f)?;
+    inst.set_reals(ix, vals, f, time)
 }
 
 /// The reason a variable of another type is refused by the setter of `type_name`.
@@ -788,13 +791,16 @@ pub unsafe fn do_step<M: Model>(
         }
     }
     unsafe {
-        with_instance::<M>(c, f, allowed::DO_STEP, |inst| {
+        with_instance_status::<M>(c, f, allowed::DO_STEP, |inst| {
             let result = inst.do_step(t, h, f);
             if let Some(last) = last_successful_time.as_mut() {
                 *last = inst.time;
             }
-            // Failed: the Error state (`with_instance`), the model at the start of the step.
-            result.map(|()| FMI3_OK)
+            // Failed: the Error state, the model at the start of the step.
+            match result {
+                Ok(()) => FMI3_OK,
+                Err(e) => calls::refuse(inst, e),
+            }
         })
     }
 }

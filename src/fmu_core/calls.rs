@@ -89,36 +89,121 @@ pub(crate) unsafe fn with_instance<M: Model>(
     mask: u8,
     body: impl FnOnce(&mut Instance<M>) -> CallResult<i32>,
 ) -> i32 {
-    if c.is_null() {
-        return ERROR;
+    unsafe {
+        with_instance_status(c, function, mask, |inst| {
+            let result = body(inst);
+            settle(inst, result)
+        })
     }
+}
+
+/// [`with_instance`] for a body that answers the status itself, having logged its errors
+/// and entered the Error state ([`settle`], [`refuse`]): the per-step functions, whose
+/// usual answer then stays in a register from the body to the caller (a `CallResult`
+/// merged from the per-step and the general path went through memory, ~10 instructions
+/// per call).
+///
+/// # Safety
+/// As [`with_instance`].
+#[inline(always)]
+pub(crate) unsafe fn with_instance_status<M: Model>(
+    c: *mut c_void,
+    function: &str,
+    mask: u8,
+    body: impl FnOnce(&mut Instance<M>) -> i32,
+) -> i32 {
     // SAFETY: a non-null instance is one we returned from instantiation.
-    let inst = unsafe { &mut *(c as *mut Instance<M>) };
-    if let Err(msg) = inst.check_state(mask, function) {
-        inst.fail(&msg);
+    let Some(inst) = (unsafe { (c as *mut Instance<M>).as_mut() }) else {
         return ERROR;
+    };
+    if inst.state.bit() & mask == 0 {
+        return refused(inst, inst.check_state(mask, function));
     }
     match catch_unwind(AssertUnwindSafe(|| body(inst))) {
-        Ok(Ok(status)) => {
+        Ok(status) => status,
+        Err(payload) => panicked(inst, payload, function),
+    }
+}
+
+/// The status of a body's result: its status when OK or a warning; an error status puts
+/// the instance into the Error state, and an error is logged with it ([`Instance::fail`]).
+#[inline(always)]
+pub(crate) fn settle<M: Model>(inst: &mut Instance<M>, result: CallResult<i32>) -> i32 {
+    match result {
+        Ok(status) if status < ERROR => status,
+        other => failed(inst, other),
+    }
+}
+
+/// A refused call's answer: `msg` logged as an error, the Error state.
+#[cold]
+#[inline(never)]
+pub(crate) fn refuse<M: Model>(inst: &mut Instance<M>, msg: String) -> i32 {
+    inst.fail(&msg);
+    ERROR
+}
+
+/// What [`with_instance`] answers a call refused before its body (out of line, as every
+/// error path: the per-step path of a function is its body and two tests).
+#[cold]
+#[inline(never)]
+fn refused<M: Model>(inst: &mut Instance<M>, why: CallResult<()>) -> i32 {
+    if let Err(msg) = why {
+        inst.fail(&msg);
+    }
+    ERROR
+}
+
+/// What [`settle`] answers a body that failed or answered an error status.
+#[cold]
+#[inline(never)]
+fn failed<M: Model>(inst: &mut Instance<M>, result: CallResult<i32>) -> i32 {
+    match result {
+        Ok(status) => {
             if status >= ERROR {
                 // A body that logged its own error (the status functions' unknown kinds).
                 inst.enter_error_state();
             }
             status
         }
-        Ok(Err(msg)) => {
-            inst.fail(&msg);
-            ERROR
-        }
-        Err(payload) => {
-            let msg = format!(
-                "{function}: internal error (panic): {}",
-                panic_text(&*payload)
-            );
-            inst.fail(&msg);
-            ERROR
-        }
+        Err(msg) => refuse(inst, msg),
     }
+}
+
+/// What [`with_instance`] answers a body that panicked.
+#[cold]
+#[inline(never)]
+fn panicked<M: Model>(
+    inst: &mut Instance<M>,
+    payload: Box<dyn std::any::Any + Send>,
+    function: &str,
+) -> i32 {
+    let msg = format!(
+        "{function}: internal error (panic): {}",
+        panic_text(&*payload)
+    );
+    refuse(inst, msg)
+}
+
+/// The arrays of a call over `n` values (value references, values, orders), all checked
+/// at once: `None` for `n == 0` (the call has nothing to do), the error of a null array
+/// otherwise (out of line), and else `n`.
+#[inline(always)]
+pub(crate) fn arrays(n: usize, pointers: &[*const ()]) -> CallResult<Option<usize>> {
+    if n == 0 {
+        return Ok(None);
+    }
+    let mut null = false;
+    for p in pointers {
+        null |= p.is_null();
+    }
+    if null { Err(null_array()) } else { Ok(Some(n)) }
+}
+
+#[cold]
+#[inline(never)]
+fn null_array() -> String {
+    "null array argument".into()
 }
 
 /// # Safety
@@ -127,7 +212,7 @@ pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> CallResult<&'a [T]> 
     if n == 0 {
         Ok(&[])
     } else if p.is_null() {
-        Err("null array argument".into())
+        Err(null_array())
     } else {
         // SAFETY: the caller passes an array of n elements (FMI calling convention).
         Ok(unsafe { std::slice::from_raw_parts(p, n) })
@@ -140,7 +225,7 @@ pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> CallResult<&'a mut
     if n == 0 {
         Ok(&mut [])
     } else if p.is_null() {
-        Err("null array argument".into())
+        Err(null_array())
     } else {
         // SAFETY: as in `slice`.
         Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
@@ -342,6 +427,84 @@ pub(crate) unsafe fn set_values<M: Model, T: Copy>(
     }
 }
 
+/// `fmi2GetReal`, `fmi3GetFloat64`: the per-step path ([`Instance::try_get_reals`], value
+/// references numbered from `offset`), else `general`, which names the reason or serves
+/// what the per-step path does not. `n_values` as in [`scalars`] (FMI 2.0 passes `n`).
+///
+/// # Safety
+/// FMI calling convention.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) unsafe fn get_real_values<M: Model>(
+    c: *mut c_void,
+    f: &str,
+    vr: *const u32,
+    n: usize,
+    out: *mut f64,
+    n_values: usize,
+    offset: u32,
+    general: impl FnOnce(&mut Instance<M>, &[u32], &mut [f64]) -> CallResult<()>,
+) -> i32 {
+    unsafe {
+        with_instance_status::<M>(c, f, allowed::GET, |inst| {
+            let arrays = scalars(n, n_values, f).and_then(|()| arrays(n, &[vr.cast(), out.cast()]));
+            let n = match arrays {
+                Ok(Some(n)) => n,
+                Ok(None) => return OK,
+                Err(e) => return refuse(inst, e),
+            };
+            // SAFETY: non-null arrays of n elements (FMI calling convention).
+            let (vrs, out) = (
+                std::slice::from_raw_parts(vr, n),
+                std::slice::from_raw_parts_mut(out, n),
+            );
+            if inst.try_get_reals(vrs, out, offset) {
+                return OK;
+            }
+            let result = general(inst, vrs, out);
+            settle(inst, result.map(|()| OK))
+        })
+    }
+}
+
+/// `fmi2SetReal`, `fmi3SetFloat64`, as [`get_real_values`] ([`Instance::try_set_reals`]).
+///
+/// # Safety
+/// FMI calling convention.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub(crate) unsafe fn set_real_values<M: Model>(
+    c: *mut c_void,
+    f: &str,
+    vr: *const u32,
+    n: usize,
+    v: *const f64,
+    n_values: usize,
+    offset: u32,
+    general: impl FnOnce(&mut Instance<M>, &[u32], &[f64]) -> CallResult<()>,
+) -> i32 {
+    unsafe {
+        with_instance_status::<M>(c, f, allowed::SET, |inst| {
+            let arrays = scalars(n, n_values, f).and_then(|()| arrays(n, &[vr.cast(), v.cast()]));
+            let n = match arrays {
+                Ok(Some(n)) => n,
+                Ok(None) => return OK,
+                Err(e) => return refuse(inst, e),
+            };
+            // SAFETY: non-null arrays of n elements (FMI calling convention).
+            let (vrs, vals) = (
+                std::slice::from_raw_parts(vr, n),
+                std::slice::from_raw_parts(v, n),
+            );
+            if inst.try_set_reals(vrs, vals, offset) {
+                return OK;
+            }
+            let result = general(inst, vrs, vals);
+            settle(inst, result.map(|()| OK))
+        })
+    }
+}
+
 /// FMI 3.0 passes the number of values beside the number of value references (arrays);
 /// every variable here is a scalar, so they must agree (FMI 2.0 passes `n` for both).
 #[inline(always)]
@@ -349,10 +512,16 @@ pub(crate) fn scalars(n: usize, n_values: usize, f: &str) -> CallResult<()> {
     if n_values == n {
         Ok(())
     } else {
-        Err(format!(
-            "{f}: nValues = {n_values} for nValueReferences = {n} (every variable is a scalar)"
-        ))
+        Err(not_scalars(n, n_values, f))
     }
+}
+
+/// The reason of [`scalars`] (out of line: its arguments are not spilled for the message on
+/// the per-step path).
+#[cold]
+#[inline(never)]
+fn not_scalars(n: usize, n_values: usize, f: &str) -> String {
+    format!("{f}: nValues = {n_values} for nValueReferences = {n} (every variable is a scalar)")
 }
 
 /// A getter or setter of a type no variable of these FMUs has (FMI 2.0 String, most FMI 3.0

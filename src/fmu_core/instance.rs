@@ -134,14 +134,23 @@ pub struct Instance<M: Model> {
     pub(crate) time: f64,
     tolerance: Option<f64>,
     stop_time: Option<f64>,
+    /// `stop + TIME_RTOL * |stop|` (infinite without a stop time): a step that ends at or
+    /// before it passes the stop-time check whatever the FMU's time (the per-step test).
+    stop_limit: f64,
     pub(crate) model: M,
     /// `M::Vars::vars()`, looked up once (the per-value set and get paths index it).
     vars: &'static [crate::model::Var],
-    /// Real outputs at the end of the step before the last one, by position in
-    /// `real_outputs`: the left end of the backward difference for output derivatives.
-    prev_outputs: Vec<f64>,
-    /// Real outputs at the end of the last step.
-    cur_outputs: Vec<f64>,
+    /// The Real outputs at the ends of the last two steps, for backward differences (the
+    /// output derivatives), by position in `real_outputs`: a ring of two slots of
+    /// [`Self::recorded_len`] values each, the last step's at `cur_slot`, the one before in
+    /// the other slot. Recording a step writes the other slot and flips `cur_slot` (no
+    /// vectors swapped).
+    recorded: Vec<f64>,
+    /// The start of the last step's slot in `recorded`: 0 or `recorded_len()`.
+    cur_slot: usize,
+    /// Whether `recorded` holds outputs (since initialization; a snapshot taken before holds
+    /// none).
+    outputs_recorded: bool,
     /// Value references of the Real outputs.
     real_outputs: Vec<u32>,
     last_h: f64,
@@ -187,10 +196,12 @@ impl<M: Model> Instance<M> {
             time: 0.0,
             tolerance: None,
             stop_time: None,
+            stop_limit: f64::INFINITY,
             model: M::new(),
             vars: M::Vars::vars(),
-            prev_outputs: Vec::new(),
-            cur_outputs: Vec::new(),
+            recorded: vec![0.0; 2 * Self::recorded_len()],
+            cur_slot: 0,
+            outputs_recorded: false,
             real_outputs: Self::real_vrs(Causality::Output),
             last_h: 0.0,
             input_der_active: false,
@@ -342,6 +353,7 @@ impl<M: Model> Instance<M> {
         self.tolerance = tolerance.filter(|&tol| tol > 0.0);
         self.time = start;
         self.stop_time = stop;
+        self.stop_limit = stop.map_or(f64::INFINITY, |s| s + TIME_RTOL * s.abs());
         if replaced {
             self.log(
                 WARNING,
@@ -406,32 +418,63 @@ impl<M: Model> Instance<M> {
             .map_err(|e| format!("initialization failed at t = {t}: {e}"))?;
         self.outputs_dirty = false;
         self.initialized = true;
+        // Both slots: the outputs at the start, as if recorded twice.
         self.record_outputs();
-        self.prev_outputs.clone_from(&self.cur_outputs);
+        self.record_outputs();
+        self.outputs_recorded = true;
         Ok(())
     }
 
-    /// Shift the outputs of the last communication point into `prev_outputs` and read
-    /// the current Real outputs into `cur_outputs` (for backward differences).
-    /// Inlined: out of line, the call cost about 10 instructions per step.
-    #[inline(always)]
-    fn record_outputs(&mut self) {
+    /// The number of values a slot of the recorded outputs holds: every Real output, none
+    /// for a model that knows its output derivatives exactly (never differenced).
+    pub(crate) const fn recorded_len() -> usize {
         if M::EXACT_OUTPUT_DERIVATIVES {
-            return; // never differenced
-        }
-        std::mem::swap(&mut self.prev_outputs, &mut self.cur_outputs);
-        if !self.model.vars().write_real_outputs(&mut self.cur_outputs) {
-            self.first_record();
+            0
+        } else {
+            <M::Vars as VarStore>::REAL_OUTPUTS
         }
     }
 
-    /// [`Self::record_outputs`] into a cache not yet of the outputs' length (the first).
-    #[cold]
-    #[inline(never)]
-    fn first_record(&mut self) {
-        self.cur_outputs.clear();
-        // In the order of `real_outputs` (both follow `vars()`).
-        self.model.vars().push_real_outputs(&mut self.cur_outputs);
+    /// Record the current Real outputs as the last step's (for backward differences): into
+    /// the slot of the step before, which becomes the current one. Inlined: out of line,
+    /// the call cost about 10 instructions per step.
+    #[inline(always)]
+    fn record_outputs(&mut self) {
+        let n = Self::recorded_len();
+        if n == 0 {
+            return; // never differenced
+        }
+        let slot = n - self.cur_slot;
+        if let Some(out) = self.recorded.get_mut(slot..slot + n) {
+            // In the order of `real_outputs` (both follow `vars()`); the length is the
+            // model's count of Real outputs, so this always writes.
+            self.model.vars().write_real_outputs(out);
+            self.cur_slot = slot;
+        }
+    }
+
+    /// The recorded outputs of the last step and of the step before (empty before the
+    /// first recording).
+    pub(crate) fn recorded_outputs(&self) -> (&[f64], &[f64]) {
+        let n = Self::recorded_len();
+        if !self.outputs_recorded || self.recorded.len() != 2 * n {
+            return (&[], &[]);
+        }
+        let (cur, prev) = (self.cur_slot, n - self.cur_slot);
+        (&self.recorded[cur..cur + n], &self.recorded[prev..prev + n])
+    }
+
+    /// Restore the recorded outputs (`cur`, `prev`: as [`Self::recorded_outputs`] answers);
+    /// anything but two slots of the outputs' length (empty: before the first recording)
+    /// leaves none recorded.
+    pub(crate) fn restore_recorded(&mut self, cur: &[f64], prev: &[f64]) {
+        let n = Self::recorded_len();
+        self.cur_slot = 0;
+        self.outputs_recorded = cur.len() == n && prev.len() == n && n > 0;
+        if self.outputs_recorded {
+            self.recorded[..n].copy_from_slice(cur);
+            self.recorded[n..].copy_from_slice(prev);
+        }
     }
 
     pub(crate) fn exit_initialization_mode(&mut self) -> CallResult<()> {
@@ -445,9 +488,9 @@ impl<M: Model> Instance<M> {
         self.time = 0.0;
         self.tolerance = None;
         self.stop_time = None;
+        self.stop_limit = f64::INFINITY;
         self.model = M::new();
-        self.prev_outputs.clear();
-        self.cur_outputs.clear();
+        self.outputs_recorded = false;
         self.last_h = 0.0;
         self.input_der_active = false;
         self.input_der.iter_mut().for_each(|d| *d = 0.0);
@@ -477,27 +520,17 @@ impl<M: Model> Instance<M> {
     /// its arguments cost about 25 instructions per step).
     #[inline(always)]
     pub(crate) fn do_step(&mut self, t: f64, h: f64, f: &str) -> CallResult<()> {
-        if !t.is_finite() || (t - self.time).abs() > TIME_RTOL * self.time.abs() {
-            return Err(self.not_at_time(t, f));
-        }
-        // Positive and finite; NaN fails both comparisons.
-        if !(h > 0.0 && h <= f64::MAX) {
-            return Err(format!("{f}: communicationStepSize = {h} must be positive"));
-        }
         let t_end = t + h;
-        let nominal = M::INFO.default_experiment.2;
-        if !(t_end.abs() <= time_range(nominal)) {
-            return Err(self.out_of_range(t_end, f));
-        }
-        if t_end <= t {
-            return Err(format!(
-                "{f}: communicationStepSize = {h} does not advance the time at t = {t} (t + h == t in double precision)"
-            ));
-        }
-        if let Some(stop) = self.stop_time
-            && t_end > stop + TIME_RTOL * stop.abs().max(self.time.abs())
-        {
-            return Err(format!("{f}: step to {t_end} passes stopTime = {stop}"));
+        // The repeated step, in one branch: at the FMU's time exactly (finite: the FMU's
+        // time always is), advancing it, inside the time range (which an infinite step
+        // leaves) and not past the stop time whatever the FMU's time (`stop_limit`). Every
+        // other step goes through the checks in order, which accept it or name the reason.
+        let repeated = (t == self.time)
+            & (t_end > t)
+            & (t_end.abs() <= time_range(M::INFO.default_experiment.2))
+            & (t_end <= self.stop_limit);
+        if !repeated {
+            self.check_step(t, h, f)?;
         }
         if self.input_der_active && !self.model.vars().inputs_finite_after(&self.input_der, h) {
             self.check_inputs_at(h, f)?;
@@ -522,6 +555,36 @@ impl<M: Model> Instance<M> {
         self.outputs_dirty = false;
         self.record_outputs();
         self.last_h = h;
+        Ok(())
+    }
+
+    /// The checks of a communication point and step size in order, each with its reason:
+    /// what [`Self::do_step`] runs for any step but the repeated one.
+    #[cold]
+    #[inline(never)]
+    fn check_step(&self, t: f64, h: f64, f: &str) -> CallResult<()> {
+        if !t.is_finite() || (t - self.time).abs() > TIME_RTOL * self.time.abs() {
+            return Err(self.not_at_time(t, f));
+        }
+        // Positive and finite; NaN fails both comparisons.
+        if !(h > 0.0 && h <= f64::MAX) {
+            return Err(format!("{f}: communicationStepSize = {h} must be positive"));
+        }
+        let t_end = t + h;
+        let nominal = M::INFO.default_experiment.2;
+        if !(t_end.abs() <= time_range(nominal)) {
+            return Err(self.out_of_range(t_end, f));
+        }
+        if t_end <= t {
+            return Err(format!(
+                "{f}: communicationStepSize = {h} does not advance the time at t = {t} (t + h == t in double precision)"
+            ));
+        }
+        if let Some(stop) = self.stop_time
+            && t_end > stop + TIME_RTOL * stop.abs().max(self.time.abs())
+        {
+            return Err(format!("{f}: step to {t_end} passes stopTime = {stop}"));
+        }
         Ok(())
     }
 

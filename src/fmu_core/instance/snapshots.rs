@@ -29,8 +29,8 @@ impl<M: Model> Instance<M> {
             model: self.model.clone(),
             input_der: self.input_der.clone(),
             last_h: self.last_h,
-            prev_outputs: self.prev_outputs.clone(),
-            cur_outputs: self.cur_outputs.clone(),
+            prev_outputs: self.recorded_outputs().1.to_vec(),
+            cur_outputs: self.recorded_outputs().0.to_vec(),
             input_der_active: self.input_der_active,
             outputs_dirty: self.outputs_dirty,
         }
@@ -93,8 +93,7 @@ impl<M: Model> Instance<M> {
         self.model.clone_from(&s.model);
         self.input_der.copy_from_slice(&s.input_der);
         self.last_h = s.last_h;
-        self.prev_outputs.clone_from(&s.prev_outputs);
-        self.cur_outputs.clone_from(&s.cur_outputs);
+        let recorded = (s.cur_outputs.clone(), s.prev_outputs.clone());
         self.input_der_active = s.input_der_active;
         self.outputs_dirty = s.outputs_dirty;
         // A state saved before initialization is not initialized; any other was (an Error
@@ -104,6 +103,7 @@ impl<M: Model> Instance<M> {
             s.state,
             MachineState::Instantiated | MachineState::InitializationMode
         );
+        self.restore_recorded(&recorded.0, &recorded.1);
         Ok(())
     }
 }

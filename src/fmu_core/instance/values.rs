@@ -25,20 +25,23 @@ impl<M: Model> Instance<M> {
     /// `out`, when the outputs are up to date and every value is a finite Real; `false`
     /// otherwise, and the caller answers by the general path ([`Self::get_reals`]), which
     /// updates the outputs or names the reason. One pass, one test at the end: the
-    /// finiteness of every value is accumulated without a branch per value.
+    /// finiteness of every value is accumulated without a branch per value, as the sum of
+    /// `x * 0` (zero for every finite `x`, NaN once one is infinite or NaN).
     #[inline(always)]
     pub(crate) fn try_get_reals(&self, vrs: &[u32], out: &mut [f64], offset: u32) -> bool {
         if self.outputs_dirty {
             return false;
         }
         let vars = self.model.vars();
-        let mut ok = true;
+        let mut poison = 0.0;
         for (&r, o) in vrs.iter().zip(out.iter_mut()) {
-            let x = vars.real(r.wrapping_sub(offset));
-            ok &= x.is_some_and(f64::is_finite);
-            *o = x.unwrap_or(0.0);
+            let Some(x) = vars.real(r.wrapping_sub(offset)) else {
+                return false;
+            };
+            poison += x * 0.0;
+            *o = x;
         }
-        ok
+        poison == 0.0
     }
 
     /// The per-step path of `fmi2SetReal` and `fmi3SetFloat64` (value references numbered as
@@ -72,7 +75,8 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetReal`, `fmi3GetFloat64`: the Real variables `vrs` into `out` (as long).
     /// `time`: the value reference of the independent variable, if the version has one.
-    #[inline(always)]
+    /// Out of line: the per-step path is [`Self::try_get_reals`].
+    #[inline(never)]
     pub(crate) fn get_reals(
         &mut self,
         vrs: &[u32],
@@ -118,8 +122,9 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetReal`, `fmi3SetFloat64`: every value checked first (a rejected call changes
     /// nothing), with a short path for the per-step case: a finite value of a Real input,
     /// which [`Self::check_set`] accepts in every state the mask lets through (FMI 2.0,
-    /// Table 3). `time` as in [`Self::get_reals`]: it cannot be set.
-    #[inline(always)]
+    /// Table 3). `time` as in [`Self::get_reals`]: it cannot be set. Out of line: the
+    /// per-step path is [`Self::try_set_reals`].
+    #[inline(never)]
     pub(crate) fn set_reals(
         &mut self,
         vrs: &[u32],
@@ -295,6 +300,22 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// The reason [`Self::check_input_derivative`] refuses one of `vrs`, `orders`, `values`
+    /// (out of line: the per-step path tests all of them in one pass first).
+    #[cold]
+    #[inline(never)]
+    pub(crate) fn check_input_derivatives(
+        &self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> CallResult<()> {
+        for ((&r, &o), &x) in vrs.iter().zip(orders).zip(values) {
+            self.check_input_derivative(r, o, x)?;
+        }
+        Ok(())
+    }
+
     /// Store the derivatives `values` of the inputs `vrs` that [`Self::check_input_derivative`]
     /// accepted (whether any is non-zero is noted once for the call).
     #[inline(always)]
@@ -359,7 +380,7 @@ impl<M: Model> Instance<M> {
             _ => return Ok(0.0),
         };
         let pos = self.real_outputs.iter().position(|&r| r == vr);
-        match pos.and_then(|p| self.prev_outputs.get(p)) {
+        match pos.and_then(|p| self.recorded_outputs().1.get(p)) {
             Some(before) if self.last_h > 0.0 => Ok((now - before) / self.last_h),
             _ => Ok(0.0),
         }
