@@ -15,7 +15,9 @@ pub(crate) const STATE_MAGIC: &[u8; 8] = b"SUSPFMU\0";
 /// Version 4: the stiff components save one form (`physics::stiff::Stepped`: the model with
 /// its inputs over the step, the options, the integrator state), and the variable stores nest
 /// their signal blocks.
-pub(crate) const STATE_FORMAT_VERSION: u32 = 4;
+/// Version 5: the strut's inputs saved in the FMU's order of its signal block, and its
+/// `suspension_model` as the enumeration's variant instead of an integer.
+pub(crate) const STATE_FORMAT_VERSION: u32 = 5;
 
 fn checksum(body: &[u8]) -> u64 {
     crate::model::fnv1a64(body, crate::model::FNV1A64_OFFSET_BASIS)
