@@ -7,11 +7,12 @@
 //! Recording happens at communication points before the step from them; the inputs
 //! recorded are the values the component was last given.
 
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 pub use crate::engine::Stats;
 use crate::engine::{Clock, Engine, Settings, points_per_interval};
 use crate::model::Kind;
+use crate::recorder::Folds;
 use crate::system::{Algorithm, split_name};
 use crate::{Error, Recorder, Slave, System};
 
@@ -62,6 +63,9 @@ pub struct RunOptions {
     /// take them: every input is held over the step, as for an FMI 3.0 FMU (with
     /// extrapolation 1, at the line's mean over the step).
     pub hold_inputs: bool,
+    /// Reduce as the rows are recorded and store only some columns
+    /// ([`Recorder::fold`]); `None` stores every row.
+    pub fold: Option<Arc<Folds>>,
 }
 
 impl System {
@@ -113,7 +117,11 @@ impl System {
                 per[c].push(var.to_owned());
             }
             let pairs: Vec<(&Slave, Vec<String>)> = e.slaves().zip(per).collect();
-            Recorder::new(&pairs)
+            let mut rec = Recorder::new(&pairs)?;
+            if let Some(f) = &opts.fold {
+                rec.fold(f);
+            }
+            Ok(rec)
         };
         let mut recorder = match record(&engine) {
             Ok(r) => r,

@@ -13,8 +13,17 @@
 //! values (Binary as hex) as text, kept beside the numbers (their f64 cell is NaN) and
 //! quoted in the CSV as needed. A Clock has no value to record: naming one is an error,
 //! and the default recordings leave clocks out ([`crate::ModelInfo::recordable_outputs`]).
+//!
+//! A recorder can also reduce columns as the rows come ([`Recorder::fold`]): a study that
+//! reduces a run to peaks or RMS values keeps running [`Running`] accumulators instead of
+//! storing every row, and stores only the columns it still needs whole (time histories,
+//! settling times). [`Running`] is the one implementation of those reductions: the study's
+//! reductions of stored columns run the same code sample by sample, so both give the same
+//! bits.
 
 use std::io::Write;
+
+use serde::Deserialize;
 
 use crate::csv_out::CsvWriter;
 use crate::model::{FmiVersion, Kind, Type, Variable};
@@ -45,13 +54,20 @@ struct Gather {
 
 #[derive(Debug, Clone)]
 pub struct Recorder {
+    /// The stored columns (all the recorded columns unless [`Recorder::fold`] chose some).
     headers: Vec<String>,
     /// One per component, in the order of the slaves passed to [`Recorder::record`].
     gathers: Vec<Gather>,
+    /// The stored rows, `headers.len()` values each.
     data: Vec<f64>,
-    /// The text slot of each column (None for numbers), and the text values, row by row.
+    rows: usize,
+    /// The text slot of each stored column (None for numbers), the number of text slots of
+    /// a row, and the text values, row by row.
     text_slot: Vec<Option<usize>>,
+    n_text: usize,
     text_data: Vec<String>,
+    /// Set by [`Recorder::fold`]: the reductions computed row by row.
+    folding: Option<Box<Folding>>,
     /// Set when a component ended the run before its stop time (the last row is then at
     /// its last successful time).
     pub ended: Option<crate::Ended>,
@@ -133,9 +149,87 @@ impl Recorder {
             headers,
             gathers,
             data: Vec::new(),
+            rows: 0,
             text_slot,
+            n_text,
             text_data: Vec::new(),
+            folding: None,
             ended: None,
+        })
+    }
+
+    /// Reduce as the rows are recorded: keep a [`Running`] accumulator for each of
+    /// `folds.reductions` (whose values [`Recorder::folded`] gives) and store only the
+    /// columns `folds.keep` (headers, `"time"` for the time), in the order recorded. Call
+    /// once, before the first row. A reduction naming a column that is not recorded is not
+    /// computed: [`Recorder::folded`] names the column.
+    pub fn fold(&mut self, folds: &Folds) {
+        let col = |name: &str| self.headers.iter().position(|h| h == name);
+        let mut f = Folding::default();
+        for spec in &folds.reductions {
+            let of = col(&spec.of).ok_or_else(|| spec.of.clone());
+            let against = match &spec.against {
+                Some(a) => col(a).map(Some).ok_or_else(|| a.clone()),
+                None => Ok(None),
+            };
+            // The first column missing, in the order a reduction of stored columns looks
+            // them up (the displacement first).
+            let slot = against.and_then(|x| of.map(|c| (c, x))).map(|(c, x)| {
+                let unbounded = spec.from.is_none() && spec.to.is_none();
+                match Running::new(spec.reduce, spec.from, spec.to) {
+                    Some(_) if spec.reduce == Reduce::Peak && unbounded && x.is_none() => {
+                        f.peaks.push((c, 0.0));
+                        Slot::Peak(f.peaks.len() - 1)
+                    }
+                    Some(r) => {
+                        f.runs.push((c, x.unwrap_or(c), r));
+                        Slot::Run(f.runs.len() - 1)
+                    }
+                    None => Slot::Whole,
+                }
+            });
+            f.slots.push(slot);
+        }
+        let width = self.headers.len();
+        f.keep = (0..width)
+            .filter(|&j| folds.keep.contains(&self.headers[j]))
+            .collect();
+        // The values the fast path fetches: those a reduction or a kept column reads.
+        let read: Vec<usize> = f
+            .peaks
+            .iter()
+            .map(|p| p.0)
+            .chain(f.runs.iter().flat_map(|r| [r.0, r.1]))
+            .chain(f.keep.iter().copied())
+            .collect();
+        for (k, g) in self.gathers.iter().enumerate() {
+            for (i, &c) in g.real_cols.iter().enumerate() {
+                if read.contains(&c) {
+                    f.fetch.push((k, i, c));
+                }
+            }
+        }
+        self.headers = f.keep.iter().map(|&j| self.headers[j].clone()).collect();
+        self.text_slot = f.keep.iter().map(|&j| self.text_slot[j]).collect();
+        f.row = vec![0.0; width];
+        self.folding = Some(Box::new(f));
+    }
+
+    /// The value of reduction `k` of [`Recorder::fold`] over the rows recorded, or the name
+    /// of a column it needs that is not recorded (`None` when the recorder does not fold or
+    /// has fewer reductions).
+    pub fn folded(&self, k: usize) -> Option<Result<f64, &str>> {
+        let f = self.folding.as_ref()?;
+        Some(match f.slots.get(k)? {
+            // Every row is in the window of a peak over the whole run.
+            Ok(Slot::Peak(j)) => Ok(if self.rows == 0 {
+                f64::NAN
+            } else {
+                f.peaks[*j].1
+            }),
+            Ok(Slot::Run(j)) => Ok(f.runs[*j].2.value()),
+            Ok(Slot::Whole) => Ok(f64::NAN),
+            Err(name) => Err(name.as_str()),
         })
     }
 
@@ -149,7 +243,7 @@ impl Recorder {
     }
 
     pub fn rows(&self) -> usize {
-        self.data.len() / self.headers.len()
+        self.rows
     }
 
     /// Row `i` (time first).
@@ -164,11 +258,22 @@ impl Recorder {
         Some((0..self.rows()).map(|i| self.row(i)[j]).collect())
     }
 
-    /// Forget the rows (keeps the memory).
+    /// Forget the rows (keeps the memory) and restart the reductions.
     pub fn clear(&mut self) {
         self.data.clear();
+        self.rows = 0;
         self.text_data.clear();
         self.ended = None;
+        if let Some(f) = &mut self.folding {
+            for p in &mut f.peaks {
+                p.1 = 0.0;
+            }
+            for (_, _, r) in &mut f.runs {
+                if let Some(fresh) = Running::new(r.fold, Some(r.lo), Some(r.hi)) {
+                    *r = fresh;
+                }
+            }
+        }
     }
 
     /// Value references of the variables recorded of component `k` when they are all
@@ -181,9 +286,8 @@ impl Recorder {
 
     /// The text of column `j` in row `i`, for String and Binary columns.
     pub fn text(&self, i: usize, j: usize) -> Option<&str> {
-        let n = self.text_slot.iter().flatten().count();
         let k = (*self.text_slot.get(j)?)?;
-        self.text_data.get(i * n + k).map(String::as_str)
+        self.text_data.get(i * self.n_text + k).map(String::as_str)
     }
 
     /// Append the row at time `t` from values the caller has already read:
@@ -191,6 +295,16 @@ impl Recorder {
     /// `fmi2GetReal` calls of [`Recorder::record`] when the master reads those outputs anyway.
     #[inline]
     pub fn record_with(&mut self, t: f64, mut value: impl FnMut(usize, usize) -> f64) {
+        self.rows += 1;
+        if let Some(f) = &mut self.folding {
+            // Only the values the reductions and the kept columns read.
+            f.row[0] = t;
+            for &(k, i, c) in &f.fetch {
+                f.row[c] = value(k, i);
+            }
+            f.push(&mut self.data);
+            return;
+        }
         let start = self.data.len();
         self.data.resize(start + self.headers.len(), 0.0);
         let row = &mut self.data[start..];
@@ -211,8 +325,13 @@ impl Recorder {
         slaves: impl IntoIterator<Item = &'a Slave>,
     ) -> Result<(), Error> {
         let start = self.data.len();
-        self.data.resize(start + self.headers.len(), 0.0);
-        let row = &mut self.data[start..];
+        let row = match &mut self.folding {
+            Some(f) => &mut f.row[..],
+            None => {
+                self.data.resize(start + self.headers.len(), 0.0);
+                &mut self.data[start..]
+            }
+        };
         row[0] = t;
         let mut result = Ok(());
         let text_start = self.text_data.len();
@@ -228,6 +347,11 @@ impl Recorder {
         if result.is_err() {
             self.data.truncate(start);
             self.text_data.truncate(text_start);
+        } else {
+            self.rows += 1;
+            if let Some(f) = &mut self.folding {
+                f.push(&mut self.data);
+            }
         }
         result.map_err(|e| e.at(t))
     }
@@ -277,17 +401,231 @@ impl Recorder {
     pub fn write_csv(&self, w: &mut impl Write) -> std::io::Result<()> {
         let mut out = CsvWriter::new(w);
         out.row(&self.headers)?;
-        let n_text = self.text_slot.iter().flatten().count();
         for i in 0..self.rows() {
             for (x, slot) in self.row(i).iter().zip(&self.text_slot) {
                 match slot {
-                    Some(k) => out.text(&self.text_data[i * n_text + k])?,
+                    Some(k) => out.text(&self.text_data[i * self.n_text + k])?,
                     None => out.cell(x)?,
                 }
             }
             out.end_row()?;
         }
         out.flush()
+    }
+}
+
+/// What a recorder reduces as the rows are recorded ([`Recorder::fold`]).
+#[derive(Debug, Clone, Default)]
+pub struct Folds {
+    pub reductions: Vec<FoldSpec>,
+    /// The columns still stored (headers; `"time"` for the time).
+    pub keep: Vec<String>,
+}
+
+/// One reduction of a recorded column (`of`, a header), over the rows with `from <= t <=
+/// to`.
+#[derive(Debug, Clone)]
+pub struct FoldSpec {
+    pub of: String,
+    /// The displacement column of [`Reduce::Work`].
+    pub against: Option<String>,
+    /// Any but [`Reduce::SettlingTime`] ([`Reduce::on_the_fly`]).
+    pub reduce: Reduce,
+    pub from: Option<f64>,
+    pub to: Option<f64>,
+}
+
+/// How a recorded variable is reduced to one number (a study's `reduce`,
+/// [`crate::study::Reduction`]); all but the settling time are computed one sample at a
+/// time by [`Running`].
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case")]
+pub enum Reduce {
+    /// max |v|
+    Peak,
+    Max,
+    Min,
+    /// sqrt of the trapezoidal time average of v^2 (|v| of a single sample).
+    Rms,
+    /// The trapezoidal time average of v (v of a single sample).
+    Mean,
+    /// The last recorded value.
+    Final,
+    PeakToPeak,
+    /// The last time |v - final| exceeded `band` times its largest value.
+    SettlingTime,
+    /// `integral of v d(against)` over the window (trapezoidal rule): over a whole cycle of
+    /// a force against its displacement, the area of the force-displacement loop, i.e. the
+    /// energy the element dissipates per cycle (positive for a tension force resisting
+    /// extension).
+    Work,
+}
+
+impl Reduce {
+    /// Whether [`Running`] computes it as the rows come (a settling time needs the final
+    /// value before it can look at the others).
+    pub fn on_the_fly(self) -> bool {
+        self != Reduce::SettlingTime
+    }
+}
+
+/// The reductions of a folding recorder: the row being recorded and the values of it the
+/// fast path fetches (`(component, index, column)`), the stored columns, the reductions
+/// (a peak over the whole run as its column and the largest |v| so far; any other as
+/// `(column, against column, accumulator)`), and where each reduction is (or the column it
+/// lacks).
+#[derive(Debug, Clone, Default)]
+struct Folding {
+    row: Vec<f64>,
+    fetch: Vec<(usize, usize, usize)>,
+    keep: Vec<usize>,
+    peaks: Vec<(usize, f64)>,
+    runs: Vec<(usize, usize, Running)>,
+    slots: Vec<Result<Slot, String>>,
+}
+
+/// Where a reduction of a [`Folding`] is: the index of its peak or of its accumulator, or
+/// nowhere (a settling time, which needs the whole series).
+#[derive(Debug, Clone, Copy)]
+enum Slot {
+    Peak(usize),
+    Run(usize),
+    Whole,
+}
+
+impl Folding {
+    /// Feed the row to the reductions and store its kept columns.
+    #[inline(always)]
+    fn push(&mut self, data: &mut Vec<f64>) {
+        let (row, t) = (&self.row[..], self.row[0]);
+        for (c, m) in &mut self.peaks {
+            *m = peak(*m, row[*c]);
+        }
+        for (c, x, r) in &mut self.runs {
+            r.push(t, row[*c], row[*x]);
+        }
+        if !self.keep.is_empty() {
+            data.extend(self.keep.iter().map(|&c| row[c]));
+        }
+    }
+}
+
+/// The largest |v| so far, `m`, after the sample `v`: the one step of [`Reduce::Peak`].
+#[inline(always)]
+fn peak(m: f64, v: f64) -> f64 {
+    m.max(v.abs())
+}
+
+/// One [`Reduce`] of samples `v` at ascending times `t` (and, for [`Reduce::Work`], the
+/// displacement `x`), over the samples with `lo <= t <= hi`, one sample at a time: the
+/// operations, and their order, of the reduction of the whole stored series (a left fold
+/// from the first sample), so that a reduction on the fly gives the same bits.
+#[derive(Debug, Clone)]
+pub struct Running {
+    fold: Reduce,
+    lo: f64,
+    hi: f64,
+    /// Samples in the window so far.
+    n: usize,
+    t0: f64,
+    /// The previous sample: time, value, the value the sum takes (v or v^2), displacement.
+    t: f64,
+    v: f64,
+    g: f64,
+    x: f64,
+    /// The trapezoidal sum, the largest |v| or v, the smallest v.
+    sum: f64,
+    max: f64,
+    min: f64,
+}
+
+impl Running {
+    /// A reduction over the samples with `from <= t <= to` (unbounded where `None`); `None`
+    /// for a settling time ([`Reduce::on_the_fly`]).
+    pub fn new(fold: Reduce, from: Option<f64>, to: Option<f64>) -> Option<Running> {
+        fold.on_the_fly().then(|| Running {
+            fold,
+            lo: from.unwrap_or(f64::NEG_INFINITY),
+            hi: to.unwrap_or(f64::INFINITY),
+            n: 0,
+            t0: 0.0,
+            t: 0.0,
+            v: 0.0,
+            g: 0.0,
+            x: 0.0,
+            sum: match fold {
+                // What `Iterator::sum` of the loop's terms starts from.
+                Reduce::Work => std::iter::empty::<f64>().sum(),
+                _ => 0.0,
+            },
+            max: match fold {
+                Reduce::Peak => 0.0,
+                _ => f64::NEG_INFINITY,
+            },
+            min: f64::INFINITY,
+        })
+    }
+
+    /// The next sample: value `v` at time `t` (`x`: the displacement of [`Reduce::Work`],
+    /// ignored by the others).
+    #[inline(always)]
+    pub fn push(&mut self, t: f64, v: f64, x: f64) {
+        if !(t >= self.lo && t <= self.hi) {
+            return;
+        }
+        match self.fold {
+            Reduce::Peak => self.max = peak(self.max, v),
+            Reduce::Max => self.max = self.max.max(v),
+            Reduce::Min => self.min = self.min.min(v),
+            Reduce::PeakToPeak => {
+                self.max = self.max.max(v);
+                self.min = self.min.min(v);
+            }
+            Reduce::Final => {}
+            Reduce::Rms | Reduce::Mean => {
+                let g = if self.fold == Reduce::Rms { v * v } else { v };
+                if self.n == 0 {
+                    self.t0 = t;
+                } else {
+                    self.sum += 0.5 * (self.g + g) * (t - self.t);
+                }
+                self.g = g;
+            }
+            Reduce::SettlingTime => {}
+            Reduce::Work => {
+                if self.n > 0 {
+                    self.sum += 0.5 * (self.v + v) * (x - self.x);
+                }
+                self.x = x;
+            }
+        }
+        self.t = t;
+        self.v = v;
+        self.n += 1;
+    }
+
+    /// The reduction of the samples so far (NaN when none fell in the window).
+    pub fn value(&self) -> f64 {
+        if self.n == 0 {
+            return f64::NAN;
+        }
+        match self.fold {
+            Reduce::Peak | Reduce::Max => self.max,
+            Reduce::Min => self.min,
+            Reduce::PeakToPeak => self.max - self.min,
+            Reduce::Final => self.v,
+            Reduce::Rms | Reduce::Mean => {
+                let rms = self.fold == Reduce::Rms;
+                if self.n == 1 {
+                    return if rms { self.v.abs() } else { self.v };
+                }
+                let m = self.sum / (self.t - self.t0);
+                if rms { m.sqrt() } else { m }
+            }
+            Reduce::Work if self.n < 2 => f64::NAN,
+            Reduce::Work => self.sum,
+            Reduce::SettlingTime => f64::NAN,
+        }
     }
 }
 

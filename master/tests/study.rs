@@ -403,3 +403,106 @@ fn psd_of_the_random_road_is_the_road_spectrum() {
         &psd_csv[..60]
     );
 }
+
+/// A recorder that reduces as it records ([`cosim::Recorder::fold`]) gives the same bits
+/// as the study's reduction of the stored columns, for every reduction, over the whole run
+/// and over a window, on the coupled quarter car over a bump; it stores only the columns
+/// kept, and names a column that is not recorded.
+#[test]
+fn reductions_on_the_fly_are_the_reductions_of_the_stored_columns() {
+    use cosim::recorder::{FoldSpec, Folds};
+    use cosim::study::{Reduce, Reduction, reduce, work};
+    use std::sync::Arc;
+
+    let sys = cosim::System::load(root().join("examples/quarter_car_bump.json")).unwrap();
+    let names = ["body.xddot_s", "body.z", "damper.f", "tire.f"];
+    let base = cosim::RunOptions {
+        stop: Some(0.5),
+        record: Some(names.iter().map(|s| s.to_string()).collect()),
+        decimation: Some(1),
+        ..cosim::RunOptions::default()
+    };
+    let (rec, res) = sys.run(&base);
+    res.unwrap();
+    let rec = rec.unwrap();
+    let time = rec.column("time").unwrap();
+    let kinds = [
+        Reduce::Peak,
+        Reduce::Max,
+        Reduce::Min,
+        Reduce::Rms,
+        Reduce::Mean,
+        Reduce::Final,
+        Reduce::PeakToPeak,
+        Reduce::Work,
+    ];
+    // Whole run, a window between samples, a window of one sample, an empty window.
+    let windows = [
+        (None, None),
+        (Some(0.1), Some(0.30005)),
+        (Some(0.2), Some(0.2)),
+        (Some(0.7), None),
+    ];
+    let mut specs = Vec::new();
+    let mut want = Vec::new();
+    for of in names {
+        for reduce_as in kinds {
+            for (from, to) in windows {
+                let against = (reduce_as == Reduce::Work).then(|| "body.z".to_string());
+                let r = Reduction {
+                    name: "r".into(),
+                    of: of.into(),
+                    reduce: reduce_as,
+                    over: None,
+                    against: against.clone(),
+                    from,
+                    to,
+                    band: 0.05,
+                    scale: 1.0,
+                };
+                let v = rec.column(of).unwrap();
+                want.push(match &against {
+                    Some(x) => work(&time, &v, &rec.column(x).unwrap(), &r),
+                    None => reduce(&time, &v, &r),
+                });
+                specs.push(FoldSpec {
+                    of: of.into(),
+                    against,
+                    reduce: reduce_as,
+                    from,
+                    to,
+                });
+            }
+        }
+    }
+    specs.push(FoldSpec {
+        of: "body.x_s".into(),
+        against: None,
+        reduce: Reduce::Peak,
+        from: None,
+        to: None,
+    });
+    let folds = Folds {
+        reductions: specs,
+        keep: vec!["tire.f".into(), "time".into()],
+    };
+    let (folded, res) = sys.run(&cosim::RunOptions {
+        fold: Some(Arc::new(folds)),
+        ..base
+    });
+    res.unwrap();
+    let folded = folded.unwrap();
+    for (k, w) in want.iter().enumerate() {
+        let got = folded.folded(k).unwrap().unwrap();
+        assert!(
+            got.to_bits() == w.to_bits() || (got.is_nan() && w.is_nan()),
+            "reduction {k}: {got} on the fly, {w} from the stored column"
+        );
+    }
+    assert!(want.iter().any(|w| w.is_nan()) && want.iter().any(|w| !w.is_nan()));
+    assert_eq!(folded.folded(want.len()).unwrap(), Err("body.x_s"));
+    assert_eq!(folded.headers(), ["time", "tire.f"]);
+    assert_eq!(folded.rows(), rec.rows());
+    assert_eq!(folded.column("tire.f"), rec.column("tire.f"));
+    assert_eq!(folded.column("body.z"), None);
+}

@@ -147,22 +147,21 @@ impl Study {
             reuse_instances: true,
             pool: InstancePool::default(),
         };
-        study.plan()?;
+        study.checked()?;
         Ok(study)
     }
 
     /// Run every simulation on `threads` threads (rayon's default when `None`), with a
     /// progress bar on a terminal unless `quiet`.
     pub fn run(&self, threads: Option<usize>, quiet: bool) -> Result<StudyResult, Error> {
-        let plan = self.plan()?;
-        let runs = self.execute(&plan, threads, quiet)?;
-        Ok(self.assemble(&plan, runs))
+        let plan = self.checked()?;
+        let runs = self.execute(&plan.specs(0..plan.len()), threads, quiet)?;
+        Ok(self.assemble(plan.grid_runs(), runs))
     }
 
-    /// The results of `plan`'s runs (all of them, or a shard's): grid runs, then baseline
-    /// runs, each with the ratio columns of its baseline.
-    fn assemble(&self, plan: &[RunSpec], mut runs: Vec<RunResult>) -> StudyResult {
-        let n_grid = plan.iter().take_while(|r| !r.baseline).count();
+    /// The results of every run of the study, in order: `n_grid` grid runs, then the
+    /// baseline runs, each with the ratio columns of its baseline.
+    fn assemble(&self, n_grid: usize, mut runs: Vec<RunResult>) -> StudyResult {
         let base_runs = runs.split_off(n_grid);
         let baseline = self.file.baseline.as_ref().map(|b| {
             let kept = b.kept_axes(&self.file.grid).expect("checked by plan");
@@ -194,6 +193,7 @@ impl Study {
         quiet: bool,
     ) -> Result<Vec<RunResult>, Error> {
         let (record, n_numbers) = (self.recorded(), self.file.analysis.columns().len());
+        let fold = self.file.analysis.folds().map(std::sync::Arc::new);
         let bar = if quiet {
             ProgressBar::hidden()
         } else {
@@ -224,7 +224,7 @@ impl Study {
                 .par_iter()
                 .with_max_len(1)
                 .map(|spec| {
-                    let r = self.one(spec, &record, n_numbers);
+                    let r = self.one(spec, &record, &fold, n_numbers);
                     bar.inc(1);
                     r
                 })
@@ -234,9 +234,16 @@ impl Study {
         Ok(runs)
     }
 
-    /// One run; `record` (the variables every run records) and `n_numbers` (the number of
-    /// result columns) are the same for all runs and computed once by [`Study::run`].
-    fn one(&self, spec: &RunSpec, record: &[String], n_numbers: usize) -> RunResult {
+    /// One run; `record` (the variables every run records), `fold` (what it reduces as it
+    /// records, [`Analysis::folds`]) and `n_numbers` (the number of result columns) are the
+    /// same for all runs and computed once by [`Study::execute`].
+    fn one(
+        &self,
+        spec: &RunSpec,
+        record: &[String],
+        fold: &Option<std::sync::Arc<crate::recorder::Folds>>,
+        n_numbers: usize,
+    ) -> RunResult {
         let mut out = RunResult {
             values: spec.values.clone(),
             numbers: vec![f64::NAN; n_numbers],
@@ -248,6 +255,7 @@ impl Study {
             step: self.file.step,
             record: Some(record.to_vec()),
             decimation: Some(1),
+            fold: fold.clone(),
             ..RunOptions::default()
         };
         if let Err(e) = self.file.analysis.run(self, opts, spec, &mut out) {
@@ -282,12 +290,11 @@ impl Study {
         Ok(rec.expect("a successful run has a recorder"))
     }
 
-    /// [`Study::run_system`] and the recorded time column.
+    /// [`Study::run_system`] and the recorded time column (empty when a folding recorder,
+    /// [`RunOptions::fold`], stores no column: every reduction was computed on the fly).
     pub fn run_recorded(&self, opts: &RunOptions) -> Result<(Recorder, Vec<f64>), Error> {
         let rec = self.run_system(opts)?;
-        let time = rec
-            .column("time")
-            .ok_or_else(|| Error::new("study", "reduce", "time was not recorded"))?;
+        let time = rec.column("time").unwrap_or_default();
         Ok((rec, time))
     }
 }

@@ -86,7 +86,7 @@ impl Study {
 
     /// The number of runs (grid, then baseline) that shards split.
     pub fn run_count(&self) -> Result<usize, Error> {
-        Ok(self.plan()?.len())
+        Ok(self.checked()?.len())
     }
 
     /// Run shard `shard` and write its header and rows to `w`. Returns the number of its
@@ -99,9 +99,11 @@ impl Study {
         w: &mut impl std::io::Write,
     ) -> Result<usize, Error> {
         self.shardable()?;
-        let plan = self.plan()?;
+        // Only this shard's runs are made: a shard of a large study plans a few runs, not
+        // every run of the study.
+        let plan = self.checked()?;
         let range = shard.range(plan.len());
-        let runs = self.execute(&plan[range.clone()], threads, quiet)?;
+        let runs = self.execute(&plan.specs(range.clone()), threads, quiet)?;
         write_line(
             w,
             &Header {
@@ -129,7 +131,7 @@ impl Study {
     /// found in two files must have the same result in both) and assemble the result.
     pub fn merge(&self, files: &[impl AsRef<Path>]) -> Result<super::StudyResult, Error> {
         self.shardable()?;
-        let plan = self.plan()?;
+        let plan = self.checked()?;
         let mut runs: Vec<Option<RunResult>> = vec![None; plan.len()];
         for f in files {
             let f = f.as_ref();
@@ -152,9 +154,10 @@ impl Study {
             }
             for (i, l) in lines {
                 let row: Row = serde_json::from_str(l).map_err(|e| at(i, e.to_string()))?;
-                let spec = plan
-                    .get(row.index)
-                    .ok_or_else(|| at(i, format!("run {} out of range", row.index)))?;
+                if row.index >= plan.len() {
+                    return Err(at(i, format!("run {} out of range", row.index)));
+                }
+                let spec = plan.spec(row.index);
                 if row.values != spec.values {
                     return Err(at(
                         i,
@@ -199,7 +202,7 @@ impl Study {
             )));
         }
         let runs = runs.into_iter().map(|r| r.expect("checked")).collect();
-        Ok(self.assemble(&plan, runs))
+        Ok(self.assemble(plan.grid_runs(), runs))
     }
 }
 

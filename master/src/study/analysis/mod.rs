@@ -15,6 +15,7 @@ use std::any::Any;
 use serde::Deserialize;
 use serde::de::{DeserializeOwned, Deserializer, Error as _};
 
+use crate::recorder::Folds;
 pub(crate) use crate::study::invalid;
 pub(crate) use crate::study::schema::one;
 use crate::study::{RunResult, RunSpec, Study};
@@ -94,6 +95,13 @@ pub trait Analysis: std::fmt::Debug + Send + Sync + Any {
         self.reduce(Recording { rec, time, step }, out)
     }
 
+    /// What the runs of the default [`Analysis::run`] reduce as they are recorded, and the
+    /// columns they still store ([`crate::Recorder::fold`]); `None` stores every recorded
+    /// column. [`Analysis::reduce`] then finds the folded values in the recorder.
+    fn folds(&self) -> Option<Folds> {
+        None
+    }
+
     /// Reduce one run's recording into `out` as [`Analysis::run`] says: what an analysis
     /// that keeps the default `run` implements. An analysis with its own `run` never gets
     /// here; the default says so.
@@ -159,7 +167,7 @@ impl<'de> Deserialize<'de> for Box<dyn Analysis> {
 /// One run's recording, simulated to the stop time: what [`Analysis::reduce`] reduces.
 pub struct Recording {
     pub rec: Recorder,
-    /// The recorded time column.
+    /// The recorded time column (empty when a folding recorder stored no column).
     pub time: Vec<f64>,
     /// The base communication step of the run (s).
     pub step: f64,

@@ -7,9 +7,10 @@ use std::any::Any;
 
 use serde::Deserialize;
 
-use super::transient::{Reduce, Reduction, default_band, reduce_recording};
+use super::transient::{Reduce, Reduction, default_band, folds, reduce_recording};
 use super::{Analysis, Recording, Sweep, invalid};
 use crate::Error;
+use crate::recorder::Folds;
 use crate::study::{RunResult, Study, Values};
 
 /// The result columns, in the order of [`Shock::pairs`].
@@ -40,6 +41,26 @@ impl Shock {
             (&self.xddot, &self.xddot_1),
             (&self.z, &self.x_1),
         ]
+    }
+
+    /// The ratios as transient reductions: the peak of each response over the peak of its
+    /// excitation.
+    fn reductions(&self) -> Vec<Reduction> {
+        self.pairs()
+            .iter()
+            .zip(COLUMNS)
+            .map(|((of, over), name)| Reduction {
+                name: name.into(),
+                of: (*of).clone(),
+                reduce: Reduce::Peak,
+                over: Some((*over).clone()),
+                against: None,
+                from: None,
+                to: None,
+                band: default_band(),
+                scale: 1.0,
+            })
+            .collect()
     }
 }
 
@@ -72,24 +93,12 @@ impl Analysis for Shock {
         }))
     }
 
+    fn folds(&self) -> Option<Folds> {
+        Some(folds(&self.reductions(), &[]))
+    }
+
     fn reduce(&self, run: Recording, out: &mut RunResult) -> Result<(), Error> {
-        let reductions: Vec<Reduction> = self
-            .pairs()
-            .iter()
-            .zip(COLUMNS)
-            .map(|((of, over), name)| Reduction {
-                name: name.into(),
-                of: (*of).clone(),
-                reduce: Reduce::Peak,
-                over: Some((*over).clone()),
-                against: None,
-                from: None,
-                to: None,
-                band: default_band(),
-                scale: 1.0,
-            })
-            .collect();
-        reduce_recording(run, &reductions, &[], out)
+        reduce_recording(run, &self.reductions(), &[], out)
     }
 
     fn as_any_mut(&mut self) -> &mut dyn Any {

@@ -10,29 +10,9 @@ use serde::Deserialize;
 
 use super::{Analysis, Recording, SeriesFile, column, invalid, one};
 use crate::Error;
+pub use crate::recorder::Reduce;
+use crate::recorder::{FoldSpec, Folds, Running};
 use crate::study::{RunResult, Study};
-
-/// How a recorded variable is reduced to one number.
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
-#[serde(rename_all = "snake_case")]
-pub enum Reduce {
-    /// max |v|
-    Peak,
-    Max,
-    Min,
-    Rms,
-    Mean,
-    /// The last recorded value.
-    Final,
-    PeakToPeak,
-    /// The last time |v - final| exceeded `band` times its largest value.
-    SettlingTime,
-    /// `integral of v d(against)` over the window (trapezoidal rule): over a whole cycle of
-    /// a force against its displacement, the area of the force-displacement loop, i.e. the
-    /// energy the element dissipates per cycle (positive for a tension force resisting
-    /// extension).
-    Work,
-}
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -108,6 +88,10 @@ impl Analysis for Transient {
         Ok(None)
     }
 
+    fn folds(&self) -> Option<Folds> {
+        Some(folds(&self.reductions, &self.histories))
+    }
+
     fn reduce(&self, run: Recording, out: &mut RunResult) -> Result<(), Error> {
         reduce_recording(run, &self.reductions, &self.histories, out)
     }
@@ -137,8 +121,36 @@ impl Analysis for Transient {
     }
 }
 
+/// What a run reduces as it is recorded for `reductions` and `histories`
+/// ([`crate::Recorder::fold`]): each reduction that can be ([`Reduce::on_the_fly`]) of its
+/// variable then of its `over`, in order; the variables of the others and the histories
+/// (and the time, if any) are stored.
+pub(super) fn folds(reductions: &[Reduction], histories: &[String]) -> Folds {
+    let mut f = Folds::default();
+    for r in reductions {
+        let names = std::iter::once(&r.of).chain(&r.over);
+        if r.reduce.on_the_fly() {
+            f.reductions.extend(names.map(|of| FoldSpec {
+                of: of.clone(),
+                against: r.against.clone(),
+                reduce: r.reduce,
+                from: r.from,
+                to: r.to,
+            }));
+        } else {
+            f.keep.extend(names.chain(&r.against).cloned());
+        }
+    }
+    f.keep.extend(histories.iter().cloned());
+    if !f.keep.is_empty() {
+        f.keep.push("time".into());
+    }
+    f
+}
+
 /// Reduce the recorded columns as `reductions` say (into `out.numbers`, in order); keep
-/// the `histories`.
+/// the `histories`. A recorder that folded ([`folds`]) gives the reductions it computed;
+/// the others are computed here from the stored columns, with the same code.
 pub(super) fn reduce_recording(
     run: Recording,
     reductions: &[Reduction],
@@ -150,9 +162,18 @@ pub(super) fn reduce_recording(
         Some(x) => column(&rec, x).map(Some),
         None => Ok(None),
     };
+    let mut next_fold = 0;
     for (k, r) in reductions.iter().enumerate() {
-        let x = against(r)?;
-        let of = |name: &str| -> Result<f64, Error> {
+        let folding = r.reduce.on_the_fly() && rec.folded(0).is_some();
+        let x = if folding { None } else { against(r)? };
+        let mut of = |name: &str| -> Result<f64, Error> {
+            if folding {
+                next_fold += 1;
+                let v = rec.folded(next_fold - 1).expect("one fold per variable");
+                return v.map_err(|name| {
+                    Error::new("study", "reduce", format!("{name} was not recorded"))
+                });
+            }
             let v = column(&rec, name)?;
             Ok(match &x {
                 Some(x) => work(&time, &v, x, r),
@@ -190,52 +211,38 @@ fn window(t: &[f64], r: &Reduction) -> std::ops::Range<usize> {
     start..t.partition_point(|&x| x <= hi).max(start)
 }
 
-/// `integral of v dx` by the trapezoidal rule over the samples in `r`'s time window.
-pub fn work(t: &[f64], v: &[f64], x: &[f64], r: &Reduction) -> f64 {
-    let w = window(t, r);
-    if w.len() < 2 {
-        return f64::NAN;
+/// `acc` fed the samples `v` (and `x`) at times `t` in `r`'s time window: the [`Running`]
+/// reduction a folding recorder computes as the rows come.
+fn fold_samples(mut acc: Running, t: &[f64], v: &[f64], x: &[f64], r: &Reduction) -> f64 {
+    for i in window(t, r) {
+        acc.push(t[i], v[i], x[i]);
     }
-    let (v, x) = (&v[w.clone()], &x[w]);
-    (1..v.len())
-        .map(|i| 0.5 * (v[i - 1] + v[i]) * (x[i] - x[i - 1]))
-        .sum()
+    acc.value()
+}
+
+/// `integral of v dx` by the trapezoidal rule over the samples in `r`'s time window (NaN
+/// for fewer than two).
+pub fn work(t: &[f64], v: &[f64], x: &[f64], r: &Reduction) -> f64 {
+    match Running::new(Reduce::Work, r.from, r.to) {
+        Some(acc) => fold_samples(acc, t, v, x, r),
+        None => unreachable!("work is computed sample by sample"),
+    }
 }
 
 /// Reduce the samples `v` at times `t` as `r` says, over its time window.
 pub fn reduce(t: &[f64], v: &[f64], r: &Reduction) -> f64 {
-    let w = window(t, r);
-    if w.is_empty() {
-        return f64::NAN;
-    }
-    let (t, v) = (&t[w.clone()], &v[w]);
-    let last = v[v.len() - 1];
-    match r.reduce {
-        Reduce::Peak => v.iter().fold(0.0, |m: f64, x| m.max(x.abs())),
-        Reduce::Max => v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-        Reduce::Min => v.iter().copied().fold(f64::INFINITY, f64::min),
-        Reduce::Mean | Reduce::Rms => {
-            // Trapezoidal time average (a single sample is its own average).
-            let rms = r.reduce == Reduce::Rms;
-            if v.len() == 1 {
-                return if rms { last.abs() } else { last };
-            }
-            let g = |x: f64| if rms { x * x } else { x };
-            let mut s = 0.0;
-            for i in 1..v.len() {
-                s += 0.5 * (g(v[i - 1]) + g(v[i])) * (t[i] - t[i - 1]);
-            }
-            let m = s / (t[t.len() - 1] - t[0]);
-            if rms { m.sqrt() } else { m }
-        }
-        Reduce::Final => last,
-        Reduce::PeakToPeak => {
-            v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-                - v.iter().copied().fold(f64::INFINITY, f64::min)
-        }
+    match (r.reduce, Running::new(r.reduce, r.from, r.to)) {
         // Needs the displacement samples: see `work`.
-        Reduce::Work => f64::NAN,
-        Reduce::SettlingTime => {
+        (Reduce::Work, _) => f64::NAN,
+        (_, Some(acc)) => fold_samples(acc, t, v, v, r),
+        (_, None) => {
+            let w = window(t, r);
+            if w.is_empty() {
+                return f64::NAN;
+            }
+            let (t, v) = (&t[w.clone()], &v[w]);
+            let last = v[v.len() - 1];
+            // The last time |v - final| exceeded the band.
             let dev = v.iter().fold(0.0, |m: f64, x| m.max((x - last).abs()));
             let band = r.band * dev;
             match v.iter().rposition(|x| (x - last).abs() > band) {
@@ -294,6 +301,54 @@ mod tests {
         // RMS of 2t - 0.5 on [0, 1]: sqrt(4/3 - 1 + 1/4) = sqrt(7/12); trapezoid error h^2/6.
         assert!((reduce(&t, &v, &red(Reduce::Rms)) - (7.0f64 / 12.0).sqrt()).abs() < 1e-4);
         assert!((reduce(&t, &v, &red(Reduce::PeakToPeak)) - 2.0).abs() < 1e-12);
+    }
+
+    /// The reductions, computed one sample at a time ([`Running`]), are bit for bit the
+    /// left folds over the stored window written out here (`Iterator::fold`, the
+    /// trapezoidal sums from the first sample, `Iterator::sum` of the loop's terms).
+    #[test]
+    fn reductions_are_the_left_folds_over_the_window() {
+        let t: Vec<f64> = (0..=997).map(|i| i as f64 * 1.3e-3).collect();
+        let v: Vec<f64> = t
+            .iter()
+            .map(|x| (37.0 * x).sin() * (1.0 + x) - 0.3)
+            .collect();
+        let x: Vec<f64> = t.iter().map(|x| (11.0 * x).cos()).collect();
+        for (from, to) in [(None, None), (Some(0.2), Some(0.9)), (Some(0.5), None)] {
+            let mut r = red(Reduce::Peak);
+            (r.from, r.to) = (from, to);
+            let w = window(&t, &r);
+            let (tw, vw, xw) = (&t[w.clone()], &v[w.clone()], &x[w]);
+            let max = vw.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let min = vw.iter().copied().fold(f64::INFINITY, f64::min);
+            let trapezoid = |g: &dyn Fn(f64) -> f64| {
+                let mut s = 0.0;
+                for i in 1..vw.len() {
+                    s += 0.5 * (g(vw[i - 1]) + g(vw[i])) * (tw[i] - tw[i - 1]);
+                }
+                s / (tw[tw.len() - 1] - tw[0])
+            };
+            let want = [
+                (
+                    Reduce::Peak,
+                    vw.iter().fold(0.0, |m: f64, x| m.max(x.abs())),
+                ),
+                (Reduce::Max, max),
+                (Reduce::Min, min),
+                (Reduce::PeakToPeak, max - min),
+                (Reduce::Final, vw[vw.len() - 1]),
+                (Reduce::Mean, trapezoid(&|x| x)),
+                (Reduce::Rms, trapezoid(&|x| x * x).sqrt()),
+            ];
+            for (kind, want) in want {
+                r.reduce = kind;
+                assert_eq!(reduce(&t, &v, &r).to_bits(), want.to_bits(), "{kind:?}");
+            }
+            let loop_area: f64 = (1..vw.len())
+                .map(|i| 0.5 * (vw[i - 1] + vw[i]) * (xw[i] - xw[i - 1]))
+                .sum();
+            assert_eq!(work(&t, &v, &x, &r).to_bits(), loop_area.to_bits());
+        }
     }
 
     #[test]
