@@ -223,10 +223,7 @@ fn fold_samples(mut acc: Running, t: &[f64], v: &[f64], x: &[f64], r: &Reduction
 /// `integral of v dx` by the trapezoidal rule over the samples in `r`'s time window (NaN
 /// for fewer than two).
 pub fn work(t: &[f64], v: &[f64], x: &[f64], r: &Reduction) -> f64 {
-    match Running::new(Reduce::Work, r.from, r.to) {
-        Some(acc) => fold_samples(acc, t, v, x, r),
-        None => unreachable!("work is computed sample by sample"),
-    }
+    Running::new(Reduce::Work, r.from, r.to).map_or(f64::NAN, |acc| fold_samples(acc, t, v, x, r))
 }
 
 /// Reduce the samples `v` at times `t` as `r` says, over its time window.
