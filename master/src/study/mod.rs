@@ -20,6 +20,11 @@
 //! message) in the CSV's `error` column and on stderr; the other runs go on and the study
 //! exits non-zero.
 //!
+//! A run records only what its analysis reads: a transient or shock run reduces its
+//! variables as the rows are recorded ([`Analysis::folds`], [`crate::Recorder::fold`]) and
+//! stores only the columns still needed whole (settling times, histories), with the same
+//! results to the bit as reducing stored columns.
+//!
 //! A transient study may have a `baseline` ([`baseline`]): a reference design run for each
 //! combination of the axes it depends on, giving ratio columns. [`shard`] runs a part of a
 //! study's runs and merges parts into the whole study's outputs (for Dask, or any other
