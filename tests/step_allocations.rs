@@ -4,51 +4,14 @@
 //! every Real output) allocate nothing, counted by a global allocator that counts the
 //! allocations of the calling thread (so the tests of this binary may run in parallel).
 
+#[path = "support/per_thread_alloc.rs"]
+mod per_thread_alloc;
 mod support;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
+use per_thread_alloc::allocations;
 use support::fmi3::{FMI3_OK, Fmu3, every_fmu3};
 use support::*;
 use suspension::model::Causality;
-
-/// The system allocator, counting the allocations (and reallocations) of each thread.
-struct PerThread;
-
-thread_local! {
-    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
-}
-
-fn count() {
-    // `try_with`: a thread's last allocations may come after its locals are gone.
-    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-}
-
-// SAFETY: every call is forwarded to the system allocator unchanged.
-unsafe impl GlobalAlloc for PerThread {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static ALLOCATOR: PerThread = PerThread;
-
-/// Allocations of this thread during `f`.
-fn allocations(f: impl FnOnce()) -> u64 {
-    let before = ALLOCATIONS.with(Cell::get);
-    f();
-    ALLOCATIONS.with(Cell::get) - before
-}
 
 /// Steps measured (after as many not measured, which may fill caches sized once).
 const STEPS: usize = 500;

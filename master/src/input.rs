@@ -124,14 +124,31 @@ impl InputTable {
         i
     }
 
+    /// Where `t` falls from row `i` (its [`InputTable::locate`]): the row and the weight of
+    /// the next one, `None` where the table holds row `i` (before the first row, after the
+    /// last). Once per sample for all its columns.
+    #[inline]
+    fn segment(&self, i: usize, t: f64) -> (usize, Option<f64>) {
+        let ts = &self.times;
+        if t <= ts[0] || i + 1 >= ts.len() {
+            return (i, None);
+        }
+        (i, Some((t - ts[i]) / (ts[i + 1] - ts[i])))
+    }
+
+    /// Column `j` on the segment of [`InputTable::segment`].
+    #[inline(always)]
+    fn at(&self, j: usize, (i, w): (usize, Option<f64>)) -> f64 {
+        let xs = &self.columns[j];
+        match w {
+            None => xs[i],
+            Some(w) => xs[i] + w * (xs[i + 1] - xs[i]),
+        }
+    }
+
     #[inline]
     fn interpolate(&self, j: usize, i: usize, t: f64) -> f64 {
-        let (ts, xs) = (&self.times, &self.columns[j]);
-        if t <= ts[0] || i + 1 >= ts.len() {
-            return xs[i];
-        }
-        let w = (t - ts[i]) / (ts[i + 1] - ts[i]);
-        xs[i] + w * (xs[i + 1] - xs[i])
+        self.at(j, self.segment(i, t))
     }
 
     /// Column `j` at time `t`.
@@ -145,6 +162,7 @@ impl InputTable {
     /// derivative handed to FMUs that interpolate inputs: it equals the table's slope when
     /// the step lies within one segment, and makes the FMU's input reach the table value at
     /// `t + h` exactly when it does not.
+    #[inline]
     pub fn sample(
         &mut self,
         t: f64,
@@ -154,14 +172,15 @@ impl InputTable {
         slopes: Option<&mut [f64]>,
     ) {
         self.cursor = self.locate(t, self.cursor);
+        let at_t = self.segment(self.cursor, t);
         for (v, &j) in values.iter_mut().zip(cols) {
-            *v = self.interpolate(j, self.cursor, t);
+            *v = self.at(j, at_t);
         }
         if let Some(slopes) = slopes {
-            let i = self.locate(t + h, self.cursor);
+            let at_end = self.segment(self.locate(t + h, self.cursor), t + h);
             for ((d, &j), v) in slopes.iter_mut().zip(cols).zip(values.iter()) {
                 *d = if h > 0.0 {
-                    (self.interpolate(j, i, t + h) - v) / h
+                    (self.at(j, at_end) - v) / h
                 } else {
                     0.0
                 };

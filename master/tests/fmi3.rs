@@ -337,6 +337,24 @@ fn enumerations_go_through_int64_and_read_back_as_set() {
         s.get_integer(&[vr], &mut one).unwrap();
         assert_eq!(one[0], g, "vr {vr}");
     }
+    // The split of a list is planned at its first call and kept by the slave: the same list
+    // again, and the list reversed (a plan of its own), give the same values in their order.
+    let mut again = vec![0; vrs.len()];
+    s.get_integer(&vrs, &mut again).unwrap();
+    assert_eq!(again, got);
+    let reversed: Vec<u32> = vrs.iter().rev().copied().collect();
+    s.get_integer(&reversed, &mut again).unwrap();
+    assert!(
+        again.iter().eq(got.iter().rev()),
+        "{again:?} against {got:?}"
+    );
+    // Set through the plan: the mixed list written back, the Enumeration changed.
+    let mut values = got.clone();
+    let k = ints.iter().position(|&(_, e)| e).expect("an Enumeration");
+    values[k] = 3;
+    s.set_integer(&vrs, &values).unwrap();
+    s.get_integer(&vrs, &mut again).unwrap();
+    assert_eq!(again, values);
 }
 
 #[test]

@@ -65,6 +65,24 @@ struct RLink {
     offset: f64,
 }
 
+/// A Real link input as the step loop reads it: the flat plan of the run, built once by
+/// [`Engine::finish`]. The links of a node are one contiguous run of [`Engine::plan`]; the
+/// first source is in the link, any further ones (a sum of outputs) one contiguous run of
+/// [`Engine::terms`], so setting the inputs walks one array instead of a list of link
+/// indices and a vector per link.
+#[derive(Clone, Copy)]
+struct PlanLink {
+    /// Slot in the destination's `b.u` / `b.du`.
+    slot: usize,
+    /// The first source: `(node, slot in its b.y)`.
+    src: (usize, usize),
+    /// The other sources: `terms[t0..t1]`.
+    t0: usize,
+    t1: usize,
+    factor: f64,
+    offset: f64,
+}
+
 /// A link of discrete values: Integer (or Enumeration, with a linear transformation that
 /// must give an integer), Boolean, or text (String or Binary, copied as bytes).
 struct DLink {
@@ -119,14 +137,33 @@ struct Node {
     linked_in: bool,
     /// Some of its outputs are read after each of its steps (linked, or recorded from them).
     read_out: bool,
+    /// Some of those are Integer, Boolean, String or Binary (read after the Real ones).
+    read_discrete: bool,
     /// Link inputs get their slopes through `fmi2SetRealInputDerivatives`.
     interpolate: bool,
     /// The inputs an input table drives.
     table: TableInputs,
+    /// Its Real link inputs: `Engine::plan[plan.0..plan.1]`.
+    plan: (usize, usize),
     /// Time of `b.y` and the step from `b.y_prev` to it (0: no slope yet).
     t_y: f64,
     h_y: f64,
     b: Buffers,
+}
+
+/// Output `(node, slot)` of `nodes` at `t` and its slope: with `order1`, on the line through
+/// the node's last two communication points; held (slope 0) otherwise or before the node has
+/// two.
+#[inline(always)]
+fn source(nodes: &[Node], order1: bool, (s, j): (usize, usize), t: f64) -> (f64, f64) {
+    let n = &nodes[s];
+    let y = n.b.y[j];
+    if order1 && n.h_y > 0.0 {
+        let slope = (y - n.b.y_prev[j]) / n.h_y;
+        (y + slope * (t - n.t_y), slope)
+    } else {
+        (y, 0.0)
+    }
 }
 
 fn push_slot(vrs: &mut Vec<u32>, vr: u32) -> usize {
@@ -235,8 +272,9 @@ pub(crate) struct Engine {
     nodes: Vec<Node>,
     rlinks: Vec<RLink>,
     dlinks: Vec<DLink>,
-    /// Per node, its rlinks (indices).
-    inputs_of: Vec<Vec<usize>>,
+    /// The Real link inputs of every node, node by node ([`PlanLink`]), and their sources.
+    plan: Vec<PlanLink>,
+    terms: Vec<(usize, usize)>,
     order1: bool,
     settings: Settings,
     /// The rlinks on algebraic loops.
@@ -267,8 +305,10 @@ impl Engine {
                     mult,
                     linked_in: false,
                     read_out: false,
+                    read_discrete: false,
                     interpolate,
                     table: TableInputs::default(),
+                    plan: (0, 0),
                     t_y: 0.0,
                     h_y: 0.0,
                     b: Buffers::default(),
@@ -276,7 +316,8 @@ impl Engine {
                 .collect(),
             rlinks: Vec::new(),
             dlinks: Vec::new(),
-            inputs_of: vec![Vec::new(); n],
+            plan: Vec::new(),
+            terms: Vec::new(),
             order1: settings.order1,
             settings,
             loop_links: Vec::new(),
@@ -290,7 +331,8 @@ impl Engine {
     }
 
     /// Connection `conn`: the Real input `to_vr` (named `to`) of node `dst` is `factor`
-    /// times the sum of the outputs `sources` (`(node, value reference)`) plus `offset`.
+    /// times the sum of the outputs `sources` (`(node, value reference)`, at least one)
+    /// plus `offset`.
     #[allow(clippy::too_many_arguments)]
     pub fn link_real(
         &mut self,
@@ -302,12 +344,12 @@ impl Engine {
         factor: f64,
         offset: f64,
     ) {
+        assert!(!sources.is_empty(), "a Real link without a source");
         let slot = push_slot(&mut self.nodes[dst].b.u_vrs, to_vr);
         let terms = sources
             .iter()
             .map(|&(s, vr)| (s, push_slot(&mut self.nodes[s].b.y_vrs, vr)))
             .collect();
-        self.inputs_of[dst].push(self.rlinks.len());
         self.rlinks.push(RLink {
             conn,
             to: to.to_owned(),
@@ -417,10 +459,8 @@ impl Engine {
                 && b.ui_vrs.is_empty()
                 && b.ub_vrs.is_empty()
                 && b.ut_vars.is_empty());
-            n.read_out = !(b.y_vrs.is_empty()
-                && b.yi_vrs.is_empty()
-                && b.yb_vrs.is_empty()
-                && b.yt_vars.is_empty());
+            n.read_discrete = !(b.yi_vrs.is_empty() && b.yb_vrs.is_empty() && b.yt_vars.is_empty());
+            n.read_out = !b.y_vrs.is_empty() || n.read_discrete;
         }
         self.uniform = self.nodes.iter().all(|n| n.mult == 1);
         let order = &self.settings.order;
@@ -429,9 +469,21 @@ impl Engine {
             .copied()
             .filter(|&d| self.nodes[d].linked_in)
             .collect();
+        self.plan.clear();
+        self.terms.clear();
         for (d, n) in self.nodes.iter_mut().enumerate() {
-            for &k in &self.inputs_of[d] {
-                let l: &RLink = &self.rlinks[k];
+            let lo = self.plan.len();
+            for l in self.rlinks.iter().filter(|l| l.dst == d) {
+                let t0 = self.terms.len();
+                self.terms.extend_from_slice(&l.terms[1..]);
+                self.plan.push(PlanLink {
+                    slot: l.slot,
+                    src: l.terms[0],
+                    t0,
+                    t1: self.terms.len(),
+                    factor: l.factor,
+                    offset: l.offset,
+                });
                 let vr = n.b.u_vrs[l.slot];
                 if let Some(v) =
                     n.slave.info.variables.iter().find(|v| {
@@ -445,6 +497,7 @@ impl Engine {
                         .unwrap_or(0.0);
                 }
             }
+            n.plan = (lo, self.plan.len());
         }
         let conns = &self.settings.loop_connections;
         self.loop_links = conns
@@ -524,7 +577,9 @@ impl Engine {
 
     /// Every step of `clock`, recording every `every`-th communication point and the last
     /// one into `rec` (`fast`: from the outputs read after the steps, see
-    /// [`Engine::bind_recorder`]).
+    /// [`Engine::bind_recorder`]). Never inlined: it is the entry point of the instruction
+    /// benchmark (`benches/engine_instructions.rs`) and of profiles.
+    #[inline(never)]
     pub fn run(
         &mut self,
         rec: &mut Recorder,
@@ -592,7 +647,17 @@ impl Engine {
     #[inline(always)]
     fn step(&mut self, i: usize, clock: &Clock) -> Result<(), Error> {
         let t = clock.time(i);
-        let span = |m: usize| clock.span(i, m);
+        // The step of multiple 1 and its end, once per point (every node's, with uniform
+        // multiples); the others' per node.
+        let (h1, t1) = (clock.span(i, 1), clock.time(i + 1));
+        let span = |m: usize| if m == 1 { h1 } else { clock.span(i, m) };
+        let end = |m: usize| {
+            if m == 1 {
+                (h1, t1)
+            } else {
+                (clock.span(i, m), clock.time(i + m))
+            }
+        };
         let n = self.nodes.len();
         let uniform = self.uniform;
         match self.settings.algorithm {
@@ -617,7 +682,8 @@ impl Engine {
                 for k in 0..n {
                     let d = self.settings.order[k];
                     if due(uniform, self.nodes[d].mult, i) {
-                        self.step_node(d, i, clock)?;
+                        let (h, t_next) = end(self.nodes[d].mult);
+                        self.step_node(d, t, h, t_next)?;
                     }
                 }
             }
@@ -625,11 +691,11 @@ impl Engine {
                 for k in 0..n {
                     let d = self.settings.order[k];
                     if due(uniform, self.nodes[d].mult, i) {
+                        let (h, t_next) = end(self.nodes[d].mult);
                         if self.nodes[d].linked_in {
-                            let m = self.nodes[d].mult;
-                            self.set_inputs(d, t, span(m)).map_err(|x| x.at(t))?;
+                            self.set_inputs(d, t, h).map_err(|x| x.at(t))?;
                         }
-                        self.step_node(d, i, clock)?;
+                        self.step_node(d, t, h, t_next)?;
                     }
                 }
             }
@@ -641,30 +707,28 @@ impl Engine {
             return Ok(());
         }
         if let Some(spec) = self.settings.coupling.clone() {
-            self.iterate_step(t, span(1), &spec).map_err(|x| x.at(t))?;
+            self.iterate_step(t, h1, &spec).map_err(|x| x.at(t))?;
         }
         if !self.loop_links.is_empty() {
-            self.loops_at(clock.time(i + 1))?;
+            self.loops_at(t1)?;
         }
         self.stats.steps += 1;
         Ok(())
     }
 
-    /// `fmi2DoStep` of node `d` from point `i`, then its outputs at the new point. Always
+    /// `fmi2DoStep` of node `d` over `[t, t + h]`, then its outputs at the new point `t_next`
+    /// (the clock's, not `t + h`: the times are computed from the index). Always
     /// inlined: it is the innermost call of the loop (out of line it costs about 90
     /// instructions per component step, measured with cachegrind).
     #[inline(always)]
-    fn step_node(&mut self, d: usize, i: usize, clock: &Clock) -> Result<(), Error> {
-        let (t, m) = (clock.time(i), self.nodes[d].mult);
-        let h = clock.span(i, m);
+    fn step_node(&mut self, d: usize, t: f64, h: f64, t_next: f64) -> Result<(), Error> {
         if let Err(e) = self.nodes[d].slave.do_step(t, h) {
             return self.end_or_fail(d, e.at(t));
         }
         if !self.nodes[d].read_out {
             return Ok(());
         }
-        self.read_outputs(d, Some((clock.time(i + m), h)))
-            .map_err(|x| x.at(t))
+        self.read_outputs(d, Some((t_next, h))).map_err(|x| x.at(t))
     }
 
     /// A failed step of node `d`, or its request to end the simulation ([`Error::end`]):
@@ -737,29 +801,25 @@ impl Engine {
         }
     }
 
-    #[inline]
-    fn source(&self, (s, j): (usize, usize), tau: f64) -> (f64, f64) {
-        let n = &self.nodes[s];
-        if self.order1 && n.h_y > 0.0 {
-            let slope = (n.b.y[j] - n.b.y_prev[j]) / n.h_y;
-            (n.b.y[j] + slope * (tau - n.t_y), slope)
-        } else {
-            (n.b.y[j], 0.0)
-        }
-    }
-
-    /// Set the inputs of node `d` for the step `[t, t + h]` (`h = 0`: values only).
-    #[inline]
+    /// Set the inputs of node `d` for the step `[t, t + h]` (`h = 0`: values only). Always
+    /// inlined, as [`Engine::step_node`].
+    #[inline(always)]
     fn set_inputs(&mut self, d: usize, t: f64, h: f64) -> Result<(), Error> {
         // Written into the node's buffers link by link (the sources are other nodes, read
-        // between the writes), without moving the buffers out and back.
-        for &k in &self.inputs_of[d] {
-            let l = &self.rlinks[k];
-            let (mut v, mut s) = (0.0, 0.0);
-            for &term in &l.terms {
-                let (a, b) = self.source(term, t);
-                v += a;
-                s += b;
+        // between the writes), without moving the buffers out and back. Order 1: the line
+        // through a source's last two points, at `t`; a source without
+        // a slope yet (`h_y = 0`) is held.
+        let (lo, hi) = self.nodes[d].plan;
+        let order1 = self.order1;
+        for l in &self.plan[lo..hi] {
+            let (a, b) = source(&self.nodes, order1, l.src, t);
+            let (mut v, mut s) = (0.0 + a, 0.0 + b);
+            if l.t1 > l.t0 {
+                for &term in &self.terms[l.t0..l.t1] {
+                    let (a, b) = source(&self.nodes, order1, term, t);
+                    v += a;
+                    s += b;
+                }
             }
             let b = &mut self.nodes[d].b;
             b.u[l.slot] = l.factor * v + l.offset;
@@ -833,8 +893,8 @@ impl Engine {
     }
 
     /// Read the linked outputs of node `d`; with `shift`, as a new communication point
-    /// at `t` reached by a step `h`.
-    #[inline]
+    /// at `t` reached by a step `h`. Always inlined, as [`Engine::step_node`].
+    #[inline(always)]
     fn read_outputs(&mut self, d: usize, shift: Option<(f64, f64)>) -> Result<(), Error> {
         let n = &mut self.nodes[d];
         if let Some((t, h)) = shift {
@@ -845,6 +905,15 @@ impl Engine {
         if !n.b.y_vrs.is_empty() {
             n.slave.get_real(&n.b.y_vrs, &mut n.b.y)?;
         }
+        if n.read_discrete {
+            self.read_discrete(d)?;
+        }
+        Ok(())
+    }
+
+    /// The Integer, Boolean, String and Binary outputs of node `d` that links read.
+    fn read_discrete(&mut self, d: usize) -> Result<(), Error> {
+        let n = &mut self.nodes[d];
         if !n.b.yi_vrs.is_empty() {
             n.slave.get_integer(&n.b.yi_vrs, &mut n.b.yi)?;
         }

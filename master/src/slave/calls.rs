@@ -68,19 +68,25 @@ impl Slave {
 
     #[inline(always)]
     fn do_step_from(&mut self, t: f64, h: f64, no_set_prior: bool) -> Result<Status, Error> {
-        let (mut event, mut terminate, mut early, mut last) = (false, false, false, t);
-        let flag2 = (if no_set_prior {
-            b2::fmi2True
-        } else {
-            b2::fmi2False
-        }) as i32;
-        let s = call!(self, c => fmi2DoStep(c, t, h, flag2),
-            fmi3DoStep(c, t, h, no_set_prior, &mut event, &mut terminate, &mut early, &mut last))
-        .map_err(|e| self.discarded(e, t))?;
-        if terminate || early {
-            return Err(self.stopped(terminate, last));
+        match &self.api {
+            Api::V2 { .. } => {
+                let flag = (if no_set_prior {
+                    b2::fmi2True
+                } else {
+                    b2::fmi2False
+                }) as i32;
+                call_v2!(self, c => fmi2DoStep(c, t, h, flag)).map_err(|e| self.discarded(e, t))
+            }
+            Api::V3 { .. } => {
+                let (mut event, mut terminate, mut early, mut last) = (false, false, false, t);
+                let s = call_v3!(self, c => fmi3DoStep(c, t, h, no_set_prior, &mut event,
+                    &mut terminate, &mut early, &mut last))?;
+                if terminate || early {
+                    return Err(self.stopped(terminate, last));
+                }
+                Ok(s)
+            }
         }
-        Ok(s)
     }
 
     /// An `fmi2DoStep` that returned `fmi2Discard`: when the FMU says it has terminated
@@ -293,25 +299,72 @@ impl Slave {
 
     /// Split `vrs` (of an FMI 3.0 instance) into runs of one type (at most [`CHUNK`] each;
     /// `default` for a value reference the description does not have) and call
-    /// `f(self, type, run, offset)`.
+    /// `f(self, type, run, offset)`. The split of a list is planned once per slave: the
+    /// master asks for the same lists at every step (the linked and the recorded integers),
+    /// so the runs of the first [`super::RUN_PLANS`] lists are kept ([`super::RunPlan`]) and
+    /// a later call only compares the list (no type lookup per value).
     pub(super) fn typed_runs(
         &self,
         vrs: &[u32],
         default: Type,
         mut f: impl FnMut(&Slave, Type, &[u32], usize) -> Result<Status, Error>,
     ) -> Result<Status, Error> {
-        let ty = |vr: u32| self.info.variable_of_vr(vr).map_or(default, |v| v.ty);
-        let (mut status, mut i) = (Status::Ok, 0);
-        while i < vrs.len() {
+        let mut status = Status::Ok;
+        if let Ok(mut plans) = self.run_plans.try_borrow_mut() {
+            let k = match plans
+                .iter()
+                .position(|p| p.default == default && p.vrs == vrs)
+            {
+                Some(k) => Some(k),
+                None if plans.len() < super::RUN_PLANS => {
+                    let runs = self.split_runs(vrs, default);
+                    plans.push(super::RunPlan {
+                        vrs: vrs.to_vec(),
+                        default,
+                        runs,
+                    });
+                    Some(plans.len() - 1)
+                }
+                None => None,
+            };
+            if let Some(k) = k {
+                for &(t, i, j) in &plans[k].runs {
+                    status = worse(status, f(self, t, &vrs[i..j], i)?);
+                }
+                return Ok(status);
+            }
+        }
+        for (t, i, j) in self.split_runs_iter(vrs, default) {
+            status = worse(status, f(self, t, &vrs[i..j], i)?);
+        }
+        Ok(status)
+    }
+
+    /// The runs of [`Slave::typed_runs`]: `(type, start, end)`.
+    fn split_runs(&self, vrs: &[u32], default: Type) -> Vec<(Type, usize, usize)> {
+        self.split_runs_iter(vrs, default).collect()
+    }
+
+    fn split_runs_iter<'a>(
+        &'a self,
+        vrs: &'a [u32],
+        default: Type,
+    ) -> impl Iterator<Item = (Type, usize, usize)> + 'a {
+        let ty = move |vr: u32| self.info.variable_of_vr(vr).map_or(default, |v| v.ty);
+        let mut i = 0;
+        std::iter::from_fn(move || {
+            if i >= vrs.len() {
+                return None;
+            }
             let t = ty(vrs[i]);
             let mut j = i + 1;
             while j < vrs.len() && j - i < CHUNK && ty(vrs[j]) == t {
                 j += 1;
             }
-            status = worse(status, f(self, t, &vrs[i..j], i)?);
+            let run = (t, i, j);
             i = j;
-        }
-        Ok(status)
+            Some(run)
+        })
     }
 
     /// A run of 3.0 integers of type `ty` as `i32`, the master's integer links: a value

@@ -88,6 +88,9 @@ pub struct Slave {
     mixed_int: bool,
     /// FMI 3.0 with Float32 variables: Real calls look up each variable's type.
     mixed_real: bool,
+    /// The typed runs of the value-reference lists of those calls, planned once per list
+    /// ([`Slave::typed_runs`]).
+    run_plans: std::cell::RefCell<Vec<RunPlan>>,
     pub info: Arc<ModelInfo>,
     _import: Arc<Import>,
 }
@@ -128,7 +131,8 @@ impl Drop for Slave {
 }
 
 /// Call the 2.0 or the 3.0 function with its arguments, `$c` naming the instance pointer
-/// in both, and check the status under the function's name.
+/// in both, and check the status under the function's name (`OK`, the status of nearly
+/// every call, is tested first: one comparison instead of the conversion of the status).
 macro_rules! call {
     ($self:ident, $c:ident => $f2:ident($($a2:expr),* $(,)?), $f3:ident($($a3:expr),* $(,)?)) => {
         match &$self.api {
@@ -137,13 +141,21 @@ macro_rules! call {
                 // SAFETY: the instance is live; the callers pass slices valid for the
                 // lengths they pass and pointers to live locals.
                 let s = unsafe { binding.$f2($($a2),*) };
-                $self.check(stringify!($f2), Status::from_fmi2(s))
+                if s == ::fmi::fmi2::binding::fmi2Status_fmi2OK {
+                    Ok(Status::Ok)
+                } else {
+                    $self.check(stringify!($f2), Status::from_fmi2(s))
+                }
             }
             Api::V3 { binding, c, .. } => {
                 let $c = *c;
                 // SAFETY: as above.
                 let s = unsafe { binding.$f3($($a3),*) };
-                $self.check(stringify!($f3), Status::from_fmi3(s))
+                if s == ::fmi::fmi3::binding::fmi3Status_fmi3OK {
+                    Ok(Status::Ok)
+                } else {
+                    $self.check(stringify!($f3), Status::from_fmi3(s))
+                }
             }
         }
     };
@@ -157,7 +169,11 @@ macro_rules! call_v2 {
                 let $c = *c;
                 // SAFETY: as in `call!`.
                 let s = unsafe { binding.$f($($a),*) };
-                $self.check(stringify!($f), Status::from_fmi2(s))
+                if s == ::fmi::fmi2::binding::fmi2Status_fmi2OK {
+                    Ok(Status::Ok)
+                } else {
+                    $self.check(stringify!($f), Status::from_fmi2(s))
+                }
             }
             Api::V3 { .. } => Err($self.other_version(stringify!($f))),
         }
@@ -171,7 +187,11 @@ macro_rules! call_v3 {
                 let $c = *c;
                 // SAFETY: as in `call!`.
                 let s = unsafe { binding.$f($($a),*) };
-                $self.check(stringify!($f), Status::from_fmi3(s))
+                if s == ::fmi::fmi3::binding::fmi3Status_fmi3OK {
+                    Ok(Status::Ok)
+                } else {
+                    $self.check(stringify!($f), Status::from_fmi3(s))
+                }
             }
             Api::V2 { .. } => Err($self.other_version(stringify!($f))),
         }
@@ -206,6 +226,18 @@ macro_rules! require {
         }
     };
 }
+
+/// The split of one value-reference list of an FMI 3.0 slave into runs of one type
+/// (`(type, start, end)`), for [`Slave::typed_runs`].
+struct RunPlan {
+    vrs: Vec<u32>,
+    default: crate::model::Type,
+    runs: Vec<(crate::model::Type, usize, usize)>,
+}
+
+/// Lists whose runs a slave keeps (more than the engine and the recorder ask for; a list
+/// beyond them is split at each call, allocating nothing).
+const RUN_PLANS: usize = 16;
 
 /// Values converted per call through a stack buffer of this many (3.0 Int64 and Boolean).
 const CHUNK: usize = 32;

@@ -117,6 +117,7 @@ impl Fmu {
                     matches!(v.kind, Kind::Integer | Kind::Enumeration) && v.ty != Type::Int32
                 }),
             mixed_real: v3 && self.info.variables.iter().any(|v| v.ty == Type::Float32),
+            run_plans: Default::default(),
             info: self.info.clone(),
             _import: self.import.clone(),
         })
