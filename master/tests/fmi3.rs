@@ -348,10 +348,15 @@ fn enumerations_go_through_int64_and_read_back_as_set() {
         again.iter().eq(got.iter().rev()),
         "{again:?} against {got:?}"
     );
-    // Set through the plan: the mixed list written back, the Enumeration changed.
+    // Set through the plan (on a fresh instance: the rejected 99 above left this one in the
+    // error state): the mixed list written back with the Enumeration changed, read back.
+    let mut s = f.instantiate("damper2", false).unwrap();
+    s.setup_experiment(None, 0.0, None).unwrap();
+    s.enter_initialization_mode().unwrap();
+    s.get_integer(&vrs, &mut got).unwrap();
     let mut values = got.clone();
     let k = ints.iter().position(|&(_, e)| e).expect("an Enumeration");
-    values[k] = 3;
+    values[k] = if got[k] == 3 { 4 } else { 3 };
     s.set_integer(&vrs, &values).unwrap();
     s.get_integer(&vrs, &mut again).unwrap();
     assert_eq!(again, values);
