@@ -154,12 +154,22 @@ struct Node {
 /// Output `(node, slot)` of `nodes` at `t` and its slope: with `order1`, on the line through
 /// the node's last two communication points; held (slope 0) otherwise or before the node has
 /// two.
+///
+/// Unchecked: every source of [`Engine::plan`] and [`Engine::terms`] was checked in range
+/// once, by [`Engine::check_plan`], when the plan was built; the buffers it indexes never
+/// shrink afterwards (they are sized by [`Engine::finish`], only grown by
+/// [`Engine::bind_recorder`], and `b.y` / `b.y_prev` are swapped or copied, always of one
+/// length). The checks cost about a third of the work per link (callgrind).
 #[inline(always)]
 fn source(nodes: &[Node], order1: bool, (s, j): (usize, usize), t: f64) -> (f64, f64) {
-    let n = &nodes[s];
-    let y = n.b.y[j];
+    debug_assert!(s < nodes.len() && j < nodes[s].b.y.len() && j < nodes[s].b.y_prev.len());
+    // SAFETY: `(s, j)` is a source of the plan, in range by `Engine::check_plan`, and the
+    // buffers have not shrunk since (see above).
+    let n = unsafe { nodes.get_unchecked(s) };
+    let y = unsafe { *n.b.y.get_unchecked(j) };
     if order1 && n.h_y > 0.0 {
-        let slope = (y - n.b.y_prev[j]) / n.h_y;
+        // SAFETY: as above; `b.y_prev` is as long as `b.y`.
+        let slope = (y - unsafe { *n.b.y_prev.get_unchecked(j) }) / n.h_y;
         (y + slope * (t - n.t_y), slope)
     } else {
         (y, 0.0)
@@ -499,11 +509,42 @@ impl Engine {
             }
             n.plan = (lo, self.plan.len());
         }
+        self.check_plan();
         let conns = &self.settings.loop_connections;
         self.loop_links = conns
             .iter()
             .filter_map(|&k| self.rlinks.iter().position(|l| l.conn == k))
             .collect();
+    }
+
+    /// Check once that every index of the plan is in range, so that the step loop indexes it
+    /// unchecked ([`source`], [`Engine::set_inputs`]): each node's run of the plan, each
+    /// link's run of the terms, each source node and slot, each destination slot in `b.u`
+    /// and `b.du` (of one length). The plan is the engine's own: a failure is a defect of
+    /// the engine, not of the input, so it panics.
+    fn check_plan(&self) {
+        let src_ok = |(s, j): (usize, usize)| {
+            self.nodes
+                .get(s)
+                .is_some_and(|n| j < n.b.y.len() && n.b.y.len() == n.b.y_prev.len())
+        };
+        for n in &self.nodes {
+            let (lo, hi) = n.plan;
+            assert!(lo <= hi && hi <= self.plan.len(), "plan run out of range");
+            assert_eq!(n.b.u.len(), n.b.du.len(), "input buffers of unequal length");
+            for l in &self.plan[lo..hi] {
+                assert!(l.slot < n.b.u.len(), "input slot out of range");
+                assert!(
+                    l.t0 <= l.t1 && l.t1 <= self.terms.len(),
+                    "terms run out of range"
+                );
+                assert!(src_ok(l.src), "link source out of range");
+                assert!(
+                    self.terms[l.t0..l.t1].iter().all(|&t| src_ok(t)),
+                    "link source out of range"
+                );
+            }
+        }
     }
 
     /// Whether anything changes outputs between the steps and the next row: algebraic
@@ -809,21 +850,33 @@ impl Engine {
         // between the writes), without moving the buffers out and back. Order 1: the line
         // through a source's last two points, at `t`; a source without
         // a slope yet (`h_y = 0`) is held.
+        //
+        // Unchecked indexing: the node's run of the plan, each link's run of the terms, the
+        // sources and the slots were checked in range by `Engine::check_plan` when the plan
+        // was built, and the buffers never shrink afterwards (see `source`).
         let (lo, hi) = self.nodes[d].plan;
         let order1 = self.order1;
-        for l in &self.plan[lo..hi] {
+        debug_assert!(lo <= hi && hi <= self.plan.len());
+        // SAFETY: `lo..hi` is node `d`'s run of the plan, in range by `Engine::check_plan`.
+        for l in unsafe { self.plan.get_unchecked(lo..hi) } {
             let (a, b) = source(&self.nodes, order1, l.src, t);
             let (mut v, mut s) = (0.0 + a, 0.0 + b);
             if l.t1 > l.t0 {
-                for &term in &self.terms[l.t0..l.t1] {
+                debug_assert!(l.t1 <= self.terms.len());
+                // SAFETY: `t0..t1` is the link's run of the terms, in range as above.
+                for &term in unsafe { self.terms.get_unchecked(l.t0..l.t1) } {
                     let (a, b) = source(&self.nodes, order1, term, t);
                     v += a;
                     s += b;
                 }
             }
             let b = &mut self.nodes[d].b;
-            b.u[l.slot] = l.factor * v + l.offset;
-            b.du[l.slot] = l.factor * s;
+            debug_assert!(l.slot < b.u.len() && l.slot < b.du.len());
+            // SAFETY: the slot is in range of `b.u` and `b.du` (one length) as above.
+            unsafe {
+                *b.u.get_unchecked_mut(l.slot) = l.factor * v + l.offset;
+                *b.du.get_unchecked_mut(l.slot) = l.factor * s;
+            }
         }
         let n = &mut self.nodes[d];
         let b = &mut n.b;

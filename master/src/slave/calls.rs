@@ -1,6 +1,7 @@
 //! The calls of a live [`Slave`]: initialization, steps, values by type and by name.
 
 use fmi::fmi2::binding as b2;
+use fmi::fmi3::binding as b3;
 
 use super::{Api, CHUNK, Slave, int32, worse};
 use crate::model::Type;
@@ -69,18 +70,42 @@ impl Slave {
     #[inline(always)]
     fn do_step_from(&mut self, t: f64, h: f64, no_set_prior: bool) -> Result<Status, Error> {
         match &self.api {
-            Api::V2 { .. } => {
+            Api::V2 { hot, c, .. } => {
                 let flag = (if no_set_prior {
                     b2::fmi2True
                 } else {
                     b2::fmi2False
                 }) as i32;
-                call_v2!(self, c => fmi2DoStep(c, t, h, flag)).map_err(|e| self.discarded(e, t))
+                call_hot!(
+                    self,
+                    b2::fmi2Status_fmi2OK,
+                    Status::from_fmi2,
+                    "fmi2DoStep",
+                    hot.do_step,
+                    *c,
+                    t,
+                    h,
+                    flag
+                )
+                .map_err(|e| self.discarded(e, t))
             }
-            Api::V3 { .. } => {
+            Api::V3 { hot, c, .. } => {
                 let (mut event, mut terminate, mut early, mut last) = (false, false, false, t);
-                let s = call_v3!(self, c => fmi3DoStep(c, t, h, no_set_prior, &mut event,
-                    &mut terminate, &mut early, &mut last))?;
+                let s = call_hot!(
+                    self,
+                    b3::fmi3Status_fmi3OK,
+                    Status::from_fmi3,
+                    "fmi3DoStep",
+                    hot.do_step,
+                    *c,
+                    t,
+                    h,
+                    no_set_prior,
+                    &mut event,
+                    &mut terminate,
+                    &mut early,
+                    &mut last
+                )?;
                 if terminate || early {
                     return Err(self.stopped(terminate, last));
                 }
@@ -161,10 +186,29 @@ impl Slave {
         }
         let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_mut_ptr());
         match &self.api {
-            Api::V2 { .. } => call_v2!(self, c => fmi2GetReal(c, p, n, v)),
-            Api::V3 { .. } if !self.mixed_real => {
-                call_v3!(self, c => fmi3GetFloat64(c, p, n, v, n))
-            }
+            Api::V2 { hot, c, .. } => call_hot!(
+                self,
+                b2::fmi2Status_fmi2OK,
+                Status::from_fmi2,
+                "fmi2GetReal",
+                hot.get_real,
+                *c,
+                p,
+                n,
+                v
+            ),
+            Api::V3 { hot, c, .. } if !self.mixed_real => call_hot!(
+                self,
+                b3::fmi3Status_fmi3OK,
+                Status::from_fmi3,
+                "fmi3GetFloat64",
+                hot.get_float64,
+                *c,
+                p,
+                n,
+                v,
+                n
+            ),
             Api::V3 { .. } => self.get_real_mixed(vrs, values),
         }
     }
@@ -245,10 +289,29 @@ impl Slave {
         }
         let (p, n, v) = (vrs.as_ptr(), vrs.len(), values.as_ptr());
         match &self.api {
-            Api::V2 { .. } => call_v2!(self, c => fmi2SetReal(c, p, n, v)),
-            Api::V3 { .. } if !self.mixed_real => {
-                call_v3!(self, c => fmi3SetFloat64(c, p, n, v, n))
-            }
+            Api::V2 { hot, c, .. } => call_hot!(
+                self,
+                b2::fmi2Status_fmi2OK,
+                Status::from_fmi2,
+                "fmi2SetReal",
+                hot.set_real,
+                *c,
+                p,
+                n,
+                v
+            ),
+            Api::V3 { hot, c, .. } if !self.mixed_real => call_hot!(
+                self,
+                b3::fmi3Status_fmi3OK,
+                Status::from_fmi3,
+                "fmi3SetFloat64",
+                hot.set_float64,
+                *c,
+                p,
+                n,
+                v,
+                n
+            ),
             Api::V3 { .. } => self.set_real_mixed(vrs, values),
         }
     }
@@ -422,21 +485,38 @@ impl Slave {
         orders: &[i32],
         values: &[f64],
     ) -> Result<Status, Error> {
-        if let Api::V3 { .. } = self.api {
+        let Api::V2 { hot, c, .. } = &self.api else {
             return Err(Error::new(
                 &self.name,
                 "set input derivatives",
                 "FMI 3.0 Co-Simulation has no input derivatives (the inputs are held over each step)",
             ));
-        }
-        require!(self, fmi2SetRealInputDerivatives);
+        };
+        let Some(f) = hot.set_real_input_derivatives else {
+            return Err(Error::new(
+                &self.name,
+                "fmi2SetRealInputDerivatives",
+                "the FMU does not export this function",
+            ));
+        };
         for m in [values.len(), orders.len()] {
             if vrs.len() != m {
                 return Err(self.lengths("fmi2SetRealInputDerivatives", vrs.len(), m));
             }
         }
         let (p, n, o, v) = (vrs.as_ptr(), vrs.len(), orders.as_ptr(), values.as_ptr());
-        call_v2!(self, c => fmi2SetRealInputDerivatives(c, p, n, o, v))
+        call_hot!(
+            self,
+            b2::fmi2Status_fmi2OK,
+            Status::from_fmi2,
+            "fmi2SetRealInputDerivatives",
+            f,
+            *c,
+            p,
+            n,
+            o,
+            v
+        )
     }
 
     /// `fmi2GetRealOutputDerivatives` (missing in `fmi` 0.8) or `fmi3GetOutputDerivatives`.

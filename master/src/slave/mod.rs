@@ -59,16 +59,123 @@ enum Api {
     V2 {
         binding: Fmi2Binding,
         c: b2::fmi2Component,
+        hot: Hot2,
         _callbacks: Box<CallbackFunctions>,
     },
     V3 {
         binding: Fmi3Binding,
         c: b3::fmi3Instance,
+        hot: Hot3,
         _env: Box<logger::Environment>,
         /// Tolerance, start and stop of [`Slave::setup_experiment`], for
         /// `fmi3EnterInitializationMode`.
         experiment: (Option<f64>, f64, Option<f64>),
     },
+}
+
+/// The 2.0 functions of every communication step, resolved once when the instance is made
+/// as plain function pointers: a call is a load and an indirect call, without the
+/// binding's test of the symbol (a `Result` per function) on every call. `fmi2DoStep`,
+/// `fmi2SetReal` and `fmi2GetReal` are required at instantiation; the input derivatives are
+/// optional (`None`: the FMU does not export them).
+#[derive(Clone, Copy)]
+struct Hot2 {
+    do_step: unsafe extern "C" fn(
+        b2::fmi2Component,
+        b2::fmi2Real,
+        b2::fmi2Real,
+        b2::fmi2Boolean,
+    ) -> b2::fmi2Status,
+    set_real: unsafe extern "C" fn(
+        b2::fmi2Component,
+        *const b2::fmi2ValueReference,
+        usize,
+        *const b2::fmi2Real,
+    ) -> b2::fmi2Status,
+    get_real: unsafe extern "C" fn(
+        b2::fmi2Component,
+        *const b2::fmi2ValueReference,
+        usize,
+        *mut b2::fmi2Real,
+    ) -> b2::fmi2Status,
+    set_real_input_derivatives: Option<
+        unsafe extern "C" fn(
+            b2::fmi2Component,
+            *const b2::fmi2ValueReference,
+            usize,
+            *const b2::fmi2Integer,
+            *const b2::fmi2Real,
+        ) -> b2::fmi2Status,
+    >,
+}
+
+/// The 3.0 functions of every communication step, as [`Hot2`] (all required at
+/// instantiation).
+#[derive(Clone, Copy)]
+struct Hot3 {
+    #[allow(clippy::type_complexity)]
+    do_step: unsafe extern "C" fn(
+        b3::fmi3Instance,
+        b3::fmi3Float64,
+        b3::fmi3Float64,
+        b3::fmi3Boolean,
+        *mut b3::fmi3Boolean,
+        *mut b3::fmi3Boolean,
+        *mut b3::fmi3Boolean,
+        *mut b3::fmi3Float64,
+    ) -> b3::fmi3Status,
+    set_float64: unsafe extern "C" fn(
+        b3::fmi3Instance,
+        *const b3::fmi3ValueReference,
+        usize,
+        *const b3::fmi3Float64,
+        usize,
+    ) -> b3::fmi3Status,
+    get_float64: unsafe extern "C" fn(
+        b3::fmi3Instance,
+        *const b3::fmi3ValueReference,
+        usize,
+        *mut b3::fmi3Float64,
+        usize,
+    ) -> b3::fmi3Status,
+}
+
+impl Hot2 {
+    /// `None` unless the required functions are exported.
+    fn of(b: &Fmi2Binding) -> Option<Hot2> {
+        Some(Hot2 {
+            do_step: *b.fmi2DoStep.as_ref().ok()?,
+            set_real: *b.fmi2SetReal.as_ref().ok()?,
+            get_real: *b.fmi2GetReal.as_ref().ok()?,
+            set_real_input_derivatives: b.fmi2SetRealInputDerivatives.as_ref().ok().copied(),
+        })
+    }
+}
+
+impl Hot3 {
+    /// `None` unless the functions are exported.
+    fn of(b: &Fmi3Binding) -> Option<Hot3> {
+        Some(Hot3 {
+            do_step: *b.fmi3DoStep.as_ref().ok()?,
+            set_float64: *b.fmi3SetFloat64.as_ref().ok()?,
+            get_float64: *b.fmi3GetFloat64.as_ref().ok()?,
+        })
+    }
+}
+
+/// Call a function of [`Hot2`] / [`Hot3`] and check its status as `call!` does.
+macro_rules! call_hot {
+    ($self:ident, $ok:path, $from:path, $name:literal, $f:expr, $($a:expr),* $(,)?) => {{
+        // SAFETY: the instance is live; the callers pass slices valid for the lengths they
+        // pass and pointers to live locals; the function is the library's own, resolved
+        // at instantiation and kept alive by the binding in the same `Api`.
+        let s = unsafe { $f($($a),*) };
+        if s == $ok {
+            Ok(Status::Ok)
+        } else {
+            $self.check($name, $from(s))
+        }
+    }};
 }
 
 /// A live FMI 2.0 or 3.0 Co-Simulation instance. Every call returns the FMI status (`OK`

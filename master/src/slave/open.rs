@@ -11,7 +11,7 @@ use fmi::schema::MajorVersion;
 use fmi::schema::traits::FmiModelDescription;
 use fmi::traits::FmiImport;
 
-use super::{Api, Import, Slave, fmi3};
+use super::{Api, Hot2, Hot3, Import, Slave, fmi3};
 use crate::Error;
 use crate::logger::{self, LogBuffer};
 use crate::model::{FmiVersion, Kind, ModelInfo, Type};
@@ -197,10 +197,12 @@ impl Fmu {
         if component.is_null() {
             return Err(r.fail(fail("the FMU returned NULL".into())));
         }
+        let hot = Hot2::of(&binding).expect("required functions checked above");
         Ok((
             Api::V2 {
                 binding,
                 c: component,
+                hot,
                 _callbacks: callbacks,
             },
             r.instance,
@@ -262,10 +264,12 @@ impl Fmu {
         if instance.is_null() {
             return Err(r.fail(fail("the FMU returned NULL".into())));
         }
+        let hot = Hot3::of(&binding).expect("required functions checked above");
         Ok((
             Api::V3 {
                 binding,
                 c: instance,
+                hot,
                 _env: env,
                 experiment: (None, 0.0, None),
             },
