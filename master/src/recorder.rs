@@ -293,7 +293,7 @@ impl Recorder {
     /// Append the row at time `t` from values the caller has already read:
     /// `value(k, i)` is the i-th variable of [`Recorder::real_only_vrs`]`(k)`. Saves the
     /// `fmi2GetReal` calls of [`Recorder::record`] when the master reads those outputs anyway.
-    #[inline]
+    #[inline(always)]
     pub fn record_with(&mut self, t: f64, mut value: impl FnMut(usize, usize) -> f64) {
         self.rows += 1;
         if let Some(f) = &mut self.folding {

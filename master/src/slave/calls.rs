@@ -54,7 +54,7 @@ impl Slave {
     /// [`Error`] whose [`Error::end`] is its last successful time: a normal end of the run
     /// for the engine. An early return (never allowed: the master instantiates without it)
     /// is an error.
-    #[inline]
+    #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status, Error> {
         self.do_step_from(t, h, true)
     }
