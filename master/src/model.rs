@@ -384,7 +384,7 @@ fn index_by_vr(variables: &[Variable]) -> HashMap<u32, usize> {
     m
 }
 
-fn attr(e: &BytesStart, key: &str) -> Result<Option<String>, String> {
+pub(crate) fn attr(e: &BytesStart, key: &str) -> Result<Option<String>, String> {
     for a in e.attributes() {
         let a = a.map_err(|e| format!("modelDescription.xml: {e}"))?;
         if a.key.as_ref() == key {

@@ -1,12 +1,13 @@
-//! An FMI 3.0 archive, unzipped by the `fmi` crate ([`fmi::import::from_path`]) and loaded
-//! with its [`Fmi3Binding`], its description read by [`ModelInfo::from_fmi3`].
+//! An FMI 3.0 archive, unpacked by [`super::Fmu::open`] (the parts an importer needs) and
+//! loaded with the `fmi` crate's [`Fmi3Binding`], its description read by
+//! [`ModelInfo::from_fmi3`].
 //!
 //! Why not `fmi::fmi3::import::Fmi3Import`: it parses the description with `fmi-schema`
 //! 0.8, which rejects every `Float64` with a `unit` (see [`crate::model`]), so it cannot open
 //! our FMUs; and its `InstanceCS` passes a null `instanceEnvironment` and a logger that
 //! drops the instance, so the log of one instance could not be told from another's. This
-//! type implements the crate's [`FmiImport`] trait instead, which keeps the unzipping, the
-//! platform folder and the library loading in the crate.
+//! type implements the crate's [`FmiImport`] trait instead, which keeps the platform folder
+//! and the library loading in the crate.
 
 use std::path::{Path, PathBuf};
 

@@ -10,7 +10,7 @@
 //! no wrapper for `fmi2SetRealInputDerivatives` / `fmi2GetRealOutputDerivatives`, so those
 //! calls cannot be added from outside without forking the crate. Nor the 3.0 instance of
 //! the crate, for the reasons in [`fmi3`]. [`Slave`] therefore uses the `fmi` crate for what
-//! it does well (unzipping, parsing the 2.0 `modelDescription.xml` with `fmi-schema`,
+//! it does well (the platform folders, parsing the 2.0 `modelDescription.xml` with `fmi-schema`,
 //! loading the library into the raw [`Fmi2Binding`] / [`Fmi3Binding`], the C-variadic 2.0
 //! logger) and owns the instance itself: every FMI function is called through the raw
 //! binding, and `Drop` frees the saved states and the instance: a small extension of the
