@@ -264,8 +264,11 @@ impl Fmu {
         let cannot = |e: fmi::Error| fail(format!("cannot load the library of {id}: {e}"));
         let lib = import.shared_lib_path(id).map_err(cannot)?;
         if !import.archive_path().join(&lib).is_file() {
+            let own = lib.parent().and_then(Path::file_name);
             let has = if self.platforms.is_empty() {
                 "it has no binaries".to_owned()
+            } else if let Some(o) = own.filter(|o| self.platforms.iter().any(|p| **p == **o)) {
+                format!("its binaries/{} holds no library named {id}", o.display())
             } else {
                 format!("it has binaries for {}", self.platforms.join(", "))
             };
@@ -640,6 +643,21 @@ mod tests {
                 .err()
                 .unwrap();
             assert!(e.to_string().contains("(it has no binaries)"), "{v:?}: {e}");
+            let (dir, _) = lib.rsplit_once('/').unwrap();
+            let other = format!("{dir}/Tire.so");
+            let renamed = repack(
+                v,
+                tmp.path(),
+                |n| !n.starts_with("binaries/"),
+                &[(other.as_str(), b"ELF".to_vec())],
+            );
+            let e = Fmu::open(&renamed)
+                .unwrap()
+                .instantiate("tire", false)
+                .err()
+                .unwrap();
+            let expected = format!("(its {dir} holds no library named TireRoad)");
+            assert!(e.to_string().contains(&expected), "{v:?}: {e}");
         }
     }
 
