@@ -59,7 +59,7 @@ impl DefaultExperiment for Description {
     }
 }
 
-/// An unzipped FMI 3.0 FMU (the directory is removed when this is dropped).
+/// An unpacked FMI 3.0 FMU (the directory is removed when this is dropped).
 pub struct Archive {
     dir: tempfile::TempDir,
     description: Description,

@@ -45,7 +45,7 @@ use crate::logger::{self, LogBuffer};
 use crate::model::{FmiVersion, ModelInfo};
 use crate::{Error, Status};
 
-/// The unzipped archive of either version (one per FMU, behind an `Arc`).
+/// The unpacked archive of either version (one per FMU, behind an `Arc`).
 #[allow(clippy::large_enum_variant)]
 enum Import {
     V2(Fmi2Import),
