@@ -19,7 +19,9 @@
 //! storing every row, and stores only the columns it still needs whole (time histories,
 //! settling times). [`Running`] is the one implementation of those reductions: the study's
 //! reductions of stored columns run the same code sample by sample, so both give the same
-//! bits.
+//! bits. A fold can also keep only the last rows of a run ([`Folds::last`], a ring of rows):
+//! a measurement over the end of a run (a frequency sweep's last periods) then stores those
+//! rows and no others.
 
 use std::io::Write;
 
@@ -160,9 +162,10 @@ impl Recorder {
 
     /// Reduce as the rows are recorded: keep a [`Running`] accumulator for each of
     /// `folds.reductions` (whose values [`Recorder::folded`] gives) and store only the
-    /// columns `folds.keep` (headers, `"time"` for the time), in the order recorded. Call
-    /// once, before the first row. A reduction naming a column that is not recorded is not
-    /// computed: [`Recorder::folded`] names the column.
+    /// columns `folds.keep` (headers, `"time"` for the time), in the order recorded, of the
+    /// last `folds.last` rows only when given. Call once, before the first row. A reduction
+    /// naming a column that is not recorded is not computed: [`Recorder::folded`] names the
+    /// column.
     pub fn fold(&mut self, folds: &Folds) {
         let col = |name: &str| self.headers.iter().position(|h| h == name);
         let mut f = Folding::default();
@@ -194,6 +197,13 @@ impl Recorder {
         f.keep = (0..width)
             .filter(|&j| folds.keep.contains(&self.headers[j]))
             .collect();
+        f.last = folds.last;
+        // The length of `data` from which a row overwrites the oldest (0: nothing stored).
+        f.full = match (f.keep.len(), f.last) {
+            (0, _) => 0,
+            (w, Some(n)) => n.saturating_mul(w),
+            (_, None) => usize::MAX,
+        };
         // The values the fast path fetches: those a reduction or a kept column reads.
         let read: Vec<usize> = f
             .peaks
@@ -237,18 +247,39 @@ impl Recorder {
         &self.headers
     }
 
-    /// Make room for `rows` more rows, so that recording does not allocate.
+    /// Make room for `rows` more rows, so that recording does not allocate (no more than
+    /// the ring of [`Folds::last`] holds).
     pub fn reserve(&mut self, rows: usize) {
+        let rows = match self.last() {
+            Some(n) => rows.min(n - self.rows()),
+            None => rows,
+        };
         self.data.reserve(rows * self.headers.len());
     }
 
+    /// The rows stored: every row recorded, or the last [`Folds::last`] of them.
     pub fn rows(&self) -> usize {
-        self.rows
+        self.last().map_or(self.rows, |n| self.rows.min(n))
     }
 
-    /// Row `i` (time first).
+    /// The number of rows the ring of [`Folds::last`] holds, if the recorder keeps one.
+    fn last(&self) -> Option<usize> {
+        self.folding.as_ref()?.last
+    }
+
+    /// Where stored row `i` is in `data`: row `r` of the run is at `r % n` in a ring of
+    /// `n` rows ([`Folding::push`]).
+    #[inline]
+    fn slot(&self, i: usize) -> usize {
+        match self.last() {
+            Some(n) => (self.rows - self.rows() + i) % n,
+            None => i,
+        }
+    }
+
+    /// Row `i` of the rows stored (time first).
     pub fn row(&self, i: usize) -> &[f64] {
-        let n = self.headers.len();
+        let (n, i) = (self.headers.len(), self.slot(i));
         &self.data[i * n..(i + 1) * n]
     }
 
@@ -265,6 +296,7 @@ impl Recorder {
         self.text_data.clear();
         self.ended = None;
         if let Some(f) = &mut self.folding {
+            f.next = 0;
             for p in &mut f.peaks {
                 p.1 = 0.0;
             }
@@ -284,10 +316,12 @@ impl Recorder {
             .then_some(g.real_vrs.as_slice())
     }
 
-    /// The text of column `j` in row `i`, for String and Binary columns.
+    /// The text of column `j` in stored row `i`, for String and Binary columns.
     pub fn text(&self, i: usize, j: usize) -> Option<&str> {
         let k = (*self.text_slot.get(j)?)?;
-        self.text_data.get(i * self.n_text + k).map(String::as_str)
+        // The texts of every row recorded are kept (a ring stores the last rows' numbers).
+        let r = self.rows - self.rows() + i;
+        self.text_data.get(r * self.n_text + k).map(String::as_str)
     }
 
     /// Append the row at time `t` from values the caller has already read:
@@ -401,10 +435,11 @@ impl Recorder {
     pub fn write_csv(&self, w: &mut impl Write) -> std::io::Result<()> {
         let mut out = CsvWriter::new(w);
         out.row(&self.headers)?;
+        let first = self.rows - self.rows();
         for i in 0..self.rows() {
             for (x, slot) in self.row(i).iter().zip(&self.text_slot) {
                 match slot {
-                    Some(k) => out.text(&self.text_data[i * self.n_text + k])?,
+                    Some(k) => out.text(&self.text_data[(first + i) * self.n_text + k])?,
                     None => out.cell(x)?,
                 }
             }
@@ -420,6 +455,9 @@ pub struct Folds {
     pub reductions: Vec<FoldSpec>,
     /// The columns still stored (headers; `"time"` for the time).
     pub keep: Vec<String>,
+    /// Store only the last `n` rows of `keep` (a ring of `n` rows; none for 0), e.g. the
+    /// periods a frequency sweep measures at the end of a run; `None` stores every row.
+    pub last: Option<usize>,
 }
 
 /// One reduction of a recorded column (`of`, a header), over the rows with `from <= t <=
@@ -470,7 +508,9 @@ impl Reduce {
 }
 
 /// The reductions of a folding recorder: the row being recorded and the values of it the
-/// fast path fetches (`(component, index, column)`), the stored columns, the reductions
+/// fast path fetches (`(component, index, column)`), the stored columns (and, for a ring of
+/// the `last` rows, the length of the data when it is `full` and the row the next row
+/// overwrites), the reductions
 /// (a peak over the whole run as its column and the largest |v| so far; any other as
 /// `(column, against column, accumulator)`), and where each reduction is (or the column it
 /// lacks).
@@ -479,6 +519,9 @@ struct Folding {
     row: Vec<f64>,
     fetch: Vec<(usize, usize, usize)>,
     keep: Vec<usize>,
+    last: Option<usize>,
+    full: usize,
+    next: usize,
     peaks: Vec<(usize, f64)>,
     runs: Vec<(usize, usize, Running)>,
     slots: Vec<Result<Slot, String>>,
@@ -494,7 +537,8 @@ enum Slot {
 }
 
 impl Folding {
-    /// Feed the row to the reductions and store its kept columns.
+    /// Feed the row to the reductions and store its kept columns (over the oldest row when
+    /// the ring of [`Folds::last`] is full).
     #[inline(always)]
     fn push(&mut self, data: &mut Vec<f64>) {
         let (row, t) = (&self.row[..], self.row[0]);
@@ -504,8 +548,23 @@ impl Folding {
         for (c, x, r) in &mut self.runs {
             r.push(t, row[*c], row[*x]);
         }
-        if !self.keep.is_empty() {
+        if data.len() < self.full {
             data.extend(self.keep.iter().map(|&c| row[c]));
+        } else if self.full > 0 {
+            self.overwrite(data);
+        }
+    }
+
+    /// The ring of the last rows is full: the row replaces the oldest one.
+    fn overwrite(&mut self, data: &mut [f64]) {
+        let w = self.keep.len();
+        let slot = &mut data[self.next * w..(self.next + 1) * w];
+        for (d, &c) in slot.iter_mut().zip(&self.keep) {
+            *d = self.row[c];
+        }
+        self.next += 1;
+        if self.next * w == self.full {
+            self.next = 0;
         }
     }
 }
@@ -675,5 +734,100 @@ mod tests {
         );
         v.dims.clear();
         assert_eq!(element_names(&v), [""]);
+    }
+
+    /// A recorder of the time and the Real columns `c.a`, `c.b` of one component, as
+    /// [`Recorder::new`] makes it, fed through [`Recorder::record_with`].
+    fn bare() -> Recorder {
+        let headers: Vec<String> = ["time", "c.a", "c.b"].map(String::from).to_vec();
+        Recorder {
+            gathers: vec![Gather {
+                real_vrs: vec![0, 1],
+                real_cols: vec![1, 2],
+                real_start: Some(1),
+                real_buf: vec![0.0; 2],
+                ..Gather::default()
+            }],
+            data: Vec::new(),
+            rows: 0,
+            text_slot: vec![None; headers.len()],
+            headers,
+            n_text: 0,
+            text_data: Vec::new(),
+            folding: None,
+            ended: None,
+        }
+    }
+
+    fn bits(v: &[f64]) -> Vec<u64> {
+        v.iter().map(|x| x.to_bits()).collect()
+    }
+
+    fn csv(rec: &Recorder) -> String {
+        let mut v = Vec::new();
+        rec.write_csv(&mut v).unwrap();
+        String::from_utf8(v).unwrap()
+    }
+
+    #[test]
+    fn a_ring_of_the_last_rows_stores_the_tail_of_the_stored_rows() {
+        // Row r at t = r / 8: a = sin r, b = -r.
+        let feed = |rec: &mut Recorder, rows: std::ops::Range<usize>| {
+            for r in rows {
+                let v = [(r as f64).sin(), -(r as f64)];
+                rec.record_with(r as f64 / 8.0, |_, i| v[i]);
+            }
+        };
+        let peak_of_a = FoldSpec {
+            of: "c.a".into(),
+            against: None,
+            reduce: Reduce::Peak,
+            from: None,
+            to: None,
+        };
+        for last in [0, 1, 3, 7, 50] {
+            for n in [0, 1, 2, 3, 6, 7, 8, 20, 21] {
+                let folds = |last| Folds {
+                    reductions: vec![peak_of_a.clone()],
+                    keep: vec!["c.b".into(), "time".into()],
+                    last,
+                };
+                let mut every = bare();
+                every.fold(&folds(None));
+                let mut ring = bare();
+                ring.fold(&folds(Some(last)));
+                ring.reserve(1_000_000);
+                assert!(
+                    ring.data.capacity() <= 2 * last.max(4),
+                    "reserves beyond the ring"
+                );
+                // Once, then again after a clear (the ring restarts at its first row).
+                for _ in 0..2 {
+                    every.clear();
+                    ring.clear();
+                    feed(&mut every, 0..n);
+                    feed(&mut ring, 0..n);
+                    let kept = n.min(last);
+                    assert_eq!(
+                        (ring.rows(), every.rows()),
+                        (kept, n),
+                        "last {last}, {n} rows"
+                    );
+                    assert_eq!(ring.headers(), ["time", "c.b"]);
+                    for h in ["time", "c.b"] {
+                        let tail = &every.column(h).unwrap()[n - kept..];
+                        let got = ring.column(h).unwrap();
+                        assert_eq!(bits(&got), bits(tail), "{h}: last {last}, {n} rows");
+                    }
+                    let lines: Vec<String> = csv(&every).lines().map(String::from).collect();
+                    let want = [&lines[..1], &lines[1 + n - kept..]].concat().join("\n") + "\n";
+                    assert_eq!(csv(&ring), want);
+                    // The reductions see every row.
+                    let peak = ring.folded(0).unwrap().unwrap();
+                    let want = every.folded(0).unwrap().unwrap();
+                    assert!(peak.to_bits() == want.to_bits() || (n == 0 && peak.is_nan()));
+                }
+            }
+        }
     }
 }

@@ -485,6 +485,7 @@ fn reductions_on_the_fly_are_the_reductions_of_the_stored_columns() {
     let folds = Folds {
         reductions: specs,
         keep: vec!["tire.f".into(), "time".into()],
+        last: None,
     };
     let (folded, res) = sys.run(&cosim::RunOptions {
         fold: Some(Arc::new(folds)),
@@ -505,4 +506,111 @@ fn reductions_on_the_fly_are_the_reductions_of_the_stored_columns() {
     assert_eq!(folded.rows(), rec.rows());
     assert_eq!(folded.column("tire.f"), rec.column("tire.f"));
     assert_eq!(folded.column("body.z"), None);
+}
+
+/// A frequency run stores only the rows it measures (a ring of the last two periods, or of
+/// the last one when the settling periods are given) and its ratios are the bits of the same
+/// measurement over a run of the same system that stored every row: for each amplitude
+/// measure, automatic and given settling, ratios of two columns and of a repeated one.
+#[test]
+fn frequency_runs_store_only_the_measured_periods_and_give_the_stored_rows_bits() {
+    use cosim::study::{Frequency, measure};
+    use std::sync::Arc;
+
+    for amplitude in ["peak", "half_peak_to_peak", "fundamental"] {
+        for settle in [
+            r#"{ "min_periods": 4, "max_periods": 16 }"#,
+            r#"{ "periods": 3 }"#,
+        ] {
+            let mut s = study(
+                &format!("fold-{amplitude}-{}", settle.len()),
+                &format!(
+                    r#"{{
+  "system": "{}",
+  "analysis": {{
+    "type": "frequency", "parameter": "road.f_exc", "frequencies": [1.5, 4.0],
+    "ratios": [ {{ "name": "T_x", "of": "body.x", "over": "road.x_r" }},
+                {{ "name": "T_a", "of": "body.xddot", "over": "road.xddot_r", "scale": 2 }},
+                {{ "name": "T_z", "of": "body.z", "over": "road.x_r" }} ],
+    "amplitude": "{amplitude}", "settle": {settle}, "steps_per_period": 100
+  }},
+  "csv": "out.csv"
+}}"#,
+                    system("sdof_damper.json")
+                ),
+            );
+            let r = s.run(Some(1), true).unwrap();
+            assert_eq!(r.failures(), 0);
+            let h_max = s.system.file.experiment.step;
+            let t0 = s.system.file.experiment.start;
+            let sweep = s.file.analysis_mut::<Frequency>().unwrap().clone();
+            let names: Vec<&str> = sweep.ratios.iter().map(|r| r.name.as_str()).collect();
+            for (i, run) in r.runs.iter().enumerate() {
+                let text = run.values.last().unwrap();
+                let f: f64 = text.parse().unwrap();
+                let period = 1.0 / f;
+                let n = (sweep.steps_per_period as f64).max((period / h_max).ceil()) as usize;
+                let periods = run.periods.unwrap() as f64;
+                let opts = cosim::RunOptions {
+                    set: vec![("road.f_exc".into(), text.clone())],
+                    stop: Some(t0 + (periods + 1.0) * period),
+                    step: Some(period / n as f64),
+                    record: Some(
+                        sweep
+                            .ratios
+                            .iter()
+                            .flat_map(|r| [r.of.clone(), r.over.clone()])
+                            .collect(),
+                    ),
+                    decimation: Some(1),
+                    ..cosim::RunOptions::default()
+                };
+                let all = s.run_system(&opts).unwrap();
+                let ring = s
+                    .run_system(&cosim::RunOptions {
+                        fold: Some(Arc::new(sweep.folds(n))),
+                        ..opts.clone()
+                    })
+                    .unwrap();
+                let measured = if sweep.settle.periods.is_some() { 1 } else { 2 };
+                // The largest relative change of a ratio over the period before the last.
+                let mut change = 0.0f64;
+                assert_eq!(ring.rows(), measured * n + 1);
+                assert!(all.rows() > 2 * ring.rows(), "{} rows", all.rows());
+                for (ratio, name) in sweep.ratios.iter().zip(&names) {
+                    let (of, over) = (
+                        all.column(&ratio.of).unwrap(),
+                        all.column(&ratio.over).unwrap(),
+                    );
+                    for (h, v) in [(&ratio.of, &of), (&ratio.over, &over)] {
+                        let (tail, kept) = (&v[v.len() - ring.rows()..], ring.column(h).unwrap());
+                        assert!(
+                            tail.iter()
+                                .zip(&kept)
+                                .all(|(a, b)| a.to_bits() == b.to_bits()),
+                            "{h}: the ring is not the last rows"
+                        );
+                    }
+                    let last = |v: &[f64]| measure(&v[v.len() - 1 - n..], sweep.amplitude);
+                    let want = ratio.scale * last(&of) / last(&over);
+                    let before =
+                        |v: &[f64]| measure(&v[v.len() - 1 - 2 * n..v.len() - n], sweep.amplitude);
+                    let (now, prev) = (last(&of) / last(&over), before(&of) / before(&over));
+                    change = change.max((now - prev).abs() / now.abs().max(1e-300));
+                    let got = r.column(name).unwrap()[i];
+                    assert_eq!(
+                        got.to_bits(),
+                        want.to_bits(),
+                        "{name} at {f} Hz, {amplitude}: {got} vs {want}"
+                    );
+                }
+                let tol = sweep.settle.tolerance;
+                match run.settled {
+                    None => assert!(sweep.settle.periods.is_some()),
+                    Some(true) => assert!(change <= tol, "{f} Hz: change {change}"),
+                    Some(false) => assert!(change > tol && periods == 16.0, "{f} Hz"),
+                }
+            }
+        }
+    }
 }

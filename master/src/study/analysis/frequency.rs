@@ -9,12 +9,19 @@
 //! `max_periods` (a run that does not settle is flagged `settled = false`, not hidden), or
 //! the number of settling periods is given. The frequencies are the last (fastest) axis of
 //! the runs.
+//!
+//! A run stores only the rows it measures: the last two periods (the last one when the
+//! settling periods are given), `2 n + 1` rows of a period of `n` steps, in a ring of rows
+//! ([`Frequency::folds`], [`crate::Recorder::fold`]), and only the ratios' columns. The
+//! measurement reads the same rows as from a run that stored every row (the last rows
+//! recorded, also of a run a component ended early), so the results are the same bits.
 
 use std::any::Any;
 
 use serde::Deserialize;
 
 use super::{Analysis, Sweep, column, invalid, one};
+use crate::recorder::Folds;
 use crate::study::{RunResult, RunSpec, Study, Values};
 use crate::{Error, RunOptions};
 
@@ -168,6 +175,7 @@ impl Analysis for Frequency {
         let n_per = (self.steps_per_period as f64).max((period / h_max).ceil()) as usize;
         let h = period / n_per as f64;
         opts.step = Some(h);
+        opts.fold = Some(std::sync::Arc::new(self.folds(n_per)));
         let t0 = study.system.file.experiment.start;
         let mut periods = settle.periods.unwrap_or(settle.min_periods).max(1);
         loop {
@@ -218,6 +226,21 @@ impl Analysis for Frequency {
 
     fn as_any_mut(&mut self) -> &mut dyn Any {
         self
+    }
+}
+
+impl Frequency {
+    /// What a run with `n_per` steps per period stores: the ratios' columns over the rows
+    /// [`Analysis::run`] measures, the last period (`n_per + 1` rows, its first and last
+    /// sample one period apart) and, when the settling is automatic, the period before it
+    /// (sharing its last row with the first of the last period).
+    pub fn folds(&self, n_per: usize) -> Folds {
+        let periods = if self.settle.periods.is_some() { 1 } else { 2 };
+        Folds {
+            reductions: Vec::new(),
+            keep: self.recorded(),
+            last: Some(periods * n_per + 1),
+        }
     }
 }
 
