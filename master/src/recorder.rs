@@ -197,6 +197,11 @@ impl Recorder {
         f.keep = (0..width)
             .filter(|&j| folds.keep.contains(&self.headers[j]))
             .collect();
+        f.span = f
+            .keep
+            .first()
+            .copied()
+            .filter(|&c0| f.keep.iter().enumerate().all(|(k, &c)| c == c0 + k));
         f.last = folds.last;
         // The length of `data` from which a row overwrites the oldest (0: nothing stored).
         f.full = match (f.keep.len(), f.last) {
@@ -286,7 +291,11 @@ impl Recorder {
     /// Values of column `header` (e.g. `"tire.x_r"`) over all rows.
     pub fn column(&self, header: &str) -> Option<Vec<f64>> {
         let j = self.headers.iter().position(|h| h == header)?;
-        Some((0..self.rows()).map(|i| self.row(i)[j]).collect())
+        // The stored rows in the order recorded: a full ring from its oldest row on.
+        let (n, rows) = (self.headers.len(), self.rows());
+        let first = if rows == 0 { 0 } else { self.slot(0) };
+        let order = (first..rows).chain(0..first);
+        Some(order.map(|p| self.data[p * n + j]).collect())
     }
 
     /// Forget the rows (keeps the memory) and restart the reductions.
@@ -508,9 +517,10 @@ impl Reduce {
 }
 
 /// The reductions of a folding recorder: the row being recorded and the values of it the
-/// fast path fetches (`(component, index, column)`), the stored columns (and, for a ring of
-/// the `last` rows, the length of the data when it is `full` and the row the next row
-/// overwrites), the reductions
+/// fast path fetches (`(component, index, column)`), the stored columns (the first when they
+/// are consecutive, `span`, so that a row copies as one slice; for a ring of the `last` rows,
+/// the length of the data when it is `full` and the row the next row overwrites), the
+/// reductions
 /// (a peak over the whole run as its column and the largest |v| so far; any other as
 /// `(column, against column, accumulator)`), and where each reduction is (or the column it
 /// lacks).
@@ -519,6 +529,7 @@ struct Folding {
     row: Vec<f64>,
     fetch: Vec<(usize, usize, usize)>,
     keep: Vec<usize>,
+    span: Option<usize>,
     last: Option<usize>,
     full: usize,
     next: usize,
@@ -549,7 +560,10 @@ impl Folding {
             r.push(t, row[*c], row[*x]);
         }
         if data.len() < self.full {
-            data.extend(self.keep.iter().map(|&c| row[c]));
+            match self.span {
+                Some(c) => data.extend_from_slice(&row[c..c + self.keep.len()]),
+                None => data.extend(self.keep.iter().map(|&c| row[c])),
+            }
         } else if self.full > 0 {
             self.overwrite(data);
         }
@@ -559,8 +573,13 @@ impl Folding {
     fn overwrite(&mut self, data: &mut [f64]) {
         let w = self.keep.len();
         let slot = &mut data[self.next * w..(self.next + 1) * w];
-        for (d, &c) in slot.iter_mut().zip(&self.keep) {
-            *d = self.row[c];
+        match self.span {
+            Some(c) => slot.copy_from_slice(&self.row[c..c + w]),
+            None => {
+                for (d, &c) in slot.iter_mut().zip(&self.keep) {
+                    *d = self.row[c];
+                }
+            }
         }
         self.next += 1;
         if self.next * w == self.full {
@@ -785,48 +804,54 @@ mod tests {
             from: None,
             to: None,
         };
-        for last in [0, 1, 3, 7, 50] {
-            for n in [0, 1, 2, 3, 6, 7, 8, 20, 21] {
-                let folds = |last| Folds {
-                    reductions: vec![peak_of_a.clone()],
-                    keep: vec!["c.b".into(), "time".into()],
-                    last,
-                };
-                let mut every = bare();
-                every.fold(&folds(None));
-                let mut ring = bare();
-                ring.fold(&folds(Some(last)));
-                ring.reserve(1_000_000);
-                assert!(
-                    ring.data.capacity() <= 2 * last.max(4),
-                    "reserves beyond the ring"
+        // Columns apart (copied one by one) and consecutive (copied as one slice).
+        let keeps = [["c.b", "time"], ["c.b", "c.a"]];
+        let cases = keeps.into_iter().flat_map(|keep| {
+            [0, 1, 3, 7, 50]
+                .into_iter()
+                .flat_map(move |last| [0, 1, 2, 3, 6, 7, 8, 20, 21].map(|n| (keep, last, n)))
+        });
+        for (keep, last, n) in cases {
+            let folds = |last| Folds {
+                reductions: vec![peak_of_a.clone()],
+                keep: keep.map(String::from).to_vec(),
+                last,
+            };
+            let mut every = bare();
+            every.fold(&folds(None));
+            let mut ring = bare();
+            ring.fold(&folds(Some(last)));
+            ring.reserve(1_000_000);
+            assert!(
+                ring.data.capacity() <= 2 * last.max(4),
+                "reserves beyond the ring"
+            );
+            // Once, then again after a clear (the ring restarts at its first row).
+            for _ in 0..2 {
+                every.clear();
+                ring.clear();
+                feed(&mut every, 0..n);
+                feed(&mut ring, 0..n);
+                let kept = n.min(last);
+                assert_eq!(
+                    (ring.rows(), every.rows()),
+                    (kept, n),
+                    "last {last}, {n} rows"
                 );
-                // Once, then again after a clear (the ring restarts at its first row).
-                for _ in 0..2 {
-                    every.clear();
-                    ring.clear();
-                    feed(&mut every, 0..n);
-                    feed(&mut ring, 0..n);
-                    let kept = n.min(last);
-                    assert_eq!(
-                        (ring.rows(), every.rows()),
-                        (kept, n),
-                        "last {last}, {n} rows"
-                    );
-                    assert_eq!(ring.headers(), ["time", "c.b"]);
-                    for h in ["time", "c.b"] {
-                        let tail = &every.column(h).unwrap()[n - kept..];
-                        let got = ring.column(h).unwrap();
-                        assert_eq!(bits(&got), bits(tail), "{h}: last {last}, {n} rows");
-                    }
-                    let lines: Vec<String> = csv(&every).lines().map(String::from).collect();
-                    let want = [&lines[..1], &lines[1 + n - kept..]].concat().join("\n") + "\n";
-                    assert_eq!(csv(&ring), want);
-                    // The reductions see every row.
-                    let peak = ring.folded(0).unwrap().unwrap();
-                    let want = every.folded(0).unwrap().unwrap();
-                    assert!(peak.to_bits() == want.to_bits() || (n == 0 && peak.is_nan()));
+                assert_eq!(ring.headers(), every.headers());
+                assert_eq!(ring.headers().len(), 2);
+                for h in keep {
+                    let tail = &every.column(h).unwrap()[n - kept..];
+                    let got = ring.column(h).unwrap();
+                    assert_eq!(bits(&got), bits(tail), "{h}: last {last}, {n} rows");
                 }
+                let lines: Vec<String> = csv(&every).lines().map(String::from).collect();
+                let want = [&lines[..1], &lines[1 + n - kept..]].concat().join("\n") + "\n";
+                assert_eq!(csv(&ring), want);
+                // The reductions see every row.
+                let peak = ring.folded(0).unwrap().unwrap();
+                let want = every.folded(0).unwrap().unwrap();
+                assert!(peak.to_bits() == want.to_bits() || (n == 0 && peak.is_nan()));
             }
         }
     }
