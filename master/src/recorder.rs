@@ -288,7 +288,8 @@ impl Recorder {
         &self.data[i * n..(i + 1) * n]
     }
 
-    /// Values of column `header` (e.g. `"tire.x_r"`) over all rows.
+    /// Values of column `header` (e.g. `"tire.x_r"`) over the rows stored, in the order
+    /// recorded.
     pub fn column(&self, header: &str) -> Option<Vec<f64>> {
         let j = self.headers.iter().position(|h| h == header)?;
         // The stored rows in the order recorded: a full ring from its oldest row on.
@@ -520,10 +521,9 @@ impl Reduce {
 /// fast path fetches (`(component, index, column)`), the stored columns (the first when they
 /// are consecutive, `span`, so that a row copies as one slice; for a ring of the `last` rows,
 /// the length of the data when it is `full` and the row the next row overwrites), the
-/// reductions
-/// (a peak over the whole run as its column and the largest |v| so far; any other as
-/// `(column, against column, accumulator)`), and where each reduction is (or the column it
-/// lacks).
+/// reductions (a peak over the whole run as its column and the largest |v| so far; any
+/// other as `(column, against column, accumulator)`), and where each reduction is (or the
+/// column it lacks).
 #[derive(Debug, Clone, Default)]
 struct Folding {
     row: Vec<f64>,
