@@ -377,27 +377,34 @@ impl Recorder {
             }
         };
         row[0] = t;
-        let mut result = Ok(());
         let text_start = self.text_data.len();
-        for (g, slave) in self.gathers.iter_mut().zip(slaves) {
-            result = Self::gather(g, slave, row);
-            if result.is_ok() && !g.texts.is_empty() {
-                result = Self::gather_texts(g, slave, &mut self.text_data);
+        // One `?` per component, not a `Result` carried through the loop: the error is
+        // large, and moving it around cost about 40 instructions per row (callgrind).
+        let gathered = (|| {
+            for (g, slave) in self.gathers.iter_mut().zip(slaves) {
+                Self::gather(g, slave, row)?;
+                if !g.texts.is_empty() {
+                    Self::gather_texts(g, slave, &mut self.text_data)?;
+                }
             }
-            if result.is_err() {
-                break;
-            }
+            Ok(())
+        })();
+        if let Err(e) = gathered {
+            return Err(self.unrecord(start, text_start, e, t));
         }
-        if result.is_err() {
-            self.data.truncate(start);
-            self.text_data.truncate(text_start);
-        } else {
-            self.rows += 1;
-            if let Some(f) = &mut self.folding {
-                f.push(&mut self.data);
-            }
+        self.rows += 1;
+        if let Some(f) = &mut self.folding {
+            f.push(&mut self.data);
         }
-        result.map_err(|e| e.at(t))
+        Ok(())
+    }
+
+    /// A row that [`Recorder::record`] could not read: what it appended is dropped.
+    #[cold]
+    fn unrecord(&mut self, start: usize, text_start: usize, e: Error, t: f64) -> Error {
+        self.data.truncate(start);
+        self.text_data.truncate(text_start);
+        e.at(t)
     }
 
     /// The String and Binary values of one component, appended in slot order (the slots
