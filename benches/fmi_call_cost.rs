@@ -22,6 +22,11 @@
 //!
 //! `do_step`: `fmi2DoStep` and `fmi3DoStep` alone of every FMU, inputs held.
 //!
+//! `every_fmu`: one whole communication step of every FMU, every Real input set and every
+//! Real output read, the three ways of `comm_step` (`fmi2_derivatives_of`, `fmi2_held_of`,
+//! `fmi3_held_of`): the layer's code is generic over the model, so a change that helps
+//! TireRoad is checked on every variable table.
+//!
 //! ```text
 //! cargo install --locked --version 0.20.1 gungraun-runner   # once; matches the library
 //! cargo bench --bench fmi_call_cost
@@ -325,4 +330,143 @@ library_benchmark_group!(
     benchmarks = fmi2_do_step, fmi3_do_step
 );
 
-main!(library_benchmark_groups = comm_step, do_step);
+/// Rate of every Real input in `every_fmu`'s derivative case (per second).
+const RATE: f64 = 1e-2;
+
+/// A master of one FMU of `every_fmu`: every Real input and output, a buffer for each.
+struct Whole<F> {
+    fmu: F,
+    inputs: Vec<u32>,
+    outputs: Vec<u32>,
+    orders: Vec<i32>,
+    u: Vec<f64>,
+    du: Vec<f64>,
+    y: Vec<f64>,
+    h: f64,
+    k: usize,
+}
+
+impl<F> Whole<F> {
+    /// A master of `fmu` with the inputs at 1e-3 (`rates`: moving at [`RATE`] from there).
+    fn new(fmu: F, target: &support::Target, rates: bool) -> Whole<F> {
+        let inputs = target.vrs(suspension::model::Causality::Input, true);
+        let outputs = target.vrs(suspension::model::Causality::Output, true);
+        let n = inputs.len();
+        Whole {
+            fmu,
+            orders: vec![1; n],
+            u: vec![1e-3; n],
+            du: vec![if rates { RATE } else { 0.0 }; n],
+            y: vec![0.0; outputs.len()],
+            inputs,
+            outputs,
+            h: target.step,
+            k: 0,
+        }
+    }
+
+    /// The inputs of the next step (held inputs stay; moving ones follow [`RATE`]).
+    fn next(&mut self) {
+        self.k += 1;
+        let t = self.k as f64 * self.h;
+        for (u, &d) in self.u.iter_mut().zip(&self.du) {
+            *u = 1e-3 + d * t;
+        }
+    }
+}
+
+/// One FMI 2.0 step of [`Whole`]; with `rates`, the inputs come with their derivatives.
+#[inline(always)]
+fn whole2(m: &mut Whole<Fmu>, rates: bool) {
+    let (f, t) = (&m.fmu, m.k as f64 * m.h);
+    let mut ok = f.set_reals(&m.inputs, &m.u) == FMI2_OK;
+    if rates {
+        ok &= f.set_input_derivatives(&m.inputs, &m.orders, &m.du) == FMI2_OK;
+    }
+    ok &= f.step(t, m.h) == FMI2_OK;
+    ok &= f.get_reals_into(&m.outputs, &mut m.y) == FMI2_OK;
+    assert!(ok, "{}: {:?}", f.target.identifier, f.messages());
+}
+
+/// One FMI 3.0 step of [`Whole`] (inputs held).
+#[inline(always)]
+fn whole3(m: &mut Whole<Fmu3>) {
+    let (f, t) = (&m.fmu, m.k as f64 * m.h);
+    let mut ok = f.set_float64s(&m.inputs, &m.u) == FMI3_OK;
+    ok &= f.step(t, m.h) == FMI3_OK;
+    ok &= f.get_float64s_into(&m.outputs, &mut m.y) == FMI3_OK;
+    assert!(ok, "{}: {:?}", f.target.identifier, f.messages());
+}
+
+/// An initialized FMI 2.0 master of FMU `id`, [`WARM`] steps into its default experiment.
+fn whole2_of(id: &str, rates: bool) -> Box<Whole<Fmu>> {
+    let target = every_fmu().into_iter().find(|t| t.identifier == id);
+    let fmu = Fmu::new(target.expect("identifier"));
+    fmu.initialize();
+    let target = fmu.target;
+    let mut m = Whole::new(fmu, &target, rates);
+    for _ in 0..WARM {
+        whole2(&mut m, rates);
+        m.next();
+    }
+    Box::new(m)
+}
+
+fn whole2_derivatives(id: &str) -> Box<Whole<Fmu>> {
+    whole2_of(id, true)
+}
+
+fn whole2_held(id: &str) -> Box<Whole<Fmu>> {
+    whole2_of(id, false)
+}
+
+/// [`whole2_held`] in FMI 3.0.
+fn whole3_held(id: &str) -> Box<Whole<Fmu3>> {
+    let pair = every_fmu3().into_iter().find(|(t, _)| t.identifier == id);
+    let (target, api) = pair.expect("identifier");
+    let fmu = Fmu3::with_logging(target, api, false);
+    fmu.initialize();
+    let mut m = Whole::new(fmu, &target, false);
+    for _ in 0..WARM {
+        whole3(&mut m);
+        m.next();
+    }
+    Box::new(m)
+}
+
+#[library_benchmark]
+#[benches::fmu(
+    args = ["TireRoad", "TunableDamper", "EmActuator", "SdofBody", "QuarterCarBody", "PitchPlaneBody", "RollPlaneBody", "HydroPneumaticSuspension"],
+    setup = whole2_derivatives
+)]
+fn fmi2_derivatives_of(mut m: Box<Whole<Fmu>>) -> Box<Whole<Fmu>> {
+    whole2(&mut m, true);
+    m
+}
+
+#[library_benchmark]
+#[benches::fmu(
+    args = ["TireRoad", "TunableDamper", "EmActuator", "SdofBody", "QuarterCarBody", "PitchPlaneBody", "RollPlaneBody", "HydroPneumaticSuspension"],
+    setup = whole2_held
+)]
+fn fmi2_held_of(mut m: Box<Whole<Fmu>>) -> Box<Whole<Fmu>> {
+    whole2(&mut m, false);
+    m
+}
+
+#[library_benchmark]
+#[benches::fmu(
+    args = ["TireRoad", "TunableDamper", "EmActuator", "SdofBody", "QuarterCarBody", "PitchPlaneBody", "RollPlaneBody", "HydroPneumaticSuspension"],
+    setup = whole3_held
+)]
+fn fmi3_held_of(mut m: Box<Whole<Fmu3>>) -> Box<Whole<Fmu3>> {
+    whole3(&mut m);
+    m
+}
+
+library_benchmark_group!(
+    name = every_fmu;
+    benchmarks = fmi2_derivatives_of, fmi2_held_of, fmi3_held_of
+);
+
+main!(library_benchmark_groups = comm_step, do_step, every_fmu);
