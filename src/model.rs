@@ -237,8 +237,12 @@ pub trait VarStore: Clone + Default + Send + Serialize + DeserializeOwned + 'sta
     /// accepts (FMI 2.0, Table 3).
     fn real_input_mut(&mut self, vr: u32) -> Option<&mut f64>;
     /// Whether every Real input moved along its derivative over a step of `h`,
-    /// `u + h * du[vr]`, stays finite (inputs with `du = 0` are not moved and pass): the
-    /// check before a step with input derivatives, in straight-line code.
+    /// `u + h * du[vr]`, stays finite: the test before a step with input derivatives, in
+    /// straight-line code without a branch per input. Conservative: `true` only when every
+    /// moved input is finite; `false` also for a `du` shorter than the inputs' value
+    /// references and for an input that is not finite itself, whatever its derivative (the
+    /// layer holds none; after `false` it checks each input exactly, passing those with
+    /// `du = 0`, which are not moved).
     fn inputs_finite_after(&self, du: &[f64], h: f64) -> bool;
 }
 
@@ -593,6 +597,18 @@ macro_rules! variables {
                 $( $crate::variables!(@at input $caus $kind, at, $vrmod::$name, std::mem::offset_of!($Struct, $name)); )*
                 at
             };
+            /// One past the last Real input's value reference (0 without inputs): the length
+            /// a slice indexed by value reference needs for every input, checked once per
+            /// call by the per-step paths over all inputs (`advance_inputs`,
+            /// `inputs_finite_after`) instead of once per input.
+            #[doc(hidden)]
+            const __INPUTS_END: usize = {
+                let mut n = $vrmod::__ROWS as usize;
+                while n > 0 && Self::__INPUT_AT[n - 1] == u32::MAX {
+                    n -= 1;
+                }
+                n
+            };
             /// Number of parameters of each block, in order.
             #[doc(hidden)]
             const __LENS: &'static [u32] = &[$( <$pty as $crate::params::ParamBlock>::LEN as u32 ),*];
@@ -699,8 +715,14 @@ macro_rules! variables {
 
             #[inline]
             fn advance_inputs(&mut self, du: &[f64], h: f64) {
-                $($( $crate::variables!(@advance $bcaus Real, self.$bname.$sf, du, $vrmod::$sf, h); )*)*
-                $( $crate::variables!(@advance $caus $kind, self.$name, du, $vrmod::$name, h); )*
+                // The length once: the constant indices below it then need no check.
+                if let Some(du) = du.get(..$Struct::__INPUTS_END) {
+                    $($( $crate::variables!(@advance $bcaus Real, self.$bname.$sf, du, $vrmod::$sf, h); )*)*
+                    $( $crate::variables!(@advance $caus $kind, self.$name, du, $vrmod::$name, h); )*
+                } else {
+                    $($( $crate::variables!(@advance $bcaus Real, self.$bname.$sf, du, $vrmod::$sf, h); )*)*
+                    $( $crate::variables!(@advance $caus $kind, self.$name, du, $vrmod::$name, h); )*
+                }
             }
 
             #[inline]
@@ -775,10 +797,16 @@ macro_rules! variables {
 
             #[inline]
             fn inputs_finite_after(&self, du: &[f64], h: f64) -> bool {
-                let mut ok = true;
-                $($( $crate::variables!(@finite $bcaus Real, self.$bname.$sf, du, $vrmod::$sf, h, ok); )*)*
-                $( $crate::variables!(@finite $caus $kind, self.$name, du, $vrmod::$name, h, ok); )*
-                ok
+                // The length once, then the sum of `(u + h * du) * 0` over the inputs: zero
+                // when every moved input is finite, NaN otherwise; no branch per input.
+                let Some(du) = du.get(..$Struct::__INPUTS_END) else {
+                    return false;
+                };
+                let mut poison = 0.0;
+                $($( $crate::variables!(@finite $bcaus Real, self.$bname.$sf, du, $vrmod::$sf, h, poison); )*)*
+                $( $crate::variables!(@finite $caus $kind, self.$name, du, $vrmod::$name, h, poison); )*
+                let _ = (du, h);
+                poison == 0.0
             }
         }
     };
@@ -811,10 +839,8 @@ macro_rules! variables {
     (@at input input Real, $at:ident, $vr:expr, $off:expr) => { $at[$vr as usize] = $off as u32; };
     (@at input input, $at:ident, $vr:expr, $off:expr) => { $at[$vr as usize] = $off as u32; };
     (@at input $caus:ident $($kind:ident)?, $($rest:tt)*) => {};
-    (@finite input Real, $field:expr, $du:expr, $vr:expr, $h:expr, $ok:ident) => {
-        if let Some(&d) = $du.get($vr as usize) {
-            $ok &= d == 0.0 || ($field + $h * d).is_finite();
-        }
+    (@finite input Real, $field:expr, $du:expr, $vr:expr, $h:expr, $poison:ident) => {
+        $poison += ($field + $h * $du[$vr as usize]) * 0.0;
     };
     (@finite $caus:ident $kind:ident, $($rest:tt)*) => {};
     (@output output Real, $field:expr, $out:expr, $here:expr) => {

@@ -197,6 +197,18 @@ mod tests {
             };
             assert_eq!(advanced.get(var.vr), Some(expected), "{}", var.name);
         }
+        // Rates shorter than the inputs' references move only the inputs they cover.
+        let mut part = v.clone();
+        part.advance_inputs(&du[..1], h);
+        for var in vars {
+            let expected = match (var.vr, var.causality, var.kind, v.get(var.vr)) {
+                (0, Causality::Input, Kind::Real, Some(Value::Real(x))) => {
+                    Value::Real(x + h * du[0])
+                }
+                (_, _, _, x) => x.unwrap(),
+            };
+            assert_eq!(part.get(var.vr), Some(expected), "{}", var.name);
+        }
         let mut outputs = Vec::new();
         v.push_real_outputs(&mut outputs);
         let by_vr: Vec<f64> = vars
@@ -246,6 +258,17 @@ mod tests {
             .any(|var| var.causality == Causality::Input && var.kind == Kind::Real);
         assert_eq!(v.inputs_finite_after(&huge, 1e300), !any_input);
         assert!(v.inputs_finite_after(&vec![0.0; vars.len()], f64::MAX));
+        // Conservative: rates that miss an input answer `false` (the layer's exact check
+        // follows); one infinite rate is enough.
+        assert_eq!(v.inputs_finite_after(&[], h), !any_input);
+        for var in vars
+            .iter()
+            .filter(|var| var.causality == Causality::Input && var.kind == Kind::Real)
+        {
+            let mut inf = vec![0.0; vars.len()];
+            inf[var.vr as usize] = f64::INFINITY;
+            assert!(!v.inputs_finite_after(&inf, h), "{}", var.name);
+        }
     }
 
     macro_rules! accessors_agree_for {
