@@ -120,16 +120,39 @@ fn time_range(nominal: f64) -> f64 {
     TIME_RESOLUTION * nominal / f64::EPSILON
 }
 
-/// An instance created by `fmi2Instantiate` or `fmi3InstantiateCoSimulation`.
-pub struct Instance<M: Model> {
-    pub(crate) name: CString,
-    pub(crate) resource_dir: Option<PathBuf>,
+/// Where an instance's messages go and which of them pass: one field of [`Instance`], so
+/// that the model's log sink borrows it beside the model as one reference
+/// ([`Instance::with_context`]).
+struct Logging {
+    name: CString,
     logger: Logger,
     env: *mut c_void,
     logging_on: bool,
     categories: [bool; LOG_CATEGORY_NAMES.len()],
     /// What differs between the FMI versions (state names, the `time` variable).
     flavor: &'static Flavor,
+}
+
+impl Logging {
+    /// Send `msg` to the environment's logger, if the version's rule lets it through
+    /// ([`Flavor::always_logged`]): otherwise only when logging is on and the message's
+    /// category is enabled (`logAll` switches every category).
+    fn log(&self, status: i32, msg: &str) {
+        if self.enabled(status) {
+            self.logger.send(self.env, &self.name, status, msg);
+        }
+    }
+
+    fn enabled(&self, status: i32) -> bool {
+        (self.flavor.always_logged)(status)
+            || (self.logging_on && self.categories[super::log::category_of(status)])
+    }
+}
+
+/// An instance created by `fmi2Instantiate` or `fmi3InstantiateCoSimulation`.
+pub struct Instance<M: Model> {
+    pub(crate) resource_dir: Option<PathBuf>,
+    logging: Logging,
     pub(crate) state: MachineState,
     pub(crate) time: f64,
     tolerance: Option<f64>,
@@ -185,13 +208,15 @@ impl<M: Model> Instance<M> {
         flavor: &'static Flavor,
     ) -> Self {
         Instance {
-            name,
             resource_dir,
-            logger,
-            env,
-            logging_on,
-            categories: [logging_on; LOG_CATEGORY_NAMES.len()],
-            flavor,
+            logging: Logging {
+                name,
+                logger,
+                env,
+                logging_on,
+                categories: [logging_on; LOG_CATEGORY_NAMES.len()],
+                flavor,
+            },
             state: MachineState::Instantiated,
             time: 0.0,
             tolerance: None,
@@ -226,15 +251,7 @@ impl<M: Model> Instance<M> {
     /// ([`Flavor::always_logged`]): otherwise only when logging is on and the message's
     /// category is enabled (`logAll` switches every category).
     pub(crate) fn log(&self, status: i32, msg: &str) {
-        if self.log_enabled(status) {
-            self.logger.send(self.env, &self.name, status, msg);
-        }
-    }
-
-    /// Whether a message with `status` reaches the environment's callback.
-    pub(crate) fn log_enabled(&self, status: i32) -> bool {
-        (self.flavor.always_logged)(status)
-            || (self.logging_on && self.categories[super::log::category_of(status)])
+        self.logging.log(status, msg);
     }
 
     /// Log `msg` as an error and enter the Error state: what every function of either
@@ -255,13 +272,13 @@ impl<M: Model> Instance<M> {
 
     /// How the standard of this instance names `state`.
     pub(crate) fn state_name(&self, state: MachineState) -> &'static str {
-        self.flavor.state_names[state as usize]
+        self.logging.flavor.state_names[state as usize]
     }
 
     /// Table index of the independent variable `time` (FMI 3.0 only; the skin maps value
     /// references to indices).
     pub(crate) fn time_vr(&self) -> Option<u32> {
-        (self.flavor.time_variable).then(|| super::time_index(self.vars))
+        (self.logging.flavor.time_variable).then(|| super::time_index(self.vars))
     }
 
     pub(crate) fn check_state(&self, mask: u8, function: &str) -> CallResult<()> {
@@ -290,11 +307,11 @@ impl<M: Model> Instance<M> {
         f: &str,
     ) -> CallResult<()> {
         if categories.is_empty() {
-            self.logging_on = on;
-            self.categories = [on; LOG_CATEGORY_NAMES.len()];
+            self.logging.logging_on = on;
+            self.logging.categories = [on; LOG_CATEGORY_NAMES.len()];
             return Ok(());
         }
-        let mut categories_now = self.categories;
+        let mut categories_now = self.logging.categories;
         for c in categories {
             let Some(i) = LOG_CATEGORY_NAMES.iter().position(|n| n == c) else {
                 return Err(format!("{f}: unknown log category \"{c}\""));
@@ -309,8 +326,8 @@ impl<M: Model> Instance<M> {
         // `logAll` reads as on while every other category is.
         let last = LOG_CATEGORY_NAMES.len() - 1;
         categories_now[last] = categories_now[..last].iter().all(|&c| c);
-        self.categories = categories_now;
-        self.logging_on = self.categories.iter().any(|&c| c);
+        self.logging.categories = categories_now;
+        self.logging.logging_on = categories_now.iter().any(|&c| c);
         Ok(())
     }
 
@@ -373,45 +390,28 @@ impl<M: Model> Instance<M> {
         self.tolerance.unwrap_or(M::INFO.default_experiment.3)
     }
 
-    /// Run `f` with a [`Context`] whose log goes to this instance's logger.
-    fn with_context<T>(
-        &mut self,
-        h: f64,
-        f: impl FnOnce(&mut M, &mut Context) -> T,
-    ) -> (T, Vec<(Severity, String)>) {
-        let mut messages = Vec::new();
+    /// Run `f` with a [`Context`] whose log goes to this instance's logger, each message
+    /// as the model writes it (the sink borrows the logging beside the model: no vector of
+    /// messages is built and handed back, which cost every step its stores and tests,
+    /// messages or not).
+    fn with_context<T>(&mut self, h: f64, f: impl FnOnce(&mut M, &mut Context) -> T) -> T {
         let tolerance = self.tolerance();
-        let mut sink = |s: Severity, m: &str| messages.push((s, m.to_string()));
-        let mut ctx = Context::new(self.time, h, tolerance, &self.input_der, &mut sink);
-        let out = f(&mut self.model, &mut ctx);
-        (out, messages)
-    }
-
-    #[inline]
-    fn emit(&self, messages: Vec<(Severity, String)>) {
-        // Most steps log nothing: skip the loop and the drop of the (never allocated) vector.
-        if !messages.is_empty() {
-            self.emit_all(messages);
-        }
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn emit_all(&self, messages: Vec<(Severity, String)>) {
-        for (s, m) in messages {
+        let logging = &self.logging;
+        let mut sink = |s: Severity, m: &str| {
             let status = match s {
                 Severity::Info => OK,
                 Severity::Warning => WARNING,
                 Severity::Error => ERROR,
             };
-            self.log(status, &m);
-        }
+            logging.log(status, m);
+        };
+        let mut ctx = Context::new(self.time, h, tolerance, &self.input_der, &mut sink);
+        f(&mut self.model, &mut ctx)
     }
 
     pub(crate) fn initialize(&mut self) -> CallResult<()> {
         let t = self.time;
-        let (result, messages) = self.with_context(0.0, |m, ctx| m.initialize(ctx));
-        self.emit(messages);
+        let result = self.with_context(0.0, |m, ctx| m.initialize(ctx));
         result.map_err(|e| format!("initialization failed at t = {t}: {e}"))?;
         self.model
             .update_outputs(t)
@@ -537,8 +537,7 @@ impl<M: Model> Instance<M> {
         }
         // Models are transactional (see `Model::do_step`): on error they are unchanged,
         // so no copy is taken here; that keeps a step of a small model near 50 ns.
-        let (result, messages) = self.with_context(h, |m, ctx| m.do_step(ctx));
-        self.emit(messages);
+        let result = self.with_context(h, |m, ctx| m.do_step(ctx));
         result.map_err(|e| format!("step from t = {t} to {} failed: {e}", t + h))?;
         if self.input_der_active {
             // Inputs followed their derivatives over the step: leave them at t + h. Only
