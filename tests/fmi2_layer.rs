@@ -640,6 +640,42 @@ fn input_derivatives_extrapolate_the_external_road() {
     assert_eq!(f.real(vr::x_r), x0);
 }
 
+/// The bits of `d/dt x_r`, which the external road answers from the derivative of `x_r_in`.
+fn road_slope_bits(f: &Fmu) -> u64 {
+    let (s, d) = f.output_derivative(vr::x_r, 1);
+    assert_eq!(s, FMI2_OK, "{:?}", f.messages());
+    d.to_bits()
+}
+
+#[test]
+fn a_set_input_clears_its_derivative_bit_for_bit_after_a_restore_and_for_minus_zero() {
+    let f = Fmu::initialized(&[(p("road"), I(6))]);
+    // -0.0 is kept as given and cleared to +0.0 by a new value of the input.
+    assert_eq!(f.set_input_derivative(vr::x_r_in, 1, -0.0), FMI2_OK);
+    assert_eq!(road_slope_bits(&f), (-0.0f64).to_bits());
+    assert_eq!(f.set_real(vr::x_r_in, 0.01), FMI2_OK);
+    assert_eq!(road_slope_bits(&f), 0.0f64.to_bits());
+    // A derivative restored with a state (in memory and deserialized) is cleared the same.
+    assert_eq!(f.set_input_derivative(vr::x_r_in, 1, 2.0), FMI2_OK);
+    let saved = f.get_state();
+    let bytes = f.serialize(saved);
+    assert_eq!(f.reset(), FMI2_OK);
+    f.initialize();
+    assert_eq!(road_slope_bits(&f), 0.0f64.to_bits());
+    assert_eq!(f.set_state(saved), FMI2_OK);
+    assert_eq!(road_slope_bits(&f), 2.0f64.to_bits());
+    assert_eq!(f.set_real(vr::x_r_in, 0.01), FMI2_OK);
+    assert_eq!(road_slope_bits(&f), 0.0f64.to_bits());
+    let (s, copy) = f.deserialize(&bytes);
+    assert_eq!(s, FMI2_OK);
+    assert_eq!(f.set_state(copy), FMI2_OK);
+    assert_eq!(road_slope_bits(&f), 2.0f64.to_bits());
+    assert_eq!(f.set_real(vr::x_r_in, 0.01), FMI2_OK);
+    assert_eq!(road_slope_bits(&f), 0.0f64.to_bits());
+    f.free_state(saved);
+    f.free_state(copy);
+}
+
 #[test]
 fn output_derivatives_of_the_harmonic_road_are_exact() {
     let f = Fmu::initialized(&harmonic());

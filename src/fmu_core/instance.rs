@@ -179,6 +179,10 @@ pub struct Instance<M: Model> {
     last_h: f64,
     /// Whether some input derivative may be non-zero (skips the input update otherwise).
     input_der_active: bool,
+    /// Whether some input derivative may have bits set (`-0.0` included, which
+    /// [`Self::input_der_active`] does not count): otherwise every one is `+0.0` and the
+    /// per-step setter has none to clear for the inputs it sets.
+    input_der_bits: bool,
     /// First derivatives of real inputs, by value reference.
     pub(crate) input_der: Vec<f64>,
     pub(crate) outputs_dirty: bool,
@@ -230,6 +234,7 @@ impl<M: Model> Instance<M> {
             real_outputs: Self::real_vrs(Causality::Output),
             last_h: 0.0,
             input_der_active: false,
+            input_der_bits: false,
             input_der: vec![0.0; M::Vars::vars().len()],
             outputs_dirty: true,
             initialized: false,
@@ -493,6 +498,7 @@ impl<M: Model> Instance<M> {
         self.outputs_recorded = false;
         self.last_h = 0.0;
         self.input_der_active = false;
+        self.input_der_bits = false;
         self.input_der.iter_mut().for_each(|d| *d = 0.0);
         self.outputs_dirty = true;
         self.initialized = false;

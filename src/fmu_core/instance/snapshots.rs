@@ -95,6 +95,7 @@ impl<M: Model> Instance<M> {
         self.last_h = s.last_h;
         let recorded = (s.cur_outputs.clone(), s.prev_outputs.clone());
         self.input_der_active = s.input_der_active;
+        self.input_der_bits = s.input_der.iter().any(|d| d.to_bits() != 0);
         self.outputs_dirty = s.outputs_dirty;
         // A state saved before initialization is not initialized; any other was (an Error
         // state saved after a failed initialization re-derives its outputs by initializing,

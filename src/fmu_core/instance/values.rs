@@ -51,6 +51,9 @@ impl<M: Model> Instance<M> {
     /// caller answers by the general path ([`Self::set_reals`]: parameters, the reasons).
     #[inline(always)]
     pub(crate) fn try_set_reals(&mut self, vrs: &[u32], vals: &[f64], offset: u32) -> bool {
+        if vrs.is_empty() {
+            return true; // nothing to set (the callers have returned already: folded away)
+        }
         let vars = self.model.vars_mut();
         let mut ok = vrs.len() == vals.len();
         for (&r, &x) in vrs.iter().zip(vals) {
@@ -59,17 +62,29 @@ impl<M: Model> Instance<M> {
         if !ok {
             return false;
         }
-        for (&r, &x) in vrs.iter().zip(vals) {
-            let i = r.wrapping_sub(offset);
-            if let Some(u) = vars.real_input_mut(i) {
-                // `store` of an input, in place; a new value starts a new extrapolation.
-                *u = x;
+        // `store` of an input, in place. A new value starts a new extrapolation: its
+        // derivative is cleared, unless every derivative is +0.0 already (inputs held).
+        if self.input_der_bits {
+            // A slice borrowed apart from the model: its address stays in a register (the
+            // vector's, a field beside the inputs, was reloaded after every store).
+            let der = self.input_der.as_mut_slice();
+            for (&r, &x) in vrs.iter().zip(vals) {
+                let i = r.wrapping_sub(offset);
+                if let Some(u) = vars.real_input_mut(i) {
+                    *u = x;
+                }
+                if let Some(d) = der.get_mut(i as usize) {
+                    *d = 0.0;
+                }
             }
-            if let Some(d) = self.input_der.get_mut(i as usize) {
-                *d = 0.0;
+        } else {
+            for (&r, &x) in vrs.iter().zip(vals) {
+                if let Some(u) = vars.real_input_mut(r.wrapping_sub(offset)) {
+                    *u = x;
+                }
             }
         }
-        self.outputs_dirty |= !vrs.is_empty();
+        self.outputs_dirty = true;
         true
     }
 
@@ -320,14 +335,17 @@ impl<M: Model> Instance<M> {
     /// accepted (whether any is non-zero is noted once for the call).
     #[inline(always)]
     pub(crate) fn store_input_derivatives(&mut self, vrs: &[u32], values: &[f64]) {
-        let mut active = false;
+        // The bits of every value or-ed together: some value is non-zero exactly when the
+        // or without the sign bit is (one `or` per value instead of a comparison).
+        let mut bits = 0u64;
         for (&r, &x) in vrs.iter().zip(values) {
             if let Some(d) = self.input_der.get_mut(r as usize) {
                 *d = x;
             }
-            active |= x != 0.0;
+            bits |= x.to_bits();
         }
-        self.input_der_active |= active;
+        self.input_der_active |= bits & !(1 << 63) != 0;
+        self.input_der_bits |= bits != 0;
     }
 
     /// `fmi2GetRealOutputDerivatives`, `fmi3GetOutputDerivatives`: the derivative of order
