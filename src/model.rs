@@ -230,6 +230,10 @@ pub trait VarStore: Clone + Default + Send + Serialize + DeserializeOwned + 'sta
     /// offset from a table generated per model, without the [`Value`] round trip of
     /// [`Self::get`]: `fmi2GetReal`'s per-value path.
     fn real(&self, vr: u32) -> Option<f64>;
+    /// As [`Self::real`] for the rows only (`None` also for a parameter of a block): one
+    /// load from the offset table and no call, for the getters' per-step path, which
+    /// leaves the blocks to the general path.
+    fn real_row(&self, vr: u32) -> Option<f64>;
     /// Number of Real outputs ([`Self::write_real_outputs`] writes them).
     const REAL_OUTPUTS: usize;
     /// The Real input `vr`, to overwrite (`None`: unknown, or not a Real input): the
@@ -779,6 +783,18 @@ macro_rules! variables {
                         } )*
                         None
                     }
+                }
+            }
+
+            #[inline]
+            fn real_row(&self, vr: u32) -> Option<f64> {
+                let table: &'static [u32] = &$Struct::__REAL_AT;
+                match table.get(vr as usize) {
+                    // SAFETY: as in `real`.
+                    Some(&at) if at != u32::MAX => {
+                        Some(unsafe { *(self as *const Self).cast::<u8>().add(at as usize).cast::<f64>() })
+                    }
+                    _ => None,
                 }
             }
 

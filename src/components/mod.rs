@@ -237,6 +237,11 @@ mod tests {
                 _ => None,
             };
             assert_eq!(v.real(var.vr), real, "{}", var.name);
+            let in_block = M::Vars::BLOCKS
+                .iter()
+                .any(|&(_, first, len)| (first..first + len).contains(&var.vr));
+            let row = if in_block { None } else { real };
+            assert_eq!(v.real_row(var.vr), row, "{}", var.name);
             let input = var.causality == Causality::Input && var.kind == Kind::Real;
             match w.real_input_mut(var.vr) {
                 Some(u) => {
@@ -249,6 +254,7 @@ mod tests {
         }
         let n = vars.len() as u32;
         assert_eq!(v.real(n), None);
+        assert_eq!(v.real_row(n), None);
         assert!(w.real_input_mut(n).is_none());
         // The finiteness check before a step agrees with moving the inputs.
         assert!(v.inputs_finite_after(&du, h));

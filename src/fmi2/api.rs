@@ -196,6 +196,23 @@ pub unsafe fn get_real<M: Model>(
     n: usize,
     out: *mut f64,
 ) -> fmi2Status {
+    unsafe {
+        if calls::try_get_real_values::<M>(c, vr, n, out, n, 0) {
+            return FMI2_OK;
+        }
+        get_real_general::<M>(c, vr, n, out)
+    }
+}
+
+/// `fmi2GetReal` by the general path, out of line with the C arguments only (a tail call
+/// from [`get_real`]: the per-step path saves no registers).
+#[inline(never)]
+unsafe fn get_real_general<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    out: *mut f64,
+) -> fmi2Status {
     let f = "fmi2GetReal";
     unsafe {
         calls::get_real_values::<M>(c, f, vr, n, out, n, 0, |inst, vrs, out| {
@@ -252,6 +269,22 @@ pub unsafe fn get_string<M: Model>(
 /// # Safety
 /// FMI calling convention.
 pub unsafe fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    v: *const f64,
+) -> fmi2Status {
+    unsafe {
+        if calls::try_set_real_values::<M>(c, vr, n, v, n, 0) {
+            return FMI2_OK;
+        }
+        set_real_general::<M>(c, vr, n, v)
+    }
+}
+
+/// `fmi2SetReal` by the general path (out of line, as [`get_real_general`]).
+#[inline(never)]
+unsafe fn set_real_general<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     n: usize,

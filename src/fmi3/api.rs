@@ -466,7 +466,25 @@ pub unsafe fn get_float64<M: Model>(
     n_values: usize,
 ) -> fmi3Status {
     // The references are mapped inside the core's loop (`value_reference(0)` is the offset);
-    // what it does not serve (time, a refusal) goes by the general path.
+    // what it does not serve (time, a refusal) goes by the general path, out of line with
+    // the C arguments only (a tail call: the per-step path saves no registers).
+    unsafe {
+        if calls::try_get_real_values::<M>(c, vr, n, out, n_values, super::value_reference(0)) {
+            return FMI3_OK;
+        }
+        get_float64_checked::<M>(c, vr, n, out, n_values)
+    }
+}
+
+/// `fmi3GetFloat64` with every check (what [`get_float64`] does not serve by its per-step path).
+#[inline(never)]
+unsafe fn get_float64_checked<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    out: *mut f64,
+    n_values: usize,
+) -> fmi3Status {
     let (f, offset) = ("fmi3GetFloat64", super::value_reference(0));
     unsafe { calls::get_real_values::<M>(c, f, vr, n, out, n_values, offset, get_float64_general) }
 }
@@ -490,6 +508,23 @@ fn get_float64_general<M: Model>(
 /// # Safety
 /// FMI calling convention.
 pub unsafe fn set_float64<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    n: usize,
+    v: *const f64,
+    n_values: usize,
+) -> fmi3Status {
+    unsafe {
+        if calls::try_set_real_values::<M>(c, vr, n, v, n_values, super::value_reference(0)) {
+            return FMI3_OK;
+        }
+        set_float64_checked::<M>(c, vr, n, v, n_values)
+    }
+}
+
+/// `fmi3SetFloat64` with every check (as [`get_float64_checked`]).
+#[inline(never)]
+unsafe fn set_float64_checked<M: Model>(
     c: fmi3Instance,
     vr: *const fmi3ValueReference,
     n: usize,

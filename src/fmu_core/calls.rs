@@ -427,6 +427,79 @@ pub(crate) unsafe fn set_values<M: Model, T: Copy>(
     }
 }
 
+/// The per-step path of `fmi2GetReal` and `fmi3GetFloat64` alone: `true` when it served the
+/// call (a live instance in a state that allows getting, non-null arrays of `n > 0`
+/// values, [`Instance::try_get_reals`] answering), and the call answers OK; `false`
+/// otherwise, and the skin makes the call by [`get_real_values`], which checks everything
+/// again and names the reason. Code without a call (no `catch_unwind`: nothing here can
+/// panic), so that a skin that tail-calls its general path out of line saves and restores
+/// no registers on the per-step path (the pushes and pops were ~14 instructions per call).
+///
+/// # Safety
+/// FMI calling convention.
+#[inline(always)]
+pub(crate) unsafe fn try_get_real_values<M: Model>(
+    c: *mut c_void,
+    vr: *const u32,
+    n: usize,
+    out: *mut f64,
+    n_values: usize,
+    offset: u32,
+) -> bool {
+    // SAFETY: a non-null instance is one we returned from instantiation.
+    let Some(inst) = (unsafe { (c as *mut Instance<M>).as_mut() }) else {
+        return false;
+    };
+    if inst.state.bit() & allowed::GET == 0 || n_values != n || n == 0 {
+        return false;
+    }
+    if vr.is_null() || out.is_null() {
+        return false;
+    }
+    // SAFETY: non-null arrays of n elements (FMI calling convention).
+    let (vrs, out) = unsafe {
+        (
+            std::slice::from_raw_parts(vr, n),
+            std::slice::from_raw_parts_mut(out, n),
+        )
+    };
+    inst.try_get_reals(vrs, out, offset)
+}
+
+/// As [`try_get_real_values`] for `fmi2SetReal` and `fmi3SetFloat64`
+/// ([`Instance::try_set_reals`]), before [`set_real_values`].
+///
+/// # Safety
+/// FMI calling convention.
+#[inline(always)]
+pub(crate) unsafe fn try_set_real_values<M: Model>(
+    c: *mut c_void,
+    vr: *const u32,
+    n: usize,
+    v: *const f64,
+    n_values: usize,
+    offset: u32,
+) -> bool {
+    // SAFETY: a non-null instance is one we returned from instantiation.
+    let Some(inst) = (unsafe { (c as *mut Instance<M>).as_mut() }) else {
+        return false;
+    };
+    if inst.state.bit() & allowed::SET == 0 || n_values != n || n == 0 {
+        return false;
+    }
+    if vr.is_null() || v.is_null() {
+        return false;
+    }
+    // SAFETY: non-null arrays of n elements (FMI calling convention).
+    let (vrs, vals) = unsafe {
+        (
+            std::slice::from_raw_parts(vr, n),
+            std::slice::from_raw_parts(v, n),
+        )
+    };
+    inst.try_set_reals(vrs, vals, offset)
+}
+
 /// `fmi2GetReal`, `fmi3GetFloat64`: the per-step path ([`Instance::try_get_reals`], value
 /// references numbered from `offset`), else `general`, which names the reason or serves
 /// what the per-step path does not. `n_values` as in [`scalars`] (FMI 2.0 passes `n`).

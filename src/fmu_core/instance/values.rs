@@ -35,7 +35,7 @@ impl<M: Model> Instance<M> {
         let vars = self.model.vars();
         let mut poison = 0.0;
         for (&r, o) in vrs.iter().zip(out.iter_mut()) {
-            let Some(x) = vars.real(r.wrapping_sub(offset)) else {
+            let Some(x) = vars.real_row(r.wrapping_sub(offset)) else {
                 return false;
             };
             poison += x * 0.0;
