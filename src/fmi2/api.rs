@@ -10,7 +10,7 @@ use crate::fmu_core::calls::{self, c_str, with_instance, with_instance_status};
 use crate::fmu_core::instance::{Instance, MachineState, allowed};
 use crate::fmu_core::log::Logger;
 use crate::fmu_core::{CallResult, Flavor};
-use crate::model::{Kind, Model, Value, VarStore};
+use crate::model::{Kind, Model, Value};
 
 /// FMI 2.0 names the states as the core does.
 static FLAVOR: Flavor = Flavor {
@@ -410,6 +410,63 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
     order: *const fmi2Integer,
     v: *const f64,
 ) -> fmi2Status {
+    // The per-step path without a call; anything else (and the reasons) by the general
+    // path, out of line with the C arguments only (a tail call, as `fmi2GetReal`'s).
+    unsafe {
+        if try_set_real_input_derivatives::<M>(c, vr, n, order, v) {
+            return FMI2_OK;
+        }
+        set_real_input_derivatives_checked::<M>(c, vr, n, order, v)
+    }
+}
+
+/// The per-step path of `fmi2SetRealInputDerivatives`: `true` when it stored the call's
+/// derivatives (a live instance in a state that allows setting, non-null arrays of `n > 0`
+/// values, every one order 1, finite, of a Real input), and the call answers OK. Code
+/// without a call, as `calls::try_set_real_values`.
+#[inline(always)]
+unsafe fn try_set_real_input_derivatives<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    order: *const fmi2Integer,
+    v: *const f64,
+) -> bool {
+    // SAFETY: a non-null instance is one we returned from instantiation.
+    let Some(inst) = (unsafe { (c as *mut Instance<M>).as_mut() }) else {
+        return false;
+    };
+    if inst.state.bit() & allowed::SET == 0 || n == 0 {
+        return false;
+    }
+    if vr.is_null() || order.is_null() || v.is_null() {
+        return false;
+    }
+    // SAFETY: non-null arrays of n elements (FMI calling convention).
+    let (vrs, orders, vals) = unsafe {
+        (
+            std::slice::from_raw_parts(vr, n),
+            std::slice::from_raw_parts(order, n),
+            std::slice::from_raw_parts(v, n),
+        )
+    };
+    if !inst.input_derivatives_accepted(vrs, orders, vals) {
+        return false;
+    }
+    inst.store_input_derivatives(vrs, vals);
+    true
+}
+
+/// `fmi2SetRealInputDerivatives` with every check (what [`set_real_input_derivatives`] does
+/// not serve by its per-step path).
+#[inline(never)]
+unsafe fn set_real_input_derivatives_checked<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    order: *const fmi2Integer,
+    v: *const f64,
+) -> fmi2Status {
     unsafe {
         with_instance_status::<M>(c, "fmi2SetRealInputDerivatives", allowed::SET, |inst| {
             let n = match calls::arrays(n, &[vr.cast(), order.cast(), v.cast()]) {
@@ -424,11 +481,7 @@ pub unsafe fn set_real_input_derivatives<M: Model>(
             // Check everything first, so a rejected call changes nothing (as `set_values`):
             // one pass for what the check accepts (order 1, finite, of a Real input), without
             // a branch per value; the reason, if any, by the check.
-            let mut ok = true;
-            for ((&r, &o), &x) in vrs.iter().zip(orders).zip(vals) {
-                let input = inst.model.vars_mut().real_input_mut(r).is_some();
-                ok &= (o == 1) & x.is_finite() & input;
-            }
+            let ok = inst.input_derivatives_accepted(vrs, orders, vals);
             if !ok && let Err(e) = inst.check_input_derivatives(vrs, orders, vals) {
                 return calls::refuse(inst, e);
             }

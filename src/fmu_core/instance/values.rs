@@ -315,6 +315,23 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// Whether [`Self::check_input_derivative`] accepts every one of `vrs`, `orders`,
+    /// `values` (order 1, finite, of a Real input): one pass without a branch per value.
+    #[inline(always)]
+    pub(crate) fn input_derivatives_accepted(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> bool {
+        let mut ok = true;
+        for ((&r, &o), &x) in vrs.iter().zip(orders).zip(values) {
+            let input = self.model.vars_mut().real_input_mut(r).is_some();
+            ok &= (o == 1) & x.is_finite() & input;
+        }
+        ok
+    }
+
     /// The reason [`Self::check_input_derivative`] refuses one of `vrs`, `orders`, `values`
     /// (out of line: the per-step path tests all of them in one pass first).
     #[cold]
