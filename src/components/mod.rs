@@ -197,6 +197,18 @@ mod tests {
             };
             assert_eq!(advanced.get(var.vr), Some(expected), "{}", var.name);
         }
+        // Rates shorter than the inputs' references move only the inputs they cover.
+        let mut part = v.clone();
+        part.advance_inputs(&du[..1], h);
+        for var in vars {
+            let expected = match (var.vr, var.causality, var.kind, v.get(var.vr)) {
+                (0, Causality::Input, Kind::Real, Some(Value::Real(x))) => {
+                    Value::Real(x + h * du[0])
+                }
+                (_, _, _, x) => x.unwrap(),
+            };
+            assert_eq!(part.get(var.vr), Some(expected), "{}", var.name);
+        }
         let mut outputs = Vec::new();
         v.push_real_outputs(&mut outputs);
         let by_vr: Vec<f64> = vars
@@ -225,6 +237,11 @@ mod tests {
                 _ => None,
             };
             assert_eq!(v.real(var.vr), real, "{}", var.name);
+            let in_block = M::Vars::BLOCKS
+                .iter()
+                .any(|&(_, first, len)| (first..first + len).contains(&var.vr));
+            let row = if in_block { None } else { real };
+            assert_eq!(v.real_row(var.vr), row, "{}", var.name);
             let input = var.causality == Causality::Input && var.kind == Kind::Real;
             match w.real_input_mut(var.vr) {
                 Some(u) => {
@@ -237,6 +254,7 @@ mod tests {
         }
         let n = vars.len() as u32;
         assert_eq!(v.real(n), None);
+        assert_eq!(v.real_row(n), None);
         assert!(w.real_input_mut(n).is_none());
         // The finiteness check before a step agrees with moving the inputs.
         assert!(v.inputs_finite_after(&du, h));
@@ -246,6 +264,17 @@ mod tests {
             .any(|var| var.causality == Causality::Input && var.kind == Kind::Real);
         assert_eq!(v.inputs_finite_after(&huge, 1e300), !any_input);
         assert!(v.inputs_finite_after(&vec![0.0; vars.len()], f64::MAX));
+        // Conservative: rates that miss an input answer `false` (the layer's exact check
+        // follows); one infinite rate is enough.
+        assert_eq!(v.inputs_finite_after(&[], h), !any_input);
+        for var in vars
+            .iter()
+            .filter(|var| var.causality == Causality::Input && var.kind == Kind::Real)
+        {
+            let mut inf = vec![0.0; vars.len()];
+            inf[var.vr as usize] = f64::INFINITY;
+            assert!(!v.inputs_finite_after(&inf, h), "{}", var.name);
+        }
     }
 
     macro_rules! accessors_agree_for {
