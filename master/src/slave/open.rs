@@ -552,10 +552,13 @@ mod tests {
         for v in [FmiVersion::V2, FmiVersion::V3] {
             let tmp = tempfile::tempdir().unwrap();
             let lib = entry(v, &library(v));
+            // Only this platform's library of the workspace's FMU (built for every platform
+            // when the cross tools are installed), then the other platforms added.
+            let own = library(v);
             let path = repack(
                 v,
                 tmp.path(),
-                |_| true,
+                |n| !n.starts_with("binaries/") || n == own,
                 &[
                     ("resources/road.csv", b"x,z\n0,0\n1,0.1\n".to_vec()),
                     ("resources/tables/k.txt", b"160000".to_vec()),
