@@ -763,15 +763,11 @@ macro_rules! variables {
 
             #[inline]
             fn real(&self, vr: u32) -> Option<f64> {
-                let table: &'static [u32] = &$Struct::__REAL_AT;
-                match table.get(vr as usize) {
-                    Some(&at) if at != u32::MAX => {
-                        // SAFETY: `at` is the `offset_of!` of an `f64` field of this struct
-                        // (`__REAL_AT`, built by this macro).
-                        Some(unsafe { *(self as *const Self).cast::<u8>().add(at as usize).cast::<f64>() })
-                    }
-                    Some(_) => None,
-                    None => {
+                // A field of the offset table ([`VarStore::real_row`]), else, past the
+                // table's end, a parameter block's value.
+                if (vr as usize) < $Struct::__REAL_AT.len() {
+                    self.real_row(vr)
+                } else {
                         $( {
                             const B: u32 = $Struct::__base($vrmod::__Blocks::$pname as usize);
                             if vr >= B && vr - B < <$pty as $crate::params::ParamBlock>::LEN as u32 {
@@ -782,7 +778,6 @@ macro_rules! variables {
                             }
                         } )*
                         None
-                    }
                 }
             }
 
@@ -790,7 +785,8 @@ macro_rules! variables {
             fn real_row(&self, vr: u32) -> Option<f64> {
                 let table: &'static [u32] = &$Struct::__REAL_AT;
                 match table.get(vr as usize) {
-                    // SAFETY: as in `real`.
+                    // SAFETY: `at` is the `offset_of!` of an `f64` field of this struct
+                    // (`__REAL_AT`, built by this macro).
                     Some(&at) if at != u32::MAX => {
                         Some(unsafe { *(self as *const Self).cast::<u8>().add(at as usize).cast::<f64>() })
                     }
